@@ -1,0 +1,139 @@
+//! The operating altitudes: the record's gates within `[h_min, h_max]`
+//! (METHOD.md section 1), with the reachability rule `|a_s - a_{s-1}| <= r_max * tau`.
+
+use crate::config::{ConfigError, Params};
+
+/// Tolerance (m) on the reachability test, so that a 300 m move is allowed
+/// when the limit is exactly 300 m despite rounding.
+const REACH_TOL_M: f64 = 1e-6;
+
+/// Operating gates and the moves allowed between them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Operating altitudes (m), strictly increasing.
+    pub heights_m: Vec<f64>,
+    /// Index of each operating gate in the record's gate list.
+    pub record_index: Vec<usize>,
+    /// Largest move per interval (m).
+    pub max_move_m: f64,
+    /// Lowest and highest reachable gate index from each gate (inclusive).
+    reach: Vec<(usize, usize)>,
+    /// Index of the start altitude `h_start`.
+    pub start: usize,
+}
+
+impl Grid {
+    /// Builds the grid from the record's gate heights and the parameters.
+    pub fn new(record_heights_m: &[f64], params: &Params) -> Result<Grid, ConfigError> {
+        params.validate()?;
+        let mut heights_m = Vec::new();
+        let mut record_index = Vec::new();
+        for (i, &h) in record_heights_m.iter().enumerate() {
+            if h >= params.h_min - REACH_TOL_M && h <= params.h_max + REACH_TOL_M {
+                heights_m.push(h);
+                record_index.push(i);
+            }
+        }
+        if heights_m.len() < 2 {
+            return Err(ConfigError::TooFewGates { found: heights_m.len(), h_min: params.h_min, h_max: params.h_max });
+        }
+        let max_move_m = params.max_move_m();
+        let n = heights_m.len();
+        let reach = (0..n)
+            .map(|i| {
+                let lo = (0..=i).find(|&j| heights_m[i] - heights_m[j] <= max_move_m + REACH_TOL_M).unwrap_or(i);
+                let hi = (i..n).rev().find(|&j| heights_m[j] - heights_m[i] <= max_move_m + REACH_TOL_M).unwrap_or(i);
+                (lo, hi)
+            })
+            .collect();
+        let start = match params.h_start {
+            None => 0,
+            Some(h) => nearest(&heights_m, h),
+        };
+        Ok(Grid { heights_m, record_index, max_move_m, reach, start })
+    }
+
+    /// Number of operating gates `N`.
+    pub fn len(&self) -> usize {
+        self.heights_m.len()
+    }
+
+    /// Always false: a grid has at least two gates.
+    pub fn is_empty(&self) -> bool {
+        self.heights_m.is_empty()
+    }
+
+    /// Gates reachable in one interval from gate `i` (inclusive range).
+    #[inline]
+    pub fn reach(&self, i: usize) -> std::ops::RangeInclusive<usize> {
+        let (lo, hi) = self.reach[i];
+        lo..=hi
+    }
+
+    /// Move from gate `from` to gate `to`, in km.
+    #[inline]
+    pub fn move_km(&self, from: usize, to: usize) -> f64 {
+        (self.heights_m[to] - self.heights_m[from]) / 1000.0
+    }
+
+    /// Candidate successors of `from` in the tie-rule order of METHOD.md
+    /// section 6: by `|move|` ascending, then lower altitude first.
+    pub fn candidates(&self, from: usize) -> Vec<usize> {
+        let mut c: Vec<usize> = self.reach(from).collect();
+        c.sort_by(|&a, &b| {
+            let da = (self.heights_m[a] - self.heights_m[from]).abs();
+            let db = (self.heights_m[b] - self.heights_m[from]).abs();
+            da.total_cmp(&db).then(self.heights_m[a].total_cmp(&self.heights_m[b]))
+        });
+        c
+    }
+}
+
+/// Index of the gate nearest to `h` (ties: the lower gate).
+pub fn nearest(heights_m: &[f64], h: f64) -> usize {
+    let mut best = 0;
+    for (i, &g) in heights_m.iter().enumerate() {
+        if (g - h).abs() < (heights_m[best] - h).abs() {
+            best = i;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_heights() -> Vec<f64> {
+        (0..=20).map(|i| 100.0 + 50.0 * i as f64).collect()
+    }
+
+    #[test]
+    fn default_grid_has_18_gates_and_six_gate_moves() {
+        let g = Grid::new(&default_heights(), &Params::default()).unwrap();
+        assert_eq!(g.len(), 18);
+        assert_eq!(g.heights_m[0], 150.0);
+        assert_eq!(g.heights_m[17], 1000.0);
+        assert_eq!(g.reach(0), 0..=6);
+        assert_eq!(g.reach(10), 4..=16);
+        assert_eq!(g.start, 0);
+        assert_eq!(&g.candidates(10)[..5], &[10, 9, 11, 8, 12]);
+    }
+
+    #[test]
+    fn uneven_gates_and_start_not_on_a_gate() {
+        let h = [120.0, 160.0, 217.0, 274.0, 331.0, 388.0, 445.0, 502.0];
+        let p = Params { h_min: 150.0, h_max: 500.0, ..Params::default() };
+        let g = Grid::new(&h, &p).unwrap();
+        assert_eq!(g.heights_m[0], 160.0);
+        assert_eq!(g.record_index[0], 1);
+        assert_eq!(g.start, 0);
+        assert_eq!(g.reach(0), 0..=5);
+    }
+
+    #[test]
+    fn too_few_gates() {
+        let e = Grid::new(&[100.0, 200.0], &Params::default()).unwrap_err();
+        assert!(matches!(e, ConfigError::TooFewGates { found: 1, .. }));
+    }
+}

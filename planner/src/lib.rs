@@ -1,0 +1,17 @@
+//! Altitude planning for buoyant airborne wind energy (AWE) turbines.
+//!
+//! The science of `METHOD.md` as a library: wind records ([`record`]), the
+//! plant's power model ([`model`]), the operating gate grid ([`grid`]), sensor
+//! configurations ([`sensor`]), the persistence forecast ([`forecast`]), the
+//! control objectives ([`objective`]), the horizon solvers ([`solve`]), the
+//! closed-loop season simulator with its baselines ([`sim`]) and the study
+//! ([`study`]).
+
+pub mod config;
+pub mod grid;
+pub mod model;
+pub mod record;
+
+pub use config::{ConfigError, Params};
+pub use grid::Grid;
+pub use record::Record;

@@ -1,0 +1,95 @@
+//! Wind records: interval-averaged wind speed at each range gate.
+//!
+//! A [`Record`] holds every gate of the source; [`Wind`] is the slice over the
+//! operating gates of a [`Grid`] that the forecast, the planners and the
+//! simulator read.
+
+use crate::grid::Grid;
+
+/// Interval-averaged wind speeds `X_k(h_i)` on a grid of times and gate heights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// Start time of each interval, seconds since 1970-01-01 UTC (or since the
+    /// file's own origin when it gives plain seconds). Strictly increasing.
+    pub times_s: Vec<f64>,
+    /// Gate heights above ground (m), strictly increasing.
+    pub heights_m: Vec<f64>,
+    /// Speeds (m/s), row-major: `speeds[k * heights_m.len() + i]`; NaN = missing.
+    pub speeds: Vec<f64>,
+    /// Interval length (s).
+    pub interval_s: f64,
+    /// Where the record came from (a path, or a description).
+    pub source: String,
+}
+
+impl Record {
+    /// Number of intervals `K`.
+    pub fn intervals(&self) -> usize {
+        self.times_s.len()
+    }
+
+    /// Number of gates in the record.
+    pub fn gates(&self) -> usize {
+        self.heights_m.len()
+    }
+
+    /// Speed at interval `k`, gate `i` of the record.
+    pub fn speed(&self, k: usize, i: usize) -> f64 {
+        self.speeds[k * self.heights_m.len() + i]
+    }
+
+    /// The speeds of interval `k`, one per record gate.
+    pub fn row(&self, k: usize) -> &[f64] {
+        let g = self.heights_m.len();
+        &self.speeds[k * g..(k + 1) * g]
+    }
+
+    /// The record restricted to the grid's operating gates.
+    pub fn operating(&self, grid: &Grid) -> Wind {
+        let n = grid.len();
+        let mut x = Vec::with_capacity(self.intervals() * n);
+        for k in 0..self.intervals() {
+            x.extend(grid.record_index.iter().map(|&i| self.speed(k, i)));
+        }
+        Wind { x, n }
+    }
+}
+
+/// Wind speeds on the operating gates, row-major `x[k * n + i]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wind {
+    /// Speeds (m/s).
+    pub x: Vec<f64>,
+    /// Number of operating gates.
+    pub n: usize,
+}
+
+impl Wind {
+    /// Builds a wind matrix from rows of equal length.
+    pub fn from_rows(rows: &[Vec<f64>]) -> Wind {
+        let n = rows.first().map_or(0, |r| r.len());
+        assert!(rows.iter().all(|r| r.len() == n), "rows of unequal length");
+        Wind { x: rows.concat(), n }
+    }
+
+    /// Number of intervals.
+    pub fn intervals(&self) -> usize {
+        if self.n == 0 {
+            0
+        } else {
+            self.x.len() / self.n
+        }
+    }
+
+    /// Speed at interval `k`, operating gate `i`.
+    #[inline]
+    pub fn at(&self, k: usize, i: usize) -> f64 {
+        self.x[k * self.n + i]
+    }
+
+    /// The speeds of interval `k`.
+    #[inline]
+    pub fn row(&self, k: usize) -> &[f64] {
+        &self.x[k * self.n..(k + 1) * self.n]
+    }
+}
