@@ -20,6 +20,14 @@ pub struct Grid {
     reach: Vec<(usize, usize)>,
     /// Index of the start altitude `h_start`.
     pub start: usize,
+    /// Successors of each gate in tie-rule order (METHOD.md section 6).
+    order: Vec<Vec<usize>>,
+    /// Distinct move lengths `|u|` (km) into each gate, ascending.
+    classes: Vec<Vec<f64>>,
+    /// Offset of each gate's first class in a flat list of all classes.
+    class_base: Vec<usize>,
+    /// Class of the move `from -> to`, at `to * N + from`; `usize::MAX` if unreachable.
+    class_of: Vec<usize>,
 }
 
 impl Grid {
@@ -50,7 +58,69 @@ impl Grid {
             None => 0,
             Some(h) => nearest(&heights_m, h),
         };
-        Ok(Grid { heights_m, record_index, max_move_m, reach, start })
+        let mut grid = Grid {
+            heights_m,
+            record_index,
+            max_move_m,
+            reach,
+            start,
+            order: Vec::new(),
+            classes: Vec::new(),
+            class_base: Vec::new(),
+            class_of: vec![usize::MAX; n * n],
+        };
+        grid.order = (0..n).map(|i| grid.candidates(i)).collect();
+        let mut base = 0;
+        for to in 0..n {
+            let mut lens: Vec<f64> = grid.reach(to).map(|from| grid.move_km(from, to).abs()).collect();
+            lens.sort_by(f64::total_cmp);
+            lens.dedup();
+            for from in grid.reach(to) {
+                let u = grid.move_km(from, to).abs();
+                grid.class_of[to * n + from] = lens.iter().position(|&l| l == u).expect("class of a reachable move");
+            }
+            grid.class_base.push(base);
+            base += lens.len();
+            grid.classes.push(lens);
+        }
+        Ok(grid)
+    }
+
+    /// Successors of `from` in tie-rule order (precomputed [`Grid::candidates`]).
+    #[inline]
+    pub fn order(&self, from: usize) -> &[usize] {
+        &self.order[from]
+    }
+
+    /// Distinct move lengths `|u|` (km) that reach gate `to`, ascending.
+    #[inline]
+    pub fn move_classes(&self, to: usize) -> &[f64] {
+        &self.classes[to]
+    }
+
+    /// Index of the class of move `from -> to` in a flat list of every
+    /// gate's classes (see [`Grid::class_count`]); `None` if unreachable.
+    #[inline]
+    pub fn flat_class(&self, from: usize, to: usize) -> Option<usize> {
+        let c = self.class_of[to * self.len() + from];
+        (c != usize::MAX).then(|| self.class_base[to] + c)
+    }
+
+    /// Offset of gate `to`'s first move class in the flat list of classes.
+    #[inline]
+    pub fn flat_class_base(&self, to: usize) -> usize {
+        self.class_base[to]
+    }
+
+    /// Total number of move classes over all destination gates.
+    pub fn class_count(&self) -> usize {
+        self.classes.iter().map(Vec::len).sum()
+    }
+
+    /// Whether `to` is reachable from `from` in one interval.
+    #[inline]
+    pub fn reachable(&self, from: usize, to: usize) -> bool {
+        self.reach(from).contains(&to)
     }
 
     /// Number of operating gates `N`.
@@ -118,6 +188,12 @@ mod tests {
         assert_eq!(g.reach(10), 4..=16);
         assert_eq!(g.start, 0);
         assert_eq!(&g.candidates(10)[..5], &[10, 9, 11, 8, 12]);
+        assert_eq!(g.order(10), g.candidates(10).as_slice());
+        assert_eq!(g.move_classes(10).len(), 7);
+        assert_eq!(g.move_classes(0).len(), 7);
+        assert_eq!(g.flat_class(9, 10), g.flat_class(11, 10));
+        assert_eq!(g.flat_class(0, 10), None);
+        assert!(g.reachable(0, 6) && !g.reachable(0, 7));
     }
 
     #[test]

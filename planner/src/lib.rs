@@ -8,10 +8,18 @@
 //! ([`study`]).
 
 pub mod config;
+pub mod forecast;
 pub mod grid;
 pub mod model;
+pub mod objective;
 pub mod record;
+pub mod sensor;
+pub mod sim;
+pub mod solve;
+pub mod truncnorm;
 
 pub use config::{ConfigError, Params};
 pub use grid::Grid;
+pub use objective::Objective;
 pub use record::Record;
+pub use sensor::Sensor;

@@ -1,1 +1,2 @@
+//! `awe`: the command-line front end (arriving with the study).
 fn main() {}

@@ -74,11 +74,7 @@ impl Wind {
 
     /// Number of intervals.
     pub fn intervals(&self) -> usize {
-        if self.n == 0 {
-            0
-        } else {
-            self.x.len() / self.n
-        }
+        self.x.len().checked_div(self.n).unwrap_or(0)
     }
 
     /// Speed at interval `k`, operating gate `i`.

@@ -1,0 +1,356 @@
+//! Control objectives (METHOD.md section 5): the stage reward of each move
+//! at each lead, computed from one forecast's samples.
+//!
+//! [`Evaluator`] does the work that every objective shares once per forecast
+//! (sample means, and the sorted power samples of each move length), so that
+//! many runs that see the same forecast (a UCB alpha sweep) pay for it once.
+
+use crate::config::Params;
+use crate::forecast::Forecast;
+use crate::grid::Grid;
+use crate::model::power;
+use serde::{Deserialize, Serialize};
+use std::cell::OnceCell;
+use std::fmt;
+use std::str::FromStr;
+
+/// What the planner maximizes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "objective", rename_all = "snake_case")]
+pub enum Objective {
+    /// Expected net power (EE).
+    ExpectedEnergy,
+    /// Upper confidence bound: the `alpha` quantile of net power (UCB).
+    Ucb {
+        /// Quantile level in `(0, 1]`.
+        alpha: f64,
+    },
+    /// Log-probability that net power beats the current hold power (PI).
+    ProbabilityOfImprovement,
+}
+
+impl Objective {
+    /// Short name used in files and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Objective::ExpectedEnergy => "expected_energy",
+            Objective::Ucb { .. } => "ucb",
+            Objective::ProbabilityOfImprovement => "probability_of_improvement",
+        }
+    }
+
+    /// Checks `alpha` for UCB.
+    pub fn validate(&self) -> Result<(), crate::ConfigError> {
+        match *self {
+            Objective::Ucb { alpha } if !(alpha > 0.0 && alpha <= 1.0) => {
+                Err(crate::ConfigError::Invalid { name: "alpha", value: alpha, reason: "must lie in (0, 1]" })
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Parses `expected-energy`/`ee`, `ucb` (needs `alpha`), `probability-of-improvement`/`pi`.
+    pub fn parse(name: &str, alpha: Option<f64>) -> Result<Objective, String> {
+        let o = match name.replace('-', "_").as_str() {
+            "expected_energy" | "ee" => Objective::ExpectedEnergy,
+            "ucb" => Objective::Ucb { alpha: alpha.ok_or("the ucb objective needs --alpha")? },
+            "probability_of_improvement" | "pi" => Objective::ProbabilityOfImprovement,
+            _ => {
+                return Err(format!(
+                    "unknown objective `{name}` (expected expected-energy, ucb or probability-of-improvement)"
+                ))
+            }
+        };
+        o.validate().map_err(|e| e.to_string())?;
+        Ok(o)
+    }
+}
+
+impl fmt::Display for Objective {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Objective::Ucb { alpha } => write!(f, "ucb({alpha:.2})"),
+            o => f.write_str(o.name()),
+        }
+    }
+}
+
+impl FromStr for Objective {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.split_once(':') {
+            Some((name, a)) => Objective::parse(name, Some(a.parse().map_err(|_| format!("bad alpha `{a}`"))?)),
+            None => Objective::parse(s, None),
+        }
+    }
+}
+
+/// 1-based rank of the UCB quantile: `ceil(alpha * n - 1e-9)` clamped to `1..n`.
+pub fn ucb_rank(alpha: f64, n: usize) -> usize {
+    ((alpha * n as f64 - 1e-9).ceil() as i64).clamp(1, n as i64) as usize
+}
+
+/// Stage rewards `g_s(from -> to)` for leads `s = 1..T`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageRewards {
+    /// Horizon `T`.
+    pub leads: usize,
+    /// Number of operating gates.
+    pub gates: usize,
+    g: Vec<f64>,
+}
+
+impl StageRewards {
+    /// A table filled with `NEG_INFINITY` (every move infeasible).
+    pub fn new(leads: usize, gates: usize) -> StageRewards {
+        StageRewards { leads, gates, g: vec![f64::NEG_INFINITY; leads * gates * gates] }
+    }
+
+    /// Reward of the move `from -> to` at lead `s` (1-based); `NEG_INFINITY`
+    /// when the move is not feasible.
+    #[inline]
+    pub fn get(&self, s: usize, from: usize, to: usize) -> f64 {
+        self.g[((s - 1) * self.gates + to) * self.gates + from]
+    }
+
+    /// Sets the reward of `from -> to` at lead `s`.
+    #[inline]
+    pub fn set(&mut self, s: usize, from: usize, to: usize, value: f64) {
+        self.g[((s - 1) * self.gates + to) * self.gates + from] = value;
+    }
+}
+
+/// Shared per-forecast work for the objectives.
+pub struct Evaluator<'a> {
+    params: &'a Params,
+    grid: &'a Grid,
+    forecast: &'a Forecast,
+    gen: Vec<f64>,
+    v2: Vec<f64>,
+    sorted: OnceCell<Vec<f64>>,
+}
+
+impl<'a> Evaluator<'a> {
+    /// Prepares the sample statistics of one forecast.
+    pub fn new(params: &'a Params, grid: &'a Grid, forecast: &'a Forecast) -> Evaluator<'a> {
+        let cells = forecast.leads * forecast.gates;
+        let mut gen = Vec::with_capacity(cells);
+        let mut v2 = Vec::with_capacity(cells);
+        let inv_n = 1.0 / forecast.n as f64;
+        for s in 1..=forecast.leads {
+            for i in 0..forecast.gates {
+                let (mut a, mut b) = (0.0, 0.0);
+                for &v in forecast.samples(s, i) {
+                    let vg = v.min(params.v_r);
+                    a += params.k1 * vg * vg * vg - params.k2 * v * v;
+                    b += v * v;
+                }
+                gen.push(a * inv_n);
+                v2.push(b * inv_n);
+            }
+        }
+        Evaluator { params, grid, forecast, gen, v2, sorted: OnceCell::new() }
+    }
+
+    /// The forecast evaluated.
+    pub fn forecast(&self) -> &Forecast {
+        self.forecast
+    }
+
+    /// Expected `p1 - p2` (kW) at lead `s`, gate `i`.
+    #[inline]
+    pub fn expected_gen(&self, s: usize, i: usize) -> f64 {
+        self.gen[(s - 1) * self.forecast.gates + i]
+    }
+
+    /// Expected `V^2` (m^2/s^2) at lead `s`, gate `i`.
+    #[inline]
+    pub fn expected_v2(&self, s: usize, i: usize) -> f64 {
+        self.v2[(s - 1) * self.forecast.gates + i]
+    }
+
+    /// Sorted power samples for every (lead, destination, move class).
+    fn sorted(&self) -> &[f64] {
+        self.sorted.get_or_init(|| {
+            let (n, classes) = (self.forecast.n, self.grid.class_count());
+            let mut out = vec![0.0; self.forecast.leads * classes * n];
+            let mut scratch = Vec::with_capacity(n);
+            for s in 1..=self.forecast.leads {
+                for i in 0..self.forecast.gates {
+                    let v = self.forecast.samples(s, i);
+                    for (c, &u) in self.grid.move_classes(i).iter().enumerate() {
+                        let at = ((s - 1) * classes + self.grid.flat_class_base(i) + c) * n;
+                        scratch.clear();
+                        scratch.extend(v.iter().map(|&v| power(self.params, u, v)));
+                        merge_monotone_runs(&scratch, &mut out[at..at + n]);
+                    }
+                }
+            }
+            out
+        })
+    }
+
+    #[inline]
+    fn sorted_for(&self, s: usize, from: usize, to: usize) -> Option<&[f64]> {
+        let n = self.forecast.n;
+        let class = self.grid.flat_class(from, to)?;
+        let at = ((s - 1) * self.grid.class_count() + class) * n;
+        Some(&self.sorted()[at..at + n])
+    }
+
+    /// The stage rewards of `objective`; `p_ref` is the hold power at the
+    /// current reading, `p(0, X_t(a_t))` (used by PI only).
+    pub fn rewards(&self, objective: &Objective, p_ref: f64) -> StageRewards {
+        let (leads, gates, n) = (self.forecast.leads, self.forecast.gates, self.forecast.n);
+        let mut out = StageRewards::new(leads, gates);
+        let rank = match objective {
+            Objective::Ucb { alpha } => ucb_rank(*alpha, n),
+            _ => 0,
+        };
+        for s in 1..=leads {
+            for to in 0..gates {
+                for from in self.grid.reach(to) {
+                    let g = match objective {
+                        Objective::ExpectedEnergy => {
+                            let u = self.grid.move_km(from, to).abs();
+                            self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
+                        }
+                        Objective::Ucb { .. } => self.sorted_for(s, from, to).expect("reachable")[rank - 1],
+                        Objective::ProbabilityOfImprovement => {
+                            let p = self.sorted_for(s, from, to).expect("reachable");
+                            let above = n - p.partition_point(|&x| x <= p_ref);
+                            ((above as f64).max(0.5) / n as f64).ln()
+                        }
+                    };
+                    out.set(s, from, to, g);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Sorts values that form a few monotone runs (power is piecewise monotone
+/// in wind speed, so power over ascending samples has at most three runs)
+/// by merging the runs: linear time instead of a sort.
+pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
+    let mut runs: Vec<(usize, usize, bool)> = Vec::with_capacity(4);
+    let mut start = 0;
+    while start < values.len() {
+        let mut end = start + 1;
+        let mut dir: Option<bool> = None;
+        while end < values.len() {
+            let (a, b) = (values[end - 1], values[end]);
+            let d = match a.partial_cmp(&b) {
+                Some(std::cmp::Ordering::Less) => Some(true),
+                Some(std::cmp::Ordering::Greater) => Some(false),
+                _ => None,
+            };
+            match (dir, d) {
+                (_, None) => {}
+                (None, Some(x)) => dir = Some(x),
+                (Some(x), Some(y)) if x == y => {}
+                _ => break,
+            }
+            end += 1;
+        }
+        runs.push((start, end, dir.unwrap_or(true)));
+        start = end;
+    }
+    // Heads of each run in ascending order.
+    let mut pos: Vec<usize> = vec![0; runs.len()];
+    let at = |r: &(usize, usize, bool), k: usize| if r.2 { values[r.0 + k] } else { values[r.1 - 1 - k] };
+    for o in out.iter_mut() {
+        let mut best = usize::MAX;
+        for (ri, r) in runs.iter().enumerate() {
+            if pos[ri] < r.1 - r.0 && (best == usize::MAX || at(r, pos[ri]) < at(&runs[best], pos[best])) {
+                best = ri;
+            }
+        }
+        *o = at(&runs[best], pos[best]);
+        pos[best] += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::forecast::{Persistence, Sigma};
+    use crate::sensor::Sensor;
+
+    #[test]
+    fn ucb_rank_rule() {
+        assert_eq!(ucb_rank(0.5, 100), 50);
+        assert_eq!(ucb_rank(0.54, 100), 54);
+        assert_eq!(ucb_rank(0.99, 100), 99);
+        assert_eq!(ucb_rank(1.0, 100), 100);
+        assert_eq!(ucb_rank(0.001, 100), 1);
+        assert_eq!(ucb_rank(0.57, 100), 57); // 0.57*100 = 56.99999999999999 in floating point
+    }
+
+    #[test]
+    fn merge_sorts_piecewise_monotone_sequences() {
+        let cases: Vec<Vec<f64>> = vec![
+            vec![5.0, 3.0, 1.0, 2.0, 4.0, 6.0, 3.5, 0.5],
+            vec![1.0, 1.0, 1.0],
+            vec![3.0, 2.0, 2.0, 1.0],
+            vec![0.0],
+            (0..50).map(|i| ((i as f64) * 0.7).sin()).collect(),
+        ];
+        for v in cases {
+            let mut out = vec![0.0; v.len()];
+            merge_monotone_runs(&v, &mut out);
+            let mut want = v.clone();
+            want.sort_by(f64::total_cmp);
+            assert_eq!(out, want);
+        }
+    }
+
+    fn setup() -> (Params, Grid, Forecast) {
+        let params = Params { samples: 40, ..Params::default() };
+        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let grid = Grid::new(&heights, &params).unwrap();
+        let readings: Vec<f64> = (0..18).map(|i| 4.0 + 0.6 * i as f64).collect();
+        let f =
+            Persistence::new(&params, Sigma { hh: 0.3, ht: 0.05, tt: 2.0 }, Sensor::Multiple).forecast(8, &readings);
+        (params, grid, f)
+    }
+
+    #[test]
+    fn objectives_match_their_definitions_on_raw_samples() {
+        let (params, grid, f) = setup();
+        let ev = Evaluator::new(&params, &grid, &f);
+        let p_ref = power(&params, 0.0, 8.0);
+        let ee = ev.rewards(&Objective::ExpectedEnergy, p_ref);
+        let ucb = ev.rewards(&Objective::Ucb { alpha: 0.7 }, p_ref);
+        let pi = ev.rewards(&Objective::ProbabilityOfImprovement, p_ref);
+        for s in 1..=3 {
+            for from in [0, 8, 17] {
+                for to in 0..18 {
+                    if !grid.reachable(from, to) {
+                        assert_eq!(ee.get(s, from, to), f64::NEG_INFINITY);
+                        continue;
+                    }
+                    let u = grid.move_km(from, to);
+                    let mut p: Vec<f64> = f.samples(s, to).iter().map(|&v| power(&params, u, v)).collect();
+                    let mean = p.iter().sum::<f64>() / p.len() as f64;
+                    assert!((ee.get(s, from, to) - mean).abs() < 1e-12);
+                    let count = p.iter().filter(|&&x| x > p_ref).count();
+                    assert_eq!(pi.get(s, from, to), ((count as f64).max(0.5) / 40.0).ln());
+                    p.sort_by(f64::total_cmp);
+                    assert_eq!(ucb.get(s, from, to), p[27], "rank ceil(0.7*40) = 28");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn objective_names_parse() {
+        assert_eq!("ee".parse::<Objective>().unwrap(), Objective::ExpectedEnergy);
+        assert_eq!("ucb:0.6".parse::<Objective>().unwrap(), Objective::Ucb { alpha: 0.6 });
+        assert_eq!("probability-of-improvement".parse::<Objective>().unwrap(), Objective::ProbabilityOfImprovement);
+        assert!("ucb".parse::<Objective>().unwrap_err().contains("alpha"));
+        assert!("ucb:1.5".parse::<Objective>().unwrap_err().contains("alpha"));
+        assert!("ucb:0".parse::<Objective>().is_err());
+    }
+}

@@ -1,0 +1,94 @@
+//! Sensor configurations (METHOD.md section 3): which operating gates are
+//! observed after an interval flown at gate `a`.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Where the wind is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sensor {
+    /// One anemometer at the hub: only the flown gate.
+    Single,
+    /// Sensors along the tether: every gate at or below the flown one.
+    Multiple,
+    /// A ground profiler: every gate.
+    Remote,
+}
+
+impl Sensor {
+    /// All three configurations, in report order.
+    pub const ALL: [Sensor; 3] = [Sensor::Single, Sensor::Multiple, Sensor::Remote];
+
+    /// Whether gate `i` is observed after flying gate `a`.
+    #[inline]
+    pub fn observes(self, a: usize, i: usize) -> bool {
+        match self {
+            Sensor::Single => i == a,
+            Sensor::Multiple => i <= a,
+            Sensor::Remote => true,
+        }
+    }
+
+    /// The observed gate nearest to gate `i` after flying gate `a`
+    /// (METHOD.md section 4; ties cannot occur for these sets).
+    #[inline]
+    pub fn nearest_observed(self, a: usize, i: usize) -> usize {
+        match self {
+            Sensor::Single => a,
+            Sensor::Multiple => i.min(a),
+            Sensor::Remote => i,
+        }
+    }
+
+    /// Lower-case name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sensor::Single => "single",
+            Sensor::Multiple => "multiple",
+            Sensor::Remote => "remote",
+        }
+    }
+}
+
+impl fmt::Display for Sensor {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Sensor {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Sensor::ALL
+            .into_iter()
+            .find(|x| x.name() == s)
+            .ok_or_else(|| format!("unknown sensor `{s}` (expected single, multiple or remote)"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn observation_sets() {
+        let set = |s: Sensor, a: usize| (0..6).filter(|&i| s.observes(a, i)).collect::<Vec<_>>();
+        assert_eq!(set(Sensor::Single, 3), vec![3]);
+        assert_eq!(set(Sensor::Multiple, 3), vec![0, 1, 2, 3]);
+        assert_eq!(set(Sensor::Remote, 3), vec![0, 1, 2, 3, 4, 5]);
+        for s in Sensor::ALL {
+            for a in 0..6 {
+                for i in 0..6 {
+                    let j = s.nearest_observed(a, i);
+                    assert!(s.observes(a, j));
+                    // no observed gate is strictly nearer
+                    assert!((0..6).filter(|&k| s.observes(a, k)).all(|k| k.abs_diff(i) >= j.abs_diff(i)));
+                }
+            }
+        }
+        assert_eq!("remote".parse::<Sensor>().unwrap(), Sensor::Remote);
+        assert!("radar".parse::<Sensor>().is_err());
+    }
+}

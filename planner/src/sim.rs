@@ -1,0 +1,304 @@
+//! The closed-loop season simulator and its baselines (METHOD.md section 7):
+//! model predictive control over a wind record, the omniscient optimum, the
+//! best and worst fixed altitudes, and the metrics of section 8.
+
+use crate::config::{ConfigError, Params};
+use crate::forecast::{Persistence, Sigma};
+use crate::grid::Grid;
+use crate::model::{power, power_parts, Power};
+use crate::objective::{Evaluator, Objective};
+use crate::record::Wind;
+use crate::sensor::Sensor;
+use crate::solve::{self, dp, PlannerKind, Problem, SolveError};
+use serde::{Deserialize, Serialize};
+
+/// An online controller: sensor, forecast, objective and horizon solver.
+#[derive(Debug, Clone)]
+pub struct Policy {
+    /// Plant and planning parameters.
+    pub params: Params,
+    /// Operating gates.
+    pub grid: Grid,
+    /// The forecaster (sensor configuration and `Sigma`).
+    pub persistence: Persistence,
+    /// What the planner maximizes.
+    pub objective: Objective,
+    /// Which horizon solver.
+    pub planner: PlannerKind,
+}
+
+impl Policy {
+    /// Builds a controller; checks the parameters and the objective.
+    pub fn new(
+        params: Params,
+        grid: Grid,
+        sigma: Sigma,
+        sensor: Sensor,
+        objective: Objective,
+        planner: PlannerKind,
+    ) -> Result<Policy, ConfigError> {
+        params.validate()?;
+        objective.validate()?;
+        let persistence = Persistence::new(&params, sigma, sensor);
+        Ok(Policy { params, grid, persistence, objective, planner })
+    }
+
+    /// The sensor configuration.
+    pub fn sensor(&self) -> Sensor {
+        self.persistence.sensor
+    }
+
+    /// The next gate, given the gate `a_t` flown in the last interval and
+    /// that interval's readings (one per operating gate; only the observed
+    /// ones are read).
+    pub fn decide(&self, a_t: usize, readings: &[f64]) -> Result<usize, SolveError> {
+        let f = self.persistence.forecast(a_t, readings);
+        let ev = Evaluator::new(&self.params, &self.grid, &f);
+        self.decide_with(&ev, a_t, readings[a_t])
+    }
+
+    /// As [`Policy::decide`], with the forecast already evaluated (shared by
+    /// runs that see the same forecast); `reading` is the wind at `a_t`.
+    pub fn decide_with(&self, ev: &Evaluator<'_>, a_t: usize, reading: f64) -> Result<usize, SolveError> {
+        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading));
+        let plan =
+            solve::plan(self.planner, &Problem { grid: &self.grid, rewards: &rewards, evaluator: ev, start: a_t })?;
+        Ok(plan.path[0])
+    }
+
+    /// Mean and standard deviation of the lead-1 forecast at every gate.
+    pub fn forecast_mean_std(&self, a_t: usize, readings: &[f64]) -> Vec<(f64, f64)> {
+        (0..self.grid.len()).map(|i| self.persistence.moments(a_t, readings, 1, i)).collect()
+    }
+}
+
+/// What happened in each interval of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Gate flown in each interval.
+    pub gates: Vec<usize>,
+    /// Move into each interval (km).
+    pub moves_km: Vec<f64>,
+    /// Wind at the flown gate (m/s).
+    pub wind: Vec<f64>,
+    /// Power of each interval.
+    pub power: Vec<Power>,
+}
+
+impl Trajectory {
+    /// Evaluates a gate sequence on the record, moving from `h_start`.
+    pub fn evaluate(params: &Params, grid: &Grid, wind: &Wind, gates: Vec<usize>) -> Trajectory {
+        let mut prev = grid.start;
+        let (mut moves_km, mut winds, mut pw) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, &a) in gates.iter().enumerate() {
+            let u = grid.move_km(prev, a);
+            let v = wind.at(k, a);
+            moves_km.push(u);
+            winds.push(v);
+            pw.push(power_parts(params, u, v));
+            prev = a;
+        }
+        Trajectory { gates, moves_km, wind: winds, power: pw }
+    }
+
+    /// Mean net power (kW) over all intervals.
+    pub fn mean_power_kw(&self) -> f64 {
+        self.power.iter().map(Power::net).sum::<f64>() / self.power.len() as f64
+    }
+
+    /// The metrics of METHOD.md section 8; `omniscient_kw` is the omniscient
+    /// mean net power for the ratio.
+    pub fn metrics(&self, omniscient_kw: f64) -> Metrics {
+        let k = self.power.len() as f64;
+        let mean = |f: fn(&Power) -> f64| self.power.iter().map(f).sum::<f64>() / k;
+        let mean_power_kw = self.mean_power_kw();
+        Metrics {
+            mean_power_kw,
+            p1_kw: mean(|p| p.p1),
+            p2_kw: mean(|p| p.p2),
+            p3_kw: mean(|p| p.p3),
+            ratio: mean_power_kw / omniscient_kw,
+            travel_km: self.moves_km.iter().map(|u| u.abs()).sum(),
+            moves: self.moves_km.iter().filter(|u| **u != 0.0).count(),
+        }
+    }
+}
+
+/// Season metrics of one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Mean net power (kW).
+    pub mean_power_kw: f64,
+    /// Mean generated power `p1` (kW).
+    pub p1_kw: f64,
+    /// Mean holding cost `p2` (kW).
+    pub p2_kw: f64,
+    /// Mean adjustment cost `p3` (kW).
+    pub p3_kw: f64,
+    /// Actualized power ratio: mean net power / omniscient mean net power.
+    pub ratio: f64,
+    /// Total climb plus descent (km).
+    pub travel_km: f64,
+    /// Number of intervals with a move.
+    pub moves: usize,
+}
+
+/// Runs several controllers over the same record in lockstep. Controllers
+/// that share a sensor configuration and `Sigma` see the same forecast
+/// whenever they flew the same gate, so each distinct forecast is built and
+/// evaluated once per epoch.
+pub fn simulate_many(policies: &[Policy], wind: &Wind) -> Result<Vec<Trajectory>, SolveError> {
+    let Some(first) = policies.first() else { return Ok(Vec::new()) };
+    let (grid, k_count) = (&first.grid, wind.intervals());
+    let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(k_count); policies.len()];
+    if k_count > 0 {
+        for g in gates.iter_mut() {
+            g.push(grid.start); // launch interval
+        }
+    }
+    let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
+    let shared = policies.iter().all(same);
+    let mut readings = vec![f64::NAN; grid.len()];
+    for k in 1..k_count {
+        let row = wind.row(k - 1);
+        if shared {
+            let mut at: Vec<usize> = gates.iter().map(|g| g[k - 1]).collect();
+            at.sort_unstable();
+            at.dedup();
+            for a_t in at {
+                mask(first.sensor(), a_t, row, &mut readings);
+                let f = first.persistence.forecast(a_t, &readings);
+                let ev = Evaluator::new(&first.params, grid, &f);
+                for (p, g) in policies.iter().zip(gates.iter_mut()) {
+                    if g[k - 1] == a_t {
+                        let next = p.decide_with(&ev, a_t, row[a_t])?;
+                        g.push(next);
+                    }
+                }
+            }
+        } else {
+            for (p, g) in policies.iter().zip(gates.iter_mut()) {
+                let a_t = g[k - 1];
+                mask(p.sensor(), a_t, row, &mut readings);
+                g.push(p.decide(a_t, &readings)?);
+            }
+        }
+    }
+    Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
+}
+
+/// Runs one controller over the record.
+pub fn simulate(policy: &Policy, wind: &Wind) -> Result<Trajectory, SolveError> {
+    Ok(simulate_many(std::slice::from_ref(policy), wind)?.remove(0))
+}
+
+/// Copies the readings the sensor observes after flying `a_t`; the rest become NaN.
+pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
+    for (i, (o, &x)) in out.iter_mut().zip(row).enumerate() {
+        *o = if sensor.observes(a_t, i) { x } else { f64::NAN };
+    }
+}
+
+/// The omniscient optimum: one DP over the whole record with perfect knowledge.
+pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
+    let plan = dp::solve_with(grid, wind.intervals(), grid.start, |s, from, to| {
+        power(params, grid.move_km(from, to), wind.at(s - 1, to))
+    });
+    Trajectory::evaluate(params, grid, wind, plan.path)
+}
+
+/// The fixed altitude with the highest (`best = true`) or lowest mean hold
+/// power, flown for the whole record; also returns its gate.
+pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, Trajectory) {
+    let k = wind.intervals();
+    let means: Vec<f64> =
+        (0..grid.len()).map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i))).sum::<f64>() / k as f64).collect();
+    let mut pick = 0;
+    for i in 1..grid.len() {
+        if (best && means[i] > means[pick]) || (!best && means[i] < means[pick]) {
+            pick = i;
+        }
+    }
+    // A fixed run flies `h` from the first interval on, with no move at all
+    // (METHOD.md section 7), so it pays no climb from `h_start`.
+    let mut t = Trajectory::evaluate(params, grid, wind, vec![pick; k]);
+    t.moves_km.iter_mut().for_each(|u| *u = 0.0);
+    t.power = t.wind.iter().map(|&v| power_parts(params, 0.0, v)).collect();
+    (pick, t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn toy() -> (Params, Grid, Wind) {
+        let params = Params { samples: 20, ..Params::default() };
+        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let grid = Grid::new(&heights, &params).unwrap();
+        let rows: Vec<Vec<f64>> = (0..60)
+            .map(|k| (0..18).map(|i| 5.0 + 0.3 * i as f64 + 3.0 * ((k as f64) / 7.0 + i as f64 / 9.0).sin()).collect())
+            .collect();
+        (params, grid, Wind::from_rows(&rows))
+    }
+
+    #[test]
+    fn omniscient_bounds_every_controller_and_fixed_baselines_order() {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let omni = omniscient(&params, &grid, &wind).mean_power_kw();
+        let (_, best) = fixed(&params, &grid, &wind, true);
+        let (_, worst) = fixed(&params, &grid, &wind, false);
+        assert!(best.mean_power_kw() >= worst.mean_power_kw());
+        // Flying the best fixed gate from h_start (climb included) is a controller too.
+        let ramp = best.gates.iter().enumerate().map(|(k, &g)| g.min(grid.start + 6 * (k + 1))).collect();
+        let climb = Trajectory::evaluate(&params, &grid, &wind, ramp);
+        assert!(omni >= climb.mean_power_kw() - 1e-12);
+        assert!(best.moves_km.iter().all(|&u| u == 0.0));
+        for sensor in Sensor::ALL {
+            for objective in
+                [Objective::ExpectedEnergy, Objective::Ucb { alpha: 0.8 }, Objective::ProbabilityOfImprovement]
+            {
+                let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
+                let t = simulate(&p, &wind).unwrap();
+                assert_eq!(t.gates[0], grid.start);
+                assert!(t.metrics(omni).ratio <= 1.0 + 1e-12, "{sensor} {objective}");
+                // every move respects the rate limit
+                assert!(t.moves_km.iter().all(|u| u.abs() <= 0.3 + 1e-12));
+            }
+        }
+    }
+
+    #[test]
+    fn lockstep_equals_one_by_one() {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let policies: Vec<Policy> = [0.5, 0.6, 0.9]
+            .iter()
+            .map(|&alpha| {
+                Policy::new(
+                    params.clone(),
+                    grid.clone(),
+                    sigma,
+                    Sensor::Multiple,
+                    Objective::Ucb { alpha },
+                    PlannerKind::Dp,
+                )
+                .unwrap()
+            })
+            .collect();
+        let many = simulate_many(&policies, &wind).unwrap();
+        for (p, t) in policies.iter().zip(&many) {
+            assert_eq!(&simulate(p, &wind).unwrap(), t);
+        }
+    }
+
+    #[test]
+    fn single_sensor_probability_of_improvement_never_moves() {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let p = Policy::new(params, grid, sigma, Sensor::Single, Objective::ProbabilityOfImprovement, PlannerKind::Dp)
+            .unwrap();
+        let t = simulate(&p, &wind).unwrap();
+        assert_eq!(t.metrics(1.0).moves, 0);
+    }
+}

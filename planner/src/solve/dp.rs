@@ -1,0 +1,159 @@
+//! Exact backward dynamic programming over gates with the tie rule of
+//! METHOD.md section 6: candidates in order of `|move|` ascending, then lower
+//! altitude first; a candidate replaces the incumbent only if it is better
+//! by more than `1e-9`. The same routine solves the omniscient season.
+
+use super::Plan;
+use crate::grid::Grid;
+use crate::objective::StageRewards;
+
+/// Margin by which a candidate must beat the incumbent.
+pub const TIE_EPS: f64 = 1e-9;
+
+/// Best path over `stages` steps from `start`, with `reward(s, from, to)` for
+/// step `s = 1..=stages`. Returns the gates of steps `1..=stages`.
+pub fn solve_with(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usize, usize, usize) -> f64) -> Plan {
+    let n = grid.len();
+    let mut next = vec![0.0; n]; // value-to-go after the last stage
+    let mut cur = vec![0.0; n];
+    let mut choice = vec![0usize; stages * n];
+    let mut tie = false;
+    for s in (1..=stages).rev() {
+        let froms: &mut dyn Iterator<Item = usize> = if s == 1 { &mut std::iter::once(start) } else { &mut (0..n) };
+        for from in froms {
+            let mut best = f64::NEG_INFINITY;
+            let mut arg = usize::MAX;
+            for &to in grid.order(from) {
+                let v = reward(s, from, to) + next[to];
+                if arg == usize::MAX || v > best + TIE_EPS {
+                    best = v;
+                    arg = to;
+                } else if s == 1 && (v - best).abs() <= TIE_EPS {
+                    tie = true;
+                }
+            }
+            cur[from] = best;
+            choice[(s - 1) * n + from] = arg;
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+    let mut path = Vec::with_capacity(stages);
+    let mut at = start;
+    for s in 1..=stages {
+        at = choice[(s - 1) * n + at];
+        path.push(at);
+    }
+    Plan { path, value: next[start], tie }
+}
+
+/// Solves the horizon problem over a stage-reward table.
+pub fn solve(grid: &Grid, rewards: &StageRewards, start: usize) -> Plan {
+    solve_with(grid, rewards.leads, start, |s, from, to| rewards.get(s, from, to))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Params;
+    use proptest::prelude::*;
+
+    fn grid(n: usize, step_m: f64, max_move_m: f64) -> Grid {
+        let heights: Vec<f64> = (0..n).map(|i| 150.0 + step_m * i as f64).collect();
+        let params =
+            Params { h_max: 150.0 + step_m * (n - 1) as f64, r_max: max_move_m / 30_000.0, ..Params::default() };
+        Grid::new(&heights, &params).unwrap()
+    }
+
+    /// Enumerates every path, visiting moves in tie-rule order at each step.
+    fn brute(grid: &Grid, r: &StageRewards, start: usize) -> (f64, Vec<Vec<usize>>) {
+        fn rec(
+            grid: &Grid,
+            r: &StageRewards,
+            s: usize,
+            at: usize,
+            acc: f64,
+            path: &mut Vec<usize>,
+            all: &mut Vec<(f64, Vec<usize>)>,
+        ) {
+            if s > r.leads {
+                all.push((acc, path.clone()));
+                return;
+            }
+            for &to in grid.order(at) {
+                path.push(to);
+                rec(grid, r, s + 1, to, acc + r.get(s, at, to), path, all);
+                path.pop();
+            }
+        }
+        let mut all = Vec::new();
+        rec(grid, r, 1, start, 0.0, &mut Vec::new(), &mut all);
+        let best = all.iter().map(|x| x.0).fold(f64::NEG_INFINITY, f64::max);
+        let optimal = all.into_iter().filter(|x| x.0 >= best - 1e-6).map(|x| x.1).collect();
+        (best, optimal)
+    }
+
+    fn table(grid: &Grid, leads: usize, values: &[f64]) -> StageRewards {
+        let n = grid.len();
+        let mut r = StageRewards::new(leads, n);
+        let mut it = values.iter().cycle();
+        for s in 1..=leads {
+            for to in 0..n {
+                for from in grid.reach(to) {
+                    r.set(s, from, to, *it.next().unwrap());
+                }
+            }
+        }
+        r
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+        #[test]
+        fn dp_equals_brute_force(n in 2usize..7, leads in 1usize..4, reach in 1usize..3, start_pick in 0usize..7,
+                                 values in proptest::collection::vec(-10.0f64..10.0, 1..60)) {
+            let g = grid(n, 50.0, 50.0 * reach as f64);
+            let start = start_pick % n;
+            let r = table(&g, leads, &values);
+            let plan = solve(&g, &r, start);
+            let (best, optimal) = brute(&g, &r, start);
+            prop_assert!((plan.value - best).abs() < 1e-9);
+            let path_value: f64 = plan.path.iter().enumerate().fold((0.0, start), |(acc, at), (k, &to)| (acc + r.get(k + 1, at, to), to)).0;
+            prop_assert!((path_value - best).abs() < 1e-9);
+            prop_assert!(optimal.contains(&plan.path));
+        }
+
+        #[test]
+        fn dp_follows_the_tie_rule_on_integer_rewards(n in 2usize..6, leads in 1usize..3, values in proptest::collection::vec(0i32..3, 1..40)) {
+            // Integer rewards make exact ties common; the first optimal path in
+            // brute-force (tie-rule) order must win at the first step.
+            let g = grid(n, 50.0, 100.0);
+            let vals: Vec<f64> = values.iter().map(|&v| v as f64).collect();
+            let r = table(&g, leads, &vals);
+            let plan = solve(&g, &r, 0);
+            let (_, optimal) = brute(&g, &r, 0);
+            prop_assert_eq!(plan.path[0], optimal[0][0]);
+        }
+    }
+
+    #[test]
+    fn tie_rule_by_hand() {
+        let g = grid(5, 50.0, 100.0);
+        // All rewards equal: stay put.
+        let r = table(&g, 2, &[1.0]);
+        let p = solve(&g, &r, 2);
+        assert_eq!(p.path, vec![2, 2]);
+        assert!(p.tie);
+        // Going up or down one gate equally good, better than staying: lower first.
+        let mut r = StageRewards::new(1, 5);
+        for to in g.reach(2) {
+            r.set(1, 2, to, if to == 1 || to == 3 { 5.0 } else { 0.0 });
+        }
+        assert_eq!(solve(&g, &r, 2).path, vec![1]);
+        // Better by less than 1e-9 does not replace the incumbent.
+        r.set(1, 2, 3, 5.0 + 1e-10);
+        assert_eq!(solve(&g, &r, 2).path, vec![1]);
+        r.set(1, 2, 3, 5.0 + 1e-8);
+        assert_eq!(solve(&g, &r, 2).path, vec![3]);
+        assert!(!solve(&g, &r, 2).tie);
+    }
+}
