@@ -16,6 +16,7 @@ pub mod record;
 pub mod sensor;
 pub mod sim;
 pub mod solve;
+pub mod study;
 pub mod truncnorm;
 
 pub use config::{ConfigError, Params};

@@ -148,6 +148,15 @@ pub struct Metrics {
 /// whenever they flew the same gate, so each distinct forecast is built and
 /// evaluated once per epoch.
 pub fn simulate_many(policies: &[Policy], wind: &Wind) -> Result<Vec<Trajectory>, SolveError> {
+    simulate_many_with(policies, wind, &|| {})
+}
+
+/// As [`simulate_many`], calling `tick` after every epoch (for progress bars).
+pub fn simulate_many_with(
+    policies: &[Policy],
+    wind: &Wind,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Trajectory>, SolveError> {
     let Some(first) = policies.first() else { return Ok(Vec::new()) };
     let (grid, k_count) = (&first.grid, wind.intervals());
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(k_count); policies.len()];
@@ -183,6 +192,7 @@ pub fn simulate_many(policies: &[Policy], wind: &Wind) -> Result<Vec<Trajectory>
                 g.push(p.decide(a_t, &readings)?);
             }
         }
+        tick();
     }
     Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
 }

@@ -1,0 +1,167 @@
+//! The study's three figures (METHOD.md section 8) as SVG: the wind field of
+//! one week with the flown altitudes, mean power versus alpha per sensor,
+//! and the nine scenarios against the baselines.
+
+use super::StudyReport;
+use crate::sensor::Sensor;
+use plotters::prelude::*;
+use std::error::Error;
+use std::path::Path;
+
+/// A figure writer.
+pub type Figure = fn(&StudyReport, &Path) -> Result<(), Box<dyn Error>>;
+
+/// Intervals in the week shown by the heat map.
+const WEEK: usize = 7 * 48;
+
+fn wind_color(v: f64, vmax: f64) -> HSLColor {
+    let t = (v / vmax).clamp(0.0, 1.0);
+    HSLColor(0.66 * (1.0 - t), 0.85, 0.35 + 0.25 * t)
+}
+
+/// Heat map of the wind over the first week with the flown trajectories.
+pub fn heatmap(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+    let gates = &r.record.gates_m;
+    let hours_per = r.params.tau_s / 3600.0;
+    let k_max = WEEK.min(r.wind.intervals());
+    let half = |i: usize, up: bool| {
+        let g = gates[i];
+        let other = if up { gates.get(i + 1).copied() } else { i.checked_sub(1).map(|j| gates[j]) };
+        other.map_or(if up { g + 25.0 } else { g - 25.0 }, |o| 0.5 * (g + o))
+    };
+    let (y0, y1) = (half(0, false), half(gates.len() - 1, true));
+    let vmax = (0..k_max).flat_map(|k| r.wind.row(k).iter().copied()).fold(1.0, f64::max);
+    let root = SVGBackend::new(path, (1100, 520)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("Wind speed (colour, 0-{vmax:.0} m/s) and flown altitude, first week"), ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..k_max as f64 * hours_per, y0..y1)?;
+    chart.configure_mesh().disable_mesh().x_desc("time (h)").y_desc("altitude (m)").draw()?;
+    chart.draw_series((0..k_max).flat_map(|k| {
+        (0..gates.len()).map(move |i| {
+            let x = k as f64 * hours_per;
+            Rectangle::new(
+                [(x, half(i, false)), (x + hours_per, half(i, true))],
+                wind_color(r.wind.at(k, i), vmax).filled(),
+            )
+        })
+    }))?;
+    let styles = [("omniscient", BLACK), ("remote/expected_energy", WHITE), ("single/expected_energy", MAGENTA)];
+    for (name, color) in styles {
+        let Some((_, t)) = r.trajectories.iter().find(|(n, _)| n == name) else { continue };
+        let pts: Vec<(f64, f64)> = t.gates[..k_max]
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &g)| [(k as f64 * hours_per, gates[g]), ((k + 1) as f64 * hours_per, gates[g])])
+            .collect();
+        chart
+            .draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    root.present()?;
+    Ok(())
+}
+
+fn sensor_color(s: Sensor) -> RGBColor {
+    match s {
+        Sensor::Single => RGBColor(214, 39, 40),
+        Sensor::Multiple => RGBColor(31, 119, 180),
+        Sensor::Remote => RGBColor(44, 160, 44),
+    }
+}
+
+/// Mean net power versus UCB alpha, one line per sensor.
+pub fn power_vs_alpha(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+    let (lo, hi) = r
+        .ucb_sweep
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.mean_power_kw), b.max(p.mean_power_kw)));
+    let pad = 0.05 * (hi - lo).max(1e-3);
+    let (a0, a1) = r.ucb_sweep.iter().fold((1.0f64, 0.0f64), |(a, b), p| (a.min(p.alpha), b.max(p.alpha)));
+    let root = SVGBackend::new(path, (800, 500)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("UCB: mean net power versus alpha", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(a0..a1.max(a0 + 1e-3), (lo - pad)..(hi + pad))?;
+    chart.configure_mesh().x_desc("alpha").y_desc("mean net power (kW)").draw()?;
+    for sensor in Sensor::ALL {
+        let c = sensor_color(sensor);
+        let pts: Vec<(f64, f64)> =
+            r.ucb_sweep.iter().filter(|p| p.sensor == sensor).map(|p| (p.alpha, p.mean_power_kw)).collect();
+        chart
+            .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
+            .label(sensor.name())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// Bar chart of the nine scenarios with the baselines as horizontal lines.
+pub fn scenarios(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+    let b = &r.baselines;
+    let lines = [
+        ("omniscient", b.omniscient.metrics.mean_power_kw, BLACK),
+        ("fixed best", b.fixed_best.metrics.mean_power_kw, RGBColor(120, 120, 120)),
+        ("fixed worst", b.fixed_worst.metrics.mean_power_kw, RGBColor(190, 190, 190)),
+    ];
+    let vals = r.scenarios.iter().map(|s| s.metrics.mean_power_kw).chain(lines.iter().map(|l| l.1));
+    let (lo, hi) = vals.fold((0.0f64, f64::NEG_INFINITY), |(a, c), v| (a.min(v), c.max(v)));
+    let n = r.scenarios.len();
+    let root = SVGBackend::new(path, (1000, 520)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption("Mean net power per scenario against the baselines", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(60)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..n as f64, lo..(hi * 1.08))?;
+    let names: Vec<String> = r
+        .scenarios
+        .iter()
+        .map(|s| {
+            let o = match s.objective {
+                "expected_energy" => "EE".to_string(),
+                "ucb" => format!("UCB {:.2}", s.alpha.unwrap_or(f64::NAN)),
+                _ => "PI".to_string(),
+            };
+            format!("{} {o}", s.sensor.name())
+        })
+        .collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n * 2)
+        .x_label_formatter(&|x| {
+            let k = x.floor() as usize;
+            if (x - k as f64 - 0.5).abs() < 0.26 && k < names.len() {
+                names[k].clone()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc("mean net power (kW)")
+        .draw()?;
+    chart.draw_series(r.scenarios.iter().enumerate().map(|(k, s)| {
+        let c = sensor_color(s.sensor);
+        Rectangle::new([(k as f64 + 0.15, 0.0), (k as f64 + 0.85, s.metrics.mean_power_kw)], c.filled())
+    }))?;
+    for (name, v, c) in lines {
+        chart
+            .draw_series(LineSeries::new(vec![(0.0, v), (n as f64, v)], c.stroke_width(2)))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    root.present()?;
+    Ok(())
+}

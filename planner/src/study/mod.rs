@@ -1,0 +1,447 @@
+//! The study of METHOD.md section 8: nine sensor x objective scenarios, the
+//! UCB alpha sweep per sensor, the three baselines, the headline findings of
+//! the reference study checked on the record at hand, and the report files
+//! (`study.json`, `study.csv`, three SVG figures).
+
+mod figures;
+
+use crate::config::{ConfigError, Params};
+use crate::forecast::Sigma;
+use crate::grid::Grid;
+use crate::objective::Objective;
+use crate::record::{Record, Wind};
+use crate::sensor::Sensor;
+use crate::sim::{self, Metrics, Policy, Trajectory};
+use crate::solve::{PlannerKind, SolveError};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+use thiserror::Error;
+
+/// Why a study could not run or be written.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// Bad parameters or record/grid mismatch.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// A planner failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The record's interval differs from the planning interval.
+    #[error(
+        "record interval is {record_s} s but the planning interval tau is {tau_s} s (resample the record or set tau)"
+    )]
+    Interval {
+        /// Record interval (s).
+        record_s: f64,
+        /// Planning interval (s).
+        tau_s: f64,
+    },
+    /// The alpha sweep is empty or out of range.
+    #[error("alpha sweep: {0}")]
+    Alphas(String),
+    /// A report file could not be written.
+    #[error("writing {path}: {message}")]
+    Write {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Identity of the record a study ran on.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordInfo {
+    /// Path or description.
+    pub path: String,
+    /// SHA-256 of the record file's bytes, hex.
+    pub sha256: String,
+    /// Number of intervals `K`.
+    pub intervals: usize,
+    /// Operating gate heights (m).
+    pub gates_m: Vec<f64>,
+}
+
+/// A baseline's metrics.
+#[derive(Debug, Clone, Serialize)]
+pub struct Baseline {
+    /// The metrics.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+    /// Altitude held (fixed baselines only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub altitude_m: Option<f64>,
+}
+
+/// The three baselines.
+#[derive(Debug, Clone, Serialize)]
+pub struct Baselines {
+    /// Exact optimum with perfect knowledge.
+    pub omniscient: Baseline,
+    /// Best fixed altitude.
+    pub fixed_best: Baseline,
+    /// Worst fixed altitude.
+    pub fixed_worst: Baseline,
+}
+
+/// One sensor x objective scenario.
+#[derive(Debug, Clone, Serialize)]
+pub struct Scenario {
+    /// Sensor configuration.
+    pub sensor: Sensor,
+    /// Objective name.
+    pub objective: &'static str,
+    /// UCB level (the sweep's best), `None` unless UCB.
+    pub alpha: Option<f64>,
+    /// The metrics.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+}
+
+/// One point of the UCB sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// Sensor configuration.
+    pub sensor: Sensor,
+    /// UCB level.
+    pub alpha: f64,
+    /// Mean net power (kW).
+    pub mean_power_kw: f64,
+}
+
+/// A headline claim of the reference study, checked on this record.
+#[derive(Debug, Clone, Serialize)]
+pub struct Finding {
+    /// The claim, as the reference study states it.
+    pub claim: String,
+    /// What this run measured.
+    pub measured: String,
+    /// Whether the claim holds here.
+    pub holds: bool,
+}
+
+/// The whole study's results.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyReport {
+    /// The record.
+    pub record: RecordInfo,
+    /// Parameters used.
+    pub params: Params,
+    /// Horizon solver used.
+    pub planner: PlannerKind,
+    /// `[[hh, ht], [ht, tt]]`.
+    pub sigma: [[f64; 2]; 2],
+    /// Baselines.
+    pub baselines: Baselines,
+    /// The nine scenarios (UCB at its best alpha per sensor).
+    pub scenarios: Vec<Scenario>,
+    /// Every point of the UCB sweep.
+    pub ucb_sweep: Vec<SweepPoint>,
+    /// The reference study's claims, checked.
+    pub findings: Vec<Finding>,
+    /// Wall time of the computation (s).
+    pub wall_time_s: f64,
+    #[serde(skip)]
+    trajectories: Vec<(String, Trajectory)>,
+    #[serde(skip)]
+    wind: Wind,
+}
+
+/// Parses a sweep `start:stop:step` (inclusive), e.g. `0.50:0.99:0.01`.
+pub fn parse_alphas(spec: &str) -> Result<Vec<f64>, StudyError> {
+    let bad = || StudyError::Alphas(format!("`{spec}` is not start:stop:step with 0 < start <= stop <= 1, step > 0"));
+    let parts: Vec<f64> =
+        spec.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    let [a, b, d] = parts[..] else { return Err(bad()) };
+    if !(a > 0.0 && a <= b && b <= 1.0 && d > 0.0) {
+        return Err(bad());
+    }
+    let n = ((b - a) / d + 1e-9).floor() as usize;
+    // Rounded to 1e-12 so that 0.5 + 4 * 0.01 prints and compares as 0.54.
+    Ok((0..=n).map(|k| ((a + k as f64 * d) * 1e12).round() / 1e12).collect())
+}
+
+/// The default sweep `0.50, 0.51, ..., 0.99`.
+pub fn default_alphas() -> Vec<f64> {
+    parse_alphas("0.50:0.99:0.01").expect("valid default")
+}
+
+/// Runs the study: every sensor with EE, PI and the UCB sweep in lockstep
+/// (sensors in parallel), plus the baselines.
+pub fn run(
+    record: &Record,
+    sha256: String,
+    params: &Params,
+    alphas: &[f64],
+    planner: PlannerKind,
+    tick: &(dyn Fn() + Sync),
+) -> Result<StudyReport, StudyError> {
+    let started = std::time::Instant::now();
+    if alphas.is_empty() {
+        return Err(StudyError::Alphas("empty".into()));
+    }
+    check_interval(record, params)?;
+    let grid = Grid::new(&record.heights_m, params)?;
+    let wind = record.operating(&grid);
+    let sigma = Sigma::estimate(&wind);
+    let omni = sim::omniscient(params, &grid, &wind);
+    let omni_kw = omni.mean_power_kw();
+    let (best_gate, best) = sim::fixed(params, &grid, &wind, true);
+    let (worst_gate, worst) = sim::fixed(params, &grid, &wind, false);
+
+    let per_sensor: Vec<Vec<Trajectory>> = Sensor::ALL
+        .par_iter()
+        .map(|&sensor| {
+            let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
+            objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
+            let policies = objectives
+                .into_iter()
+                .map(|o| Policy::new(params.clone(), grid.clone(), sigma, sensor, o, planner))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(sim::simulate_many_with(&policies, &wind, tick)?)
+        })
+        .collect::<Result<_, StudyError>>()?;
+
+    let mut scenarios = Vec::new();
+    let mut ucb_sweep = Vec::new();
+    let mut trajectories = vec![("omniscient".to_string(), omni.clone())];
+    for (sensor, runs) in Sensor::ALL.into_iter().zip(&per_sensor) {
+        let sweep: Vec<f64> = runs[2..].iter().map(Trajectory::mean_power_kw).collect();
+        let mut best_k = 0;
+        for (k, &p) in sweep.iter().enumerate() {
+            ucb_sweep.push(SweepPoint { sensor, alpha: alphas[k], mean_power_kw: p });
+            if p > sweep[best_k] {
+                best_k = k;
+            }
+        }
+        for (objective, alpha, t) in [
+            ("expected_energy", None, &runs[0]),
+            ("ucb", Some(alphas[best_k]), &runs[2 + best_k]),
+            ("probability_of_improvement", None, &runs[1]),
+        ] {
+            scenarios.push(Scenario { sensor, objective, alpha, metrics: t.metrics(omni_kw) });
+            trajectories.push((format!("{sensor}/{objective}"), t.clone()));
+        }
+    }
+    let baselines = Baselines {
+        omniscient: Baseline { metrics: omni.metrics(omni_kw), altitude_m: None },
+        fixed_best: Baseline { metrics: best.metrics(omni_kw), altitude_m: Some(grid.heights_m[best_gate]) },
+        fixed_worst: Baseline { metrics: worst.metrics(omni_kw), altitude_m: Some(grid.heights_m[worst_gate]) },
+    };
+    let findings = findings(&scenarios, &ucb_sweep, &baselines);
+    Ok(StudyReport {
+        record: RecordInfo {
+            path: record.source.clone(),
+            sha256,
+            intervals: record.intervals(),
+            gates_m: grid.heights_m.clone(),
+        },
+        params: params.clone(),
+        planner,
+        sigma: [[sigma.hh, sigma.ht], [sigma.ht, sigma.tt]],
+        baselines,
+        scenarios,
+        ucb_sweep,
+        findings,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        trajectories,
+        wind,
+    })
+}
+
+/// Refuses a record whose interval is not the planning interval.
+pub fn check_interval(record: &Record, params: &Params) -> Result<(), StudyError> {
+    if (record.interval_s - params.tau_s).abs() > 1e-6 {
+        return Err(StudyError::Interval { record_s: record.interval_s, tau_s: params.tau_s });
+    }
+    Ok(())
+}
+
+fn pct(a: f64, b: f64) -> f64 {
+    100.0 * (a / b - 1.0)
+}
+
+/// The reference study's headline claims, measured on this run.
+fn findings(scenarios: &[Scenario], sweep: &[SweepPoint], baselines: &Baselines) -> Vec<Finding> {
+    let best_of = |sensor: Sensor| {
+        scenarios
+            .iter()
+            .filter(|s| s.sensor == sensor)
+            .map(|s| s.metrics.mean_power_kw)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (single, multiple, remote) = (best_of(Sensor::Single), best_of(Sensor::Multiple), best_of(Sensor::Remote));
+    let fixed = baselines.fixed_best.metrics.mean_power_kw;
+    let pi_moves = |sensor: Sensor| {
+        scenarios
+            .iter()
+            .find(|s| s.sensor == sensor && s.objective == "probability_of_improvement")
+            .map_or(0, |s| s.metrics.moves)
+    };
+    let multi: Vec<&SweepPoint> = sweep.iter().filter(|p| p.sensor == Sensor::Multiple).collect();
+    let best = multi.iter().fold(multi[0], |b, p| if p.mean_power_kw > b.mean_power_kw { p } else { b });
+    let past: Vec<(f64, f64)> =
+        multi.iter().filter(|p| p.alpha > best.alpha).map(|p| (p.alpha, p.mean_power_kw)).collect();
+    let slope = slope(&past);
+    let last = multi.last().expect("non-empty sweep");
+    vec![
+        Finding {
+            claim: "remote beats multiple by about 11% (best strategy per sensor)".into(),
+            measured: format!("remote {remote:.3} kW vs multiple {multiple:.3} kW: {:+.1}%", pct(remote, multiple)),
+            holds: remote > multiple,
+        },
+        Finding {
+            claim: "remote beats single by about 15% (best strategy per sensor)".into(),
+            measured: format!("remote {remote:.3} kW vs single {single:.3} kW: {:+.1}%", pct(remote, single)),
+            holds: remote > single,
+        },
+        Finding {
+            claim: "single and multiple perform about on par with the best fixed altitude (within 5%)".into(),
+            measured: format!(
+                "single {:+.1}%, multiple {:+.1}% vs fixed best {fixed:.3} kW",
+                pct(single, fixed),
+                pct(multiple, fixed)
+            ),
+            holds: pct(single, fixed).abs() <= 5.0 && pct(multiple, fixed).abs() <= 5.0,
+        },
+        Finding {
+            claim: "probability of improvement holds a fixed altitude with single and multiple sensors".into(),
+            measured: format!("moves: single {}, multiple {}", pi_moves(Sensor::Single), pi_moves(Sensor::Multiple)),
+            holds: pi_moves(Sensor::Single) == 0 && pi_moves(Sensor::Multiple) == 0,
+        },
+        Finding {
+            claim: "UCB with multiple sensors loses power as alpha grows past its best value".into(),
+            measured: format!(
+                "best alpha {:.2} ({:.3} kW); at alpha {:.2}: {:.3} kW; slope past the best {}",
+                best.alpha,
+                best.mean_power_kw,
+                last.alpha,
+                last.mean_power_kw,
+                slope.map_or("n/a".to_string(), |s| format!("{s:.3} kW per unit alpha"))
+            ),
+            holds: slope.is_some_and(|s| s < 0.0) && last.mean_power_kw < best.mean_power_kw,
+        },
+        Finding {
+            claim: "the best UCB alpha with multiple sensors is 0.54".into(),
+            measured: format!("best alpha {:.2}", best.alpha),
+            holds: (best.alpha - 0.54).abs() <= 0.02 + 1e-9,
+        },
+    ]
+}
+
+/// Least-squares slope of `y` on `x`; `None` with fewer than two points.
+fn slope(points: &[(f64, f64)]) -> Option<f64> {
+    if points.len() < 2 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let (mx, my) = (points.iter().map(|p| p.0).sum::<f64>() / n, points.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    Some(sxy / sxx)
+}
+
+impl StudyReport {
+    /// The readable table printed on stdout.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "record: {} ({} intervals, {} gates)",
+            self.record.path,
+            self.record.intervals,
+            self.record.gates_m.len()
+        );
+        let _ =
+            writeln!(s, "sigma: hh {:.4}  ht {:.4}  tt {:.4}", self.sigma[0][0], self.sigma[0][1], self.sigma[1][1]);
+        let _ = writeln!(
+            s,
+            "\n{:<10} {:<28} {:>6} {:>9} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
+            "sensor", "objective", "alpha", "net kW", "p1 kW", "p2 kW", "p3 kW", "ratio", "travel", "moves"
+        );
+        let row = |s: &mut String, sensor: &str, obj: &str, alpha: String, m: &Metrics| {
+            let _ = writeln!(
+                s,
+                "{:<10} {:<28} {:>6} {:>9.3} {:>8.3} {:>8.3} {:>8.3} {:>7.4} {:>8.2} {:>6}",
+                sensor, obj, alpha, m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
+            );
+        };
+        for sc in &self.scenarios {
+            row(
+                &mut s,
+                sc.sensor.name(),
+                sc.objective,
+                sc.alpha.map_or("-".into(), |a| format!("{a:.2}")),
+                &sc.metrics,
+            );
+        }
+        let b = &self.baselines;
+        row(&mut s, "baseline", "omniscient", "-".into(), &b.omniscient.metrics);
+        let alt = |x: &Baseline| format!("fixed {:.0} m", x.altitude_m.unwrap_or(f64::NAN));
+        row(&mut s, "baseline", &format!("best {}", alt(&b.fixed_best)), "-".into(), &b.fixed_best.metrics);
+        row(&mut s, "baseline", &format!("worst {}", alt(&b.fixed_worst)), "-".into(), &b.fixed_worst.metrics);
+        let _ = writeln!(s, "\nfindings of the reference study, on this record:");
+        for f in &self.findings {
+            let _ = writeln!(s, "  [{}] {}\n         {}", if f.holds { "holds" } else { "fails" }, f.claim, f.measured);
+        }
+        s
+    }
+
+    /// One CSV row per scenario and baseline.
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "kind,sensor,objective,alpha,altitude_m,mean_power_kw,p1_kw,p2_kw,p3_kw,ratio,travel_km,moves\n",
+        );
+        let mut row = |kind: &str, sensor: &str, obj: &str, alpha: Option<f64>, alt: Option<f64>, m: &Metrics| {
+            let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+            let _ = writeln!(
+                s,
+                "{kind},{sensor},{obj},{},{},{},{},{},{},{},{},{}",
+                o(alpha),
+                o(alt),
+                m.mean_power_kw,
+                m.p1_kw,
+                m.p2_kw,
+                m.p3_kw,
+                m.ratio,
+                m.travel_km,
+                m.moves
+            );
+        };
+        for sc in &self.scenarios {
+            row("scenario", sc.sensor.name(), sc.objective, sc.alpha, None, &sc.metrics);
+        }
+        let b = &self.baselines;
+        row("baseline", "", "omniscient", None, None, &b.omniscient.metrics);
+        row("baseline", "", "fixed_best", None, b.fixed_best.altitude_m, &b.fixed_best.metrics);
+        row("baseline", "", "fixed_worst", None, b.fixed_worst.altitude_m, &b.fixed_worst.metrics);
+        s
+    }
+
+    /// Writes `study.json`, `study.csv` and the figures into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<Vec<std::path::PathBuf>, StudyError> {
+        let err = |p: &Path, e: &dyn std::fmt::Display| StudyError::Write {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| err(dir, &e))?;
+        let json = dir.join("study.json");
+        let text = serde_json::to_string_pretty(self).map_err(|e| err(&json, &e))?;
+        std::fs::write(&json, text + "\n").map_err(|e| err(&json, &e))?;
+        let csv = dir.join("study.csv");
+        std::fs::write(&csv, self.csv()).map_err(|e| err(&csv, &e))?;
+        let mut out = vec![json, csv];
+        for (name, draw) in [
+            ("heatmap_week.svg", figures::heatmap as figures::Figure),
+            ("power_vs_alpha.svg", figures::power_vs_alpha),
+            ("scenarios.svg", figures::scenarios),
+        ] {
+            let path = dir.join(name);
+            draw(self, &path).map_err(|e| err(&path, &e))?;
+            out.push(path);
+        }
+        Ok(out)
+    }
+}
