@@ -8,7 +8,6 @@
 use crate::config::Params;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
-use crate::model::power;
 use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 use std::fmt;
@@ -127,7 +126,7 @@ pub struct Evaluator<'a> {
     forecast: &'a Forecast,
     gen: Vec<f64>,
     v2: Vec<f64>,
-    sorted: OnceCell<Vec<f64>>,
+    sorted: OnceCell<Vec<OnceCell<Box<[f64]>>>>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -169,57 +168,69 @@ impl<'a> Evaluator<'a> {
         self.v2[(s - 1) * self.forecast.gates + i]
     }
 
-    /// Sorted power samples for every (lead, destination, move class).
-    fn sorted(&self) -> &[f64] {
-        self.sorted.get_or_init(|| {
-            let (n, classes) = (self.forecast.n, self.grid.class_count());
-            let mut out = vec![0.0; self.forecast.leads * classes * n];
-            let mut scratch = Vec::with_capacity(n);
-            for s in 1..=self.forecast.leads {
-                for i in 0..self.forecast.gates {
-                    let v = self.forecast.samples(s, i);
-                    for (c, &u) in self.grid.move_classes(i).iter().enumerate() {
-                        let at = ((s - 1) * classes + self.grid.flat_class_base(i) + c) * n;
-                        scratch.clear();
-                        scratch.extend(v.iter().map(|&v| power(self.params, u, v)));
-                        merge_monotone_runs(&scratch, &mut out[at..at + n]);
-                    }
-                }
-            }
+    /// Power samples of the move class `class` (flat index) at lead `s`,
+    /// computed from the destination's forecast samples.
+    fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
+        let hold = self.params.k2 + self.params.k3 * u;
+        out.clear();
+        out.extend(self.forecast.samples(s, to).iter().map(|&v| {
+            let vg = v.min(self.params.v_r);
+            self.params.k1 * vg * vg * vg - hold * v * v
+        }));
+    }
+
+    /// Sorted power samples of move `from -> to` at lead `s`, computed once
+    /// per (lead, destination, move length) and shared by every later query.
+    fn sorted_for(&self, s: usize, from: usize, to: usize, scratch: &mut Vec<f64>) -> &[f64] {
+        let class = self.grid.flat_class(from, to).expect("reachable move");
+        let cells = self
+            .sorted
+            .get_or_init(|| (0..self.forecast.leads * self.grid.class_count()).map(|_| OnceCell::new()).collect());
+        cells[(s - 1) * self.grid.class_count() + class].get_or_init(|| {
+            self.powers_into(s, to, self.grid.move_km(from, to).abs(), scratch);
+            let mut out = vec![0.0; scratch.len()].into_boxed_slice();
+            merge_monotone_runs(scratch, &mut out);
             out
         })
     }
 
-    #[inline]
-    fn sorted_for(&self, s: usize, from: usize, to: usize) -> Option<&[f64]> {
-        let n = self.forecast.n;
-        let class = self.grid.flat_class(from, to)?;
-        let at = ((s - 1) * self.grid.class_count() + class) * n;
-        Some(&self.sorted()[at..at + n])
-    }
-
-    /// The stage rewards of `objective`; `p_ref` is the hold power at the
-    /// current reading, `p(0, X_t(a_t))` (used by PI only).
-    pub fn rewards(&self, objective: &Objective, p_ref: f64) -> StageRewards {
+    /// The stage rewards of `objective` for a horizon problem starting at gate
+    /// `start` (lead-1 moves from other gates are left infeasible); `p_ref`
+    /// is the hold power at the current reading, `p(0, X_t(a_t))` (PI only).
+    pub fn rewards(&self, objective: &Objective, p_ref: f64, start: usize) -> StageRewards {
         let (leads, gates, n) = (self.forecast.leads, self.forecast.gates, self.forecast.n);
         let mut out = StageRewards::new(leads, gates);
         let rank = match objective {
             Objective::Ucb { alpha } => ucb_rank(*alpha, n),
             _ => 0,
         };
+        let mut scratch = Vec::with_capacity(n);
+        // PI depends on the move only through its length: count once per class.
+        let mut counts: Vec<f64> = Vec::new();
+        if let Objective::ProbabilityOfImprovement = objective {
+            counts = vec![f64::NAN; leads * self.grid.class_count()];
+        }
         for s in 1..=leads {
             for to in 0..gates {
                 for from in self.grid.reach(to) {
+                    if s == 1 && from != start {
+                        continue;
+                    }
                     let g = match objective {
                         Objective::ExpectedEnergy => {
                             let u = self.grid.move_km(from, to).abs();
                             self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
                         }
-                        Objective::Ucb { .. } => self.sorted_for(s, from, to).expect("reachable")[rank - 1],
+                        Objective::Ucb { .. } => self.sorted_for(s, from, to, &mut scratch)[rank - 1],
                         Objective::ProbabilityOfImprovement => {
-                            let p = self.sorted_for(s, from, to).expect("reachable");
-                            let above = n - p.partition_point(|&x| x <= p_ref);
-                            ((above as f64).max(0.5) / n as f64).ln()
+                            let c =
+                                (s - 1) * self.grid.class_count() + self.grid.flat_class(from, to).expect("reachable");
+                            if counts[c].is_nan() {
+                                self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
+                                let above = scratch.iter().filter(|&&p| p > p_ref).count();
+                                counts[c] = ((above as f64).max(0.5) / n as f64).ln();
+                            }
+                            counts[c]
                         }
                     };
                     out.set(s, from, to, g);
@@ -231,44 +242,38 @@ impl<'a> Evaluator<'a> {
 }
 
 /// Sorts values that form a few monotone runs (power is piecewise monotone
-/// in wind speed, so power over ascending samples has at most three runs)
-/// by merging the runs: linear time instead of a sort.
+/// in wind speed, so power over ascending samples has at most three runs:
+/// falling, rising, falling above rated speed) by merging the runs: linear
+/// time instead of a sort. More than three runs fall back to a sort.
 pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
-    let mut runs: Vec<(usize, usize, bool)> = Vec::with_capacity(4);
-    let mut start = 0;
-    while start < values.len() {
-        let mut end = start + 1;
-        let mut dir: Option<bool> = None;
-        while end < values.len() {
-            let (a, b) = (values[end - 1], values[end]);
-            let d = match a.partial_cmp(&b) {
-                Some(std::cmp::Ordering::Less) => Some(true),
-                Some(std::cmp::Ordering::Greater) => Some(false),
-                _ => None,
-            };
-            match (dir, d) {
-                (_, None) => {}
-                (None, Some(x)) => dir = Some(x),
-                (Some(x), Some(y)) if x == y => {}
-                _ => break,
-            }
-            end += 1;
-        }
-        runs.push((start, end, dir.unwrap_or(true)));
-        start = end;
+    let n = values.len();
+    // Split into at most three runs [0, b1) [b1, b2) [b2, n): falling, rising, falling.
+    let falling_end = |from: usize| (from + 1..n).find(|&k| values[k] > values[k - 1]).unwrap_or(n);
+    let rising_end = |from: usize| (from + 1..n).find(|&k| values[k] < values[k - 1]).unwrap_or(n);
+    let b1 = if n == 0 { 0 } else { falling_end(0) };
+    let b2 = if b1 >= n { n } else { rising_end(b1) };
+    let b3 = if b2 >= n { n } else { falling_end(b2) };
+    if b3 < n {
+        out.copy_from_slice(values);
+        out.sort_unstable_by(f64::total_cmp);
+        return;
     }
-    // Heads of each run in ascending order.
-    let mut pos: Vec<usize> = vec![0; runs.len()];
-    let at = |r: &(usize, usize, bool), k: usize| if r.2 { values[r.0 + k] } else { values[r.1 - 1 - k] };
+    // Ascending cursors: run A from its end down, B from its start up, C from its end down.
+    let (mut a, mut b, mut c) = (b1, b1, n);
     for o in out.iter_mut() {
-        let mut best = usize::MAX;
-        for (ri, r) in runs.iter().enumerate() {
-            if pos[ri] < r.1 - r.0 && (best == usize::MAX || at(r, pos[ri]) < at(&runs[best], pos[best])) {
-                best = ri;
-            }
+        let va = if a > 0 { values[a - 1] } else { f64::INFINITY };
+        let vb = if b < b2 { values[b] } else { f64::INFINITY };
+        let vc = if c > b2 { values[c - 1] } else { f64::INFINITY };
+        if va <= vb && va <= vc {
+            *o = va;
+            a -= 1;
+        } else if vb <= vc {
+            *o = vb;
+            b += 1;
+        } else {
+            *o = vc;
+            c -= 1;
         }
-        *o = at(&runs[best], pos[best]);
-        pos[best] += 1;
     }
 }
 
@@ -276,6 +281,7 @@ pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
 mod tests {
     use super::*;
     use crate::forecast::{Persistence, Sigma};
+    use crate::model::power;
     use crate::sensor::Sensor;
 
     #[test]
@@ -295,6 +301,8 @@ mod tests {
             vec![1.0, 1.0, 1.0],
             vec![3.0, 2.0, 2.0, 1.0],
             vec![0.0],
+            vec![],
+            vec![1.0, 2.0, 1.0, 2.0, 1.0, 2.0],
             (0..50).map(|i| ((i as f64) * 0.7).sin()).collect(),
         ];
         for v in cases {
@@ -321,11 +329,11 @@ mod tests {
         let (params, grid, f) = setup();
         let ev = Evaluator::new(&params, &grid, &f);
         let p_ref = power(&params, 0.0, 8.0);
-        let ee = ev.rewards(&Objective::ExpectedEnergy, p_ref);
-        let ucb = ev.rewards(&Objective::Ucb { alpha: 0.7 }, p_ref);
-        let pi = ev.rewards(&Objective::ProbabilityOfImprovement, p_ref);
-        for s in 1..=3 {
-            for from in [0, 8, 17] {
+        for from in [0, 8, 17] {
+            let ee = ev.rewards(&Objective::ExpectedEnergy, p_ref, from);
+            let ucb = ev.rewards(&Objective::Ucb { alpha: 0.7 }, p_ref, from);
+            let pi = ev.rewards(&Objective::ProbabilityOfImprovement, p_ref, from);
+            for s in 1..=3 {
                 for to in 0..18 {
                     if !grid.reachable(from, to) {
                         assert_eq!(ee.get(s, from, to), f64::NEG_INFINITY);
