@@ -3,6 +3,28 @@
 //! A [`Record`] holds every gate of the source; [`Wind`] is the slice over the
 //! operating gates of a [`Grid`] that the forecast, the planners and the
 //! simulator read.
+//!
+//! Reading: [`Record::read`] detects the format (wide CSV, long CSV, NOAA PSL
+//! profiler file) and checks the record: times strictly increasing and evenly
+//! spaced (or averaged onto a fixed interval), heights strictly increasing and
+//! non-negative, speeds finite and non-negative, missing values refused unless
+//! filled. Every error names the file, line and column. [`synth`] generates a
+//! synthetic season; [`default_record`] is the one committed in `data/`.
+
+mod assemble;
+mod csvfmt;
+mod error;
+mod psl;
+mod read;
+mod stats;
+pub mod synth;
+mod time;
+
+pub use csvfmt::{parse_long_csv, parse_wide_csv};
+pub use error::RecordError;
+pub use psl::parse_psl;
+pub use read::{detect, read_long_csv, read_psl, read_wide_csv, Format, ReadOptions, ReadReport};
+pub use stats::{stats, RecordStats};
 
 use crate::grid::Grid;
 
@@ -88,4 +110,15 @@ impl Wind {
     pub fn row(&self, k: usize) -> &[f64] {
         &self.x[k * self.n..(k + 1) * self.n]
     }
+}
+
+/// The committed synthetic season `planner/data/default_record.csv`
+/// ([`synth::generate`] with seed 2014), embedded in the binary so that the
+/// planner runs without a data file.
+pub fn default_record() -> Record {
+    let text = include_str!("../../data/default_record.csv");
+    let (mut record, _) = parse_wide_csv(text, std::path::Path::new("default_record.csv"), &ReadOptions::default())
+        .expect("the committed default record is valid");
+    record.source = "embedded default record (synthetic, seed 2014)".to_string();
+    record
 }

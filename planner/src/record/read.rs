@@ -1,0 +1,152 @@
+//! Reading a record from a file whose format is detected by content, and the
+//! options and report shared by every reader.
+
+use super::error::RecordError;
+use super::{csvfmt, psl, Record};
+use serde::Serialize;
+use std::path::Path;
+
+/// How to read a record.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Average onto intervals of this length (s), aligned to the time origin,
+    /// instead of requiring evenly spaced times, e.g. `Some(1800.0)` for the
+    /// planning interval.
+    pub resample_s: Option<f64>,
+    /// Fill missing values (linearly in time per gate, then in height) instead
+    /// of refusing the record.
+    pub fill: bool,
+}
+
+/// The supported file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Format {
+    /// `time,<h1>,<h2>,...`, one row per time.
+    WideCsv,
+    /// `time,height_m,speed_m_s`, one row per value, in any order.
+    LongCsv,
+    /// NOAA PSL 915-MHz profiler consensus winds (`$`-separated records).
+    Psl,
+}
+
+/// What reading did besides parsing.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReadReport {
+    /// The format read.
+    pub format: Format,
+    /// Distinct times in the file (PSL records sharing a time count once).
+    pub source_times: usize,
+    /// Missing values filled (0 unless [`ReadOptions::fill`]).
+    pub filled: usize,
+    /// When resampled: the file's median spacing of times (s).
+    pub resampled_from: Option<f64>,
+}
+
+/// Detects the format from the first lines: a PSL file has a `WINDS` line
+/// among its first three non-empty lines (or starts with a `$` separator); a
+/// CSV whose header is exactly `time,height_m,speed_m_s` is long, any other
+/// CSV header starting with `time` is wide.
+pub fn detect(text: &str) -> Option<Format> {
+    let mut lines = text.trim_start_matches('\u{feff}').lines().map(str::trim).filter(|l| !l.is_empty());
+    let first: Vec<&str> = lines.by_ref().filter(|l| !l.starts_with('#')).take(3).collect();
+    if first.first() == Some(&"$") || first.iter().any(|l| l.split_whitespace().next() == Some("WINDS")) {
+        return Some(Format::Psl);
+    }
+    let header: Vec<String> =
+        first.first()?.split(',').map(|f| f.trim().trim_matches('"').to_ascii_lowercase()).collect();
+    match header.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        ["time", "height_m", "speed_m_s"] => Some(Format::LongCsv),
+        ["time", ..] => Some(Format::WideCsv),
+        _ => None,
+    }
+}
+
+impl Record {
+    /// Reads a record in any supported format (detected by content), checks it
+    /// and applies the options.
+    pub fn read(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
+        let path = path.as_ref();
+        Record::parse(&read_text(path)?, path, opts)
+    }
+
+    /// As [`Record::read`], from text; `source` names it in messages and
+    /// becomes [`Record::source`].
+    pub fn parse(
+        text: &str,
+        source: impl AsRef<Path>,
+        opts: &ReadOptions,
+    ) -> Result<(Record, ReadReport), RecordError> {
+        let path = source.as_ref();
+        match detect(text) {
+            Some(Format::WideCsv) => csvfmt::parse_wide_csv(text, path, opts),
+            Some(Format::LongCsv) => csvfmt::parse_long_csv(text, path, opts),
+            Some(Format::Psl) => psl::parse_psl(text, path, opts),
+            None => {
+                let (n, line) = text.lines().enumerate().find(|(_, l)| !l.trim().is_empty()).unwrap_or((0, ""));
+                if line.is_empty() {
+                    return Err(RecordError::Empty { path: path.to_path_buf(), reason: "the file is empty" });
+                }
+                Err(RecordError::UnknownFormat {
+                    path: path.to_path_buf(),
+                    line: n + 1,
+                    column: 1,
+                    text: line.to_string(),
+                })
+            }
+        }
+    }
+}
+
+/// Reads a wide CSV file (see [`csvfmt::parse_wide_csv`]).
+pub fn read_wide_csv(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
+    let path = path.as_ref();
+    csvfmt::parse_wide_csv(&read_text(path)?, path, opts)
+}
+
+/// Reads a long CSV file (see [`csvfmt::parse_long_csv`]).
+pub fn read_long_csv(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
+    let path = path.as_ref();
+    csvfmt::parse_long_csv(&read_text(path)?, path, opts)
+}
+
+/// Reads a NOAA PSL profiler file (see [`psl::parse_psl`]).
+pub fn read_psl(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
+    let path = path.as_ref();
+    psl::parse_psl(&read_text(path)?, path, opts)
+}
+
+fn read_text(path: &Path) -> Result<String, RecordError> {
+    let io = |source| RecordError::Io { path: path.to_path_buf(), source };
+    let bytes = std::fs::read(path).map_err(io)?;
+    String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn detects_formats() {
+        assert_eq!(detect("time,150,200\n0,1,2\n"), Some(Format::WideCsv));
+        assert_eq!(detect("\u{feff}# comment\nTime, Height_m, Speed_m_s\n"), Some(Format::LongCsv));
+        assert_eq!(detect("\r\n CTD\r\n WINDS    rev 5.1\r\n"), Some(Format::Psl));
+        assert_eq!(detect("$\n CTD\n"), Some(Format::Psl));
+        assert_eq!(detect("date,150\n"), None);
+    }
+
+    #[test]
+    fn unknown_and_empty() {
+        let e = Record::parse("\n\nfoo,bar\n", "f.txt", &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, RecordError::UnknownFormat { line: 3, column: 1, .. }), "{e}");
+        assert!(e.to_string().starts_with("f.txt:3:1: unknown record format"), "{e}");
+        let e = Record::parse("  \n", "f.txt", &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, RecordError::Empty { .. }), "{e}");
+    }
+
+    #[test]
+    fn io_error_names_file() {
+        let e = Record::read("/nonexistent/wind.csv", &ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, RecordError::Io { .. }));
+        assert!(e.to_string().starts_with("/nonexistent/wind.csv: "), "{e}");
+    }
+}
