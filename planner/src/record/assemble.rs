@@ -145,14 +145,14 @@ fn assemble(path: &Path, mut samples: Vec<Sample>) -> Result<Table, RecordError>
     let mut table = Table { times: Vec::new(), time_at: Vec::new(), heights, speeds: Vec::new(), cell_at: Vec::new() };
     let mut prev: Option<&Sample> = None;
     for (n, s) in samples.iter().enumerate() {
-        if prev.map_or(true, |p| p.t != s.t) {
+        if !matches!(prev, Some(p) if p.t == s.t) {
             table.times.push(s.t);
             // The earliest line that gives this time, whatever its height (the
             // run of equal times is contiguous after the sort).
             let run = samples[n..].iter().take_while(|o| o.t == s.t);
             table.time_at.push(run.map(|o| o.t_at).min().unwrap_or(s.t_at));
-            table.speeds.extend(std::iter::repeat(f64::NAN).take(g));
-            table.cell_at.extend(std::iter::repeat(None).take(g));
+            table.speeds.resize(table.speeds.len() + g, f64::NAN);
+            table.cell_at.resize(table.cell_at.len() + g, None);
         } else if let Some(p) = prev.filter(|p| p.h == s.h) {
             return Err(RecordError::Duplicate {
                 path: path.to_path_buf(),
@@ -299,9 +299,9 @@ fn interpolate(y: &[f64], x: impl Fn(usize) -> f64, extend: bool) -> Vec<f64> {
     let (Some(&lo), Some(&hi)) = (present.first(), present.last()) else { return out };
     for pair in present.windows(2) {
         let (a, b) = (pair[0], pair[1]);
-        for j in a + 1..b {
+        for (j, o) in out.iter_mut().enumerate().take(b).skip(a + 1) {
             let w = (x(j) - x(a)) / (x(b) - x(a));
-            out[j] = y[a] + w * (y[b] - y[a]);
+            *o = y[a] + w * (y[b] - y[a]);
         }
     }
     if extend {

@@ -199,7 +199,7 @@ struct TimeColumn {
 impl TimeColumn {
     fn parse(&mut self, path: &Path, text: &str, line: usize) -> Result<f64, RecordError> {
         let numeric = text.parse::<f64>().is_ok();
-        let t = parse_time(text).filter(|_| self.numeric.map_or(true, |n| n == numeric));
+        let t = parse_time(text).filter(|_| self.numeric != Some(!numeric));
         let expected = match self.numeric {
             None => "an ISO 8601 UTC time (2014-07-01T00:00:00Z) or plain seconds",
             Some(true) => "plain seconds, like the first row",

@@ -55,6 +55,14 @@ pub struct RecordStats {
     pub daily_lag1_autocorr: f64,
     /// Correlation of each gate's speed with the lowest gate's.
     pub corr_with_lowest: Vec<f64>,
+    /// Correlation of each gate's one-interval speed changes with the lowest
+    /// gate's: the vertical coherence of the fluctuations, without the
+    /// synoptic and diurnal swings that every gate shares (or, for the
+    /// low-level jet, that the lowest gate does not).
+    pub change_corr_with_lowest: Vec<f64>,
+    /// Height above the lowest gate where [`RecordStats::change_corr_with_lowest`]
+    /// first drops below `1/e` (m); NaN when it never does.
+    pub change_corr_length_m: f64,
     /// Fraction of values above [`HIGH_SPEED_M_S`].
     pub frac_above_17: f64,
     /// Largest speed (m/s).
@@ -71,10 +79,12 @@ pub fn stats(record: &Record) -> RecordStats {
         |i: usize, keep: &dyn Fn(usize) -> bool| mean((0..k).filter(|&t| keep(t)).map(|t| record.speed(t, i)));
     let night: Vec<f64> = (0..g).map(|i| mean_where(i, &|t| in_hours(t, NIGHT_HOURS_UTC))).collect();
     let day: Vec<f64> = (0..g).map(|i| mean_where(i, &|t| in_hours(t, DAY_HOURS_UTC))).collect();
-    let lag1: Vec<f64> =
-        (0..g).map(|i| column(i)).map(|c| pearson(&c[..k.saturating_sub(1)], &c[1.min(k)..])).collect();
+    let lag1: Vec<f64> = (0..g).map(column).map(|c| pearson(&c[..k.saturating_sub(1)], &c[1.min(k)..])).collect();
     let daily = daily_means(record);
     let lowest = if g > 0 { column(0) } else { Vec::new() };
+    let change = |c: Vec<f64>| -> Vec<f64> { c.windows(2).map(|w| w[1] - w[0]).collect() };
+    let change_corr: Vec<f64> = (0..g).map(|i| pearson(&change(lowest.clone()), &change(column(i)))).collect();
+    let below = change_corr.iter().position(|&c| c < 1.0 / std::f64::consts::E);
     let present: Vec<f64> = record.speeds.iter().copied().filter(|v| !v.is_nan()).collect();
     let daily_mean = mean(daily.iter().copied());
     RecordStats {
@@ -95,6 +105,8 @@ pub fn stats(record: &Record) -> RecordStats {
         daily_mean_sd_m_s: mean(daily.iter().map(|d| (d - daily_mean) * (d - daily_mean))).sqrt(),
         daily_lag1_autocorr: pearson(&daily[..daily.len().saturating_sub(1)], &daily[1.min(daily.len())..]),
         corr_with_lowest: (0..g).map(|i| pearson(&lowest, &column(i))).collect(),
+        change_corr_length_m: below.map_or(f64::NAN, |i| record.heights_m[i] - record.heights_m[0]),
+        change_corr_with_lowest: change_corr,
         frac_above_17: present.iter().filter(|&&v| v > HIGH_SPEED_M_S).count() as f64 / present.len().max(1) as f64,
         max_m_s: present.iter().copied().fold(f64::NAN, f64::max),
     }
@@ -106,7 +118,7 @@ impl RecordStats {
         let h = |x: f64| format!("{x:.0} m");
         let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
         let first = |v: &[f64]| v.first().copied().unwrap_or(f64::NAN);
-        let rows: [(&str, String); 12] = [
+        let rows: [(&str, String); 13] = [
             ("intervals x gates", format!("{} x {} ({} s)", self.intervals, self.heights_m.len(), self.interval_s)),
             ("missing values", self.missing.to_string()),
             (
@@ -138,6 +150,10 @@ impl RecordStats {
                     last(&self.corr_with_lowest)
                 ),
             ),
+            (
+                "correlation of 30-min changes with the lowest gate drops below 1/e at",
+                format!("{} above it", h(self.change_corr_length_m)),
+            ),
             ("fraction of values above 17 m/s", format!("{:.2} %", 100.0 * self.frac_above_17)),
             ("largest speed", format!("{:.2} m/s", self.max_m_s)),
             (
@@ -153,18 +169,19 @@ impl RecordStats {
             let _ = writeln!(out, "| {name} | {value} |");
         }
         out.push_str(
-            "\n| height (m) | mean (m/s) | night mean (m/s) | day mean (m/s) | correlation with lowest gate |\n",
+            "\n| height (m) | mean (m/s) | night mean (m/s) | day mean (m/s) | corr. with lowest gate | corr. of changes |\n",
         );
-        out.push_str("|---:|---:|---:|---:|---:|\n");
+        out.push_str("|---:|---:|---:|---:|---:|---:|\n");
         for i in 0..self.heights_m.len() {
             let _ = writeln!(
                 out,
-                "| {:.0} | {:.2} | {:.2} | {:.2} | {:.3} |",
+                "| {:.0} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} |",
                 self.heights_m[i],
                 self.mean_m_s[i],
                 self.night_mean_m_s[i],
                 self.day_mean_m_s[i],
-                self.corr_with_lowest[i]
+                self.corr_with_lowest[i],
+                self.change_corr_with_lowest[i]
             );
         }
         out
@@ -176,7 +193,7 @@ fn daily_means(record: &Record) -> Vec<f64> {
     let mut days: Vec<(f64, f64, usize)> = Vec::new(); // (day, sum, count)
     for k in 0..record.intervals() {
         let day = (record.times_s[k] / 86_400.0).floor();
-        if days.last().map_or(true, |d| d.0 != day) {
+        if !matches!(days.last(), Some(d) if d.0 == day) {
             days.push((day, 0.0, 0));
         }
         let d = days.last_mut().expect("pushed above");

@@ -40,13 +40,13 @@ pub const GATE_SPACING_M: f64 = 50.0;
 pub const GATES: usize = 18;
 
 /// Median synoptic speed at the reference height 1000 m (m/s).
-pub const TOP_SPEED_M_S: f64 = 8.0;
+pub const TOP_SPEED_M_S: f64 = 7.1;
 /// Log-standard deviation of the synoptic speed.
-const SYNOPTIC_LOG_SD: f64 = 0.36;
+const SYNOPTIC_LOG_SD: f64 = 0.42;
 /// E-folding time of the synoptic AR(1) (days).
 pub const SYNOPTIC_DAYS: f64 = 3.0;
 /// Power-law exponent of the mean profile.
-const SHEAR_EXPONENT: f64 = 0.2;
+const SHEAR_EXPONENT: f64 = 0.25;
 /// Fraction by which daytime mixing closes the gap to the 1000 m speed.
 const DAY_MIXING: f64 = 0.35;
 /// Night-time slow-down at the lowest gate (fraction).
@@ -54,11 +54,12 @@ const NIGHT_DECOUPLING: f64 = 0.2;
 /// e-folding depth of the decoupling above the lowest gate (m).
 const DECOUPLING_DEPTH_M: f64 = 150.0;
 /// Mean jet strength (fraction added at the jet nose).
-const JET_STRENGTH: f64 = 0.45;
+const JET_STRENGTH: f64 = 0.4;
 /// Jet nose height range (m), uniform per night.
-const JET_NOSE_M: [f64; 2] = [300.0, 600.0];
-/// Jet half-width (m).
-const JET_WIDTH_M: f64 = 200.0;
+const JET_NOSE_M: [f64; 2] = [200.0, 550.0];
+/// Jet e-folding half-widths below and above the nose (m): the jet is
+/// sharper towards the ground than aloft, where it blends into the flow above.
+const JET_WIDTH_M: [f64; 2] = [150.0, 350.0];
 /// Hour (local solar time = UTC) of the jet's peak.
 const JET_PEAK_HOUR: f64 = 3.0;
 /// Hour of the strongest daytime mixing.
@@ -68,7 +69,7 @@ pub const TURBULENCE_HOURS: f64 = 2.0;
 /// Vertical correlation length of the turbulent/mesoscale part (m).
 pub const TURBULENCE_CORR_M: f64 = 250.0;
 /// Standard deviation of the turbulent part: `a + b * speed` (m/s).
-const TURBULENCE_SD: (f64, f64) = (0.5, 0.1);
+const TURBULENCE_SD: (f64, f64) = (0.8, 0.1);
 
 /// The synthetic season for `seed` (see the module docs).
 pub fn generate(seed: u64) -> Record {
@@ -110,7 +111,8 @@ pub fn generate(seed: u64) -> Record {
         let scale = TOP_SPEED_M_S * libm::exp(SYNOPTIC_LOG_SD * syn);
         for (i, &z) in heights_m.iter().enumerate() {
             let profile = base[i] + DAY_MIXING * mixing * (1.0 - base[i]);
-            let jet = night.2 * libm::exp(-sq((z - night.1) / JET_WIDTH_M));
+            let width = if z < night.1 { JET_WIDTH_M[0] } else { JET_WIDTH_M[1] };
+            let jet = night.2 * libm::exp(-sq((z - night.1) / width));
             let decoupling = NIGHT_DECOUPLING * libm::exp(-(z - LOWEST_GATE_M) / DECOUPLING_DEPTH_M);
             let mean = scale * profile * (1.0 + jet_on * (jet - decoupling));
             let v = mean + (TURBULENCE_SD.0 + TURBULENCE_SD.1 * mean) * turb[i];
