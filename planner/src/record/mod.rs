@@ -112,13 +112,16 @@ impl Wind {
     }
 }
 
-/// The committed synthetic season `planner/data/default_record.csv`
-/// ([`synth::generate`] with seed 2014), embedded in the binary so that the
-/// planner runs without a data file.
+/// The text of `planner/data/default_record.csv`, the committed synthetic
+/// season ([`synth::generate`] with seed 2014), embedded so that the planner
+/// runs without a data file (and so that its bytes can be hashed).
+pub const DEFAULT_RECORD_CSV: &str = include_str!("../../data/default_record.csv");
+
+/// The embedded default record, [`DEFAULT_RECORD_CSV`] parsed.
 pub fn default_record() -> Record {
-    let text = include_str!("../../data/default_record.csv");
-    let (mut record, _) = parse_wide_csv(text, std::path::Path::new("default_record.csv"), &ReadOptions::default())
-        .expect("the committed default record is valid");
+    let (mut record, _) =
+        parse_wide_csv(DEFAULT_RECORD_CSV, std::path::Path::new("default_record.csv"), &ReadOptions::default())
+            .expect("the committed default record is valid");
     record.source = "embedded default record (synthetic, seed 2014)".to_string();
     record
 }
