@@ -7,6 +7,7 @@
 //! closed-loop season simulator with its baselines ([`sim`]) and the study
 //! ([`study`]).
 
+pub mod cli;
 pub mod config;
 pub mod forecast;
 pub mod grid;

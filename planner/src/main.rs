@@ -1,2 +1,167 @@
-//! `awe`: the command-line front end (arriving with the study).
-fn main() {}
+//! `awe`: the command-line front end. Parses arguments, calls the library,
+//! prints; all logic lives in the `planner` library.
+
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use planner::cli::{format_time, ParamArgs, RecordArgs};
+use planner::forecast::Sigma;
+use planner::sim::{self, Policy};
+use planner::{study, Grid, Objective, Sensor};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "awe", version, about = "Altitude control of buoyant airborne wind energy turbines")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The full study: nine sensor x objective scenarios, the UCB sweep, the baselines.
+    Study {
+        #[command(flatten)]
+        record: RecordArgs,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Output directory for study.json, study.csv and the figures.
+        #[arg(long, default_value = "out/study")]
+        out: PathBuf,
+        /// UCB alpha sweep, start:stop:step (inclusive).
+        #[arg(long, default_value = "0.50:0.99:0.01")]
+        alphas: String,
+    },
+    /// One scenario or baseline over the record, with its per-interval trajectory.
+    Run {
+        #[command(flatten)]
+        record: RecordArgs,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Sensor configuration: single, multiple or remote.
+        #[arg(long, required_unless_present = "baseline")]
+        sensor: Option<Sensor>,
+        /// Objective: expected-energy, ucb or probability-of-improvement.
+        #[arg(long, required_unless_present = "baseline")]
+        objective: Option<String>,
+        /// UCB quantile level in (0, 1].
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// A baseline instead of a controller: omniscient, fixed-best or fixed-worst.
+        #[arg(long, conflicts_with_all = ["sensor", "objective", "alpha"])]
+        baseline: Option<String>,
+        /// Per-interval CSV: k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw.
+        #[arg(long, value_name = "FILE.csv")]
+        trajectory: Option<PathBuf>,
+    },
+    /// Writes a synthetic coastal profiler season (wide CSV).
+    Synth {
+        /// Random seed (the embedded default record is seed 2014).
+        #[arg(long, default_value_t = 2014)]
+        seed: u64,
+        /// Output file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Study { record, params, out, alphas } => {
+            let (rec, sha, note) = record.load()?;
+            if let Some(n) = note {
+                eprintln!("{n}");
+            }
+            let p = params.params()?;
+            let alphas = study::parse_alphas(&alphas).map_err(|e| e.to_string())?;
+            let bar = ProgressBar::with_draw_target(
+                Some(3 * rec.intervals().saturating_sub(1) as u64),
+                ProgressDrawTarget::stderr(),
+            );
+            bar.set_style(
+                ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
+            );
+            bar.set_message("study");
+            let report =
+                study::run(&rec, sha, &p, &alphas, params.planner, &|| bar.inc(1)).map_err(|e| e.to_string())?;
+            bar.finish_and_clear();
+            let files = report.write(&out).map_err(|e| e.to_string())?;
+            print!("{}", report.table());
+            println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
+            println!("study wall time: {:.2} s", report.wall_time_s);
+            Ok(())
+        }
+        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory } => {
+            let (rec, _, note) = record.load()?;
+            if let Some(n) = note {
+                eprintln!("{n}");
+            }
+            let p = params.params()?;
+            study::check_interval(&rec, &p).map_err(|e| e.to_string())?;
+            let grid = Grid::new(&rec.heights_m, &p).map_err(|e| e.to_string())?;
+            let wind = rec.operating(&grid);
+            let omni = sim::omniscient(&p, &grid, &wind);
+            let (label, t) = match baseline.as_deref() {
+                Some("omniscient") => ("omniscient".to_string(), omni.clone()),
+                Some(b @ ("fixed-best" | "fixed-worst")) => {
+                    let (g, t) = sim::fixed(&p, &grid, &wind, b == "fixed-best");
+                    (format!("{b} at {} m", grid.heights_m[g]), t)
+                }
+                Some(b) => {
+                    return Err(format!("unknown baseline `{b}` (expected omniscient, fixed-best or fixed-worst)"))
+                }
+                None => {
+                    let sensor = sensor.expect("clap requires --sensor");
+                    let objective = Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)?;
+                    let policy =
+                        Policy::new(p.clone(), grid.clone(), Sigma::estimate(&wind), sensor, objective, params.planner)
+                            .map_err(|e| e.to_string())?;
+                    (format!("{sensor} {objective}"), sim::simulate(&policy, &wind).map_err(|e| e.to_string())?)
+                }
+            };
+            let m = t.metrics(omni.mean_power_kw());
+            println!(
+                "{label}: mean net power {:.4} kW (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {:.4}, travel {:.2} km, {} moves",
+                m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
+            );
+            if let Some(path) = trajectory {
+                let mut s = String::from("k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw\n");
+                for (k, (&g, pw)) in t.gates.iter().zip(&t.power).enumerate() {
+                    s.push_str(&format!(
+                        "{k},{},{},{},{},{},{},{},{}\n",
+                        format_time(rec.times_s[k]),
+                        grid.heights_m[g],
+                        t.moves_km[k],
+                        t.wind[k],
+                        pw.p1,
+                        pw.p2,
+                        pw.p3,
+                        pw.net()
+                    ));
+                }
+                std::fs::File::create(&path)
+                    .and_then(|mut f| f.write_all(s.as_bytes()))
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                println!("wrote {}", path.display());
+            }
+            Ok(())
+        }
+        Command::Synth { seed, out } => {
+            let r = planner::record::synth::generate(seed);
+            r.write_wide_csv(&out).map_err(|e| e.to_string())?;
+            println!("wrote {} ({} intervals, {} gates, seed {seed})", out.display(), r.intervals(), r.gates());
+            Ok(())
+        }
+    }
+}
