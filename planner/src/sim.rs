@@ -304,11 +304,35 @@ mod tests {
 
     #[test]
     fn single_sensor_probability_of_improvement_never_moves() {
+        // The single-sensor forecast is centred on the current reading at every
+        // gate, so staying has half its (symmetric) mass above the hold power and
+        // any move, which adds a cost and widens the forecast, has less. This
+        // holds while truncation at 0 and v_cap is negligible: winds of 8-13 m/s
+        // with small Sigma.
         let (params, grid, wind) = toy();
-        let sigma = Sigma::estimate(&wind);
+        let sigma = Sigma { hh: 0.01, ht: 0.0, tt: 0.05 };
         let p = Policy::new(params, grid, sigma, Sensor::Single, Objective::ProbabilityOfImprovement, PlannerKind::Dp)
             .unwrap();
         let t = simulate(&p, &wind).unwrap();
         assert_eq!(t.metrics(1.0).moves, 0);
+    }
+
+    #[test]
+    fn truncation_at_zero_lets_single_sensor_pi_move_in_light_wind() {
+        // In light wind the truncation at 0 skews a wide forecast upwards: a far
+        // gate's forecast puts more than half its mass above the current reading,
+        // enough to beat staying despite the move cost. The default record shows
+        // such moves; METHOD.md's claim of no moves needs negligible truncation.
+        let params = Params { samples: 100, ..Params::default() };
+        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let grid = Grid::new(&heights, &params).unwrap();
+        let sigma = Sigma { hh: 1.05, ht: 0.09, tt: 1.3 }; // about the default record's
+        let p = Policy::new(params, grid, sigma, Sensor::Single, Objective::ProbabilityOfImprovement, PlannerKind::Dp)
+            .unwrap();
+        let mut readings = vec![f64::NAN; 18];
+        readings[0] = 4.0;
+        assert_ne!(p.decide(0, &readings).unwrap(), 0);
+        readings[0] = 9.0;
+        assert_eq!(p.decide(0, &readings).unwrap(), 0);
     }
 }

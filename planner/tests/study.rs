@@ -1,0 +1,108 @@
+//! The study end to end on the embedded default record: every controller is
+//! bounded by the omniscient optimum, the report has the documented shape,
+//! and the CLI writes what the README promises.
+
+use planner::record::default_record;
+use planner::solve::PlannerKind;
+use planner::{study, Params};
+use std::process::Command;
+
+#[test]
+fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
+    let rec = default_record();
+    let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
+    let report = study::run(&rec, "sha".into(), &Params::default(), &alphas, PlannerKind::Dp, &|| {}).unwrap();
+    assert_eq!(report.scenarios.len(), 9);
+    assert_eq!(report.ucb_sweep.len(), 3 * alphas.len());
+    let omni = report.baselines.omniscient.metrics.mean_power_kw;
+    for s in &report.scenarios {
+        assert!(s.metrics.ratio <= 1.0 + 1e-12, "{s:?}");
+        assert!(s.metrics.mean_power_kw <= omni + 1e-12);
+        assert_eq!(s.alpha.is_some(), s.objective == "ucb");
+    }
+    for p in &report.ucb_sweep {
+        assert!(p.mean_power_kw <= omni + 1e-12);
+    }
+    assert!(report.baselines.fixed_best.metrics.mean_power_kw >= report.baselines.fixed_worst.metrics.mean_power_kw);
+    let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+    for key in ["record", "sigma", "baselines", "scenarios", "ucb_sweep", "findings"] {
+        assert!(json.get(key).is_some(), "missing {key}");
+    }
+    for key in ["path", "sha256", "intervals", "gates_m"] {
+        assert!(json["record"].get(key).is_some(), "missing record.{key}");
+    }
+    for key in ["mean_power_kw", "p1_kw", "p2_kw", "p3_kw", "ratio", "travel_km", "moves"] {
+        assert!(json["scenarios"][0].get(key).is_some(), "missing scenario {key}");
+        assert!(json["baselines"]["omniscient"].get(key).is_some(), "missing omniscient {key}");
+    }
+    assert!(json["baselines"]["fixed_best"]["altitude_m"].is_number());
+    assert_eq!(json["sigma"][0][1], json["sigma"][1][0]);
+    assert_eq!(report.findings.len(), 6);
+
+    let dir = tempfile::tempdir().unwrap();
+    let files = report.write(dir.path()).unwrap();
+    assert_eq!(files.len(), 5);
+    let csv = std::fs::read_to_string(dir.path().join("study.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 9 + 3);
+    for svg in ["heatmap_week.svg", "power_vs_alpha.svg", "scenarios.svg"] {
+        let text = std::fs::read_to_string(dir.path().join(svg)).unwrap();
+        assert!(text.starts_with("<svg") && text.contains("</svg>"), "{svg}");
+    }
+}
+
+fn awe(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_awe")).args(args).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn run_writes_a_trajectory_whose_energy_matches_the_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.csv");
+    let (ok, _, err) =
+        awe(&["run", "--sensor", "multiple", "--objective", "expected-energy", "--trajectory", path.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw");
+    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    assert_eq!(rows.len(), 2976);
+    assert_eq!(rows[0][1], "2014-07-01T00:00:00Z");
+    let params = Params::default();
+    let mut prev = 150.0;
+    for r in &rows {
+        let f = |i: usize| r[i].parse::<f64>().unwrap();
+        let (alt, u, v) = (f(2), f(3), f(4));
+        assert!(((alt - prev) / 1000.0 - u).abs() < 1e-12);
+        let want = planner::model::power(&params, u, v);
+        assert!((f(8) - want).abs() <= 1e-12 * want.abs().max(1.0));
+        assert!((f(5) - f(6) - f(7) - f(8)).abs() < 1e-9);
+        prev = alt;
+    }
+}
+
+#[test]
+fn bad_input_is_refused_with_clear_messages() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "time,150,200\n0,5.0,6.0\n1800,5.5,x7\n").unwrap();
+    let (ok, _, err) = awe(&["run", "--baseline", "omniscient", "--record", bad.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("bad.csv:3:3:") && err.contains("x7"), "{err}");
+    let cases: &[(&[&str], &str)] = &[
+        (&["run", "--sensor", "remote", "--objective", "ucb"], "alpha"),
+        (&["run", "--sensor", "remote", "--objective", "ucb", "--alpha", "1.5"], "alpha"),
+        (&["run", "--sensor", "remote", "--objective", "ee", "--horizon", "0"], "horizon"),
+        (&["run", "--sensor", "remote", "--objective", "ee", "--r-max=-1"], "r_max"),
+        (&["run", "--sensor", "remote", "--objective", "ee", "--h-min", "990", "--h-max", "995"], "gate"),
+        (&["run", "--sensor", "radar", "--objective", "ee"], "radar"),
+        (&["run", "--baseline", "luck"], "luck"),
+        (&["study", "--alphas", "0.9:0.5:0.01"], "alpha"),
+        (&["run", "--sensor", "remote", "--objective", "ee", "--tau", "600"], "interval"),
+    ];
+    for (args, word) in cases {
+        let (ok, _, err) = awe(args);
+        assert!(!ok, "{args:?} should fail");
+        assert!(err.contains(word), "{args:?}: {err}");
+    }
+}
