@@ -91,8 +91,8 @@ fn read_record(lines: &mut Lines, samples: &mut Vec<Sample>) -> Result<(f64, usi
         .iter()
         .position(|&c| c == "SPD")
         .ok_or_else(|| lines.bad(header_line, header.len() + 1, &header, "the column header has no `SPD` column"))?;
-    for g in 0..gates {
-        let what = format!("{gates} gate rows (as the line after the time says), found {g}");
+    let what = format!("{gates} gate rows, as the line after the time declares");
+    for _ in 0..gates {
         let (n, f) = lines.next(&what)?;
         if f.len() <= spd {
             return Err(RecordError::Ragged {

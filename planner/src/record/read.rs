@@ -97,19 +97,19 @@ impl Record {
     }
 }
 
-/// Reads a wide CSV file (see [`csvfmt::parse_wide_csv`]).
+/// Reads a wide CSV file (see [`parse_wide_csv`](super::parse_wide_csv)).
 pub fn read_wide_csv(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
     let path = path.as_ref();
     csvfmt::parse_wide_csv(&read_text(path)?, path, opts)
 }
 
-/// Reads a long CSV file (see [`csvfmt::parse_long_csv`]).
+/// Reads a long CSV file (see [`parse_long_csv`](super::parse_long_csv)).
 pub fn read_long_csv(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
     let path = path.as_ref();
     csvfmt::parse_long_csv(&read_text(path)?, path, opts)
 }
 
-/// Reads a NOAA PSL profiler file (see [`psl::parse_psl`]).
+/// Reads a NOAA PSL profiler file (see [`parse_psl`](super::parse_psl)).
 pub fn read_psl(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
     let path = path.as_ref();
     psl::parse_psl(&read_text(path)?, path, opts)
