@@ -1,0 +1,123 @@
+"""Independent Python re-implementations of parts of METHOD.md, checked
+against the Rust `awe` program on the default record: the record reader,
+Sigma, the power model on a trajectory, the fixed baselines and the
+omniscient dynamic program with its tie rule."""
+
+import csv
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+RECORD = ROOT / "planner" / "data" / "default_record.csv"
+AWE = Path(os.environ.get("AWE_BIN", ROOT / "target" / "release" / "awe"))
+K1, K2, K3, VR = 0.0579, 0.09, 1.08, 12.0
+
+
+def power(u_km, v):
+    vg = min(VR, v)
+    return K1 * vg * vg * vg - (K2 + K3 * abs(u_km)) * v * v
+
+
+def read_wide(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    heights = [float(h) for h in rows[0][1:]]
+    times = [r[0] for r in rows[1:]]
+    x = [[float(v) for v in r[1:]] for r in rows[1:]]
+    return times, heights, x
+
+
+@pytest.fixture(scope="module")
+def record():
+    return read_wide(RECORD)
+
+
+def awe(*args):
+    assert AWE.exists(), f"{AWE} missing: build it with `cargo build --release -p awe-planner`"
+    return subprocess.run([str(AWE), *args], check=True, capture_output=True, text=True).stdout
+
+
+def trajectory(tmp_path, *args):
+    out = tmp_path / "t.csv"
+    awe("run", *args, "--trajectory", str(out))
+    with open(out, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_record_shape_and_trajectory_wind_match_python_reader(record, tmp_path):
+    times, heights, x = record
+    assert heights == [150.0 + 50.0 * i for i in range(18)]
+    assert len(x) == 2976 and all(len(r) == 18 for r in x)
+    rows = trajectory(tmp_path, "--sensor", "remote", "--objective", "ee")
+    prev = 150.0
+    for k, r in enumerate(rows):
+        assert r["time"] == times[k]
+        alt = float(r["altitude_m"])
+        i = heights.index(alt)
+        assert float(r["wind_m_s"]) == x[k][i]
+        u = (alt - prev) / 1000.0
+        assert abs(float(r["move_km"]) - u) < 1e-12
+        assert abs(abs(u) * 1000.0) <= 300.0 + 1e-9
+        want = power(u, x[k][i])
+        assert abs(float(r["net_kw"]) - want) <= 1e-12 * max(1.0, abs(want))
+        prev = alt
+
+
+def test_sigma_matches_study_json(record, tmp_path):
+    _, _, x = record
+    s_hh = s_ht = s_tt = 0.0
+    m = 0
+    for k in range(len(x) - 1):
+        for i in range(17):
+            dh, dt = x[k][i + 1] - x[k][i], x[k + 1][i] - x[k][i]
+            s_hh, s_ht, s_tt, m = s_hh + dh * dh, s_ht + dh * dt, s_tt + dt * dt, m + 1
+    out = tmp_path / "study"
+    awe("study", "--out", str(out), "--alphas", "0.5:0.6:0.1")
+    sigma = json.loads((out / "study.json").read_text())["sigma"]
+    for got, want in [(sigma[0][0], s_hh / m), (sigma[0][1], s_ht / m), (sigma[1][1], s_tt / m)]:
+        assert abs(got - want) <= 1e-12 * abs(want)
+
+
+def test_fixed_baselines_match(record, tmp_path):
+    _, heights, x = record
+    means = [sum(power(0.0, r[i]) for r in x) / len(x) for i in range(18)]
+    best = max(range(18), key=lambda i: (means[i], -i))
+    worst = min(range(18), key=lambda i: (means[i], i))
+    for flag, i in [("fixed-best", best), ("fixed-worst", worst)]:
+        rows = trajectory(tmp_path, "--baseline", flag)
+        assert {float(r["altitude_m"]) for r in rows} == {heights[i]}
+        mean = sum(float(r["net_kw"]) for r in rows) / len(rows)
+        assert abs(mean - means[i]) <= 1e-9 * abs(means[i])
+
+
+def test_omniscient_dp_with_tie_rule_matches(record, tmp_path):
+    """Backward DP over the whole record from h_start = 150 m, candidates by
+    |move| then lower altitude, replacing only when better by more than 1e-9."""
+    _, heights, x = record
+    n, K = 18, len(x)
+    order = [sorted((j for j in range(n) if abs(heights[j] - heights[i]) <= 300.0 + 1e-6),
+                    key=lambda j: (abs(heights[j] - heights[i]), heights[j])) for i in range(n)]
+    value = [0.0] * n
+    choice = [None] * K
+    for k in range(K - 1, -1, -1):
+        new, arg = [0.0] * n, [0] * n
+        for i in range(n):
+            best, best_j = None, None
+            for j in order[i]:
+                v = power((heights[j] - heights[i]) / 1000.0, x[k][j]) + value[j]
+                if best is None or v > best + 1e-9:
+                    best, best_j = v, j
+            new[i], arg[i] = best, best_j
+        value, choice[k] = new, arg
+    path, at = [], 0
+    for k in range(K):
+        at = choice[k][at]
+        path.append(heights[at])
+    rows = trajectory(tmp_path, "--baseline", "omniscient")
+    assert [float(r["altitude_m"]) for r in rows] == path
+    mean = sum(float(r["net_kw"]) for r in rows) / K
+    assert abs(mean - value[0] / K) <= 1e-9 * abs(mean)
