@@ -52,10 +52,11 @@ fn horner(c: &[f64; 8], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &k| acc * x + k)
 }
 
-/// Inverse standard normal CDF, Wichura's algorithm AS 241 (about 1e-16 relative).
-// The coefficients are quoted as published, beyond double precision.
+/// AS 241 in its central region `|p - 1/2| <= 0.425`, as a function of
+/// `q = p - 1/2`: branch-free, so loops over it vectorize.
 #[allow(clippy::excessive_precision)]
-pub fn phi_inv(p: f64) -> f64 {
+#[inline]
+fn phi_inv_central(q: f64) -> f64 {
     const A: [f64; 8] = [
         3.387_132_872_796_366_608,
         133.141_667_891_784_377_45,
@@ -76,6 +77,14 @@ pub fn phi_inv(p: f64) -> f64 {
         28_729.085_735_721_942_674,
         5_226.495_278_852_854_561,
     ];
+    let r = 0.180625 - q * q;
+    q * horner(&A, r) / horner(&B, r)
+}
+
+/// Inverse standard normal CDF, Wichura's algorithm AS 241 (about 1e-16 relative).
+// The coefficients are quoted as published, beyond double precision.
+#[allow(clippy::excessive_precision)]
+pub fn phi_inv(p: f64) -> f64 {
     const C: [f64; 8] = [
         1.423_437_110_749_683_577_34,
         4.630_337_846_156_545_295_9,
@@ -124,8 +133,7 @@ pub fn phi_inv(p: f64) -> f64 {
     }
     let q = p - 0.5;
     if q.abs() <= 0.425 {
-        let r = 0.180625 - q * q;
-        return q * horner(&A, r) / horner(&B, r);
+        return phi_inv_central(q);
     }
     let r = if q < 0.0 { p } else { 1.0 - p };
     let r = (-r.ln()).sqrt();
@@ -197,7 +205,22 @@ impl TruncNormal {
             let pb = phi_cdf(b);
             for (o, &p) in out.iter_mut().zip(ps) {
                 let p = if mirror { 1.0 - p } else { p };
-                let z = phi_inv(pa + p * (pb - pa)).clamp(a, b);
+                *o = pa + p * (pb - pa);
+            }
+            // The arguments are monotone in the sample index, so AS 241's
+            // central region is one contiguous run: evaluate it branch-free.
+            let central = |x: f64| (x - 0.5).abs() <= 0.425;
+            let first = out.iter().position(|&x| central(x)).unwrap_or(out.len());
+            let len = out[first..].iter().take_while(|&&x| central(x)).count();
+            for o in &mut out[first..first + len] {
+                *o = phi_inv_central(*o - 0.5);
+            }
+            let (head, rest) = out.split_at_mut(first);
+            for o in head.iter_mut().chain(rest[len..].iter_mut()) {
+                *o = phi_inv(*o);
+            }
+            for o in out.iter_mut() {
+                let z = o.clamp(a, b);
                 *o = if mirror { mu - sigma * z } else { mu + sigma * z };
             }
         } else {
