@@ -151,6 +151,11 @@ impl<'a> Evaluator<'a> {
         Evaluator { params, grid, forecast, gen, v2, sorted: OnceCell::new() }
     }
 
+    /// The parameters the statistics were computed with.
+    pub fn params(&self) -> &Params {
+        self.params
+    }
+
     /// The forecast evaluated.
     pub fn forecast(&self) -> &Forecast {
         self.forecast

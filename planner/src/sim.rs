@@ -61,8 +61,10 @@ impl Policy {
     /// runs that see the same forecast); `reading` is the wind at `a_t`.
     pub fn decide_with(&self, ev: &Evaluator<'_>, a_t: usize, reading: f64) -> Result<usize, SolveError> {
         let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading), a_t);
-        let plan =
-            solve::plan(self.planner, &Problem { grid: &self.grid, rewards: &rewards, evaluator: ev, start: a_t })?;
+        let plan = solve::plan(
+            self.planner,
+            &Problem { grid: &self.grid, rewards: &rewards, evaluator: ev, start: a_t, objective: self.objective },
+        )?;
         Ok(plan.path[0])
     }
 

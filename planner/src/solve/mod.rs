@@ -1,11 +1,16 @@
 //! Solvers of the horizon problem (METHOD.md section 6): maximize the sum of
 //! stage rewards over gate paths from the current altitude. [`dp`] is exact;
-//! the convex formulations of section 9 sit beside it behind [`plan`].
+//! the convex formulations of section 9 sit beside it behind [`plan`]:
+//! [`flow`] (the LP over the time-expanded gate graph, an exact cross-check)
+//! and [`continuous`] (the continuous-altitude relaxation, a planner of its own).
 
+pub mod continuous;
 pub mod dp;
+pub mod flow;
+pub mod status;
 
 use crate::grid::Grid;
-use crate::objective::{Evaluator, StageRewards};
+use crate::objective::{Evaluator, Objective, StageRewards};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -56,29 +61,110 @@ pub enum PlannerKind {
     /// Exact backward dynamic programming.
     #[default]
     Dp,
+    /// The flow LP over the time-expanded gate graph (Clarabel); exact.
+    Flow,
+    /// The continuous-altitude relaxation (Clarabel), expected energy only.
+    Continuous {
+        /// Quadratic move penalty `rho` (kW/km^2); 0 keeps the upper bound.
+        #[serde(default)]
+        rho: Penalty,
+    },
+}
+
+/// A finite, non-negative move penalty `rho` (kW/km^2). A newtype so that
+/// [`PlannerKind`] stays `Copy + Eq + Hash` (compared by bit pattern).
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+#[serde(try_from = "f64", into = "f64")]
+pub struct Penalty(f64);
+
+impl Penalty {
+    /// No penalty: the relaxation stays an LP and bounds DP from above.
+    pub const ZERO: Penalty = Penalty(0.0);
+
+    /// A penalty; refuses negative or non-finite values.
+    pub fn new(rho: f64) -> Result<Penalty, String> {
+        if rho.is_finite() && rho >= 0.0 {
+            Ok(Penalty(rho + 0.0)) // + 0.0 turns -0.0 into 0.0, so equal values hash alike
+        } else {
+            Err(format!("move penalty rho = {rho} must be finite and >= 0"))
+        }
+    }
+
+    /// The value (kW/km^2).
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
+impl TryFrom<f64> for Penalty {
+    type Error = String;
+    fn try_from(rho: f64) -> Result<Self, Self::Error> {
+        Penalty::new(rho)
+    }
+}
+
+impl From<Penalty> for f64 {
+    fn from(p: Penalty) -> f64 {
+        p.0
+    }
+}
+
+impl PartialEq for Penalty {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.to_bits() == other.0.to_bits()
+    }
+}
+
+impl Eq for Penalty {}
+
+impl std::hash::Hash for Penalty {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.to_bits().hash(state);
+    }
 }
 
 impl PlannerKind {
-    /// Name used in files and on the command line.
+    /// The three planners with default settings, in report order.
+    pub const ALL: [PlannerKind; 3] =
+        [PlannerKind::Dp, PlannerKind::Flow, PlannerKind::Continuous { rho: Penalty::ZERO }];
+
+    /// Name used in files and on the command line (without settings).
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Dp => "dp",
+            PlannerKind::Flow => "flow",
+            PlannerKind::Continuous { .. } => "continuous",
         }
     }
 }
 
 impl fmt::Display for PlannerKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        match self {
+            PlannerKind::Continuous { rho } if rho.get() != 0.0 => write!(f, "continuous:{}", rho.get()),
+            k => f.write_str(k.name()),
+        }
     }
 }
 
 impl FromStr for PlannerKind {
     type Err = String;
+    /// `dp`, `flow`, `continuous` or `continuous:RHO` (move penalty in kW/km^2).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "dp" => Ok(PlannerKind::Dp),
-            _ => Err(format!("unknown planner `{s}` (expected dp)")),
+        let (name, arg) = match s.split_once(':') {
+            Some((n, a)) => (n, Some(a)),
+            None => (s, None),
+        };
+        match (name, arg) {
+            ("dp", None) => Ok(PlannerKind::Dp),
+            ("flow", None) => Ok(PlannerKind::Flow),
+            ("continuous", None) => Ok(PlannerKind::Continuous { rho: Penalty::ZERO }),
+            ("continuous", Some(a)) => {
+                let rho = a.parse::<f64>().map_err(|_| format!("bad move penalty `{a}` in `{s}`"))?;
+                Ok(PlannerKind::Continuous { rho: Penalty::new(rho)? })
+            }
+            ("dp" | "flow", Some(_)) => Err(format!("planner `{name}` takes no setting (`{s}`)")),
+            _ => Err(format!("unknown planner `{s}` (expected dp, flow, continuous or continuous:RHO)")),
         }
     }
 }
@@ -94,11 +180,38 @@ pub struct Problem<'a> {
     pub evaluator: &'a Evaluator<'a>,
     /// Current gate `a_0`.
     pub start: usize,
+    /// The objective the rewards were computed for (the continuous
+    /// relaxation is defined for expected energy only).
+    pub objective: Objective,
 }
 
 /// Solves `problem` with the chosen planner.
 pub fn plan(kind: PlannerKind, problem: &Problem<'_>) -> Result<Plan, SolveError> {
     match kind {
         PlannerKind::Dp => Ok(dp::solve(problem.grid, problem.rewards, problem.start)),
+        PlannerKind::Flow => flow::solve(problem).map(|s| s.plan),
+        PlannerKind::Continuous { rho } => continuous::solve(problem, rho.get()).map(|s| s.plan),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planner_names_round_trip() {
+        for s in ["dp", "flow", "continuous", "continuous:0.5"] {
+            let k: PlannerKind = s.parse().unwrap();
+            assert_eq!(k.to_string(), s);
+            let json = serde_json::to_string(&k).unwrap();
+            assert_eq!(serde_json::from_str::<PlannerKind>(&json).unwrap(), k);
+        }
+        assert_eq!("continuous:0".parse::<PlannerKind>().unwrap(), PlannerKind::Continuous { rho: Penalty::ZERO });
+        assert_eq!("continuous:-0".parse::<PlannerKind>().unwrap(), PlannerKind::Continuous { rho: Penalty::ZERO });
+        assert!("continuous:-1".parse::<PlannerKind>().unwrap_err().contains("rho"));
+        assert!("flow:1".parse::<PlannerKind>().is_err());
+        assert!("simplex".parse::<PlannerKind>().unwrap_err().contains("continuous"));
+        assert!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{"rho":-1.0}}"#).is_err());
+        assert_eq!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{}}"#).unwrap().to_string(), "continuous");
     }
 }
