@@ -8,12 +8,14 @@
 //! ([`study`]).
 
 pub mod cli;
+pub mod compare;
 pub mod config;
 pub mod forecast;
 pub mod grid;
 pub mod model;
 pub mod objective;
 pub mod record;
+pub mod scale;
 pub mod sensor;
 pub mod sim;
 pub mod solve;

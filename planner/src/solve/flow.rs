@@ -186,7 +186,7 @@ pub fn solve_rewards(grid: &Grid, rewards: &StageRewards, start: usize) -> Resul
     };
     let tol = VALUE_TOL * value.abs().max(1.0);
     let mut path_plan = restricted(SUPPORT_FLOW);
-    if !(path_plan.value >= value - tol) {
+    if path_plan.value.is_nan() || path_plan.value < value - tol {
         // The threshold cut an optimal path (or left none): use every edge.
         path_plan = restricted(f64::NEG_INFINITY);
     }

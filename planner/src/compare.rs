@@ -1,0 +1,244 @@
+//! Planner comparison over one season: for each sensor configuration, the
+//! closed loop run with each planner, and at every epoch of that loop the
+//! planner's first move and objective value set against DP's on the same
+//! horizon problem. Reports mean net power, the actualized ratio against the
+//! omniscient optimum, how often the first move differs from DP's, the
+//! largest relative objective gap to DP (the flow LP: solver tolerance; the
+//! continuous relaxation: its bound gap) and the solve time per epoch.
+
+use crate::config::Params;
+use crate::forecast::{Persistence, Sigma};
+use crate::grid::Grid;
+use crate::model::power;
+use crate::objective::{Evaluator, Objective};
+use crate::record::Record;
+use crate::scale::{quantiles, write_file, StudyError};
+use crate::sensor::Sensor;
+use crate::sim::{mask, omniscient, Trajectory};
+use crate::solve::{continuous, dp, flow, PlannerKind, Problem, SolveError};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What to compare.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareOptions {
+    /// The objective every planner maximizes.
+    pub objective: Objective,
+    /// Sensor configurations, one closed loop per planner each.
+    pub sensors: Vec<Sensor>,
+    /// Planners (DP is always solved alongside, as the reference).
+    pub planners: Vec<PlannerKind>,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        CompareOptions {
+            objective: Objective::ExpectedEnergy,
+            sensors: Sensor::ALL.to_vec(),
+            planners: PlannerKind::ALL.to_vec(),
+        }
+    }
+}
+
+/// One planner's closed loop under one sensor configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareRow {
+    /// Sensor configuration.
+    pub sensor: Sensor,
+    /// Planner (with its settings, e.g. `continuous:0.5`).
+    pub planner: String,
+    /// Mean net power over the season (kW).
+    pub mean_power_kw: f64,
+    /// Mean net power / omniscient mean net power.
+    pub ratio: f64,
+    /// Decision epochs.
+    pub epochs: usize,
+    /// Epochs where the planner's first move differs from DP's.
+    pub first_move_differs: usize,
+    /// Largest `|J - J_dp| / max(|J_dp|, 1)` over the epochs (`J` the
+    /// planner's optimal value: for the relaxation, its bound).
+    pub max_rel_gap: f64,
+    /// Epochs at which the solver reported tied optimal paths.
+    pub ties: usize,
+    /// Epochs solved to reduced accuracy only (Clarabel "almost solved").
+    pub warnings: usize,
+    /// Median solve time per epoch (ms), forecast building excluded.
+    pub solve_ms_median: f64,
+    /// 99th percentile of the solve time per epoch (ms).
+    pub solve_ms_p99: f64,
+    /// Median time to build the forecast and the stage rewards (ms).
+    pub forecast_ms_median: f64,
+}
+
+/// The comparison of one season.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareReport {
+    /// Where the record came from.
+    pub source: String,
+    /// The objective.
+    pub objective: Objective,
+    /// Intervals in the season.
+    pub intervals: usize,
+    /// Omniscient mean net power (kW).
+    pub omniscient_kw: f64,
+    /// One row per sensor and planner.
+    pub rows: Vec<CompareRow>,
+    /// Planner/objective pairs left out, with the reason.
+    pub skipped: Vec<String>,
+}
+
+/// What one planner produced at one epoch.
+struct Step {
+    first: usize,
+    value: f64,
+    tie: bool,
+    warning: bool,
+}
+
+fn solve_one(kind: PlannerKind, problem: &Problem<'_>) -> Result<Step, SolveError> {
+    Ok(match kind {
+        PlannerKind::Dp => {
+            let p = dp::solve(problem.grid, problem.rewards, problem.start);
+            Step { first: p.path[0], value: p.value, tie: p.tie, warning: false }
+        }
+        PlannerKind::Flow => {
+            let s = flow::solve(problem)?;
+            Step { first: s.plan.path[0], value: s.plan.value, tie: s.plan.tie, warning: s.warning().is_some() }
+        }
+        PlannerKind::Continuous { rho } => {
+            let s = continuous::solve(problem, rho.get())?;
+            Step { first: s.plan.path[0], value: s.plan.value, tie: s.plan.tie, warning: s.warning().is_some() }
+        }
+    })
+}
+
+/// Runs the comparison over `record` with `params`.
+pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, StudyError> {
+    params.validate()?;
+    options.objective.validate()?;
+    if (record.interval_s - params.tau_s).abs() > 1e-6 {
+        return Err(StudyError::Record(format!(
+            "the record's interval is {} s but the planning interval tau is {} s",
+            record.interval_s, params.tau_s
+        )));
+    }
+    let grid = Grid::new(&record.heights_m, params)?;
+    let wind = record.operating(&grid);
+    let sigma = Sigma::estimate(&wind);
+    let omni = omniscient(params, &grid, &wind).mean_power_kw();
+    let k_count = wind.intervals();
+    let mut rows = Vec::new();
+    let mut skipped = Vec::new();
+    for &sensor in &options.sensors {
+        let persistence = Persistence::new(params, sigma, sensor);
+        for &kind in &options.planners {
+            if matches!(kind, PlannerKind::Continuous { .. }) && options.objective != Objective::ExpectedEnergy {
+                skipped.push(format!("{kind} with {} ({sensor}): expected energy only", options.objective));
+                continue;
+            }
+            let mut gates = vec![grid.start]; // the launch interval
+            let mut readings = vec![f64::NAN; grid.len()];
+            let (mut differs, mut gap, mut ties, mut warnings) = (0, 0.0f64, 0, 0);
+            let (mut solve_ms, mut forecast_ms) = (Vec::new(), Vec::new());
+            for k in 1..k_count {
+                let a_t = gates[k - 1];
+                let t0 = Instant::now();
+                mask(sensor, a_t, wind.row(k - 1), &mut readings);
+                let f = persistence.forecast(a_t, &readings);
+                let ev = Evaluator::new(params, &grid, &f);
+                let rewards = ev.rewards(&options.objective, power(params, 0.0, wind.at(k - 1, a_t)));
+                forecast_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+                let problem = Problem {
+                    grid: &grid,
+                    rewards: &rewards,
+                    evaluator: &ev,
+                    start: a_t,
+                    objective: options.objective,
+                };
+                let t0 = Instant::now();
+                let step = solve_one(kind, &problem)?;
+                solve_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+                let reference = dp::solve(&grid, &rewards, a_t);
+                differs += (step.first != reference.path[0]) as usize;
+                gap = gap.max((step.value - reference.value).abs() / reference.value.abs().max(1.0));
+                ties += step.tie as usize;
+                warnings += step.warning as usize;
+                gates.push(step.first);
+            }
+            gates.truncate(k_count);
+            let metrics = Trajectory::evaluate(params, &grid, &wind, gates).metrics(omni);
+            let (med, p99) = quantiles(solve_ms, 0.99);
+            let (f_med, _) = quantiles(forecast_ms, 0.99);
+            rows.push(CompareRow {
+                sensor,
+                planner: kind.to_string(),
+                mean_power_kw: metrics.mean_power_kw,
+                ratio: metrics.ratio,
+                epochs: k_count.saturating_sub(1),
+                first_move_differs: differs,
+                max_rel_gap: gap,
+                ties,
+                warnings,
+                solve_ms_median: med,
+                solve_ms_p99: p99,
+                forecast_ms_median: f_med,
+            });
+        }
+    }
+    Ok(CompareReport {
+        source: record.source.clone(),
+        objective: options.objective,
+        intervals: k_count,
+        omniscient_kw: omni,
+        rows,
+        skipped,
+    })
+}
+
+impl CompareReport {
+    /// A fixed-width table, one row per sensor and planner.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{} over {} intervals of {}; omniscient {:.3} kW",
+            self.objective, self.intervals, self.source, self.omniscient_kw
+        );
+        let _ = writeln!(
+            s,
+            "{:<9} {:<14} {:>9} {:>7} {:>8} {:>10} {:>5} {:>8} {:>10} {:>10}",
+            "sensor", "planner", "mean_kW", "ratio", "differs", "max_gap", "ties", "warnings", "solve_med", "solve_p99"
+        );
+        for r in &self.rows {
+            let _ = writeln!(
+                s,
+                "{:<9} {:<14} {:>9.3} {:>7.4} {:>8} {:>10.2e} {:>5} {:>8} {:>8.3}ms {:>8.3}ms",
+                r.sensor.name(),
+                r.planner,
+                r.mean_power_kw,
+                r.ratio,
+                r.first_move_differs,
+                r.max_rel_gap,
+                r.ties,
+                r.warnings,
+                r.solve_ms_median,
+                r.solve_ms_p99
+            );
+        }
+        for note in &self.skipped {
+            let _ = writeln!(s, "skipped: {note}");
+        }
+        s
+    }
+
+    /// Writes `compare.json` into `dir` (created if missing).
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, StudyError> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| StudyError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+        let path = dir.join("compare.json");
+        write_file(&path, serde_json::to_string_pretty(self).expect("report serializes").as_bytes())?;
+        Ok(path)
+    }
+}

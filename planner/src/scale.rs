@@ -1,0 +1,464 @@
+//! The scaling study of the horizon planners: per-epoch solve time of DP, the
+//! flow LP and the continuous relaxation as the gate spacing shrinks (the
+//! record interpolated in height) and as the horizon grows, with the
+//! forecast building (samples, statistics, stage rewards) timed apart. Writes
+//! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
+//! the growth exponent of each planner (the slope of the log-log line).
+
+use crate::config::{ConfigError, Params};
+use crate::forecast::{Persistence, Sigma};
+use crate::grid::Grid;
+use crate::model::power;
+use crate::objective::{Evaluator, Objective};
+use crate::record::{Record, Wind};
+use crate::sensor::Sensor;
+use crate::sim::mask;
+use crate::solve::{flow, plan, PlannerKind, Problem, SolveError};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use thiserror::Error;
+
+/// Why a comparison or scaling run failed.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// Bad parameters or grid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// A planner failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The record does not fit the parameters.
+    #[error("{0}")]
+    Record(String),
+    /// Writing an output file failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScaleOptions {
+    /// Gate spacings (m) at the horizon of `params`.
+    pub spacings_m: Vec<f64>,
+    /// Horizons (intervals) at the record's own gates.
+    pub horizons: Vec<usize>,
+    /// Epochs sampled evenly over the season per point.
+    pub epochs: usize,
+    /// Sensor configuration of the forecasts.
+    pub sensor: Sensor,
+}
+
+impl Default for ScaleOptions {
+    fn default() -> Self {
+        ScaleOptions {
+            spacings_m: vec![50.0, 25.0, 10.0, 5.0],
+            horizons: vec![3, 6, 12, 24],
+            epochs: 30,
+            sensor: Sensor::Remote,
+        }
+    }
+}
+
+/// One measured point of the sweep, for one planner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScaleRow {
+    /// `spacing` or `horizon`: which sweep the point belongs to.
+    pub sweep: String,
+    /// Gate spacing (m); `None` for the record's own gates.
+    pub spacing_m: Option<f64>,
+    /// Horizon `T` (intervals).
+    pub horizon: usize,
+    /// Operating gates `N`.
+    pub gates: usize,
+    /// Variables of the flow LP (edges of the pruned time-expanded graph), median over epochs.
+    pub flow_variables: usize,
+    /// Planner name.
+    pub planner: String,
+    /// Median time to build the forecast and the stage rewards (ms).
+    pub forecast_ms: f64,
+    /// Median solve time per epoch (ms).
+    pub solve_ms_median: f64,
+    /// 90th percentile of the solve time (ms).
+    pub solve_ms_p90: f64,
+}
+
+/// Fitted growth exponent of one planner in one sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Slope {
+    /// `spacing` (time against `N`) or `horizon` (time against `T`).
+    pub sweep: String,
+    /// Planner name, or `forecast`.
+    pub planner: String,
+    /// Least-squares slope of `log(time)` against `log(N)` or `log(T)`.
+    pub exponent: f64,
+}
+
+/// The scaling study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScaleReport {
+    /// Where the record came from.
+    pub source: String,
+    /// The sweep settings.
+    pub options: ScaleOptions,
+    /// Every measured point.
+    pub rows: Vec<ScaleRow>,
+    /// Growth exponents.
+    pub slopes: Vec<Slope>,
+}
+
+/// The record resampled at gates `h_min, h_min + dh, ...` up to `h_max`
+/// (within the record's span), linearly in height; a gate between a missing
+/// and a present reading is missing.
+pub fn interpolate_heights(record: &Record, h_min: f64, h_max: f64, dh: f64) -> Record {
+    let src = &record.heights_m;
+    let (lo, hi) = (h_min.max(src[0]), h_max.min(src[src.len() - 1]));
+    let count = ((hi - lo) / dh + 1e-9).floor() as usize + 1;
+    let heights: Vec<f64> = (0..count).map(|k| lo + dh * k as f64).collect();
+    let mut speeds = Vec::with_capacity(record.intervals() * heights.len());
+    for k in 0..record.intervals() {
+        let row = record.row(k);
+        for &h in &heights {
+            let j = src.partition_point(|&g| g <= h).clamp(1, src.len() - 1);
+            let w = ((h - src[j - 1]) / (src[j] - src[j - 1])).clamp(0.0, 1.0);
+            // Exact gates copy their reading, so a missing neighbour does not spoil them.
+            speeds.push(if w <= 0.0 {
+                row[j - 1]
+            } else if w >= 1.0 {
+                row[j]
+            } else {
+                row[j - 1] * (1.0 - w) + row[j] * w
+            });
+        }
+    }
+    Record {
+        times_s: record.times_s.clone(),
+        heights_m: heights,
+        speeds,
+        interval_s: record.interval_s,
+        source: format!("{} interpolated to {dh} m gates", record.source),
+    }
+}
+
+/// A deterministic synthetic season (2976 half-hour intervals, gates 100 to
+/// 1100 m every 50 m): a power-law profile with a wandering strength, a
+/// diurnal cycle, a low-level jet and noise. A stand-in for benches and tests.
+pub fn synthetic_season(seed: u64) -> Record {
+    use rand::{Rng, SeedableRng};
+    let heights: Vec<f64> = (0..=20).map(|i| 100.0 + 50.0 * i as f64).collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (mut strength, mut jet) = (8.0f64, 500.0f64);
+    let mut speeds = Vec::with_capacity(2976 * heights.len());
+    for k in 0..2976 {
+        strength = (strength + rng.gen_range(-0.6..0.6) + 0.02 * (8.0 - strength)).clamp(1.0, 16.0);
+        jet = (jet + rng.gen_range(-40.0..40.0)).clamp(200.0, 950.0);
+        let day = (k as f64 * std::f64::consts::TAU / 48.0).sin();
+        for &h in &heights {
+            let shear = (h / 150.0).powf(0.14 + 0.08 * day);
+            let bump = 3.0 * (-((h - jet) / 150.0).powi(2)).exp() * (0.5 + 0.5 * day);
+            speeds.push((strength * shear + bump + rng.gen_range(-0.8..0.8)).max(0.0));
+        }
+    }
+    Record {
+        times_s: (0..2976).map(|k| 1800.0 * k as f64).collect(),
+        heights_m: heights,
+        speeds,
+        interval_s: 1800.0,
+        source: format!("synthetic season (seed {seed})"),
+    }
+}
+
+/// `count` epochs spread evenly over the season, each with a start gate
+/// cycling over the grid (so that edge and interior gates both appear).
+pub fn sample_epochs(grid: &Grid, wind: &Wind, count: usize) -> Vec<(usize, usize)> {
+    let k_max = wind.intervals().saturating_sub(1).max(1);
+    (0..count).map(|c| (1 + c * (k_max - 1) / count.max(1), (c * 7) % grid.len())).collect()
+}
+
+/// Median and the `q` quantile (nearest rank) of a sample.
+pub(crate) fn quantiles(mut v: Vec<f64>, q: f64) -> (f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    v.sort_by(f64::total_cmp);
+    let at = |p: f64| v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+    (at(0.5), at(q))
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Measures one point of a sweep: every planner on the same sampled epochs.
+fn measure(
+    record: &Record,
+    params: &Params,
+    options: &ScaleOptions,
+    sweep: &str,
+    spacing_m: Option<f64>,
+) -> Result<Vec<ScaleRow>, StudyError> {
+    let grid = Grid::new(&record.heights_m, params)?;
+    let wind = record.operating(&grid);
+    let persistence = Persistence::new(params, Sigma::estimate(&wind), options.sensor);
+    let objective = Objective::ExpectedEnergy;
+    let mut forecast_ms = Vec::new();
+    let mut solve: Vec<Vec<f64>> = vec![Vec::new(); PlannerKind::ALL.len()];
+    let mut vars = Vec::new();
+    let mut readings = vec![f64::NAN; grid.len()];
+    for (k, a_t) in sample_epochs(&grid, &wind, options.epochs) {
+        let t0 = Instant::now();
+        mask(options.sensor, a_t, wind.row(k - 1), &mut readings);
+        let f = persistence.forecast(a_t, &readings);
+        let ev = Evaluator::new(params, &grid, &f);
+        let rewards = ev.rewards(&objective, power(params, 0.0, wind.at(k - 1, a_t)));
+        forecast_ms.push(ms(t0));
+        let problem = Problem { grid: &grid, rewards: &rewards, evaluator: &ev, start: a_t, objective };
+        for (p, kind) in PlannerKind::ALL.iter().enumerate() {
+            let t0 = Instant::now();
+            let out = if *kind == PlannerKind::Flow {
+                let s = flow::solve(&problem)?;
+                vars.push(s.size.0);
+                s.plan
+            } else {
+                plan(*kind, &problem)?
+            };
+            solve[p].push(ms(t0));
+            std::hint::black_box(out);
+        }
+    }
+    let (f_med, _) = quantiles(forecast_ms, 0.9);
+    let (v_med, _) = quantiles(vars.iter().map(|&v| v as f64).collect(), 0.9);
+    Ok(PlannerKind::ALL
+        .iter()
+        .zip(solve)
+        .map(|(kind, times)| {
+            let (med, p90) = quantiles(times, 0.9);
+            ScaleRow {
+                sweep: sweep.to_string(),
+                spacing_m,
+                horizon: params.horizon,
+                gates: grid.len(),
+                flow_variables: v_med as usize,
+                planner: kind.name().to_string(),
+                forecast_ms: f_med,
+                solve_ms_median: med,
+                solve_ms_p90: p90,
+            }
+        })
+        .collect())
+}
+
+/// Least-squares slope of `log y` against `log x`.
+fn loglog_slope(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Runs the scaling study on `record` (interpolated for the spacing sweep).
+pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, StudyError> {
+    params.validate()?;
+    let mut rows = Vec::new();
+    for &dh in &options.spacings_m {
+        let r = interpolate_heights(record, params.h_min, params.h_max, dh);
+        rows.extend(measure(&r, params, options, "spacing", Some(dh))?);
+    }
+    for &t in &options.horizons {
+        let p = Params { horizon: t, ..params.clone() };
+        rows.extend(measure(record, &p, options, "horizon", None)?);
+    }
+    let mut slopes = Vec::new();
+    for sweep in ["spacing", "horizon"] {
+        let x = |r: &ScaleRow| if sweep == "spacing" { r.gates as f64 } else { r.horizon as f64 };
+        let mut names: Vec<String> = PlannerKind::ALL.iter().map(|k| k.name().to_string()).collect();
+        names.push("forecast".into());
+        for name in names {
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.sweep == sweep && (r.planner == name || (name == "forecast" && r.planner == "dp")))
+                .map(|r| (x(r), if name == "forecast" { r.forecast_ms } else { r.solve_ms_median }))
+                .collect();
+            if pts.len() >= 2 {
+                slopes.push(Slope { sweep: sweep.into(), planner: name, exponent: loglog_slope(&pts) });
+            }
+        }
+    }
+    Ok(ScaleReport { source: record.source.clone(), options: options.clone(), rows, slopes })
+}
+
+/// Writes `text` to `path`, as a [`StudyError::Io`] on failure.
+pub(crate) fn write_file(path: &Path, text: &[u8]) -> Result<(), StudyError> {
+    std::fs::write(path, text).map_err(|e| StudyError::Io { path: path.display().to_string(), message: e.to_string() })
+}
+
+impl ScaleReport {
+    /// A fixed-width table of every point, then the fitted exponents.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{:<8} {:>9} {:>3} {:>5} {:>8} {:<11} {:>12} {:>12} {:>12}",
+            "sweep", "spacing_m", "T", "N", "flow_var", "planner", "forecast_ms", "solve_ms_med", "solve_ms_p90"
+        );
+        for r in &self.rows {
+            let dh = r.spacing_m.map_or("record".to_string(), |d| format!("{d}"));
+            let _ = writeln!(
+                s,
+                "{:<8} {:>9} {:>3} {:>5} {:>8} {:<11} {:>12.4} {:>12.4} {:>12.4}",
+                r.sweep,
+                dh,
+                r.horizon,
+                r.gates,
+                r.flow_variables,
+                r.planner,
+                r.forecast_ms,
+                r.solve_ms_median,
+                r.solve_ms_p90
+            );
+        }
+        let _ = writeln!(s, "\ngrowth exponents (slope of log time against log N or log T):");
+        for sl in &self.slopes {
+            let _ = writeln!(s, "  {:<8} {:<11} {:>6.2}", sl.sweep, sl.planner, sl.exponent);
+        }
+        s
+    }
+
+    /// The points as CSV.
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "sweep,spacing_m,horizon,gates,flow_variables,planner,forecast_ms,solve_ms_median,solve_ms_p90\n",
+        );
+        for r in &self.rows {
+            let dh = r.spacing_m.map_or(String::new(), |d| d.to_string());
+            let _ = writeln!(
+                s,
+                "{},{dh},{},{},{},{},{},{},{}",
+                r.sweep,
+                r.horizon,
+                r.gates,
+                r.flow_variables,
+                r.planner,
+                r.forecast_ms,
+                r.solve_ms_median,
+                r.solve_ms_p90
+            );
+        }
+        s
+    }
+
+    /// Writes `scale.csv`, `scale.json` and `scale.svg` into `dir` (created if missing).
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| StudyError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+        let (csv, json, svg) = (dir.join("scale.csv"), dir.join("scale.json"), dir.join("scale.svg"));
+        write_file(&csv, self.csv().as_bytes())?;
+        let text = serde_json::to_string_pretty(self).expect("report serializes");
+        write_file(&json, text.as_bytes())?;
+        self.plot(&svg)?;
+        Ok(vec![csv, json, svg])
+    }
+
+    /// Log-log plot: time against `N` (spacing sweep) and against `T` (horizon sweep).
+    pub fn plot(&self, path: &Path) -> Result<(), StudyError> {
+        use plotters::prelude::*;
+        let err = |e: String| StudyError::Io { path: path.display().to_string(), message: e };
+        let root = SVGBackend::new(path, (1100, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let panels = root.split_evenly((1, 2));
+        let colors = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(120, 120, 120)];
+        for (panel, sweep) in panels.iter().zip(["spacing", "horizon"]) {
+            let rows: Vec<&ScaleRow> = self.rows.iter().filter(|r| r.sweep == sweep).collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let x = |r: &ScaleRow| if sweep == "spacing" { r.gates as f64 } else { r.horizon as f64 };
+            let xs: Vec<f64> = rows.iter().map(|r| x(r)).collect();
+            let ys: Vec<f64> =
+                rows.iter().flat_map(|r| [r.solve_ms_median, r.forecast_ms]).filter(|&y| y > 0.0).collect();
+            let (x0, x1) = (xs.iter().cloned().fold(f64::INFINITY, f64::min), xs.iter().cloned().fold(0.0, f64::max));
+            let (y0, y1) = (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(0.0, f64::max));
+            let caption = if sweep == "spacing" {
+                format!("solve time vs gates N (T = {})", rows[0].horizon)
+            } else {
+                "solve time vs horizon T (record gates)".to_string()
+            };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d((x0 * 0.8..x1 * 1.25).log_scale(), (y0 * 0.5..y1 * 2.0).log_scale())
+                .map_err(|e| err(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .x_desc(if sweep == "spacing" { "operating gates N" } else { "horizon T (intervals)" })
+                .y_desc("ms per epoch (median)")
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+            let mut names: Vec<String> = PlannerKind::ALL.iter().map(|k| k.name().to_string()).collect();
+            names.push("forecast".into());
+            for (c, name) in names.iter().enumerate() {
+                let pts: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter(|r| r.planner == *name || (name == "forecast" && r.planner == "dp"))
+                    .map(|r| (x(r), if name == "forecast" { r.forecast_ms } else { r.solve_ms_median }))
+                    .filter(|p| p.1 > 0.0)
+                    .collect();
+                let color = colors[c % colors.len()];
+                let label = if name == "forecast" { "forecast + rewards".to_string() } else { name.clone() };
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                    .map_err(|e| err(e.to_string()))?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                    .map_err(|e| err(e.to_string()))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+        }
+        root.present().map_err(|e| err(e.to_string()))?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_keeps_gates_and_halves_between() {
+        let rec = Record {
+            times_s: vec![0.0],
+            heights_m: vec![100.0, 150.0, 200.0],
+            speeds: vec![4.0, 6.0, f64::NAN],
+            interval_s: 1800.0,
+            source: "t".into(),
+        };
+        let r = interpolate_heights(&rec, 100.0, 200.0, 25.0);
+        assert_eq!(r.heights_m, vec![100.0, 125.0, 150.0, 175.0, 200.0]);
+        assert_eq!(&r.speeds[..3], &[4.0, 5.0, 6.0]);
+        assert!(r.speeds[3].is_nan() && r.speeds[4].is_nan());
+    }
+
+    #[test]
+    fn slopes_and_quantiles() {
+        assert!((loglog_slope(&[(1.0, 3.0), (2.0, 12.0), (4.0, 48.0)]) - 2.0).abs() < 1e-12);
+        assert_eq!(quantiles(vec![3.0, 1.0, 2.0, 4.0], 0.99), (2.0, 4.0));
+    }
+}
