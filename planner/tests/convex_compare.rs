@@ -1,0 +1,88 @@
+//! The comparison and scaling studies on a short stretch of a season: the
+//! comparison's DP loop replays the season simulator, the flow LP agrees with
+//! DP to solver tolerance, the relaxation's gap is a bound, and both studies
+//! write their files.
+
+use planner::compare::{compare, CompareOptions};
+use planner::forecast::Sigma;
+use planner::scale::{scale, synthetic_season, ScaleOptions};
+use planner::sim::{omniscient, simulate, Policy};
+use planner::solve::PlannerKind;
+use planner::{Grid, Objective, Params, Record, Sensor};
+
+fn stretch(intervals: usize) -> Record {
+    let mut r = synthetic_season(7);
+    let g = r.gates();
+    r.times_s.truncate(intervals);
+    r.speeds.truncate(intervals * g);
+    r
+}
+
+#[test]
+fn compare_agrees_with_the_simulator_and_writes_json() {
+    let record = stretch(300);
+    let params = Params::default();
+    let report = compare(&record, &params, &CompareOptions::default()).unwrap();
+    assert_eq!(report.rows.len(), 9);
+    let grid = Grid::new(&record.heights_m, &params).unwrap();
+    let wind = record.operating(&grid);
+    let omni = omniscient(&params, &grid, &wind).mean_power_kw();
+    assert!((report.omniscient_kw - omni).abs() < 1e-12);
+    for sensor in Sensor::ALL {
+        let rows: Vec<_> = report.rows.iter().filter(|r| r.sensor == sensor).collect();
+        let policy = Policy::new(
+            params.clone(),
+            grid.clone(),
+            Sigma::estimate(&wind),
+            sensor,
+            Objective::ExpectedEnergy,
+            PlannerKind::Dp,
+        )
+        .unwrap();
+        let sim = simulate(&policy, &wind).unwrap().metrics(omni);
+        let (dp, flow, cont) = (rows[0], rows[1], rows[2]);
+        assert_eq!((dp.planner.as_str(), flow.planner.as_str(), cont.planner.as_str()), ("dp", "flow", "continuous"));
+        assert!((dp.mean_power_kw - sim.mean_power_kw).abs() < 1e-12, "compare's loop is the simulator's");
+        assert_eq!((dp.first_move_differs, dp.max_rel_gap), (0, 0.0));
+        assert!(flow.max_rel_gap <= 1e-6, "{}", flow.max_rel_gap);
+        assert!(flow.first_move_differs <= 3, "flow differs from DP at {} epochs", flow.first_move_differs);
+        assert!(cont.max_rel_gap >= 0.0 && cont.ratio <= 1.0 + 1e-12);
+        assert!(rows.iter().all(|r| r.epochs == 299 && r.solve_ms_p99 >= r.solve_ms_median));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = report.write(dir.path()).unwrap();
+    let back: planner::compare::CompareReport = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(back.rows.len(), 9);
+    let table = report.table();
+    assert!(table.contains("continuous") && table.contains("solve_p99"), "{table}");
+
+    // Continuous is skipped, with a note, for other objectives.
+    let pi = CompareOptions {
+        objective: Objective::ProbabilityOfImprovement,
+        sensors: vec![Sensor::Remote],
+        ..CompareOptions::default()
+    };
+    let report = compare(&stretch(40), &params, &pi).unwrap();
+    assert_eq!(report.rows.len(), 2);
+    assert_eq!(report.skipped.len(), 1);
+}
+
+#[test]
+fn scale_writes_table_csv_json_and_plot() {
+    let options =
+        ScaleOptions { spacings_m: vec![50.0, 25.0], horizons: vec![3, 6], epochs: 3, ..ScaleOptions::default() };
+    let report = scale(&stretch(200), &Params::default(), &options).unwrap();
+    assert_eq!(report.rows.len(), 12);
+    let n: Vec<usize> = report.rows.iter().filter(|r| r.sweep == "spacing").map(|r| r.gates).collect();
+    assert_eq!(n, vec![18, 18, 18, 35, 35, 35]);
+    assert!(report.rows.iter().all(|r| r.solve_ms_median > 0.0 && r.forecast_ms > 0.0));
+    assert!(report.rows.iter().filter(|r| r.sweep == "horizon").any(|r| r.horizon == 6 && r.flow_variables > 0));
+    assert_eq!(report.slopes.len(), 8);
+    let dir = tempfile::tempdir().unwrap();
+    let files = report.write(dir.path()).unwrap();
+    assert_eq!(files.len(), 3);
+    let svg = std::fs::read_to_string(&files[2]).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("flow"));
+    assert!(std::fs::read_to_string(&files[0]).unwrap().lines().count() == 13);
+    assert!(report.table().contains("growth exponents"));
+}
