@@ -12,7 +12,8 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use planner::forecast::{Forecast, Persistence, Sigma};
 use planner::model::power;
 use planner::objective::{Evaluator, StageRewards};
-use planner::scale::{interpolate_heights, sample_epochs, synthetic_season};
+use planner::record::default_record;
+use planner::scale::{interpolate_heights, sample_epochs};
 use planner::sim::mask;
 use planner::solve::{plan, PlannerKind, Problem};
 use planner::{Grid, Objective, Params, Record, Sensor};
@@ -53,7 +54,7 @@ fn case(label: &'static str, record: &Record, spacing_m: Option<f64>) -> Case {
 }
 
 fn benches(c: &mut Criterion) {
-    let record = synthetic_season(2014);
+    let record = default_record();
     let cases = [case("default", &record, None), case("5m", &record, Some(5.0))];
     for case in &cases {
         let mut group = c.benchmark_group(format!("epoch/{}", case.label));
@@ -65,7 +66,7 @@ fn benches(c: &mut Criterion) {
                 at += 1;
                 let f = case.persistence.forecast(*a_t, readings);
                 let ev = Evaluator::new(&case.params, &case.grid, &f);
-                black_box(ev.rewards(&Objective::ExpectedEnergy, *p_ref))
+                black_box(ev.rewards(&Objective::ExpectedEnergy, *p_ref, *a_t))
             })
         });
         let prepared: Vec<(usize, Forecast, f64)> =
@@ -73,7 +74,7 @@ fn benches(c: &mut Criterion) {
         let evs: Vec<Evaluator<'_>> =
             prepared.iter().map(|(_, f, _)| Evaluator::new(&case.params, &case.grid, f)).collect();
         let rewards: Vec<StageRewards> =
-            evs.iter().zip(&prepared).map(|(ev, (_, _, p))| ev.rewards(&Objective::ExpectedEnergy, *p)).collect();
+            evs.iter().zip(&prepared).map(|(ev, (a, _, p))| ev.rewards(&Objective::ExpectedEnergy, *p, *a)).collect();
         for kind in PlannerKind::ALL {
             let mut at = 0;
             group.bench_function(BenchmarkId::new("solve", kind.name()), |b| {

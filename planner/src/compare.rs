@@ -148,7 +148,7 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
                 mask(sensor, a_t, wind.row(k - 1), &mut readings);
                 let f = persistence.forecast(a_t, &readings);
                 let ev = Evaluator::new(params, &grid, &f);
-                let rewards = ev.rewards(&options.objective, power(params, 0.0, wind.at(k - 1, a_t)));
+                let rewards = ev.rewards(&options.objective, power(params, 0.0, wind.at(k - 1, a_t)), a_t);
                 forecast_ms.push(t0.elapsed().as_secs_f64() * 1e3);
                 let problem = Problem {
                     grid: &grid,

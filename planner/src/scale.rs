@@ -146,34 +146,6 @@ pub fn interpolate_heights(record: &Record, h_min: f64, h_max: f64, dh: f64) -> 
     }
 }
 
-/// A deterministic synthetic season (2976 half-hour intervals, gates 100 to
-/// 1100 m every 50 m): a power-law profile with a wandering strength, a
-/// diurnal cycle, a low-level jet and noise. A stand-in for benches and tests.
-pub fn synthetic_season(seed: u64) -> Record {
-    use rand::{Rng, SeedableRng};
-    let heights: Vec<f64> = (0..=20).map(|i| 100.0 + 50.0 * i as f64).collect();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let (mut strength, mut jet) = (8.0f64, 500.0f64);
-    let mut speeds = Vec::with_capacity(2976 * heights.len());
-    for k in 0..2976 {
-        strength = (strength + rng.gen_range(-0.6..0.6) + 0.02 * (8.0 - strength)).clamp(1.0, 16.0);
-        jet = (jet + rng.gen_range(-40.0..40.0)).clamp(200.0, 950.0);
-        let day = (k as f64 * std::f64::consts::TAU / 48.0).sin();
-        for &h in &heights {
-            let shear = (h / 150.0).powf(0.14 + 0.08 * day);
-            let bump = 3.0 * (-((h - jet) / 150.0).powi(2)).exp() * (0.5 + 0.5 * day);
-            speeds.push((strength * shear + bump + rng.gen_range(-0.8..0.8)).max(0.0));
-        }
-    }
-    Record {
-        times_s: (0..2976).map(|k| 1800.0 * k as f64).collect(),
-        heights_m: heights,
-        speeds,
-        interval_s: 1800.0,
-        source: format!("synthetic season (seed {seed})"),
-    }
-}
-
 /// `count` epochs spread evenly over the season, each with a start gate
 /// cycling over the grid (so that edge and interior gates both appear).
 pub fn sample_epochs(grid: &Grid, wind: &Wind, count: usize) -> Vec<(usize, usize)> {
@@ -216,7 +188,7 @@ fn measure(
         mask(options.sensor, a_t, wind.row(k - 1), &mut readings);
         let f = persistence.forecast(a_t, &readings);
         let ev = Evaluator::new(params, &grid, &f);
-        let rewards = ev.rewards(&objective, power(params, 0.0, wind.at(k - 1, a_t)));
+        let rewards = ev.rewards(&objective, power(params, 0.0, wind.at(k - 1, a_t)), a_t);
         forecast_ms.push(ms(t0));
         let problem = Problem { grid: &grid, rewards: &rewards, evaluator: &ev, start: a_t, objective };
         for (p, kind) in PlannerKind::ALL.iter().enumerate() {

@@ -46,7 +46,7 @@ impl Case {
     fn solve(&self, start: usize) -> (planner::solve::Plan, planner::solve::Plan, planner::solve::Plan) {
         let ev = Evaluator::new(&self.params, &self.grid, &self.forecast);
         let objective = Objective::ExpectedEnergy;
-        let rewards = ev.rewards(&objective, 0.0);
+        let rewards = ev.rewards(&objective, 0.0, start);
         let problem = Problem { grid: &self.grid, rewards: &rewards, evaluator: &ev, start, objective };
         let d = plan(PlannerKind::Dp, &problem).unwrap();
         let f = plan(PlannerKind::Flow, &problem).unwrap();
@@ -165,7 +165,7 @@ fn infeasible_bounds_and_bad_problems_fail_before_clarabel() {
     // objective the relaxation does not support.
     let case = Case::new(2, &[6.0; 18]);
     let ev = Evaluator::new(&case.params, &case.grid, &case.forecast);
-    let rewards = ev.rewards(&Objective::ExpectedEnergy, 0.0);
+    let rewards = ev.rewards(&Objective::ExpectedEnergy, 0.0, 0);
     let off = Problem {
         grid: &case.grid,
         rewards: &rewards,
@@ -177,7 +177,7 @@ fn infeasible_bounds_and_bad_problems_fail_before_clarabel() {
         assert!(matches!(plan(kind, &off), Err(SolveError::Infeasible { .. })), "{kind}");
     }
     let ucb = Objective::Ucb { alpha: 0.7 };
-    let r = ev.rewards(&ucb, 0.0);
+    let r = ev.rewards(&ucb, 0.0, 0);
     let p = Problem { grid: &case.grid, rewards: &r, evaluator: &ev, start: 0, objective: ucb };
     let e = continuous::solve(&p, 0.0).unwrap_err();
     assert!(matches!(e, SolveError::Unsupported { planner: "continuous", .. }), "{e}");
@@ -191,7 +191,7 @@ fn quadratic_penalty_shortens_moves() {
     let readings: Vec<f64> = (0..18).map(|i| 5.0 + 0.35 * i as f64).collect();
     let case = Case::new(3, &readings);
     let ev = Evaluator::new(&case.params, &case.grid, &case.forecast);
-    let rewards = ev.rewards(&Objective::ExpectedEnergy, 0.0);
+    let rewards = ev.rewards(&Objective::ExpectedEnergy, 0.0, 0);
     let p =
         Problem { grid: &case.grid, rewards: &rewards, evaluator: &ev, start: 0, objective: Objective::ExpectedEnergy };
     let free = continuous::solve(&p, 0.0).unwrap();
@@ -237,7 +237,7 @@ proptest! {
         let ev = Evaluator::new(&params, &g, &f);
         let p_ref = power(&params, 0.0, speeds[start]);
         for objective in [Objective::ExpectedEnergy, Objective::Ucb { alpha: 0.6 }, Objective::ProbabilityOfImprovement] {
-            let rewards = ev.rewards(&objective, p_ref);
+            let rewards = ev.rewards(&objective, p_ref, start);
             let problem = Problem { grid: &g, rewards: &rewards, evaluator: &ev, start, objective };
             let d = dp::solve(&g, &rewards, start);
             let fl = flow::solve(&problem).unwrap();

@@ -5,13 +5,14 @@
 
 use planner::compare::{compare, CompareOptions};
 use planner::forecast::Sigma;
-use planner::scale::{scale, synthetic_season, ScaleOptions};
+use planner::record::default_record;
+use planner::scale::{scale, ScaleOptions};
 use planner::sim::{omniscient, simulate, Policy};
 use planner::solve::PlannerKind;
 use planner::{Grid, Objective, Params, Record, Sensor};
 
 fn stretch(intervals: usize) -> Record {
-    let mut r = synthetic_season(7);
+    let mut r = default_record();
     let g = r.gates();
     r.times_s.truncate(intervals);
     r.speeds.truncate(intervals * g);

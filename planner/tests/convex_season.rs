@@ -1,44 +1,24 @@
 //! Season-long cross-checks of the convex planners against DP: at every epoch
-//! of a full season (on DP's closed-loop trajectory), for each objective and
+//! of the full default-record season (on DP's closed-loop trajectory), for each objective and
 //! sensor, the flow LP's optimum equals DP's to 1e-6 relative, and the
 //! continuous relaxation (rho = 0) bounds DP's expected-energy optimum.
 
 use planner::forecast::{Persistence, Sigma};
 use planner::model::power;
 use planner::objective::Evaluator;
-use planner::record::Wind;
+use planner::record::{default_record, Wind};
 use planner::sim::{mask, simulate, Policy};
 use planner::solve::{continuous, dp, flow, PlannerKind, Problem};
 use planner::{Grid, Objective, Params, Sensor};
-use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-/// A synthetic season on the default 50 m gates (100..1100 m), 2976 half-hour
-/// intervals: a power-law profile with a slowly varying strength, a diurnal
-/// cycle, a wandering low-level jet and noise. Stands in for the default
-/// record until `planner::record::default_record()` lands on main.
+/// The default record's season (2976 half-hour intervals) on the default grid.
 fn season() -> (Params, Grid, Wind) {
     let params = Params::default();
-    let heights: Vec<f64> = (0..=20).map(|i| 100.0 + 50.0 * i as f64).collect();
-    let grid = Grid::new(&heights, &params).unwrap();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2014);
-    let (mut strength, mut jet) = (8.0f64, 500.0f64);
-    let rows: Vec<Vec<f64>> = (0..2976)
-        .map(|k| {
-            strength = (strength + rng.gen_range(-0.6..0.6) + 0.02 * (8.0 - strength)).clamp(1.0, 16.0);
-            jet = (jet + rng.gen_range(-40.0..40.0)).clamp(200.0, 950.0);
-            let day = (k as f64 * std::f64::consts::TAU / 48.0).sin();
-            grid.heights_m
-                .iter()
-                .map(|&h| {
-                    let shear = (h / 150.0).powf(0.14 + 0.08 * day);
-                    let bump = 3.0 * (-((h - jet) / 150.0).powi(2)).exp() * (0.5 + 0.5 * day);
-                    (strength * shear + bump + rng.gen_range(-0.8..0.8)).max(0.0)
-                })
-                .collect()
-        })
-        .collect();
-    (params, grid, Wind::from_rows(&rows))
+    let record = default_record();
+    let grid = Grid::new(&record.heights_m, &params).unwrap();
+    let wind = record.operating(&grid);
+    (params, grid, wind)
 }
 
 fn objectives() -> [Objective; 3] {
@@ -70,7 +50,7 @@ fn flow_equals_dp_and_continuous_bounds_dp_at_every_epoch() {
                 mask(sensor, a_t, wind.row(k - 1), &mut readings);
                 let f = persistence.forecast(a_t, &readings);
                 let ev = Evaluator::new(&params, &grid, &f);
-                let rewards = ev.rewards(&objective, power(&params, 0.0, wind.at(k - 1, a_t)));
+                let rewards = ev.rewards(&objective, power(&params, 0.0, wind.at(k - 1, a_t)), a_t);
                 let problem = Problem { grid: &grid, rewards: &rewards, evaluator: &ev, start: a_t, objective };
                 let d = dp::solve(&grid, &rewards, a_t);
                 assert_eq!(d.path[0], traj.gates[k], "DP replays the closed loop");
