@@ -74,7 +74,8 @@ fn flow_equals_dp_and_continuous_bounds_dp_at_every_epoch() {
     for (sensor, objective, epochs, worst_flow, worst_bound, ties) in results {
         eprintln!(
             "{sensor:>8} {objective:<28} epochs {epochs}  max rel |flow - dp| {worst_flow:.2e}  \
-             min (bound - dp) {worst_bound:.3e}  fractional LP optima {ties}"
+             min (bound - dp) {}  fractional LP optima {ties}",
+            if worst_bound.is_finite() { format!("{worst_bound:.2e} kW") } else { "-".into() }
         );
         assert_eq!(epochs, 2975);
     }
