@@ -6,13 +6,13 @@
 //! largest relative objective gap to DP (the flow LP: solver tolerance; the
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
-use crate::config::Params;
+use crate::config::{ConfigError, Params};
 use crate::forecast::{Persistence, Sigma};
 use crate::grid::Grid;
 use crate::model::power;
 use crate::objective::{Evaluator, Objective};
 use crate::record::Record;
-use crate::scale::{quantiles, write_file, StudyError};
+use crate::scale::{quantiles, write_file};
 use crate::sensor::Sensor;
 use crate::sim::{mask, omniscient, Trajectory};
 use crate::solve::{continuous, dp, flow, PlannerKind, Problem, SolveError};
@@ -20,6 +20,29 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use thiserror::Error;
+
+/// Why a comparison or scaling run failed.
+#[derive(Debug, Error)]
+pub enum CompareError {
+    /// Bad parameters or grid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// A planner failed.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The record does not fit the parameters.
+    #[error("{0}")]
+    Record(String),
+    /// Writing an output file failed.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+}
 
 /// What to compare.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,11 +138,11 @@ fn solve_one(kind: PlannerKind, problem: &Problem<'_>) -> Result<Step, SolveErro
 }
 
 /// Runs the comparison over `record` with `params`.
-pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, StudyError> {
+pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, CompareError> {
     params.validate()?;
     options.objective.validate()?;
     if (record.interval_s - params.tau_s).abs() > 1e-6 {
-        return Err(StudyError::Record(format!(
+        return Err(CompareError::Record(format!(
             "the record's interval is {} s but the planning interval tau is {} s",
             record.interval_s, params.tau_s
         )));
@@ -234,9 +257,9 @@ impl CompareReport {
     }
 
     /// Writes `compare.json` into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> Result<PathBuf, StudyError> {
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, CompareError> {
         std::fs::create_dir_all(dir)
-            .map_err(|e| StudyError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+            .map_err(|e| CompareError::Io { path: dir.display().to_string(), message: e.to_string() })?;
         let path = dir.join("compare.json");
         write_file(&path, serde_json::to_string_pretty(self).expect("report serializes").as_bytes())?;
         Ok(path)

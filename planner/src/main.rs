@@ -4,8 +4,11 @@
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planner::cli::{format_time, ParamArgs, RecordArgs};
+use planner::compare::{self, CompareOptions};
 use planner::forecast::Sigma;
+use planner::scale::{self, ScaleOptions};
 use planner::sim::{self, Policy};
+use planner::solve::PlannerKind;
 use planner::{study, Grid, Objective, Sensor};
 use std::io::Write;
 use std::path::PathBuf;
@@ -54,6 +57,41 @@ enum Command {
         /// Per-interval CSV: k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw.
         #[arg(long, value_name = "FILE.csv")]
         trajectory: Option<PathBuf>,
+    },
+    /// DP against the convex planners over one season: power, agreement, objective gap, solve time.
+    Compare {
+        #[command(flatten)]
+        record: RecordArgs,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Output directory for compare.json.
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+        /// One sensor configuration (default: all three).
+        #[arg(long)]
+        sensor: Option<Sensor>,
+        /// Objective: expected-energy, ucb or probability-of-improvement.
+        #[arg(long, default_value = "expected-energy")]
+        objective: String,
+        /// UCB quantile level in (0, 1].
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// Planners to compare, comma-separated (dp is always solved as the reference).
+        #[arg(long, value_delimiter = ',', default_value = "dp,flow,continuous")]
+        planners: Vec<PlannerKind>,
+    },
+    /// Per-epoch solve time of each planner as the gates get finer and the horizon longer.
+    Scale {
+        #[command(flatten)]
+        record: RecordArgs,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// Output directory for scale.csv, scale.json and scale.svg.
+        #[arg(long, default_value = "out/scale")]
+        out: PathBuf,
+        /// Epochs sampled over the season per point.
+        #[arg(long, default_value_t = 30)]
+        epochs: usize,
     },
     /// Writes a synthetic coastal profiler season (wide CSV).
     Synth {
@@ -155,6 +193,36 @@ fn run(cli: Cli) -> Result<(), String> {
                     .map_err(|e| format!("{}: {e}", path.display()))?;
                 println!("wrote {}", path.display());
             }
+            Ok(())
+        }
+        Command::Compare { record, params, out, sensor, objective, alpha, planners } => {
+            let (rec, _, note) = record.load()?;
+            if let Some(n) = note {
+                eprintln!("{n}");
+            }
+            let p = params.params()?;
+            let options = CompareOptions {
+                objective: Objective::parse(&objective, alpha)?,
+                sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
+                planners,
+            };
+            let report = compare::compare(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let file = report.write(&out).map_err(|e| e.to_string())?;
+            print!("{}", report.table());
+            println!("\nwrote {}", file.display());
+            Ok(())
+        }
+        Command::Scale { record, params, out, epochs } => {
+            let (rec, _, note) = record.load()?;
+            if let Some(n) = note {
+                eprintln!("{n}");
+            }
+            let p = params.params()?;
+            let options = ScaleOptions { epochs, ..ScaleOptions::default() };
+            let report = scale::scale(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let files = report.write(&out).map_err(|e| e.to_string())?;
+            print!("{}", report.table());
+            println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             Ok(())
         }
         Command::Synth { seed, out } => {

@@ -5,7 +5,8 @@
 //! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
 //! the growth exponent of each planner (the slope of the log-log line).
 
-use crate::config::{ConfigError, Params};
+use crate::compare::CompareError;
+use crate::config::Params;
 use crate::forecast::{Persistence, Sigma};
 use crate::grid::Grid;
 use crate::model::power;
@@ -13,34 +14,11 @@ use crate::objective::{Evaluator, Objective};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
 use crate::sim::mask;
-use crate::solve::{flow, plan, PlannerKind, Problem, SolveError};
+use crate::solve::{flow, plan, PlannerKind, Problem};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use thiserror::Error;
-
-/// Why a comparison or scaling run failed.
-#[derive(Debug, Error)]
-pub enum StudyError {
-    /// Bad parameters or grid.
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    /// A planner failed.
-    #[error(transparent)]
-    Solve(#[from] SolveError),
-    /// The record does not fit the parameters.
-    #[error("{0}")]
-    Record(String),
-    /// Writing an output file failed.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        message: String,
-    },
-}
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -174,7 +152,7 @@ fn measure(
     options: &ScaleOptions,
     sweep: &str,
     spacing_m: Option<f64>,
-) -> Result<Vec<ScaleRow>, StudyError> {
+) -> Result<Vec<ScaleRow>, CompareError> {
     let grid = Grid::new(&record.heights_m, params)?;
     let wind = record.operating(&grid);
     let persistence = Persistence::new(params, Sigma::estimate(&wind), options.sensor);
@@ -237,7 +215,7 @@ fn loglog_slope(points: &[(f64, f64)]) -> f64 {
 }
 
 /// Runs the scaling study on `record` (interpolated for the spacing sweep).
-pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, StudyError> {
+pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, CompareError> {
     params.validate()?;
     let mut rows = Vec::new();
     for &dh in &options.spacings_m {
@@ -267,9 +245,10 @@ pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result
     Ok(ScaleReport { source: record.source.clone(), options: options.clone(), rows, slopes })
 }
 
-/// Writes `text` to `path`, as a [`StudyError::Io`] on failure.
-pub(crate) fn write_file(path: &Path, text: &[u8]) -> Result<(), StudyError> {
-    std::fs::write(path, text).map_err(|e| StudyError::Io { path: path.display().to_string(), message: e.to_string() })
+/// Writes `text` to `path`, as a [`CompareError::Io`] on failure.
+pub(crate) fn write_file(path: &Path, text: &[u8]) -> Result<(), CompareError> {
+    std::fs::write(path, text)
+        .map_err(|e| CompareError::Io { path: path.display().to_string(), message: e.to_string() })
 }
 
 impl ScaleReport {
@@ -328,9 +307,9 @@ impl ScaleReport {
     }
 
     /// Writes `scale.csv`, `scale.json` and `scale.svg` into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
         std::fs::create_dir_all(dir)
-            .map_err(|e| StudyError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+            .map_err(|e| CompareError::Io { path: dir.display().to_string(), message: e.to_string() })?;
         let (csv, json, svg) = (dir.join("scale.csv"), dir.join("scale.json"), dir.join("scale.svg"));
         write_file(&csv, self.csv().as_bytes())?;
         let text = serde_json::to_string_pretty(self).expect("report serializes");
@@ -340,9 +319,9 @@ impl ScaleReport {
     }
 
     /// Log-log plot: time against `N` (spacing sweep) and against `T` (horizon sweep).
-    pub fn plot(&self, path: &Path) -> Result<(), StudyError> {
+    pub fn plot(&self, path: &Path) -> Result<(), CompareError> {
         use plotters::prelude::*;
-        let err = |e: String| StudyError::Io { path: path.display().to_string(), message: e };
+        let err = |e: String| CompareError::Io { path: path.display().to_string(), message: e };
         let root = SVGBackend::new(path, (1100, 480)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
         let panels = root.split_evenly((1, 2));
