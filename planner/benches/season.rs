@@ -1,6 +1,7 @@
 //! Benchmarks of the planner's hot paths on the embedded default record: one
-#![allow(missing_docs)] // criterion_group! generates undocumented items
 //! planning epoch per objective (forecast, rewards, DP) and one season run.
+
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use planner::forecast::Sigma;
