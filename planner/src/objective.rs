@@ -127,6 +127,7 @@ pub struct Evaluator<'a> {
     gen: Vec<f64>,
     v2: Vec<f64>,
     sorted: OnceCell<Vec<OnceCell<Box<[f64]>>>>,
+    share: bool,
 }
 
 impl<'a> Evaluator<'a> {
@@ -148,7 +149,15 @@ impl<'a> Evaluator<'a> {
                 v2.push(b * inv_n);
             }
         }
-        Evaluator { params, grid, forecast, gen, v2, sorted: OnceCell::new() }
+        Evaluator { params, grid, forecast, gen, v2, sorted: OnceCell::new(), share: false }
+    }
+
+    /// Marks the evaluator as shared by several runs (a UCB sweep): UCB then
+    /// sorts each move class's power samples once for every rank asked,
+    /// instead of selecting one rank per query. Both give the same values.
+    pub fn shared(mut self) -> Evaluator<'a> {
+        self.share = true;
+        self
     }
 
     /// The parameters the statistics were computed with.
@@ -226,7 +235,12 @@ impl<'a> Evaluator<'a> {
                             let u = self.grid.move_km(from, to).abs();
                             self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
                         }
-                        Objective::Ucb { .. } => self.sorted_for(s, from, to, &mut scratch)[rank - 1],
+                        Objective::Ucb { .. } if self.share => self.sorted_for(s, from, to, &mut scratch)[rank - 1],
+                        Objective::Ucb { .. } => {
+                            // One query per move class here: select the rank directly.
+                            self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
+                            select_rank(&mut scratch, rank)
+                        }
                         Objective::ProbabilityOfImprovement => {
                             let c =
                                 (s - 1) * self.grid.class_count() + self.grid.flat_class(from, to).expect("reachable");
@@ -246,23 +260,77 @@ impl<'a> Evaluator<'a> {
     }
 }
 
+/// Splits values into three runs `[0, b1) [b1, b2) [b2, n)`, falling, rising,
+/// falling; `None` when they form more runs than that.
+fn three_runs(values: &[f64]) -> Option<(usize, usize)> {
+    let n = values.len();
+    let falling_end = |from: usize| (from + 1..n).find(|&k| values[k] > values[k - 1]).unwrap_or(n);
+    let rising_end = |from: usize| (from + 1..n).find(|&k| values[k] < values[k - 1]).unwrap_or(n);
+    let b1 = if n == 0 { 0 } else { falling_end(0) };
+    let b2 = if b1 >= n { n } else { rising_end(b1) };
+    let b3 = if b2 >= n { n } else { falling_end(b2) };
+    (b3 >= n).then_some((b1, b2))
+}
+
+/// The `rank`-th smallest (1-based) of values that form at most three
+/// monotone runs, by merging the runs from whichever end is nearer:
+/// at most `n / 2` steps. More runs fall back to a selection.
+pub fn select_rank(values: &mut [f64], rank: usize) -> f64 {
+    let n = values.len();
+    let Some((b1, b2)) = three_runs(values) else {
+        return *values.select_nth_unstable_by(rank - 1, f64::total_cmp).1;
+    };
+    let mut last = f64::NAN;
+    if rank <= n - rank + 1 {
+        let (mut a, mut b, mut c) = (b1, b1, n);
+        for _ in 0..rank {
+            let va = if a > 0 { values[a - 1] } else { f64::INFINITY };
+            let vb = if b < b2 { values[b] } else { f64::INFINITY };
+            let vc = if c > b2 { values[c - 1] } else { f64::INFINITY };
+            if va <= vb && va <= vc {
+                last = va;
+                a -= 1;
+            } else if vb <= vc {
+                last = vb;
+                b += 1;
+            } else {
+                last = vc;
+                c -= 1;
+            }
+        }
+    } else {
+        // Descending cursors: A from its start up, B from its end down, C from its start up.
+        let (mut a, mut b, mut c) = (0, b2, b2);
+        for _ in 0..(n - rank + 1) {
+            let va = if a < b1 { values[a] } else { f64::NEG_INFINITY };
+            let vb = if b > b1 { values[b - 1] } else { f64::NEG_INFINITY };
+            let vc = if c < n { values[c] } else { f64::NEG_INFINITY };
+            if va >= vb && va >= vc {
+                last = va;
+                a += 1;
+            } else if vb >= vc {
+                last = vb;
+                b -= 1;
+            } else {
+                last = vc;
+                c += 1;
+            }
+        }
+    }
+    last
+}
+
 /// Sorts values that form a few monotone runs (power is piecewise monotone
 /// in wind speed, so power over ascending samples has at most three runs:
 /// falling, rising, falling above rated speed) by merging the runs: linear
 /// time instead of a sort. More than three runs fall back to a sort.
 pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
     let n = values.len();
-    // Split into at most three runs [0, b1) [b1, b2) [b2, n): falling, rising, falling.
-    let falling_end = |from: usize| (from + 1..n).find(|&k| values[k] > values[k - 1]).unwrap_or(n);
-    let rising_end = |from: usize| (from + 1..n).find(|&k| values[k] < values[k - 1]).unwrap_or(n);
-    let b1 = if n == 0 { 0 } else { falling_end(0) };
-    let b2 = if b1 >= n { n } else { rising_end(b1) };
-    let b3 = if b2 >= n { n } else { falling_end(b2) };
-    if b3 < n {
+    let Some((b1, b2)) = three_runs(values) else {
         out.copy_from_slice(values);
         out.sort_unstable_by(f64::total_cmp);
         return;
-    }
+    };
     // Ascending cursors: run A from its end down, B from its start up, C from its end down.
     let (mut a, mut b, mut c) = (b1, b1, n);
     for o in out.iter_mut() {
@@ -316,6 +384,9 @@ mod tests {
             let mut want = v.clone();
             want.sort_by(f64::total_cmp);
             assert_eq!(out, want);
+            for rank in 1..=v.len() {
+                assert_eq!(select_rank(&mut v.clone(), rank), want[rank - 1], "{v:?} rank {rank}");
+            }
         }
     }
 
@@ -354,6 +425,17 @@ mod tests {
                     assert_eq!(ucb.get(s, from, to), p[27], "rank ceil(0.7*40) = 28");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn shared_and_single_ucb_agree() {
+        let (params, grid, f) = setup();
+        let single = Evaluator::new(&params, &grid, &f);
+        let shared = Evaluator::new(&params, &grid, &f).shared();
+        for alpha in [0.01, 0.3, 0.5, 0.54, 0.9, 1.0] {
+            let o = Objective::Ucb { alpha };
+            assert_eq!(single.rewards(&o, 0.0, 5), shared.rewards(&o, 0.0, 5));
         }
     }
 

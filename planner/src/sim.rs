@@ -180,6 +180,7 @@ pub fn simulate_many_with(
                 mask(first.sensor(), a_t, row, &mut readings);
                 let f = first.persistence.forecast(a_t, &readings);
                 let ev = Evaluator::new(&first.params, grid, &f);
+                let ev = if policies.len() > 1 { ev.shared() } else { ev };
                 for (p, g) in policies.iter().zip(gates.iter_mut()) {
                     if g[k - 1] == a_t {
                         let next = p.decide_with(&ev, a_t, row[a_t])?;
