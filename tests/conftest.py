@@ -59,7 +59,10 @@ def synthetic_wind(intervals, seed=7):
 
 def zigzag_setpoint(intervals):
     """An external altitude schedule that moves often and within the rate limit."""
-    gates = [(3 * k) % 7 + (k // 20) % 10 for k in range(intervals)]
+    # a fast zigzag over 7 gates riding on a slow triangle wave over 10 more:
+    # every move is at most 5 gates (250 m), within r_max * tau = 300 m
+    slow = [10 - abs((k // 20) % 20 - 10) for k in range(intervals)]
+    gates = [(3 * k) % 7 + s for k, s in zip(range(intervals), slow)]
     return HEIGHTS[np.clip(gates, 0, GATES - 1)]
 
 
@@ -99,14 +102,47 @@ def per_interval(result, start=0.0):
     return result[ends]
 
 
+# fmpy formats FMU messages through one native proxy that forwards to a
+# single global Python callback (fmpy/logging); a callback created per
+# simulate_fmu(logger=...) call dies with that call and leaves the proxy
+# dangling. So the tests install one logger for the whole session and never
+# pass `logger=`: every instance's messages land in MESSAGES.
+MESSAGES = []  # (instance name, status, message)
+_LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+def _dispatch(env, instance_name, status, category, message):
+    text = message.decode("utf-8", "replace")
+    MESSAGES.append((instance_name.decode("utf-8", "replace"), status, text))
+    print(f"[{_LABELS[status] if 0 <= status < 6 else status}] {text}")
+
+
+def _install_session_logger():
+    from ctypes import byref
+
+    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+    from fmpy.logging import addLoggerProxy
+
+    global _LOGGER, _CALLBACKS
+    _LOGGER = fmi2CallbackLoggerTYPE(_dispatch)  # module globals: alive for the session
+    _CALLBACKS = fmi2CallbackFunctions()
+    _CALLBACKS.logger = _LOGGER
+    addLoggerProxy(byref(_CALLBACKS))
+
+
+_install_session_logger()
+
+
 class LogCollector:
-    """An fmpy logger callback that keeps the FMU's messages."""
+    """The FMU messages logged after its creation (optionally of one instance)."""
 
-    def __init__(self):
-        self.messages = []
+    def __init__(self, instance=None):
+        self.start = len(MESSAGES)
+        self.instance = instance
 
-    def __call__(self, component, instance_name, status, category, message):
-        self.messages.append((status, message.decode("utf-8", "replace")))
+    @property
+    def messages(self):
+        return [(st, m) for name, st, m in MESSAGES[self.start :] if self.instance in (None, name)]
 
     def text(self):
         return "\n".join(m for _, m in self.messages)
@@ -123,34 +159,18 @@ class Slave:
     """An FMU2Slave with the FMU's messages collected and values by name."""
 
     def __init__(self, unzipdir, model_description, name="slave"):
-        from ctypes import byref
+        from fmpy.fmi2 import FMU2Slave
 
-        from fmpy.fmi2 import (
-            FMU2Slave,
-            fmi2CallbackAllocateMemoryTYPE,
-            fmi2CallbackFreeMemoryTYPE,
-            fmi2CallbackFunctions,
-            fmi2CallbackLoggerTYPE,
-        )
-        from fmpy.fmi1 import calloc, free
-        from fmpy.logging import addLoggerProxy
-
-        self.log = LogCollector()
+        self.log = LogCollector(instance=name)
         self.vr = {v.name: v.valueReference for v in model_description.modelVariables}
         self.type = {v.name: v.type for v in model_description.modelVariables}
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(self.log)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(byref(cb))
-        self._callbacks = cb  # keep alive while the instance lives
         self.fmu = FMU2Slave(
             guid=model_description.guid,
             unzipDirectory=unzipdir,
             modelIdentifier=model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        self.fmu.instantiate(callbacks=cb)
+        self.fmu.instantiate()  # fmpy's default callbacks, routed to the session logger
         self.time = 0.0
 
     def init(self, start_values=None, stop_time=None):

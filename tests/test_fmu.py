@@ -188,7 +188,7 @@ def test_bad_wind_input_raises_with_the_fmu_message_then_a_fresh_instance_works(
     wind[4, 7] = bad
     log = LogCollector()
     with pytest.raises(FMICallException) as e:
-        run(fmu, wind, logger=log)
+        run(fmu, wind)
     assert "fmi2SetReal" in str(e.value)
     assert "wind[8]" in log.text() and "wind speed must be finite and >= 0" in log.text()
     ok = run(fmu, synthetic_wind(10))
@@ -201,7 +201,7 @@ def test_setpoint_outside_bounds_and_bad_parameters_raise(fmu):
     sp[3] = 1500.0
     log = LogCollector()
     with pytest.raises(FMICallException):
-        run(fmu, wind, sp, logger=log)
+        run(fmu, wind, sp)
     assert "altitude_setpoint = 1500 m lies outside [h_min, h_max] = [150, 1000] m" in log.text()
     for sv, needle in [
         ({"h_min": 900.0, "h_max": 800.0}, "h_min"),
@@ -211,7 +211,7 @@ def test_setpoint_outside_bounds_and_bad_parameters_raise(fmu):
     ]:
         log = LogCollector()
         with pytest.raises(FMICallException) as e:
-            run(fmu, wind, start_values=sv, logger=log)
+            run(fmu, wind, start_values=sv)
         assert "fmi2ExitInitializationMode" in str(e.value)
         assert needle in log.text(), log.text()
     assert np.isfinite(run(fmu, wind)["energy"][-1])
