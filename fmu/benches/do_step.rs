@@ -2,6 +2,8 @@
 //! ABI (the FFI helper, the state machine and the model), with the wind
 //! inputs set once per interval as an importer would.
 
+#![warn(clippy::undocumented_unsafe_blocks)]
+
 use awe_fmu::ffi::*;
 use awe_fmu::variables::{vr, Id, GATES};
 use criterion::{criterion_main, Criterion};

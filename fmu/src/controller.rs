@@ -118,12 +118,7 @@ impl Controller {
     /// Deciding runs `Policy::decide`'s own steps (forecast, evaluator,
     /// `decide_with`), keeping the forecast to read its lead-1 moments, so the
     /// FMU's epoch costs what the planner's does.
-    pub fn epoch(
-        &self,
-        a_t: usize,
-        readings: &[f64],
-        decide: bool,
-    ) -> Result<(Vec<(f64, f64)>, Option<usize>), String> {
+    pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool) -> Result<Epoch, String> {
         let p = &self.policy;
         if !decide {
             return Ok((p.forecast_mean_std(a_t, readings), None));
@@ -135,6 +130,10 @@ impl Controller {
         Ok((moments, Some(next)))
     }
 }
+
+/// What one epoch yields: the lead-1 forecast `(mean, std)` per operating
+/// gate, and the next gate when the controller decides.
+pub type Epoch = (Vec<(f64, f64)>, Option<usize>);
 
 /// Sigma `[hh, ht, tt]` estimated from the default record: the parameters'
 /// start values.

@@ -8,6 +8,8 @@
 //! functions). [`variables`] is the single source of truth for the variables;
 //! [`xml`] generates `modelDescription.xml` and the HTML documentation from it.
 
+#![warn(clippy::undocumented_unsafe_blocks)]
+
 pub mod controller;
 pub mod ffi;
 pub mod machine;

@@ -3,6 +3,8 @@
 //! restore (also into a fresh instance), every illegal call sequence and bad
 //! argument (each must return `fmi2Error`, log why, and leave the process alive).
 
+#![warn(clippy::undocumented_unsafe_blocks)]
+
 use awe_fmu::ffi::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
     fmi2String,
@@ -83,6 +85,16 @@ macro_rules! sym {
         let f: libloading::Symbol<$ty> = unsafe { $fmu.lib.get(concat!(stringify!($name), "\0").as_bytes()) }
             .unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
         *f
+    }};
+}
+
+/// Calls into the loaded library. Every call passes NULL or pointers to
+/// live arrays and out-values of the stated lengths, which is what each FMI
+/// function requires; the FMU checks the rest (that is under test).
+macro_rules! ffi {
+    ($e:expr) => {{
+        // SAFETY: see the macro's documentation.
+        unsafe { $e }
     }};
 }
 
@@ -205,34 +217,32 @@ fn lifecycle_state_save_restore_and_fresh_instance() {
     let ser = sym!(fmu, fmi2SerializeFMUstate: unsafe extern "C" fn(C, fmi2FMUstate, *mut c_char, usize) -> fmi2Status);
     let de = sym!(fmu, fmi2DeSerializeFMUstate: unsafe extern "C" fn(C, *const c_char, usize, *mut fmi2FMUstate) -> fmi2Status);
     let mut s: fmi2FMUstate = null_mut();
-    // SAFETY (this block and the ones below): valid out-pointers and buffers
-    // of the stated sizes.
-    assert_eq!(unsafe { get_state(c, &mut s) }, fmi2OK);
+    assert_eq!(ffi!(get_state(c, &mut s)), fmi2OK);
     assert!(!s.is_null());
     let mut size = 0usize;
-    assert_eq!(unsafe { size_fn(c, s, &mut size) }, fmi2OK);
+    assert_eq!(ffi!(size_fn(c, s, &mut size)), fmi2OK);
     let mut bytes = vec![0 as c_char; size];
-    assert_eq!(unsafe { ser(c, s, bytes.as_mut_ptr(), size) }, fmi2OK);
+    assert_eq!(ffi!(ser(c, s, bytes.as_mut_ptr(), size)), fmi2OK);
     let straight: Vec<_> = (4..8).map(|k| fmu.interval(c, k)).collect();
-    assert_eq!(unsafe { set_state(c, s) }, fmi2OK);
+    assert_eq!(ffi!(set_state(c, s)), fmi2OK);
     let again: Vec<_> = (4..8).map(|k| fmu.interval(c, k)).collect();
     assert_eq!(straight, again);
     // Re-using the handle updates it in place.
     let before = s;
-    assert_eq!(unsafe { get_state(c, &mut s) }, fmi2OK);
+    assert_eq!(ffi!(get_state(c, &mut s)), fmi2OK);
     assert_eq!(s, before);
-    assert_eq!(unsafe { free_state(c, &mut s) }, fmi2OK);
+    assert_eq!(ffi!(free_state(c, &mut s)), fmi2OK);
     assert!(s.is_null());
 
     // A fresh instance continues from the serialized bytes.
     let cb2 = callbacks(2);
     let d = fmu.instantiate(&cb2);
     let mut t: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { de(d, bytes.as_ptr(), size, &mut t) }, fmi2OK);
-    assert_eq!(unsafe { set_state(d, t) }, fmi2OK);
+    assert_eq!(ffi!(de(d, bytes.as_ptr(), size, &mut t)), fmi2OK);
+    assert_eq!(ffi!(set_state(d, t)), fmi2OK);
     let fresh: Vec<_> = (4..8).map(|k| fmu.interval(d, k)).collect();
     assert_eq!(straight, fresh);
-    assert_eq!(unsafe { free_state(d, &mut t) }, fmi2OK);
+    assert_eq!(ffi!(free_state(d, &mut t)), fmi2OK);
 
     assert_eq!(fmu.unit(c, "fmi2Terminate"), fmi2OK);
     assert_eq!(fmu.unit(c, "fmi2Reset"), fmi2OK);
@@ -333,15 +343,14 @@ fn bad_arguments_return_error_with_a_message() {
     let get_string = sym!(fmu, fmi2GetString: unsafe extern "C" fn(C, Vr, usize, *mut fmi2String) -> fmi2Status);
     let reset = |fmu: &Fmu| assert_eq!(fmu.unit(c, "fmi2Reset"), fmi2OK);
     // nvr == 0 with NULL arrays is fine; NULL arrays with nvr > 0 are not.
-    // SAFETY (all calls below): pointers are NULL or arrays of the stated length.
-    assert_eq!(unsafe { set_real(c, null(), 0, null()) }, fmi2OK);
-    expect_error(20, unsafe { set_real(c, null(), 1, null()) }, "must not be NULL");
+    assert_eq!(ffi!(set_real(c, null(), 0, null())), fmi2OK);
+    expect_error(20, ffi!(set_real(c, null(), 1, null())), "must not be NULL");
     reset(&fmu);
     let w = vr(Id::Wind, 0);
-    expect_error(20, unsafe { set_real(c, &w, 1, null()) }, "must not be NULL");
+    expect_error(20, ffi!(set_real(c, &w, 1, null())), "must not be NULL");
     reset(&fmu);
     let unknown = 999u32;
-    expect_error(20, unsafe { set_real(c, &unknown, 1, &1.0) }, "unknown value reference 999");
+    expect_error(20, ffi!(set_real(c, &unknown, 1, &1.0)), "unknown value reference 999");
     reset(&fmu);
     expect_error(20, fmu.set_reals(c, &[w], &[-3.0]), "wind[1] = -3");
     reset(&fmu);
@@ -384,28 +393,28 @@ fn bad_arguments_return_error_with_a_message() {
     fmu.init(c, None);
     let b = vr(Id::Observed, 0);
     let mut out: c_int = 7;
-    assert_eq!(unsafe { get_bool(c, &b, 1, &mut out) }, fmi2OK);
+    assert_eq!(ffi!(get_bool(c, &b, 1, &mut out)), fmi2OK);
     assert_eq!(out, 0);
-    expect_error(20, unsafe { get_bool(c, &b, 1, null_mut()) }, "must not be NULL");
+    expect_error(20, ffi!(get_bool(c, &b, 1, null_mut())), "must not be NULL");
     reset(&fmu);
     fmu.init(c, None);
     let mut sv: fmi2String = null();
-    expect_error(20, unsafe { get_string(c, &b, 1, &mut sv) }, "no String variables");
+    expect_error(20, ffi!(get_string(c, &b, 1, &mut sv)), "no String variables");
     reset(&fmu);
     fmu.init(c, None);
-    assert_eq!(unsafe { get_string(c, null(), 0, null_mut()) }, fmi2OK);
+    assert_eq!(ffi!(get_string(c, null(), 0, null_mut())), fmi2OK);
 
     // Unsupported functions.
     let dd = sym!(fmu, fmi2GetDirectionalDerivative: unsafe extern "C" fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> fmi2Status);
-    expect_error(20, unsafe { dd(c, null(), 0, null(), 0, null(), null_mut()) }, "providesDirectionalDerivative");
+    expect_error(20, ffi!(dd(c, null(), 0, null(), 0, null(), null_mut())), "providesDirectionalDerivative");
     reset(&fmu);
     fmu.init(c, None);
     let sid = sym!(fmu, fmi2SetRealInputDerivatives: unsafe extern "C" fn(C, Vr, usize, *const c_int, *const f64) -> fmi2Status);
-    expect_error(20, unsafe { sid(c, null(), 0, null(), null()) }, "canInterpolateInputs");
+    expect_error(20, ffi!(sid(c, null(), 0, null(), null())), "canInterpolateInputs");
     reset(&fmu);
     fmu.init(c, None);
     let god = sym!(fmu, fmi2GetRealOutputDerivatives: unsafe extern "C" fn(C, Vr, usize, *const c_int, *mut f64) -> fmi2Status);
-    expect_error(20, unsafe { god(c, null(), 0, null(), null_mut()) }, "maxOutputDerivativeOrder");
+    expect_error(20, ffi!(god(c, null(), 0, null(), null_mut())), "maxOutputDerivativeOrder");
     reset(&fmu);
     fmu.init(c, None);
 
@@ -417,18 +426,18 @@ fn bad_arguments_return_error_with_a_message() {
     let gss = sym!(fmu, fmi2GetStringStatus: unsafe extern "C" fn(C, c_int, *mut fmi2String) -> fmi2Status);
     assert_eq!(fmu.do_step(c, 0.0, 60.0), fmi2OK);
     let mut t = 0.0;
-    assert_eq!(unsafe { grs(c, 2, &mut t) }, fmi2OK);
+    assert_eq!(ffi!(grs(c, 2, &mut t)), fmi2OK);
     assert_eq!(t, 60.0);
     let mut term: c_int = 1;
-    assert_eq!(unsafe { gbs(c, 3, &mut term) }, fmi2OK);
+    assert_eq!(ffi!(gbs(c, 3, &mut term)), fmi2OK);
     assert_eq!(term, 0);
     let mut st = fmi2OK;
-    assert_eq!(unsafe { gs(c, 0, &mut st) }, fmi2Discard);
+    assert_eq!(ffi!(gs(c, 0, &mut st)), fmi2Discard);
     let mut iv: c_int = 0;
-    assert_eq!(unsafe { gis(c, 0, &mut iv) }, fmi2Discard);
-    assert_eq!(unsafe { gss(c, 0, &mut sv) }, fmi2Discard);
+    assert_eq!(ffi!(gis(c, 0, &mut iv)), fmi2Discard);
+    assert_eq!(ffi!(gss(c, 0, &mut sv)), fmi2Discard);
     take_log(20);
-    expect_error(20, unsafe { grs(c, 2, null_mut()) }, "must not be NULL");
+    expect_error(20, ffi!(grs(c, 2, null_mut())), "must not be NULL");
     reset(&fmu);
     fmu.init(c, None);
 
@@ -438,33 +447,33 @@ fn bad_arguments_return_error_with_a_message() {
     let ser = sym!(fmu, fmi2SerializeFMUstate: unsafe extern "C" fn(C, fmi2FMUstate, *mut c_char, usize) -> fmi2Status);
     let de = sym!(fmu, fmi2DeSerializeFMUstate: unsafe extern "C" fn(C, *const c_char, usize, *mut fmi2FMUstate) -> fmi2Status);
     let free_state = sym!(fmu, fmi2FreeFMUstate: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> fmi2Status);
-    expect_error(20, unsafe { set_state(c, bogus as fmi2FMUstate) }, "not created by this instance");
+    expect_error(20, ffi!(set_state(c, bogus as fmi2FMUstate)), "not created by this instance");
     reset(&fmu);
-    expect_error(20, unsafe { get_state(c, null_mut()) }, "must not be NULL");
+    expect_error(20, ffi!(get_state(c, null_mut())), "must not be NULL");
     reset(&fmu);
     let mut s: fmi2FMUstate = null_mut();
-    assert_eq!(unsafe { get_state(c, &mut s) }, fmi2OK);
+    assert_eq!(ffi!(get_state(c, &mut s)), fmi2OK);
     let mut buf = [0 as c_char; 4];
-    expect_error(20, unsafe { ser(c, s, buf.as_mut_ptr(), 4) }, "size = 4");
+    expect_error(20, ffi!(ser(c, s, buf.as_mut_ptr(), 4)), "size = 4");
     reset(&fmu);
     let garbage = [3 as c_char; 64];
     let mut t2: fmi2FMUstate = null_mut();
-    expect_error(20, unsafe { de(c, garbage.as_ptr(), 64, &mut t2) }, "refused");
+    expect_error(20, ffi!(de(c, garbage.as_ptr(), 64, &mut t2)), "refused");
     assert!(t2.is_null());
     reset(&fmu);
-    expect_error(20, unsafe { de(c, null(), 10, &mut t2) }, "must not be NULL");
+    expect_error(20, ffi!(de(c, null(), 10, &mut t2)), "must not be NULL");
     reset(&fmu);
-    assert_eq!(unsafe { free_state(c, &mut s) }, fmi2OK);
-    expect_error(20, unsafe { set_state(c, s) }, "must not be NULL");
+    assert_eq!(ffi!(free_state(c, &mut s)), fmi2OK);
+    expect_error(20, ffi!(set_state(c, s)), "must not be NULL");
     reset(&fmu);
 
     // `%` in a message arrives escaped for the importer's vsnprintf.
     let sdl = sym!(fmu, fmi2SetDebugLogging: unsafe extern "C" fn(C, c_int, usize, *const fmi2String) -> fmi2Status);
     let cat = [c"100%s".as_ptr()];
-    expect_error(20, unsafe { sdl(c, 1, 1, cat.as_ptr()) }, "unknown log category `100%%s`");
+    expect_error(20, ffi!(sdl(c, 1, 1, cat.as_ptr())), "unknown log category `100%%s`");
     reset(&fmu);
     let cats = [c"logEvents".as_ptr()];
-    assert_eq!(unsafe { sdl(c, 1, 1, cats.as_ptr()) }, fmi2OK);
+    assert_eq!(ffi!(sdl(c, 1, 1, cats.as_ptr())), fmi2OK);
     fmu.init(c, None);
     assert!(take_log(20).iter().any(|(s, m)| *s == fmi2OK && m.contains("initialized")));
     fmu.free(c);
