@@ -2,40 +2,39 @@
 the project's cross-check "season simulator vs FMU through fmpy (step
 motion): every altitude, energy 1e-9 relative" (DESIGN.md).
 
-Needs from the `awe` CLI: `awe record --out FILE.csv` (the embedded default
-record as a wide CSV: a time column in seconds, then one column per gate
-whose header is the gate height in m) and `awe run ... --trajectory FILE.csv`
-(rows k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw)."""
+The wind comes from `planner/data/default_record.csv`, the file the planner
+embeds as its default record; `awe run --trajectory` writes rows
+k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw."""
 
 import csv
-import re
 import subprocess
 
 import numpy as np
 import pytest
 
-from conftest import HEIGHTS, TAU, per_interval, run
+from conftest import HEIGHTS, ROOT, TAU, per_interval, run
+
+RECORD = ROOT / "planner" / "data" / "default_record.csv"
 
 
 @pytest.fixture(scope="session")
-def default_record(awe, tmp_path_factory):
-    """(times_s, wind) of the default record at the 18 operating gates."""
-    path = tmp_path_factory.mktemp("record") / "default.csv"
-    subprocess.check_call([awe, "record", "--out", str(path)])
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    heights = [float(re.sub(r"[^0-9.]", "", h)) for h in rows[0][1:]]
-    data = np.array([[float(x) for x in r] for r in rows[1:] if r])
-    cols = [heights.index(h) + 1 for h in HEIGHTS]
-    return data[:, 0], data[:, cols]
+def default_record():
+    """The default record's wind at the 18 operating gates (intervals x 18)."""
+    with open(RECORD) as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    heights = [float(h) for h in rows[0][1:]]
+    data = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
+    return data[:, [heights.index(h) for h in HEIGHTS]]
 
 
 def trajectory(awe, tmp_path, *args):
     path = tmp_path / "trajectory.csv"
     subprocess.check_call([awe, "run", *args, "--trajectory", str(path)])
-    t = np.genfromtxt(path, delimiter=",", names=True)
-    assert list(t.dtype.names) == ["k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw"]
-    return t
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw"]
+    cols = {name: np.array([float(r[j]) for r in rows[1:]]) for j, name in enumerate(rows[0]) if name != "time"}
+    return cols
 
 
 def assert_rel(got, want, rtol=1e-9):
@@ -53,9 +52,10 @@ def assert_rel(got, want, rtol=1e-9):
     ids=lambda a: "-".join(a).replace("--", ""),
 )
 def test_external_mode_reproduces_awe_run_power(fmu, awe, default_record, tmp_path, args):
-    _, wind = default_record
+    wind = default_record
     t = trajectory(awe, tmp_path, *args)
-    assert len(t) == len(wind)
+    assert len(t["k"]) == len(wind)
+    np.testing.assert_array_equal(t["wind_m_s"], wind[np.arange(len(wind)), np.searchsorted(HEIGHTS, t["altitude_m"])])
     # A fixed altitude is flown from the first interval with no climb
     # (METHOD.md section 7): launch there.
     sv = {"h_start": float(t["altitude_m"][0])} if "fixed-best" in args else {}
@@ -76,7 +76,7 @@ def test_external_mode_reproduces_awe_run_power(fmu, awe, default_record, tmp_pa
     ],
 )
 def test_internal_controller_matches_awe_run(fmu, awe, default_record, tmp_path, sensor, objective, controller):
-    _, wind = default_record
+    wind = default_record
     t = trajectory(awe, tmp_path, "--sensor", sensor, *objective)
     sensors = {"single": 1, "multiple": 2, "remote": 3}
     sv = {"controller": controller, "sensor": sensors[sensor]}

@@ -135,12 +135,17 @@ impl Controller {
 /// gate, and the next gate when the controller decides.
 pub type Epoch = (Vec<(f64, f64)>, Option<usize>);
 
-/// Sigma `[hh, ht, tt]` estimated from the default record: the parameters'
-/// start values.
+/// Sigma `[hh, ht, tt]` estimated from the embedded default record on the
+/// default grid: the parameters' start values, so that an FMU left at its
+/// defaults forecasts exactly as `awe run` does on the default record.
 pub fn default_sigma() -> [f64; 3] {
-    // Placeholder until `planner::record::default_record` lands; then:
-    // Sigma::estimate(&default_record().operating(&grid)).
-    [0.5, 0.05, 1.0]
+    static CELL: std::sync::OnceLock<[f64; 3]> = std::sync::OnceLock::new();
+    *CELL.get_or_init(|| {
+        let record = planner::record::default_record();
+        let grid = Grid::new(&record.heights_m, &Params::default()).expect("the default record fits the default grid");
+        let s = Sigma::estimate(&record.operating(&grid));
+        [s.hh, s.ht, s.tt]
+    })
 }
 
 #[cfg(test)]
