@@ -6,12 +6,14 @@ altitude flown over it, and the net power.
     .venv/bin/python examples/fmu_week.py [--fmu target/fmu/AweTurbine.fmu]
         [--wind wind.csv] [--out out/fmu_week.png] [--step 600]
 
-`--wind` takes a CSV with one row per 30-min interval: a time column (s)
-followed by the wind speed (m/s) at the 18 gates 150, 200, ..., 1000 m.
-Without it a synthetic week is used.
+`--wind` takes a wide CSV record (the planner's format: a time column, then
+one column per gate headed by its height in m, one row per 30-min interval);
+the default is the project's default record, planner/data/default_record.csv.
+The first week is flown.
 """
 
 import argparse
+import csv
 from pathlib import Path
 
 import matplotlib
@@ -27,25 +29,24 @@ HEIGHTS = 150.0 + 50.0 * np.arange(18)
 WIND = [f"wind[{i + 1}]" for i in range(18)]
 
 
-def synthetic_week(seed=1):
-    """Sheared, diurnal, randomly drifting wind (336 intervals x 18 gates)."""
-    rng = np.random.default_rng(seed)
-    k = np.arange(7 * 48)[:, None]
-    base = 4.0 + 6.0 * (HEIGHTS[None, :] / 1000.0) ** 0.3
-    diurnal = 2.5 * np.sin(2 * np.pi * k / 48.0 + HEIGHTS[None, :] / 400.0)
-    walk = np.cumsum(rng.normal(0, 0.5, (len(k), 1)) + rng.normal(0, 0.15, (len(k), 18)), axis=0) * 0.3
-    return np.clip(base + diurnal + walk, 0.0, None)
+def read_week(path):
+    """The first week of a wide CSV record at the FMU's 18 gates (m/s)."""
+    with open(path) as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    heights = [float(h) for h in rows[0][1:]]
+    cols = [1 + heights.index(h) for h in HEIGHTS]
+    return np.array([[float(r[c]) for c in cols] for r in rows[1 : 1 + 7 * 48]])
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "AweTurbine.fmu"))
-    ap.add_argument("--wind", help="CSV: time, then 18 gate speeds per row")
+    ap.add_argument("--wind", default=str(ROOT / "planner" / "data" / "default_record.csv"), help="wide CSV record")
     ap.add_argument("--out", default=str(ROOT / "out" / "fmu_week.png"))
     ap.add_argument("--step", type=float, default=600.0, help="communication step (s), a divisor of 1800")
     args = ap.parse_args()
 
-    wind = np.loadtxt(args.wind, delimiter=",", skiprows=1)[: 7 * 48, 1:19] if args.wind else synthetic_week()
+    wind = read_week(args.wind)
     k = wind.shape[0]
 
     # Inputs are interval averages, one sample per interval start; the FMU
@@ -81,7 +82,7 @@ def main():
     ax2.step(hours, -result["p3"], where="pre", label="-adjustment p3", color="tab:red", alpha=0.6)
     ax2.set_xlabel("time (h)")
     ax2.set_ylabel("power (kW)")
-    ax2.legend(loc="upper right")
+    ax2.legend(loc="lower left", ncol=3, framealpha=0.9)
     fig.tight_layout()
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
