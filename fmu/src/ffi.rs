@@ -1,0 +1,933 @@
+//! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`.
+//!
+//! Each instance function is a one-liner through [`call`], which validates the
+//! instance pointer against the registry of live instances, checks the
+//! state mask ([`crate::machine`]), runs the body inside `catch_unwind` and
+//! turns any failure into a logged message plus `fmi2Error` (the instance is
+//! then Terminated, as in the Reference FMUs). Pointers are checked for null
+//! before slices are formed; `nvr == 0` never touches the arrays. Messages
+//! have `%` doubled, because importers such as fmpy pass them to `vsnprintf`
+//! as a format string. The C types are written here by hand (`#[repr(C)]`).
+
+#![allow(non_camel_case_types, non_snake_case)]
+
+use crate::machine::{self, Func, State};
+use crate::model::Model;
+use crate::xml;
+use std::collections::{BTreeSet, HashSet};
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
+
+/// `fmi2Component`: an instance handle.
+pub type fmi2Component = *mut c_void;
+/// `fmi2ComponentEnvironment`: the importer's context, passed back to callbacks.
+pub type fmi2ComponentEnvironment = *mut c_void;
+/// `fmi2FMUstate`: an FMU-state handle.
+pub type fmi2FMUstate = *mut c_void;
+/// `fmi2ValueReference`.
+pub type fmi2ValueReference = c_uint;
+/// `fmi2Real`.
+pub type fmi2Real = f64;
+/// `fmi2Integer`.
+pub type fmi2Integer = c_int;
+/// `fmi2Boolean` (`fmi2True` = 1, `fmi2False` = 0).
+pub type fmi2Boolean = c_int;
+/// `fmi2String`.
+pub type fmi2String = *const c_char;
+/// `fmi2Byte`.
+pub type fmi2Byte = c_char;
+/// `fmi2Type` (`fmi2ModelExchange` = 0, `fmi2CoSimulation` = 1); an int so
+/// that an out-of-range value from C is not undefined behaviour.
+pub type fmi2Type = c_int;
+/// `fmi2StatusKind` (DoStepStatus 0, PendingStatus 1, LastSuccessfulTime 2, Terminated 3).
+pub type fmi2StatusKind = c_int;
+
+/// `fmi2Status`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum fmi2Status {
+    /// All well.
+    fmi2OK = 0,
+    /// Completed, with something to report.
+    fmi2Warning = 1,
+    /// Not completed, the instance can go on.
+    fmi2Discard = 2,
+    /// Failed; the instance is Terminated.
+    fmi2Error = 3,
+    /// The instance is unusable.
+    fmi2Fatal = 4,
+    /// Asynchronous step in progress (never returned).
+    fmi2Pending = 5,
+}
+
+use fmi2Status::{fmi2Discard, fmi2Error, fmi2OK, fmi2Warning};
+
+/// `fmi2CallbackLogger`: `logger(env, instanceName, status, category, message, ...)`.
+pub type fmi2CallbackLogger =
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct fmi2CallbackFunctions {
+    /// Required.
+    pub logger: Option<fmi2CallbackLogger>,
+    /// Not used (`canNotUseMemoryManagementFunctions`).
+    pub allocateMemory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    /// Not used.
+    pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
+    /// Not used (no asynchronous steps).
+    pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
+    /// Passed back to `logger`.
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+/// Log categories `(name, description)` of the model description.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "Initialization summary and other non-error events (debug logging)"),
+    ("logStatusWarning", "Calls that complete with fmi2Warning (always logged)"),
+    ("logStatusError", "Calls that fail with fmi2Error, with the reason (always logged)"),
+];
+
+const CAT_EVENTS: usize = 0;
+const CAT_WARNING: usize = 1;
+const CAT_ERROR: usize = 2;
+
+/// One FMU instance behind an `fmi2Component`.
+struct Instance {
+    name: CString,
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    logging_on: bool,
+    categories: [bool; 3],
+    state: State,
+    model: Model,
+    /// FMU states handed out by this instance and not yet freed.
+    fmu_states: HashSet<usize>,
+}
+
+/// A saved FMU state: the machine state and the model's bytes.
+struct Snapshot {
+    state: State,
+    bytes: Vec<u8>,
+}
+
+impl Snapshot {
+    fn serialized(&self) -> Vec<u8> {
+        let mut v = Vec::with_capacity(1 + self.bytes.len());
+        v.push(self.state.code());
+        v.extend_from_slice(&self.bytes);
+        v
+    }
+}
+
+/// Addresses of the live instances: a pointer not in here is refused
+/// without being dereferenced.
+static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn live() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
+    // A panic while holding the lock cannot leave the set inconsistent
+    // (insert/remove are atomic), so a poisoned lock is still usable.
+    LIVE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Doubles `%` (the importer formats the message) and drops NUL bytes.
+fn c_message(msg: &str) -> CString {
+    let escaped: String = msg.replace('%', "%%").chars().filter(|&c| c != '\0').collect();
+    CString::new(escaped).unwrap_or_default()
+}
+
+fn send_log(
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: &CStr,
+    status: fmi2Status,
+    category: &str,
+    msg: &str,
+) {
+    let category = c_message(category);
+    let message = c_message(msg);
+    // SAFETY: `logger` is the importer's callback given to fmi2Instantiate;
+    // every pointer argument is a valid NUL-terminated string that outlives
+    // the call, and the message contains no unescaped `%`.
+    unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) };
+}
+
+impl Instance {
+    fn log(&self, status: fmi2Status, cat: usize, msg: &str) {
+        let always = status >= fmi2Warning;
+        if always || (self.logging_on && self.categories[cat]) {
+            send_log(self.logger, self.env, &self.name, status, LOG_CATEGORIES[cat].0, msg);
+        }
+    }
+
+    fn fail(&mut self, msg: &str) -> fmi2Status {
+        self.log(fmi2Error, CAT_ERROR, msg);
+        self.state = State::Terminated;
+        fmi2Error
+    }
+}
+
+/// The instance behind `c`, if `c` is a live instance of this library.
+fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+    if c.is_null() || !live().contains(&(c as usize)) {
+        return None;
+    }
+    // SAFETY: `c` was returned by `Box::into_raw` in fmi2Instantiate and is
+    // still registered, so it points to a live `Instance`; FMI 2.0 forbids
+    // concurrent calls on one instance, so this is the only reference.
+    Some(unsafe { &mut *(c as *mut Instance) })
+}
+
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// The one helper behind every instance function: pointer check, state
+/// check, panic barrier, error logging, state transition.
+fn call(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
+    let Some(inst) = instance(c) else {
+        return fmi2Error;
+    };
+    if let Err(msg) = machine::check(func, inst.state) {
+        return inst.fail(&msg);
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+        Ok(Ok(status)) => {
+            if status <= fmi2Warning {
+                inst.state = machine::next(func, inst.state);
+            }
+            status
+        }
+        Ok(Err(msg)) => inst.fail(&format!("{}: {msg}", func.name())),
+        Err(p) => inst.fail(&format!("{}: internal error: {}", func.name(), panic_text(&*p))),
+    }
+}
+
+/// The `n` elements at `p` (empty when `n == 0`, whatever `p` is).
+///
+/// # Safety
+/// When `n > 0` and `p` is not null, `p` must point to `n` valid elements.
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(format!("argument `{what}` must not be NULL"));
+    }
+    // SAFETY: non-null, and the caller guarantees `n` valid elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// Mutable variant of [`slice`].
+///
+/// # Safety
+/// When `n > 0` and `p` is not null, `p` must point to `n` writable elements.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(format!("argument `{what}` must not be NULL"));
+    }
+    // SAFETY: non-null, and the caller guarantees `n` writable elements.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
+    if p.is_null() {
+        Err(format!("argument `{what}` must not be NULL"))
+    } else {
+        Ok(())
+    }
+}
+
+// ------------------------------------------------------------------------
+// Functions without an instance
+// ------------------------------------------------------------------------
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2Instantiate`: checks the callbacks, the type and the GUID; returns
+/// NULL (after logging why, when a logger was given) on failure.
+///
+/// # Safety
+/// String arguments must be NULL or NUL-terminated; `functions` must be NULL
+/// or point to a valid `fmi2CallbackFunctions`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    _fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null, and the importer passes a valid struct.
+        let f = unsafe { *functions };
+        let Some(logger) = f.logger else {
+            return std::ptr::null_mut();
+        };
+        let env = f.componentEnvironment;
+        let name = if instanceName.is_null() {
+            CString::default()
+        } else {
+            // SAFETY: non-null and NUL-terminated by the caller's contract.
+            unsafe { CStr::from_ptr(instanceName) }.to_owned()
+        };
+        let refuse = |msg: &str| {
+            send_log(logger, env, &name, fmi2Error, LOG_CATEGORIES[CAT_ERROR].0, &format!("fmi2Instantiate: {msg}"));
+            std::ptr::null_mut()
+        };
+        if name.as_bytes().is_empty() {
+            return refuse("instanceName must be a non-empty string");
+        }
+        if fmuType != 1 {
+            return refuse(&format!(
+                "fmuType = {fmuType}: {} supports fmi2CoSimulation (1) only",
+                xml::MODEL_IDENTIFIER
+            ));
+        }
+        if fmuGUID.is_null() {
+            return refuse("fmuGUID must not be NULL");
+        }
+        // SAFETY: non-null and NUL-terminated by the caller's contract.
+        let guid = unsafe { CStr::from_ptr(fmuGUID) }.to_string_lossy();
+        if guid != xml::guid() {
+            return refuse(&format!(
+                "fmuGUID = {guid} does not match this binary's {}: modelDescription.xml and binary are from different builds",
+                xml::guid()
+            ));
+        }
+        let inst = Box::new(Instance {
+            name,
+            logger,
+            env,
+            logging_on: loggingOn != 0,
+            categories: [true; 3],
+            state: State::Instantiated,
+            model: Model::new(),
+            fmu_states: HashSet::new(),
+        });
+        let p = Box::into_raw(inst);
+        live().insert(p as usize);
+        p as fmi2Component
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`: frees the instance and the FMU states it still owns.
+#[no_mangle]
+pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let Some(inst) = instance(c) else { return };
+    if let Err(msg) = machine::check(Func::FreeInstance, inst.state) {
+        inst.fail(&msg);
+        return;
+    }
+    live().remove(&(c as usize));
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` came from Box::into_raw and was live; it is now
+        // unregistered, so no later call can reach it.
+        let inst = unsafe { Box::from_raw(c as *mut Instance) };
+        for s in &inst.fmu_states {
+            // SAFETY: every registered state came from Box::into_raw of a
+            // Snapshot and has not been freed (freeing unregisters it).
+            drop(unsafe { Box::from_raw(*s as *mut Snapshot) });
+        }
+    }));
+}
+
+// ------------------------------------------------------------------------
+// Instance functions
+// ------------------------------------------------------------------------
+
+/// `fmi2SetDebugLogging`: switches debug logging and categories.
+///
+/// # Safety
+/// `categories` must be NULL or point to `nCategories` NUL-terminated strings.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    call(c, Func::SetDebugLogging, |i| {
+        // SAFETY: contract of this function.
+        let cats = unsafe { slice(categories, nCategories, "categories") }?;
+        let mut set = [false; 3];
+        for &p in cats {
+            non_null(p, "categories[i]")?;
+            // SAFETY: non-null, NUL-terminated by contract.
+            let name = unsafe { CStr::from_ptr(p) }.to_string_lossy();
+            let k = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| *n == name)
+                .ok_or_else(|| format!("unknown log category `{name}`"))?;
+            set[k] = true;
+        }
+        i.logging_on = loggingOn != 0;
+        for (on, listed) in i.categories.iter_mut().zip(set) {
+            if cats.is_empty() || listed {
+                *on = loggingOn != 0;
+            }
+        }
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2SetupExperiment`: start and (optional) stop time; the tolerance is unused.
+#[no_mangle]
+pub extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _toleranceDefined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    call(c, Func::SetupExperiment, |i| {
+        i.model.setup_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime)).map_err(|e| e.0)?;
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2EnterInitializationMode`.
+#[no_mangle]
+pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, Func::EnterInitializationMode, |_| Ok(fmi2OK))
+}
+
+/// `fmi2ExitInitializationMode`: validates the parameters and initializes.
+#[no_mangle]
+pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, Func::ExitInitializationMode, |i| {
+        i.model.exit_initialization().map_err(|e| e.0)?;
+        i.log(fmi2OK, CAT_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2Terminate`.
+#[no_mangle]
+pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    call(c, Func::Terminate, |_| Ok(fmi2OK))
+}
+
+/// `fmi2Reset`: back to Instantiated with every variable at its start value.
+#[no_mangle]
+pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    call(c, Func::Reset, |i| {
+        i.model.reset();
+        Ok(fmi2OK)
+    })
+}
+
+/// Shared body of the getters.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+unsafe fn get<T>(
+    i: &mut Instance,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    f: impl Fn(&Model, u32) -> Result<T, crate::model::ModelError>,
+) -> Result<fmi2Status, String> {
+    // SAFETY: contract of this function.
+    let vr = unsafe { slice(vr, nvr, "vr") }?;
+    // SAFETY: contract of this function.
+    let value = unsafe { slice_mut(value, nvr, "value") }?;
+    for (v, &r) in value.iter_mut().zip(vr) {
+        *v = f(&i.model, r).map_err(|e| e.0)?;
+    }
+    Ok(fmi2OK)
+}
+
+/// Shared body of the setters.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+unsafe fn set<T: Copy>(
+    i: &mut Instance,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    f: impl Fn(&mut Model, u32, T) -> Result<(), crate::model::ModelError>,
+) -> Result<fmi2Status, String> {
+    // SAFETY: contract of this function.
+    let vr = unsafe { slice(vr, nvr, "vr") }?;
+    // SAFETY: contract of this function.
+    let value = unsafe { slice(value, nvr, "value") }?;
+    for (&v, &r) in value.iter().zip(vr) {
+        f(&mut i.model, r, v).map_err(|e| e.0)?;
+    }
+    Ok(fmi2OK)
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::GetReal, |i| unsafe { get(i, vr, nvr, value, Model::get_real) })
+}
+
+/// `fmi2GetInteger` (also Enumerations).
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::GetInteger, |i| unsafe { get(i, vr, nvr, value, Model::get_integer) })
+}
+
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::GetBoolean, |i| unsafe { get(i, vr, nvr, value, |m, r| m.get_boolean(r).map(c_int::from)) })
+}
+
+/// `fmi2GetString`: this FMU has no String variables.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    call(c, Func::GetString, |i| {
+        // SAFETY: forwarded contract.
+        unsafe {
+            get(i, vr, nvr, value, |_, r| {
+                Err(crate::model::ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
+            })
+        }
+    })
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::SetReal, |i| unsafe { set(i, vr, nvr, value, Model::set_real) })
+}
+
+/// `fmi2SetInteger` (also Enumerations).
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::SetInteger, |i| unsafe { set(i, vr, nvr, value, Model::set_integer) })
+}
+
+/// `fmi2SetBoolean`.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    call(c, Func::SetBoolean, |i| unsafe { set(i, vr, nvr, value, |m, r, v| m.set_boolean(r, v != 0)) })
+}
+
+/// `fmi2SetString`: this FMU has no String variables.
+///
+/// # Safety
+/// `vr` and `value` must be NULL or point to `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    call(c, Func::SetString, |i| {
+        // SAFETY: forwarded contract.
+        unsafe {
+            set(i, vr, nvr, value, |_, r, _| {
+                Err(crate::model::ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
+            })
+        }
+    })
+}
+
+/// Looks up an FMU state handed out by `i`.
+fn snapshot<'a>(i: &Instance, s: fmi2FMUstate) -> Result<&'a mut Snapshot, String> {
+    if s.is_null() {
+        return Err("argument `FMUstate` must not be NULL".into());
+    }
+    if !i.fmu_states.contains(&(s as usize)) {
+        return Err("FMUstate was not created by this instance or has been freed".into());
+    }
+    // SAFETY: registered states come from Box::into_raw of a Snapshot and
+    // are unregistered when freed; the importer does not use one state from
+    // two threads at once.
+    Ok(unsafe { &mut *(s as *mut Snapshot) })
+}
+
+/// Stores `snap` into `*out`, reusing the state already there if any.
+///
+/// # Safety
+/// `out` must be NULL or point to a writable `fmi2FMUstate`.
+unsafe fn hand_out(i: &mut Instance, out: *mut fmi2FMUstate, snap: Snapshot) -> Result<fmi2Status, String> {
+    non_null(out, "FMUstate")?;
+    // SAFETY: non-null and writable by contract.
+    let current = unsafe { *out };
+    if current.is_null() {
+        let p = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+        i.fmu_states.insert(p as usize);
+        // SAFETY: as above.
+        unsafe { *out = p };
+    } else {
+        *snapshot(i, current)? = snap;
+    }
+    Ok(fmi2OK)
+}
+
+/// `fmi2GetFMUstate`: saves the complete state.
+///
+/// # Safety
+/// `FMUstate` must point to a writable `fmi2FMUstate` (NULL or a state of this instance).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, Func::GetFMUstate, |i| {
+        let snap = Snapshot { state: i.state, bytes: i.model.save() };
+        // SAFETY: forwarded contract.
+        unsafe { hand_out(i, FMUstate, snap) }
+    })
+}
+
+/// `fmi2SetFMUstate`: restores a state saved by this instance.
+#[no_mangle]
+pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    call(c, Func::SetFMUstate, |i| {
+        let snap = snapshot(i, FMUstate)?;
+        i.model.restore(&snap.bytes).map_err(|e| e.0)?;
+        i.state = snap.state;
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2FreeFMUstate`: frees a state and sets `*FMUstate` to NULL.
+///
+/// # Safety
+/// `FMUstate` must point to a writable `fmi2FMUstate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, Func::FreeFMUstate, |i| {
+        non_null(FMUstate, "FMUstate")?;
+        // SAFETY: non-null and writable by contract.
+        let s = unsafe { *FMUstate };
+        if s.is_null() {
+            return Ok(fmi2OK); // like free(NULL)
+        }
+        snapshot(i, s)?;
+        i.fmu_states.remove(&(s as usize));
+        // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
+        drop(unsafe { Box::from_raw(s as *mut Snapshot) });
+        // SAFETY: as above.
+        unsafe { *FMUstate = std::ptr::null_mut() };
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `size` must point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    call(c, Func::SerializedFMUstateSize, |i| {
+        non_null(size, "size")?;
+        let n = 1 + snapshot(i, FMUstate)?.bytes.len();
+        // SAFETY: non-null and writable by contract.
+        unsafe { *size = n };
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2SerializeFMUstate`: `size` must equal `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `serializedState` must point to `size` writable bytes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    call(c, Func::SerializeFMUstate, |i| {
+        let bytes = snapshot(i, FMUstate)?.serialized();
+        if size != bytes.len() {
+            return Err(format!("size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
+        }
+        // SAFETY: contract of this function.
+        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
+        out.copy_from_slice(&bytes);
+        Ok(fmi2OK)
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: checks the bytes (magic, version, GUID,
+/// length) and creates or updates an FMU state of this instance.
+///
+/// # Safety
+/// `serializedState` must point to `size` bytes; `FMUstate` to a writable
+/// `fmi2FMUstate` (NULL or a state of this instance).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call(c, Func::DeSerializeFMUstate, |i| {
+        // SAFETY: contract of this function.
+        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
+        let (&code, rest) = bytes.split_first().ok_or("serialized FMU state is empty")?;
+        let state = State::from_code(code).ok_or("serialized FMU state refused: bad machine state")?;
+        // Refuse corrupt bytes now rather than at fmi2SetFMUstate.
+        Model::new().restore(rest).map_err(|e| e.0)?;
+        // SAFETY: forwarded contract.
+        unsafe { hand_out(i, FMUstate, Snapshot { state, bytes: rest.to_vec() }) }
+    })
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided.
+///
+/// # Safety
+/// No pointer is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, Func::GetDirectionalDerivative, |_| Err("not supported (providesDirectionalDerivative=\"false\")".into()))
+}
+
+/// `fmi2SetRealInputDerivatives`: not supported (inputs are held).
+///
+/// # Safety
+/// No pointer is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    call(c, Func::SetRealInputDerivatives, |_| {
+        Err("not supported: inputs are interval averages held over the step (canInterpolateInputs=\"false\")".into())
+    })
+}
+
+/// `fmi2GetRealOutputDerivatives`: not supported.
+///
+/// # Safety
+/// No pointer is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, Func::GetRealOutputDerivatives, |_| Err("not supported (maxOutputDerivativeOrder=\"0\")".into()))
+}
+
+/// `fmi2DoStep`: one communication step; `fmi2Warning` with a logged
+/// message when the step completed with something to report.
+#[no_mangle]
+pub extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    call(c, Func::DoStep, |i| {
+        let report = i.model.do_step(currentCommunicationPoint, communicationStepSize).map_err(|e| e.0)?;
+        if report.warnings.is_empty() {
+            return Ok(fmi2OK);
+        }
+        for w in &report.warnings {
+            i.log(fmi2Warning, CAT_WARNING, &format!("fmi2DoStep: {w}"));
+        }
+        Ok(fmi2Warning)
+    })
+}
+
+/// `fmi2CancelStep`: steps are synchronous, so there is nothing to cancel.
+#[no_mangle]
+pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    call(c, Func::CancelStep, |_| Err("fmi2DoStep never returns fmi2Pending".into()))
+}
+
+/// Status kinds that do not apply: logged, `fmi2Discard` (FMI 2.0 4.2.3).
+fn status_not_applicable(i: &Instance, func: &str, s: fmi2StatusKind) -> Result<fmi2Status, String> {
+    i.log(
+        fmi2Discard,
+        CAT_WARNING,
+        &format!("{func}: status kind {s} does not apply (fmi2DoStep is synchronous and never returns fmi2Discard)"),
+    );
+    Ok(fmi2Discard)
+}
+
+/// `fmi2GetStatus`: nothing is ever pending.
+///
+/// # Safety
+/// `value` must be NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+    call(c, Func::GetStatus, |i| {
+        non_null(value, "value")?;
+        status_not_applicable(i, "fmi2GetStatus", s)
+    })
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the current time.
+///
+/// # Safety
+/// `value` must be NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+    call(c, Func::GetRealStatus, |i| {
+        non_null(value, "value")?;
+        if s == 2 {
+            // SAFETY: non-null and writable by contract.
+            unsafe { *value = i.model.time() };
+            return Ok(fmi2OK);
+        }
+        status_not_applicable(i, "fmi2GetRealStatus", s)
+    })
+}
+
+/// `fmi2GetIntegerStatus`: no integer status applies.
+///
+/// # Safety
+/// `value` must be NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    call(c, Func::GetIntegerStatus, |i| {
+        non_null(value, "value")?;
+        status_not_applicable(i, "fmi2GetIntegerStatus", s)
+    })
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the FMU never
+/// asks to stop).
+///
+/// # Safety
+/// `value` must be NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    call(c, Func::GetBooleanStatus, |i| {
+        non_null(value, "value")?;
+        if s == 3 {
+            // SAFETY: non-null and writable by contract.
+            unsafe { *value = 0 };
+            return Ok(fmi2OK);
+        }
+        status_not_applicable(i, "fmi2GetBooleanStatus", s)
+    })
+}
+
+/// `fmi2GetStringStatus`: no string status applies.
+///
+/// # Safety
+/// `value` must be NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    call(c, Func::GetStringStatus, |i| {
+        non_null(value, "value")?;
+        status_not_applicable(i, "fmi2GetStringStatus", s)
+    })
+}

@@ -1,0 +1,302 @@
+//! `modelDescription.xml` and `documentation/index.html`, generated from the
+//! variable table.
+//!
+//! The GUID is a hash of the model description itself (with the GUID left
+//! out), so that it changes whenever the interface does, and the binary
+//! computes the same value at run time to check `fmi2Instantiate`'s argument.
+//! Element order follows the FMI 2.0 XSD (fmpy validates against it).
+
+use crate::variables::{self as var, Causality, Scalar, Ty, Variability, SPECS, UNITS};
+use std::fmt::Write;
+
+/// The FMU's model identifier: binary name and function-name prefix.
+pub const MODEL_IDENTIFIER: &str = "AweTurbine";
+
+/// Length of 62 days (s): the default experiment's stop time.
+pub const DEFAULT_STOP_S: f64 = 62.0 * 86400.0;
+
+const GUID_PLACEHOLDER: &str = "@GUID@";
+
+/// Escapes `&`, `<`, `>` and `"` for XML and HTML attribute values and text.
+pub fn escape(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+/// Shortest decimal form that reads back as the same `f64`.
+fn num(x: f64) -> String {
+    format!("{x:?}").trim_end_matches(".0").to_string()
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// 1-based index in `ModelVariables` of every scalar of the rows in `ids`.
+fn indices_of(ids: &[var::Id]) -> Vec<usize> {
+    var::scalars().iter().enumerate().filter(|(_, s)| ids.contains(&s.spec.id)).map(|(p, _)| p + 1).collect()
+}
+
+fn body(guid: &str) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" generationTool="awe-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+    );
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in UNITS {
+        let mut base = String::new();
+        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        if u.factor != 1.0 {
+            let _ = write!(base, r#" factor="{}""#, num(u.factor));
+        }
+        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(u.name));
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    for e in [var::EnumType::Sensor, var::EnumType::Controller, var::EnumType::Motion] {
+        let _ = writeln!(w, r#"    <SimpleType name="{}">"#, e.name());
+        let _ = writeln!(w, "      <Enumeration>");
+        for (v, n, d) in e.items() {
+            let _ = writeln!(w, r#"        <Item name="{n}" value="{v}" description="{}"/>"#, escape(d));
+        }
+        let _ = writeln!(w, "      </Enumeration>");
+        let _ = writeln!(w, "    </SimpleType>");
+    }
+    let _ = writeln!(w, "  </TypeDefinitions>");
+    let _ = writeln!(w, "  <LogCategories>");
+    for (name, d) in crate::ffi::LOG_CATEGORIES {
+        let _ = writeln!(w, r#"    <Category name="{name}" description="{}"/>"#, escape(d));
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="1800"/>"#, num(DEFAULT_STOP_S));
+    let _ = writeln!(w, "  <ModelVariables>");
+    for (p, s) in var::scalars().iter().enumerate() {
+        let _ = writeln!(w, "    <!-- {} -->", p + 1);
+        let _ = writeln!(
+            w,
+            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}"{}>"#,
+            escape(&s.name),
+            s.vr,
+            escape(&s.description),
+            causality(s.spec.causality),
+            variability(s.spec.variability),
+            match s.spec.causality {
+                Causality::Parameter => r#" initial="exact""#,
+                Causality::Output => r#" initial="calculated""#,
+                Causality::Input => "",
+            }
+        );
+        let _ = writeln!(w, "      {}", type_element(s));
+        let _ = writeln!(w, "    </ScalarVariable>");
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+    let _ = writeln!(w, "  <ModelStructure>");
+    let outputs: Vec<(usize, &Scalar)> =
+        var::scalars().iter().enumerate().filter(|(_, s)| s.spec.causality == Causality::Output).collect();
+    // Outputs change only in fmi2DoStep: setting an input does not change
+    // any output at the same communication point, so none depends directly
+    // on a known (empty dependency lists).
+    let _ = writeln!(w, "    <Outputs>");
+    for (p, _) in &outputs {
+        let _ = writeln!(w, r#"      <Unknown index="{}" dependencies=""/>"#, p + 1);
+    }
+    let _ = writeln!(w, "    </Outputs>");
+    // Every output is initial="calculated", so every output is an initial
+    // unknown; its initial value depends on the knowns named in the table.
+    let _ = writeln!(w, "    <InitialUnknowns>");
+    for (p, s) in &outputs {
+        let deps: Vec<String> = indices_of(s.spec.initial_deps).iter().map(|i| i.to_string()).collect();
+        let _ = writeln!(w, r#"      <Unknown index="{}" dependencies="{}"/>"#, p + 1, deps.join(" "));
+    }
+    let _ = writeln!(w, "    </InitialUnknowns>");
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+fn type_element(s: &Scalar) -> String {
+    let mut a = String::new();
+    match s.spec.ty {
+        Ty::Real => {
+            if let Some(u) = s.spec.unit {
+                let _ = write!(a, r#" unit="{}""#, escape(u));
+            }
+        }
+        Ty::Enum(e) => {
+            let _ = write!(a, r#" declaredType="{}""#, e.name());
+        }
+        Ty::Integer | Ty::Boolean => {}
+    }
+    if s.spec.ty != Ty::Boolean {
+        if let Some(m) = s.spec.min {
+            let _ = write!(a, r#" min="{}""#, num(m));
+        }
+        if let Some(m) = s.spec.max {
+            let _ = write!(a, r#" max="{}""#, num(m));
+        }
+    }
+    if let Some(x) = s.start {
+        let _ = write!(a, r#" start="{}""#, num(x));
+    }
+    let tag = match s.spec.ty {
+        Ty::Real => "Real",
+        Ty::Integer => "Integer",
+        Ty::Enum(_) => "Enumeration",
+        Ty::Boolean => "Boolean",
+    };
+    format!("<{tag}{a}/>")
+}
+
+/// The GUID: `{8-4-4-4-12}` hex digits of two FNV-1a hashes of the model
+/// description written with a placeholder GUID.
+pub fn guid() -> &'static str {
+    static CELL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    CELL.get_or_init(|| {
+        let b = body(GUID_PLACEHOLDER);
+        let h1 = crate::model::fnv1a(b.as_bytes());
+        let h2 = crate::model::fnv1a(format!("awe-fmu:{b}").as_bytes());
+        let hex = format!("{h1:016x}{h2:016x}");
+        format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+    })
+}
+
+/// The complete `modelDescription.xml`.
+pub fn model_description() -> String {
+    body(guid())
+}
+
+/// `documentation/index.html`: variables, parameters and semantics.
+pub fn documentation_html() -> String {
+    let mut h = String::new();
+    let w = &mut h;
+    let _ = writeln!(
+        w,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{MODEL_IDENTIFIER}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}</style></head><body>"
+    );
+    let _ = writeln!(w, "<h1>{MODEL_IDENTIFIER} (FMI 2.0 Co-Simulation)</h1>");
+    let _ = writeln!(w, "<p>GUID <code>{}</code>, generated by awe-fmu {}.</p>", guid(), env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(w, "{}", SEMANTICS_HTML);
+    for (title, c) in
+        [("Parameters", Causality::Parameter), ("Inputs", Causality::Input), ("Outputs", Causality::Output)]
+    {
+        let _ = writeln!(w, "<h2>{title}</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>");
+        for spec in SPECS.iter().filter(|s| s.causality == c) {
+            let first = var::scalars().iter().find(|s| s.spec.id == spec.id).expect("row has scalars");
+            let name =
+                if spec.count == 1 { spec.name.to_string() } else { format!("{}[1..{}]", spec.name, spec.count) };
+            let vr = if spec.count == 1 {
+                first.vr.to_string()
+            } else {
+                format!("{}..{}", first.vr, first.vr + spec.count as u32 - 1)
+            };
+            let ty = match spec.ty {
+                Ty::Real => "Real".to_string(),
+                Ty::Integer => "Integer".to_string(),
+                Ty::Boolean => "Boolean".to_string(),
+                Ty::Enum(e) => {
+                    let items: Vec<String> = e.items().iter().map(|(v, n, _)| format!("{v}={n}")).collect();
+                    format!("Enumeration {} ({})", e.name(), items.join(", "))
+                }
+            };
+            let start = match spec.start {
+                var::Start::Gates { first, spacing } => {
+                    format!(
+                        "{}, {}, ..., {}",
+                        num(first),
+                        num(first + spacing),
+                        num(first + spacing * (spec.count - 1) as f64)
+                    )
+                }
+                _ => first.start.map(num).unwrap_or_default(),
+            };
+            let _ = writeln!(
+                w,
+                "<tr><td><code>{}</code></td><td>{vr}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                escape(&name),
+                escape(&ty),
+                variability(spec.variability),
+                escape(spec.unit.unwrap_or("")),
+                escape(&start),
+                spec.min.map(num).unwrap_or_default(),
+                spec.max.map(num).unwrap_or_default(),
+                escape(spec.description)
+            );
+        }
+        let _ = writeln!(w, "</table>");
+    }
+    let _ = writeln!(w, "</body></html>");
+    h
+}
+
+const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
+<ul>
+<li>Time starts at the experiment's start time <i>t0</i>; interval <i>k</i> is [<i>t0 + k tau</i>, <i>t0 + (k+1) tau</i>). Interval 0 is the launch interval flown at <code>h_start</code>'s gate.</li>
+<li><b>Inputs</b> <code>wind[i]</code> are the interval averages at <code>gate_height[i]</code>, held (zero-order) over each communication step. They have <code>variability="discrete"</code>, so fmpy's <code>simulate_fmu</code> holds them between input samples instead of interpolating, and steps to the sample times. A wind value that is negative or not finite is refused by <code>fmi2SetReal</code> with <code>fmi2Error</code>.</li>
+<li>An interval starts at the first <code>fmi2DoStep</code> that reaches it: the external controller's <code>altitude_setpoint</code> set at that communication point (snapped to the nearest operating gate, ties lower; outside [<code>h_min</code>, <code>h_max</code>] is an error) becomes the interval's gate; a move larger than <code>r_max tau</code> is applied with <code>fmi2Warning</code>. The internal controllers fly the gate the planner chose when the previous interval completed.</li>
+<li>An interval completes when a step reaches its end. Then the sensor readings (time averages of the inputs at the observed gates) are final, <code>forecast_mean</code>/<code>forecast_std</code> give the persistence forecast for the next interval, and the internal controller's decision appears as <code>planned_altitude</code>.</li>
+<li><b>Step motion</b> (default): the altitude jumps at the start of the interval; <code>p1</code>, <code>p2</code>, <code>p3</code> are held at their interval values (<code>p3 = k3 v^2 |u|</code>), so any communication step that divides <code>tau</code> reproduces the season simulator exactly.</li>
+<li><b>Ramp motion</b>: the altitude moves toward the gate at <code>r_max</code>; the hub wind is interpolated linearly between gates at the step's mid altitude; <code>p3 = k3 v^2 |dh/dt| tau</code> (dh/dt in km/s). Results converge as the step shrinks. Sensors observe relative to the interval's target gate.</li>
+<li>Outputs change only in <code>fmi2DoStep</code> and describe the last step; <code>energy</code> is cumulative net energy in kWh. Readings of unobserved gates are 0 with <code>observed[i] = false</code>.</li>
+<li>FMU state: <code>fmi2GetFMUstate</code> and the serialized form are the same versioned, pointer-free bytes; they restore into any instance of this FMU (same GUID), also in another process.</li>
+<li>Any error is logged with its reason and returns <code>fmi2Error</code>; the instance is then Terminated (only fmi2Reset, fmi2FreeInstance, getters and FMU-state functions remain allowed).</li>
+</ul>"#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn committed_model_description_is_current() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/modelDescription.xml");
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            committed == model_description(),
+            "modelDescription/modelDescription.xml is stale: run `cargo run -p awe-fmu --bin awe-fmu-xml`"
+        );
+    }
+
+    #[test]
+    fn guid_is_stable_and_well_formed() {
+        let g = guid();
+        assert_eq!(g.len(), 38);
+        assert!(g.starts_with('{') && g.ends_with('}'));
+        assert_eq!(num(1800.0), "1800");
+        assert_eq!(num(0.0579), "0.0579");
+        assert_eq!(num(5356800.0), "5356800");
+        assert!(!model_description().contains(GUID_PLACEHOLDER));
+    }
+}
