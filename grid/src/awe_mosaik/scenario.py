@@ -120,6 +120,8 @@ def run_scenario(
     if until <= 0 or until % step:
         raise ConfigError(f"--hours {hours} must be a positive whole number of {step}-s steps")
 
+    desc = FmuDescription(fmu)  # fails early on a missing FMU
+    desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
     params: dict[str, Any] = {"record": str(record), "sensor": "remote", **(turbine_params or {})}
@@ -139,7 +141,7 @@ def run_scenario(
     house_specs = [(int(r.bus), float(r.p_mw), float(r.q_mvar)) for r in residential.itertuples()]
     net.load["in_service"] = False  # replaced by the household profiles (residential) or off (I, C)
 
-    world = mosaik.World(SIM_CONFIG, time_resolution=1.0)
+    world = mosaik.World(SIM_CONFIG, time_resolution=1.0, skip_greetings=True)
     try:
         awe = world.start("AWE", step_size=step, fmu=str(fmu))
         turbine = awe.Turbine(**params)
