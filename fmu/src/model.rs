@@ -11,7 +11,7 @@
 //! forecast outputs are refreshed and the internal controller decides the
 //! next gate. Outputs after a step describe that step.
 
-use crate::controller::{self, ControllerKind, Motion, Policy, Sensor};
+use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use planner::grid::nearest;
 use planner::model::power_parts;
@@ -55,7 +55,7 @@ struct Config {
     /// Operating index of each record gate, if it is operating.
     operating: [Option<usize>; GATES],
     gate_heights: [f64; GATES],
-    policy: Option<Box<dyn Policy>>,
+    policy: Controller,
 }
 
 /// Time-varying state, saved and restored with the stores.
@@ -292,16 +292,14 @@ impl Model {
                 sigma[0], sigma[1], sigma[1], sigma[2]
             ));
         }
-        let sensor = Sensor::from_fmi(i(Id::Sensor))
+        let sensor = controller::sensor_from_fmi(i(Id::Sensor))
             .ok_or_else(|| ModelError(format!("invalid parameter: sensor = {}", i(Id::Sensor))))?;
         let kind = ControllerKind::from_fmi(i(Id::Controller))
             .ok_or_else(|| ModelError(format!("invalid parameter: controller = {}", i(Id::Controller))))?;
         let motion = Motion::from_fmi(i(Id::Motion))
             .ok_or_else(|| ModelError(format!("invalid parameter: motion = {}", i(Id::Motion))))?;
-        let policy = controller::build(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha });
-        if policy.is_none() && kind != ControllerKind::External {
-            return err("controller: the internal controllers need planner::sim::Policy, which this build does not have (feature `planner-policy`); use controller = external");
-        }
+        let policy = Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha })
+            .map_err(ModelError)?;
         let mut operating = [None; GATES];
         for (j, &rec) in grid.record_index.iter().enumerate() {
             operating[rec] = Some(j);
@@ -591,26 +589,24 @@ impl Model {
         self.st.interval_energy = 0.0;
         self.st.k += 1;
         self.st.open = false;
-        let cfg = self.cfg.as_mut().expect("configured");
-        if let Some(policy) = cfg.policy.as_mut() {
-            let fc = policy.forecast_mean_std(a, &readings);
-            if fc.len() != n {
-                return err(format!("internal error: forecast has {} gates, expected {n}", fc.len()));
+        let policy = &self.cfg.as_ref().expect("configured").policy;
+        let fc = policy.forecast_mean_std(a, &readings);
+        if fc.len() != n {
+            return err(format!("internal error: forecast has {} gates, expected {n}", fc.len()));
+        }
+        for (j, &(m, s)) in fc.iter().enumerate() {
+            if !(m.is_finite() && s.is_finite()) {
+                return err(format!("internal error: forecast at operating gate {j} is not finite ({m}, {s})"));
             }
-            for (j, &(m, s)) in fc.iter().enumerate() {
-                if !(m.is_finite() && s.is_finite()) {
-                    return err(format!("internal error: forecast at operating gate {j} is not finite ({m}, {s})"));
-                }
-                self.reals[slot!(ForecastMean, record_index[j])] = m;
-                self.reals[slot!(ForecastStd, record_index[j])] = s;
+            self.reals[slot!(ForecastMean, record_index[j])] = m;
+            self.reals[slot!(ForecastStd, record_index[j])] = s;
+        }
+        if kind != ControllerKind::External {
+            let next = policy.decide(a, &readings).map_err(ModelError)?;
+            if !reach.contains(&next) {
+                return err(format!("internal error: the planner chose gate {next}, not reachable from gate {a}"));
             }
-            if kind != ControllerKind::External {
-                let next = policy.decide(a, &readings);
-                if !reach.contains(&next) {
-                    return err(format!("internal error: the planner chose gate {next}, not reachable from gate {a}"));
-                }
-                self.st.planned = next;
-            }
+            self.st.planned = next;
         }
         Ok(())
     }
@@ -905,6 +901,60 @@ mod tests {
                 assert_eq!(a.1, b.1);
                 assert!((a.2 - b.2).abs() <= 1e-12 * a.2.abs(), "h={h}");
             }
+        }
+    }
+
+    /// The internal controller flies exactly the season simulator's gates.
+    #[test]
+    fn internal_controller_matches_the_season_simulator() {
+        use planner::forecast::Sigma;
+        use planner::objective::Objective;
+        use planner::record::Wind;
+        let rows: Vec<Vec<f64>> = (0..40).map(|k| wind_row(k).to_vec()).collect();
+        let wind = Wind::from_rows(&rows);
+        let params = Params { h_start: Some(150.0), ..Params::default() };
+        let heights: Vec<f64> = (0..GATES).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let grid = Grid::new(&heights, &params).unwrap();
+        let sg = controller::default_sigma();
+        let sigma = Sigma { hh: sg[0], ht: sg[1], tt: sg[2] };
+        for (sensor, kind, objective) in [
+            (2, 2, Objective::ExpectedEnergy),
+            (1, 3, Objective::Ucb { alpha: 0.6 }),
+            (3, 4, Objective::ProbabilityOfImprovement),
+        ] {
+            let s = controller::sensor_from_fmi(sensor).unwrap();
+            let policy = planner::sim::Policy::new(
+                params.clone(),
+                grid.clone(),
+                sigma,
+                s,
+                objective,
+                planner::solve::PlannerKind::Dp,
+            )
+            .unwrap();
+            let want = planner::sim::simulate(&policy, &wind).unwrap();
+            let mut m = Model::new();
+            m.setup_experiment(0.0, None).unwrap();
+            m.set_integer(vr(Id::Sensor, 0), sensor).unwrap();
+            m.set_integer(vr(Id::Controller, 0), kind).unwrap();
+            m.exit_initialization().unwrap();
+            let mut energy = 0.0;
+            for k in 0..40 {
+                for (i, w) in wind_row(k).iter().enumerate() {
+                    m.set_real(vr(Id::Wind, i), *w).unwrap();
+                }
+                for _ in 0..3 {
+                    let t = m.time();
+                    m.do_step(t, 600.0).unwrap();
+                }
+                assert_eq!(m.get_real(vr(Id::Altitude, 0)).unwrap(), heights[want.gates[k]], "{s} k={k}");
+                let net = want.power[k].net();
+                assert!((m.get_real(vr(Id::NetPower, 0)).unwrap() - net).abs() <= 1e-12 * net.abs().max(1.0));
+                energy += net * 0.5;
+            }
+            let e = m.get_real(vr(Id::Energy, 0)).unwrap();
+            assert!((e - energy).abs() <= 1e-9 * energy.abs(), "{e} vs {energy}");
+            assert_eq!(m.get_integer(vr(Id::Moves, 0)).unwrap() as usize, want.metrics(1.0).moves);
         }
     }
 
