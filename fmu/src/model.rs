@@ -541,14 +541,28 @@ impl Model {
                 (v, power_parts(p, self.st.move_km, v), cfg.grid.heights_m[self.st.a_cur])
             }
             Motion::Ramp => {
+                // The altitude moves at r_max until it reaches the target, then
+                // rests there: the step splits into a moving part (hub wind at
+                // its mid altitude) and a resting part (wind at the gate), and
+                // the outputs are the step's time averages.
                 let target = cfg.grid.heights_m[self.st.a_cur];
                 let rate = p.r_max * 1000.0 / 60.0; // m/s
                 let dh = (target - self.st.altitude_m).clamp(-rate * dt, rate * dt);
-                let mid = self.st.altitude_m + 0.5 * dh;
-                let v = interpolate(&cfg.gate_heights, &wind, mid);
-                let mut parts = power_parts(p, 0.0, v);
-                // p3(t) = k3 v^2 |dh/dt| tau, with dh/dt in km/s (METHOD.md section 10).
-                parts.p3 = p.k3 * v * v * (dh.abs() / 1000.0 / dt) * p.tau_s;
+                let t_move = (dh.abs() / rate).min(dt);
+                let t_rest = dt - t_move;
+                let v_move = interpolate(&cfg.gate_heights, &wind, self.st.altitude_m + 0.5 * dh);
+                let v_rest = interpolate(&cfg.gate_heights, &wind, self.st.altitude_m + dh);
+                let moving = power_parts(p, 0.0, v_move);
+                let resting = power_parts(p, 0.0, v_rest);
+                let avg = |a: f64, b: f64| (a * t_move + b * t_rest) / dt;
+                let parts = planner::model::Power {
+                    p1: avg(moving.p1, resting.p1),
+                    p2: avg(moving.p2, resting.p2),
+                    // p3(t) = k3 v^2 |dh/dt| tau with dh/dt in km/s (METHOD.md
+                    // section 10): over the step, k3 v^2 |dh| tau / dt.
+                    p3: p.k3 * v_move * v_move * (dh.abs() / 1000.0) * p.tau_s / dt,
+                };
+                let v = if t_move > 0.0 { avg(v_move, v_rest) } else { v_rest };
                 (v, parts, self.st.altitude_m + dh)
             }
         };
