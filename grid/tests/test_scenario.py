@@ -17,10 +17,15 @@ STEP = 300
 TAU = 1800
 
 
-@pytest.fixture(scope="module")
-def scenario(tmp_path_factory, fmu_path, record_path, awe_bin):
-    out = tmp_path_factory.mktemp("grid")
-    summary = run_scenario(out=out, hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, awe_bin=awe_bin)
+@pytest.fixture(scope="module", params=["expected_energy", "trajectory"])
+def scenario(request, tmp_path_factory, fmu_path, record_path, awe_bin):
+    """The example scenario with the FMU's internal controller (as in the
+    example) and with the external one flying `awe run`'s altitudes."""
+    out = tmp_path_factory.mktemp(f"grid_{request.param}")
+    summary = run_scenario(
+        out=out, hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, awe_bin=awe_bin, controller=request.param
+    )
+    assert summary["controller"] == request.param
     return summary, pd.read_csv(out / "results.csv"), out
 
 
@@ -41,8 +46,6 @@ def test_runs_every_step_and_writes_outputs(scenario):
     assert len(df) == HOURS * 3600 // STEP
     assert np.allclose(np.diff(df["time_s"]), STEP)
     assert (out / "grid_scenario.png").stat().st_size > 10_000
-    assert summary["controller"] in ("expected_energy", "trajectory")
-    print("controller:", summary["controller_note"])
     assert df.notna().all().all()
 
 

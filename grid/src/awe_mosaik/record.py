@@ -92,3 +92,29 @@ def read_trajectory_altitudes(path: str | Path) -> np.ndarray:
     if ks != list(range(len(ks))):
         raise ConfigError(f"trajectory {path}: k must run 0, 1, 2, ...")
     return np.array([float(r["altitude_m"]) for r in rows])
+
+
+def estimate_sigma(record: Record, h_min: float, h_max: float) -> tuple[float, float, float]:
+    """The forecast's Sigma ``(hh, ht, tt)`` estimated from the record's
+    operating gates (heights within ``[h_min, h_max]``) exactly as
+    ``planner::forecast::Sigma::estimate`` does (and so as ``awe run``): mean
+    over ``k < K-1``, ``i < n-1`` of ``dh^2``, ``dh dt``, ``dt^2`` with
+    ``dh = X[k, i+1] - X[k, i]``, ``dt = X[k+1, i] - X[k, i]``, summed in the
+    same order."""
+    cols = [j for j, h in enumerate(record.heights_m) if h_min <= h <= h_max]
+    x = record.speeds[:, cols].tolist()
+    hh = ht = tt = 0.0
+    m = 0
+    for k in range(len(x) - 1):
+        row, nxt = x[k], x[k + 1]
+        for i in range(len(cols) - 1):
+            dh = row[i + 1] - row[i]
+            dt = nxt[i] - row[i]
+            if math.isfinite(dh) and math.isfinite(dt):
+                hh += dh * dh
+                ht += dh * dt
+                tt += dt * dt
+                m += 1
+    if m == 0:
+        return (0.0, 0.0, 0.0)
+    return (hh / m, ht / m, tt / m)

@@ -17,11 +17,11 @@ grid's ``P[MW]`` is the residential feeder's import from the upstream grid
 (default 300; it must divide the FMU's planning interval of 1800 s).
 
 Controller (``--controller``): ``expected_energy`` is the FMU's internal
-controller; ``trajectory`` flies the altitudes of ``awe run --sensor remote
---objective expected-energy --trajectory`` through the FMU's external
-controller (for FMU builds without the internal controller); ``auto`` (the
-default) uses the internal one when the FMU has it, else the trajectory, and
-says which in the summary.
+controller (the default); ``trajectory`` flies the altitudes of ``awe run
+--sensor remote --objective expected-energy --trajectory`` through the FMU's
+external controller (for FMU builds without the internal controller);
+``auto`` uses the internal one when the FMU has it, else the trajectory. The
+summary says which ran.
 
 Outputs in ``--out``: ``results.csv`` (one row per step), ``summary.json``,
 ``grid_scenario.png`` (turbine power, altitude, bus voltage at the turbine,
@@ -99,7 +99,7 @@ def run_scenario(
     hours: float = 48.0,
     step: int = 300,
     bus: str = "Bus R14",
-    controller: str = "auto",
+    controller: str = "expected_energy",
     record: str | Path | None = None,
     fmu: str | Path | None = None,
     awe_bin: str | Path | None = None,
@@ -121,7 +121,10 @@ def run_scenario(
         raise ConfigError(f"--hours {hours} must be a positive whole number of {step}-s steps")
 
     desc = FmuDescription(fmu)  # fails early on a missing FMU
-    desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
+    resolved = desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
+    tau = float(resolved.get("tau", desc.start_value("tau")))
+    if (tau / step) != int(tau / step):
+        raise ConfigError(f"the mosaik step of {step} s does not divide the FMU's planning interval tau = {tau:g} s")
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
     params: dict[str, Any] = {"record": str(record), "sensor": "remote", **(turbine_params or {})}
@@ -247,7 +250,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--hours", type=float, default=48.0, help="simulated hours from the record's start [48]")
     ap.add_argument("--step", type=int, default=300, help="mosaik step (s) of every simulator [300]")
     ap.add_argument("--bus", default="Bus R14", help="name of the CIGRE LV bus of the turbine [Bus R14]")
-    ap.add_argument("--controller", default="auto", choices=["auto", "expected_energy", "trajectory"])
+    ap.add_argument(
+        "--controller", default="expected_energy", choices=["expected_energy", "trajectory", "auto"],
+        help="the FMU's internal controller [expected_energy], the altitudes of `awe run` (trajectory), "
+        "or auto: internal if the FMU has it",
+    )
     ap.add_argument("--record", default=None, help="wind record (wide CSV) [$AWE_RECORD or planner/data/default_record.csv]")
     ap.add_argument("--fmu", default=None, help="AweTurbine.fmu [$AWE_FMU or target/fmu/AweTurbine.fmu]")
     ap.add_argument("--awe", default=None, help="awe binary, for --controller trajectory [$AWE_BIN or target/release/awe]")

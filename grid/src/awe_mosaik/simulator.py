@@ -22,6 +22,9 @@ description name (``h_min``, ``tau``, ``sensor``, ``controller``, ``motion``,
   ``gate_height`` and its interval must equal ``tau``. Without a record the
   wind must come from another simulator through the ``wind`` input.
 - ``record_start``: first record interval used (default 0).
+  With a record and no ``sigma_hh``/``sigma_ht``/``sigma_tt`` given, the
+  forecast's Sigma is estimated from the whole record over its operating
+  gates, as ``awe run`` does for the record it is given.
 - ``setpoints``: an ``awe run --trajectory`` CSV whose ``altitude_m`` of row
   ``k`` is the ``altitude_setpoint`` of interval ``k`` (external controller
   only; otherwise connect ``altitude_setpoint`` from another simulator).
@@ -56,7 +59,7 @@ from typing import Any
 import mosaik_api_v3
 
 from .fmu import GATES, ConfigError, FmuDescription, TurbineInstance
-from .record import Record, read_record, read_trajectory_altitudes
+from .record import Record, estimate_sigma, read_record, read_trajectory_altitudes
 
 #: Entity parameters of the adapter itself (the FMU's parameters come on top).
 ADAPTER_PARAMS = ["record", "record_start", "setpoints"]
@@ -158,6 +161,13 @@ class AweSim(mosaik_api_v3.Simulator):
                 raise ConfigError("give either 'record' (its gate heights are used) or 'gate_height', not both")
             fmu_params["gate_height"] = [float(h) for h in record.heights_m]
         scalars = self.desc.resolve(fmu_params)
+        if record is not None and not any(k in scalars for k in ("sigma_hh", "sigma_ht", "sigma_tt")):
+            # as awe run: the forecast's Sigma from the record that drives the turbine
+            start = self.desc.start_value
+            h_lo = float(scalars.get("h_min", start("h_min")))
+            h_hi = float(scalars.get("h_max", start("h_max")))
+            sigma = estimate_sigma(record, h_lo, h_hi)
+            scalars.update(self.desc.resolve(dict(zip(("sigma_hh", "sigma_ht", "sigma_tt"), sigma))))
         tau = float(scalars.get("tau", self.desc.start_value("tau")))
         ratio = tau / self.step_s
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
