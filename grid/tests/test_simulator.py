@@ -140,3 +140,20 @@ def test_scenario_fails_before_starting_on_bad_configuration(fmu_path, record_pa
     with pytest.raises(ConfigError, match="no bus named 'Bus X'"):
         run_scenario(out=tmp_path, hours=1, fmu=fmu_path, record=record_path, bus="Bus X", controller="trajectory")
     assert not (tmp_path / "results.csv").exists()
+
+
+def test_runs_as_a_separate_process(tmp_path, fmu_path, record_path):
+    import sys
+
+    cfg = {
+        "AWE": {"cmd": f"{sys.executable} -m awe_mosaik %(addr)s"},
+        "Monitor": {"python": "awe_mosaik.monitor:MonitorSim"},
+    }
+    w = mosaik.World(cfg, skip_greetings=True)
+    awe = w.start("AWE", step_size=300, fmu=str(fmu_path))
+    t = awe.Turbine(record=str(record_path), sensor="remote", controller="expected_energy")
+    mon = w.start("Monitor", step_size=300).Monitor(path=str(tmp_path / "m.csv"))
+    w.connect(t, mon, "energy", "P_gen[MW]")
+    w.run(until=3600, print_progress=False)
+    df = pd.read_csv(tmp_path / "m.csv")
+    assert df[f"{t.full_id}.energy"].iloc[-1] == pytest.approx(df[f"{t.full_id}.P_gen[MW]"].sum() * 1000 * 300 / 3600)

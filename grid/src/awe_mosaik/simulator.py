@@ -283,7 +283,7 @@ def _wind_input(eid: str, data: dict) -> list[float] | None:
 
 
 def main() -> None:
-    """Runs the simulator as a separate process (``"cmd": "awe-mosaik-sim %(addr)s"``)."""
+    """Runs the simulator as a separate process (``"cmd": "awe-mosaik-sim %(addr)s"`` or ``"python -m awe_mosaik %(addr)s"``)."""
     mosaik_api_v3.start_simulation(AweSim(), "AweTurbine FMU (airborne wind energy) over fmpy")
 
 

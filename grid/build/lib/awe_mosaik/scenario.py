@@ -1,0 +1,279 @@
+"""Example scenario: the AweTurbine FMU on a CIGRE low-voltage feeder.
+
+    python -m awe_mosaik.scenario                 # two days, results in out/grid/
+    python -m awe_mosaik.scenario --hours 6 --out /tmp/grid
+
+The world: the AweTurbine FMU (:class:`awe_mosaik.AweSim`) driven by the wind
+record (default ``planner/data/default_record.csv``, from its first interval),
+remote sensor, expected-energy objective; pandapower's CIGRE LV network
+(``pandapower.networks.create_cigre_network_lv``) through mosaik-pandapower-2;
+the turbine as a static generator at a named bus (default ``Bus R14``, on the
+residential feeder, which has no load of its own); household loads at the
+residential load buses from the daily profile of :mod:`awe_mosaik.households`
+(each CIGRE residential load's ``p_mw``/``q_mvar`` taken as its peak). The
+industrial and commercial subnetworks' loads are switched off, so the external
+grid's ``P[MW]`` is the residential feeder's import from the upstream grid
+(plus the transformer's losses). All simulators step every ``--step`` seconds
+(default 300; it must divide the FMU's planning interval of 1800 s).
+
+Controller (``--controller``): ``expected_energy`` is the FMU's internal
+controller (the default); ``trajectory`` flies the altitudes of ``awe run
+--sensor remote --objective expected-energy --trajectory`` through the FMU's
+external controller (for FMU builds without the internal controller);
+``auto`` uses the internal one when the FMU has it, else the trajectory. The
+summary says which ran.
+
+Outputs in ``--out``: ``results.csv`` (one row per step), ``summary.json``,
+``grid_scenario.png`` (turbine power, altitude, bus voltage at the turbine,
+feeder import).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from datetime import timedelta
+from pathlib import Path
+from typing import Any
+
+from .fmu import ConfigError, FmuDescription, TurbineInstance
+from .paths import default_awe_bin, default_fmu_path, default_record_path
+from .record import read_record
+
+SIM_CONFIG = {
+    "AWE": {"python": "awe_mosaik.simulator:AweSim"},
+    "Grid": {"python": "mosaik_components.pandapower:Simulator"},
+    "Households": {"python": "awe_mosaik.households:HouseholdSim"},
+    "Monitor": {"python": "awe_mosaik.monitor:MonitorSim"},
+}
+
+#: Result columns (results.csv) and their meaning.
+COLUMNS = {
+    "time_s": "simulation time at the start of the step (s)",
+    "time_utc": "record time at the start of the step",
+    "turbine_p_mw": "turbine net power sent to the grid over the step, sgen convention: MW, positive = generation",
+    "turbine_net_kw": "the FMU's net_power output over the step (kW)",
+    "turbine_altitude_m": "the FMU's altitude output (m)",
+    "turbine_energy_kwh": "the FMU's cumulative net energy at the end of the step (kWh)",
+    "bus_vm_pu": "voltage magnitude at the turbine's bus (p.u.)",
+    "bus_p_mw": "net load at the turbine's bus from the power flow (MW, load convention: generation is negative)",
+    "bus_load_mw": "household load connected at the turbine's bus (MW)",
+    "grid_sgen_mw": "generation the grid sees at the turbine's bus: bus_load_mw - bus_p_mw (MW)",
+    "households_mw": "total household load of the feeder (MW)",
+    "feeder_import_mw": "external grid P (MW): import from the upstream grid, positive = import",
+}
+
+
+def internal_controller_available(fmu: str | Path | None = None) -> bool:
+    """Whether the FMU accepts ``controller = expected_energy`` (its internal planner)."""
+    desc = FmuDescription(fmu)
+    try:
+        inst = TurbineInstance(desc, "probe", desc.resolve({"controller": "expected_energy", "sensor": "remote"}))
+    except ConfigError:
+        return False
+    inst.free()
+    return True
+
+
+def awe_run_trajectory(out_csv: Path, record: Path | None = None, awe_bin: Path | None = None) -> Path:
+    """Runs ``awe run --sensor remote --objective expected-energy --trajectory out_csv``."""
+    awe_bin = Path(awe_bin) if awe_bin else default_awe_bin()
+    if not awe_bin.is_file():
+        raise ConfigError(
+            f"awe binary not found at {awe_bin}: build it with `cargo build --release -p awe-planner` or set AWE_BIN"
+        )
+    cmd = [str(awe_bin), "run", "--sensor", "remote", "--objective", "expected-energy", "--trajectory", str(out_csv)]
+    if record is not None:
+        cmd += ["--record", str(record)]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}): {res.stderr.strip()}")
+    return out_csv
+
+
+def run_scenario(
+    out: str | Path = "out/grid",
+    hours: float = 48.0,
+    step: int = 300,
+    bus: str = "Bus R14",
+    controller: str = "expected_energy",
+    record: str | Path | None = None,
+    fmu: str | Path | None = None,
+    awe_bin: str | Path | None = None,
+    figure: bool = True,
+    turbine_params: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Builds and runs the world; returns the summary (also written to summary.json)."""
+    import mosaik
+    import pandapower.networks as pn
+    import pandas as pd
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    record = Path(record) if record is not None else default_record_path()
+    rec = read_record(record)  # fails early on a missing or bad record
+    fmu = Path(fmu) if fmu is not None else default_fmu_path()
+    until = int(round(hours * 3600))
+    if until <= 0 or until % step:
+        raise ConfigError(f"--hours {hours} must be a positive whole number of {step}-s steps")
+
+    desc = FmuDescription(fmu)  # fails early on a missing FMU
+    resolved = desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
+    tau = float(resolved.get("tau", desc.start_value("tau")))
+    if (tau / step) != int(tau / step):
+        raise ConfigError(f"the mosaik step of {step} s does not divide the FMU's planning interval tau = {tau:g} s")
+    if controller == "auto":
+        controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
+    params: dict[str, Any] = {"record": str(record), "sensor": "remote", **(turbine_params or {})}
+    if controller == "trajectory":
+        traj = awe_run_trajectory(out / "awe_run_trajectory.csv", record, Path(awe_bin) if awe_bin else None)
+        params.update(controller="external", setpoints=str(traj))
+    elif controller == "expected_energy":
+        params.update(controller="expected_energy")
+    else:
+        raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
+
+    net = pn.create_cigre_network_lv()
+    buses = {name: idx for idx, name in net.bus["name"].items()}
+    if bus not in buses:
+        raise ConfigError(f"no bus named {bus!r} in the CIGRE LV network; buses: {', '.join(buses)}")
+    residential = net.load[net.load["name"].str.startswith("Load R")]
+    house_specs = [(int(r.bus), float(r.p_mw), float(r.q_mvar)) for r in residential.itertuples()]
+    net.load["in_service"] = False  # replaced by the household profiles (residential) or off (I, C)
+
+    world = mosaik.World(SIM_CONFIG, time_resolution=1.0, skip_greetings=True)
+    try:
+        awe = world.start("AWE", step_size=step, fmu=str(fmu))
+        turbine = awe.Turbine(**params)
+        grid_sim = world.start("Grid", step_size=step)
+        grid = grid_sim.Grid(net=net)
+        children = {e.eid: e for e in grid.children}
+        bus_ent = children[f"Bus-{buses[bus]}"]
+        ext_grid = next(e for e in grid.children if e.type == "ExternalGrid")
+        hh_sim = world.start("Households", step_size=step)
+        monitor = world.start("Monitor", step_size=step).Monitor(path=str(out / "raw.csv"))
+
+        world.connect(turbine, bus_ent, "P_gen[MW]", "Q_gen[MVar]")
+        world.connect(turbine, monitor, "P_gen[MW]", "net_power", "altitude", "energy")
+        world.connect(bus_ent, monitor, "Vm[pu]", "P[MW]")
+        world.connect(ext_grid, monitor, "P[MW]")
+        houses = []
+        for b, p, q in house_specs:
+            h = hh_sim.Household(p_peak_mw=p, q_peak_mvar=q, start_hour=rec.times[0].hour + rec.times[0].minute / 60)
+            world.connect(h, children[f"Bus-{b}"], "P_load[MW]", "Q_load[MVar]")
+            world.connect(h, monitor, "P_load[MW]")
+            houses.append((b, h))
+        world.run(until=until, print_progress=False)
+    finally:
+        try:
+            world.shutdown()
+        except Exception:
+            pass
+
+    raw = pd.read_csv(out / "raw.csv")
+    t_full = turbine.full_id
+    df = pd.DataFrame({"time_s": raw["time_s"]})
+    df["time_utc"] = [(rec.times[0] + timedelta(seconds=float(s))).isoformat() for s in raw["time_s"]]
+    df["turbine_p_mw"] = raw[f"{t_full}.P_gen[MW]"]
+    df["turbine_net_kw"] = raw[f"{t_full}.net_power"]
+    df["turbine_altitude_m"] = raw[f"{t_full}.altitude"]
+    df["turbine_energy_kwh"] = raw[f"{t_full}.energy"]
+    df["bus_vm_pu"] = raw[f"{bus_ent.full_id}.Vm[pu]"]
+    df["bus_p_mw"] = raw[f"{bus_ent.full_id}.P[MW]"]
+    at_bus = [h for b, h in houses if b == buses[bus]]
+    df["bus_load_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for h in at_bus), 0.0 * raw["time_s"])
+    df["grid_sgen_mw"] = df["bus_load_mw"] - df["bus_p_mw"]
+    df["households_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for _, h in houses), 0.0 * raw["time_s"])
+    df["feeder_import_mw"] = raw[f"{ext_grid.full_id}.P[MW]"]
+    df.to_csv(out / "results.csv", index=False)
+    (out / "raw.csv").unlink()
+
+    summary = {
+        "controller": controller,
+        "controller_note": (
+            "FMU internal controller (remote sensor, expected energy)"
+            if controller == "expected_energy"
+            else "FMU external controller flying the altitudes of `awe run --sensor remote --objective expected-energy`"
+        ),
+        "record": str(record),
+        "start_utc": rec.times[0].isoformat(),
+        "hours": hours,
+        "step_s": step,
+        "bus": bus,
+        "turbine_energy_kwh": float(df["turbine_energy_kwh"].iloc[-1]),
+        "grid_energy_kwh": float((df["grid_sgen_mw"] * step / 3600.0 * 1000.0).sum()),
+        "min_bus_vm_pu": float(df["bus_vm_pu"].min()),
+        "max_bus_vm_pu": float(df["bus_vm_pu"].max()),
+        "columns": COLUMNS,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if figure:
+        plot(df, out / "grid_scenario.png", bus=bus, title=summary["controller_note"])
+        summary["figure"] = str(out / "grid_scenario.png")
+    return summary
+
+
+def plot(df, path: Path, bus: str, title: str = "") -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = df["time_s"] / 3600.0
+    fig, ax = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    ax[0].step(t, df["turbine_net_kw"], where="post", color="tab:blue")
+    ax[0].axhline(0, color="0.6", lw=0.6)
+    ax[0].set_ylabel("turbine net\npower (kW)")
+    ax[1].step(t, df["turbine_altitude_m"], where="post", color="tab:green")
+    ax[1].set_ylabel("altitude (m)")
+    ax[2].plot(t, df["bus_vm_pu"], color="tab:red")
+    ax[2].set_ylabel(f"voltage at\n{bus} (p.u.)")
+    ax[3].plot(t, df["feeder_import_mw"] * 1000.0, color="tab:purple", label="import from upstream grid")
+    ax[3].plot(t, df["households_mw"] * 1000.0, color="0.5", lw=0.8, ls="--", label="household load")
+    ax[3].axhline(0, color="0.6", lw=0.6)
+    ax[3].set_ylabel("feeder (kW)")
+    ax[3].legend(loc="upper right", fontsize=8)
+    ax[3].set_xlabel(f"hours since {df['time_utc'].iloc[0]}")
+    if title:
+        fig.suptitle(f"AweTurbine on the CIGRE LV feeder: {title}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m awe_mosaik.scenario", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default="out/grid", help="output directory [out/grid]")
+    ap.add_argument("--hours", type=float, default=48.0, help="simulated hours from the record's start [48]")
+    ap.add_argument("--step", type=int, default=300, help="mosaik step (s) of every simulator [300]")
+    ap.add_argument("--bus", default="Bus R14", help="name of the CIGRE LV bus of the turbine [Bus R14]")
+    ap.add_argument(
+        "--controller", default="expected_energy", choices=["expected_energy", "trajectory", "auto"],
+        help="the FMU's internal controller [expected_energy], the altitudes of `awe run` (trajectory), "
+        "or auto: internal if the FMU has it",
+    )
+    ap.add_argument("--record", default=None, help="wind record (wide CSV) [$AWE_RECORD or planner/data/default_record.csv]")
+    ap.add_argument("--fmu", default=None, help="AweTurbine.fmu [$AWE_FMU or target/fmu/AweTurbine.fmu]")
+    ap.add_argument("--awe", default=None, help="awe binary, for --controller trajectory [$AWE_BIN or target/release/awe]")
+    ap.add_argument("--no-figure", action="store_true")
+    a = ap.parse_args(argv)
+    try:
+        s = run_scenario(
+            out=a.out, hours=a.hours, step=a.step, bus=a.bus, controller=a.controller,
+            record=a.record, fmu=a.fmu, awe_bin=a.awe, figure=not a.no_figure,
+        )  # fmt: skip
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    print(f"controller: {s['controller_note']}")
+    print(f"turbine energy {s['turbine_energy_kwh']:.3f} kWh, seen by the grid {s['grid_energy_kwh']:.3f} kWh")
+    print(f"voltage at {s['bus']}: {s['min_bus_vm_pu']:.4f} .. {s['max_bus_vm_pu']:.4f} p.u.")
+    print(f"wrote {Path(a.out) / 'results.csv'}, {Path(a.out) / 'summary.json'}" + ("" if a.no_figure else f", {s['figure']}"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
