@@ -7,7 +7,7 @@
 //! that the rest of the crate does not change when the planner's API does.
 
 use planner::forecast::Sigma;
-use planner::objective::Objective;
+use planner::objective::{Evaluator, Objective};
 use planner::solve::PlannerKind;
 use planner::{Grid, Params};
 
@@ -110,16 +110,29 @@ impl Controller {
         Ok(Controller { policy })
     }
 
-    /// The next gate (operating index) given the gate `a_t` flown in the
-    /// interval just completed and its readings (NaN = not observed).
-    pub fn decide(&self, a_t: usize, readings: &[f64]) -> Result<usize, String> {
-        self.policy.decide(a_t, readings).map_err(|e| format!("planner: {e}"))
-    }
-
-    /// Forecast mean and standard deviation (m/s) per operating gate for the
-    /// next interval (lead 1).
-    pub fn forecast_mean_std(&self, a_t: usize, readings: &[f64]) -> Vec<(f64, f64)> {
-        self.policy.forecast_mean_std(a_t, readings)
+    /// One epoch after the interval flown at gate `a_t` with `readings`
+    /// (one per operating gate, NaN = not observed): the forecast mean and
+    /// standard deviation (m/s) per gate for the next interval (lead 1) and,
+    /// when `decide`, the next gate (operating index).
+    ///
+    /// Deciding runs `Policy::decide`'s own steps (forecast, evaluator,
+    /// `decide_with`), keeping the forecast to read its lead-1 moments, so the
+    /// FMU's epoch costs what the planner's does.
+    pub fn epoch(
+        &self,
+        a_t: usize,
+        readings: &[f64],
+        decide: bool,
+    ) -> Result<(Vec<(f64, f64)>, Option<usize>), String> {
+        let p = &self.policy;
+        if !decide {
+            return Ok((p.forecast_mean_std(a_t, readings), None));
+        }
+        let f = p.persistence.forecast(a_t, readings);
+        let ev = Evaluator::new(&p.params, &p.grid, &f);
+        let next = p.decide_with(&ev, a_t, readings[a_t]).map_err(|e| format!("planner: {e}"))?;
+        let moments = (0..p.grid.len()).map(|i| (f.mean(1, i), f.std(1, i))).collect();
+        Ok((moments, Some(next)))
     }
 }
 

@@ -604,7 +604,7 @@ impl Model {
         self.st.k += 1;
         self.st.open = false;
         let policy = &self.cfg.as_ref().expect("configured").policy;
-        let fc = policy.forecast_mean_std(a, &readings);
+        let (fc, next) = policy.epoch(a, &readings, kind != ControllerKind::External).map_err(ModelError)?;
         if fc.len() != n {
             return err(format!("internal error: forecast has {} gates, expected {n}", fc.len()));
         }
@@ -615,8 +615,7 @@ impl Model {
             self.reals[slot!(ForecastMean, record_index[j])] = m;
             self.reals[slot!(ForecastStd, record_index[j])] = s;
         }
-        if kind != ControllerKind::External {
-            let next = policy.decide(a, &readings).map_err(ModelError)?;
+        if let Some(next) = next {
             if !reach.contains(&next) {
                 return err(format!("internal error: the planner chose gate {next}, not reachable from gate {a}"));
             }
