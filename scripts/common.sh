@@ -14,7 +14,8 @@ ensure_venv() {
     python3 -m venv "$VENV"
   fi
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e grid
 }
 
 build_release() {

@@ -17,4 +17,4 @@ else
 fi
 cargo test --workspace --doc
 step "Python tests (pytest)"
-"$VENV/bin/python" -m pytest tests -q
+"$VENV/bin/python" -m pytest tests grid/tests -q

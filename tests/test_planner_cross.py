@@ -13,7 +13,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 RECORD = ROOT / "planner" / "data" / "default_record.csv"
-AWE = Path(os.environ.get("AWE_BIN", ROOT / "target" / "release" / "awe"))
+TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+AWE = Path(os.environ.get("AWE_BIN", TARGET / "release" / "awe"))
 K1, K2, K3, VR = 0.0579, 0.09, 1.08, 12.0
 
 
