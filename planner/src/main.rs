@@ -114,13 +114,27 @@ fn main() -> ExitCode {
     }
 }
 
+/// Reads the record, telling stderr what reading did (fills, resampling).
+fn load(record: &RecordArgs) -> Result<(planner::Record, String), String> {
+    let (rec, sha, note) = record.load()?;
+    if let Some(n) = note {
+        eprintln!("{n}");
+    }
+    Ok((rec, sha))
+}
+
+/// Parameters for the subcommands that run every planner themselves.
+fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, String> {
+    if params.planner != PlannerKind::Dp {
+        return Err("compare and scale run every planner: choose them with --planners, not --planner".into());
+    }
+    params.params()
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Study { record, params, out, alphas } => {
-            let (rec, sha, note) = record.load()?;
-            if let Some(n) = note {
-                eprintln!("{n}");
-            }
+            let (rec, sha) = load(&record)?;
             let p = params.params()?;
             let alphas = study::parse_alphas(&alphas).map_err(|e| e.to_string())?;
             let bar = ProgressBar::with_draw_target(
@@ -141,10 +155,7 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory } => {
-            let (rec, _, note) = record.load()?;
-            if let Some(n) = note {
-                eprintln!("{n}");
-            }
+            let (rec, _) = load(&record)?;
             let p = params.params()?;
             study::check_interval(&rec, &p).map_err(|e| e.to_string())?;
             let grid = Grid::new(&rec.heights_m, &p).map_err(|e| e.to_string())?;
@@ -196,11 +207,8 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Compare { record, params, out, sensor, objective, alpha, planners } => {
-            let (rec, _, note) = record.load()?;
-            if let Some(n) = note {
-                eprintln!("{n}");
-            }
-            let p = params.params()?;
+            let (rec, _) = load(&record)?;
+            let p = params_for_all_planners(&params)?;
             let options = CompareOptions {
                 objective: Objective::parse(&objective, alpha)?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
@@ -213,11 +221,8 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Scale { record, params, out, epochs } => {
-            let (rec, _, note) = record.load()?;
-            if let Some(n) = note {
-                eprintln!("{n}");
-            }
-            let p = params.params()?;
+            let (rec, _) = load(&record)?;
+            let p = params_for_all_planners(&params)?;
             let options = ScaleOptions { epochs, ..ScaleOptions::default() };
             let report = scale::scale(&rec, &p, &options).map_err(|e| e.to_string())?;
             let files = report.write(&out).map_err(|e| e.to_string())?;
