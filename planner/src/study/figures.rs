@@ -62,7 +62,8 @@ pub fn heatmap(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
             .label(name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    // Grey behind the legend so that the white trajectory's entry shows.
+    chart.configure_series_labels().background_style(RGBColor(170, 170, 170).mix(0.9)).border_style(BLACK).draw()?;
     root.present()?;
     Ok(())
 }
@@ -137,23 +138,15 @@ pub fn scenarios(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
             format!("{} {o}", s.sensor.name())
         })
         .collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n * 2)
-        .x_label_formatter(&|x| {
-            let k = x.floor() as usize;
-            if (x - k as f64 - 0.5).abs() < 0.26 && k < names.len() {
-                names[k].clone()
-            } else {
-                String::new()
-            }
-        })
-        .y_desc("mean net power (kW)")
-        .draw()?;
+    chart.configure_mesh().disable_x_mesh().disable_x_axis().y_desc("mean net power (kW)").draw()?;
     chart.draw_series(r.scenarios.iter().enumerate().map(|(k, s)| {
         let c = sensor_color(s.sensor);
         Rectangle::new([(k as f64 + 0.15, 0.0), (k as f64 + 0.85, s.metrics.mean_power_kw)], c.filled())
+    }))?;
+    // Scenario names above their bars (the x axis is categorical).
+    let label_gap = 0.045 * (hi * 1.08 - lo);
+    chart.draw_series(r.scenarios.iter().zip(&names).enumerate().map(|(k, (s, name))| {
+        Text::new(name.clone(), (k as f64 + 0.12, s.metrics.mean_power_kw.max(0.0) + label_gap), ("sans-serif", 13))
     }))?;
     for (name, v, c) in lines {
         chart
