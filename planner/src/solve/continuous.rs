@@ -10,12 +10,12 @@
 //! `rho/2 (h_s - h_{s-1})^2` makes it a QP. As a planner it flies `h_1`
 //! rounded to the nearest gate reachable from `a_0`.
 
-use super::status::{settings, ConvexSolution, ConvexStatus};
+use super::status::{solve_conic, ConvexSolution, ConvexStatus};
 use super::{Plan, Problem, SolveError};
 use crate::grid::Grid;
 use crate::objective::Objective;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 
 /// Name of this planner in errors.
 const NAME: &str = "continuous";
@@ -238,18 +238,11 @@ impl Relaxation {
         let constant = 0.5 * self.rho * self.start_km * self.start_km;
         let p = CscMatrix::new_from_triplets(nv, nv, pi, pj, pv);
         let cones = [SupportedConeT::NonnegativeConeT(m)];
-        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()?)
-            .map_err(|e| ConvexStatus::SetupFailed.into_error(NAME, &e.to_string()))?;
-        solver.solve();
-        let sol = &solver.solution;
-        let status = ConvexStatus::from_clarabel(sol.status);
-        if !status.is_usable() {
-            return Err(status.into_error(NAME, ""));
-        }
+        let sol = solve_conic(NAME, &p, &q, &a, &b, &cones)?;
         Ok(Relaxed {
             value: -(sol.obj_val + constant),
             heights_km: sol.x[..t].to_vec(),
-            status,
+            status: sol.status,
             iterations: sol.iterations,
             size: (nv, m),
         })

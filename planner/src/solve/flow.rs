@@ -7,12 +7,12 @@
 //! the interior-point method returns a mix of them (fractional flows); the
 //! path is then recovered from the edges that carry flow, in tie-rule order.
 
-use super::status::{settings, ConvexSolution, ConvexStatus};
+use super::status::{solve_conic, ConvexSolution, ConvexStatus};
 use super::{dp, Plan, Problem, SolveError};
 use crate::grid::Grid;
 use crate::objective::StageRewards;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT};
+use clarabel::solver::SupportedConeT;
 
 /// Name of this planner in errors.
 const NAME: &str = "flow";
@@ -158,14 +158,8 @@ pub fn solve_rewards(grid: &Grid, rewards: &StageRewards, start: usize) -> Resul
     let mut b = vec![0.0; rows + m];
     b[row[start]] = 1.0;
     let cones = [SupportedConeT::ZeroConeT(rows), SupportedConeT::NonnegativeConeT(m)];
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings()?)
-        .map_err(|e| ConvexStatus::SetupFailed.into_error(NAME, &e.to_string()))?;
-    solver.solve();
-    let sol = &solver.solution;
-    let status = ConvexStatus::from_clarabel(sol.status);
-    if !status.is_usable() {
-        return Err(status.into_error(NAME, ""));
-    }
+    let sol = solve_conic(NAME, &p, &q, &a, &b, &cones)?;
+    let status = sol.status;
     let value = -sol.obj_val;
     let x = &sol.x;
     let tie = x.iter().any(|&f| f > FRACTIONAL && f < 1.0 - FRACTIONAL);

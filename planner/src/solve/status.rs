@@ -102,6 +102,40 @@ impl ConvexSolution {
     }
 }
 
+/// What a usable Clarabel solve returns, in our own types.
+pub(crate) struct Solved {
+    /// Optimal objective of the minimization.
+    pub obj_val: f64,
+    /// Primal solution.
+    pub x: Vec<f64>,
+    /// Our status (solved or almost solved).
+    pub status: ConvexStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+}
+
+/// Solves `min 1/2 x'Px + q'x  s.t.  Ax + s = b, s in cones` with the
+/// planners' settings; any status but solved or almost solved is an error.
+pub(crate) fn solve_conic(
+    planner: &'static str,
+    p: &clarabel::algebra::CscMatrix<f64>,
+    q: &[f64],
+    a: &clarabel::algebra::CscMatrix<f64>,
+    b: &[f64],
+    cones: &[clarabel::solver::SupportedConeT<f64>],
+) -> Result<Solved, SolveError> {
+    use clarabel::solver::{DefaultSolver, IPSolver};
+    let mut solver = DefaultSolver::new(p, q, a, b, cones, settings()?)
+        .map_err(|e| ConvexStatus::SetupFailed.into_error(planner, &e.to_string()))?;
+    solver.solve();
+    let sol = &solver.solution;
+    let status = ConvexStatus::from_clarabel(sol.status);
+    if !status.is_usable() {
+        return Err(status.into_error(planner, ""));
+    }
+    Ok(Solved { obj_val: sol.obj_val, x: sol.x.clone(), status, iterations: sol.iterations })
+}
+
 /// Default Clarabel settings of both convex planners: quiet, default
 /// tolerances (1e-8 gap and feasibility), a generous iteration limit.
 pub(crate) fn settings() -> Result<clarabel::solver::DefaultSettings<f64>, SolveError> {
