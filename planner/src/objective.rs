@@ -219,11 +219,10 @@ impl<'a> Evaluator<'a> {
             _ => 0,
         };
         let mut scratch = Vec::with_capacity(n);
-        // PI depends on the move only through its length: count once per class.
-        let mut counts: Vec<f64> = Vec::new();
-        if let Objective::ProbabilityOfImprovement = objective {
-            counts = vec![f64::NAN; leads * self.grid.class_count()];
-        }
+        // UCB and PI depend on the move only through its length: evaluate
+        // each (lead, destination, move length) class once.
+        let classes = self.grid.class_count();
+        let mut memo = vec![f64::NAN; leads * classes];
         for s in 1..=leads {
             for to in 0..gates {
                 for from in self.grid.reach(to) {
@@ -236,20 +235,18 @@ impl<'a> Evaluator<'a> {
                             self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
                         }
                         Objective::Ucb { .. } if self.share => self.sorted_for(s, from, to, &mut scratch)[rank - 1],
-                        Objective::Ucb { .. } => {
-                            // One query per move class here: select the rank directly.
-                            self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
-                            select_rank(&mut scratch, rank)
-                        }
-                        Objective::ProbabilityOfImprovement => {
-                            let c =
-                                (s - 1) * self.grid.class_count() + self.grid.flat_class(from, to).expect("reachable");
-                            if counts[c].is_nan() {
+                        _ => {
+                            let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
+                            if memo[c].is_nan() {
                                 self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
-                                let above = scratch.iter().filter(|&&p| p > p_ref).count();
-                                counts[c] = ((above as f64).max(0.5) / n as f64).ln();
+                                memo[c] = if let Objective::Ucb { .. } = objective {
+                                    select_rank(&mut scratch, rank)
+                                } else {
+                                    let above = scratch.iter().filter(|&&p| p > p_ref).count();
+                                    ((above as f64).max(0.5) / n as f64).ln()
+                                };
                             }
-                            counts[c]
+                            memo[c]
                         }
                     };
                     out.set(s, from, to, g);
