@@ -16,5 +16,8 @@ else
   cargo test --workspace --no-fail-fast
 fi
 cargo test --workspace --doc
-step "Python tests (pytest)"
-"$VENV/bin/python" -m pytest tests grid/tests -q
+# Two runs: each folder has its own conftest.py, imported by module name.
+step "Python tests of the FMU and the planner (pytest tests)"
+"$VENV/bin/python" -m pytest tests -q
+step "Python tests of the grid co-simulation (pytest grid/tests)"
+"$VENV/bin/python" -m pytest grid/tests -q
