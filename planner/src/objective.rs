@@ -238,10 +238,11 @@ impl<'a> Evaluator<'a> {
                         _ => {
                             let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
                             if memo[c].is_nan() {
-                                self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
                                 memo[c] = if let Objective::Ucb { .. } = objective {
-                                    select_rank(&mut scratch, rank)
+                                    let u = self.grid.move_km(from, to).abs();
+                                    power_rank(self.params, self.forecast.samples(s, to), u, rank)
                                 } else {
+                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
                                     let above = scratch.iter().filter(|&&p| p > p_ref).count();
                                     ((above as f64).max(0.5) / n as f64).ln()
                                 };
@@ -257,6 +258,61 @@ impl<'a> Evaluator<'a> {
     }
 }
 
+/// The `rank`-th smallest (1-based) net power `p(u, v)` over ascending wind
+/// samples `v`, without computing them all. Power falls below
+/// `v* = 2 (k2 + k3 |u|) / (3 k1)`, rises from there to `v_r` and falls above
+/// it, so the samples split into three monotone runs at known places; the
+/// rank is then found by discarding, a third of the remaining rank at a time,
+/// the prefix of the run whose candidate is smallest: `O(log n)` powers.
+pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
+    let hold = params.k2 + params.k3 * u_km;
+    let pw = |q: usize| {
+        let vg = v[q].min(params.v_r);
+        params.k1 * vg * vg * vg - hold * v[q] * v[q]
+    };
+    let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
+    let n = v.len();
+    let b1 = v.partition_point(|&x| x < v_star.min(params.v_r));
+    let b2 = v.partition_point(|&x| x < params.v_r).max(b1);
+    // Run r's i-th smallest element, each run read in ascending power order.
+    let at = |r: usize, i: usize| match r {
+        0 => pw(b1 - 1 - i),
+        1 => pw(b1 + i),
+        _ => pw(n - 1 - i),
+    };
+    let len = [b1, b2 - b1, n - b2];
+    let mut off = [0usize; 3];
+    let mut k = rank;
+    loop {
+        let mut active = [0usize; 3];
+        let mut count = 0;
+        for r in 0..3 {
+            if off[r] < len[r] {
+                active[count] = r;
+                count += 1;
+            }
+        }
+        if count == 1 {
+            return at(active[0], off[active[0]] + k - 1);
+        }
+        let step = (k / count).max(1);
+        let mut best: Option<(usize, usize, f64)> = None;
+        for &r in &active[..count] {
+            let t = step.min(len[r] - off[r]);
+            let c = at(r, off[r] + t - 1);
+            if best.is_none_or(|b| c < b.2) {
+                best = Some((r, t, c));
+            }
+        }
+        let (r, t, c) = best.expect("two active runs");
+        if k == t {
+            return c;
+        }
+        off[r] += t;
+        k -= t;
+    }
+}
+
 /// Splits values into three runs `[0, b1) [b1, b2) [b2, n)`, falling, rising,
 /// falling; `None` when they form more runs than that.
 fn three_runs(values: &[f64]) -> Option<(usize, usize)> {
@@ -267,54 +323,6 @@ fn three_runs(values: &[f64]) -> Option<(usize, usize)> {
     let b2 = if b1 >= n { n } else { rising_end(b1) };
     let b3 = if b2 >= n { n } else { falling_end(b2) };
     (b3 >= n).then_some((b1, b2))
-}
-
-/// The `rank`-th smallest (1-based) of values that form at most three
-/// monotone runs, by merging the runs from whichever end is nearer:
-/// at most `n / 2` steps. More runs fall back to a selection.
-pub fn select_rank(values: &mut [f64], rank: usize) -> f64 {
-    let n = values.len();
-    let Some((b1, b2)) = three_runs(values) else {
-        return *values.select_nth_unstable_by(rank - 1, f64::total_cmp).1;
-    };
-    let mut last = f64::NAN;
-    if rank <= n - rank + 1 {
-        let (mut a, mut b, mut c) = (b1, b1, n);
-        for _ in 0..rank {
-            let va = if a > 0 { values[a - 1] } else { f64::INFINITY };
-            let vb = if b < b2 { values[b] } else { f64::INFINITY };
-            let vc = if c > b2 { values[c - 1] } else { f64::INFINITY };
-            if va <= vb && va <= vc {
-                last = va;
-                a -= 1;
-            } else if vb <= vc {
-                last = vb;
-                b += 1;
-            } else {
-                last = vc;
-                c -= 1;
-            }
-        }
-    } else {
-        // Descending cursors: A from its start up, B from its end down, C from its start up.
-        let (mut a, mut b, mut c) = (0, b2, b2);
-        for _ in 0..(n - rank + 1) {
-            let va = if a < b1 { values[a] } else { f64::NEG_INFINITY };
-            let vb = if b > b1 { values[b - 1] } else { f64::NEG_INFINITY };
-            let vc = if c < n { values[c] } else { f64::NEG_INFINITY };
-            if va >= vb && va >= vc {
-                last = va;
-                a += 1;
-            } else if vb >= vc {
-                last = vb;
-                b -= 1;
-            } else {
-                last = vc;
-                c += 1;
-            }
-        }
-    }
-    last
 }
 
 /// Sorts values that form a few monotone runs (power is piecewise monotone
@@ -381,9 +389,6 @@ mod tests {
             let mut want = v.clone();
             want.sort_by(f64::total_cmp);
             assert_eq!(out, want);
-            for rank in 1..=v.len() {
-                assert_eq!(select_rank(&mut v.clone(), rank), want[rank - 1], "{v:?} rank {rank}");
-            }
         }
     }
 
@@ -421,6 +426,31 @@ mod tests {
                     p.sort_by(f64::total_cmp);
                     assert_eq!(ucb.get(s, from, to), p[27], "rank ceil(0.7*40) = 28");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn power_rank_equals_the_sorted_powers() {
+        let params = Params::default();
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let n = 1 + case % 37;
+            let (mu, spread) = (20.0 * next(), 8.0 * next());
+            let mut v: Vec<f64> = (0..n).map(|_| (mu + spread * (next() - 0.5)).clamp(0.0, 17.0)).collect();
+            if case % 5 == 0 {
+                v.iter_mut().take(n / 2).for_each(|x| *x = 0.0); // ties at the truncation bound
+            }
+            v.sort_by(f64::total_cmp);
+            let u = [0.0, 0.05, 0.3][case % 3];
+            let mut p: Vec<f64> = v.iter().map(|&x| power(&params, u, x)).collect();
+            p.sort_by(f64::total_cmp);
+            for rank in 1..=n {
+                assert_eq!(power_rank(&params, &v, u, rank), p[rank - 1], "case {case} rank {rank}");
             }
         }
     }
