@@ -272,8 +272,8 @@ pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
     };
     let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
     let n = v.len();
-    let b1 = v.partition_point(|&x| x < v_star.min(params.v_r));
-    let b2 = v.partition_point(|&x| x < params.v_r).max(b1);
+    let b2 = v.partition_point(|&x| x < params.v_r);
+    let b1 = v[..b2].partition_point(|&x| x < v_star);
     // Run r's i-th smallest element, each run read in ascending power order.
     let at = |r: usize, i: usize| match r {
         0 => pw(b1 - 1 - i),
