@@ -20,12 +20,9 @@ fn wind(k: usize) -> Vec<f64> {
     (0..GATES).map(|i| 5.0 + 0.2 * i as f64 + ((k * 5 + i) % 9) as f64 * 0.7).collect()
 }
 
-/// A full planning epoch: the FMU at a 1800 s step with the internal
-/// controller (each step completes an interval and plans the next), next to
-/// the planner's own epoch (`Policy::decide` on the same readings).
-fn epoch(c: &mut Criterion) {
-    use planner::forecast::Sigma;
-    let callbacks = fmi2CallbackFunctions {
+/// Callbacks that discard log messages.
+fn quiet_callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
         // SAFETY: see `quiet`; same fixed arguments, no variadic ones passed.
         logger: Some(unsafe {
             std::mem::transmute::<
@@ -37,7 +34,15 @@ fn epoch(c: &mut Criterion) {
         freeMemory: None,
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
-    };
+    }
+}
+
+/// A full planning epoch: the FMU at a 1800 s step with the internal
+/// controller (each step completes an interval and plans the next), next to
+/// the planner's own epoch (`Policy::decide` on the same readings).
+fn epoch(c: &mut Criterion) {
+    use planner::forecast::Sigma;
+    let callbacks = quiet_callbacks();
     let guid = CString::new(awe_fmu::xml::guid()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     let inst = unsafe { fmi2Instantiate(c"epoch".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0) };
@@ -95,19 +100,7 @@ fn epoch(c: &mut Criterion) {
 }
 
 fn bench(c: &mut Criterion) {
-    let callbacks = fmi2CallbackFunctions {
-        // SAFETY: see `quiet`; same fixed arguments, no variadic ones passed.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String),
-                fmi2CallbackLogger,
-            >(quiet)
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
+    let callbacks = quiet_callbacks();
     let guid = CString::new(awe_fmu::xml::guid()).unwrap();
     let name = c"bench".as_ptr();
     // SAFETY: valid strings and callbacks that outlive the instance.
