@@ -124,32 +124,40 @@ pub struct Evaluator<'a> {
     params: &'a Params,
     grid: &'a Grid,
     forecast: &'a Forecast,
-    gen: Vec<f64>,
-    v2: Vec<f64>,
+    /// Per (lead, gate): mean of `p1 - p2` and of `V^2` over the samples,
+    /// computed on first use (UCB and PI never need them).
+    means: OnceCell<(Vec<f64>, Vec<f64>)>,
     sorted: OnceCell<Vec<OnceCell<Box<[f64]>>>>,
     share: bool,
 }
 
 impl<'a> Evaluator<'a> {
-    /// Prepares the sample statistics of one forecast.
+    /// Prepares the evaluation of one forecast.
     pub fn new(params: &'a Params, grid: &'a Grid, forecast: &'a Forecast) -> Evaluator<'a> {
-        let cells = forecast.leads * forecast.gates;
-        let mut gen = Vec::with_capacity(cells);
-        let mut v2 = Vec::with_capacity(cells);
-        let inv_n = 1.0 / forecast.n as f64;
-        for s in 1..=forecast.leads {
-            for i in 0..forecast.gates {
-                let (mut a, mut b) = (0.0, 0.0);
-                for &v in forecast.samples(s, i) {
-                    let vg = v.min(params.v_r);
-                    a += params.k1 * vg * vg * vg - params.k2 * v * v;
-                    b += v * v;
+        Evaluator { params, grid, forecast, means: OnceCell::new(), sorted: OnceCell::new(), share: false }
+    }
+
+    fn means(&self) -> &(Vec<f64>, Vec<f64>) {
+        self.means.get_or_init(|| {
+            let (params, forecast) = (self.params, self.forecast);
+            let cells = forecast.leads * forecast.gates;
+            let mut gen = Vec::with_capacity(cells);
+            let mut v2 = Vec::with_capacity(cells);
+            let inv_n = 1.0 / forecast.n as f64;
+            for s in 1..=forecast.leads {
+                for i in 0..forecast.gates {
+                    let (mut a, mut b) = (0.0, 0.0);
+                    for &v in forecast.samples(s, i) {
+                        let vg = v.min(params.v_r);
+                        a += params.k1 * vg * vg * vg - params.k2 * v * v;
+                        b += v * v;
+                    }
+                    gen.push(a * inv_n);
+                    v2.push(b * inv_n);
                 }
-                gen.push(a * inv_n);
-                v2.push(b * inv_n);
             }
-        }
-        Evaluator { params, grid, forecast, gen, v2, sorted: OnceCell::new(), share: false }
+            (gen, v2)
+        })
     }
 
     /// Marks the evaluator as shared by several runs (a UCB sweep): UCB then
@@ -173,13 +181,13 @@ impl<'a> Evaluator<'a> {
     /// Expected `p1 - p2` (kW) at lead `s`, gate `i`.
     #[inline]
     pub fn expected_gen(&self, s: usize, i: usize) -> f64 {
-        self.gen[(s - 1) * self.forecast.gates + i]
+        self.means().0[(s - 1) * self.forecast.gates + i]
     }
 
     /// Expected `V^2` (m^2/s^2) at lead `s`, gate `i`.
     #[inline]
     pub fn expected_v2(&self, s: usize, i: usize) -> f64 {
-        self.v2[(s - 1) * self.forecast.gates + i]
+        self.means().1[(s - 1) * self.forecast.gates + i]
     }
 
     /// Power samples of the move class `class` (flat index) at lead `s`,

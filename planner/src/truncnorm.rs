@@ -198,11 +198,9 @@ impl TruncNormal {
         // Mirror so that the interval's mass sits in the lower tail.
         let mirror = a + b > 0.0;
         let (a, b) = if mirror { (-b, -a) } else { (a, b) };
-        let lb = ln_phi_cdf(b);
-        let ratio = (ln_phi_cdf(a) - lb).exp(); // Phi(a) / Phi(b), in [0, 1]
-        if lb > -700.0 {
+        let pb = phi_cdf(b);
+        if pb > 1e-300 {
             let pa = phi_cdf(a);
-            let pb = phi_cdf(b);
             for (o, &p) in out.iter_mut().zip(ps) {
                 let p = if mirror { 1.0 - p } else { p };
                 *o = pa + p * (pb - pa);
@@ -224,6 +222,9 @@ impl TruncNormal {
                 *o = if mirror { mu - sigma * z } else { mu + sigma * z };
             }
         } else {
+            // Phi(b) underflows: work with logarithms.
+            let lb = ln_phi_cdf(b);
+            let ratio = (ln_phi_cdf(a) - lb).exp(); // Phi(a) / Phi(b), in [0, 1]
             for (o, &p) in out.iter_mut().zip(ps) {
                 let p = if mirror { 1.0 - p } else { p };
                 let target = lb + (ratio + p * (1.0 - ratio)).ln();
