@@ -217,7 +217,8 @@ impl<'a> Evaluator<'a> {
     }
 
     /// The stage rewards of `objective` for a horizon problem starting at gate
-    /// `start` (lead-1 moves from other gates are left infeasible); `p_ref`
+    /// `start` (moves from gates no path from `start` reaches are left
+    /// infeasible); `p_ref`
     /// is the hold power at the current reading, `p(0, X_t(a_t))` (PI only).
     pub fn rewards(&self, objective: &Objective, p_ref: f64, start: usize) -> StageRewards {
         let (leads, gates, n) = (self.forecast.leads, self.forecast.gates, self.forecast.n);
@@ -231,10 +232,20 @@ impl<'a> Evaluator<'a> {
         // each (lead, destination, move length) class once.
         let classes = self.grid.class_count();
         let mut memo = vec![f64::NAN; leads * classes];
+        // Samples below rated speed, per (lead, destination): shared by its move classes.
+        let mut below_rated = vec![usize::MAX; leads * gates];
+        // Only moves from gates reachable from `start` in s - 1 moves can
+        // lie on a path; the others stay infeasible.
+        // Reach sets are intervals containing their gate, so the gates
+        // reachable in s - 1 moves form the interval [lo, hi].
+        let (mut lo, mut hi) = (start, start);
         for s in 1..=leads {
+            if s > 1 {
+                (lo, hi) = (*self.grid.reach(lo).start(), *self.grid.reach(hi).end());
+            }
             for to in 0..gates {
                 for from in self.grid.reach(to) {
-                    if s == 1 && from != start {
+                    if from < lo || from > hi {
                         continue;
                     }
                     let g = match objective {
@@ -248,7 +259,12 @@ impl<'a> Evaluator<'a> {
                             if memo[c].is_nan() {
                                 memo[c] = if let Objective::Ucb { .. } = objective {
                                     let u = self.grid.move_km(from, to).abs();
-                                    power_rank(self.params, self.forecast.samples(s, to), u, rank)
+                                    let v = self.forecast.samples(s, to);
+                                    let b2 = &mut below_rated[(s - 1) * gates + to];
+                                    if *b2 == usize::MAX {
+                                        *b2 = v.partition_point(|&x| x < self.params.v_r);
+                                    }
+                                    power_rank_split(self.params, v, *b2, u, rank)
                                 } else {
                                     self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
                                     let above = scratch.iter().filter(|&&p| p > p_ref).count();
@@ -273,6 +289,11 @@ impl<'a> Evaluator<'a> {
 /// rank is then found by discarding, a third of the remaining rank at a time,
 /// the prefix of the run whose candidate is smallest: `O(log n)` powers.
 pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
+    power_rank_split(params, v, v.partition_point(|&x| x < params.v_r), u_km, rank)
+}
+
+/// [`power_rank`] with `b2`, the number of samples below `v_r`, known.
+fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64, rank: usize) -> f64 {
     let hold = params.k2 + params.k3 * u_km;
     let pw = |q: usize| {
         let vg = v[q].min(params.v_r);
@@ -280,7 +301,6 @@ pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
     };
     let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
     let n = v.len();
-    let b2 = v.partition_point(|&x| x < params.v_r);
     let b1 = v[..b2].partition_point(|&x| x < v_star);
     // Run r's i-th smallest element, each run read in ascending power order.
     let at = |r: usize, i: usize| match r {
