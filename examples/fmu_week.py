@@ -51,10 +51,13 @@ def main():
 
     # Inputs are interval averages, one sample per interval start; the FMU
     # declares them discrete, so fmpy holds each value over its interval.
-    signals = np.zeros(k, dtype=[("time", float)] + [(n, float) for n in WIND])
+    # The setpoint is unused by the internal controller; giving it keeps fmpy
+    # from warning about an input without a signal.
+    signals = np.zeros(k, dtype=[("time", float)] + [(n, float) for n in WIND] + [("altitude_setpoint", float)])
     signals["time"] = TAU * np.arange(k)
     for i, n in enumerate(WIND):
         signals[n] = wind[:, i]
+    signals["altitude_setpoint"] = 150.0
 
     result = simulate_fmu(
         args.fmu,
