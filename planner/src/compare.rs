@@ -31,9 +31,6 @@ pub enum CompareError {
     /// A planner failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// The record does not fit the parameters.
-    #[error("{0}")]
-    Record(String),
     /// Writing an output file failed.
     #[error("{path}: {message}")]
     Io {
@@ -141,12 +138,7 @@ fn solve_one(kind: PlannerKind, problem: &Problem<'_>) -> Result<Step, SolveErro
 pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, CompareError> {
     params.validate()?;
     options.objective.validate()?;
-    if (record.interval_s - params.tau_s).abs() > 1e-6 {
-        return Err(CompareError::Record(format!(
-            "the record's interval is {} s but the planning interval tau is {} s",
-            record.interval_s, params.tau_s
-        )));
-    }
+    params.check_interval(record.interval_s)?;
     let grid = Grid::new(&record.heights_m, params)?;
     let wind = record.operating(&grid);
     let sigma = Sigma::estimate(&wind);

@@ -36,6 +36,16 @@ pub enum ConfigError {
         /// Upper bound (m).
         h_max: f64,
     },
+    /// The record's interval is not the planning interval.
+    #[error(
+        "record interval is {record_s} s but the planning interval tau is {tau_s} s (resample the record or set tau)"
+    )]
+    Interval {
+        /// Record interval (s).
+        record_s: f64,
+        /// Planning interval (s).
+        tau_s: f64,
+    },
     /// A config file could not be read or parsed.
     #[error("config file {path}: {message}")]
     File {
@@ -150,6 +160,14 @@ impl Params {
         Ok(())
     }
 
+    /// Refuses a record interval (s) other than the planning interval `tau`.
+    pub fn check_interval(&self, record_s: f64) -> Result<(), ConfigError> {
+        if (record_s - self.tau_s).abs() > 1e-6 {
+            return Err(ConfigError::Interval { record_s, tau_s: self.tau_s });
+        }
+        Ok(())
+    }
+
     /// Reads a TOML (`.toml`) or JSON (any other extension) parameter file;
     /// missing keys keep their defaults, unknown keys are refused.
     pub fn from_file(path: &std::path::Path) -> Result<Params, ConfigError> {
@@ -192,6 +210,15 @@ mod tests {
             let e = p.validate().unwrap_err().to_string();
             assert!(e.contains(word), "{e} should mention {word}");
         }
+    }
+
+    #[test]
+    fn record_interval_must_equal_tau() {
+        let p = Params::default();
+        assert!(p.check_interval(1800.0).is_ok());
+        let e = p.check_interval(600.0).unwrap_err();
+        assert_eq!(e, ConfigError::Interval { record_s: 600.0, tau_s: 1800.0 });
+        assert!(e.to_string().contains("resample"));
     }
 
     #[test]

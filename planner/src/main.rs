@@ -157,7 +157,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory } => {
             let (rec, _) = load(&record)?;
             let p = params.params()?;
-            study::check_interval(&rec, &p).map_err(|e| e.to_string())?;
+            p.check_interval(rec.interval_s).map_err(|e| e.to_string())?;
             let grid = Grid::new(&rec.heights_m, &p).map_err(|e| e.to_string())?;
             let wind = rec.operating(&grid);
             let omni = sim::omniscient(&p, &grid, &wind);

@@ -182,7 +182,7 @@ pub fn run(
     if alphas.is_empty() {
         return Err(StudyError::Alphas("empty".into()));
     }
-    check_interval(record, params)?;
+    params.check_interval(record.interval_s)?;
     let grid = Grid::new(&record.heights_m, params)?;
     let wind = record.operating(&grid);
     let sigma = Sigma::estimate(&wind);
@@ -249,14 +249,6 @@ pub fn run(
         trajectories,
         wind,
     })
-}
-
-/// Refuses a record whose interval is not the planning interval.
-pub fn check_interval(record: &Record, params: &Params) -> Result<(), StudyError> {
-    if (record.interval_s - params.tau_s).abs() > 1e-6 {
-        return Err(StudyError::Interval { record_s: record.interval_s, tau_s: params.tau_s });
-    }
-    Ok(())
 }
 
 fn pct(a: f64, b: f64) -> f64 {
