@@ -7,7 +7,7 @@ README reports.
 Runs the internal controller (multiple sensors, expected energy) over the
 default record with simulate_fmu at 1800 s and 60 s communication steps, a
 bare loop of fmpy doStep calls at 60 s (the FMU's own cost plus the ctypes
-call), and ramp motion at 60 s for its season energy against step motion.
+call), and ramp motion at 600 s and 60 s for its season energy against step motion.
 """
 
 import argparse
@@ -89,8 +89,9 @@ def main():
             step_energy = energy
     wall, calls = bare_do_step(args.fmu, wind, 60.0)
     print(f"bare fmpy doStep loop, 60 s steps: {wall:.2f} s for {calls} calls ({1e6 * wall / calls:.2f} us per call)")
-    _, ramp_energy, _ = season(args.fmu, wind, 60.0, motion=2)
-    print(f"ramp vs step season energy at 60 s steps: {(ramp_energy - step_energy) / abs(step_energy):+.3%}")
+    for step in (600.0, 60.0):
+        _, ramp_energy, _ = season(args.fmu, wind, step, motion=2)
+        print(f"ramp vs step season energy at {step:.0f} s steps: {(ramp_energy - step_energy) / abs(step_energy):+.3%}")
 
 
 if __name__ == "__main__":
