@@ -234,10 +234,9 @@ pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, T
     }
     // A fixed run flies `h` from the first interval on, with no move at all
     // (METHOD.md section 7), so it pays no climb from `h_start`.
-    let mut t = Trajectory::evaluate(params, grid, wind, vec![pick; k]);
-    t.moves_km.iter_mut().for_each(|u| *u = 0.0);
-    t.power = t.wind.iter().map(|&v| power_parts(params, 0.0, v)).collect();
-    (pick, t)
+    let winds: Vec<f64> = (0..k).map(|t| wind.at(t, pick)).collect();
+    let power = winds.iter().map(|&v| power_parts(params, 0.0, v)).collect();
+    (pick, Trajectory { gates: vec![pick; k], moves_km: vec![0.0; k], wind: winds, power })
 }
 
 #[cfg(test)]
