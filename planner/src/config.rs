@@ -8,8 +8,42 @@ use thiserror::Error;
 /// A parameter value outside its valid range.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ConfigError {
-    /// A single parameter is out of range.
-    #[error("parameter `{name}` = {value}: {reason}")]
+    /// A parameter is outside its range.
+    #[error("parameter `{name}` = {value:?} must lie within {}{min:?}, {max:?}]", bracket(*.min_open))]
+    OutOfRange {
+        /// Parameter name, as in the config file and CLI.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Lower bound.
+        min: f64,
+        /// Whether the lower bound itself is excluded.
+        min_open: bool,
+        /// Upper bound.
+        max: f64,
+    },
+    /// A count is zero or above its limit.
+    #[error("parameter `{name}` = {value} must lie within [1, {max}]")]
+    Count {
+        /// Parameter name.
+        name: &'static str,
+        /// The offending value.
+        value: usize,
+        /// Largest accepted value.
+        max: usize,
+    },
+    /// The work of one epoch exceeds a limit.
+    #[error("{what}: {value} exceeds the limit of {limit}")]
+    Work {
+        /// What is counted.
+        what: &'static str,
+        /// The count.
+        value: usize,
+        /// Its limit.
+        limit: usize,
+    },
+    /// A single parameter is invalid for another reason.
+    #[error("parameter `{name}` = {value:?}: {reason}")]
     Invalid {
         /// Parameter name, as in the config file and CLI.
         name: &'static str,
@@ -19,7 +53,7 @@ pub enum ConfigError {
         reason: &'static str,
     },
     /// The altitude bounds are inconsistent.
-    #[error("h_min = {h_min} m must be below h_max = {h_max} m")]
+    #[error("h_min = {h_min:?} m must be below h_max = {h_max:?} m")]
     Bounds {
         /// Lower bound (m).
         h_min: f64,
@@ -54,6 +88,15 @@ pub enum ConfigError {
         /// Parser message (with line and column where the parser gives them).
         message: String,
     },
+}
+
+/// The opening bracket of an interval: `(` when its bound is excluded.
+fn bracket(open: bool) -> &'static str {
+    if open {
+        "("
+    } else {
+        "["
+    }
 }
 
 /// Every constant of METHOD.md's table, with its default.
@@ -106,19 +149,50 @@ impl Default for Params {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), ConfigError> {
-    if value.is_finite() && value > 0.0 {
+/// Limits shared by every front end (the CLI, the FMU, the library): each
+/// bounds the work or memory of one run before anything is allocated, or
+/// keeps every computed power finite. They are far beyond any physical use.
+pub mod limits {
+    /// Largest planning horizon (intervals): a day of 30-minute intervals.
+    pub const MAX_HORIZON: usize = 48;
+    /// Largest number of quantile samples per forecast.
+    pub const MAX_SAMPLES: usize = 10_000;
+    /// Largest number of operating gates (1 m spacing over 1 km).
+    pub const MAX_GATES: usize = 1_000;
+    /// Largest forecast one epoch may build, `horizon x gates x samples`
+    /// values (32 MB of `f64`).
+    pub const MAX_FORECAST_VALUES: usize = 4_000_000;
+    /// Largest wind speed accepted anywhere (m/s). The strongest gust ever
+    /// measured near the ground is 113 m/s; profiler winds in the lowest
+    /// kilometre stay far below.
+    pub const MAX_SPEED_M_S: f64 = 120.0;
+    /// Highest altitude bound (m).
+    pub const MAX_ALTITUDE_M: f64 = 20_000.0;
+    /// Shortest and longest planning interval (s): one second to one week.
+    pub const TAU_S: (f64, f64) = (1.0, 604_800.0);
+    /// Largest rate limit (km/min): 1 km/min, far above any tethered climb.
+    pub const MAX_R_MAX: f64 = 1.0;
+    /// Largest power constant `k1`, `k2` or `k3`: with speeds below
+    /// [`MAX_SPEED_M_S`] every power stays far inside `f64`.
+    pub const MAX_K: f64 = 1e6;
+}
+
+/// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.
+fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ConfigError> {
+    let above = if lo_open { value > lo } else { value >= lo };
+    if value.is_finite() && above && value <= hi {
         Ok(())
     } else {
-        Err(ConfigError::Invalid { name, value, reason: "must be finite and > 0" })
+        Err(ConfigError::OutOfRange { name, value, min: lo, min_open: lo_open, max: hi })
     }
 }
 
-fn non_negative(name: &'static str, value: f64) -> Result<(), ConfigError> {
-    if value.is_finite() && value >= 0.0 {
+/// Checks `1 <= value <= max` for a count.
+fn count(name: &'static str, value: usize, max: usize) -> Result<(), ConfigError> {
+    if (1..=max).contains(&value) {
         Ok(())
     } else {
-        Err(ConfigError::Invalid { name, value, reason: "must be finite and >= 0" })
+        Err(ConfigError::Count { name, value, max })
     }
 }
 
@@ -128,34 +202,51 @@ impl Params {
         self.r_max * 1000.0 * self.tau_s / 60.0
     }
 
-    /// Checks every parameter against its valid range.
+    /// Checks every parameter against its valid range ([`limits`]).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        non_negative("h_min", self.h_min)?;
-        positive("h_max", self.h_max)?;
+        use limits::*;
+        within("h_min", self.h_min, 0.0, false, MAX_ALTITUDE_M)?;
+        within("h_max", self.h_max, 0.0, true, MAX_ALTITUDE_M)?;
         if self.h_min >= self.h_max {
             return Err(ConfigError::Bounds { h_min: self.h_min, h_max: self.h_max });
         }
-        positive("r_max", self.r_max)?;
-        positive("tau_s", self.tau_s)?;
-        if self.horizon == 0 {
-            return Err(ConfigError::Invalid { name: "horizon", value: 0.0, reason: "must be at least 1 interval" });
-        }
-        positive("v_r", self.v_r)?;
-        non_negative("k1", self.k1)?;
-        non_negative("k2", self.k2)?;
-        non_negative("k3", self.k3)?;
-        positive("v_cap", self.v_cap)?;
-        if self.samples == 0 {
-            return Err(ConfigError::Invalid { name: "samples", value: 0.0, reason: "must be at least 1" });
-        }
+        within("r_max", self.r_max, 0.0, true, MAX_R_MAX)?;
+        within("tau_s", self.tau_s, TAU_S.0, false, TAU_S.1)?;
+        count("horizon", self.horizon, MAX_HORIZON)?;
+        within("v_r", self.v_r, 0.0, true, MAX_SPEED_M_S)?;
+        within("k1", self.k1, 0.0, false, MAX_K)?;
+        within("k2", self.k2, 0.0, false, MAX_K)?;
+        within("k3", self.k3, 0.0, false, MAX_K)?;
+        within("v_cap", self.v_cap, 0.0, true, MAX_SPEED_M_S)?;
+        count("samples", self.samples, MAX_SAMPLES)?;
         if let Some(h) = self.h_start {
             if !(h.is_finite() && h >= self.h_min && h <= self.h_max) {
-                return Err(ConfigError::Invalid {
+                return Err(ConfigError::OutOfRange {
                     name: "h_start",
                     value: h,
-                    reason: "must lie within [h_min, h_max]",
+                    min: self.h_min,
+                    min_open: false,
+                    max: self.h_max,
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// Checks the work of one planning epoch over `gates` operating gates
+    /// against [`limits::MAX_GATES`] and [`limits::MAX_FORECAST_VALUES`].
+    pub fn check_work(&self, gates: usize) -> Result<(), ConfigError> {
+        use limits::*;
+        if gates > MAX_GATES {
+            return Err(ConfigError::Work { what: "operating gates", value: gates, limit: MAX_GATES });
+        }
+        let values = self.horizon.saturating_mul(gates).saturating_mul(self.samples);
+        if values > MAX_FORECAST_VALUES {
+            return Err(ConfigError::Work {
+                what: "forecast values per epoch (horizon x operating gates x samples)",
+                value: values,
+                limit: MAX_FORECAST_VALUES,
+            });
         }
         Ok(())
     }
@@ -187,6 +278,7 @@ impl Params {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Grid;
 
     #[test]
     fn defaults_are_valid_and_move_limit_is_300_m() {
@@ -205,11 +297,49 @@ mod tests {
             (Params { samples: 0, ..Params::default() }, "samples"),
             (Params { v_cap: f64::NAN, ..Params::default() }, "v_cap"),
             (Params { h_start: Some(2000.0), ..Params::default() }, "h_start"),
+            (Params { horizon: limits::MAX_HORIZON + 1, ..Params::default() }, "horizon` = 49 must lie within [1, 48]"),
+            (Params { horizon: usize::MAX, ..Params::default() }, "horizon"),
+            (
+                Params { samples: limits::MAX_SAMPLES + 1, ..Params::default() },
+                "samples` = 10001 must lie within [1, 10000]",
+            ),
+            (Params { k1: 1e308, ..Params::default() }, "k1` = 1e308 must lie within [0.0, 1000000.0]"),
+            (Params { tau_s: 1e-300, ..Params::default() }, "tau_s"),
+            (Params { r_max: f64::INFINITY, ..Params::default() }, "r_max` = inf must lie within (0.0, 1.0]"),
+            (Params { v_r: 1e9, ..Params::default() }, "v_r"),
+            (Params { h_max: 1e9, ..Params::default() }, "h_max"),
         ];
         for (p, word) in cases {
             let e = p.validate().unwrap_err().to_string();
             assert!(e.contains(word), "{e} should mention {word}");
         }
+    }
+
+    #[test]
+    fn limits_themselves_are_accepted() {
+        let p = Params {
+            horizon: limits::MAX_HORIZON,
+            samples: limits::MAX_SAMPLES,
+            k1: limits::MAX_K,
+            tau_s: limits::TAU_S.0,
+            ..Params::default()
+        };
+        p.validate().unwrap();
+    }
+
+    #[test]
+    fn epoch_work_is_bounded_before_allocation() {
+        let p = Params::default();
+        p.check_work(18).unwrap();
+        p.check_work(limits::MAX_GATES).unwrap();
+        let e = p.check_work(limits::MAX_GATES + 1).unwrap_err().to_string();
+        assert!(e.contains("operating gates: 1001 exceeds the limit of 1000"), "{e}");
+        // 48 x 18 x 10000 = 8.64 million values: each within its limit, too many together
+        let big = Params { horizon: limits::MAX_HORIZON, samples: limits::MAX_SAMPLES, ..Params::default() };
+        let e = big.check_work(18).unwrap_err().to_string();
+        assert!(e.contains("8640000 exceeds the limit of 4000000"), "{e}");
+        let e = Grid::new(&(0..20).map(|i| 150.0 + 50.0 * i as f64).collect::<Vec<_>>(), &big).unwrap_err();
+        assert!(matches!(e, ConfigError::Work { .. }), "{e}");
     }
 
     #[test]

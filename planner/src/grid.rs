@@ -45,6 +45,7 @@ impl Grid {
         if heights_m.len() < 2 {
             return Err(ConfigError::TooFewGates { found: heights_m.len(), h_min: params.h_min, h_max: params.h_max });
         }
+        params.check_work(heights_m.len())?;
         let max_move_m = params.max_move_m();
         let n = heights_m.len();
         let reach = (0..n)
