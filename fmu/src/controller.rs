@@ -7,7 +7,7 @@
 //! that the rest of the crate does not change when the planner's API does.
 
 use planner::forecast::Sigma;
-use planner::objective::{Evaluator, Objective};
+use planner::objective::Objective;
 use planner::solve::PlannerKind;
 use planner::{Grid, Params};
 
@@ -115,19 +115,16 @@ impl Controller {
     /// standard deviation (m/s) per gate for the next interval (lead 1) and,
     /// when `decide`, the next gate (operating index).
     ///
-    /// Deciding runs `Policy::decide`'s own steps (forecast, evaluator,
-    /// `decide_with`), keeping the forecast to read its lead-1 moments, so the
-    /// FMU's epoch costs what the planner's does.
+    /// Deciding runs the planner's own epoch (`Policy::epoch`) and reads the
+    /// lead-1 moments from its forecast, so the FMU's epoch is the planner's.
     pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool) -> Result<Epoch, String> {
         let p = &self.policy;
         if !decide {
             return Ok((p.forecast_mean_std(a_t, readings), None));
         }
-        let f = p.persistence.forecast(a_t, readings);
-        let ev = Evaluator::new(&p.params, &p.grid, &f);
-        let next = p.decide_with(&ev, a_t, readings[a_t]).map_err(|e| format!("planner: {e}"))?;
-        let moments = (0..p.grid.len()).map(|i| (f.mean(1, i), f.std(1, i))).collect();
-        Ok((moments, Some(next)))
+        let e = p.epoch(a_t, readings).map_err(|e| format!("planner: {e}"))?;
+        let moments = (0..p.grid.len()).map(|i| (e.forecast.mean(1, i), e.forecast.std(1, i))).collect();
+        Ok((moments, Some(e.solution.first())))
     }
 }
 

@@ -15,7 +15,7 @@ use planner::objective::{Evaluator, StageRewards};
 use planner::record::default_record;
 use planner::scale::{interpolate_heights, sample_epochs};
 use planner::sim::mask;
-use planner::solve::{plan, PlannerKind, Problem};
+use planner::solve::{solve, PlannerKind, Problem};
 use planner::{Grid, Objective, Params, Record, Sensor};
 use std::hint::black_box;
 
@@ -88,7 +88,7 @@ fn benches(c: &mut Criterion) {
                         start: prepared[i].0,
                         objective: Objective::ExpectedEnergy,
                     };
-                    black_box(plan(kind, &problem).unwrap())
+                    black_box(solve(kind, &problem).unwrap())
                 })
             });
         }

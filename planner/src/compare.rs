@@ -7,19 +7,16 @@
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Persistence, Sigma};
-use crate::grid::Grid;
-use crate::model::power;
-use crate::objective::{Evaluator, Objective};
+use crate::forecast::Sigma;
+use crate::objective::Objective;
 use crate::record::Record;
 use crate::scale::{quantiles, write_file};
 use crate::sensor::Sensor;
-use crate::sim::{mask, omniscient, Trajectory};
-use crate::solve::{continuous, dp, flow, PlannerKind, Problem, SolveError};
+use crate::sim::{omniscient, simulate_observed, Policy, Season};
+use crate::solve::{dp, PlannerKind, SolveError};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 use thiserror::Error;
 
 /// Why a comparison or scaling run failed.
@@ -109,81 +106,37 @@ pub struct CompareReport {
     pub skipped: Vec<String>,
 }
 
-/// What one planner produced at one epoch.
-struct Step {
-    first: usize,
-    value: f64,
-    tie: bool,
-    warning: bool,
-}
-
-fn solve_one(kind: PlannerKind, problem: &Problem<'_>) -> Result<Step, SolveError> {
-    Ok(match kind {
-        PlannerKind::Dp => {
-            let p = dp::solve(problem.grid, problem.rewards, problem.start);
-            Step { first: p.path[0], value: p.value, tie: p.tie, warning: false }
-        }
-        PlannerKind::Flow => {
-            let s = flow::solve(problem)?;
-            Step { first: s.plan.path[0], value: s.plan.value, tie: s.plan.tie, warning: s.warning().is_some() }
-        }
-        PlannerKind::Continuous { rho } => {
-            let s = continuous::solve(problem, rho.get())?;
-            Step { first: s.plan.path[0], value: s.plan.value, tie: s.plan.tie, warning: s.warning().is_some() }
-        }
-    })
-}
-
-/// Runs the comparison over `record` with `params`.
+/// Runs the comparison over `record` with `params`: for each sensor and
+/// planner, the season simulator with an observer that solves DP beside the
+/// planner at every epoch.
 pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, CompareError> {
-    params.validate()?;
     options.objective.validate()?;
-    params.check_interval(record.interval_s)?;
-    let grid = Grid::new(&record.heights_m, params)?;
-    let wind = record.operating(&grid);
+    let Season { grid, wind } = Season::new(record, params)?;
     let sigma = Sigma::estimate(&wind);
     let omni = omniscient(params, &grid, &wind).mean_power_kw();
     let k_count = wind.intervals();
     let mut rows = Vec::new();
     let mut skipped = Vec::new();
     for &sensor in &options.sensors {
-        let persistence = Persistence::new(params, sigma, sensor);
         for &kind in &options.planners {
             if matches!(kind, PlannerKind::Continuous { .. }) && options.objective != Objective::ExpectedEnergy {
                 skipped.push(format!("{kind} with {} ({sensor}): expected energy only", options.objective));
                 continue;
             }
-            let mut gates = vec![grid.start]; // the launch interval
-            let mut readings = vec![f64::NAN; grid.len()];
+            let policy = Policy::new(params.clone(), grid.clone(), sigma, sensor, options.objective, kind)?;
             let (mut differs, mut gap, mut ties, mut warnings) = (0, 0.0f64, 0, 0);
             let (mut solve_ms, mut forecast_ms) = (Vec::new(), Vec::new());
-            for k in 1..k_count {
-                let a_t = gates[k - 1];
-                let t0 = Instant::now();
-                mask(sensor, a_t, wind.row(k - 1), &mut readings);
-                let f = persistence.forecast(a_t, &readings);
-                let ev = Evaluator::new(params, &grid, &f);
-                let rewards = ev.rewards(&options.objective, power(params, 0.0, wind.at(k - 1, a_t)), a_t);
-                forecast_ms.push(t0.elapsed().as_secs_f64() * 1e3);
-                let problem = Problem {
-                    grid: &grid,
-                    rewards: &rewards,
-                    evaluator: &ev,
-                    start: a_t,
-                    objective: options.objective,
-                };
-                let t0 = Instant::now();
-                let step = solve_one(kind, &problem)?;
-                solve_ms.push(t0.elapsed().as_secs_f64() * 1e3);
-                let reference = dp::solve(&grid, &rewards, a_t);
-                differs += (step.first != reference.path[0]) as usize;
-                gap = gap.max((step.value - reference.value).abs() / reference.value.abs().max(1.0));
-                ties += step.tie as usize;
-                warnings += step.warning as usize;
-                gates.push(step.first);
-            }
-            gates.truncate(k_count);
-            let metrics = Trajectory::evaluate(params, &grid, &wind, gates).metrics(omni);
+            let trajectory = simulate_observed(&policy, &wind, &mut |e| {
+                forecast_ms.push(e.forecast_s * 1e3);
+                solve_ms.push(e.solve_s * 1e3);
+                let reference = dp::solve(&grid, e.rewards, e.a_t);
+                differs += (e.solution.first() != reference.path[0]) as usize;
+                let value = e.solution.plan.value;
+                gap = gap.max((value - reference.value).abs() / reference.value.abs().max(1.0));
+                ties += e.solution.plan.tie as usize;
+                warnings += e.solution.warning().is_some() as usize;
+            })?;
+            let metrics = trajectory.metrics(omni);
             let (med, p99) = quantiles(solve_ms, 0.99);
             let (f_med, _) = quantiles(forecast_ms, 0.99);
             rows.push(CompareRow {

@@ -33,8 +33,15 @@ pub fn power_parts(params: &Params, u_km: f64, v: f64) -> Power {
 /// Net power `p(u, v)` (kW).
 #[inline]
 pub fn power(params: &Params, u_km: f64, v: f64) -> f64 {
+    power_at_hold(params, params.k2 + params.k3 * u_km.abs(), v)
+}
+
+/// Net power `k1 min(v_r, v)^3 - hold v^2` (kW) for the hold coefficient
+/// `hold = k2 + k3 |u|`: the form the objectives evaluate once per move length.
+#[inline]
+pub fn power_at_hold(params: &Params, hold: f64, v: f64) -> f64 {
     let vg = v.min(params.v_r);
-    params.k1 * vg * vg * vg - (params.k2 + params.k3 * u_km.abs()) * v * v
+    params.k1 * vg * vg * vg - hold * v * v
 }
 
 #[cfg(test)]

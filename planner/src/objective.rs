@@ -8,6 +8,7 @@
 use crate::config::Params;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
+use crate::model::power_at_hold;
 use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 use std::fmt;
@@ -148,8 +149,7 @@ impl<'a> Evaluator<'a> {
                 for i in 0..forecast.gates {
                     let (mut a, mut b) = (0.0, 0.0);
                     for &v in forecast.samples(s, i) {
-                        let vg = v.min(params.v_r);
-                        a += params.k1 * vg * vg * vg - params.k2 * v * v;
+                        a += power_at_hold(params, params.k2, v);
                         b += v * v;
                     }
                     gen.push(a * inv_n);
@@ -171,6 +171,11 @@ impl<'a> Evaluator<'a> {
     /// The parameters the statistics were computed with.
     pub fn params(&self) -> &Params {
         self.params
+    }
+
+    /// The operating gates.
+    pub fn grid(&self) -> &'a Grid {
+        self.grid
     }
 
     /// The forecast evaluated.
@@ -195,10 +200,7 @@ impl<'a> Evaluator<'a> {
     fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
         let hold = self.params.k2 + self.params.k3 * u;
         out.clear();
-        out.extend(self.forecast.samples(s, to).iter().map(|&v| {
-            let vg = v.min(self.params.v_r);
-            self.params.k1 * vg * vg * vg - hold * v * v
-        }));
+        out.extend(self.forecast.samples(s, to).iter().map(|&v| power_at_hold(self.params, hold, v)));
     }
 
     /// Sorted power samples of move `from -> to` at lead `s`, computed once
@@ -295,10 +297,7 @@ pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
 /// [`power_rank`] with `b2`, the number of samples below `v_r`, known.
 fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64, rank: usize) -> f64 {
     let hold = params.k2 + params.k3 * u_km;
-    let pw = |q: usize| {
-        let vg = v[q].min(params.v_r);
-        params.k1 * vg * vg * vg - hold * v[q] * v[q]
-    };
+    let pw = |q: usize| power_at_hold(params, hold, v[q]);
     let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
     let n = v.len();
     let b1 = v[..b2].partition_point(|&x| x < v_star);

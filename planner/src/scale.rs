@@ -7,18 +7,16 @@
 
 use crate::compare::CompareError;
 use crate::config::Params;
-use crate::forecast::{Persistence, Sigma};
+use crate::forecast::Sigma;
 use crate::grid::Grid;
-use crate::model::power;
-use crate::objective::{Evaluator, Objective};
+use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
-use crate::sim::mask;
-use crate::solve::{flow, plan, PlannerKind, Problem};
+use crate::sim::{mask, Policy, Season};
+use crate::solve::PlannerKind;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -141,10 +139,6 @@ pub(crate) fn quantiles(mut v: Vec<f64>, q: f64) -> (f64, f64) {
     (at(0.5), at(q))
 }
 
-fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
-}
-
 /// Measures one point of a sweep: every planner on the same sampled epochs.
 fn measure(
     record: &Record,
@@ -153,33 +147,28 @@ fn measure(
     sweep: &str,
     spacing_m: Option<f64>,
 ) -> Result<Vec<ScaleRow>, CompareError> {
-    let grid = Grid::new(&record.heights_m, params)?;
-    let wind = record.operating(&grid);
-    let persistence = Persistence::new(params, Sigma::estimate(&wind), options.sensor);
-    let objective = Objective::ExpectedEnergy;
+    let Season { grid, wind } = Season::new(record, params)?;
+    let sigma = Sigma::estimate(&wind);
+    let policies = PlannerKind::ALL
+        .iter()
+        .map(|&kind| Policy::new(params.clone(), grid.clone(), sigma, options.sensor, Objective::ExpectedEnergy, kind))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut forecast_ms = Vec::new();
-    let mut solve: Vec<Vec<f64>> = vec![Vec::new(); PlannerKind::ALL.len()];
+    let mut solve: Vec<Vec<f64>> = vec![Vec::new(); policies.len()];
     let mut vars = Vec::new();
     let mut readings = vec![f64::NAN; grid.len()];
     for (k, a_t) in sample_epochs(&grid, &wind, options.epochs) {
-        let t0 = Instant::now();
         mask(options.sensor, a_t, wind.row(k - 1), &mut readings);
-        let f = persistence.forecast(a_t, &readings);
-        let ev = Evaluator::new(params, &grid, &f);
-        let rewards = ev.rewards(&objective, power(params, 0.0, wind.at(k - 1, a_t)), a_t);
-        forecast_ms.push(ms(t0));
-        let problem = Problem { grid: &grid, rewards: &rewards, evaluator: &ev, start: a_t, objective };
-        for (p, kind) in PlannerKind::ALL.iter().enumerate() {
-            let t0 = Instant::now();
-            let out = if *kind == PlannerKind::Flow {
-                let s = flow::solve(&problem)?;
-                vars.push(s.size.0);
-                s.plan
-            } else {
-                plan(*kind, &problem)?
-            };
-            solve[p].push(ms(t0));
-            std::hint::black_box(out);
+        for (p, policy) in policies.iter().enumerate() {
+            let epoch = policy.epoch(a_t, &readings)?;
+            if p == 0 {
+                forecast_ms.push(epoch.forecast_s * 1e3);
+            }
+            solve[p].push(epoch.solve_s * 1e3);
+            if let (PlannerKind::Flow, Some(c)) = (policy.planner, epoch.solution.convex) {
+                vars.push(c.size.0);
+            }
+            std::hint::black_box(epoch);
         }
     }
     let (f_med, _) = quantiles(forecast_ms, 0.9);

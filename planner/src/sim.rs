@@ -3,14 +3,37 @@
 //! best and worst fixed altitudes, and the metrics of section 8.
 
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Persistence, Sigma};
+use crate::forecast::{Forecast, Persistence, Sigma};
 use crate::grid::Grid;
 use crate::model::{power, power_parts, Power};
-use crate::objective::{Evaluator, Objective};
-use crate::record::Wind;
+use crate::objective::{Evaluator, Objective, StageRewards};
+use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
-use crate::solve::{self, dp, PlannerKind, Problem, SolveError};
+use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};
 use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// A season's operating gates and the record's wind on them, checked once
+/// for every entry point (the study, compare, scale, single runs).
+#[derive(Debug, Clone)]
+pub struct Season {
+    /// Operating gates.
+    pub grid: Grid,
+    /// The record's wind on the operating gates.
+    pub wind: Wind,
+}
+
+impl Season {
+    /// Validates `params` against the record (the interval must be `tau`)
+    /// and builds the operating gates.
+    pub fn new(record: &Record, params: &Params) -> Result<Season, ConfigError> {
+        params.validate()?;
+        params.check_interval(record.interval_s)?;
+        let grid = Grid::new(&record.heights_m, params)?;
+        let wind = record.operating(&grid);
+        Ok(Season { grid, wind })
+    }
+}
 
 /// An online controller: sensor, forecast, objective and horizon solver.
 #[derive(Debug, Clone)]
@@ -48,29 +71,98 @@ impl Policy {
         self.persistence.sensor
     }
 
-    /// The next gate, given the gate `a_t` flown in the last interval and
+    /// One planning epoch after flying gate `a_t` in the last interval, with
     /// that interval's readings (one per operating gate; only the observed
-    /// ones are read).
-    pub fn decide(&self, a_t: usize, readings: &[f64]) -> Result<usize, SolveError> {
-        let f = self.persistence.forecast(a_t, readings);
-        let ev = Evaluator::new(&self.params, &self.grid, &f);
-        self.decide_with(&ev, a_t, readings[a_t])
+    /// ones are read): the forecast, the stage rewards and the solution.
+    pub fn epoch(&self, a_t: usize, readings: &[f64]) -> Result<Epoch, SolveError> {
+        let t0 = Instant::now();
+        let forecast = self.persistence.forecast(a_t, readings);
+        let ev = Evaluator::new(&self.params, &self.grid, &forecast);
+        let forecast_s = t0.elapsed().as_secs_f64();
+        let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
+        drop(ev);
+        Ok(Epoch { forecast, rewards, solution, forecast_s: forecast_s + times.0, solve_s: times.1 })
     }
 
-    /// As [`Policy::decide`], with the forecast already evaluated (shared by
-    /// runs that see the same forecast); `reading` is the wind at `a_t`.
-    pub fn decide_with(&self, ev: &Evaluator<'_>, a_t: usize, reading: f64) -> Result<usize, SolveError> {
+    /// The next gate: the first move of [`Policy::epoch`]'s solution.
+    pub fn decide(&self, a_t: usize, readings: &[f64]) -> Result<usize, SolveError> {
+        Ok(self.epoch(a_t, readings)?.solution.first())
+    }
+
+    /// The rewards and solution of an epoch whose forecast is already
+    /// evaluated (shared by runs that see the same forecast); `reading` is the
+    /// wind at `a_t`. Also returns the seconds spent on the rewards and on the
+    /// solve.
+    fn plan(
+        &self,
+        ev: &Evaluator<'_>,
+        a_t: usize,
+        reading: f64,
+    ) -> Result<(StageRewards, Solution, (f64, f64)), SolveError> {
+        let t0 = Instant::now();
         let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading), a_t);
-        let plan = solve::plan(
+        let t1 = Instant::now();
+        let solution = solve::solve(
             self.planner,
             &Problem { grid: &self.grid, rewards: &rewards, evaluator: ev, start: a_t, objective: self.objective },
         )?;
-        Ok(plan.path[0])
+        let times = ((t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64());
+        Ok((rewards, solution, times))
     }
 
     /// Mean and standard deviation of the lead-1 forecast at every gate.
     pub fn forecast_mean_std(&self, a_t: usize, readings: &[f64]) -> Vec<(f64, f64)> {
         (0..self.grid.len()).map(|i| self.persistence.moments(a_t, readings, 1, i)).collect()
+    }
+}
+
+/// One planning epoch, owned: what [`Policy::epoch`] returns.
+#[derive(Debug, Clone)]
+pub struct Epoch {
+    /// The forecast made after the last interval.
+    pub forecast: Forecast,
+    /// The stage rewards of the objective.
+    pub rewards: StageRewards,
+    /// The solved horizon problem.
+    pub solution: Solution,
+    /// Seconds spent on the forecast, its statistics and the rewards.
+    pub forecast_s: f64,
+    /// Seconds spent in the solver.
+    pub solve_s: f64,
+}
+
+/// One planning epoch of a season as an observer sees it.
+pub struct EpochView<'a> {
+    /// Index of the policy among those simulated.
+    pub policy: usize,
+    /// The interval being decided (`a_k`); the epoch follows interval `k - 1`.
+    pub k: usize,
+    /// The gate flown in interval `k - 1`.
+    pub a_t: usize,
+    /// The forecast's statistics (the forecast itself: `evaluator.forecast()`).
+    pub evaluator: &'a Evaluator<'a>,
+    /// The stage rewards of the policy's objective.
+    pub rewards: &'a StageRewards,
+    /// The policy's solution.
+    pub solution: &'a Solution,
+    /// Seconds spent on the forecast, its statistics and the rewards (a
+    /// forecast shared by several runs is counted in each).
+    pub forecast_s: f64,
+    /// Seconds spent in the solver.
+    pub solve_s: f64,
+}
+
+impl EpochView<'_> {
+    /// The horizon problem the policy solved, for solving it again with
+    /// another planner.
+    pub fn problem(&self, objective: Objective) -> Problem<'_> {
+        Problem {
+            grid: self.evaluator.grid(),
+            rewards: self.rewards,
+            evaluator: self.evaluator,
+            start: self.a_t,
+            objective,
+        }
     }
 }
 
@@ -159,6 +251,30 @@ pub fn simulate_many_with(
     wind: &Wind,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Trajectory>, SolveError> {
+    season(policies, wind, tick, &mut |_| {})
+}
+
+/// Runs one controller over the record.
+pub fn simulate(policy: &Policy, wind: &Wind) -> Result<Trajectory, SolveError> {
+    simulate_observed(policy, wind, &mut |_| {})
+}
+
+/// As [`simulate`], showing every planning epoch to `observe`.
+pub fn simulate_observed(
+    policy: &Policy,
+    wind: &Wind,
+    observe: &mut dyn FnMut(&EpochView<'_>),
+) -> Result<Trajectory, SolveError> {
+    Ok(season(std::slice::from_ref(policy), wind, &|| {}, observe)?.remove(0))
+}
+
+/// The MPC loop of METHOD.md section 7, for one or more controllers.
+fn season(
+    policies: &[Policy],
+    wind: &Wind,
+    tick: &(dyn Fn() + Sync),
+    observe: &mut dyn FnMut(&EpochView<'_>),
+) -> Result<Vec<Trajectory>, SolveError> {
     let Some(first) = policies.first() else { return Ok(Vec::new()) };
     let (grid, k_count) = (&first.grid, wind.intervals());
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(k_count); policies.len()];
@@ -170,6 +286,32 @@ pub fn simulate_many_with(
     let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
     let shared = policies.iter().all(same);
     let mut readings = vec![f64::NAN; grid.len()];
+    // Every run whose last gate is `a_t` decides on the same forecast.
+    let mut decide = |at: &[usize], a_t: usize, k: usize, gates: &mut [Vec<usize>], row: &[f64]| {
+        let p0 = &policies[at[0]];
+        mask(p0.sensor(), a_t, row, &mut readings);
+        let t0 = Instant::now();
+        let f = p0.persistence.forecast(a_t, &readings);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f);
+        let ev = if at.len() > 1 { ev.shared() } else { ev };
+        let forecast_s = t0.elapsed().as_secs_f64();
+        for &i in at {
+            let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
+            let view = EpochView {
+                policy: i,
+                k,
+                a_t,
+                evaluator: &ev,
+                rewards: &rewards,
+                solution: &solution,
+                forecast_s: forecast_s + rewards_s,
+                solve_s,
+            };
+            observe(&view);
+            gates[i].push(solution.first());
+        }
+        Ok::<(), SolveError>(())
+    };
     for k in 1..k_count {
         let row = wind.row(k - 1);
         if shared {
@@ -177,32 +319,18 @@ pub fn simulate_many_with(
             at.sort_unstable();
             at.dedup();
             for a_t in at {
-                mask(first.sensor(), a_t, row, &mut readings);
-                let f = first.persistence.forecast(a_t, &readings);
-                let ev = Evaluator::new(&first.params, grid, &f);
-                let ev = if policies.len() > 1 { ev.shared() } else { ev };
-                for (p, g) in policies.iter().zip(gates.iter_mut()) {
-                    if g[k - 1] == a_t {
-                        let next = p.decide_with(&ev, a_t, row[a_t])?;
-                        g.push(next);
-                    }
-                }
+                let runs: Vec<usize> = (0..policies.len()).filter(|&i| gates[i][k - 1] == a_t).collect();
+                decide(&runs, a_t, k, &mut gates, row)?;
             }
         } else {
-            for (p, g) in policies.iter().zip(gates.iter_mut()) {
-                let a_t = g[k - 1];
-                mask(p.sensor(), a_t, row, &mut readings);
-                g.push(p.decide(a_t, &readings)?);
+            for i in 0..policies.len() {
+                let a_t = gates[i][k - 1];
+                decide(&[i], a_t, k, &mut gates, row)?;
             }
         }
         tick();
     }
     Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
-}
-
-/// Runs one controller over the record.
-pub fn simulate(policy: &Policy, wind: &Wind) -> Result<Trajectory, SolveError> {
-    Ok(simulate_many(std::slice::from_ref(policy), wind)?.remove(0))
 }
 
 /// Copies the readings the sensor observes after flying `a_t`; the rest become NaN.

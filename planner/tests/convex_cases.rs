@@ -7,7 +7,7 @@ use planner::forecast::{Forecast, Persistence, Sigma};
 use planner::model::power;
 use planner::objective::{Evaluator, StageRewards};
 use planner::solve::continuous::{Lead, Relaxation};
-use planner::solve::{continuous, dp, flow, plan, PlannerKind, Problem, SolveError};
+use planner::solve::{continuous, dp, flow, solve, PlannerKind, Problem, SolveError};
 use planner::{Grid, Objective, Params, Sensor};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
@@ -48,9 +48,9 @@ impl Case {
         let objective = Objective::ExpectedEnergy;
         let rewards = ev.rewards(&objective, 0.0, start);
         let problem = Problem { grid: &self.grid, rewards: &rewards, evaluator: &ev, start, objective };
-        let d = plan(PlannerKind::Dp, &problem).unwrap();
-        let f = plan(PlannerKind::Flow, &problem).unwrap();
-        let c = plan("continuous".parse().unwrap(), &problem).unwrap();
+        let d = solve(PlannerKind::Dp, &problem).unwrap().plan;
+        let f = solve(PlannerKind::Flow, &problem).unwrap().plan;
+        let c = solve("continuous".parse().unwrap(), &problem).unwrap().plan;
         (d, f, c)
     }
 }
@@ -174,7 +174,7 @@ fn infeasible_bounds_and_bad_problems_fail_before_clarabel() {
         objective: Objective::ExpectedEnergy,
     };
     for kind in [PlannerKind::Flow, "continuous".parse().unwrap()] {
-        assert!(matches!(plan(kind, &off), Err(SolveError::Infeasible { .. })), "{kind}");
+        assert!(matches!(solve(kind, &off), Err(SolveError::Infeasible { .. })), "{kind}");
     }
     let ucb = Objective::Ucb { alpha: 0.7 };
     let r = ev.rewards(&ucb, 0.0, 0);

@@ -3,12 +3,10 @@
 //! sensor, the flow LP's optimum equals DP's to 1e-6 relative, and the
 //! continuous relaxation (rho = 0) bounds DP's expected-energy optimum.
 
-use planner::forecast::{Persistence, Sigma};
-use planner::model::power;
-use planner::objective::Evaluator;
+use planner::forecast::Sigma;
 use planner::record::{default_record, Wind};
-use planner::sim::{mask, simulate, Policy};
-use planner::solve::{continuous, dp, flow, PlannerKind, Problem};
+use planner::sim::{simulate_observed, Policy};
+use planner::solve::{continuous, flow, PlannerKind};
 use planner::{Grid, Objective, Params, Sensor};
 use rayon::prelude::*;
 
@@ -41,19 +39,10 @@ fn flow_equals_dp_and_continuous_bounds_dp_at_every_epoch() {
         .par_iter()
         .map(|&(sensor, objective)| {
             let policy = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
-            let traj = simulate(&policy, &wind).unwrap();
-            let persistence = Persistence::new(&params, sigma, sensor);
-            let mut readings = vec![f64::NAN; grid.len()];
             let (mut worst_flow, mut worst_bound, mut ties, mut epochs) = (0.0f64, f64::INFINITY, 0, 0);
-            for k in 1..wind.intervals() {
-                let a_t = traj.gates[k - 1];
-                mask(sensor, a_t, wind.row(k - 1), &mut readings);
-                let f = persistence.forecast(a_t, &readings);
-                let ev = Evaluator::new(&params, &grid, &f);
-                let rewards = ev.rewards(&objective, power(&params, 0.0, wind.at(k - 1, a_t)), a_t);
-                let problem = Problem { grid: &grid, rewards: &rewards, evaluator: &ev, start: a_t, objective };
-                let d = dp::solve(&grid, &rewards, a_t);
-                assert_eq!(d.path[0], traj.gates[k], "DP replays the closed loop");
+            simulate_observed(&policy, &wind, &mut |e| {
+                let (k, d) = (e.k, &e.solution.plan);
+                let problem = e.problem(objective);
                 let fl = flow::solve(&problem).unwrap_or_else(|e| panic!("{sensor} {objective} epoch {k}: {e}"));
                 let gap = rel(fl.plan.value, d.value);
                 assert!(gap <= 1e-6, "{sensor} {objective} epoch {k}: flow {} vs dp {}", fl.plan.value, d.value);
@@ -67,7 +56,8 @@ fn flow_equals_dp_and_continuous_bounds_dp_at_every_epoch() {
                     worst_bound = worst_bound.min(c.plan.value - d.value);
                 }
                 epochs += 1;
-            }
+            })
+            .unwrap();
             (sensor, objective, epochs, worst_flow, worst_bound, ties)
         })
         .collect();

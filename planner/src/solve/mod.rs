@@ -185,13 +185,55 @@ pub struct Problem<'a> {
     pub objective: Objective,
 }
 
-/// Solves `problem` with the chosen planner.
-pub fn plan(kind: PlannerKind, problem: &Problem<'_>) -> Result<Plan, SolveError> {
-    match kind {
-        PlannerKind::Dp => Ok(dp::solve(problem.grid, problem.rewards, problem.start)),
-        PlannerKind::Flow => flow::solve(problem).map(|s| s.plan),
-        PlannerKind::Continuous { rho } => continuous::solve(problem, rho.get()).map(|s| s.plan),
+/// What a horizon solver returns: the plan and, for the convex planners,
+/// how Clarabel's solve ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// The planned path, its value and the tie flag.
+    pub plan: Plan,
+    /// The convex solve's outcome; `None` for DP.
+    pub convex: Option<ConvexOutcome>,
+}
+
+/// How a convex solve ended, beyond its plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConvexOutcome {
+    /// Clarabel's status in our words (always usable here).
+    pub status: status::ConvexStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Variables and constraint rows of the convex program.
+    pub size: (usize, usize),
+}
+
+impl Solution {
+    /// The first move of the plan: the gate to fly next.
+    pub fn first(&self) -> usize {
+        self.plan.path[0]
     }
+
+    /// The solver's warning (reduced accuracy), if any.
+    pub fn warning(&self) -> Option<&'static str> {
+        self.convex.and_then(|c| c.status.warning())
+    }
+}
+
+impl From<status::ConvexSolution> for Solution {
+    fn from(s: status::ConvexSolution) -> Solution {
+        Solution {
+            plan: s.plan,
+            convex: Some(ConvexOutcome { status: s.status, iterations: s.iterations, size: s.size }),
+        }
+    }
+}
+
+/// Solves `problem` with the chosen planner.
+pub fn solve(kind: PlannerKind, problem: &Problem<'_>) -> Result<Solution, SolveError> {
+    Ok(match kind {
+        PlannerKind::Dp => Solution { plan: dp::solve(problem.grid, problem.rewards, problem.start), convex: None },
+        PlannerKind::Flow => flow::solve(problem)?.into(),
+        PlannerKind::Continuous { rho } => continuous::solve(problem, rho.get())?.into(),
+    })
 }
 
 #[cfg(test)]

@@ -7,11 +7,10 @@ mod figures;
 
 use crate::config::{ConfigError, Params};
 use crate::forecast::Sigma;
-use crate::grid::Grid;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
-use crate::sim::{self, Metrics, Policy, Trajectory};
+use crate::sim::{self, Metrics, Policy, Season, Trajectory};
 use crate::solve::{PlannerKind, SolveError};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -182,9 +181,7 @@ pub fn run(
     if alphas.is_empty() {
         return Err(StudyError::Alphas("empty".into()));
     }
-    params.check_interval(record.interval_s)?;
-    let grid = Grid::new(&record.heights_m, params)?;
-    let wind = record.operating(&grid);
+    let Season { grid, wind } = Season::new(record, params)?;
     let sigma = Sigma::estimate(&wind);
     let omni = sim::omniscient(params, &grid, &wind);
     let omni_kw = omni.mean_power_kw();
