@@ -6,37 +6,18 @@
 //! largest relative objective gap to DP (the flow LP: solver tolerance; the
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
-use crate::config::{ConfigError, Params};
+use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::objective::Objective;
 use crate::record::Record;
-use crate::scale::{quantiles, write_file};
+use crate::report::{create_dir, write_file, ReportError, RunError};
 use crate::sensor::Sensor;
 use crate::sim::{omniscient, simulate_observed, Policy, Season};
-use crate::solve::{dp, PlannerKind, SolveError};
+use crate::solve::{dp, PlannerKind};
+use crate::stats::quantiles;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use thiserror::Error;
-
-/// Why a comparison or scaling run failed.
-#[derive(Debug, Error)]
-pub enum CompareError {
-    /// Bad parameters or grid.
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    /// A planner failed.
-    #[error(transparent)]
-    Solve(#[from] SolveError),
-    /// Writing an output file failed.
-    #[error("{path}: {message}")]
-    Io {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        message: String,
-    },
-}
 
 /// What to compare.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -109,7 +90,7 @@ pub struct CompareReport {
 /// Runs the comparison over `record` with `params`: for each sensor and
 /// planner, the season simulator with an observer that solves DP beside the
 /// planner at every epoch.
-pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, CompareError> {
+pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, RunError> {
     options.objective.validate()?;
     let Season { grid, wind } = Season::new(record, params)?;
     let sigma = Sigma::estimate(&wind);
@@ -137,8 +118,9 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
                 warnings += e.solution.warning().is_some() as usize;
             })?;
             let metrics = trajectory.metrics(omni);
-            let (med, p99) = quantiles(solve_ms, 0.99);
-            let (f_med, _) = quantiles(forecast_ms, 0.99);
+            // `Season::new` guarantees one epoch at least.
+            let (med, p99) = quantiles(solve_ms, 0.99).unwrap_or_default();
+            let (f_med, _) = quantiles(forecast_ms, 0.99).unwrap_or_default();
             rows.push(CompareRow {
                 sensor,
                 planner: kind.to_string(),
@@ -202,9 +184,8 @@ impl CompareReport {
     }
 
     /// Writes `compare.json` into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> Result<PathBuf, CompareError> {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CompareError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, ReportError> {
+        create_dir(dir)?;
         let path = dir.join("compare.json");
         write_file(&path, serde_json::to_string_pretty(self).expect("report serializes").as_bytes())?;
         Ok(path)

@@ -13,12 +13,15 @@ pub mod config;
 pub mod forecast;
 pub mod grid;
 pub mod model;
+pub mod names;
 pub mod objective;
 pub mod record;
+pub mod report;
 pub mod scale;
 pub mod sensor;
 pub mod sim;
 pub mod solve;
+pub mod stats;
 pub mod study;
 pub mod truncnorm;
 

@@ -172,7 +172,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
                 None => {
                     let sensor = sensor.expect("clap requires --sensor");
-                    let objective = Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)?;
+                    let objective = Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)
+                        .map_err(|e| e.to_string())?;
                     let policy =
                         Policy::new(p.clone(), grid.clone(), Sigma::estimate(&wind), sensor, objective, params.planner)
                             .map_err(|e| e.to_string())?;
@@ -210,7 +211,7 @@ fn run(cli: Cli) -> Result<(), String> {
             let (rec, _) = load(&record)?;
             let p = params_for_all_planners(&params)?;
             let options = CompareOptions {
-                objective: Objective::parse(&objective, alpha)?,
+                objective: Objective::parse(&objective, alpha).map_err(|e| e.to_string())?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };

@@ -5,15 +5,16 @@
 //! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
 //! the growth exponent of each planner (the slope of the log-log line).
 
-use crate::compare::CompareError;
 use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::grid::Grid;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
+use crate::report::{create_dir, write_file, ReportError, RunError};
 use crate::sensor::Sensor;
 use crate::sim::{mask, Policy, Season};
 use crate::solve::PlannerKind;
+use crate::stats::{loglog_slope, quantiles};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -73,7 +74,7 @@ pub struct Slope {
     /// Planner name, or `forecast`.
     pub planner: String,
     /// Least-squares slope of `log(time)` against `log(N)` or `log(T)`.
-    pub exponent: f64,
+    pub exponent: Option<f64>,
 }
 
 /// The scaling study.
@@ -129,16 +130,6 @@ pub fn sample_epochs(grid: &Grid, wind: &Wind, count: usize) -> Vec<(usize, usiz
     (0..count).map(|c| (1 + c * (k_max - 1) / count.max(1), (c * 7) % grid.len())).collect()
 }
 
-/// Median and the `q` quantile (nearest rank) of a sample.
-pub(crate) fn quantiles(mut v: Vec<f64>, q: f64) -> (f64, f64) {
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    v.sort_by(f64::total_cmp);
-    let at = |p: f64| v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-    (at(0.5), at(q))
-}
-
 /// Measures one point of a sweep: every planner on the same sampled epochs.
 fn measure(
     record: &Record,
@@ -146,7 +137,7 @@ fn measure(
     options: &ScaleOptions,
     sweep: &str,
     spacing_m: Option<f64>,
-) -> Result<Vec<ScaleRow>, CompareError> {
+) -> Result<Vec<ScaleRow>, RunError> {
     let Season { grid, wind } = Season::new(record, params)?;
     let sigma = Sigma::estimate(&wind);
     let policies = PlannerKind::ALL
@@ -171,13 +162,14 @@ fn measure(
             std::hint::black_box(epoch);
         }
     }
-    let (f_med, _) = quantiles(forecast_ms, 0.9);
-    let (v_med, _) = quantiles(vars.iter().map(|&v| v as f64).collect(), 0.9);
+    // `scale` refuses a sweep without epochs, so every sample has one.
+    let (f_med, _) = quantiles(forecast_ms, 0.9).unwrap_or_default();
+    let (v_med, _) = quantiles(vars.iter().map(|&v| v as f64).collect(), 0.9).unwrap_or_default();
     Ok(PlannerKind::ALL
         .iter()
         .zip(solve)
         .map(|(kind, times)| {
-            let (med, p90) = quantiles(times, 0.9);
+            let (med, p90) = quantiles(times, 0.9).unwrap_or_default();
             ScaleRow {
                 sweep: sweep.to_string(),
                 spacing_m,
@@ -193,19 +185,12 @@ fn measure(
         .collect())
 }
 
-/// Least-squares slope of `log y` against `log x`.
-fn loglog_slope(points: &[(f64, f64)]) -> f64 {
-    let pts: Vec<(f64, f64)> = points.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0).map(|p| (p.0.ln(), p.1.ln())).collect();
-    let n = pts.len() as f64;
-    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    sxy / sxx
-}
-
 /// Runs the scaling study on `record` (interpolated for the spacing sweep).
-pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, CompareError> {
+pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, RunError> {
     params.validate()?;
+    if options.epochs == 0 {
+        return Err(RunError::Option { name: "epochs", value: "0".into(), expected: "at least 1" });
+    }
     let mut rows = Vec::new();
     for &dh in &options.spacings_m {
         let r = interpolate_heights(record, params.h_min, params.h_max, dh);
@@ -232,12 +217,6 @@ pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result
         }
     }
     Ok(ScaleReport { source: record.source.clone(), options: options.clone(), rows, slopes })
-}
-
-/// Writes `text` to `path`, as a [`CompareError::Io`] on failure.
-pub(crate) fn write_file(path: &Path, text: &[u8]) -> Result<(), CompareError> {
-    std::fs::write(path, text)
-        .map_err(|e| CompareError::Io { path: path.display().to_string(), message: e.to_string() })
 }
 
 impl ScaleReport {
@@ -267,7 +246,8 @@ impl ScaleReport {
         }
         let _ = writeln!(s, "\ngrowth exponents (slope of log time against log N or log T):");
         for sl in &self.slopes {
-            let _ = writeln!(s, "  {:<8} {:<11} {:>6.2}", sl.sweep, sl.planner, sl.exponent);
+            let e = sl.exponent.map_or("n/a".to_string(), |e| format!("{e:.2}"));
+            let _ = writeln!(s, "  {:<8} {:<11} {:>6}", sl.sweep, sl.planner, e);
         }
         s
     }
@@ -296,9 +276,8 @@ impl ScaleReport {
     }
 
     /// Writes `scale.csv`, `scale.json` and `scale.svg` into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, CompareError> {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CompareError::Io { path: dir.display().to_string(), message: e.to_string() })?;
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+        create_dir(dir)?;
         let (csv, json, svg) = (dir.join("scale.csv"), dir.join("scale.json"), dir.join("scale.svg"));
         write_file(&csv, self.csv().as_bytes())?;
         let text = serde_json::to_string_pretty(self).expect("report serializes");
@@ -308,9 +287,9 @@ impl ScaleReport {
     }
 
     /// Log-log plot: time against `N` (spacing sweep) and against `T` (horizon sweep).
-    pub fn plot(&self, path: &Path) -> Result<(), CompareError> {
+    pub fn plot(&self, path: &Path) -> Result<(), ReportError> {
         use plotters::prelude::*;
-        let err = |e: String| CompareError::Io { path: path.display().to_string(), message: e };
+        let err = |e: String| ReportError::Figure { path: path.to_path_buf(), source: e.into() };
         let root = SVGBackend::new(path, (1100, 480)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
         let panels = root.split_evenly((1, 2));
@@ -394,11 +373,5 @@ mod tests {
         assert_eq!(r.heights_m, vec![100.0, 125.0, 150.0, 175.0, 200.0]);
         assert_eq!(&r.speeds[..3], &[4.0, 5.0, 6.0]);
         assert!(r.speeds[3].is_nan() && r.speeds[4].is_nan());
-    }
-
-    #[test]
-    fn slopes_and_quantiles() {
-        assert!((loglog_slope(&[(1.0, 3.0), (2.0, 12.0), (4.0, 48.0)]) - 2.0).abs() < 1e-12);
-        assert_eq!(quantiles(vec![3.0, 1.0, 2.0, 4.0], 0.99), (2.0, 4.0));
     }
 }

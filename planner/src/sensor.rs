@@ -5,6 +5,8 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
+use crate::names::NameError;
+
 /// Where the wind is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -59,12 +61,13 @@ impl fmt::Display for Sensor {
 }
 
 impl FromStr for Sensor {
-    type Err = String;
+    type Err = NameError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Sensor::ALL
-            .into_iter()
-            .find(|x| x.name() == s)
-            .ok_or_else(|| format!("unknown sensor `{s}` (expected single, multiple or remote)"))
+        Sensor::ALL.into_iter().find(|x| x.name() == s).ok_or_else(|| NameError::Unknown {
+            what: "sensor",
+            text: s.to_string(),
+            expected: "single, multiple or remote",
+        })
     }
 }
 

@@ -9,6 +9,7 @@ use crate::config::Params;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::model::power_at_hold;
+use crate::names::NameError;
 use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 use std::fmt;
@@ -54,18 +55,20 @@ impl Objective {
     }
 
     /// Parses `expected-energy`/`ee`, `ucb` (needs `alpha`), `probability-of-improvement`/`pi`.
-    pub fn parse(name: &str, alpha: Option<f64>) -> Result<Objective, String> {
+    pub fn parse(name: &str, alpha: Option<f64>) -> Result<Objective, NameError> {
         let o = match name.replace('-', "_").as_str() {
             "expected_energy" | "ee" => Objective::ExpectedEnergy,
-            "ucb" => Objective::Ucb { alpha: alpha.ok_or("the ucb objective needs --alpha")? },
+            "ucb" => Objective::Ucb { alpha: alpha.ok_or(NameError::MissingAlpha)? },
             "probability_of_improvement" | "pi" => Objective::ProbabilityOfImprovement,
             _ => {
-                return Err(format!(
-                    "unknown objective `{name}` (expected expected-energy, ucb or probability-of-improvement)"
-                ))
+                return Err(NameError::Unknown {
+                    what: "objective",
+                    text: name.to_string(),
+                    expected: "expected-energy, ucb or probability-of-improvement",
+                })
             }
         };
-        o.validate().map_err(|e| e.to_string())?;
+        o.validate()?;
         Ok(o)
     }
 }
@@ -80,10 +83,13 @@ impl fmt::Display for Objective {
 }
 
 impl FromStr for Objective {
-    type Err = String;
+    type Err = NameError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.split_once(':') {
-            Some((name, a)) => Objective::parse(name, Some(a.parse().map_err(|_| format!("bad alpha `{a}`"))?)),
+            Some((name, a)) => {
+                let bad = || NameError::NotANumber { what: "alpha", text: a.to_string(), given: s.to_string() };
+                Objective::parse(name, Some(a.parse().map_err(|_| bad())?))
+            }
             None => Objective::parse(s, None),
         }
     }
@@ -359,8 +365,8 @@ mod tests {
         assert_eq!("ee".parse::<Objective>().unwrap(), Objective::ExpectedEnergy);
         assert_eq!("ucb:0.6".parse::<Objective>().unwrap(), Objective::Ucb { alpha: 0.6 });
         assert_eq!("probability-of-improvement".parse::<Objective>().unwrap(), Objective::ProbabilityOfImprovement);
-        assert!("ucb".parse::<Objective>().unwrap_err().contains("alpha"));
-        assert!("ucb:1.5".parse::<Objective>().unwrap_err().contains("alpha"));
+        assert_eq!("ucb".parse::<Objective>().unwrap_err(), NameError::MissingAlpha);
+        assert!("ucb:1.5".parse::<Objective>().unwrap_err().to_string().contains("alpha"));
         assert!("ucb:0".parse::<Objective>().is_err());
     }
 }

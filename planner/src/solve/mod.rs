@@ -9,7 +9,9 @@ pub mod dp;
 pub mod flow;
 pub mod status;
 
+use crate::config::ConfigError;
 use crate::grid::Grid;
+use crate::names::NameError;
 use crate::objective::{Evaluator, Objective, StageRewards};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -82,11 +84,11 @@ impl Penalty {
     pub const ZERO: Penalty = Penalty(0.0);
 
     /// A penalty; refuses negative or non-finite values.
-    pub fn new(rho: f64) -> Result<Penalty, String> {
+    pub fn new(rho: f64) -> Result<Penalty, ConfigError> {
         if rho.is_finite() && rho >= 0.0 {
             Ok(Penalty(rho + 0.0)) // + 0.0 turns -0.0 into 0.0, so equal values hash alike
         } else {
-            Err(format!("move penalty rho = {rho} must be finite and >= 0"))
+            Err(ConfigError::Invalid { name: "rho", value: rho, reason: "the move penalty must be finite and >= 0" })
         }
     }
 
@@ -97,7 +99,7 @@ impl Penalty {
 }
 
 impl TryFrom<f64> for Penalty {
-    type Error = String;
+    type Error = ConfigError;
     fn try_from(rho: f64) -> Result<Self, Self::Error> {
         Penalty::new(rho)
     }
@@ -148,7 +150,7 @@ impl fmt::Display for PlannerKind {
 }
 
 impl FromStr for PlannerKind {
-    type Err = String;
+    type Err = NameError;
     /// `dp`, `flow`, `continuous` or `continuous:RHO` (move penalty in kW/km^2).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let (name, arg) = match s.split_once(':') {
@@ -160,11 +162,19 @@ impl FromStr for PlannerKind {
             ("flow", None) => Ok(PlannerKind::Flow),
             ("continuous", None) => Ok(PlannerKind::Continuous { rho: Penalty::ZERO }),
             ("continuous", Some(a)) => {
-                let rho = a.parse::<f64>().map_err(|_| format!("bad move penalty `{a}` in `{s}`"))?;
+                let bad =
+                    || NameError::NotANumber { what: "move penalty rho", text: a.to_string(), given: s.to_string() };
+                let rho = a.parse::<f64>().map_err(|_| bad())?;
                 Ok(PlannerKind::Continuous { rho: Penalty::new(rho)? })
             }
-            ("dp" | "flow", Some(_)) => Err(format!("planner `{name}` takes no setting (`{s}`)")),
-            _ => Err(format!("unknown planner `{s}` (expected dp, flow, continuous or continuous:RHO)")),
+            ("dp" | "flow", Some(_)) => {
+                Err(NameError::NoSetting { what: "planner", name: name.to_string(), given: s.to_string() })
+            }
+            _ => Err(NameError::Unknown {
+                what: "planner",
+                text: s.to_string(),
+                expected: "dp, flow, continuous or continuous:RHO",
+            }),
         }
     }
 }
@@ -250,9 +260,9 @@ mod tests {
         }
         assert_eq!("continuous:0".parse::<PlannerKind>().unwrap(), PlannerKind::Continuous { rho: Penalty::ZERO });
         assert_eq!("continuous:-0".parse::<PlannerKind>().unwrap(), PlannerKind::Continuous { rho: Penalty::ZERO });
-        assert!("continuous:-1".parse::<PlannerKind>().unwrap_err().contains("rho"));
+        assert!("continuous:-1".parse::<PlannerKind>().unwrap_err().to_string().contains("rho"));
         assert!("flow:1".parse::<PlannerKind>().is_err());
-        assert!("simplex".parse::<PlannerKind>().unwrap_err().contains("continuous"));
+        assert!("simplex".parse::<PlannerKind>().unwrap_err().to_string().contains("continuous"));
         assert!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{"rho":-1.0}}"#).is_err());
         assert_eq!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{}}"#).unwrap().to_string(), "continuous");
     }

@@ -9,7 +9,7 @@ use std::error::Error;
 use std::path::Path;
 
 /// A figure writer.
-pub type Figure = fn(&StudyReport, &Path) -> Result<(), Box<dyn Error>>;
+pub type Figure = fn(&StudyReport, &Path) -> Result<(), Box<dyn Error + Send + Sync>>;
 
 /// Intervals in the week shown by the heat map.
 const WEEK: usize = 7 * 48;
@@ -20,7 +20,7 @@ fn wind_color(v: f64, vmax: f64) -> HSLColor {
 }
 
 /// Heat map of the wind over the first week with the flown trajectories.
-pub fn heatmap(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+pub fn heatmap(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send + Sync>> {
     let gates = &r.record.gates_m;
     let hours_per = r.params.tau_s / 3600.0;
     let k_max = WEEK.min(r.wind.intervals());
@@ -77,7 +77,7 @@ fn sensor_color(s: Sensor) -> RGBColor {
 }
 
 /// Mean net power versus UCB alpha, one line per sensor.
-pub fn power_vs_alpha(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+pub fn power_vs_alpha(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send + Sync>> {
     let (lo, hi) = r
         .ucb_sweep
         .iter()
@@ -108,7 +108,7 @@ pub fn power_vs_alpha(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>
 }
 
 /// Bar chart of the nine scenarios with the baselines as horizontal lines.
-pub fn scenarios(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error>> {
+pub fn scenarios(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send + Sync>> {
     let b = &r.baselines;
     let lines = [
         ("omniscient", b.omniscient.metrics.mean_power_kw, BLACK),

@@ -5,50 +5,19 @@
 
 mod figures;
 
-use crate::config::{ConfigError, Params};
+use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
+use crate::report::{create_dir, write_file, ReportError, RunError};
 use crate::sensor::Sensor;
 use crate::sim::{self, Metrics, Policy, Season, Trajectory};
-use crate::solve::{PlannerKind, SolveError};
+use crate::solve::PlannerKind;
+use crate::stats::{pct, slope};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
-use thiserror::Error;
-
-/// Why a study could not run or be written.
-#[derive(Debug, Error)]
-pub enum StudyError {
-    /// Bad parameters or record/grid mismatch.
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    /// A planner failed.
-    #[error(transparent)]
-    Solve(#[from] SolveError),
-    /// The record's interval differs from the planning interval.
-    #[error(
-        "record interval is {record_s} s but the planning interval tau is {tau_s} s (resample the record or set tau)"
-    )]
-    Interval {
-        /// Record interval (s).
-        record_s: f64,
-        /// Planning interval (s).
-        tau_s: f64,
-    },
-    /// The alpha sweep is empty or out of range.
-    #[error("alpha sweep: {0}")]
-    Alphas(String),
-    /// A report file could not be written.
-    #[error("writing {path}: {message}")]
-    Write {
-        /// The file.
-        path: String,
-        /// What went wrong.
-        message: String,
-    },
-}
 
 /// Identity of the record a study ran on.
 #[derive(Debug, Clone, Serialize)]
@@ -149,8 +118,12 @@ pub struct StudyReport {
 }
 
 /// Parses a sweep `start:stop:step` (inclusive), e.g. `0.50:0.99:0.01`.
-pub fn parse_alphas(spec: &str) -> Result<Vec<f64>, StudyError> {
-    let bad = || StudyError::Alphas(format!("`{spec}` is not start:stop:step with 0 < start <= stop <= 1, step > 0"));
+pub fn parse_alphas(spec: &str) -> Result<Vec<f64>, RunError> {
+    let bad = || RunError::Option {
+        name: "alphas",
+        value: spec.to_string(),
+        expected: "start:stop:step with 0 < start <= stop <= 1, step > 0",
+    };
     let parts: Vec<f64> =
         spec.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     let [a, b, d] = parts[..] else { return Err(bad()) };
@@ -176,10 +149,10 @@ pub fn run(
     alphas: &[f64],
     planner: PlannerKind,
     tick: &(dyn Fn() + Sync),
-) -> Result<StudyReport, StudyError> {
+) -> Result<StudyReport, RunError> {
     let started = std::time::Instant::now();
     if alphas.is_empty() {
-        return Err(StudyError::Alphas("empty".into()));
+        return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
     }
     let Season { grid, wind } = Season::new(record, params)?;
     let sigma = Sigma::estimate(&wind);
@@ -199,7 +172,7 @@ pub fn run(
                 .collect::<Result<Vec<_>, _>>()?;
             Ok(sim::simulate_many_with(&policies, &wind, tick)?)
         })
-        .collect::<Result<_, StudyError>>()?;
+        .collect::<Result<_, RunError>>()?;
 
     let mut scenarios = Vec::new();
     let mut ucb_sweep = Vec::new();
@@ -246,10 +219,6 @@ pub fn run(
         trajectories,
         wind,
     })
-}
-
-fn pct(a: f64, b: f64) -> f64 {
-    100.0 * (a / b - 1.0)
 }
 
 /// The reference study's headline claims, measured on this run.
@@ -318,18 +287,6 @@ fn findings(scenarios: &[Scenario], sweep: &[SweepPoint], baselines: &Baselines)
             holds: (best.alpha - 0.54).abs() <= 0.02 + 1e-9,
         },
     ]
-}
-
-/// Least-squares slope of `y` on `x`; `None` with fewer than two points.
-fn slope(points: &[(f64, f64)]) -> Option<f64> {
-    if points.len() < 2 {
-        return None;
-    }
-    let n = points.len() as f64;
-    let (mx, my) = (points.iter().map(|p| p.0).sum::<f64>() / n, points.iter().map(|p| p.1).sum::<f64>() / n);
-    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    Some(sxy / sxx)
 }
 
 impl StudyReport {
@@ -410,17 +367,13 @@ impl StudyReport {
     }
 
     /// Writes `study.json`, `study.csv` and the figures into `dir`.
-    pub fn write(&self, dir: &Path) -> Result<Vec<std::path::PathBuf>, StudyError> {
-        let err = |p: &Path, e: &dyn std::fmt::Display| StudyError::Write {
-            path: p.display().to_string(),
-            message: e.to_string(),
-        };
-        std::fs::create_dir_all(dir).map_err(|e| err(dir, &e))?;
+    pub fn write(&self, dir: &Path) -> Result<Vec<std::path::PathBuf>, ReportError> {
+        create_dir(dir)?;
         let json = dir.join("study.json");
-        let text = serde_json::to_string_pretty(self).map_err(|e| err(&json, &e))?;
-        std::fs::write(&json, text + "\n").map_err(|e| err(&json, &e))?;
+        let text = serde_json::to_string_pretty(self).expect("the report serializes");
+        write_file(&json, (text + "\n").as_bytes())?;
         let csv = dir.join("study.csv");
-        std::fs::write(&csv, self.csv()).map_err(|e| err(&csv, &e))?;
+        write_file(&csv, self.csv().as_bytes())?;
         let mut out = vec![json, csv];
         for (name, draw) in [
             ("heatmap_week.svg", figures::heatmap as figures::Figure),
@@ -428,7 +381,7 @@ impl StudyReport {
             ("scenarios.svg", figures::scenarios),
         ] {
             let path = dir.join(name);
-            draw(self, &path).map_err(|e| err(&path, &e))?;
+            draw(self, &path).map_err(|source| ReportError::Figure { path: path.clone(), source })?;
             out.push(path);
         }
         Ok(out)
