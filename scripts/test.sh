@@ -16,8 +16,6 @@ else
   cargo test --workspace --no-fail-fast
 fi
 cargo test --workspace --doc
-# Two runs: each folder has its own conftest.py, imported by module name.
-step "Python tests of the FMU and the planner (pytest tests)"
-"$VENV/bin/python" -m pytest tests -q
-step "Python tests of the grid co-simulation (pytest grid/tests)"
-"$VENV/bin/python" -m pytest grid/tests -q
+# One run (pytest.ini at the root collects both folders).
+step "Python tests of the FMU, the planner and the grid co-simulation (pytest tests grid/tests)"
+"$VENV/bin/python" -m pytest tests grid/tests -q

@@ -1,24 +1,13 @@
-"""Shared fixtures of the FMU tests: the packaged FMU, the `awe` CLI, wind
-records, and a `run` helper that drives the FMU through fmpy's simulate_fmu
-with the wind (and setpoint) as held, discrete inputs."""
+"""Fixtures of the FMU tests: the packaged FMU, its model description and
+extracted directory, the `awe` CLI, and a factory of FMU2Slave wrappers
+(helpers live in fmuhelp.py, a plain module)."""
 
-import os
 import subprocess
-from pathlib import Path
 
-import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description
 
-ROOT = Path(__file__).resolve().parent.parent
-FMU = ROOT / "target" / "fmu" / "AweTurbine.fmu"
-TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-TAU = 1800.0
-GATES = 18
-HEIGHTS = 150.0 + 50.0 * np.arange(GATES)
-WIND = [f"wind[{i + 1}]" for i in range(GATES)]
-# Per-interval outputs compared between runs.
-INTERVAL_OUTPUTS = ["altitude", "net_power", "p1", "p2", "p3", "hub_wind", "move", "moves", "interval"]
+from fmuhelp import FMU, ROOT, TARGET, Slave
 
 
 @pytest.fixture(scope="session")
@@ -43,178 +32,11 @@ def awe():
     return str(exe)
 
 
-def synthetic_wind(intervals, seed=7):
-    """A deterministic wind field (intervals x 18 gates, m/s): shear, a
-    diurnal cycle and noise, clipped at 0."""
-    rng = np.random.default_rng(seed)
-    k = np.arange(intervals)[:, None]
-    base = 4.0 + 6.0 * (HEIGHTS[None, :] / 1000.0) ** 0.3
-    diurnal = 2.5 * np.sin(2 * np.pi * k / 48.0 + HEIGHTS[None, :] / 400.0)
-    # a random walk in time, mostly shared across gates (wind profiles are smooth in height)
-    shared = rng.normal(0.0, 0.5, size=(intervals, 1))
-    local = rng.normal(0.0, 0.15, size=(intervals, GATES))
-    noise = np.cumsum(shared + local, axis=0) * 0.3
-    return np.clip(base + diurnal + noise, 0.0, None)
-
-
-def zigzag_setpoint(intervals):
-    """An external altitude schedule that moves often and within the rate limit."""
-    # a fast zigzag over 7 gates riding on a slow triangle wave over 10 more:
-    # every move is at most 5 gates (250 m), within r_max * tau = 300 m
-    slow = [10 - abs((k // 20) % 20 - 10) for k in range(intervals)]
-    gates = [(3 * k) % 7 + s for k, s in zip(range(intervals), slow)]
-    return HEIGHTS[np.clip(gates, 0, GATES - 1)]
-
-
-def inputs(wind, setpoint=None):
-    """fmpy input signals: one row per interval start, held over the interval
-    (the inputs have variability="discrete", so fmpy does not interpolate)."""
-    names = WIND + (["altitude_setpoint"] if setpoint is not None else [])
-    dtype = [("time", np.float64)] + [(n, np.float64) for n in names]
-    sig = np.zeros(wind.shape[0], dtype=dtype)
-    sig["time"] = TAU * np.arange(wind.shape[0])
-    for i, n in enumerate(WIND):
-        sig[n] = wind[:, i]
-    if setpoint is not None:
-        sig["altitude_setpoint"] = setpoint
-    return sig
-
-
-def run(fmu, wind, setpoint=None, step=TAU, start_values=None, output=None, **kw):
-    """Simulates the whole record through simulate_fmu; returns fmpy's result."""
-    outputs = output or (INTERVAL_OUTPUTS + ["energy", "planned_altitude"])
-    return simulate_fmu(
-        fmu,
-        start_time=0.0,
-        stop_time=TAU * wind.shape[0],
-        output_interval=step,
-        input=inputs(wind, setpoint),
-        start_values=start_values or {},
-        output=outputs,
-        **kw,
-    )
-
-
-def per_interval(result, start=0.0):
-    """The rows at the end of each interval (they describe that interval)."""
-    t = result["time"]
-    ends = np.isclose(np.mod(t, TAU), 0.0) & (t > start)
-    return result[ends]
-
-
-# fmpy formats FMU messages through one native proxy that forwards to a
-# single global Python callback (fmpy/logging); a callback created per
-# simulate_fmu(logger=...) call dies with that call and leaves the proxy
-# dangling. So the tests install one logger for the whole session and never
-# pass `logger=`: every instance's messages land in MESSAGES.
-MESSAGES = []  # (instance name, status, message)
-_LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
-
-
-def _dispatch(env, instance_name, status, category, message):
-    text = message.decode("utf-8", "replace")
-    MESSAGES.append((instance_name.decode("utf-8", "replace"), status, text))
-    print(f"[{_LABELS[status] if 0 <= status < 6 else status}] {text}")
-
-
-def _install_session_logger():
-    from ctypes import byref
-
-    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-    from fmpy.logging import addLoggerProxy
-
-    global _LOGGER, _CALLBACKS
-    _LOGGER = fmi2CallbackLoggerTYPE(_dispatch)  # module globals: alive for the session
-    _CALLBACKS = fmi2CallbackFunctions()
-    _CALLBACKS.logger = _LOGGER
-    addLoggerProxy(byref(_CALLBACKS))
-
-
-_install_session_logger()
-
-
-class LogCollector:
-    """The FMU messages logged after its creation (optionally of one instance)."""
-
-    def __init__(self, instance=None):
-        self.start = len(MESSAGES)
-        self.instance = instance
-
-    @property
-    def messages(self):
-        return [(st, m) for name, st, m in MESSAGES[self.start :] if self.instance in (None, name)]
-
-    def text(self):
-        return "\n".join(m for _, m in self.messages)
-
-
 @pytest.fixture(scope="session")
 def unzipdir(fmu, tmp_path_factory):
     from fmpy import extract
 
     return extract(fmu, unzipdir=str(tmp_path_factory.mktemp("AweTurbine")))
-
-
-class Slave:
-    """An FMU2Slave with the FMU's messages collected and values by name."""
-
-    def __init__(self, unzipdir, model_description, name="slave"):
-        from fmpy.fmi2 import FMU2Slave
-
-        self.log = LogCollector(instance=name)
-        self.vr = {v.name: v.valueReference for v in model_description.modelVariables}
-        self.type = {v.name: v.type for v in model_description.modelVariables}
-        self.fmu = FMU2Slave(
-            guid=model_description.guid,
-            unzipDirectory=unzipdir,
-            modelIdentifier=model_description.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
-        self.fmu.instantiate()  # fmpy's default callbacks, routed to the session logger
-        self.time = 0.0
-
-    def init(self, start_values=None, stop_time=None):
-        self.fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
-        self.fmu.enterInitializationMode()
-        for name, value in (start_values or {}).items():
-            self.set(name, value)
-        self.fmu.exitInitializationMode()
-        self.time = 0.0
-
-    def set(self, name, value):
-        vr = [self.vr[name]]
-        if self.type[name] == "Real":
-            self.fmu.setReal(vr, [float(value)])
-        else:
-            self.fmu.setInteger(vr, [int(value)])
-
-    def set_wind(self, row, setpoint=None):
-        self.fmu.setReal([self.vr[n] for n in WIND], [float(x) for x in row])
-        if setpoint is not None:
-            self.set("altitude_setpoint", setpoint)
-
-    def get(self, name):
-        vr = [self.vr[name]]
-        t = self.type[name]
-        if t == "Real":
-            return self.fmu.getReal(vr)[0]
-        if t == "Boolean":
-            return self.fmu.getBoolean(vr)[0]
-        return self.fmu.getInteger(vr)[0]
-
-    def step(self, h):
-        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        self.time += h
-
-    def interval(self, row, setpoint=None, step=TAU):
-        """One interval with its wind; returns the per-interval outputs."""
-        self.set_wind(row, setpoint)
-        for _ in range(int(round(TAU / step))):
-            self.step(step)
-        return tuple(self.get(n) for n in INTERVAL_OUTPUTS + ["energy"])
-
-    def free(self):
-        self.fmu.freeInstance()
 
 
 @pytest.fixture

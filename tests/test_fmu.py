@@ -12,7 +12,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import (
+from fmuhelp import (
     GATES,
     HEIGHTS,
     INTERVAL_OUTPUTS,

@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import HEIGHTS, ROOT, TAU, per_interval, run
+from fmuhelp import HEIGHTS, ROOT, TAU, per_interval, run
 
 RECORD = ROOT / "planner" / "data" / "default_record.csv"
 

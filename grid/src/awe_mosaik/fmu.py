@@ -11,19 +11,15 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-from fmpy import calloc, extract, free, read_model_description
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
 
+from . import fmilog
 from .paths import default_fmu_path
 
 #: Number of gates of the FMU's wind inputs (``wind[1]..wind[18]``).
@@ -193,40 +189,35 @@ def _num(x: Any) -> float | None:
 
 
 class TurbineInstance:
-    """One running FMU instance: parameters set, initialized, stepped."""
+    """One running FMU instance: parameters set, initialized, stepped.
+
+    Its FMU messages go to :attr:`log` through the process-wide logger of
+    :mod:`awe_mosaik.fmilog`, by instance name: ``name``, or ``name#2``, ...
+    when another live instance in this process already uses ``name``
+    (:attr:`instance_name` is the one in use)."""
 
     def __init__(self, desc: FmuDescription, name: str, scalars: Mapping[str, Any], start_time: float = 0.0):
         self.desc = desc
         self.name = name
         self.time = float(start_time)
-        #: The FMU's log messages (status label, text), kept for error reports.
-        self.log: list[tuple[str, str]] = []
-
-        def on_log(_env, _instance, status, _category, message):
-            label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"][status] if 0 <= status <= 5 else str(status)
-            text = message.decode("utf-8", errors="replace") if isinstance(message, bytes) else str(message)
-            self.log.append((label, text))
-
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(on_log)
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:  # formats printf-style messages, as fmpy's default callbacks do
-            from ctypes import byref
-
-            from fmpy.logging import addLoggerProxy
-
-            addLoggerProxy(byref(callbacks))
-        except Exception:
-            pass
-        self._callbacks = callbacks  # keep the ctypes objects alive
+        self._freed = False
+        #: The FMU's log messages, (status, category, message) each.
+        self.log = fmilog.claim(name)
+        self.instance_name = self.log.name
+        # unregisters the name even if free() is never called
+        self._release = weakref.finalize(self, self.log.release)
         self.slave = FMU2Slave(
             guid=desc.md.guid,
             unzipDirectory=desc.unzipdir,
             modelIdentifier=desc.model_identifier,
-            instanceName=name,
+            instanceName=self.instance_name,
         )
-        self.slave.instantiate(loggingOn=False, callbacks=callbacks)
+        mark = self.log.mark()
+        try:
+            self.slave.instantiate(loggingOn=False, callbacks=fmilog.callbacks())
+        except Exception as e:  # fmpy raises a bare Exception when fmi2Instantiate returns NULL
+            self._release()
+            raise ConfigError(f"FMU instance '{name}' could not be instantiated: {self._errors(mark) or e}") from e
         try:
             self.slave.setupExperiment(startTime=self.time)
             self._set(scalars)
@@ -237,7 +228,9 @@ class TurbineInstance:
                 self.slave.freeInstance()
             except Exception:
                 pass
-            raise ConfigError(f"FMU instance '{name}' refused its configuration: {self._errors() or e}") from e
+            self._freed = True
+            self._release()
+            raise ConfigError(f"FMU instance '{name}' refused its configuration: {self._errors(mark) or e}") from e
         v = desc.vars
         self._wind_vrs = [v[f"wind[{j + 1}]"].vr for j in range(GATES)]
         self._setpoint_vr = v["altitude_setpoint"].vr
@@ -258,24 +251,35 @@ class TurbineInstance:
         if ints:
             self.slave.setInteger([r for r, _ in ints], [x for _, x in ints])
 
+    def _call(self, what: str, f, *args, **kw):
+        """Calls the FMU; an error raises RuntimeError with the FMU's own messages of this call."""
+        mark = self.log.mark()
+        try:
+            return f(*args, **kw)
+        except Exception as e:
+            raise RuntimeError(
+                f"FMU instance '{self.name}' failed {what} at t = {self.time} s: {self._errors(mark) or e}"
+            ) from e
+
     def set_wind(self, wind: list[float]) -> None:
-        self.slave.setReal(self._wind_vrs, [float(x) for x in wind])
+        self._call("setting the wind", self.slave.setReal, self._wind_vrs, [float(x) for x in wind])
 
     def set_setpoint(self, altitude_m: float) -> None:
-        self.slave.setReal([self._setpoint_vr], [float(altitude_m)])
+        self._call("setting altitude_setpoint", self.slave.setReal, [self._setpoint_vr], [float(altitude_m)])
 
     def do_step(self, h: float) -> None:
-        try:
-            self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        except Exception as e:
-            raise RuntimeError(f"FMU instance '{self.name}' failed at t = {self.time} s: {self._errors() or e}") from e
+        self._call("its step", self.slave.doStep, currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
 
-    def _errors(self) -> str:
-        return "; ".join(t for label, t in self.log if label in ("ERROR", "FATAL"))
+    def _errors(self, mark: int = 0) -> str:
+        return "; ".join(self.log.errors(mark))
+
+    def errors(self) -> list[str]:
+        """Every error message the FMU logged for this instance."""
+        return self.log.errors()
 
     def warnings(self) -> list[str]:
-        return [t for label, t in self.log if label == "WARNING"]
+        return self.log.warnings()
 
     def outputs(self) -> dict[str, float]:
         out = dict(zip(self._real_out, self.slave.getReal(self._real_out_vrs)))
@@ -283,7 +287,16 @@ class TurbineInstance:
         return out
 
     def free(self) -> None:
+        """Terminates and frees the instance, then unregisters its log (idempotent)."""
+        if self._freed:
+            return
+        self._freed = True
         try:
             self.slave.terminate()
+        except Exception:
+            pass  # an instance in error may refuse fmi2Terminate; it is freed all the same
         finally:
-            self.slave.freeInstance()
+            try:
+                self.slave.freeInstance()
+            finally:
+                self._release()
