@@ -201,6 +201,8 @@ class TurbineInstance:
         self.name = name
         self.time = float(start_time)
         self._freed = False
+        # the FMU terminates an instance on fmi2Error: free() then skips fmi2Terminate
+        self._failed = False
         #: The FMU's log messages, (status, category, message) each.
         self.log = fmilog.claim(name)
         self.instance_name = self.log.name
@@ -257,6 +259,7 @@ class TurbineInstance:
         try:
             return f(*args, **kw)
         except Exception as e:
+            self._failed = True
             raise RuntimeError(
                 f"FMU instance '{self.name}' failed {what} at t = {self.time} s: {self._errors(mark) or e}"
             ) from e
@@ -292,9 +295,10 @@ class TurbineInstance:
             return
         self._freed = True
         try:
-            self.slave.terminate()
+            if not self._failed:
+                self.slave.terminate()
         except Exception:
-            pass  # an instance in error may refuse fmi2Terminate; it is freed all the same
+            pass  # refused fmi2Terminate (logged by the FMU): the instance is freed all the same
         finally:
             try:
                 self.slave.freeInstance()
