@@ -6,18 +6,18 @@
 //! largest relative objective gap to DP (the flow LP: solver tolerance; the
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
+mod output;
+
 use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::objective::Objective;
 use crate::record::Record;
-use crate::report::{create_dir, write_file, ReportError, RunError};
+use crate::report::RunError;
 use crate::sensor::Sensor;
 use crate::sim::{omniscient, simulate_observed, Policy, Season};
 use crate::solve::{dp, PlannerKind};
 use crate::stats::quantiles;
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 /// What to compare.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -145,49 +145,4 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
         rows,
         skipped,
     })
-}
-
-impl CompareReport {
-    /// A fixed-width table, one row per sensor and planner.
-    pub fn table(&self) -> String {
-        let mut s = String::new();
-        let _ = writeln!(
-            s,
-            "{} over {} intervals of {}; omniscient {:.3} kW",
-            self.objective, self.intervals, self.source, self.omniscient_kw
-        );
-        let _ = writeln!(
-            s,
-            "{:<9} {:<14} {:>9} {:>7} {:>8} {:>10} {:>5} {:>8} {:>10} {:>10}",
-            "sensor", "planner", "mean_kW", "ratio", "differs", "max_gap", "ties", "warnings", "solve_med", "solve_p99"
-        );
-        for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "{:<9} {:<14} {:>9.3} {:>7.4} {:>8} {:>10.2e} {:>5} {:>8} {:>8.3}ms {:>8.3}ms",
-                r.sensor.name(),
-                r.planner,
-                r.mean_power_kw,
-                r.ratio,
-                r.first_move_differs,
-                r.max_rel_gap,
-                r.ties,
-                r.warnings,
-                r.solve_ms_median,
-                r.solve_ms_p99
-            );
-        }
-        for note in &self.skipped {
-            let _ = writeln!(s, "skipped: {note}");
-        }
-        s
-    }
-
-    /// Writes `compare.json` into `dir` (created if missing).
-    pub fn write(&self, dir: &Path) -> Result<PathBuf, ReportError> {
-        create_dir(dir)?;
-        let path = dir.join("compare.json");
-        write_file(&path, serde_json::to_string_pretty(self).expect("report serializes").as_bytes())?;
-        Ok(path)
-    }
 }
