@@ -1,12 +1,59 @@
 //! Argument types and the record/parameter loading shared by the `awe`
 //! subcommands. The binary only parses, calls the library and prints.
 
-use crate::config::Params;
-use crate::record::{ReadOptions, Record};
+use crate::config::{ConfigError, Params};
+use crate::grid::Grid;
+use crate::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
 use crate::solve::PlannerKind;
 use clap::Args;
+use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
+use thiserror::Error;
+
+/// Why a front-end step failed: the library's errors, kept with their
+/// sources, and the front end's own last-line output check.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// The record could not be read or checked.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    /// A parameter or the config file is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// An output would carry a non-finite number: refused, never written.
+    #[error(
+        "{what}: non-finite number `{value}` at {at}; refusing to report it (check the record and the parameters)"
+    )]
+    NonFinite {
+        /// The output (`metrics`, `trajectory FILE`, `study report`, ...).
+        what: String,
+        /// Where: a field path or `line N`.
+        at: String,
+        /// The value as written.
+        value: String,
+    },
+}
+
+/// Refuses `value` (a report about to be printed or written) when any float
+/// in it is NaN or infinite ([`crate::finite::first_non_finite`]).
+pub fn check_finite<T: Serialize + ?Sized>(what: &str, value: &T) -> Result<(), CliError> {
+    match crate::finite::first_non_finite(value) {
+        None => Ok(()),
+        Some((at, v)) => Err(CliError::NonFinite { what: what.to_string(), at, value: v.to_string() }),
+    }
+}
+
+/// Refuses `text` (a table or CSV about to be printed or written) when it
+/// shows a NaN or infinite number ([`crate::finite::non_finite_in_text`]).
+pub fn check_finite_text(what: &str, text: &str) -> Result<(), CliError> {
+    match crate::finite::non_finite_in_text(text) {
+        None => Ok(()),
+        Some((line, word)) => {
+            Err(CliError::NonFinite { what: what.to_string(), at: format!("line {line}"), value: word })
+        }
+    }
+}
 
 /// Where the wind record comes from and how to read it.
 #[derive(Debug, Clone, Args)]
@@ -25,29 +72,54 @@ pub struct RecordArgs {
 
 impl RecordArgs {
     /// Reads the record and returns it with the SHA-256 of its bytes and a
-    /// note of what reading did (fills, resampling) for stderr.
-    pub fn load(&self) -> Result<(Record, String, Option<String>), String> {
+    /// note of what reading did (fills, resampling) for stderr; `params`
+    /// (when valid) say which gates operate, so that the note counts the
+    /// fills on them.
+    pub fn load(&self, params: Option<&Params>) -> Result<(Record, String, Option<String>), CliError> {
         let opts = ReadOptions { resample_s: self.resample, fill: self.fill };
         match &self.record {
             None => {
-                let r = crate::record::default_record();
+                let r = match opts {
+                    ReadOptions { resample_s: None, fill: false } => crate::record::default_record(),
+                    _ => {
+                        let name = "embedded default record (synthetic, seed 2014)";
+                        let (mut r, _) = read_bytes(name, crate::record::DEFAULT_RECORD_CSV.as_bytes(), &opts)?;
+                        r.source = name.to_string();
+                        r
+                    }
+                };
                 Ok((r, sha256(crate::record::DEFAULT_RECORD_CSV.as_bytes()), None))
             }
             Some(path) => {
-                let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-                let (r, report) = Record::read(path, &opts).map_err(|e| e.to_string())?;
-                let mut notes = Vec::new();
-                if report.filled > 0 {
-                    notes.push(format!("filled {} missing value(s)", report.filled));
-                }
-                if let Some(s) = report.resampled_from {
-                    notes.push(format!("resampled from {s} s to {} s intervals", r.interval_s));
-                }
-                let note = (!notes.is_empty()).then(|| format!("{}: {}", path.display(), notes.join(", ")));
-                Ok((r, sha256(&bytes), note))
+                let bytes = read_file(path)?;
+                let (r, report) = read_bytes(path, &bytes, &opts)?;
+                let note = read_note(&r, &report, self.resample, params);
+                Ok((r, sha256(&bytes), note.map(|n| format!("{}: {n}", path.display()))))
             }
         }
     }
+}
+
+/// What reading did, for stderr: fills (and how many fall on the operating
+/// gates), resampling. `None` when it did neither.
+pub fn read_note(r: &Record, report: &ReadReport, resample: Option<f64>, params: Option<&Params>) -> Option<String> {
+    let mut notes = Vec::new();
+    if report.filled > 0 {
+        let mut note = format!("filled {} missing value(s)", report.filled);
+        if let Some(grid) = params.and_then(|p| Grid::new(&r.heights_m, p).ok()) {
+            let on: usize =
+                grid.record_index.iter().map(|&i| report.filled_per_gate.get(i).copied().unwrap_or(0)).sum();
+            note += &format!(", {on} of them on the {} operating gates", grid.len());
+        }
+        notes.push(note);
+    }
+    if let Some(to) = resample {
+        notes.push(match report.resampled_from {
+            Some(from) => format!("resampled from a median spacing of {from} s onto {to} s intervals"),
+            None => format!("resampled a single time onto {to} s intervals"),
+        });
+    }
+    (!notes.is_empty()).then(|| notes.join(", "))
 }
 
 /// Hex SHA-256 of bytes.
@@ -105,9 +177,9 @@ pub struct ParamArgs {
 
 impl ParamArgs {
     /// The validated parameters.
-    pub fn params(&self) -> Result<Params, String> {
+    pub fn params(&self) -> Result<Params, CliError> {
         let mut p = match &self.config {
-            Some(path) => Params::from_file(path).map_err(|e| e.to_string())?,
+            Some(path) => Params::from_file(path)?,
             None => Params::default(),
         };
         macro_rules! set {
@@ -118,7 +190,7 @@ impl ParamArgs {
         if self.h_start.is_some() {
             p.h_start = self.h_start;
         }
-        p.validate().map_err(|e| e.to_string())?;
+        p.validate()?;
         Ok(p)
     }
 }

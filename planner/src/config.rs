@@ -80,6 +80,22 @@ pub enum ConfigError {
         /// Planning interval (s).
         tau_s: f64,
     },
+    /// A config file's top level is not a table (TOML) or an object (JSON).
+    #[error("config file {path}: the top level must be a table of parameter keys (a JSON object), not {found}")]
+    NotATable {
+        /// The file.
+        path: String,
+        /// What the top level is (`an array`, `a number`, ...).
+        found: &'static str,
+    },
+    /// A config file is larger than [`limits::MAX_CONFIG_BYTES`].
+    #[error("config file {path}: larger than the limit of {limit} bytes (MAX_CONFIG_BYTES)")]
+    FileTooLarge {
+        /// The file.
+        path: String,
+        /// The limit (bytes).
+        limit: u64,
+    },
     /// A config file could not be read or parsed.
     #[error("config file {path}: {message}")]
     File {
@@ -175,6 +191,25 @@ pub mod limits {
     /// Largest power constant `k1`, `k2` or `k3`: with speeds below
     /// [`MAX_SPEED_M_S`] every power stays far inside `f64`.
     pub const MAX_K: f64 = 1e6;
+    /// Largest number of intervals in a record, as read or after resampling
+    /// (57 years of 30-minute intervals, 11.6 days of 1-second ones).
+    pub const MAX_INTERVALS: usize = 1_000_000;
+    /// Largest number of values in a record, `intervals x gates`, as read
+    /// (every value parsed) or after resampling: checked before the record
+    /// is allocated (the reader needs about 100 bytes per value).
+    pub const MAX_RECORD_VALUES: usize = 4_000_000;
+    /// Largest record file (bytes), checked while reading, so a device or a
+    /// runaway file is refused instead of read into memory.
+    pub const MAX_RECORD_BYTES: u64 = 256 * 1024 * 1024;
+    /// Largest parameter file (bytes).
+    pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
+    /// Largest magnitude of a record time (s since 1970-01-01 UTC, or since
+    /// the file's own origin): about 31,700 years, beyond any ISO 8601 year
+    /// 0000-9999, and small enough that every whole second and every
+    /// resampling bin index is exact in `f64`.
+    pub const MAX_ABS_TIME_S: f64 = 1e12;
+    /// Largest UTC offset of a PSL time line (minutes): one day.
+    pub const MAX_UTC_OFFSET_MIN: i64 = 1440;
 }
 
 /// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.
@@ -259,16 +294,52 @@ impl Params {
         Ok(())
     }
 
-    /// Reads a TOML (`.toml`) or JSON (any other extension) parameter file;
-    /// missing keys keep their defaults, unknown keys are refused.
+    /// Reads a TOML (`.toml`, any case) or JSON (any other extension)
+    /// parameter file ([`Params::from_config_bytes`]); at most
+    /// [`limits::MAX_CONFIG_BYTES`] are read.
     pub fn from_file(path: &std::path::Path) -> Result<Params, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::File { path: path.display().to_string(), message: e.to_string() })?;
-        let err = |message: String| ConfigError::File { path: path.display().to_string(), message };
-        let params: Params = if path.extension().is_some_and(|e| e == "toml") {
-            toml::from_str(&text).map_err(|e| err(e.to_string()))?
+        use std::io::Read as _;
+        let name = path.display().to_string();
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(limits::MAX_CONFIG_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| ConfigError::File { path: name.clone(), message: e.to_string() })?;
+        if bytes.len() as u64 > limits::MAX_CONFIG_BYTES {
+            return Err(ConfigError::FileTooLarge { path: name, limit: limits::MAX_CONFIG_BYTES });
+        }
+        let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+        Params::from_config_bytes(&name, &bytes, toml)
+    }
+
+    /// Parses and validates the bytes of a parameter file: TOML when `toml`,
+    /// else JSON; UTF-8 with or without a byte order mark. The top level
+    /// must be a table (JSON object) of `Params` keys: missing keys keep
+    /// their defaults, unknown keys are refused. `name` names the bytes in
+    /// messages. The entry point of [`Params::from_file`] and of the
+    /// `params` fuzz target.
+    pub fn from_config_bytes(name: &str, bytes: &[u8], toml: bool) -> Result<Params, ConfigError> {
+        let err = |message: String| ConfigError::File { path: name.to_string(), message };
+        let text = std::str::from_utf8(bytes).map_err(|e| err(format!("not UTF-8 text: {e}")))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let params: Params = if toml {
+            toml::from_str(text).map_err(|e| err(e.to_string()))?
         } else {
-            serde_json::from_str(&text).map_err(|e| err(e.to_string()))?
+            // serde's derive also accepts a sequence for a struct (fields by
+            // position): look at the top level first.
+            let value: serde_json::Value = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
+            let found = match value {
+                serde_json::Value::Object(_) => None,
+                serde_json::Value::Array(_) => Some("an array"),
+                serde_json::Value::Null => Some("null"),
+                serde_json::Value::Bool(_) => Some("a boolean"),
+                serde_json::Value::Number(_) => Some("a number"),
+                serde_json::Value::String(_) => Some("a string"),
+            };
+            if let Some(found) = found {
+                return Err(ConfigError::NotATable { path: name.to_string(), found });
+            }
+            // Parsed again from the text so that errors keep line and column.
+            serde_json::from_str(text).map_err(|e| err(e.to_string()))?
         };
         params.validate()?;
         Ok(params)

@@ -10,6 +10,7 @@
 pub mod cli;
 pub mod compare;
 pub mod config;
+pub mod finite;
 pub mod forecast;
 pub mod grid;
 pub mod model;

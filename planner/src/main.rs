@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use planner::cli::{format_time, ParamArgs, RecordArgs};
+use planner::cli::{check_finite, check_finite_text, format_time, ParamArgs, RecordArgs};
 use planner::compare::{self, CompareOptions};
 use planner::forecast::Sigma;
 use planner::scale::{self, ScaleOptions};
@@ -115,12 +115,17 @@ fn main() -> ExitCode {
 }
 
 /// Reads the record, telling stderr what reading did (fills, resampling).
-fn load(record: &RecordArgs) -> Result<(planner::Record, String), String> {
-    let (rec, sha, note) = record.load()?;
+fn load(record: &RecordArgs, params: &planner::Params) -> Result<(planner::Record, String), String> {
+    let (rec, sha, note) = record.load(Some(params)).map_err(|e| e.to_string())?;
     if let Some(n) = note {
         eprintln!("{n}");
     }
     Ok((rec, sha))
+}
+
+/// The validated parameters of the flags and the config file.
+fn params_of(params: &ParamArgs) -> Result<planner::Params, String> {
+    params.params().map_err(|e| e.to_string())
 }
 
 /// Parameters for the subcommands that run every planner themselves.
@@ -128,14 +133,24 @@ fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, String
     if params.planner != PlannerKind::Dp {
         return Err("compare and scale run every planner: choose them with --planners, not --planner".into());
     }
-    params.params()
+    params_of(params)
+}
+
+/// The last line of defence: a report or a text about to be printed or
+/// written must not carry a non-finite number.
+fn finite<T: serde::Serialize + ?Sized>(what: &str, value: &T) -> Result<(), String> {
+    check_finite(what, value).map_err(|e| e.to_string())
+}
+
+fn finite_text(what: &str, text: &str) -> Result<(), String> {
+    check_finite_text(what, text).map_err(|e| e.to_string())
 }
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Study { record, params, out, alphas } => {
-            let (rec, sha) = load(&record)?;
-            let p = params.params()?;
+            let p = params_of(&params)?;
+            let (rec, sha) = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas).map_err(|e| e.to_string())?;
             let bar = ProgressBar::with_draw_target(
                 Some(3 * rec.intervals().saturating_sub(1) as u64),
@@ -148,15 +163,19 @@ fn run(cli: Cli) -> Result<(), String> {
             let report =
                 study::run(&rec, sha, &p, &alphas, params.planner, &|| bar.inc(1)).map_err(|e| e.to_string())?;
             bar.finish_and_clear();
+            let table = report.table();
+            finite("study report", &report)?;
+            finite_text("study table", &table)?;
+            finite_text("study.csv", &report.csv())?;
             let files = report.write(&out).map_err(|e| e.to_string())?;
-            print!("{}", report.table());
+            print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             println!("study wall time: {:.2} s", report.wall_time_s);
             Ok(())
         }
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory } => {
-            let (rec, _) = load(&record)?;
-            let p = params.params()?;
+            let p = params_of(&params)?;
+            let (rec, _) = load(&record, &p)?;
             p.check_interval(rec.interval_s).map_err(|e| e.to_string())?;
             let grid = Grid::new(&rec.heights_m, &p).map_err(|e| e.to_string())?;
             let wind = rec.operating(&grid);
@@ -180,11 +199,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             };
             let m = t.metrics(omni.mean_power_kw());
-            println!(
+            finite("metrics", &m)?;
+            let line = format!(
                 "{label}: mean net power {:.4} kW (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {:.4}, travel {:.2} km, {} moves",
                 m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
             );
-            if let Some(path) = trajectory {
+            let csv = trajectory.as_ref().map(|_| {
                 let mut s = String::from("k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw\n");
                 for (k, (&g, pw)) in t.gates.iter().zip(&t.power).enumerate() {
                     s.push_str(&format!(
@@ -199,6 +219,13 @@ fn run(cli: Cli) -> Result<(), String> {
                         pw.net()
                     ));
                 }
+                s
+            });
+            if let (Some(path), Some(csv)) = (&trajectory, &csv) {
+                finite_text(&format!("trajectory {}", path.display()), csv)?;
+            }
+            println!("{line}");
+            if let (Some(path), Some(s)) = (trajectory, csv) {
                 std::fs::File::create(&path)
                     .and_then(|mut f| f.write_all(s.as_bytes()))
                     .map_err(|e| format!("{}: {e}", path.display()))?;
@@ -207,26 +234,32 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Compare { record, params, out, sensor, objective, alpha, planners } => {
-            let (rec, _) = load(&record)?;
             let p = params_for_all_planners(&params)?;
+            let (rec, _) = load(&record, &p)?;
             let options = CompareOptions {
                 objective: Objective::parse(&objective, alpha)?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };
             let report = compare::compare(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let table = report.table();
+            finite("compare report", &report)?;
+            finite_text("compare table", &table)?;
             let file = report.write(&out).map_err(|e| e.to_string())?;
-            print!("{}", report.table());
+            print!("{table}");
             println!("\nwrote {}", file.display());
             Ok(())
         }
         Command::Scale { record, params, out, epochs } => {
-            let (rec, _) = load(&record)?;
             let p = params_for_all_planners(&params)?;
+            let (rec, _) = load(&record, &p)?;
             let options = ScaleOptions { epochs, ..ScaleOptions::default() };
             let report = scale::scale(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let table = report.table();
+            finite("scale report", &report)?;
+            finite_text("scale table", &table)?;
             let files = report.write(&out).map_err(|e| e.to_string())?;
-            print!("{}", report.table());
+            print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             Ok(())
         }

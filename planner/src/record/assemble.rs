@@ -4,18 +4,15 @@
 //! filled, and the [`Record`] is built. Readers only parse and report where
 //! each value came from, so that every check names the line and column.
 
-use super::error::RecordError;
+use super::error::{excerpt, RecordError};
 use super::read::{Format, ReadOptions, ReadReport};
 use super::time::describe;
 use super::Record;
+use crate::config::limits::{MAX_ABS_TIME_S, MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S, TAU_S};
 use std::path::Path;
 
 /// Relative tolerance on even spacing, for times given as decimal seconds.
 const SPACING_TOL: f64 = 1e-6;
-
-/// Largest grid that resampling may create, so that a tiny `resample_s` fails
-/// with a message rather than exhausting memory.
-const MAX_RESAMPLED_CELLS: usize = 100_000_000;
 
 /// One parsed value and where it came from.
 #[derive(Debug, Clone, Copy)]
@@ -43,29 +40,82 @@ struct Table {
     cell_at: Vec<Option<(usize, usize)>>,
 }
 
-/// Parses a speed field: empty or `NaN` is missing; otherwise a finite,
-/// non-negative number.
+/// Parses a speed field: empty or `NaN` is missing; otherwise a number in
+/// `[0, MAX_SPEED_M_S]` (`-0` is read as 0).
 pub(crate) fn parse_speed(path: &Path, text: &str, line: usize, column: usize) -> Result<f64, RecordError> {
     if text.is_empty() || text.eq_ignore_ascii_case("nan") {
         return Ok(f64::NAN);
     }
     match text.parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(bad_value(path, text, line, column, "a finite, non-negative speed (m/s), or empty/NaN for missing")),
+        Ok(v) if (0.0..=MAX_SPEED_M_S).contains(&v) => Ok(v + 0.0),
+        _ => Err(bad_value(
+            path,
+            text,
+            line,
+            column,
+            "a speed (m/s) within [0, 120] (limits::MAX_SPEED_M_S), or empty/NaN for missing",
+        )),
     }
 }
 
-/// Parses a height (m): finite and non-negative.
+/// Parses a height (m): within `[0, MAX_ALTITUDE_M]` (`-0` is read as 0).
 pub(crate) fn parse_height(path: &Path, text: &str, line: usize, column: usize) -> Result<f64, RecordError> {
     match text.parse::<f64>() {
-        Ok(h) if h.is_finite() && h >= 0.0 => Ok(h),
-        _ => Err(bad_value(path, text, line, column, "a finite, non-negative height (m)")),
+        Ok(h) if (0.0..=MAX_ALTITUDE_M).contains(&h) => Ok(h + 0.0),
+        _ => Err(bad_value(path, text, line, column, "a height (m) within [0, 20000] (limits::MAX_ALTITUDE_M)")),
     }
 }
 
-/// A [`RecordError::BadValue`].
+/// Checks a parsed time against [`MAX_ABS_TIME_S`].
+pub(crate) fn time_in_range(t: f64) -> bool {
+    t.abs() <= MAX_ABS_TIME_S
+}
+
+/// A [`RecordError::BadValue`], quoting at most a short excerpt of `text`.
 pub(crate) fn bad_value(path: &Path, text: &str, line: usize, column: usize, expected: &'static str) -> RecordError {
-    RecordError::BadValue { path: path.to_path_buf(), line, column, text: text.to_string(), expected }
+    RecordError::BadValue { path: path.to_path_buf(), line, column, text: excerpt(text), expected }
+}
+
+/// Pushes a sample, refusing more than [`MAX_RECORD_VALUES`] of them, so
+/// that the samples of a huge file are bounded while they are read.
+pub(crate) fn push_sample(path: &Path, samples: &mut Vec<Sample>, s: Sample) -> Result<(), RecordError> {
+    if samples.len() >= MAX_RECORD_VALUES {
+        return Err(RecordError::TooLarge {
+            path: path.to_path_buf(),
+            line: Some(s.at.0),
+            what: "values in the file",
+            value: (MAX_RECORD_VALUES + 1) as f64,
+            limit: MAX_RECORD_VALUES as u64,
+            limit_name: "MAX_RECORD_VALUES",
+        });
+    }
+    samples.push(s);
+    Ok(())
+}
+
+/// Refuses a record of `intervals x gates` values beyond [`MAX_INTERVALS`]
+/// or [`MAX_RECORD_VALUES`], before it is allocated. The counts are floats so
+/// that a count too large for `usize` is still reported.
+fn check_size(path: &Path, intervals: f64, gates: usize, what: &'static str) -> Result<(), RecordError> {
+    let too_large = |what, value, limit: usize, limit_name| RecordError::TooLarge {
+        path: path.to_path_buf(),
+        line: None,
+        what,
+        value,
+        limit: limit as u64,
+        limit_name,
+    };
+    // `(0..=max).contains` also refuses NaN.
+    if !(0.0..=MAX_INTERVALS as f64).contains(&intervals) {
+        return Err(too_large(what, intervals, MAX_INTERVALS, "MAX_INTERVALS"));
+    }
+    let values = intervals * gates as f64;
+    if !(0.0..=MAX_RECORD_VALUES as f64).contains(&values) {
+        let what =
+            if what == "intervals" { "values (intervals x gates)" } else { "resampled values (intervals x gates)" };
+        return Err(too_large(what, values, MAX_RECORD_VALUES, "MAX_RECORD_VALUES"));
+    }
+    Ok(())
 }
 
 /// Builds, checks and (optionally) resamples and fills the record.
@@ -76,11 +126,11 @@ pub(crate) fn finish(
     opts: &ReadOptions,
 ) -> Result<(Record, ReadReport), RecordError> {
     if let Some(r) = opts.resample_s {
-        if !(r.is_finite() && r > 0.0) {
+        if !(r.is_finite() && (TAU_S.0..=TAU_S.1).contains(&r)) {
             return Err(RecordError::BadOption {
                 name: "resample_s",
                 value: r,
-                reason: "must be a positive number of seconds",
+                reason: "must lie within [1, 604800] s, the range of tau (limits::TAU_S)",
             });
         }
     }
@@ -89,7 +139,7 @@ pub(crate) fn finish(
     let (mut table, interval_s, resampled_from) = match opts.resample_s {
         Some(r) => {
             let from = median_spacing(&table.times);
-            (resample(table, r)?, r, Some(from))
+            (resample(path, table, r)?, r, from)
         }
         None => {
             let interval = check_spacing(path, &table)?;
@@ -98,10 +148,11 @@ pub(crate) fn finish(
     };
     let missing = table.speeds.iter().filter(|v| v.is_nan()).count();
     let mut filled = 0;
+    let g = table.heights.len();
+    let mut filled_per_gate = vec![0; g];
     if missing > 0 {
         if !opts.fill {
             let first = table.speeds.iter().position(|v| v.is_nan()).unwrap_or(0);
-            let g = table.heights.len();
             let at = table.cell_at[first];
             return Err(RecordError::Missing {
                 path: path.to_path_buf(),
@@ -118,6 +169,11 @@ pub(crate) fn finish(
                 reason: "every value is missing; nothing to fill from",
             });
         }
+        for (c, v) in table.speeds.iter().enumerate() {
+            if v.is_nan() {
+                filled_per_gate[c % g] += 1;
+            }
+        }
         filled = fill(&table.heights, &mut table.speeds);
     }
     let record = Record {
@@ -127,7 +183,7 @@ pub(crate) fn finish(
         interval_s,
         source: path.display().to_string(),
     };
-    Ok((record, ReadReport { format, source_times, filled, resampled_from }))
+    Ok((record, ReadReport { format, source_times, filled, filled_per_gate, resampled_from }))
 }
 
 /// Places the samples on the grid of all their times x all their heights.
@@ -142,6 +198,8 @@ fn assemble(path: &Path, mut samples: Vec<Sample>) -> Result<Table, RecordError>
     heights.sort_by(f64::total_cmp);
     heights.dedup();
     let g = heights.len();
+    let distinct_times = 1 + samples.windows(2).filter(|w| w[0].t != w[1].t).count();
+    check_size(path, distinct_times as f64, g, "intervals")?;
     let mut table = Table { times: Vec::new(), time_at: Vec::new(), heights, speeds: Vec::new(), cell_at: Vec::new() };
     let mut prev: Option<&Sample> = None;
     for (n, s) in samples.iter().enumerate() {
@@ -196,27 +254,31 @@ fn check_spacing(path: &Path, table: &Table) -> Result<f64, RecordError> {
     Ok(interval)
 }
 
-fn median_spacing(times: &[f64]) -> f64 {
+/// The median spacing of the times; `None` for a single time.
+fn median_spacing(times: &[f64]) -> Option<f64> {
     let mut d: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     if d.is_empty() {
-        return f64::NAN;
+        return None;
     }
     d.sort_by(f64::total_cmp);
-    d[d.len() / 2]
+    Some(d[d.len() / 2])
 }
 
 /// Averages onto intervals `[j r, (j + 1) r)` (aligned to the time origin, so
 /// 15:00:01 and 15:15:49 both fall in the 15:00 interval of 30 min). Missing
 /// values are left out of the averages; an interval with no value at a gate
 /// stays missing, as does an interval with no source time at all.
-fn resample(table: Table, r: f64) -> Result<Table, RecordError> {
+///
+/// The number of intervals is computed in `f64` and checked against the
+/// limits before anything is allocated; with `|t| <= MAX_ABS_TIME_S` and
+/// `r >= 1 s` every bin index is an exact integer in `f64`.
+fn resample(path: &Path, table: Table, r: f64) -> Result<Table, RecordError> {
     let g = table.heights.len();
     let bin = |t: f64| (t / r).floor();
     let first = bin(table.times[0]);
-    let count = (bin(table.times[table.times.len() - 1]) - first) as usize + 1;
-    if count.saturating_mul(g) > MAX_RESAMPLED_CELLS {
-        return Err(RecordError::BadOption { name: "resample_s", value: r, reason: "too small for the record's span" });
-    }
+    let span = bin(table.times[table.times.len() - 1]) - first + 1.0;
+    check_size(path, span, g, "resampled intervals")?;
+    let count = span as usize;
     let mut sum = vec![0.0; count * g];
     let mut n = vec![0u32; count * g];
     let mut out = Table {
@@ -246,6 +308,14 @@ fn resample(table: Table, r: f64) -> Result<Table, RecordError> {
         if n[c] > 0 {
             out.speeds[c] = sum[c] / f64::from(n[c]);
         }
+    }
+    // The result must be a record: finite, strictly increasing times.
+    if out.times.iter().any(|t| !t.is_finite()) || out.times.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(RecordError::BadOption {
+            name: "resample_s",
+            value: r,
+            reason: "gives interval start times that are not finite and strictly increasing",
+        });
     }
     Ok(out)
 }

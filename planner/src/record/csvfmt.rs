@@ -11,8 +11,8 @@
 //! m/s; an empty field or `NaN` is missing. Fields are trimmed, lines starting
 //! with `#` are comments and blank lines are skipped.
 
-use super::assemble::{bad_value, finish, parse_height, parse_speed, Sample};
-use super::error::RecordError;
+use super::assemble::{bad_value, finish, parse_height, parse_speed, push_sample, time_in_range, Sample};
+use super::error::{excerpt, RecordError};
 use super::read::{Format, ReadOptions, ReadReport};
 use super::time::{format_iso, looks_like_epoch, parse_time};
 use super::Record;
@@ -30,15 +30,15 @@ pub fn parse_wide_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Re
             path: path.into(),
             line: header_line,
             column: c + 1,
-            text: text.to_string(),
-            reason: "expected a gate height in m (a finite, non-negative number)".into(),
+            text: excerpt(text),
+            reason: "expected a gate height in m (a number within [0, 20000], limits::MAX_ALTITUDE_M)".into(),
         })?;
         if heights.last().is_some_and(|&last| h <= last) {
             return Err(RecordError::NotIncreasing {
                 path: path.into(),
                 line: header_line,
                 column: c + 1,
-                text: text.to_string(),
+                text: excerpt(text),
                 what: "height",
                 previous_line: header_line,
             });
@@ -65,7 +65,7 @@ pub fn parse_wide_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Re
                 path: path.into(),
                 line,
                 column: 1,
-                text: row[0].to_string(),
+                text: excerpt(row[0]),
                 what: "time",
                 previous_line,
             });
@@ -73,7 +73,7 @@ pub fn parse_wide_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Re
         previous = Some((t, line));
         for (i, &h) in heights.iter().enumerate() {
             let v = parse_speed(path, row[i + 1], line, i + 2)?;
-            samples.push(Sample { t, t_at: (line, 1), h, v, at: (line, i + 2) });
+            push_sample(path, &mut samples, Sample { t, t_at: (line, 1), h, v, at: (line, i + 2) })?;
         }
     }
     finish(path, samples, Format::WideCsv, opts)
@@ -91,7 +91,7 @@ pub fn parse_long_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Re
                 path: path.into(),
                 line: header_line,
                 column: c + 2,
-                text: got.to_string(),
+                text: excerpt(got),
                 reason: format!("expected `{want}` (header `time,height_m,speed_m_s`)"),
             });
         }
@@ -104,7 +104,7 @@ pub fn parse_long_csv(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Re
         let t = times.parse(path, row[0], line)?;
         let h = parse_height(path, row[1], line, 2)?;
         let v = parse_speed(path, row[2], line, 3)?;
-        samples.push(Sample { t, t_at: (line, 1), h, v, at: (line, 3) });
+        push_sample(path, &mut samples, Sample { t, t_at: (line, 1), h, v, at: (line, 3) })?;
     }
     finish(path, samples, Format::LongCsv, opts)
 }
@@ -200,6 +200,9 @@ impl TimeColumn {
     fn parse(&mut self, path: &Path, text: &str, line: usize) -> Result<f64, RecordError> {
         let numeric = text.parse::<f64>().is_ok();
         let t = parse_time(text).filter(|_| self.numeric != Some(!numeric));
+        if t.is_some_and(|t| !time_in_range(t)) {
+            return Err(bad_value(path, text, line, 1, "a time within 1e12 s of 1970 (limits::MAX_ABS_TIME_S)"));
+        }
         let expected = match self.numeric {
             None => "an ISO 8601 UTC time (2014-07-01T00:00:00Z) or plain seconds",
             Some(true) => "plain seconds, like the first row",
@@ -220,7 +223,7 @@ fn expect_time_column(path: &Path, line: usize, header: &[&str]) -> Result<(), R
         path: path.into(),
         line,
         column: 1,
-        text: first.to_string(),
+        text: excerpt(first),
         reason: "expected `time` as the first column".into(),
     })
 }

@@ -8,6 +8,10 @@
 use std::path::PathBuf;
 use thiserror::Error;
 
+/// Longest excerpt of a file quoted in a message (characters); longer text
+/// is cut there and ends with an ellipsis.
+pub const EXCERPT_CHARS: usize = 40;
+
 /// Why a wind record could not be read, checked or written.
 #[derive(Debug, Error)]
 pub enum RecordError {
@@ -114,7 +118,7 @@ pub enum RecordError {
         first_line: usize,
     },
     /// Consecutive times are not evenly spaced.
-    #[error("{}:{line}:{column}: time `{text}` is {found_s} s after the previous one, but the record's interval is {expected_s} s; set the resample option (`ReadOptions::resample_s`) to average onto a fixed interval", path.display())]
+    #[error("{}:{line}:{column}: time `{text}` is {found_s} s after the previous one, but the record's interval is {expected_s} s; average onto a fixed interval with the resample option (--resample SECONDS)", path.display())]
     UnevenSpacing {
         /// The file.
         path: PathBuf,
@@ -130,13 +134,13 @@ pub enum RecordError {
         found_s: f64,
     },
     /// Only one time, so the interval cannot be inferred.
-    #[error("{}: only one time in the record, so its interval is unknown; set the resample option (`ReadOptions::resample_s`) to give it", path.display())]
+    #[error("{}: only one time in the record, so its interval is unknown; give it with the resample option (--resample SECONDS)", path.display())]
     NoInterval {
         /// The file.
         path: PathBuf,
     },
     /// The record has missing values and filling was not asked for.
-    #[error("{}: {count} missing value(s); the first is {} (time {first_time}, height {first_height_m} m); use the fill option (`ReadOptions::fill`) to interpolate them", path.display(), location(*first_line, *first_column))]
+    #[error("{}: {count} missing value(s); the first is {} (time {first_time}, height {first_height_m} m); interpolate them with the fill option (--fill)", path.display(), location(*first_line, *first_column))]
     Missing {
         /// The file.
         path: PathBuf,
@@ -166,6 +170,39 @@ pub enum RecordError {
         /// What was expected.
         reason: String,
     },
+    /// The bytes are not UTF-8 text, or hold a NUL byte.
+    #[error("{}:{line}:{column}: byte 0x{byte:02X} at offset {offset}: {reason}; save the file as UTF-8 text", path.display())]
+    Encoding {
+        /// The file.
+        path: PathBuf,
+        /// Line of the bad byte (1-based).
+        line: usize,
+        /// Field of the bad byte (1-based, as for every other error).
+        column: usize,
+        /// Byte offset in the file (0-based).
+        offset: usize,
+        /// The bad byte.
+        byte: u8,
+        /// What the byte suggests (UTF-16, Latin-1, binary data).
+        reason: &'static str,
+    },
+    /// The record would exceed a size limit of [`crate::config::limits`];
+    /// checked before the record is allocated.
+    #[error("{}{}: {what}: {} exceeds the limit of {limit} ({limit_name})", path.display(), line.map_or(String::new(), |l| format!(":{l}")), count_text(*value))]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The line where the limit was crossed, when one line crosses it.
+        line: Option<usize>,
+        /// What is counted.
+        what: &'static str,
+        /// The count (a float, since an overflowing count is still reported).
+        value: f64,
+        /// The limit.
+        limit: u64,
+        /// The name of the limit in [`crate::config::limits`].
+        limit_name: &'static str,
+    },
     /// A read option is out of range.
     #[error("read option {name} = {value}: {reason}")]
     BadOption {
@@ -176,6 +213,34 @@ pub enum RecordError {
         /// The valid range.
         reason: &'static str,
     },
+}
+
+/// A count for messages: the integer when it is one, else scientific.
+fn count_text(value: f64) -> String {
+    if value.is_finite() && value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value:.0}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// The text of a file quoted in a message: control characters escaped, cut
+/// after [`EXCERPT_CHARS`] characters with an ellipsis, so that a message
+/// never carries a whole 10 MB field or raw NUL bytes.
+pub(crate) fn excerpt(text: &str) -> String {
+    let mut out = String::new();
+    for (n, c) in text.chars().enumerate() {
+        if n == EXCERPT_CHARS {
+            out.push('\u{2026}');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {

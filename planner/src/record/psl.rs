@@ -24,10 +24,11 @@
 //! `ReadOptions::resample_s`. Keeping the union rather than choosing a mode
 //! drops nothing and lets the operating grid choose the gates within bounds.
 
-use super::assemble::{finish, parse_speed, Sample};
-use super::error::RecordError;
+use super::assemble::{finish, parse_speed, push_sample, time_in_range, Sample};
+use super::error::{excerpt, RecordError};
 use super::read::{Format, ReadOptions, ReadReport};
 use super::Record;
+use crate::config::limits::{MAX_ALTITUDE_M, MAX_UTC_OFFSET_MIN};
 use chrono::NaiveDate;
 use std::path::Path;
 
@@ -36,6 +37,7 @@ const MISSING: &str = "999999";
 
 /// Parses a PSL profiler file; `path` names the text in messages and the record.
 pub fn parse_psl(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = Lines { all: text.split('\n').map(|l| l.trim_end_matches('\r')).collect(), pos: 0, path };
     let mut samples = Vec::new();
     let mut previous: Option<(f64, usize)> = None;
@@ -46,7 +48,7 @@ pub fn parse_psl(text: &str, path: &Path, opts: &ReadOptions) -> Result<(Record,
                 path: path.into(),
                 line: t_line,
                 column: 1,
-                text: lines.all[t_line - 1].trim().to_string(),
+                text: excerpt(lines.all[t_line - 1].trim()),
                 what: "time",
                 previous_line,
             });
@@ -67,16 +69,21 @@ fn read_record(lines: &mut Lines, samples: &mut Vec<Sample>) -> Result<(f64, usi
     lines.numbers::<f64>(n, &f, 3, "latitude, longitude (degrees) and elevation (m)")?;
     let (t_line, f) = lines.next("the time line `yy mm dd HH MM SS offset`")?;
     let v = lines.numbers::<i64>(t_line, &f, 7, "the time line `yy mm dd HH MM SS offset` (integers)")?;
-    let year = if v[0] < 70 {
-        2000 + v[0]
-    } else if v[0] < 100 {
-        1900 + v[0]
-    } else {
-        v[0]
+    let year = match v[0] {
+        0..70 => 2000 + v[0],
+        70..100 => 1900 + v[0],
+        1000..=9999 => v[0],
+        _ => return Err(lines.bad(t_line, 1, &f, "expected a two-digit year (or a year 1000-9999)")),
     };
-    let t = NaiveDate::from_ymd_opt(year as i32, v[1] as u32, v[2] as u32)
-        .and_then(|d| d.and_hms_opt(v[3] as u32, v[4] as u32, v[5] as u32))
-        .map(|d| (d.and_utc().timestamp() - v[6] * 60) as f64)
+    if v[6].abs() > MAX_UTC_OFFSET_MIN {
+        return Err(lines.bad(t_line, 7, &f, "expected a UTC offset within 1440 minutes (limits::MAX_UTC_OFFSET_MIN)"));
+    }
+    let small = |x: i64| u32::try_from(x).ok();
+    let t = NaiveDate::from_ymd_opt(year as i32, small(v[1]).unwrap_or(0), small(v[2]).unwrap_or(0))
+        .and_then(|d| d.and_hms_opt(small(v[3])?, small(v[4])?, small(v[5])?))
+        .and_then(|d| d.and_utc().timestamp().checked_sub(v[6].checked_mul(60)?))
+        .map(|t| t as f64)
+        .filter(|&t| time_in_range(t))
         .ok_or_else(|| lines.bad(t_line, 1, &f, "not a valid date and time"))?;
     let (n, f) = lines.next("averaging time, beams and range gates")?;
     let gates = lines.numbers::<usize>(n, &f, 3, "averaging time (min), beams and range gates (integers)")?[2];
@@ -103,11 +110,13 @@ fn read_record(lines: &mut Lines, samples: &mut Vec<Sample>) -> Result<(f64, usi
                 found: f.len(),
             });
         }
-        let km = f[0].parse::<f64>().ok().filter(|h| h.is_finite() && *h >= 0.0 && f[0] != MISSING);
-        let km = km.ok_or_else(|| lines.bad(n, 1, &f, "expected a gate height (km), finite and non-negative"))?;
+        let km = f[0].parse::<f64>().ok().filter(|h| (0.0..=MAX_ALTITUDE_M / 1e3).contains(h) && f[0] != MISSING);
+        let km = km.ok_or_else(|| {
+            lines.bad(n, 1, &f, "expected a gate height (km) within [0, 20] (limits::MAX_ALTITUDE_M)")
+        })?;
         let v = if f[spd] == MISSING { f64::NAN } else { parse_speed(lines.path, f[spd], n, spd + 1)? };
-        let h = (km * 1e6).round() / 1e3;
-        samples.push(Sample { t, t_at: (t_line, 1), h, v, at: (n, spd + 1) });
+        let h = (km * 1e6).round() / 1e3 + 0.0;
+        push_sample(lines.path, samples, Sample { t, t_at: (t_line, 1), h, v, at: (n, spd + 1) })?;
     }
     if let Some((n, f)) = lines.peek_content() {
         return Err(lines.bad(n, 1, &f, &format!("more gate rows than the {gates} declared; expected a `$` line")));
@@ -168,7 +177,7 @@ impl<'a> Lines<'a> {
     }
 
     fn bad(&self, line: usize, column: usize, fields: &[&str], reason: &str) -> RecordError {
-        let text = if column <= fields.len() { fields[column - 1].to_string() } else { fields.join(" ") };
+        let text = if column <= fields.len() { excerpt(fields[column - 1]) } else { excerpt(&fields.join(" ")) };
         RecordError::BadRecord { path: self.path.into(), line, column, text, reason: reason.to_string() }
     }
 }

@@ -1,9 +1,11 @@
 //! Reading a record from a file whose format is detected by content, and the
 //! options and report shared by every reader.
 
-use super::error::RecordError;
+use super::error::{excerpt, RecordError};
 use super::{csvfmt, psl, Record};
+use crate::config::limits::MAX_RECORD_BYTES;
 use serde::Serialize;
+use std::io::Read as _;
 use std::path::Path;
 
 /// How to read a record.
@@ -38,7 +40,12 @@ pub struct ReadReport {
     pub source_times: usize,
     /// Missing values filled (0 unless [`ReadOptions::fill`]).
     pub filled: usize,
-    /// When resampled: the file's median spacing of times (s).
+    /// Missing values filled at each record gate (same order as
+    /// [`Record::heights_m`]), so that a front end can say how many fall on
+    /// the operating gates.
+    pub filled_per_gate: Vec<usize>,
+    /// When resampled: the file's median spacing of times (s); `None` when
+    /// not resampled, or when the file has a single time (no spacing).
     pub resampled_from: Option<f64>,
 }
 
@@ -66,7 +73,7 @@ impl Record {
     /// and applies the options.
     pub fn read(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, ReadReport), RecordError> {
         let path = path.as_ref();
-        Record::parse(&read_text(path)?, path, opts)
+        read_bytes(path, &read_file(path)?, opts)
     }
 
     /// As [`Record::read`], from text; `source` names it in messages and
@@ -90,11 +97,76 @@ impl Record {
                     path: path.to_path_buf(),
                     line: n + 1,
                     column: 1,
-                    text: line.to_string(),
+                    text: excerpt(line.trim()),
                 })
             }
         }
     }
+}
+
+/// Reads a record from the bytes of a file in any supported format (detected
+/// by content): the entry point of [`Record::read`], of the `awe` front end
+/// and of the fuzz targets. `source` names the bytes in messages and becomes
+/// [`Record::source`]. The bytes must be UTF-8 text (a leading byte order
+/// mark is skipped) without NUL bytes, and at most
+/// [`limits::MAX_RECORD_BYTES`](crate::config::limits::MAX_RECORD_BYTES)
+/// long; an encoding error names the line and column of the bad byte.
+pub fn read_bytes(
+    source: impl AsRef<Path>,
+    bytes: &[u8],
+    opts: &ReadOptions,
+) -> Result<(Record, ReadReport), RecordError> {
+    let path = source.as_ref();
+    Record::parse(decode(path, bytes)?, path, opts)
+}
+
+/// The bytes as UTF-8 text without a byte order mark, or an
+/// [`RecordError::Encoding`] at the first bad byte.
+pub(crate) fn decode<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a str, RecordError> {
+    if bytes.len() as u64 > MAX_RECORD_BYTES {
+        return Err(too_large(path, bytes.len()));
+    }
+    let all_len = bytes.len();
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    let (bad, reason) = match std::str::from_utf8(bytes) {
+        Ok(text) => match text.bytes().position(|b| b == 0) {
+            None => return Ok(text),
+            Some(at) => (at, "a NUL byte (UTF-16 text or binary data?)"),
+        },
+        Err(e) => {
+            let at = e.valid_up_to();
+            let reason = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+                "a UTF-16 byte order mark: the file is UTF-16 text"
+            } else {
+                "not UTF-8 (Latin-1 or another 8-bit encoding?)"
+            };
+            (at, reason)
+        }
+    };
+    // Everything before the bad byte is valid UTF-8 without NUL.
+    let before = std::str::from_utf8(&bytes[..bad]).unwrap_or("");
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let in_line = &before[line_start..];
+    // The column is a field number, as in every other error: whitespace
+    // fields for a PSL file, comma-separated fields otherwise.
+    let column = if detect(before) == Some(Format::Psl) {
+        let fields = in_line.split_whitespace().count();
+        if in_line.is_empty() || in_line.ends_with(char::is_whitespace) {
+            fields + 1
+        } else {
+            fields
+        }
+    } else {
+        in_line.matches(',').count() + 1
+    };
+    Err(RecordError::Encoding {
+        path: path.to_path_buf(),
+        line: before.matches('\n').count() + 1,
+        column,
+        offset: bad + all_len - bytes.len(),
+        byte: bytes[bad],
+        reason,
+    })
 }
 
 /// Reads a wide CSV file (see [`parse_wide_csv`](super::parse_wide_csv)).
@@ -115,10 +187,32 @@ pub fn read_psl(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<(Record, R
     psl::parse_psl(&read_text(path)?, path, opts)
 }
 
-fn read_text(path: &Path) -> Result<String, RecordError> {
+fn too_large(path: &Path, len: usize) -> RecordError {
+    RecordError::TooLarge {
+        path: path.to_path_buf(),
+        line: None,
+        what: "file size (bytes)",
+        value: len as f64,
+        limit: MAX_RECORD_BYTES,
+        limit_name: "MAX_RECORD_BYTES",
+    }
+}
+
+/// The bytes of a file, refusing more than [`MAX_RECORD_BYTES`] while
+/// reading (so a device such as `/dev/zero` is refused, not read forever).
+pub fn read_file(path: &Path) -> Result<Vec<u8>, RecordError> {
     let io = |source| RecordError::Io { path: path.to_path_buf(), source };
-    let bytes = std::fs::read(path).map_err(io)?;
-    String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))
+    let mut bytes = Vec::new();
+    std::fs::File::open(path).and_then(|f| f.take(MAX_RECORD_BYTES + 1).read_to_end(&mut bytes)).map_err(io)?;
+    if bytes.len() as u64 > MAX_RECORD_BYTES {
+        return Err(too_large(path, bytes.len()));
+    }
+    Ok(bytes)
+}
+
+fn read_text(path: &Path) -> Result<String, RecordError> {
+    let bytes = read_file(path)?;
+    decode(path, &bytes).map(str::to_string)
 }
 
 #[cfg(test)]
