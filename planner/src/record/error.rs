@@ -204,7 +204,7 @@ pub enum RecordError {
         limit_name: &'static str,
     },
     /// A read option is out of range.
-    #[error("read option {name} = {value}: {reason}")]
+    #[error("read option {name} = {value:?}: {reason}")]
     BadOption {
         /// Option name.
         name: &'static str,

@@ -21,7 +21,7 @@ pub mod synth;
 mod time;
 
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
-pub use error::RecordError;
+pub use error::{RecordError, EXCERPT_CHARS};
 pub use psl::parse_psl;
 pub use read::{
     detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv, Format, ReadOptions, ReadReport,

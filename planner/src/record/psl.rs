@@ -75,7 +75,7 @@ fn read_record(lines: &mut Lines, samples: &mut Vec<Sample>) -> Result<(f64, usi
         1000..=9999 => v[0],
         _ => return Err(lines.bad(t_line, 1, &f, "expected a two-digit year (or a year 1000-9999)")),
     };
-    if v[6].abs() > MAX_UTC_OFFSET_MIN {
+    if v[6].unsigned_abs() > MAX_UTC_OFFSET_MIN.unsigned_abs() {
         return Err(lines.bad(t_line, 7, &f, "expected a UTC offset within 1440 minutes (limits::MAX_UTC_OFFSET_MIN)"));
     }
     let small = |x: i64| u32::try_from(x).ok();
