@@ -61,7 +61,7 @@ pub enum ConfigError {
         h_max: f64,
     },
     /// Fewer than two record gates fall within `[h_min, h_max]`.
-    #[error("only {found} record gate(s) lie within [{h_min}, {h_max}] m; at least two are needed")]
+    #[error("only {found} record gate(s) lie within [h_min, h_max] = [{h_min}, {h_max}] m; at least two are needed")]
     TooFewGates {
         /// Gates found in range.
         found: usize,
@@ -344,6 +344,30 @@ impl Params {
         params.validate()?;
         Ok(params)
     }
+}
+
+/// The invariants of the parameter file parser, as one function over bytes:
+/// called by the `params` cargo-fuzz target (`fuzz/`), by the replay of its
+/// corpus and by the seeded tests. Parses `data` as TOML (`toml`) or JSON
+/// with [`Params::from_config_bytes`]; accepted parameters must validate and
+/// either build the grid of the default record's gates (150-1000 m every
+/// 50 m) within the work limits or be refused by [`Grid::new`](crate::Grid::new)
+/// with an error. Panics on a violated invariant.
+pub fn check_config_bytes(data: &[u8], toml: bool) -> Result<Params, ConfigError> {
+    let result = Params::from_config_bytes("fuzz", data, toml);
+    if let Ok(p) = &result {
+        p.validate().expect("accepted parameters validate");
+        let gates: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * f64::from(i)).collect();
+        match crate::Grid::new(&gates, p) {
+            Ok(grid) => {
+                assert!(grid.len() >= 2 && grid.len() <= limits::MAX_GATES);
+                assert!(grid.max_move_m.is_finite() && grid.max_move_m > 0.0);
+                p.check_work(grid.len()).expect("a built grid is within the work limits");
+            }
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+    }
+    result
 }
 
 #[cfg(test)]

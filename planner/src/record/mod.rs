@@ -14,6 +14,7 @@
 mod assemble;
 mod csvfmt;
 mod error;
+pub mod fuzz;
 mod psl;
 mod read;
 mod stats;
