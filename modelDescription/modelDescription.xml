@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{0359ecbf-a2d0-1dfd-3942-e80b32ae5aa9}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{44984522-df6c-1d7b-2ea4-73cb86a8c4ef}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -46,43 +46,43 @@
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="h_min" valueReference="0" description="Lowest operating altitude h_min" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="150"/>
+      <Real unit="m" min="0" max="20000" start="150"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="h_max" valueReference="1" description="Highest operating altitude h_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="1000"/>
+      <Real unit="m" min="0" max="20000" start="1000"/>
     </ScalarVariable>
     <!-- 3 -->
-    <ScalarVariable name="r_max" valueReference="2" description="Climb/descent rate limit r_max" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="km/min" min="0" start="0.01"/>
+    <ScalarVariable name="r_max" valueReference="2" description="Climb/descent rate limit r_max (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="km/min" min="0" max="1" start="0.01"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="tau" valueReference="3" description="Planning interval tau: wind inputs are averages over intervals of this length, epochs fall every tau" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1" start="1800"/>
+      <Real unit="s" min="1" max="604800" start="1800"/>
     </ScalarVariable>
     <!-- 5 -->
-    <ScalarVariable name="v_r" valueReference="4" description="Rated wind speed v_r" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="12"/>
+    <ScalarVariable name="v_r" valueReference="4" description="Rated wind speed v_r (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="12"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="k1" valueReference="5" description="Generation constant k1 of p1 = k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kW.s3/m3" min="0" start="0.0579"/>
+      <Real unit="kW.s3/m3" min="0" max="1000000" start="0.0579"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="k2" valueReference="6" description="Hold constant k2 of p2 = k2 v^2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kW.s2/m2" min="0" start="0.09"/>
+      <Real unit="kW.s2/m2" min="0" max="1000000" start="0.09"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="k3" valueReference="7" description="Adjustment constant k3 of p3 = k3 v^2 |u|" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kW.s2/(m2.km)" min="0" start="1.08"/>
+      <Real unit="kW.s2/(m2.km)" min="0" max="1000000" start="1.08"/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="v_cap" valueReference="8" description="Forecast truncation bound v_cap" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="17"/>
+    <ScalarVariable name="v_cap" valueReference="8" description="Forecast truncation bound v_cap (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="17"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="h_start" valueReference="9" description="Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="150"/>
+      <Real unit="m" min="0" max="20000" start="150"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="alpha" valueReference="10" description="Quantile level alpha of the UCB objective, in (0, 1]" causality="parameter" variability="fixed" initial="exact">
@@ -102,75 +102,75 @@
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="gate_height[1]" valueReference="14" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="150"/>
+      <Real unit="m" min="0" max="20000" start="150"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="gate_height[2]" valueReference="15" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="200"/>
+      <Real unit="m" min="0" max="20000" start="200"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="gate_height[3]" valueReference="16" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 3)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="250"/>
+      <Real unit="m" min="0" max="20000" start="250"/>
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="gate_height[4]" valueReference="17" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="300"/>
+      <Real unit="m" min="0" max="20000" start="300"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="gate_height[5]" valueReference="18" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="350"/>
+      <Real unit="m" min="0" max="20000" start="350"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="gate_height[6]" valueReference="19" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 6)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="400"/>
+      <Real unit="m" min="0" max="20000" start="400"/>
     </ScalarVariable>
     <!-- 21 -->
     <ScalarVariable name="gate_height[7]" valueReference="20" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 7)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="450"/>
+      <Real unit="m" min="0" max="20000" start="450"/>
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="gate_height[8]" valueReference="21" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="500"/>
+      <Real unit="m" min="0" max="20000" start="500"/>
     </ScalarVariable>
     <!-- 23 -->
     <ScalarVariable name="gate_height[9]" valueReference="22" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 9)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="550"/>
+      <Real unit="m" min="0" max="20000" start="550"/>
     </ScalarVariable>
     <!-- 24 -->
     <ScalarVariable name="gate_height[10]" valueReference="23" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 10)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="600"/>
+      <Real unit="m" min="0" max="20000" start="600"/>
     </ScalarVariable>
     <!-- 25 -->
     <ScalarVariable name="gate_height[11]" valueReference="24" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 11)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="650"/>
+      <Real unit="m" min="0" max="20000" start="650"/>
     </ScalarVariable>
     <!-- 26 -->
     <ScalarVariable name="gate_height[12]" valueReference="25" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 12)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="700"/>
+      <Real unit="m" min="0" max="20000" start="700"/>
     </ScalarVariable>
     <!-- 27 -->
     <ScalarVariable name="gate_height[13]" valueReference="26" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 13)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="750"/>
+      <Real unit="m" min="0" max="20000" start="750"/>
     </ScalarVariable>
     <!-- 28 -->
     <ScalarVariable name="gate_height[14]" valueReference="27" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 14)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="800"/>
+      <Real unit="m" min="0" max="20000" start="800"/>
     </ScalarVariable>
     <!-- 29 -->
     <ScalarVariable name="gate_height[15]" valueReference="28" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 15)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="850"/>
+      <Real unit="m" min="0" max="20000" start="850"/>
     </ScalarVariable>
     <!-- 30 -->
     <ScalarVariable name="gate_height[16]" valueReference="29" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 16)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="900"/>
+      <Real unit="m" min="0" max="20000" start="900"/>
     </ScalarVariable>
     <!-- 31 -->
     <ScalarVariable name="gate_height[17]" valueReference="30" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 17)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="950"/>
+      <Real unit="m" min="0" max="20000" start="950"/>
     </ScalarVariable>
     <!-- 32 -->
     <ScalarVariable name="gate_height[18]" valueReference="31" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 18)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="1000"/>
+      <Real unit="m" min="0" max="20000" start="1000"/>
     </ScalarVariable>
     <!-- 33 -->
     <ScalarVariable name="horizon" valueReference="1000" description="Planning horizon T in intervals" causality="parameter" variability="fixed" initial="exact">
@@ -193,80 +193,80 @@
       <Enumeration declaredType="Motion" min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="wind[1]" valueReference="32" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 1)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[1]" valueReference="32" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 1)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="wind[2]" valueReference="33" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 2)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[2]" valueReference="33" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 2)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 40 -->
-    <ScalarVariable name="wind[3]" valueReference="34" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 3)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[3]" valueReference="34" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 3)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="wind[4]" valueReference="35" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 4)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[4]" valueReference="35" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 4)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 42 -->
-    <ScalarVariable name="wind[5]" valueReference="36" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 5)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[5]" valueReference="36" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 5)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="wind[6]" valueReference="37" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 6)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[6]" valueReference="37" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 6)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="wind[7]" valueReference="38" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 7)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[7]" valueReference="38" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 7)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="wind[8]" valueReference="39" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 8)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[8]" valueReference="39" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 8)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="wind[9]" valueReference="40" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 9)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[9]" valueReference="40" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 9)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="wind[10]" valueReference="41" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 10)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[10]" valueReference="41" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 10)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="wind[11]" valueReference="42" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 11)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[11]" valueReference="42" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 11)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="wind[12]" valueReference="43" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 12)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[12]" valueReference="43" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 12)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="wind[13]" valueReference="44" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 13)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[13]" valueReference="44" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 13)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="wind[14]" valueReference="45" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 14)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[14]" valueReference="45" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 14)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="wind[15]" valueReference="46" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 15)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[15]" valueReference="46" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 15)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="wind[16]" valueReference="47" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 16)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[16]" valueReference="47" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 16)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 54 -->
-    <ScalarVariable name="wind[17]" valueReference="48" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 17)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[17]" valueReference="48" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 17)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 55 -->
-    <ScalarVariable name="wind[18]" valueReference="49" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and &gt;= 0 (gate 18)" causality="input" variability="discrete">
-      <Real unit="m/s" min="0" start="0"/>
+    <ScalarVariable name="wind[18]" valueReference="49" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max] (gate 18)" causality="input" variability="discrete">
+      <Real unit="m/s" min="0" max="120" start="0"/>
     </ScalarVariable>
     <!-- 56 -->
     <ScalarVariable name="altitude_setpoint" valueReference="50" description="External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]" causality="input" variability="discrete">
-      <Real unit="m" min="0" start="150"/>
+      <Real unit="m" min="0" max="20000" start="150"/>
     </ScalarVariable>
     <!-- 57 -->
     <ScalarVariable name="altitude" valueReference="51" description="Altitude flown at the end of the last step" causality="output" variability="continuous" initial="calculated">

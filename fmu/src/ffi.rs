@@ -107,19 +107,10 @@ struct Instance {
     fmu_states: HashSet<usize>,
 }
 
-/// A saved FMU state: the machine state and the model's bytes.
+/// A saved FMU state: the model's bytes ([`Model::save`]), which carry the
+/// machine state too; the serialized form is the same bytes.
 struct Snapshot {
-    state: State,
     bytes: Vec<u8>,
-}
-
-impl Snapshot {
-    fn serialized(&self) -> Vec<u8> {
-        let mut v = Vec::with_capacity(1 + self.bytes.len());
-        v.push(self.state.code());
-        v.extend_from_slice(&self.bytes);
-        v
-    }
 }
 
 /// Addresses of the live instances: a pointer not in here is refused
@@ -196,6 +187,14 @@ fn call(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> Result
     if let Err(msg) = machine::check(func, inst.state) {
         return inst.fail(&msg);
     }
+    let failed = |inst: &mut Instance, msg: String| {
+        if func.keeps_state_on_error() {
+            inst.log(fmi2Error, CAT_ERROR, &msg);
+            fmi2Error
+        } else {
+            inst.fail(&msg)
+        }
+    };
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(Ok(status)) => {
             if status <= fmi2Warning {
@@ -203,8 +202,8 @@ fn call(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> Result
             }
             status
         }
-        Ok(Err(msg)) => inst.fail(&format!("{}: {msg}", func.name())),
-        Err(p) => inst.fail(&format!("{}: internal error: {}", func.name(), panic_text(&*p))),
+        Ok(Err(msg)) => failed(inst, format!("{}: {msg}", func.name())),
+        Err(p) => failed(inst, format!("{}: internal error: {}", func.name(), panic_text(&*p))),
     }
 }
 
@@ -335,12 +334,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi2FreeInstance`: frees the instance and the FMU states it still owns.
+/// `fmi2FreeInstance`: frees the instance and the FMU states it still owns,
+/// in every state (it is legal in all of them).
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let Some(inst) = instance(c) else { return };
-    if let Err(msg) = machine::check(Func::FreeInstance, inst.state) {
-        inst.fail(&msg);
+    if instance(c).is_none() {
         return;
     }
     live().remove(&(c as usize));
@@ -656,19 +654,20 @@ unsafe fn hand_out(i: &mut Instance, out: *mut fmi2FMUstate, snap: Snapshot) -> 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     call(c, Func::GetFMUstate, |i| {
-        let snap = Snapshot { state: i.state, bytes: i.model.save() };
+        let snap = Snapshot { bytes: i.model.save(i.state) };
         // SAFETY: forwarded contract.
         unsafe { hand_out(i, FMUstate, snap) }
     })
 }
 
-/// `fmi2SetFMUstate`: restores a state saved by this instance.
+/// `fmi2SetFMUstate`: restores a state of this instance (saved or
+/// deserialized), machine state included; a refused state leaves the
+/// instance as it was.
 #[no_mangle]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     call(c, Func::SetFMUstate, |i| {
         let snap = snapshot(i, FMUstate)?;
-        i.model.restore(&snap.bytes).map_err(|e| e.0)?;
-        i.state = snap.state;
+        i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
         Ok(fmi2OK)
     })
 }
@@ -708,7 +707,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     call(c, Func::SerializedFMUstateSize, |i| {
         non_null(size, "size")?;
-        let n = 1 + snapshot(i, FMUstate)?.bytes.len();
+        let n = snapshot(i, FMUstate)?.bytes.len();
         // SAFETY: non-null and writable by contract.
         unsafe { *size = n };
         Ok(fmi2OK)
@@ -727,19 +726,21 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     call(c, Func::SerializeFMUstate, |i| {
-        let bytes = snapshot(i, FMUstate)?.serialized();
+        let bytes = &snapshot(i, FMUstate)?.bytes;
         if size != bytes.len() {
             return Err(format!("size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
         }
         // SAFETY: contract of this function.
         let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
-        out.copy_from_slice(&bytes);
+        out.copy_from_slice(bytes);
         Ok(fmi2OK)
     })
 }
 
-/// `fmi2DeSerializeFMUstate`: checks the bytes (magic, version, GUID,
-/// length) and creates or updates an FMU state of this instance.
+/// `fmi2DeSerializeFMUstate`: validates the bytes completely (frame,
+/// checksum, every field: [`crate::model::state`]) and creates or updates an
+/// FMU state of this instance; refused bytes leave the instance and
+/// `*FMUstate` as they were.
 ///
 /// # Safety
 /// `serializedState` must point to `size` bytes; `FMUstate` to a writable
@@ -754,12 +755,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     call(c, Func::DeSerializeFMUstate, |i| {
         // SAFETY: contract of this function.
         let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-        let (&code, rest) = bytes.split_first().ok_or("serialized FMU state is empty")?;
-        let state = State::from_code(code).ok_or("serialized FMU state refused: bad machine state")?;
         // Refuse corrupt bytes now rather than at fmi2SetFMUstate.
-        Model::new().restore(rest).map_err(|e| e.0)?;
+        Model::new().restore(bytes).map_err(|e| e.0)?;
         // SAFETY: forwarded contract.
-        unsafe { hand_out(i, FMUstate, Snapshot { state, bytes: rest.to_vec() }) }
+        unsafe { hand_out(i, FMUstate, Snapshot { bytes: bytes.to_vec() }) }
     })
 }
 

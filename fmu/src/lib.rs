@@ -12,6 +12,7 @@
 
 pub mod controller;
 pub mod ffi;
+pub mod harness;
 pub mod machine;
 pub mod model;
 pub mod variables;

@@ -142,7 +142,17 @@ impl Func {
                 StepCanceled,
                 Terminated,
             ]),
-            FreeInstance | Reset => ANY_LIVE,
+            FreeInstance => m(&[
+                StartAndEnd,
+                Instantiated,
+                InitializationMode,
+                StepComplete,
+                StepInProgress,
+                StepFailed,
+                StepCanceled,
+                Terminated,
+            ]),
+            Reset => ANY_LIVE,
             SetupExperiment | EnterInitializationMode => m(&[Instantiated]),
             ExitInitializationMode => m(&[InitializationMode]),
             Terminate => m(&[StepComplete, StepFailed]),
@@ -160,6 +170,17 @@ impl Func {
             CancelStep => m(&[StepInProgress]),
             GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => STATUS,
         }
+    }
+
+    /// Whether a failure leaves the instance in its state instead of
+    /// Terminated: the FMU-state functions refuse before changing anything
+    /// (a refused state is untrusted input, not a failed simulation).
+    pub fn keeps_state_on_error(self) -> bool {
+        use Func::*;
+        matches!(
+            self,
+            GetFMUstate | SetFMUstate | FreeFMUstate | SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate
+        )
     }
 
     /// The C name, for messages.

@@ -12,11 +12,30 @@
 //! next gate. Outputs after a step describe that step.
 
 use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
+use crate::machine::State;
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use planner::grid::nearest;
 use planner::model::power_parts;
 use planner::{Grid, Params};
 use std::fmt;
+
+pub mod state;
+
+pub use state::{FieldKind, StateField, STATE_LEN, STATE_VERSION};
+
+/// Most planning intervals one `fmi2DoStep` may span: a longer step is
+/// refused before any work (each interval end runs one planning epoch).
+pub const MAX_STEP_INTERVALS: u64 = 10_000;
+
+/// Largest `|t| / tau` for every time (start, stop, current): the time
+/// tolerance `1e-9 (1 + |t|)` then stays below `tau / 100`, so interval
+/// boundaries keep their meaning.
+pub const MAX_TIME_OVER_TAU: f64 = 1e7;
+
+/// Largest magnitude of a restored energy (kWh): far above anything the
+/// parameter limits allow in the longest run (about 1e24 kWh), far below
+/// overflow.
+pub const MAX_ENERGY_KWH: f64 = 1e30;
 
 /// A refused call: the message is logged by the FFI layer and the call
 /// returns `fmi2Error`.
@@ -220,6 +239,10 @@ impl Model {
         let cfg = self.configure()?;
         if cfg.kind == ControllerKind::External {
             check_setpoint(&cfg.params, self.reals[slot!(Setpoint)])?;
+        }
+        check_time_range("startTime", self.st.start_time, cfg.params.tau_s)?;
+        if self.st.stop_time.is_finite() {
+            check_time_range("stopTime", self.st.stop_time, cfg.params.tau_s)?;
         }
         let start = cfg.grid.start;
         let h0 = cfg.grid.heights_m[start];
@@ -429,10 +452,25 @@ impl Model {
                 self.st.time, self.st.stop_time
             ));
         }
+        let Some(cfg) = self.cfg.as_ref() else {
+            return err("internal error: running without a configuration");
+        };
+        let tau = cfg.params.tau_s;
+        if h > MAX_STEP_INTERVALS as f64 * tau {
+            return err(format!(
+                "communicationStepSize = {h} s spans more than {MAX_STEP_INTERVALS} planning intervals of tau = {tau} s, \
+                 the most one fmi2DoStep computes (MAX_STEP_INTERVALS): split it into shorter steps"
+            ));
+        }
+        check_time_range("the step's end time", end, tau)?;
         let mut report = StepReport::default();
-        let tau = self.cfg.as_ref().map_or(1.0, |c| c.params.tau_s);
         let mut now = self.st.time;
+        let mut rounds = 0u64;
         loop {
+            rounds += 1;
+            if rounds > MAX_STEP_INTERVALS + 2 {
+                return err("internal error: a step crossed more interval boundaries than its length allows");
+            }
             if !self.st.open {
                 self.start_interval(&mut report)?;
             }
@@ -452,6 +490,10 @@ impl Model {
         }
         self.st.time = end;
         self.update_planned_output();
+        if let Some(i) = self.reals[R_OUT_START..].iter().position(|x| !x.is_finite()) {
+            let name = var::lookup(Store::Real, (R_OUT_START + i) as u32).map_or("?", |s| s.name.as_str());
+            return err(format!("internal error: output {name} = {} is not finite", self.reals[R_OUT_START + i]));
+        }
         Ok(report)
     }
 
@@ -642,116 +684,28 @@ impl Model {
 
     // ----- state -----
 
-    /// The complete state as versioned, pointer-free bytes.
-    pub fn save(&self) -> Vec<u8> {
-        let mut w = Writer(Vec::with_capacity(64 + 8 * N_REAL + 8 * N_INT + N_BOOL + 8 * 4 * GATES));
-        w.0.extend_from_slice(MAGIC);
-        w.u32(STATE_VERSION);
-        w.u64(fnv1a(crate::xml::guid().as_bytes()));
-        w.u8(match self.phase {
-            Phase::Configuring => 0,
-            Phase::Running => 1,
-        });
-        w.u32(N_REAL as u32);
-        self.reals.iter().for_each(|&x| w.f64(x));
-        w.u32(N_INT as u32);
-        self.ints.iter().for_each(|&x| w.u32(x as u32));
-        w.u32(N_BOOL as u32);
-        self.bools.iter().for_each(|&x| w.u8(x as u8));
-        let s = &self.st;
-        for x in
-            [s.time, s.start_time, s.stop_time, s.altitude_m, s.move_km, s.elapsed, s.interval_energy, s.energy_done]
-        {
-            w.f64(x);
-        }
-        for x in [s.k, s.a_prev as u64, s.a_cur as u64, s.planned as u64, s.moves] {
-            w.u64(x);
-        }
-        w.u8(s.open as u8);
-        w.u32(GATES as u32);
-        for i in 0..GATES {
-            w.f64(s.wind_sum[i]);
-            w.f64(s.wind_first[i]);
-            w.u8(s.wind_const[i] as u8);
-        }
-        w.0
+    /// The complete state as framed, checksummed, versioned, pointer-free
+    /// bytes ([`state`] describes the layout), with the FMI machine state
+    /// `machine` of the instance inside the checksummed payload.
+    pub fn save(&self, machine: State) -> Vec<u8> {
+        state::encode(self, machine, false).0
     }
 
     /// Restores a state written by [`Model::save`] (of this FMU version, in
-    /// any process); the instance is unchanged when the bytes are refused.
-    pub fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let mut r = Reader { b: bytes, pos: 0 };
-        let bad = |what: &str| ModelError(format!("serialized FMU state refused: {what}"));
-        if r.take(MAGIC.len()).ok_or_else(|| bad("too short"))? != MAGIC {
-            return Err(bad("not an AweTurbine FMU state"));
-        }
-        let version = r.u32().ok_or_else(|| bad("truncated"))?;
-        if version != STATE_VERSION {
-            return Err(bad(&format!("format version {version}, this FMU reads {STATE_VERSION}")));
-        }
-        if r.u64().ok_or_else(|| bad("truncated"))? != fnv1a(crate::xml::guid().as_bytes()) {
-            return Err(bad("written by an FMU with another model description (GUID)"));
-        }
-        let inner = (|| -> Option<Model> {
-            let phase = match r.u8()? {
-                0 => Phase::Configuring,
-                1 => Phase::Running,
-                _ => return None,
-            };
-            if r.u32()? as usize != N_REAL {
-                return None;
-            }
-            let reals = (0..N_REAL).map(|_| r.f64()).collect::<Option<Vec<_>>>()?;
-            if r.u32()? as usize != N_INT {
-                return None;
-            }
-            let ints = (0..N_INT).map(|_| r.u32().map(|x| x as i32)).collect::<Option<Vec<_>>>()?;
-            if r.u32()? as usize != N_BOOL {
-                return None;
-            }
-            let bools = (0..N_BOOL).map(|_| r.u8().map(|x| x != 0)).collect::<Option<Vec<_>>>()?;
-            let mut st = Dyn {
-                time: r.f64()?,
-                start_time: r.f64()?,
-                stop_time: r.f64()?,
-                altitude_m: r.f64()?,
-                move_km: r.f64()?,
-                elapsed: r.f64()?,
-                interval_energy: r.f64()?,
-                energy_done: r.f64()?,
-                k: r.u64()?,
-                a_prev: r.u64()? as usize,
-                a_cur: r.u64()? as usize,
-                planned: r.u64()? as usize,
-                moves: r.u64()?,
-                open: r.u8()? != 0,
-                ..Dyn::default()
-            };
-            if r.u32()? as usize != GATES {
-                return None;
-            }
-            for i in 0..GATES {
-                st.wind_sum[i] = r.f64()?;
-                st.wind_first[i] = r.f64()?;
-                st.wind_const[i] = r.u8()? != 0;
-            }
-            if r.pos != r.b.len() {
-                return None;
-            }
-            Some(Model { reals, ints, bools, phase, st, cfg: None })
-        })()
-        .ok_or_else(|| bad("truncated or corrupt"))?;
-        let mut model = inner;
-        if model.phase == Phase::Running {
-            let cfg = model.configure()?;
-            let n = cfg.grid.len();
-            if model.st.a_prev >= n || model.st.a_cur >= n || model.st.planned >= n {
-                return Err(bad("gate index out of range"));
-            }
-            model.cfg = Some(cfg);
-        }
+    /// any process) and returns the machine state saved with it. The bytes
+    /// are untrusted: everything is validated ([`state`]), and when they are
+    /// refused the message names what was wrong and `self` is unchanged.
+    pub fn restore(&mut self, bytes: &[u8]) -> Result<State, ModelError> {
+        let (machine, model) =
+            state::decode(bytes).map_err(|m| ModelError(format!("serialized FMU state refused: {m}")))?;
         *self = model;
-        Ok(())
+        Ok(machine)
+    }
+
+    /// Every field of the serialized state with its offset and encoding
+    /// (the same for every state of this format).
+    pub fn state_layout() -> Vec<StateField> {
+        state::encode(&Model::new(), State::Instantiated, true).1
     }
 }
 
@@ -760,6 +714,19 @@ fn store_base(store: Store) -> u32 {
         Store::Real => 0,
         Store::Int => var::INT_BASE,
         Store::Bool => var::BOOL_BASE,
+    }
+}
+
+/// Refuses a time beyond `|t| <= MAX_TIME_OVER_TAU * tau`.
+fn check_time_range(what: &str, t: f64, tau: f64) -> Result<(), ModelError> {
+    let max = MAX_TIME_OVER_TAU * tau;
+    if t.abs() <= max {
+        Ok(())
+    } else {
+        err(format!(
+            "{what} = {t} s lies beyond |t| <= {MAX_TIME_OVER_TAU:e} tau = {max} s (tau = {tau} s): \
+             the FMU's time resolution would no longer separate planning intervals"
+        ))
     }
 }
 
@@ -785,10 +752,6 @@ fn interpolate(heights: &[f64; GATES], wind: &[f64; GATES], h: f64) -> f64 {
     wind[GATES - 1]
 }
 
-const MAGIC: &[u8] = b"AWEFMUST";
-/// Version of the serialized state format; bump on any layout change.
-const STATE_VERSION: u32 = 1;
-
 /// 64-bit FNV-1a: a stable hash (the same in every process and build).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -797,48 +760,6 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
     h
-}
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, x: u8) {
-        self.0.push(x);
-    }
-    fn u32(&mut self, x: u32) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    fn u64(&mut self, x: u64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
-    }
-    fn f64(&mut self, x: f64) {
-        self.0.extend_from_slice(&x.to_bits().to_le_bytes());
-    }
-}
-
-struct Reader<'a> {
-    b: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
-        let s = self.b.get(self.pos..self.pos.checked_add(n)?)?;
-        self.pos += n;
-        Some(s)
-    }
-    fn u8(&mut self) -> Option<u8> {
-        Some(self.take(1)?[0])
-    }
-    fn u32(&mut self) -> Option<u32> {
-        Some(u32::from_le_bytes(self.take(4)?.try_into().ok()?))
-    }
-    fn u64(&mut self) -> Option<u64> {
-        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
-    }
-    fn f64(&mut self) -> Option<f64> {
-        Some(f64::from_bits(self.u64()?))
-    }
 }
 
 #[cfg(test)]
@@ -983,20 +904,105 @@ mod tests {
     fn save_restore_continues_exactly() {
         let mut a = running(1);
         drive(&mut a, 600.0, 5);
-        let bytes = a.save();
+        let bytes = a.save(State::StepComplete);
+        assert_eq!(bytes.len(), STATE_LEN);
         let rest_a = drive(&mut a, 600.0, 4);
         let mut b = Model::new();
-        b.restore(&bytes).unwrap();
+        assert_eq!(b.restore(&bytes).unwrap(), State::StepComplete);
         assert_eq!(b.phase(), Phase::Running);
         let rest_b = drive(&mut b, 600.0, 4);
         assert_eq!(rest_a, rest_b);
         // corrupt and truncated states are refused and leave the instance alone
         let t = b.time();
-        assert!(b.restore(&bytes[..bytes.len() - 1]).is_err());
+        assert!(b.restore(&bytes[..bytes.len() - 1]).unwrap_err().0.contains("truncated"));
         let mut bad = bytes.clone();
         bad[0] ^= 1;
         assert!(b.restore(&bad).unwrap_err().0.contains("not an AweTurbine"));
         assert_eq!(b.time(), t);
+    }
+
+    /// A state with one field replaced and the checksum recomputed, so that
+    /// the field validation itself is under test.
+    fn with_field(bytes: &[u8], name: &str, value: &[u8]) -> Vec<u8> {
+        let f = Model::state_layout().into_iter().find(|f| f.name == name).unwrap_or_else(|| panic!("no field {name}"));
+        assert_eq!(f.kind.len(), value.len(), "{name}");
+        let mut b = bytes.to_vec();
+        b[f.offset..f.offset + value.len()].copy_from_slice(value);
+        let crc = state::checksum(&b[state::HEADER_LEN..]);
+        b[state::CHECKSUM_OFFSET..state::HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+        b
+    }
+
+    /// The cases a hostile test run found (each was accepted before, and
+    /// then aborted, hung or produced NaN): now refused with a message naming
+    /// the field, and the instance is left as it was.
+    #[test]
+    fn hostile_states_are_refused_and_leave_the_instance_alone() {
+        let mut a = running(1);
+        drive(&mut a, 600.0, 3);
+        let t = a.time();
+        a.do_step(t, 600.0).unwrap(); // mid-interval
+        let good = a.save(State::StepComplete);
+        let f64b = |x: f64| x.to_bits().to_le_bytes().to_vec();
+        let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+            ("int:horizon", (i32::MIN | 3).to_le_bytes().to_vec(), "horizon"),
+            ("int:samples", (i32::MIN | 100).to_le_bytes().to_vec(), "samples"),
+            ("int:samples", i32::MAX.to_le_bytes().to_vec(), "samples"),
+            ("time", f64b(1e15), "time"),
+            ("start_time", f64b(f64::NEG_INFINITY), "start_time"),
+            ("real:tau", f64b(5e-324), "tau"),
+            ("real:wind[1]", f64b(-1e300), "wind[1]"),
+            ("real:wind[2]", f64b(1e300), "wind[2]"),
+            ("energy_done", f64b(f64::NAN), "energy_done"),
+            ("interval_energy", f64b(1e300), "interval_energy"),
+            ("machine_state", vec![0], "machine state code 0"),
+            ("machine_state", vec![4], "machine state code 4"),
+            ("machine_state", vec![1], "does not go with"),
+            ("k", 2u64.to_le_bytes().to_vec(), "interval k = 2"),
+            ("k", u64::MAX.to_le_bytes().to_vec(), "k = "),
+            ("a_cur", (1u64 << 63).to_le_bytes().to_vec(), "a_cur"),
+            ("planned", 18u64.to_le_bytes().to_vec(), "planned"),
+            ("open", vec![2], "open"),
+            ("int:sensor", 9i32.to_le_bytes().to_vec(), "sensor"),
+            ("phase", vec![0], "does not go with"),
+        ];
+        let mut b = Model::new();
+        b.restore(&good).unwrap();
+        let outputs = |m: &Model| m.reals.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let before = outputs(&b);
+        for (field, value, needle) in cases {
+            let bad = with_field(&good, field, &value);
+            let e = b.restore(&bad).expect_err(field).0;
+            assert!(e.starts_with("serialized FMU state refused") && e.contains(needle), "{field}: {e}");
+            assert_eq!(outputs(&b), before, "{field}: the instance changed");
+        }
+        // one bit flipped anywhere: the checksum (or the header check) refuses it
+        for byte in 0..good.len() {
+            for bit in 0..8 {
+                let mut bad = good.clone();
+                bad[byte] ^= 1 << bit;
+                assert!(b.restore(&bad).is_err(), "bit {bit} of byte {byte} accepted");
+            }
+        }
+        // and the instance continues exactly as the original
+        let rest_a = drive(&mut a, 600.0, 2);
+        assert_eq!(drive(&mut b, 600.0, 2), rest_a);
+    }
+
+    #[test]
+    fn one_step_is_bounded_in_intervals_and_time() {
+        let mut m = Model::new();
+        m.setup_experiment(0.0, None).unwrap();
+        m.exit_initialization().unwrap();
+        let e = m.do_step(0.0, 1e12).unwrap_err().0;
+        assert!(e.contains("10000 planning intervals") && e.contains("MAX_STEP_INTERVALS"), "{e}");
+        assert_eq!(m.time(), 0.0);
+        // exactly the limit is allowed (10,000 epochs of the default planner)
+        m.do_step(0.0, MAX_STEP_INTERVALS as f64 * 1800.0).unwrap();
+        assert_eq!(m.get_integer(vr(Id::Interval, 0)).unwrap(), 9999);
+        let mut m = Model::new();
+        m.setup_experiment(1e15, None).unwrap();
+        assert!(m.exit_initialization().unwrap_err().0.contains("startTime = 1000000000000000"));
     }
 
     #[test]

@@ -241,6 +241,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "kW.s2/(m2.km)", kg: 1, m: -1, s: -1, factor: 1.0 },
 ];
 
+use planner::config::limits;
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Discrete, Fixed};
 
@@ -294,11 +295,15 @@ const fn out(
 /// The table, in model-description order.
 pub const SPECS: &[Spec] = &[
     // --- parameters (METHOD.md section 1) ---
-    param(Id::HMin, "h_min", Some("m"), "Lowest operating altitude h_min", 150.0),
-    param(Id::HMax, "h_max", Some("m"), "Highest operating altitude h_max", 1000.0),
-    param(Id::RMax, "r_max", Some("km/min"), "Climb/descent rate limit r_max", 0.01),
+    Spec { max: Some(limits::MAX_ALTITUDE_M), ..param(Id::HMin, "h_min", Some("m"), "Lowest operating altitude h_min", 150.0) },
+    Spec { max: Some(limits::MAX_ALTITUDE_M), ..param(Id::HMax, "h_max", Some("m"), "Highest operating altitude h_max", 1000.0) },
     Spec {
-        min: Some(1.0),
+        max: Some(limits::MAX_R_MAX),
+        ..param(Id::RMax, "r_max", Some("km/min"), "Climb/descent rate limit r_max (> 0)", 0.01)
+    },
+    Spec {
+        min: Some(limits::TAU_S.0),
+        max: Some(limits::TAU_S.1),
         ..param(
             Id::Tau,
             "tau",
@@ -307,18 +312,30 @@ pub const SPECS: &[Spec] = &[
             1800.0,
         )
     },
-    param(Id::VR, "v_r", Some("m/s"), "Rated wind speed v_r", 12.0),
-    param(Id::K1, "k1", Some("kW.s3/m3"), "Generation constant k1 of p1 = k1 min(v_r, v)^3", 0.0579),
-    param(Id::K2, "k2", Some("kW.s2/m2"), "Hold constant k2 of p2 = k2 v^2", 0.09),
-    param(Id::K3, "k3", Some("kW.s2/(m2.km)"), "Adjustment constant k3 of p3 = k3 v^2 |u|", 1.08),
-    param(Id::VCap, "v_cap", Some("m/s"), "Forecast truncation bound v_cap", 17.0),
-    param(
+    Spec { max: Some(limits::MAX_SPEED_M_S), ..param(Id::VR, "v_r", Some("m/s"), "Rated wind speed v_r (> 0)", 12.0) },
+    Spec {
+        max: Some(limits::MAX_K),
+        ..param(Id::K1, "k1", Some("kW.s3/m3"), "Generation constant k1 of p1 = k1 min(v_r, v)^3", 0.0579)
+    },
+    Spec { max: Some(limits::MAX_K), ..param(Id::K2, "k2", Some("kW.s2/m2"), "Hold constant k2 of p2 = k2 v^2", 0.09) },
+    Spec {
+        max: Some(limits::MAX_K),
+        ..param(Id::K3, "k3", Some("kW.s2/(m2.km)"), "Adjustment constant k3 of p3 = k3 v^2 |u|", 1.08)
+    },
+    Spec {
+        max: Some(limits::MAX_SPEED_M_S),
+        ..param(Id::VCap, "v_cap", Some("m/s"), "Forecast truncation bound v_cap (> 0)", 17.0)
+    },
+    Spec {
+        max: Some(limits::MAX_ALTITUDE_M),
+        ..param(
         Id::HStart,
         "h_start",
         Some("m"),
-        "Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]",
-        150.0,
-    ),
+            "Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]",
+            150.0,
+        )
+    },
     Spec {
         max: Some(1.0),
         ..param(Id::Alpha, "alpha", None, "Quantile level alpha of the UCB objective, in (0, 1]", 0.6)
@@ -357,6 +374,7 @@ pub const SPECS: &[Spec] = &[
     Spec {
         count: GATES,
         start: Start::Gates { first: 150.0, spacing: 50.0 },
+        max: Some(limits::MAX_ALTITUDE_M),
         ..param(
             Id::GateHeight,
             "gate_height",
@@ -369,14 +387,14 @@ pub const SPECS: &[Spec] = &[
         ty: Ty::Integer,
         unit: None,
         min: Some(1.0),
-        max: Some(48.0),
+        max: Some(limits::MAX_HORIZON as f64),
         ..param(Id::Horizon, "horizon", None, "Planning horizon T in intervals", 3.0)
     },
     Spec {
         ty: Ty::Integer,
         unit: None,
         min: Some(1.0),
-        max: Some(10000.0),
+        max: Some(limits::MAX_SAMPLES as f64),
         ..param(Id::Samples, "samples", None, "Quantile samples n per forecast", 100.0)
     },
     Spec {
@@ -409,10 +427,10 @@ pub const SPECS: &[Spec] = &[
         variability: Discrete,
         ty: Ty::Real,
         unit: Some("m/s"),
-        description: "Wind speed at gate i averaged over the current interval (held over the interval); finite and >= 0",
+        description: "Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max]",
         start: Start::Value(0.0),
         min: Some(0.0),
-        max: None,
+        max: Some(limits::MAX_SPEED_M_S),
         initial_deps: &[],
     },
     Spec {
@@ -426,7 +444,7 @@ pub const SPECS: &[Spec] = &[
         description: "External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]",
         start: Start::Value(150.0),
         min: Some(0.0),
-        max: None,
+        max: Some(limits::MAX_ALTITUDE_M),
         initial_deps: &[],
     },
     // --- outputs ---

@@ -1,0 +1,286 @@
+//! Shared by the integration tests: loads the built shared library with
+//! `libloading`, as an importer does, and gives typed access to its
+//! functions plus a logger that records every message per environment.
+
+#![allow(dead_code, unused_imports, unused_macros)] // each test crate uses a part
+
+pub use awe_fmu::ffi::{
+    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
+    fmi2String,
+};
+pub use awe_fmu::variables::{vr, Id, GATES};
+pub use fmi2Status::{fmi2Discard, fmi2Error, fmi2OK, fmi2Warning};
+use libloading::Library;
+pub use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::PathBuf;
+pub use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+/// Messages received by [`logger`], tagged with the environment pointer so
+/// that tests running in parallel read only their own.
+static LOG: Mutex<Vec<(usize, fmi2Status, String)>> = Mutex::new(Vec::new());
+
+/// Receives the five fixed arguments; Rust cannot define C-variadic
+/// functions, and the FMU passes no variadic ones (it escapes `%` instead).
+pub unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _: fmi2String,
+    status: fmi2Status,
+    _: fmi2String,
+    msg: fmi2String,
+) {
+    // SAFETY: the FMU passes a valid NUL-terminated message.
+    let text = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
+    LOG.lock().unwrap().push((env as usize, status, text));
+}
+
+pub fn callbacks(env: usize) -> fmi2CallbackFunctions {
+    type Fixed = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
+    fmi2CallbackFunctions {
+        // SAFETY: same fixed arguments; see `logger`.
+        logger: Some(unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(logger) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: env as *mut c_void,
+    }
+}
+
+/// Every message logged for environment `env` since the last call.
+pub fn take_log(env: usize) -> Vec<(fmi2Status, String)> {
+    let mut log = LOG.lock().unwrap();
+    let (mine, rest): (Vec<_>, Vec<_>) = log.drain(..).partition(|(e, _, _)| *e == env);
+    *log = rest;
+    mine.into_iter().map(|(_, s, m)| (s, m)).collect()
+}
+
+/// The cdylib next to this test binary (cargo builds it with the rlib), or
+/// built on demand.
+pub fn library_path() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap();
+    for dir in [deps.to_path_buf(), deps.parent().unwrap().to_path_buf()] {
+        let p = dir.join("libawe_fmu.so");
+        if p.exists() {
+            return p;
+        }
+    }
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = std::process::Command::new(cargo).args(["build", "-p", "awe-fmu", "--lib"]).status().unwrap();
+    assert!(status.success());
+    let p = deps.parent().unwrap().join("libawe_fmu.so");
+    assert!(p.exists(), "{} not found", p.display());
+    p
+}
+
+/// The loaded library and typed access to its functions.
+pub struct Fmu {
+    pub lib: Library,
+}
+
+macro_rules! sym {
+    ($fmu:expr, $name:ident : $ty:ty) => {{
+        // SAFETY: the symbol has the FMI 2.0 signature `$ty`.
+        let f: libloading::Symbol<$ty> = unsafe { $fmu.lib.get(concat!(stringify!($name), "\0").as_bytes()) }
+            .unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
+        *f
+    }};
+}
+
+/// Calls into the loaded library. Every call passes NULL or pointers to
+/// live arrays and out-values of the stated lengths, which is what each FMI
+/// function requires; the FMU checks the rest (that is under test).
+macro_rules! ffi {
+    ($e:expr) => {{
+        // SAFETY: see the macro's documentation.
+        unsafe { $e }
+    }};
+}
+
+pub type C = fmi2Component;
+pub type Vr = *const u32;
+
+impl Fmu {
+    pub fn load() -> Fmu {
+        // SAFETY: loading our own library, whose initializers are Rust statics only.
+        let lib = unsafe { Library::new(library_path()) }.unwrap();
+        Fmu { lib }
+    }
+
+    pub fn instantiate_with(&self, name: &CStr, ty: c_int, guid: &CStr, cb: *const fmi2CallbackFunctions) -> C {
+        let f = sym!(self, fmi2Instantiate: unsafe extern "C" fn(fmi2String, c_int, fmi2String, fmi2String, *const fmi2CallbackFunctions, c_int, c_int) -> C);
+        // SAFETY: valid strings; `cb` is null or valid for the instance's lifetime.
+        unsafe { f(name.as_ptr(), ty, guid.as_ptr(), null(), cb, 0, 0) }
+    }
+
+    pub fn instantiate(&self, cb: &fmi2CallbackFunctions) -> C {
+        let guid = CString::new(awe_fmu::xml::guid()).unwrap();
+        let c = self.instantiate_with(c"test", 1, &guid, cb);
+        assert!(!c.is_null());
+        c
+    }
+
+    pub fn setup(&self, c: C, start: f64, stop: Option<f64>) -> fmi2Status {
+        let f = sym!(self, fmi2SetupExperiment: unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> fmi2Status);
+        // SAFETY: plain values.
+        unsafe { f(c, 0, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) }
+    }
+
+    pub fn unit(&self, c: C, name: &str) -> fmi2Status {
+        // SAFETY: every one of these takes the component only.
+        let f: libloading::Symbol<unsafe extern "C" fn(C) -> fmi2Status> =
+            unsafe { self.lib.get(format!("{name}\0").as_bytes()) }.unwrap();
+        // SAFETY: as above.
+        unsafe { f(c) }
+    }
+
+    pub fn init(&self, c: C, stop: Option<f64>) {
+        assert_eq!(self.setup(c, 0.0, stop), fmi2OK);
+        assert_eq!(self.unit(c, "fmi2EnterInitializationMode"), fmi2OK);
+        assert_eq!(self.unit(c, "fmi2ExitInitializationMode"), fmi2OK);
+    }
+
+    pub fn set_reals(&self, c: C, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+        let f = sym!(self, fmi2SetReal: unsafe extern "C" fn(C, Vr, usize, *const f64) -> fmi2Status);
+        // SAFETY: arrays of the stated length.
+        unsafe { f(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
+    pub fn get_real(&self, c: C, r: u32) -> f64 {
+        let f = sym!(self, fmi2GetReal: unsafe extern "C" fn(C, Vr, usize, *mut f64) -> fmi2Status);
+        let mut v = f64::NAN;
+        // SAFETY: one-element arrays.
+        assert_eq!(unsafe { f(c, &r, 1, &mut v) }, fmi2OK);
+        v
+    }
+
+    pub fn set_int(&self, c: C, r: u32, v: i32) -> fmi2Status {
+        let f = sym!(self, fmi2SetInteger: unsafe extern "C" fn(C, Vr, usize, *const i32) -> fmi2Status);
+        // SAFETY: one-element arrays.
+        unsafe { f(c, &r, 1, &v) }
+    }
+
+    pub fn do_step(&self, c: C, t: f64, h: f64) -> fmi2Status {
+        let f = sym!(self, fmi2DoStep: unsafe extern "C" fn(C, f64, f64, c_int) -> fmi2Status);
+        // SAFETY: plain values.
+        unsafe { f(c, t, h, 1) }
+    }
+
+    pub fn free(&self, c: C) {
+        let f = sym!(self, fmi2FreeInstance: unsafe extern "C" fn(C));
+        // SAFETY: `c` is a live instance (or anything: the FMU checks).
+        unsafe { f(c) }
+    }
+
+    /// Sets the winds of interval `k` and a setpoint, then steps one interval in 60 s steps.
+    pub fn interval(&self, c: C, k: usize) -> (f64, f64, f64) {
+        let vrs: Vec<u32> = (0..GATES).map(|i| vr(Id::Wind, i)).collect();
+        let w: Vec<f64> = (0..GATES).map(|i| 5.0 + 0.2 * i as f64 + ((k * 5 + i) % 9) as f64 * 0.7).collect();
+        assert_eq!(self.set_reals(c, &vrs, &w), fmi2OK);
+        assert_eq!(self.set_reals(c, &[vr(Id::Setpoint, 0)], &[150.0 + 50.0 * ((k * 3) % 7) as f64]), fmi2OK);
+        for j in 0..30 {
+            let t = (k * 30 + j) as f64 * 60.0;
+            assert_eq!(self.do_step(c, t, 60.0), fmi2OK);
+        }
+        (
+            self.get_real(c, vr(Id::Altitude, 0)),
+            self.get_real(c, vr(Id::NetPower, 0)),
+            self.get_real(c, vr(Id::Energy, 0)),
+        )
+    }
+}
+
+impl Fmu {
+    /// Every Real value (all value references), or the status that refused it.
+    pub fn reals(&self, c: C) -> Result<Vec<f64>, fmi2Status> {
+        let f = sym!(self, fmi2GetReal: unsafe extern "C" fn(C, Vr, usize, *mut f64) -> fmi2Status);
+        let vrs: Vec<u32> = (0..awe_fmu::variables::N_REAL as u32).collect();
+        let mut v = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of the stated length.
+        match unsafe { f(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) } {
+            fmi2OK => Ok(v),
+            s => Err(s),
+        }
+    }
+
+    /// Every Integer and Boolean value, or the status that refused them.
+    pub fn ints_and_bools(&self, c: C) -> Result<(Vec<i32>, Vec<c_int>), fmi2Status> {
+        use awe_fmu::variables::{BOOL_BASE, INT_BASE, N_BOOL, N_INT};
+        let gi = sym!(self, fmi2GetInteger: unsafe extern "C" fn(C, Vr, usize, *mut i32) -> fmi2Status);
+        let gb = sym!(self, fmi2GetBoolean: unsafe extern "C" fn(C, Vr, usize, *mut c_int) -> fmi2Status);
+        let ivr: Vec<u32> = (0..N_INT as u32).map(|i| INT_BASE + i).collect();
+        let bvr: Vec<u32> = (0..N_BOOL as u32).map(|i| BOOL_BASE + i).collect();
+        let mut iv = vec![0; ivr.len()];
+        let mut bv = vec![0; bvr.len()];
+        // SAFETY: arrays of the stated length.
+        let s1 = unsafe { gi(c, ivr.as_ptr(), ivr.len(), iv.as_mut_ptr()) };
+        // SAFETY: arrays of the stated length.
+        let s2 = unsafe { gb(c, bvr.as_ptr(), bvr.len(), bv.as_mut_ptr()) };
+        match (s1, s2) {
+            (fmi2OK, fmi2OK) => Ok((iv, bv)),
+            (fmi2OK, s) | (s, _) => Err(s),
+        }
+    }
+
+    /// `fmi2LastSuccessfulTime`, when the state allows asking.
+    pub fn time(&self, c: C) -> Option<f64> {
+        let f = sym!(self, fmi2GetRealStatus: unsafe extern "C" fn(C, c_int, *mut f64) -> fmi2Status);
+        let mut t = f64::NAN;
+        // SAFETY: a writable out-value.
+        (unsafe { f(c, 2, &mut t) } == fmi2OK).then_some(t)
+    }
+
+    /// The serialized bytes of the instance's current state.
+    pub fn state_bytes(&self, c: C) -> Vec<u8> {
+        let get = sym!(self, fmi2GetFMUstate: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> fmi2Status);
+        let size_fn =
+            sym!(self, fmi2SerializedFMUstateSize: unsafe extern "C" fn(C, fmi2FMUstate, *mut usize) -> fmi2Status);
+        let ser =
+            sym!(self, fmi2SerializeFMUstate: unsafe extern "C" fn(C, fmi2FMUstate, *mut c_char, usize) -> fmi2Status);
+        let mut s: fmi2FMUstate = null_mut();
+        // SAFETY: a writable handle.
+        assert_eq!(unsafe { get(c, &mut s) }, fmi2OK);
+        let mut n = 0usize;
+        // SAFETY: a state of this instance and a writable size.
+        assert_eq!(unsafe { size_fn(c, s, &mut n) }, fmi2OK);
+        let mut b = vec![0 as c_char; n];
+        // SAFETY: a buffer of the stated size.
+        assert_eq!(unsafe { ser(c, s, b.as_mut_ptr(), n) }, fmi2OK);
+        self.free_state(c, s);
+        b.into_iter().map(|x| x as u8).collect()
+    }
+
+    /// `fmi2DeSerializeFMUstate` into a new handle.
+    pub fn deserialize(&self, c: C, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
+        let de = sym!(self, fmi2DeSerializeFMUstate: unsafe extern "C" fn(C, *const c_char, usize, *mut fmi2FMUstate) -> fmi2Status);
+        let mut s: fmi2FMUstate = null_mut();
+        // SAFETY: a buffer of the stated size and a writable handle.
+        let st = unsafe { de(c, bytes.as_ptr() as *const c_char, bytes.len(), &mut s) };
+        (st, s)
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn set_state(&self, c: C, s: fmi2FMUstate) -> fmi2Status {
+        let f = sym!(self, fmi2SetFMUstate: unsafe extern "C" fn(C, fmi2FMUstate) -> fmi2Status);
+        // SAFETY: plain handles; the FMU checks them.
+        unsafe { f(c, s) }
+    }
+
+    /// `fmi2FreeFMUstate` (a NULL handle is fine).
+    pub fn free_state(&self, c: C, mut s: fmi2FMUstate) {
+        let f = sym!(self, fmi2FreeFMUstate: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> fmi2Status);
+        // SAFETY: a writable handle.
+        assert_eq!(unsafe { f(c, &mut s) }, fmi2OK);
+    }
+
+    /// Deserializes and sets `bytes`: the statuses of both calls.
+    pub fn restore(&self, c: C, bytes: &[u8]) -> (fmi2Status, Option<fmi2Status>) {
+        let (st, s) = self.deserialize(c, bytes);
+        if st != fmi2OK {
+            assert!(s.is_null(), "a refused state handed out a handle");
+            return (st, None);
+        }
+        let set = self.set_state(c, s);
+        self.free_state(c, s);
+        (st, Some(set))
+    }
+}
