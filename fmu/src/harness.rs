@@ -6,7 +6,7 @@
 //! FMU breaks; a panic is what a fuzzer reports as a crash.
 
 use crate::machine::State;
-use crate::model::{Model, Phase};
+use crate::model::{state, Model, Phase};
 use crate::variables::{self as var, Id, N_REAL};
 
 /// What [`fmu_state`] did with the bytes.
@@ -74,4 +74,17 @@ pub fn fmu_state(bytes: &[u8]) -> StateOutcome {
         steps += 1;
     }
     StateOutcome::Accepted { machine, steps }
+}
+
+/// The fuzz target's body: `bytes` as they are, then with a valid header
+/// and checksum put on them ([`state::seal`]), so that mutations also reach
+/// the field validation behind the checksum.
+///
+/// # Panics
+/// As [`fmu_state`].
+pub fn fuzz_state(bytes: &[u8]) {
+    fmu_state(bytes);
+    let mut sealed = bytes.to_vec();
+    state::seal(&mut sealed);
+    fmu_state(&sealed);
 }

@@ -7,6 +7,8 @@
 //! [`machine`] (the FMI 2.0 state machine) and [`ffi`] (the `extern "C"`
 //! functions). [`variables`] is the single source of truth for the variables;
 //! [`xml`] generates `modelDescription.xml` and the HTML documentation from it.
+//! [`harness`] holds the entry points of the fuzz targets (`fuzz/`), which the
+//! normal test suite calls too.
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 

@@ -135,6 +135,22 @@ pub fn checksum(payload: &[u8]) -> u32 {
     crc32fast::hash(payload)
 }
 
+/// Writes a valid header onto `bytes` (magic, version, their own length and
+/// the checksum of everything after the header), leaving the payload as it
+/// is; shorter inputs are left alone. For fuzzing and tests that mutate
+/// fields behind the checksum.
+pub fn seal(bytes: &mut [u8]) {
+    if bytes.len() < HEADER_LEN {
+        return;
+    }
+    bytes[..8].copy_from_slice(MAGIC);
+    bytes[8..12].copy_from_slice(&STATE_VERSION.to_le_bytes());
+    let len = u32::try_from(bytes.len()).unwrap_or(u32::MAX);
+    bytes[12..16].copy_from_slice(&len.to_le_bytes());
+    let crc = checksum(&bytes[HEADER_LEN..]);
+    bytes[CHECKSUM_OFFSET..HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+}
+
 /// Writes the state of `m` with the FMI machine state `machine`; with
 /// `layout`, also lists every field.
 pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<StateField>) {
