@@ -55,11 +55,26 @@ import sys
 import tempfile
 import threading
 import time
+import zlib
 from pathlib import Path
 
 import pytest
 
 SEEDS = [2014, 2015, 2016, 2017, 2018, 2019]
+# The serialized state's frame (fmu/src/model/state.rs): magic (8 bytes),
+# version (4), length (4), CRC-32 of the payload (4), then the payload, whose
+# first fields are the GUID hash (8) and the FMI machine state (1).
+STATE_HEADER = 20
+STATE_MACHINE_BYTE = 28
+
+
+def reseal(blob: bytes) -> bytes:
+    """`blob` with the CRC-32 of its payload recomputed (zlib's crc32 is the
+    IEEE 802.3 CRC the FMU uses), so that a corrupted payload passes the
+    checksum and reaches the field checks."""
+    if len(blob) < STATE_HEADER:
+        return blob
+    return blob[:16] + struct.pack("<I", zlib.crc32(blob[STATE_HEADER:])) + blob[STATE_HEADER:]
 SEQUENCES_PER_CHILD = 50
 CHILD_TIMEOUT_S = 60.0
 # A single FMI call slower than this is reported (with its sequence) even
@@ -105,7 +120,8 @@ class Child:
         self.params = [v for v in vars_ if v.causality == "parameter"]
         used = set(self.real_vrs) | set(self.int_vrs) | set(self.bool_vrs)
         self.invalid_vrs = [x for x in (99, 999, 1999, 2999, 4000, 65535, 2**31, 2**32 - 1) if x not in used]
-        self.stats = {"calls": 0, "ok": 0, "errors": 0, "steps_ok": 0, "deserialized_mutated": 0, "set_mutated": 0}
+        self.stats = {"calls": 0, "ok": 0, "errors": 0, "steps_ok": 0, "deserialized_mutated": 0, "set_mutated": 0,
+                      "mutated_tried": 0, "resealed_tried": 0}
         self.violations: list[dict] = []
         self.log_ops: list[str] = []
         self.label = ""
@@ -113,6 +129,13 @@ class Child:
 
     # ----- output -----
 
+
+    def count_mutation(self, how: str | None) -> None:
+        """Counts a deserialization attempt of a corrupted blob (`how` says
+        how it was corrupted; None for an intact one)."""
+        if how is not None:
+            self.stats["mutated_tried"] += 1
+            self.stats["resealed_tried"] += how.endswith("resealed")
     def emit(self, line: str) -> None:
         sys.stdout.write(line + "\n")
         sys.stdout.flush()
@@ -305,10 +328,15 @@ class Child:
         return 3600.0
 
     def blob_cases(self, blob: bytes) -> list[tuple[str, bytes]]:
+        """Raw corruptions (caught by the header and the CRC-32) and resealed
+        ones (a valid CRC-32 over the corrupted payload: caught, or not, by
+        the field checks behind it)."""
         nan8 = struct.pack("<d", NAN)
-        cases = [(f"byte 0 (machine state) = {x}", bytes([x]) + blob[1:]) for x in (*range(10), 127, 255)]
-        for i in range(1, len(blob) - 7):
-            cases.append((f"f64 NaN written at offset {i}", blob[:i] + nan8 + blob[i + 8 :]))
+        m = STATE_MACHINE_BYTE
+        cases = [(f"byte {m} (machine state) = {x}, resealed", reseal(blob[:m] + bytes([x]) + blob[m + 1 :]))
+                 for x in (*range(10), 127, 255)]
+        for i in range(STATE_HEADER, len(blob) - 7):
+            cases.append((f"f64 NaN written at offset {i}, resealed", reseal(blob[:i] + nan8 + blob[i + 8 :])))
         for i in range(1, len(blob)):
             cases.append((f"byte {i} = 0xff", blob[:i] + b"\xff" + blob[i + 1 :]))
         for n in range(0, len(blob), 7):
@@ -340,7 +368,7 @@ class Child:
             if ok:
                 self.stats["deserialized_mutated"] += 1
                 ok, _ = self.call(inst, "setFMUstate(st)", inst.s.setFMUstate, st)
-                if ok and how.startswith("byte 0"):
+                if ok and "(machine state)" in how:
                     # a restored state must leave the instance resettable (FMI: fmi2Reset
                     # is allowed in every state that fmi2GetFMUstate could have saved)
                     ok, _ = self.call(inst, "reset()", inst.s.reset)
@@ -485,6 +513,17 @@ class Sequence:
         self.c.call(inst, f"setReal(wind, {wind!r})", inst.s.setReal, self.c.wind_vrs, wind)
 
     def mutate(self, blob: bytes) -> tuple[bytes, str]:
+        """A corrupted copy of `blob`; payload mutations are half the time
+        resealed with a fresh CRC-32 so that they reach the field checks
+        behind the checksum (the state header: magic, version, length, CRC-32
+        of bytes 20..)."""
+        b, how = self.mutate_raw(blob)
+        if len(b) == len(blob) and b[:STATE_HEADER] == blob[:STATE_HEADER] and self.rng.random() < 0.5:
+            b = reseal(b)
+            how += ", resealed"
+        return b, how
+
+    def mutate_raw(self, blob: bytes) -> tuple[bytes, str]:
         rng = self.rng
         kind = rng.choice(["flip", "flip", "f64", "f64", "truncate", "extend", "random", "empty", "machine"])
         b = bytearray(blob)
@@ -510,10 +549,10 @@ class Sequence:
         if kind == "random":
             r = bytes(rng.randrange(256) for _ in range(len(b)))
             return r, f"random bytes (Random seeded by this sequence), {len(r)} bytes"
-        if kind == "machine" and b:
+        if kind == "machine" and len(b) > STATE_MACHINE_BYTE:
             x = rng.randrange(256) if rng.random() < 0.5 else rng.randrange(8)
-            b[0] = x
-            return bytes(b), f"byte 0 (machine state) set to {x}"
+            b[STATE_MACHINE_BYTE] = x
+            return bytes(b), f"byte {STATE_MACHINE_BYTE} (machine state) set to {x}"
         return b"", "empty"
 
     def random_op(self, inst: Inst) -> None:
@@ -603,6 +642,7 @@ class Sequence:
             if rng.random() < 0.8:
                 blob, how = self.mutate(blob)
                 t, mutated = None, True
+            c.count_mutation(how if mutated else None)
             ok, st2 = c.call(inst, f"st{len(inst.states)} = deSerializeFMUstate(blob{len(inst.blobs) - 1} {how})",
                              s.deSerializeFMUstate, blob)
             if not ok:
@@ -672,6 +712,7 @@ class Sequence:
                 if inst.states and rng.random() < 0.3:
                     into = rng.randrange(len(inst.states))
                 target = f"st{into}" if into is not None else f"st{len(inst.states)}"
+                c.count_mutation(how if mutated else None)
                 ok, st = c.call(inst, f"{target} = deSerializeFMUstate(blob{j} {how}"
                                 + (f", state=st{into})" if into is not None else ")"),
                                 s.deSerializeFMUstate, blob, inst.states[into][0] if into is not None else None)
@@ -931,8 +972,10 @@ def test_random_call_sequences(fmu, seed):
         f"{seed}:", budget_s=60.0, seq_timeout=20.0,
     )
     report(f"seed {seed}{note}", deaths, viols)
-    # the sequences reached deep states, not only early refusals
-    assert stats["steps_ok"] >= 50 and stats["deserialized_mutated"] >= 10, stats
+    # the sequences reached deep states, not only early refusals: steps, and
+    # corrupted blobs offered to deSerializeFMUstate, some resealed so that
+    # they pass the checksum and meet the field checks
+    assert stats["steps_ok"] >= 50 and stats["mutated_tried"] >= 10 and stats["resealed_tried"] >= 3, stats
     assert stats["errors"] >= 200 and stats["ok"] >= 1000, stats
 
 
