@@ -28,7 +28,7 @@ def awe():
     """Path of the release `awe` CLI (built when missing)."""
     exe = TARGET / "release" / "awe"
     if not exe.exists():
-        subprocess.check_call(["cargo", "build", "--release", "-p", "awe-planner", "--bin", "awe"], cwd=ROOT)
+        subprocess.check_call(["cargo", "build", "--release", "-p", "awe-cli", "--bin", "awe"], cwd=ROOT)
     return str(exe)
 
 

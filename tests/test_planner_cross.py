@@ -38,7 +38,7 @@ def record():
 
 
 def awe(*args):
-    assert AWE.exists(), f"{AWE} missing: build it with `cargo build --release -p awe-planner`"
+    assert AWE.exists(), f"{AWE} missing: build it with `cargo build --release -p awe-cli`"
     return subprocess.run([str(AWE), *args], check=True, capture_output=True, text=True).stdout
 
 

@@ -324,7 +324,7 @@ mod tests {
         let committed = std::fs::read_to_string(path).unwrap_or_default();
         assert!(
             committed == model_description(),
-            "modelDescription/modelDescription.xml is stale: run `cargo run -p awe-fmu --bin awe-fmu-xml`"
+            "modelDescription/modelDescription.xml is stale: run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`"
         );
     }
 

@@ -5,11 +5,11 @@
 //! just outside its limits.
 //!
 //! Each batch runs in a child process (this test binary re-executed with
-//! `--exact <child> --ignored`), so that a signal, an abort or a hang is a
-//! failure of the parent test and not a dead test runner: the parent kills a
-//! child that exceeds [`CHILD_TIMEOUT`] and reports the seed and the last
-//! case it started. The child tests are `#[ignore]`d: run alone (`cargo
-//! test --test state_fuzz -- --ignored`) they run batch 0.
+//! `--exact <the same test>` and the batch number in [`BATCH_ENV`]), so that
+//! a signal, an abort or a hang is a failure of the parent test and not a
+//! dead test runner: the parent kills a child that exceeds [`CHILD_TIMEOUT`]
+//! and reports the seed and the last case it started. With [`BATCH_ENV`]
+//! set, a test runs that batch itself instead of spawning children.
 //!
 //! Invariants checked on every case: the process survives; after any
 //! `fmi2OK`/`fmi2Warning` every output is finite; a refused state logs a
@@ -43,6 +43,16 @@ const BATCH_ENV: &str = "AWE_FMU_FUZZ_BATCH";
 // The parent side: run the batches in children with a timeout.
 // ---------------------------------------------------------------------
 
+/// Runs `test` (this test's own name) in [`BATCHES`] child processes, or,
+/// inside a child, runs `body` on its batch.
+fn in_children(test: &str, body: fn()) {
+    if std::env::var_os(BATCH_ENV).is_some() {
+        body();
+    } else {
+        run_children(test);
+    }
+}
+
 fn run_children(child_test: &str) {
     let exe = std::env::current_exe().unwrap();
     let dir = std::env::temp_dir();
@@ -51,7 +61,7 @@ fn run_children(child_test: &str) {
         let out = dir.join(format!("awe-fmu-fuzz-{}-{child_test}-{b}.log", std::process::id()));
         let file = std::fs::File::create(&out).unwrap();
         let child = Command::new(&exe)
-            .args(["--exact", child_test, "--ignored", "--nocapture", "--test-threads", "1"])
+            .args(["--exact", child_test, "--nocapture", "--test-threads", "1"])
             .env(BATCH_ENV, b.to_string())
             .stdin(Stdio::null())
             .stdout(file.try_clone().unwrap())
@@ -103,12 +113,12 @@ fn batch() -> u64 {
 
 #[test]
 fn state_blobs_fuzzed_in_child_processes() {
-    run_children("state_child");
+    in_children("state_blobs_fuzzed_in_child_processes", state_child);
 }
 
 #[test]
 fn extreme_parameters_in_child_processes() {
-    run_children("param_child");
+    in_children("extreme_parameters_in_child_processes", param_child);
 }
 
 // ---------------------------------------------------------------------
@@ -394,8 +404,7 @@ fn step_on(fmu: &Fmu, c: C, what: &str) {
     }
 }
 
-#[test]
-#[ignore = "a child of state_blobs_fuzzed_in_child_processes"]
+/// One batch of corrupted states (a child of `state_blobs_fuzzed_in_child_processes`).
 fn state_child() {
     let fmu = Fmu::load();
     let bases = base_states(&fmu);
@@ -565,8 +574,7 @@ fn param_cases() -> Vec<ParamCase> {
     v
 }
 
-#[test]
-#[ignore = "a child of extreme_parameters_in_child_processes"]
+/// One batch of extreme parameters (a child of `extreme_parameters_in_child_processes`).
 fn param_child() {
     let fmu = Fmu::load();
     let b = batch();

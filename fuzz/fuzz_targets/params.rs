@@ -1,11 +1,11 @@
 //! Bytes as a TOML and as a JSON parameter file through the config parser,
 //! `Params::validate` and `Grid::new` on the default gates
-//! (`planner::config::check_config_bytes`, shared with the normal suite).
+//! (`awe_cli::config_file::check_config_bytes`, shared with the normal suite).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = planner::config::check_config_bytes(data, true);
-    let _ = planner::config::check_config_bytes(data, false);
+    let _ = awe_cli::config_file::check_config_bytes(data, true);
+    let _ = awe_cli::config_file::check_config_bytes(data, false);
 });

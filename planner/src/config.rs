@@ -80,30 +80,6 @@ pub enum ConfigError {
         /// Planning interval (s).
         tau_s: f64,
     },
-    /// A config file's top level is not a table (TOML) or an object (JSON).
-    #[error("config file {path}: the top level must be a table of parameter keys (a JSON object), not {found}")]
-    NotATable {
-        /// The file.
-        path: String,
-        /// What the top level is (`an array`, `a number`, ...).
-        found: &'static str,
-    },
-    /// A config file is larger than [`limits::MAX_CONFIG_BYTES`].
-    #[error("config file {path}: larger than the limit of {limit} bytes (MAX_CONFIG_BYTES)")]
-    FileTooLarge {
-        /// The file.
-        path: String,
-        /// The limit (bytes).
-        limit: u64,
-    },
-    /// A config file could not be read or parsed.
-    #[error("config file {path}: {message}")]
-    File {
-        /// The file.
-        path: String,
-        /// Parser message (with line and column where the parser gives them).
-        message: String,
-    },
 }
 
 /// The opening bracket of an interval: `(` when its bound is excluded.
@@ -293,81 +269,6 @@ impl Params {
         }
         Ok(())
     }
-
-    /// Reads a TOML (`.toml`, any case) or JSON (any other extension)
-    /// parameter file ([`Params::from_config_bytes`]); at most
-    /// [`limits::MAX_CONFIG_BYTES`] are read.
-    pub fn from_file(path: &std::path::Path) -> Result<Params, ConfigError> {
-        use std::io::Read as _;
-        let name = path.display().to_string();
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(limits::MAX_CONFIG_BYTES + 1).read_to_end(&mut bytes))
-            .map_err(|e| ConfigError::File { path: name.clone(), message: e.to_string() })?;
-        if bytes.len() as u64 > limits::MAX_CONFIG_BYTES {
-            return Err(ConfigError::FileTooLarge { path: name, limit: limits::MAX_CONFIG_BYTES });
-        }
-        let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-        Params::from_config_bytes(&name, &bytes, toml)
-    }
-
-    /// Parses and validates the bytes of a parameter file: TOML when `toml`,
-    /// else JSON; UTF-8 with or without a byte order mark. The top level
-    /// must be a table (JSON object) of `Params` keys: missing keys keep
-    /// their defaults, unknown keys are refused. `name` names the bytes in
-    /// messages. The entry point of [`Params::from_file`] and of the
-    /// `params` fuzz target.
-    pub fn from_config_bytes(name: &str, bytes: &[u8], toml: bool) -> Result<Params, ConfigError> {
-        let err = |message: String| ConfigError::File { path: name.to_string(), message };
-        let text = std::str::from_utf8(bytes).map_err(|e| err(format!("not UTF-8 text: {e}")))?;
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let params: Params = if toml {
-            toml::from_str(text).map_err(|e| err(e.to_string()))?
-        } else {
-            // serde's derive also accepts a sequence for a struct (fields by
-            // position): look at the top level first.
-            let value: serde_json::Value = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
-            let found = match value {
-                serde_json::Value::Object(_) => None,
-                serde_json::Value::Array(_) => Some("an array"),
-                serde_json::Value::Null => Some("null"),
-                serde_json::Value::Bool(_) => Some("a boolean"),
-                serde_json::Value::Number(_) => Some("a number"),
-                serde_json::Value::String(_) => Some("a string"),
-            };
-            if let Some(found) = found {
-                return Err(ConfigError::NotATable { path: name.to_string(), found });
-            }
-            // Parsed again from the text so that errors keep line and column.
-            serde_json::from_str(text).map_err(|e| err(e.to_string()))?
-        };
-        params.validate()?;
-        Ok(params)
-    }
-}
-
-/// The invariants of the parameter file parser, as one function over bytes:
-/// called by the `params` cargo-fuzz target (`fuzz/`), by the replay of its
-/// corpus and by the seeded tests. Parses `data` as TOML (`toml`) or JSON
-/// with [`Params::from_config_bytes`]; accepted parameters must validate and
-/// either build the grid of the default record's gates (150-1000 m every
-/// 50 m) within the work limits or be refused by [`Grid::new`](crate::Grid::new)
-/// with an error. Panics on a violated invariant.
-pub fn check_config_bytes(data: &[u8], toml: bool) -> Result<Params, ConfigError> {
-    let result = Params::from_config_bytes("fuzz", data, toml);
-    if let Ok(p) = &result {
-        p.validate().expect("accepted parameters validate");
-        let gates: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * f64::from(i)).collect();
-        match crate::Grid::new(&gates, p) {
-            Ok(grid) => {
-                assert!(grid.len() >= 2 && grid.len() <= limits::MAX_GATES);
-                assert!(grid.max_move_m.is_finite() && grid.max_move_m > 0.0);
-                p.check_work(grid.len()).expect("a built grid is within the work limits");
-            }
-            Err(e) => assert!(!e.to_string().is_empty()),
-        }
-    }
-    result
 }
 
 #[cfg(test)]
@@ -444,20 +345,5 @@ mod tests {
         let e = p.check_interval(600.0).unwrap_err();
         assert_eq!(e, ConfigError::Interval { record_s: 600.0, tau_s: 1800.0 });
         assert!(e.to_string().contains("resample"));
-    }
-
-    #[test]
-    fn toml_file_keeps_defaults_and_refuses_unknown_keys() {
-        let dir = tempfile::tempdir().unwrap();
-        let good = dir.path().join("p.toml");
-        std::fs::write(&good, "horizon = 4\nk3 = 2.0\n").unwrap();
-        let p = Params::from_file(&good).unwrap();
-        assert_eq!(p.horizon, 4);
-        assert_eq!(p.k3, 2.0);
-        assert_eq!(p.k1, Params::default().k1);
-        let bad = dir.path().join("q.toml");
-        std::fs::write(&bad, "horizn = 4\n").unwrap();
-        let e = Params::from_file(&bad).unwrap_err().to_string();
-        assert!(e.contains("horizn"), "{e}");
     }
 }

@@ -7,10 +7,8 @@
 //! closed-loop season simulator with its baselines ([`sim`]) and the study
 //! ([`study`]).
 
-pub mod cli;
 pub mod compare;
 pub mod config;
-pub mod finite;
 pub mod forecast;
 pub mod grid;
 pub mod model;

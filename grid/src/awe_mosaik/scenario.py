@@ -83,7 +83,7 @@ def awe_run_trajectory(out_csv: Path, record: Path | None = None, awe_bin: Path 
     awe_bin = Path(awe_bin) if awe_bin else default_awe_bin()
     if not awe_bin.is_file():
         raise ConfigError(
-            f"awe binary not found at {awe_bin}: build it with `cargo build --release -p awe-planner` or set AWE_BIN"
+            f"awe binary not found at {awe_bin}: build it with `cargo build --release -p awe-cli` or set AWE_BIN"
         )
     cmd = [str(awe_bin), "run", "--sensor", "remote", "--objective", "expected-energy", "--trajectory", str(out_csv)]
     if record is not None:

@@ -6,8 +6,6 @@
 //! largest relative objective gap to DP (the flow LP: solver tolerance; the
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
-mod output;
-
 use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::objective::Objective;

@@ -5,8 +5,6 @@
 //! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
 //! the growth exponent of each planner (the slope of the log-log line).
 
-mod output;
-
 use crate::config::Params;
 use crate::forecast::Sigma;
 use crate::grid::Grid;

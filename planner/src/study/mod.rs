@@ -3,9 +3,7 @@
 //! the reference study checked on the record at hand, and the report files
 //! (`study.json`, `study.csv`, three SVG figures).
 
-mod figures;
 mod findings;
-mod output;
 
 use findings::findings;
 pub use findings::Finding;

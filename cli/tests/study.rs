@@ -40,7 +40,7 @@ fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
     assert_eq!(report.findings.len(), 6);
 
     let dir = tempfile::tempdir().unwrap();
-    let files = report.write(dir.path()).unwrap();
+    let files = awe_cli::study::write(&report, dir.path()).unwrap();
     assert_eq!(files.len(), 5);
     let csv = std::fs::read_to_string(dir.path().join("study.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9 + 3);

@@ -51,10 +51,10 @@ fn compare_agrees_with_the_simulator_and_writes_json() {
         assert!(rows.iter().all(|r| r.epochs == 299 && r.solve_ms_p99 >= r.solve_ms_median));
     }
     let dir = tempfile::tempdir().unwrap();
-    let path = report.write(dir.path()).unwrap();
+    let path = awe_cli::compare::write(&report, dir.path()).unwrap();
     let back: planner::compare::CompareReport = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert_eq!(back.rows.len(), 9);
-    let table = report.table();
+    let table = awe_cli::compare::table(&report);
     assert!(table.contains("continuous") && table.contains("solve_p99"), "{table}");
 
     // Continuous is skipped, with a note, for other objectives.
@@ -80,10 +80,10 @@ fn scale_writes_table_csv_json_and_plot() {
     assert!(report.rows.iter().filter(|r| r.sweep == "horizon").any(|r| r.horizon == 6 && r.flow_variables > 0));
     assert_eq!(report.slopes.len(), 8);
     let dir = tempfile::tempdir().unwrap();
-    let files = report.write(dir.path()).unwrap();
+    let files = awe_cli::scale::write(&report, dir.path()).unwrap();
     assert_eq!(files.len(), 3);
     let svg = std::fs::read_to_string(&files[2]).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("flow"));
     assert!(std::fs::read_to_string(&files[0]).unwrap().lines().count() == 13);
-    assert!(report.table().contains("growth exponents"));
+    assert!(awe_cli::scale::table(&report).contains("growth exponents"));
 }

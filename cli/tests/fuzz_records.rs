@@ -1,13 +1,13 @@
 //! Seeded, count-bounded fuzzing of the record readers and the parameter
 //! file parser in-process, through the same invariant checks as the
-//! cargo-fuzz targets (`planner::record::fuzz`, `planner::config::check_config_bytes`).
+//! cargo-fuzz targets (`planner::record::fuzz`, `awe_cli::config_file::check_config_bytes`).
 //! Mutations: truncation, bit flips, hostile values, reordered and
 //! duplicated lines, encodings, extra and missing fields (`common::KINDS`).
 //! A failure prints the seed, the case and the mutated bytes.
 
 mod common;
 
-use planner::config::check_config_bytes;
+use awe_cli::config_file::check_config_bytes;
 use planner::record::fuzz::{check_read, check_read_with, options_from};
 use planner::record::ReadOptions;
 use rand::seq::SliceRandom;

@@ -3,7 +3,7 @@
 //! crash a fuzzer found and someone added there) is a regression test of
 //! every CI run, without nightly.
 
-use planner::config::check_config_bytes;
+use awe_cli::config_file::check_config_bytes;
 use planner::record::fuzz::{check_read, check_read_with};
 use planner::record::ReadOptions;
 

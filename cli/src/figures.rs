@@ -2,8 +2,8 @@
 //! one week with the flown altitudes, mean power versus alpha per sensor,
 //! and the nine scenarios against the baselines.
 
-use super::StudyReport;
-use crate::sensor::Sensor;
+use planner::sensor::Sensor;
+use planner::study::StudyReport;
 use plotters::prelude::*;
 use std::error::Error;
 use std::path::Path;

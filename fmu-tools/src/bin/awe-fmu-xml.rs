@@ -14,7 +14,7 @@ fn main() -> ExitCode {
             println!("{} is current", path.display());
             return ExitCode::SUCCESS;
         }
-        eprintln!("{} is stale: run `cargo run -p awe-fmu --bin awe-fmu-xml`", path.display());
+        eprintln!("{} is stale: run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`", path.display());
         return ExitCode::FAILURE;
     }
     if let Err(e) = std::fs::write(&path, xml) {

@@ -8,7 +8,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// The test fixtures every mutation starts from.
-pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures");
+pub const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../planner/tests/fixtures");
 
 /// The base records: three small hand-written ones (wide, long, PSL), one
 /// with gaps, and the real PSL sample.

@@ -3,13 +3,14 @@
 //! refused with a message that names the line and column or the parameter
 //! and the limit (`planner::config::limits`).
 
-use planner::cli::{check_finite, read_note, CliError};
+use awe_cli::args::{check_finite, read_note, CliError};
+use awe_cli::config_file::{self, ConfigFileError};
 use planner::config::limits;
 use planner::record::{read_bytes, Format, ReadOptions, RecordError};
-use planner::{ConfigError, Params};
+use planner::Params;
 use std::process::Command;
 
-const PSL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ctd21125.15w");
+const PSL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../planner/tests/fixtures/ctd21125.15w");
 
 fn read(text: &[u8], opts: ReadOptions) -> Result<(planner::Record, planner::record::ReadReport), RecordError> {
     read_bytes("r.csv", text, &opts)
@@ -163,7 +164,7 @@ fn non_finite_output_is_refused_by_the_last_line_check() {
     let e = check_finite("metrics", &planner::sim::Metrics { ratio: f64::NAN, ..good }).unwrap_err();
     assert!(matches!(&e, CliError::NonFinite { at, .. } if at == "ratio"), "{e}");
     assert!(e.to_string().starts_with("metrics: non-finite number `NaN` at ratio"), "{e}");
-    let e = planner::cli::check_finite_text("trajectory t.csv", "k,net_kw\n0,1.5\n1,-inf\n").unwrap_err();
+    let e = awe_cli::args::check_finite_text("trajectory t.csv", "k,net_kw\n0,1.5\n1,-inf\n").unwrap_err();
     assert!(e.to_string().contains("`-inf` at line 3"), "{e}");
 }
 
@@ -293,48 +294,57 @@ fn fill_note_counts_the_fills_on_operating_gates() {
 
 #[test]
 fn config_files_bom_case_and_top_level() {
-    let json = |t: &str| Params::from_config_bytes("p.json", t.as_bytes(), false);
-    let toml = |t: &str| Params::from_config_bytes("p.toml", t.as_bytes(), true);
+    let json = |t: &str| config_file::parse("p.json", t.as_bytes(), false);
+    let toml = |t: &str| config_file::parse("p.toml", t.as_bytes(), true);
     assert_eq!(json("\u{feff}{\"horizon\": 4}").unwrap().horizon, 4);
     assert_eq!(toml("\u{feff}horizon = 4\n").unwrap().horizon, 4);
     // Once accepted: a top-level JSON array filled the fields by position.
     let e = json("[150, 1000]").unwrap_err();
-    assert_eq!(e, ConfigError::NotATable { path: "p.json".into(), found: "an array" });
+    assert!(matches!(&e, ConfigFileError::NotATable { name, found: "an array" } if name == "p.json"), "{e}");
     for (text, found) in [("3", "a number"), ("null", "null"), ("\"x\"", "a string"), ("true", "a boolean")] {
-        assert_eq!(json(text).unwrap_err(), ConfigError::NotATable { path: "p.json".into(), found });
+        let e = json(text).unwrap_err();
+        assert!(matches!(&e, ConfigFileError::NotATable { found: f, .. } if *f == found), "{e}");
     }
     // Scalar keys refuse anything but their scalar.
     for text in
         ["{\"horizon\": [4]}", "{\"h_start\": [400]}", "{\"k1\": {\"a\": 1}}", "{\"k1\": \"1\"}", "{\"horizon\": 3.5}"]
     {
-        assert!(matches!(json(text).unwrap_err(), ConfigError::File { .. }), "{text}");
+        assert!(matches!(json(text).unwrap_err(), ConfigFileError::Json { .. }), "{text}");
     }
     for text in ["horizon = [4]", "k1 = { a = 1 }", "k1 = \"1\"", "[horizon]\nx = 1"] {
-        assert!(matches!(toml(text).unwrap_err(), ConfigError::File { .. }), "{text}");
+        assert!(matches!(toml(text).unwrap_err(), ConfigFileError::Toml { .. }), "{text}");
     }
     // The extension decides, in any case.
     let dir = tempfile::tempdir().unwrap();
     for name in ["p.TOML", "p.Toml", "p.toml"] {
         let path = dir.path().join(name);
         std::fs::write(&path, "horizon = 5\n").unwrap();
-        assert_eq!(Params::from_file(&path).unwrap().horizon, 5, "{name}");
+        assert_eq!(config_file::read(&path).unwrap().horizon, 5, "{name}");
     }
     let path = dir.path().join("bom.json");
     std::fs::write(&path, "\u{feff}{\"samples\": 50}").unwrap();
-    assert_eq!(Params::from_file(&path).unwrap().samples, 50);
+    assert_eq!(config_file::read(&path).unwrap().samples, 50);
 }
 
 #[test]
 fn no_rust_source_reads_outside_the_repository() {
     // The PSL sample once came from a shared folder beside the repository: a
-    // clone elsewhere failed.
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests");
+    // clone elsewhere failed. Every Rust source of the workspace is checked.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let needle = ["..", "/shared"].concat();
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "rs") {
-            let text = std::fs::read_to_string(&path).unwrap();
-            assert!(!text.contains(&needle), "{} reads outside the repository", path.display());
+    let mut stack: Vec<std::path::PathBuf> = ["planner", "cli", "fmu", "fuzz"].iter().map(|d| root.join(d)).collect();
+    let mut seen = 0;
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() && !path.ends_with("target") {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                assert!(!text.contains(&needle), "{} reads outside the repository", path.display());
+                seen += 1;
+            }
         }
     }
+    assert!(seen > 50, "only {seen} Rust sources found under {}", root.display());
 }

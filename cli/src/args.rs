@@ -1,11 +1,12 @@
 //! Argument types and the record/parameter loading shared by the `awe`
 //! subcommands. The binary only parses, calls the library and prints.
 
-use crate::config::{ConfigError, Params};
-use crate::grid::Grid;
-use crate::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
-use crate::solve::PlannerKind;
+use crate::config_file::{self, ConfigFileError};
 use clap::Args;
+use planner::config::{ConfigError, Params};
+use planner::grid::Grid;
+use planner::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
+use planner::solve::PlannerKind;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::PathBuf;
@@ -18,9 +19,12 @@ pub enum CliError {
     /// The record could not be read or checked.
     #[error(transparent)]
     Record(#[from] RecordError),
-    /// A parameter or the config file is invalid.
+    /// A parameter is invalid.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The config file could not be read, parsed or validated.
+    #[error(transparent)]
+    ConfigFile(#[from] ConfigFileError),
     /// An output would carry a non-finite number: refused, never written.
     #[error(
         "{what}: non-finite number `{value}` at {at}; refusing to report it (check the record and the parameters)"
@@ -80,15 +84,15 @@ impl RecordArgs {
         match &self.record {
             None => {
                 let r = match opts {
-                    ReadOptions { resample_s: None, fill: false } => crate::record::default_record(),
+                    ReadOptions { resample_s: None, fill: false } => planner::record::default_record(),
                     _ => {
                         let name = "embedded default record (synthetic, seed 2014)";
-                        let (mut r, _) = read_bytes(name, crate::record::DEFAULT_RECORD_CSV.as_bytes(), &opts)?;
+                        let (mut r, _) = read_bytes(name, planner::record::DEFAULT_RECORD_CSV.as_bytes(), &opts)?;
                         r.source = name.to_string();
                         r
                     }
                 };
-                Ok((r, sha256(crate::record::DEFAULT_RECORD_CSV.as_bytes()), None))
+                Ok((r, sha256(planner::record::DEFAULT_RECORD_CSV.as_bytes()), None))
             }
             Some(path) => {
                 let bytes = read_file(path)?;
@@ -179,7 +183,7 @@ impl ParamArgs {
     /// The validated parameters.
     pub fn params(&self) -> Result<Params, CliError> {
         let mut p = match &self.config {
-            Some(path) => Params::from_file(path)?,
+            Some(path) => config_file::read(path)?,
             None => Params::default(),
         };
         macro_rules! set {

@@ -1,9 +1,10 @@
 //! `awe`: the command-line front end. Parses arguments, calls the library,
 //! prints; all logic lives in the `planner` library.
 
+use awe_cli::args::{check_finite, check_finite_text, format_time, ParamArgs, RecordArgs};
+use awe_cli::{compare as compare_out, scale as scale_out, study as study_out};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use planner::cli::{check_finite, check_finite_text, format_time, ParamArgs, RecordArgs};
 use planner::compare::{self, CompareOptions};
 use planner::forecast::Sigma;
 use planner::scale::{self, ScaleOptions};
@@ -163,11 +164,11 @@ fn run(cli: Cli) -> Result<(), String> {
             let report =
                 study::run(&rec, sha, &p, &alphas, params.planner, &|| bar.inc(1)).map_err(|e| e.to_string())?;
             bar.finish_and_clear();
-            let table = report.table();
+            let table = study_out::table(&report);
             finite("study report", &report)?;
             finite_text("study table", &table)?;
-            finite_text("study.csv", &report.csv())?;
-            let files = report.write(&out).map_err(|e| e.to_string())?;
+            finite_text("study.csv", &study_out::csv(&report))?;
+            let files = study_out::write(&report, &out).map_err(|e| e.to_string())?;
             print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             println!("study wall time: {:.2} s", report.wall_time_s);
@@ -243,10 +244,10 @@ fn run(cli: Cli) -> Result<(), String> {
                 planners,
             };
             let report = compare::compare(&rec, &p, &options).map_err(|e| e.to_string())?;
-            let table = report.table();
+            let table = compare_out::table(&report);
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;
-            let file = report.write(&out).map_err(|e| e.to_string())?;
+            let file = compare_out::write(&report, &out).map_err(|e| e.to_string())?;
             print!("{table}");
             println!("\nwrote {}", file.display());
             Ok(())
@@ -256,10 +257,10 @@ fn run(cli: Cli) -> Result<(), String> {
             let (rec, _) = load(&record, &p)?;
             let options = ScaleOptions { epochs, ..ScaleOptions::default() };
             let report = scale::scale(&rec, &p, &options).map_err(|e| e.to_string())?;
-            let table = report.table();
+            let table = scale_out::table(&report);
             finite("scale report", &report)?;
             finite_text("scale table", &table)?;
-            let files = report.write(&out).map_err(|e| e.to_string())?;
+            let files = scale_out::write(&report, &out).map_err(|e| e.to_string())?;
             print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             Ok(())

@@ -1,0 +1,14 @@
+//! The front end of the `awe` program: command-line arguments, parameter
+//! files, the record loading the subcommands share, and the outputs (tables,
+//! report files, figures). The science lives in the `planner` library; this
+//! crate only reads, calls it and writes, so that the FMU and the Python
+//! package link the science without any of this.
+
+pub mod args;
+pub mod compare;
+pub mod config_file;
+pub mod figures;
+pub mod files;
+pub mod finite;
+pub mod scale;
+pub mod study;
