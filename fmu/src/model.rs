@@ -15,7 +15,7 @@ use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::machine::State;
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use planner::grid::nearest;
-use planner::model::power_parts;
+use planner::power::power_parts;
 use planner::{Grid, Params};
 use std::fmt;
 
@@ -597,7 +597,7 @@ impl Model {
                 let moving = power_parts(p, 0.0, v_move);
                 let resting = power_parts(p, 0.0, v_rest);
                 let avg = |a: f64, b: f64| (a * t_move + b * t_rest) / dt;
-                let parts = planner::model::Power {
+                let parts = planner::power::Power {
                     p1: avg(moving.p1, resting.p1),
                     p2: avg(moving.p2, resting.p2),
                     // p3(t) = k3 v^2 |dh/dt| tau with dh/dt in km/s (METHOD.md
@@ -765,7 +765,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use planner::model::power;
+    use planner::power::power;
 
     fn vr(id: Id, j: usize) -> u32 {
         var::vr(id, j)

@@ -1,19 +1,23 @@
 //! Altitude planning for buoyant airborne wind energy (AWE) turbines.
 //!
-//! The science of `METHOD.md` as a library: wind records ([`record`]), the
-//! plant's power model ([`model`]), the operating gate grid ([`grid`]), sensor
-//! configurations ([`sensor`]), the persistence forecast ([`forecast`]), the
-//! control objectives ([`objective`]), the horizon solvers ([`solve`]), the
-//! closed-loop season simulator with its baselines ([`sim`]) and the study
-//! ([`study`]).
+//! The science of `METHOD.md` as a library: parameters and their limits
+//! ([`config`]), wind records ([`record`]), the plant's power model
+//! ([`power`]), the operating gates ([`grid`]), sensor configurations
+//! ([`sensor`]), the persistence forecast ([`forecast`]), the control
+//! objectives ([`objective`]), the horizon solvers ([`solve`]), the planning
+//! epoch and the closed-loop season simulator with its baselines ([`sim`]),
+//! and the runs that produce reports: the study ([`study`]), the planner
+//! comparison ([`compare`]) and the scaling study ([`scale`]). It reads no
+//! file but the wind records and writes none: the front end (`awe-cli`), the
+//! FMU (`awe-fmu`) and other callers do their own input and output.
 
 pub mod compare;
 pub mod config;
 pub mod forecast;
 pub mod grid;
-pub mod model;
 pub mod names;
 pub mod objective;
+pub mod power;
 pub mod record;
 pub mod report;
 pub mod scale;

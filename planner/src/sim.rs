@@ -5,8 +5,8 @@
 use crate::config::{ConfigError, Params};
 use crate::forecast::{Forecast, Persistence, Sigma};
 use crate::grid::Grid;
-use crate::model::{power, power_parts, Power};
 use crate::objective::{Evaluator, Objective, StageRewards};
+use crate::power::{power, power_parts, Power};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
 use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};

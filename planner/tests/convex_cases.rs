@@ -4,8 +4,8 @@
 //! every objective, and the continuous relaxation bounds DP from above.
 
 use planner::forecast::{Forecast, Persistence, Sigma};
-use planner::model::power;
 use planner::objective::{Evaluator, StageRewards};
+use planner::power::power;
 use planner::solve::continuous::{Lead, Relaxation};
 use planner::solve::{continuous, dp, flow, solve, PlannerKind, Problem, SolveError};
 use planner::{Grid, Objective, Params, Sensor};

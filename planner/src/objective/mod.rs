@@ -8,8 +8,8 @@
 use crate::config::Params;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
-use crate::model::power_at_hold;
 use crate::names::NameError;
+use crate::power::power_at_hold;
 use serde::{Deserialize, Serialize};
 use std::cell::OnceCell;
 use std::fmt;
@@ -298,7 +298,7 @@ impl<'a> Evaluator<'a> {
 mod tests {
     use super::*;
     use crate::forecast::{Persistence, Sigma};
-    use crate::model::power;
+    use crate::power::power;
     use crate::sensor::Sensor;
 
     #[test]

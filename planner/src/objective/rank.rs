@@ -3,7 +3,7 @@
 //! `O(log n)` power evaluations, and all of them by merging the runs.
 
 use crate::config::Params;
-use crate::model::power_at_hold;
+use crate::power::power_at_hold;
 
 /// The `rank`-th smallest (1-based) net power `p(u, v)` over ascending wind
 /// samples `v`, without computing them all. Power falls below
@@ -106,7 +106,7 @@ pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::power;
+    use crate::power::power;
 
     #[test]
     fn merge_sorts_piecewise_monotone_sequences() {
