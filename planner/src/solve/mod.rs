@@ -1,6 +1,6 @@
 //! Solvers of the horizon problem (METHOD.md section 6): maximize the sum of
 //! stage rewards over gate paths from the current altitude. [`dp`] is exact;
-//! the convex formulations of section 9 sit beside it behind [`plan`]:
+//! the convex formulations of section 9 sit beside it behind [`solve()`]:
 //! [`flow`] (the LP over the time-expanded gate graph, an exact cross-check)
 //! and [`continuous`] (the continuous-altitude relaxation, a planner of its own).
 
