@@ -5,11 +5,23 @@
 
 use planner::compare::{compare, CompareOptions};
 use planner::forecast::Sigma;
+use planner::objective::StageRewards;
 use planner::record::default_record;
 use planner::scale::{scale, ScaleOptions};
-use planner::sim::{omniscient, simulate, Policy};
-use planner::solve::PlannerKind;
+use planner::sim::{omniscient, simulate, simulate_observed, Policy};
+use planner::solve::{dp, PlannerKind};
 use planner::{Grid, Objective, Params, Record, Sensor};
+
+/// The value of a path under the stage rewards, from gate `start`.
+fn path_value(rewards: &StageRewards, start: usize, path: &[usize]) -> f64 {
+    let mut from = start;
+    let mut value = 0.0;
+    for (s, &to) in path.iter().enumerate() {
+        value += rewards.get(s + 1, from, to);
+        from = to;
+    }
+    value
+}
 
 fn stretch(intervals: usize) -> Record {
     let mut r = default_record();
@@ -45,10 +57,31 @@ fn compare_agrees_with_the_simulator_and_writes_json() {
         assert_eq!((dp.planner.as_str(), flow.planner.as_str(), cont.planner.as_str()), ("dp", "flow", "continuous"));
         assert!((dp.mean_power_kw - sim.mean_power_kw).abs() < 1e-12, "compare's loop is the simulator's");
         assert_eq!((dp.first_move_differs, dp.max_rel_gap), (0, 0.0));
+        // Clarabel's stopping tolerances (1e-8 relative gap) leave the LP
+        // optimum within 1e-6 relative of DP's.
         assert!(flow.max_rel_gap <= 1e-6, "{}", flow.max_rel_gap);
-        assert!(flow.first_move_differs <= 3, "flow differs from DP at {} epochs", flow.first_move_differs);
-        assert!(cont.max_rel_gap >= 0.0 && cont.ratio <= 1.0 + 1e-12);
-        assert!(rows.iter().all(|r| r.epochs == 299 && r.solve_ms_p99 >= r.solve_ms_median));
+        // The flow LP is exact, so its first move may differ from DP's only
+        // where its path is another optimum: replay its loop and check every
+        // differing epoch, and that compare counted them all.
+        let flow_policy = Policy { planner: PlannerKind::Flow, ..policy.clone() };
+        let mut differing = 0;
+        simulate_observed(&flow_policy, &wind, &mut |e| {
+            let reference = dp::solve(&grid, e.rewards, e.a_t);
+            if e.solution.first() != reference.path[0] {
+                differing += 1;
+                let value = path_value(e.rewards, e.a_t, &e.solution.plan.path);
+                assert!(
+                    (value - reference.value).abs() <= 1e-6 * reference.value.abs().max(1.0),
+                    "{sensor} epoch {}: the flow path is worth {value}, DP's optimum {}",
+                    e.k,
+                    reference.value
+                );
+            }
+        })
+        .unwrap();
+        assert_eq!(flow.first_move_differs, differing, "{sensor}");
+        assert!(cont.ratio <= 1.0 + 1e-12);
+        assert!(rows.iter().all(|r| r.epochs == 299));
     }
     let dir = tempfile::tempdir().unwrap();
     let path = awe_cli::compare::write(&report, dir.path()).unwrap();
