@@ -11,7 +11,6 @@ call), and ramp motion at 600 s and 60 s for its season energy against step moti
 """
 
 import argparse
-import csv
 import time
 from pathlib import Path
 
@@ -19,31 +18,17 @@ import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
+from awe_mosaik.record import at_gates, fmu_inputs, read_record
+
 ROOT = Path(__file__).resolve().parent.parent
 TAU = 1800.0
 WIND = [f"wind[{i + 1}]" for i in range(18)]
 START = {"controller": 2, "sensor": 2}  # expected energy, multiple sensors
 
 
-def read_record(path):
-    with open(path) as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
-    return np.array([[float(v) for v in r[1:]] for r in rows[1:]])
-
-
-def signals(wind):
-    k = wind.shape[0]
-    sig = np.zeros(k, dtype=[("time", float)] + [(n, float) for n in WIND] + [("altitude_setpoint", float)])
-    sig["time"] = TAU * np.arange(k)
-    for i, n in enumerate(WIND):
-        sig[n] = wind[:, i]
-    sig["altitude_setpoint"] = 150.0
-    return sig
-
-
 def season(fmu, wind, step, motion=1):
     t0 = time.perf_counter()
-    r = simulate_fmu(fmu, stop_time=wind.shape[0] * TAU, output_interval=step, input=signals(wind),
+    r = simulate_fmu(fmu, stop_time=wind.shape[0] * TAU, output_interval=step, input=fmu_inputs(wind, TAU, setpoint=150.0),
                      start_values={**START, "motion": motion}, output=["energy"])
     return time.perf_counter() - t0, r["energy"][-1], len(r) - 1
 
@@ -80,7 +65,7 @@ def main():
     ap.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "AweTurbine.fmu"))
     ap.add_argument("--record", default=str(ROOT / "planner" / "data" / "default_record.csv"))
     args = ap.parse_args()
-    wind = read_record(args.record)
+    wind = at_gates(read_record(args.record), 150.0 + 50.0 * np.arange(18))
     for step in (1800.0, 60.0):
         wall, energy, steps = season(args.fmu, wind, step)
         print(f"simulate_fmu, {step:.0f} s steps: {wall:.2f} s for {steps} steps "

@@ -13,7 +13,6 @@ The first week is flown.
 """
 
 import argparse
-import csv
 from pathlib import Path
 
 import matplotlib
@@ -21,21 +20,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from awe_mosaik.record import at_gates, fmu_inputs, read_record  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TAU = 1800.0
 HEIGHTS = 150.0 + 50.0 * np.arange(18)
-WIND = [f"wind[{i + 1}]" for i in range(18)]
-
-
-def read_week(path):
-    """The first week of a wide CSV record at the FMU's 18 gates (m/s)."""
-    with open(path) as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
-    heights = [float(h) for h in rows[0][1:]]
-    cols = [1 + heights.index(h) for h in HEIGHTS]
-    return np.array([[float(r[c]) for c in cols] for r in rows[1 : 1 + 7 * 48]])
 
 
 def main():
@@ -46,18 +36,15 @@ def main():
     ap.add_argument("--step", type=float, default=600.0, help="communication step (s), a divisor of 1800")
     args = ap.parse_args()
 
-    wind = read_week(args.wind)
+    # The first week at the FMU's 18 gates.
+    wind = at_gates(read_record(args.wind), HEIGHTS)[: 7 * 48]
     k = wind.shape[0]
 
     # Inputs are interval averages, one sample per interval start; the FMU
     # declares them discrete, so fmpy holds each value over its interval.
     # The setpoint is unused by the internal controller; giving it keeps fmpy
     # from warning about an input without a signal.
-    signals = np.zeros(k, dtype=[("time", float)] + [(n, float) for n in WIND] + [("altitude_setpoint", float)])
-    signals["time"] = TAU * np.arange(k)
-    for i, n in enumerate(WIND):
-        signals[n] = wind[:, i]
-    signals["altitude_setpoint"] = 150.0
+    signals = fmu_inputs(wind, TAU, setpoint=150.0)
 
     result = simulate_fmu(
         args.fmu,

@@ -19,6 +19,7 @@ import numpy as np
 from fmpy import simulate_fmu
 
 from awe_mosaik import fmilog
+from awe_mosaik.record import fmu_inputs
 
 ROOT = Path(__file__).resolve().parent.parent
 FMU = ROOT / "target" / "fmu" / "AweTurbine.fmu"
@@ -57,15 +58,7 @@ def zigzag_setpoint(intervals):
 def inputs(wind, setpoint=None):
     """fmpy input signals: one row per interval start, held over the interval
     (the inputs have variability="discrete", so fmpy does not interpolate)."""
-    names = WIND + (["altitude_setpoint"] if setpoint is not None else [])
-    dtype = [("time", np.float64)] + [(n, np.float64) for n in names]
-    sig = np.zeros(wind.shape[0], dtype=dtype)
-    sig["time"] = TAU * np.arange(wind.shape[0])
-    for i, n in enumerate(WIND):
-        sig[n] = wind[:, i]
-    if setpoint is not None:
-        sig["altitude_setpoint"] = setpoint
-    return sig
+    return fmu_inputs(wind, TAU, setpoint)
 
 
 def run(fmu, wind, setpoint=None, step=TAU, start_values=None, output=None, **kw):

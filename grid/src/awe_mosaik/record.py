@@ -78,6 +78,33 @@ def read_record(path: str | Path) -> Record:
     return Record(path=path, times=times, heights_m=heights, speeds=sp, interval_s=interval)
 
 
+def at_gates(record: Record, heights_m) -> np.ndarray:
+    """The record's speeds (K, len(heights_m)) at the given gate heights
+    (each must be one of the record's gates), e.g. the FMU's 18 gates."""
+    index = {float(h): j for j, h in enumerate(record.heights_m)}
+    missing = [float(h) for h in heights_m if float(h) not in index]
+    if missing:
+        raise ConfigError(f"wind record {record.path}: no gate at {missing[:5]} m")
+    return record.speeds[:, [index[float(h)] for h in heights_m]]
+
+
+def fmu_inputs(wind: np.ndarray, tau: float = 1800.0, setpoint=None) -> np.ndarray:
+    """fmpy input signals for ``simulate_fmu``: one row per interval start,
+    ``wind[1..G]`` from ``wind`` (K, G) and, when given, ``altitude_setpoint``
+    (a scalar or one value per interval). The FMU declares these inputs
+    discrete, so fmpy holds each value over its interval."""
+    names = [f"wind[{i + 1}]" for i in range(wind.shape[1])]
+    if setpoint is not None:
+        names.append("altitude_setpoint")
+    sig = np.zeros(wind.shape[0], dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+    sig["time"] = tau * np.arange(wind.shape[0])
+    for i in range(wind.shape[1]):
+        sig[f"wind[{i + 1}]"] = wind[:, i]
+    if setpoint is not None:
+        sig["altitude_setpoint"] = setpoint
+    return sig
+
+
 def read_trajectory_altitudes(path: str | Path) -> np.ndarray:
     """Altitude (m) per interval from an ``awe run --trajectory`` CSV
     (``k,time,altitude_m,...``), indexed by ``k``."""
