@@ -4,6 +4,7 @@
 //! through the second-moment matrix `Sigma` of the record's finite differences.
 
 use crate::config::Params;
+use crate::names::NameError;
 use crate::record::Wind;
 use crate::sensor::Sensor;
 use crate::truncnorm::{midpoints, TruncNormal};
@@ -24,8 +25,39 @@ impl Sigma {
     /// Estimates `Sigma` from every `(k, i)` with `k <= K-2`, `i <= N-2` whose
     /// three values are finite (zero mean assumed: nothing is subtracted).
     pub fn estimate(wind: &Wind) -> Sigma {
+        SigmaSums::new(wind).total()
+    }
+
+    /// The quadratic form `hh*dh*dh + 2*ht*dh*dt + tt*dt*dt`, evaluated in
+    /// this order (METHOD.md 11.3), not clamped at 0.
+    #[inline]
+    pub fn quadratic(&self, dh: f64, dt: f64) -> f64 {
+        self.hh * dh * dh + 2.0 * self.ht * dh * dt + self.tt * dt * dt
+    }
+
+    /// Variance `d Sigma d^T` for a distance of `dh` gates and `dt` intervals.
+    #[inline]
+    pub fn variance(&self, dh: f64, dt: f64) -> f64 {
+        self.quadratic(dh, dt).max(0.0)
+    }
+}
+
+/// Running sums of section 4's second moments, row by row, so that the
+/// estimate over any prefix of the record costs nothing (METHOD.md 11.1,
+/// 11.2). The sums run in the order of [`Sigma::estimate`] (interval outer,
+/// gate inner), so a prefix is bit for bit the estimate over that prefix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SigmaSums {
+    /// `(hh, ht, tt, M)` summed over the `(k, i)` with `k <= r`, at index `r`.
+    after: Vec<(f64, f64, f64, usize)>,
+}
+
+impl SigmaSums {
+    /// The running sums over every `(k, i)` of the record.
+    pub fn new(wind: &Wind) -> SigmaSums {
         let (mut hh, mut ht, mut tt, mut m) = (0.0, 0.0, 0.0, 0usize);
         let k_count = wind.intervals();
+        let mut after = Vec::with_capacity(k_count.saturating_sub(1));
         for k in 0..k_count.saturating_sub(1) {
             for i in 0..wind.n.saturating_sub(1) {
                 let x = wind.at(k, i);
@@ -38,20 +70,160 @@ impl Sigma {
                     m += 1;
                 }
             }
+            after.push((hh, ht, tt, m));
         }
+        SigmaSums { after }
+    }
+
+    /// `Sigma` over the `(k, i)` with `k <= last` (the whole record when
+    /// `last` is beyond it; all zero when `last` is `None` or no difference
+    /// is finite).
+    pub fn through(&self, last: Option<usize>) -> Sigma {
+        let zero = Sigma { hh: 0.0, ht: 0.0, tt: 0.0 };
+        let Some(last) = last else { return zero };
+        let Some(&(hh, ht, tt, m)) = self.after.get(last).or(self.after.last()) else { return zero };
         if m == 0 {
-            return Sigma { hh: 0.0, ht: 0.0, tt: 0.0 };
+            return zero;
         }
         let m = m as f64;
         Sigma { hh: hh / m, ht: ht / m, tt: tt / m }
     }
 
-    /// Variance `d Sigma d^T` for a distance of `dh` gates and `dt` intervals.
-    #[inline]
-    pub fn variance(&self, dh: f64, dt: f64) -> f64 {
-        (self.hh * dh * dh + 2.0 * self.ht * dh * dt + self.tt * dt * dt).max(0.0)
+    /// Section 4's estimate over the whole record.
+    pub fn total(&self) -> Sigma {
+        self.through(self.after.len().checked_sub(1))
+    }
+
+    /// `Sigma_k` of METHOD.md 11.2 at epoch `k` of the record: the `(k', i)`
+    /// with `k' <= k - 2`, every difference observed by `t = k - 1`.
+    pub fn at_epoch(&self, k: usize) -> Sigma {
+        self.through(k.checked_sub(2))
     }
 }
+
+/// Which forecast the controller makes (METHOD.md 4 and 11.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForecastKind {
+    /// Section 4: the nearest gate observed in the last interval.
+    #[default]
+    Persistence,
+    /// Section 11.3: also every gate's last observation before it.
+    Memory,
+}
+
+impl ForecastKind {
+    /// Lower-case name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ForecastKind::Persistence => "persistence",
+            ForecastKind::Memory => "memory",
+        }
+    }
+}
+
+impl std::fmt::Display for ForecastKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ForecastKind {
+    type Err = NameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        [ForecastKind::Persistence, ForecastKind::Memory].into_iter().find(|x| x.name() == s).ok_or_else(|| {
+            NameError::Unknown { what: "forecast", text: s.to_string(), expected: "persistence or memory" }
+        })
+    }
+}
+
+/// What a turbine remembers of its sensor's past readings (METHOD.md 11.3):
+/// for every operating gate, the last interval at which it was observed and
+/// the reading then. Starts empty at the first evaluated interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Memory {
+    now: Option<usize>,
+    seen: Vec<Option<usize>>,
+    value: Vec<f64>,
+}
+
+impl Memory {
+    /// Nothing observed yet, over `gates` operating gates.
+    pub fn new(gates: usize) -> Memory {
+        Memory { now: None, seen: vec![None; gates], value: vec![f64::NAN; gates] }
+    }
+
+    /// Records what `sensor` observed in interval `t` after flying gate
+    /// `a_t`: `row` holds the interval's wind (only the observed gates are
+    /// read). Intervals are numbered as the caller likes, increasing.
+    pub fn observe(&mut self, t: usize, sensor: Sensor, a_t: usize, row: &[f64]) {
+        self.now = Some(t);
+        for (j, &x) in row.iter().enumerate().take(self.seen.len()) {
+            if sensor.observes(a_t, j) {
+                self.seen[j] = Some(t);
+                self.value[j] = x;
+            }
+        }
+    }
+
+    /// The last interval observed (`t`), if any.
+    pub fn now(&self) -> Option<usize> {
+        self.now
+    }
+
+    /// The last interval at which gate `j` was observed.
+    pub fn last_seen(&self, j: usize) -> Option<usize> {
+        self.seen[j]
+    }
+
+    /// Every gate's last-seen interval: with the record, this determines the
+    /// memory, so runs with equal vectors (and last gate) share a forecast.
+    pub fn last_seen_all(&self) -> &[Option<usize>] {
+        &self.seen
+    }
+
+    /// The reading of gate `j` at its last observation (NaN if never).
+    pub fn value(&self, j: usize) -> f64 {
+        self.value[j]
+    }
+}
+
+/// Where a forecast's mean comes from (METHOD.md 4 and 11.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Source {
+    /// The gate whose reading is the mean.
+    pub gate: usize,
+    /// Intervals back from `t` of that reading (0: section 4's `h'`).
+    pub age: usize,
+    /// The mean `mu`.
+    pub mean: f64,
+    /// `v = d Sigma d^T` (not clamped).
+    pub variance: f64,
+}
+
+/// What a forecast is made from at one epoch.
+#[derive(Debug, Clone, Copy)]
+pub struct Observation<'a> {
+    /// Gate flown in the last interval `t`.
+    pub a_t: usize,
+    /// That interval's readings, one per operating gate (unobserved ones unread).
+    pub readings: &'a [f64],
+    /// The turbine's memory through `t` (section 11.3); `None`: section 4.
+    pub memory: Option<&'a Memory>,
+    /// `Sigma` for this epoch (section 11.2's `Sigma_k`); `None`: the
+    /// forecaster's own.
+    pub sigma: Option<Sigma>,
+}
+
+impl<'a> Observation<'a> {
+    /// Section 4's observation: the last interval's readings only.
+    pub fn last(a_t: usize, readings: &'a [f64]) -> Observation<'a> {
+        Observation { a_t, readings, memory: None, sigma: None }
+    }
+}
+
+/// Tolerance of METHOD.md 11.3's replacement rule on the variance.
+pub const MEMORY_TIE_TOL: f64 = 1e-12;
 
 /// Forecast samples for leads `s = 1..T` at every operating gate.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,13 +250,29 @@ pub struct Persistence {
     pub leads: usize,
     /// Truncation bound `v_cap` (m/s).
     pub v_cap: f64,
+    /// Section 4 or 11.3: whether the controller keeps a [`Memory`] (the
+    /// season simulator does when this is [`ForecastKind::Memory`]).
+    pub kind: ForecastKind,
     probs: Vec<f64>,
 }
 
 impl Persistence {
     /// The forecaster for a sensor configuration.
     pub fn new(params: &Params, sigma: Sigma, sensor: Sensor) -> Persistence {
-        Persistence { sigma, sensor, leads: params.horizon, v_cap: params.v_cap, probs: midpoints(params.samples) }
+        Persistence {
+            sigma,
+            sensor,
+            leads: params.horizon,
+            v_cap: params.v_cap,
+            kind: ForecastKind::Persistence,
+            probs: midpoints(params.samples),
+        }
+    }
+
+    /// The same forecaster with memory (11.3) or without.
+    pub fn with_kind(mut self, kind: ForecastKind) -> Persistence {
+        self.kind = kind;
+        self
     }
 
     /// Mean and standard deviation at lead `s` (1-based) and gate `i`, given
@@ -99,7 +287,49 @@ impl Persistence {
     /// The forecast made at an epoch whose last interval was flown at gate
     /// `a_t` with `readings` (one per operating gate; unobserved ones unread).
     pub fn forecast(&self, a_t: usize, readings: &[f64]) -> Forecast {
-        let gates = readings.len();
+        self.forecast_observed(&Observation::last(a_t, readings))
+    }
+
+    /// The source of the forecast at lead `s` (1-based) and gate `i`:
+    /// section 4's `h'`, or with a memory section 11.3's choice among `h'`
+    /// and every gate last observed before `t`, visited in tie order (`h'`,
+    /// then the more recent, then the smaller `abs(i - j)`, then the lower
+    /// gate), a candidate replacing the incumbent only if its `v` is smaller
+    /// by more than [`MEMORY_TIE_TOL`].
+    pub fn source(&self, obs: &Observation<'_>, s: usize, i: usize) -> Source {
+        let sigma = obs.sigma.unwrap_or(self.sigma);
+        let j = self.sensor.nearest_observed(obs.a_t, i);
+        let mut best =
+            Source { gate: j, age: 0, mean: obs.readings[j], variance: sigma.quadratic(i as f64 - j as f64, s as f64) };
+        let Some(memory) = obs.memory else { return best };
+        let Some(t) = memory.now() else { return best };
+        let mut older: Vec<(usize, usize)> = (0..memory.last_seen_all().len())
+            .filter_map(|g| memory.last_seen(g).filter(|&tj| tj < t).map(|tj| (t - tj, g)))
+            .collect();
+        older.sort_unstable_by_key(|&(age, g)| (age, g.abs_diff(i), g));
+        for (age, g) in older {
+            let v = sigma.quadratic(i as f64 - g as f64, (s + age) as f64);
+            if v < best.variance - MEMORY_TIE_TOL {
+                best = Source { gate: g, age, mean: memory.value(g), variance: v };
+            }
+        }
+        best
+    }
+
+    /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
+    /// the forecast made from `obs`.
+    #[inline]
+    pub fn moments_observed(&self, obs: &Observation<'_>, s: usize, i: usize) -> (f64, f64) {
+        if obs.memory.is_none() && obs.sigma.is_none() {
+            return self.moments(obs.a_t, obs.readings, s, i);
+        }
+        let src = self.source(obs, s, i);
+        (src.mean, src.variance.max(0.0).sqrt())
+    }
+
+    /// The forecast made from `obs` (sections 4, 11.2, 11.3).
+    pub fn forecast_observed(&self, obs: &Observation<'_>) -> Forecast {
+        let gates = obs.readings.len();
         let n = self.probs.len();
         let mut f = Forecast {
             leads: self.leads,
@@ -111,7 +341,7 @@ impl Persistence {
         };
         for s in 1..=self.leads {
             for i in 0..gates {
-                let (mu, sd) = self.moments(a_t, readings, s, i);
+                let (mu, sd) = self.moments_observed(obs, s, i);
                 let at = ((s - 1) * gates + i) * n;
                 TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
                     .quantiles_into(&self.probs, &mut f.samples[at..at + n]);

@@ -4,12 +4,14 @@
 //! plant's power model ([`model`]), the operating gate grid ([`grid`]), sensor
 //! configurations ([`sensor`]), the persistence forecast ([`forecast`]), the
 //! control objectives ([`objective`]), the horizon solvers ([`solve`]), the
-//! closed-loop season simulator with its baselines ([`sim`]) and the study
-//! ([`study`]).
+//! closed-loop season simulator with its baselines ([`sim`]), the study
+//! ([`study`]) and its honest evaluation ([`evaluation`], [`bootstrap`]).
 
+pub mod bootstrap;
 pub mod cli;
 pub mod compare;
 pub mod config;
+pub mod evaluation;
 pub mod forecast;
 pub mod grid;
 pub mod model;

@@ -3,7 +3,7 @@
 //! best and worst fixed altitudes, and the metrics of section 8.
 
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Forecast, Persistence, Sigma};
+use crate::forecast::{Forecast, ForecastKind, Memory, Observation, Persistence, Sigma, SigmaSums};
 use crate::grid::Grid;
 use crate::model::{power, power_parts, Power};
 use crate::objective::{Evaluator, Objective, StageRewards};
@@ -66,6 +66,13 @@ impl Policy {
         Ok(Policy { params, grid, persistence, objective, planner })
     }
 
+    /// The same controller with section 4's forecast or 11.3's memory-aware
+    /// one (the season simulator then keeps each run's [`Memory`]).
+    pub fn with_forecast(mut self, kind: ForecastKind) -> Policy {
+        self.persistence = self.persistence.with_kind(kind);
+        self
+    }
+
     /// The sensor configuration.
     pub fn sensor(&self) -> Sensor {
         self.persistence.sensor
@@ -74,12 +81,23 @@ impl Policy {
     /// One planning epoch after flying gate `a_t` in the last interval, with
     /// that interval's readings (one per operating gate; only the observed
     /// ones are read): the forecast, the stage rewards and the solution.
+    /// Section 4's forecast with the policy's `Sigma`: [`Policy::epoch_observed`]
+    /// with [`Observation::last`].
     pub fn epoch(&self, a_t: usize, readings: &[f64]) -> Result<Epoch, SolveError> {
+        self.epoch_observed(&Observation::last(a_t, readings))
+    }
+
+    /// One planning epoch from what the turbine knows: the last interval's
+    /// gate and readings, and, for METHOD.md 11.2-11.3, its memory and the
+    /// epoch's `Sigma_k`. The season simulator runs exactly these steps
+    /// (forecast, [`Evaluator`], rewards, solve), sharing the first two
+    /// between runs that see the same observation.
+    pub fn epoch_observed(&self, obs: &Observation<'_>) -> Result<Epoch, SolveError> {
         let t0 = Instant::now();
-        let forecast = self.persistence.forecast(a_t, readings);
+        let forecast = self.persistence.forecast_observed(obs);
         let ev = Evaluator::new(&self.params, &self.grid, &forecast);
         let forecast_s = t0.elapsed().as_secs_f64();
-        let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
+        let (rewards, solution, times) = self.plan(&ev, obs.a_t, obs.readings[obs.a_t])?;
         drop(ev);
         Ok(Epoch { forecast, rewards, solution, forecast_s: forecast_s + times.0, solve_s: times.1 })
     }
@@ -237,10 +255,37 @@ pub struct Metrics {
     pub moves: usize,
 }
 
+/// Which `Sigma` the runs of a season forecast with at each epoch.
+#[derive(Debug, Clone, Copy, Default)]
+pub enum SigmaSchedule<'a> {
+    /// Each policy's own `Sigma`, at every epoch (section 4's convention).
+    #[default]
+    Fixed,
+    /// METHOD.md 11.2: `Sigma_k` from the running sums of the whole record;
+    /// the simulated wind starts at interval `first` of that record.
+    Online {
+        /// The running sums over the whole record.
+        sums: &'a SigmaSums,
+        /// Index in the record of the simulated wind's interval 0.
+        first: usize,
+    },
+}
+
+impl SigmaSchedule<'_> {
+    /// The override for epoch `k` of the simulated wind.
+    pub fn at(&self, k: usize) -> Option<Sigma> {
+        match *self {
+            SigmaSchedule::Fixed => None,
+            SigmaSchedule::Online { sums, first } => Some(sums.at_epoch(first + k)),
+        }
+    }
+}
+
 /// Runs several controllers over the same record in lockstep. Controllers
 /// that share a sensor configuration and `Sigma` see the same forecast
-/// whenever they flew the same gate, so each distinct forecast is built and
-/// evaluated once per epoch.
+/// whenever they flew the same gate (and, with memory, remember the same
+/// last-seen intervals), so each distinct forecast is built and evaluated
+/// once per epoch.
 pub fn simulate_many(policies: &[Policy], wind: &Wind) -> Result<Vec<Trajectory>, SolveError> {
     simulate_many_with(policies, wind, &|| {})
 }
@@ -251,7 +296,7 @@ pub fn simulate_many_with(
     wind: &Wind,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Trajectory>, SolveError> {
-    season(policies, wind, tick, &mut |_| {})
+    season(policies, wind, SigmaSchedule::Fixed, tick, &mut |_| {})
 }
 
 /// Runs one controller over the record.
@@ -265,13 +310,17 @@ pub fn simulate_observed(
     wind: &Wind,
     observe: &mut dyn FnMut(&EpochView<'_>),
 ) -> Result<Trajectory, SolveError> {
-    Ok(season(std::slice::from_ref(policy), wind, &|| {}, observe)?.remove(0))
+    Ok(season(std::slice::from_ref(policy), wind, SigmaSchedule::Fixed, &|| {}, observe)?.remove(0))
 }
 
-/// The MPC loop of METHOD.md section 7, for one or more controllers.
-fn season(
+/// The MPC loop of METHOD.md section 7 (with 11.2's `Sigma_k` and 11.3's
+/// memory), for one or more controllers in lockstep; `tick` after every
+/// epoch, `observe` sees every run's every epoch. `wind` is the evaluated
+/// part: its interval 0 is the launch interval.
+pub fn season(
     policies: &[Policy],
     wind: &Wind,
+    schedule: SigmaSchedule<'_>,
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
 ) -> Result<Vec<Trajectory>, SolveError> {
@@ -283,15 +332,27 @@ fn season(
             g.push(grid.start); // launch interval
         }
     }
+    // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
+    let mut memories: Vec<Option<Memory>> = policies
+        .iter()
+        .map(|p| (p.persistence.kind == ForecastKind::Memory).then(|| Memory::new(p.grid.len())))
+        .collect();
     let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
     let shared = policies.iter().all(same);
     let mut readings = vec![f64::NAN; grid.len()];
-    // Every run whose last gate is `a_t` decides on the same forecast.
-    let mut decide = |at: &[usize], a_t: usize, k: usize, gates: &mut [Vec<usize>], row: &[f64]| {
+    // Every run whose last gate is `a_t` (and whose memory is the same)
+    // decides on the same forecast.
+    let mut decide = |at: &[usize],
+                      a_t: usize,
+                      k: usize,
+                      gates: &mut [Vec<usize>],
+                      row: &[f64],
+                      memory: Option<&Memory>,
+                      sigma: Option<Sigma>| {
         let p0 = &policies[at[0]];
         mask(p0.sensor(), a_t, row, &mut readings);
         let t0 = Instant::now();
-        let f = p0.persistence.forecast(a_t, &readings);
+        let f = p0.persistence.forecast_observed(&Observation { a_t, readings: &readings, memory, sigma });
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
         let ev = if at.len() > 1 { ev.shared() } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
@@ -312,20 +373,36 @@ fn season(
         }
         Ok::<(), SolveError>(())
     };
+    let mut order: Vec<usize> = (0..policies.len()).collect();
     for k in 1..k_count {
         let row = wind.row(k - 1);
+        for (i, m) in memories.iter_mut().enumerate() {
+            if let Some(m) = m {
+                m.observe(k - 1, policies[i].sensor(), gates[i][k - 1], row);
+            }
+        }
+        let sigma = schedule.at(k);
+        let seen = |i: usize| memories[i].as_ref().map(Memory::last_seen_all);
         if shared {
-            let mut at: Vec<usize> = gates.iter().map(|g| g[k - 1]).collect();
-            at.sort_unstable();
-            at.dedup();
-            for a_t in at {
-                let runs: Vec<usize> = (0..policies.len()).filter(|&i| gates[i][k - 1] == a_t).collect();
-                decide(&runs, a_t, k, &mut gates, row)?;
+            // Groups of equal (last gate, last-seen intervals), in order of
+            // the last gate, each group in run order.
+            let key = |i: usize| (gates[i][k - 1], seen(i));
+            order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
+            let mut groups: Vec<Vec<usize>> = Vec::new();
+            for (n, &i) in order.iter().enumerate() {
+                match groups.last_mut() {
+                    Some(g) if key(order[n - 1]) == key(i) => g.push(i),
+                    _ => groups.push(vec![i]),
+                }
+            }
+            for runs in groups {
+                let a_t = gates[runs[0]][k - 1];
+                decide(&runs, a_t, k, &mut gates, row, memories[runs[0]].as_ref(), sigma)?;
             }
         } else {
             for i in 0..policies.len() {
                 let a_t = gates[i][k - 1];
-                decide(&[i], a_t, k, &mut gates, row)?;
+                decide(&[i], a_t, k, &mut gates, row, memories[i].as_ref(), sigma)?;
             }
         }
         tick();
@@ -351,6 +428,13 @@ pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
 /// The fixed altitude with the highest (`best = true`) or lowest mean hold
 /// power, flown for the whole record; also returns its gate.
 pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, Trajectory) {
+    let pick = fixed_gate(params, grid, wind, best);
+    (pick, fixed_at(params, wind, pick))
+}
+
+/// The gate with the highest (`best = true`) or lowest mean hold power
+/// `mean_k p(0, X_k(h))` over `wind` (ties: the lower gate).
+pub fn fixed_gate(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> usize {
     let k = wind.intervals();
     let means: Vec<f64> =
         (0..grid.len()).map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i))).sum::<f64>() / k as f64).collect();
@@ -360,11 +444,17 @@ pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, T
             pick = i;
         }
     }
-    // A fixed run flies `h` from the first interval on, with no move at all
-    // (METHOD.md section 7), so it pays no climb from `h_start`.
+    pick
+}
+
+/// Gate `pick` flown over the whole of `wind`. A fixed run flies `h` from
+/// the first interval on, with no move at all (METHOD.md section 7), so it
+/// pays no climb from `h_start`.
+pub fn fixed_at(params: &Params, wind: &Wind, pick: usize) -> Trajectory {
+    let k = wind.intervals();
     let winds: Vec<f64> = (0..k).map(|t| wind.at(t, pick)).collect();
     let power = winds.iter().map(|&v| power_parts(params, 0.0, v)).collect();
-    (pick, Trajectory { gates: vec![pick; k], moves_km: vec![0.0; k], wind: winds, power })
+    Trajectory { gates: vec![pick; k], moves_km: vec![0.0; k], wind: winds, power }
 }
 
 #[cfg(test)]

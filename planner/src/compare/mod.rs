@@ -9,12 +9,11 @@
 mod output;
 
 use crate::config::Params;
-use crate::forecast::Sigma;
+use crate::evaluation::{Evaluation, EvaluationInfo};
 use crate::objective::Objective;
 use crate::record::Record;
 use crate::report::RunError;
 use crate::sensor::Sensor;
-use crate::sim::{omniscient, simulate_observed, Policy, Season};
 use crate::solve::{dp, PlannerKind};
 use crate::stats::quantiles;
 use serde::{Deserialize, Serialize};
@@ -68,6 +67,9 @@ pub struct CompareRow {
     pub solve_ms_p99: f64,
     /// Median time to build the forecast and the stage rewards (ms).
     pub forecast_ms_median: f64,
+    /// 95 % bootstrap interval of the mean net power (METHOD.md 11.4).
+    #[serde(default)]
+    pub ci95: Option<[f64; 2]>,
 }
 
 /// The comparison of one season.
@@ -77,8 +79,11 @@ pub struct CompareReport {
     pub source: String,
     /// The objective.
     pub objective: Objective,
-    /// Intervals in the season.
+    /// Intervals evaluated (the test part with a split).
     pub intervals: usize,
+    /// How the runs were evaluated (METHOD.md section 11).
+    #[serde(default)]
+    pub evaluation: Option<EvaluationInfo>,
     /// Omniscient mean net power (kW).
     pub omniscient_kw: f64,
     /// One row per sensor and planner.
@@ -89,13 +94,25 @@ pub struct CompareReport {
 
 /// Runs the comparison over `record` with `params`: for each sensor and
 /// planner, the season simulator with an observer that solves DP beside the
-/// planner at every epoch.
+/// planner at every epoch. Sections 1-10: [`compare_evaluated`] with
+/// `Evaluation::default()`.
 pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Result<CompareReport, RunError> {
+    compare_evaluated(record, params, options, &Evaluation::default())
+}
+
+/// As [`compare`], under `evaluation` (METHOD.md section 11): every closed
+/// loop runs over the evaluated part, with its `Sigma` and forecast.
+pub fn compare_evaluated(
+    record: &Record,
+    params: &Params,
+    options: &CompareOptions,
+    evaluation: &Evaluation,
+) -> Result<CompareReport, RunError> {
     options.objective.validate()?;
-    let Season { grid, wind } = Season::new(record, params)?;
-    let sigma = Sigma::estimate(&wind);
-    let omni = omniscient(params, &grid, &wind).mean_power_kw();
-    let k_count = wind.intervals();
+    let setup = evaluation.prepare(record, params)?;
+    let grid = &setup.grid;
+    let omni = setup.omniscient().mean_power_kw();
+    let k_count = setup.test.intervals();
     let mut rows = Vec::new();
     let mut skipped = Vec::new();
     for &sensor in &options.sensors {
@@ -104,13 +121,13 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
                 skipped.push(format!("{kind} with {} ({sensor}): expected energy only", options.objective));
                 continue;
             }
-            let policy = Policy::new(params.clone(), grid.clone(), sigma, sensor, options.objective, kind)?;
+            let policy = setup.policy(sensor, options.objective, kind)?;
             let (mut differs, mut gap, mut ties, mut warnings) = (0, 0.0f64, 0, 0);
             let (mut solve_ms, mut forecast_ms) = (Vec::new(), Vec::new());
-            let trajectory = simulate_observed(&policy, &wind, &mut |e| {
+            let trajectory = setup.simulate_observed(&policy, &mut |e| {
                 forecast_ms.push(e.forecast_s * 1e3);
                 solve_ms.push(e.solve_s * 1e3);
-                let reference = dp::solve(&grid, e.rewards, e.a_t);
+                let reference = dp::solve(grid, e.rewards, e.a_t);
                 differs += (e.solution.first() != reference.path[0]) as usize;
                 let value = e.solution.plan.value;
                 gap = gap.max((value - reference.value).abs() / reference.value.abs().max(1.0));
@@ -134,6 +151,7 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
                 solve_ms_median: med,
                 solve_ms_p99: p99,
                 forecast_ms_median: f_med,
+                ci95: setup.ci95(&trajectory),
             });
         }
     }
@@ -141,6 +159,7 @@ pub fn compare(record: &Record, params: &Params, options: &CompareOptions) -> Re
         source: record.source.clone(),
         objective: options.objective,
         intervals: k_count,
+        evaluation: Some(setup.info()),
         omniscient_kw: omni,
         rows,
         skipped,

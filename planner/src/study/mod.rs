@@ -1,22 +1,26 @@
 //! The study of METHOD.md section 8: nine sensor x objective scenarios, the
 //! UCB alpha sweep per sensor, the three baselines, the headline findings of
 //! the reference study checked on the record at hand, and the report files
-//! (`study.json`, `study.csv`, three SVG figures).
+//! (`study.json`, `study.csv`, three SVG figures). Under the options of
+//! METHOD.md section 11 ([`Evaluation`]) every run is evaluated on the test
+//! part, and every mean power and finding has a bootstrap interval.
 
 mod figures;
 mod findings;
 mod output;
 
-use findings::findings;
-pub use findings::Finding;
+use findings::{findings, Sample};
+pub use findings::{Finding, FindingPart};
 
+use crate::bootstrap::{interval95, Bootstrap};
 use crate::config::Params;
-use crate::forecast::Sigma;
+use crate::evaluation::{net, Evaluation, EvaluationInfo, Setup};
+use crate::model::power;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
-use crate::sim::{self, Metrics, Policy, Season, Trajectory};
+use crate::sim::{Metrics, Trajectory};
 use crate::solve::PlannerKind;
 use serde::Serialize;
 
@@ -42,17 +46,25 @@ pub struct Baseline {
     /// Altitude held (fixed baselines only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub altitude_m: Option<f64>,
+    /// 95 % bootstrap interval of the mean net power (`null` without the bootstrap).
+    pub ci95: Option<[f64; 2]>,
 }
 
-/// The three baselines.
+/// The baselines.
 #[derive(Debug, Clone, Serialize)]
 pub struct Baselines {
-    /// Exact optimum with perfect knowledge.
+    /// Exact optimum with perfect knowledge (over the evaluated part).
     pub omniscient: Baseline,
-    /// Best fixed altitude.
+    /// Best fixed altitude, chosen on the evaluated part (hindsight).
     pub fixed_best: Baseline,
-    /// Worst fixed altitude.
+    /// Worst fixed altitude, chosen on the evaluated part (hindsight).
     pub fixed_worst: Baseline,
+    /// With a split: the best fixed altitude of the training part, flown over the test part.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fixed_trained_best: Option<Baseline>,
+    /// With a split: the worst fixed altitude of the training part, flown over the test part.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fixed_trained_worst: Option<Baseline>,
 }
 
 /// One sensor x objective scenario.
@@ -67,6 +79,8 @@ pub struct Scenario {
     /// The metrics.
     #[serde(flatten)]
     pub metrics: Metrics,
+    /// 95 % bootstrap interval of the mean net power.
+    pub ci95: Option<[f64; 2]>,
 }
 
 /// One point of the UCB sweep.
@@ -78,6 +92,8 @@ pub struct SweepPoint {
     pub alpha: f64,
     /// Mean net power (kW).
     pub mean_power_kw: f64,
+    /// 95 % bootstrap interval of the mean net power.
+    pub ci95: Option<[f64; 2]>,
 }
 
 /// The whole study's results.
@@ -89,7 +105,10 @@ pub struct StudyReport {
     pub params: Params,
     /// Horizon solver used.
     pub planner: PlannerKind,
-    /// `[[hh, ht], [ht, tt]]`.
+    /// How the runs were evaluated (METHOD.md section 11).
+    pub evaluation: EvaluationInfo,
+    /// `[[hh, ht], [ht, tt]]`: the whole record's, the training part's, or
+    /// with online `Sigma` the last epoch's `Sigma_{K-1}`.
     pub sigma: [[f64; 2]; 2],
     /// Baselines.
     pub baselines: Baselines,
@@ -104,7 +123,7 @@ pub struct StudyReport {
     /// Every run's trajectory by name (`omniscient`, `sensor/objective`), for the figures.
     #[serde(skip)]
     pub trajectories: Vec<(String, Trajectory)>,
-    /// The wind on the operating gates, for the figures.
+    /// The wind on the operating gates over the evaluated part, for the figures.
     #[serde(skip)]
     pub wind: Wind,
 }
@@ -133,7 +152,9 @@ pub fn default_alphas() -> Vec<f64> {
 }
 
 /// Runs the study: every sensor with EE, PI and the UCB sweep in lockstep
-/// (sensors in parallel), plus the baselines.
+/// (sensors in parallel), plus the baselines; sections 1-10 (with the
+/// default bootstrap's intervals): [`run_evaluated`] with
+/// `Evaluation::default()`.
 pub fn run(
     record: &Record,
     sha256: String,
@@ -142,25 +163,45 @@ pub fn run(
     planner: PlannerKind,
     tick: &(dyn Fn() + Sync),
 ) -> Result<StudyReport, RunError> {
+    run_evaluated(record, sha256, params, alphas, planner, &Evaluation::default(), tick)
+}
+
+/// The runs of one sensor, in order: EE, PI, then UCB at every alpha.
+const EE: usize = 0;
+const PI: usize = 1;
+const UCB0: usize = 2;
+
+/// Runs the study under `evaluation` (METHOD.md section 11): the runs and
+/// baselines over the evaluated part, the bootstrap intervals of every
+/// mean power and finding.
+pub fn run_evaluated(
+    record: &Record,
+    sha256: String,
+    params: &Params,
+    alphas: &[f64],
+    planner: PlannerKind,
+    evaluation: &Evaluation,
+    tick: &(dyn Fn() + Sync),
+) -> Result<StudyReport, RunError> {
     let started = std::time::Instant::now();
     if alphas.is_empty() {
         return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
     }
-    let Season { grid, wind } = Season::new(record, params)?;
-    let sigma = Sigma::estimate(&wind);
-    let omni = sim::omniscient(params, &grid, &wind);
+    let setup = evaluation.prepare(record, params)?;
+    let grid = &setup.grid;
+    let omni = setup.omniscient();
     let omni_kw = omni.mean_power_kw();
-    let (best_gate, best) = sim::fixed(params, &grid, &wind, true);
-    let (worst_gate, worst) = sim::fixed(params, &grid, &wind, false);
+    let (best_gate, best) = setup.fixed_hindsight(true);
+    let (worst_gate, worst) = setup.fixed_hindsight(false);
+    let trained_best = setup.fixed_trained(true);
+    let trained_worst = setup.fixed_trained(false);
 
     let sensor_runs = |sensor: Sensor| -> Result<Vec<Trajectory>, RunError> {
         let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
         objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
-        let policies = objectives
-            .into_iter()
-            .map(|o| Policy::new(params.clone(), grid.clone(), sigma, sensor, o, planner))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(sim::simulate_many_with(&policies, &wind, tick)?)
+        let policies =
+            objectives.into_iter().map(|o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>()?;
+        Ok(setup.simulate_many(&policies, tick)?)
     };
     // One thread per sensor: the three lockstep groups share nothing.
     let per_sensor: Vec<Vec<Trajectory>> = std::thread::scope(|scope| {
@@ -171,33 +212,66 @@ pub fn run(
             .collect::<Result<_, RunError>>()
     })?;
 
+    // Every run's resampled mean powers (the same blocks for all: paired).
+    let boot = setup.bootstrap.as_ref();
+    let resampled = |t: &Trajectory| boot.map(|b| b.means(&net(t)));
+    let per_sensor_means: Vec<Vec<Option<Vec<f64>>>> =
+        per_sensor.iter().map(|runs| runs.iter().map(resampled).collect()).collect();
+    let ci = |m: &Option<Vec<f64>>| m.as_deref().and_then(interval95);
+
     let mut scenarios = Vec::new();
     let mut ucb_sweep = Vec::new();
     let mut trajectories = vec![("omniscient".to_string(), omni.clone())];
-    for (sensor, runs) in Sensor::ALL.into_iter().zip(&per_sensor) {
-        let sweep: Vec<f64> = runs[2..].iter().map(Trajectory::mean_power_kw).collect();
+    for ((sensor, runs), means) in Sensor::ALL.into_iter().zip(&per_sensor).zip(&per_sensor_means) {
+        let sweep: Vec<f64> = runs[UCB0..].iter().map(Trajectory::mean_power_kw).collect();
         let mut best_k = 0;
         for (k, &p) in sweep.iter().enumerate() {
-            ucb_sweep.push(SweepPoint { sensor, alpha: alphas[k], mean_power_kw: p });
+            ucb_sweep.push(SweepPoint { sensor, alpha: alphas[k], mean_power_kw: p, ci95: ci(&means[UCB0 + k]) });
             if p > sweep[best_k] {
                 best_k = k;
             }
         }
-        for (objective, alpha, t) in [
-            ("expected_energy", None, &runs[0]),
-            ("ucb", Some(alphas[best_k]), &runs[2 + best_k]),
-            ("probability_of_improvement", None, &runs[1]),
+        for (objective, alpha, run) in [
+            ("expected_energy", None, EE),
+            ("ucb", Some(alphas[best_k]), UCB0 + best_k),
+            ("probability_of_improvement", None, PI),
         ] {
-            scenarios.push(Scenario { sensor, objective, alpha, metrics: t.metrics(omni_kw) });
+            let t = &runs[run];
+            scenarios.push(Scenario { sensor, objective, alpha, metrics: t.metrics(omni_kw), ci95: ci(&means[run]) });
             trajectories.push((format!("{sensor}/{objective}"), t.clone()));
         }
     }
-    let baselines = Baselines {
-        omniscient: Baseline { metrics: omni.metrics(omni_kw), altitude_m: None },
-        fixed_best: Baseline { metrics: best.metrics(omni_kw), altitude_m: Some(grid.heights_m[best_gate]) },
-        fixed_worst: Baseline { metrics: worst.metrics(omni_kw), altitude_m: Some(grid.heights_m[worst_gate]) },
+    let baseline = |t: &Trajectory, gate: Option<usize>| Baseline {
+        metrics: t.metrics(omni_kw),
+        altitude_m: gate.map(|g| grid.heights_m[g]),
+        ci95: setup.ci95(t),
     };
-    let findings = findings(&scenarios, &ucb_sweep, &baselines);
+    let baselines = Baselines {
+        omniscient: baseline(&omni, None),
+        fixed_best: baseline(&best, Some(best_gate)),
+        fixed_worst: baseline(&worst, Some(worst_gate)),
+        fixed_trained_best: trained_best.as_ref().map(|(g, t)| baseline(t, Some(*g))),
+        fixed_trained_worst: trained_worst.as_ref().map(|(g, t)| baseline(t, Some(*g))),
+    };
+
+    // The findings: on the study's numbers, and on each resample. With a
+    // split the fixed altitude they compare against is the trained one.
+    let epochs = setup.test.intervals().saturating_sub(1).max(1) as f64;
+    let moves = [0, 1].map(|j| per_sensor[j][PI].metrics(omni_kw).moves);
+    let fixed_run = trained_best.as_ref().map_or(&best, |(_, t)| t);
+    let point = Sample {
+        ee: [0, 1, 2].map(|j| per_sensor[j][EE].mean_power_kw()),
+        pi: [0, 1, 2].map(|j| per_sensor[j][PI].mean_power_kw()),
+        sweep: [0, 1, 2].map(|j| per_sensor[j][UCB0..].iter().map(Trajectory::mean_power_kw).collect()),
+        fixed: fixed_run.mean_power_kw(),
+        pi_moves: moves.map(|m| m as f64 / epochs),
+    };
+    let resamples = match boot {
+        None => Vec::new(),
+        Some(b) => resample_findings(b, &setup, &per_sensor, &per_sensor_means, trained_best.as_ref().map(|x| &x.1)),
+    };
+    let findings = findings(&point, moves, alphas, &resamples);
+    let sigma = setup.sigma;
     Ok(StudyReport {
         record: RecordInfo {
             path: record.source.clone(),
@@ -207,6 +281,7 @@ pub fn run(
         },
         params: params.clone(),
         planner,
+        evaluation: setup.info(),
         sigma: [[sigma.hh, sigma.ht], [sigma.ht, sigma.tt]],
         baselines,
         scenarios,
@@ -214,6 +289,46 @@ pub fn run(
         findings,
         wall_time_s: started.elapsed().as_secs_f64(),
         trajectories,
-        wind,
+        wind: setup.test.clone(),
     })
+}
+
+/// One [`Sample`] per bootstrap resample. The fixed altitude is `trained`
+/// (resampled only) with a split, else re-chosen on each resample among
+/// all gates by its resampled mean hold power (ties: the lower gate).
+fn resample_findings(
+    boot: &Bootstrap,
+    setup: &Setup,
+    per_sensor: &[Vec<Trajectory>],
+    means: &[Vec<Option<Vec<f64>>>],
+    trained: Option<&Trajectory>,
+) -> Vec<Sample> {
+    let r_count = boot.resamples();
+    let m = |j: usize, run: usize| means[j][run].as_deref().expect("resampled with the bootstrap");
+    let fixed: Vec<f64> = match trained {
+        Some(t) => boot.means(&net(t)),
+        None => {
+            let (params, test) = (&setup.params, &setup.test);
+            let gates: Vec<Vec<f64>> = (0..setup.grid.len())
+                .map(|i| {
+                    let hold: Vec<f64> = (0..test.intervals()).map(|k| power(params, 0.0, test.at(k, i))).collect();
+                    boot.means(&hold)
+                })
+                .collect();
+            (0..r_count).map(|r| gates.iter().map(|g| g[r]).fold(f64::NEG_INFINITY, f64::max)).collect()
+        }
+    };
+    let epoch_series: Vec<f64> = (0..setup.test.intervals()).map(|k| if k == 0 { 0.0 } else { 1.0 }).collect();
+    let moved = |t: &Trajectory| t.moves_km.iter().map(|&u| if u != 0.0 { 1.0 } else { 0.0 }).collect::<Vec<_>>();
+    let pi_moves: Vec<Vec<f64>> = (0..2).map(|j| boot.ratios(&moved(&per_sensor[j][PI]), &epoch_series)).collect();
+    let alphas = per_sensor[0].len() - UCB0;
+    (0..r_count)
+        .map(|r| Sample {
+            ee: [0, 1, 2].map(|j| m(j, EE)[r]),
+            pi: [0, 1, 2].map(|j| m(j, PI)[r]),
+            sweep: [0, 1, 2].map(|j| (0..alphas).map(|a| m(j, UCB0 + a)[r]).collect()),
+            fixed: fixed[r],
+            pi_moves: [pi_moves[0][r], pi_moves[1][r]],
+        })
+        .collect()
 }

@@ -1,0 +1,418 @@
+//! Honest evaluation (METHOD.md section 11): the train/test split, the
+//! training or online `Sigma`, the memory-aware forecast and the paired
+//! day-block bootstrap, as one set of options ([`Evaluation`]) that the
+//! study, single runs and the planner comparison share. The defaults keep
+//! sections 1-10 bit for bit (the bootstrap only adds intervals).
+//!
+//! [`Evaluation::prepare`] checks the options against the record and
+//! returns a [`Setup`]: the wind of the evaluated part, the `Sigma` (or its
+//! running sums), the policies' forecast kind and the resampled blocks. All
+//! runs go through [`crate::sim::season`] and so through the one planning
+//! epoch of [`crate::sim::Policy`].
+
+use crate::bootstrap::{self, Bootstrap};
+use crate::config::{ConfigError, Params};
+use crate::forecast::{ForecastKind, Sigma, SigmaSums};
+use crate::grid::Grid;
+use crate::names::NameError;
+use crate::objective::Objective;
+use crate::record::{Record, Wind};
+use crate::report::RunError;
+use crate::sensor::Sensor;
+use crate::sim::{self, EpochView, Metrics, Policy, Season, SigmaSchedule, Trajectory};
+use crate::solve::{PlannerKind, SolveError};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// Which `Sigma` the forecast uses (METHOD.md 4, 11.1, 11.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SigmaMode {
+    /// Section 4: estimated once from the whole record.
+    Full,
+    /// Section 11.1: from the training part only (needs a split).
+    Train,
+    /// Section 11.2: `Sigma_k` from every difference observed by `t = k-1` (needs a split).
+    Online,
+}
+
+impl SigmaMode {
+    /// All three, in documentation order.
+    pub const ALL: [SigmaMode; 3] = [SigmaMode::Full, SigmaMode::Train, SigmaMode::Online];
+
+    /// Lower-case name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            SigmaMode::Full => "full",
+            SigmaMode::Train => "train",
+            SigmaMode::Online => "online",
+        }
+    }
+}
+
+impl fmt::Display for SigmaMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for SigmaMode {
+    type Err = NameError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        SigmaMode::ALL.into_iter().find(|x| x.name() == s).ok_or_else(|| NameError::Unknown {
+            what: "sigma",
+            text: s.to_string(),
+            expected: "full, train or online",
+        })
+    }
+}
+
+/// The options of METHOD.md section 11, shared by the study, single runs
+/// and the comparison. `Evaluation::default()` is sections 1-10 (plus the
+/// bootstrap's intervals, which change no number).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Days of training (11.1); `None`: no split, the whole record is evaluated.
+    pub train_days: Option<f64>,
+    /// Which `Sigma`; `None`: `full` without a split, `train` with one.
+    pub sigma: Option<SigmaMode>,
+    /// Section 4's persistence or 11.3's memory-aware forecast.
+    pub forecast: ForecastKind,
+    /// Bootstrap resamples `R` (11.4); 0 turns the intervals off.
+    pub bootstrap: usize,
+    /// A given `Sigma` instead of section 4's estimate (with `sigma` full
+    /// only), e.g. to evaluate a sub-record with another record's `Sigma`.
+    pub sigma_given: Option<Sigma>,
+}
+
+impl Default for Evaluation {
+    fn default() -> Self {
+        Evaluation {
+            train_days: None,
+            sigma: None,
+            forecast: ForecastKind::Persistence,
+            bootstrap: bootstrap::DEFAULT_RESAMPLES,
+            sigma_given: None,
+        }
+    }
+}
+
+/// The bootstrap settings of a report.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BootstrapInfo {
+    /// Resamples `R` (0: no intervals).
+    pub resamples: usize,
+    /// Seed of the generator (ChaCha8, `seed_from_u64`).
+    pub seed: u64,
+    /// Intervals per block (one day).
+    pub block_intervals: usize,
+}
+
+/// What a report says about its evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EvaluationInfo {
+    /// Days of training, as given.
+    pub train_days: Option<f64>,
+    /// Intervals of the training part `S` (0 without a split).
+    pub train_intervals: usize,
+    /// Intervals evaluated `K - S`.
+    pub test_intervals: usize,
+    /// Which `Sigma`.
+    pub sigma: SigmaMode,
+    /// Which forecast.
+    pub forecast: ForecastKind,
+    /// The bootstrap.
+    pub bootstrap: BootstrapInfo,
+}
+
+/// An evaluation checked against a record: everything the runs need.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// Parameters.
+    pub params: Params,
+    /// Operating gates.
+    pub grid: Grid,
+    /// The whole record on the operating gates.
+    pub wind: Wind,
+    /// First evaluated interval of the record (`S`, or 0 without a split).
+    pub first: usize,
+    /// The evaluated part (intervals `first..K-1`), as a record of its own.
+    pub test: Wind,
+    /// Days of training, as given.
+    pub train_days: Option<f64>,
+    /// Which `Sigma`.
+    pub sigma_mode: SigmaMode,
+    /// The policies' `Sigma`: the whole record's (or the given one), the
+    /// training part's, or with `online` the last epoch's `Sigma_{K-1}`
+    /// (reported only: the runs use `Sigma_k` at each epoch).
+    pub sigma: Sigma,
+    /// Running sums of the whole record (with `online`).
+    pub sums: Option<SigmaSums>,
+    /// Which forecast.
+    pub forecast: ForecastKind,
+    /// Day blocks over the evaluated part (`None` with 0 resamples).
+    pub bootstrap: Option<Bootstrap>,
+}
+
+/// `S = round(D * 86400 / tau)`, halves up.
+fn train_intervals(days: f64, tau_s: f64) -> f64 {
+    (days * 86_400.0 / tau_s).round()
+}
+
+impl Evaluation {
+    /// The `Sigma` mode in force: the given one, or `full` without a split
+    /// and `train` with one.
+    pub fn sigma_mode(&self) -> SigmaMode {
+        self.sigma.unwrap_or(if self.train_days.is_some() { SigmaMode::Train } else { SigmaMode::Full })
+    }
+
+    /// Checks the options that do not depend on the record.
+    pub fn validate(&self) -> Result<(), RunError> {
+        let mode = self.sigma_mode();
+        if self.train_days.is_none() && mode != SigmaMode::Full {
+            return Err(RunError::Option {
+                name: "sigma",
+                value: mode.name().to_string(),
+                expected: "`full` without a train/test split (`train` and `online` need train_days)",
+            });
+        }
+        if let Some(s) = self.sigma_given {
+            if mode != SigmaMode::Full {
+                return Err(RunError::Option {
+                    name: "sigma",
+                    value: mode.name().to_string(),
+                    expected: "`full` with a given Sigma",
+                });
+            }
+            let finite = s.hh.is_finite() && s.ht.is_finite() && s.tt.is_finite();
+            if !(finite && s.hh >= 0.0 && s.tt >= 0.0 && s.ht * s.ht <= s.hh * s.tt) {
+                return Err(RunError::Option {
+                    name: "sigma_given",
+                    value: format!("[[{}, {}], [{}, {}]]", s.hh, s.ht, s.ht, s.tt),
+                    expected: "a finite positive semidefinite matrix",
+                });
+            }
+        }
+        if self.bootstrap > bootstrap::MAX_RESAMPLES {
+            return Err(RunError::Option {
+                name: "bootstrap",
+                value: self.bootstrap.to_string(),
+                expected: "at most 1000000 resamples (0 = off)",
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks the options against `record` and `params` and prepares the runs.
+    pub fn prepare(&self, record: &Record, params: &Params) -> Result<Setup, RunError> {
+        self.validate()?;
+        let Season { grid, wind } = Season::new(record, params)?;
+        let k = wind.intervals();
+        let first = match self.train_days {
+            None => 0,
+            Some(d) => {
+                let s = train_intervals(d, params.tau_s);
+                if !(s >= 2.0 && s <= k as f64 - 2.0) {
+                    return Err(RunError::Option {
+                        name: "train_days",
+                        value: format!("{d} (S = {s} training intervals of tau = {} s, K = {k})", params.tau_s),
+                        expected: "S = round(D * 86400 / tau) with 2 <= S <= K - 2",
+                    });
+                }
+                s as usize
+            }
+        };
+        let mode = self.sigma_mode();
+        let sums = SigmaSums::new(&wind);
+        let sigma = match (mode, self.sigma_given) {
+            (SigmaMode::Full, Some(s)) => s,
+            (SigmaMode::Full, None) => sums.total(),
+            (SigmaMode::Train, _) => sums.through(first.checked_sub(2)),
+            (SigmaMode::Online, _) => sums.at_epoch(k - 1),
+        };
+        let test = Wind { x: wind.x[first * wind.n..].to_vec(), n: wind.n };
+        let bootstrap = (self.bootstrap > 0).then(|| Bootstrap::days(test.intervals(), params.tau_s, self.bootstrap));
+        Ok(Setup {
+            params: params.clone(),
+            grid,
+            wind,
+            first,
+            test,
+            train_days: self.train_days,
+            sigma_mode: mode,
+            sigma,
+            sums: (mode == SigmaMode::Online).then_some(sums),
+            forecast: self.forecast,
+            bootstrap,
+        })
+    }
+}
+
+impl Setup {
+    /// Whether the record is split into training and test parts.
+    pub fn split(&self) -> bool {
+        self.train_days.is_some()
+    }
+
+    /// What a report says about this evaluation.
+    pub fn info(&self) -> EvaluationInfo {
+        EvaluationInfo {
+            train_days: self.train_days,
+            train_intervals: self.first,
+            test_intervals: self.test.intervals(),
+            sigma: self.sigma_mode,
+            forecast: self.forecast,
+            bootstrap: BootstrapInfo {
+                resamples: self.bootstrap.as_ref().map_or(0, Bootstrap::resamples),
+                seed: bootstrap::SEED,
+                block_intervals: bootstrap::day_block(self.params.tau_s),
+            },
+        }
+    }
+
+    /// A controller under this evaluation (its `Sigma` and forecast kind).
+    pub fn policy(&self, sensor: Sensor, objective: Objective, planner: PlannerKind) -> Result<Policy, ConfigError> {
+        Ok(Policy::new(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner)?
+            .with_forecast(self.forecast))
+    }
+
+    /// Which `Sigma` the runs use at each epoch.
+    pub fn schedule(&self) -> SigmaSchedule<'_> {
+        match &self.sums {
+            Some(sums) => SigmaSchedule::Online { sums, first: self.first },
+            None => SigmaSchedule::Fixed,
+        }
+    }
+
+    /// Runs `policies` in lockstep over the evaluated part.
+    pub fn simulate_many(&self, policies: &[Policy], tick: &(dyn Fn() + Sync)) -> Result<Vec<Trajectory>, SolveError> {
+        sim::season(policies, &self.test, self.schedule(), tick, &mut |_| {})
+    }
+
+    /// Runs one policy over the evaluated part, showing every epoch to `observe`.
+    pub fn simulate_observed(
+        &self,
+        policy: &Policy,
+        observe: &mut dyn FnMut(&EpochView<'_>),
+    ) -> Result<Trajectory, SolveError> {
+        Ok(sim::season(std::slice::from_ref(policy), &self.test, self.schedule(), &|| {}, observe)?.remove(0))
+    }
+
+    /// The omniscient optimum over the evaluated part (from `a_{S-1} = h_start`).
+    pub fn omniscient(&self) -> Trajectory {
+        sim::omniscient(&self.params, &self.grid, &self.test)
+    }
+
+    /// Section 7's fixed best (`best`) or worst altitude chosen on the
+    /// evaluated part itself (hindsight), with its gate.
+    pub fn fixed_hindsight(&self, best: bool) -> (usize, Trajectory) {
+        sim::fixed(&self.params, &self.grid, &self.test, best)
+    }
+
+    /// Section 11.1's fixed trained best or worst: the gate chosen on the
+    /// training part, flown over the test part; `None` without a split.
+    pub fn fixed_trained(&self, best: bool) -> Option<(usize, Trajectory)> {
+        if !self.split() {
+            return None;
+        }
+        let train = Wind { x: self.wind.x[..self.first * self.wind.n].to_vec(), n: self.wind.n };
+        let gate = sim::fixed_gate(&self.params, &self.grid, &train, best);
+        Some((gate, sim::fixed_at(&self.params, &self.test, gate)))
+    }
+
+    /// The 95 % interval of a run's mean net power over the evaluated part.
+    pub fn ci95(&self, t: &Trajectory) -> Option<[f64; 2]> {
+        let b = self.bootstrap.as_ref()?;
+        bootstrap::interval95(&b.means(&net(t)))
+    }
+}
+
+/// A run's net power per interval.
+pub fn net(t: &Trajectory) -> Vec<f64> {
+    t.power.iter().map(|p| p.net()).collect()
+}
+
+/// What a single run flies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Subject {
+    /// An online controller.
+    Controller {
+        /// Sensor configuration.
+        sensor: Sensor,
+        /// Objective.
+        objective: Objective,
+        /// Horizon solver.
+        planner: PlannerKind,
+    },
+    /// The omniscient optimum.
+    Omniscient,
+    /// The fixed best (`true`) or worst altitude, chosen on the evaluated part (hindsight).
+    Fixed(bool),
+    /// The fixed best (`true`) or worst altitude chosen on the training part (needs a split).
+    FixedTrained(bool),
+}
+
+/// One run over the evaluated part of a record.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// What was flown, readable (`multiple ucb(0.60)`, `fixed-best at 1000 m`).
+    pub label: String,
+    /// First evaluated interval of the record: the trajectory's interval
+    /// `k` is the record's `first + k`.
+    pub first: usize,
+    /// The trajectory over the evaluated part.
+    pub trajectory: Trajectory,
+    /// Its metrics (ratio against the omniscient optimum over the same part).
+    pub metrics: Metrics,
+    /// 95 % interval of the mean net power (`None` without the bootstrap).
+    pub ci95: Option<[f64; 2]>,
+    /// Altitude held by a fixed run (m).
+    pub altitude_m: Option<f64>,
+    /// The evaluation.
+    pub evaluation: EvaluationInfo,
+}
+
+/// One scenario or baseline over `record` under `evaluation` (what `awe
+/// run` prints).
+pub fn run(
+    record: &Record,
+    params: &Params,
+    evaluation: &Evaluation,
+    subject: Subject,
+) -> Result<RunOutcome, RunError> {
+    let setup = evaluation.prepare(record, params)?;
+    let omni = setup.omniscient();
+    let name = |best: bool| if best { "fixed-best" } else { "fixed-worst" };
+    let (label, trajectory, gate) = match subject {
+        Subject::Omniscient => ("omniscient".to_string(), omni.clone(), None),
+        Subject::Fixed(best) => {
+            let (g, t) = setup.fixed_hindsight(best);
+            (format!("{} at {} m", name(best), setup.grid.heights_m[g]), t, Some(g))
+        }
+        Subject::FixedTrained(best) => {
+            let Some((g, t)) = setup.fixed_trained(best) else {
+                return Err(RunError::Option {
+                    name: "baseline",
+                    value: format!("{}-trained", name(best)),
+                    expected: "a train/test split (train_days) for a trained fixed altitude",
+                });
+            };
+            (format!("{}-trained at {} m", name(best), setup.grid.heights_m[g]), t, Some(g))
+        }
+        Subject::Controller { sensor, objective, planner } => {
+            objective.validate()?;
+            let policy = setup.policy(sensor, objective, planner)?;
+            (format!("{sensor} {objective}"), setup.simulate_observed(&policy, &mut |_| {})?, None)
+        }
+    };
+    Ok(RunOutcome {
+        label,
+        first: setup.first,
+        metrics: trajectory.metrics(omni.mean_power_kw()),
+        ci95: setup.ci95(&trajectory),
+        altitude_m: gate.map(|g| setup.grid.heights_m[g]),
+        trajectory,
+        evaluation: setup.info(),
+    })
+}
