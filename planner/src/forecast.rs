@@ -316,6 +316,21 @@ impl Persistence {
         best
     }
 
+    /// The `(gate, age)` of every lead and gate's source (lead outer): with
+    /// the record, it fixes the forecast made from `obs` (the readings are
+    /// only read at the sources; unobserved ones may hold anything).
+    pub fn source_table(&self, obs: &Observation<'_>) -> Vec<(usize, usize)> {
+        let gates = obs.readings.len();
+        let mut out = Vec::with_capacity(self.leads * gates);
+        for s in 1..=self.leads {
+            for i in 0..gates {
+                let src = self.source(obs, s, i);
+                out.push((src.gate, src.age));
+            }
+        }
+        out
+    }
+
     /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
     /// the forecast made from `obs`.
     #[inline]

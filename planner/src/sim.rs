@@ -168,6 +168,8 @@ pub struct EpochView<'a> {
     pub forecast_s: f64,
     /// Seconds spent in the solver.
     pub solve_s: f64,
+    /// Runs that decided on this forecast at this epoch (1 when unshared).
+    pub shared_by: usize,
 }
 
 impl EpochView<'_> {
@@ -340,23 +342,24 @@ pub fn season(
     let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
     let shared = policies.iter().all(same);
     let mut readings = vec![f64::NAN; grid.len()];
-    // Every run whose last gate is `a_t` (and whose memory is the same)
-    // decides on the same forecast.
+    // The runs `at` decide on one forecast, made from the first one's
+    // observation; each plans from its own last gate.
     let mut decide = |at: &[usize],
-                      a_t: usize,
                       k: usize,
                       gates: &mut [Vec<usize>],
                       row: &[f64],
                       memory: Option<&Memory>,
                       sigma: Option<Sigma>| {
         let p0 = &policies[at[0]];
-        mask(p0.sensor(), a_t, row, &mut readings);
+        let a0 = gates[at[0]][k - 1];
+        mask(p0.sensor(), a0, row, &mut readings);
         let t0 = Instant::now();
-        let f = p0.persistence.forecast_observed(&Observation { a_t, readings: &readings, memory, sigma });
+        let f = p0.persistence.forecast_observed(&Observation { a_t: a0, readings: &readings, memory, sigma });
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
         let ev = if at.len() > 1 { ev.shared() } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         for &i in at {
+            let a_t = gates[i][k - 1];
             let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
             let view = EpochView {
                 policy: i,
@@ -367,13 +370,16 @@ pub fn season(
                 solution: &solution,
                 forecast_s: forecast_s + rewards_s,
                 solve_s,
+                shared_by: at.len(),
             };
             observe(&view);
             gates[i].push(solution.first());
         }
         Ok::<(), SolveError>(())
     };
+    let with_memory = memories.iter().any(Option::is_some);
     let mut order: Vec<usize> = (0..policies.len()).collect();
+    let mut keys: Vec<Vec<(usize, usize)>> = vec![Vec::new(); policies.len()];
     for k in 1..k_count {
         let row = wind.row(k - 1);
         for (i, m) in memories.iter_mut().enumerate() {
@@ -382,11 +388,20 @@ pub fn season(
             }
         }
         let sigma = schedule.at(k);
-        let seen = |i: usize| memories[i].as_ref().map(Memory::last_seen_all);
         if shared {
-            // Groups of equal (last gate, last-seen intervals), in order of
-            // the last gate, each group in run order.
-            let key = |i: usize| (gates[i][k - 1], seen(i));
+            // Without memory the forecast depends on the last gate only:
+            // groups of equal last gate, in order of the gate. With memory,
+            // groups of equal sources (gate and age of every lead and gate's
+            // mean, METHOD.md 11.3), which fix the forecast: runs with equal
+            // last gate and last-seen intervals are among them, and so are
+            // runs whose memories differ only where no source is taken.
+            if with_memory {
+                for (i, key) in keys.iter_mut().enumerate() {
+                    let obs = Observation { a_t: gates[i][k - 1], readings: row, memory: memories[i].as_ref(), sigma };
+                    *key = policies[i].persistence.source_table(&obs);
+                }
+            }
+            let key = |i: usize| (if with_memory { 0 } else { gates[i][k - 1] }, &keys[i]);
             order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
             let mut groups: Vec<Vec<usize>> = Vec::new();
             for (n, &i) in order.iter().enumerate() {
@@ -396,13 +411,11 @@ pub fn season(
                 }
             }
             for runs in groups {
-                let a_t = gates[runs[0]][k - 1];
-                decide(&runs, a_t, k, &mut gates, row, memories[runs[0]].as_ref(), sigma)?;
+                decide(&runs, k, &mut gates, row, memories[runs[0]].as_ref(), sigma)?;
             }
         } else {
-            for i in 0..policies.len() {
-                let a_t = gates[i][k - 1];
-                decide(&[i], a_t, k, &mut gates, row, memories[i].as_ref(), sigma)?;
+            for (i, memory) in memories.iter().enumerate() {
+                decide(&[i], k, &mut gates, row, memory.as_ref(), sigma)?;
             }
         }
         tick();
