@@ -222,6 +222,23 @@ impl<'a> Observation<'a> {
     }
 }
 
+/// Forecast samples already drawn, by `(mu, sigma)`: the truncated normal's
+/// midpoint quantiles depend on nothing else (for one forecaster), so runs
+/// whose forecasts differ at some gates share the others' samples.
+#[derive(Debug, Clone, Default)]
+pub struct SampleCache {
+    map: std::collections::HashMap<(u64, u64), usize>,
+    store: Vec<f64>,
+}
+
+impl SampleCache {
+    /// Forgets every sample (e.g. at each epoch, to bound the memory).
+    pub fn clear(&mut self) {
+        self.map.clear();
+        self.store.clear();
+    }
+}
+
 /// Tolerance of METHOD.md 11.3's replacement rule on the variance.
 pub const MEMORY_TIE_TOL: f64 = 1e-12;
 
@@ -316,19 +333,82 @@ impl Persistence {
         best
     }
 
+    /// Every lead and gate's [`Persistence::source`], lead outer (the same
+    /// choices, each gate's candidates ordered once for all leads).
+    pub fn sources(&self, obs: &Observation<'_>) -> Vec<Source> {
+        let sigma = obs.sigma.unwrap_or(self.sigma);
+        let gates = obs.readings.len();
+        let older: Vec<(usize, usize)> = match obs.memory {
+            Some(m) => match m.now() {
+                Some(t) => (0..m.last_seen_all().len())
+                    .filter_map(|g| m.last_seen(g).filter(|&tj| tj < t).map(|tj| (t - tj, g)))
+                    .collect(),
+                None => Vec::new(),
+            },
+            None => Vec::new(),
+        };
+        let blank = Source { gate: 0, age: 0, mean: f64::NAN, variance: f64::NAN };
+        let mut out = vec![blank; self.leads * gates];
+        let mut cands = older.clone();
+        for i in 0..gates {
+            cands.sort_unstable_by_key(|&(age, g)| (age, g.abs_diff(i), g));
+            let j = self.sensor.nearest_observed(obs.a_t, i);
+            for s in 1..=self.leads {
+                let mut best = Source {
+                    gate: j,
+                    age: 0,
+                    mean: obs.readings[j],
+                    variance: sigma.quadratic(i as f64 - j as f64, s as f64),
+                };
+                for &(age, g) in &cands {
+                    let v = sigma.quadratic(i as f64 - g as f64, (s + age) as f64);
+                    if v < best.variance - MEMORY_TIE_TOL {
+                        let memory = obs.memory.expect("older candidates come from a memory");
+                        best = Source { gate: g, age, mean: memory.value(g), variance: v };
+                    }
+                }
+                out[(s - 1) * gates + i] = best;
+            }
+        }
+        out
+    }
+
     /// The `(gate, age)` of every lead and gate's source (lead outer): with
     /// the record, it fixes the forecast made from `obs` (the readings are
     /// only read at the sources; unobserved ones may hold anything).
     pub fn source_table(&self, obs: &Observation<'_>) -> Vec<(usize, usize)> {
-        let gates = obs.readings.len();
-        let mut out = Vec::with_capacity(self.leads * gates);
-        for s in 1..=self.leads {
-            for i in 0..gates {
-                let src = self.source(obs, s, i);
-                out.push((src.gate, src.age));
+        self.sources(obs).iter().map(|s| (s.gate, s.age)).collect()
+    }
+
+    /// The forecast whose every lead and gate (lead outer) has the mean and
+    /// variance of `sources`; samples already drawn for the same `(mu,
+    /// sigma)` are copied from `cache`, and new ones stored there.
+    pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
+        let n = self.probs.len();
+        let gates = sources.len() / self.leads.max(1);
+        let mut f = Forecast {
+            leads: self.leads,
+            gates,
+            n,
+            mean: Vec::with_capacity(sources.len()),
+            std: Vec::with_capacity(sources.len()),
+            samples: vec![0.0; sources.len() * n],
+        };
+        for (c, src) in sources.iter().enumerate() {
+            let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
+            let out = &mut f.samples[c * n..(c + 1) * n];
+            match cache.map.get(&(mu.to_bits(), sd.to_bits())) {
+                Some(&at) => out.copy_from_slice(&cache.store[at..at + n]),
+                None => {
+                    TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }.quantiles_into(&self.probs, out);
+                    cache.map.insert((mu.to_bits(), sd.to_bits()), cache.store.len());
+                    cache.store.extend_from_slice(out);
+                }
             }
+            f.mean.push(mu);
+            f.std.push(sd);
         }
-        out
+        f
     }
 
     /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
@@ -344,6 +424,10 @@ impl Persistence {
 
     /// The forecast made from `obs` (sections 4, 11.2, 11.3).
     pub fn forecast_observed(&self, obs: &Observation<'_>) -> Forecast {
+        if obs.memory.is_some() {
+            return self.forecast_from(&self.sources(obs), &mut SampleCache::default());
+        }
+        let sigma = obs.sigma.unwrap_or(self.sigma);
         let gates = obs.readings.len();
         let n = self.probs.len();
         let mut f = Forecast {
@@ -356,7 +440,9 @@ impl Persistence {
         };
         for s in 1..=self.leads {
             for i in 0..gates {
-                let (mu, sd) = self.moments_observed(obs, s, i);
+                // Section 4 (with 11.2's Sigma_k when given).
+                let j = self.sensor.nearest_observed(obs.a_t, i);
+                let (mu, sd) = (obs.readings[j], sigma.variance(i as f64 - j as f64, s as f64).sqrt());
                 let at = ((s - 1) * gates + i) * n;
                 TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
                     .quantiles_into(&self.probs, &mut f.samples[at..at + n]);

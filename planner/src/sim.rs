@@ -3,7 +3,9 @@
 //! best and worst fixed altitudes, and the metrics of section 8.
 
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Forecast, ForecastKind, Memory, Observation, Persistence, Sigma, SigmaSums};
+use crate::forecast::{
+    Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
+};
 use crate::grid::Grid;
 use crate::model::{power, power_parts, Power};
 use crate::objective::{Evaluator, Objective, StageRewards};
@@ -343,18 +345,27 @@ pub fn season(
     let shared = policies.iter().all(same);
     let mut readings = vec![f64::NAN; grid.len()];
     // The runs `at` decide on one forecast, made from the first one's
-    // observation; each plans from its own last gate.
+    // observation (or, with memory, from its sources); each plans from its
+    // own last gate.
+    let mut cache = SampleCache::default();
     let mut decide = |at: &[usize],
                       k: usize,
                       gates: &mut [Vec<usize>],
                       row: &[f64],
                       memory: Option<&Memory>,
-                      sigma: Option<Sigma>| {
+                      sources: Option<&[Source]>,
+                      sigma: Option<Sigma>,
+                      cache: &mut SampleCache| {
         let p0 = &policies[at[0]];
         let a0 = gates[at[0]][k - 1];
-        mask(p0.sensor(), a0, row, &mut readings);
         let t0 = Instant::now();
-        let f = p0.persistence.forecast_observed(&Observation { a_t: a0, readings: &readings, memory, sigma });
+        let f = match sources {
+            Some(sources) => p0.persistence.forecast_from(sources, cache),
+            None => {
+                mask(p0.sensor(), a0, row, &mut readings);
+                p0.persistence.forecast_observed(&Observation { a_t: a0, readings: &readings, memory, sigma })
+            }
+        };
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
         let ev = if at.len() > 1 { ev.shared() } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
@@ -377,8 +388,9 @@ pub fn season(
         }
         Ok::<(), SolveError>(())
     };
-    let with_memory = memories.iter().any(Option::is_some);
+    let with_memory = shared && memories.iter().any(Option::is_some);
     let mut order: Vec<usize> = (0..policies.len()).collect();
+    let mut sources: Vec<Vec<Source>> = vec![Vec::new(); policies.len()];
     let mut keys: Vec<Vec<(usize, usize)>> = vec![Vec::new(); policies.len()];
     for k in 1..k_count {
         let row = wind.row(k - 1);
@@ -396,9 +408,13 @@ pub fn season(
             // last gate and last-seen intervals are among them, and so are
             // runs whose memories differ only where no source is taken.
             if with_memory {
-                for (i, key) in keys.iter_mut().enumerate() {
+                cache.clear();
+                for i in 0..policies.len() {
+                    // The sources read the readings at observed gates only,
+                    // so the unmasked row serves.
                     let obs = Observation { a_t: gates[i][k - 1], readings: row, memory: memories[i].as_ref(), sigma };
-                    *key = policies[i].persistence.source_table(&obs);
+                    sources[i] = policies[i].persistence.sources(&obs);
+                    keys[i] = sources[i].iter().map(|s| (s.gate, s.age)).collect();
                 }
             }
             let key = |i: usize| (if with_memory { 0 } else { gates[i][k - 1] }, &keys[i]);
@@ -411,11 +427,12 @@ pub fn season(
                 }
             }
             for runs in groups {
-                decide(&runs, k, &mut gates, row, memories[runs[0]].as_ref(), sigma)?;
+                let src = with_memory.then(|| sources[runs[0]].as_slice());
+                decide(&runs, k, &mut gates, row, memories[runs[0]].as_ref(), src, sigma, &mut cache)?;
             }
         } else {
             for (i, memory) in memories.iter().enumerate() {
-                decide(&[i], k, &mut gates, row, memory.as_ref(), sigma)?;
+                decide(&[i], k, &mut gates, row, memory.as_ref(), None, sigma, &mut cache)?;
             }
         }
         tick();

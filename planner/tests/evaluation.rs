@@ -264,9 +264,11 @@ proptest! {
         let mut readings = vec![f64::NAN; gates];
         sim::mask(sensor, path[t], &x[t], &mut readings);
         let obs = Observation { a_t: path[t], readings: &readings, memory: Some(&memory), sigma: None };
+        let table = p.sources(&obs);
         for s in 1..=3 {
             for i in 0..gates {
                 let got = p.source(&obs, s, i);
+                prop_assert_eq!(table[(s - 1) * gates + i], got);
                 let want = brute_force(sensor, sigma, &path, &x, s, i);
                 prop_assert_eq!((got.gate, got.age, got.mean, got.variance), want, "s {} i {}", s, i);
                 let (mu, sd) = p.moments_observed(&obs, s, i);
