@@ -259,7 +259,7 @@ mod tests {
         assert_eq!(f[3].value, Some(0.02));
         assert_eq!(f[5].value, Some(0.54));
         assert!(f[5].holds);
-        assert!(!f[4].holds, "a flat sweep has slope 0");
+        assert!(!f[4].holds && f[4].value.is_none(), "one alpha past the best: no slope");
         // +30% is "beats" by sign but not "by about 11%"
         let f = findings(&sample(130.0, 100.0, 100.0, 100.0), [0, 0], &alphas, &[]);
         assert!(!f[0].holds && !f[1].holds);
