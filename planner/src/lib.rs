@@ -6,13 +6,17 @@
 //! ([`sensor`]), the persistence forecast ([`forecast`]), the control
 //! objectives ([`objective`]), the horizon solvers ([`solve`]), the planning
 //! epoch and the closed-loop season simulator with its baselines ([`sim`]),
-//! and the runs that produce reports: the study ([`study`]), the planner
+//! the honest evaluation of METHOD.md section 11 ([`evaluation`], with the
+//! paired day-block [`bootstrap`]), and the runs that produce reports: the
+//! study ([`study`]), the planner
 //! comparison ([`compare`]) and the scaling study ([`scale`]). It reads no
 //! file but the wind records and writes none: the front end (`awe-cli`), the
 //! FMU (`awe-fmu`) and other callers do their own input and output.
 
+pub mod bootstrap;
 pub mod compare;
 pub mod config;
+pub mod evaluation;
 pub mod forecast;
 pub mod grid;
 pub mod names;
