@@ -4,8 +4,11 @@
 use crate::config_file::{self, ConfigFileError};
 use clap::Args;
 use planner::config::{ConfigError, Params};
+use planner::evaluation::{Evaluation, SigmaMode};
+use planner::forecast::ForecastKind;
 use planner::grid::Grid;
 use planner::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
+use planner::report::RunError;
 use planner::solve::PlannerKind;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -196,6 +199,41 @@ impl ParamArgs {
         }
         p.validate()?;
         Ok(p)
+    }
+}
+
+/// The honest-evaluation options of METHOD.md section 11 (`study`, `run`,
+/// `compare`).
+#[derive(Debug, Clone, Args)]
+pub struct EvalArgs {
+    /// Train/test split: the first D days train (Sigma, the trained fixed
+    /// altitudes), the rest is evaluated [no split].
+    #[arg(long, value_name = "D")]
+    pub train_days: Option<f64>,
+    /// Sigma of the forecast: full (whole record), train (training part) or
+    /// online (running estimate); [full without a split, train with one].
+    #[arg(long)]
+    pub sigma: Option<SigmaMode>,
+    /// Forecast: persistence (METHOD 4) or memory (11.3, every gate's last observation).
+    #[arg(long, default_value = "persistence")]
+    pub forecast: ForecastKind,
+    /// Paired day-block bootstrap resamples for the 95 % intervals (0 = off).
+    #[arg(long, value_name = "R", default_value_t = 2000)]
+    pub bootstrap: usize,
+}
+
+impl EvalArgs {
+    /// The evaluation options, validated.
+    pub fn evaluation(&self) -> Result<Evaluation, RunError> {
+        let e = Evaluation {
+            train_days: self.train_days,
+            sigma: self.sigma,
+            forecast: self.forecast,
+            bootstrap: self.bootstrap,
+            sigma_given: None,
+        };
+        e.validate()?;
+        Ok(e)
     }
 }
 

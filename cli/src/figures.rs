@@ -1,6 +1,7 @@
-//! The study's three figures (METHOD.md section 8) as SVG: the wind field of
-//! one week with the flown altitudes, mean power versus alpha per sensor,
-//! and the nine scenarios against the baselines.
+//! The study's figures as SVG: the three of METHOD.md section 8 (the wind
+//! field of one week with the flown altitudes, mean power versus alpha per
+//! sensor, the nine scenarios against the baselines) and a forest plot of the
+//! findings with their bands and intervals.
 
 use planner::sensor::Sensor;
 use planner::study::StudyReport;
@@ -155,6 +156,67 @@ pub fn scenarios(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Sen
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// Forest plot of the findings: per claim, its band (shaded, METHOD.md
+/// section 8) and the measured value with its 95 % interval; the two parts
+/// of a two-sensor claim on rows of their own. Each claim has its own axis,
+/// since the values have different units.
+pub fn findings(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send + Sync>> {
+    let n = r.findings.len().max(1);
+    let root = SVGBackend::new(path, (900, 130 * n as u32 + 40)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(40);
+    title.draw(&Text::new(
+        "Findings: measured value and 95 % interval against the band where the claim holds",
+        (12, 12),
+        ("sans-serif", 17),
+    ))?;
+    for (f, panel) in r.findings.iter().zip(body.split_evenly((n, 1))) {
+        // (label, value, interval) rows: the value itself, or its parts.
+        let rows: Vec<(String, f64, Option<[f64; 2]>)> = if f.parts.is_empty() {
+            f.value.map(|v| ("value".to_string(), v, f.ci95)).into_iter().collect()
+        } else {
+            f.parts.iter().map(|p| (p.name.to_string(), p.value, p.ci95)).collect()
+        };
+        let mut xs: Vec<f64> =
+            rows.iter().flat_map(|(_, v, ci)| [Some(*v), ci.map(|c| c[0]), ci.map(|c| c[1])]).flatten().collect();
+        xs.extend(f.band.iter().flatten());
+        let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (-1.0, 1.0) };
+        let pad = 0.1 * (hi - lo).max(1e-3);
+        let (x0, x1) = (lo - pad, hi + pad);
+        let caption = format!("[{}] {}", if f.holds { "holds" } else { "fails" }, f.claim);
+        let mut chart = ChartBuilder::on(&panel)
+            .caption(caption, ("sans-serif", 14))
+            .margin(8)
+            .x_label_area_size(24)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x0..x1, -0.5..(rows.len().max(1) as f64 - 0.5))?;
+        let labels: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(rows.len().max(1))
+            .y_label_formatter(&|y| labels.get(y.round() as usize).cloned().unwrap_or_default())
+            .draw()?;
+        let band = (f.band[0].unwrap_or(x0).max(x0), f.band[1].unwrap_or(x1).min(x1));
+        let top = rows.len().max(1) as f64 - 0.5;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(band.0, -0.5), (band.1, top)],
+            RGBColor(44, 160, 44).mix(0.18).filled(),
+        )))?;
+        let color = if f.holds { RGBColor(31, 119, 180) } else { RGBColor(214, 39, 40) };
+        for (k, (_, v, ci)) in rows.iter().enumerate() {
+            let y = k as f64;
+            if let Some([a, b]) = ci {
+                chart.draw_series(LineSeries::new(vec![(*a, y), (*b, y)], color.stroke_width(2)))?;
+            }
+            chart.draw_series(std::iter::once(Circle::new((*v, y), 5, color.filled())))?;
+        }
+    }
     root.present()?;
     Ok(())
 }

@@ -1,16 +1,15 @@
 //! `awe`: the command-line front end. Parses arguments, calls the library,
 //! prints; all logic lives in the `planner` library.
 
-use awe_cli::args::{check_finite, check_finite_text, format_time, ParamArgs, RecordArgs};
+use awe_cli::args::{check_finite, check_finite_text, format_time, EvalArgs, ParamArgs, RecordArgs};
 use awe_cli::{compare as compare_out, scale as scale_out, study as study_out};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planner::compare::{self, CompareOptions};
-use planner::forecast::Sigma;
+use planner::evaluation::{self, Subject};
 use planner::scale::{self, ScaleOptions};
-use planner::sim::{self, Policy};
 use planner::solve::PlannerKind;
-use planner::{study, Grid, Objective, Sensor};
+use planner::{study, Objective, Sensor};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +35,8 @@ enum Command {
         /// UCB alpha sweep, start:stop:step (inclusive).
         #[arg(long, default_value = "0.50:0.99:0.01")]
         alphas: String,
+        #[command(flatten)]
+        eval: EvalArgs,
     },
     /// One scenario or baseline over the record, with its per-interval trajectory.
     Run {
@@ -52,12 +53,16 @@ enum Command {
         /// UCB quantile level in (0, 1].
         #[arg(long)]
         alpha: Option<f64>,
-        /// A baseline instead of a controller: omniscient, fixed-best or fixed-worst.
+        /// A baseline instead of a controller: omniscient, fixed-best, fixed-worst,
+        /// fixed-trained-best or fixed-trained-worst (the last two need --train-days).
         #[arg(long, conflicts_with_all = ["sensor", "objective", "alpha"])]
         baseline: Option<String>,
-        /// Per-interval CSV: k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw.
+        /// Per-interval CSV over the evaluated part:
+        /// k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw.
         #[arg(long, value_name = "FILE.csv")]
         trajectory: Option<PathBuf>,
+        #[command(flatten)]
+        eval: EvalArgs,
     },
     /// DP against the convex planners over one season: power, agreement, objective gap, solve time.
     Compare {
@@ -80,6 +85,8 @@ enum Command {
         /// Planners to compare, comma-separated (dp is always solved as the reference).
         #[arg(long, value_delimiter = ',', default_value = "dp,flow,continuous")]
         planners: Vec<PlannerKind>,
+        #[command(flatten)]
+        eval: EvalArgs,
     },
     /// Per-epoch solve time of each planner as the gates get finer and the horizon longer.
     Scale {
@@ -149,20 +156,19 @@ fn finite_text(what: &str, text: &str) -> Result<(), String> {
 
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
-        Command::Study { record, params, out, alphas } => {
+        Command::Study { record, params, out, alphas, eval } => {
             let p = params_of(&params)?;
+            let eval = eval.evaluation().map_err(|e| e.to_string())?;
             let (rec, sha) = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas).map_err(|e| e.to_string())?;
-            let bar = ProgressBar::with_draw_target(
-                Some(3 * rec.intervals().saturating_sub(1) as u64),
-                ProgressDrawTarget::stderr(),
-            );
+            let epochs = eval.prepare(&rec, &p).map_err(|e| e.to_string())?.test.intervals().saturating_sub(1);
+            let bar = ProgressBar::with_draw_target(Some(3 * epochs as u64), ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
             );
             bar.set_message("study");
-            let report =
-                study::run(&rec, sha, &p, &alphas, params.planner, &|| bar.inc(1)).map_err(|e| e.to_string())?;
+            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &|| bar.inc(1))
+                .map_err(|e| e.to_string())?;
             bar.finish_and_clear();
             let table = study_out::table(&report);
             finite("study report", &report)?;
@@ -174,36 +180,41 @@ fn run(cli: Cli) -> Result<(), String> {
             println!("study wall time: {:.2} s", report.wall_time_s);
             Ok(())
         }
-        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory } => {
+        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval } => {
             let p = params_of(&params)?;
+            let eval = eval.evaluation().map_err(|e| e.to_string())?;
             let (rec, _) = load(&record, &p)?;
-            p.check_interval(rec.interval_s).map_err(|e| e.to_string())?;
-            let grid = Grid::new(&rec.heights_m, &p).map_err(|e| e.to_string())?;
-            let wind = rec.operating(&grid);
-            let omni = sim::omniscient(&p, &grid, &wind);
-            let (label, t) = match baseline.as_deref() {
-                Some("omniscient") => ("omniscient".to_string(), omni.clone()),
-                Some(b @ ("fixed-best" | "fixed-worst")) => {
-                    let (g, t) = sim::fixed(&p, &grid, &wind, b == "fixed-best");
-                    (format!("{b} at {} m", grid.heights_m[g]), t)
-                }
+            let subject = match baseline.as_deref() {
+                Some("omniscient") => Subject::Omniscient,
+                Some("fixed-best") => Subject::Fixed(true),
+                Some("fixed-worst") => Subject::Fixed(false),
+                Some("fixed-trained-best") => Subject::FixedTrained(true),
+                Some("fixed-trained-worst") => Subject::FixedTrained(false),
                 Some(b) => {
-                    return Err(format!("unknown baseline `{b}` (expected omniscient, fixed-best or fixed-worst)"))
+                    return Err(format!(
+                        "unknown baseline `{b}` (expected omniscient, fixed-best, fixed-worst, \
+                         fixed-trained-best or fixed-trained-worst)"
+                    ))
                 }
-                None => {
-                    let sensor = sensor.expect("clap requires --sensor");
-                    let objective = Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)
-                        .map_err(|e| e.to_string())?;
-                    let policy =
-                        Policy::new(p.clone(), grid.clone(), Sigma::estimate(&wind), sensor, objective, params.planner)
-                            .map_err(|e| e.to_string())?;
-                    (format!("{sensor} {objective}"), sim::simulate(&policy, &wind).map_err(|e| e.to_string())?)
-                }
+                None => Subject::Controller {
+                    sensor: sensor.expect("clap requires --sensor"),
+                    objective: Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)
+                        .map_err(|e| e.to_string())?,
+                    planner: params.planner,
+                },
             };
-            let m = t.metrics(omni.mean_power_kw());
-            finite("metrics", &m)?;
+            let out = evaluation::run(&rec, &p, &eval, subject).map_err(|e| e.to_string())?;
+            let (label, t, m) = (&out.label, &out.trajectory, &out.metrics);
+            finite("metrics", m)?;
+            finite("interval", &out.ci95)?;
+            let ci = out.ci95.map_or(String::new(), |[lo, hi]| format!(" [95 % {lo:.4}, {hi:.4}]"));
+            let part = if out.first > 0 {
+                format!(" over the test part ({} intervals from interval {})", t.gates.len(), out.first)
+            } else {
+                String::new()
+            };
             let line = format!(
-                "{label}: mean net power {:.4} kW (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {:.4}, travel {:.2} km, {} moves",
+                "{label}: mean net power {:.4} kW{ci} (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {:.4}, travel {:.2} km, {} moves{part}",
                 m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
             );
             let csv = trajectory.as_ref().map(|_| {
@@ -211,8 +222,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 for (k, (&g, pw)) in t.gates.iter().zip(&t.power).enumerate() {
                     s.push_str(&format!(
                         "{k},{},{},{},{},{},{},{},{}\n",
-                        format_time(rec.times_s[k]),
-                        grid.heights_m[g],
+                        format_time(rec.times_s[out.first + k]),
+                        out.heights_m[g],
                         t.moves_km[k],
                         t.wind[k],
                         pw.p1,
@@ -235,15 +246,16 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
-        Command::Compare { record, params, out, sensor, objective, alpha, planners } => {
+        Command::Compare { record, params, out, sensor, objective, alpha, planners, eval } => {
             let p = params_for_all_planners(&params)?;
+            let eval = eval.evaluation().map_err(|e| e.to_string())?;
             let (rec, _) = load(&record, &p)?;
             let options = CompareOptions {
                 objective: Objective::parse(&objective, alpha).map_err(|e| e.to_string())?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };
-            let report = compare::compare(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let report = compare::compare_evaluated(&rec, &p, &options, &eval).map_err(|e| e.to_string())?;
             let table = compare_out::table(&report);
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;

@@ -13,46 +13,41 @@ pub fn table(r: &StudyReport) -> String {
     let mut s = String::new();
     let _ =
         writeln!(s, "record: {} ({} intervals, {} gates)", r.record.path, r.record.intervals, r.record.gates_m.len());
+    let e = &r.evaluation;
+    let split = e.train_days.map_or("no split".to_string(), |d| {
+        format!("train {d} days ({} intervals), test {} intervals", e.train_intervals, e.test_intervals)
+    });
+    let boot = if e.bootstrap.resamples > 0 {
+        format!("95 % intervals from {} paired day-block resamples (seed {})", e.bootstrap.resamples, e.bootstrap.seed)
+    } else {
+        "no bootstrap".to_string()
+    };
+    let _ = writeln!(s, "evaluation: {split}; sigma {}; forecast {}; {boot}", e.sigma.name(), e.forecast.name());
     let _ = writeln!(s, "sigma: hh {:.4}  ht {:.4}  tt {:.4}", r.sigma[0][0], r.sigma[0][1], r.sigma[1][1]);
     let _ = writeln!(
         s,
-        "\n{:<10} {:<28} {:>6} {:>9} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
-        "sensor", "objective", "alpha", "net kW", "p1 kW", "p2 kW", "p3 kW", "ratio", "travel", "moves"
+        "\n{:<10} {:<28} {:>6} {:>9} {:>17} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
+        "sensor",
+        "objective",
+        "alpha",
+        "net kW",
+        "95 % interval",
+        "p1 kW",
+        "p2 kW",
+        "p3 kW",
+        "ratio",
+        "travel",
+        "moves"
     );
-    let row = |s: &mut String, sensor: &str, obj: &str, alpha: String, m: &Metrics| {
+    let row = |s: &mut String, sensor: &str, obj: &str, alpha: String, m: &Metrics, ci: Option<[f64; 2]>| {
         let _ = writeln!(
             s,
-            "{:<10} {:<28} {:>6} {:>9.3} {:>8.3} {:>8.3} {:>8.3} {:>7.4} {:>8.2} {:>6}",
-            sensor, obj, alpha, m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
-        );
-    };
-    for sc in &r.scenarios {
-        row(&mut s, sc.sensor.name(), sc.objective, sc.alpha.map_or("-".into(), |a| format!("{a:.2}")), &sc.metrics);
-    }
-    let b = &r.baselines;
-    row(&mut s, "baseline", "omniscient", "-".into(), &b.omniscient.metrics);
-    let alt = |x: &Baseline| format!("fixed {:.0} m", x.altitude_m.unwrap_or(f64::NAN));
-    row(&mut s, "baseline", &format!("best {}", alt(&b.fixed_best)), "-".into(), &b.fixed_best.metrics);
-    row(&mut s, "baseline", &format!("worst {}", alt(&b.fixed_worst)), "-".into(), &b.fixed_worst.metrics);
-    let _ = writeln!(s, "\nfindings of the reference study, on this record:");
-    for f in &r.findings {
-        let _ = writeln!(s, "  [{}] {}\n         {}", if f.holds { "holds" } else { "fails" }, f.claim, f.measured);
-    }
-    s
-}
-
-/// One CSV row per scenario and baseline.
-pub fn csv(r: &StudyReport) -> String {
-    let mut s =
-        String::from("kind,sensor,objective,alpha,altitude_m,mean_power_kw,p1_kw,p2_kw,p3_kw,ratio,travel_km,moves\n");
-    let mut row = |kind: &str, sensor: &str, obj: &str, alpha: Option<f64>, alt: Option<f64>, m: &Metrics| {
-        let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
-        let _ = writeln!(
-            s,
-            "{kind},{sensor},{obj},{},{},{},{},{},{},{},{},{}",
-            o(alpha),
-            o(alt),
+            "{:<10} {:<28} {:>6} {:>9.3} {:>17} {:>8.3} {:>8.3} {:>8.3} {:>7.4} {:>8.2} {:>6}",
+            sensor,
+            obj,
+            alpha,
             m.mean_power_kw,
+            interval(ci, 2),
             m.p1_kw,
             m.p2_kw,
             m.p3_kw,
@@ -62,12 +57,79 @@ pub fn csv(r: &StudyReport) -> String {
         );
     };
     for sc in &r.scenarios {
-        row("scenario", sc.sensor.name(), sc.objective, sc.alpha, None, &sc.metrics);
+        let alpha = sc.alpha.map_or("-".into(), |a| format!("{a:.2}"));
+        row(&mut s, sc.sensor.name(), sc.objective, alpha, &sc.metrics, sc.ci95);
     }
+    for (name, b) in baselines(r) {
+        let label = match b.altitude_m {
+            Some(h) => format!("{} {h:.0} m", name.replace('_', " ")),
+            None => name.replace('_', " "),
+        };
+        row(&mut s, "baseline", &label, "-".into(), &b.metrics, b.ci95);
+    }
+    let _ = writeln!(s, "\nfindings of the reference study, on this record (judged by the bands of METHOD.md 8):");
+    for f in &r.findings {
+        let value = f.value.map_or("n/a".to_string(), |v| format!("{v:.4}"));
+        let _ = writeln!(
+            s,
+            "  [{}] {}\n         {}; value {value} {}",
+            if f.holds { "holds" } else { "fails" },
+            f.claim,
+            f.measured,
+            interval(f.ci95, 4)
+        );
+    }
+    s
+}
+
+/// `[lo, hi]` with `digits` decimals, or empty without the bootstrap.
+fn interval(ci: Option<[f64; 2]>, digits: usize) -> String {
+    ci.map_or(String::new(), |[lo, hi]| format!("[{lo:.digits$}, {hi:.digits$}]"))
+}
+
+/// The baselines in report order, named as in `study.csv`.
+fn baselines(r: &StudyReport) -> Vec<(&'static str, &Baseline)> {
     let b = &r.baselines;
-    row("baseline", "", "omniscient", None, None, &b.omniscient.metrics);
-    row("baseline", "", "fixed_best", None, b.fixed_best.altitude_m, &b.fixed_best.metrics);
-    row("baseline", "", "fixed_worst", None, b.fixed_worst.altitude_m, &b.fixed_worst.metrics);
+    let mut out = vec![("omniscient", &b.omniscient), ("fixed_best", &b.fixed_best), ("fixed_worst", &b.fixed_worst)];
+    if let Some(x) = &b.fixed_trained_best {
+        out.push(("fixed_trained_best", x));
+    }
+    if let Some(x) = &b.fixed_trained_worst {
+        out.push(("fixed_trained_worst", x));
+    }
+    out
+}
+
+/// One CSV row per scenario and baseline.
+pub fn csv(r: &StudyReport) -> String {
+    let mut s = String::from(
+        "kind,sensor,objective,alpha,altitude_m,mean_power_kw,p1_kw,p2_kw,p3_kw,ratio,travel_km,moves,ci_lo,ci_hi\n",
+    );
+    type Row<'a> = (&'a str, &'a str, &'a str, Option<f64>, Option<f64>, &'a Metrics, Option<[f64; 2]>);
+    let mut row = |(kind, sensor, obj, alpha, alt, m, ci): Row<'_>| {
+        let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+        let _ = writeln!(
+            s,
+            "{kind},{sensor},{obj},{},{},{},{},{},{},{},{},{},{},{}",
+            o(alpha),
+            o(alt),
+            m.mean_power_kw,
+            m.p1_kw,
+            m.p2_kw,
+            m.p3_kw,
+            m.ratio,
+            m.travel_km,
+            m.moves,
+            o(ci.map(|c| c[0])),
+            o(ci.map(|c| c[1]))
+        );
+    };
+    for sc in &r.scenarios {
+        row(("scenario", sc.sensor.name(), sc.objective, sc.alpha, None, &sc.metrics, sc.ci95));
+    }
+    for (name, b) in baselines(r) {
+        row(("baseline", "", name, None, b.altitude_m, &b.metrics, b.ci95));
+    }
     s
 }
 
@@ -84,6 +146,7 @@ pub fn write(r: &StudyReport, dir: &Path) -> Result<Vec<std::path::PathBuf>, Rep
         ("heatmap_week.svg", figures::heatmap as figures::Figure),
         ("power_vs_alpha.svg", figures::power_vs_alpha),
         ("scenarios.svg", figures::scenarios),
+        ("findings.svg", figures::findings),
     ] {
         let path = dir.join(name);
         draw(r, &path).map_err(|source| ReportError::Figure { path: path.clone(), source })?;

@@ -2,7 +2,7 @@
 //! must match the committed file (numbers to 1e-9 relative), so that any
 //! change in the science shows up as a reviewed change of
 //! `tests/golden/study_10days.csv`. Regenerate with
-//! `UPDATE_GOLDEN=1 cargo test -p awe-planner --test golden`.
+//! `UPDATE_GOLDEN=1 cargo test -p awe-cli --test golden`.
 
 use planner::record::{default_record, Record};
 use planner::solve::PlannerKind;

@@ -41,10 +41,10 @@ fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
 
     let dir = tempfile::tempdir().unwrap();
     let files = awe_cli::study::write(&report, dir.path()).unwrap();
-    assert_eq!(files.len(), 5);
+    assert_eq!(files.len(), 6);
     let csv = std::fs::read_to_string(dir.path().join("study.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9 + 3);
-    for svg in ["heatmap_week.svg", "power_vs_alpha.svg", "scenarios.svg"] {
+    for svg in ["heatmap_week.svg", "power_vs_alpha.svg", "scenarios.svg", "findings.svg"] {
         let text = std::fs::read_to_string(dir.path().join(svg)).unwrap();
         assert!(text.starts_with("<svg") && text.contains("</svg>"), "{svg}");
     }
@@ -99,10 +99,47 @@ fn bad_input_is_refused_with_clear_messages() {
         (&["run", "--baseline", "luck"], "luck"),
         (&["study", "--alphas", "0.9:0.5:0.01"], "alpha"),
         (&["run", "--sensor", "remote", "--objective", "ee", "--tau", "600"], "interval"),
+        (&["run", "--baseline", "omniscient", "--sigma", "online"], "sigma"),
+        (&["run", "--baseline", "fixed-trained-best"], "train"),
+        (&["run", "--baseline", "omniscient", "--train-days", "0.01"], "train_days"),
+        (&["run", "--baseline", "omniscient", "--train-days", "70"], "train_days"),
+        (&["run", "--baseline", "omniscient", "--forecast", "oracle"], "oracle"),
+        (&["compare", "--sigma", "train"], "sigma"),
+        (&["study", "--bootstrap", "100000000"], "bootstrap"),
     ];
     for (args, word) in cases {
         let (ok, _, err) = awe(args);
         assert!(!ok, "{args:?} should fail");
         assert!(err.contains(word), "{args:?}: {err}");
     }
+}
+
+/// `awe run` with a split flies the test part only: its trajectory starts at
+/// the first test interval, its energy matches the library's power, its
+/// baseline is the trained one, and the bootstrap interval brackets the mean.
+#[test]
+fn run_with_a_split_evaluates_the_test_part() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.csv");
+    let args =
+        ["run", "--baseline", "fixed-trained-best", "--train-days", "14", "--trajectory", path.to_str().unwrap()];
+    let (ok, out, err) = awe(&args);
+    assert!(ok, "{err}");
+    assert!(out.contains("fixed-trained-best at 950 m"), "{out}");
+    assert!(out.contains("over the test part (2304 intervals from interval 672)"), "{out}");
+    let mean: f64 = out.split("mean net power ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let ci = out.split("[95 % ").nth(1).unwrap().split(']').next().unwrap();
+    let [lo, hi]: [f64; 2] = ci.split(", ").map(|x| x.parse().unwrap()).collect::<Vec<_>>().try_into().unwrap();
+    assert!(lo < mean && mean < hi, "{out}");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2304);
+    // 14 days of 48 half-hour intervals after 2014-07-01.
+    assert!(rows[0].starts_with("0,2014-07-15T00:00:00Z,950,0,"), "{}", rows[0]);
+    let net: f64 = rows.iter().map(|r| r.rsplit(',').next().unwrap().parse::<f64>().unwrap()).sum::<f64>();
+    assert!((net / 2304.0 - mean).abs() < 1e-4, "{} vs {mean}", net / 2304.0);
+
+    let (ok, out, err) = awe(&["run", "--baseline", "omniscient", "--bootstrap", "0"]);
+    assert!(ok, "{err}");
+    assert!(!out.contains("95 %"), "{out}");
 }

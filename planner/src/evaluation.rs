@@ -369,6 +369,8 @@ pub struct RunOutcome {
     pub ci95: Option<[f64; 2]>,
     /// Altitude held by a fixed run (m).
     pub altitude_m: Option<f64>,
+    /// Height of each operating gate (m): the trajectory's gate `g` flies `heights_m[g]`.
+    pub heights_m: Vec<f64>,
     /// The evaluation.
     pub evaluation: EvaluationInfo,
 }
@@ -394,11 +396,12 @@ pub fn run(
             let Some((g, t)) = setup.fixed_trained(best) else {
                 return Err(RunError::Option {
                     name: "baseline",
-                    value: format!("{}-trained", name(best)),
+                    value: if best { "fixed-trained-best" } else { "fixed-trained-worst" }.to_string(),
                     expected: "a train/test split (train_days) for a trained fixed altitude",
                 });
             };
-            (format!("{}-trained at {} m", name(best), setup.grid.heights_m[g]), t, Some(g))
+            let name = if best { "fixed-trained-best" } else { "fixed-trained-worst" };
+            (format!("{name} at {} m", setup.grid.heights_m[g]), t, Some(g))
         }
         Subject::Controller { sensor, objective, planner } => {
             objective.validate()?;
@@ -412,6 +415,7 @@ pub fn run(
         metrics: trajectory.metrics(omni.mean_power_kw()),
         ci95: setup.ci95(&trajectory),
         altitude_m: gate.map(|g| setup.grid.heights_m[g]),
+        heights_m: setup.grid.heights_m.clone(),
         trajectory,
         evaluation: setup.info(),
     })

@@ -28,6 +28,9 @@ pub struct Finding {
     pub measured: String,
     /// Whether the claim holds here, by the bands of METHOD.md section 8.
     pub holds: bool,
+    /// The band `[lo, hi]` of values for which the claim holds (`null`:
+    /// unbounded), for each part of a two-part claim.
+    pub band: [Option<f64>; 2],
     /// The measured value: `d = P_a / P_b - 1` as a fraction; for the parity
     /// claim the `d` of larger magnitude of its two parts; for PI the larger
     /// moves fraction (moves / decision epochs) of its two parts; the slope
@@ -138,16 +141,37 @@ fn statistics(s: &Sample, alphas: &[f64]) -> [[f64; 3]; 6] {
     ]
 }
 
-/// Whether each claim holds for the statistics `st` (METHOD.md section 8's
-/// bands; `alpha*` with 1e-9 of slack for the decimal alpha grid).
+/// METHOD.md section 8's band of each claim, `[lo, hi]` (`None`: unbounded):
+/// the claim holds when its value (each part, for the two-part claims) lies in
+/// it; the slope's upper bound 0 is strict, and `alpha*` gets 1e-9 of slack
+/// for the decimal alpha grid.
+pub const BANDS: [[Option<f64>; 2]; 6] = [
+    [Some(0.055), Some(0.165)],
+    [Some(0.075), Some(0.225)],
+    [Some(-0.05), Some(0.05)],
+    [None, Some(0.01)],
+    [None, Some(0.0)],
+    [Some(0.49), Some(0.59)],
+];
+
+/// Whether `x` lies in `band` (`slack` widens it; `strict` excludes the upper bound).
+fn in_band(x: f64, band: [Option<f64>; 2], slack: f64, strict: bool) -> bool {
+    let above = band[0].is_none_or(|lo| x >= lo - slack);
+    let below = band[1].is_none_or(|hi| if strict { x < hi } else { x <= hi + slack });
+    above && below
+}
+
+/// Whether each claim holds for the statistics `st` (value in column 0, the
+/// parts of a two-part claim in columns 1 and 2), by [`BANDS`].
 fn holds(st: &[[f64; 3]; 6]) -> [bool; 6] {
+    let b = |f: usize, c: usize| in_band(st[f][c], BANDS[f], 0.0, false);
     [
-        (0.055..=0.165).contains(&st[0][0]),
-        (0.075..=0.225).contains(&st[1][0]),
-        st[2][1].abs() <= 0.05 && st[2][2].abs() <= 0.05,
-        st[3][1] <= 0.01 && st[3][2] <= 0.01,
-        st[4][0] < 0.0,
-        (st[5][0] - 0.54).abs() <= 0.05 + 1e-9,
+        b(0, 0),
+        b(1, 0),
+        b(2, 1) && b(2, 2),
+        b(3, 1) && b(3, 2),
+        in_band(st[4][0], BANDS[4], 0.0, true),
+        in_band(st[5][0], BANDS[5], 1e-9, false),
     ]
 }
 
@@ -219,6 +243,7 @@ pub(super) fn findings(point: &Sample, moves: [usize; 2], alphas: &[f64], resamp
             claim: claim.into(),
             measured,
             holds: ok[f],
+            band: BANDS[f],
             value: (!st[f][0].is_nan()).then_some(st[f][0]),
             ci95: cis[f][0],
             parts: if st[f][1].is_nan() {
