@@ -1,7 +1,9 @@
 """Independent Python re-implementations of parts of METHOD.md, checked
 against the Rust `awe` program on the default record: the record reader,
 Sigma, the power model on a trajectory, the fixed baselines and the
-omniscient dynamic program with its tie rule."""
+omniscient dynamic program with its tie rule; with a train/test split
+(METHOD.md 11.1), the training Sigma, the trained and hindsight fixed
+baselines and the omniscient optimum on the test part."""
 
 import csv
 import json
@@ -16,6 +18,8 @@ RECORD = ROOT / "planner" / "data" / "default_record.csv"
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 AWE = Path(os.environ.get("AWE_BIN", TARGET / "release" / "awe"))
 K1, K2, K3, VR = 0.0579, 0.09, 1.08, 12.0
+TRAIN_DAYS = 14
+S = round(TRAIN_DAYS * 86400 / 1800)  # first test interval (METHOD.md 11.1)
 
 
 def power(u_km, v):
@@ -68,19 +72,31 @@ def test_record_shape_and_trajectory_wind_match_python_reader(record, tmp_path):
         prev = alt
 
 
-def test_sigma_matches_study_json(record, tmp_path):
-    _, _, x = record
+def sigma_over(x, k_end):
+    """METHOD.md section 4's second moments over the (k, i) with k < k_end."""
     s_hh = s_ht = s_tt = 0.0
     m = 0
-    for k in range(len(x) - 1):
+    for k in range(k_end):
         for i in range(17):
             dh, dt = x[k][i + 1] - x[k][i], x[k + 1][i] - x[k][i]
             s_hh, s_ht, s_tt, m = s_hh + dh * dh, s_ht + dh * dt, s_tt + dt * dt, m + 1
+    return s_hh / m, s_ht / m, s_tt / m
+
+
+@pytest.mark.parametrize("split", [False, True])
+def test_sigma_matches_study_json(record, tmp_path, split):
+    """The whole record's Sigma; with a split, the training part's (k <= S-2)."""
+    _, _, x = record
+    want = sigma_over(x, S - 1 if split else len(x) - 1)
     out = tmp_path / "study"
-    awe("study", "--out", str(out), "--alphas", "0.5:0.6:0.1")
-    sigma = json.loads((out / "study.json").read_text())["sigma"]
-    for got, want in [(sigma[0][0], s_hh / m), (sigma[0][1], s_ht / m), (sigma[1][1], s_tt / m)]:
-        assert abs(got - want) <= 1e-12 * abs(want)
+    extra = ["--train-days", str(TRAIN_DAYS)] if split else []
+    awe("study", "--out", str(out), "--alphas", "0.5:0.6:0.1", "--bootstrap", "0", *extra)
+    report = json.loads((out / "study.json").read_text())
+    sigma = report["sigma"]
+    for got, w in [(sigma[0][0], want[0]), (sigma[0][1], want[1]), (sigma[1][1], want[2])]:
+        assert abs(got - w) <= 1e-12 * abs(w)
+    assert report["evaluation"]["sigma"] == ("train" if split else "full")
+    assert report["evaluation"]["test_intervals"] == len(x) - (S if split else 0)
 
 
 def test_fixed_baselines_match(record, tmp_path):
@@ -95,10 +111,34 @@ def test_fixed_baselines_match(record, tmp_path):
         assert abs(mean - means[i]) <= 1e-9 * abs(means[i])
 
 
-def test_omniscient_dp_with_tie_rule_matches(record, tmp_path):
-    """Backward DP over the whole record from h_start = 150 m, candidates by
-    |move| then lower altitude, replacing only when better by more than 1e-9."""
+def test_split_fixed_baselines_match(record, tmp_path):
+    """With a split: the trained best/worst gate by the training mean of
+    p(0, X_k(h)), and the hindsight choice on the test part, each flown over
+    the test part."""
     _, heights, x = record
+    train, test = x[:S], x[S:]
+    mean = lambda rows, i: sum(power(0.0, r[i]) for r in rows) / len(rows)  # noqa: E731
+    trained = [mean(train, i) for i in range(18)]
+    hindsight = [mean(test, i) for i in range(18)]
+    picks = {
+        "fixed-trained-best": max(range(18), key=lambda i: (trained[i], -i)),
+        "fixed-trained-worst": min(range(18), key=lambda i: (trained[i], i)),
+        "fixed-best": max(range(18), key=lambda i: (hindsight[i], -i)),
+        "fixed-worst": min(range(18), key=lambda i: (hindsight[i], i)),
+    }
+    assert picks["fixed-trained-best"] != picks["fixed-best"], "the split should matter on this record"
+    for flag, i in picks.items():
+        rows = trajectory(tmp_path, "--baseline", flag, "--train-days", str(TRAIN_DAYS))
+        assert len(rows) == len(test)
+        assert {float(r["altitude_m"]) for r in rows} == {heights[i]}, flag
+        got = sum(float(r["net_kw"]) for r in rows) / len(rows)
+        assert abs(got - hindsight[i]) <= 1e-9 * abs(hindsight[i]), flag
+
+
+def omniscient_path(heights, x):
+    """Backward DP over `x` from h_start = 150 m, candidates by |move| then
+    lower altitude, replacing only when better by more than 1e-9; returns the
+    altitudes flown and the optimal total."""
     n, K = 18, len(x)
     order = [sorted((j for j in range(n) if abs(heights[j] - heights[i]) <= 300.0 + 1e-6),
                     key=lambda j: (abs(heights[j] - heights[i]), heights[j])) for i in range(n)]
@@ -118,7 +158,18 @@ def test_omniscient_dp_with_tie_rule_matches(record, tmp_path):
     for k in range(K):
         at = choice[k][at]
         path.append(heights[at])
-    rows = trajectory(tmp_path, "--baseline", "omniscient")
+    return path, value[0]
+
+
+@pytest.mark.parametrize("split", [False, True])
+def test_omniscient_dp_with_tie_rule_matches(record, tmp_path, split):
+    """The whole record; with a split, the test part alone, entered from
+    a_{S-1} = h_start (METHOD.md 11.1)."""
+    _, heights, x = record
+    part = x[S:] if split else x
+    path, total = omniscient_path(heights, part)
+    extra = ["--train-days", str(TRAIN_DAYS)] if split else []
+    rows = trajectory(tmp_path, "--baseline", "omniscient", *extra)
     assert [float(r["altitude_m"]) for r in rows] == path
-    mean = sum(float(r["net_kw"]) for r in rows) / K
-    assert abs(mean - value[0] / K) <= 1e-9 * abs(mean)
+    mean = sum(float(r["net_kw"]) for r in rows) / len(part)
+    assert abs(mean - total / len(part)) <= 1e-9 * abs(mean)
