@@ -13,15 +13,74 @@ use planner::{Grid, Params};
 
 pub use planner::sensor::Sensor;
 
+/// An FMI enumeration type: its name and items `(variant, name,
+/// description)`; item `i` has the value `i + 1` (values start at 1). The
+/// model description, the setters' checks and the model read these tables
+/// only.
+#[derive(Debug)]
+pub struct Enumeration<T: 'static> {
+    /// Type name in `TypeDefinitions`.
+    pub name: &'static str,
+    /// Items in value order.
+    pub items: &'static [(T, &'static str, &'static str)],
+}
+
+impl<T: Copy> Enumeration<T> {
+    /// The variant of the enumeration value `v`.
+    pub fn from_fmi(&self, v: i32) -> Option<T> {
+        let i = usize::try_from(v.checked_sub(1)?).ok()?;
+        self.items.get(i).map(|&(t, _, _)| t)
+    }
+
+    /// Items `(value, name, description)`.
+    pub fn values(&self) -> Vec<(i32, &'static str, &'static str)> {
+        self.items.iter().enumerate().map(|(i, &(_, n, d))| (i as i32 + 1, n, d)).collect()
+    }
+
+    /// The largest value.
+    pub const fn max(&self) -> i32 {
+        self.items.len() as i32
+    }
+}
+
+/// The sensor configurations.
+pub const SENSORS: Enumeration<Sensor> = Enumeration {
+    name: "Sensor",
+    items: &[
+        (Sensor::Single, "single", "anemometer at the hub: observes the flown gate only"),
+        (Sensor::Multiple, "multiple", "sensors along the tether: observe every gate at or below the flown gate"),
+        (Sensor::Remote, "remote", "ground profiler: observes every gate"),
+    ],
+};
+
+/// The altitude controllers.
+pub const CONTROLLERS: Enumeration<ControllerKind> = Enumeration {
+    name: "Controller",
+    items: &[
+        (ControllerKind::External, "external", "the altitude follows the altitude_setpoint input"),
+        (ControllerKind::ExpectedEnergy, "expected_energy", "internal MPC planner, expected-energy objective"),
+        (ControllerKind::Ucb, "ucb", "internal MPC planner, upper-confidence-bound objective at alpha"),
+        (
+            ControllerKind::ProbabilityOfImprovement,
+            "probability_of_improvement",
+            "internal MPC planner, probability-of-improvement objective",
+        ),
+    ],
+};
+
+/// The motions between gates.
+pub const MOTIONS: Enumeration<Motion> = Enumeration {
+    name: "Motion",
+    items: &[
+        (Motion::Step, "step", "the altitude jumps to its new gate at the start of the interval"),
+        (Motion::Ramp, "ramp", "the altitude moves toward its target at r_max"),
+    ],
+};
+
 /// The sensor configuration of an enumeration value (1-based, as in the
 /// model description).
 pub fn sensor_from_fmi(v: i32) -> Option<Sensor> {
-    Some(match v {
-        1 => Sensor::Single,
-        2 => Sensor::Multiple,
-        3 => Sensor::Remote,
-        _ => return None,
-    })
+    SENSORS.from_fmi(v)
 }
 
 /// Who sets the altitude.
@@ -40,13 +99,7 @@ pub enum ControllerKind {
 impl ControllerKind {
     /// From the enumeration value (1-based).
     pub fn from_fmi(v: i32) -> Option<ControllerKind> {
-        Some(match v {
-            1 => ControllerKind::External,
-            2 => ControllerKind::ExpectedEnergy,
-            3 => ControllerKind::Ucb,
-            4 => ControllerKind::ProbabilityOfImprovement,
-            _ => return None,
-        })
+        CONTROLLERS.from_fmi(v)
     }
 }
 
@@ -62,11 +115,7 @@ pub enum Motion {
 impl Motion {
     /// From the enumeration value (1-based).
     pub fn from_fmi(v: i32) -> Option<Motion> {
-        Some(match v {
-            1 => Motion::Step,
-            2 => Motion::Ramp,
-            _ => return None,
-        })
+        MOTIONS.from_fmi(v)
     }
 }
 
@@ -155,6 +204,10 @@ mod tests {
         assert_eq!(sensor_from_fmi(3), Some(Sensor::Remote));
         assert_eq!(ControllerKind::from_fmi(3), Some(ControllerKind::Ucb));
         assert_eq!(Motion::from_fmi(2), Some(Motion::Ramp));
+        assert_eq!(Motion::from_fmi(3), None);
+        assert_eq!(ControllerKind::from_fmi(i32::MIN), None);
+        assert_eq!(CONTROLLERS.values()[3], (4, "probability_of_improvement", CONTROLLERS.items[3].2));
+        assert_eq!((SENSORS.max(), CONTROLLERS.max(), MOTIONS.max()), (3, 4, 2));
         let s = default_sigma();
         assert!(s.iter().all(|x| x.is_finite()) && s[0] >= 0.0 && s[2] >= 0.0 && s[1] * s[1] <= s[0] * s[2]);
     }

@@ -1,19 +1,22 @@
 //! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`.
 //!
-//! Each instance function is a one-liner through [`call`], which validates the
-//! instance pointer against the registry of live instances, checks the
-//! state mask ([`crate::machine`]), runs the body inside `catch_unwind` and
-//! turns any failure into a logged message plus `fmi2Error` (the instance is
-//! then Terminated, as in the Reference FMUs). Pointers are checked for null
+//! The instance functions are generated from one table ([`fmi2_functions!`]):
+//! each row writes an FMI function once, with its allowed-state mask (and,
+//! where the call changes the state, the state after it) beside it, and a
+//! body that runs through [`call`]. `call` validates the instance pointer
+//! against the registry of live instances, checks the state mask
+//! ([`crate::machine`]), runs the body inside `catch_unwind` and turns any
+//! failure into a logged message plus `fmi2Error` (the instance is then
+//! Terminated, as in the Reference FMUs). Pointers are checked for null
 //! before slices are formed; `nvr == 0` never touches the arrays. Messages
 //! have `%` doubled, because importers such as fmpy pass them to `vsnprintf`
 //! as a format string. The C types are written here by hand (`#[repr(C)]`).
 
 #![allow(non_camel_case_types, non_snake_case)]
 
-use crate::machine::{self, Func, State};
-use crate::model::Model;
-use crate::xml;
+use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
+use crate::machine::{states, Function, State, ANY_LIVE, GETTABLE, SETTABLE, STATUS};
+use crate::model::{Model, ModelError};
 use std::collections::{BTreeSet, HashSet};
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -83,24 +86,13 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-/// Log categories `(name, description)` of the model description.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Initialization summary and other non-error events (debug logging)"),
-    ("logStatusWarning", "Calls that complete with fmi2Warning (always logged)"),
-    ("logStatusError", "Calls that fail with fmi2Error, with the reason (always logged)"),
-];
-
-const CAT_EVENTS: usize = 0;
-const CAT_WARNING: usize = 1;
-const CAT_ERROR: usize = 2;
-
 /// One FMU instance behind an `fmi2Component`.
 struct Instance {
     name: CString,
     logger: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
     logging_on: bool,
-    categories: [bool; 3],
+    categories: [bool; LOG_CATEGORIES.len()],
     state: State,
     model: Model,
     /// FMU states handed out by this instance and not yet freed.
@@ -154,7 +146,7 @@ impl Instance {
     }
 
     fn fail(&mut self, msg: &str) -> fmi2Status {
-        self.log(fmi2Error, CAT_ERROR, msg);
+        self.log(fmi2Error, LOG_STATUS_ERROR, msg);
         self.state = State::Terminated;
         fmi2Error
     }
@@ -179,31 +171,36 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// The one helper behind every instance function: pointer check, state
-/// check, panic barrier, error logging, state transition.
-fn call(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
+/// check, panic barrier, error logging, state transition. The body gets the
+/// instance and the function's row of the table.
+fn call(
+    c: fmi2Component,
+    func: &'static Function,
+    body: impl FnOnce(&mut Instance, &'static Function) -> Result<fmi2Status, String>,
+) -> fmi2Status {
     let Some(inst) = instance(c) else {
         return fmi2Error;
     };
-    if let Err(msg) = machine::check(func, inst.state) {
+    if let Err(msg) = func.check(inst.state) {
         return inst.fail(&msg);
     }
     let failed = |inst: &mut Instance, msg: String| {
-        if func.keeps_state_on_error() {
-            inst.log(fmi2Error, CAT_ERROR, &msg);
+        if func.keeps_state_on_error {
+            inst.log(fmi2Error, LOG_STATUS_ERROR, &msg);
             fmi2Error
         } else {
             inst.fail(&msg)
         }
     };
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst, func))) {
         Ok(Ok(status)) => {
             if status <= fmi2Warning {
-                inst.state = machine::next(func, inst.state);
+                inst.state = func.next(inst.state);
             }
             status
         }
-        Ok(Err(msg)) => failed(inst, format!("{}: {msg}", func.name())),
-        Err(p) => failed(inst, format!("{}: internal error: {}", func.name(), panic_text(&*p))),
+        Ok(Err(msg)) => failed(inst, format!("{}: {msg}", func.name)),
+        Err(p) => failed(inst, format!("{}: internal error: {}", func.name, panic_text(&*p))),
     }
 }
 
@@ -252,13 +249,13 @@ fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
 /// `fmi2GetTypesPlatform`: `"default"`.
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-    c"default".as_ptr()
+    identity::TYPES_PLATFORM.as_ptr()
 }
 
 /// `fmi2GetVersion`: `"2.0"`.
 #[no_mangle]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
-    c"2.0".as_ptr()
+    identity::FMI_VERSION.as_ptr()
 }
 
 /// `fmi2Instantiate`: checks the callbacks, the type and the GUID; returns
@@ -294,7 +291,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             unsafe { CStr::from_ptr(instanceName) }.to_owned()
         };
         let refuse = |msg: &str| {
-            send_log(logger, env, &name, fmi2Error, LOG_CATEGORIES[CAT_ERROR].0, &format!("fmi2Instantiate: {msg}"));
+            let category = LOG_CATEGORIES[LOG_STATUS_ERROR].0;
+            send_log(logger, env, &name, fmi2Error, category, &format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut()
         };
         if name.as_bytes().is_empty() {
@@ -303,7 +301,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if fmuType != 1 {
             return refuse(&format!(
                 "fmuType = {fmuType}: {} supports fmi2CoSimulation (1) only",
-                xml::MODEL_IDENTIFIER
+                identity::MODEL_IDENTIFIER
             ));
         }
         if fmuGUID.is_null() {
@@ -311,10 +309,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: non-null and NUL-terminated by the caller's contract.
         let guid = unsafe { CStr::from_ptr(fmuGUID) }.to_string_lossy();
-        if guid != xml::guid() {
+        if guid != identity::GUID {
             return refuse(&format!(
                 "fmuGUID = {guid} does not match this binary's {}: modelDescription.xml and binary are from different builds",
-                xml::guid()
+                identity::GUID
             ));
         }
         let inst = Box::new(Instance {
@@ -322,7 +320,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             logger,
             env,
             logging_on: loggingOn != 0,
-            categories: [true; 3],
+            categories: [true; LOG_CATEGORIES.len()],
             state: State::Instantiated,
             model: Model::new(),
             fmu_states: HashSet::new(),
@@ -335,7 +333,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 }
 
 /// `fmi2FreeInstance`: frees the instance and the FMU states it still owns,
-/// in every state (it is legal in all of them).
+/// in every state (it is legal in all of them, so it has no mask and does
+/// not go through [`call`], which keeps the instance alive).
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if instance(c).is_none() {
@@ -355,24 +354,73 @@ pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 // ------------------------------------------------------------------------
-// Instance functions
+// Instance functions: the table
 // ------------------------------------------------------------------------
 
-/// `fmi2SetDebugLogging`: switches debug logging and categories.
+/// Generates the instance functions from their rows. A row is
 ///
-/// # Safety
-/// `categories` must be NULL or point to `nCategories` NUL-terminated strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: fmi2Component,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    call(c, Func::SetDebugLogging, |i| {
+/// ```text
+/// /// docs
+/// [unsafe] fn fmi2Name(arg: type, ...) { mask: MASK [, then: Some(State)] [, keeps_state_on_error: true] }
+///     |instance [, function]| { body }
+/// ```
+///
+/// and becomes the `#[no_mangle] extern "C"` function `fmi2Name(c, arg, ...)`
+/// whose body runs through [`call`] with the row's [`Function`]
+/// (`spec::fmi2Name`: the name, the fields given, [`Function::DEFAULT`] for
+/// the rest). The body sees the instance and, when it names a second
+/// parameter, the row's `Function`; it returns `Result<fmi2Status, String>`.
+macro_rules! fmi2_functions {
+    ($(
+        $(#[$doc:meta])*
+        $(unsafe $([$unsafe:tt])?)? fn $name:ident($($arg:ident: $ty:ty),* $(,)?)
+            { $($field:ident: $value:expr),* $(,)? }
+            |$inst:pat_param $(, $func:pat_param)?| $body:block
+    )*) => {
+        /// The state-machine half of every row of the table.
+        #[allow(non_upper_case_globals)]
+        mod spec {
+            use super::*;
+            $(
+                pub(super) const $name: Function =
+                    Function { name: stringify!($name), $($field: $value,)* ..Function::DEFAULT };
+            )*
+            /// Every row of the table.
+            #[cfg(test)]
+            pub(super) const ALL: &[Function] = &[$($name),*];
+        }
+        $(
+            $(#[$doc])*
+            #[no_mangle]
+            pub $(unsafe $($unsafe)?)? extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+                call(c, &spec::$name, |$inst: &mut Instance, _func: &'static Function| -> Result<fmi2Status, String> {
+                    $(let $func = _func;)?
+                    $body
+                })
+            }
+        )*
+    };
+}
+
+fmi2_functions! {
+    /// `fmi2SetDebugLogging`: switches debug logging and categories.
+    ///
+    /// # Safety
+    /// `categories` must be NULL or point to `nCategories` NUL-terminated strings.
+    unsafe fn fmi2SetDebugLogging(loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) {
+        mask: states(&[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::StepInProgress,
+            State::StepFailed,
+            State::StepCanceled,
+            State::Terminated,
+        ]),
+    } |i| {
         // SAFETY: contract of this function.
         let cats = unsafe { slice(categories, nCategories, "categories") }?;
-        let mut set = [false; 3];
+        let mut set = [false; LOG_CATEGORIES.len()];
         for &p in cats {
             non_null(p, "categories[i]")?;
             // SAFETY: non-null, NUL-terminated by contract.
@@ -390,55 +438,326 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
             }
         }
         Ok(fmi2OK)
-    })
-}
+    }
 
-/// `fmi2SetupExperiment`: start and (optional) stop time; the tolerance is unused.
-#[no_mangle]
-pub extern "C" fn fmi2SetupExperiment(
-    c: fmi2Component,
-    _toleranceDefined: fmi2Boolean,
-    _tolerance: fmi2Real,
-    startTime: fmi2Real,
-    stopTimeDefined: fmi2Boolean,
-    stopTime: fmi2Real,
-) -> fmi2Status {
-    call(c, Func::SetupExperiment, |i| {
+    /// `fmi2SetupExperiment`: start and (optional) stop time; the tolerance is unused.
+    fn fmi2SetupExperiment(
+        _toleranceDefined: fmi2Boolean,
+        _tolerance: fmi2Real,
+        startTime: fmi2Real,
+        stopTimeDefined: fmi2Boolean,
+        stopTime: fmi2Real,
+    ) { mask: states(&[State::Instantiated]) } |i| {
         i.model.setup_experiment(startTime, (stopTimeDefined != 0).then_some(stopTime)).map_err(|e| e.0)?;
         Ok(fmi2OK)
-    })
-}
+    }
 
-/// `fmi2EnterInitializationMode`.
-#[no_mangle]
-pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, Func::EnterInitializationMode, |_| Ok(fmi2OK))
-}
+    /// `fmi2EnterInitializationMode`.
+    fn fmi2EnterInitializationMode() {
+        mask: states(&[State::Instantiated]),
+        then: Some(State::InitializationMode),
+    } |_| { Ok(fmi2OK) }
 
-/// `fmi2ExitInitializationMode`: validates the parameters and initializes.
-#[no_mangle]
-pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, Func::ExitInitializationMode, |i| {
+    /// `fmi2ExitInitializationMode`: validates the parameters and initializes.
+    fn fmi2ExitInitializationMode() {
+        mask: states(&[State::InitializationMode]),
+        then: Some(State::StepComplete),
+    } |i| {
         i.model.exit_initialization().map_err(|e| e.0)?;
-        i.log(fmi2OK, CAT_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        i.log(fmi2OK, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
         Ok(fmi2OK)
-    })
-}
+    }
 
-/// `fmi2Terminate`.
-#[no_mangle]
-pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    call(c, Func::Terminate, |_| Ok(fmi2OK))
-}
+    /// `fmi2Terminate`.
+    fn fmi2Terminate() {
+        mask: states(&[State::StepComplete, State::StepFailed]),
+        then: Some(State::Terminated),
+    } |_| { Ok(fmi2OK) }
 
-/// `fmi2Reset`: back to Instantiated with every variable at its start value.
-#[no_mangle]
-pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    call(c, Func::Reset, |i| {
+    /// `fmi2Reset`: back to Instantiated with every variable at its start value.
+    fn fmi2Reset() { mask: ANY_LIVE, then: Some(State::Instantiated) } |i| {
         i.model.reset();
         Ok(fmi2OK)
-    })
+    }
+
+    /// `fmi2GetReal`.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2GetReal(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) { mask: GETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { get(i, vr, nvr, value, Model::get_real) }
+    }
+
+    /// `fmi2GetInteger` (also Enumerations).
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2GetInteger(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) { mask: GETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { get(i, vr, nvr, value, Model::get_integer) }
+    }
+
+    /// `fmi2GetBoolean`.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2GetBoolean(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) { mask: GETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { get(i, vr, nvr, value, |m, r| m.get_boolean(r).map(c_int::from)) }
+    }
+
+    /// `fmi2GetString`: this FMU has no String variables.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2GetString(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) { mask: GETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { get(i, vr, nvr, value, |_, r| no_string(r)) }
+    }
+
+    /// `fmi2SetReal`.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2SetReal(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) { mask: SETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { set(i, vr, nvr, value, Model::set_real) }
+    }
+
+    /// `fmi2SetInteger` (also Enumerations).
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2SetInteger(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) { mask: SETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { set(i, vr, nvr, value, Model::set_integer) }
+    }
+
+    /// `fmi2SetBoolean`.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2SetBoolean(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) { mask: SETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { set(i, vr, nvr, value, |m, r, v| m.set_boolean(r, v != 0)) }
+    }
+
+    /// `fmi2SetString`: this FMU has no String variables.
+    ///
+    /// # Safety
+    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    unsafe fn fmi2SetString(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) { mask: SETTABLE } |i| {
+        // SAFETY: forwarded contract.
+        unsafe { set(i, vr, nvr, value, |_, r, _| no_string(r)) }
+    }
+
+    /// `fmi2GetFMUstate`: saves the complete state.
+    ///
+    /// # Safety
+    /// `FMUstate` must point to a writable `fmi2FMUstate` (NULL or a state of this instance).
+    unsafe fn fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+        let snap = Snapshot { bytes: i.model.save(i.state) };
+        // SAFETY: forwarded contract.
+        unsafe { hand_out(i, FMUstate, snap) }
+    }
+
+    /// `fmi2SetFMUstate`: restores a state of this instance (saved or
+    /// deserialized), machine state included; a refused state leaves the
+    /// instance as it was.
+    fn fmi2SetFMUstate(FMUstate: fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+        let snap = snapshot(i, FMUstate)?;
+        i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
+        Ok(fmi2OK)
+    }
+
+    /// `fmi2FreeFMUstate`: frees a state and sets `*FMUstate` to NULL.
+    ///
+    /// # Safety
+    /// `FMUstate` must point to a writable `fmi2FMUstate`.
+    unsafe fn fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+        non_null(FMUstate, "FMUstate")?;
+        // SAFETY: non-null and writable by contract.
+        let s = unsafe { *FMUstate };
+        if s.is_null() {
+            return Ok(fmi2OK); // like free(NULL)
+        }
+        snapshot(i, s)?;
+        i.fmu_states.remove(&(s as usize));
+        // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
+        drop(unsafe { Box::from_raw(s as *mut Snapshot) });
+        // SAFETY: as above.
+        unsafe { *FMUstate = std::ptr::null_mut() };
+        Ok(fmi2OK)
+    }
+
+    /// `fmi2SerializedFMUstateSize`.
+    ///
+    /// # Safety
+    /// `size` must point to a writable `size_t`.
+    unsafe fn fmi2SerializedFMUstateSize(FMUstate: fmi2FMUstate, size: *mut usize) {
+        mask: ANY_LIVE,
+        keeps_state_on_error: true,
+    } |i| {
+        non_null(size, "size")?;
+        let n = snapshot(i, FMUstate)?.bytes.len();
+        // SAFETY: non-null and writable by contract.
+        unsafe { *size = n };
+        Ok(fmi2OK)
+    }
+
+    /// `fmi2SerializeFMUstate`: `size` must equal `fmi2SerializedFMUstateSize`.
+    ///
+    /// # Safety
+    /// `serializedState` must point to `size` writable bytes.
+    unsafe fn fmi2SerializeFMUstate(FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) {
+        mask: ANY_LIVE,
+        keeps_state_on_error: true,
+    } |i| {
+        let bytes = &snapshot(i, FMUstate)?.bytes;
+        if size != bytes.len() {
+            return Err(format!("size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
+        }
+        // SAFETY: contract of this function.
+        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
+        out.copy_from_slice(bytes);
+        Ok(fmi2OK)
+    }
+
+    /// `fmi2DeSerializeFMUstate`: validates the bytes completely (frame,
+    /// checksum, every field: [`crate::model::state`]) and creates or updates an
+    /// FMU state of this instance; refused bytes leave the instance and
+    /// `*FMUstate` as they were.
+    ///
+    /// # Safety
+    /// `serializedState` must point to `size` bytes; `FMUstate` to a writable
+    /// `fmi2FMUstate` (NULL or a state of this instance).
+    unsafe fn fmi2DeSerializeFMUstate(serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) {
+        mask: ANY_LIVE,
+        keeps_state_on_error: true,
+    } |i| {
+        // SAFETY: contract of this function.
+        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
+        // Refuse corrupt bytes now rather than at fmi2SetFMUstate.
+        Model::new().restore(bytes).map_err(|e| e.0)?;
+        // SAFETY: forwarded contract.
+        unsafe { hand_out(i, FMUstate, Snapshot { bytes: bytes.to_vec() }) }
+    }
+
+    /// `fmi2GetDirectionalDerivative`: not provided.
+    ///
+    /// # Safety
+    /// No pointer is read.
+    unsafe fn fmi2GetDirectionalDerivative(
+        _vUnknown_ref: *const fmi2ValueReference,
+        _nUnknown: usize,
+        _vKnown_ref: *const fmi2ValueReference,
+        _nKnown: usize,
+        _dvKnown: *const fmi2Real,
+        _dvUnknown: *mut fmi2Real,
+    ) { mask: GETTABLE } |_| {
+        Err("not supported (providesDirectionalDerivative=\"false\")".into())
+    }
+
+    /// `fmi2SetRealInputDerivatives`: not supported (inputs are held).
+    ///
+    /// # Safety
+    /// No pointer is read.
+    unsafe fn fmi2SetRealInputDerivatives(
+        _vr: *const fmi2ValueReference,
+        _nvr: usize,
+        _order: *const fmi2Integer,
+        _value: *const fmi2Real,
+    ) { mask: SETTABLE } |_| {
+        Err("not supported: inputs are interval averages held over the step (canInterpolateInputs=\"false\")".into())
+    }
+
+    /// `fmi2GetRealOutputDerivatives`: not supported.
+    ///
+    /// # Safety
+    /// No pointer is read.
+    unsafe fn fmi2GetRealOutputDerivatives(
+        _vr: *const fmi2ValueReference,
+        _nvr: usize,
+        _order: *const fmi2Integer,
+        _value: *mut fmi2Real,
+    ) { mask: states(&[State::StepComplete, State::StepFailed, State::StepCanceled, State::Terminated]) } |_| {
+        Err("not supported (maxOutputDerivativeOrder=\"0\")".into())
+    }
+
+    /// `fmi2DoStep`: one communication step; `fmi2Warning` with a logged
+    /// message when the step completed with something to report.
+    fn fmi2DoStep(
+        currentCommunicationPoint: fmi2Real,
+        communicationStepSize: fmi2Real,
+        _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    ) { mask: states(&[State::StepComplete]) } |i, f| {
+        let report = i.model.do_step(currentCommunicationPoint, communicationStepSize).map_err(|e| e.0)?;
+        if report.warnings.is_empty() {
+            return Ok(fmi2OK);
+        }
+        for w in &report.warnings {
+            i.log(fmi2Warning, LOG_STATUS_WARNING, &format!("{}: {w}", f.name));
+        }
+        Ok(fmi2Warning)
+    }
+
+    /// `fmi2CancelStep`: steps are synchronous, so there is nothing to cancel.
+    fn fmi2CancelStep() { mask: states(&[State::StepInProgress]) } |_| {
+        Err("fmi2DoStep never returns fmi2Pending".into())
+    }
+
+    /// `fmi2GetStatus`: nothing is ever pending.
+    ///
+    /// # Safety
+    /// `value` must be NULL or writable.
+    unsafe fn fmi2GetStatus(s: fmi2StatusKind, value: *mut fmi2Status) { mask: STATUS } |i, f| {
+        // SAFETY: forwarded contract.
+        unsafe { status(i, f, s, value, None) }
+    }
+
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the current time.
+    ///
+    /// # Safety
+    /// `value` must be NULL or writable.
+    unsafe fn fmi2GetRealStatus(s: fmi2StatusKind, value: *mut fmi2Real) { mask: STATUS } |i, f| {
+        let known = (s == 2).then(|| i.model.time());
+        // SAFETY: forwarded contract.
+        unsafe { status(i, f, s, value, known) }
+    }
+
+    /// `fmi2GetIntegerStatus`: no integer status applies.
+    ///
+    /// # Safety
+    /// `value` must be NULL or writable.
+    unsafe fn fmi2GetIntegerStatus(s: fmi2StatusKind, value: *mut fmi2Integer) { mask: STATUS } |i, f| {
+        // SAFETY: forwarded contract.
+        unsafe { status(i, f, s, value, None) }
+    }
+
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the FMU never
+    /// asks to stop).
+    ///
+    /// # Safety
+    /// `value` must be NULL or writable.
+    unsafe fn fmi2GetBooleanStatus(s: fmi2StatusKind, value: *mut fmi2Boolean) { mask: STATUS } |i, f| {
+        // SAFETY: forwarded contract.
+        unsafe { status(i, f, s, value, (s == 3).then_some(0)) }
+    }
+
+    /// `fmi2GetStringStatus`: no string status applies.
+    ///
+    /// # Safety
+    /// `value` must be NULL or writable.
+    unsafe fn fmi2GetStringStatus(s: fmi2StatusKind, value: *mut fmi2String) { mask: STATUS } |i, f| {
+        // SAFETY: forwarded contract.
+        unsafe { status(i, f, s, value, None) }
+    }
 }
+
+// ------------------------------------------------------------------------
+// What the rows share
+// ------------------------------------------------------------------------
 
 /// Shared body of the getters.
 ///
@@ -449,7 +768,7 @@ unsafe fn get<T>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut T,
-    f: impl Fn(&Model, u32) -> Result<T, crate::model::ModelError>,
+    f: impl Fn(&Model, u32) -> Result<T, ModelError>,
 ) -> Result<fmi2Status, String> {
     // SAFETY: contract of this function.
     let vr = unsafe { slice(vr, nvr, "vr") }?;
@@ -470,7 +789,7 @@ unsafe fn set<T: Copy>(
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    f: impl Fn(&mut Model, u32, T) -> Result<(), crate::model::ModelError>,
+    f: impl Fn(&mut Model, u32, T) -> Result<(), ModelError>,
 ) -> Result<fmi2Status, String> {
     // SAFETY: contract of this function.
     let vr = unsafe { slice(vr, nvr, "vr") }?;
@@ -482,136 +801,39 @@ unsafe fn set<T: Copy>(
     Ok(fmi2OK)
 }
 
-/// `fmi2GetReal`.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::GetReal, |i| unsafe { get(i, vr, nvr, value, Model::get_real) })
+/// The refusal of every String value reference.
+fn no_string<T>(r: u32) -> Result<T, ModelError> {
+    Err(ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
 }
 
-/// `fmi2GetInteger` (also Enumerations).
+/// Shared body of the status inquiries: writes `known`, the value of the
+/// status kind `s` when it applies; otherwise logs that it does not and
+/// returns `fmi2Discard` (FMI 2.0 4.2.3).
 ///
 /// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::GetInteger, |i| unsafe { get(i, vr, nvr, value, Model::get_integer) })
-}
-
-/// `fmi2GetBoolean`.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::GetBoolean, |i| unsafe { get(i, vr, nvr, value, |m, r| m.get_boolean(r).map(c_int::from)) })
-}
-
-/// `fmi2GetString`: this FMU has no String variables.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    call(c, Func::GetString, |i| {
-        // SAFETY: forwarded contract.
-        unsafe {
-            get(i, vr, nvr, value, |_, r| {
-                Err(crate::model::ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
-            })
-        }
-    })
-}
-
-/// `fmi2SetReal`.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::SetReal, |i| unsafe { set(i, vr, nvr, value, Model::set_real) })
-}
-
-/// `fmi2SetInteger` (also Enumerations).
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::SetInteger, |i| unsafe { set(i, vr, nvr, value, Model::set_integer) })
-}
-
-/// `fmi2SetBoolean`.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    call(c, Func::SetBoolean, |i| unsafe { set(i, vr, nvr, value, |m, r, v| m.set_boolean(r, v != 0)) })
-}
-
-/// `fmi2SetString`: this FMU has no String variables.
-///
-/// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    call(c, Func::SetString, |i| {
-        // SAFETY: forwarded contract.
-        unsafe {
-            set(i, vr, nvr, value, |_, r, _| {
-                Err(crate::model::ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
-            })
-        }
-    })
+/// `value` must be NULL or writable.
+unsafe fn status<T>(
+    i: &Instance,
+    func: &Function,
+    s: fmi2StatusKind,
+    value: *mut T,
+    known: Option<T>,
+) -> Result<fmi2Status, String> {
+    non_null(value, "value")?;
+    if let Some(x) = known {
+        // SAFETY: non-null and writable by contract.
+        unsafe { *value = x };
+        return Ok(fmi2OK);
+    }
+    i.log(
+        fmi2Discard,
+        LOG_STATUS_WARNING,
+        &format!(
+            "{}: status kind {s} does not apply (fmi2DoStep is synchronous and never returns fmi2Discard)",
+            func.name
+        ),
+    );
+    Ok(fmi2Discard)
 }
 
 /// Looks up an FMU state handed out by `i`.
@@ -647,286 +869,45 @@ unsafe fn hand_out(i: &mut Instance, out: *mut fmi2FMUstate, snap: Snapshot) -> 
     Ok(fmi2OK)
 }
 
-/// `fmi2GetFMUstate`: saves the complete state.
-///
-/// # Safety
-/// `FMUstate` must point to a writable `fmi2FMUstate` (NULL or a state of this instance).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, Func::GetFMUstate, |i| {
-        let snap = Snapshot { bytes: i.model.save(i.state) };
-        // SAFETY: forwarded contract.
-        unsafe { hand_out(i, FMUstate, snap) }
-    })
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use State::*;
 
-/// `fmi2SetFMUstate`: restores a state of this instance (saved or
-/// deserialized), machine state included; a refused state leaves the
-/// instance as it was.
-#[no_mangle]
-pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    call(c, Func::SetFMUstate, |i| {
-        let snap = snapshot(i, FMUstate)?;
-        i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
-        Ok(fmi2OK)
-    })
-}
+    #[test]
+    fn masks_follow_the_standard() {
+        assert!(spec::fmi2DoStep.check(Instantiated).unwrap_err().contains("Illegal call sequence"));
+        assert!(spec::fmi2DoStep.check(StepComplete).is_ok());
+        assert!(spec::fmi2SetupExperiment.check(InitializationMode).is_err());
+        assert!(spec::fmi2GetReal.check(Instantiated).is_err());
+        assert!(spec::fmi2Reset.check(Terminated).is_ok());
+        assert!(spec::fmi2Terminate.check(Terminated).is_err());
+        assert!(spec::fmi2CancelStep.check(StepComplete).is_err());
+        assert_eq!(spec::fmi2Reset.next(Terminated), Instantiated);
+        assert_eq!(spec::fmi2DoStep.next(StepComplete), StepComplete);
+    }
 
-/// `fmi2FreeFMUstate`: frees a state and sets `*FMUstate` to NULL.
-///
-/// # Safety
-/// `FMUstate` must point to a writable `fmi2FMUstate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, Func::FreeFMUstate, |i| {
-        non_null(FMUstate, "FMUstate")?;
-        // SAFETY: non-null and writable by contract.
-        let s = unsafe { *FMUstate };
-        if s.is_null() {
-            return Ok(fmi2OK); // like free(NULL)
+    #[test]
+    fn every_row_has_a_mask_and_a_unique_fmi2_name() {
+        let mut names = HashSet::new();
+        for f in spec::ALL {
+            assert!(f.name.starts_with("fmi2") && names.insert(f.name), "{}", f.name);
+            assert!(State::ALL.iter().any(|&s| f.mask.allows(s)), "{} is allowed nowhere", f.name);
+            assert!(!f.mask.allows(StartAndEnd), "{}", f.name);
         }
-        snapshot(i, s)?;
-        i.fmu_states.remove(&(s as usize));
-        // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
-        drop(unsafe { Box::from_raw(s as *mut Snapshot) });
-        // SAFETY: as above.
-        unsafe { *FMUstate = std::ptr::null_mut() };
-        Ok(fmi2OK)
-    })
-}
-
-/// `fmi2SerializedFMUstateSize`.
-///
-/// # Safety
-/// `size` must point to a writable `size_t`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    call(c, Func::SerializedFMUstateSize, |i| {
-        non_null(size, "size")?;
-        let n = snapshot(i, FMUstate)?.bytes.len();
-        // SAFETY: non-null and writable by contract.
-        unsafe { *size = n };
-        Ok(fmi2OK)
-    })
-}
-
-/// `fmi2SerializeFMUstate`: `size` must equal `fmi2SerializedFMUstateSize`.
-///
-/// # Safety
-/// `serializedState` must point to `size` writable bytes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    call(c, Func::SerializeFMUstate, |i| {
-        let bytes = &snapshot(i, FMUstate)?.bytes;
-        if size != bytes.len() {
-            return Err(format!("size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
-        }
-        // SAFETY: contract of this function.
-        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
-        out.copy_from_slice(bytes);
-        Ok(fmi2OK)
-    })
-}
-
-/// `fmi2DeSerializeFMUstate`: validates the bytes completely (frame,
-/// checksum, every field: [`crate::model::state`]) and creates or updates an
-/// FMU state of this instance; refused bytes leave the instance and
-/// `*FMUstate` as they were.
-///
-/// # Safety
-/// `serializedState` must point to `size` bytes; `FMUstate` to a writable
-/// `fmi2FMUstate` (NULL or a state of this instance).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-    c: fmi2Component,
-    serializedState: *const fmi2Byte,
-    size: usize,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    call(c, Func::DeSerializeFMUstate, |i| {
-        // SAFETY: contract of this function.
-        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-        // Refuse corrupt bytes now rather than at fmi2SetFMUstate.
-        Model::new().restore(bytes).map_err(|e| e.0)?;
-        // SAFETY: forwarded contract.
-        unsafe { hand_out(i, FMUstate, Snapshot { bytes: bytes.to_vec() }) }
-    })
-}
-
-/// `fmi2GetDirectionalDerivative`: not provided.
-///
-/// # Safety
-/// No pointer is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-    c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
-) -> fmi2Status {
-    call(c, Func::GetDirectionalDerivative, |_| Err("not supported (providesDirectionalDerivative=\"false\")".into()))
-}
-
-/// `fmi2SetRealInputDerivatives`: not supported (inputs are held).
-///
-/// # Safety
-/// No pointer is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
-) -> fmi2Status {
-    call(c, Func::SetRealInputDerivatives, |_| {
-        Err("not supported: inputs are interval averages held over the step (canInterpolateInputs=\"false\")".into())
-    })
-}
-
-/// `fmi2GetRealOutputDerivatives`: not supported.
-///
-/// # Safety
-/// No pointer is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
-    call(c, Func::GetRealOutputDerivatives, |_| Err("not supported (maxOutputDerivativeOrder=\"0\")".into()))
-}
-
-/// `fmi2DoStep`: one communication step; `fmi2Warning` with a logged
-/// message when the step completed with something to report.
-#[no_mangle]
-pub extern "C" fn fmi2DoStep(
-    c: fmi2Component,
-    currentCommunicationPoint: fmi2Real,
-    communicationStepSize: fmi2Real,
-    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-) -> fmi2Status {
-    call(c, Func::DoStep, |i| {
-        let report = i.model.do_step(currentCommunicationPoint, communicationStepSize).map_err(|e| e.0)?;
-        if report.warnings.is_empty() {
-            return Ok(fmi2OK);
-        }
-        for w in &report.warnings {
-            i.log(fmi2Warning, CAT_WARNING, &format!("fmi2DoStep: {w}"));
-        }
-        Ok(fmi2Warning)
-    })
-}
-
-/// `fmi2CancelStep`: steps are synchronous, so there is nothing to cancel.
-#[no_mangle]
-pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    call(c, Func::CancelStep, |_| Err("fmi2DoStep never returns fmi2Pending".into()))
-}
-
-/// Status kinds that do not apply: logged, `fmi2Discard` (FMI 2.0 4.2.3).
-fn status_not_applicable(i: &Instance, func: &str, s: fmi2StatusKind) -> Result<fmi2Status, String> {
-    i.log(
-        fmi2Discard,
-        CAT_WARNING,
-        &format!("{func}: status kind {s} does not apply (fmi2DoStep is synchronous and never returns fmi2Discard)"),
-    );
-    Ok(fmi2Discard)
-}
-
-/// `fmi2GetStatus`: nothing is ever pending.
-///
-/// # Safety
-/// `value` must be NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    call(c, Func::GetStatus, |i| {
-        non_null(value, "value")?;
-        status_not_applicable(i, "fmi2GetStatus", s)
-    })
-}
-
-/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the current time.
-///
-/// # Safety
-/// `value` must be NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    call(c, Func::GetRealStatus, |i| {
-        non_null(value, "value")?;
-        if s == 2 {
-            // SAFETY: non-null and writable by contract.
-            unsafe { *value = i.model.time() };
-            return Ok(fmi2OK);
-        }
-        status_not_applicable(i, "fmi2GetRealStatus", s)
-    })
-}
-
-/// `fmi2GetIntegerStatus`: no integer status applies.
-///
-/// # Safety
-/// `value` must be NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    call(c, Func::GetIntegerStatus, |i| {
-        non_null(value, "value")?;
-        status_not_applicable(i, "fmi2GetIntegerStatus", s)
-    })
-}
-
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the FMU never
-/// asks to stop).
-///
-/// # Safety
-/// `value` must be NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    call(c, Func::GetBooleanStatus, |i| {
-        non_null(value, "value")?;
-        if s == 3 {
-            // SAFETY: non-null and writable by contract.
-            unsafe { *value = 0 };
-            return Ok(fmi2OK);
-        }
-        status_not_applicable(i, "fmi2GetBooleanStatus", s)
-    })
-}
-
-/// `fmi2GetStringStatus`: no string status applies.
-///
-/// # Safety
-/// `value` must be NULL or writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    call(c, Func::GetStringStatus, |i| {
-        non_null(value, "value")?;
-        status_not_applicable(i, "fmi2GetStringStatus", s)
-    })
+        // the 31 instance functions of FMI 2.0 Co-Simulation, less fmi2FreeInstance
+        assert_eq!(spec::ALL.len(), 30);
+        let keep: Vec<&str> = spec::ALL.iter().filter(|f| f.keeps_state_on_error).map(|f| f.name).collect();
+        assert_eq!(
+            keep,
+            [
+                "fmi2GetFMUstate",
+                "fmi2SetFMUstate",
+                "fmi2FreeFMUstate",
+                "fmi2SerializedFMUstateSize",
+                "fmi2SerializeFMUstate",
+                "fmi2DeSerializeFMUstate"
+            ]
+        );
+    }
 }

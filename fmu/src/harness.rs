@@ -5,7 +5,7 @@
 //! Each function takes arbitrary bytes and panics when an invariant of the
 //! FMU breaks; a panic is what a fuzzer reports as a crash.
 
-use crate::machine::State;
+use crate::lifecycle::State;
 use crate::model::{state, Model, Phase};
 use crate::variables::{self as var, Id, N_REAL};
 

@@ -2,19 +2,29 @@
 //!
 //! Wind at the range gates in; altitude, power, energy, sensor readings and
 //! forecasts out; the altitude set by an external setpoint or by the
-//! planner's own MPC policy (METHOD.md section 10). Three layers, each
-//! ignorant of the one above: [`model`] (safe Rust, testable without FFI),
-//! [`machine`] (the FMI 2.0 state machine) and [`ffi`] (the `extern "C"`
-//! functions). [`variables`] is the single source of truth for the variables;
-//! [`xml`] generates `modelDescription.xml` and the HTML documentation from it.
-//! [`harness`] holds the entry points of the fuzz targets (`fuzz/`), which the
-//! normal test suite calls too.
+//! planner's own MPC policy (METHOD.md section 10). Layers, each ignorant
+//! of the ones above it:
+//!
+//! 0. [`identity`] (model identifier, GUID, log categories, the hash, FMI
+//!    version strings) and [`lifecycle`] (the instance states a saved state
+//!    carries): leaves;
+//! 1. [`model`]: the co-simulation model in safe Rust, testable without FFI,
+//!    over [`variables`] (the single source of truth for the variables) and
+//!    [`controller`] (the adapter to the planner);
+//! 2. [`machine`]: the FMI 2.0 state machine;
+//! 3. [`ffi`]: the `extern "C"` functions, generated from one table.
+//!
+//! [`xml`] generates `modelDescription.xml` and the HTML documentation; only
+//! the tools and the tests use it. [`harness`] holds the entry points of the
+//! fuzz targets (`fuzz/`), which the normal test suite calls too.
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod controller;
 pub mod ffi;
 pub mod harness;
+pub mod identity;
+pub mod lifecycle;
 pub mod machine;
 pub mod model;
 pub mod variables;

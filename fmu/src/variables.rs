@@ -96,30 +96,18 @@ impl EnumType {
     /// Type name in `TypeDefinitions`.
     pub fn name(self) -> &'static str {
         match self {
-            EnumType::Sensor => "Sensor",
-            EnumType::Controller => "Controller",
-            EnumType::Motion => "Motion",
+            EnumType::Sensor => controller::SENSORS.name,
+            EnumType::Controller => controller::CONTROLLERS.name,
+            EnumType::Motion => controller::MOTIONS.name,
         }
     }
 
     /// Items `(value, name, description)`; values start at 1.
-    pub fn items(self) -> &'static [(i32, &'static str, &'static str)] {
+    pub fn items(self) -> Vec<(i32, &'static str, &'static str)> {
         match self {
-            EnumType::Sensor => &[
-                (1, "single", "anemometer at the hub: observes the flown gate only"),
-                (2, "multiple", "sensors along the tether: observe every gate at or below the flown gate"),
-                (3, "remote", "ground profiler: observes every gate"),
-            ],
-            EnumType::Controller => &[
-                (1, "external", "the altitude follows the altitude_setpoint input"),
-                (2, "expected_energy", "internal MPC planner, expected-energy objective"),
-                (3, "ucb", "internal MPC planner, upper-confidence-bound objective at alpha"),
-                (4, "probability_of_improvement", "internal MPC planner, probability-of-improvement objective"),
-            ],
-            EnumType::Motion => &[
-                (1, "step", "the altitude jumps to its new gate at the start of the interval"),
-                (2, "ramp", "the altitude moves toward its target at r_max"),
-            ],
+            EnumType::Sensor => controller::SENSORS.values(),
+            EnumType::Controller => controller::CONTROLLERS.values(),
+            EnumType::Motion => controller::MOTIONS.values(),
         }
     }
 }
@@ -157,6 +145,27 @@ pub enum Store {
     Int,
     /// `bool` values, value references `BOOL_BASE..`.
     Bool,
+}
+
+impl Store {
+    /// Value reference of the store's first value.
+    pub const fn base(self) -> u32 {
+        match self {
+            Store::Real => 0,
+            Store::Int => INT_BASE,
+            Store::Bool => BOOL_BASE,
+        }
+    }
+
+    /// Number of values in the store.
+    #[allow(clippy::len_without_is_empty)] // no store is empty
+    pub const fn len(self) -> usize {
+        match self {
+            Store::Real => N_REAL,
+            Store::Int => N_INT,
+            Store::Bool => N_BOOL,
+        }
+    }
 }
 
 /// Start value of a variable.
@@ -241,6 +250,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "kW.s2/(m2.km)", kg: 1, m: -1, s: -1, factor: 1.0 },
 ];
 
+use crate::controller;
 use planner::config::limits;
 use Causality::{Input, Output, Parameter};
 use Variability::{Continuous, Discrete, Fixed};
@@ -401,21 +411,21 @@ pub const SPECS: &[Spec] = &[
         ty: Ty::Enum(EnumType::Sensor),
         unit: None,
         min: Some(1.0),
-        max: Some(3.0),
+        max: Some(controller::SENSORS.max() as f64),
         ..param(Id::Sensor, "sensor", None, "Wind sensor configuration (what is observed after each interval)", 2.0)
     },
     Spec {
         ty: Ty::Enum(EnumType::Controller),
         unit: None,
         min: Some(1.0),
-        max: Some(4.0),
+        max: Some(controller::CONTROLLERS.max() as f64),
         ..param(Id::Controller, "controller", None, "Altitude controller: external setpoint or the internal planner", 1.0)
     },
     Spec {
         ty: Ty::Enum(EnumType::Motion),
         unit: None,
         min: Some(1.0),
-        max: Some(2.0),
+        max: Some(controller::MOTIONS.max() as f64),
         ..param(Id::Motion, "motion", None, "Altitude motion between gates: step (exact interval semantics) or ramp", 1.0)
     },
     // --- inputs: discrete variability, so that fmpy holds them between samples ---
@@ -572,12 +582,7 @@ pub const N_BOOL: usize = store_len(Store::Bool);
 
 /// Value reference of element `j` (0-based) of row `id`.
 pub const fn vr(id: Id, j: usize) -> u32 {
-    let base = match SPECS[row(id)].ty.store() {
-        Store::Real => 0,
-        Store::Int => INT_BASE,
-        Store::Bool => BOOL_BASE,
-    };
-    base + (offset(id) + j) as u32
+    SPECS[row(id)].ty.store().base() + (offset(id) + j) as u32
 }
 
 /// One scalar variable, expanded from a [`Spec`] row.
@@ -601,7 +606,7 @@ pub struct Scalar {
 pub fn scalars() -> &'static [Scalar] {
     static CELL: std::sync::OnceLock<Vec<Scalar>> = std::sync::OnceLock::new();
     CELL.get_or_init(|| {
-        let sigma = crate::controller::default_sigma();
+        let sigma = controller::default_sigma();
         let mut v = Vec::new();
         for spec in SPECS {
             for j in 0..spec.count {
@@ -625,13 +630,8 @@ pub fn scalars() -> &'static [Scalar] {
 
 /// The scalar with value reference `vr` in `store`, if any.
 pub fn lookup(store: Store, vr: u32) -> Option<&'static Scalar> {
-    let (base, len) = match store {
-        Store::Real => (0, N_REAL),
-        Store::Int => (INT_BASE, N_INT),
-        Store::Bool => (BOOL_BASE, N_BOOL),
-    };
-    let idx = vr.checked_sub(base)? as usize;
-    if idx >= len {
+    let idx = vr.checked_sub(store.base())? as usize;
+    if idx >= store.len() {
         return None;
     }
     let s = &scalars()[position(store, idx)];

@@ -2,20 +2,18 @@
 //! variable table.
 //!
 //! The GUID is a hash of the model description itself (with the GUID left
-//! out), so that it changes whenever the interface does, and the binary
-//! computes the same value at run time to check `fmi2Instantiate`'s argument.
-//! Element order follows the FMI 2.0 XSD (fmpy validates against it).
+//! out, [`identity::guid_of`]), so that it changes whenever the interface
+//! does; the binary carries the GUID of the committed description
+//! ([`identity::GUID`]), and a test fails when the two differ. Element order
+//! follows the FMI 2.0 XSD (fmpy validates against it). Nothing in the FMU
+//! depends on this module; the tools and the tests do.
 
+use crate::identity::{self, GUID_PLACEHOLDER, LOG_CATEGORIES, MODEL_IDENTIFIER};
 use crate::variables::{self as var, Causality, Scalar, Ty, Variability, SPECS, UNITS};
 use std::fmt::Write;
 
-/// The FMU's model identifier: binary name and function-name prefix.
-pub const MODEL_IDENTIFIER: &str = "AweTurbine";
-
 /// Length of 62 days (s): the default experiment's stop time.
 pub const DEFAULT_STOP_S: f64 = 62.0 * 86400.0;
-
-const GUID_PLACEHOLDER: &str = "@GUID@";
 
 /// Escapes `&`, `<`, `>` and `"` for XML and HTML attribute values and text.
 pub fn escape(s: &str) -> String {
@@ -64,7 +62,8 @@ fn body(guid: &str) -> String {
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" generationTool="awe-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="{}" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" generationTool="awe-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        identity::FMI_VERSION.to_string_lossy(),
         env!("CARGO_PKG_VERSION"),
         env!("CARGO_PKG_VERSION")
     );
@@ -98,7 +97,7 @@ fn body(guid: &str) -> String {
     }
     let _ = writeln!(w, "  </TypeDefinitions>");
     let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in crate::ffi::LOG_CATEGORIES {
+    for (name, d) in LOG_CATEGORIES {
         let _ = writeln!(w, r#"    <Category name="{name}" description="{}"/>"#, escape(d));
     }
     let _ = writeln!(w, "  </LogCategories>");
@@ -181,17 +180,12 @@ fn type_element(s: &Scalar) -> String {
     format!("<{tag}{a}/>")
 }
 
-/// The GUID: `{8-4-4-4-12}` hex digits of two FNV-1a hashes of the model
-/// description written with a placeholder GUID.
+/// The GUID of the model description as generated now
+/// ([`identity::guid_of`] the description with a placeholder GUID); equal to
+/// the binary's [`identity::GUID`] unless the committed description is stale.
 pub fn guid() -> &'static str {
     static CELL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    CELL.get_or_init(|| {
-        let b = body(GUID_PLACEHOLDER);
-        let h1 = crate::model::fnv1a(b.as_bytes());
-        let h2 = crate::model::fnv1a(format!("awe-fmu:{b}").as_bytes());
-        let hex = format!("{h1:016x}{h2:016x}");
-        format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
-    })
+    CELL.get_or_init(|| identity::guid_of(&body(GUID_PLACEHOLDER)))
 }
 
 /// The complete `modelDescription.xml`.
@@ -317,6 +311,16 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_binary_carries_the_guid_of_the_generated_description() {
+        assert!(
+            identity::GUID == guid(),
+            "the committed model description's GUID {} is stale (now {}): run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`",
+            identity::GUID,
+            guid()
+        );
+    }
 
     #[test]
     fn committed_model_description_is_current() {

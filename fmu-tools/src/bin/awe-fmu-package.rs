@@ -3,10 +3,12 @@
 //! The archive holds `modelDescription.xml`, `binaries/linux64/AweTurbine.so`
 //! (no `lib` prefix: importers load `<modelIdentifier>.so`) and
 //! `documentation/index.html`, all generated from the same variable table as
-//! the binary, so the GUIDs agree. `scripts/package-fmu` builds the library
-//! and calls this.
+//! the binary. The binary carries the GUID of the committed
+//! `modelDescription/modelDescription.xml`, so the packager refuses when that
+//! file is stale (the GUIDs would disagree). `scripts/package-fmu` builds the
+//! library and calls this.
 
-use awe_fmu::xml;
+use awe_fmu::{identity, xml};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -24,6 +26,14 @@ fn run() -> Result<PathBuf, String> {
         }
     }
     let lib = lib.ok_or("missing --lib LIB.so")?;
+    if xml::guid() != identity::GUID {
+        return Err(format!(
+            "modelDescription/modelDescription.xml is stale (GUID {}, the variable table gives {}): \
+             run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`, then build the library again",
+            identity::GUID,
+            xml::guid()
+        ));
+    }
     let out = out.ok_or("missing --out FILE.fmu")?;
     let binary = std::fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
     if let Some(dir) = out.parent() {
@@ -33,7 +43,7 @@ fn run() -> Result<PathBuf, String> {
     let mut zip = zip::ZipWriter::new(file);
     let entries: [(String, Vec<u8>, u32); 3] = [
         ("modelDescription.xml".into(), xml::model_description().into_bytes(), 0o644),
-        (format!("binaries/linux64/{}.so", xml::MODEL_IDENTIFIER), binary, 0o755),
+        (format!("binaries/linux64/{}.so", identity::MODEL_IDENTIFIER), binary, 0o755),
         ("documentation/index.html".into(), xml::documentation_html().into_bytes(), 0o644),
     ];
     for (name, data, mode) in entries {

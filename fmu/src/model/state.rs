@@ -11,7 +11,7 @@
 //! | 8..12 | format version ([`STATE_VERSION`]) |
 //! | 12..16 | total length in bytes |
 //! | 16..20 | CRC-32 (IEEE 802.3, as zlib's `crc32`) of bytes 20.. |
-//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the time state |
+//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the run state |
 //!
 //! Checks, in order: the header is complete, magic, version, declared and
 //! actual length equal [`STATE_LEN`], the checksum (before any payload field
@@ -22,9 +22,12 @@
 //! [`Model::state_layout`] lists every field with its offset, for tools
 //! that mutate states on purpose (the fuzz tests).
 
-use super::{check_setpoint, store_base, time_tol, Dyn, Model, Phase, MAX_ENERGY_KWH, MAX_TIME_OVER_TAU, R_OUT_START};
+use super::config::{check_setpoint, check_time_range};
+use super::step::time_tol;
+use super::{Model, Phase, RunState, MAX_ENERGY_KWH, MAX_TIME_OVER_TAU, R_OUT_START};
 use crate::controller::ControllerKind;
-use crate::machine::State;
+use crate::identity;
+use crate::lifecycle::State;
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use planner::config::limits::MAX_SPEED_M_S;
 
@@ -80,7 +83,7 @@ impl FieldKind {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct StateField {
     /// Name: a header field, `real:NAME`, `int:NAME`, `bool:NAME`, or a
-    /// time-state field (`time`, `k`, `wind_sum[3]`, ...).
+    /// run-state field (`time`, `k`, `wind_sum[3]`, ...).
     pub name: String,
     /// Offset in the state (bytes).
     pub offset: usize,
@@ -123,11 +126,11 @@ impl Writer {
 
 /// Hash of the GUID: a state restores only into the FMU that wrote it.
 fn guid_hash() -> u64 {
-    super::fnv1a(crate::xml::guid().as_bytes())
+    identity::fnv1a(identity::GUID.as_bytes())
 }
 
 fn scalar_name(store: Store, idx: usize) -> &'static str {
-    var::lookup(store, store_base(store) + idx as u32).map_or("?", |s| s.name.as_str())
+    var::lookup(store, store.base() + idx as u32).map_or("?", |s| s.name.as_str())
 }
 
 /// The CRC-32 of a state's payload (everything after the header).
@@ -180,7 +183,7 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
     for (i, &x) in m.bools.iter().enumerate() {
         w.bool(|| format!("bool:{}", scalar_name(Store::Bool, i)), x);
     }
-    let s = &m.st;
+    let s = &m.run;
     for (name, x) in [
         ("time", s.time),
         ("start_time", s.start_time),
@@ -315,7 +318,7 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
     r.count("n_bool", N_BOOL)?;
     let bools =
         (0..N_BOOL).map(|i| r.bool(|| scalar_name(Store::Bool, i).to_string())).collect::<Result<Vec<_>, _>>()?;
-    let mut st = Dyn {
+    let mut run = RunState {
         time: r.f64()?,
         start_time: r.f64()?,
         stop_time: r.f64()?,
@@ -330,18 +333,18 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
         planned: r.index("planned")?,
         moves: r.u64()?,
         open: r.bool(|| "open".into())?,
-        ..Dyn::default()
+        ..RunState::default()
     };
     r.count("n_gates", GATES)?;
     for i in 0..GATES {
-        st.wind_sum[i] = r.f64()?;
-        st.wind_first[i] = r.f64()?;
-        st.wind_const[i] = r.bool(|| format!("wind_const[{}]", i + 1))?;
+        run.wind_sum[i] = r.f64()?;
+        run.wind_first[i] = r.f64()?;
+        run.wind_const[i] = r.bool(|| format!("wind_const[{}]", i + 1))?;
     }
     if r.pos != STATE_LEN {
         return Err("internal error: state layout and length disagree".into());
     }
-    let mut model = Model { reals, ints, bools, phase, st, cfg: None };
+    let mut model = Model { reals, ints, bools, phase, run, cfg: None };
     check(&mut model)?;
     Ok((machine, model))
 }
@@ -360,7 +363,7 @@ fn check(m: &mut Model) -> Result<(), String> {
     // Every parameter and input as its setter checks it; every output finite.
     for s in var::scalars() {
         let store = s.spec.ty.store();
-        let idx = (s.vr - store_base(store)) as usize;
+        let idx = (s.vr - store.base()) as usize;
         match store {
             Store::Real => {
                 let x = m.reals[idx];
@@ -389,29 +392,33 @@ fn check(m: &mut Model) -> Result<(), String> {
             Store::Bool => {}
         }
     }
-    let st = m.st.clone();
-    for (name, t) in [("time", st.time), ("start_time", st.start_time)] {
+    let run = m.run.clone();
+    for (name, t) in [("time", run.time), ("start_time", run.start_time)] {
         if !t.is_finite() {
             return Err(format!("{name} = {t} s is not finite"));
         }
     }
-    if !(st.stop_time == f64::INFINITY || (st.stop_time.is_finite() && st.stop_time > st.start_time)) {
+    if !(run.stop_time == f64::INFINITY || (run.stop_time.is_finite() && run.stop_time > run.start_time)) {
         return Err(format!(
             "stop_time = {} s must be finite and after start_time = {} s (or +inf: none)",
-            st.stop_time, st.start_time
+            run.stop_time, run.start_time
         ));
     }
-    if st.time < st.start_time - time_tol(st.start_time) || st.time > st.stop_time + time_tol(st.stop_time) {
+    if run.time < run.start_time - time_tol(run.start_time) || run.time > run.stop_time + time_tol(run.stop_time) {
         return Err(format!(
             "time = {} s lies outside [start_time, stop_time] = [{}, {}] s",
-            st.time, st.start_time, st.stop_time
+            run.time, run.start_time, run.stop_time
         ));
     }
     match m.phase {
         Phase::Configuring => {
-            let fresh =
-                Dyn { time: st.start_time, start_time: st.start_time, stop_time: st.stop_time, ..Dyn::default() };
-            if st != fresh {
+            let fresh = RunState {
+                time: run.start_time,
+                start_time: run.start_time,
+                stop_time: run.stop_time,
+                ..RunState::default()
+            };
+            if run != fresh {
                 return Err("a state before initialization may hold only its start and stop time".into());
             }
             let outputs_zero = m.reals[R_OUT_START..].iter().all(|&x| x == 0.0)
@@ -429,47 +436,53 @@ fn check(m: &mut Model) -> Result<(), String> {
                 check_setpoint(&cfg.params, m.reals[var::offset(Id::Setpoint)]).map_err(|e| e.0)?;
             }
             let tau = cfg.params.tau_s;
-            super::check_time_range("time", st.time, tau).map_err(|e| e.0)?;
-            super::check_time_range("start_time", st.start_time, tau).map_err(|e| e.0)?;
-            if st.stop_time.is_finite() {
-                super::check_time_range("stop_time", st.stop_time, tau).map_err(|e| e.0)?;
+            check_time_range("time", run.time, tau).map_err(|e| e.0)?;
+            check_time_range("start_time", run.start_time, tau).map_err(|e| e.0)?;
+            if run.stop_time.is_finite() {
+                check_time_range("stop_time", run.stop_time, tau).map_err(|e| e.0)?;
             }
             // Interval k: [t_k, t_k + tau); not begun yet means the time is t_k.
-            if st.k as f64 > 2.0 * MAX_TIME_OVER_TAU {
-                return Err(format!("interval count k = {} is beyond any reachable time", st.k));
+            if run.k as f64 > 2.0 * MAX_TIME_OVER_TAU {
+                return Err(format!("interval count k = {} is beyond any reachable time", run.k));
             }
-            let t_k = st.start_time + st.k as f64 * tau;
-            let tol = 2.0 * time_tol(t_k.abs().max(st.time.abs()) + tau);
-            let in_interval =
-                if st.open { st.time >= t_k - tol && st.time <= t_k + tau + tol } else { (st.time - t_k).abs() <= tol };
+            let t_k = run.start_time + run.k as f64 * tau;
+            let tol = 2.0 * time_tol(t_k.abs().max(run.time.abs()) + tau);
+            let in_interval = if run.open {
+                run.time >= t_k - tol && run.time <= t_k + tau + tol
+            } else {
+                (run.time - t_k).abs() <= tol
+            };
             if !in_interval {
                 return Err(format!(
                     "time = {} s does not belong to interval k = {} (starts at {t_k} s, tau = {tau} s, begun: {})",
-                    st.time, st.k, st.open
+                    run.time, run.k, run.open
                 ));
             }
-            within("elapsed", st.elapsed, 0.0, tau + tol, "s")?;
+            within("elapsed", run.elapsed, 0.0, tau + tol, "s")?;
             let n = cfg.grid.len();
-            for (name, a) in [("a_prev", st.a_prev), ("a_cur", st.a_cur), ("planned", st.planned)] {
+            for (name, a) in [("a_prev", run.a_prev), ("a_cur", run.a_cur), ("planned", run.planned)] {
                 if a >= n {
                     return Err(format!("gate index {name} = {a} is outside the {n} operating gates"));
                 }
             }
-            if cfg.kind != ControllerKind::External && !cfg.grid.reach(st.a_cur).contains(&st.planned) {
-                return Err(format!("planned gate {} is not reachable from the current gate {}", st.planned, st.a_cur));
+            if cfg.kind != ControllerKind::External && !cfg.grid.reach(run.a_cur).contains(&run.planned) {
+                return Err(format!(
+                    "planned gate {} is not reachable from the current gate {}",
+                    run.planned, run.a_cur
+                ));
             }
-            let u = cfg.grid.move_km(st.a_prev, st.a_cur);
-            if st.move_km != u {
-                return Err(format!("move_km = {} km is not the move {u} km from gate a_prev to a_cur", st.move_km));
+            let u = cfg.grid.move_km(run.a_prev, run.a_cur);
+            if run.move_km != u {
+                return Err(format!("move_km = {} km is not the move {u} km from gate a_prev to a_cur", run.move_km));
             }
             let (lo, hi) = (cfg.grid.heights_m[0], cfg.grid.heights_m[n - 1]);
-            within("altitude_m", st.altitude_m, lo, hi, "m")?;
+            within("altitude_m", run.altitude_m, lo, hi, "m")?;
             within("output altitude", m.reals[var::offset(Id::Altitude)], lo, hi, "m")?;
             let speed_max = MAX_SPEED_M_S * (1.0 + 1e-9);
             within("output hub_wind", m.reals[var::offset(Id::HubWind)], 0.0, speed_max, "m/s")?;
             for i in 0..GATES {
-                within(&format!("wind_first[{}]", i + 1), st.wind_first[i], 0.0, MAX_SPEED_M_S, "m/s")?;
-                within(&format!("wind_sum[{}]", i + 1), st.wind_sum[i], 0.0, speed_max * st.elapsed, "m")?;
+                within(&format!("wind_first[{}]", i + 1), run.wind_first[i], 0.0, MAX_SPEED_M_S, "m/s")?;
+                within(&format!("wind_sum[{}]", i + 1), run.wind_sum[i], 0.0, speed_max * run.elapsed, "m")?;
                 within(
                     &format!("output reading[{}]", i + 1),
                     m.reals[var::offset(Id::Reading) + i],
@@ -489,25 +502,25 @@ fn check(m: &mut Model) -> Result<(), String> {
                 within(&format!("output {name}"), m.reals[var::offset(id)], 0.0, f64::MAX, "kW")?;
             }
             for (name, e) in [
-                ("interval_energy", st.interval_energy),
-                ("energy_done", st.energy_done),
+                ("interval_energy", run.interval_energy),
+                ("energy_done", run.energy_done),
                 ("output energy", m.reals[var::offset(Id::Energy)]),
             ] {
                 within(name, e, -MAX_ENERGY_KWH, MAX_ENERGY_KWH, "kWh")?;
             }
-            let started = st.k + u64::from(st.open);
-            if st.moves > started {
-                return Err(format!("moves = {} exceeds the {started} intervals begun", st.moves));
+            let started = run.k + u64::from(run.open);
+            if run.moves > started {
+                return Err(format!("moves = {} exceeds the {started} intervals begun", run.moves));
             }
-            if i64::from(m.ints[var::offset(Id::Moves)]) != st.moves.min(i32::MAX as u64) as i64 {
+            if i64::from(m.ints[var::offset(Id::Moves)]) != run.moves.min(i32::MAX as u64) as i64 {
                 return Err(format!(
                     "output moves = {} differs from the move count {}",
                     m.ints[var::offset(Id::Moves)],
-                    st.moves
+                    run.moves
                 ));
             }
-            if m.ints[var::offset(Id::Interval)] as u64 > st.k {
-                return Err(format!("output interval = {} exceeds k = {}", m.ints[var::offset(Id::Interval)], st.k));
+            if m.ints[var::offset(Id::Interval)] as u64 > run.k {
+                return Err(format!("output interval = {} exceeds k = {}", m.ints[var::offset(Id::Interval)], run.k));
             }
             m.cfg = Some(cfg);
         }

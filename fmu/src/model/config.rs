@@ -1,0 +1,158 @@
+//! The configuration of a run: the parameters read from the stores and
+//! validated together at `fmi2ExitInitializationMode` (and again for a
+//! restored running state), the grid, the controller and the motion.
+
+use super::{err, Model, ModelError, Phase, RunState, MAX_TIME_OVER_TAU, R_OUT_START};
+use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
+use crate::variables::{self as var, Id, GATES};
+use planner::{Grid, Params};
+
+/// Configuration derived from the parameters at initialization (not saved:
+/// rebuilt from the stored parameter values on restore).
+pub(super) struct Config {
+    pub(super) params: Params,
+    pub(super) grid: Grid,
+    pub(super) sensor: Sensor,
+    pub(super) kind: ControllerKind,
+    pub(super) motion: Motion,
+    /// Operating index of each record gate, if it is operating.
+    pub(super) operating: [Option<usize>; GATES],
+    pub(super) gate_heights: [f64; GATES],
+    pub(super) policy: Controller,
+}
+
+impl Model {
+    /// `fmi2SetupExperiment`: start time and optional stop time.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
+        if !start.is_finite() {
+            return err(format!("startTime = {start} must be finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop > start) {
+                return err(format!("stopTime = {stop} must be finite and greater than startTime = {start}"));
+            }
+        }
+        self.run.start_time = start;
+        self.run.time = start;
+        self.run.stop_time = stop.unwrap_or(f64::INFINITY);
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: validates every parameter, builds the
+    /// grid and the controller, and computes the initial outputs.
+    pub fn exit_initialization(&mut self) -> Result<(), ModelError> {
+        let cfg = self.configure()?;
+        if cfg.kind == ControllerKind::External {
+            check_setpoint(&cfg.params, self.reals[slot!(Setpoint)])?;
+        }
+        check_time_range("startTime", self.run.start_time, cfg.params.tau_s)?;
+        if self.run.stop_time.is_finite() {
+            check_time_range("stopTime", self.run.stop_time, cfg.params.tau_s)?;
+        }
+        let start = cfg.grid.start;
+        let h0 = cfg.grid.heights_m[start];
+        self.run = RunState {
+            time: self.run.start_time,
+            start_time: self.run.start_time,
+            stop_time: self.run.stop_time,
+            a_prev: start,
+            a_cur: start,
+            planned: start,
+            altitude_m: h0,
+            ..RunState::default()
+        };
+        self.cfg = Some(cfg);
+        self.phase = Phase::Running;
+        for x in &mut self.reals[R_OUT_START..] {
+            *x = 0.0;
+        }
+        self.ints[slot!(Moves)] = 0;
+        self.ints[slot!(Interval)] = 0;
+        self.bools.iter_mut().for_each(|b| *b = false);
+        self.reals[slot!(Altitude)] = h0;
+        self.update_planned_output();
+        Ok(())
+    }
+
+    /// Reads and validates the parameters from the stores.
+    pub(super) fn configure(&self) -> Result<Config, ModelError> {
+        let r = |id: Id| self.reals[var::offset(id)];
+        let i = |id: Id| self.ints[var::offset(id)];
+        let params = Params {
+            h_min: r(Id::HMin),
+            h_max: r(Id::HMax),
+            r_max: r(Id::RMax),
+            tau_s: r(Id::Tau),
+            horizon: i(Id::Horizon).max(0) as usize,
+            v_r: r(Id::VR),
+            k1: r(Id::K1),
+            k2: r(Id::K2),
+            k3: r(Id::K3),
+            v_cap: r(Id::VCap),
+            samples: i(Id::Samples).max(0) as usize,
+            h_start: Some(r(Id::HStart)),
+        };
+        params.validate().map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
+        let mut gate_heights = [0.0; GATES];
+        gate_heights.copy_from_slice(&self.reals[slot!(GateHeight)..slot!(GateHeight, GATES)]);
+        for j in 0..GATES {
+            if !gate_heights[j].is_finite() || (j > 0 && gate_heights[j] <= gate_heights[j - 1]) {
+                return err(format!(
+                    "invalid parameter: gate_height[{}] = {} m: gate heights must be finite and strictly increasing",
+                    j + 1,
+                    gate_heights[j]
+                ));
+            }
+        }
+        let grid = Grid::new(&gate_heights, &params).map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
+        let alpha = r(Id::Alpha);
+        if !(alpha > 0.0 && alpha <= 1.0) {
+            return err(format!("invalid parameter: alpha = {alpha} must lie in (0, 1]"));
+        }
+        let sigma = [r(Id::SigmaHh), r(Id::SigmaHt), r(Id::SigmaTt)];
+        if !(sigma.iter().all(|x| x.is_finite())
+            && sigma[0] >= 0.0
+            && sigma[2] >= 0.0
+            && sigma[1] * sigma[1] <= sigma[0] * sigma[2] * (1.0 + 1e-12))
+        {
+            return err(format!(
+                "invalid parameter: Sigma = [[{}, {}], [{}, {}]] must be finite and positive semidefinite",
+                sigma[0], sigma[1], sigma[1], sigma[2]
+            ));
+        }
+        let sensor = controller::sensor_from_fmi(i(Id::Sensor))
+            .ok_or_else(|| ModelError(format!("invalid parameter: sensor = {}", i(Id::Sensor))))?;
+        let kind = ControllerKind::from_fmi(i(Id::Controller))
+            .ok_or_else(|| ModelError(format!("invalid parameter: controller = {}", i(Id::Controller))))?;
+        let motion = Motion::from_fmi(i(Id::Motion))
+            .ok_or_else(|| ModelError(format!("invalid parameter: motion = {}", i(Id::Motion))))?;
+        let policy = Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha })
+            .map_err(ModelError)?;
+        let mut operating = [None; GATES];
+        for (j, &rec) in grid.record_index.iter().enumerate() {
+            operating[rec] = Some(j);
+        }
+        Ok(Config { params, grid, sensor, kind, motion, operating, gate_heights, policy })
+    }
+}
+
+/// Refuses a time beyond `|t| <= MAX_TIME_OVER_TAU * tau`.
+pub(super) fn check_time_range(what: &str, t: f64, tau: f64) -> Result<(), ModelError> {
+    let max = MAX_TIME_OVER_TAU * tau;
+    if t.abs() <= max {
+        Ok(())
+    } else {
+        err(format!(
+            "{what} = {t} s lies beyond |t| <= {MAX_TIME_OVER_TAU:e} tau = {max} s (tau = {tau} s): \
+             the FMU's time resolution would no longer separate planning intervals"
+        ))
+    }
+}
+
+pub(super) fn check_setpoint(params: &Params, sp: f64) -> Result<(), ModelError> {
+    if sp.is_finite() && sp >= params.h_min && sp <= params.h_max {
+        Ok(())
+    } else {
+        err(format!("altitude_setpoint = {sp} m lies outside [h_min, h_max] = [{}, {}] m", params.h_min, params.h_max))
+    }
+}

@@ -1,0 +1,266 @@
+//! Tests of the model without FFI: the interval power model, independence
+//! of the communication step, the season simulator, ramp convergence, saved
+//! states (also hostile ones) and refusals.
+
+use super::*;
+use crate::controller;
+use planner::power::power;
+use planner::{Grid, Params};
+
+fn vr(id: Id, j: usize) -> u32 {
+    var::vr(id, j)
+}
+
+fn wind_row(k: usize) -> [f64; GATES] {
+    std::array::from_fn(|i| 4.0 + 0.3 * i as f64 + ((k * 7 + i * 3) % 11) as f64 * 0.8)
+}
+
+fn running(motion: i32) -> Model {
+    let mut m = Model::new();
+    m.setup_experiment(0.0, Some(20.0 * 1800.0)).unwrap();
+    m.set_integer(vr(Id::Motion, 0), motion).unwrap();
+    m.exit_initialization().unwrap();
+    m
+}
+
+/// Drives `intervals` intervals with step `h`, setpoint gate `(k*2) % 7`.
+fn drive(m: &mut Model, h: f64, intervals: usize) -> Vec<(f64, f64, f64)> {
+    let per = (1800.0 / h).round() as usize;
+    let mut out = Vec::new();
+    for k in 0..intervals {
+        for (i, w) in wind_row(k).iter().enumerate() {
+            m.set_real(vr(Id::Wind, i), *w).unwrap();
+        }
+        m.set_real(vr(Id::Setpoint, 0), 150.0 + 50.0 * ((k * 2) % 7) as f64).unwrap();
+        for _ in 0..per {
+            let t = m.time();
+            m.do_step(t, h).unwrap();
+        }
+        out.push((
+            m.get_real(vr(Id::Altitude, 0)).unwrap(),
+            m.get_real(vr(Id::NetPower, 0)).unwrap(),
+            m.get_real(vr(Id::Energy, 0)).unwrap(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn step_motion_reproduces_the_interval_power_model() {
+    let mut m = running(1);
+    let got = drive(&mut m, 1800.0, 10);
+    let p = Params::default();
+    let mut prev = 150.0;
+    let mut energy = 0.0;
+    for (k, &(alt, net, e)) in got.iter().enumerate() {
+        let gate = 150.0 + 50.0 * ((k * 2) % 7) as f64;
+        assert_eq!(alt, gate);
+        let v = wind_row(k)[((gate - 150.0) / 50.0) as usize];
+        let want = power(&p, (gate - prev) / 1000.0, v);
+        assert!((net - want).abs() <= 1e-12 * want.abs().max(1.0), "k={k}: {net} vs {want}");
+        energy += want * 0.5;
+        assert!((e - energy).abs() <= 1e-9 * energy.abs());
+        prev = gate;
+    }
+    assert_eq!(m.get_integer(vr(Id::Interval, 0)).unwrap(), 9);
+}
+
+#[test]
+fn step_results_do_not_depend_on_the_communication_step() {
+    let base = drive(&mut running(1), 1800.0, 12);
+    for h in [600.0, 60.0, 1.0] {
+        let got = drive(&mut running(1), h, 12);
+        for (a, b) in base.iter().zip(&got) {
+            assert_eq!(a.0, b.0);
+            assert_eq!(a.1, b.1);
+            assert!((a.2 - b.2).abs() <= 1e-12 * a.2.abs(), "h={h}");
+        }
+    }
+}
+
+/// The internal controller flies exactly the season simulator's gates.
+#[test]
+fn internal_controller_matches_the_season_simulator() {
+    use planner::forecast::Sigma;
+    use planner::objective::Objective;
+    use planner::record::Wind;
+    let rows: Vec<Vec<f64>> = (0..40).map(|k| wind_row(k).to_vec()).collect();
+    let wind = Wind::from_rows(&rows);
+    let params = Params { h_start: Some(150.0), ..Params::default() };
+    let heights: Vec<f64> = (0..GATES).map(|i| 150.0 + 50.0 * i as f64).collect();
+    let grid = Grid::new(&heights, &params).unwrap();
+    let sg = controller::default_sigma();
+    let sigma = Sigma { hh: sg[0], ht: sg[1], tt: sg[2] };
+    for (sensor, kind, objective) in [
+        (2, 2, Objective::ExpectedEnergy),
+        (1, 3, Objective::Ucb { alpha: 0.6 }),
+        (3, 4, Objective::ProbabilityOfImprovement),
+    ] {
+        let s = controller::sensor_from_fmi(sensor).unwrap();
+        let policy = planner::sim::Policy::new(
+            params.clone(),
+            grid.clone(),
+            sigma,
+            s,
+            objective,
+            planner::solve::PlannerKind::Dp,
+        )
+        .unwrap();
+        let want = planner::sim::simulate(&policy, &wind).unwrap();
+        let mut m = Model::new();
+        m.setup_experiment(0.0, None).unwrap();
+        m.set_integer(vr(Id::Sensor, 0), sensor).unwrap();
+        m.set_integer(vr(Id::Controller, 0), kind).unwrap();
+        m.exit_initialization().unwrap();
+        let mut energy = 0.0;
+        for k in 0..40 {
+            for (i, w) in wind_row(k).iter().enumerate() {
+                m.set_real(vr(Id::Wind, i), *w).unwrap();
+            }
+            for _ in 0..3 {
+                let t = m.time();
+                m.do_step(t, 600.0).unwrap();
+            }
+            assert_eq!(m.get_real(vr(Id::Altitude, 0)).unwrap(), heights[want.gates[k]], "{s} k={k}");
+            let net = want.power[k].net();
+            assert!((m.get_real(vr(Id::NetPower, 0)).unwrap() - net).abs() <= 1e-12 * net.abs().max(1.0));
+            energy += net * 0.5;
+        }
+        let e = m.get_real(vr(Id::Energy, 0)).unwrap();
+        assert!((e - energy).abs() <= 1e-9 * energy.abs(), "{e} vs {energy}");
+        assert_eq!(m.get_integer(vr(Id::Moves, 0)).unwrap() as usize, want.metrics(1.0).moves);
+    }
+}
+
+#[test]
+fn ramp_converges_as_the_step_shrinks() {
+    let e = |h: f64| drive(&mut running(2), h, 12).last().unwrap().2;
+    let (e1, e2, e3) = (e(600.0), e(60.0), e(6.0));
+    assert!((e2 - e3).abs() < (e1 - e3).abs(), "{e1} {e2} {e3}");
+    assert!((e2 - e3).abs() < 1e-2 * e3.abs());
+}
+
+#[test]
+fn save_restore_continues_exactly() {
+    let mut a = running(1);
+    drive(&mut a, 600.0, 5);
+    let bytes = a.save(State::StepComplete);
+    assert_eq!(bytes.len(), STATE_LEN);
+    let rest_a = drive(&mut a, 600.0, 4);
+    let mut b = Model::new();
+    assert_eq!(b.restore(&bytes).unwrap(), State::StepComplete);
+    assert_eq!(b.phase(), Phase::Running);
+    let rest_b = drive(&mut b, 600.0, 4);
+    assert_eq!(rest_a, rest_b);
+    // corrupt and truncated states are refused and leave the instance alone
+    let t = b.time();
+    assert!(b.restore(&bytes[..bytes.len() - 1]).unwrap_err().0.contains("truncated"));
+    let mut bad = bytes.clone();
+    bad[0] ^= 1;
+    assert!(b.restore(&bad).unwrap_err().0.contains("not an AweTurbine"));
+    assert_eq!(b.time(), t);
+}
+
+/// A state with one field replaced and the checksum recomputed, so that
+/// the field validation itself is under test.
+fn with_field(bytes: &[u8], name: &str, value: &[u8]) -> Vec<u8> {
+    let f = Model::state_layout().into_iter().find(|f| f.name == name).unwrap_or_else(|| panic!("no field {name}"));
+    assert_eq!(f.kind.len(), value.len(), "{name}");
+    let mut b = bytes.to_vec();
+    b[f.offset..f.offset + value.len()].copy_from_slice(value);
+    let crc = state::checksum(&b[state::HEADER_LEN..]);
+    b[state::CHECKSUM_OFFSET..state::HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+    b
+}
+
+/// The cases a hostile test run found (each was accepted before, and
+/// then aborted, hung or produced NaN): now refused with a message naming
+/// the field, and the instance is left as it was.
+#[test]
+fn hostile_states_are_refused_and_leave_the_instance_alone() {
+    let mut a = running(1);
+    drive(&mut a, 600.0, 3);
+    let t = a.time();
+    a.do_step(t, 600.0).unwrap(); // mid-interval
+    let good = a.save(State::StepComplete);
+    let f64b = |x: f64| x.to_bits().to_le_bytes().to_vec();
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        ("int:horizon", (i32::MIN | 3).to_le_bytes().to_vec(), "horizon"),
+        ("int:samples", (i32::MIN | 100).to_le_bytes().to_vec(), "samples"),
+        ("int:samples", i32::MAX.to_le_bytes().to_vec(), "samples"),
+        ("time", f64b(1e15), "time"),
+        ("start_time", f64b(f64::NEG_INFINITY), "start_time"),
+        ("real:tau", f64b(5e-324), "tau"),
+        ("real:wind[1]", f64b(-1e300), "wind[1]"),
+        ("real:wind[2]", f64b(1e300), "wind[2]"),
+        ("energy_done", f64b(f64::NAN), "energy_done"),
+        ("interval_energy", f64b(1e300), "interval_energy"),
+        ("machine_state", vec![0], "machine state code 0"),
+        ("machine_state", vec![4], "machine state code 4"),
+        ("machine_state", vec![1], "does not go with"),
+        ("k", 2u64.to_le_bytes().to_vec(), "interval k = 2"),
+        ("k", u64::MAX.to_le_bytes().to_vec(), "k = "),
+        ("a_cur", (1u64 << 63).to_le_bytes().to_vec(), "a_cur"),
+        ("planned", 18u64.to_le_bytes().to_vec(), "planned"),
+        ("open", vec![2], "open"),
+        ("int:sensor", 9i32.to_le_bytes().to_vec(), "sensor"),
+        ("phase", vec![0], "does not go with"),
+    ];
+    let mut b = Model::new();
+    b.restore(&good).unwrap();
+    let outputs = |m: &Model| m.reals.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let before = outputs(&b);
+    for (field, value, needle) in cases {
+        let bad = with_field(&good, field, &value);
+        let e = b.restore(&bad).expect_err(field).0;
+        assert!(e.starts_with("serialized FMU state refused") && e.contains(needle), "{field}: {e}");
+        assert_eq!(outputs(&b), before, "{field}: the instance changed");
+    }
+    // one bit flipped anywhere: the checksum (or the header check) refuses it
+    for byte in 0..good.len() {
+        for bit in 0..8 {
+            let mut bad = good.clone();
+            bad[byte] ^= 1 << bit;
+            assert!(b.restore(&bad).is_err(), "bit {bit} of byte {byte} accepted");
+        }
+    }
+    // and the instance continues exactly as the original
+    let rest_a = drive(&mut a, 600.0, 2);
+    assert_eq!(drive(&mut b, 600.0, 2), rest_a);
+}
+
+#[test]
+fn one_step_is_bounded_in_intervals_and_time() {
+    let mut m = Model::new();
+    m.setup_experiment(0.0, None).unwrap();
+    m.exit_initialization().unwrap();
+    let e = m.do_step(0.0, 1e12).unwrap_err().0;
+    assert!(e.contains("10000 planning intervals") && e.contains("MAX_STEP_INTERVALS"), "{e}");
+    assert_eq!(m.time(), 0.0);
+    // exactly the limit is allowed (10,000 epochs of the default planner)
+    m.do_step(0.0, MAX_STEP_INTERVALS as f64 * 1800.0).unwrap();
+    assert_eq!(m.get_integer(vr(Id::Interval, 0)).unwrap(), 9999);
+    let mut m = Model::new();
+    m.setup_experiment(1e15, None).unwrap();
+    assert!(m.exit_initialization().unwrap_err().0.contains("startTime = 1000000000000000"));
+}
+
+#[test]
+fn bad_values_are_refused_with_a_message() {
+    let mut m = Model::new();
+    let e = m.set_real(vr(Id::Wind, 2), -1.0).unwrap_err();
+    assert!(e.0.contains("wind[3]") && e.0.contains(">= 0"), "{e}");
+    assert!(m.set_real(vr(Id::Wind, 0), f64::NAN).is_err());
+    assert!(m.set_real(vr(Id::NetPower, 0), 1.0).unwrap_err().0.contains("output"));
+    assert!(m.set_integer(vr(Id::Sensor, 0), 7).unwrap_err().0.contains("single"));
+    assert!(m.set_real(9999, 1.0).unwrap_err().0.contains("unknown value reference"));
+    assert!(m.set_boolean(vr(Id::Observed, 0), true).is_err());
+    m.set_real(vr(Id::HMax, 0), 100.0).unwrap();
+    assert!(m.exit_initialization().unwrap_err().0.contains("h_min"));
+    let mut m = running(1);
+    assert!(m.set_real(vr(Id::K1, 0), 1.0).unwrap_err().0.contains("fixed"));
+    assert!(m.set_real(vr(Id::Setpoint, 0), 2000.0).unwrap_err().0.contains("outside"));
+    assert!(m.do_step(5.0, 60.0).unwrap_err().0.contains("currentCommunicationPoint"));
+    assert!(m.do_step(0.0, 0.0).is_err());
+    assert!(m.do_step(0.0, 1e9).unwrap_err().0.contains("stop time"));
+}
