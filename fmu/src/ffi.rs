@@ -15,7 +15,7 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
-use crate::machine::{states, Function, State, ANY_LIVE, GETTABLE, SETTABLE, STATUS};
+use crate::machine::{states, Function, State, ANY_INSTANTIATED, GETTABLE, NOT_STEPPING, SETTABLE, STATUS};
 use crate::model::{Model, ModelError};
 use std::collections::{BTreeSet, HashSet};
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
@@ -212,9 +212,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Str
     if n == 0 {
         return Ok(&[]);
     }
-    if p.is_null() {
-        return Err(format!("argument `{what}` must not be NULL"));
-    }
+    non_null(p, what)?;
     // SAFETY: non-null, and the caller guarantees `n` valid elements.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
@@ -227,9 +225,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     if n == 0 {
         return Ok(&mut []);
     }
-    if p.is_null() {
-        return Err(format!("argument `{what}` must not be NULL"));
-    }
+    non_null(p, what)?;
     // SAFETY: non-null, and the caller guarantees `n` writable elements.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
@@ -408,15 +404,7 @@ fmi2_functions! {
     /// # Safety
     /// `categories` must be NULL or point to `nCategories` NUL-terminated strings.
     unsafe fn fmi2SetDebugLogging(loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) {
-        mask: states(&[
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::StepInProgress,
-            State::StepFailed,
-            State::StepCanceled,
-            State::Terminated,
-        ]),
+        mask: ANY_INSTANTIATED,
     } |i| {
         // SAFETY: contract of this function.
         let cats = unsafe { slice(categories, nCategories, "categories") }?;
@@ -475,7 +463,7 @@ fmi2_functions! {
     } |_| { Ok(fmi2OK) }
 
     /// `fmi2Reset`: back to Instantiated with every variable at its start value.
-    fn fmi2Reset() { mask: ANY_LIVE, then: Some(State::Instantiated) } |i| {
+    fn fmi2Reset() { mask: NOT_STEPPING, then: Some(State::Instantiated) } |i| {
         i.model.reset();
         Ok(fmi2OK)
     }
@@ -556,7 +544,7 @@ fmi2_functions! {
     ///
     /// # Safety
     /// `FMUstate` must point to a writable `fmi2FMUstate` (NULL or a state of this instance).
-    unsafe fn fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+    unsafe fn fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
         let snap = Snapshot { bytes: i.model.save(i.state) };
         // SAFETY: forwarded contract.
         unsafe { hand_out(i, FMUstate, snap) }
@@ -565,7 +553,7 @@ fmi2_functions! {
     /// `fmi2SetFMUstate`: restores a state of this instance (saved or
     /// deserialized), machine state included; a refused state leaves the
     /// instance as it was.
-    fn fmi2SetFMUstate(FMUstate: fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+    fn fmi2SetFMUstate(FMUstate: fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
         let snap = snapshot(i, FMUstate)?;
         i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
         Ok(fmi2OK)
@@ -575,7 +563,7 @@ fmi2_functions! {
     ///
     /// # Safety
     /// `FMUstate` must point to a writable `fmi2FMUstate`.
-    unsafe fn fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate) { mask: ANY_LIVE, keeps_state_on_error: true } |i| {
+    unsafe fn fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
         non_null(FMUstate, "FMUstate")?;
         // SAFETY: non-null and writable by contract.
         let s = unsafe { *FMUstate };
@@ -596,7 +584,7 @@ fmi2_functions! {
     /// # Safety
     /// `size` must point to a writable `size_t`.
     unsafe fn fmi2SerializedFMUstateSize(FMUstate: fmi2FMUstate, size: *mut usize) {
-        mask: ANY_LIVE,
+        mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
         non_null(size, "size")?;
@@ -611,7 +599,7 @@ fmi2_functions! {
     /// # Safety
     /// `serializedState` must point to `size` writable bytes.
     unsafe fn fmi2SerializeFMUstate(FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) {
-        mask: ANY_LIVE,
+        mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
         let bytes = &snapshot(i, FMUstate)?.bytes;
@@ -633,7 +621,7 @@ fmi2_functions! {
     /// `serializedState` must point to `size` bytes; `FMUstate` to a writable
     /// `fmi2FMUstate` (NULL or a state of this instance).
     unsafe fn fmi2DeSerializeFMUstate(serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) {
-        mask: ANY_LIVE,
+        mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
         // SAFETY: contract of this function.
@@ -838,9 +826,7 @@ unsafe fn status<T>(
 
 /// Looks up an FMU state handed out by `i`.
 fn snapshot<'a>(i: &Instance, s: fmi2FMUstate) -> Result<&'a mut Snapshot, String> {
-    if s.is_null() {
-        return Err("argument `FMUstate` must not be NULL".into());
-    }
+    non_null(s, "FMUstate")?;
     if !i.fmu_states.contains(&(s as usize)) {
         return Err("FMUstate was not created by this instance or has been freed".into());
     }

@@ -3,7 +3,7 @@
 //! (`modelica/Reference-FMUs`, `src/fmi2Functions.c`). A call outside its mask
 //! is an "Illegal call sequence": logged, `fmi2Error`, and the instance
 //! becomes [`State::Terminated`]. The masks themselves stand beside each
-//! function in the table of [`crate::ffi`]; this module gives them their type
+//! function in the table of the FFI layer (`ffi.rs`); this module gives them their type
 //! ([`Function`]) and their meaning ([`Function::check`], [`Function::next`]).
 
 pub use crate::lifecycle::State;
@@ -31,9 +31,10 @@ pub const fn states(states: &[State]) -> Mask {
     Mask(bits)
 }
 
-/// Every state of a live instance outside a step in progress.
-pub const ANY_LIVE: Mask =
-    states(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated]);
+/// Every state between `fmi2Instantiate` and `fmi2FreeInstance`.
+pub const ANY_INSTANTIATED: Mask = Mask(states(&State::ALL).0 & !(StartAndEnd as u16));
+/// Every state of an instance outside a step in progress.
+pub const NOT_STEPPING: Mask = Mask(ANY_INSTANTIATED.0 & !(StepInProgress as u16));
 /// Where the getters are allowed (FMI 2.0, section 4.2.4).
 pub const GETTABLE: Mask = states(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated]);
 /// Where inputs and parameters may be set.
@@ -84,11 +85,17 @@ mod tests {
 
     #[test]
     fn check_and_next_follow_the_mask_and_the_transition() {
-        let f = Function { name: "fmi2Reset", mask: ANY_LIVE, then: Some(Instantiated), ..Function::DEFAULT };
+        let f = Function { name: "fmi2Reset", mask: NOT_STEPPING, then: Some(Instantiated), ..Function::DEFAULT };
         assert!(f.check(Terminated).is_ok());
         assert!(f.check(StartAndEnd).unwrap_err().contains("fmi2Reset: Illegal call sequence"));
         assert_eq!(f.next(Terminated), Instantiated);
         assert_eq!(Function::DEFAULT.next(StepComplete), StepComplete);
         assert!(State::ALL.iter().all(|&s| !Function::DEFAULT.mask.allows(s)));
+        let live = [Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated];
+        assert_eq!(NOT_STEPPING, states(&live));
+        assert_eq!(ANY_INSTANTIATED, states(&[&live[..], &[StepInProgress]].concat()));
+        let live = [Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated];
+        assert_eq!(NOT_STEPPING, states(&live));
+        assert_eq!(ANY_INSTANTIATED, states(&[&live[..], &[StepInProgress]].concat()));
     }
 }

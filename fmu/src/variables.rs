@@ -277,6 +277,11 @@ const fn param(id: Id, name: &'static str, unit: Option<&'static str>, descripti
     }
 }
 
+/// An Integer or Enumeration parameter with values `1..=max`.
+const fn count_param(id: Id, name: &'static str, ty: Ty, description: &'static str, start: i32, max: i32) -> Spec {
+    Spec { ty, min: Some(1.0), max: Some(max as f64), ..param(id, name, None, description, start as f64) }
+}
+
 const fn out(
     id: Id,
     name: &'static str,
@@ -393,41 +398,32 @@ pub const SPECS: &[Spec] = &[
             0.0,
         )
     },
-    Spec {
-        ty: Ty::Integer,
-        unit: None,
-        min: Some(1.0),
-        max: Some(limits::MAX_HORIZON as f64),
-        ..param(Id::Horizon, "horizon", None, "Planning horizon T in intervals", 3.0)
-    },
-    Spec {
-        ty: Ty::Integer,
-        unit: None,
-        min: Some(1.0),
-        max: Some(limits::MAX_SAMPLES as f64),
-        ..param(Id::Samples, "samples", None, "Quantile samples n per forecast", 100.0)
-    },
-    Spec {
-        ty: Ty::Enum(EnumType::Sensor),
-        unit: None,
-        min: Some(1.0),
-        max: Some(controller::SENSORS.max() as f64),
-        ..param(Id::Sensor, "sensor", None, "Wind sensor configuration (what is observed after each interval)", 2.0)
-    },
-    Spec {
-        ty: Ty::Enum(EnumType::Controller),
-        unit: None,
-        min: Some(1.0),
-        max: Some(controller::CONTROLLERS.max() as f64),
-        ..param(Id::Controller, "controller", None, "Altitude controller: external setpoint or the internal planner", 1.0)
-    },
-    Spec {
-        ty: Ty::Enum(EnumType::Motion),
-        unit: None,
-        min: Some(1.0),
-        max: Some(controller::MOTIONS.max() as f64),
-        ..param(Id::Motion, "motion", None, "Altitude motion between gates: step (exact interval semantics) or ramp", 1.0)
-    },
+    count_param(Id::Horizon, "horizon", Ty::Integer, "Planning horizon T in intervals", 3, limits::MAX_HORIZON as i32),
+    count_param(Id::Samples, "samples", Ty::Integer, "Quantile samples n per forecast", 100, limits::MAX_SAMPLES as i32),
+    count_param(
+        Id::Sensor,
+        "sensor",
+        Ty::Enum(EnumType::Sensor),
+        "Wind sensor configuration (what is observed after each interval)",
+        2,
+        controller::SENSORS.max(),
+    ),
+    count_param(
+        Id::Controller,
+        "controller",
+        Ty::Enum(EnumType::Controller),
+        "Altitude controller: external setpoint or the internal planner",
+        1,
+        controller::CONTROLLERS.max(),
+    ),
+    count_param(
+        Id::Motion,
+        "motion",
+        Ty::Enum(EnumType::Motion),
+        "Altitude motion between gates: step (exact interval semantics) or ramp",
+        1,
+        controller::MOTIONS.max(),
+    ),
     // --- inputs: discrete variability, so that fmpy holds them between samples ---
     Spec {
         id: Id::Wind,

@@ -1,8 +1,9 @@
 //! The configuration of a run: the parameters read from the stores and
 //! validated together at `fmi2ExitInitializationMode` (and again for a
-//! restored running state), the grid, the controller and the motion.
+//! restored running state), the grid, the controller and the motion, and
+//! the checks of a setpoint and of a time against them.
 
-use super::{err, Model, ModelError, Phase, RunState, MAX_TIME_OVER_TAU, R_OUT_START};
+use super::{err, Model, ModelError, MAX_TIME_OVER_TAU};
 use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::variables::{self as var, Id, GATES};
 use planner::{Grid, Params};
@@ -22,58 +23,6 @@ pub(super) struct Config {
 }
 
 impl Model {
-    /// `fmi2SetupExperiment`: start time and optional stop time.
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
-        if !start.is_finite() {
-            return err(format!("startTime = {start} must be finite"));
-        }
-        if let Some(stop) = stop {
-            if !(stop.is_finite() && stop > start) {
-                return err(format!("stopTime = {stop} must be finite and greater than startTime = {start}"));
-            }
-        }
-        self.run.start_time = start;
-        self.run.time = start;
-        self.run.stop_time = stop.unwrap_or(f64::INFINITY);
-        Ok(())
-    }
-
-    /// `fmi2ExitInitializationMode`: validates every parameter, builds the
-    /// grid and the controller, and computes the initial outputs.
-    pub fn exit_initialization(&mut self) -> Result<(), ModelError> {
-        let cfg = self.configure()?;
-        if cfg.kind == ControllerKind::External {
-            check_setpoint(&cfg.params, self.reals[slot!(Setpoint)])?;
-        }
-        check_time_range("startTime", self.run.start_time, cfg.params.tau_s)?;
-        if self.run.stop_time.is_finite() {
-            check_time_range("stopTime", self.run.stop_time, cfg.params.tau_s)?;
-        }
-        let start = cfg.grid.start;
-        let h0 = cfg.grid.heights_m[start];
-        self.run = RunState {
-            time: self.run.start_time,
-            start_time: self.run.start_time,
-            stop_time: self.run.stop_time,
-            a_prev: start,
-            a_cur: start,
-            planned: start,
-            altitude_m: h0,
-            ..RunState::default()
-        };
-        self.cfg = Some(cfg);
-        self.phase = Phase::Running;
-        for x in &mut self.reals[R_OUT_START..] {
-            *x = 0.0;
-        }
-        self.ints[slot!(Moves)] = 0;
-        self.ints[slot!(Interval)] = 0;
-        self.bools.iter_mut().for_each(|b| *b = false);
-        self.reals[slot!(Altitude)] = h0;
-        self.update_planned_output();
-        Ok(())
-    }
-
     /// Reads and validates the parameters from the stores.
     pub(super) fn configure(&self) -> Result<Config, ModelError> {
         let r = |id: Id| self.reals[var::offset(id)];

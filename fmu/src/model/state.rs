@@ -160,8 +160,8 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
     let mut w = Writer { buf: Vec::with_capacity(STATE_LEN), layout: layout.then(Vec::new) };
     w.put(|| "magic".into(), FieldKind::Bytes(MAGIC.len()), MAGIC);
     w.u32(|| "version".into(), STATE_VERSION);
-    w.u32(|| "length".into(), 0); // patched below
-    w.u32(|| "checksum".into(), 0); // patched below
+    w.u32(|| "length".into(), 0); // sealed below
+    w.u32(|| "checksum".into(), 0); // sealed below
     w.u64(|| "guid_hash".into(), guid_hash());
     w.u8(|| "machine_state".into(), machine.code());
     w.u8(
@@ -214,10 +214,7 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
     }
     let mut buf = w.buf;
     debug_assert_eq!(buf.len(), STATE_LEN);
-    let len = buf.len() as u32;
-    buf[12..16].copy_from_slice(&len.to_le_bytes());
-    let crc = checksum(&buf[HEADER_LEN..]);
-    buf[CHECKSUM_OFFSET..HEADER_LEN].copy_from_slice(&crc.to_le_bytes());
+    seal(&mut buf);
     (buf, w.layout.unwrap_or_default())
 }
 

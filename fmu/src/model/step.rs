@@ -1,8 +1,10 @@
-//! Stepping: `fmi2DoStep` cut at the interval boundaries, the plant
-//! integrated over each piece, and the epoch at each interval end.
+//! Time: the experiment's start and stop, initialization (the configuration
+//! built and the initial outputs), and `fmi2DoStep` cut at the interval
+//! boundaries, the plant integrated over each piece, and the epoch at each
+//! interval end.
 
-use super::config::check_time_range;
-use super::{check_setpoint, err, Config, Model, ModelError, Phase, MAX_STEP_INTERVALS, R_OUT_START};
+use super::config::{check_setpoint, check_time_range, Config};
+use super::{err, Model, ModelError, Phase, RunState, MAX_STEP_INTERVALS, R_OUT_START};
 use crate::controller::{ControllerKind, Motion};
 use crate::variables::{self as var, Store, GATES};
 use planner::grid::nearest;
@@ -22,6 +24,58 @@ pub(super) fn time_tol(t: f64) -> f64 {
 }
 
 impl Model {
+    /// `fmi2SetupExperiment`: start time and optional stop time.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
+        if !start.is_finite() {
+            return err(format!("startTime = {start} must be finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop > start) {
+                return err(format!("stopTime = {stop} must be finite and greater than startTime = {start}"));
+            }
+        }
+        self.run.start_time = start;
+        self.run.time = start;
+        self.run.stop_time = stop.unwrap_or(f64::INFINITY);
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: validates every parameter, builds the
+    /// grid and the controller, and computes the initial outputs.
+    pub fn exit_initialization(&mut self) -> Result<(), ModelError> {
+        let cfg = self.configure()?;
+        if cfg.kind == ControllerKind::External {
+            check_setpoint(&cfg.params, self.reals[slot!(Setpoint)])?;
+        }
+        check_time_range("startTime", self.run.start_time, cfg.params.tau_s)?;
+        if self.run.stop_time.is_finite() {
+            check_time_range("stopTime", self.run.stop_time, cfg.params.tau_s)?;
+        }
+        let start = cfg.grid.start;
+        let h0 = cfg.grid.heights_m[start];
+        self.run = RunState {
+            time: self.run.start_time,
+            start_time: self.run.start_time,
+            stop_time: self.run.stop_time,
+            a_prev: start,
+            a_cur: start,
+            planned: start,
+            altitude_m: h0,
+            ..RunState::default()
+        };
+        self.cfg = Some(cfg);
+        self.phase = Phase::Running;
+        for x in &mut self.reals[R_OUT_START..] {
+            *x = 0.0;
+        }
+        self.ints[slot!(Moves)] = 0;
+        self.ints[slot!(Interval)] = 0;
+        self.bools.iter_mut().for_each(|b| *b = false);
+        self.reals[slot!(Altitude)] = h0;
+        self.update_planned_output();
+        Ok(())
+    }
+
     /// `fmi2DoStep(t, h)`: advances from the current communication point `t`
     /// by `h` seconds with the inputs held at their current values.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepReport, ModelError> {
