@@ -366,6 +366,8 @@ pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 /// (`spec::fmi2Name`: the name, the fields given, [`Function::DEFAULT`] for
 /// the rest). The body sees the instance and, when it names a second
 /// parameter, the row's `Function`; it returns `Result<fmi2Status, String>`.
+/// (The `[$unsafe:tt]` after `unsafe` is never written: it only gives the
+/// optional keyword a metavariable, so that it can be repeated in the output.)
 macro_rules! fmi2_functions {
     ($(
         $(#[$doc:meta])*
