@@ -1,6 +1,6 @@
 //! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`.
 //!
-//! The instance functions are generated from one table ([`fmi2_functions!`]):
+//! The instance functions are generated from one table (`fmi2_functions!`):
 //! each row writes an FMI function once, with its allowed-state mask (and,
 //! where the call changes the state, the state after it) beside it, and a
 //! body that runs through [`call`]. `call` validates the instance pointer
@@ -330,7 +330,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 
 /// `fmi2FreeInstance`: frees the instance and the FMU states it still owns,
 /// in every state (it is legal in all of them, so it has no mask and does
-/// not go through [`call`], which keeps the instance alive).
+/// not go through `call`, which keeps the instance alive).
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if instance(c).is_none() {
