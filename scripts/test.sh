@@ -10,12 +10,14 @@ cargo clippy --workspace --all-targets -- -D warnings
 build_release
 package_fmu
 step "Rust tests"
+# On the release profile, so that the dependencies built for the FMU and the
+# CLI above serve the tests too.
 if cargo nextest --version >/dev/null 2>&1; then
-  cargo nextest run --workspace --no-fail-fast
+  cargo nextest run --workspace --cargo-profile release --no-fail-fast
 else
-  cargo test --workspace --no-fail-fast
+  cargo test --workspace --release --no-fail-fast
 fi
-cargo test --workspace --doc
+cargo test --workspace --release --doc
 # One run (pytest.ini at the root collects both folders).
 step "Python tests of the FMU, the planner and the grid co-simulation (pytest tests grid/tests)"
 "$VENV/bin/python" -m pytest tests grid/tests -q
