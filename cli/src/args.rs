@@ -115,7 +115,7 @@ pub fn read_note(r: &Record, report: &ReadReport, resample: Option<f64>, params:
         let mut note = format!("filled {} missing value(s)", report.filled);
         if let Some(grid) = params.and_then(|p| Grid::new(&r.heights_m, p).ok()) {
             let on: usize =
-                grid.record_index.iter().map(|&i| report.filled_per_gate.get(i).copied().unwrap_or(0)).sum();
+                grid.record_index().iter().map(|&i| report.filled_per_gate.get(i).copied().unwrap_or(0)).sum();
             note += &format!(", {on} of them on the {} operating gates", grid.len());
         }
         notes.push(note);

@@ -137,7 +137,7 @@ pub fn check_config_bytes(data: &[u8], toml: bool) -> Result<Params, ConfigFileE
         match Grid::new(&gates, p) {
             Ok(grid) => {
                 assert!(grid.len() >= 2 && grid.len() <= limits::MAX_GATES);
-                assert!(grid.max_move_m.is_finite() && grid.max_move_m > 0.0);
+                assert!(grid.max_move_m().is_finite() && grid.max_move_m() > 0.0);
                 p.check_work(grid.len()).expect("a built grid is within the work limits");
             }
             Err(e) => assert!(!e.to_string().is_empty()),

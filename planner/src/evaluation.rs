@@ -390,7 +390,7 @@ pub fn run(
         Subject::Omniscient => ("omniscient".to_string(), omni.clone(), None),
         Subject::Fixed(best) => {
             let (g, t) = setup.fixed_hindsight(best);
-            (format!("{} at {} m", name(best), setup.grid.heights_m[g]), t, Some(g))
+            (format!("{} at {} m", name(best), setup.grid.heights_m()[g]), t, Some(g))
         }
         Subject::FixedTrained(best) => {
             let Some((g, t)) = setup.fixed_trained(best) else {
@@ -401,7 +401,7 @@ pub fn run(
                 });
             };
             let name = if best { "fixed-trained-best" } else { "fixed-trained-worst" };
-            (format!("{name} at {} m", setup.grid.heights_m[g]), t, Some(g))
+            (format!("{name} at {} m", setup.grid.heights_m()[g]), t, Some(g))
         }
         Subject::Controller { sensor, objective, planner } => {
             objective.validate()?;
@@ -414,8 +414,8 @@ pub fn run(
         first: setup.first,
         metrics: trajectory.metrics(omni.mean_power_kw()),
         ci95: setup.ci95(&trajectory),
-        altitude_m: gate.map(|g| setup.grid.heights_m[g]),
-        heights_m: setup.grid.heights_m.clone(),
+        altitude_m: gate.map(|g| setup.grid.heights_m()[g]),
+        heights_m: setup.grid.heights_m().to_vec(),
         trajectory,
         evaluation: setup.info(),
     })

@@ -11,15 +11,15 @@ const REACH_TOL_M: f64 = 1e-6;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
     /// Operating altitudes (m), strictly increasing.
-    pub heights_m: Vec<f64>,
+    heights_m: Vec<f64>,
     /// Index of each operating gate in the record's gate list.
-    pub record_index: Vec<usize>,
+    record_index: Vec<usize>,
     /// Largest move per interval (m).
-    pub max_move_m: f64,
+    max_move_m: f64,
     /// Lowest and highest reachable gate index from each gate (inclusive).
     reach: Vec<(usize, usize)>,
     /// Index of the start altitude `h_start`.
-    pub start: usize,
+    start: usize,
     /// Successors of each gate in tie-rule order (METHOD.md section 6).
     order: Vec<Vec<usize>>,
     /// Distinct move lengths `|u|` (km) into each gate, ascending.
@@ -31,6 +31,28 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// Operating altitudes (m), strictly increasing. The grid's fields are
+    /// private: the reach sets, tie orders and move classes are derived from
+    /// them once, in [`Grid::new`].
+    pub fn heights_m(&self) -> &[f64] {
+        &self.heights_m
+    }
+
+    /// Index of each operating gate in the record's gate list.
+    pub fn record_index(&self) -> &[usize] {
+        &self.record_index
+    }
+
+    /// Largest move per interval (m): `r_max * tau`.
+    pub fn max_move_m(&self) -> f64 {
+        self.max_move_m
+    }
+
+    /// Index of the start gate, nearest to `h_start` (METHOD.md section 1).
+    pub fn start(&self) -> usize {
+        self.start
+    }
+
     /// Builds the grid from the record's gate heights and the parameters.
     pub fn new(record_heights_m: &[f64], params: &Params) -> Result<Grid, ConfigError> {
         params.validate()?;

@@ -204,7 +204,7 @@ pub struct Trajectory {
 impl Trajectory {
     /// Evaluates a gate sequence on the record, moving from `h_start`.
     pub fn evaluate(params: &Params, grid: &Grid, wind: &Wind, gates: Vec<usize>) -> Trajectory {
-        let mut prev = grid.start;
+        let mut prev = grid.start();
         let (mut moves_km, mut winds, mut pw) = (Vec::new(), Vec::new(), Vec::new());
         for (k, &a) in gates.iter().enumerate() {
             let u = grid.move_km(prev, a);
@@ -333,7 +333,7 @@ pub fn season(
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(k_count); policies.len()];
     if k_count > 0 {
         for g in gates.iter_mut() {
-            g.push(grid.start); // launch interval
+            g.push(grid.start()); // launch interval
         }
     }
     // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
@@ -449,7 +449,7 @@ pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
 
 /// The omniscient optimum: one DP over the whole record with perfect knowledge.
 pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
-    let plan = dp::solve_with(grid, wind.intervals(), grid.start, |s, from, to| {
+    let plan = dp::solve_with(grid, wind.intervals(), grid.start(), |s, from, to| {
         power(params, grid.move_km(from, to), wind.at(s - 1, to))
     });
     Trajectory::evaluate(params, grid, wind, plan.path)
@@ -510,7 +510,7 @@ mod tests {
         let (_, worst) = fixed(&params, &grid, &wind, false);
         assert!(best.mean_power_kw() >= worst.mean_power_kw());
         // Flying the best fixed gate from h_start (climb included) is a controller too.
-        let ramp = best.gates.iter().enumerate().map(|(k, &g)| g.min(grid.start + 6 * (k + 1))).collect();
+        let ramp = best.gates.iter().enumerate().map(|(k, &g)| g.min(grid.start() + 6 * (k + 1))).collect();
         let climb = Trajectory::evaluate(&params, &grid, &wind, ramp);
         assert!(omni >= climb.mean_power_kw() - 1e-12);
         assert!(best.moves_km.iter().all(|&u| u == 0.0));
@@ -520,7 +520,7 @@ mod tests {
             {
                 let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
                 let t = simulate(&p, &wind).unwrap();
-                assert_eq!(t.gates[0], grid.start);
+                assert_eq!(t.gates[0], grid.start());
                 assert!(t.metrics(omni).ratio <= 1.0 + 1e-12, "{sensor} {objective}");
                 // every move respects the rate limit
                 assert!(t.moves_km.iter().all(|u| u.abs() <= 0.3 + 1e-12));

@@ -116,7 +116,7 @@ fn online_sigma_equals_a_from_scratch_estimate_at_every_epoch() {
 /// whole history at every epoch.
 fn by_hand(policy: &Policy, wind: &Wind, first: usize, online: bool) -> Vec<usize> {
     let test = Wind { x: wind.x[first * wind.n..].to_vec(), n: wind.n };
-    let mut gates = vec![policy.grid.start];
+    let mut gates = vec![policy.grid.start()];
     let mut readings = vec![f64::NAN; wind.n];
     for k in 1..test.intervals() {
         let mut memory = Memory::new(wind.n);

@@ -78,7 +78,7 @@ impl Model {
         let policy = Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha })
             .map_err(ModelError)?;
         let mut operating = [None; GATES];
-        for (j, &rec) in grid.record_index.iter().enumerate() {
+        for (j, &rec) in grid.record_index().iter().enumerate() {
             operating[rec] = Some(j);
         }
         Ok(Config { params, grid, sensor, kind, motion, operating, gate_heights, policy })

@@ -472,7 +472,7 @@ fn check(m: &mut Model) -> Result<(), String> {
             if run.move_km != u {
                 return Err(format!("move_km = {} km is not the move {u} km from gate a_prev to a_cur", run.move_km));
             }
-            let (lo, hi) = (cfg.grid.heights_m[0], cfg.grid.heights_m[n - 1]);
+            let (lo, hi) = (cfg.grid.heights_m()[0], cfg.grid.heights_m()[n - 1]);
             within("altitude_m", run.altitude_m, lo, hi, "m")?;
             within("output altitude", m.reals[var::offset(Id::Altitude)], lo, hi, "m")?;
             let speed_max = MAX_SPEED_M_S * (1.0 + 1e-9);

@@ -51,8 +51,8 @@ impl Model {
         if self.run.stop_time.is_finite() {
             check_time_range("stopTime", self.run.stop_time, cfg.params.tau_s)?;
         }
-        let start = cfg.grid.start;
-        let h0 = cfg.grid.heights_m[start];
+        let start = cfg.grid.start();
+        let h0 = cfg.grid.heights_m()[start];
         self.run = RunState {
             time: self.run.start_time,
             start_time: self.run.start_time,
@@ -149,22 +149,22 @@ impl Model {
     fn start_interval(&mut self, report: &mut StepReport) -> Result<(), ModelError> {
         let k = self.run.k;
         let cfg = self.cfg();
-        let a_prev = if k == 0 { cfg.grid.start } else { self.run.a_cur };
+        let a_prev = if k == 0 { cfg.grid.start() } else { self.run.a_cur };
         let a_cur = match cfg.kind {
             ControllerKind::External => {
                 let sp = self.reals[slot!(Setpoint)];
                 check_setpoint(&cfg.params, sp)?;
-                nearest(&cfg.grid.heights_m, sp)
+                nearest(cfg.grid.heights_m(), sp)
             }
-            _ if k == 0 => cfg.grid.start,
+            _ if k == 0 => cfg.grid.start(),
             _ => self.run.planned,
         };
         let move_km = cfg.grid.move_km(a_prev, a_cur);
         let move_m = move_km.abs() * 1000.0;
-        if cfg.kind == ControllerKind::External && move_m > cfg.grid.max_move_m + 1e-6 {
+        if cfg.kind == ControllerKind::External && move_m > cfg.grid.max_move_m() + 1e-6 {
             report.warnings.push(format!(
                 "interval {k}: the setpoint asks for a move of {move_m} m, more than r_max * tau = {} m; {}",
-                cfg.grid.max_move_m,
+                cfg.grid.max_move_m(),
                 match cfg.motion {
                     Motion::Step => "applied as one step at the cost k3 v^2 |u|",
                     Motion::Ramp => "the ramp continues into the next interval",
@@ -172,7 +172,7 @@ impl Model {
             ));
         }
         let motion = cfg.motion;
-        let gate_h = cfg.grid.heights_m[a_cur];
+        let gate_h = cfg.grid.heights_m()[a_cur];
         let run = &mut self.run;
         run.a_prev = a_prev;
         run.a_cur = a_cur;
@@ -222,15 +222,15 @@ impl Model {
         let p = &cfg.params;
         let (v, parts, altitude) = match cfg.motion {
             Motion::Step => {
-                let v = wind[cfg.grid.record_index[self.run.a_cur]];
-                (v, power_parts(p, self.run.move_km, v), cfg.grid.heights_m[self.run.a_cur])
+                let v = wind[cfg.grid.record_index()[self.run.a_cur]];
+                (v, power_parts(p, self.run.move_km, v), cfg.grid.heights_m()[self.run.a_cur])
             }
             Motion::Ramp => {
                 // The altitude moves at r_max until it reaches the target, then
                 // rests there: the step splits into a moving part (hub wind at
                 // its mid altitude) and a resting part (wind at the gate), and
                 // the outputs are the step's time averages.
-                let target = cfg.grid.heights_m[self.run.a_cur];
+                let target = cfg.grid.heights_m()[self.run.a_cur];
                 let rate = p.r_max * 1000.0 / 60.0; // m/s
                 let dh = (target - self.run.altitude_m).clamp(-rate * dt, rate * dt);
                 let t_move = (dh.abs() / rate).min(dt);
@@ -275,13 +275,13 @@ impl Model {
         let a = self.run.a_cur;
         let readings: Vec<f64> = cfg
             .grid
-            .record_index
+            .record_index()
             .iter()
             .enumerate()
             .map(|(j, &i)| if cfg.sensor.observes(a, j) { self.reading(i) } else { f64::NAN })
             .collect();
         let n = cfg.grid.len();
-        let record_index = cfg.grid.record_index.clone();
+        let record_index = cfg.grid.record_index().to_vec();
         let kind = cfg.kind;
         let reach = cfg.grid.reach(a);
         self.run.energy_done += self.run.interval_energy;
@@ -315,12 +315,12 @@ impl Model {
             ControllerKind::External => {
                 let sp = self.reals[slot!(Setpoint)];
                 if check_setpoint(&cfg.params, sp).is_ok() {
-                    cfg.grid.heights_m[nearest(&cfg.grid.heights_m, sp)]
+                    cfg.grid.heights_m()[nearest(cfg.grid.heights_m(), sp)]
                 } else {
                     self.reals[slot!(PlannedAltitude)]
                 }
             }
-            _ => cfg.grid.heights_m[self.run.planned],
+            _ => cfg.grid.heights_m()[self.run.planned],
         };
         self.reals[slot!(PlannedAltitude)] = planned;
     }

@@ -74,7 +74,7 @@ impl Record {
         let n = grid.len();
         let mut x = Vec::with_capacity(self.intervals() * n);
         for k in 0..self.intervals() {
-            x.extend(grid.record_index.iter().map(|&i| self.speed(k, i)));
+            x.extend(grid.record_index().iter().map(|&i| self.speed(k, i)));
         }
         Wind { x, n }
     }

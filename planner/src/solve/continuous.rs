@@ -114,7 +114,7 @@ impl Relaxation {
             });
         }
         let k3 = ev.params().k3;
-        let km: Vec<f64> = grid.heights_m.iter().map(|h| h / 1000.0).collect();
+        let km: Vec<f64> = grid.heights_m().iter().map(|h| h / 1000.0).collect();
         let mut reached = vec![false; n];
         reached[problem.start] = true;
         let mut leads = Vec::with_capacity(f.leads);
@@ -130,7 +130,7 @@ impl Relaxation {
             lo_km: km[0],
             hi_km: km[n - 1],
             start_km: km[problem.start],
-            max_move_km: grid.max_move_m / 1000.0 + RATE_TOL_KM,
+            max_move_km: grid.max_move_m() / 1000.0 + RATE_TOL_KM,
             leads,
             rho,
         })
@@ -263,7 +263,7 @@ fn step(grid: &Grid, from: &[bool]) -> Vec<bool> {
 /// The gate reachable from `from` nearest to `h_km` (ties: the lower gate),
 /// and whether the choice was a tie (within 1e-6 km).
 fn round(grid: &Grid, from: usize, h_km: f64) -> (usize, bool) {
-    let d = |i: usize| (grid.heights_m[i] / 1000.0 - h_km).abs();
+    let d = |i: usize| (grid.heights_m()[i] / 1000.0 - h_km).abs();
     let mut best = from;
     for i in grid.reach(from) {
         if d(i) < d(best) || (d(i) == d(best) && i < best) {

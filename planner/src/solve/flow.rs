@@ -69,7 +69,7 @@ fn graph(grid: &Grid, rewards: &StageRewards, start: usize) -> Result<Graph, Sol
             return Err(SolveError::Infeasible {
                 reason: format!(
                     "no gate can be reached at lead {s} of {leads} from gate {start} ({} m): every move is forbidden",
-                    grid.heights_m[start]
+                    grid.heights_m()[start]
                 ),
             });
         }

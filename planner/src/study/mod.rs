@@ -241,7 +241,7 @@ pub fn run_evaluated(
     }
     let baseline = |t: &Trajectory, gate: Option<usize>| Baseline {
         metrics: t.metrics(omni_kw),
-        altitude_m: gate.map(|g| grid.heights_m[g]),
+        altitude_m: gate.map(|g| grid.heights_m()[g]),
         ci95: setup.ci95(t),
     };
     let baselines = Baselines {
@@ -275,7 +275,7 @@ pub fn run_evaluated(
             path: record.source.clone(),
             sha256,
             intervals: record.intervals(),
-            gates_m: grid.heights_m.clone(),
+            gates_m: grid.heights_m().to_vec(),
         },
         params: params.clone(),
         planner,
