@@ -14,7 +14,6 @@ use crate::bootstrap::{self, Bootstrap};
 use crate::config::{ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
-use crate::names::NameError;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
@@ -22,8 +21,6 @@ use crate::sensor::Sensor;
 use crate::sim::{self, EpochView, Metrics, Policy, Season, SigmaSchedule, Trajectory};
 use crate::solve::{PlannerKind, SolveError};
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
 
 /// Which `Sigma` the forecast uses (METHOD.md 4, 11.1, 11.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -37,36 +34,11 @@ pub enum SigmaMode {
     Online,
 }
 
-impl SigmaMode {
-    /// All three, in documentation order.
-    pub const ALL: [SigmaMode; 3] = [SigmaMode::Full, SigmaMode::Train, SigmaMode::Online];
-
-    /// Lower-case name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            SigmaMode::Full => "full",
-            SigmaMode::Train => "train",
-            SigmaMode::Online => "online",
-        }
-    }
-}
-
-impl fmt::Display for SigmaMode {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for SigmaMode {
-    type Err = NameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        SigmaMode::ALL.into_iter().find(|x| x.name() == s).ok_or_else(|| NameError::Unknown {
-            what: "sigma",
-            text: s.to_string(),
-            expected: "full, train or online",
-        })
-    }
-}
+crate::names::named!(SigmaMode, "sigma", "full, train or online", [
+    Full => "full",
+    Train => "train",
+    Online => "online",
+]);
 
 /// The options of METHOD.md section 11, shared by the study, single runs
 /// and the comparison. `Evaluation::default()` is sections 1-10 (plus the

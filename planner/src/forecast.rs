@@ -4,7 +4,6 @@
 //! through the second-moment matrix `Sigma` of the record's finite differences.
 
 use crate::config::Params;
-use crate::names::NameError;
 use crate::record::Wind;
 use crate::sensor::Sensor;
 use crate::truncnorm::{midpoints, TruncNormal};
@@ -112,30 +111,10 @@ pub enum ForecastKind {
     Memory,
 }
 
-impl ForecastKind {
-    /// Lower-case name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ForecastKind::Persistence => "persistence",
-            ForecastKind::Memory => "memory",
-        }
-    }
-}
-
-impl std::fmt::Display for ForecastKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for ForecastKind {
-    type Err = NameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        [ForecastKind::Persistence, ForecastKind::Memory].into_iter().find(|x| x.name() == s).ok_or_else(|| {
-            NameError::Unknown { what: "forecast", text: s.to_string(), expected: "persistence or memory" }
-        })
-    }
-}
+crate::names::named!(ForecastKind, "forecast", "persistence or memory", [
+    Persistence => "persistence",
+    Memory => "memory",
+]);
 
 /// What a turbine remembers of its sensor's past readings (METHOD.md 11.3):
 /// for every operating gate, the last interval at which it was observed and

@@ -44,3 +44,40 @@ pub enum NameError {
     #[error(transparent)]
     Range(#[from] ConfigError),
 }
+
+/// Implements `name()`, `Display` and `FromStr` for a fieldless enum from
+/// one list of `Variant => "name"` pairs, so that a name is written once:
+/// `named!(Sensor, "sensor", "single, multiple or remote", [Single => "single", ...]);`
+macro_rules! named {
+    ($ty:ident, $what:literal, $expected:literal, [$($variant:ident => $name:literal),+ $(,)?]) => {
+        impl $ty {
+            /// Every value, in documentation order.
+            pub const ALL: [$ty; [$($name),+].len()] = [$($ty::$variant),+];
+
+            /// Lower-case name used in files and on the command line.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name),+
+                }
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = $crate::names::NameError;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                $ty::ALL.into_iter().find(|x| x.name() == s).ok_or_else(|| $crate::names::NameError::Unknown {
+                    what: $what,
+                    text: s.to_string(),
+                    expected: $expected,
+                })
+            }
+        }
+    };
+}
+pub(crate) use named;

@@ -2,10 +2,6 @@
 //! observed after an interval flown at gate `a`.
 
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
-
-use crate::names::NameError;
 
 /// Where the wind is measured.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -19,10 +15,13 @@ pub enum Sensor {
     Remote,
 }
 
-impl Sensor {
-    /// All three configurations, in report order.
-    pub const ALL: [Sensor; 3] = [Sensor::Single, Sensor::Multiple, Sensor::Remote];
+crate::names::named!(Sensor, "sensor", "single, multiple or remote", [
+    Single => "single",
+    Multiple => "multiple",
+    Remote => "remote",
+]);
 
+impl Sensor {
     /// Whether gate `i` is observed after flying gate `a`.
     #[inline]
     pub fn observes(self, a: usize, i: usize) -> bool {
@@ -42,32 +41,6 @@ impl Sensor {
             Sensor::Multiple => i.min(a),
             Sensor::Remote => i,
         }
-    }
-
-    /// Lower-case name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Sensor::Single => "single",
-            Sensor::Multiple => "multiple",
-            Sensor::Remote => "remote",
-        }
-    }
-}
-
-impl fmt::Display for Sensor {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Sensor {
-    type Err = NameError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Sensor::ALL.into_iter().find(|x| x.name() == s).ok_or_else(|| NameError::Unknown {
-            what: "sensor",
-            text: s.to_string(),
-            expected: "single, multiple or remote",
-        })
     }
 }
 
