@@ -5,7 +5,7 @@
 //! each value came from, so that every check names the line and column.
 
 use super::error::{excerpt, RecordError};
-use super::read::{Format, ReadOptions, ReadReport};
+use super::options::{Format, ReadOptions, ReadReport};
 use super::time::describe;
 use super::Record;
 use crate::config::limits::{MAX_ABS_TIME_S, MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S, TAU_S};

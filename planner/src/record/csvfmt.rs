@@ -13,7 +13,7 @@
 
 use super::assemble::{bad_value, finish, parse_height, parse_speed, push_sample, time_in_range, Sample};
 use super::error::{excerpt, RecordError};
-use super::read::{Format, ReadOptions, ReadReport};
+use super::options::{Format, ReadOptions, ReadReport};
 use super::time::{format_iso, looks_like_epoch, parse_time};
 use super::Record;
 use std::fmt::Write as _;

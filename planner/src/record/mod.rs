@@ -15,6 +15,7 @@ mod assemble;
 mod csvfmt;
 mod error;
 pub mod fuzz;
+mod options;
 mod psl;
 mod read;
 mod stats;
@@ -23,10 +24,9 @@ mod time;
 
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
 pub use error::{RecordError, EXCERPT_CHARS};
+pub use options::{Format, ReadOptions, ReadReport};
 pub use psl::parse_psl;
-pub use read::{
-    detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv, Format, ReadOptions, ReadReport,
-};
+pub use read::{detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv};
 pub use stats::{stats, RecordStats, DAY_HOURS_UTC, HIGH_SPEED_M_S, NIGHT_HOURS_UTC};
 
 use crate::grid::Grid;

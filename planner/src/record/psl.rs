@@ -26,7 +26,7 @@
 
 use super::assemble::{finish, parse_speed, push_sample, time_in_range, Sample};
 use super::error::{excerpt, RecordError};
-use super::read::{Format, ReadOptions, ReadReport};
+use super::options::{Format, ReadOptions, ReadReport};
 use super::Record;
 use crate::config::limits::{MAX_ALTITUDE_M, MAX_UTC_OFFSET_MIN};
 use chrono::NaiveDate;
