@@ -10,7 +10,6 @@ use planner::evaluation::{self, Subject};
 use planner::scale::{self, ScaleOptions};
 use planner::solve::PlannerKind;
 use planner::{study, Objective, Sensor};
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -123,8 +122,8 @@ fn main() -> ExitCode {
 }
 
 /// Reads the record, telling stderr what reading did (fills, resampling).
-fn load(record: &RecordArgs, params: &planner::Params) -> Result<(planner::Record, String), String> {
-    let (rec, sha, note) = record.load(Some(params)).map_err(|e| e.to_string())?;
+fn load(record: &RecordArgs, params: &planner::Params) -> Result<(planner::Record, String), Error> {
+    let (rec, sha, note) = record.load(Some(params))?;
     if let Some(n) = note {
         eprintln!("{n}");
     }
@@ -132,12 +131,12 @@ fn load(record: &RecordArgs, params: &planner::Params) -> Result<(planner::Recor
 }
 
 /// The validated parameters of the flags and the config file.
-fn params_of(params: &ParamArgs) -> Result<planner::Params, String> {
-    params.params().map_err(|e| e.to_string())
+fn params_of(params: &ParamArgs) -> Result<planner::Params, Error> {
+    Ok(params.params()?)
 }
 
 /// Parameters for the subcommands that run every planner themselves.
-fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, String> {
+fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, Error> {
     if params.planner != PlannerKind::Dp {
         return Err("compare and scale run every planner: choose them with --planners, not --planner".into());
     }
@@ -146,35 +145,37 @@ fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, String
 
 /// The last line of defence: a report or a text about to be printed or
 /// written must not carry a non-finite number.
-fn finite<T: serde::Serialize + ?Sized>(what: &str, value: &T) -> Result<(), String> {
-    check_finite(what, value).map_err(|e| e.to_string())
+fn finite<T: serde::Serialize + ?Sized>(what: &str, value: &T) -> Result<(), Error> {
+    Ok(check_finite(what, value)?)
 }
 
-fn finite_text(what: &str, text: &str) -> Result<(), String> {
-    check_finite_text(what, text).map_err(|e| e.to_string())
+fn finite_text(what: &str, text: &str) -> Result<(), Error> {
+    Ok(check_finite_text(what, text)?)
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+/// Any error of a subcommand, printed as `error: ...` (each keeps its source).
+type Error = Box<dyn std::error::Error>;
+
+fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Command::Study { record, params, out, alphas, eval } => {
             let p = params_of(&params)?;
-            let eval = eval.evaluation().map_err(|e| e.to_string())?;
+            let eval = eval.evaluation()?;
             let (rec, sha) = load(&record, &p)?;
-            let alphas = study::parse_alphas(&alphas).map_err(|e| e.to_string())?;
-            let epochs = eval.prepare(&rec, &p).map_err(|e| e.to_string())?.test.intervals().saturating_sub(1);
+            let alphas = study::parse_alphas(&alphas)?;
+            let epochs = eval.prepare(&rec, &p)?.test.intervals().saturating_sub(1);
             let bar = ProgressBar::with_draw_target(Some(3 * epochs as u64), ProgressDrawTarget::stderr());
             bar.set_style(
                 ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
             );
             bar.set_message("study");
-            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &|| bar.inc(1))
-                .map_err(|e| e.to_string())?;
+            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &|| bar.inc(1))?;
             bar.finish_and_clear();
             let table = study_out::table(&report);
             finite("study report", &report)?;
             finite_text("study table", &table)?;
             finite_text("study.csv", &study_out::csv(&report))?;
-            let files = study_out::write(&report, &out).map_err(|e| e.to_string())?;
+            let files = study_out::write(&report, &out)?;
             print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             println!("study wall time: {:.2} s", report.wall_time_s);
@@ -182,7 +183,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval } => {
             let p = params_of(&params)?;
-            let eval = eval.evaluation().map_err(|e| e.to_string())?;
+            let eval = eval.evaluation()?;
             let (rec, _) = load(&record, &p)?;
             let subject = match baseline.as_deref() {
                 Some("omniscient") => Subject::Omniscient,
@@ -194,16 +195,16 @@ fn run(cli: Cli) -> Result<(), String> {
                     return Err(format!(
                         "unknown baseline `{b}` (expected omniscient, fixed-best, fixed-worst, \
                          fixed-trained-best or fixed-trained-worst)"
-                    ))
+                    )
+                    .into())
                 }
                 None => Subject::Controller {
                     sensor: sensor.expect("clap requires --sensor"),
-                    objective: Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)
-                        .map_err(|e| e.to_string())?,
+                    objective: Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)?,
                     planner: params.planner,
                 },
             };
-            let out = evaluation::run(&rec, &p, &eval, subject).map_err(|e| e.to_string())?;
+            let out = evaluation::run(&rec, &p, &eval, subject)?;
             let (label, t, m) = (&out.label, &out.trajectory, &out.metrics);
             finite("metrics", m)?;
             finite("interval", &out.ci95)?;
@@ -239,27 +240,25 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             println!("{line}");
             if let (Some(path), Some(s)) = (trajectory, csv) {
-                std::fs::File::create(&path)
-                    .and_then(|mut f| f.write_all(s.as_bytes()))
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                awe_cli::files::write_file(&path, s.as_bytes())?;
                 println!("wrote {}", path.display());
             }
             Ok(())
         }
         Command::Compare { record, params, out, sensor, objective, alpha, planners, eval } => {
             let p = params_for_all_planners(&params)?;
-            let eval = eval.evaluation().map_err(|e| e.to_string())?;
+            let eval = eval.evaluation()?;
             let (rec, _) = load(&record, &p)?;
             let options = CompareOptions {
-                objective: Objective::parse(&objective, alpha).map_err(|e| e.to_string())?,
+                objective: Objective::parse(&objective, alpha)?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };
-            let report = compare::compare_evaluated(&rec, &p, &options, &eval).map_err(|e| e.to_string())?;
+            let report = compare::compare_evaluated(&rec, &p, &options, &eval)?;
             let table = compare_out::table(&report);
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;
-            let file = compare_out::write(&report, &out).map_err(|e| e.to_string())?;
+            let file = compare_out::write(&report, &out)?;
             print!("{table}");
             println!("\nwrote {}", file.display());
             Ok(())
@@ -268,18 +267,18 @@ fn run(cli: Cli) -> Result<(), String> {
             let p = params_for_all_planners(&params)?;
             let (rec, _) = load(&record, &p)?;
             let options = ScaleOptions { epochs, ..ScaleOptions::default() };
-            let report = scale::scale(&rec, &p, &options).map_err(|e| e.to_string())?;
+            let report = scale::scale(&rec, &p, &options)?;
             let table = scale_out::table(&report);
             finite("scale report", &report)?;
             finite_text("scale table", &table)?;
-            let files = scale_out::write(&report, &out).map_err(|e| e.to_string())?;
+            let files = scale_out::write(&report, &out)?;
             print!("{table}");
             println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
             Ok(())
         }
         Command::Synth { seed, out } => {
             let r = planner::record::synth::generate(seed);
-            r.write_wide_csv(&out).map_err(|e| e.to_string())?;
+            r.write_wide_csv(&out)?;
             println!("wrote {} ({} intervals, {} gates, seed {seed})", out.display(), r.intervals(), r.gates());
             Ok(())
         }
