@@ -6,7 +6,9 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 VENV="$ROOT/.venv"
 
-step() { printf '\n==> %s\n' "$*"; }
+START_S=$(date +%s)
+# Each step prints the seconds elapsed since the script started.
+step() { printf '\n==> [%ds] %s\n' "$(( $(date +%s) - START_S ))" "$*"; }
 
 ensure_venv() {
   step "Python environment (.venv)"

@@ -21,3 +21,4 @@ cargo test --workspace --release --doc
 # One run (pytest.ini at the root collects both folders).
 step "Python tests of the FMU, the planner and the grid co-simulation (pytest tests grid/tests)"
 "$VENV/bin/python" -m pytest tests grid/tests -q
+step "Done"
