@@ -5,10 +5,12 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 ensure_venv
 step "cargo fmt --check"
 cargo fmt --all -- --check
-step "cargo clippy --all-targets -D warnings"
-cargo clippy --workspace --all-targets -- -D warnings
 build_release
 package_fmu
+# After the release build and on its profile, so that clippy reuses its
+# build scripts and proc macros.
+step "cargo clippy --all-targets -D warnings"
+cargo clippy --workspace --all-targets --release -- -D warnings
 step "Rust tests"
 # On the release profile, so that the dependencies built for the FMU and the
 # CLI above serve the tests too.
