@@ -1,0 +1,524 @@
+//! The `awe` Python package's extension module `awe._awe`: reading wind
+//! records, validated parameters, single runs, the study and the planner
+//! comparison of the `planner` library, with the GIL released while they
+//! compute. The pure-Python wrapper `awe/__init__.py` builds the pandas
+//! frames; every report is serialized with serde_json exactly as the `awe`
+//! command line writes it.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use planner::compare::{self, CompareOptions};
+use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
+use planner::forecast::ForecastKind;
+use planner::record::{read_bytes, read_file, ReadOptions, RecordError as RustRecordError};
+use planner::solve::PlannerKind;
+use planner::{study, Objective, Sensor};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sha2::{Digest, Sha256};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+create_exception!(_awe, RecordError, PyValueError, "A wind record could not be read or checked.");
+
+/// Hex SHA-256 of bytes (as the `awe` command line reports a record).
+fn sha256(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Where a record error points: path, line and column when it has them.
+fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usize>) {
+    use RustRecordError as E;
+    match e {
+        E::Io { path, .. } | E::Empty { path, .. } | E::NoInterval { path, .. } => (Some(path.clone()), None, None),
+        E::UnknownFormat { path, line, column, .. }
+        | E::BadHeader { path, line, column, .. }
+        | E::Ragged { path, line, column, .. }
+        | E::BadValue { path, line, column, .. }
+        | E::NotIncreasing { path, line, column, .. }
+        | E::Duplicate { path, line, column, .. }
+        | E::UnevenSpacing { path, line, column, .. }
+        | E::BadRecord { path, line, column, .. }
+        | E::Encoding { path, line, column, .. } => (Some(path.clone()), Some(*line), Some(*column)),
+        E::Missing { path, first_line, first_column, .. } => (Some(path.clone()), *first_line, *first_column),
+        E::TooLarge { path, line, .. } => (Some(path.clone()), *line, None),
+        E::BadOption { .. } => (None, None, None),
+    }
+}
+
+/// A [`RecordError`] with `path`, `line` and `column` attributes (`None`
+/// where the error has none).
+fn record_err(py: Python<'_>, e: &RustRecordError) -> PyErr {
+    let err = RecordError::new_err(e.to_string());
+    let (path, line, column) = location(e);
+    let value = err.value(py);
+    let path = path.map(|p| p.display().to_string());
+    let set = || -> PyResult<()> {
+        value.setattr("path", path)?;
+        value.setattr("line", line)?;
+        value.setattr("column", column)?;
+        Ok(())
+    };
+    match set() {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+fn value_err(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Runs `f` without the GIL; a panic becomes a `RuntimeError`, never an abort.
+fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    py.detach(|| catch_unwind(AssertUnwindSafe(f))).map_err(|p| {
+        let msg = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        PyRuntimeError::new_err(format!("internal error in the planner: {msg}"))
+    })
+}
+
+/// A value serialized with serde_json and parsed by Python's `json.loads`.
+fn to_python<'py, T: serde::Serialize + ?Sized>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(value).map_err(value_err)?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// A wind record: interval start times, gate heights and speeds.
+#[pyclass(module = "awe._awe", name = "Record", frozen)]
+pub struct Record {
+    inner: planner::Record,
+    sha256: String,
+}
+
+#[pymethods]
+impl Record {
+    /// Builds a record from arrays, checked as a read file is.
+    #[staticmethod]
+    #[pyo3(signature = (times, gates_m, speeds, fill=false))]
+    fn from_arrays(
+        py: Python<'_>,
+        times: PyReadonlyArray1<'_, f64>,
+        gates_m: PyReadonlyArray1<'_, f64>,
+        speeds: PyReadonlyArray2<'_, f64>,
+        fill: bool,
+    ) -> PyResult<Record> {
+        let (t, h, s) = (times.as_array(), gates_m.as_array(), speeds.as_array());
+        if s.shape() != [t.len(), h.len()] {
+            return Err(PyValueError::new_err(format!(
+                "speeds has shape {:?}; expected (len(times), len(gates_m)) = ({}, {})",
+                s.shape(),
+                t.len(),
+                h.len()
+            )));
+        }
+        // The arrays as the text of a wide CSV (Rust prints every f64 so that
+        // it parses back to the same bits), read by the library's own reader:
+        // one set of checks and messages for files and arrays.
+        let mut text = String::from("time");
+        for x in h.iter() {
+            text.push_str(&format!(",{x}"));
+        }
+        text.push('\n');
+        for (k, tk) in t.iter().enumerate() {
+            text.push_str(&format!("{tk}"));
+            for x in s.row(k).iter() {
+                if x.is_nan() {
+                    text.push(',');
+                } else {
+                    text.push_str(&format!(",{x}"));
+                }
+            }
+            text.push('\n');
+        }
+        let opts = ReadOptions { resample_s: None, fill };
+        let source = "arrays";
+        let r = compute(py, || read_bytes(source, text.as_bytes(), &opts))?;
+        let (rec, _) = r.map_err(|e| record_err(py, &e))?;
+        Ok(Record { inner: rec, sha256: sha256(text.as_bytes()) })
+    }
+
+    /// Gate heights above ground (m).
+    #[getter]
+    fn gates_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.heights_m.clone().into_pyarray(py)
+    }
+
+    /// Start time of each interval (s since 1970-01-01 UTC or the file's origin).
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.times_s.clone().into_pyarray(py)
+    }
+
+    /// Speeds (m/s), shape `(intervals, gates)`; NaN = missing.
+    #[getter]
+    fn speeds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let shape = (self.inner.intervals(), self.inner.gates());
+        let a = Array2::from_shape_vec(shape, self.inner.speeds.clone()).map_err(value_err)?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// Interval length (s).
+    #[getter]
+    fn interval_s(&self) -> f64 {
+        self.inner.interval_s
+    }
+
+    /// Where the record came from.
+    #[getter]
+    fn source(&self) -> String {
+        self.inner.source.clone()
+    }
+
+    /// SHA-256 of the bytes read (hex), as `study.json` reports it.
+    #[getter]
+    fn sha256(&self) -> String {
+        self.sha256.clone()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.intervals()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Record(source={:?}, intervals={}, gates={}, interval_s={})",
+            self.inner.source,
+            self.inner.intervals(),
+            self.inner.gates(),
+            self.inner.interval_s
+        )
+    }
+}
+
+/// Reads a record file (format detected by content); `None`: the embedded default season.
+#[pyfunction]
+#[pyo3(signature = (path=None, fill=false, resample=None))]
+fn read_record(py: Python<'_>, path: Option<PathBuf>, fill: bool, resample: Option<f64>) -> PyResult<Record> {
+    let opts = ReadOptions { resample_s: resample, fill };
+    let bytes_of_default = planner::record::DEFAULT_RECORD_CSV.as_bytes();
+    let result = compute(py, || -> Result<Record, RustRecordError> {
+        match &path {
+            None => {
+                let name = "embedded default record (synthetic, seed 2014)";
+                let mut r = if opts == ReadOptions::default() {
+                    planner::record::default_record()
+                } else {
+                    read_bytes(name, bytes_of_default, &opts)?.0
+                };
+                r.source = name.to_string();
+                Ok(Record { inner: r, sha256: sha256(bytes_of_default) })
+            }
+            Some(p) => {
+                let bytes = read_file(p)?;
+                let (r, _) = read_bytes(p, &bytes, &opts)?;
+                Ok(Record { inner: r, sha256: sha256(&bytes) })
+            }
+        }
+    })?;
+    result.map_err(|e| record_err(py, &e))
+}
+
+/// Validated parameters (METHOD.md section 1), keys as in a parameter file.
+#[pyclass(module = "awe._awe", name = "Params", frozen)]
+#[derive(Clone)]
+pub struct Params {
+    inner: planner::Params,
+}
+
+const PARAM_KEYS: &str = "h_min, h_max, r_max, tau_s, horizon, v_r, k1, k2, k3, v_cap, samples, h_start";
+
+fn float_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(PyTypeError::new_err(format!("parameter `{key}`: expected a number, not a bool")));
+    }
+    v.extract::<f64>().map_err(|_| PyTypeError::new_err(format!("parameter `{key}`: expected a number")))
+}
+
+fn count_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    if v.is_instance_of::<pyo3::types::PyBool>() || !v.is_instance_of::<pyo3::types::PyInt>() {
+        return Err(PyTypeError::new_err(format!("parameter `{key}`: expected an integer")));
+    }
+    let n = v.extract::<i128>().map_err(|_| PyValueError::new_err(format!("parameter `{key}`: integer too large")))?;
+    // Out of usize: zero (refused by the range check with the parameter's name)
+    // for negatives, usize::MAX for the too large.
+    Ok(if n < 0 { 0 } else { usize::try_from(n).unwrap_or(usize::MAX) })
+}
+
+impl Params {
+    fn build(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<planner::Params> {
+        let mut p = planner::Params::default();
+        if let Some(kw) = kwargs {
+            for (k, v) in kw.iter() {
+                let key: String = k.extract()?;
+                match key.as_str() {
+                    "h_min" => p.h_min = float_of(&key, &v)?,
+                    "h_max" => p.h_max = float_of(&key, &v)?,
+                    "r_max" => p.r_max = float_of(&key, &v)?,
+                    "tau_s" => p.tau_s = float_of(&key, &v)?,
+                    "horizon" => p.horizon = count_of(&key, &v)?,
+                    "v_r" => p.v_r = float_of(&key, &v)?,
+                    "k1" => p.k1 = float_of(&key, &v)?,
+                    "k2" => p.k2 = float_of(&key, &v)?,
+                    "k3" => p.k3 = float_of(&key, &v)?,
+                    "v_cap" => p.v_cap = float_of(&key, &v)?,
+                    "samples" => p.samples = count_of(&key, &v)?,
+                    "h_start" => p.h_start = if v.is_none() { None } else { Some(float_of(&key, &v)?) },
+                    _ => {
+                        return Err(PyValueError::new_err(format!(
+                            "unknown parameter `{key}` (expected one of {PARAM_KEYS})"
+                        )))
+                    }
+                }
+            }
+        }
+        p.validate().map_err(value_err)?;
+        Ok(p)
+    }
+}
+
+#[pymethods]
+impl Params {
+    #[new]
+    #[pyo3(signature = (**kwargs))]
+    fn new(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Params> {
+        Ok(Params { inner: Params::build(kwargs)? })
+    }
+
+    /// The parameters as a dict (as `study.json` writes them).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner)
+    }
+
+    fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
+        let d = self.to_dict(py)?;
+        match d.get_item(name) {
+            Ok(v) => Ok(v.unbind()),
+            Err(_) => Err(pyo3::exceptions::PyAttributeError::new_err(format!("Params has no attribute `{name}`"))),
+        }
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Params>().is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!("Params({})", self.to_dict(py)?.repr()?))
+    }
+}
+
+/// The record argument: a `Record`, a path, or `None` for the default season.
+fn record_of(py: Python<'_>, record: Option<&Bound<'_, PyAny>>) -> PyResult<(planner::Record, String)> {
+    match record {
+        Some(r) if r.is_instance_of::<Record>() => {
+            let r = r.cast::<Record>()?.get();
+            Ok((r.inner.clone(), r.sha256.clone()))
+        }
+        Some(r) if !r.is_none() => {
+            let path: PathBuf = r.extract()?;
+            let r = read_record(py, Some(path), false, None)?;
+            Ok((r.inner, r.sha256))
+        }
+        _ => {
+            let r = read_record(py, None, false, None)?;
+            Ok((r.inner, r.sha256))
+        }
+    }
+}
+
+fn params_of(params: Option<&Bound<'_, PyAny>>) -> PyResult<planner::Params> {
+    match params {
+        None => Ok(planner::Params::default()),
+        Some(p) if p.is_none() => Ok(planner::Params::default()),
+        Some(p) => {
+            if let Ok(p) = p.cast::<Params>() {
+                Ok(p.get().inner.clone())
+            } else if let Ok(d) = p.cast::<PyDict>() {
+                Params::build(Some(d))
+            } else {
+                Err(PyTypeError::new_err("params: expected awe.Params, a dict or None"))
+            }
+        }
+    }
+}
+
+fn evaluation_of(train_days: Option<f64>, sigma: Option<&str>, forecast: &str, bootstrap: i64) -> PyResult<Evaluation> {
+    let sigma = sigma.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
+    let forecast = forecast.parse::<ForecastKind>().map_err(value_err)?;
+    let bootstrap = usize::try_from(bootstrap)
+        .map_err(|_| PyValueError::new_err(format!("option `bootstrap` = {bootstrap}: expected a count >= 0")))?;
+    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
+    e.validate().map_err(value_err)?;
+    Ok(e)
+}
+
+fn planner_of(planner: &str) -> PyResult<PlannerKind> {
+    planner.parse::<PlannerKind>().map_err(value_err)
+}
+
+/// One scenario or baseline (what `awe run` prints): a dict of the label,
+/// metrics, interval, evaluation and the trajectory's columns.
+#[pyfunction]
+#[pyo3(name = "run", signature = (record=None, sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
+                    params=None, train_days=None, sigma=None, forecast="persistence", bootstrap=2000))]
+#[allow(clippy::too_many_arguments)]
+fn py_run<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    sensor: Option<&str>,
+    objective: Option<&str>,
+    alpha: Option<f64>,
+    baseline: Option<&str>,
+    planner: &str,
+    params: Option<&Bound<'py, PyAny>>,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: i64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let planner = planner_of(planner)?;
+    let subject = match baseline {
+        Some(b) => {
+            if sensor.is_some() || objective.is_some() || alpha.is_some() {
+                return Err(PyValueError::new_err("baseline excludes sensor, objective and alpha"));
+            }
+            match b {
+                "omniscient" => Subject::Omniscient,
+                "fixed-best" => Subject::Fixed(true),
+                "fixed-worst" => Subject::Fixed(false),
+                "fixed-trained-best" => Subject::FixedTrained(true),
+                "fixed-trained-worst" => Subject::FixedTrained(false),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "unknown baseline `{b}` (expected omniscient, fixed-best, fixed-worst, \
+                         fixed-trained-best or fixed-trained-worst)"
+                    )))
+                }
+            }
+        }
+        None => {
+            let (Some(sensor), Some(objective)) = (sensor, objective) else {
+                return Err(PyValueError::new_err("sensor and objective are needed unless a baseline is given"));
+            };
+            Subject::Controller {
+                sensor: sensor.parse::<Sensor>().map_err(value_err)?,
+                objective: Objective::parse(objective, alpha).map_err(value_err)?,
+                planner,
+            }
+        }
+    };
+    let (rec, _) = record_of(py, record)?;
+    let out = compute(py, || evaluation::run(&rec, &p, &eval, subject))?.map_err(value_err)?;
+    let t = &out.trajectory;
+    let d = PyDict::new(py);
+    d.set_item("label", &out.label)?;
+    d.set_item("first", out.first)?;
+    d.set_item("metrics", to_python(py, &out.metrics)?)?;
+    d.set_item("ci95", out.ci95.map(|[a, b]| (a, b)))?;
+    d.set_item("altitude_m", out.altitude_m)?;
+    d.set_item("heights_m", out.heights_m.clone().into_pyarray(py))?;
+    d.set_item("evaluation", to_python(py, &out.evaluation)?)?;
+    let n = t.gates.len();
+    let cols = PyDict::new(py);
+    cols.set_item("k", (0..n as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("time", rec.times_s[out.first..out.first + n].to_vec().into_pyarray(py))?;
+    cols.set_item("altitude_m", t.gates.iter().map(|&g| out.heights_m[g]).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("move_km", t.moves_km.clone().into_pyarray(py))?;
+    cols.set_item("wind_m_s", t.wind.clone().into_pyarray(py))?;
+    cols.set_item("p1_kw", t.power.iter().map(|p| p.p1).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("p2_kw", t.power.iter().map(|p| p.p2).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("p3_kw", t.power.iter().map(|p| p.p3).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("net_kw", t.power.iter().map(|p| p.net()).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("trajectory", cols)?;
+    Ok(d)
+}
+
+/// The study (what `awe study` writes to `study.json`), as a dict.
+#[pyfunction]
+#[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", train_days=None,
+                    sigma=None, forecast="persistence", bootstrap=2000))]
+#[allow(clippy::too_many_arguments)]
+fn py_study<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    alphas: &str,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: i64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let planner = planner_of(planner)?;
+    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    let (rec, sha) = record_of(py, record)?;
+    let report =
+        compute(py, || study::run_evaluated(&rec, sha, &p, &alphas, planner, &eval, &|| {}))?.map_err(value_err)?;
+    to_python(py, &report)
+}
+
+/// The planner comparison (what `awe compare` writes to `compare.json`), as a dict.
+#[pyfunction]
+#[pyo3(name = "compare", signature = (record=None, params=None, sensor=None, objective="expected-energy", alpha=None,
+                    planners=None, train_days=None, sigma=None, forecast="persistence",
+                    bootstrap=2000))]
+#[allow(clippy::too_many_arguments)]
+fn py_compare<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    sensor: Option<&str>,
+    objective: &str,
+    alpha: Option<f64>,
+    planners: Option<&Bound<'py, PyAny>>,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: i64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let names: Vec<String> = if let Some(planners) = planners.filter(|p| !p.is_none()) {
+        if let Ok(s) = planners.extract::<String>() {
+            s.split(',').map(str::to_string).collect()
+        } else {
+            planners.extract()?
+        }
+    } else {
+        vec!["dp".into(), "flow".into(), "continuous".into()]
+    };
+    let planners = names.iter().map(|n| planner_of(n.trim())).collect::<PyResult<Vec<_>>>()?;
+    let options = CompareOptions {
+        objective: Objective::parse(objective, alpha).map_err(value_err)?,
+        sensors: match sensor {
+            None => Sensor::ALL.to_vec(),
+            Some(s) => vec![s.parse::<Sensor>().map_err(value_err)?],
+        },
+        planners,
+    };
+    let (rec, _) = record_of(py, record)?;
+    let report = compute(py, || compare::compare_evaluated(&rec, &p, &options, &eval))?.map_err(value_err)?;
+    to_python(py, &report)
+}
+
+/// The extension module `awe._awe`.
+#[pymodule]
+fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("RecordError", m.py().get_type::<RecordError>())?;
+    m.add_class::<Record>()?;
+    m.add_class::<Params>()?;
+    m.add_function(wrap_pyfunction!(read_record, m)?)?;
+    m.add_function(wrap_pyfunction!(py_run, m)?)?;
+    m.add_function(wrap_pyfunction!(py_study, m)?)?;
+    m.add_function(wrap_pyfunction!(py_compare, m)?)?;
+    Ok(())
+}
