@@ -1,0 +1,197 @@
+"""Altitude control of buoyant airborne wind energy turbines, from Python.
+
+The ``planner`` library of the ``awe`` command line as a package: wind
+records (:func:`read_record`, :class:`Record`), validated parameters
+(:class:`Params`), single runs (:func:`run`), the study (:func:`study`) and
+the planner comparison (:func:`compare`). Every computation releases the
+GIL, so Python threads run studies in parallel. Reports are the very JSON
+that ``awe study`` and ``awe compare`` write, parsed into dicts.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Union
+
+from . import _awe
+from ._awe import Params, Record, RecordError, read_record
+
+__all__ = ["Params", "Record", "RecordError", "read_record", "run", "study", "compare"]
+
+#: Columns of the trajectory, as ``awe run --trajectory`` writes them.
+TRAJECTORY_COLUMNS = ("k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw")
+
+
+def _frame(columns: Dict[str, Any]) -> Any:
+    """The trajectory columns as a pandas DataFrame, or the dict of numpy arrays without pandas."""
+    try:
+        import pandas
+    except ImportError:  # pragma: no cover - pandas is optional
+        return columns
+    return pandas.DataFrame({c: columns[c] for c in TRAJECTORY_COLUMNS}, columns=list(TRAJECTORY_COLUMNS))
+
+
+def _to_pandas(self: Record) -> Any:
+    """The record as a pandas DataFrame: one row per interval, one column per gate height (m).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by the interval start times (s); NaN marks a missing value.
+
+    Raises
+    ------
+    ImportError
+        When pandas is not installed.
+    """
+    import pandas
+
+    return pandas.DataFrame(self.speeds, index=pandas.Index(self.times, name="time"), columns=list(self.gates_m))
+
+
+Record.to_pandas = _to_pandas  # type: ignore[attr-defined]
+
+
+def run(
+    record: Union[Record, str, None] = None,
+    sensor: Optional[str] = None,
+    objective: Optional[str] = None,
+    alpha: Optional[float] = None,
+    baseline: Optional[str] = None,
+    planner: str = "dp",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]:
+    """One scenario or baseline over a record, as ``awe run``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    sensor : {"single", "multiple", "remote"}, optional
+        Sensor configuration of a controller (with `objective`).
+    objective : {"expected-energy", "ucb", "probability-of-improvement"}, optional
+        Objective of a controller; ``ucb`` needs `alpha`.
+    alpha : float, optional
+        UCB quantile level in (0, 1].
+    baseline : str, optional
+        Instead of a controller: ``omniscient``, ``fixed-best``, ``fixed-worst``,
+        ``fixed-trained-best`` or ``fixed-trained-worst`` (the last two need `train_days`).
+    planner : str
+        Horizon solver: ``dp``, ``flow``, ``continuous`` or ``continuous:RHO``.
+    params : Params or dict, optional
+        Parameters (default: METHOD.md's table).
+    train_days : float, optional
+        Train/test split: the first D days train, the rest is evaluated.
+    sigma : {"full", "train", "online"}, optional
+        Which Sigma the forecast uses.
+    forecast : {"persistence", "memory"}
+        The forecast.
+    bootstrap : int
+        Paired day-block bootstrap resamples for the 95 % interval (0 = off).
+
+    Returns
+    -------
+    dict
+        ``label``, ``first`` (first evaluated interval of the record),
+        ``metrics`` (mean_power_kw, p1_kw, p2_kw, p3_kw, ratio, travel_km,
+        moves), ``ci95`` (a pair or None), ``altitude_m`` (fixed runs),
+        ``heights_m``, ``evaluation`` and ``trajectory``: a pandas DataFrame
+        with the columns of ``awe run --trajectory`` (``time`` in seconds),
+        or a dict of numpy arrays without pandas.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter, or parameters that do not fit the record.
+    RecordError
+        When a record path cannot be read.
+    """
+    out = _awe.run(record, sensor, objective, alpha, baseline, planner, params, train_days, sigma, forecast, bootstrap)
+    out["trajectory"] = _frame(out["trajectory"])
+    return out
+
+
+def study(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    alphas: str = "0.50:0.99:0.01",
+    planner: str = "dp",
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]:
+    """The study of METHOD.md section 8, as ``awe study``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
+    alphas : str
+        UCB alpha sweep ``start:stop:step`` (inclusive).
+    planner : str
+        Horizon solver.
+    train_days, sigma, forecast, bootstrap
+        The evaluation, as for :func:`run`.
+
+    Returns
+    -------
+    dict
+        The content of ``study.json``: record, params, planner, evaluation,
+        sigma, baselines, scenarios, ucb_sweep, findings, wall_time_s.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter.
+    """
+    return _awe.study(record, params, alphas, planner, train_days, sigma, forecast, bootstrap)
+
+
+def compare(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    sensor: Optional[str] = None,
+    objective: str = "expected-energy",
+    alpha: Optional[float] = None,
+    planners: Union[str, list, None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]:
+    """DP against the convex planners over one season, as ``awe compare``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
+    sensor : str, optional
+        One sensor configuration (default: all three).
+    objective : str
+        Objective every planner maximizes.
+    alpha : float, optional
+        UCB quantile level.
+    planners : str or list of str, optional
+        Planners (``"dp,flow,continuous"`` by default).
+    train_days, sigma, forecast, bootstrap
+        The evaluation, as for :func:`run`.
+
+    Returns
+    -------
+    dict
+        The content of ``compare.json``.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter.
+    """
+    return _awe.compare(record, params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)

@@ -1,0 +1,85 @@
+from os import PathLike
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+class RecordError(ValueError):
+    path: Optional[str]
+    line: Optional[int]
+    column: Optional[int]
+
+class Record:
+    @staticmethod
+    def from_arrays(
+        times: npt.ArrayLike, gates_m: npt.ArrayLike, speeds: npt.ArrayLike, fill: bool = False
+    ) -> Record: ...
+    @property
+    def gates_m(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def times(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def speeds(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def interval_s(self) -> float: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def sha256(self) -> str: ...
+    def to_pandas(self) -> Any: ...
+    def __len__(self) -> int: ...
+
+class Params:
+    h_min: float
+    h_max: float
+    r_max: float
+    tau_s: float
+    horizon: int
+    v_r: float
+    k1: float
+    k2: float
+    k3: float
+    v_cap: float
+    samples: int
+    h_start: Optional[float]
+    def __init__(self, **kwargs: Any) -> None: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+def read_record(
+    path: Union[str, PathLike, None] = None, fill: bool = False, resample: Optional[float] = None
+) -> Record: ...
+def run(
+    record: Union[Record, str, None] = None,
+    sensor: Optional[str] = None,
+    objective: Optional[str] = None,
+    alpha: Optional[float] = None,
+    baseline: Optional[str] = None,
+    planner: str = "dp",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]: ...
+def study(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    alphas: str = "0.50:0.99:0.01",
+    planner: str = "dp",
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]: ...
+def compare(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    sensor: Optional[str] = None,
+    objective: str = "expected-energy",
+    alpha: Optional[float] = None,
+    planners: Union[str, List[str], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Dict[str, Any]: ...

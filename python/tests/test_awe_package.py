@@ -1,0 +1,215 @@
+"""The `awe` Python package against the `awe` command line: the same study
+report, the same trajectories to the last bit, the record errors with their
+location, the parameter checks, and runs in parallel Python threads."""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import threading
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import awe
+
+ROOT = Path(__file__).resolve().parents[2]
+AWE_BIN = Path(os.environ.get("AWE_BIN", ROOT / "target" / "release" / "awe"))
+
+
+def cli(*args, cwd=None):
+    assert AWE_BIN.exists(), f"{AWE_BIN} missing: build it with `cargo build --release -p awe-cli`"
+    return subprocess.run([str(AWE_BIN), *args], check=True, capture_output=True, text=True, cwd=cwd).stdout
+
+
+def seconds(text):
+    """A time of the trajectory CSV: ISO 8601 UTC or plain seconds."""
+    if text.endswith("Z"):
+        return datetime.strptime(text, "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=timezone.utc).timestamp()
+    return float(text)
+
+
+STUDY_ARGS = dict(alphas="0.50:0.90:0.20", train_days=10.0, sigma="online", bootstrap=300)
+
+
+def test_study_equals_cli_study_json(tmp_path):
+    cli(
+        "study", "--out", str(tmp_path), "--alphas", STUDY_ARGS["alphas"], "--train-days", "10",
+        "--sigma", "online", "--bootstrap", "300",
+    )
+    want = json.loads((tmp_path / "study.json").read_text())
+    got = awe.study(**STUDY_ARGS)
+    assert got["wall_time_s"] > 0
+    for d in (want, got):
+        del d["wall_time_s"]
+    # Same record (the embedded season): its path and SHA-256 agree too.
+    assert got == want
+
+
+def test_study_of_a_read_record_names_it(tmp_path):
+    path = tmp_path / "season.csv"
+    cli("synth", "--seed", "7", "--out", str(path))
+    rec = awe.read_record(str(path))
+    out = tmp_path / "out"
+    cli("study", "--record", str(path), "--out", str(out), "--alphas", "0.6:0.6:0.1", "--bootstrap", "0")
+    want = json.loads((out / "study.json").read_text())
+    got = awe.study(rec, alphas="0.6:0.6:0.1", bootstrap=0)
+    for d in (want, got):
+        del d["wall_time_s"]
+    assert got["record"]["sha256"] == want["record"]["sha256"] == rec.sha256
+    assert got == want
+
+
+@pytest.mark.parametrize(
+    "cli_args, kwargs",
+    [
+        (["--sensor", "multiple", "--objective", "ucb", "--alpha", "0.6"],
+         dict(sensor="multiple", objective="ucb", alpha=0.6)),
+        (["--sensor", "remote", "--objective", "expected-energy", "--train-days", "7", "--forecast", "memory"],
+         dict(sensor="remote", objective="expected-energy", train_days=7.0, forecast="memory")),
+        (["--baseline", "fixed-trained-best", "--train-days", "5"], dict(baseline="fixed-trained-best", train_days=5.0)),
+    ],
+)
+def test_run_equals_cli_trajectory_to_the_bit(tmp_path, cli_args, kwargs):
+    csv_path = tmp_path / "t.csv"
+    cli("run", *cli_args, "--bootstrap", "0", "--trajectory", str(csv_path))
+    with open(csv_path, newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == list(awe.TRAJECTORY_COLUMNS)
+    out = awe.run(**kwargs, bootstrap=0)
+    frame = out["trajectory"]
+    assert list(frame.columns) == rows[0]
+    assert len(frame) == len(rows) - 1
+    for c, name in enumerate(rows[0]):
+        want = [seconds(r[c]) if name == "time" else float(r[c]) for r in rows[1:]]
+        got = frame[name].tolist()
+        assert got == want, name
+    assert math.isclose(out["metrics"]["mean_power_kw"], frame["net_kw"].mean(), rel_tol=1e-12)
+
+
+def test_run_reports_interval_and_evaluation():
+    out = awe.run(baseline="omniscient", train_days=3.0, bootstrap=200)
+    lo, hi = out["ci95"]
+    assert lo <= out["metrics"]["mean_power_kw"] <= hi
+    assert out["evaluation"]["train_intervals"] == out["first"] == 144
+    assert out["metrics"]["ratio"] == 1.0
+
+
+def test_record_roundtrip_and_from_arrays():
+    rec = awe.read_record()
+    assert rec.speeds.shape == (len(rec.times), len(rec.gates_m))
+    assert rec.interval_s == 1800.0
+    again = awe.Record.from_arrays(rec.times, rec.gates_m, rec.speeds)
+    assert np.array_equal(again.speeds, rec.speeds) and np.array_equal(again.times, rec.times)
+    assert again.source == "arrays"
+    a = awe.run(rec, sensor="single", objective="ee", bootstrap=0)
+    b = awe.run(again, sensor="single", objective="ee", bootstrap=0)
+    assert a["metrics"] == b["metrics"]
+    frame = rec.to_pandas()
+    assert frame.shape == rec.speeds.shape and list(frame.columns) == list(rec.gates_m)
+
+
+def test_record_errors_carry_path_line_column(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,150,200\n0,1,2\n1800,1,x\n3600,1,2\n")
+    with pytest.raises(awe.RecordError) as e:
+        awe.read_record(str(bad))
+    assert isinstance(e.value, ValueError)
+    assert (e.value.path, e.value.line, e.value.column) == (str(bad), 3, 3)
+    assert str(bad) in str(e.value)
+    with pytest.raises(awe.RecordError) as e:
+        awe.read_record(str(tmp_path / "missing.csv"))
+    assert e.value.path == str(tmp_path / "missing.csv") and e.value.line is None and e.value.column is None
+    with pytest.raises(awe.RecordError) as e:
+        awe.Record.from_arrays(np.array([0.0, 1800.0, 3000.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
+    assert e.value.path == "arrays" and e.value.line == 4
+    with pytest.raises(ValueError, match="shape"):
+        awe.Record.from_arrays(np.array([0.0, 1800.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
+    # A record interval other than tau is refused by the run, naming both.
+    rec = awe.Record.from_arrays(np.arange(10) * 600.0, np.array([150.0, 200.0]), np.ones((10, 2)))
+    with pytest.raises(ValueError, match="tau"):
+        awe.run(rec, baseline="omniscient")
+
+
+def test_params_validate_like_the_cli():
+    p = awe.Params(horizon=4, k3=2.0)
+    assert p.horizon == 4 and p.k3 == 2.0 and p.k1 == 0.0579 and p.h_start is None
+    assert p == awe.Params(k3=2.0, horizon=4)
+    cases = [
+        (dict(horizon=0), "parameter `horizon` = 0 must lie within [1, 48]"),
+        (dict(horizon=49), "parameter `horizon` = 49 must lie within [1, 48]"),
+        (dict(r_max=-1.0), "parameter `r_max` = -1.0 must lie within (0.0, 1.0]"),
+        (dict(v_cap=float("nan")), "parameter `v_cap` = NaN"),
+        (dict(h_start=2000.0), "h_start"),
+        (dict(h_min=1000.0, h_max=150.0), "h_min = 1000.0 m must be below h_max = 150.0 m"),
+        (dict(samples=-3), "parameter `samples` = 0 must lie within [1, 10000]"),
+        (dict(horizn=4), "unknown parameter `horizn`"),
+    ]
+    for kwargs, words in cases:
+        with pytest.raises(ValueError) as e:
+            awe.Params(**kwargs)
+        assert words in str(e.value), (kwargs, str(e.value))
+    with pytest.raises(TypeError, match="horizon"):
+        awe.Params(horizon=1.5)
+    with pytest.raises(ValueError, match="alpha"):
+        awe.run(sensor="single", objective="ucb", alpha=1.5)
+    with pytest.raises(ValueError, match="train_days"):
+        awe.run(baseline="fixed-trained-best")
+    with pytest.raises(ValueError, match="unknown sensor"):
+        awe.run(sensor="dual", objective="ee")
+    assert awe.run(baseline="omniscient", params={"horizon": 2}, bootstrap=0)["metrics"]["ratio"] == 1.0
+
+
+CONFIGS = [
+    dict(sensor="multiple", objective="ucb", alpha=0.7, bootstrap=100),
+    dict(sensor="single", objective="probability-of-improvement", train_days=5.0, sigma="online", bootstrap=100),
+]
+
+
+def _same(a, b):
+    assert a["metrics"] == b["metrics"] and a["ci95"] == b["ci95"] and a["label"] == b["label"]
+    assert a["trajectory"].equals(b["trajectory"])
+
+
+def test_threads_give_the_sequential_results():
+    sequential = [awe.run(**c) for c in CONFIGS]
+    results = [None] * len(CONFIGS)
+
+    def work(i):
+        results[i] = awe.run(**CONFIGS[i])
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(CONFIGS))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(sequential, results):
+        _same(a, b)
+
+
+def test_a_computing_thread_does_not_block_python():
+    """While a thread computes, the main thread keeps running Python code: it
+    counts loop iterations until the computation ends. With the GIL held for
+    the whole computation it could not run at all between the start and the
+    end of the call (a handful of iterations at most)."""
+    started, finished = threading.Event(), threading.Event()
+    result = {}
+
+    def work():
+        started.set()
+        result["out"] = awe.study(alphas="0.6:0.6:0.1", bootstrap=0)
+        finished.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    started.wait()
+    count = 0
+    while not finished.is_set():
+        count += 1
+    t.join()
+    assert result["out"]["scenarios"]
+    print("iterations while computing:", count)
+    assert count > 100_000, count
