@@ -1,6 +1,6 @@
 # Shared set-up steps for scripts/setup.sh and scripts/test.sh: a Python
 # virtual environment with the test and example dependencies, the release
-# build of the workspace, and the FMU package.
+# build of the workspace, the `awe` Python package and the FMU package.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -18,6 +18,19 @@ ensure_venv() {
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e grid
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check maturin==1.16.0
+  # pyo3's build script reads the interpreter from PYO3_PYTHON: the same one
+  # for cargo and maturin, so that neither rebuilds pyo3 after the other.
+  export PYO3_PYTHON="$VENV/bin/python"
+}
+
+# The `awe` Python package (python/, PyO3 abi3 extension) into .venv, built
+# by maturin in the workspace's target directory (release profile), so that
+# the planner's artefacts of earlier builds are reused.
+install_python_package() {
+  step "Python package awe (maturin develop --release -m python/Cargo.toml)"
+  PYO3_PYTHON="$VENV/bin/python" VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" \
+    "$VENV/bin/maturin" develop --release --quiet -m python/Cargo.toml
 }
 
 build_release() {

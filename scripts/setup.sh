@@ -5,6 +5,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 ensure_venv
 build_release
+install_python_package
 package_fmu
 step "Study on the embedded default record (target/release/awe study --out out/study)"
 target/release/awe study --out out/study "$@"

@@ -8,6 +8,7 @@ cargo fmt --all -- --check
 step "cargo clippy --all-targets -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 build_release
+install_python_package
 package_fmu
 step "Rust tests"
 # On the release profile, so that the dependencies built for the FMU and the
@@ -18,7 +19,7 @@ else
   cargo test --workspace --release --no-fail-fast
 fi
 cargo test --workspace --release --doc
-# One run (pytest.ini at the root collects both folders).
-step "Python tests of the FMU, the planner and the grid co-simulation (pytest tests grid/tests)"
-"$VENV/bin/python" -m pytest tests grid/tests -q
+# One run (pytest.ini at the root collects the three folders).
+step "Python tests of the FMU, the planner, the grid co-simulation and the awe package (pytest tests grid/tests python/tests)"
+"$VENV/bin/python" -m pytest tests grid/tests python/tests -q
 step "Done"
