@@ -213,3 +213,23 @@ def test_a_computing_thread_does_not_block_python():
     assert result["out"]["scenarios"]
     print("iterations while computing:", count)
     assert count > 100_000, count
+
+
+def test_compare_equals_cli_compare_json(tmp_path):
+    rec = awe.read_record()
+    path = tmp_path / "week.csv"
+    with open(path, "w") as f:
+        f.write("time," + ",".join(repr(float(h)) for h in rec.gates_m) + "\n")
+        for t, row in zip(rec.times[:240], rec.speeds[:240]):
+            f.write(repr(float(t)) + "," + ",".join(repr(float(x)) for x in row) + "\n")
+    out = tmp_path / "out"
+    cli("compare", "--record", str(path), "--out", str(out), "--sensor", "single", "--planners", "dp,flow",
+        "--bootstrap", "100")
+    want = json.loads((out / "compare.json").read_text())
+    got = awe.compare(str(path), sensor="single", planners="dp,flow", bootstrap=100)
+    timing = ("solve_ms_median", "solve_ms_p99", "forecast_ms_median")
+    for d in (want, got):
+        for row in d["rows"]:
+            for k in timing:
+                assert row.pop(k) >= 0
+    assert got == want
