@@ -6,6 +6,7 @@ ensure_venv
 step "cargo fmt --check"
 cargo fmt --all -- --check
 build_release
+install_python_package
 package_fmu
 # After the release build and on its profile, so that clippy reuses its
 # build scripts and proc macros.
@@ -20,7 +21,7 @@ else
   cargo test --workspace --release --no-fail-fast
 fi
 cargo test --workspace --release --doc
-# One run (pytest.ini at the root collects both folders).
-step "Python tests of the FMU, the planner and the grid co-simulation (pytest tests grid/tests)"
-"$VENV/bin/python" -m pytest tests grid/tests -q
+# One run (pytest.ini at the root collects the three folders).
+step "Python tests of the FMU, the planner, the grid co-simulation and the awe package (pytest tests grid/tests python/tests)"
+"$VENV/bin/python" -m pytest tests grid/tests python/tests -q
 step "Done"
