@@ -186,18 +186,7 @@ fn run(cli: Cli) -> Result<(), Error> {
             let eval = eval.evaluation()?;
             let (rec, _) = load(&record, &p)?;
             let subject = match baseline.as_deref() {
-                Some("omniscient") => Subject::Omniscient,
-                Some("fixed-best") => Subject::Fixed(true),
-                Some("fixed-worst") => Subject::Fixed(false),
-                Some("fixed-trained-best") => Subject::FixedTrained(true),
-                Some("fixed-trained-worst") => Subject::FixedTrained(false),
-                Some(b) => {
-                    return Err(format!(
-                        "unknown baseline `{b}` (expected omniscient, fixed-best, fixed-worst, \
-                         fixed-trained-best or fixed-trained-worst)"
-                    )
-                    .into())
-                }
+                Some(b) => Subject::baseline(b)?,
                 None => Subject::Controller {
                     sensor: sensor.expect("clap requires --sensor"),
                     objective: Objective::parse(objective.as_deref().expect("clap requires --objective"), alpha)?,

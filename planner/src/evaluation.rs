@@ -14,6 +14,7 @@ use crate::bootstrap::{self, Bootstrap};
 use crate::config::{ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
+use crate::names::NameError;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
@@ -323,6 +324,27 @@ pub enum Subject {
     Fixed(bool),
     /// The fixed best (`true`) or worst altitude chosen on the training part (needs a split).
     FixedTrained(bool),
+}
+
+impl Subject {
+    /// The baseline named on the command line or from Python: `omniscient`,
+    /// `fixed-best`, `fixed-worst`, `fixed-trained-best`, `fixed-trained-worst`.
+    pub fn baseline(name: &str) -> Result<Subject, NameError> {
+        Ok(match name {
+            "omniscient" => Subject::Omniscient,
+            "fixed-best" => Subject::Fixed(true),
+            "fixed-worst" => Subject::Fixed(false),
+            "fixed-trained-best" => Subject::FixedTrained(true),
+            "fixed-trained-worst" => Subject::FixedTrained(false),
+            _ => {
+                return Err(NameError::Unknown {
+                    what: "baseline",
+                    text: name.to_string(),
+                    expected: "omniscient, fixed-best, fixed-worst, fixed-trained-best or fixed-trained-worst",
+                })
+            }
+        })
+    }
 }
 
 /// One run over the evaluated part of a record.

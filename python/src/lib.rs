@@ -389,19 +389,7 @@ fn py_run<'py>(
             if sensor.is_some() || objective.is_some() || alpha.is_some() {
                 return Err(PyValueError::new_err("baseline excludes sensor, objective and alpha"));
             }
-            match b {
-                "omniscient" => Subject::Omniscient,
-                "fixed-best" => Subject::Fixed(true),
-                "fixed-worst" => Subject::Fixed(false),
-                "fixed-trained-best" => Subject::FixedTrained(true),
-                "fixed-trained-worst" => Subject::FixedTrained(false),
-                _ => {
-                    return Err(PyValueError::new_err(format!(
-                        "unknown baseline `{b}` (expected omniscient, fixed-best, fixed-worst, \
-                         fixed-trained-best or fixed-trained-worst)"
-                    )))
-                }
-            }
+            Subject::baseline(b).map_err(value_err)?
         }
         None => {
             let (Some(sensor), Some(objective)) = (sensor, objective) else {
