@@ -1,6 +1,7 @@
 //! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`.
 //!
-//! The instance functions are generated from one table (`fmi2_functions!`):
+//! The instance functions are generated from one table (`fmi_functions!`,
+//! which the FMI 3.0 table of [`crate::ffi3`] shares with the helpers here):
 //! each row writes an FMI function once, with its allowed-state mask (and,
 //! where the call changes the state, the state after it) beside it, and a
 //! body that runs through [`call`]. `call` validates the instance pointer
@@ -86,17 +87,51 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-/// One FMU instance behind an `fmi2Component`.
-struct Instance {
+/// How an instance logs: through the FMI 2.0 callback (variadic, the
+/// message is a format string) or the FMI 3.0 one (optional, plain text).
+#[derive(Clone, Copy)]
+pub(crate) enum Logger {
+    /// `fmi2CallbackFunctions::logger`.
+    Fmi2(fmi2CallbackLogger),
+    /// The `logMessage` of `fmi3InstantiateCoSimulation` (NULL: no logging).
+    Fmi3(Option<crate::ffi3::fmi3LogMessageCallback>),
+}
+
+/// One FMU instance behind an `fmi2Component` or an `fmi3Instance`.
+pub(crate) struct Instance {
     name: CString,
-    logger: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
+    logger: Logger,
+    env: *mut c_void,
     logging_on: bool,
     categories: [bool; LOG_CATEGORIES.len()],
-    state: State,
-    model: Model,
+    pub(crate) state: State,
+    pub(crate) model: Model,
     /// FMU states handed out by this instance and not yet freed.
     fmu_states: HashSet<usize>,
+}
+
+impl Instance {
+    /// A new instance in state Instantiated, registered as live; returns its handle.
+    pub(crate) fn register(name: CString, logger: Logger, env: *mut c_void, logging_on: bool) -> *mut c_void {
+        let inst = Box::new(Instance {
+            name,
+            logger,
+            env,
+            logging_on,
+            categories: [true; LOG_CATEGORIES.len()],
+            state: State::Instantiated,
+            model: Model::new(),
+            fmu_states: HashSet::new(),
+        });
+        let p = Box::into_raw(inst);
+        live().insert(p as usize);
+        p as *mut c_void
+    }
+
+    /// Whether the instance was created through the FMI 3.0 interface.
+    fn is_fmi3(&self) -> bool {
+        matches!(self.logger, Logger::Fmi3(_))
+    }
 }
 
 /// A saved FMU state: the model's bytes ([`Model::save`]), which carry the
@@ -115,52 +150,86 @@ fn live() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
     LIVE.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Doubles `%` (the importer formats the message) and drops NUL bytes.
-fn c_message(msg: &str) -> CString {
-    let escaped: String = msg.replace('%', "%%").chars().filter(|&c| c != '\0').collect();
-    CString::new(escaped).unwrap_or_default()
+/// Drops NUL bytes and, for an importer that formats the message (FMI
+/// 2.0), doubles `%`.
+fn c_message(msg: &str, format_string: bool) -> CString {
+    let escaped = if format_string { msg.replace('%', "%%") } else { msg.to_string() };
+    CString::new(escaped.chars().filter(|&c| c != '\0').collect::<String>()).unwrap_or_default()
 }
 
-fn send_log(
-    logger: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
-    name: &CStr,
-    status: fmi2Status,
-    category: &str,
-    msg: &str,
-) {
-    let category = c_message(category);
-    let message = c_message(msg);
-    // SAFETY: `logger` is the importer's callback given to fmi2Instantiate;
-    // every pointer argument is a valid NUL-terminated string that outlives
-    // the call, and the message contains no unescaped `%`.
-    unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) };
+/// Sends one message through `logger`.
+pub(crate) fn send_log(logger: Logger, env: *mut c_void, name: &CStr, status: fmi2Status, category: &str, msg: &str) {
+    match logger {
+        Logger::Fmi2(logger) => {
+            let category = c_message(category, true);
+            let message = c_message(msg, true);
+            // SAFETY: `logger` is the importer's callback given to
+            // fmi2Instantiate; every pointer argument is a valid
+            // NUL-terminated string that outlives the call, and the message
+            // contains no unescaped `%`.
+            unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) };
+        }
+        Logger::Fmi3(Some(logger)) => {
+            let category = c_message(category, false);
+            let message = c_message(msg, false);
+            // SAFETY: `logger` is the importer's callback given to
+            // fmi3InstantiateCoSimulation; the strings are valid,
+            // NUL-terminated and outlive the call.
+            unsafe { logger(env, crate::ffi3::status3(status), category.as_ptr(), message.as_ptr()) };
+        }
+        Logger::Fmi3(None) => {}
+    }
 }
 
 impl Instance {
-    fn log(&self, status: fmi2Status, cat: usize, msg: &str) {
+    /// Logs `msg` in category `cat`: always when `status` is a warning or
+    /// worse, else when debug logging is on for the category. FMI 3.0
+    /// instances get the FMI 3.0 function names.
+    pub(crate) fn log(&self, status: fmi2Status, cat: usize, msg: &str) {
         let always = status >= fmi2Warning;
         if always || (self.logging_on && self.categories[cat]) {
-            send_log(self.logger, self.env, &self.name, status, LOG_CATEGORIES[cat].0, msg);
+            let msg = if self.is_fmi3() { crate::ffi3::fmi3_names(msg) } else { msg.to_string() };
+            send_log(self.logger, self.env, &self.name, status, LOG_CATEGORIES[cat].0, &msg);
         }
     }
 
-    fn fail(&mut self, msg: &str) -> fmi2Status {
+    fn fail(&mut self, msg: &str) {
         self.log(fmi2Error, LOG_STATUS_ERROR, msg);
         self.state = State::Terminated;
-        fmi2Error
     }
 }
 
 /// The instance behind `c`, if `c` is a live instance of this library.
-fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
     if c.is_null() || !live().contains(&(c as usize)) {
         return None;
     }
-    // SAFETY: `c` was returned by `Box::into_raw` in fmi2Instantiate and is
-    // still registered, so it points to a live `Instance`; FMI 2.0 forbids
-    // concurrent calls on one instance, so this is the only reference.
+    // SAFETY: `c` was returned by `Box::into_raw` in `Instance::register`
+    // and is still registered, so it points to a live `Instance`; FMI
+    // forbids concurrent calls on one instance, so this is the only reference.
     Some(unsafe { &mut *(c as *mut Instance) })
+}
+
+/// Frees the instance `c` and the FMU states it still owns, when `c` is a
+/// live instance of the interface `fmi3` (`fmi2FreeInstance`,
+/// `fmi3FreeInstance`: legal in every state, so not through [`call`],
+/// which keeps the instance alive).
+pub(crate) fn free_instance(c: *mut c_void, fmi3: bool) {
+    match instance(c) {
+        Some(inst) if inst.is_fmi3() == fmi3 => {}
+        _ => return,
+    }
+    live().remove(&(c as usize));
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` came from Box::into_raw and was live; it is now
+        // unregistered, so no later call can reach it.
+        let inst = unsafe { Box::from_raw(c as *mut Instance) };
+        for s in &inst.fmu_states {
+            // SAFETY: every registered state came from Box::into_raw of a
+            // Snapshot and has not been freed (freeing unregisters it).
+            drop(unsafe { Box::from_raw(*s as *mut Snapshot) });
+        }
+    }));
 }
 
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
@@ -170,31 +239,53 @@ fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// The one helper behind every instance function: pointer check, state
+/// A status type of the C ABI (`fmi2Status`, `fmi3Status`).
+pub(crate) trait FmiStatus: Copy {
+    /// `fmiXError`.
+    const ERROR: Self;
+    /// Whether the call completed (OK or Warning), so that its transition applies.
+    fn completed(self) -> bool;
+}
+
+impl FmiStatus for fmi2Status {
+    const ERROR: Self = fmi2Error;
+    fn completed(self) -> bool {
+        self <= fmi2Warning
+    }
+}
+
+/// The one helper behind every instance function of both interfaces:
+/// pointer check (a live instance of the function's interface), state
 /// check, panic barrier, error logging, state transition. The body gets the
 /// instance and the function's row of the table.
-fn call(
-    c: fmi2Component,
+pub(crate) fn call<S: FmiStatus>(
+    c: *mut c_void,
     func: &'static Function,
-    body: impl FnOnce(&mut Instance, &'static Function) -> Result<fmi2Status, String>,
-) -> fmi2Status {
+    body: impl FnOnce(&mut Instance, &'static Function) -> Result<S, String>,
+) -> S {
     let Some(inst) = instance(c) else {
-        return fmi2Error;
+        return S::ERROR;
     };
+    if inst.is_fmi3() != func.fmi3 {
+        let made_by = if inst.is_fmi3() { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
+        inst.log(fmi2Error, LOG_STATUS_ERROR, &format!("{}: the instance was created by {made_by}", func.name));
+        return S::ERROR;
+    }
     if let Err(msg) = func.check(inst.state) {
-        return inst.fail(&msg);
+        inst.fail(&msg);
+        return S::ERROR;
     }
     let failed = |inst: &mut Instance, msg: String| {
         if func.keeps_state_on_error {
             inst.log(fmi2Error, LOG_STATUS_ERROR, &msg);
-            fmi2Error
         } else {
             inst.fail(&msg)
         }
+        S::ERROR
     };
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst, func))) {
         Ok(Ok(status)) => {
-            if status <= fmi2Warning {
+            if status.completed() {
                 inst.state = func.next(inst.state);
             }
             status
@@ -208,7 +299,7 @@ fn call(
 ///
 /// # Safety
 /// When `n > 0` and `p` is not null, `p` must point to `n` valid elements.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -221,7 +312,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Str
 ///
 /// # Safety
 /// When `n > 0` and `p` is not null, `p` must point to `n` writable elements.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -230,7 +321,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
-fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
+pub(crate) fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
     if p.is_null() {
         Err(format!("argument `{what}` must not be NULL"))
     } else {
@@ -288,7 +379,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         let refuse = |msg: &str| {
             let category = LOG_CATEGORIES[LOG_STATUS_ERROR].0;
-            send_log(logger, env, &name, fmi2Error, category, &format!("fmi2Instantiate: {msg}"));
+            send_log(Logger::Fmi2(logger), env, &name, fmi2Error, category, &format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut()
         };
         if name.as_bytes().is_empty() {
@@ -311,19 +402,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 identity::GUID
             ));
         }
-        let inst = Box::new(Instance {
-            name,
-            logger,
-            env,
-            logging_on: loggingOn != 0,
-            categories: [true; LOG_CATEGORIES.len()],
-            state: State::Instantiated,
-            model: Model::new(),
-            fmu_states: HashSet::new(),
-        });
-        let p = Box::into_raw(inst);
-        live().insert(p as usize);
-        p as fmi2Component
+        Instance::register(name, Logger::Fmi2(logger), env, loggingOn != 0)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -333,74 +412,74 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// not go through `call`, which keeps the instance alive).
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if instance(c).is_none() {
-        return;
-    }
-    live().remove(&(c as usize));
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `c` came from Box::into_raw and was live; it is now
-        // unregistered, so no later call can reach it.
-        let inst = unsafe { Box::from_raw(c as *mut Instance) };
-        for s in &inst.fmu_states {
-            // SAFETY: every registered state came from Box::into_raw of a
-            // Snapshot and has not been freed (freeing unregisters it).
-            drop(unsafe { Box::from_raw(*s as *mut Snapshot) });
-        }
-    }));
+    free_instance(c, false);
 }
 
 // ------------------------------------------------------------------------
 // Instance functions: the table
 // ------------------------------------------------------------------------
 
-/// Generates the instance functions from their rows. A row is
+/// Generates the instance functions of one interface from their rows. The
+/// table starts with the interface's handle and status types and the
+/// [`Function`] defaults of its rows (`instance: T, status: S, defaults: D;`),
+/// then a row is
 ///
 /// ```text
 /// /// docs
-/// [unsafe] fn fmi2Name(arg: type, ...) { mask: MASK [, then: Some(State)] [, keeps_state_on_error: true] }
+/// [unsafe] fn fmiXName(arg: type, ...) { mask: MASK [, then: Some(State)] [, keeps_state_on_error: true] }
 ///     |instance [, function]| { body }
 /// ```
 ///
-/// and becomes the `#[no_mangle] extern "C"` function `fmi2Name(c, arg, ...)`
+/// and becomes the `#[no_mangle] extern "C"` function `fmiXName(c, arg, ...)`
 /// whose body runs through [`call`] with the row's [`Function`]
-/// (`spec::fmi2Name`: the name, the fields given, [`Function::DEFAULT`] for
-/// the rest). The body sees the instance and, when it names a second
-/// parameter, the row's `Function`; it returns `Result<fmi2Status, String>`.
+/// (`spec::fmiXName`: the name, the fields given, the defaults for the
+/// rest). The body sees the instance and, when it names a second
+/// parameter, the row's `Function`; it returns `Result<S, String>`.
 /// (The `[$unsafe:tt]` after `unsafe` is never written: it only gives the
 /// optional keyword a metavariable, so that it can be repeated in the output.)
-macro_rules! fmi2_functions {
-    ($(
-        $(#[$doc:meta])*
-        $(unsafe $([$unsafe:tt])?)? fn $name:ident($($arg:ident: $ty:ty),* $(,)?)
-            { $($field:ident: $value:expr),* $(,)? }
-            |$inst:pat_param $(, $func:pat_param)?| $body:block
-    )*) => {
+macro_rules! fmi_functions {
+    (
+        instance: $C:ty, status: $S:ty, defaults: $D:expr;
+        $(
+            $(#[$doc:meta])*
+            $(unsafe $([$unsafe:tt])?)? fn $name:ident($($arg:ident: $ty:ty),* $(,)?)
+                { $($field:ident: $value:expr),* $(,)? }
+                |$inst:pat_param $(, $func:pat_param)?| $body:block
+        )*
+    ) => {
         /// The state-machine half of every row of the table.
         #[allow(non_upper_case_globals)]
         mod spec {
             use super::*;
             $(
-                pub(super) const $name: Function =
-                    Function { name: stringify!($name), $($field: $value,)* ..Function::DEFAULT };
+                pub(super) const $name: $crate::machine::Function =
+                    $crate::machine::Function { name: stringify!($name), $($field: $value,)* ..$D };
             )*
             /// Every row of the table.
             #[cfg(test)]
-            pub(super) const ALL: &[Function] = &[$($name),*];
+            pub(super) const ALL: &[$crate::machine::Function] = &[$($name),*];
         }
         $(
             $(#[$doc])*
             #[no_mangle]
-            pub $(unsafe $($unsafe)?)? extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
-                call(c, &spec::$name, |$inst: &mut Instance, _func: &'static Function| -> Result<fmi2Status, String> {
-                    $(let $func = _func;)?
-                    $body
-                })
+            pub $(unsafe $($unsafe)?)? extern "C" fn $name(c: $C, $($arg: $ty),*) -> $S {
+                $crate::ffi::call(
+                    c,
+                    &spec::$name,
+                    |$inst: &mut $crate::ffi::Instance, _func: &'static $crate::machine::Function| -> Result<$S, String> {
+                        $(let $func = _func;)?
+                        $body
+                    },
+                )
             }
         )*
     };
 }
+pub(crate) use fmi_functions;
 
-fmi2_functions! {
+fmi_functions! {
+    instance: fmi2Component, status: fmi2Status, defaults: Function::DEFAULT;
+
     /// `fmi2SetDebugLogging`: switches debug logging and categories.
     ///
     /// # Safety
@@ -408,25 +487,8 @@ fmi2_functions! {
     unsafe fn fmi2SetDebugLogging(loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) {
         mask: ANY_INSTANTIATED,
     } |i| {
-        // SAFETY: contract of this function.
-        let cats = unsafe { slice(categories, nCategories, "categories") }?;
-        let mut set = [false; LOG_CATEGORIES.len()];
-        for &p in cats {
-            non_null(p, "categories[i]")?;
-            // SAFETY: non-null, NUL-terminated by contract.
-            let name = unsafe { CStr::from_ptr(p) }.to_string_lossy();
-            let k = LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| *n == name)
-                .ok_or_else(|| format!("unknown log category `{name}`"))?;
-            set[k] = true;
-        }
-        i.logging_on = loggingOn != 0;
-        for (on, listed) in i.categories.iter_mut().zip(set) {
-            if cats.is_empty() || listed {
-                *on = loggingOn != 0;
-            }
-        }
+        // SAFETY: forwarded contract.
+        unsafe { set_debug_logging(i, loggingOn != 0, categories, nCategories) }?;
         Ok(fmi2OK)
     }
 
@@ -547,17 +609,16 @@ fmi2_functions! {
     /// # Safety
     /// `FMUstate` must point to a writable `fmi2FMUstate` (NULL or a state of this instance).
     unsafe fn fmi2GetFMUstate(FMUstate: *mut fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
-        let snap = Snapshot { bytes: i.model.save(i.state) };
         // SAFETY: forwarded contract.
-        unsafe { hand_out(i, FMUstate, snap) }
+        unsafe { get_fmu_state(i, FMUstate) }?;
+        Ok(fmi2OK)
     }
 
     /// `fmi2SetFMUstate`: restores a state of this instance (saved or
     /// deserialized), machine state included; a refused state leaves the
     /// instance as it was.
     fn fmi2SetFMUstate(FMUstate: fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
-        let snap = snapshot(i, FMUstate)?;
-        i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
+        set_fmu_state(i, FMUstate)?;
         Ok(fmi2OK)
     }
 
@@ -566,18 +627,8 @@ fmi2_functions! {
     /// # Safety
     /// `FMUstate` must point to a writable `fmi2FMUstate`.
     unsafe fn fmi2FreeFMUstate(FMUstate: *mut fmi2FMUstate) { mask: NOT_STEPPING, keeps_state_on_error: true } |i| {
-        non_null(FMUstate, "FMUstate")?;
-        // SAFETY: non-null and writable by contract.
-        let s = unsafe { *FMUstate };
-        if s.is_null() {
-            return Ok(fmi2OK); // like free(NULL)
-        }
-        snapshot(i, s)?;
-        i.fmu_states.remove(&(s as usize));
-        // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
-        drop(unsafe { Box::from_raw(s as *mut Snapshot) });
-        // SAFETY: as above.
-        unsafe { *FMUstate = std::ptr::null_mut() };
+        // SAFETY: forwarded contract.
+        unsafe { free_fmu_state(i, FMUstate) }?;
         Ok(fmi2OK)
     }
 
@@ -589,10 +640,8 @@ fmi2_functions! {
         mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
-        non_null(size, "size")?;
-        let n = snapshot(i, FMUstate)?.bytes.len();
-        // SAFETY: non-null and writable by contract.
-        unsafe { *size = n };
+        // SAFETY: forwarded contract.
+        unsafe { fmu_state_size(i, FMUstate, size) }?;
         Ok(fmi2OK)
     }
 
@@ -604,13 +653,8 @@ fmi2_functions! {
         mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
-        let bytes = &snapshot(i, FMUstate)?.bytes;
-        if size != bytes.len() {
-            return Err(format!("size = {size}, but fmi2SerializedFMUstateSize is {}", bytes.len()));
-        }
-        // SAFETY: contract of this function.
-        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState") }?;
-        out.copy_from_slice(bytes);
+        // SAFETY: forwarded contract.
+        unsafe { serialize_fmu_state(i, FMUstate, serializedState as *mut u8, size) }?;
         Ok(fmi2OK)
     }
 
@@ -626,12 +670,9 @@ fmi2_functions! {
         mask: NOT_STEPPING,
         keeps_state_on_error: true,
     } |i| {
-        // SAFETY: contract of this function.
-        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-        // Refuse corrupt bytes now rather than at fmi2SetFMUstate.
-        Model::new().restore(bytes).map_err(|e| e.0)?;
         // SAFETY: forwarded contract.
-        unsafe { hand_out(i, FMUstate, Snapshot { bytes: bytes.to_vec() }) }
+        unsafe { deserialize_fmu_state(i, serializedState as *const u8, size, FMUstate) }?;
+        Ok(fmi2OK)
     }
 
     /// `fmi2GetDirectionalDerivative`: not provided.
@@ -682,14 +723,7 @@ fmi2_functions! {
         communicationStepSize: fmi2Real,
         _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
     ) { mask: states(&[State::StepComplete]) } |i, f| {
-        let report = i.model.do_step(currentCommunicationPoint, communicationStepSize).map_err(|e| e.0)?;
-        if report.warnings.is_empty() {
-            return Ok(fmi2OK);
-        }
-        for w in &report.warnings {
-            i.log(fmi2Warning, LOG_STATUS_WARNING, &format!("{}: {w}", f.name));
-        }
-        Ok(fmi2Warning)
+        Ok(if do_step(i, f, currentCommunicationPoint, communicationStepSize)? { fmi2Warning } else { fmi2OK })
     }
 
     /// `fmi2CancelStep`: steps are synchronous, so there is nothing to cancel.
@@ -826,8 +860,51 @@ unsafe fn status<T>(
     Ok(fmi2Discard)
 }
 
+/// Shared body of `fmiXSetDebugLogging`: debug logging on or off, for the
+/// listed categories (all when none is listed).
+///
+/// # Safety
+/// `categories` must be NULL or point to `n` NULL or NUL-terminated strings.
+pub(crate) unsafe fn set_debug_logging(
+    i: &mut Instance,
+    on: bool,
+    categories: *const *const c_char,
+    n: usize,
+) -> Result<(), String> {
+    // SAFETY: contract of this function.
+    let cats = unsafe { slice(categories, n, "categories") }?;
+    let mut set = [false; LOG_CATEGORIES.len()];
+    for &p in cats {
+        non_null(p, "categories[i]")?;
+        // SAFETY: non-null, NUL-terminated by contract.
+        let name = unsafe { CStr::from_ptr(p) }.to_string_lossy();
+        let k = LOG_CATEGORIES
+            .iter()
+            .position(|(n, _)| *n == name)
+            .ok_or_else(|| format!("unknown log category `{name}`"))?;
+        set[k] = true;
+    }
+    i.logging_on = on;
+    for (flag, listed) in i.categories.iter_mut().zip(set) {
+        if cats.is_empty() || listed {
+            *flag = on;
+        }
+    }
+    Ok(())
+}
+
+/// Shared body of `fmiXDoStep`: one communication step; logs the step's
+/// warnings and returns whether there were any.
+pub(crate) fn do_step(i: &mut Instance, f: &Function, t: f64, h: f64) -> Result<bool, String> {
+    let report = i.model.do_step(t, h).map_err(|e| e.0)?;
+    for w in &report.warnings {
+        i.log(fmi2Warning, LOG_STATUS_WARNING, &format!("{}: {w}", f.name));
+    }
+    Ok(!report.warnings.is_empty())
+}
+
 /// Looks up an FMU state handed out by `i`.
-fn snapshot<'a>(i: &Instance, s: fmi2FMUstate) -> Result<&'a mut Snapshot, String> {
+fn snapshot<'a>(i: &Instance, s: *mut c_void) -> Result<&'a mut Snapshot, String> {
     non_null(s, "FMUstate")?;
     if !i.fmu_states.contains(&(s as usize)) {
         return Err("FMUstate was not created by this instance or has been freed".into());
@@ -841,20 +918,112 @@ fn snapshot<'a>(i: &Instance, s: fmi2FMUstate) -> Result<&'a mut Snapshot, Strin
 /// Stores `snap` into `*out`, reusing the state already there if any.
 ///
 /// # Safety
-/// `out` must be NULL or point to a writable `fmi2FMUstate`.
-unsafe fn hand_out(i: &mut Instance, out: *mut fmi2FMUstate, snap: Snapshot) -> Result<fmi2Status, String> {
+/// `out` must be NULL or point to a writable FMU-state handle.
+unsafe fn hand_out(i: &mut Instance, out: *mut *mut c_void, snap: Snapshot) -> Result<(), String> {
     non_null(out, "FMUstate")?;
     // SAFETY: non-null and writable by contract.
     let current = unsafe { *out };
     if current.is_null() {
-        let p = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+        let p = Box::into_raw(Box::new(snap)) as *mut c_void;
         i.fmu_states.insert(p as usize);
         // SAFETY: as above.
         unsafe { *out = p };
     } else {
         *snapshot(i, current)? = snap;
     }
-    Ok(fmi2OK)
+    Ok(())
+}
+
+/// Shared body of `fmiXGetFMUstate`: saves the complete state into `*out`.
+///
+/// # Safety
+/// `out` must be NULL or point to a writable handle (NULL or a state of `i`).
+pub(crate) unsafe fn get_fmu_state(i: &mut Instance, out: *mut *mut c_void) -> Result<(), String> {
+    let snap = Snapshot { bytes: i.model.save(i.state) };
+    // SAFETY: forwarded contract.
+    unsafe { hand_out(i, out, snap) }
+}
+
+/// Shared body of `fmiXSetFMUstate`: restores a state of `i` (saved or
+/// deserialized), machine state included; a refused state changes nothing.
+pub(crate) fn set_fmu_state(i: &mut Instance, s: *mut c_void) -> Result<(), String> {
+    let snap = snapshot(i, s)?;
+    i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
+    Ok(())
+}
+
+/// Shared body of `fmiXFreeFMUstate`: frees `*s` and sets it to NULL.
+///
+/// # Safety
+/// `s` must be NULL or point to a writable handle.
+pub(crate) unsafe fn free_fmu_state(i: &mut Instance, s: *mut *mut c_void) -> Result<(), String> {
+    non_null(s, "FMUstate")?;
+    // SAFETY: non-null and writable by contract.
+    let p = unsafe { *s };
+    if p.is_null() {
+        return Ok(()); // like free(NULL)
+    }
+    snapshot(i, p)?;
+    i.fmu_states.remove(&(p as usize));
+    // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
+    drop(unsafe { Box::from_raw(p as *mut Snapshot) });
+    // SAFETY: as above.
+    unsafe { *s = std::ptr::null_mut() };
+    Ok(())
+}
+
+/// Shared body of `fmiXSerializedFMUstateSize`.
+///
+/// # Safety
+/// `size` must be NULL or writable.
+pub(crate) unsafe fn fmu_state_size(i: &mut Instance, s: *mut c_void, size: *mut usize) -> Result<(), String> {
+    non_null(size, "size")?;
+    let n = snapshot(i, s)?.bytes.len();
+    // SAFETY: non-null and writable by contract.
+    unsafe { *size = n };
+    Ok(())
+}
+
+/// Shared body of `fmiXSerializeFMUstate`: `size` must be the state's size.
+///
+/// # Safety
+/// `out` must be NULL or point to `size` writable bytes.
+pub(crate) unsafe fn serialize_fmu_state(
+    i: &mut Instance,
+    s: *mut c_void,
+    out: *mut u8,
+    size: usize,
+) -> Result<(), String> {
+    let bytes = &snapshot(i, s)?.bytes;
+    if size != bytes.len() {
+        return Err(format!("size = {size}, but the serialized FMU state has {} bytes", bytes.len()));
+    }
+    // SAFETY: contract of this function.
+    let out = unsafe { slice_mut(out, size, "serializedState") }?;
+    out.copy_from_slice(bytes);
+    Ok(())
+}
+
+/// Shared body of `fmiXDeSerializeFMUstate`: validates the bytes completely
+/// (frame, checksum, every field: [`crate::model::state`]) and creates or
+/// updates an FMU state of `i`; refused bytes leave the instance and `*out`
+/// as they were.
+///
+/// # Safety
+/// `bytes` must be NULL or point to `size` bytes; `out` NULL or a writable
+/// handle (NULL or a state of `i`).
+pub(crate) unsafe fn deserialize_fmu_state(
+    i: &mut Instance,
+    bytes: *const u8,
+    size: usize,
+    out: *mut *mut c_void,
+) -> Result<(), String> {
+    // SAFETY: contract of this function.
+    let bytes = unsafe { slice(bytes, size, "serializedState") }?;
+    // Refuse corrupt bytes now rather than at fmiXSetFMUstate.
+    Model::new().restore(bytes).map_err(|e| e.0)?;
+    // SAFETY: forwarded contract.
+    unsafe { hand_out(i, out, Snapshot { bytes: bytes.to_vec() }) }
 }
 
 #[cfg(test)]

@@ -10,6 +10,12 @@
 //! compile time ([`GUID`]). A test fails when that file is stale, and the
 //! packager refuses to package then, so the GUID of the binary and of the
 //! packaged description always agree.
+//!
+//! The FMI 3.0 interface has its own description
+//! (`modelDescription/fmi3/modelDescription.xml`) and so its own
+//! `instantiationToken` ([`INSTANTIATION_TOKEN`], the same hash of that
+//! description), taken from the committed file in the same way. The saved
+//! FMU state identifies the model ([`GUID`]), which both interfaces share.
 
 use std::ffi::CStr;
 
@@ -18,6 +24,9 @@ pub const MODEL_IDENTIFIER: &str = "AweTurbine";
 
 /// The FMI version implemented (`fmiVersion`, `fmi2GetVersion`).
 pub const FMI_VERSION: &CStr = c"2.0";
+
+/// The FMI 3.0 version implemented (`fmiVersion`, `fmi3GetVersion`).
+pub const FMI3_VERSION: &CStr = c"3.0";
 
 /// The types platform (`fmi2GetTypesPlatform`).
 pub const TYPES_PLATFORM: &CStr = c"default";
@@ -45,6 +54,14 @@ const COMMITTED_DESCRIPTION: &str = include_str!("../../modelDescription/modelDe
 /// The GUID of this build: the `guid` attribute of the committed model
 /// description, which is [`guid_of`] the description as generated.
 pub const GUID: &str = attribute(COMMITTED_DESCRIPTION, b"guid=\"");
+
+/// The committed FMI 3.0 model description (generated, as the FMI 2.0 one).
+const COMMITTED_DESCRIPTION3: &str = include_str!("../../modelDescription/fmi3/modelDescription.xml");
+
+/// The FMI 3.0 `instantiationToken` of this build: the attribute of the
+/// committed FMI 3.0 description, which is [`guid_of`] that description as
+/// generated with [`GUID_PLACEHOLDER`] as its token.
+pub const INSTANTIATION_TOKEN: &str = attribute(COMMITTED_DESCRIPTION3, b"instantiationToken=\"");
 
 /// 64-bit FNV-1a: a stable hash (the same in every process and build).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
@@ -89,7 +106,7 @@ const fn attribute(text: &'static str, key: &[u8]) -> &'static str {
         }
         i += 1;
     }
-    panic!("modelDescription/modelDescription.xml has no guid attribute")
+    panic!("a committed model description lacks its guid or instantiationToken attribute")
 }
 
 #[cfg(test)]
@@ -104,5 +121,7 @@ mod tests {
         assert_eq!(fnv1a(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(guid_of("x").len(), 38);
         assert_eq!(attribute(r#"<a b="1" guid="{x}">"#, b"guid=\""), "{x}");
+        assert_eq!(INSTANTIATION_TOKEN.len(), 38);
+        assert_ne!(INSTANTIATION_TOKEN, GUID, "the two descriptions differ, so do their hashes");
     }
 }

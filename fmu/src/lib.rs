@@ -1,4 +1,5 @@
-//! FMI 2.0 Co-Simulation FMU of a buoyant airborne wind energy turbine.
+//! FMI 2.0 and FMI 3.0 Co-Simulation FMU of a buoyant airborne wind energy
+//! turbine: one model, one variable table, one library exporting both ABIs.
 //!
 //! Wind at the range gates in; altitude, power, energy, sensor readings and
 //! forecasts out; the altitude set by an external setpoint or by the
@@ -11,10 +12,12 @@
 //! 1. [`model`]: the co-simulation model in safe Rust, testable without FFI,
 //!    over [`variables`] (the single source of truth for the variables) and
 //!    [`controller`] (the adapter to the planner);
-//! 2. [`machine`]: the FMI 2.0 state machine;
-//! 3. [`ffi`]: the `extern "C"` functions, generated from one table.
+//! 2. [`machine`]: the FMI 2.0 and FMI 3.0 state machines;
+//! 3. [`ffi`] and [`ffi3`]: the `extern "C"` functions of FMI 2.0 and FMI
+//!    3.0, each generated from one table through the same guard helper.
 //!
-//! [`xml`] generates `modelDescription.xml` and the HTML documentation; only
+//! [`xml`] generates the FMI 2.0 `modelDescription.xml` and the HTML
+//! documentation, [`xml3`] the FMI 3.0 `modelDescription.xml`; only
 //! the tools and the tests use it. [`harness`] holds the entry points of the
 //! fuzz targets (`fuzz/`), which the normal test suite calls too.
 
@@ -22,6 +25,7 @@
 
 pub mod controller;
 pub mod ffi;
+pub mod ffi3;
 pub mod harness;
 pub mod identity;
 pub mod lifecycle;
@@ -29,3 +33,4 @@ pub mod machine;
 pub mod model;
 pub mod variables;
 pub mod xml;
+pub mod xml3;

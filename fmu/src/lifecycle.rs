@@ -2,6 +2,12 @@
 //! states), as the state machine ([`crate::machine`]) tracks them and as a
 //! saved FMU state ([`crate::model::state`]) carries them. A leaf, so that
 //! the model can save and validate the state without reaching the machine.
+//!
+//! The FMI 3.0 co-simulation states this FMU reaches (it has no event
+//! mode, no clocks and no configuration mode) are the same four:
+//! Instantiated, InitializationMode, StepMode (= [`State::StepComplete`])
+//! and Terminated ([`State::fmi3_name`]); so a saved state means the same
+//! under either interface.
 
 /// States of a co-simulation slave (bit flags, so that masks are unions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -59,6 +65,19 @@ impl State {
             State::StepFailed => "StepFailed",
             State::StepCanceled => "StepCanceled",
             State::Terminated => "Terminated",
+        }
+    }
+}
+
+impl State {
+    /// Name as in the FMI 3.0 standard, for the states an FMI 3.0
+    /// co-simulation instance of this FMU can be in (the others are FMI
+    /// 2.0 states that FMI 3.0 has no counterpart for).
+    pub fn fmi3_name(self) -> &'static str {
+        match self {
+            State::StepComplete => "StepMode",
+            State::StepFailed => "StepDiscarded",
+            s => s.name(),
         }
     }
 }

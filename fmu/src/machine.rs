@@ -5,6 +5,12 @@
 //! becomes [`State::Terminated`]. The masks themselves stand beside each
 //! function in the table of the FFI layer (`ffi.rs`); this module gives them their type
 //! ([`Function`]) and their meaning ([`Function::check`], [`Function::next`]).
+//!
+//! The FMI 3.0 Co-Simulation state machine (the table in `ffi3.rs`, masks as
+//! in the Reference FMUs' `src/fmi3Functions.c`, restricted to the states
+//! this FMU can reach: no event, configuration or clock activation mode) uses
+//! the same states under their FMI 3 names ([`State::fmi3_name`]):
+//! StepMode is [`STEP_MODE`].
 
 pub use crate::lifecycle::State;
 use State::*;
@@ -42,6 +48,16 @@ pub const SETTABLE: Mask = states(&[Instantiated, InitializationMode, StepComple
 /// Where the status inquiries are allowed.
 pub const STATUS: Mask = states(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
+/// FMI 3.0 Step Mode: the state after `fmi3ExitInitializationMode` (no event mode).
+pub const STEP_MODE: State = StepComplete;
+/// Where the FMI 3.0 getters are allowed: Initialization Mode, Step Mode and
+/// Terminated (and never in Instantiated, where the outputs are not
+/// computed yet).
+pub const GETTABLE3: Mask = states(&[InitializationMode, STEP_MODE, Terminated]);
+/// Where FMI 3.0 inputs and parameters may be set (the model refuses
+/// parameters after initialization, as for FMI 2.0).
+pub const SETTABLE3: Mask = states(&[Instantiated, InitializationMode, STEP_MODE]);
+
 /// What the state machine knows of one FMI function: its name (for
 /// messages), the states in which it may be called (FMI 2.0, section 4.2.4),
 /// the state after it succeeds, and whether a failure keeps the state.
@@ -57,19 +73,26 @@ pub struct Function {
     /// Terminated: the FMU-state functions refuse before changing anything
     /// (a refused state is untrusted input, not a failed simulation).
     pub keeps_state_on_error: bool,
+    /// Whether this is an FMI 3.0 function (its messages use the FMI 3.0
+    /// state names, and it accepts FMI 3.0 instances only).
+    pub fmi3: bool,
 }
 
 impl Function {
     /// The fields a table row does not give: allowed nowhere, no transition,
     /// failures terminate.
-    pub const DEFAULT: Function = Function { name: "", mask: Mask(0), then: None, keeps_state_on_error: false };
+    pub const DEFAULT: Function =
+        Function { name: "", mask: Mask(0), then: None, keeps_state_on_error: false, fmi3: false };
+    /// [`Function::DEFAULT`] of an FMI 3.0 function.
+    pub const DEFAULT3: Function = Function { fmi3: true, ..Function::DEFAULT };
 
     /// Checks a call against the current state.
     pub fn check(&self, state: State) -> Result<(), String> {
         if self.mask.allows(state) {
             Ok(())
         } else {
-            Err(format!("{}: Illegal call sequence (the instance is in state {}).", self.name, state.name()))
+            let name = if self.fmi3 { state.fmi3_name() } else { state.name() };
+            Err(format!("{}: Illegal call sequence (the instance is in state {name}).", self.name))
         }
     }
 
@@ -94,8 +117,11 @@ mod tests {
         let live = [Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated];
         assert_eq!(NOT_STEPPING, states(&live));
         assert_eq!(ANY_INSTANTIATED, states(&[&live[..], &[StepInProgress]].concat()));
-        let live = [Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated];
-        assert_eq!(NOT_STEPPING, states(&live));
-        assert_eq!(ANY_INSTANTIATED, states(&[&live[..], &[StepInProgress]].concat()));
+        let f3 = Function { name: "fmi3DoStep", mask: states(&[STEP_MODE]), ..Function::DEFAULT3 };
+        assert!(f3.check(Terminated).unwrap_err().contains("fmi3DoStep: Illegal call sequence (the instance is in state Terminated)"));
+        assert!(f3.check(StepComplete).is_ok());
+        let f3 = Function { name: "fmi3Terminate", mask: states(&[Instantiated]), ..Function::DEFAULT3 };
+        assert!(f3.check(StepComplete).unwrap_err().contains("state StepMode"));
+        assert!(!GETTABLE3.allows(Instantiated) && GETTABLE3.allows(STEP_MODE) && SETTABLE3.allows(STEP_MODE));
     }
 }

@@ -6,6 +6,13 @@
 //! flat stores (Real, Integer incl. Enumeration, Boolean) whose offsets are
 //! computed from this table at compile time, and `modelDescription.xml` plus
 //! `documentation/index.html` are generated from it ([`crate::xml`]).
+//!
+//! The FMI 3.0 interface is a view of the same table, not a second one
+//! ([`Var3`]): each row is one FMI 3 variable, a per-gate row one array
+//! variable of [`GATES`] elements whose value reference is that of its first
+//! element here, so both interfaces address the same store slots; the FMI 3
+//! data type follows from the row's [`Ty`] ([`Ty::fmi3`]). FMI 3 adds the
+//! independent variable `time` ([`TIME_VR`]).
 
 /// Number of gates (wind inputs, gate heights, per-gate outputs). Fixed by the
 /// model description; the gates' heights are parameters.
@@ -117,8 +124,11 @@ impl EnumType {
 pub enum Ty {
     /// `fmi2Real`.
     Real,
-    /// `fmi2Integer`.
+    /// `fmi2Integer` (FMI 3: `Int32`).
     Integer,
+    /// A count that never goes below 0: `fmi2Integer` in FMI 2, `UInt64`
+    /// in FMI 3 (stored as the Integers are).
+    Count,
     /// `fmi2Integer` with a declared enumeration type.
     Enum(EnumType),
     /// `fmi2Boolean`.
@@ -130,8 +140,49 @@ impl Ty {
     pub const fn store(self) -> Store {
         match self {
             Ty::Real => Store::Real,
-            Ty::Integer | Ty::Enum(_) => Store::Int,
+            Ty::Integer | Ty::Count | Ty::Enum(_) => Store::Int,
             Ty::Boolean => Store::Bool,
+        }
+    }
+}
+
+/// FMI 3.0 data types (the FMI 3 view of [`Ty`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fmi3Type {
+    /// `fmi3Float64`.
+    Float64,
+    /// `fmi3Int32`.
+    Int32,
+    /// `fmi3UInt64`.
+    UInt64,
+    /// An enumeration, accessed as `fmi3Int64` (FMI 3.0, section 2.4.7).
+    Enumeration(EnumType),
+    /// `fmi3Boolean`.
+    Boolean,
+}
+
+impl Fmi3Type {
+    /// Element name in `ModelVariables` (and the accessor's type name).
+    pub fn name(self) -> &'static str {
+        match self {
+            Fmi3Type::Float64 => "Float64",
+            Fmi3Type::Int32 => "Int32",
+            Fmi3Type::UInt64 => "UInt64",
+            Fmi3Type::Enumeration(_) => "Enumeration",
+            Fmi3Type::Boolean => "Boolean",
+        }
+    }
+}
+
+impl Ty {
+    /// The FMI 3.0 type of a variable of this type.
+    pub const fn fmi3(self) -> Fmi3Type {
+        match self {
+            Ty::Real => Fmi3Type::Float64,
+            Ty::Integer => Fmi3Type::Int32,
+            Ty::Count => Fmi3Type::UInt64,
+            Ty::Enum(e) => Fmi3Type::Enumeration(e),
+            Ty::Boolean => Fmi3Type::Boolean,
         }
     }
 }
@@ -512,8 +563,8 @@ pub const SPECS: &[Spec] = &[
         Some("m/s"),
         "Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates",
     ),
-    out(Id::Moves, "moves", 1, Discrete, Ty::Integer, None, "Number of intervals started with a nonzero move"),
-    out(Id::Interval, "interval", 1, Discrete, Ty::Integer, None, "Index k of the current interval (0 = launch interval)"),
+    out(Id::Moves, "moves", 1, Discrete, Ty::Count, None, "Number of intervals started with a nonzero move"),
+    out(Id::Interval, "interval", 1, Discrete, Ty::Count, None, "Index k of the current interval (0 = launch interval)"),
     out(
         Id::Observed,
         "observed",
@@ -648,9 +699,69 @@ fn position(store: Store, idx: usize) -> usize {
     maps[store as usize][idx]
 }
 
+/// Value reference of the FMI 3.0 independent variable `time` (s), the
+/// current communication point; read-only. FMI 2.0 has no such variable.
+pub const TIME_VR: u32 = 3000;
+
+/// One FMI 3.0 variable: a row of [`SPECS`], an array of `spec.count`
+/// elements when per gate. Element `j` is the FMI 2 scalar `vr + j`.
+#[derive(Debug, Clone, Copy)]
+pub struct Var3 {
+    /// The row.
+    pub spec: &'static Spec,
+    /// Its FMI 3 value reference: that of its first element.
+    pub vr: u32,
+}
+
+impl Var3 {
+    /// The FMI 3 type.
+    pub fn ty(&self) -> Fmi3Type {
+        self.spec.ty.fmi3()
+    }
+}
+
+/// Every FMI 3.0 variable but `time`, in model-description order.
+pub fn vars3() -> impl Iterator<Item = Var3> {
+    SPECS.iter().map(|spec| Var3 { spec, vr: vr(spec.id, 0) })
+}
+
+/// The FMI 3.0 variable with value reference `vr` (not `time`), if any.
+pub fn lookup3(vr: u32) -> Option<Var3> {
+    // A first-element value reference identifies its row; the store lookup
+    // is O(1), and the row's first element must be this very scalar.
+    let store = if vr >= BOOL_BASE {
+        Store::Bool
+    } else if vr >= INT_BASE {
+        Store::Int
+    } else {
+        Store::Real
+    };
+    let s = lookup(store, vr)?;
+    (s.element == 0).then_some(Var3 { spec: s.spec, vr })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fmi3_view_has_one_variable_per_row_on_the_same_slots() {
+        let v: Vec<Var3> = vars3().collect();
+        assert_eq!(v.len(), SPECS.len());
+        for x in &v {
+            let found = lookup3(x.vr).expect("every row is found by its value reference");
+            assert_eq!(found.spec.id, x.spec.id);
+            assert_ne!(x.vr, TIME_VR);
+            for j in 1..x.spec.count {
+                assert!(lookup3(x.vr + j as u32).is_none(), "element {j} of {} is not a variable", x.spec.name);
+            }
+        }
+        assert_eq!(lookup3(vr(Id::Wind, 0)).unwrap().spec.count, GATES);
+        assert_eq!(lookup3(vr(Id::Moves, 0)).unwrap().ty(), Fmi3Type::UInt64);
+        assert_eq!(lookup3(vr(Id::Horizon, 0)).unwrap().ty(), Fmi3Type::Int32);
+        assert_eq!(lookup3(vr(Id::Sensor, 0)).unwrap().ty(), Fmi3Type::Enumeration(EnumType::Sensor));
+        assert!(lookup3(TIME_VR).is_none() && lookup3(BOOL_BASE + N_BOOL as u32).is_none());
+    }
 
     #[test]
     fn value_references_are_unique_and_dense_per_store() {

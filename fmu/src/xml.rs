@@ -31,11 +31,11 @@ pub fn escape(s: &str) -> String {
 }
 
 /// Shortest decimal form that reads back as the same `f64`.
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     format!("{x:?}").trim_end_matches(".0").to_string()
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
@@ -43,7 +43,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Discrete => "discrete",
@@ -158,7 +158,7 @@ fn type_element(s: &Scalar) -> String {
         Ty::Enum(e) => {
             let _ = write!(a, r#" declaredType="{}""#, e.name());
         }
-        Ty::Integer | Ty::Boolean => {}
+        Ty::Integer | Ty::Count | Ty::Boolean => {}
     }
     if s.spec.ty != Ty::Boolean {
         if let Some(m) = s.spec.min {
@@ -173,7 +173,7 @@ fn type_element(s: &Scalar) -> String {
     }
     let tag = match s.spec.ty {
         Ty::Real => "Real",
-        Ty::Integer => "Integer",
+        Ty::Integer | Ty::Count => "Integer",
         Ty::Enum(_) => "Enumeration",
         Ty::Boolean => "Boolean",
     };
@@ -220,7 +220,7 @@ pub fn documentation_html() -> String {
             };
             let ty = match spec.ty {
                 Ty::Real => "Real".to_string(),
-                Ty::Integer => "Integer".to_string(),
+                Ty::Integer | Ty::Count => "Integer".to_string(),
                 Ty::Boolean => "Boolean".to_string(),
                 Ty::Enum(e) => {
                     let items: Vec<String> = e.items().iter().map(|(v, n, _)| format!("{v}={n}")).collect();

@@ -1,0 +1,124 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{e7d52285-d6b0-acc7-3cd8-c12e7e2ef93b}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="km"><BaseUnit m="1" factor="1000"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="km/min"><BaseUnit m="1" s="-1" factor="16.666666666666668"/></Unit>
+    <Unit name="m2/s2"><BaseUnit m="2" s="-2"/></Unit>
+    <Unit name="kW"><BaseUnit kg="1" m="2" s="-3" factor="1000"/></Unit>
+    <Unit name="kWh"><BaseUnit kg="1" m="2" s="-2" factor="3600000"/></Unit>
+    <Unit name="kW.s3/m3"><BaseUnit kg="1" m="-1" factor="1000"/></Unit>
+    <Unit name="kW.s2/m2"><BaseUnit kg="1" s="-1" factor="1000"/></Unit>
+    <Unit name="kW.s2/(m2.km)"><BaseUnit kg="1" m="-1" s="-1"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Sensor">
+      <Item name="single" value="1" description="anemometer at the hub: observes the flown gate only"/>
+      <Item name="multiple" value="2" description="sensors along the tether: observe every gate at or below the flown gate"/>
+      <Item name="remote" value="3" description="ground profiler: observes every gate"/>
+    </EnumerationType>
+    <EnumerationType name="Controller">
+      <Item name="external" value="1" description="the altitude follows the altitude_setpoint input"/>
+      <Item name="expected_energy" value="2" description="internal MPC planner, expected-energy objective"/>
+      <Item name="ucb" value="3" description="internal MPC planner, upper-confidence-bound objective at alpha"/>
+      <Item name="probability_of_improvement" value="4" description="internal MPC planner, probability-of-improvement objective"/>
+    </EnumerationType>
+    <EnumerationType name="Motion">
+      <Item name="step" value="1" description="the altitude jumps to its new gate at the start of the interval"/>
+      <Item name="ramp" value="2" description="the altitude moves toward its target at r_max"/>
+    </EnumerationType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Initialization summary and other non-error events (debug logging)"/>
+    <Category name="logStatusWarning" description="Calls that complete with fmi3Warning (always logged)"/>
+    <Category name="logStatusError" description="Calls that fail with fmi3Error, with the reason (always logged)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="5356800" stepSize="1800"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="3000" description="Simulation time: the current communication point" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="h_min" valueReference="0" description="Lowest operating altitude h_min" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150"/>
+    <Float64 name="h_max" valueReference="1" description="Highest operating altitude h_max" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="1000"/>
+    <Float64 name="r_max" valueReference="2" description="Climb/descent rate limit r_max (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="km/min" min="0" max="1" start="0.01"/>
+    <Float64 name="tau" valueReference="3" description="Planning interval tau: wind inputs are averages over intervals of this length, epochs fall every tau" causality="parameter" variability="fixed" initial="exact" unit="s" min="1" max="604800" start="1800"/>
+    <Float64 name="v_r" valueReference="4" description="Rated wind speed v_r (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0" max="120" start="12"/>
+    <Float64 name="k1" valueReference="5" description="Generation constant k1 of p1 = k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact" unit="kW.s3/m3" min="0" max="1000000" start="0.0579"/>
+    <Float64 name="k2" valueReference="6" description="Hold constant k2 of p2 = k2 v^2" causality="parameter" variability="fixed" initial="exact" unit="kW.s2/m2" min="0" max="1000000" start="0.09"/>
+    <Float64 name="k3" valueReference="7" description="Adjustment constant k3 of p3 = k3 v^2 |u|" causality="parameter" variability="fixed" initial="exact" unit="kW.s2/(m2.km)" min="0" max="1000000" start="1.08"/>
+    <Float64 name="v_cap" valueReference="8" description="Forecast truncation bound v_cap (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0" max="120" start="17"/>
+    <Float64 name="h_start" valueReference="9" description="Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150"/>
+    <Float64 name="alpha" valueReference="10" description="Quantile level alpha of the UCB objective, in (0, 1]" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0.6"/>
+    <Float64 name="sigma_hh" valueReference="11" description="Forecast Sigma entry E[D_h^2] (gate-to-gate differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" min="0" start="1.0529735719228608"/>
+    <Float64 name="sigma_ht" valueReference="12" description="Forecast Sigma entry E[D_h D_t]; default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" start="0.0891383470093918"/>
+    <Float64 name="sigma_tt" valueReference="13" description="Forecast Sigma entry E[D_t^2] (interval-to-interval differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" min="0" start="1.3051919604547537"/>
+    <Float64 name="gate_height" valueReference="14" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150 200 250 300 350 400 450 500 550 600 650 700 750 800 850 900 950 1000">
+      <Dimension start="18"/>
+    </Float64>
+    <Int32 name="horizon" valueReference="1000" description="Planning horizon T in intervals" causality="parameter" variability="fixed" initial="exact" min="1" max="48" start="3"/>
+    <Int32 name="samples" valueReference="1001" description="Quantile samples n per forecast" causality="parameter" variability="fixed" initial="exact" min="1" max="10000" start="100"/>
+    <Enumeration name="sensor" valueReference="1002" description="Wind sensor configuration (what is observed after each interval)" causality="parameter" variability="fixed" initial="exact" declaredType="Sensor" min="1" max="3" start="2"/>
+    <Enumeration name="controller" valueReference="1003" description="Altitude controller: external setpoint or the internal planner" causality="parameter" variability="fixed" initial="exact" declaredType="Controller" min="1" max="4" start="1"/>
+    <Enumeration name="motion" valueReference="1004" description="Altitude motion between gates: step (exact interval semantics) or ramp" causality="parameter" variability="fixed" initial="exact" declaredType="Motion" min="1" max="2" start="1"/>
+    <Float64 name="wind" valueReference="32" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max]" causality="input" variability="discrete" unit="m/s" min="0" max="120" start="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0">
+      <Dimension start="18"/>
+    </Float64>
+    <Float64 name="altitude_setpoint" valueReference="50" description="External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]" causality="input" variability="discrete" unit="m" min="0" max="20000" start="150"/>
+    <Float64 name="altitude" valueReference="51" description="Altitude flown at the end of the last step" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="net_power" valueReference="52" description="Net power p1 - p2 - p3 over the last step (may be negative)" causality="output" variability="continuous" initial="calculated" unit="kW"/>
+    <Float64 name="p1" valueReference="53" description="Generated power k1 min(v_r, v)^3 over the last step" causality="output" variability="continuous" initial="calculated" unit="kW"/>
+    <Float64 name="p2" valueReference="54" description="Holding cost k2 v^2 over the last step" causality="output" variability="continuous" initial="calculated" unit="kW"/>
+    <Float64 name="p3" valueReference="55" description="Adjustment cost over the last step (step motion: k3 v^2 |u| spread evenly over the interval)" causality="output" variability="continuous" initial="calculated" unit="kW"/>
+    <Float64 name="energy" valueReference="56" description="Cumulative net energy since the start time" causality="output" variability="continuous" initial="calculated" unit="kWh"/>
+    <Float64 name="hub_wind" valueReference="57" description="Wind speed at the hub over the last step" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="move" valueReference="58" description="Move u = a_k - a_(k-1) commanded at the start of the current interval" causality="output" variability="discrete" initial="calculated" unit="km"/>
+    <Float64 name="planned_altitude" valueReference="59" description="Gate to fly in the next interval: the internal controller's decision once the current interval is complete, else the snapped setpoint" causality="output" variability="discrete" initial="calculated" unit="m"/>
+    <Float64 name="reading" valueReference="60" description="Sensor reading at gate i: time average of wind[i] over the current interval so far when observed, else 0" causality="output" variability="discrete" initial="calculated" unit="m/s">
+      <Dimension start="18"/>
+    </Float64>
+    <Float64 name="forecast_mean" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" unit="m/s">
+      <Dimension start="18"/>
+    </Float64>
+    <Float64 name="forecast_std" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" unit="m/s">
+      <Dimension start="18"/>
+    </Float64>
+    <UInt64 name="moves" valueReference="1005" description="Number of intervals started with a nonzero move" causality="output" variability="discrete" initial="calculated"/>
+    <UInt64 name="interval" valueReference="1006" description="Index k of the current interval (0 = launch interval)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="observed" valueReference="2000" description="Whether the sensor configuration observes gate i in the current interval" causality="output" variability="discrete" initial="calculated">
+      <Dimension start="18"/>
+    </Boolean>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="51" dependencies=""/>
+    <Output valueReference="52" dependencies=""/>
+    <Output valueReference="53" dependencies=""/>
+    <Output valueReference="54" dependencies=""/>
+    <Output valueReference="55" dependencies=""/>
+    <Output valueReference="56" dependencies=""/>
+    <Output valueReference="57" dependencies=""/>
+    <Output valueReference="58" dependencies=""/>
+    <Output valueReference="59" dependencies=""/>
+    <Output valueReference="60" dependencies=""/>
+    <Output valueReference="78" dependencies=""/>
+    <Output valueReference="96" dependencies=""/>
+    <Output valueReference="1005" dependencies=""/>
+    <Output valueReference="1006" dependencies=""/>
+    <Output valueReference="2000" dependencies=""/>
+    <InitialUnknown valueReference="51" dependencies="0 1 9 14"/>
+    <InitialUnknown valueReference="52" dependencies=""/>
+    <InitialUnknown valueReference="53" dependencies=""/>
+    <InitialUnknown valueReference="54" dependencies=""/>
+    <InitialUnknown valueReference="55" dependencies=""/>
+    <InitialUnknown valueReference="56" dependencies=""/>
+    <InitialUnknown valueReference="57" dependencies=""/>
+    <InitialUnknown valueReference="58" dependencies=""/>
+    <InitialUnknown valueReference="59" dependencies="0 1 9 14 1003 50"/>
+    <InitialUnknown valueReference="60" dependencies=""/>
+    <InitialUnknown valueReference="78" dependencies=""/>
+    <InitialUnknown valueReference="96" dependencies=""/>
+    <InitialUnknown valueReference="1005" dependencies=""/>
+    <InitialUnknown valueReference="1006" dependencies=""/>
+    <InitialUnknown valueReference="2000" dependencies=""/>
+  </ModelStructure>
+</fmiModelDescription>
