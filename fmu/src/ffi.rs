@@ -268,7 +268,9 @@ pub(crate) fn call<S: FmiStatus>(
     };
     if inst.is_fmi3() != func.fmi3 {
         let made_by = if inst.is_fmi3() { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
-        inst.log(fmi2Error, LOG_STATUS_ERROR, &format!("{}: the instance was created by {made_by}", func.name));
+        // Sent as is: the message names a function of the other interface.
+        let msg = format!("{}: the instance was created by {made_by}", func.name);
+        send_log(inst.logger, inst.env, &inst.name, fmi2Error, LOG_CATEGORIES[LOG_STATUS_ERROR].0, &msg);
         return S::ERROR;
     }
     if let Err(msg) = func.check(inst.state) {

@@ -284,3 +284,212 @@ impl Fmu {
         (st, Some(set))
     }
 }
+
+// ---------------------------------------------------------------------
+// FMI 3.0: the same library through its fmi3* functions.
+// ---------------------------------------------------------------------
+
+pub use awe_fmu::ffi3::{fmi3LogMessageCallback, fmi3Status};
+pub use fmi3Status::{fmi3Error, fmi3OK, fmi3Warning};
+
+/// Messages received by [`logger3`], tagged with the environment pointer.
+static LOG3: Mutex<Vec<(usize, fmi3Status, String)>> = Mutex::new(Vec::new());
+
+/// The FMI 3.0 `logMessage` callback of the tests.
+pub unsafe extern "C" fn logger3(env: *mut c_void, status: fmi3Status, _: *const c_char, msg: *const c_char) {
+    // SAFETY: the FMU passes a valid NUL-terminated message.
+    let text = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
+    LOG3.lock().unwrap().push((env as usize, status, text));
+}
+
+/// Every FMI 3.0 message logged for environment `env` since the last call.
+pub fn take_log3(env: usize) -> Vec<(fmi3Status, String)> {
+    let mut log = LOG3.lock().unwrap();
+    let (mine, rest): (Vec<_>, Vec<_>) = log.drain(..).partition(|(e, _, _)| *e == env);
+    *log = rest;
+    mine.into_iter().map(|(_, s, m)| (s, m)).collect()
+}
+
+/// Types of the FMI 3.0 accessors of the tests.
+pub type Get3<T> = unsafe extern "C" fn(C, Vr, usize, *mut T, usize) -> fmi3Status;
+pub type Set3<T> = unsafe extern "C" fn(C, Vr, usize, *const T, usize) -> fmi3Status;
+type Instantiate3 = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    u8,
+    u8,
+    u8,
+    u8,
+    *const u32,
+    usize,
+    *mut c_void,
+    Option<fmi3LogMessageCallback>,
+    Option<unsafe extern "C" fn()>,
+) -> C;
+type DoStep3 = unsafe extern "C" fn(C, f64, f64, u8, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
+
+impl Fmu {
+    /// `fmi3InstantiateCoSimulation` with every argument given.
+    pub fn instantiate3_with(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        event_mode: bool,
+        required: &[u32],
+        env: usize,
+        log: Option<fmi3LogMessageCallback>,
+    ) -> C {
+        let f = sym!(self, fmi3InstantiateCoSimulation: Instantiate3);
+        // SAFETY: valid strings and arrays; the callback lives as long as the library.
+        unsafe {
+            f(
+                name.as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                event_mode as u8,
+                0,
+                required.as_ptr(),
+                required.len(),
+                env as *mut c_void,
+                log,
+                None,
+            )
+        }
+    }
+
+    /// A new FMI 3.0 instance logging to [`logger3`] under `env`.
+    pub fn instantiate3(&self, env: usize) -> C {
+        let token = CString::new(awe_fmu::xml3::instantiation_token()).unwrap();
+        let c = self.instantiate3_with(c"test3", &token, false, &[], env, Some(logger3));
+        assert!(!c.is_null());
+        c
+    }
+
+    /// A function of the FMI 3.0 ABI taking the instance only.
+    pub fn unit3(&self, c: C, name: &str) -> fmi3Status {
+        // SAFETY: every one of these takes the instance only.
+        let f: libloading::Symbol<unsafe extern "C" fn(C) -> fmi3Status> =
+            unsafe { self.lib.get(format!("{name}\0").as_bytes()) }.unwrap();
+        // SAFETY: as above.
+        unsafe { f(c) }
+    }
+
+    /// `fmi3EnterInitializationMode` (start 0) and `fmi3ExitInitializationMode`.
+    pub fn init3(&self, c: C, stop: Option<f64>) {
+        let f = sym!(self, fmi3EnterInitializationMode: unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> fmi3Status);
+        // SAFETY: plain values.
+        assert_eq!(unsafe { f(c, 0, 0.0, 0.0, stop.is_some() as u8, stop.unwrap_or(0.0)) }, fmi3OK);
+        assert_eq!(self.unit3(c, "fmi3ExitInitializationMode"), fmi3OK);
+    }
+
+    /// `fmi3SetFloat64` with `nValues = vals.len()`.
+    pub fn set_f64(&self, c: C, vrs: &[u32], vals: &[f64]) -> fmi3Status {
+        let f = sym!(self, fmi3SetFloat64: Set3<f64>);
+        // SAFETY: arrays of the stated lengths.
+        unsafe { f(c, vrs.as_ptr(), vrs.len(), vals.as_ptr(), vals.len()) }
+    }
+
+    /// `fmi3GetFloat64` of `n` values.
+    pub fn get_f64(&self, c: C, vrs: &[u32], n: usize) -> (fmi3Status, Vec<f64>) {
+        let f = sym!(self, fmi3GetFloat64: Get3<f64>);
+        let mut v = vec![f64::NAN; n];
+        // SAFETY: arrays of the stated lengths.
+        let s = unsafe { f(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr(), n) };
+        (s, v)
+    }
+
+    /// `fmi3SetInt64` of one value (the enumerations).
+    pub fn set_enum(&self, c: C, r: u32, v: i64) -> fmi3Status {
+        let f = sym!(self, fmi3SetInt64: Set3<i64>);
+        // SAFETY: one-element arrays.
+        unsafe { f(c, &r, 1, &v, 1) }
+    }
+
+    /// `fmi3DoStep`: the status, `[eventHandlingNeeded, terminateSimulation,
+    /// earlyReturn]` and `lastSuccessfulTime`.
+    pub fn do_step3(&self, c: C, t: f64, h: f64) -> (fmi3Status, [bool; 3], f64) {
+        let f = sym!(self, fmi3DoStep: DoStep3);
+        let (mut a, mut b, mut e, mut last) = (true, true, true, f64::NAN);
+        // SAFETY: writable out-values.
+        let s = unsafe { f(c, t, h, 1, &mut a, &mut b, &mut e, &mut last) };
+        (s, [a, b, e], last)
+    }
+
+    /// `fmi3FreeInstance`.
+    pub fn free3(&self, c: C) {
+        let f = sym!(self, fmi3FreeInstance: unsafe extern "C" fn(C));
+        // SAFETY: any pointer: the FMU checks.
+        unsafe { f(c) }
+    }
+
+    /// Every Float64 value of the FMI 3 view but `time`, in
+    /// model-description order: the FMI 2 Reals in value-reference order.
+    pub fn reals3(&self, c: C) -> Result<Vec<f64>, fmi3Status> {
+        use awe_fmu::variables::{vars3, Fmi3Type, N_REAL};
+        let vrs: Vec<u32> = vars3().filter(|v| v.ty() == Fmi3Type::Float64).map(|v| v.vr).collect();
+        match self.get_f64(c, &vrs, N_REAL) {
+            (fmi3OK, v) => Ok(v),
+            (s, _) => Err(s),
+        }
+    }
+
+    /// The serialized bytes of the FMI 3 instance's current state.
+    pub fn state_bytes3(&self, c: C) -> Vec<u8> {
+        let get = sym!(self, fmi3GetFMUState: unsafe extern "C" fn(C, *mut *mut c_void) -> fmi3Status);
+        let size_fn = sym!(self, fmi3SerializedFMUStateSize: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> fmi3Status);
+        let ser = sym!(self, fmi3SerializeFMUState: unsafe extern "C" fn(C, *mut c_void, *mut u8, usize) -> fmi3Status);
+        let free = sym!(self, fmi3FreeFMUState: unsafe extern "C" fn(C, *mut *mut c_void) -> fmi3Status);
+        let mut s: *mut c_void = null_mut();
+        // SAFETY: a writable handle.
+        assert_eq!(unsafe { get(c, &mut s) }, fmi3OK);
+        let mut n = 0usize;
+        // SAFETY: a state of this instance and a writable size.
+        assert_eq!(unsafe { size_fn(c, s, &mut n) }, fmi3OK);
+        let mut b = vec![0u8; n];
+        // SAFETY: a buffer of the stated size.
+        assert_eq!(unsafe { ser(c, s, b.as_mut_ptr(), n) }, fmi3OK);
+        // SAFETY: a writable handle of this instance.
+        assert_eq!(unsafe { free(c, &mut s) }, fmi3OK);
+        assert!(s.is_null());
+        b
+    }
+
+    /// `fmi3DeserializeFMUState` + `fmi3SetFMUState` + `fmi3FreeFMUState`:
+    /// the statuses of the first two.
+    pub fn restore3(&self, c: C, bytes: &[u8]) -> (fmi3Status, Option<fmi3Status>) {
+        let de = sym!(self, fmi3DeserializeFMUState: unsafe extern "C" fn(C, *const u8, usize, *mut *mut c_void) -> fmi3Status);
+        let set = sym!(self, fmi3SetFMUState: unsafe extern "C" fn(C, *mut c_void) -> fmi3Status);
+        let free = sym!(self, fmi3FreeFMUState: unsafe extern "C" fn(C, *mut *mut c_void) -> fmi3Status);
+        let mut s: *mut c_void = null_mut();
+        // SAFETY: a buffer of the stated size and a writable handle.
+        let st = unsafe { de(c, bytes.as_ptr(), bytes.len(), &mut s) };
+        if st != fmi3OK {
+            assert!(s.is_null(), "a refused state handed out a handle");
+            return (st, None);
+        }
+        // SAFETY: a handle of this instance.
+        let st2 = unsafe { set(c, s) };
+        // SAFETY: a writable handle of this instance.
+        assert_eq!(unsafe { free(c, &mut s) }, fmi3OK);
+        (st, Some(st2))
+    }
+
+    /// The FMI 3 twin of [`Fmu::interval`]: the winds of interval `k` and a
+    /// setpoint (the whole wind array in one call), then one interval in 60 s steps.
+    pub fn interval3(&self, c: C, k: usize) -> (f64, f64, f64) {
+        let w: Vec<f64> = (0..GATES).map(|i| 5.0 + 0.2 * i as f64 + ((k * 5 + i) % 9) as f64 * 0.7).collect();
+        assert_eq!(self.set_f64(c, &[vr(Id::Wind, 0)], &w), fmi3OK);
+        assert_eq!(self.set_f64(c, &[vr(Id::Setpoint, 0)], &[150.0 + 50.0 * ((k * 3) % 7) as f64]), fmi3OK);
+        for j in 0..30 {
+            let t = (k * 30 + j) as f64 * 60.0;
+            let (s, flags, last) = self.do_step3(c, t, 60.0);
+            assert_eq!((s, flags, last), (fmi3OK, [false; 3], t + 60.0));
+        }
+        let (s, v) = self.get_f64(c, &[vr(Id::Altitude, 0), vr(Id::NetPower, 0), vr(Id::Energy, 0)], 3);
+        assert_eq!(s, fmi3OK);
+        (v[0], v[1], v[2])
+    }
+}
