@@ -55,3 +55,45 @@ def slave(unzipdir, model_description):
             s.free()
         except Exception:
             pass
+
+
+@pytest.fixture(scope="session")
+def fmu3():
+    """Path of the packaged FMI 3.0 FMU (built by scripts/package-fmu when missing)."""
+    from fmuhelp import FMU3
+
+    if not FMU3.exists():
+        subprocess.check_call([str(ROOT / "scripts" / "package-fmu")], cwd=ROOT)
+    return str(FMU3)
+
+
+@pytest.fixture(scope="session")
+def model_description3(fmu3):
+    return read_model_description(fmu3)
+
+
+@pytest.fixture(scope="session")
+def unzipdir3(fmu3, tmp_path_factory):
+    from fmpy import extract
+
+    return extract(fmu3, unzipdir=str(tmp_path_factory.mktemp("AweTurbine-fmi3")))
+
+
+@pytest.fixture
+def slave3(unzipdir3, model_description3):
+    """A factory of FMI 3 Slaves, freed after the test."""
+    from fmuhelp import Slave3
+
+    made = []
+
+    def make(name="slave3"):
+        s = Slave3(unzipdir3, model_description3, name)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        try:
+            s.free()
+        except Exception:
+            pass

@@ -182,3 +182,139 @@ class Slave:
             self.fmu.freeInstance()
         finally:
             self.log.release()
+
+
+# ---------------------------------------------------------------------------
+# FMI 3.0: target/fmu/AweTurbine-fmi3.fmu, the same model with arrays.
+# ---------------------------------------------------------------------------
+
+FMU3 = ROOT / "target" / "fmu" / "AweTurbine-fmi3.fmu"
+#: The per-gate rows, arrays of GATES elements in FMI 3 (scalars name[i] in FMI 2).
+ARRAYS = ["gate_height", "wind", "reading", "forecast_mean", "forecast_std", "observed"]
+#: Every output of the model.
+ALL_OUTPUTS = INTERVAL_OUTPUTS + ["energy", "planned_altitude", "reading", "forecast_mean", "forecast_std", "observed"]
+
+
+def fmi2_names(names):
+    """The FMI 2 variable names of FMI 3 names: an array becomes its GATES scalars."""
+    return [f"{n}[{i + 1}]" for n in names if n in ARRAYS for i in range(GATES)] + [n for n in names if n not in ARRAYS]
+
+
+def run3(fmu3, wind, setpoint=None, step=TAU, start_values=None, output=None, **kw):
+    """Simulates the whole record through simulate_fmu on the FMI 3 FMU.
+
+    fmpy 0.3.32's input table cannot hold array inputs (it stacks the
+    signals of one type into one table and diffs along the wrong axis), so
+    the wind array and the setpoint are set as fmpy would hold them: the
+    values of interval 0 as start values, then those of each interval from
+    the step_finished callback at the communication point where it starts.
+    """
+    sv = dict(start_values or {})
+    sv["wind"] = list(map(float, wind[0]))
+    if setpoint is not None:
+        sv["altitude_setpoint"] = float(setpoint[0])
+
+    def feed(time, recorder):
+        k = int(round(time / TAU))
+        if np.isclose(time, k * TAU) and k < wind.shape[0]:
+            vr = {v.name: v.valueReference for v in recorder.modelDescription.modelVariables}
+            recorder.fmu.setFloat64([vr["wind"]], list(map(float, wind[k])))
+            if setpoint is not None:
+                recorder.fmu.setFloat64([vr["altitude_setpoint"]], [float(setpoint[k])])
+        return True
+
+    return simulate_fmu(
+        fmu3,
+        start_time=0.0,
+        stop_time=TAU * wind.shape[0],
+        output_interval=step,
+        start_values=sv,
+        output=output or ALL_OUTPUTS,
+        step_finished=feed,
+        **kw,
+    )
+
+
+def columns(result, names):
+    """Each output of `names` as scalar columns `name` / `name[i]` (FMI 2
+    naming), from an FMI 2 or FMI 3 result."""
+    out = {}
+    for n in names:
+        if n in ARRAYS and n in result.dtype.names:
+            for i in range(GATES):
+                out[f"{n}[{i + 1}]"] = result[n][:, i]
+        elif n in ARRAYS:
+            for i in range(GATES):
+                out[f"{n}[{i + 1}]"] = result[f"{n}[{i + 1}]"]
+        else:
+            out[n] = result[n]
+    return out
+
+
+class Slave3:
+    """An FMU3Slave with its own messages and values by name (arrays whole)."""
+
+    def __init__(self, unzipdir, model_description, name="slave3"):
+        from fmpy.fmi3 import FMU3Slave
+
+        #: this instance's messages (status, message)
+        self.messages = []
+
+        def log(_env, status, _category, message):
+            self.messages.append((status, message.decode()))
+            print(f"[{fmilog.label(status)}] {name}: {message.decode()}")  # shown by pytest on failure
+
+        self.var = {v.name: v for v in model_description.modelVariables}
+        self.fmu = FMU3Slave(
+            guid=model_description.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=model_description.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(logMessage=log)
+        self.freed = False
+        self.time = 0.0
+
+    def text(self):
+        return "\n".join(m for _, m in self.messages)
+
+    def _accessor(self, name):
+        v = self.var[name]
+        return "Int64" if v.type == "Enumeration" else v.type, v
+
+    def init(self, start_values=None, stop_time=None):
+        for name, value in (start_values or {}).items():
+            self.set(name, value)
+        self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop_time)
+        self.fmu.exitInitializationMode()
+        self.time = 0.0
+
+    def set(self, name, value):
+        ty, v = self._accessor(name)
+        values = list(np.atleast_1d(value))
+        getattr(self.fmu, "set" + ty)([v.valueReference], values)
+
+    def get(self, name):
+        ty, v = self._accessor(name)
+        n = int(np.prod(v.shape)) if v.shape else 1
+        values = getattr(self.fmu, "get" + ty)([v.valueReference], nValues=n)
+        return tuple(values) if v.shape else values[0]
+
+    def step(self, h):
+        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
+        self.time += h
+
+    def interval(self, row, setpoint=None, step=TAU):
+        """One interval with its wind; returns every output."""
+        self.set("wind", [float(x) for x in row])
+        if setpoint is not None:
+            self.set("altitude_setpoint", float(setpoint))
+        for _ in range(int(round(TAU / step))):
+            self.step(step)
+        return tuple(self.get(n) for n in ALL_OUTPUTS)
+
+    def free(self):
+        """fmi3FreeInstance once (idempotent)."""
+        if not self.freed:
+            self.freed = True
+            self.fmu.freeInstance()
