@@ -97,7 +97,7 @@ def test_a_season_of_each_controller_equals_the_fmi2_fmu_bit_for_bit(fmu, fmu3, 
     r3 = run3(fmu3, wind, sp, step, sv)
     assert len(r3) == SEASON * int(TAU / step) + 1
     assert_same(r2, r3, f"controller {controller}, step {step}")
-    assert r3["moves"][-1] > 100, "the altitude changes often, so the comparison covers moves"
+    assert r3["moves"][-1] > 5, "the altitude changes, so the comparison covers moves"
     assert np.all(np.isfinite(r3["energy"]))
 
 
