@@ -28,7 +28,7 @@
 #![allow(non_camel_case_types, non_snake_case)]
 
 use crate::ffi::{
-    deserialize_fmu_state, do_step, fmi2Status, fmi_functions, free_fmu_state, free_instance, fmu_state_size,
+    deserialize_fmu_state, do_step, fmi2Status, fmi_functions, fmu_state_size, free_fmu_state, free_instance,
     get_fmu_state, non_null, send_log, serialize_fmu_state, set_debug_logging, set_fmu_state, slice, slice_mut,
     FmiStatus, Instance, Logger,
 };
@@ -176,7 +176,13 @@ unsafe fn name_of(p: fmi3String) -> CString {
 
 /// Logs why an instantiation was refused (when a logger was given) and
 /// returns NULL.
-fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, name: &CStr, func: &str, msg: &str) -> fmi3Instance {
+fn refuse(
+    logger: Option<fmi3LogMessageCallback>,
+    env: *mut c_void,
+    name: &CStr,
+    func: &str,
+    msg: &str,
+) -> fmi3Instance {
     let category = LOG_CATEGORIES[LOG_STATUS_ERROR].0;
     send_log(Logger::Fmi3(logger), env, name, fmi2Status::fmi2Error, category, &format!("{func}: {msg}"));
     std::ptr::null_mut()
@@ -225,7 +231,13 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             return refuse(logMessage, env, &name, F, &msg);
         }
         if eventModeUsed != 0 {
-            return refuse(logMessage, env, &name, F, "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")");
+            return refuse(
+                logMessage,
+                env,
+                &name,
+                F,
+                "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")",
+            );
         }
         if nRequiredIntermediateVariables != 0 {
             let msg = format!(
@@ -454,7 +466,8 @@ fn unsupported<T>(why: &str) -> Result<T, String> {
 }
 
 const NO_ME: &str = "this FMU implements Co-Simulation only, not Model Exchange";
-const NO_EVENTS: &str = "this FMU has no event mode (hasEventMode=\"false\"): fmi3ExitInitializationMode enters Step Mode";
+const NO_EVENTS: &str =
+    "this FMU has no event mode (hasEventMode=\"false\"): fmi3ExitInitializationMode enters Step Mode";
 const NO_CLOCKS: &str = "this FMU has no clocks";
 const NO_CONFIG: &str =
     "this FMU has no structural parameters (the number of gates is fixed), so no configuration mode";
@@ -1156,7 +1169,10 @@ mod tests {
             fmi3_names("parameter `tau` is fixed: set it before fmi2ExitInitializationMode (or call fmi2Reset)"),
             "parameter `tau` is fixed: set it before fmi3ExitInitializationMode (or call fmi3Reset)"
         );
-        assert_eq!(fmi3_names("unknown value reference 7 for fmi2SetReal"), "unknown value reference 7 for fmi3SetFloat64");
+        assert_eq!(
+            fmi3_names("unknown value reference 7 for fmi2SetReal"),
+            "unknown value reference 7 for fmi3SetFloat64"
+        );
     }
 
     #[test]

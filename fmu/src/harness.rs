@@ -7,7 +7,7 @@
 
 use crate::lifecycle::State;
 use crate::model::{state, Model, Phase};
-use crate::variables::{self as var, Id, N_REAL};
+use crate::variables::{self as var, vr, Id, N_REAL};
 
 /// What [`fmu_state`] did with the bytes.
 #[derive(Debug, Clone, PartialEq)]
@@ -87,4 +87,155 @@ pub fn fuzz_state(bytes: &[u8]) {
     let mut sealed = bytes.to_vec();
     state::seal(&mut sealed);
     fmu_state(&sealed);
+}
+
+/// What [`fmi3_calls`] observed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CallsOutcome {
+    /// Calls that returned `fmi3OK` or `fmi3Warning`.
+    pub completed: usize,
+    /// Calls that returned `fmi3Error`.
+    pub refused: usize,
+}
+
+/// Messages of the [`fmi3_calls`] instances (one process-wide list: the
+/// FMI 3.0 logger gets no instance, and fuzz inputs run one at a time).
+static CALL_LOG: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+unsafe extern "C" fn call_logger(
+    _: *mut std::ffi::c_void,
+    _: crate::ffi3::fmi3Status,
+    _: *const std::ffi::c_char,
+    msg: *const std::ffi::c_char,
+) {
+    // SAFETY: the FMU passes a valid NUL-terminated message.
+    let text = unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy().into_owned();
+    CALL_LOG.lock().unwrap_or_else(|p| p.into_inner()).push(text);
+}
+
+/// Drives one FMI 3.0 instance through the C ABI with a call sequence
+/// decoded from `bytes` (4 bytes a call: which call, and three argument
+/// bytes): array getters and setters with value references among the
+/// variables, `time` and unknown ones, right and wrong `nValues`, values in
+/// and out of range, steps of every size, the lifecycle calls and FMU-state
+/// round trips, in any order.
+///
+/// # Panics
+/// When a call returns anything but OK, Warning or Error, when a getter or
+/// setter completes although `nValues` is not the number of elements of its
+/// value references, when a Float64 read after `fmi3OK` is not finite, when
+/// `fmi3DoStep` completes with a flag set or a wrong last successful time,
+/// or when any message reports an internal error (a caught panic).
+pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
+    use crate::ffi3::*;
+    use crate::variables::{vars3, TIME_VR};
+    let token = std::ffi::CString::new(crate::xml3::instantiation_token()).expect("no NUL in the token");
+    // SAFETY: valid strings, no intermediate variables, a valid logger.
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"fuzz".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            0,
+            1,
+            0,
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            Some(call_logger),
+            None,
+        )
+    };
+    assert!(!c.is_null(), "instantiation failed");
+    let mut vrs: Vec<(u32, usize)> = vars3().map(|v| (v.vr, v.spec.count)).collect();
+    vrs.extend([(TIME_VR, 1), (vr(Id::Wind, 1), 0), (9999, 0), (u32::MAX, 0)]);
+    let count = |r: u32| vrs.iter().find(|x| x.0 == r).map_or(0, |x| x.1);
+    let xs = [0.0, 1.0, 5.5, 150.0, 1800.0, -1.0, f64::NAN, f64::INFINITY, 1e300, 3.0];
+    let mut out = CallsOutcome::default();
+    let mut state: *mut std::ffi::c_void = std::ptr::null_mut();
+    let mut time = 0.0;
+    for call in bytes.chunks(4) {
+        let [op, a, b, d] = [0, 1, 2, 3].map(|i| call.get(i).copied().unwrap_or(0));
+        let refs: Vec<u32> = (0..usize::from(b % 3)).map(|j| vrs[(usize::from(a) + 7 * j) % vrs.len()].0).collect();
+        let want: usize = refs.iter().map(|&r| count(r)).sum();
+        let n = if d % 4 == 0 { want } else { usize::from(d) % 40 };
+        let mut values = vec![xs[usize::from(d) % xs.len()]; n];
+        let sizes_ok = n == want && refs.iter().all(|&r| count(r) > 0);
+        let status = match op % 8 {
+            0 => {
+                // SAFETY: arrays of the stated lengths.
+                let s = unsafe { fmi3GetFloat64(c, refs.as_ptr(), refs.len(), values.as_mut_ptr(), n) };
+                if s == fmi3Status::fmi3OK {
+                    assert!(values.iter().all(|x| x.is_finite()), "a non-finite Float64 after fmi3OK: {values:?}");
+                }
+                s
+            }
+            // SAFETY: arrays of the stated lengths.
+            1 => unsafe { fmi3SetFloat64(c, refs.as_ptr(), refs.len(), values.as_ptr(), n) },
+            2 => {
+                let ints: Vec<i64> = values.iter().map(|&x| if x.is_finite() { x as i64 } else { i64::MIN }).collect();
+                // SAFETY: arrays of the stated lengths.
+                unsafe { fmi3SetInt64(c, refs.as_ptr(), refs.len(), ints.as_ptr(), n) }
+            }
+            3 => {
+                let h = [60.0, 600.0, 1800.0, 1e-3, 0.0, -60.0, f64::NAN, 1e12][usize::from(a) % 8];
+                let (mut e, mut t, mut r, mut last) = (true, true, true, f64::NAN);
+                // SAFETY: writable out-values.
+                let s = unsafe { fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last) };
+                if s <= fmi3Status::fmi3Warning {
+                    assert!(!e && !t && !r, "fmi3DoStep completed with a flag set");
+                    let mut now = f64::NAN;
+                    // SAFETY: one-element arrays.
+                    let st = unsafe { fmi3GetFloat64(c, &TIME_VR, 1, &mut now, 1) };
+                    assert_eq!((st, last), (fmi3Status::fmi3OK, now), "lastSuccessfulTime is not the time reached");
+                    assert!((last - (time + h)).abs() <= 1e-6 * (1.0 + last.abs()), "{last} after {time} + {h}");
+                    time = last;
+                }
+                s
+            }
+            4 => match a % 4 {
+                0 => fmi3EnterInitializationMode(c, 0, 0.0, 0.0, b % 2, f64::from(d) * 1800.0),
+                1 => fmi3ExitInitializationMode(c),
+                2 => fmi3Terminate(c),
+                _ => {
+                    time = 0.0;
+                    fmi3Reset(c)
+                }
+            },
+            5 => {
+                // SAFETY: a writable handle of this instance.
+                let s = unsafe { fmi3GetFMUState(c, &mut state) };
+                if s == fmi3Status::fmi3OK && a % 2 == 0 {
+                    let s2 = fmi3SetFMUState(c, state);
+                    assert_eq!(s2, fmi3Status::fmi3OK, "a state just saved is refused");
+                }
+                s
+            }
+            6 => {
+                let mut ints = vec![0i64; n];
+                // SAFETY: arrays of the stated lengths.
+                unsafe { fmi3GetInt64(c, refs.as_ptr(), refs.len(), ints.as_mut_ptr(), n) }
+            }
+            _ => {
+                let mut flags = vec![false; n];
+                // SAFETY: arrays of the stated lengths.
+                unsafe { fmi3GetBoolean(c, refs.as_ptr(), refs.len(), flags.as_mut_ptr(), n) }
+            }
+        };
+        match status {
+            fmi3Status::fmi3OK | fmi3Status::fmi3Warning => {
+                if matches!(op % 8, 0 | 1 | 2 | 6 | 7) {
+                    assert!(sizes_ok || refs.is_empty() && n == 0, "completed with nValues {n} for {refs:?} ({want})");
+                }
+                out.completed += 1;
+            }
+            fmi3Status::fmi3Error => out.refused += 1,
+            s => panic!("unexpected status {s:?}"),
+        }
+    }
+    fmi3FreeInstance(c);
+    let log = std::mem::take(&mut *CALL_LOG.lock().unwrap_or_else(|p| p.into_inner()));
+    assert!(log.iter().all(|m| !m.contains("internal error")), "{log:?}");
+    out
 }

@@ -118,7 +118,10 @@ mod tests {
         assert_eq!(NOT_STEPPING, states(&live));
         assert_eq!(ANY_INSTANTIATED, states(&[&live[..], &[StepInProgress]].concat()));
         let f3 = Function { name: "fmi3DoStep", mask: states(&[STEP_MODE]), ..Function::DEFAULT3 };
-        assert!(f3.check(Terminated).unwrap_err().contains("fmi3DoStep: Illegal call sequence (the instance is in state Terminated)"));
+        assert!(f3
+            .check(Terminated)
+            .unwrap_err()
+            .contains("fmi3DoStep: Illegal call sequence (the instance is in state Terminated)"));
         assert!(f3.check(StepComplete).is_ok());
         let f3 = Function { name: "fmi3Terminate", mask: states(&[Instantiated]), ..Function::DEFAULT3 };
         assert!(f3.check(StepComplete).unwrap_err().contains("state StepMode"));

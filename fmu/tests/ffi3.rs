@@ -198,7 +198,11 @@ fn illegal_call_sequences_fail_and_terminate() {
     let fmu = Fmu::load();
     let env = 303;
     let c = fmu.instantiate3(env);
-    expect_error(env, fmu.do_step3(c, 0.0, 60.0).0, "fmi3DoStep: Illegal call sequence (the instance is in state Instantiated)");
+    expect_error(
+        env,
+        fmu.do_step3(c, 0.0, 60.0).0,
+        "fmi3DoStep: Illegal call sequence (the instance is in state Instantiated)",
+    );
     // Terminated now: getters allowed, setters and steps not
     assert_eq!(fmu.get_f64(c, &[vr(Id::Tau, 0)], 1).0, fmi3OK);
     expect_error(env, fmu.set_f64(c, &[vr(Id::Tau, 0)], &[900.0]), "fmi3SetFloat64: Illegal call sequence");
@@ -218,7 +222,11 @@ fn illegal_call_sequences_fail_and_terminate() {
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
     fmu.init3(c, None);
     // a parameter after initialization: refused with the FMI 3 names
-    expect_error(env, fmu.set_f64(c, &[vr(Id::Tau, 0)], &[900.0]), "before fmi3ExitInitializationMode (or call fmi3Reset)");
+    expect_error(
+        env,
+        fmu.set_f64(c, &[vr(Id::Tau, 0)], &[900.0]),
+        "before fmi3ExitInitializationMode (or call fmi3Reset)",
+    );
     fmu.free3(c);
     // a freed handle is no longer an instance: refused without being touched
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3Error);
@@ -233,7 +241,9 @@ fn an_instance_of_one_abi_is_refused_by_the_other() {
     let c2 = fmu.instantiate(&cb);
     let c3 = fmu.instantiate3(304);
     assert_eq!(fmu.unit3(c2, "fmi3Reset"), fmi3Error);
-    assert!(take_log(304).iter().any(|(s, m)| *s == fmi2Error && m.contains("fmi3Reset: the instance was created by fmi2Instantiate")));
+    assert!(take_log(304)
+        .iter()
+        .any(|(s, m)| *s == fmi2Error && m.contains("fmi3Reset: the instance was created by fmi2Instantiate")));
     assert_eq!(fmu.unit(c3, "fmi2Reset"), fmi2Error);
     expect_error(304, fmi3Error, "fmi2Reset: the instance was created by fmi3InstantiateCoSimulation");
     // freeing through the wrong ABI does nothing; both still work
@@ -245,6 +255,9 @@ fn an_instance_of_one_abi_is_refused_by_the_other() {
     fmu.free(c2);
     fmu.free3(c3);
 }
+
+/// One bad call on an initialized instance.
+type Case<'a> = Box<dyn Fn(&Fmu, C) -> fmi3Status + 'a>;
 
 #[test]
 fn null_pointers_unknown_value_references_and_wrong_sizes() {
@@ -259,44 +272,79 @@ fn null_pointers_unknown_value_references_and_wrong_sizes() {
         fmu.init3(c, None);
         c
     };
-    let cases: Vec<(&str, Box<dyn Fn(&Fmu, C) -> fmi3Status>)> = vec![
-        // SAFETY (each case): NULL where the FMU must refuse, valid arrays of the stated lengths elsewhere.
-        ("argument `valueReferences` must not be NULL", Box::new(|_, c| unsafe { get(c, null(), 1, [0.0].as_mut_ptr(), 1) })),
-        ("argument `values` must not be NULL", Box::new(move |_, c| unsafe { get(c, &wind, 1, null_mut(), GATES) })),
-        ("argument `values` must not be NULL", Box::new(move |_, c| unsafe { set(c, &wind, 1, null(), GATES) })),
+    let cases: Vec<(&str, Case)> = vec![
+        (
+            "argument `valueReferences` must not be NULL",
+            // SAFETY: NULL value references with nvr = 1: the FMU must refuse before reading.
+            Box::new(|_, c| unsafe { get(c, null(), 1, [0.0].as_mut_ptr(), 1) }),
+        ),
+        (
+            "argument `values` must not be NULL",
+            // SAFETY: a valid value reference, NULL values: refused before writing.
+            Box::new(move |_, c| unsafe { get(c, &wind, 1, null_mut(), GATES) }),
+        ),
+        (
+            "argument `values` must not be NULL",
+            // SAFETY: as above, for the setter.
+            Box::new(move |_, c| unsafe { set(c, &wind, 1, null(), GATES) }),
+        ),
         ("unknown value reference 9999", Box::new(|f, c| f.get_f64(c, &[9999], 1).0)),
         ("unknown value reference", Box::new(move |f, c| f.get_f64(c, &[wind + 1], 1).0)),
-        ("nValues = 17, but the 1 value reference(s) given hold 18 value(s)", Box::new(move |f, c| f.get_f64(c, &[wind], 17).0)),
+        (
+            "nValues = 17, but the 1 value reference(s) given hold 18 value(s)",
+            Box::new(move |f, c| f.get_f64(c, &[wind], 17).0),
+        ),
         ("nValues = 19", Box::new(move |f, c| f.set_f64(c, &[wind], &[5.0; 19]))),
-        ("nValues = 1, but the 2 value reference(s) given hold 2 value(s)", Box::new(|f, c| f.get_f64(c, &[vr(Id::Tau, 0), vr(Id::Altitude, 0)], 1).0)),
-        ("`sensor`, a Enumeration variable: use fmi3GetInt64", Box::new(|f, c| f.get_f64(c, &[vr(Id::Sensor, 0)], 1).0)),
+        (
+            "nValues = 1, but the 2 value reference(s) given hold 2 value(s)",
+            Box::new(|f, c| f.get_f64(c, &[vr(Id::Tau, 0), vr(Id::Altitude, 0)], 1).0),
+        ),
+        (
+            "`sensor`, a Enumeration variable: use fmi3GetInt64",
+            Box::new(|f, c| f.get_f64(c, &[vr(Id::Sensor, 0)], 1).0),
+        ),
         ("`time` is the independent variable", Box::new(|f, c| f.set_f64(c, &[TIME_VR], &[1.0]))),
         ("wind speed must be finite", Box::new(move |f, c| f.set_f64(c, &[wind], &[f64::NAN; GATES]))),
-        ("this FMU has no String variables", Box::new(|f, c| {
-            let g = sym!(f, fmi3GetString: Get3<*const c_char>);
-            let mut s = [null::<c_char>()];
-            // SAFETY: one-element arrays.
-            unsafe { g(c, &7, 1, s.as_mut_ptr(), 1) }
-        })),
-        ("argument `lastSuccessfulTime` must not be NULL", Box::new(|f, c| {
-            let d = sym!(f, fmi3DoStep: unsafe extern "C" fn(C, f64, f64, u8, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status);
-            let (mut a, mut b, mut e) = (false, false, false);
-            // SAFETY: writable flags; the time pointer is NULL on purpose.
-            unsafe { d(c, 0.0, 60.0, 1, &mut a, &mut b, &mut e, null_mut()) }
-        })),
-        ("is not a Controller", Box::new(|f, c| {
-            f.unit3(c, "fmi3Reset");
-            f.set_enum(c, vr(Id::Controller, 0), 9)
-        })),
-        ("outside the range", Box::new(|f, c| {
-            f.unit3(c, "fmi3Reset");
-            f.set_enum(c, vr(Id::Motion, 0), 1 << 40)
-        })),
-        ("`moves` is an output and cannot be set", Box::new(|f, c| {
-            let s = sym!(f, fmi3SetUInt64: Set3<u64>);
-            // SAFETY: one-element arrays.
-            unsafe { s(c, &vr(Id::Moves, 0), 1, &3, 1) }
-        })),
+        (
+            "this FMU has no String variables",
+            Box::new(|f, c| {
+                let g = sym!(f, fmi3GetString: Get3<*const c_char>);
+                let mut s = [null::<c_char>()];
+                // SAFETY: one-element arrays.
+                unsafe { g(c, &7, 1, s.as_mut_ptr(), 1) }
+            }),
+        ),
+        (
+            "argument `lastSuccessfulTime` must not be NULL",
+            Box::new(|f, c| {
+                let d = sym!(f, fmi3DoStep: unsafe extern "C" fn(C, f64, f64, u8, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status);
+                let (mut a, mut b, mut e) = (false, false, false);
+                // SAFETY: writable flags; the time pointer is NULL on purpose.
+                unsafe { d(c, 0.0, 60.0, 1, &mut a, &mut b, &mut e, null_mut()) }
+            }),
+        ),
+        (
+            "is not a Controller",
+            Box::new(|f, c| {
+                f.unit3(c, "fmi3Reset");
+                f.set_enum(c, vr(Id::Controller, 0), 9)
+            }),
+        ),
+        (
+            "outside the range",
+            Box::new(|f, c| {
+                f.unit3(c, "fmi3Reset");
+                f.set_enum(c, vr(Id::Motion, 0), 1 << 40)
+            }),
+        ),
+        (
+            "`moves` is an output and cannot be set",
+            Box::new(|f, c| {
+                let s = sym!(f, fmi3SetUInt64: Set3<u64>);
+                // SAFETY: one-element arrays.
+                unsafe { s(c, &vr(Id::Moves, 0), 1, &3, 1) }
+            }),
+        ),
     ];
     for (needle, case) in &cases {
         let c = fresh(&fmu);
@@ -327,14 +375,28 @@ fn instantiation_refusals_are_logged_and_return_null() {
         expect_error(env, fmi3Error, needle);
     };
     refused(fmu.instantiate3_with(c"x", &guid, false, &[], env, Some(logger3)), "does not match this binary's");
-    refused(fmu.instantiate3_with(c"", &token, false, &[], env, Some(logger3)), "instanceName must be a non-empty string");
+    refused(
+        fmu.instantiate3_with(c"", &token, false, &[], env, Some(logger3)),
+        "instanceName must be a non-empty string",
+    );
     refused(fmu.instantiate3_with(c"x", &token, true, &[], env, Some(logger3)), "no event mode");
     refused(fmu.instantiate3_with(c"x", &token, false, &[1, 2], env, Some(logger3)), "no intermediate update");
     assert!(fmu.instantiate3_with(c"x", &guid, false, &[], env, None).is_null(), "refused without a logger too");
-    type Me = unsafe extern "C" fn(*const c_char, *const c_char, *const c_char, u8, u8, *mut c_void, Option<fmi3LogMessageCallback>) -> C;
+    type Me = unsafe extern "C" fn(
+        *const c_char,
+        *const c_char,
+        *const c_char,
+        u8,
+        u8,
+        *mut c_void,
+        Option<fmi3LogMessageCallback>,
+    ) -> C;
     let me = sym!(fmu, fmi3InstantiateModelExchange: Me);
     // SAFETY: valid strings and callback.
-    refused(unsafe { me(c"x".as_ptr(), token.as_ptr(), null(), 0, 0, env as *mut c_void, Some(logger3)) }, "Co-Simulation only");
+    refused(
+        unsafe { me(c"x".as_ptr(), token.as_ptr(), null(), 0, 0, env as *mut c_void, Some(logger3)) },
+        "Co-Simulation only",
+    );
     // no logger: an instance that never logs, and still works
     let c = fmu.instantiate3_with(c"quiet", &token, false, &[], env, None);
     assert!(!c.is_null());

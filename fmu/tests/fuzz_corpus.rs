@@ -101,3 +101,124 @@ fn sealing_reaches_the_field_checks() {
         other => panic!("{other:?}"),
     }
 }
+
+#[macro_use]
+mod common;
+
+/// Every state corpus file gets the library's verdict through both ABIs:
+/// accepted by `fmi2DeSerializeFMUstate` + `fmi2SetFMUstate` and by
+/// `fmi3DeserializeFMUState` + `fmi3SetFMUState` exactly when the library
+/// (the fuzz target's check) accepts it.
+#[test]
+fn every_state_corpus_file_gets_the_same_verdict_through_both_abis() {
+    use common::*;
+    let fmu = Fmu::load();
+    let cb = callbacks(710);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus_dir()).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    for f in files {
+        let bytes = std::fs::read(&f).unwrap();
+        let accepted = matches!(harness::fmu_state(&bytes), StateOutcome::Accepted { .. });
+        let c2 = fmu.instantiate(&cb);
+        let c3 = fmu.instantiate3(710);
+        let (d2, s2) = fmu.restore(c2, &bytes);
+        let (d3, s3) = fmu.restore3(c3, &bytes);
+        assert_eq!(d2 == fmi2OK && s2 == Some(fmi2OK), accepted, "{}: FMI 2", f.display());
+        assert_eq!(d3 == fmi3OK && s3 == Some(fmi3OK), accepted, "{}: FMI 3", f.display());
+        fmu.free(c2);
+        fmu.free3(c3);
+    }
+    take_log(710);
+    take_log3(710);
+}
+
+fn calls_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/fmi3_calls")
+}
+
+/// Call sequences of the `fmi3_calls` target (4 bytes a call, see
+/// `awe_fmu::harness::fmi3_calls`): the lifecycle with array reads and
+/// writes of the right sizes, then wrong sizes, unknown value references,
+/// bad values, steps of every size and state round trips.
+fn call_seeds() -> Vec<(&'static str, Vec<u8>)> {
+    let lifecycle = vec![
+        4, 0, 0, 40, // enter initialization mode, stop at 40 tau
+        1, 20, 1, 12, // set wind (right size) to 5.5
+        4, 1, 0, 0, // exit initialization mode
+        3, 0, 0, 0, // a 60 s step
+        0, 20, 1, 0, // get wind
+        0, 30, 2, 0, // get two outputs
+        7, 36, 1, 0, // get observed
+        5, 0, 0, 0, // save and restore the state
+        3, 2, 0, 0, // an 1800 s step
+        4, 2, 0, 0, // terminate
+        0, 23, 1, 0, // get in Terminated
+        4, 3, 0, 0, // reset
+    ];
+    let hostile = vec![
+        0, 20, 1, 17, // get wind with nValues 17
+        1, 37, 1, 4, // set an unknown value reference
+        4, 0, 0, 1, 4, 1, 0, 0, // initialize
+        1, 20, 1, 6, // wind -1 with the wrong size
+        1, 20, 1, 8, // NaN wind, right size
+        3, 5, 0, 0, 3, 6, 0, 0, 3, 7, 0, 0, // negative, NaN and huge steps
+        2, 17, 1, 7, // an enumeration set to NaN
+        6, 17, 2, 2, // enumerations with nValues 2
+        5, 1, 0, 0, // save only
+        3, 4, 0, 0, // a zero step
+        0, 36, 1, 0, // get observed as Float64
+    ];
+    vec![("seed-lifecycle.bin", lifecycle), ("seed-hostile.bin", hostile)]
+}
+
+#[test]
+fn fmi3_call_corpus_is_current_and_replays() {
+    let dir = calls_dir();
+    let write = std::env::var_os("AWE_FMU_WRITE_CORPUS").is_some();
+    for (name, bytes) in call_seeds() {
+        let path = dir.join(name);
+        if write {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &bytes).unwrap();
+        }
+        let committed = std::fs::read(&path).unwrap_or_default();
+        assert!(
+            committed == bytes,
+            "{} is stale: run `AWE_FMU_WRITE_CORPUS=1 cargo nextest run -p awe-fmu --test fuzz_corpus`",
+            path.display()
+        );
+        let out = harness::fmi3_calls(&bytes);
+        assert!(out.completed > 0 && out.refused > 0 || name == "seed-lifecycle.bin", "{name}: {out:?}");
+        if name == "seed-lifecycle.bin" {
+            assert_eq!(out.refused, 0, "{name}: every call of the lifecycle seed completes");
+        }
+    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    for f in files {
+        harness::fmi3_calls(&std::fs::read(&f).unwrap()); // panics on a broken invariant
+    }
+}
+
+/// Seeded, count-bounded random call sequences through the FMI 3.0 ABI.
+#[test]
+fn random_fmi3_call_sequences() {
+    let mut x: u64 = 0x5eed_fa11_2026_0003;
+    let mut total = harness::CallsOutcome::default();
+    for _ in 0..400 {
+        let bytes: Vec<u8> = (0..4 * 48)
+            .map(|_| {
+                // xorshift64: a fixed, reproducible stream
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 24) as u8
+            })
+            .collect();
+        let out = harness::fmi3_calls(&bytes);
+        total.completed += out.completed;
+        total.refused += out.refused;
+    }
+    println!("{total:?}");
+    assert!(total.completed > 1000 && total.refused > 1000, "{total:?}: both outcomes are exercised");
+}

@@ -16,7 +16,11 @@
 //! message naming the refusal and leaves the instance exactly as it was (its
 //! outputs and its next step, compared with a twin instance); the library's
 //! own check (`awe_fmu::harness::fmu_state`, the cargo-fuzz target) agrees
-//! with the FFI; `fmi2FreeInstance` frees in every state.
+//! with the FFI; `fmi2FreeInstance` frees in every state. Every blob also
+//! goes through the FMI 3.0 ABI (`fmi3DeserializeFMUState` +
+//! `fmi3SetFMUState` + `fmi3DoStep` + the array getters +
+//! `fmi3FreeInstance`), which must give the same verdict, the same
+//! guarantees and the same values as FMI 2.0.
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
@@ -467,6 +471,11 @@ fn state_child() {
             assert_eq!(fmu.do_step(twin, t, 600.0), fmi2OK);
             assert_eq!(bits(&fmu.reals(a).unwrap()), bits(&fmu.reals(twin).unwrap()), "{what}: the next step differs");
         }
+        fmi3_case(&fmu, env, &what, reference, &blob, ok, |fmu| {
+            // what the FMI 2.0 instances hold now: `a` after the blob (and
+            // its steps), `twin` after the reference and one 600 s step
+            (fmu.reals(a).ok().map(|v| bits(&v)), bits(&fmu.reals(twin).unwrap()))
+        });
         for c in [a, twin] {
             fmu.free(c);
             // freed: the handle is no longer a live instance
@@ -476,6 +485,68 @@ fn state_child() {
     }
     println!("batch {b}: {accepted} accepted, {refused} refused");
     assert!(refused > 0 && accepted > 0, "every batch has cases of both outcomes");
+}
+
+/// The FMI 3.0 half of a state case: `blob` through an FMI 3.0 instance
+/// restored to `reference` first; `ok` is the FMI 2.0 verdict, and `fmi2`
+/// gives the FMI 2.0 values to compare with (see the call).
+fn fmi3_case(
+    fmu: &Fmu,
+    env: usize,
+    what: &str,
+    reference: &[u8],
+    blob: &[u8],
+    ok: bool,
+    fmi2: impl Fn(&Fmu) -> (Option<Vec<u64>>, Vec<u64>),
+) {
+    let c = fmu.instantiate3(env);
+    assert_eq!(fmu.restore3(c, reference), (fmi3OK, Some(fmi3OK)), "{what}: FMI 3, the reference state");
+    let before = bits(&fmu.reals3(c).unwrap());
+    let (de, set) = fmu.restore3(c, blob);
+    let ok3 = de == fmi3OK && set == Some(fmi3OK);
+    assert_eq!(ok3, ok, "{what}: FMI 3 {de:?}/{set:?} disagrees with FMI 2");
+    if ok3 {
+        step_on3(fmu, c, what);
+        let (a2, _) = fmi2(fmu);
+        assert_eq!(fmu.reals3(c).ok().map(|v| bits(&v)), a2, "{what}: FMI 3 and FMI 2 differ after the accepted state");
+    } else {
+        let log = take_log3(env);
+        assert!(
+            log.iter()
+                .any(|(s, m)| *s == fmi3Error && m.contains("fmi3DeserializeFMUState: serialized FMU state refused: ")),
+            "{what}: no FMI 3 refusal message in {log:?}"
+        );
+        assert_eq!(bits(&fmu.reals3(c).unwrap()), before, "{what}: a refused state changed the FMI 3 outputs");
+        let t = fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1).1[0];
+        assert_eq!(fmu.do_step3(c, t, 600.0).0, fmi3OK, "{what}: FMI 3 cannot step after a refusal");
+        assert_eq!(bits(&fmu.reals3(c).unwrap()), fmi2(fmu).1, "{what}: the FMI 3 step differs from FMI 2's twin");
+    }
+    fmu.free3(c);
+    assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3Error, "{what}: fmi3FreeInstance did not free");
+    take_log3(env);
+}
+
+/// [`step_on`] through FMI 3.0: `fmi3DoStep`'s flags and last successful
+/// time checked after each OK, and every output finite.
+fn step_on3(fmu: &Fmu, c: C, what: &str) {
+    let (s, t) = fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1);
+    if s != fmi3OK {
+        return;
+    }
+    let tau = fmu.get_f64(c, &[vr(Id::Tau, 0)], 1).1[0];
+    let mut t = t[0];
+    for h in [tau / 3.0, tau] {
+        match fmu.do_step3(c, t, h) {
+            (fmi3OK | fmi3Warning, flags, last) => {
+                assert_eq!(flags, [false; 3], "{what}: fmi3DoStep asked for events, termination or returned early");
+                assert_eq!(last, fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1).1[0], "{what}: lastSuccessfulTime");
+                let reals = fmu.reals3(c).unwrap_or_else(|s| panic!("{what}: fmi3GetFloat64 returned {s:?}"));
+                assert!(reals.iter().all(|x| x.is_finite()), "{what}: a non-finite output after fmi3OK");
+            }
+            _ => return,
+        }
+        t += h;
+    }
 }
 
 // ---------------------------------------------------------------------

@@ -439,7 +439,8 @@ impl Fmu {
     /// The serialized bytes of the FMI 3 instance's current state.
     pub fn state_bytes3(&self, c: C) -> Vec<u8> {
         let get = sym!(self, fmi3GetFMUState: unsafe extern "C" fn(C, *mut *mut c_void) -> fmi3Status);
-        let size_fn = sym!(self, fmi3SerializedFMUStateSize: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> fmi3Status);
+        let size_fn =
+            sym!(self, fmi3SerializedFMUStateSize: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> fmi3Status);
         let ser = sym!(self, fmi3SerializeFMUState: unsafe extern "C" fn(C, *mut c_void, *mut u8, usize) -> fmi3Status);
         let free = sym!(self, fmi3FreeFMUState: unsafe extern "C" fn(C, *mut *mut c_void) -> fmi3Status);
         let mut s: *mut c_void = null_mut();
