@@ -162,7 +162,8 @@ class Slave:
             return self.fmu.getBoolean(vr)[0]
         return self.fmu.getInteger(vr)[0]
 
-    def step(self, h):
+    def step(self, h: float) -> None:
+        """One fmi3DoStep of `h` seconds."""
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
 
@@ -195,12 +196,31 @@ ARRAYS = ["gate_height", "wind", "reading", "forecast_mean", "forecast_std", "ob
 ALL_OUTPUTS = INTERVAL_OUTPUTS + ["energy", "planned_altitude", "reading", "forecast_mean", "forecast_std", "observed"]
 
 
-def fmi2_names(names):
-    """The FMI 2 variable names of FMI 3 names: an array becomes its GATES scalars."""
+def fmi2_names(names: list[str]) -> list[str]:
+    """The FMI 2 variable names of FMI 3 names.
+
+    Parameters
+    ----------
+    names : list of str
+        FMI 3 variable names; an array becomes its GATES scalars ``name[i]``.
+
+    Returns
+    -------
+    list of str
+        The FMI 2 names, arrays first.
+    """
     return [f"{n}[{i + 1}]" for n in names if n in ARRAYS for i in range(GATES)] + [n for n in names if n not in ARRAYS]
 
 
-def run3(fmu3, wind, setpoint=None, step=TAU, start_values=None, output=None, **kw):
+def run3(
+    fmu3: str,
+    wind: np.ndarray,
+    setpoint: np.ndarray | None = None,
+    step: float = TAU,
+    start_values: dict | None = None,
+    output: list[str] | None = None,
+    **kw,
+) -> np.ndarray:
     """Simulates the whole record through simulate_fmu on the FMI 3 FMU.
 
     fmpy 0.3.32's input table cannot hold array inputs (it stacks the
@@ -208,6 +228,28 @@ def run3(fmu3, wind, setpoint=None, step=TAU, start_values=None, output=None, **
     the wind array and the setpoint are set as fmpy would hold them: the
     values of interval 0 as start values, then those of each interval from
     the step_finished callback at the communication point where it starts.
+
+    Parameters
+    ----------
+    fmu3 : str
+        Path of the FMI 3 FMU.
+    wind : numpy.ndarray
+        Wind (intervals x GATES, m/s), one row per interval.
+    setpoint : numpy.ndarray, optional
+        External altitude setpoint per interval (m).
+    step : float
+        Communication step (s).
+    start_values : dict, optional
+        Parameters by name.
+    output : list of str, optional
+        Outputs to record (default: every output).
+    **kw
+        Passed on to simulate_fmu.
+
+    Returns
+    -------
+    numpy.ndarray
+        fmpy's result, arrays as (rows, GATES) fields.
     """
     sv = dict(start_values or {})
     sv["wind"] = list(map(float, wind[0]))
@@ -235,9 +277,21 @@ def run3(fmu3, wind, setpoint=None, step=TAU, start_values=None, output=None, **
     )
 
 
-def columns(result, names):
-    """Each output of `names` as scalar columns `name` / `name[i]` (FMI 2
-    naming), from an FMI 2 or FMI 3 result."""
+def columns(result: np.ndarray, names: list[str]) -> dict[str, np.ndarray]:
+    """Each output of `names` as scalar columns, from an FMI 2 or FMI 3 result.
+
+    Parameters
+    ----------
+    result : numpy.ndarray
+        A simulate_fmu result.
+    names : list of str
+        FMI 3 output names.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Columns by FMI 2 name (``name`` or ``name[i]``).
+    """
     out = {}
     for n in names:
         if n in ARRAYS and n in result.dtype.names:
@@ -252,9 +306,19 @@ def columns(result, names):
 
 
 class Slave3:
-    """An FMU3Slave with its own messages and values by name (arrays whole)."""
+    """An FMU3Slave with its own messages and values by name (arrays whole).
 
-    def __init__(self, unzipdir, model_description, name="slave3"):
+    Parameters
+    ----------
+    unzipdir : str
+        The extracted FMI 3 FMU.
+    model_description : fmpy.model_description.ModelDescription
+        Its model description.
+    name : str
+        Instance name.
+    """
+
+    def __init__(self, unzipdir: str, model_description, name: str = "slave3") -> None:
         from fmpy.fmi3 import FMU3Slave
 
         #: this instance's messages (status, message)
@@ -275,36 +339,41 @@ class Slave3:
         self.freed = False
         self.time = 0.0
 
-    def text(self):
+    def text(self) -> str:
+        """Every message of this instance, one per line."""
         return "\n".join(m for _, m in self.messages)
 
-    def _accessor(self, name):
+    def _accessor(self, name: str):
         v = self.var[name]
         return "Int64" if v.type == "Enumeration" else v.type, v
 
-    def init(self, start_values=None, stop_time=None):
+    def init(self, start_values: dict | None = None, stop_time: float | None = None) -> None:
+        """Sets `start_values` in Instantiated, then initializes at t = 0."""
         for name, value in (start_values or {}).items():
             self.set(name, value)
         self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop_time)
         self.fmu.exitInitializationMode()
         self.time = 0.0
 
-    def set(self, name, value):
+    def set(self, name: str, value) -> None:
+        """Sets a variable (an array from a sequence)."""
         ty, v = self._accessor(name)
         values = list(np.atleast_1d(value))
         getattr(self.fmu, "set" + ty)([v.valueReference], values)
 
-    def get(self, name):
+    def get(self, name: str):
+        """A variable's value (a tuple for arrays)."""
         ty, v = self._accessor(name)
         n = int(np.prod(v.shape)) if v.shape else 1
         values = getattr(self.fmu, "get" + ty)([v.valueReference], nValues=n)
         return tuple(values) if v.shape else values[0]
 
-    def step(self, h):
+    def step(self, h: float) -> None:
+        """One fmi3DoStep of `h` seconds."""
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
 
-    def interval(self, row, setpoint=None, step=TAU):
+    def interval(self, row, setpoint: float | None = None, step: float = TAU) -> tuple:
         """One interval with its wind; returns every output."""
         self.set("wind", [float(x) for x in row])
         if setpoint is not None:
@@ -313,7 +382,7 @@ class Slave3:
             self.step(step)
         return tuple(self.get(n) for n in ALL_OUTPUTS)
 
-    def free(self):
+    def free(self) -> None:
         """fmi3FreeInstance once (idempotent)."""
         if not self.freed:
             self.freed = True

@@ -76,7 +76,7 @@ def test_arrays_enumerations_and_capabilities(model_description3, model_descript
     assert len(fmi2) == sum(int(np.prod(x.shape)) if x.shape else 1 for n, x in v.items() if n != "time")
 
 
-def assert_same(r2, r3, what):
+def assert_same(r2: np.ndarray, r3: np.ndarray, what: str) -> None:
     """Every output of the two results equal bit for bit, time included."""
     assert np.array_equal(r2["time"], r3["time"]), what
     a, b = columns(r2, ALL_OUTPUTS), columns(r3, ALL_OUTPUTS)
@@ -136,7 +136,7 @@ print(json.dumps([[float(y).hex() for x in o for y in np.atleast_1d(x)] for o in
 """
 
 
-def hexes(outs):
+def hexes(outs: list[tuple]) -> list[list[str]]:
     """Every value of a list of interval outputs, as exact hex strings."""
     flat = []
     for o in outs:
