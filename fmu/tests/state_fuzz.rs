@@ -20,7 +20,7 @@
 //! goes through the FMI 3.0 ABI (`fmi3DeserializeFMUState` +
 //! `fmi3SetFMUState` + `fmi3DoStep` + the array getters +
 //! `fmi3FreeInstance`), which must give the same verdict, the same
-//! guarantees and the same values as FMI 2.0.
+//! guarantees and the same values as FMI 2.0; so does every parameter case.
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
@@ -656,7 +656,7 @@ fn param_child() {
         let env = 5000 + idx;
         let cb = callbacks(env);
         let c = fmu.instantiate(&cb);
-        let mut set_ok = true;
+        let (mut set_ok, mut init_ok) = (true, false);
         for (i, (name, r, x)) in case.set.iter().enumerate() {
             let st = if *r >= var::INT_BASE { fmu.set_int(c, *r, *x as i32) } else { fmu.set_reals(c, &[*r], &[*x]) };
             let last = i + 1 == case.set.len();
@@ -677,6 +677,7 @@ fn param_child() {
             assert_eq!(fmu.setup(c, 0.0, None), fmi2OK);
             assert_eq!(fmu.unit(c, "fmi2EnterInitializationMode"), fmi2OK);
             let st = fmu.unit(c, "fmi2ExitInitializationMode");
+            init_ok = st == fmi2OK;
             if case.must_init {
                 assert_eq!(st, fmi2OK, "{what}: {:?}", take_log(env));
             }
@@ -709,12 +710,84 @@ fn param_child() {
         } else {
             refused += 1;
         }
+        // the same case through FMI 3.0: the same verdicts and values
+        let final2 = fmu.reals(c).ok().map(|v| bits(&v));
+        let (set3, init3, final3) = param_case3(&fmu, env, case);
+        assert_eq!((set3, init3), (set_ok, init_ok), "{what}: FMI 3 verdicts differ from FMI 2");
+        if init_ok {
+            assert_eq!(final3, final2, "{what}: FMI 3 values differ from FMI 2");
+        }
         fmu.free(c);
         assert_eq!(fmu.unit(c, "fmi2Reset"), fmi2Error, "{what}: fmi2FreeInstance did not free");
         take_log(env);
     }
     println!("batch {b}: {initialized} initialized, {refused} refused");
     assert!(initialized > 0 && refused > 0, "every batch has cases of both outcomes");
+}
+
+/// A parameter case through FMI 3.0, as `param_child` runs it through FMI
+/// 2.0: the values set with the accessor of each variable's FMI 3 type (a
+/// gate height as the whole `gate_height` array with that element changed),
+/// initialization, then the same wind patterns. Returns whether every value
+/// was accepted, whether the instance initialized (and stepped), and every
+/// Float64 value at the end.
+fn param_case3(fmu: &Fmu, env: usize, case: &ParamCase) -> (bool, bool, Option<Vec<u64>>) {
+    use awe_fmu::variables::{vars3, Fmi3Type};
+    let c = fmu.instantiate3(env);
+    let set_i32 = sym!(fmu, fmi3SetInt32: Set3<i32>);
+    let mut arrays: std::collections::HashMap<u32, Vec<f64>> = std::collections::HashMap::new();
+    let mut set_ok = true;
+    for (i, (name, r, x)) in case.set.iter().enumerate() {
+        let v = vars3().find(|v| (v.vr..v.vr + v.spec.count as u32).contains(r)).expect("every scalar is in a row");
+        let st = match v.ty() {
+            Fmi3Type::Float64 if v.spec.count > 1 => {
+                let a = arrays.entry(v.vr).or_insert_with(|| {
+                    var::scalars().iter().filter(|s| s.spec.id == v.spec.id).map(|s| s.start.unwrap()).collect()
+                });
+                a[(r - v.vr) as usize] = *x;
+                fmu.set_f64(c, &[v.vr], a)
+            }
+            Fmi3Type::Float64 => fmu.set_f64(c, &[*r], &[*x]),
+            Fmi3Type::Int32 => {
+                let y = *x as i32;
+                // SAFETY: one-element arrays.
+                unsafe { set_i32(c, r, 1, &y, 1) }
+            }
+            _ => fmu.set_enum(c, *r, *x as i64),
+        };
+        if i + 1 == case.set.len() && case.outside {
+            assert_eq!(st, fmi3Error, "{name}: FMI 3 accepted a value outside the table's bounds");
+            assert!(take_log3(env).iter().any(|(_, m)| m.contains(name.as_str())), "{name}: FMI 3 message");
+        }
+        if st != fmi3OK {
+            set_ok = false;
+            break;
+        }
+    }
+    let mut init_ok = false;
+    if set_ok {
+        let enter =
+            sym!(fmu, fmi3EnterInitializationMode: unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> fmi3Status);
+        // SAFETY: plain values.
+        assert_eq!(unsafe { enter(c, 0, 0.0, 0.0, 0, 0.0) }, fmi3OK);
+        if fmu.unit3(c, "fmi3ExitInitializationMode") == fmi3OK {
+            init_ok = true;
+            let h_max = fmu.get_f64(c, &[vr(Id::HMax, 0)], 1).1[0];
+            let _ = fmu.set_f64(c, &[vr(Id::Setpoint, 0)], &[h_max]);
+            let top = planner::config::limits::MAX_SPEED_M_S;
+            for pattern in 0..3 {
+                let w: Vec<f64> = (0..GATES).map(|i| [top, 0.0, if i % 2 == 0 { top } else { 0.0 }][pattern]).collect();
+                if fmu.set_f64(c, &[vr(Id::Wind, 0)], &w) != fmi3OK {
+                    break;
+                }
+                step_on3(fmu, c, "param case");
+            }
+        }
+    }
+    let values = fmu.reals3(c).ok().map(|v| bits(&v));
+    fmu.free3(c);
+    take_log3(env);
+    (set_ok, init_ok, values)
 }
 
 // ---------------------------------------------------------------------
