@@ -335,7 +335,8 @@ class Slave3:
             modelIdentifier=model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        self.fmu.instantiate(logMessage=log)
+        # loggingOn: with it off, an FMI 3.0 FMU does not call logMessage at all
+        self.fmu.instantiate(loggingOn=True, logMessage=log)
         self.freed = False
         self.time = 0.0
 

@@ -150,10 +150,11 @@ fn live() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
     LIVE.lock().unwrap_or_else(|p| p.into_inner())
 }
 
-/// Drops NUL bytes and, for an importer that formats the message (FMI
-/// 2.0), doubles `%`.
-fn c_message(msg: &str, format_string: bool) -> CString {
-    let escaped = if format_string { msg.replace('%', "%%") } else { msg.to_string() };
+/// Drops NUL bytes and escapes what the importer would interpret: FMI 2.0
+/// importers format the message (`%` doubled), FMI 3.0 ones may replace
+/// `#<value reference>#` by a variable name (`#` doubled).
+fn c_message(msg: &str, fmi2: bool) -> CString {
+    let escaped = if fmi2 { msg.replace('%', "%%") } else { msg.replace('#', "##") };
     CString::new(escaped.chars().filter(|&c| c != '\0').collect::<String>()).unwrap_or_default()
 }
 
@@ -182,11 +183,14 @@ pub(crate) fn send_log(logger: Logger, env: *mut c_void, name: &CStr, status: fm
 }
 
 impl Instance {
-    /// Logs `msg` in category `cat`: always when `status` is a warning or
-    /// worse, else when debug logging is on for the category. FMI 3.0
-    /// instances get the FMI 3.0 function names.
+    /// Logs `msg` in category `cat`. FMI 2.0: always when `status` is a
+    /// warning or worse, else when debug logging is on for the category.
+    /// FMI 3.0: only while logging is on (`loggingOn == fmi3False` means the
+    /// FMU does not call `logMessage`, FMI 3.0 section 2.3.1) and the
+    /// category is enabled (all are after `loggingOn == fmi3True`); the
+    /// message gets the FMI 3.0 function names.
     pub(crate) fn log(&self, status: fmi2Status, cat: usize, msg: &str) {
-        let always = status >= fmi2Warning;
+        let always = status >= fmi2Warning && !self.is_fmi3();
         if always || (self.logging_on && self.categories[cat]) {
             let msg = if self.is_fmi3() { crate::ffi3::fmi3_names(msg) } else { msg.to_string() };
             send_log(self.logger, self.env, &self.name, status, LOG_CATEGORIES[cat].0, &msg);

@@ -190,8 +190,10 @@ fn refuse(
 
 /// `fmi3InstantiateCoSimulation`: checks the name, the token and the
 /// requested features (no event mode, no intermediate variables); returns
-/// NULL (after logging why, when a logger was given) on failure.
-/// `logMessage` may be NULL (no logging).
+/// NULL (after logging why, when a logger was given, whatever `loggingOn`:
+/// the standard asks for the reason of a failed instantiation) on failure.
+/// `logMessage` may be NULL (no logging); with `loggingOn == false` the
+/// instance logs nothing until `fmi3SetDebugLogging` switches logging on.
 ///
 /// # Safety
 /// String arguments must be NULL or NUL-terminated; the callbacks NULL or valid.
@@ -1138,7 +1140,7 @@ mod tests {
         assert!(spec::fmi3DoStep.check(Instantiated).unwrap_err().contains("state Instantiated"));
         assert!(spec::fmi3DoStep.check(InitializationMode).is_err());
         assert!(spec::fmi3DoStep.check(STEP_MODE).is_ok());
-        assert!(spec::fmi3GetFloat64.check(Instantiated).is_err());
+        assert!(spec::fmi3GetFloat64.check(Instantiated).is_ok(), "start values are readable (FMI 3.0 2.3.2)");
         assert!(spec::fmi3SetFloat64.check(Terminated).is_err());
         assert!(spec::fmi3EnterInitializationMode.check(STEP_MODE).unwrap_err().contains("state StepMode"));
         assert!(spec::fmi3Terminate.check(InitializationMode).is_err());

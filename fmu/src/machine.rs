@@ -50,10 +50,10 @@ pub const STATUS: Mask = states(&[StepComplete, StepInProgress, StepFailed, Term
 
 /// FMI 3.0 Step Mode: the state after `fmi3ExitInitializationMode` (no event mode).
 pub const STEP_MODE: State = StepComplete;
-/// Where the FMI 3.0 getters are allowed: Initialization Mode, Step Mode and
-/// Terminated (and never in Instantiated, where the outputs are not
-/// computed yet).
-pub const GETTABLE3: Mask = states(&[InitializationMode, STEP_MODE, Terminated]);
+/// Where the FMI 3.0 getters are allowed: also in Instantiated, where they
+/// read the start values (FMI 3.0 section 2.3.2; calculated outputs read 0
+/// until initialization), unlike FMI 2.0.
+pub const GETTABLE3: Mask = states(&[Instantiated, InitializationMode, STEP_MODE, Terminated]);
 /// Where FMI 3.0 inputs and parameters may be set (the model refuses
 /// parameters after initialization, as for FMI 2.0).
 pub const SETTABLE3: Mask = states(&[Instantiated, InitializationMode, STEP_MODE]);
@@ -125,6 +125,7 @@ mod tests {
         assert!(f3.check(StepComplete).is_ok());
         let f3 = Function { name: "fmi3Terminate", mask: states(&[Instantiated]), ..Function::DEFAULT3 };
         assert!(f3.check(StepComplete).unwrap_err().contains("state StepMode"));
-        assert!(!GETTABLE3.allows(Instantiated) && GETTABLE3.allows(STEP_MODE) && SETTABLE3.allows(STEP_MODE));
+        assert!(GETTABLE3.allows(Instantiated) && !GETTABLE.allows(Instantiated));
+        assert!(GETTABLE3.allows(STEP_MODE) && SETTABLE3.allows(STEP_MODE) && !SETTABLE3.allows(Terminated));
     }
 }

@@ -208,8 +208,15 @@ fn illegal_call_sequences_fail_and_terminate() {
     expect_error(env, fmu.set_f64(c, &[vr(Id::Tau, 0)], &[900.0]), "fmi3SetFloat64: Illegal call sequence");
     expect_error(env, fmu.unit3(c, "fmi3ExitInitializationMode"), "state Terminated");
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
-    // getters before initialization, terminate in initialization mode
-    expect_error(env, fmu.get_f64(c, &[vr(Id::Altitude, 0)], 1).0, "fmi3GetFloat64: Illegal call sequence");
+    // getters before initialization read the start values (FMI 3.0, unlike FMI 2.0)
+    let (st, h) = fmu.get_f64(c, &[vr(Id::GateHeight, 0), vr(Id::Tau, 0)], GATES + 1);
+    assert_eq!(st, fmi3OK);
+    assert_eq!((h[0], h[GATES - 1], h[GATES]), (150.0, 1000.0, 1800.0));
+    expect_error(
+        env,
+        fmu.unit3(c, "fmi3Terminate"),
+        "fmi3Terminate: Illegal call sequence (the instance is in state Instantiated)",
+    );
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
     let enter = sym!(fmu, fmi3EnterInitializationMode: unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> fmi3Status);
     // SAFETY: plain values.
@@ -401,6 +408,19 @@ fn instantiation_refusals_are_logged_and_return_null() {
     let c = fmu.instantiate3_with(c"quiet", &token, false, &[], env, None);
     assert!(!c.is_null());
     assert_eq!(fmu.do_step3(c, 0.0, 1.0).0, fmi3Error);
+    fmu.free3(c);
+    // loggingOn = false: logMessage is never called (FMI 3.0 2.3.1) until
+    // fmi3SetDebugLogging switches logging on; a refused instantiation is
+    // still explained
+    refused(fmu.instantiate3_logging(c"x", &guid, false, &[], env, Some(logger3), false), "does not match");
+    let c = fmu.instantiate3_logging(c"off", &token, false, &[], env, Some(logger3), false);
+    assert_eq!(fmu.do_step3(c, 0.0, 1.0).0, fmi3Error);
+    assert!(take_log3(env).is_empty(), "logged with loggingOn = false");
+    assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
+    let debug = sym!(fmu, fmi3SetDebugLogging: unsafe extern "C" fn(C, u8, usize, *const *const c_char) -> fmi3Status);
+    // SAFETY: no categories (all).
+    assert_eq!(unsafe { debug(c, 1, 0, null()) }, fmi3OK);
+    expect_error(env, fmu.do_step3(c, 0.0, 1.0).0, "fmi3DoStep: Illegal call sequence");
     fmu.free3(c);
 }
 

@@ -330,7 +330,7 @@ type Instantiate3 = unsafe extern "C" fn(
 type DoStep3 = unsafe extern "C" fn(C, f64, f64, u8, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
 
 impl Fmu {
-    /// `fmi3InstantiateCoSimulation` with every argument given.
+    /// `fmi3InstantiateCoSimulation` with every argument given (logging on).
     pub fn instantiate3_with(
         &self,
         name: &CStr,
@@ -340,6 +340,21 @@ impl Fmu {
         env: usize,
         log: Option<fmi3LogMessageCallback>,
     ) -> C {
+        self.instantiate3_logging(name, token, event_mode, required, env, log, true)
+    }
+
+    /// `fmi3InstantiateCoSimulation` with `loggingOn` given too.
+    #[allow(clippy::too_many_arguments)]
+    pub fn instantiate3_logging(
+        &self,
+        name: &CStr,
+        token: &CStr,
+        event_mode: bool,
+        required: &[u32],
+        env: usize,
+        log: Option<fmi3LogMessageCallback>,
+        logging_on: bool,
+    ) -> C {
         let f = sym!(self, fmi3InstantiateCoSimulation: Instantiate3);
         // SAFETY: valid strings and arrays; the callback lives as long as the library.
         unsafe {
@@ -348,7 +363,7 @@ impl Fmu {
                 token.as_ptr(),
                 null(),
                 0,
-                0,
+                logging_on as u8,
                 event_mode as u8,
                 0,
                 required.as_ptr(),
