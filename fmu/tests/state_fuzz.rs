@@ -16,7 +16,11 @@
 //! message naming the refusal and leaves the instance exactly as it was (its
 //! outputs and its next step, compared with a twin instance); the library's
 //! own check (`awe_fmu::harness::fmu_state`, the cargo-fuzz target) agrees
-//! with the FFI; `fmi2FreeInstance` frees in every state.
+//! with the FFI; `fmi2FreeInstance` frees in every state. Every blob also
+//! goes through the FMI 3.0 ABI (`fmi3DeserializeFMUState` +
+//! `fmi3SetFMUState` + `fmi3DoStep` + the array getters +
+//! `fmi3FreeInstance`), which must give the same verdict, the same
+//! guarantees and the same values as FMI 2.0; so does every parameter case.
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
@@ -467,6 +471,11 @@ fn state_child() {
             assert_eq!(fmu.do_step(twin, t, 600.0), fmi2OK);
             assert_eq!(bits(&fmu.reals(a).unwrap()), bits(&fmu.reals(twin).unwrap()), "{what}: the next step differs");
         }
+        fmi3_case(&fmu, env, &what, reference, &blob, ok, |fmu| {
+            // what the FMI 2.0 instances hold now: `a` after the blob (and
+            // its steps), `twin` after the reference and one 600 s step
+            (fmu.reals(a).ok().map(|v| bits(&v)), bits(&fmu.reals(twin).unwrap()))
+        });
         for c in [a, twin] {
             fmu.free(c);
             // freed: the handle is no longer a live instance
@@ -476,6 +485,68 @@ fn state_child() {
     }
     println!("batch {b}: {accepted} accepted, {refused} refused");
     assert!(refused > 0 && accepted > 0, "every batch has cases of both outcomes");
+}
+
+/// The FMI 3.0 half of a state case: `blob` through an FMI 3.0 instance
+/// restored to `reference` first; `ok` is the FMI 2.0 verdict, and `fmi2`
+/// gives the FMI 2.0 values to compare with (see the call).
+fn fmi3_case(
+    fmu: &Fmu,
+    env: usize,
+    what: &str,
+    reference: &[u8],
+    blob: &[u8],
+    ok: bool,
+    fmi2: impl Fn(&Fmu) -> (Option<Vec<u64>>, Vec<u64>),
+) {
+    let c = fmu.instantiate3(env);
+    assert_eq!(fmu.restore3(c, reference), (fmi3OK, Some(fmi3OK)), "{what}: FMI 3, the reference state");
+    let before = bits(&fmu.reals3(c).unwrap());
+    let (de, set) = fmu.restore3(c, blob);
+    let ok3 = de == fmi3OK && set == Some(fmi3OK);
+    assert_eq!(ok3, ok, "{what}: FMI 3 {de:?}/{set:?} disagrees with FMI 2");
+    if ok3 {
+        step_on3(fmu, c, what);
+        let (a2, _) = fmi2(fmu);
+        assert_eq!(fmu.reals3(c).ok().map(|v| bits(&v)), a2, "{what}: FMI 3 and FMI 2 differ after the accepted state");
+    } else {
+        let log = take_log3(env);
+        assert!(
+            log.iter()
+                .any(|(s, m)| *s == fmi3Error && m.contains("fmi3DeserializeFMUState: serialized FMU state refused: ")),
+            "{what}: no FMI 3 refusal message in {log:?}"
+        );
+        assert_eq!(bits(&fmu.reals3(c).unwrap()), before, "{what}: a refused state changed the FMI 3 outputs");
+        let t = fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1).1[0];
+        assert_eq!(fmu.do_step3(c, t, 600.0).0, fmi3OK, "{what}: FMI 3 cannot step after a refusal");
+        assert_eq!(bits(&fmu.reals3(c).unwrap()), fmi2(fmu).1, "{what}: the FMI 3 step differs from FMI 2's twin");
+    }
+    fmu.free3(c);
+    assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3Error, "{what}: fmi3FreeInstance did not free");
+    take_log3(env);
+}
+
+/// [`step_on`] through FMI 3.0: `fmi3DoStep`'s flags and last successful
+/// time checked after each OK, and every output finite.
+fn step_on3(fmu: &Fmu, c: C, what: &str) {
+    let (s, t) = fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1);
+    if s != fmi3OK {
+        return;
+    }
+    let tau = fmu.get_f64(c, &[vr(Id::Tau, 0)], 1).1[0];
+    let mut t = t[0];
+    for h in [tau / 3.0, tau] {
+        match fmu.do_step3(c, t, h) {
+            (fmi3OK | fmi3Warning, flags, last) => {
+                assert_eq!(flags, [false; 3], "{what}: fmi3DoStep asked for events, termination or returned early");
+                assert_eq!(last, fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1).1[0], "{what}: lastSuccessfulTime");
+                let reals = fmu.reals3(c).unwrap_or_else(|s| panic!("{what}: fmi3GetFloat64 returned {s:?}"));
+                assert!(reals.iter().all(|x| x.is_finite()), "{what}: a non-finite output after fmi3OK");
+            }
+            _ => return,
+        }
+        t += h;
+    }
 }
 
 // ---------------------------------------------------------------------
@@ -585,7 +656,7 @@ fn param_child() {
         let env = 5000 + idx;
         let cb = callbacks(env);
         let c = fmu.instantiate(&cb);
-        let mut set_ok = true;
+        let (mut set_ok, mut init_ok) = (true, false);
         for (i, (name, r, x)) in case.set.iter().enumerate() {
             let st = if *r >= var::INT_BASE { fmu.set_int(c, *r, *x as i32) } else { fmu.set_reals(c, &[*r], &[*x]) };
             let last = i + 1 == case.set.len();
@@ -606,6 +677,7 @@ fn param_child() {
             assert_eq!(fmu.setup(c, 0.0, None), fmi2OK);
             assert_eq!(fmu.unit(c, "fmi2EnterInitializationMode"), fmi2OK);
             let st = fmu.unit(c, "fmi2ExitInitializationMode");
+            init_ok = st == fmi2OK;
             if case.must_init {
                 assert_eq!(st, fmi2OK, "{what}: {:?}", take_log(env));
             }
@@ -638,12 +710,84 @@ fn param_child() {
         } else {
             refused += 1;
         }
+        // the same case through FMI 3.0: the same verdicts and values
+        let final2 = fmu.reals(c).ok().map(|v| bits(&v));
+        let (set3, init3, final3) = param_case3(&fmu, env, case);
+        assert_eq!((set3, init3), (set_ok, init_ok), "{what}: FMI 3 verdicts differ from FMI 2");
+        if init_ok {
+            assert_eq!(final3, final2, "{what}: FMI 3 values differ from FMI 2");
+        }
         fmu.free(c);
         assert_eq!(fmu.unit(c, "fmi2Reset"), fmi2Error, "{what}: fmi2FreeInstance did not free");
         take_log(env);
     }
     println!("batch {b}: {initialized} initialized, {refused} refused");
     assert!(initialized > 0 && refused > 0, "every batch has cases of both outcomes");
+}
+
+/// A parameter case through FMI 3.0, as `param_child` runs it through FMI
+/// 2.0: the values set with the accessor of each variable's FMI 3 type (a
+/// gate height as the whole `gate_height` array with that element changed),
+/// initialization, then the same wind patterns. Returns whether every value
+/// was accepted, whether the instance initialized (and stepped), and every
+/// Float64 value at the end.
+fn param_case3(fmu: &Fmu, env: usize, case: &ParamCase) -> (bool, bool, Option<Vec<u64>>) {
+    use awe_fmu::variables::{vars3, Fmi3Type};
+    let c = fmu.instantiate3(env);
+    let set_i32 = sym!(fmu, fmi3SetInt32: Set3<i32>);
+    let mut arrays: std::collections::HashMap<u32, Vec<f64>> = std::collections::HashMap::new();
+    let mut set_ok = true;
+    for (i, (name, r, x)) in case.set.iter().enumerate() {
+        let v = vars3().find(|v| (v.vr..v.vr + v.spec.count as u32).contains(r)).expect("every scalar is in a row");
+        let st = match v.ty() {
+            Fmi3Type::Float64 if v.spec.count > 1 => {
+                let a = arrays.entry(v.vr).or_insert_with(|| {
+                    var::scalars().iter().filter(|s| s.spec.id == v.spec.id).map(|s| s.start.unwrap()).collect()
+                });
+                a[(r - v.vr) as usize] = *x;
+                fmu.set_f64(c, &[v.vr], a)
+            }
+            Fmi3Type::Float64 => fmu.set_f64(c, &[*r], &[*x]),
+            Fmi3Type::Int32 => {
+                let y = *x as i32;
+                // SAFETY: one-element arrays.
+                unsafe { set_i32(c, r, 1, &y, 1) }
+            }
+            _ => fmu.set_enum(c, *r, *x as i64),
+        };
+        if i + 1 == case.set.len() && case.outside {
+            assert_eq!(st, fmi3Error, "{name}: FMI 3 accepted a value outside the table's bounds");
+            assert!(take_log3(env).iter().any(|(_, m)| m.contains(name.as_str())), "{name}: FMI 3 message");
+        }
+        if st != fmi3OK {
+            set_ok = false;
+            break;
+        }
+    }
+    let mut init_ok = false;
+    if set_ok {
+        let enter =
+            sym!(fmu, fmi3EnterInitializationMode: unsafe extern "C" fn(C, u8, f64, f64, u8, f64) -> fmi3Status);
+        // SAFETY: plain values.
+        assert_eq!(unsafe { enter(c, 0, 0.0, 0.0, 0, 0.0) }, fmi3OK);
+        if fmu.unit3(c, "fmi3ExitInitializationMode") == fmi3OK {
+            init_ok = true;
+            let h_max = fmu.get_f64(c, &[vr(Id::HMax, 0)], 1).1[0];
+            let _ = fmu.set_f64(c, &[vr(Id::Setpoint, 0)], &[h_max]);
+            let top = planner::config::limits::MAX_SPEED_M_S;
+            for pattern in 0..3 {
+                let w: Vec<f64> = (0..GATES).map(|i| [top, 0.0, if i % 2 == 0 { top } else { 0.0 }][pattern]).collect();
+                if fmu.set_f64(c, &[vr(Id::Wind, 0)], &w) != fmi3OK {
+                    break;
+                }
+                step_on3(fmu, c, "param case");
+            }
+        }
+    }
+    let values = fmu.reals3(c).ok().map(|v| bits(&v));
+    fmu.free3(c);
+    take_log3(env);
+    (set_ok, init_ok, values)
 }
 
 // ---------------------------------------------------------------------
