@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import simulate_fmu
 
+import awe
 from awe_mosaik import fmilog
 from awe_mosaik.record import fmu_inputs
 
@@ -30,6 +31,15 @@ HEIGHTS = 150.0 + 50.0 * np.arange(GATES)
 WIND = [f"wind[{i + 1}]" for i in range(GATES)]
 # Per-interval outputs compared between runs.
 INTERVAL_OUTPUTS = ["altitude", "net_power", "p1", "p2", "p3", "hub_wind", "move", "moves", "interval"]
+
+
+def record_wind(path, heights=HEIGHTS):
+    """A record's wind at the given gates (intervals x gates, m/s), read by
+    the planner's own reader (`awe.read_record`), so the FMU sees exactly the
+    values `awe run` reads."""
+    rec = awe.read_record(str(path))
+    gates = list(rec.gates_m)
+    return rec.speeds[:, [gates.index(h) for h in heights]]
 
 
 def synthetic_wind(intervals, seed=7):

@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from fmuhelp import HEIGHTS, ROOT, TAU, per_interval, run
+from fmuhelp import HEIGHTS, ROOT, TAU, per_interval, record_wind, run
 
 RECORD = ROOT / "planner" / "data" / "default_record.csv"
 
@@ -20,11 +20,7 @@ RECORD = ROOT / "planner" / "data" / "default_record.csv"
 @pytest.fixture(scope="session")
 def default_record():
     """The default record's wind at the 18 operating gates (intervals x 18)."""
-    with open(RECORD) as f:
-        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
-    heights = [float(h) for h in rows[0][1:]]
-    data = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
-    return data[:, [heights.index(h) for h in HEIGHTS]]
+    return record_wind(RECORD)
 
 
 def trajectory(awe, tmp_path, *args):

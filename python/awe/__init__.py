@@ -3,19 +3,29 @@
 The ``planner`` library of the ``awe`` command line as a package: wind
 records (:func:`read_record`, :class:`Record`), validated parameters
 (:class:`Params`), single runs (:func:`run`), the study (:func:`study`) and
-the planner comparison (:func:`compare`). Every computation releases the
-GIL, so Python threads run studies in parallel. Reports are the very JSON
-that ``awe study`` and ``awe compare`` write, parsed into dicts.
+the planner comparison (:func:`compare`), the forecast's Sigma of a record
+(:func:`estimate_sigma`), and sweeps of studies over records and parameter
+grids on Dask (:func:`sweep`, module :mod:`awe.sweeps`, command ``awe-sweep``;
+extra ``sweep``). Every computation releases the GIL, so Python threads run
+studies in parallel. Reports are the very JSON that ``awe study`` and ``awe
+compare`` write, parsed into dicts.
 """
 
 from __future__ import annotations
 
+from importlib import metadata as _metadata
 from typing import Any, Dict, Optional, Union
 
 from . import _awe
-from ._awe import Params, Record, RecordError, read_record
+from ._awe import Params, Record, RecordError, estimate_sigma, read_record
 
-__all__ = ["Params", "Record", "RecordError", "read_record", "run", "study", "compare"]
+__all__ = ["Params", "Record", "RecordError", "read_record", "estimate_sigma", "run", "study", "compare", "sweep"]
+
+try:
+    #: The package version (part of every sweep task's key).
+    __version__ = _metadata.version("awe")
+except _metadata.PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
+    __version__ = "0+unknown"
 
 #: Columns of the trajectory, as ``awe run --trajectory`` writes them.
 TRAJECTORY_COLUMNS = ("k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw")
@@ -195,3 +205,27 @@ def compare(
         For a bad option or parameter.
     """
     return _awe.compare(record, params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)
+
+
+def sweep(spec: Any, out: Any = None, client: Any = None, **kwargs: Any) -> Any:
+    """Runs a sweep of studies on Dask: :func:`awe.sweeps.sweep` (needs the extra ``sweep``).
+
+    Parameters
+    ----------
+    spec : path, dict or awe.sweeps.Spec
+        The sweep spec (TOML).
+    out : path, optional
+        Output directory (default: the spec's ``out``).
+    client : distributed.Client, optional
+        An existing Dask client (default: a new ``LocalCluster``).
+    **kwargs
+        ``workers``, ``scheduler``, ``retries``, ``progress``, ``quiet``.
+
+    Returns
+    -------
+    awe.sweeps.SweepResult
+        The summary, the tasks run and skipped, the failures.
+    """
+    from .sweeps import sweep as _sweep
+
+    return _sweep(spec, out, client, **kwargs)

@@ -361,6 +361,34 @@ fn planner_of(planner: &str) -> PyResult<PlannerKind> {
     planner.parse::<PlannerKind>().map_err(value_err)
 }
 
+/// What `run` flies: a baseline by name, or a controller (sensor, objective, alpha).
+fn subject_of(
+    sensor: Option<&str>,
+    objective: Option<&str>,
+    alpha: Option<f64>,
+    baseline: Option<&str>,
+    planner: PlannerKind,
+) -> PyResult<Subject> {
+    match baseline {
+        Some(b) => {
+            if sensor.is_some() || objective.is_some() || alpha.is_some() {
+                return Err(PyValueError::new_err("baseline excludes sensor, objective and alpha"));
+            }
+            Subject::baseline(b).map_err(value_err)
+        }
+        None => {
+            let (Some(sensor), Some(objective)) = (sensor, objective) else {
+                return Err(PyValueError::new_err("sensor and objective are needed unless a baseline is given"));
+            };
+            Ok(Subject::Controller {
+                sensor: sensor.parse::<Sensor>().map_err(value_err)?,
+                objective: Objective::parse(objective, alpha).map_err(value_err)?,
+                planner,
+            })
+        }
+    }
+}
+
 /// One scenario or baseline (what `awe run` prints): a dict of the label,
 /// metrics, interval, evaluation and the trajectory's columns.
 #[pyfunction]
@@ -383,25 +411,7 @@ fn py_run<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
-    let planner = planner_of(planner)?;
-    let subject = match baseline {
-        Some(b) => {
-            if sensor.is_some() || objective.is_some() || alpha.is_some() {
-                return Err(PyValueError::new_err("baseline excludes sensor, objective and alpha"));
-            }
-            Subject::baseline(b).map_err(value_err)?
-        }
-        None => {
-            let (Some(sensor), Some(objective)) = (sensor, objective) else {
-                return Err(PyValueError::new_err("sensor and objective are needed unless a baseline is given"));
-            };
-            Subject::Controller {
-                sensor: sensor.parse::<Sensor>().map_err(value_err)?,
-                objective: Objective::parse(objective, alpha).map_err(value_err)?,
-                planner,
-            }
-        }
-    };
+    let subject = subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)?;
     let (rec, _) = record_of(py, record)?;
     let out = compute(py, || evaluation::run(&rec, &p, &eval, subject))?.map_err(value_err)?;
     let t = &out.trajectory;
@@ -498,6 +508,72 @@ fn py_compare<'py>(
     to_python(py, &report)
 }
 
+/// The forecast's Sigma `(hh, ht, tt)` of a record over the operating gates
+/// of `params` (`h_min`..`h_max`), as `awe run` estimates it from the whole
+/// record (`planner::forecast::Sigma::estimate`).
+#[pyfunction]
+#[pyo3(signature = (record=None, params=None))]
+fn estimate_sigma<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(f64, f64, f64)> {
+    let p = params_of(params)?;
+    let (rec, _) = record_of(py, record)?;
+    let grid = planner::Grid::new(&rec.heights_m, &p).map_err(value_err)?;
+    let s = compute(py, || planner::forecast::Sigma::estimate(&rec.operating(&grid)))?;
+    Ok((s.hh, s.ht, s.tt))
+}
+
+/// Checks the options of `study` without a record (the sweep's spec check):
+/// `ValueError` naming the option, as `study` would raise it.
+#[pyfunction]
+#[pyo3(name = "_check_study", signature = (alphas="0.50:0.99:0.01", planner="dp", train_days=None, sigma=None,
+                    forecast="persistence", bootstrap=2000))]
+fn check_study(
+    alphas: &str,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: i64,
+) -> PyResult<Vec<f64>> {
+    evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    planner_of(planner)?;
+    study::parse_alphas(alphas).map_err(value_err)
+}
+
+/// Checks the options of `run` without a record and names what it flies as
+/// `study.csv` does: `(kind, sensor, objective, alpha)`, e.g.
+/// `("scenario", "multiple", "ucb", 0.75)` or `("baseline", "", "fixed_best", None)`.
+#[pyfunction]
+#[pyo3(name = "_check_run", signature = (sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
+                    train_days=None, sigma=None, forecast="persistence", bootstrap=2000))]
+#[allow(clippy::too_many_arguments)]
+fn check_run(
+    sensor: Option<&str>,
+    objective: Option<&str>,
+    alpha: Option<f64>,
+    baseline: Option<&str>,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: i64,
+) -> PyResult<(&'static str, &'static str, String, Option<f64>)> {
+    evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    Ok(match subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)? {
+        Subject::Controller { sensor, objective, .. } => {
+            let alpha = match objective {
+                Objective::Ucb { alpha } => Some(alpha),
+                _ => None,
+            };
+            ("scenario", sensor.name(), objective.name().to_string(), alpha)
+        }
+        _ => ("baseline", "", baseline.unwrap_or_default().replace('-', "_"), None),
+    })
+}
+
 /// The extension module `awe._awe`.
 #[pymodule]
 fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -508,5 +584,8 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_run, m)?)?;
     m.add_function(wrap_pyfunction!(py_study, m)?)?;
     m.add_function(wrap_pyfunction!(py_compare, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate_sigma, m)?)?;
+    m.add_function(wrap_pyfunction!(check_study, m)?)?;
+    m.add_function(wrap_pyfunction!(check_run, m)?)?;
     Ok(())
 }

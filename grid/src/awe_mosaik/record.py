@@ -1,81 +1,99 @@
-"""Wind records (wide CSV, as ``planner/data/default_record.csv``) and
-``awe run`` trajectories, read for the simulator.
+"""Wind records and ``awe run`` trajectories, read for the simulator.
 
-Wide CSV: a header ``time,<h1>,<h2>,...`` (gate heights in m), then one row
-per interval: ISO 8601 UTC time of the interval's start and the wind speed
-(m/s) averaged over the interval at each gate. Intervals must be evenly
-spaced and complete (no empty cells).
+The records are read by the ``awe`` Python package (``awe.read_record``, the
+planner's own reader: wide or long CSV and the other formats ``awe`` reads,
+with the same checks and messages), and the forecast's Sigma is the planner's
+estimate (``awe.estimate_sigma``), so the turbines fly exactly what ``awe run``
+flies. The ``awe`` package is built from this workspace (``python/``, by
+``scripts/setup.sh``); it is not a PyPI dependency of ``awe-mosaik``, since the
+package of that name there is another project. Records must be complete: a
+missing value is an error here (``awe.read_record(path, fill=True)`` fills).
 """
 
 from __future__ import annotations
 
 import csv
-import math
 from dataclasses import dataclass
-from datetime import datetime
+from datetime import datetime, timezone
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .fmu import ConfigError
 
 
+def _awe() -> Any:
+    """The workspace's ``awe`` package, or a ConfigError saying how to install it."""
+    try:
+        import awe
+    except ImportError as e:
+        raise ConfigError(
+            "awe_mosaik reads wind records with the `awe` Python package of this workspace, which is not "
+            "installed: build it with scripts/setup.sh or `maturin develop --release -m python/Cargo.toml` "
+            f"({e})"
+        ) from None
+    return awe
+
+
 @dataclass
 class Record:
+    """A wind record as the simulator uses it.
+
+    Attributes
+    ----------
+    path : Path
+        The file read.
+    times : list of datetime
+        Start of each interval (UTC; a record in plain seconds counts from 1970-01-01).
+    heights_m : numpy.ndarray
+        Gate heights (m), shape ``(G,)``.
+    speeds : numpy.ndarray
+        Wind speeds (m/s), shape ``(K, G)``.
+    interval_s : float
+        Interval length (s).
+    source : object, optional
+        The ``awe.Record`` read (for the planner's functions), or None.
+    """
+
     path: Path
     times: list[datetime]
     heights_m: np.ndarray  # (G,)
     speeds: np.ndarray  # (K, G), m/s
     interval_s: float
+    source: Any = None
 
     def __len__(self) -> int:
         return self.speeds.shape[0]
 
 
-def _parse_time(s: str) -> datetime:
-    s = s.strip()
-    if s.endswith("Z"):
-        s = s[:-1] + "+00:00"
-    return datetime.fromisoformat(s)
-
-
 def read_record(path: str | Path) -> Record:
+    """Reads a wind record with ``awe.read_record``.
+
+    Raises
+    ------
+    ConfigError
+        When the file is missing or the planner's reader refuses it (the
+        message names the file, line and column), or a value is missing.
+    """
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"wind record {path} not found")
-    with path.open(newline="") as f:
-        rows = list(csv.reader(f))
-    if len(rows) < 2:
-        raise ConfigError(f"wind record {path}: no data rows")
-    header = rows[0]
-    if header[0].strip().lower() != "time" or len(header) < 2:
-        raise ConfigError(f"wind record {path}: expected a wide CSV with header 'time,<height m>,...'")
+    awe = _awe()
     try:
-        heights = np.array([float(h) for h in header[1:]])
-    except ValueError as e:
-        raise ConfigError(f"wind record {path}: gate heights in the header must be numbers ({e})") from None
-    times, speeds = [], []
-    for n, row in enumerate(rows[1:], start=2):
-        if not row:
-            continue
-        if len(row) != len(header):
-            raise ConfigError(f"wind record {path}, line {n}: {len(row)} fields, expected {len(header)}")
-        try:
-            times.append(_parse_time(row[0]))
-            speeds.append([float(x) for x in row[1:]])
-        except ValueError as e:
-            raise ConfigError(f"wind record {path}, line {n}: {e} (missing values are not filled here)") from None
-    sp = np.array(speeds)
-    if not np.all(np.isfinite(sp)) or np.any(sp < 0):
-        raise ConfigError(f"wind record {path}: speeds must be finite and >= 0")
-    if len(times) < 2:
-        interval = math.nan
-    else:
-        steps = {(b - a).total_seconds() for a, b in zip(times, times[1:])}
-        if len(steps) != 1:
-            raise ConfigError(f"wind record {path}: intervals are not evenly spaced ({sorted(steps)[:5]} s)")
-        interval = steps.pop()
-    return Record(path=path, times=times, heights_m=heights, speeds=sp, interval_s=interval)
+        rec = awe.read_record(str(path))
+    except awe.RecordError as e:
+        raise ConfigError(f"wind record {path}: {e}") from None
+    speeds = np.array(rec.speeds)
+    if not np.all(np.isfinite(speeds)):
+        k, g = np.argwhere(~np.isfinite(speeds))[0]
+        raise ConfigError(
+            f"wind record {path}: missing value at interval {k}, gate {rec.gates_m[g]:g} m "
+            "(missing values are not filled here)"
+        )
+    times = [datetime.fromtimestamp(float(t), tz=timezone.utc) for t in rec.times]
+    return Record(path=path, times=times, heights_m=np.array(rec.gates_m), speeds=speeds,
+                  interval_s=float(rec.interval_s), source=rec)
 
 
 def at_gates(record: Record, heights_m) -> np.ndarray:
@@ -122,26 +140,22 @@ def read_trajectory_altitudes(path: str | Path) -> np.ndarray:
 
 
 def estimate_sigma(record: Record, h_min: float, h_max: float) -> tuple[float, float, float]:
-    """The forecast's Sigma ``(hh, ht, tt)`` estimated from the record's
-    operating gates (heights within ``[h_min, h_max]``) exactly as
-    ``planner::forecast::Sigma::estimate`` does (and so as ``awe run``): mean
-    over ``k < K-1``, ``i < n-1`` of ``dh^2``, ``dh dt``, ``dt^2`` with
-    ``dh = X[k, i+1] - X[k, i]``, ``dt = X[k+1, i] - X[k, i]``, summed in the
-    same order."""
-    cols = [j for j, h in enumerate(record.heights_m) if h_min <= h <= h_max]
-    x = record.speeds[:, cols].tolist()
-    hh = ht = tt = 0.0
-    m = 0
-    for k in range(len(x) - 1):
-        row, nxt = x[k], x[k + 1]
-        for i in range(len(cols) - 1):
-            dh = row[i + 1] - row[i]
-            dt = nxt[i] - row[i]
-            if math.isfinite(dh) and math.isfinite(dt):
-                hh += dh * dh
-                ht += dh * dt
-                tt += dt * dt
-                m += 1
-    if m == 0:
-        return (0.0, 0.0, 0.0)
-    return (hh / m, ht / m, tt / m)
+    """The forecast's Sigma ``(hh, ht, tt)`` from the record's operating gates
+    (heights within ``[h_min, h_max]``): ``planner::forecast::Sigma::estimate``
+    through ``awe.estimate_sigma``, so exactly what ``awe run`` uses.
+
+    Raises
+    ------
+    ConfigError
+        When fewer than two gates lie within ``[h_min, h_max]`` or the bounds are invalid.
+    """
+    awe = _awe()
+    source = record.source
+    if source is None:
+        source = awe.Record.from_arrays(
+            np.array([t.timestamp() for t in record.times], dtype=float), record.heights_m, record.speeds
+        )
+    try:
+        return tuple(awe.estimate_sigma(source, awe.Params(h_min=h_min, h_max=h_max)))
+    except ValueError as e:
+        raise ConfigError(f"wind record {record.path}: Sigma over [{h_min:g}, {h_max:g}] m: {e}") from None
