@@ -1,0 +1,309 @@
+"""Sweeps on Dask (`awe.sweep`, `awe-sweep`): the sweep equals the same
+studies run one by one by the `awe` command line, to the bit; an interrupted
+sweep resumes and runs only what is missing; a worker that dies mid-task
+costs nothing; failing tasks are listed while the others complete; a bad
+spec is refused before anything runs.
+
+The records are short cuts of the embedded default season (four days), and
+the studies sweep two alphas, so that every task takes a fraction of a
+second. One 2-worker `LocalCluster` serves the module."""
+
+import csv
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+from distributed import Client, LocalCluster
+
+import awe
+from awe.sweeps import CRASH_HOOK, SpecError, load_spec, tasks_of
+
+ROOT = Path(__file__).resolve().parents[2]
+AWE_BIN = Path(os.environ.get("AWE_BIN", ROOT / "target" / "release" / "awe"))
+SWEEP_BIN = Path(sys.executable).with_name("awe-sweep")
+EVAL = {"alphas": "0.5:0.6:0.1", "bootstrap": 20, "train_days": 1.0}
+
+
+def cut(path, days, offset_days=0):
+    """Writes `days` days of the default season from `offset_days` on as a
+    wide CSV (times in seconds, every value printed to round-trip)."""
+    r = awe.read_record()
+    per_day = int(86400 / r.interval_s)
+    k0, k1 = offset_days * per_day, (offset_days + days) * per_day
+    lines = ["time," + ",".join(repr(float(h)) for h in r.gates_m)]
+    for t, row in zip(r.times[k0:k1], r.speeds[k0:k1]):
+        lines.append(repr(float(t)) + "," + ",".join(repr(float(x)) for x in row))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.fixture(scope="module")
+def records(tmp_path_factory):
+    d = tmp_path_factory.mktemp("records")
+    return {"a": cut(d / "a.csv", 4), "b": cut(d / "b.csv", 4, offset_days=6), "long": cut(d / "long.csv", 8)}
+
+
+@pytest.fixture(scope="module")
+def hook(tmp_path_factory):
+    """The directory of the crash test hook (armed by a test that wants it)."""
+    return tmp_path_factory.mktemp("hook")
+
+
+@pytest.fixture(scope="module")
+def client(hook):
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", env={CRASH_HOOK: str(hook)}
+    ) as cluster, Client(cluster) as c:
+        yield c
+
+
+def spec_of(records, **extra):
+    spec = {
+        "records": [str(r) for r in records],
+        "grid": {"r_max": [0.01, 0.005], "horizon": [2, 3]},
+        "evaluation": dict(EVAL),
+    }
+    spec.update(extra)
+    return spec
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def cli_study(record, out, r_max, horizon):
+    """`awe study` of one grid point; its study.csv rows."""
+    args = [str(AWE_BIN), "study", "--record", str(record), "--out", str(out), "--r-max", repr(r_max),
+            "--horizon", str(horizon), "--alphas", EVAL["alphas"], "--bootstrap", str(EVAL["bootstrap"]),
+            "--train-days", repr(EVAL["train_days"])]
+    subprocess.run(args, check=True, capture_output=True)
+    return read_csv(out / "study.csv")
+
+
+def number(text):
+    return None if text == "" else float(text)
+
+
+@pytest.fixture(scope="module")
+def reference(client, records, tmp_path_factory):
+    """A complete sweep of 2 records x 4 grid points."""
+    out = tmp_path_factory.mktemp("reference")
+    return awe.sweep(spec_of([records["a"], records["b"]]), out, client, quiet=True)
+
+
+def test_sweep_equals_cli_studies_one_by_one(reference, records, tmp_path):
+    res = reference
+    assert res.ok and len(res.tasks) == 8 and sorted(res.ran) == sorted(t.id for t in res.tasks) and not res.skipped
+    rows = read_csv(res.out / "summary.csv")
+    assert list(rows[0])[:5] == ["task", "record", "record_sha256", "r_max", "horizon"]
+    assert list(rows[0])[5:11] == ["kind", "sensor", "objective", "alpha", "altitude_m", "mean_power_kw"]
+    # The Parquet summary and the CSV hold the same values.
+    assert pq.read_table(res.out / "summary.parquet").to_pylist() == res.summary.to_pylist()
+    assert len(rows) == res.summary.num_rows
+    by_task = {}
+    for r in rows:
+        by_task.setdefault(r["task"], []).append(r)
+    assert len(by_task) == 8
+    for n, task in enumerate(res.tasks):
+        got = by_task[task.id]
+        assert task.record_sha256 == hashlib.sha256(Path(task.record).read_bytes()).hexdigest()
+        assert {r["record_sha256"] for r in got} == {task.record_sha256}
+        want = cli_study(task.record, tmp_path / str(n), task.point["r_max"], task.point["horizon"])
+        assert len(got) == len(want) == 9 + 5  # nine scenarios; five baselines with a split
+        for g, w in zip(got, want):
+            assert (g["record"], float(g["r_max"]), int(g["horizon"])) == (task.record, *task.point.values())
+            assert [g[c] for c in ("kind", "sensor", "objective")] == [w[c] for c in ("kind", "sensor", "objective")]
+            # Every number to the bit: both print the shortest round-trip text.
+            for c in ("alpha", "altitude_m", "mean_power_kw", "p1_kw", "p2_kw", "p3_kw", "ratio", "travel_km",
+                      "moves", "ci_lo", "ci_hi"):
+                assert number(g[c]) == number(w[c]), (task.id, g["objective"], c)
+    # One Parquet file per task, named by its content hash.
+    files = sorted(p.name for p in (res.out / "tasks").iterdir())
+    assert files == sorted(f"{t.key}.parquet" for t in res.tasks)
+    assert (res.out / "remote_vs_multiple.svg").read_text().lstrip().startswith("<?xml")
+    manifest = json.loads((res.out / "sweep.json").read_text())
+    assert manifest["failed"] == [] and manifest["tasks"] == [t.id for t in res.tasks]
+
+
+def test_task_keys_follow_the_content(records, tmp_path):
+    spec = load_spec(spec_of([records["a"]]))
+    keys = [t.key for t in tasks_of(spec)]
+    assert len(set(keys)) == 4
+    # A copy of the record elsewhere, and a fixed value written out: the same tasks.
+    copy = tmp_path / "copy.csv"
+    copy.write_bytes(Path(records["a"]).read_bytes())
+    same = spec_of([copy], params={"k1": 0.0579})
+    assert [t.key for t in tasks_of(load_spec(same))] == keys
+    # Any option changes every key.
+    other = spec_of([records["a"]], evaluation={**EVAL, "bootstrap": 21})
+    assert not set(t.key for t in tasks_of(load_spec(other))) & set(keys)
+
+
+def test_resume_after_killing_the_driver(client, records, reference, tmp_path):
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        f'records = ["{records["long"]}", "{records["a"]}", "{records["b"]}"]\n'
+        "[grid]\nr_max = [0.01, 0.005]\nhorizon = [2, 3]\n"
+        f'[evaluation]\nalphas = "{EVAL["alphas"]}"\nbootstrap = {EVAL["bootstrap"]}\ntrain_days = 1.0\n'
+    )
+    out = tmp_path / "out"
+    tasks = tasks_of(load_spec(spec))
+    # The driver with its own one-worker LocalCluster, killed with its workers
+    # (one process group) once two tasks are done.
+    proc = subprocess.Popen([str(SWEEP_BIN), str(spec), "--out", str(out), "--workers", "1"],
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    done = []
+    deadline = time.monotonic() + 120
+    while len(done) < 2 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+        done = list((out / "tasks").glob("*.parquet")) if (out / "tasks").exists() else []
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert 2 <= len(done) < len(tasks), f"killed after {len(done)} of {len(tasks)} tasks"
+    before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in (out / "tasks").glob("*.parquet")}
+    assert not (out / "summary.csv").exists()
+
+    res = awe.sweep(spec, out, client, quiet=True)
+    assert res.ok
+    finished = {n.removesuffix(".parquet")[:16] for n in before}
+    assert sorted(res.skipped) == sorted(finished)
+    assert sorted(res.ran) == sorted(t.id for t in tasks if t.id not in finished)
+    # The files of the first run were kept as they were.
+    for name, stat in before.items():
+        p = out / "tasks" / name
+        assert (p.stat().st_ino, p.stat().st_mtime_ns) == stat
+    # The tasks shared with the complete reference sweep give its rows exactly.
+    ref = {}
+    for r in reference.summary.to_pylist():
+        ref.setdefault(r["task"], []).append(r)
+    rows = res.summary.to_pylist()
+    shared = [r for r in rows if r["task"] in ref]
+    assert len(shared) == sum(len(v) for v in ref.values())
+    assert shared == [r for t in reference.tasks for r in ref[t.id]]
+    # A third run has nothing left to do and writes the same summary.
+    first = (out / "summary.csv").read_bytes()
+    again = awe.sweep(spec, out, client, quiet=True)
+    assert again.ran == [] and len(again.skipped) == len(tasks)
+    assert (out / "summary.csv").read_bytes() == first
+
+
+def test_a_worker_killed_mid_task_changes_nothing(client, records, reference, hook, tmp_path):
+    (hook / "arm").touch()
+    res = awe.sweep(spec_of([records["a"], records["b"]]), tmp_path, client, quiet=True)
+    assert (hook / "fired").exists() and not (hook / "arm").exists(), "no worker was killed"
+    assert res.ok and len(res.ran) == 8
+    assert res.summary.to_pylist() == reference.summary.to_pylist()
+    client.wait_for_workers(2, timeout=60)
+
+
+def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_path):
+    bad = tmp_path / "bad.csv"
+    text = Path(records["a"]).read_text().splitlines()
+    text[2] = text[2].rsplit(",", 1)[0] + ",fast"
+    bad.write_text("\n".join(text) + "\n")
+    spec = tmp_path / "sweep.toml"
+    # A 4-day record trains 1 day but not 4 (S must stay <= K - 2).
+    spec.write_text(
+        f'records = ["{records["a"]}", "{bad}"]\n[grid]\ntrain_days = [1.0, 4.0]\n'
+        f'[evaluation]\nalphas = "{EVAL["alphas"]}"\nbootstrap = 0\n'
+    )
+    out = tmp_path / "out"
+    scheduler = client.scheduler.address
+    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(out), "--scheduler", scheduler, "--no-progress"],
+                       capture_output=True, text=True)
+    assert p.returncode == 1, p.stderr
+    assert "3 of 4 tasks failed" in p.stderr
+    failures = json.loads((out / "failures.json").read_text())
+    assert len(failures) == 3
+    by = {(Path(f["record"]).name, f["point"]["train_days"]): f["error"] for f in failures}
+    assert set(by) == {("a.csv", 4.0), ("bad.csv", 1.0), ("bad.csv", 4.0)}
+    assert "train_days" in by[("a.csv", 4.0)]
+    assert f"RecordError: {bad}:3:" in by[("bad.csv", 1.0)] and "`fast`" in by[("bad.csv", 1.0)]
+    for f in failures:
+        assert f["task"] in p.stderr
+    rows = read_csv(out / "summary.csv")
+    assert {(Path(r["record"]).name, r["train_days"]) for r in rows} == {("a.csv", "1.0")}
+    assert len(rows) == 9 + 5
+    # The rerun retries the failed tasks only, and fails the same way.
+    again = awe.sweep(spec, out, client, quiet=True)
+    assert len(again.skipped) == 1 and len(again.ran) == 0 and len(again.failures) == 3
+
+
+def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
+    url = "file://" + str(records["a"])
+    spec = {
+        "records": [url],
+        "grid": {"horizon": [2, 3]},
+        "evaluation": {"bootstrap": 0, "forecast": "memory"},
+        "run": {"scenarios": ["remote/ee", "multiple/ucb@0.75", "single/pi", "omniscient", "baseline/fixed-best"]},
+    }
+    res = awe.sweep(spec, tmp_path, client, quiet=True)
+    assert res.ok
+    rows = res.summary.to_pylist()
+    assert [(r["kind"], r["sensor"], r["objective"], r["alpha"]) for r in rows[:5]] == [
+        ("scenario", "remote", "expected_energy", None),
+        ("scenario", "multiple", "ucb", 0.75),
+        ("scenario", "single", "probability_of_improvement", None),
+        ("baseline", "", "omniscient", None),
+        ("baseline", "", "fixed_best", None),
+    ]
+    assert len(rows) == 10 and {r["record"] for r in rows} == {url}
+    rec = awe.read_record(str(records["a"]))
+    runs = [dict(sensor="remote", objective="ee"), dict(sensor="multiple", objective="ucb", alpha=0.75),
+            dict(sensor="single", objective="pi"), dict(baseline="omniscient"), dict(baseline="fixed-best")]
+    for horizon, chunk in ((2, rows[:5]), (3, rows[5:])):
+        for kw, r in zip(runs, chunk):
+            out = awe.run(rec, **kw, params={"horizon": horizon}, bootstrap=0, forecast="memory")
+            assert r["horizon"] == horizon
+            assert {k: r[k] for k in out["metrics"]} == out["metrics"]
+            assert r["altitude_m"] == out["altitude_m"]
+
+
+@pytest.mark.parametrize(
+    "text, key, message",
+    [
+        ('records = ["{a}"]\nrecrods = []\n', "recrods", "unknown key"),
+        ('records = ["{a}"]\n[grid]\nhorizn = [2]\n', "grid.horizn", "unknown key"),
+        ('records = ["{a}"]\n[evaluation]\nalpha = "0.5:0.6:0.1"\n', "evaluation.alpha", "unknown key"),
+        ('records = ["{a}", "{d}/missing.csv"]\n', "records[1]", "no such file"),
+        ('records = ["{d}/*.nope"]\n', "records[0]", "matches no file"),
+        ('records = ["{a}"]\n[grid]\nhorizon = [2, 0]\n', "grid (horizon = 0)", "`horizon` = 0 must lie within [1, 48]"),
+        ('records = ["{a}"]\n[grid]\nr_max = 0.01\n', "grid.r_max", "non-empty list"),
+        ('records = ["{a}"]\n[grid]\nhorizon = [2, 2]\n', "grid.horizon", "repeated"),
+        ('records = ["{a}"]\n[params]\nhorizon = 2\n[grid]\nhorizon = [3]\n', "grid.horizon", "also given"),
+        ('records = ["{a}"]\n[evaluation]\nsigma = "sometimes"\n', "evaluation", "sometimes"),
+        ('records = ["{a}"]\n[grid]\nforecast = ["persistence", "oracle"]\n', "forecast = 'oracle'", "oracle"),
+        ('records = ["{a}"]\n[evaluation]\nalphas = "0.9:0.5:0.1"\n', "evaluation", "alphas"),
+        ('records = ["{a}"]\n[run]\nscenarios = ["remote/xx"]\n', "run.scenarios[0]", "objective"),
+        ('records = ["{a}"]\n[run]\nscenarios = ["multiple/ucb"]\n', "run.scenarios[0]", "alpha"),
+        ('records = ["{a}"]\n[run]\nwhat = "everything"\n', "run.what", "study"),
+        ('records = ["{a}"\n', "", "not valid TOML"),
+        ("[grid]\nhorizon = [2]\n", "records", "missing"),
+    ],
+)
+def test_a_bad_spec_is_refused_before_any_task(records, tmp_path, text, key, message):
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text.format(a=records["a"], d=tmp_path))
+    out = tmp_path / "out"
+    with pytest.raises(SpecError) as e:
+        awe.sweep(spec, out, client=object())  # never used: the spec fails first
+    assert e.value.source == str(spec) and key in e.value.key
+    assert message in str(e.value)
+    assert not out.exists()
+
+
+def test_cli_refuses_a_bad_spec_with_exit_2(records, tmp_path):
+    spec = tmp_path / "bad.toml"
+    spec.write_text(f'records = ["{records["a"]}"]\n[grid]\nv_cap = [17.0, -1.0]\n')
+    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out")], capture_output=True, text=True)
+    assert p.returncode == 2
+    assert str(spec) in p.stderr and "v_cap" in p.stderr and "-1.0" in p.stderr
+    assert "dashboard" not in p.stderr and not (tmp_path / "out").exists()
