@@ -48,6 +48,28 @@ class Params:
 def read_record(
     path: Union[str, PathLike, None] = None, fill: bool = False, resample: Optional[float] = None
 ) -> Record: ...
+def estimate_sigma(
+    record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None
+) -> Tuple[float, float, float]: ...
+def _check_study(
+    alphas: str = "0.50:0.99:0.01",
+    planner: str = "dp",
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> List[float]: ...
+def _check_run(
+    sensor: Optional[str] = None,
+    objective: Optional[str] = None,
+    alpha: Optional[float] = None,
+    baseline: Optional[str] = None,
+    planner: str = "dp",
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> Tuple[str, str, str, Optional[float]]: ...
 def run(
     record: Union[Record, str, None] = None,
     sensor: Optional[str] = None,

@@ -233,3 +233,17 @@ def test_compare_equals_cli_compare_json(tmp_path):
             for k in timing:
                 assert row.pop(k) >= 0
     assert got == want
+
+
+def test_estimate_sigma_is_the_study_sigma(tmp_path):
+    """`awe.estimate_sigma` is the Sigma `awe study` reports (full record, no
+    split), over the operating gates the parameters select."""
+    for params, flags in ((None, []), (awe.Params(h_min=300.0, h_max=800.0), ["--h-min", "300", "--h-max", "800"])):
+        out = tmp_path / str(len(flags))
+        cli("study", "--out", str(out), "--alphas", "0.6:0.6:0.1", "--bootstrap", "0", *flags)
+        (hh, ht), (_, tt) = json.loads((out / "study.json").read_text())["sigma"]
+        assert awe.estimate_sigma(None, params) == (hh, ht, tt)
+    full, narrow = awe.estimate_sigma(), awe.estimate_sigma(params=dict(h_min=300.0, h_max=800.0))
+    assert full != narrow
+    with pytest.raises(ValueError, match="h_min"):
+        awe.estimate_sigma(params=dict(h_min=990.0, h_max=1000.0))
