@@ -152,7 +152,7 @@ class Task:
     key : str
         Content hash (hex SHA-256) of what determines the result.
     record : str
-        Record path or URL.
+        Record path (as the spec lists it) or URL.
     record_sha256 : str
         SHA-256 of the record's bytes, when the spec was checked.
     point : dict
@@ -165,6 +165,8 @@ class Task:
         ``study`` or ``scenarios``.
     scenarios : tuple of Scenario
         The scenarios of a ``scenarios`` task.
+    path : str
+        Where the worker reads the record: the absolute path, or the URL.
     pin : bool
         Pin the computation to one core of the worker's machine (the sweep's own ``LocalCluster``).
     """
@@ -177,6 +179,7 @@ class Task:
     options: Dict[str, Any]
     what: str
     scenarios: Tuple[Scenario, ...] = ()
+    path: str = ""
     pin: bool = False
 
     @property
@@ -503,7 +506,8 @@ def tasks_of(spec: Spec, pin: bool = False) -> List[Task]:
                 "version": _version(),
             }
             key = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()
-            tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, pin))
+            path = record if _is_url(record) else os.path.abspath(record)
+            tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path, pin))
     return tasks
 
 
@@ -530,24 +534,36 @@ def _pin_to_one_core() -> None:
     from distributed import get_worker
 
     cores = sorted(os.sched_getaffinity(os.getpid()))  # the process's, not this thread's
-    name = get_worker().name
-    index = name if isinstance(name, int) else int(hashlib.sha256(str(name).encode()).hexdigest(), 16)
-    os.sched_setaffinity(0, {cores[index % len(cores)]})
+    os.sched_setaffinity(0, {cores[_worker_number(get_worker().name) % len(cores)]})
+
+
+def _worker_number(name: Any) -> int:
+    """A worker's number: its name (``LocalCluster``: 0, 1, ...), the trailing
+    number of ``dask worker --nworkers N``'s names (``NAME-0``, ...), else a hash."""
+    if isinstance(name, int):
+        return name
+    head, _, tail = str(name).rpartition("-")
+    if head and tail.isdigit():
+        return int(tail)
+    return int(hashlib.sha256(str(name).encode()).hexdigest(), 16)
 
 
 def _load_record(task: Task) -> Any:
     """The task's record read by the package (a URL through a local copy)."""
     from . import RecordError, read_record
 
-    if not _is_url(task.record):
-        rec = read_record(task.record)
+    if not _is_url(task.path):
+        rec = read_record(task.path)
     else:
-        data = _read_bytes(task.record)
+        data = _read_bytes(task.path)
         with tempfile.TemporaryDirectory(prefix="awe-sweep-") as d:
-            local = os.path.join(d, os.path.basename(task.record.split("://", 1)[1]) or "record")
+            local = os.path.join(d, os.path.basename(task.path.split("://", 1)[1]) or "record")
             with open(local, "wb") as f:
                 f.write(data)
-            rec = read_record(local)
+            try:
+                rec = read_record(local)
+            except RecordError as e:
+                raise RecordError(f"{task.path} (read from a local copy): {e}") from None
     if rec.sha256 != task.record_sha256:
         raise RecordError(f"record {task.record} changed since the sweep was planned (SHA-256 {rec.sha256})")
     return rec
@@ -839,6 +855,7 @@ def sweep(
     retries: int = 2,
     progress: Optional[bool] = None,
     quiet: bool = False,
+    pin: Optional[bool] = None,
 ) -> SweepResult:
     """Runs a sweep on Dask.
 
@@ -861,6 +878,11 @@ def sweep(
         A progress bar on stderr (default: when stderr is a terminal).
     quiet : bool
         No status lines on stderr (dashboard address, counts).
+    pin : bool, optional
+        Pin each task's computation (the study runs its three sensors on
+        threads of its own) to one core, chosen by the worker's number (Linux).
+        Default: for the sweep's own ``LocalCluster`` only, whose workers are
+        numbered 0..N-1 on this machine.
 
     Returns
     -------
@@ -882,7 +904,7 @@ def sweep(
         raise ValueError(f"workers = {workers!r}: expected a count >= 1")
     out_path = Path(out_dir)
     own = client is None and scheduler is None
-    tasks = tasks_of(spec, pin=own)
+    tasks = tasks_of(spec, pin=own if pin is None else pin)
     say = (lambda msg: None) if quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
 
     out_path.mkdir(parents=True, exist_ok=True)
@@ -893,6 +915,7 @@ def sweep(
     todo = [t for t in unique.values() if not _task_file(out_path, t).exists()]
     skipped = [t.id for t in unique.values() if _task_file(out_path, t).exists()]
     ran: List[str] = []
+    seconds: Dict[str, float] = {}
     failures: List[Failure] = []
     dashboard = None
     if todo:
@@ -934,6 +957,7 @@ def sweep(
                     if result["ok"]:
                         _save_task(out_path, spec, task, result)
                         ran.append(task.id)
+                        seconds[task.id] = result["seconds"]
                     else:
                         failures.append(Failure(task.id, task.record, dict(task.point), result["error"]))
                     fut.release()
@@ -970,6 +994,8 @@ def sweep(
         "failed": [f.task for f in failures],
         "figure": figure.name if figure else None,
         "wall_time_s": time.perf_counter() - started,
+        # Each task's own computing time on its worker (record read and study).
+        "task_seconds": {k: seconds[k] for k in ran},
     }
     _write_atomic(out_path / "sweep.json", lambda tmp: Path(tmp).write_text(json.dumps(manifest, indent=2) + "\n"))
     say(f"done: {len(ran)} ran, {len(skipped)} already done, {len(failures)} failed; summary in {out_path / 'summary.csv'}")
