@@ -292,9 +292,9 @@ def _expand_records(source: str, value: Any) -> Tuple[Tuple[str, str], ...]:
         if not found:
             what = "matches no file" if glob.has_magic(item) else "no such file"
             raise SpecError(source, key, f"{item}: {what} (relative paths start at {os.getcwd()})")
-        out.extend(f for f in found if f not in out)
+        out.extend([f for f in found if f not in out])
     hashed = []
-    for n, record in enumerate(out):
+    for record in out:
         try:
             hashed.append((record, hashlib.sha256(_read_bytes(record)).hexdigest()))
         except OSError as e:

@@ -110,16 +110,19 @@ def main() -> int:
     print(f"{n} studies of the default record (17 days), alphas {a.alphas}, bootstrap {a.bootstrap}; "
           f"{len(os.sched_getaffinity(0))} cores; fastest of {a.rounds} rounds; "
           f"load average after each round {', '.join(f'{x:.1f}' for x in load)}\n")
-    print("| run | cluster start (s) | wall (s) | studies/s | wall per study x workers (s) | "
-          "overhead per task vs bare | computing per task (s) |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
-    print(f"| bare `awe study`, one core, one after another | - | {t_bare:.2f} | {n / t_bare:.3f} | {per:.2f} | - | - |")
+    print("| run | cluster start (s) | wall (s) | studies/s | worker s per study | vs bare `awe study` | "
+          "computing per study (s) | sweep overhead per task |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print(f"| bare `awe study`, one core, one after another | - | {t_bare:.2f} | {n / t_bare:.3f} | {per:.2f} "
+          "| - | - | - |")
     for w, (up, t, computing) in runs.items():
-        # A worker's share of the wall time per task, against the bare study.
-        share = w * t / n
-        over = (share - per) / per * 100
-        print(f"| awe-sweep, {w} worker{'s' if w > 1 else ''} | {up:.2f} | {t:.2f} | {n / t:.3f} | "
-              f"{share:.2f} | {over:+.1f} % | {computing / n:.2f} |")
+        # A worker's share of the wall time per task (w * t / n), against the
+        # bare study and against the task's own computing on its worker: the
+        # excess is what the sweep adds (Dask, transfer, the driver's files,
+        # the summary and figure, a worker idle at the end).
+        share, c = w * t / n, computing / n
+        print(f"| awe-sweep, {w} worker{'s' if w > 1 else ''} | {up:.2f} | {t:.2f} | {n / t:.3f} | {share:.2f} | "
+              f"{(share - per) / per * 100:+.1f} % | {c:.2f} | {(share - c) / c * 100:+.1f} % |")
     return 0
 
 
