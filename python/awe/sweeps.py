@@ -742,15 +742,14 @@ def _write_summary(out: Path, table: Any) -> None:
     _write_atomic(out / "summary.csv", lambda tmp: Path(tmp).write_text(buf.getvalue()))
 
 
-def _gain_pair(table: Any) -> Tuple[str, str, Optional[float]]:
-    """The (objective, alpha) that remote and multiple share, expected energy first."""
+def _gain_pair(table: Any) -> Optional[Tuple[str, Optional[float]]]:
+    """The (objective, alpha) that remote and multiple share, expected energy
+    first; None when no objective has both."""
     rows = [r for r in table.to_pylist() if r["kind"] == "scenario"]
-    pairs = {(r["sensor"], r["objective"], r["alpha"]) for r in rows}
-    shared = sorted({(o, a) for s, o, a in pairs if s == "remote" and ("multiple", o, a) in pairs},
+    runs = {(r["sensor"], r["objective"], r["alpha"]) for r in rows}
+    shared = sorted({(o, a) for s, o, a in runs if s == "remote" and ("multiple", o, a) in runs},
                     key=lambda oa: (oa[0] != "expected_energy", oa[0], oa[1] or 0.0))
-    if not shared:
-        return "", "", None
-    return "gain", shared[0][0], shared[0][1]
+    return shared[0] if shared else None
 
 
 def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
@@ -773,9 +772,10 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
     Path or None
         The figure written.
     """
-    what, objective, alpha = _gain_pair(table)
-    if not what or table.num_rows == 0:
+    pair = _gain_pair(table)
+    if pair is None:
         return None
+    objective, alpha = pair
     try:
         import matplotlib
 
