@@ -43,8 +43,9 @@ def test_bad_records_raise_config_errors_naming_the_place(tmp_path):
         read_record(gap)
 
 
-@pytest.mark.parametrize("h_min, h_max", [(150.0, 1000.0), (300.0, 800.0)])
-def test_sigma_is_the_one_awe_study_reports(record_path, awe_bin, tmp_path, h_min, h_max):
+def test_sigma_is_the_one_awe_study_reports(record_path, awe_bin, tmp_path):
+    # Operating gates narrower than the record's: the selection matters.
+    h_min, h_max = 300.0, 800.0
     rec = read_record(record_path)
     subprocess.run(
         [str(awe_bin), "study", "--record", str(record_path), "--out", str(tmp_path), "--alphas", "0.6:0.6:0.1",

@@ -328,6 +328,8 @@ def _check_options(source: str, key: str, what: str, options: Mapping[str, Any],
             run_opts = {k: v for k, v in options.items() if k != "alphas"}
             for s in scenarios:
                 _awe._check_run(**_subject(s), **run_opts)
+                if s.objective.startswith("fixed_trained") and options.get("train_days") is None:
+                    raise ValueError(f"scenario `{s.name}` is chosen on a training part: it needs train_days")
     except (TypeError, ValueError) as e:
         raise SpecError(source, key, str(e)) from None
 

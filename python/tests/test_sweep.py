@@ -168,6 +168,8 @@ def test_resume_after_killing_the_driver(client, records, reference, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert 2 <= len(done) < len(tasks), f"killed after {len(done)} of {len(tasks)} tasks"
+    err = proc.stderr.read().decode()
+    assert "dashboard: http://" in err and f"{len(tasks)} tasks: {len(tasks)} to run" in err
     before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in (out / "tasks").glob("*.parquet")}
     assert not (out / "summary.csv").exists()
 
@@ -285,6 +287,7 @@ def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
         ('records = ["{a}"]\n[run]\nscenarios = ["remote/xx"]\n', "run.scenarios[0]", "objective"),
         ('records = ["{a}"]\n[run]\nscenarios = ["multiple/ucb"]\n', "run.scenarios[0]", "alpha"),
         ('records = ["{a}"]\n[run]\nwhat = "everything"\n', "run.what", "study"),
+        ('records = ["{a}"]\n[run]\nscenarios = ["fixed-trained-best"]\n', "evaluation", "needs train_days"),
         ('records = ["{a}"\n', "", "not valid TOML"),
         ("[grid]\nhorizon = [2]\n", "records", "missing"),
     ],
