@@ -42,7 +42,10 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 from . import _awe
 from ._awe import Params
 
-__all__ = ["SpecError", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task", "sweep", "main"]
+__all__ = [
+    "SpecError", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
+    "study_rows", "write_figure", "sweep", "main",
+]
 
 #: Keys of a spec's top level and of its tables.
 TOP_KEYS = ("records", "out", "params", "grid", "evaluation", "run")
