@@ -34,6 +34,11 @@ enum Command {
         /// UCB alpha sweep, start:stop:step (inclusive).
         #[arg(long, default_value = "0.50:0.99:0.01")]
         alphas: String,
+        /// Threads of computation (1 to 3: the three sensors' runs; 1 runs
+        /// them one after another, as a worker of a sweep does). The results
+        /// do not depend on it.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+        threads: u8,
         #[command(flatten)]
         eval: EvalArgs,
     },
@@ -158,7 +163,7 @@ type Error = Box<dyn std::error::Error>;
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
-        Command::Study { record, params, out, alphas, eval } => {
+        Command::Study { record, params, out, alphas, threads, eval } => {
             let p = params_of(&params)?;
             let eval = eval.evaluation()?;
             let (rec, sha) = load(&record, &p)?;
@@ -169,7 +174,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                 ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
             );
             bar.set_message("study");
-            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &|| bar.inc(1))?;
+            let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
+            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &execution)?;
             bar.finish_and_clear();
             let table = study_out::table(&report);
             finite("study report", &report)?;

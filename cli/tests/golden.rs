@@ -20,7 +20,8 @@ fn first_days(days: usize) -> Record {
 fn study_csv_matches_the_golden_file() {
     let rec = first_days(10);
     let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-    let report = study::run(&rec, String::new(), &Params::default(), &alphas, PlannerKind::Dp, &|| {}).unwrap();
+    let report =
+        study::run(&rec, String::new(), &Params::default(), &alphas, PlannerKind::Dp, &Default::default()).unwrap();
     let got = awe_cli::study::csv(&report);
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/study_10days.csv");
     if std::env::var_os("UPDATE_GOLDEN").is_some() {

@@ -348,3 +348,16 @@ fn no_rust_source_reads_outside_the_repository() {
     }
     assert!(seen > 50, "only {seen} Rust sources found under {}", root.display());
 }
+
+#[test]
+fn study_threads_outside_one_to_three_are_refused_naming_the_option() {
+    let dir = tempfile::tempdir().unwrap();
+    for value in ["0", "4", "-1", "x"] {
+        let arg = format!("--threads={value}");
+        let (code, out, err) = awe(dir.path(), &["study", &arg, "--out", "o"]);
+        // A usage error (clap's exit code 2), before any work or file.
+        assert_eq!(code, Some(2), "--threads {value}\nstdout: {out}\nstderr: {err}");
+        assert!(err.contains("--threads") && err.contains(&format!("'{value}'")), "{err}");
+        assert!(!dir.path().join("o").exists());
+    }
+}

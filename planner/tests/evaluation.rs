@@ -33,7 +33,8 @@ fn alphas() -> Vec<f64> {
 }
 
 fn study_of(rec: &Record, eval: &Evaluation) -> StudyReport {
-    study::run_evaluated(rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, eval, &|| {}).unwrap()
+    study::run_evaluated(rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, eval, &Default::default())
+        .unwrap()
 }
 
 fn operating(rec: &Record) -> (Grid, Wind) {
@@ -385,7 +386,8 @@ fn study_reports_intervals_everywhere_and_the_defaults_change_no_number() {
     let rec = slice(&default_record(), 0, 10 * 48);
     let with = study_of(&rec, &Evaluation::default());
     let without = study_of(&rec, &Evaluation { bootstrap: 0, ..Evaluation::default() });
-    let legacy = study::run(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &|| {}).unwrap();
+    let legacy =
+        study::run(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &Default::default()).unwrap();
     assert_eq!(numbers(&with), numbers(&without));
     assert_eq!(numbers(&with), numbers(&legacy));
     let json = serde_json::to_value(&with).unwrap();
@@ -413,6 +415,47 @@ fn study_reports_intervals_everywhere_and_the_defaults_change_no_number() {
     // the same blocks for every run: a run's interval does not depend on the others
     let again = study_of(&rec, &Evaluation::default());
     assert_eq!(serde_json::to_value(&again.scenarios).unwrap(), json["scenarios"]);
+}
+
+#[test]
+fn the_study_does_not_depend_on_its_threads_and_counts_every_epoch() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let rec = slice(&default_record(), 0, 4 * 48);
+    let eval = Evaluation { bootstrap: 50, ..Evaluation::default() };
+    let run = |threads: usize| {
+        let ticks = AtomicUsize::new(0);
+        let tick = || {
+            ticks.fetch_add(1, Ordering::Relaxed);
+        };
+        let execution = study::Execution { threads, tick: &tick };
+        let r = study::run_evaluated(
+            &rec,
+            String::new(),
+            &Params::default(),
+            &alphas(),
+            PlannerKind::Dp,
+            &eval,
+            &execution,
+        )
+        .unwrap();
+        (
+            serde_json::to_value(&r.scenarios).unwrap(),
+            serde_json::to_value(&r.ucb_sweep).unwrap(),
+            numbers(&r),
+            ticks.into_inner(),
+        )
+    };
+    let one = run(1);
+    // One tick per epoch of each of the three sensors' lockstep groups.
+    assert_eq!(one.3, 3 * (4 * 48 - 1));
+    for threads in [2, 3, 8] {
+        assert_eq!(run(threads), one, "threads = {threads}");
+    }
+    let zero = study::Execution { threads: 0, tick: &|| {} };
+    let err = study::run_evaluated(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &eval, &zero)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("threads") && err.contains("at least 1"), "{err}");
 }
 
 #[test]
@@ -452,8 +495,16 @@ fn single_runs_and_compare_use_the_evaluation() {
     assert_eq!(one.first, 96);
     assert_eq!(one.trajectory.gates.len(), 6 * 48 - 96);
     assert!(one.ci95.is_some() && one.metrics.ratio <= 1.0 + 1e-12);
-    let report =
-        planner::study::run_evaluated(&rec, String::new(), &params, &[0.5], PlannerKind::Dp, &eval, &|| {}).unwrap();
+    let report = planner::study::run_evaluated(
+        &rec,
+        String::new(),
+        &params,
+        &[0.5],
+        PlannerKind::Dp,
+        &eval,
+        &Default::default(),
+    )
+    .unwrap();
     let ee =
         report.scenarios.iter().find(|s| s.sensor == Sensor::Multiple && s.objective == "expected_energy").unwrap();
     assert_eq!(ee.metrics, one.metrics);

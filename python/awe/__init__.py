@@ -133,6 +133,7 @@ def study(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
+    threads: int = 3,
 ) -> Dict[str, Any]:
     """The study of METHOD.md section 8, as ``awe study``.
 
@@ -148,6 +149,9 @@ def study(
         Horizon solver.
     train_days, sigma, forecast, bootstrap
         The evaluation, as for :func:`run`.
+    threads : int
+        Threads of computation, 1 to 3 (the three sensors' runs; 1 runs them
+        one after another in the calling thread). The results do not depend on it.
 
     Returns
     -------
@@ -160,7 +164,7 @@ def study(
     ValueError
         For a bad option or parameter.
     """
-    return _awe.study(record, params, alphas, planner, train_days, sigma, forecast, bootstrap)
+    return _awe.study(record, params, alphas, planner, train_days, sigma, forecast, bootstrap, threads)
 
 
 def compare(

@@ -92,6 +92,7 @@ def study(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
+    threads: int = 3,
 ) -> Dict[str, Any]: ...
 def compare(
     record: Union[Record, str, None] = None,

@@ -170,8 +170,6 @@ class Task:
         The scenarios of a ``scenarios`` task.
     path : str
         Where the worker reads the record: the absolute path, or the URL.
-    pin : bool
-        Pin the computation to one core of the worker's machine (the sweep's own ``LocalCluster``).
     """
 
     key: str
@@ -183,7 +181,6 @@ class Task:
     what: str
     scenarios: Tuple[Scenario, ...] = ()
     path: str = ""
-    pin: bool = False
 
     @property
     def id(self) -> str:
@@ -479,15 +476,13 @@ def _version() -> str:
     return __version__
 
 
-def tasks_of(spec: Spec, pin: bool = False) -> List[Task]:
+def tasks_of(spec: Spec) -> List[Task]:
     """Every task of a checked spec: records outer, grid points inner (first key slowest).
 
     Parameters
     ----------
     spec : Spec
         The checked spec.
-    pin : bool
-        Whether the tasks pin their computation to one core.
 
     Returns
     -------
@@ -512,7 +507,7 @@ def tasks_of(spec: Spec, pin: bool = False) -> List[Task]:
             }
             key = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()
             path = record if _is_url(record) else os.path.abspath(record)
-            tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path, pin))
+            tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path))
     return tasks
 
 
@@ -529,28 +524,6 @@ def _crash_hook() -> None:
     except OSError:
         return  # not armed, or another task fired it
     os._exit(70)
-
-
-def _pin_to_one_core() -> None:
-    """Pins the calling thread, and so the planner's threads it starts, to one
-    core: the worker's number modulo the cores of the process (Linux only)."""
-    if not hasattr(os, "sched_setaffinity"):
-        return
-    from distributed import get_worker
-
-    cores = sorted(os.sched_getaffinity(os.getpid()))  # the process's, not this thread's
-    os.sched_setaffinity(0, {cores[_worker_number(get_worker().name) % len(cores)]})
-
-
-def _worker_number(name: Any) -> int:
-    """A worker's number: its name (``LocalCluster``: 0, 1, ...), the trailing
-    number of ``dask worker --nworkers N``'s names (``NAME-0``, ...), else a hash."""
-    if isinstance(name, int):
-        return name
-    head, _, tail = str(name).rpartition("-")
-    if head and tail.isdigit():
-        return int(tail)
-    return int(hashlib.sha256(str(name).encode()).hexdigest(), 16)
 
 
 def _load_record(task: Task) -> Any:
@@ -623,15 +596,15 @@ def run_task(task: Task) -> Dict[str, Any]:
         do not fit it. Other exceptions propagate (Dask retries them).
     """
     _crash_hook()
-    if task.pin:
-        _pin_to_one_core()
     from . import run, study
 
     started = time.perf_counter()
     try:
         rec = _load_record(task)
         if task.what == "study":
-            report = study(rec, params=task.params, **task.options)
+            # One thread of computation per Dask thread, so that a worker
+            # of N threads uses N cores, not 3N.
+            report = study(rec, params=task.params, threads=1, **task.options)
             rows = study_rows(report)
         else:
             runs, rows = [], []
@@ -860,7 +833,6 @@ def sweep(
     retries: int = 2,
     progress: Optional[bool] = None,
     quiet: bool = False,
-    pin: Optional[bool] = None,
 ) -> SweepResult:
     """Runs a sweep on Dask.
 
@@ -883,12 +855,6 @@ def sweep(
         A progress bar on stderr (default: when stderr is a terminal).
     quiet : bool
         No status lines on stderr (dashboard address, counts).
-    pin : bool, optional
-        Pin each task's computation (the study runs its three sensors on
-        threads of its own) to one core, chosen by the worker's number (Linux).
-        Default: for the sweep's own ``LocalCluster`` only, whose workers are
-        numbered 0..N-1 on this machine.
-
     Returns
     -------
     SweepResult
@@ -908,8 +874,7 @@ def sweep(
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers = {workers!r}: expected a count >= 1")
     out_path = Path(out_dir)
-    own = client is None and scheduler is None
-    tasks = tasks_of(spec, pin=own if pin is None else pin)
+    tasks = tasks_of(spec)
     say = (lambda msg: None) if quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
 
     out_path.mkdir(parents=True, exist_ok=True)

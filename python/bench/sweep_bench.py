@@ -1,15 +1,15 @@
 """Sweep throughput on this machine: studies per second with 1 and 2 Dask
 workers, against the same studies run one after the other by a bare
-``awe study`` pinned to one core (``taskset``), which is what one
-single-threaded worker pays per study. Prints a Markdown table for the README.
+``awe study --threads 1``, which is what one single-threaded worker pays
+per study. Prints a Markdown table for the README.
 
 Usage (from the repository root, after ``scripts/setup.sh``)::
 
     .venv/bin/python python/bench/sweep_bench.py [--tasks 4] [--alphas 0.50:0.99:0.01] [--bootstrap 2000]
 
 The sweep runs on a ``LocalCluster`` started before the clock starts (its
-start is reported apart), with every task pinned to one core as the sweep's
-own cluster pins them; each measurement writes into a fresh directory, so
+start is reported apart), each task computing on one thread as the sweep's
+tasks do; each measurement writes into a fresh directory, so
 that no task is skipped. The three runs take turns for ``--rounds`` rounds
 and the fastest of each is kept, since this machine is shared.
 """
@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -44,12 +43,11 @@ def points_of(g: dict) -> list[dict]:
 
 
 def bare(points: list[dict], alphas: str, bootstrap: int, out: Path) -> float:
-    """Seconds for the studies run one by one by ``awe study`` on core 0."""
-    core = str(min(os.sched_getaffinity(0)))
+    """Seconds for the studies run one by one by ``awe study --threads 1``."""
     started = time.perf_counter()
     for n, p in enumerate(points):
         subprocess.run(
-            ["taskset", "-c", core, str(AWE), "study", "--record", str(RECORD), "--out", str(out / f"bare{n}"),
+            [str(AWE), "study", "--threads", "1", "--record", str(RECORD), "--out", str(out / f"bare{n}"),
              "--r-max", repr(p["r_max"]), "--horizon", str(p["horizon"]), "--alphas", alphas,
              "--bootstrap", str(bootstrap)],
             check=True, capture_output=True,
@@ -73,7 +71,7 @@ def swept(g: dict, alphas: str, bootstrap: int, out: Path, workers: int) -> tupl
         client.wait_for_workers(workers)
         up = time.perf_counter() - started
         t0 = time.perf_counter()
-        res = awe.sweep(spec, out / f"sweep{workers}", client, quiet=True, pin=True)
+        res = awe.sweep(spec, out / f"sweep{workers}", client, quiet=True)
         elapsed = time.perf_counter() - t0
     assert res.ok and len(res.ran) == len(points_of(g)), res.failures
     computing = sum(json.loads((res.out / "sweep.json").read_text())["task_seconds"].values())
@@ -89,8 +87,6 @@ def main() -> int:
     a = ap.parse_args()
     if not AWE.exists():
         raise SystemExit(f"{AWE} missing: run scripts/setup.sh")
-    if shutil.which("taskset") is None:
-        raise SystemExit("taskset (util-linux) is needed to pin the bare study to one core")
     g = product(a.tasks)
     points = points_of(g)
     # Rounds of the three runs in turn, the fastest of each kept: on a shared
@@ -113,7 +109,7 @@ def main() -> int:
     print("| run | cluster start (s) | wall (s) | studies/s | worker s per study | vs bare `awe study` | "
           "computing per study (s) | sweep overhead per task |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
-    print(f"| bare `awe study`, one core, one after another | - | {t_bare:.2f} | {n / t_bare:.3f} | {per:.2f} "
+    print(f"| bare `awe study --threads 1`, one after another | - | {t_bare:.2f} | {n / t_bare:.3f} | {per:.2f} "
           "| - | - | - |")
     for w, (up, t, computing) in runs.items():
         # A worker's share of the wall time per task (w * t / n), against the

@@ -441,7 +441,7 @@ fn py_run<'py>(
 /// The study (what `awe study` writes to `study.json`), as a dict.
 #[pyfunction]
 #[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", train_days=None,
-                    sigma=None, forecast="persistence", bootstrap=2000))]
+                    sigma=None, forecast="persistence", bootstrap=2000, threads=3))]
 #[allow(clippy::too_many_arguments)]
 fn py_study<'py>(
     py: Python<'py>,
@@ -453,14 +453,19 @@ fn py_study<'py>(
     sigma: Option<&str>,
     forecast: &str,
     bootstrap: i64,
+    threads: i64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
     let planner = planner_of(planner)?;
     let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    if !(1..=3).contains(&threads) {
+        return Err(PyValueError::new_err(format!("threads = {threads}: expected 1 to 3 (the three sensors' runs)")));
+    }
     let (rec, sha) = record_of(py, record)?;
+    let execution = study::Execution { threads: threads as usize, tick: &|| {} };
     let report =
-        compute(py, || study::run_evaluated(&rec, sha, &p, &alphas, planner, &eval, &|| {}))?.map_err(value_err)?;
+        compute(py, || study::run_evaluated(&rec, sha, &p, &alphas, planner, &eval, &execution))?.map_err(value_err)?;
     to_python(py, &report)
 }
 

@@ -41,7 +41,8 @@ def test_study_equals_cli_study_json(tmp_path):
         "--sigma", "online", "--bootstrap", "300",
     )
     want = json.loads((tmp_path / "study.json").read_text())
-    got = awe.study(**STUDY_ARGS)
+    # The CLI computes on three threads, this on one: the results must not care.
+    got = awe.study(**STUDY_ARGS, threads=1)
     assert got["wall_time_s"] > 0
     for d in (want, got):
         del d["wall_time_s"]
@@ -160,6 +161,9 @@ def test_params_validate_like_the_cli():
         awe.run(baseline="fixed-trained-best")
     with pytest.raises(ValueError, match="unknown sensor"):
         awe.run(sensor="dual", objective="ee")
+    for threads in (0, 4):
+        with pytest.raises(ValueError, match=f"threads = {threads}: expected 1 to 3"):
+            awe.study(threads=threads)
     assert awe.run(baseline="omniscient", params={"horizon": 2}, bootstrap=0)["metrics"]["ratio"] == 1.0
 
 

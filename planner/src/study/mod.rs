@@ -149,19 +149,39 @@ pub fn default_alphas() -> Vec<f64> {
     parse_alphas("0.50:0.99:0.01").expect("valid default")
 }
 
+/// How a study computes: how many threads its three sensors' runs share,
+/// and a progress callback.
+#[derive(Clone, Copy)]
+pub struct Execution<'a> {
+    /// Threads (at least 1; more than one per sensor gains nothing). With 1
+    /// the sensors run one after another in the calling thread, which is
+    /// what a worker of a sweep wants: one thread of computation per core.
+    /// The results do not depend on it.
+    pub threads: usize,
+    /// Called once per epoch of each sensor's runs.
+    pub tick: &'a (dyn Fn() + Sync),
+}
+
+impl Default for Execution<'_> {
+    /// One thread per sensor, no progress.
+    fn default() -> Self {
+        Execution { threads: Sensor::ALL.len(), tick: &|| {} }
+    }
+}
+
 /// Runs the study: every sensor with EE, PI and the UCB sweep in lockstep
-/// (sensors in parallel), plus the baselines; sections 1-10 (with the
-/// default bootstrap's intervals): [`run_evaluated`] with
-/// `Evaluation::default()`.
+/// (sensors in parallel as `execution` allows), plus the baselines;
+/// sections 1-10 (with the default bootstrap's intervals): [`run_evaluated`]
+/// with `Evaluation::default()`.
 pub fn run(
     record: &Record,
     sha256: String,
     params: &Params,
     alphas: &[f64],
     planner: PlannerKind,
-    tick: &(dyn Fn() + Sync),
+    execution: &Execution,
 ) -> Result<StudyReport, RunError> {
-    run_evaluated(record, sha256, params, alphas, planner, &Evaluation::default(), tick)
+    run_evaluated(record, sha256, params, alphas, planner, &Evaluation::default(), execution)
 }
 
 /// The runs of one sensor, in order: EE, PI, then UCB at every alpha.
@@ -179,12 +199,16 @@ pub fn run_evaluated(
     alphas: &[f64],
     planner: PlannerKind,
     evaluation: &Evaluation,
-    tick: &(dyn Fn() + Sync),
+    execution: &Execution,
 ) -> Result<StudyReport, RunError> {
     let started = std::time::Instant::now();
     if alphas.is_empty() {
         return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
     }
+    if execution.threads == 0 {
+        return Err(RunError::Option { name: "threads", value: "0".into(), expected: "at least 1" });
+    }
+    let tick = execution.tick;
     let setup = evaluation.prepare(record, params)?;
     let grid = &setup.grid;
     let omni = setup.omniscient();
@@ -201,14 +225,23 @@ pub fn run_evaluated(
             objectives.into_iter().map(|o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>()?;
         Ok(setup.simulate_many(&policies, tick)?)
     };
-    // One thread per sensor: the three lockstep groups share nothing.
-    let per_sensor: Vec<Vec<Trajectory>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = Sensor::ALL.map(|sensor| scope.spawn(move || sensor_runs(sensor))).into();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
-            .collect::<Result<_, RunError>>()
-    })?;
+    // The three sensors' lockstep groups share nothing: each thread takes a
+    // contiguous share of them, in sensor order.
+    let share = Sensor::ALL.len().div_ceil(execution.threads.min(Sensor::ALL.len()));
+    let per_sensor: Vec<Vec<Trajectory>> = if share == Sensor::ALL.len() {
+        Sensor::ALL.into_iter().map(sensor_runs).collect::<Result<_, RunError>>()?
+    } else {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = Sensor::ALL
+                .chunks(share)
+                .map(|sensors| scope.spawn(move || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>()))
+                .collect();
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+                .collect::<Result<_, RunError>>()
+        })?
+    };
 
     // Every run's resampled mean powers (the same blocks for all: paired).
     let boot = setup.bootstrap.as_ref();
