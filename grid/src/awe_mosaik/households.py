@@ -48,6 +48,13 @@ def profile_factor(profile: list[float], hour: float) -> float:
     return profile[i] * (1.0 - frac) + profile[(i + 1) % 24] * frac
 
 
+def household_load(p_peak_mw: float, q_peak_mvar: float, profile: list[float], hour: float) -> tuple[float, float]:
+    """Demand ``(P in MW, Q in MVAr)`` of a household with the given peak at
+    local ``hour`` (the peak times :func:`profile_factor`)."""
+    f = profile_factor(profile, hour)
+    return (p_peak_mw * f, q_peak_mvar * f)
+
+
 class HouseholdSim(mosaik_api_v3.Simulator):
     def __init__(self) -> None:
         super().__init__(META)
@@ -73,8 +80,7 @@ class HouseholdSim(mosaik_api_v3.Simulator):
     def step(self, time: int, inputs: dict, max_advance: int):
         hour = time * self.time_resolution / 3600.0
         for eid, ld in self.loads.items():
-            f = profile_factor(ld["profile"], ld["h0"] + hour)
-            self.out[eid] = (ld["p"] * f, ld["q"] * f)
+            self.out[eid] = household_load(ld["p"], ld["q"], ld["profile"], ld["h0"] + hour)
         return time + self.step_size
 
     def get_data(self, outputs: dict) -> dict:

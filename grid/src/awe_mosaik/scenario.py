@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from .fmu import ConfigError, FmuDescription, TurbineInstance
+from .network import cigre_lv_feeder
 from .paths import default_awe_bin, default_fmu_path, default_record_path
 from .record import read_record
 
@@ -108,7 +109,6 @@ def run_scenario(
 ) -> dict[str, Any]:
     """Builds and runs the world; returns the summary (also written to summary.json)."""
     import mosaik
-    import pandapower.networks as pn
     import pandas as pd
 
     out = Path(out)
@@ -136,13 +136,9 @@ def run_scenario(
     else:
         raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
 
-    net = pn.create_cigre_network_lv()
-    buses = {name: idx for idx, name in net.bus["name"].items()}
-    if bus not in buses:
-        raise ConfigError(f"no bus named {bus!r} in the CIGRE LV network; buses: {', '.join(buses)}")
-    residential = net.load[net.load["name"].str.startswith("Load R")]
-    house_specs = [(int(r.bus), float(r.p_mw), float(r.q_mvar)) for r in residential.itertuples()]
-    net.load["in_service"] = False  # replaced by the household profiles (residential) or off (I, C)
+    feeder = cigre_lv_feeder(bus)
+    net = feeder.net
+    house_specs = [(h.bus, h.p_peak_mw, h.q_peak_mvar) for h in feeder.houses]
 
     world = mosaik.World(SIM_CONFIG, time_resolution=1.0, skip_greetings=True)
     try:
@@ -151,7 +147,7 @@ def run_scenario(
         grid_sim = world.start("Grid", step_size=step)
         grid = grid_sim.Grid(net=net)
         children = {e.eid: e for e in grid.children}
-        bus_ent = children[f"Bus-{buses[bus]}"]
+        bus_ent = children[f"Bus-{feeder.bus}"]
         ext_grid = next(e for e in grid.children if e.type == "ExternalGrid")
         hh_sim = world.start("Households", step_size=step)
         monitor = world.start("Monitor", step_size=step).Monitor(path=str(out / "raw.csv"))
@@ -183,7 +179,7 @@ def run_scenario(
     df["turbine_energy_kwh"] = raw[f"{t_full}.energy"]
     df["bus_vm_pu"] = raw[f"{bus_ent.full_id}.Vm[pu]"]
     df["bus_p_mw"] = raw[f"{bus_ent.full_id}.P[MW]"]
-    at_bus = [h for b, h in houses if b == buses[bus]]
+    at_bus = [h for b, h in houses if b == feeder.bus]
     df["bus_load_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for h in at_bus), 0.0 * raw["time_s"])
     df["grid_sgen_mw"] = df["bus_load_mw"] - df["bus_p_mw"]
     df["households_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for _, h in houses), 0.0 * raw["time_s"])

@@ -58,8 +58,9 @@ from typing import Any
 
 import mosaik_api_v3
 
+from .config import check_step, tau_of, turbine_scalars
 from .fmu import GATES, ConfigError, FmuDescription, TurbineInstance
-from .record import Record, estimate_sigma, read_record, read_trajectory_altitudes
+from .record import Record, read_record, read_trajectory_altitudes
 
 #: Entity parameters of the adapter itself (the FMU's parameters come on top).
 ADAPTER_PARAMS = ["record", "record_start", "setpoints"]
@@ -149,34 +150,14 @@ class AweSim(mosaik_api_v3.Simulator):
                 f"unknown Turbine parameter(s) {', '.join(unknown)}; accepted: "
                 + ", ".join(ADAPTER_PARAMS + self.desc.parameter_names())
             )
-        fmu_params = dict(params)
-        record = None
-        if adapter.get("record") is not None:
-            record = self._record(adapter["record"])
-            if len(record.heights_m) != GATES:
-                raise ConfigError(
-                    f"wind record {record.path} has {len(record.heights_m)} gates; the FMU has {GATES} wind inputs"
-                )
-            if "gate_height" in fmu_params or any(k.startswith("gate_height[") for k in fmu_params):
-                raise ConfigError("give either 'record' (its gate heights are used) or 'gate_height', not both")
-            fmu_params["gate_height"] = [float(h) for h in record.heights_m]
-        scalars = self.desc.resolve(fmu_params)
-        if record is not None and not any(k in scalars for k in ("sigma_hh", "sigma_ht", "sigma_tt")):
-            # as awe run: the forecast's Sigma from the record that drives the turbine
-            start = self.desc.start_value
-            h_lo = float(scalars.get("h_min", start("h_min")))
-            h_hi = float(scalars.get("h_max", start("h_max")))
-            sigma = estimate_sigma(record, h_lo, h_hi)
-            scalars.update(self.desc.resolve(dict(zip(("sigma_hh", "sigma_ht", "sigma_tt"), sigma))))
-        tau = float(scalars.get("tau", self.desc.start_value("tau")))
-        ratio = tau / self.step_s
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            divisors = [d for d in (60, 300, 600, 900, 1800, 3600) if d <= tau and abs(tau / d - round(tau / d)) < 1e-9]
-            raise ConfigError(
-                f"the mosaik step of {self.step_s:g} s (step_size {self.step_size} x time_resolution "
-                f"{self.time_resolution:g} s) does not divide the FMU's planning interval tau = {tau:g} s; "
-                f"use a step that divides it" + (f", e.g. {', '.join(f'{d} s' for d in divisors)}" if divisors else "")
-            )
+        record = self._record(adapter["record"]) if adapter.get("record") is not None else None
+        scalars = turbine_scalars(self.desc, params, record)
+        tau = tau_of(self.desc, scalars)
+        check_step(
+            self.step_s,
+            tau,
+            f"mosaik step of {self.step_s:g} s (step_size {self.step_size} x time_resolution {self.time_resolution:g} s)",
+        )
         record_start = adapter.get("record_start", 0)
         if isinstance(record_start, bool) or not isinstance(record_start, int) or record_start < 0:
             raise ConfigError(f"record_start = {record_start!r}: a non-negative integer (record interval) is required")

@@ -1,0 +1,185 @@
+"""What the three federates share: interface names and units, how a federate
+joins the broker, its time requests, and how it ends (exit codes).
+
+Time semantics. Every federate is *uninterruptible* (granted only the times
+it requests) with a *period* (its step: ``tau`` for the wind, the
+communication step for the turbine and the grid). The turbine and the grid
+also set ``wait_for_current_time_update``: a grant at ``t`` comes only once
+every federate they depend on has finished its work at ``t``, so the turbine
+granted ``t`` has the wind published at ``t`` (or at the start of the current
+interval), and the grid granted ``t`` has the power the turbine published at
+``t`` for the step ``[t, t + step]``, at that same step, not one step later.
+Each federate checks this on every step through the input's last update time.
+Inputs are registered with ``only_update_on_change`` off, so a value equal to
+the previous one still counts as an update.
+
+Exit codes: 0 done; :data:`EXIT_FAILED` the federate itself failed (it raised
+a global error first, which ends the federation); :data:`EXIT_ABORTED` the
+federation ended under it (another member's error, or the broker gone). The
+runner (:mod:`awe_helics.federation`) names the federate that exited with
+:data:`EXIT_FAILED`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import traceback
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+#: The wind federate's publication: the 18 gate speeds of the current interval (vector).
+WIND_KEY = "wind/speeds"
+#: The turbine federate's publications (each a double over the step that starts at the grant time).
+NET_POWER_KEY = "turbine/net_power"
+ALTITUDE_KEY = "turbine/altitude"
+ENERGY_KEY = "turbine/energy"
+#: Publication key -> HELICS units.
+UNITS = {WIND_KEY: "m/s", NET_POWER_KEY: "kW", ALTITUDE_KEY: "m", ENERGY_KEY: "kWh"}
+
+#: Exit code of a federate that failed by itself.
+EXIT_FAILED = 1
+#: Exit code of a federate whose federation ended under it.
+EXIT_ABORTED = 3
+
+#: Test hook: ``<federate>:<n>`` makes that federate fail after ``n`` steps.
+FAIL_ENV = "AWE_HELICS_FAIL_AFTER"
+
+
+class FederationAborted(RuntimeError):
+    """The federation ended under this federate (not its own failure)."""
+
+
+def core_init(broker_port: int) -> str:
+    """The core init string joining the broker on this machine at ``broker_port``."""
+    return f"--federates=1 --broker_address=127.0.0.1 --brokerport={broker_port} --loglevel=warning"
+
+
+@contextmanager
+def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool) -> Iterator[Any]:
+    """A HELICS value federate named ``cfg["name"]`` on the broker at
+    ``cfg["broker_port"]`` (core type ``cfg["core_type"]``).
+
+    Uninterruptible, with ``period_s``; ``waits_for_sources`` sets
+    ``wait_for_current_time_update`` (see the module documentation). On an
+    exception other than :class:`FederationAborted` the federate raises a
+    HELICS global error first so that the federation stops; in every case it
+    disconnects and frees the federate."""
+    import helics as h
+
+    info = h.helicsCreateFederateInfo()
+    h.helicsFederateInfoSetCoreTypeFromString(info, cfg["core_type"])
+    h.helicsFederateInfoSetCoreInitString(info, core_init(int(cfg["broker_port"])))
+    h.helicsFederateInfoSetTimeProperty(info, h.HELICS_PROPERTY_TIME_PERIOD, float(period_s))
+    h.helicsFederateInfoSetFlagOption(info, h.HELICS_FLAG_UNINTERRUPTIBLE, True)
+    if waits_for_sources:
+        h.helicsFederateInfoSetFlagOption(info, h.HELICS_FLAG_WAIT_FOR_CURRENT_TIME_UPDATE, True)
+    h.helicsFederateInfoSetIntegerProperty(info, h.HELICS_PROPERTY_INT_LOG_LEVEL, h.HELICS_LOG_LEVEL_WARNING)
+    fed = h.helicsCreateValueFederate(cfg["name"], info)
+    h.helicsFederateInfoFree(info)
+    try:
+        yield fed
+    except FederationAborted:
+        raise
+    except BaseException as e:
+        try:
+            h.helicsFederateGlobalError(fed, EXIT_FAILED, f"{cfg['name']}: {e}")
+        except Exception:
+            pass
+        raise
+    finally:
+        try:
+            h.helicsFederateDisconnect(fed)
+        except Exception:
+            pass
+        h.helicsFederateFree(fed)
+        h.helicsCloseLibrary()
+
+
+def enter_executing(fed: Any) -> None:
+    """Enters executing mode (time 0); a HELICS error here ends the federation."""
+    import helics as h
+
+    try:
+        h.helicsFederateEnterExecutingMode(fed)
+    except h.HelicsException as e:
+        raise FederationAborted(f"entering executing mode: {e}") from e
+
+
+def request_time(fed: Any, t: float) -> float:
+    """Requests time ``t`` (s) and checks that exactly ``t`` is granted."""
+    import helics as h
+
+    try:
+        granted = h.helicsFederateRequestTime(fed, float(t))
+    except h.HelicsException as e:
+        raise FederationAborted(f"requesting t = {t:g} s: {e}") from e
+    if granted != t:
+        # uninterruptible with a period dividing t: any other grant means the federation is ending
+        raise FederationAborted(f"requested t = {t:g} s, granted {granted:g} s (the federation is ending)")
+    return granted
+
+
+def check_updated(inp: Any, key: str, at: float, now: float) -> None:
+    """Checks that input ``key`` was last updated at ``at`` (s): a stale value
+    would mean a time step of lag (wrong time semantics or a missing source)."""
+    import helics as h
+
+    last = h.helicsInputLastUpdateTime(inp)
+    if last != at:
+        raise RuntimeError(
+            f"input {key!r} at t = {now:g} s was last updated at t = {last:g} s, expected {at:g} s "
+            "(its source published nothing for this step)"
+        )
+
+
+def fail_hook(name: str, step: int) -> None:
+    """The test hook of :data:`FAIL_ENV`: raises once ``step`` reaches the
+    configured count for federate ``name``."""
+    spec = os.environ.get(FAIL_ENV, "")
+    who, _, n = spec.partition(":")
+    if who == name and n.isdigit() and step >= int(n):
+        raise RuntimeError(f"{FAIL_ENV}={spec}: failing on purpose after {n} steps")
+
+
+def finite(x: float, what: str) -> float:
+    """``x`` if finite, else a RuntimeError naming ``what`` (no NaN leaves a federate)."""
+    if not math.isfinite(x):
+        raise RuntimeError(f"{what} is {x}")
+    return x
+
+
+def federate_main(prog: str, body: Callable[[dict[str, Any]], None], argv: list[str] | None = None) -> int:
+    """Entry point of a federate process: ``--config FILE.json`` -> ``body(cfg)``.
+
+    Returns the exit code (see the module documentation); errors go to stderr
+    with the federate's name."""
+    ap = argparse.ArgumentParser(prog=prog, description="a federate of the AweTurbine HELICS federation")
+    ap.add_argument("--config", required=True, help="JSON configuration written by awe_helics.federation")
+    a = ap.parse_args(argv)
+    cfg = json.loads(Path(a.config).read_text())
+    try:
+        body(cfg)
+    except FederationAborted as e:
+        print(f"{cfg.get('name', prog)}: aborted: {e}", file=sys.stderr)
+        return EXIT_ABORTED
+    except Exception as e:
+        traceback.print_exc()
+        print(f"{cfg.get('name', prog)}: error: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    return 0
+
+
+def write_rows(path: str | Path, columns: list[str], rows: list[list[Any]]) -> None:
+    """Writes a CSV whose floats round-trip exactly (``repr``)."""
+    import csv
+
+    with Path(path).open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([repr(x) if isinstance(x, float) else x for x in r])

@@ -1,0 +1,102 @@
+"""The turbine federate: the AweTurbine FMU (over fmpy, through
+:class:`awe_mosaik.fmu.TurbineInstance`) as a HELICS value federate.
+
+Subscribes to :data:`~awe_helics.common.WIND_KEY` (the 18 gate speeds, m/s)
+and publishes, every communication step ``step_s`` at ``t = n step_s``, the
+FMU's outputs after its step ``[t, t + step_s]``, that is over the step that
+starts at ``t``:
+
+- :data:`~awe_helics.common.NET_POWER_KEY`: ``net_power`` in kW (positive =
+  generation, ``p1 - p2 - p3``);
+- :data:`~awe_helics.common.ALTITUDE_KEY`: ``altitude`` in m;
+- :data:`~awe_helics.common.ENERGY_KEY`: ``energy`` in kWh, cumulative at the
+  end of the step.
+
+It also writes those values, step by step, to its own CSV (``out``), the
+turbine side of the results. Run by the federation runner as
+``python -m awe_helics.turbine --config FILE.json``.
+
+Configuration keys: ``name``, ``broker_port``, ``core_type``, ``fmu``,
+``scalars`` (the FMU's scalar parameters, resolved and checked by the runner
+with :func:`awe_mosaik.config.turbine_scalars`), ``tau``, ``step_s``,
+``steps``, ``out``.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+from awe_mosaik.fmu import GATES, FmuDescription, TurbineInstance
+
+from .common import (
+    ALTITUDE_KEY,
+    ENERGY_KEY,
+    NET_POWER_KEY,
+    UNITS,
+    WIND_KEY,
+    check_updated,
+    enter_executing,
+    fail_hook,
+    federate_main,
+    finite,
+    request_time,
+    value_federate,
+    write_rows,
+)
+
+#: Columns of the turbine federate's CSV.
+COLUMNS = ["time_s", "interval", "net_power_kw", "altitude_m", "energy_kwh", "hub_wind_m_s"]
+
+
+def run(cfg: dict[str, Any]) -> None:
+    """Runs the turbine federate for ``steps`` steps (see the module documentation)."""
+    import helics as h
+
+    step, n, tau = float(cfg["step_s"]), int(cfg["steps"]), float(cfg["tau"])
+    per = int(round(tau / step))  # checked by the runner: step divides tau
+    desc = FmuDescription(cfg["fmu"])
+    rows: list[list[Any]] = []
+    inst = TurbineInstance(desc, cfg["name"], cfg["scalars"], start_time=0.0)
+    try:
+        with value_federate(cfg, period_s=step, waits_for_sources=True) as fed:
+            wind = h.helicsFederateRegisterSubscription(fed, WIND_KEY, UNITS[WIND_KEY])
+            h.helicsInputSetOption(wind, h.HELICS_HANDLE_OPTION_ONLY_UPDATE_ON_CHANGE, False)
+            pubs = {
+                key: h.helicsFederateRegisterGlobalPublication(fed, key, h.HELICS_DATA_TYPE_DOUBLE, UNITS[key])
+                for key in (NET_POWER_KEY, ALTITUDE_KEY, ENERGY_KEY)
+            }
+            enter_executing(fed)
+            for i in range(n):
+                t = i * step
+                if i > 0:
+                    request_time(fed, t)
+                fail_hook(cfg["name"], i)
+                k = i // per
+                check_updated(wind, WIND_KEY, k * tau, t)
+                speeds = h.helicsInputGetVector(wind)
+                if len(speeds) != GATES:
+                    raise RuntimeError(f"{WIND_KEY} at t = {t:g} s has {len(speeds)} values, expected {GATES}")
+                inst.set_wind(speeds)
+                inst.do_step(step)
+                out = inst.outputs()
+                net = finite(out["net_power"], f"net_power at t = {t:g} s")
+                alt = finite(out["altitude"], f"altitude at t = {t:g} s")
+                energy = finite(out["energy"], f"energy at t = {t:g} s")
+                h.helicsPublicationPublishDouble(pubs[NET_POWER_KEY], net)
+                h.helicsPublicationPublishDouble(pubs[ALTITUDE_KEY], alt)
+                h.helicsPublicationPublishDouble(pubs[ENERGY_KEY], energy)
+                rows.append([t, k, net, alt, energy, float(out["hub_wind"])])
+    finally:
+        inst.free()
+        desc.cleanup()
+        write_rows(cfg["out"], COLUMNS, rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m awe_helics.turbine --config FILE.json``."""
+    return federate_main("awe_helics.turbine", run, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
