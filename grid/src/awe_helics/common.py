@@ -86,6 +86,10 @@ def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool
     except FederationAborted:
         raise
     except BaseException as e:
+        if _in_error(fed):
+            # another member's global error reached this federate while it was working
+            # (it can interrupt what is running, e.g. a power flow): a consequence, not the cause
+            raise FederationAborted(f"the federation failed while this federate was working ({e})") from e
         try:
             h.helicsFederateGlobalError(fed, EXIT_FAILED, f"{cfg['name']}: {e}")
         except Exception:
@@ -98,6 +102,15 @@ def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool
             pass
         h.helicsFederateFree(fed)
         h.helicsCloseLibrary()
+
+
+def _in_error(fed: Any) -> bool:
+    import helics as h
+
+    try:
+        return h.helicsFederateGetState(fed) == h.HELICS_STATE_ERROR
+    except Exception:
+        return True  # the federate itself is gone
 
 
 def enter_executing(fed: Any) -> None:

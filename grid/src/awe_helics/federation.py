@@ -389,9 +389,10 @@ def run_federation(config: FederationConfig, plan: Plan | None = None) -> Federa
 
 def _supervise(procs: dict[str, subprocess.Popen], logs: dict[str, Path], deadline: float, pids) -> None:
     federates = [n for n in procs if n != "broker"]
+    failed: list[str] = []  # in the order their exits were seen
     while True:
         codes = {n: procs[n].poll() for n in federates}
-        failed = [n for n in federates if codes[n] not in (None, 0)]
+        failed += [n for n in federates if codes[n] not in (None, 0) and n not in failed]
         if failed:
             # let the others stop on the global error, then pick the one that failed by itself
             end = time.monotonic() + GRACE_S
