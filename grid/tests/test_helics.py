@@ -19,6 +19,7 @@ from awe_helics.federation import FederateFailed, FederationConfig, FederationTi
 from awe_helics.scenario import COLUMNS, run_scenario
 from awe_mosaik.fmu import ConfigError
 from awe_mosaik.scenario import awe_run_trajectory
+from awe_mosaik.scenario import run_scenario as run_scenario_mosaik
 
 HOURS = 48
 STEP = 1800
@@ -118,6 +119,23 @@ def test_energy_and_every_step_equal_awe_run(federation, awe_run):
     assert rows[-1]["turbine_energy_kwh"] == pytest.approx(awe_kwh, rel=1e-9)
     assert summary["grid_energy_kwh"] == pytest.approx(awe_kwh, rel=1e-9)
     assert summary["turbine_energy_kwh"] == rows[-1]["turbine_energy_kwh"]
+
+
+def test_the_grid_federate_solves_the_mosaik_examples_feeder(federation, tmp_path, fmu_path, record_path):
+    # the mosaik example (mosaik-pandapower-2, the household simulator) over the same days and steps
+    _, rows, _ = federation
+    run_scenario_mosaik(
+        out=tmp_path, hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, controller="expected_energy", figure=False
+    )
+    mosaik = _floats(tmp_path / "results.csv")
+    assert len(mosaik) == len(rows)
+    for m, r in zip(mosaik, rows):
+        assert m["time_s"] == r["time_s"]
+        assert m["turbine_net_kw"] == pytest.approx(r["turbine_net_kw"], rel=1e-12, abs=1e-12)
+        # 1e-9: two routes to the same pandapower flow, converged to its 1e-8 MVA tolerance
+        assert m["households_mw"] == pytest.approx(r["households_mw"], abs=1e-12)
+        assert m["bus_vm_pu"] == pytest.approx(r["bus_vm_pu"], abs=1e-9), r["time_s"]
+        assert m["feeder_import_mw"] == pytest.approx(r["feeder_import_mw"], abs=1e-9), r["time_s"]
 
 
 def test_voltage_and_feeder_balance_are_plausible(federation):

@@ -299,15 +299,17 @@ def _tail(log: Path, n: int = 6) -> str:
 
 
 def _kill(procs: dict[str, subprocess.Popen]) -> None:
-    """Terminates (then kills) each process's group and reaps it."""
-    for p in procs.values():
-        if p.poll() is None:
-            try:
-                os.killpg(p.pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
+    """Terminates, then kills, the process group of each process still
+    running, and reaps it. A process that has already been reaped is not
+    signalled again: its pid (and group id) may belong to someone else by now."""
+    running = [p for p in procs.values() if p.poll() is None]
+    for p in running:
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
     deadline = time.monotonic() + 3.0
-    for p in procs.values():
+    for p in running:
         try:
             p.wait(timeout=max(0.0, deadline - time.monotonic()))
         except subprocess.TimeoutExpired:
@@ -316,11 +318,6 @@ def _kill(procs: dict[str, subprocess.Popen]) -> None:
             except ProcessLookupError:
                 pass
             p.wait()
-        # the group may hold children of the process: end them too
-        try:
-            os.killpg(p.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
 
 
 def run_federation(config: FederationConfig, plan: Plan | None = None) -> FederationRun:
