@@ -38,11 +38,11 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from awe_mosaik.config import check_step, tau_of, turbine_scalars
 from awe_mosaik.fmu import ConfigError, FmuDescription
-from awe_mosaik.network import DEFAULT_BUS
+from awe_mosaik.network import DEFAULT_BUS, cigre_lv_feeder
 from awe_mosaik.paths import default_fmu_path, default_record_path
 from awe_mosaik.record import Record, read_record
 
@@ -182,8 +182,6 @@ class FederationConfig:
                 f"{self.hours:g} h from record interval {self.record_start} need {intervals} intervals; "
                 f"the wind record {record.path} has {len(record)}"
             )
-        from awe_mosaik.network import cigre_lv_feeder
-
         cigre_lv_feeder(self.bus)  # unknown bus: the error lists the bus names
         t0 = record.times[self.record_start]
         return Plan(
@@ -278,15 +276,6 @@ def _listening(port: int) -> bool:
             if len(fields) > 3 and fields[3] == "0A" and int(fields[1].rsplit(":", 1)[1], 16) == port:
                 return True
     return False
-
-
-def alive(pid: int) -> bool:
-    """Whether process ``pid`` exists and is not a zombie."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
 def _tail(log: Path, n: int = 6) -> str:
@@ -384,7 +373,10 @@ def run_federation(config: FederationConfig, plan: Plan | None = None) -> Federa
     )
 
 
-def _supervise(procs: dict[str, subprocess.Popen], logs: dict[str, Path], deadline: float, pids) -> None:
+def _supervise(
+    procs: dict[str, subprocess.Popen], logs: dict[str, Path], deadline: float, pids: Callable[[], dict[str, int]]
+) -> None:
+    """Waits for the federates; raises on the first failure or at ``deadline`` (see the module documentation)."""
     federates = [n for n in procs if n != "broker"]
     failed: list[str] = []  # in the order their exits were seen
     while True:
@@ -392,6 +384,7 @@ def _supervise(procs: dict[str, subprocess.Popen], logs: dict[str, Path], deadli
         failed += [n for n in federates if codes[n] not in (None, 0) and n not in failed]
         if failed:
             # let the others stop on the global error, then pick the one that failed by itself
+            # (a federate that never joined sent none: the others are killed after GRACE_S)
             end = time.monotonic() + GRACE_S
             while time.monotonic() < end and any(procs[n].poll() is None for n in federates):
                 time.sleep(0.02)
