@@ -9,13 +9,17 @@ every federate they depend on has finished its work at ``t``, so the turbine
 granted ``t`` has the wind published at ``t`` (or at the start of the current
 interval), and the grid granted ``t`` has the power the turbine published at
 ``t`` for the step ``[t, t + step]``, at that same step, not one step later.
-Each federate checks this on every step through the input's last update time.
+Each federate checks this on every step (:func:`read_input`: the input's last
+update time, and that the update is new when it is due at that step).
 Inputs are registered with ``only_update_on_change`` off, so a value equal to
 the previous one still counts as an update.
 
 Exit codes: 0 done; :data:`EXIT_FAILED` the federate itself failed (it raised
 a global error first, which ends the federation); :data:`EXIT_ABORTED` the
-federation ended under it (another member's error, or the broker gone). The
+federation ended under it (another member's error, or the broker gone). A
+HELICS error can reach a federate as a time request that fails, but also as
+a call that returns with no data; a missing or stale input is therefore an
+abort, not a failure of the federate that reads it. The
 runner (:mod:`awe_helics.federation`) names the federate that exited with
 :data:`EXIT_FAILED`.
 """
@@ -137,17 +141,33 @@ def request_time(fed: Any, t: float) -> float:
     return granted
 
 
-def check_updated(inp: Any, key: str, at: float, now: float) -> None:
-    """Checks that input ``key`` was last updated at ``at`` (s): a stale value
-    would mean a time step of lag (wrong time semantics or a missing source)."""
+#: What HELICS returns for a value it does not have (the C API's HELICS_INVALID_DOUBLE).
+INVALID_DOUBLE = -1e49
+
+
+def read_input(inp: Any, key: str, now: float, published_at: float, vector: bool = False) -> Any:
+    """The value of input ``key`` at time ``now``, published at ``published_at``.
+
+    Checks that the input was last updated at ``published_at`` (and, when that
+    is ``now``, that the update is new), and that it holds a value: a stale
+    or missing value would mean a step of lag, or a federation that is
+    failing (HELICS can return control with no data once another member's
+    error is on its way). Either raises :class:`FederationAborted`; the
+    federate that failed reports the cause.
+
+    Returns a float, or a list of floats with ``vector``."""
     import helics as h
 
     last = h.helicsInputLastUpdateTime(inp)
-    if last != at:
-        raise RuntimeError(
-            f"input {key!r} at t = {now:g} s was last updated at t = {last:g} s, expected {at:g} s "
-            "(its source published nothing for this step)"
+    if last != published_at or (published_at == now and not h.helicsInputIsUpdated(inp)):
+        raise FederationAborted(
+            f"input {key!r} at t = {now:g} s has no value published at t = {published_at:g} s "
+            f"(last update at t = {last:g} s): its source published nothing for this step"
         )
+    value = h.helicsInputGetVector(inp) if vector else h.helicsInputGetDouble(inp)
+    if (list(value) == [INVALID_DOUBLE]) if vector else value == INVALID_DOUBLE:
+        raise FederationAborted(f"input {key!r} at t = {now:g} s holds no value")
+    return [float(x) for x in value] if vector else float(value)
 
 
 def fail_hook(name: str, step: int) -> None:

@@ -28,11 +28,11 @@ from awe_mosaik.network import cigre_lv_feeder
 from .common import (
     NET_POWER_KEY,
     UNITS,
-    check_updated,
     enter_executing,
     fail_hook,
     federate_main,
     finite,
+    read_input,
     request_time,
     value_federate,
     write_rows,
@@ -73,8 +73,7 @@ def run(cfg: dict[str, Any]) -> None:
                 if i > 0:
                     request_time(fed, t)
                 fail_hook(cfg["name"], i)
-                check_updated(power, NET_POWER_KEY, t, t)
-                p_kw = finite(h.helicsInputGetDouble(power), f"{NET_POWER_KEY} at t = {t:g} s")
+                p_kw = finite(read_input(power, NET_POWER_KEY, t, t), f"{NET_POWER_KEY} at t = {t:g} s")
                 net.sgen.at[sgen, "p_mw"] = p_kw / 1000.0
                 for ld, hs in zip(loads, feeder.houses):
                     p, q = household_load(hs.p_peak_mw, hs.q_peak_mvar, H0_SUMMER_WEEKDAY, hour0 + t / 3600.0)
@@ -83,7 +82,10 @@ def run(cfg: dict[str, Any]) -> None:
                 try:
                     pp.runpp(net, numba=False)  # numba is not installed; say so instead of warning every step
                 except Exception as e:  # pandapower's LoadflowNotConverged and friends
-                    raise RuntimeError(f"power flow at t = {t:g} s failed: {e}") from e
+                    raise RuntimeError(
+                        f"power flow at t = {t:g} s failed (turbine {p_kw!r} kW at {feeder.bus_name}, "
+                        f"households {float(net.load['p_mw'].sum()) * 1000.0:.6g} kW): {e}"
+                    ) from e
                 vm = finite(float(net.res_bus.at[feeder.bus, "vm_pu"]), f"voltage at {feeder.bus_name}, t = {t:g} s")
                 rows.append([
                     t,

@@ -24,6 +24,7 @@ with :func:`awe_mosaik.config.turbine_scalars`), ``tau``, ``step_s``,
 
 from __future__ import annotations
 
+import math
 import sys
 from typing import Any
 
@@ -35,11 +36,11 @@ from .common import (
     NET_POWER_KEY,
     UNITS,
     WIND_KEY,
-    check_updated,
     enter_executing,
     fail_hook,
     federate_main,
     finite,
+    read_input,
     request_time,
     value_federate,
     write_rows,
@@ -73,10 +74,9 @@ def run(cfg: dict[str, Any]) -> None:
                     request_time(fed, t)
                 fail_hook(cfg["name"], i)
                 k = i // per
-                check_updated(wind, WIND_KEY, k * tau, t)
-                speeds = h.helicsInputGetVector(wind)
-                if len(speeds) != GATES:
-                    raise RuntimeError(f"{WIND_KEY} at t = {t:g} s has {len(speeds)} values, expected {GATES}")
+                speeds = read_input(wind, WIND_KEY, t, k * tau, vector=True)
+                if len(speeds) != GATES or not all(math.isfinite(x) for x in speeds):
+                    raise RuntimeError(f"{WIND_KEY} at t = {t:g} s is {speeds}: expected {GATES} finite speeds (m/s)")
                 inst.set_wind(speeds)
                 inst.do_step(step)
                 out = inst.outputs()
