@@ -19,8 +19,8 @@ a global error first, which ends the federation); :data:`EXIT_ABORTED` the
 federation ended under it (another member's error, or the broker gone). A
 HELICS error can reach a federate as a time request that fails, but also as
 a call that returns with no data; a missing or stale input is therefore an
-abort, not a failure of the federate that reads it. The
-runner (:mod:`awe_helics.federation`) names the federate that exited with
+abort, not a failure of the federate that reads it. The runner
+(:mod:`awe_helics.federation`) names the federate that exited with
 :data:`EXIT_FAILED`.
 """
 
@@ -91,8 +91,8 @@ def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool
         raise
     except BaseException as e:
         if _in_error(fed):
-            # another member's global error reached this federate while it was working
-            # (it can interrupt what is running, e.g. a power flow): a consequence, not the cause
+            # the federate already knows of another member's error (an exception from a
+            # HELICS call it made): a consequence, not the cause
             raise FederationAborted(f"the federation failed while this federate was working ({e})") from e
         try:
             h.helicsFederateGlobalError(fed, EXIT_FAILED, f"{cfg['name']}: {e}")
@@ -164,10 +164,10 @@ def read_input(inp: Any, key: str, now: float, published_at: float, vector: bool
             f"input {key!r} at t = {now:g} s has no value published at t = {published_at:g} s "
             f"(last update at t = {last:g} s): its source published nothing for this step"
         )
-    value = h.helicsInputGetVector(inp) if vector else h.helicsInputGetDouble(inp)
-    if (list(value) == [INVALID_DOUBLE]) if vector else value == INVALID_DOUBLE:
+    values = [float(x) for x in h.helicsInputGetVector(inp)] if vector else [float(h.helicsInputGetDouble(inp))]
+    if values == [INVALID_DOUBLE]:
         raise FederationAborted(f"input {key!r} at t = {now:g} s holds no value")
-    return [float(x) for x in value] if vector else float(value)
+    return values if vector else values[0]
 
 
 def fail_hook(name: str, step: int) -> None:
