@@ -39,13 +39,12 @@ def unzipdir(fmu, tmp_path_factory):
     return extract(fmu, unzipdir=str(tmp_path_factory.mktemp("AweTurbine")))
 
 
-@pytest.fixture
-def slave(unzipdir, model_description):
-    """A factory of Slaves, freed after the test."""
+def _factory(cls, unzipdir, model_description, default_name):
+    """Yields a factory of `cls` instances and frees them after the test."""
     made = []
 
-    def make(name="slave"):
-        s = Slave(unzipdir, model_description, name)
+    def make(name=default_name):
+        s = cls(unzipdir, model_description, name)
         made.append(s)
         return s
 
@@ -55,6 +54,12 @@ def slave(unzipdir, model_description):
             s.free()
         except Exception:
             pass
+
+
+@pytest.fixture
+def slave(unzipdir, model_description):
+    """A factory of Slaves, freed after the test."""
+    yield from _factory(Slave, unzipdir, model_description, "slave")
 
 
 @pytest.fixture(scope="session")
@@ -84,16 +89,4 @@ def slave3(unzipdir3, model_description3):
     """A factory of FMI 3 Slaves, freed after the test."""
     from fmuhelp import Slave3
 
-    made = []
-
-    def make(name="slave3"):
-        s = Slave3(unzipdir3, model_description3, name)
-        made.append(s)
-        return s
-
-    yield make
-    for s in made:
-        try:
-            s.free()
-        except Exception:
-            pass
+    yield from _factory(Slave3, unzipdir3, model_description3, "slave3")
