@@ -103,7 +103,11 @@ def main() -> int:
         load.append(os.getloadavg()[0])
     n = len(points)
     per = t_bare / n
-    print(f"{n} studies of the default record (17 days), alphas {a.alphas}, bootstrap {a.bootstrap}; "
+    import awe
+
+    rec = awe.read_record(str(RECORD))
+    days = len(rec.times) * rec.interval_s / 86400
+    print(f"{n} studies of the default record ({days:g} days), alphas {a.alphas}, bootstrap {a.bootstrap}; "
           f"{len(os.sched_getaffinity(0))} cores; fastest of {a.rounds} rounds; "
           f"load average after each round {', '.join(f'{x:.1f}' for x in load)}\n")
     print("| run | cluster start (s) | wall (s) | studies/s | worker s per study | vs bare `awe study` | "
