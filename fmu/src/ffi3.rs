@@ -1109,6 +1109,9 @@ fmi_functions! {
         non_null(terminateSimulation, "terminateSimulation")?;
         non_null(earlyReturn, "earlyReturn")?;
         non_null(lastSuccessfulTime, "lastSuccessfulTime")?;
+        let stepped = do_step(i, f, currentCommunicationPoint, communicationStepSize);
+        // Written after the step whatever its outcome: a refused step leaves
+        // the time where it was, and the importer sees it there.
         // SAFETY: non-null and writable by contract.
         unsafe {
             *eventHandlingNeeded = false;
@@ -1116,10 +1119,7 @@ fmi_functions! {
             *earlyReturn = false;
             *lastSuccessfulTime = i.model.time();
         }
-        let warned = do_step(i, f, currentCommunicationPoint, communicationStepSize)?;
-        // SAFETY: as above.
-        unsafe { *lastSuccessfulTime = i.model.time() };
-        Ok(if warned { fmi3Warning } else { fmi3OK })
+        Ok(if stepped? { fmi3Warning } else { fmi3OK })
     }
 
     /// `fmi3ActivateModelPartition`: Scheduled Execution only.
