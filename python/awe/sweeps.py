@@ -73,6 +73,11 @@ RESULT_COLUMNS = (
 #: Baselines of a study in the order of ``study.csv``.
 BASELINES = ("omniscient", "fixed_best", "fixed_worst", "fixed_trained_best", "fixed_trained_worst")
 CRASH_HOOK = "AWE_SWEEP_CRASH_ONCE"
+#: The most tasks (records x grid points) a spec may make: every point is
+#: checked and every task listed before any starts, so the count is bounded
+#: before anything is built (a thousand studies of a few seconds each is
+#: already hours of one core).
+MAX_TASKS = 100_000
 
 
 class SpecError(ValueError):
@@ -264,8 +269,9 @@ def _read_bytes(record: str) -> bytes:
         return f.read()
 
 
-def _expand_records(source: str, value: Any) -> Tuple[Tuple[str, str], ...]:
-    """Records given as a list of paths, globs or URLs: ``(record, sha256)`` each, in order, without repeats."""
+def _expand_records(source: str, value: Any, most: int) -> Tuple[Tuple[str, str], ...]:
+    """Records given as a list of paths, globs or URLs: ``(record, sha256)`` each, in order, without repeats;
+    at most `most` of them (checked before any is read)."""
     if isinstance(value, str):
         value = [value]
     if not isinstance(value, list) or not value:
@@ -293,6 +299,10 @@ def _expand_records(source: str, value: Any) -> Tuple[Tuple[str, str], ...]:
             what = "matches no file" if glob.has_magic(item) else "no such file"
             raise SpecError(source, key, f"{item}: {what} (relative paths start at {os.getcwd()})")
         out.extend([f for f in found if f not in out])
+    if len(out) > most:
+        raise SpecError(
+            source, "records", f"{len(out)} records x the grid's points make more than MAX_TASKS = {MAX_TASKS} tasks"
+        )
     hashed = []
     for record in out:
         try:
@@ -432,7 +442,12 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
         if len(set(map(repr, values))) != len(values):
             raise SpecError(source, f"grid.{k}", f"repeated values in {values!r}")
         grid.append((k, tuple(values)))
+    points = math.prod(len(v) for _, v in grid)
+    if points > MAX_TASKS:
+        sizes = " x ".join(str(len(v)) for _, v in grid)
+        raise SpecError(source, "grid", f"{sizes} = {points} grid points: at most MAX_TASKS = {MAX_TASKS}")
 
+    records = _expand_records(source, raw["records"], MAX_TASKS // points)
     fixed_eval = {**EVALUATION_DEFAULTS, **evaluation}
     # Every grid point's parameters and options, as the package checks them.
     _check_params(source, "params", params)
@@ -445,7 +460,6 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
         o = {**fixed_eval, **{k: v for k, v in point.items() if k not in PARAM_KEYS}}
         _check_options(source, key, what, _options_for(what, o), scenarios)
 
-    records = _expand_records(source, raw["records"])
     return Spec(
         source=source,
         records=tuple(r for r, _ in records),

@@ -290,11 +290,17 @@ def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
         ('records = ["{a}"]\n[run]\nscenarios = ["fixed-trained-best"]\n', "evaluation", "needs train_days"),
         ('records = ["{a}"\n', "", "not valid TOML"),
         ("[grid]\nhorizon = [2]\n", "records", "missing"),
+        # 20^4 = 160,000 points: refused from the sizes, before any point is built
+        ('records = ["{a}"]\n[grid]\n' + "".join(f"{k} = {list(range(1, 21))}\n" for k in ("horizon", "samples", "k1", "k2")),
+         "grid", "20 x 20 x 20 x 20 = 160000 grid points: at most MAX_TASKS = 100000"),
+        # 2 records x 60,000 points
+        ('records = ["{a}", "{b}"]\n[grid]\nsamples = ' + str(list(range(1, 10_001))) + "\nk1 = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06]\n",
+         "records", "2 records x the grid's points make more than MAX_TASKS = 100000 tasks"),
     ],
 )
 def test_a_bad_spec_is_refused_before_any_task(records, tmp_path, text, key, message):
     spec = tmp_path / "bad.toml"
-    spec.write_text(text.format(a=records["a"], d=tmp_path))
+    spec.write_text(text.format(a=records["a"], b=records["b"], d=tmp_path))
     out = tmp_path / "out"
     with pytest.raises(SpecError) as e:
         awe.sweep(spec, out, client=object())  # never used: the spec fails first
