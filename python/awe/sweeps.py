@@ -258,15 +258,28 @@ def _is_url(record: str) -> bool:
     return "://" in record
 
 
-def _read_bytes(record: str) -> bytes:
-    """The bytes of a record path or fsspec URL."""
+def _open(record: str) -> Any:
+    """A record path or fsspec URL, opened for reading bytes."""
     if _is_url(record):
         import fsspec
 
-        with fsspec.open(record, "rb") as f:
-            return f.read()
-    with open(record, "rb") as f:
+        return fsspec.open(record, "rb")
+    return open(record, "rb")
+
+
+def _read_bytes(record: str) -> bytes:
+    """The bytes of a record path or fsspec URL."""
+    with _open(record) as f:
         return f.read()
+
+
+def _sha256(record: str) -> str:
+    """The SHA-256 of a record's bytes, read in chunks (a record is not held in memory for it)."""
+    h = hashlib.sha256()
+    with _open(record) as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
 
 
 def _expand_records(source: str, value: Any, most: int) -> Tuple[Tuple[str, str], ...]:
@@ -306,7 +319,7 @@ def _expand_records(source: str, value: Any, most: int) -> Tuple[Tuple[str, str]
     hashed = []
     for record in out:
         try:
-            hashed.append((record, hashlib.sha256(_read_bytes(record)).hexdigest()))
+            hashed.append((record, _sha256(record)))
         except OSError as e:
             raise SpecError(source, "records", f"{record}: cannot be read ({e})") from None
     return tuple(hashed)
