@@ -52,22 +52,27 @@ fn seeds() -> Vec<(&'static str, Vec<u8>)> {
     v
 }
 
+/// Asserts that the committed seed `dir/name` holds `bytes` (with
+/// `AWE_FMU_WRITE_CORPUS` set, writes it first).
+fn seed_is_current(dir: &std::path::Path, name: &str, bytes: &[u8]) {
+    let path = dir.join(name);
+    if std::env::var_os("AWE_FMU_WRITE_CORPUS").is_some() {
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(&path, bytes).unwrap();
+    }
+    let committed = std::fs::read(&path).unwrap_or_default();
+    assert!(
+        committed == bytes,
+        "{} is stale: run `AWE_FMU_WRITE_CORPUS=1 cargo nextest run -p awe-fmu --test fuzz_corpus`",
+        path.display()
+    );
+}
+
 #[test]
 fn seed_corpus_is_current_and_every_corpus_file_replays() {
     let dir = corpus_dir();
-    let write = std::env::var_os("AWE_FMU_WRITE_CORPUS").is_some();
     for (name, bytes) in seeds() {
-        let path = dir.join(name);
-        if write {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &bytes).unwrap();
-        }
-        let committed = std::fs::read(&path).unwrap_or_default();
-        assert!(
-            committed == bytes,
-            "{} is stale: run `AWE_FMU_WRITE_CORPUS=1 cargo nextest run -p awe-fmu --test fuzz_corpus`",
-            path.display()
-        );
+        seed_is_current(&dir, name, &bytes);
         // a seed is a valid state and steps on
         match harness::fmu_state(&bytes) {
             StateOutcome::Accepted { .. } => {}
@@ -174,19 +179,8 @@ fn call_seeds() -> Vec<(&'static str, Vec<u8>)> {
 #[test]
 fn fmi3_call_corpus_is_current_and_replays() {
     let dir = calls_dir();
-    let write = std::env::var_os("AWE_FMU_WRITE_CORPUS").is_some();
     for (name, bytes) in call_seeds() {
-        let path = dir.join(name);
-        if write {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &bytes).unwrap();
-        }
-        let committed = std::fs::read(&path).unwrap_or_default();
-        assert!(
-            committed == bytes,
-            "{} is stale: run `AWE_FMU_WRITE_CORPUS=1 cargo nextest run -p awe-fmu --test fuzz_corpus`",
-            path.display()
-        );
+        seed_is_current(&dir, name, &bytes);
         let out = harness::fmi3_calls(&bytes);
         assert!(out.completed > 0 && out.refused > 0 || name == "seed-lifecycle.bin", "{name}: {out:?}");
         if name == "seed-lifecycle.bin" {
