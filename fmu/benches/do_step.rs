@@ -22,6 +22,16 @@ fn wind(k: usize) -> Vec<f64> {
     (0..GATES).map(|i| 5.0 + 0.2 * i as f64 + ((k * 5 + i) % 9) as f64 * 0.7).collect()
 }
 
+/// The inputs both interfaces' step benches set before step `n` (60 s
+/// steps, 30 to an interval): the interval's wind and an external setpoint
+/// at each interval start, nothing in between.
+fn schedule(n: u64) -> Option<(Vec<f64>, [f64; 1])> {
+    n.is_multiple_of(30).then(|| {
+        let k = (n / 30) as usize;
+        (wind(k), [150.0 + 50.0 * ((k % 7) as f64)])
+    })
+}
+
 /// Callbacks that discard log messages.
 fn quiet_callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
@@ -117,10 +127,7 @@ fn bench(c: &mut Criterion) {
     let mut n = 0u64;
     c.bench_function("fmi2DoStep 60 s external step motion", |b| {
         b.iter(|| {
-            if n.is_multiple_of(30) {
-                let k = (n / 30) as usize;
-                let w = wind(k);
-                let sp = [150.0 + 50.0 * ((k % 7) as f64)];
+            if let Some((w, sp)) = schedule(n) {
                 // SAFETY: arrays of the stated lengths.
                 unsafe {
                     fmi2SetReal(inst, wind_vr.as_ptr(), GATES, w.as_ptr());
@@ -169,10 +176,7 @@ fn bench3(c: &mut Criterion) {
     let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
     c.bench_function("fmi3DoStep 60 s external step motion", |b| {
         b.iter(|| {
-            if n.is_multiple_of(30) {
-                let k = (n / 30) as usize;
-                let w = wind(k);
-                let sp = [150.0 + 50.0 * ((k % 7) as f64)];
+            if let Some((w, sp)) = schedule(n) {
                 // SAFETY: arrays of the stated lengths.
                 unsafe {
                     fmi3SetFloat64(inst, wind_vr.as_ptr(), 1, w.as_ptr(), GATES);
