@@ -30,6 +30,7 @@ from typing import Any
 
 from awe_mosaik.fmu import ConfigError
 from awe_mosaik.network import DEFAULT_BUS
+from awe_mosaik.scenario import print_summary
 
 from .federation import FederationConfig, FederationError, FederationRun, run_federation
 
@@ -163,9 +164,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 1
     print(f"{s['framework']}: {s['steps']} steps of {s['step_s']:g} s, wall time {s['wall_s']:.1f} s")
-    print(f"turbine energy {s['turbine_energy_kwh']:.3f} kWh, seen by the grid {s['grid_energy_kwh']:.3f} kWh")
-    print(f"voltage at {s['bus']}: {s['min_bus_vm_pu']:.4f} .. {s['max_bus_vm_pu']:.4f} p.u.")
-    print(f"wrote {Path(a.out) / 'results.csv'}, {Path(a.out) / 'summary.json'}" + ("" if a.no_figure else f", {s['figure']}"))
+    print_summary(s, Path(a.out))
     return 0
 
 

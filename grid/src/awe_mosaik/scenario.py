@@ -240,6 +240,15 @@ def plot(df, path: Path, bus: str, title: str = "") -> None:
     plt.close(fig)
 
 
+def print_summary(s: dict, out: Path) -> None:
+    """The lines both example scenarios (mosaik, HELICS) end with: energies,
+    the bus voltage range and the files written."""
+    print(f"turbine energy {s['turbine_energy_kwh']:.3f} kWh, seen by the grid {s['grid_energy_kwh']:.3f} kWh")
+    print(f"voltage at {s['bus']}: {s['min_bus_vm_pu']:.4f} .. {s['max_bus_vm_pu']:.4f} p.u.")
+    figure = f", {s['figure']}" if s.get("figure") else ""
+    print(f"wrote {out / 'results.csv'}, {out / 'summary.json'}{figure}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m awe_mosaik.scenario", description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default="out/grid", help="output directory [out/grid]")
@@ -265,9 +274,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     print(f"controller: {s['controller_note']}")
-    print(f"turbine energy {s['turbine_energy_kwh']:.3f} kWh, seen by the grid {s['grid_energy_kwh']:.3f} kWh")
-    print(f"voltage at {s['bus']}: {s['min_bus_vm_pu']:.4f} .. {s['max_bus_vm_pu']:.4f} p.u.")
-    print(f"wrote {Path(a.out) / 'results.csv'}, {Path(a.out) / 'summary.json'}" + ("" if a.no_figure else f", {s['figure']}"))
+    print_summary(s, Path(a.out))
     return 0
 
 
