@@ -206,7 +206,7 @@ impl<'a> Observation<'a> {
 /// whose forecasts differ at some gates share the others' samples.
 #[derive(Debug, Clone, Default)]
 pub struct SampleCache {
-    map: std::collections::HashMap<(u64, u64), usize>,
+    map: crate::floatkey::BitsMap<(u64, u64), usize>,
     store: Vec<f64>,
 }
 

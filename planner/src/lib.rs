@@ -17,6 +17,7 @@ pub mod bootstrap;
 pub mod compare;
 pub mod config;
 pub mod evaluation;
+mod floatkey;
 pub mod forecast;
 pub mod grid;
 pub mod names;

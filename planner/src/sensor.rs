@@ -32,6 +32,13 @@ impl Sensor {
         }
     }
 
+    /// Whether every gate is observed whatever the gate flown (then the
+    /// forecast does not depend on it).
+    #[inline]
+    pub fn observes_every_gate(self) -> bool {
+        matches!(self, Sensor::Remote)
+    }
+
     /// The observed gate nearest to gate `i` after flying gate `a`
     /// (METHOD.md section 4; ties cannot occur for these sets).
     #[inline]
@@ -63,6 +70,10 @@ mod tests {
                     assert!((0..6).filter(|&k| s.observes(a, k)).all(|k| k.abs_diff(i) >= j.abs_diff(i)));
                 }
             }
+        }
+        for s in Sensor::ALL {
+            let every = (0..6).all(|a| (0..6).all(|i| s.observes(a, i)));
+            assert_eq!(s.observes_every_gate(), every, "{s}");
         }
         assert_eq!("remote".parse::<Sensor>().unwrap(), Sensor::Remote);
         assert!("radar".parse::<Sensor>().is_err());

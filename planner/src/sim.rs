@@ -7,12 +7,13 @@ use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
 };
 use crate::grid::Grid;
-use crate::objective::{Evaluator, Objective, StageRewards};
+use crate::objective::{Evaluator, Objective, PowerCache, StageRewards};
 use crate::power::{power, power_parts, Power};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
 use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// A season's operating gates and the record's wind on them, checked once
@@ -345,9 +346,12 @@ pub fn season(
     let shared = policies.iter().all(same);
     let mut readings = vec![f64::NAN; grid.len()];
     // The runs `at` decide on one forecast, made from the first one's
-    // observation (or, with memory, from its sources); each plans from its
-    // own last gate.
+    // observation (or, when they share a forecaster, from its sources);
+    // each plans from its own last gate. Runs that share a forecaster also
+    // share, within an epoch, the samples of equal `(mu, sigma)` and their
+    // sorted powers across forecasts: the caches are cleared at each epoch.
     let mut cache = SampleCache::default();
+    let powers = RefCell::new(PowerCache::default());
     let mut decide = |at: &[usize],
                       k: usize,
                       gates: &mut [Vec<usize>],
@@ -367,7 +371,7 @@ pub fn season(
             }
         };
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
-        let ev = if at.len() > 1 { ev.shared() } else { ev };
+        let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         for &i in at {
             let a_t = gates[i][k - 1];
@@ -389,6 +393,9 @@ pub fn season(
         Ok::<(), SolveError>(())
     };
     let with_memory = shared && memories.iter().any(Option::is_some);
+    // A sensor that observes every gate forecasts the same whatever the
+    // gate flown: then one forecast serves all runs.
+    let by_gate = !first.sensor().observes_every_gate();
     let mut order: Vec<usize> = (0..policies.len()).collect();
     let mut sources: Vec<Vec<Source>> = vec![Vec::new(); policies.len()];
     let mut keys: Vec<Vec<(usize, usize)>> = vec![Vec::new(); policies.len()];
@@ -401,14 +408,16 @@ pub fn season(
         }
         let sigma = schedule.at(k);
         if shared {
+            cache.clear();
+            powers.borrow_mut().clear();
             // Without memory the forecast depends on the last gate only:
-            // groups of equal last gate, in order of the gate. With memory,
+            // groups of equal last gate, in order of the gate (one group
+            // when the sensor observes every gate). With memory,
             // groups of equal sources (gate and age of every lead and gate's
             // mean, METHOD.md 11.3), which fix the forecast: runs with equal
             // last gate and last-seen intervals are among them, and so are
             // runs whose memories differ only where no source is taken.
             if with_memory {
-                cache.clear();
                 for i in 0..policies.len() {
                     // The sources read the readings at observed gates only,
                     // so the unmasked row serves.
@@ -417,7 +426,7 @@ pub fn season(
                     keys[i] = sources[i].iter().map(|s| (s.gate, s.age)).collect();
                 }
             }
-            let key = |i: usize| (if with_memory { 0 } else { gates[i][k - 1] }, &keys[i]);
+            let key = |i: usize| (if with_memory || !by_gate { 0 } else { gates[i][k - 1] }, &keys[i]);
             order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
             let mut groups: Vec<Vec<usize>> = Vec::new();
             for (n, &i) in order.iter().enumerate() {
@@ -427,7 +436,12 @@ pub fn season(
                 }
             }
             for runs in groups {
-                let src = with_memory.then(|| sources[runs[0]].as_slice());
+                if !with_memory {
+                    // Section 4's sources (the unmasked row serves, as above).
+                    let obs = Observation { a_t: gates[runs[0]][k - 1], readings: row, memory: None, sigma };
+                    sources[runs[0]] = first.persistence.sources(&obs);
+                }
+                let src = Some(sources[runs[0]].as_slice());
                 decide(&runs, k, &mut gates, row, memories[runs[0]].as_ref(), src, sigma, &mut cache)?;
             }
         } else {

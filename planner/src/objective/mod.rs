@@ -6,18 +6,20 @@
 //! many runs that see the same forecast (a UCB alpha sweep) pay for it once.
 
 use crate::config::Params;
+use crate::floatkey::BitsMap;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
 use crate::power::power_at_hold;
 use serde::{Deserialize, Serialize};
-use std::cell::OnceCell;
+use std::cell::{OnceCell, RefCell};
 use std::fmt;
+use std::rc::Rc;
 use std::str::FromStr;
 
 mod rank;
-use rank::power_rank_split;
 pub use rank::{merge_monotone_runs, power_rank};
+use rank::{merge_monotone_runs_with, power_rank_split};
 
 /// What the planner maximizes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -130,6 +132,24 @@ impl StageRewards {
     }
 }
 
+/// Sorted power samples by `(mu, sigma, |u|)` of the forecast cell and the
+/// move: the samples of a cell depend only on its `(mu, sigma)` (for one
+/// forecaster), so the evaluators of one epoch's forecasts, which differ at
+/// some gates and agree at others, share the sorting of the others. One
+/// cache serves one forecaster and one set of parameters; clear it at each
+/// epoch to bound its memory.
+#[derive(Debug, Default)]
+pub struct PowerCache {
+    map: BitsMap<(u64, u64, u64), Rc<[f64]>>,
+}
+
+impl PowerCache {
+    /// Forgets every sorted array.
+    pub fn clear(&mut self) {
+        self.map.clear();
+    }
+}
+
 /// Shared per-forecast work for the objectives.
 pub struct Evaluator<'a> {
     params: &'a Params,
@@ -138,14 +158,15 @@ pub struct Evaluator<'a> {
     /// Per (lead, gate): mean of `p1 - p2` and of `V^2` over the samples,
     /// computed on first use (UCB and PI never need them).
     means: OnceCell<(Vec<f64>, Vec<f64>)>,
-    sorted: OnceCell<Vec<OnceCell<Box<[f64]>>>>,
+    sorted: OnceCell<Vec<OnceCell<Rc<[f64]>>>>,
     share: bool,
+    cache: Option<&'a RefCell<PowerCache>>,
 }
 
 impl<'a> Evaluator<'a> {
     /// Prepares the evaluation of one forecast.
     pub fn new(params: &'a Params, grid: &'a Grid, forecast: &'a Forecast) -> Evaluator<'a> {
-        Evaluator { params, grid, forecast, means: OnceCell::new(), sorted: OnceCell::new(), share: false }
+        Evaluator { params, grid, forecast, means: OnceCell::new(), sorted: OnceCell::new(), share: false, cache: None }
     }
 
     fn means(&self) -> &(Vec<f64>, Vec<f64>) {
@@ -175,6 +196,15 @@ impl<'a> Evaluator<'a> {
     /// instead of selecting one rank per query. Both give the same values.
     pub fn shared(mut self) -> Evaluator<'a> {
         self.share = true;
+        self
+    }
+
+    /// [`Evaluator::shared`], taking and leaving sorted power samples in
+    /// `cache` (the forecaster's and parameters' of this evaluator): equal
+    /// cells of other forecasts of the epoch are sorted once.
+    pub fn shared_with(mut self, cache: &'a RefCell<PowerCache>) -> Evaluator<'a> {
+        self.share = true;
+        self.cache = Some(cache);
         self
     }
 
@@ -214,17 +244,36 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Sorted power samples of move `from -> to` at lead `s`, computed once
-    /// per (lead, destination, move length) and shared by every later query.
-    fn sorted_for(&self, s: usize, from: usize, to: usize, scratch: &mut Vec<f64>) -> &[f64] {
+    /// per (lead, destination, move length) and shared by every later query
+    /// (and, with a [`PowerCache`], by the other forecasts of the epoch).
+    fn sorted_for(&self, s: usize, from: usize, to: usize, scratch: &mut (Vec<f64>, Vec<f64>)) -> &[f64] {
         let class = self.grid.flat_class(from, to).expect("reachable move");
         let cells = self
             .sorted
             .get_or_init(|| (0..self.forecast.leads * self.grid.class_count()).map(|_| OnceCell::new()).collect());
         cells[(s - 1) * self.grid.class_count() + class].get_or_init(|| {
-            self.powers_into(s, to, self.grid.move_km(from, to).abs(), scratch);
-            let mut out = vec![0.0; scratch.len()].into_boxed_slice();
-            merge_monotone_runs(scratch, &mut out);
-            out
+            let u = self.grid.move_km(from, to).abs();
+            let mut sort = || {
+                let (powers, merge) = &mut *scratch;
+                self.powers_into(s, to, u, powers);
+                let mut out: Rc<[f64]> = std::iter::repeat_n(0.0, powers.len()).collect();
+                let fresh = Rc::get_mut(&mut out).expect("a new Rc is unique");
+                merge_monotone_runs_with(powers, fresh, merge);
+                out
+            };
+            match self.cache {
+                None => sort(),
+                Some(cache) => {
+                    let (mu, sd) = (self.forecast.mean(s, to), self.forecast.std(s, to));
+                    let key = (mu.to_bits(), sd.to_bits(), u.to_bits());
+                    if let Some(hit) = cache.borrow().map.get(&key) {
+                        return Rc::clone(hit);
+                    }
+                    let sorted = sort();
+                    cache.borrow_mut().map.insert(key, Rc::clone(&sorted));
+                    sorted
+                }
+            }
         })
     }
 
@@ -239,7 +288,7 @@ impl<'a> Evaluator<'a> {
             Objective::Ucb { alpha } => ucb_rank(*alpha, n),
             _ => 0,
         };
-        let mut scratch = Vec::with_capacity(n);
+        let mut scratch = (Vec::with_capacity(n), Vec::with_capacity(n + 3));
         // UCB and PI depend on the move only through its length: evaluate
         // each (lead, destination, move length) class once.
         let classes = self.grid.class_count();
@@ -278,8 +327,9 @@ impl<'a> Evaluator<'a> {
                                     }
                                     power_rank_split(self.params, v, *b2, u, rank)
                                 } else {
-                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), &mut scratch);
-                                    let above = scratch.iter().filter(|&&p| p > p_ref).count();
+                                    let powers = &mut scratch.0;
+                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
+                                    let above = powers.iter().filter(|&&p| p > p_ref).count();
                                     ((above as f64).max(0.5) / n as f64).ln()
                                 };
                             }

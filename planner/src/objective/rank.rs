@@ -78,28 +78,71 @@ fn three_runs(values: &[f64]) -> Option<(usize, usize)> {
 /// falling, rising, falling above rated speed) by merging the runs: linear
 /// time instead of a sort. More than three runs fall back to a sort.
 pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
+    merge_monotone_runs_with(values, out, &mut Vec::new());
+}
+
+/// [`merge_monotone_runs`] with a scratch buffer kept by the caller. The
+/// two falling runs are reversed into `scratch`; the three ascending runs
+/// are merged while all three last, then the two left, then the last one is
+/// copied: power's runs interleave only over short stretches, so the
+/// branches are well predicted. Values that are not all finite are sorted
+/// instead. Two finite values that compare equal are the same bits unless
+/// they are zeros of opposite sign, which power never gives (`k1 v^3 -
+/// hold v^2` at `v = 0` is `+0`), so the output is a sort's whichever of
+/// equal values is taken first.
+pub(super) fn merge_monotone_runs_with(values: &[f64], out: &mut [f64], scratch: &mut Vec<f64>) {
     let n = values.len();
-    let Some((b1, b2)) = three_runs(values) else {
+    let runs = if values.iter().all(|v| v.is_finite()) { three_runs(values) } else { None };
+    let Some((b1, b2)) = runs else {
         out.copy_from_slice(values);
         out.sort_unstable_by(f64::total_cmp);
         return;
     };
-    // Ascending cursors: run A from its end down, B from its start up, C from its end down.
-    let (mut a, mut b, mut c) = (b1, b1, n);
-    for o in out.iter_mut() {
-        let va = if a > 0 { values[a - 1] } else { f64::INFINITY };
-        let vb = if b < b2 { values[b] } else { f64::INFINITY };
-        let vc = if c > b2 { values[c - 1] } else { f64::INFINITY };
-        if va <= vb && va <= vc {
-            *o = va;
-            a -= 1;
-        } else if vb <= vc {
-            *o = vb;
-            b += 1;
+    if b1 <= 1 && b2 == n {
+        // values[0] < values[1] <= ... (a falling run of one, then rising): sorted.
+        out.copy_from_slice(values);
+        return;
+    }
+    scratch.clear();
+    scratch.extend(values[..b1].iter().rev());
+    scratch.extend(values[b2..].iter().rev());
+    let (x, z) = scratch.split_at(b1);
+    let y = &values[b1..b2];
+    let (mut i, mut j, mut l, mut o) = (0, 0, 0, 0);
+    while i < x.len() && j < y.len() && l < z.len() {
+        let (a, b, c) = (x[i], y[j], z[l]);
+        out[o] = if a <= b && a <= c {
+            i += 1;
+            a
+        } else if b <= c {
+            j += 1;
+            b
         } else {
-            *o = vc;
-            c -= 1;
-        }
+            l += 1;
+            c
+        };
+        o += 1;
+    }
+    let rest: [&[f64]; 3] = [&x[i..], &y[j..], &z[l..]];
+    let mut left = rest.iter().filter(|r| !r.is_empty());
+    match (left.next(), left.next()) {
+        (Some(p), Some(q)) => merge_two(p, q, &mut out[o..]),
+        (Some(p), None) => out[o..].copy_from_slice(p),
+        _ => {}
+    }
+}
+
+/// Merges two ascending runs into `out` (of their total length).
+fn merge_two(p: &[f64], q: &[f64], out: &mut [f64]) {
+    let (mut i, mut j) = (0, 0);
+    for o in out.iter_mut() {
+        *o = if j >= q.len() || (i < p.len() && p[i] <= q[j]) {
+            i += 1;
+            p[i - 1]
+        } else {
+            j += 1;
+            q[j - 1]
+        };
     }
 }
 
@@ -117,6 +160,9 @@ mod tests {
             vec![0.0],
             vec![],
             vec![1.0, 2.0, 1.0, 2.0, 1.0, 2.0],
+            vec![2.0, f64::INFINITY, 1.0],
+            vec![0.5, 1.0, 3.0, 2.0],
+            vec![1.0, 2.0, 3.0],
             (0..50).map(|i| ((i as f64) * 0.7).sin()).collect(),
         ];
         for v in cases {
@@ -125,6 +171,36 @@ mod tests {
             let mut want = v.clone();
             want.sort_by(f64::total_cmp);
             assert_eq!(out, want);
+        }
+    }
+
+    #[test]
+    fn merge_sorts_powers_over_sorted_samples_bit_for_bit() {
+        // Power over ascending samples falls, rises, falls: the merge must
+        // give exactly a sort's output, whichever runs are present.
+        let params = Params::default();
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut scratch = Vec::new();
+        for case in 0..400 {
+            let n = 1 + case % 120;
+            let (mu, spread) = (18.0 * next(), 12.0 * next());
+            let mut v: Vec<f64> = (0..n).map(|_| (mu + spread * (next() - 0.5)).clamp(0.0, 17.0)).collect();
+            v.sort_by(f64::total_cmp);
+            let u = [0.0, 0.1, 0.3][case % 3];
+            let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x)).collect();
+            let mut want = p.clone();
+            want.sort_by(f64::total_cmp);
+            let mut got = vec![f64::NAN; n];
+            merge_monotone_runs_with(&p, &mut got, &mut scratch);
+            assert_eq!(
+                got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                want.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                "case {case}"
+            );
         }
     }
 
