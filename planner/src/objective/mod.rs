@@ -277,6 +277,31 @@ impl<'a> Evaluator<'a> {
         })
     }
 
+    /// Shared UCB's stage rewards at 1-based `rank`: the rank-th of each
+    /// move class's sorted powers, for the moves that [`Evaluator::rewards`]
+    /// fills (from gates reachable from `start`), in the same order.
+    fn ucb_sorted_rewards(
+        &self,
+        rank: usize,
+        start: usize,
+        out: &mut StageRewards,
+        scratch: &mut (Vec<f64>, Vec<f64>),
+    ) {
+        let (mut lo, mut hi) = (start, start);
+        for s in 1..=self.forecast.leads {
+            if s > 1 {
+                (lo, hi) = (*self.grid.reach(lo).start(), *self.grid.reach(hi).end());
+            }
+            for to in 0..self.forecast.gates {
+                let reach = self.grid.reach(to);
+                for from in lo.max(*reach.start())..=hi.min(*reach.end()) {
+                    let g = self.sorted_for(s, from, to, scratch)[rank - 1];
+                    out.set(s, from, to, g);
+                }
+            }
+        }
+    }
+
     /// The stage rewards of `objective` for a horizon problem starting at gate
     /// `start` (moves from gates no path from `start` reaches are left
     /// infeasible); `p_ref`
@@ -288,13 +313,18 @@ impl<'a> Evaluator<'a> {
             Objective::Ucb { alpha } => ucb_rank(*alpha, n),
             _ => 0,
         };
-        let mut scratch = (Vec::with_capacity(n), Vec::with_capacity(n + 3));
+        let mut scratch = (Vec::with_capacity(n), Vec::with_capacity(n));
+        if rank > 0 && self.share {
+            self.ucb_sorted_rewards(rank, start, &mut out, &mut scratch);
+            return out;
+        }
         // UCB and PI depend on the move only through its length: evaluate
         // each (lead, destination, move length) class once.
         let classes = self.grid.class_count();
-        let mut memo = vec![f64::NAN; leads * classes];
+        let per_class = !matches!(objective, Objective::ExpectedEnergy);
+        let mut memo = if per_class { vec![f64::NAN; leads * classes] } else { Vec::new() };
         // Samples below rated speed, per (lead, destination): shared by its move classes.
-        let mut below_rated = vec![usize::MAX; leads * gates];
+        let mut below_rated = if per_class { vec![usize::MAX; leads * gates] } else { Vec::new() };
         // Only moves from gates reachable from `start` in s - 1 moves can
         // lie on a path; the others stay infeasible.
         // Reach sets are intervals containing their gate, so the gates
@@ -314,7 +344,6 @@ impl<'a> Evaluator<'a> {
                             let u = self.grid.move_km(from, to).abs();
                             self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
                         }
-                        Objective::Ucb { .. } if self.share => self.sorted_for(s, from, to, &mut scratch)[rank - 1],
                         _ => {
                             let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
                             if memo[c].is_nan() {

@@ -92,7 +92,9 @@ pub fn merge_monotone_runs(values: &[f64], out: &mut [f64]) {
 /// equal values is taken first.
 pub(super) fn merge_monotone_runs_with(values: &[f64], out: &mut [f64], scratch: &mut Vec<f64>) {
     let n = values.len();
-    let runs = if values.iter().all(|v| v.is_finite()) { three_runs(values) } else { None };
+    // A fold rather than `all`, so that the test vectorizes.
+    let finite = values.iter().fold(true, |ok, v| ok & v.is_finite());
+    let runs = if finite { three_runs(values) } else { None };
     let Some((b1, b2)) = runs else {
         out.copy_from_slice(values);
         out.sort_unstable_by(f64::total_cmp);
