@@ -44,3 +44,21 @@ package_fmu() {
     scripts/package-fmu
   fi
 }
+
+# Debian's headless Chromium, which the test of report.html in a real
+# browser runs (cli/tests/report_browser.rs): installed when missing, as
+# root (CI runs as root); without it that test fails, it is never skipped.
+ensure_chromium() {
+  step "Chromium for the browser test of report.html"
+  if command -v chromium >/dev/null 2>&1; then
+    chromium --version
+    return
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "chromium is missing: install Debian's chromium (apt-get install -y chromium) as root" >&2
+    return 1
+  fi
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+  chromium --version
+}

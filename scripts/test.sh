@@ -3,6 +3,7 @@
 # property tests), then the Python tests of the FMU and the tools around it.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 ensure_venv
+ensure_chromium
 step "cargo fmt --check"
 cargo fmt --all -- --check
 build_release

@@ -77,31 +77,54 @@ pub struct RecordArgs {
     pub resample: Option<f64>,
 }
 
+/// A record as read for a subcommand, with what the study's report files
+/// say about it beyond the record itself.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The record.
+    pub record: Record,
+    /// SHA-256 of the record file's bytes (of the embedded CSV for the default).
+    pub sha256: String,
+    /// What reading did (fills, resampling), for stderr; `None` when nothing.
+    pub note: Option<String>,
+    /// Missing values filled (0 without `--fill`).
+    pub filled: usize,
+}
+
 impl RecordArgs {
-    /// Reads the record and returns it with the SHA-256 of its bytes and a
-    /// note of what reading did (fills, resampling) for stderr; `params`
-    /// (when valid) say which gates operate, so that the note counts the
-    /// fills on them.
-    pub fn load(&self, params: Option<&Params>) -> Result<(Record, String, Option<String>), CliError> {
+    /// Reads the record, with the SHA-256 of its bytes and a note of what
+    /// reading did (fills, resampling) for stderr; `params` (when valid) say
+    /// which gates operate, so that the note counts the fills on them.
+    pub fn load(&self, params: Option<&Params>) -> Result<Loaded, CliError> {
         let opts = ReadOptions { resample_s: self.resample, fill: self.fill };
         match &self.record {
             None => {
-                let r = match opts {
-                    ReadOptions { resample_s: None, fill: false } => planner::record::default_record(),
+                let (record, filled) = match opts {
+                    ReadOptions { resample_s: None, fill: false } => (planner::record::default_record(), 0),
                     _ => {
                         let name = "embedded default record (synthetic, seed 2014)";
-                        let (mut r, _) = read_bytes(name, planner::record::DEFAULT_RECORD_CSV.as_bytes(), &opts)?;
+                        let (mut r, report) = read_bytes(name, planner::record::DEFAULT_RECORD_CSV.as_bytes(), &opts)?;
                         r.source = name.to_string();
-                        r
+                        (r, report.filled)
                     }
                 };
-                Ok((r, sha256(planner::record::DEFAULT_RECORD_CSV.as_bytes()), None))
+                Ok(Loaded {
+                    record,
+                    sha256: sha256(planner::record::DEFAULT_RECORD_CSV.as_bytes()),
+                    note: None,
+                    filled,
+                })
             }
             Some(path) => {
                 let bytes = read_file(path)?;
                 let (r, report) = read_bytes(path, &bytes, &opts)?;
                 let note = read_note(&r, &report, self.resample, params);
-                Ok((r, sha256(&bytes), note.map(|n| format!("{}: {n}", path.display()))))
+                Ok(Loaded {
+                    filled: report.filled,
+                    record: r,
+                    sha256: sha256(&bytes),
+                    note: note.map(|n| format!("{}: {n}", path.display())),
+                })
             }
         }
     }
@@ -239,11 +262,18 @@ impl EvalArgs {
 
 /// Formats an interval's start time: ISO 8601 UTC for epoch times.
 pub fn format_time(t: f64) -> String {
-    // Times before 1990 are taken as plain seconds from the file's own origin.
-    if t >= 631_152_000.0 {
-        if let Some(dt) = chrono::DateTime::from_timestamp(t.floor() as i64, 0) {
-            return dt.format("%Y-%m-%dT%H:%M:%SZ").to_string();
-        }
+    match date_time(t) {
+        Some(dt) => dt.format("%Y-%m-%dT%H:%M:%SZ").to_string(),
+        None => format!("{t}"),
     }
-    format!("{t}")
+}
+
+/// A record time as a UTC date, when it is one: times before 1990 are taken
+/// as plain seconds from the file's own origin.
+pub fn date_time(t: f64) -> Option<chrono::DateTime<chrono::Utc>> {
+    if t >= 631_152_000.0 {
+        chrono::DateTime::from_timestamp(t.floor() as i64, 0)
+    } else {
+        None
+    }
 }

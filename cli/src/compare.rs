@@ -40,10 +40,15 @@ pub fn table(r: &CompareReport) -> String {
     s
 }
 
+/// `compare.json`'s text: what `--json` prints.
+pub fn json(r: &CompareReport) -> String {
+    serde_json::to_string_pretty(r).expect("report serializes") + "\n"
+}
+
 /// Writes `compare.json` into `dir` (created if missing).
 pub fn write(r: &CompareReport, dir: &Path) -> Result<PathBuf, ReportError> {
     create_dir(dir)?;
     let path = dir.join("compare.json");
-    write_file(&path, serde_json::to_string_pretty(r).expect("report serializes").as_bytes())?;
+    write_file(&path, json(r).as_bytes())?;
     Ok(path)
 }

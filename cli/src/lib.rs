@@ -10,5 +10,7 @@ pub mod config_file;
 pub mod figures;
 pub mod files;
 pub mod finite;
+pub mod html;
 pub mod scale;
 pub mod study;
+pub mod verdicts;

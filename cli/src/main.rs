@@ -1,9 +1,9 @@
 //! `awe`: the command-line front end. Parses arguments, calls the library,
 //! prints; all logic lives in the `planner` library.
 
-use awe_cli::args::{check_finite, check_finite_text, format_time, EvalArgs, ParamArgs, RecordArgs};
+use awe_cli::args::{check_finite, check_finite_text, format_time, EvalArgs, Loaded, ParamArgs, RecordArgs};
 use awe_cli::{compare as compare_out, scale as scale_out, study as study_out};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planner::compare::{self, CompareOptions};
 use planner::evaluation::{self, Subject};
@@ -16,6 +16,10 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "awe", version, about = "Altitude control of buoyant airborne wind energy turbines")]
 struct Cli {
+    /// No diagnostics on stderr (progress, "wrote ...", timing); results and
+    /// errors still show.
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -28,9 +32,12 @@ enum Command {
         record: RecordArgs,
         #[command(flatten)]
         params: ParamArgs,
-        /// Output directory for study.json, study.csv and the figures.
+        /// Output directory for study.json, study.csv, the figures and report.html.
         #[arg(long, default_value = "out/study")]
         out: PathBuf,
+        /// Print the report (study.json's content) on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
         /// UCB alpha sweep, start:stop:step (inclusive).
         #[arg(long, default_value = "0.50:0.99:0.01")]
         alphas: String,
@@ -77,6 +84,9 @@ enum Command {
         /// Output directory for compare.json.
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
+        /// Print the report (compare.json's content) on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
         /// One sensor configuration (default: all three).
         #[arg(long)]
         sensor: Option<Sensor>,
@@ -101,6 +111,9 @@ enum Command {
         /// Output directory for scale.csv, scale.json and scale.svg.
         #[arg(long, default_value = "out/scale")]
         out: PathBuf,
+        /// Print the report (scale.json's content) on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
         /// Epochs sampled over the season per point.
         #[arg(long, default_value_t = 30)]
         epochs: usize,
@@ -114,10 +127,19 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Prints a shell completion script on stdout (e.g. `awe completions bash > /etc/bash_completion.d/awe`).
+    Completions {
+        /// The shell: bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
+    /// Prints the manual page (roff) on stdout (e.g. `awe man > awe.1; man ./awe.1`).
+    Man,
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    let say = Say { quiet: cli.quiet };
+    match run(cli.command, say) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
@@ -126,13 +148,44 @@ fn main() -> ExitCode {
     }
 }
 
-/// Reads the record, telling stderr what reading did (fills, resampling).
-fn load(record: &RecordArgs, params: &planner::Params) -> Result<(planner::Record, String), Error> {
-    let (rec, sha, note) = record.load(Some(params))?;
-    if let Some(n) = note {
+/// Where diagnostics go: stderr, unless `--quiet`. Results go to stdout.
+#[derive(Clone, Copy)]
+struct Say {
+    quiet: bool,
+}
+
+impl Say {
+    /// A diagnostic line on stderr.
+    fn note(self, line: &str) {
+        if !self.quiet {
+            eprintln!("{line}");
+        }
+    }
+
+    /// "wrote FILE, FILE" on stderr.
+    fn wrote(self, files: &[PathBuf]) {
+        self.note(&format!("wrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ")));
+    }
+
+    /// A progress bar of `total` steps on stderr; drawn only on a terminal
+    /// and without `--quiet`.
+    fn progress(self, total: usize, what: &'static str) -> ProgressBar {
+        let target = if self.quiet { ProgressDrawTarget::hidden() } else { ProgressDrawTarget::stderr() };
+        let bar = ProgressBar::with_draw_target(Some(total as u64), target);
+        bar.set_style(ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"));
+        bar.set_message(what);
+        bar
+    }
+}
+
+/// Reads the record, telling stderr what reading did (fills, resampling):
+/// a warning about the data, shown even with `--quiet`.
+fn load(record: &RecordArgs, params: &planner::Params) -> Result<Loaded, Error> {
+    let loaded = record.load(Some(params))?;
+    if let Some(n) = &loaded.note {
         eprintln!("{n}");
     }
-    Ok((rec, sha))
+    Ok(loaded)
 }
 
 /// The validated parameters of the flags and the config file.
@@ -161,36 +214,45 @@ fn finite_text(what: &str, text: &str) -> Result<(), Error> {
 /// Any error of a subcommand, printed as `error: ...` (each keeps its source).
 type Error = Box<dyn std::error::Error>;
 
-fn run(cli: Cli) -> Result<(), Error> {
-    match cli.command {
-        Command::Study { record, params, out, alphas, threads, eval } => {
+fn run(command: Command, say: Say) -> Result<(), Error> {
+    match command {
+        Command::Study { record, params, out, json, alphas, threads, eval } => {
             let p = params_of(&params)?;
             let eval = eval.evaluation()?;
-            let (rec, sha) = load(&record, &p)?;
+            let loaded = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas)?;
-            let epochs = eval.prepare(&rec, &p)?.test.intervals().saturating_sub(1);
-            let bar = ProgressBar::with_draw_target(Some(3 * epochs as u64), ProgressDrawTarget::stderr());
-            bar.set_style(
-                ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})").expect("valid template"),
-            );
-            bar.set_message("study");
+            let epochs = eval.prepare(&loaded.record, &p)?.test.intervals().saturating_sub(1);
+            let bar = say.progress(3 * epochs, "study");
             let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-            let report = study::run_evaluated(&rec, sha, &p, &alphas, params.planner, &eval, &execution)?;
+            let report = study::run_evaluated(
+                &loaded.record,
+                loaded.sha256.clone(),
+                &p,
+                &alphas,
+                params.planner,
+                &eval,
+                &execution,
+            )?;
             bar.finish_and_clear();
             let table = study_out::table(&report);
             finite("study report", &report)?;
             finite_text("study table", &table)?;
             finite_text("study.csv", &study_out::csv(&report))?;
-            let files = study_out::write(&report, &out)?;
-            print!("{table}");
-            println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
-            println!("study wall time: {:.2} s", report.wall_time_s);
+            let extras = study_out::Extras::new(&loaded, &report);
+            let files = study_out::write(&report, &extras, &out)?;
+            if json {
+                print!("{}", study_out::json(&report));
+            } else {
+                print!("{table}");
+            }
+            say.wrote(&files);
+            say.note(&format!("study wall time: {:.2} s", report.wall_time_s));
             Ok(())
         }
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval } => {
             let p = params_of(&params)?;
             let eval = eval.evaluation()?;
-            let (rec, _) = load(&record, &p)?;
+            let rec = load(&record, &p)?.record;
             let subject = match baseline.as_deref() {
                 Some(b) => Subject::baseline(b)?,
                 None => Subject::Controller {
@@ -199,7 +261,10 @@ fn run(cli: Cli) -> Result<(), Error> {
                     planner: params.planner,
                 },
             };
-            let out = evaluation::run(&rec, &p, &eval, subject)?;
+            let epochs = eval.prepare(&rec, &p)?.test.intervals().saturating_sub(1);
+            let bar = say.progress(epochs, "run");
+            let out = evaluation::run_with_progress(&rec, &p, &eval, subject, &|| bar.inc(1))?;
+            bar.finish_and_clear();
             let (label, t, m) = (&out.label, &out.trajectory, &out.metrics);
             finite("metrics", m)?;
             finite("interval", &out.ci95)?;
@@ -236,14 +301,14 @@ fn run(cli: Cli) -> Result<(), Error> {
             println!("{line}");
             if let (Some(path), Some(s)) = (trajectory, csv) {
                 awe_cli::files::write_file(&path, s.as_bytes())?;
-                println!("wrote {}", path.display());
+                say.wrote(&[path]);
             }
             Ok(())
         }
-        Command::Compare { record, params, out, sensor, objective, alpha, planners, eval } => {
+        Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval } => {
             let p = params_for_all_planners(&params)?;
             let eval = eval.evaluation()?;
-            let (rec, _) = load(&record, &p)?;
+            let rec = load(&record, &p)?.record;
             let options = CompareOptions {
                 objective: Objective::parse(&objective, alpha)?,
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
@@ -254,27 +319,48 @@ fn run(cli: Cli) -> Result<(), Error> {
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;
             let file = compare_out::write(&report, &out)?;
-            print!("{table}");
-            println!("\nwrote {}", file.display());
+            if json {
+                print!("{}", compare_out::json(&report));
+            } else {
+                print!("{table}");
+            }
+            say.wrote(&[file]);
             Ok(())
         }
-        Command::Scale { record, params, out, epochs } => {
+        Command::Scale { record, params, out, json, epochs } => {
             let p = params_for_all_planners(&params)?;
-            let (rec, _) = load(&record, &p)?;
+            let rec = load(&record, &p)?.record;
             let options = ScaleOptions { epochs, ..ScaleOptions::default() };
             let report = scale::scale(&rec, &p, &options)?;
             let table = scale_out::table(&report);
             finite("scale report", &report)?;
             finite_text("scale table", &table)?;
             let files = scale_out::write(&report, &out)?;
-            print!("{table}");
-            println!("\nwrote {}", files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "));
+            if json {
+                print!("{}", scale_out::json(&report));
+            } else {
+                print!("{table}");
+            }
+            say.wrote(&files);
             Ok(())
         }
         Command::Synth { seed, out } => {
             let r = planner::record::synth::generate(seed);
             r.write_wide_csv(&out)?;
-            println!("wrote {} ({} intervals, {} gates, seed {seed})", out.display(), r.intervals(), r.gates());
+            say.note(&format!(
+                "wrote {} ({} intervals, {} gates, seed {seed})",
+                out.display(),
+                r.intervals(),
+                r.gates()
+            ));
+            Ok(())
+        }
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "awe", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man => {
+            clap_mangen::Man::new(Cli::command()).render(&mut std::io::stdout())?;
             Ok(())
         }
     }

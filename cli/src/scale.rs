@@ -54,13 +54,17 @@ pub fn csv(r: &ScaleReport) -> String {
     s
 }
 
+/// `scale.json`'s text: what `--json` prints.
+pub fn json(r: &ScaleReport) -> String {
+    serde_json::to_string_pretty(r).expect("report serializes") + "\n"
+}
+
 /// Writes `scale.csv`, `scale.json` and `scale.svg` into `dir` (created if missing).
 pub fn write(r: &ScaleReport, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     create_dir(dir)?;
     let (csv, json, svg) = (dir.join("scale.csv"), dir.join("scale.json"), dir.join("scale.svg"));
     write_file(&csv, self::csv(r).as_bytes())?;
-    let text = serde_json::to_string_pretty(r).expect("report serializes");
-    write_file(&json, text.as_bytes())?;
+    write_file(&json, self::json(r).as_bytes())?;
     plot(r, &svg)?;
     Ok(vec![csv, json, svg])
 }

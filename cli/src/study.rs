@@ -1,6 +1,7 @@
 //! The study's outputs: the table printed on stdout, `study.csv`,
 //! `study.json` and the figures.
 
+use crate::args::{date_time, format_time, Loaded};
 use crate::figures;
 use crate::files::{create_dir, write_file, ReportError};
 use planner::sim::Metrics;
@@ -88,7 +89,7 @@ fn interval(ci: Option<[f64; 2]>, digits: usize) -> String {
 }
 
 /// The baselines in report order, named as in `study.csv`.
-fn baselines(r: &StudyReport) -> Vec<(&'static str, &Baseline)> {
+pub fn baselines(r: &StudyReport) -> Vec<(&'static str, &Baseline)> {
     let b = &r.baselines;
     let mut out = vec![("omniscient", &b.omniscient), ("fixed_best", &b.fixed_best), ("fixed_worst", &b.fixed_worst)];
     if let Some(x) = &b.fixed_trained_best {
@@ -133,24 +134,58 @@ pub fn csv(r: &StudyReport) -> String {
     s
 }
 
-/// Writes `study.json`, `study.csv` and the figures into `dir`.
-pub fn write(r: &StudyReport, dir: &Path) -> Result<Vec<std::path::PathBuf>, ReportError> {
+/// What the report files say about the study beyond its report: when the
+/// record's intervals are (for dated axes and the span), how many values
+/// reading filled, and the program's version.
+#[derive(Debug, Clone, Default)]
+pub struct Extras {
+    /// The record's times (for the figures' time axes).
+    pub timeline: figures::Timeline,
+    /// The record's first and last interval start, as written in a trajectory.
+    pub span: Option<[String; 2]>,
+    /// Values reading filled (`--fill`).
+    pub filled: usize,
+    /// What reading did (fills, resampling), as stderr said it.
+    pub note: Option<String>,
+}
+
+impl Extras {
+    /// The extras of a study of `r` on the record `loaded`.
+    pub fn new(loaded: &Loaded, r: &StudyReport) -> Extras {
+        let times = &loaded.record.times_s;
+        let first = r.evaluation.train_intervals;
+        Extras {
+            timeline: figures::Timeline { start_s: times.get(first).copied().filter(|&t| date_time(t).is_some()) },
+            span: times.first().zip(times.last()).map(|(&a, &b)| [format_time(a), format_time(b)]),
+            filled: loaded.filled,
+            note: loaded.note.clone(),
+        }
+    }
+}
+
+/// `study.json`'s text: what `--json` prints.
+pub fn json(r: &StudyReport) -> String {
+    serde_json::to_string_pretty(r).expect("the report serializes") + "\n"
+}
+
+/// Writes `study.json`, `study.csv`, the figures and `report.html` into `dir`.
+pub fn write(r: &StudyReport, extras: &Extras, dir: &Path) -> Result<Vec<std::path::PathBuf>, ReportError> {
     create_dir(dir)?;
     let json = dir.join("study.json");
-    let text = serde_json::to_string_pretty(r).expect("the report serializes");
-    write_file(&json, (text + "\n").as_bytes())?;
+    write_file(&json, self::json(r).as_bytes())?;
     let csv = dir.join("study.csv");
     write_file(&csv, self::csv(r).as_bytes())?;
     let mut out = vec![json, csv];
-    for (name, draw) in [
-        ("heatmap_week.svg", figures::heatmap as figures::Figure),
-        ("power_vs_alpha.svg", figures::power_vs_alpha),
-        ("scenarios.svg", figures::scenarios),
-        ("findings.svg", figures::findings),
-    ] {
+    let mut svgs = Vec::new();
+    for (name, title, draw) in figures::ALL {
         let path = dir.join(name);
-        draw(r, &path).map_err(|source| ReportError::Figure { path: path.clone(), source })?;
+        let svg = draw(r, &extras.timeline).map_err(|source| ReportError::Figure { path: path.clone(), source })?;
+        write_file(&path, svg.as_bytes())?;
+        svgs.push((title, svg));
         out.push(path);
     }
+    let html = dir.join("report.html");
+    write_file(&html, crate::html::study(r, extras, &svgs).as_bytes())?;
+    out.push(html);
     Ok(out)
 }

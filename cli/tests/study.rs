@@ -41,8 +41,8 @@ fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
     assert_eq!(report.findings.len(), 6);
 
     let dir = tempfile::tempdir().unwrap();
-    let files = awe_cli::study::write(&report, dir.path()).unwrap();
-    assert_eq!(files.len(), 6);
+    let files = awe_cli::study::write(&report, &Default::default(), dir.path()).unwrap();
+    assert_eq!(files.len(), 7);
     let csv = std::fs::read_to_string(dir.path().join("study.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 9 + 3);
     for svg in ["heatmap_week.svg", "power_vs_alpha.svg", "scenarios.svg", "findings.svg"] {

@@ -377,6 +377,18 @@ pub fn run(
     evaluation: &Evaluation,
     subject: Subject,
 ) -> Result<RunOutcome, RunError> {
+    run_with_progress(record, params, evaluation, subject, &|| {})
+}
+
+/// As [`run`], calling `tick` after every planning epoch of a controller
+/// (for a progress bar; a baseline has no epochs).
+pub fn run_with_progress(
+    record: &Record,
+    params: &Params,
+    evaluation: &Evaluation,
+    subject: Subject,
+    tick: &(dyn Fn() + Sync),
+) -> Result<RunOutcome, RunError> {
     let setup = evaluation.prepare(record, params)?;
     let omni = setup.omniscient();
     let name = |best: bool| if best { "fixed-best" } else { "fixed-worst" };
@@ -400,7 +412,7 @@ pub fn run(
         Subject::Controller { sensor, objective, planner } => {
             objective.validate()?;
             let policy = setup.policy(sensor, objective, planner)?;
-            (format!("{sensor} {objective}"), setup.simulate_observed(&policy, &mut |_| {})?, None)
+            (format!("{sensor} {objective}"), setup.simulate_many(std::slice::from_ref(&policy), tick)?.remove(0), None)
         }
     };
     Ok(RunOutcome {

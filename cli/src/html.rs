@@ -1,0 +1,280 @@
+//! `report.html`: the whole study on one self-contained page (no script, no
+//! style sheet, font or image fetched from anywhere; the figures inline as
+//! SVG), readable on a phone (tables scroll sideways, figures shrink to the
+//! screen's width) and printable (no figure split across pages).
+//!
+//! Numbers come from the report's JSON form, the fields of `study.json`, so
+//! that the page shows exactly what the report says (a `null` shows as
+//! `n/a`).
+
+use crate::figures::{text_on, tick, verdict_color};
+use crate::study::Extras;
+use crate::verdicts::{FindingView, Verdict};
+use planner::study::StudyReport;
+use serde_json::Value;
+use std::fmt::Write as _;
+
+/// Text with `&`, `<`, `>` and `"` escaped for HTML.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+const STYLE: &str = "
+body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,'DejaVu Sans',sans-serif;margin:0 auto;max-width:1160px;padding:0 14px 40px;color:#1a1a1a;line-height:1.45}
+h1{font-size:1.6em;margin:18px 0 4px}h2{font-size:1.25em;margin:28px 0 8px;border-bottom:1px solid #ccc}
+.meta{color:#555;margin:0 0 10px}
+.wrap{overflow-x:auto;-webkit-overflow-scrolling:touch}
+table{border-collapse:collapse;font-size:.92em;margin:4px 0 10px}
+th,td{padding:4px 8px;border-bottom:1px solid #e3e3e3;text-align:left;vertical-align:top}
+td.n,th.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+th{background:#f4f4f4}
+dl{display:grid;grid-template-columns:minmax(7em,max-content) 1fr;gap:2px 14px;margin:0}\ndt{overflow-wrap:anywhere}
+dt{color:#555}dd{margin:0;overflow-wrap:anywhere}
+code{font-size:.95em}
+.v{display:inline-block;padding:1px 7px;border-radius:4px;font-weight:600;white-space:nowrap}
+.part td:first-child{padding-left:22px}
+figure{margin:14px 0 22px;break-inside:avoid;page-break-inside:avoid}
+figure svg{width:100%;height:auto;display:block}
+figcaption{color:#444;font-size:.95em;margin-top:4px}
+@media print{body{max-width:none;padding:0}.wrap{overflow:visible}h2{break-after:avoid}table{font-size:8.5pt}}
+";
+
+fn num(v: &Value, digits: usize) -> String {
+    match v.as_f64() {
+        Some(x) if v.is_u64() || v.is_i64() => format!("{x}"),
+        Some(x) => format!("{x:.digits$}"),
+        None => "n/a".to_string(),
+    }
+}
+
+fn interval(ci: &Value, digits: usize) -> String {
+    match ci.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect::<Vec<_>>()) {
+        Some(a) if a.len() == 2 => format!("[{:.digits$}, {:.digits$}]", a[0], a[1]),
+        _ => "n/a".to_string(),
+    }
+}
+
+fn band(b: [Option<f64>; 2]) -> String {
+    match b {
+        [Some(lo), Some(hi)] => format!("[{lo}, {hi}]"),
+        [None, Some(hi)] => format!("&le; {hi}"),
+        [Some(lo), None] => format!("&ge; {lo}"),
+        [None, None] => "any".to_string(),
+    }
+}
+
+/// A JSON object's leaves as `(dotted key, text)` rows.
+fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                leaves(&key, x, out);
+            }
+        }
+        Value::Null => out.push((prefix.to_string(), "none".to_string())),
+        Value::String(s) => out.push((prefix.to_string(), s.clone())),
+        Value::Number(n) => out.push((prefix.to_string(), n.as_f64().map_or(n.to_string(), |x| tick(&x)))),
+        x => out.push((prefix.to_string(), x.to_string())),
+    }
+}
+
+/// A parameter's name with its unit (METHOD.md section 1).
+fn with_unit(key: &str) -> String {
+    let unit = match key {
+        "h_min" | "h_max" | "h_start" => "m",
+        "r_max" => "km/min",
+        "tau_s" => "s",
+        "horizon" => "intervals",
+        "v_r" | "v_cap" => "m/s",
+        "k1" => "kW s³/m³",
+        "k2" => "kW s²/m²",
+        "k3" => "kW s²/(m² km)",
+        _ => return key.to_string(),
+    };
+    format!("{key} ({unit})")
+}
+
+fn definitions(s: &mut String, rows: &[(String, String)]) {
+    s.push_str("<dl>\n");
+    for (k, v) in rows {
+        let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
+    }
+    s.push_str("</dl>\n");
+}
+
+/// The badge of a verdict: its name on its colour, in the text colour
+/// that colour needs ([`text_on`]).
+pub fn badge(v: Verdict) -> String {
+    let c = verdict_color(v);
+    let t = text_on(c);
+    format!(
+        "<span class=\"v\" style=\"background:#{:02x}{:02x}{:02x};color:#{:02x}{:02x}{:02x}\">{}</span>",
+        c.0,
+        c.1,
+        c.2,
+        t.0,
+        t.1,
+        t.2,
+        v.name()
+    )
+}
+
+const RUN_COLUMNS: &str = "<th class=n>net kW</th><th class=n>95 % interval</th><th class=n>p1 kW</th><th class=n>p2 kW</th><th class=n>p3 kW</th><th class=n>ratio</th><th class=n>travel km</th><th class=n>moves</th>";
+
+/// The metric cells of a run (a scenario or a baseline) from its JSON form.
+fn run_cells(v: &Value) -> String {
+    format!(
+        "<td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td>",
+        num(&v["mean_power_kw"], 3),
+        interval(&v["ci95"], 2),
+        num(&v["p1_kw"], 3),
+        num(&v["p2_kw"], 3),
+        num(&v["p3_kw"], 3),
+        num(&v["ratio"], 4),
+        num(&v["travel_km"], 2),
+        num(&v["moves"], 0),
+    )
+}
+
+/// The study's page: `figures` are the figures' titles and SVG texts.
+pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> String {
+    let json = serde_json::to_value(r).unwrap_or(Value::Null);
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>awe study: {}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
+        escape(&r.record.path)
+    );
+    let _ = writeln!(s, "<h1>Altitude control study</h1>");
+    let _ = writeln!(
+        s,
+        "<p class=meta>awe {} &middot; planner {} &middot; computed in {:.1} s</p>",
+        env!("CARGO_PKG_VERSION"),
+        escape(r.planner.name()),
+        r.wall_time_s
+    );
+
+    s.push_str("<h2 id=record>Record</h2>\n");
+    let g = &r.record.gates_m;
+    let gates = match (g.first(), g.last()) {
+        (Some(a), Some(b)) => format!("{} operating gates, {a} to {b} m", g.len()),
+        _ => "none".to_string(),
+    };
+    let mut rows = vec![
+        ("path".to_string(), r.record.path.clone()),
+        ("sha256".to_string(), r.record.sha256.clone()),
+        ("intervals".to_string(), format!("{} of {} s", r.record.intervals, r.params.tau_s)),
+    ];
+    if let Some([a, b]) = &extras.span {
+        rows.push(("span".to_string(), format!("{a} to {b} (interval starts)")));
+    }
+    rows.push(("gates".to_string(), gates));
+    rows.push(("filled values".to_string(), extras.filled.to_string()));
+    if let Some(n) = &extras.note {
+        rows.push(("reading".to_string(), n.clone()));
+    }
+    definitions(&mut s, &rows);
+
+    s.push_str("<h2 id=parameters>Parameters</h2>\n");
+    let mut rows = Vec::new();
+    leaves("", &json["params"], &mut rows);
+    let rows: Vec<(String, String)> = rows.into_iter().map(|(k, v)| (with_unit(&k), v)).collect();
+    definitions(&mut s, &rows);
+    s.push_str("<h2 id=evaluation>Evaluation</h2>\n");
+    let mut rows = vec![("planner".to_string(), r.planner.name().to_string())];
+    leaves("", &json["evaluation"], &mut rows);
+    let sg = r.sigma;
+    rows.push(("sigma (hh, ht, tt)".to_string(), format!("{:.4}, {:.4}, {:.4}", sg[0][0], sg[0][1], sg[1][1])));
+    definitions(&mut s, &rows);
+
+    s.push_str("<h2 id=scenarios>Scenarios</h2>\n<div class=wrap><table>\n");
+    let _ = writeln!(s, "<tr><th>sensor</th><th>objective</th><th class=n>alpha</th>{RUN_COLUMNS}</tr>");
+    for v in json["scenarios"].as_array().into_iter().flatten() {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td class=n>{}</td>{}</tr>",
+            escape(v["sensor"].as_str().unwrap_or("")),
+            escape(&v["objective"].as_str().unwrap_or("").replace('_', " ")),
+            if v["alpha"].is_null() { "-".to_string() } else { num(&v["alpha"], 2) },
+            run_cells(v)
+        );
+    }
+    s.push_str("</table></div>\n");
+
+    s.push_str("<h2 id=baselines>Baselines</h2>\n<div class=wrap><table>\n");
+    let _ = writeln!(s, "<tr><th>baseline</th><th class=n>altitude m</th>{RUN_COLUMNS}</tr>");
+    for (name, b) in crate::study::baselines(r) {
+        let v = &serde_json::to_value(b).unwrap_or(Value::Null);
+        let alt = if v["altitude_m"].is_null() { "-".to_string() } else { num(&v["altitude_m"], 0) };
+        let _ =
+            writeln!(s, "<tr><td>{}</td><td class=n>{alt}</td>{}</tr>", escape(&name.replace('_', " ")), run_cells(v));
+    }
+    s.push_str("</table></div>\n");
+
+    s.push_str("<h2 id=findings>Findings</h2>\n");
+    s.push_str(
+        "<p>Each claim of the reference study, judged by METHOD.md section 8: <b>holds</b> when the 95 % interval lies \
+         inside the band, <b>fails</b> when it lies outside, <b>inconclusive</b> when it meets both, <b>n/a</b> when the \
+         record cannot assess it; without an interval, by the point value.</p>\n<div class=wrap><table>\n\
+         <tr><th>verdict</th><th>claim</th><th class=n>value</th><th class=n>95 % interval</th><th class=n>band</th><th>measured</th></tr>\n",
+    );
+    for f in r.findings.iter().map(FindingView::of) {
+        let mut note = escape(&f.measured);
+        if f.basis.as_deref() == Some("point") {
+            note += " <i>(judged by the point value)</i>";
+        }
+        if let Some(why) = &f.reason {
+            let _ = write!(note, " <i>(n/a: {})</i>", escape(why));
+        }
+        let value = f.value.map_or("n/a".to_string(), |v| format!("{v:.4}"));
+        let ci = f.ci95.map_or("n/a".to_string(), |[a, b]| format!("[{a:.4}, {b:.4}]"));
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td class=n>{value}</td><td class=n>{ci}</td><td class=n>{}</td><td>{note}</td></tr>",
+            badge(f.verdict),
+            escape(&f.claim),
+            band(f.band)
+        );
+        for p in &f.parts {
+            let _ = writeln!(
+                s,
+                "<tr class=part><td>{}</td><td>part: {}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td></td></tr>",
+                badge(p.verdict),
+                escape(&p.label),
+                p.value.map_or("n/a".to_string(), |v| format!("{v:.4}")),
+                p.ci95.map_or("n/a".to_string(), |[a, b]| format!("[{a:.4}, {b:.4}]")),
+                band(f.band)
+            );
+        }
+    }
+    s.push_str("</table></div>\n");
+
+    s.push_str("<h2 id=figures>Figures</h2>\n");
+    for (title, svg) in figures {
+        let _ = writeln!(s, "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>", strip_prolog(svg), escape(title));
+    }
+    let _ = writeln!(
+        s,
+        "<p class=meta>Written by awe {} (awe-altitude). The same numbers are in study.json and study.csv beside this page.</p>\n</body>\n</html>",
+        env!("CARGO_PKG_VERSION")
+    );
+    s
+}
+
+/// An SVG document's `<svg>` element, without an XML declaration before it.
+fn strip_prolog(svg: &str) -> &str {
+    svg.find("<svg").map_or(svg, |i| &svg[i..])
+}
