@@ -10,10 +10,12 @@
 //! paired day-block [`bootstrap`]), and the runs that produce reports: the
 //! study ([`study`]), the planner
 //! comparison ([`compare`]) and the scaling study ([`scale`]). It reads no
-//! file but the wind records and writes none: the front end (`awe-cli`), the
+//! file but the wind records and writes none (long runs can be stopped
+//! early through [`cancel`]): the front end (`awe-cli`), the
 //! FMU (`awe-fmu`) and other callers do their own input and output.
 
 pub mod bootstrap;
+pub mod cancel;
 pub mod compare;
 pub mod config;
 pub mod evaluation;

@@ -436,6 +436,7 @@ pub fn season(
             }
         }
         tick();
+        crate::cancel::check()?;
     }
     Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
 }

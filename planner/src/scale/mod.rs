@@ -13,7 +13,7 @@ use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
 use crate::sim::{mask, Policy, Season};
-use crate::solve::PlannerKind;
+use crate::solve::{PlannerKind, SolveError};
 use crate::stats::{loglog_slope, quantiles};
 use serde::{Deserialize, Serialize};
 
@@ -147,6 +147,7 @@ fn measure(
     let mut vars = Vec::new();
     let mut readings = vec![f64::NAN; grid.len()];
     for (k, a_t) in sample_epochs(&grid, &wind, options.epochs) {
+        crate::cancel::check().map_err(SolveError::from)?;
         mask(options.sensor, a_t, wind.row(k - 1), &mut readings);
         for (p, policy) in policies.iter().enumerate() {
             let epoch = policy.epoch(a_t, &readings)?;

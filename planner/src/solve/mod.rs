@@ -54,6 +54,9 @@ pub enum SolveError {
         /// Which objective.
         objective: String,
     },
+    /// The run was cancelled through its [`crate::cancel::Token`].
+    #[error(transparent)]
+    Cancelled(#[from] crate::cancel::Cancelled),
 }
 
 /// Which horizon solver a controller uses.

@@ -234,7 +234,12 @@ pub fn run_evaluated(
         std::thread::scope(|scope| {
             let handles: Vec<_> = Sensor::ALL
                 .chunks(share)
-                .map(|sensors| scope.spawn(move || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>()))
+                .map(|sensors| {
+                    let token = crate::cancel::current();
+                    scope.spawn(move || {
+                        crate::cancel::within(token, || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>())
+                    })
+                })
                 .collect();
             handles
                 .into_iter()
