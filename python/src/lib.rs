@@ -7,10 +7,12 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use planner::cancel;
 use planner::compare::{self, CompareOptions};
+use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
 use planner::forecast::ForecastKind;
-use planner::record::{read_bytes, read_file, ReadOptions, RecordError as RustRecordError};
+use planner::record::{read_bytes, ReadOptions, RecordError as RustRecordError};
 use planner::solve::PlannerKind;
 use planner::{study, Objective, Sensor};
 use pyo3::create_exception;
@@ -18,8 +20,11 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sha2::{Digest, Sha256};
+use std::io::Read as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::Duration;
 
 create_exception!(_awe, RecordError, PyValueError, "A wind record could not be read or checked.");
 
@@ -71,9 +76,62 @@ fn value_err(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
-/// Runs `f` without the GIL; a panic becomes a `RuntimeError`, never an abort.
+/// How often the waiting thread wakes to check for Ctrl-C while `compute` runs.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Stack of the computing thread: as much as a main thread's, since the
+/// computation used to run on the caller's.
+const COMPUTE_STACK_BYTES: usize = 8 << 20;
+
+/// Runs `f` without the GIL in a thread of its own, while the calling thread
+/// checks for signals (`py.check_signals()`) every [`SIGNAL_POLL`]: on
+/// Ctrl-C (or any signal handler raising) it cancels `f` through a
+/// [`cancel::Token`] (the planner's loops check it once per epoch), waits for
+/// `f` to return and raises the handler's exception (`KeyboardInterrupt`),
+/// so no thread is left computing. A panic becomes a `RuntimeError`, never
+/// an abort.
 fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> PyResult<T> {
-    py.detach(|| catch_unwind(AssertUnwindSafe(f))).map_err(|p| {
+    let token = cancel::Token::new();
+    let (done_tx, done_rx) = mpsc::channel::<()>();
+    let outcome = std::thread::scope(|scope| {
+        let worker_token = token.clone();
+        let worker = std::thread::Builder::new()
+            .name("awe-compute".into())
+            .stack_size(COMPUTE_STACK_BYTES)
+            .spawn_scoped(scope, move || {
+                let out = cancel::scope(worker_token, || catch_unwind(AssertUnwindSafe(f)));
+                // Dropping the sender wakes the waiting thread at once.
+                drop(done_tx);
+                out
+            })
+            .map_err(|e| PyRuntimeError::new_err(format!("could not start the computing thread: {e}")))?;
+        // The receiver is not `Sync`, so it moves into each wait and back.
+        let mut done_rx = Some(done_rx);
+        let mut interrupt = None;
+        while let Some(rx) = done_rx.take() {
+            let (rx, waited) = py.detach(move || {
+                let waited = rx.recv_timeout(SIGNAL_POLL);
+                (rx, waited)
+            });
+            if waited == Err(RecvTimeoutError::Timeout) {
+                match py.check_signals() {
+                    // The planner stops within one epoch of the cancel.
+                    Err(e) => {
+                        token.cancel();
+                        interrupt = Some(e);
+                    }
+                    Ok(()) => done_rx = Some(rx),
+                }
+            }
+        }
+        // Joined, not only finished: no thread is left once this returns.
+        let joined = py.detach(|| worker.join());
+        match interrupt {
+            Some(e) => Err(e),
+            None => Ok(joined.unwrap_or_else(Err)),
+        }
+    })?;
+    outcome.map_err(|p| {
         let msg = p
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
@@ -196,6 +254,36 @@ impl Record {
     }
 }
 
+/// The bytes of a regular file, as `planner::record::read_file` reads them
+/// (at most `MAX_RECORD_BYTES`), refusing anything else (a FIFO, a device, a
+/// directory, a socket) with a message that says so: opening a FIFO blocks
+/// until a writer comes and a read from one cannot be interrupted, so the
+/// file is opened without blocking and checked before a byte is read.
+fn read_regular_file(path: &Path) -> Result<Vec<u8>, RustRecordError> {
+    let io = |source| RustRecordError::Io { path: path.to_path_buf(), source };
+    let mut open = std::fs::OpenOptions::new();
+    open.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        open.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = open.open(path).map_err(io)?;
+    let kind = file.metadata().map_err(io)?.file_type();
+    if !kind.is_file() {
+        let what = if kind.is_dir() { "a directory" } else { "not a regular file (a FIFO, device or socket)" };
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{what}; awe.read_record reads regular files only (copy the data into a file first)"),
+        )));
+    }
+    // One byte over the limit is enough for `read_bytes` to refuse the file
+    // with the planner's own message.
+    let mut bytes = Vec::new();
+    file.take(MAX_RECORD_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    Ok(bytes)
+}
+
 /// Reads a record file (format detected by content); `None`: the embedded default season.
 #[pyfunction]
 #[pyo3(signature = (path=None, fill=false, resample=None))]
@@ -215,7 +303,7 @@ fn read_record(py: Python<'_>, path: Option<PathBuf>, fill: bool, resample: Opti
                 Ok(Record { inner: r, sha256: sha256(bytes_of_default) })
             }
             Some(p) => {
-                let bytes = read_file(p)?;
+                let bytes = read_regular_file(p)?;
                 let (r, _) = read_bytes(p, &bytes, &opts)?;
                 Ok(Record { inner: r, sha256: sha256(&bytes) })
             }
@@ -233,21 +321,65 @@ pub struct Params {
 
 const PARAM_KEYS: &str = "h_min, h_max, r_max, tau_s, horizon, v_r, k1, k2, k3, v_cap, samples, h_start";
 
-fn float_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    if v.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(PyTypeError::new_err(format!("parameter `{key}`: expected a number, not a bool")));
-    }
-    v.extract::<f64>().map_err(|_| PyTypeError::new_err(format!("parameter `{key}`: expected a number")))
+/// Whether `v` is a Python or numpy bool (both convert to numbers, and
+/// neither is meant as one).
+fn is_bool(v: &Bound<'_, PyAny>) -> bool {
+    v.is_instance_of::<pyo3::types::PyBool>()
+        || v.get_type().name().is_ok_and(|n| matches!(n.to_string().as_str(), "bool" | "bool_"))
 }
 
-fn count_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
-    if v.is_instance_of::<pyo3::types::PyBool>() || !v.is_instance_of::<pyo3::types::PyInt>() {
-        return Err(PyTypeError::new_err(format!("parameter `{key}`: expected an integer")));
+/// `repr(v)`, at most 40 characters (an integer of 400 digits stays readable).
+fn shown(v: &Bound<'_, PyAny>) -> String {
+    let text = v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    if text.chars().count() <= 40 {
+        text
+    } else {
+        let head: String = text.chars().take(20).collect();
+        format!("{head}... ({} characters)", text.chars().count())
     }
-    let n = v.extract::<i128>().map_err(|_| PyValueError::new_err(format!("parameter `{key}`: integer too large")))?;
-    // Out of usize: zero (refused by the range check with the parameter's name)
-    // for negatives, usize::MAX for the too large.
-    Ok(if n < 0 { 0 } else { usize::try_from(n).unwrap_or(usize::MAX) })
+}
+
+/// A float parameter: a Python or numpy number (not a bool).
+fn float_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if is_bool(v) {
+        return Err(PyTypeError::new_err(format!("parameter `{key}` = {}: expected a number, not a bool", shown(v))));
+    }
+    v.extract::<f64>().map_err(|e| {
+        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(v.py()) {
+            PyValueError::new_err(format!(
+                "parameter `{key}` = {}: too large for a floating-point number (beyond 1.8e308)",
+                shown(v)
+            ))
+        } else {
+            PyTypeError::new_err(format!(
+                "parameter `{key}` = {}: expected a number, got {}",
+                shown(v),
+                v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+            ))
+        }
+    })
+}
+
+/// A count parameter: a Python or numpy integer (anything with `__index__`
+/// but a bool; a float, even 3.0, is refused).
+fn count_of(key: &str, v: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let index = if is_bool(v) { None } else { v.call_method0("__index__").ok() };
+    let Some(index) = index else {
+        return Err(PyTypeError::new_err(format!(
+            "parameter `{key}` = {}: expected an integer, got {}",
+            shown(v),
+            v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+        )));
+    };
+    // A value out of usize (negative, or beyond 2^64) is refused here with
+    // the parameter's limit, in the user's own digits; the rest by `validate`.
+    match index.extract::<usize>() {
+        Ok(n) => Ok(n),
+        Err(_) => {
+            let max = if key == "horizon" { MAX_HORIZON } else { MAX_SAMPLES };
+            Err(PyValueError::new_err(format!("parameter `{key}` = {} must lie within [1, {max}]", shown(&index))))
+        }
+    }
 }
 
 impl Params {
@@ -357,6 +489,26 @@ fn evaluation_of(train_days: Option<f64>, sigma: Option<&str>, forecast: &str, b
     Ok(e)
 }
 
+/// The alpha sweep `start:stop:step` as `study::parse_alphas` reads it, with
+/// the two cases its range check lets through named in the user's terms: a
+/// part that is not finite (`0.5:1:inf` would sweep NaN), and an alpha that
+/// is positive as written but rounds to 0 at the sweep's 1e-12 resolution.
+fn alphas_of(spec: &str) -> PyResult<Vec<f64>> {
+    let option = |why: String| PyValueError::new_err(format!("option `alphas` = {spec:?}: {why}"));
+    for (part, name) in spec.split(':').zip(["start", "stop", "step"]) {
+        if part.trim().parse::<f64>().is_ok_and(|x| !x.is_finite()) {
+            return Err(option(format!("{name} `{}` is not a finite number", part.trim())));
+        }
+    }
+    let alphas = study::parse_alphas(spec).map_err(value_err)?;
+    if let Some(&a) = alphas.iter().find(|a| !(**a > 0.0 && **a <= 1.0)) {
+        return Err(option(format!(
+            "alpha {a} lies outside (0, 1] once rounded to 1e-12 (the sweep's resolution); start at 1e-12 or above"
+        )));
+    }
+    Ok(alphas)
+}
+
 fn planner_of(planner: &str) -> PyResult<PlannerKind> {
     planner.parse::<PlannerKind>().map_err(value_err)
 }
@@ -458,7 +610,7 @@ fn py_study<'py>(
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
     let planner = planner_of(planner)?;
-    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    let alphas = alphas_of(alphas)?;
     if !(1..=3).contains(&threads) {
         return Err(PyValueError::new_err(format!("threads = {threads}: expected 1 to 3 (the three sensors' runs)")));
     }
@@ -545,7 +697,7 @@ fn check_study(
 ) -> PyResult<Vec<f64>> {
     evaluation_of(train_days, sigma, forecast, bootstrap)?;
     planner_of(planner)?;
-    study::parse_alphas(alphas).map_err(value_err)
+    alphas_of(alphas)
 }
 
 /// Checks the options of `run` without a record and names what it flies as

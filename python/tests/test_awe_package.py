@@ -146,7 +146,7 @@ def test_params_validate_like_the_cli():
         (dict(v_cap=float("nan")), "parameter `v_cap` = NaN"),
         (dict(h_start=2000.0), "h_start"),
         (dict(h_min=1000.0, h_max=150.0), "h_min = 1000.0 m must be below h_max = 150.0 m"),
-        (dict(samples=-3), "parameter `samples` = 0 must lie within [1, 10000]"),
+        (dict(samples=-3), "parameter `samples` = -3 must lie within [1, 10000]"),
         (dict(horizn=4), "unknown parameter `horizn`"),
     ]
     for kwargs, words in cases:
@@ -165,6 +165,40 @@ def test_params_validate_like_the_cli():
         with pytest.raises(ValueError, match=f"threads = {threads}: expected 1 to 3"):
             awe.study(threads=threads)
     assert awe.run(baseline="omniscient", params={"horizon": 2}, bootstrap=0)["metrics"]["ratio"] == 1.0
+
+
+def test_numpy_scalars_and_messages_in_the_users_terms():
+    # numpy scalars are numbers and integers like Python's own.
+    p = awe.Params(horizon=np.int64(3), samples=np.uint16(500), k1=np.float32(0.0625), v_r=np.float64(6.5))
+    assert (p.horizon, p.samples, p.k1, p.v_r) == (3, 500, 0.0625, 6.5)
+    refused = [
+        (dict(horizon=True), TypeError, "parameter `horizon` = True: expected an integer, got bool"),
+        (dict(horizon=np.bool_(True)), TypeError, "parameter `horizon` = np.True_: expected an integer"),
+        (dict(horizon=3.0), TypeError, "parameter `horizon` = 3.0: expected an integer, got float"),
+        (dict(k1=False), TypeError, "parameter `k1` = False: expected a number, not a bool"),
+        (dict(k1="1"), TypeError, "parameter `k1` = '1': expected a number, got str"),
+        # Beyond the float range: said so, with the value shortened.
+        (dict(k1=10**400), ValueError, "parameter `k1` = 10000000000000000000... (401 characters): too large"),
+        (dict(horizon=2**70), ValueError, "parameter `horizon` = 1180591620717411303424 must lie within [1, 48]"),
+        (dict(horizon=np.int64(-2)), ValueError, "parameter `horizon` = -2 must lie within [1, 48]"),
+        (dict(samples=np.int64(10**6)), ValueError, "parameter `samples` = 1000000 must lie within [1, 10000]"),
+    ]
+    for kwargs, kind, words in refused:
+        with pytest.raises(kind) as e:
+            awe.Params(**kwargs)
+        assert words in str(e.value), (kwargs, str(e.value))
+    # The alpha sweep: a part that is not finite, an alpha that rounds to 0.
+    alphas = [
+        ("0.5:1:inf", "option `alphas` = \"0.5:1:inf\": step `inf` is not a finite number"),
+        ("nan:1:0.1", "start `nan` is not a finite number"),
+        ("5e-324:5e-324:1", "alpha 0 lies outside (0, 1] once rounded to 1e-12"),
+        ("0.5:2:0.1", "start:stop:step with 0 < start <= stop <= 1"),
+    ]
+    for text, words in alphas:
+        for check in (lambda: awe.study(alphas=text), lambda: awe._awe._check_study(alphas=text)):
+            with pytest.raises(ValueError) as e:
+                check()
+            assert words in str(e.value), (text, str(e.value))
 
 
 CONFIGS = [
