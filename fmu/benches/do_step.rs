@@ -5,8 +5,8 @@
 
 #![warn(clippy::undocumented_unsafe_blocks)]
 
-use awe_fmu::ffi::*;
-use awe_fmu::ffi3::*;
+use awe_fmu::ffi::fmi2::*;
+use awe_fmu::ffi::fmi3::*;
 use awe_fmu::variables::{vr, Id, GATES};
 use criterion::{criterion_main, Criterion};
 use std::ffi::{c_char, CString};

@@ -104,7 +104,7 @@ static CALL_LOG: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new(
 
 unsafe extern "C" fn call_logger(
     _: *mut std::ffi::c_void,
-    _: crate::ffi3::fmi3Status,
+    _: crate::ffi::fmi3::fmi3Status,
     _: *const std::ffi::c_char,
     msg: *const std::ffi::c_char,
 ) {
@@ -127,7 +127,7 @@ unsafe extern "C" fn call_logger(
 /// `fmi3DoStep` completes with a flag set or a wrong last successful time,
 /// or when any message reports an internal error (a caught panic).
 pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
-    use crate::ffi3::*;
+    use crate::ffi::fmi3::*;
     use crate::variables::{vars3, TIME_VR};
     let token = std::ffi::CString::new(crate::xml3::instantiation_token()).expect("no NUL in the token");
     // SAFETY: valid strings, no intermediate variables, a valid logger.

@@ -13,8 +13,9 @@
 //!    over [`variables`] (the single source of truth for the variables) and
 //!    [`controller`] (the adapter to the planner);
 //! 2. [`machine`]: the FMI 2.0 and FMI 3.0 state machines;
-//! 3. [`ffi`] and [`ffi3`]: the `extern "C"` functions of FMI 2.0 and FMI
-//!    3.0, each generated from one table through the same guard helper.
+//! 3. [`ffi`]: the `extern "C"` functions of FMI 2.0 ([`ffi::fmi2`]) and FMI
+//!    3.0 ([`ffi::fmi3`]), each generated from one table, over one guard
+//!    and one instance type that neither interface module is imported by.
 //!
 //! [`xml`] generates the FMI 2.0 `modelDescription.xml` and the HTML
 //! documentation, [`xml3`] the FMI 3.0 `modelDescription.xml`; only
@@ -25,7 +26,6 @@
 
 pub mod controller;
 pub mod ffi;
-pub mod ffi3;
 pub mod harness;
 pub mod identity;
 pub mod lifecycle;

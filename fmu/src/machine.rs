@@ -3,10 +3,10 @@
 //! (`modelica/Reference-FMUs`, `src/fmi2Functions.c`). A call outside its mask
 //! is an "Illegal call sequence": logged, `fmi2Error`, and the instance
 //! becomes [`State::Terminated`]. The masks themselves stand beside each
-//! function in the table of the FFI layer (`ffi.rs`); this module gives them their type
+//! function in the table of the FFI layer (`ffi/fmi2.rs`); this module gives them their type
 //! ([`Function`]) and their meaning ([`Function::check`], [`Function::next`]).
 //!
-//! The FMI 3.0 Co-Simulation state machine (the table in `ffi3.rs`, masks as
+//! The FMI 3.0 Co-Simulation state machine (the table in `ffi/fmi3.rs`, masks as
 //! in the Reference FMUs' `src/fmi3Functions.c`, restricted to the states
 //! this FMU can reach: no event, configuration or clock activation mode) uses
 //! the same states under their FMI 3 names ([`State::fmi3_name`]):

@@ -4,7 +4,7 @@
 
 #![allow(dead_code, unused_imports, unused_macros)] // each test crate uses a part
 
-pub use awe_fmu::ffi::{
+pub use awe_fmu::ffi::fmi2::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate, fmi2Status,
     fmi2String,
 };
@@ -289,7 +289,7 @@ impl Fmu {
 // FMI 3.0: the same library through its fmi3* functions.
 // ---------------------------------------------------------------------
 
-pub use awe_fmu::ffi3::{fmi3LogMessageCallback, fmi3Status};
+pub use awe_fmu::ffi::fmi3::{fmi3LogMessageCallback, fmi3Status};
 pub use fmi3Status::{fmi3Error, fmi3OK, fmi3Warning};
 
 /// Messages received by [`logger3`], tagged with the environment pointer.

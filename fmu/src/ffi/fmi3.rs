@@ -1,14 +1,14 @@
 //! The FMI 3.0 C ABI: every function of `fmi3Functions.h`, `extern "C"`,
 //! for a Co-Simulation FMU without event mode, clocks or intermediate
-//! update, over the same model and the same instance registry as the FMI 2.0
-//! ABI ([`crate::ffi`]); one library exports both (the symbol names do not
+//! update, over the same guard, instance and model as the FMI 2.0 ABI
+//! ([`crate::ffi`]); one library exports both (the symbol names do not
 //! clash).
 //!
-//! The instance functions are one table (`fmi_functions!`, shared with FMI
-//! 2.0): each row has its allowed-state mask ([`crate::machine`], FMI 3.0
-//! names) and runs through the same [`crate::ffi::call`] (live-instance and
-//! interface check, state mask, `catch_unwind`, logging, transition). What
-//! differs from FMI 2.0:
+//! The instance functions are one table (`fmi_functions!`, as for FMI 2.0):
+//! each row has its allowed-state mask ([`crate::machine`], FMI 3.0 names)
+//! and runs through the shared guard (live-instance and interface check,
+//! state mask, `catch_unwind`, logging, transition). What differs from FMI
+//! 2.0:
 //!
 //! - arrays: a value reference names one variable of the FMI 3 view of the
 //!   variable table ([`var::lookup3`]), a per-gate row being one array, and
@@ -25,13 +25,13 @@
 //!   derivatives, dependencies) exist and fail with `fmi3Error` and a
 //!   message saying so.
 
-#![allow(non_camel_case_types, non_snake_case)]
-
-use crate::ffi::{
-    deserialize_fmu_state, do_step, fmi2Status, fmi_functions, fmu_state_size, free_fmu_state, free_instance,
-    get_fmu_state, non_null, send_log, serialize_fmu_state, set_debug_logging, set_fmu_state, slice, slice_mut,
-    FmiStatus, Instance, Logger,
+use super::guard::{self, FmiStatus};
+use super::instance::{
+    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    set_debug_logging, set_fmu_state, Instance,
 };
+use super::log::{c_message, Level, Sink};
+use super::{fmi_functions, non_null, slice, slice_mut};
 use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR};
 use crate::machine::{states, Function, State, ANY_INSTANTIATED, GETTABLE3, SETTABLE3, STEP_MODE};
 use crate::model::{Model, ModelError};
@@ -99,20 +99,20 @@ impl FmiStatus for fmi3Status {
     }
 }
 
-/// The FMI 3.0 status of a status the shared helpers log with.
-pub(crate) fn status3(s: fmi2Status) -> fmi3Status {
-    match s {
-        fmi2Status::fmi2OK => fmi3OK,
-        fmi2Status::fmi2Warning => fmi3Warning,
-        fmi2Status::fmi2Discard => fmi3Status::fmi3Discard,
-        fmi2Status::fmi2Fatal => fmi3Status::fmi3Fatal,
-        fmi2Status::fmi2Error | fmi2Status::fmi2Pending => fmi3Error,
+impl From<Level> for fmi3Status {
+    fn from(level: Level) -> fmi3Status {
+        match level {
+            Level::Ok => fmi3OK,
+            Level::Warning => fmi3Warning,
+            Level::Discard => fmi3Status::fmi3Discard,
+            Level::Error => fmi3Error,
+        }
     }
 }
 
 /// A message of the shared model, which names FMI 2.0 functions, with the
 /// FMI 3.0 names instead.
-pub(crate) fn fmi3_names(msg: &str) -> String {
+fn fmi3_names(msg: &str) -> String {
     const NAMES: [(&str, &str); 6] = [
         ("fmi2SetReal", "fmi3SetFloat64"),
         ("fmi2GetReal", "fmi3GetFloat64"),
@@ -151,6 +151,37 @@ pub type fmi3IntermediateUpdateCallback = Option<
 /// A callback of `fmi3InstantiateScheduledExecution` (never called).
 pub type fmi3Callback = Option<unsafe extern "C" fn()>;
 
+/// The `logMessage` of `fmi3InstantiateCoSimulation` (NULL: no logging),
+/// with the instance's environment.
+struct Logger {
+    logger: Option<fmi3LogMessageCallback>,
+    env: fmi3InstanceEnvironment,
+}
+
+impl Sink for Logger {
+    fn fmi3(&self) -> bool {
+        true
+    }
+
+    fn always(&self, _: Level) -> bool {
+        false
+    }
+
+    fn localize(&self, msg: &str) -> String {
+        fmi3_names(msg)
+    }
+
+    fn send(&self, level: Level, category: &str, msg: &str) {
+        let Some(logger) = self.logger else { return };
+        let category = c_message(category, '#');
+        let message = c_message(msg, '#');
+        // SAFETY: `logger` is the importer's callback given to
+        // fmi3InstantiateCoSimulation; the strings are valid, NUL-terminated
+        // and outlive the call.
+        unsafe { logger(self.env, level.into(), category.as_ptr(), message.as_ptr()) };
+    }
+}
+
 // ------------------------------------------------------------------------
 // Functions without an instance
 // ------------------------------------------------------------------------
@@ -176,15 +207,9 @@ unsafe fn name_of(p: fmi3String) -> CString {
 
 /// Logs why an instantiation was refused (when a logger was given) and
 /// returns NULL.
-fn refuse(
-    logger: Option<fmi3LogMessageCallback>,
-    env: *mut c_void,
-    name: &CStr,
-    func: &str,
-    msg: &str,
-) -> fmi3Instance {
+fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str, msg: &str) -> fmi3Instance {
     let category = LOG_CATEGORIES[LOG_STATUS_ERROR].0;
-    send_log(Logger::Fmi3(logger), env, name, fmi2Status::fmi2Error, category, &format!("{func}: {msg}"));
+    Logger { logger, env }.send(Level::Error, category, &format!("{func}: {msg}"));
     std::ptr::null_mut()
 }
 
@@ -218,10 +243,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let name = unsafe { name_of(instanceName) };
         let env = instanceEnvironment;
         if name.as_bytes().is_empty() {
-            return refuse(logMessage, env, &name, F, "instanceName must be a non-empty string");
+            return refuse(logMessage, env, F, "instanceName must be a non-empty string");
         }
         if instantiationToken.is_null() {
-            return refuse(logMessage, env, &name, F, "instantiationToken must not be NULL");
+            return refuse(logMessage, env, F, "instantiationToken must not be NULL");
         }
         // SAFETY: non-null and NUL-terminated by the caller's contract.
         let token = unsafe { CStr::from_ptr(instantiationToken) }.to_string_lossy();
@@ -230,13 +255,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 "instantiationToken = {token} does not match this binary's {}: modelDescription.xml and binary are from different builds",
                 identity::INSTANTIATION_TOKEN
             );
-            return refuse(logMessage, env, &name, F, &msg);
+            return refuse(logMessage, env, F, &msg);
         }
         if eventModeUsed != 0 {
             return refuse(
                 logMessage,
                 env,
-                &name,
                 F,
                 "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")",
             );
@@ -245,9 +269,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             let msg = format!(
                 "nRequiredIntermediateVariables = {nRequiredIntermediateVariables}, but this FMU has no intermediate update (providesIntermediateUpdate=\"false\")"
             );
-            return refuse(logMessage, env, &name, F, &msg);
+            return refuse(logMessage, env, F, &msg);
         }
-        Instance::register(name, Logger::Fmi3(logMessage), env, loggingOn != 0)
+        guard::register(Instance::new(Box::new(Logger { logger: logMessage, env }), loggingOn != 0))
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -259,7 +283,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 /// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or valid.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3BooleanIn,
@@ -268,10 +292,8 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: contract of this function.
-        let name = unsafe { name_of(instanceName) };
         let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
-        refuse(logMessage, instanceEnvironment, &name, "fmi3InstantiateModelExchange", msg)
+        refuse(logMessage, instanceEnvironment, "fmi3InstantiateModelExchange", msg)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -283,7 +305,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 /// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or valid.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3BooleanIn,
@@ -295,19 +317,19 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _unlockPreemption: fmi3Callback,
 ) -> fmi3Instance {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: contract of this function.
-        let name = unsafe { name_of(instanceName) };
         let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
-        refuse(logMessage, instanceEnvironment, &name, "fmi3InstantiateScheduledExecution", msg)
+        refuse(logMessage, instanceEnvironment, "fmi3InstantiateScheduledExecution", msg)
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
 /// `fmi3FreeInstance`: frees the instance and its FMU states, in every
-/// state; anything but a live FMI 3.0 instance is ignored.
+/// state; anything but a live FMI 3.0 instance is ignored. From a callback
+/// of the instance, the instance is freed when the call that made the
+/// callback returns.
 #[no_mangle]
 pub extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    free_instance(instance, true);
+    guard::free_instance(instance, true);
 }
 
 // ------------------------------------------------------------------------
@@ -518,7 +540,7 @@ fmi_functions! {
     /// and enters Step Mode (no event mode).
     fn fmi3ExitInitializationMode() { mask: states(&[State::InitializationMode]), then: Some(STEP_MODE) } |i| {
         i.model.exit_initialization().map_err(|e| e.0)?;
-        i.log(fmi2Status::fmi2OK, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
         Ok(fmi3OK)
     }
 

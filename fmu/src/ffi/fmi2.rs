@@ -1,27 +1,24 @@
-//! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`.
+//! The FMI 2.0 C ABI: every common and co-simulation function, `extern "C"`,
+//! over the shared guard and instance ([`crate::ffi`]).
 //!
-//! The instance functions are generated from one table (`fmi_functions!`,
-//! which the FMI 3.0 table of [`crate::ffi3`] shares with the helpers here):
-//! each row writes an FMI function once, with its allowed-state mask (and,
-//! where the call changes the state, the state after it) beside it, and a
-//! body that runs through [`call`]. `call` validates the instance pointer
-//! against the registry of live instances, checks the state mask
-//! ([`crate::machine`]), runs the body inside `catch_unwind` and turns any
-//! failure into a logged message plus `fmi2Error` (the instance is then
-//! Terminated, as in the Reference FMUs). Pointers are checked for null
-//! before slices are formed; `nvr == 0` never touches the arrays. Messages
-//! have `%` doubled, because importers such as fmpy pass them to `vsnprintf`
-//! as a format string. The C types are written here by hand (`#[repr(C)]`).
+//! The instance functions are one table (`fmi_functions!`), each row running
+//! through the shared guard. Messages have `%` doubled, because importers
+//! such as fmpy pass them to `vsnprintf` as a format string; warnings and
+//! errors are logged whatever the debug-logging setting. The C types are
+//! written here by hand (`#[repr(C)]`).
 
-#![allow(non_camel_case_types, non_snake_case)]
-
+use super::guard::{self, FmiStatus};
+use super::instance::{
+    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    set_debug_logging, set_fmu_state, Instance,
+};
+use super::log::{c_message, Level, Sink};
+use super::{fmi_functions, non_null, slice, slice_mut};
 use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
 use crate::machine::{states, Function, State, ANY_INSTANTIATED, GETTABLE, NOT_STEPPING, SETTABLE, STATUS};
 use crate::model::{Model, ModelError};
-use std::collections::{BTreeSet, HashSet};
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Mutex;
 
 /// `fmi2Component`: an instance handle.
 pub type fmi2Component = *mut c_void;
@@ -87,170 +84,6 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-/// How an instance logs: through the FMI 2.0 callback (variadic, the
-/// message is a format string) or the FMI 3.0 one (optional, plain text).
-#[derive(Clone, Copy)]
-pub(crate) enum Logger {
-    /// `fmi2CallbackFunctions::logger`.
-    Fmi2(fmi2CallbackLogger),
-    /// The `logMessage` of `fmi3InstantiateCoSimulation` (NULL: no logging).
-    Fmi3(Option<crate::ffi3::fmi3LogMessageCallback>),
-}
-
-/// One FMU instance behind an `fmi2Component` or an `fmi3Instance`.
-pub(crate) struct Instance {
-    name: CString,
-    logger: Logger,
-    env: *mut c_void,
-    logging_on: bool,
-    categories: [bool; LOG_CATEGORIES.len()],
-    pub(crate) state: State,
-    pub(crate) model: Model,
-    /// FMU states handed out by this instance and not yet freed.
-    fmu_states: HashSet<usize>,
-}
-
-impl Instance {
-    /// A new instance in state Instantiated, registered as live; returns its handle.
-    pub(crate) fn register(name: CString, logger: Logger, env: *mut c_void, logging_on: bool) -> *mut c_void {
-        let inst = Box::new(Instance {
-            name,
-            logger,
-            env,
-            logging_on,
-            categories: [true; LOG_CATEGORIES.len()],
-            state: State::Instantiated,
-            model: Model::new(),
-            fmu_states: HashSet::new(),
-        });
-        let p = Box::into_raw(inst);
-        live().insert(p as usize);
-        p as *mut c_void
-    }
-
-    /// Whether the instance was created through the FMI 3.0 interface.
-    fn is_fmi3(&self) -> bool {
-        matches!(self.logger, Logger::Fmi3(_))
-    }
-}
-
-/// A saved FMU state: the model's bytes ([`Model::save`]), which carry the
-/// machine state too; the serialized form is the same bytes.
-struct Snapshot {
-    bytes: Vec<u8>,
-}
-
-/// Addresses of the live instances: a pointer not in here is refused
-/// without being dereferenced.
-static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
-
-fn live() -> std::sync::MutexGuard<'static, BTreeSet<usize>> {
-    // A panic while holding the lock cannot leave the set inconsistent
-    // (insert/remove are atomic), so a poisoned lock is still usable.
-    LIVE.lock().unwrap_or_else(|p| p.into_inner())
-}
-
-/// Drops NUL bytes and escapes what the importer would interpret: FMI 2.0
-/// importers format the message (`%` doubled), FMI 3.0 ones may replace
-/// `#<value reference>#` by a variable name (`#` doubled).
-fn c_message(msg: &str, fmi2: bool) -> CString {
-    let escaped = if fmi2 { msg.replace('%', "%%") } else { msg.replace('#', "##") };
-    CString::new(escaped.chars().filter(|&c| c != '\0').collect::<String>()).unwrap_or_default()
-}
-
-/// Sends one message through `logger`.
-pub(crate) fn send_log(logger: Logger, env: *mut c_void, name: &CStr, status: fmi2Status, category: &str, msg: &str) {
-    match logger {
-        Logger::Fmi2(logger) => {
-            let category = c_message(category, true);
-            let message = c_message(msg, true);
-            // SAFETY: `logger` is the importer's callback given to
-            // fmi2Instantiate; every pointer argument is a valid
-            // NUL-terminated string that outlives the call, and the message
-            // contains no unescaped `%`.
-            unsafe { logger(env, name.as_ptr(), status, category.as_ptr(), message.as_ptr()) };
-        }
-        Logger::Fmi3(Some(logger)) => {
-            let category = c_message(category, false);
-            let message = c_message(msg, false);
-            // SAFETY: `logger` is the importer's callback given to
-            // fmi3InstantiateCoSimulation; the strings are valid,
-            // NUL-terminated and outlive the call.
-            unsafe { logger(env, crate::ffi3::status3(status), category.as_ptr(), message.as_ptr()) };
-        }
-        Logger::Fmi3(None) => {}
-    }
-}
-
-impl Instance {
-    /// Logs `msg` in category `cat`. FMI 2.0: always when `status` is a
-    /// warning or worse, else when debug logging is on for the category.
-    /// FMI 3.0: only while logging is on (`loggingOn == fmi3False` means the
-    /// FMU does not call `logMessage`, FMI 3.0 section 2.3.1) and the
-    /// category is enabled (all are after `loggingOn == fmi3True`); the
-    /// message gets the FMI 3.0 function names.
-    pub(crate) fn log(&self, status: fmi2Status, cat: usize, msg: &str) {
-        let always = status >= fmi2Warning && !self.is_fmi3();
-        if always || (self.logging_on && self.categories[cat]) {
-            let msg = if self.is_fmi3() { crate::ffi3::fmi3_names(msg) } else { msg.to_string() };
-            send_log(self.logger, self.env, &self.name, status, LOG_CATEGORIES[cat].0, &msg);
-        }
-    }
-
-    fn fail(&mut self, msg: &str) {
-        self.log(fmi2Error, LOG_STATUS_ERROR, msg);
-        self.state = State::Terminated;
-    }
-}
-
-/// The instance behind `c`, if `c` is a live instance of this library.
-fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
-    if c.is_null() || !live().contains(&(c as usize)) {
-        return None;
-    }
-    // SAFETY: `c` was returned by `Box::into_raw` in `Instance::register`
-    // and is still registered, so it points to a live `Instance`; FMI
-    // forbids concurrent calls on one instance, so this is the only reference.
-    Some(unsafe { &mut *(c as *mut Instance) })
-}
-
-/// Frees the instance `c` and the FMU states it still owns, when `c` is a
-/// live instance of the interface `fmi3` (`fmi2FreeInstance`,
-/// `fmi3FreeInstance`: legal in every state, so not through [`call`],
-/// which keeps the instance alive).
-pub(crate) fn free_instance(c: *mut c_void, fmi3: bool) {
-    match instance(c) {
-        Some(inst) if inst.is_fmi3() == fmi3 => {}
-        _ => return,
-    }
-    live().remove(&(c as usize));
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `c` came from Box::into_raw and was live; it is now
-        // unregistered, so no later call can reach it.
-        let inst = unsafe { Box::from_raw(c as *mut Instance) };
-        for s in &inst.fmu_states {
-            // SAFETY: every registered state came from Box::into_raw of a
-            // Snapshot and has not been freed (freeing unregisters it).
-            drop(unsafe { Box::from_raw(*s as *mut Snapshot) });
-        }
-    }));
-}
-
-fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
-/// A status type of the C ABI (`fmi2Status`, `fmi3Status`).
-pub(crate) trait FmiStatus: Copy {
-    /// `fmiXError`.
-    const ERROR: Self;
-    /// Whether the call completed (OK or Warning), so that its transition applies.
-    fn completed(self) -> bool;
-}
-
 impl FmiStatus for fmi2Status {
     const ERROR: Self = fmi2Error;
     fn completed(self) -> bool {
@@ -258,83 +91,49 @@ impl FmiStatus for fmi2Status {
     }
 }
 
-/// The one helper behind every instance function of both interfaces:
-/// pointer check (a live instance of the function's interface), state
-/// check, panic barrier, error logging, state transition. The body gets the
-/// instance and the function's row of the table.
-pub(crate) fn call<S: FmiStatus>(
-    c: *mut c_void,
-    func: &'static Function,
-    body: impl FnOnce(&mut Instance, &'static Function) -> Result<S, String>,
-) -> S {
-    let Some(inst) = instance(c) else {
-        return S::ERROR;
-    };
-    if inst.is_fmi3() != func.fmi3 {
-        let made_by = if inst.is_fmi3() { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
-        // Sent as is: the message names a function of the other interface.
-        let msg = format!("{}: the instance was created by {made_by}", func.name);
-        send_log(inst.logger, inst.env, &inst.name, fmi2Error, LOG_CATEGORIES[LOG_STATUS_ERROR].0, &msg);
-        return S::ERROR;
-    }
-    if let Err(msg) = func.check(inst.state) {
-        inst.fail(&msg);
-        return S::ERROR;
-    }
-    let failed = |inst: &mut Instance, msg: String| {
-        if func.keeps_state_on_error {
-            inst.log(fmi2Error, LOG_STATUS_ERROR, &msg);
-        } else {
-            inst.fail(&msg)
+impl From<Level> for fmi2Status {
+    fn from(level: Level) -> fmi2Status {
+        match level {
+            Level::Ok => fmi2OK,
+            Level::Warning => fmi2Warning,
+            Level::Discard => fmi2Discard,
+            Level::Error => fmi2Error,
         }
-        S::ERROR
-    };
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst, func))) {
-        Ok(Ok(status)) => {
-            if status.completed() {
-                inst.state = func.next(inst.state);
-            }
-            status
+    }
+}
+
+/// The `logger` of `fmi2CallbackFunctions`, with the instance's environment and name.
+struct Logger {
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: CString,
+}
+
+impl Sink for Logger {
+    fn fmi3(&self) -> bool {
+        false
+    }
+
+    fn always(&self, level: Level) -> bool {
+        level >= Level::Warning
+    }
+
+    fn localize(&self, msg: &str) -> String {
+        msg.to_string()
+    }
+
+    fn send(&self, level: Level, category: &str, msg: &str) {
+        let category = c_message(category, '%');
+        let message = c_message(msg, '%');
+        // SAFETY: `logger` is the importer's callback given to
+        // fmi2Instantiate; every pointer argument is a valid NUL-terminated
+        // string that outlives the call, and the message contains no
+        // unescaped `%`.
+        unsafe {
+            (self.logger)(self.env, self.name.as_ptr(), level.into(), category.as_ptr(), message.as_ptr());
         }
-        Ok(Err(msg)) => failed(inst, format!("{}: {msg}", func.name)),
-        Err(p) => failed(inst, format!("{}: internal error: {}", func.name, panic_text(&*p))),
     }
 }
-
-/// The `n` elements at `p` (empty when `n == 0`, whatever `p` is).
-///
-/// # Safety
-/// When `n > 0` and `p` is not null, `p` must point to `n` valid elements.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    non_null(p, what)?;
-    // SAFETY: non-null, and the caller guarantees `n` valid elements.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// Mutable variant of [`slice`].
-///
-/// # Safety
-/// When `n > 0` and `p` is not null, `p` must point to `n` writable elements.
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    non_null(p, what)?;
-    // SAFETY: non-null, and the caller guarantees `n` writable elements.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-pub(crate) fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
-    if p.is_null() {
-        Err(format!("argument `{what}` must not be NULL"))
-    } else {
-        Ok(())
-    }
-}
-
 // ------------------------------------------------------------------------
 // Functions without an instance
 // ------------------------------------------------------------------------
@@ -383,105 +182,49 @@ pub unsafe extern "C" fn fmi2Instantiate(
             // SAFETY: non-null and NUL-terminated by the caller's contract.
             unsafe { CStr::from_ptr(instanceName) }.to_owned()
         };
-        let refuse = |msg: &str| {
+        let logger = Logger { logger, env, name };
+        let refuse = |logger: Logger, msg: &str| {
             let category = LOG_CATEGORIES[LOG_STATUS_ERROR].0;
-            send_log(Logger::Fmi2(logger), env, &name, fmi2Error, category, &format!("fmi2Instantiate: {msg}"));
+            logger.send(Level::Error, category, &format!("fmi2Instantiate: {msg}"));
             std::ptr::null_mut()
         };
-        if name.as_bytes().is_empty() {
-            return refuse("instanceName must be a non-empty string");
+        if logger.name.as_bytes().is_empty() {
+            return refuse(logger, "instanceName must be a non-empty string");
         }
         if fmuType != 1 {
-            return refuse(&format!(
-                "fmuType = {fmuType}: {} supports fmi2CoSimulation (1) only",
-                identity::MODEL_IDENTIFIER
-            ));
+            return refuse(
+                logger,
+                &format!("fmuType = {fmuType}: {} supports fmi2CoSimulation (1) only", identity::MODEL_IDENTIFIER),
+            );
         }
         if fmuGUID.is_null() {
-            return refuse("fmuGUID must not be NULL");
+            return refuse(logger, "fmuGUID must not be NULL");
         }
         // SAFETY: non-null and NUL-terminated by the caller's contract.
         let guid = unsafe { CStr::from_ptr(fmuGUID) }.to_string_lossy();
         if guid != identity::GUID {
-            return refuse(&format!(
+            return refuse(logger, &format!(
                 "fmuGUID = {guid} does not match this binary's {}: modelDescription.xml and binary are from different builds",
                 identity::GUID
             ));
         }
-        Instance::register(name, Logger::Fmi2(logger), env, loggingOn != 0)
+        guard::register(Instance::new(Box::new(logger), loggingOn != 0))
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
 /// `fmi2FreeInstance`: frees the instance and the FMU states it still owns,
 /// in every state (it is legal in all of them, so it has no mask and does
-/// not go through `call`, which keeps the instance alive).
+/// not go through the guard); from a callback of the instance, when the call
+/// that made the callback returns.
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    free_instance(c, false);
+    guard::free_instance(c, false);
 }
 
 // ------------------------------------------------------------------------
 // Instance functions: the table
 // ------------------------------------------------------------------------
-
-/// Generates the instance functions of one interface from their rows. The
-/// table starts with the interface's handle and status types and the
-/// [`Function`] defaults of its rows (`instance: T, status: S, defaults: D;`),
-/// then a row is
-///
-/// ```text
-/// /// docs
-/// [unsafe] fn fmiXName(arg: type, ...) { mask: MASK [, then: Some(State)] [, keeps_state_on_error: true] }
-///     |instance [, function]| { body }
-/// ```
-///
-/// and becomes the `#[no_mangle] extern "C"` function `fmiXName(c, arg, ...)`
-/// whose body runs through [`call`] with the row's [`Function`]
-/// (`spec::fmiXName`: the name, the fields given, the defaults for the
-/// rest). The body sees the instance and, when it names a second
-/// parameter, the row's `Function`; it returns `Result<S, String>`.
-/// (The `[$unsafe:tt]` after `unsafe` is never written: it only gives the
-/// optional keyword a metavariable, so that it can be repeated in the output.)
-macro_rules! fmi_functions {
-    (
-        instance: $C:ty, status: $S:ty, defaults: $D:expr;
-        $(
-            $(#[$doc:meta])*
-            $(unsafe $([$unsafe:tt])?)? fn $name:ident($($arg:ident: $ty:ty),* $(,)?)
-                { $($field:ident: $value:expr),* $(,)? }
-                |$inst:pat_param $(, $func:pat_param)?| $body:block
-        )*
-    ) => {
-        /// The state-machine half of every row of the table.
-        #[allow(non_upper_case_globals)]
-        mod spec {
-            use super::*;
-            $(
-                pub(super) const $name: $crate::machine::Function =
-                    $crate::machine::Function { name: stringify!($name), $($field: $value,)* ..$D };
-            )*
-            /// Every row of the table.
-            #[cfg(test)]
-            pub(super) const ALL: &[$crate::machine::Function] = &[$($name),*];
-        }
-        $(
-            $(#[$doc])*
-            #[no_mangle]
-            pub $(unsafe $($unsafe)?)? extern "C" fn $name(c: $C, $($arg: $ty),*) -> $S {
-                $crate::ffi::call(
-                    c,
-                    &spec::$name,
-                    |$inst: &mut $crate::ffi::Instance, _func: &'static $crate::machine::Function| -> Result<$S, String> {
-                        $(let $func = _func;)?
-                        $body
-                    },
-                )
-            }
-        )*
-    };
-}
-pub(crate) use fmi_functions;
 
 fmi_functions! {
     instance: fmi2Component, status: fmi2Status, defaults: Function::DEFAULT;
@@ -522,7 +265,7 @@ fmi_functions! {
         then: Some(State::StepComplete),
     } |i| {
         i.model.exit_initialization().map_err(|e| e.0)?;
-        i.log(fmi2OK, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
         Ok(fmi2OK)
     }
 
@@ -856,7 +599,7 @@ unsafe fn status<T>(
         return Ok(fmi2OK);
     }
     i.log(
-        fmi2Discard,
+        Level::Discard,
         LOG_STATUS_WARNING,
         &format!(
             "{}: status kind {s} does not apply (fmi2DoStep is synchronous and never returns fmi2Discard)",
@@ -864,172 +607,6 @@ unsafe fn status<T>(
         ),
     );
     Ok(fmi2Discard)
-}
-
-/// Shared body of `fmiXSetDebugLogging`: debug logging on or off, for the
-/// listed categories (all when none is listed).
-///
-/// # Safety
-/// `categories` must be NULL or point to `n` NULL or NUL-terminated strings.
-pub(crate) unsafe fn set_debug_logging(
-    i: &mut Instance,
-    on: bool,
-    categories: *const *const c_char,
-    n: usize,
-) -> Result<(), String> {
-    // SAFETY: contract of this function.
-    let cats = unsafe { slice(categories, n, "categories") }?;
-    let mut set = [false; LOG_CATEGORIES.len()];
-    for &p in cats {
-        non_null(p, "categories[i]")?;
-        // SAFETY: non-null, NUL-terminated by contract.
-        let name = unsafe { CStr::from_ptr(p) }.to_string_lossy();
-        let k = LOG_CATEGORIES
-            .iter()
-            .position(|(n, _)| *n == name)
-            .ok_or_else(|| format!("unknown log category `{name}`"))?;
-        set[k] = true;
-    }
-    i.logging_on = on;
-    for (flag, listed) in i.categories.iter_mut().zip(set) {
-        if cats.is_empty() || listed {
-            *flag = on;
-        }
-    }
-    Ok(())
-}
-
-/// Shared body of `fmiXDoStep`: one communication step; logs the step's
-/// warnings and returns whether there were any.
-pub(crate) fn do_step(i: &mut Instance, f: &Function, t: f64, h: f64) -> Result<bool, String> {
-    let report = i.model.do_step(t, h).map_err(|e| e.0)?;
-    for w in &report.warnings {
-        i.log(fmi2Warning, LOG_STATUS_WARNING, &format!("{}: {w}", f.name));
-    }
-    Ok(!report.warnings.is_empty())
-}
-
-/// Looks up an FMU state handed out by `i`.
-fn snapshot<'a>(i: &Instance, s: *mut c_void) -> Result<&'a mut Snapshot, String> {
-    non_null(s, "FMUstate")?;
-    if !i.fmu_states.contains(&(s as usize)) {
-        return Err("FMUstate was not created by this instance or has been freed".into());
-    }
-    // SAFETY: registered states come from Box::into_raw of a Snapshot and
-    // are unregistered when freed; the importer does not use one state from
-    // two threads at once.
-    Ok(unsafe { &mut *(s as *mut Snapshot) })
-}
-
-/// Stores `snap` into `*out`, reusing the state already there if any.
-///
-/// # Safety
-/// `out` must be NULL or point to a writable FMU-state handle.
-unsafe fn hand_out(i: &mut Instance, out: *mut *mut c_void, snap: Snapshot) -> Result<(), String> {
-    non_null(out, "FMUstate")?;
-    // SAFETY: non-null and writable by contract.
-    let current = unsafe { *out };
-    if current.is_null() {
-        let p = Box::into_raw(Box::new(snap)) as *mut c_void;
-        i.fmu_states.insert(p as usize);
-        // SAFETY: as above.
-        unsafe { *out = p };
-    } else {
-        *snapshot(i, current)? = snap;
-    }
-    Ok(())
-}
-
-/// Shared body of `fmiXGetFMUstate`: saves the complete state into `*out`.
-///
-/// # Safety
-/// `out` must be NULL or point to a writable handle (NULL or a state of `i`).
-pub(crate) unsafe fn get_fmu_state(i: &mut Instance, out: *mut *mut c_void) -> Result<(), String> {
-    let snap = Snapshot { bytes: i.model.save(i.state) };
-    // SAFETY: forwarded contract.
-    unsafe { hand_out(i, out, snap) }
-}
-
-/// Shared body of `fmiXSetFMUstate`: restores a state of `i` (saved or
-/// deserialized), machine state included; a refused state changes nothing.
-pub(crate) fn set_fmu_state(i: &mut Instance, s: *mut c_void) -> Result<(), String> {
-    let snap = snapshot(i, s)?;
-    i.state = i.model.restore(&snap.bytes).map_err(|e| e.0)?;
-    Ok(())
-}
-
-/// Shared body of `fmiXFreeFMUstate`: frees `*s` and sets it to NULL.
-///
-/// # Safety
-/// `s` must be NULL or point to a writable handle.
-pub(crate) unsafe fn free_fmu_state(i: &mut Instance, s: *mut *mut c_void) -> Result<(), String> {
-    non_null(s, "FMUstate")?;
-    // SAFETY: non-null and writable by contract.
-    let p = unsafe { *s };
-    if p.is_null() {
-        return Ok(()); // like free(NULL)
-    }
-    snapshot(i, p)?;
-    i.fmu_states.remove(&(p as usize));
-    // SAFETY: registered (checked above), so from Box::into_raw; now unregistered.
-    drop(unsafe { Box::from_raw(p as *mut Snapshot) });
-    // SAFETY: as above.
-    unsafe { *s = std::ptr::null_mut() };
-    Ok(())
-}
-
-/// Shared body of `fmiXSerializedFMUstateSize`.
-///
-/// # Safety
-/// `size` must be NULL or writable.
-pub(crate) unsafe fn fmu_state_size(i: &mut Instance, s: *mut c_void, size: *mut usize) -> Result<(), String> {
-    non_null(size, "size")?;
-    let n = snapshot(i, s)?.bytes.len();
-    // SAFETY: non-null and writable by contract.
-    unsafe { *size = n };
-    Ok(())
-}
-
-/// Shared body of `fmiXSerializeFMUstate`: `size` must be the state's size.
-///
-/// # Safety
-/// `out` must be NULL or point to `size` writable bytes.
-pub(crate) unsafe fn serialize_fmu_state(
-    i: &mut Instance,
-    s: *mut c_void,
-    out: *mut u8,
-    size: usize,
-) -> Result<(), String> {
-    let bytes = &snapshot(i, s)?.bytes;
-    if size != bytes.len() {
-        return Err(format!("size = {size}, but the serialized FMU state has {} bytes", bytes.len()));
-    }
-    // SAFETY: contract of this function.
-    let out = unsafe { slice_mut(out, size, "serializedState") }?;
-    out.copy_from_slice(bytes);
-    Ok(())
-}
-
-/// Shared body of `fmiXDeSerializeFMUstate`: validates the bytes completely
-/// (frame, checksum, every field: [`crate::model::state`]) and creates or
-/// updates an FMU state of `i`; refused bytes leave the instance and `*out`
-/// as they were.
-///
-/// # Safety
-/// `bytes` must be NULL or point to `size` bytes; `out` NULL or a writable
-/// handle (NULL or a state of `i`).
-pub(crate) unsafe fn deserialize_fmu_state(
-    i: &mut Instance,
-    bytes: *const u8,
-    size: usize,
-    out: *mut *mut c_void,
-) -> Result<(), String> {
-    // SAFETY: contract of this function.
-    let bytes = unsafe { slice(bytes, size, "serializedState") }?;
-    // Refuse corrupt bytes now rather than at fmiXSetFMUstate.
-    Model::new().restore(bytes).map_err(|e| e.0)?;
-    // SAFETY: forwarded contract.
-    unsafe { hand_out(i, out, Snapshot { bytes: bytes.to_vec() }) }
 }
 
 #[cfg(test)]
@@ -1052,7 +629,7 @@ mod tests {
 
     #[test]
     fn every_row_has_a_mask_and_a_unique_fmi2_name() {
-        let mut names = HashSet::new();
+        let mut names = std::collections::HashSet::new();
         for f in spec::ALL {
             assert!(f.name.starts_with("fmi2") && names.insert(f.name), "{}", f.name);
             assert!(State::ALL.iter().any(|&s| f.mask.allows(s)), "{} is allowed nowhere", f.name);
