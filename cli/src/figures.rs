@@ -52,8 +52,8 @@ pub struct Timeline {
     pub start_s: Option<f64>,
 }
 
-/// Intervals in the week shown by the heat map (at the default 30 minutes).
-const WEEK_S: f64 = 7.0 * 86400.0;
+/// The week shown by the heat map (s): what the study keeps for the figures.
+const WEEK_S: f64 = planner::study::FIGURE_S;
 
 /// A tick label: integers without a decimal point, others with the fewest
 /// decimals (at most 6) that show them, and no `-0`.

@@ -1,14 +1,22 @@
-//! Benchmarks of the planner's hot paths on the embedded default record: one
-//! planning epoch per objective (forecast, rewards, DP) and one season run.
+//! Benchmarks of the planner's hot paths on the embedded default record, per
+//! stage: the forecast (remote and multiple sensors), the objectives' stage
+//! rewards (expected energy, and the 50 UCB ranks of the study's sweep from
+//! one shared evaluator), the DP solve, one planning epoch per objective and
+//! one season run; and one sensor's 52 lockstep runs of the study.
+//!
+//! `cargo bench -p awe-planner --bench season`
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use planner::forecast::Sigma;
+use planner::evaluation::Evaluation;
+use planner::forecast::{Persistence, Sigma};
+use planner::objective::Evaluator;
+use planner::power::power;
 use planner::record::default_record;
-use planner::sim::{simulate, Policy};
-use planner::solve::PlannerKind;
-use planner::{Grid, Objective, Params, Sensor};
+use planner::sim::{mask, simulate, Policy};
+use planner::solve::{dp, PlannerKind};
+use planner::{study, Grid, Objective, Params, Sensor};
 
 fn setup() -> (Params, Grid, planner::record::Wind, Sigma) {
     let params = Params::default();
@@ -24,6 +32,58 @@ const OBJECTIVES: [(&str, Objective); 3] = [
     ("ucb_0.6", Objective::Ucb { alpha: 0.6 }),
     ("probability_of_improvement", Objective::ProbabilityOfImprovement),
 ];
+
+fn stages(c: &mut Criterion) {
+    let (params, grid, wind, sigma) = setup();
+    let mut g = c.benchmark_group("stage");
+    let (a_t, row) = (8, wind.row(1000).to_vec());
+    let p_ref = power(&params, 0.0, row[a_t]);
+    for sensor in [Sensor::Remote, Sensor::Multiple] {
+        let persistence = Persistence::new(&params, sigma, sensor);
+        let mut readings = vec![f64::NAN; grid.len()];
+        mask(sensor, a_t, &row, &mut readings);
+        g.bench_function(format!("forecast/{sensor}"), |b| {
+            b.iter(|| persistence.forecast(black_box(a_t), black_box(&readings)))
+        });
+    }
+    let persistence = Persistence::new(&params, sigma, Sensor::Multiple);
+    let mut readings = vec![f64::NAN; grid.len()];
+    mask(Sensor::Multiple, a_t, &row, &mut readings);
+    let f = persistence.forecast(a_t, &readings);
+    g.bench_function("rewards/expected_energy", |b| {
+        b.iter(|| Evaluator::new(&params, &grid, &f).rewards(&Objective::ExpectedEnergy, p_ref, black_box(a_t)))
+    });
+    let alphas = study::default_alphas();
+    g.bench_function("rewards/ucb_sweep_50_shared", |b| {
+        b.iter(|| {
+            let ev = Evaluator::new(&params, &grid, &f).shared();
+            for &alpha in &alphas {
+                black_box(ev.rewards(&Objective::Ucb { alpha }, p_ref, a_t));
+            }
+        })
+    });
+    let rewards = Evaluator::new(&params, &grid, &f).rewards(&Objective::ExpectedEnergy, p_ref, a_t);
+    g.bench_function("dp_solve", |b| b.iter(|| dp::solve(&grid, black_box(&rewards), a_t)));
+    g.finish();
+}
+
+fn study_sensor(c: &mut Criterion) {
+    let params = Params::default();
+    let rec = default_record();
+    let setup = Evaluation { bootstrap: 0, ..Evaluation::default() }.prepare(&rec, &params).unwrap();
+    let mut g = c.benchmark_group("study_sensor");
+    g.sample_size(10);
+    for sensor in Sensor::ALL {
+        let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
+        objectives.extend(study::default_alphas().into_iter().map(|alpha| Objective::Ucb { alpha }));
+        let policies: Vec<Policy> =
+            objectives.into_iter().map(|o| setup.policy(sensor, o, PlannerKind::Dp).unwrap()).collect();
+        g.bench_function(format!("{sensor}_52_runs"), |b| {
+            b.iter(|| setup.simulate_tallied(black_box(&policies), &|| {}, 0).unwrap())
+        });
+    }
+    g.finish();
+}
 
 fn epoch(c: &mut Criterion) {
     let (params, grid, wind, sigma) = setup();
@@ -47,5 +107,5 @@ fn season(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, epoch, season);
+criterion_group!(benches, stages, epoch, season, study_sensor);
 criterion_main!(benches);

@@ -106,15 +106,34 @@ impl Bootstrap {
         self.draws.chunks(blocks).map(|d| d.iter().map(|&b| sums[b as usize]).sum()).collect()
     }
 
+    /// The block of interval `k` (`k <` [`Bootstrap::intervals`]): the
+    /// [`Bootstrap::block_sums`] of a series are the sums, in the order of
+    /// `k`, of its values over the intervals of each block, so a series can
+    /// be summed as it is produced, without being kept.
+    #[inline]
+    pub fn block_of(&self, k: usize) -> usize {
+        k / self.block
+    }
+
     /// Each resample's mean of `series` over its intervals.
     pub fn means(&self, series: &[f64]) -> Vec<f64> {
-        let sums = self.resampled_sums(&self.block_sums(series));
+        self.means_of_sums(&self.block_sums(series))
+    }
+
+    /// [`Bootstrap::means`] of the series whose block sums are `sums`.
+    pub fn means_of_sums(&self, sums: &[f64]) -> Vec<f64> {
+        let sums = self.resampled_sums(sums);
         sums.iter().zip(&self.lengths).map(|(s, n)| s / n).collect()
     }
 
     /// Each resample's `sum num / sum den` (paired series of equal length).
     pub fn ratios(&self, num: &[f64], den: &[f64]) -> Vec<f64> {
-        let (a, b) = (self.resampled_sums(&self.block_sums(num)), self.resampled_sums(&self.block_sums(den)));
+        self.ratios_of_sums(&self.block_sums(num), &self.block_sums(den))
+    }
+
+    /// [`Bootstrap::ratios`] of the series whose block sums are `num` and `den`.
+    pub fn ratios_of_sums(&self, num: &[f64], den: &[f64]) -> Vec<f64> {
+        let (a, b) = (self.resampled_sums(num), self.resampled_sums(den));
         a.iter().zip(&b).map(|(x, y)| x / y).collect()
     }
 }
@@ -163,6 +182,13 @@ mod tests {
         let b = Bootstrap::new(10, 4, 50, SEED);
         assert_eq!(b.blocks(), 3);
         assert_eq!(b.block_sums(&[1.0; 10]), vec![4.0, 4.0, 2.0]);
+        let series: Vec<f64> = (0..10).map(|k| (k * k) as f64 * 0.1).collect();
+        let mut streamed = vec![-0.0; b.blocks()];
+        for (k, x) in series.iter().enumerate() {
+            streamed[b.block_of(k)] += x;
+        }
+        assert_eq!(streamed, b.block_sums(&series));
+        assert_eq!(b.means_of_sums(&streamed), b.means(&series));
         assert!(b.lengths.iter().all(|&n| (6.0..=12.0).contains(&n)));
         assert_eq!(b, Bootstrap::new(10, 4, 50, SEED));
         assert_eq!(day_block(1800.0), 48);

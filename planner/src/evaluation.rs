@@ -19,7 +19,7 @@ use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
-use crate::sim::{self, EpochView, Metrics, Policy, Season, SigmaSchedule, Trajectory};
+use crate::sim::{self, EpochView, Metrics, Policy, Season, SigmaSchedule, Tally, Trajectory};
 use crate::solve::{PlannerKind, SolveError};
 use serde::{Deserialize, Serialize};
 
@@ -261,6 +261,24 @@ impl Setup {
     /// Runs `policies` in lockstep over the evaluated part.
     pub fn simulate_many(&self, policies: &[Policy], tick: &(dyn Fn() + Sync)) -> Result<Vec<Trajectory>, SolveError> {
         sim::season(policies, &self.test, self.schedule(), tick, &mut |_| {})
+    }
+
+    /// Runs `policies` in lockstep over the evaluated part, keeping of each
+    /// run only its [`Tally`] (with block sums for this evaluation's
+    /// bootstrap and the first `keep` gates): the memory of a study does not
+    /// grow with its runs' trajectories.
+    pub fn simulate_tallied(
+        &self,
+        policies: &[Policy],
+        tick: &(dyn Fn() + Sync),
+        keep: usize,
+    ) -> Result<Vec<Tally>, SolveError> {
+        let boot = self.bootstrap.as_ref();
+        let mut tallies: Vec<Tally> = policies.iter().map(|_| Tally::new(self.grid.start(), boot, keep)).collect();
+        sim::season_flown(policies, &self.test, self.schedule(), tick, &mut |_| {}, &mut |run, _, gate| {
+            tallies[run].fly(&self.params, &self.grid, &self.test, boot, gate)
+        })?;
+        Ok(tallies)
     }
 
     /// Runs one policy over the evaluated part, showing every epoch to `observe`.

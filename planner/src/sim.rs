@@ -2,6 +2,7 @@
 //! model predictive control over a wind record, the omniscient optimum, the
 //! best and worst fixed altitudes, and the metrics of section 8.
 
+use crate::bootstrap::Bootstrap;
 use crate::config::{ConfigError, Params};
 use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
@@ -241,6 +242,102 @@ impl Trajectory {
     }
 }
 
+/// What is kept of a run as it is flown, instead of its [`Trajectory`]:
+/// the sums behind its [`Metrics`], taken in the order
+/// [`Trajectory::metrics`] takes them (so that they are the same bits), the
+/// per-block sums of its net power and of its moves for a [`Bootstrap`],
+/// and its first gates. Its memory does not grow with the record beyond
+/// the block sums (one value per block).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tally {
+    prev: usize,
+    intervals: usize,
+    /// Sums of net power, `p1`, `p2`, `p3` and `|u|`, from `-0.0` as `Iterator::sum` starts.
+    sums: [f64; 5],
+    moves: usize,
+    net_blocks: Vec<f64>,
+    moved_blocks: Vec<f64>,
+    head: Vec<usize>,
+    keep: usize,
+}
+
+impl Tally {
+    /// Nothing flown yet, from the gate `start` (`h_start`'s); block sums
+    /// for `bootstrap` (none without one); the first `keep` gates kept.
+    pub fn new(start: usize, bootstrap: Option<&Bootstrap>, keep: usize) -> Tally {
+        let blocks = bootstrap.map_or(0, Bootstrap::blocks);
+        Tally {
+            prev: start,
+            intervals: 0,
+            sums: [-0.0; 5],
+            moves: 0,
+            net_blocks: vec![-0.0; blocks],
+            moved_blocks: vec![-0.0; blocks],
+            head: Vec::with_capacity(keep),
+            keep,
+        }
+    }
+
+    /// Interval `k` (the next one) flown at `gate` over `wind`, as
+    /// [`Trajectory::evaluate`] evaluates it; `bootstrap` is the one given
+    /// to [`Tally::new`].
+    pub fn fly(&mut self, params: &Params, grid: &Grid, wind: &Wind, bootstrap: Option<&Bootstrap>, gate: usize) {
+        let k = self.intervals;
+        let u = grid.move_km(self.prev, gate);
+        let p = power_parts(params, u, wind.at(k, gate));
+        let net = p.net();
+        for (sum, x) in self.sums.iter_mut().zip([net, p.p1, p.p2, p.p3, u.abs()]) {
+            *sum += x;
+        }
+        self.moves += usize::from(u != 0.0);
+        if let Some(b) = bootstrap {
+            let block = b.block_of(k);
+            self.net_blocks[block] += net;
+            self.moved_blocks[block] += if u != 0.0 { 1.0 } else { 0.0 };
+        }
+        if self.head.len() < self.keep {
+            self.head.push(gate);
+        }
+        self.prev = gate;
+        self.intervals += 1;
+    }
+
+    /// Mean net power (kW) over the intervals flown.
+    pub fn mean_power_kw(&self) -> f64 {
+        self.sums[0] / self.intervals as f64
+    }
+
+    /// [`Trajectory::metrics`] of the run flown.
+    pub fn metrics(&self, omniscient_kw: f64) -> Metrics {
+        let k = self.intervals as f64;
+        let mean_power_kw = self.mean_power_kw();
+        Metrics {
+            mean_power_kw,
+            p1_kw: self.sums[1] / k,
+            p2_kw: self.sums[2] / k,
+            p3_kw: self.sums[3] / k,
+            ratio: mean_power_kw / omniscient_kw,
+            travel_km: self.sums[4],
+            moves: self.moves,
+        }
+    }
+
+    /// Per-block sums of the net power ([`Bootstrap::block_sums`] of it).
+    pub fn net_block_sums(&self) -> &[f64] {
+        &self.net_blocks
+    }
+
+    /// Per-block sums of the moves (1 for an interval with a move, else 0).
+    pub fn moved_block_sums(&self) -> &[f64] {
+        &self.moved_blocks
+    }
+
+    /// The first gates flown (at most `keep`).
+    pub fn head(&self) -> &[usize] {
+        &self.head
+    }
+}
+
 /// Season metrics of one run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
@@ -321,7 +418,8 @@ pub fn simulate_observed(
 /// The MPC loop of METHOD.md section 7 (with 11.2's `Sigma_k` and 11.3's
 /// memory), for one or more controllers in lockstep; `tick` after every
 /// epoch, `observe` sees every run's every epoch. `wind` is the evaluated
-/// part: its interval 0 is the launch interval.
+/// part: its interval 0 is the launch interval. [`season_flown`], keeping
+/// every run's gates for its trajectory.
 pub fn season(
     policies: &[Policy],
     wind: &Wind,
@@ -329,12 +427,31 @@ pub fn season(
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
 ) -> Result<Vec<Trajectory>, SolveError> {
-    let Some(first) = policies.first() else { return Ok(Vec::new()) };
+    let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(wind.intervals()); policies.len()];
+    season_flown(policies, wind, schedule, tick, observe, &mut |run, _, gate| gates[run].push(gate))?;
+    Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
+}
+
+/// The loop of [`season`], keeping only each run's last gate: `flown(run,
+/// k, gate)` is told every run's gate of every interval `k`, in the order
+/// of `k` (interval 0 is the launch gate), so that a caller may keep what
+/// it needs of a run (a [`Tally`], say) instead of its whole trajectory.
+pub fn season_flown(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+    observe: &mut dyn FnMut(&EpochView<'_>),
+    flown: &mut dyn FnMut(usize, usize, usize),
+) -> Result<(), SolveError> {
+    let Some(first) = policies.first() else { return Ok(()) };
     let (grid, k_count) = (&first.grid, wind.intervals());
-    let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(k_count); policies.len()];
+    // Each run's gate in the last interval, and in the one being decided.
+    let mut last = vec![grid.start(); policies.len()]; // launch interval
+    let mut next = last.clone();
     if k_count > 0 {
-        for g in gates.iter_mut() {
-            g.push(grid.start()); // launch interval
+        for i in 0..policies.len() {
+            flown(i, 0, grid.start());
         }
     }
     // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
@@ -354,14 +471,15 @@ pub fn season(
     let powers = RefCell::new(PowerCache::default());
     let mut decide = |at: &[usize],
                       k: usize,
-                      gates: &mut [Vec<usize>],
+                      last: &[usize],
+                      next: &mut [usize],
                       row: &[f64],
                       memory: Option<&Memory>,
                       sources: Option<&[Source]>,
                       sigma: Option<Sigma>,
                       cache: &mut SampleCache| {
         let p0 = &policies[at[0]];
-        let a0 = gates[at[0]][k - 1];
+        let a0 = last[at[0]];
         let t0 = Instant::now();
         let f = match sources {
             Some(sources) => p0.persistence.forecast_from(sources, cache),
@@ -374,7 +492,7 @@ pub fn season(
         let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         for &i in at {
-            let a_t = gates[i][k - 1];
+            let a_t = last[i];
             let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
             let view = EpochView {
                 policy: i,
@@ -388,7 +506,8 @@ pub fn season(
                 shared_by: at.len(),
             };
             observe(&view);
-            gates[i].push(solution.first());
+            next[i] = solution.first();
+            flown(i, k, next[i]);
         }
         Ok::<(), SolveError>(())
     };
@@ -403,7 +522,7 @@ pub fn season(
         let row = wind.row(k - 1);
         for (i, m) in memories.iter_mut().enumerate() {
             if let Some(m) = m {
-                m.observe(k - 1, policies[i].sensor(), gates[i][k - 1], row);
+                m.observe(k - 1, policies[i].sensor(), last[i], row);
             }
         }
         let sigma = schedule.at(k);
@@ -421,12 +540,12 @@ pub fn season(
                 for i in 0..policies.len() {
                     // The sources read the readings at observed gates only,
                     // so the unmasked row serves.
-                    let obs = Observation { a_t: gates[i][k - 1], readings: row, memory: memories[i].as_ref(), sigma };
+                    let obs = Observation { a_t: last[i], readings: row, memory: memories[i].as_ref(), sigma };
                     sources[i] = policies[i].persistence.sources(&obs);
                     keys[i] = sources[i].iter().map(|s| (s.gate, s.age)).collect();
                 }
             }
-            let key = |i: usize| (if with_memory || !by_gate { 0 } else { gates[i][k - 1] }, &keys[i]);
+            let key = |i: usize| (if with_memory || !by_gate { 0 } else { last[i] }, &keys[i]);
             order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
             let mut groups: Vec<Vec<usize>> = Vec::new();
             for (n, &i) in order.iter().enumerate() {
@@ -438,21 +557,22 @@ pub fn season(
             for runs in groups {
                 if !with_memory {
                     // Section 4's sources (the unmasked row serves, as above).
-                    let obs = Observation { a_t: gates[runs[0]][k - 1], readings: row, memory: None, sigma };
+                    let obs = Observation { a_t: last[runs[0]], readings: row, memory: None, sigma };
                     sources[runs[0]] = first.persistence.sources(&obs);
                 }
                 let src = Some(sources[runs[0]].as_slice());
-                decide(&runs, k, &mut gates, row, memories[runs[0]].as_ref(), src, sigma, &mut cache)?;
+                decide(&runs, k, &last, &mut next, row, memories[runs[0]].as_ref(), src, sigma, &mut cache)?;
             }
         } else {
             for (i, memory) in memories.iter().enumerate() {
-                decide(&[i], k, &mut gates, row, memory.as_ref(), None, sigma, &mut cache)?;
+                decide(&[i], k, &last, &mut next, row, memory.as_ref(), None, sigma, &mut cache)?;
             }
         }
+        last.copy_from_slice(&next);
         tick();
         crate::cancel::check()?;
     }
-    Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
+    Ok(())
 }
 
 /// Copies the readings the sensor observes after flying `a_t`; the rest become NaN.
@@ -540,6 +660,29 @@ mod tests {
                 // every move respects the rate limit
                 assert!(t.moves_km.iter().all(|u| u.abs() <= 0.3 + 1e-12));
             }
+        }
+    }
+
+    #[test]
+    fn a_tally_is_its_trajectory_bit_for_bit() {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let boot = Bootstrap::new(wind.intervals(), 7, 30, 5);
+        for objective in [Objective::ExpectedEnergy, Objective::Ucb { alpha: 0.7 }] {
+            let p =
+                Policy::new(params.clone(), grid.clone(), sigma, Sensor::Multiple, objective, PlannerKind::Dp).unwrap();
+            let t = simulate(&p, &wind).unwrap();
+            let mut tally = Tally::new(grid.start(), Some(&boot), 10);
+            for &g in &t.gates {
+                tally.fly(&params, &grid, &wind, Some(&boot), g);
+            }
+            assert_eq!(tally.metrics(40.0), t.metrics(40.0));
+            assert_eq!(tally.mean_power_kw().to_bits(), t.mean_power_kw().to_bits());
+            let net: Vec<f64> = t.power.iter().map(Power::net).collect();
+            assert_eq!(tally.net_block_sums(), boot.block_sums(&net));
+            let moved: Vec<f64> = t.moves_km.iter().map(|&u| if u != 0.0 { 1.0 } else { 0.0 }).collect();
+            assert_eq!(tally.moved_block_sums(), boot.block_sums(&moved));
+            assert_eq!(tally.head(), &t.gates[..10]);
         }
     }
 

@@ -18,7 +18,7 @@ use crate::power::power;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
-use crate::sim::{Metrics, Trajectory};
+use crate::sim::{Metrics, Tally, Trajectory};
 use crate::solve::PlannerKind;
 use serde::Serialize;
 
@@ -118,13 +118,21 @@ pub struct StudyReport {
     pub findings: Vec<Finding>,
     /// Wall time of the computation (s).
     pub wall_time_s: f64,
-    /// Every run's trajectory by name (`omniscient`, `sensor/objective`), for the figures.
+    /// The trajectories of the omniscient optimum and of the nine
+    /// scenarios by name (`omniscient`, `sensor/objective`), over the first
+    /// [`FIGURE_S`] of the evaluated part, for the figures: the study keeps
+    /// no run's whole trajectory.
     #[serde(skip)]
     pub trajectories: Vec<(String, Trajectory)>,
-    /// The wind on the operating gates over the evaluated part, for the figures.
+    /// The wind on the operating gates over the first [`FIGURE_S`] of the
+    /// evaluated part, for the figures.
     #[serde(skip)]
     pub wind: Wind,
 }
+
+/// How much of the evaluated part the report keeps for the figures (s):
+/// one week.
+pub const FIGURE_S: f64 = 7.0 * 86_400.0;
 
 /// Parses a sweep `start:stop:step` (inclusive), e.g. `0.50:0.99:0.01`.
 pub fn parse_alphas(spec: &str) -> Result<Vec<f64>, RunError> {
@@ -218,17 +226,19 @@ pub fn run_evaluated(
     let trained_best = setup.fixed_trained(true);
     let trained_worst = setup.fixed_trained(false);
 
-    let sensor_runs = |sensor: Sensor| -> Result<Vec<Trajectory>, RunError> {
+    // The figures' intervals: the first week, as the heat map draws it.
+    let keep = ((FIGURE_S / params.tau_s).round() as usize).min(setup.test.intervals());
+    let sensor_runs = |sensor: Sensor| -> Result<Vec<Tally>, RunError> {
         let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
         objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
         let policies =
             objectives.into_iter().map(|o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>()?;
-        Ok(setup.simulate_many(&policies, tick)?)
+        Ok(setup.simulate_tallied(&policies, tick, keep)?)
     };
     // The three sensors' lockstep groups share nothing: each thread takes a
     // contiguous share of them, in sensor order.
     let share = Sensor::ALL.len().div_ceil(execution.threads.min(Sensor::ALL.len()));
-    let per_sensor: Vec<Vec<Trajectory>> = if share == Sensor::ALL.len() {
+    let per_sensor: Vec<Vec<Tally>> = if share == Sensor::ALL.len() {
         Sensor::ALL.into_iter().map(sensor_runs).collect::<Result<_, RunError>>()?
     } else {
         std::thread::scope(|scope| {
@@ -250,16 +260,18 @@ pub fn run_evaluated(
 
     // Every run's resampled mean powers (the same blocks for all: paired).
     let boot = setup.bootstrap.as_ref();
-    let resampled = |t: &Trajectory| boot.map(|b| b.means(&net(t)));
+    let resampled = |t: &Tally| boot.map(|b| b.means_of_sums(t.net_block_sums()));
     let per_sensor_means: Vec<Vec<Option<Vec<f64>>>> =
         per_sensor.iter().map(|runs| runs.iter().map(resampled).collect()).collect();
     let ci = |m: &Option<Vec<f64>>| m.as_deref().and_then(interval95);
 
     let mut scenarios = Vec::new();
     let mut ucb_sweep = Vec::new();
-    let mut trajectories = vec![("omniscient".to_string(), omni.clone())];
+    let week = Wind { x: setup.test.x[..keep * setup.test.n].to_vec(), n: setup.test.n };
+    let figure = |gates: &[usize]| Trajectory::evaluate(params, grid, &week, gates[..keep].to_vec());
+    let mut trajectories = vec![("omniscient".to_string(), figure(&omni.gates))];
     for ((sensor, runs), means) in Sensor::ALL.into_iter().zip(&per_sensor).zip(&per_sensor_means) {
-        let sweep: Vec<f64> = runs[UCB0..].iter().map(Trajectory::mean_power_kw).collect();
+        let sweep: Vec<f64> = runs[UCB0..].iter().map(Tally::mean_power_kw).collect();
         let mut best_k = 0;
         for (k, &p) in sweep.iter().enumerate() {
             ucb_sweep.push(SweepPoint { sensor, alpha: alphas[k], mean_power_kw: p, ci95: ci(&means[UCB0 + k]) });
@@ -274,7 +286,7 @@ pub fn run_evaluated(
         ] {
             let t = &runs[run];
             scenarios.push(Scenario { sensor, objective, alpha, metrics: t.metrics(omni_kw), ci95: ci(&means[run]) });
-            trajectories.push((format!("{sensor}/{objective}"), t.clone()));
+            trajectories.push((format!("{sensor}/{objective}"), figure(t.head())));
         }
     }
     let baseline = |t: &Trajectory, gate: Option<usize>| Baseline {
@@ -298,7 +310,7 @@ pub fn run_evaluated(
     let point = Sample {
         ee: [0, 1, 2].map(|j| per_sensor[j][EE].mean_power_kw()),
         pi: [0, 1, 2].map(|j| per_sensor[j][PI].mean_power_kw()),
-        sweep: [0, 1, 2].map(|j| per_sensor[j][UCB0..].iter().map(Trajectory::mean_power_kw).collect()),
+        sweep: [0, 1, 2].map(|j| per_sensor[j][UCB0..].iter().map(Tally::mean_power_kw).collect()),
         fixed: fixed_run.mean_power_kw(),
         pi_moves: moves.map(|m| m as f64 / epochs),
     };
@@ -325,7 +337,7 @@ pub fn run_evaluated(
         findings,
         wall_time_s: started.elapsed().as_secs_f64(),
         trajectories,
-        wind: setup.test.clone(),
+        wind: week,
     })
 }
 
@@ -335,7 +347,7 @@ pub fn run_evaluated(
 fn resample_findings(
     boot: &Bootstrap,
     setup: &Setup,
-    per_sensor: &[Vec<Trajectory>],
+    per_sensor: &[Vec<Tally>],
     means: &[Vec<Option<Vec<f64>>>],
     trained: Option<&Trajectory>,
 ) -> Vec<Sample> {
@@ -355,8 +367,9 @@ fn resample_findings(
         }
     };
     let epoch_series: Vec<f64> = (0..setup.test.intervals()).map(|k| if k == 0 { 0.0 } else { 1.0 }).collect();
-    let moved = |t: &Trajectory| t.moves_km.iter().map(|&u| if u != 0.0 { 1.0 } else { 0.0 }).collect::<Vec<_>>();
-    let pi_moves: Vec<Vec<f64>> = (0..2).map(|j| boot.ratios(&moved(&per_sensor[j][PI]), &epoch_series)).collect();
+    let epoch_sums = boot.block_sums(&epoch_series);
+    let pi_moves: Vec<Vec<f64>> =
+        (0..2).map(|j| boot.ratios_of_sums(per_sensor[j][PI].moved_block_sums(), &epoch_sums)).collect();
     let alphas = per_sensor[0].len() - UCB0;
     (0..r_count)
         .map(|r| Sample {
