@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{44984522-df6c-1d7b-2ea4-73cb86a8c4ef}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{aebb7d3b-9cbd-e9f4-be6e-734085e6c590}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -90,15 +90,15 @@
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="sigma_hh" valueReference="11" description="Forecast Sigma entry E[D_h^2] (gate-to-gate differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2/s2" min="0" start="1.0529735719228608"/>
+      <Real unit="m2/s2" min="0" max="14400" start="1.0529735719228608"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="sigma_ht" valueReference="12" description="Forecast Sigma entry E[D_h D_t]; default estimated from the default record" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2/s2" start="0.0891383470093918"/>
+      <Real unit="m2/s2" min="-14400" max="14400" start="0.0891383470093918"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="sigma_tt" valueReference="13" description="Forecast Sigma entry E[D_t^2] (interval-to-interval differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2/s2" min="0" start="1.3051919604547537"/>
+      <Real unit="m2/s2" min="0" max="14400" start="1.3051919604547537"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="gate_height[1]" valueReference="14" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes (gate 1)" causality="parameter" variability="fixed" initial="exact">

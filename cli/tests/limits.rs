@@ -146,7 +146,7 @@ fn speeds_above_the_limit_are_refused_with_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("r.csv"), "time,150,200\n0,1,2\n1800,1e300,2\n").unwrap();
     refused(dir.path(), &with(&["--record", "r.csv"]), &["r.csv:3:2:", "MAX_SPEED_M_S"]);
-    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "1000000.0]"]);
+    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "[0, 1e6]"]);
 }
 
 #[test]

@@ -17,6 +17,7 @@ use crate::controller::ControllerKind;
 use crate::lifecycle::State;
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use config::{check_setpoint, Config};
+use planner::num::Num;
 use std::fmt;
 
 /// Store slot of element `j` of row `id`.
@@ -235,12 +236,12 @@ impl Model {
         let unit = s.spec.unit.unwrap_or("");
         if let Some(m) = s.spec.min {
             if x < m {
-                return err(format!("{} = {x} {unit} is below its minimum {m} {unit}", s.name));
+                return err(format!("{} = {} {unit} is below its minimum {} {unit}", s.name, Num(x), Num(m)));
             }
         }
         if let Some(m) = s.spec.max {
             if x > m {
-                return err(format!("{} = {x} {unit} is above its maximum {m} {unit}", s.name));
+                return err(format!("{} = {} {unit} is above its maximum {} {unit}", s.name, Num(x), Num(m)));
             }
         }
         Ok(())
@@ -254,12 +255,12 @@ impl Model {
         self.check_settable(s)?;
         if !x.is_finite() {
             return match s.spec.id {
-                Id::Wind => err(format!("{} = {x}: wind speed must be finite and >= 0 m/s", s.name)),
-                _ => err(format!("{} = {x} must be finite", s.name)),
+                Id::Wind => err(format!("{} = {}: wind speed must be finite and >= 0 m/s", s.name, Num(x))),
+                _ => err(format!("{} = {} must be finite", s.name, Num(x))),
             };
         }
         if s.spec.id == Id::Wind && x < 0.0 {
-            return err(format!("{} = {x} m/s: wind speed must be finite and >= 0 m/s", s.name));
+            return err(format!("{} = {} m/s: wind speed must be finite and >= 0 m/s", s.name, Num(x)));
         }
         Model::check_bounds(s, x)?;
         if s.spec.id == Id::Setpoint {

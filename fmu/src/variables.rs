@@ -408,6 +408,7 @@ pub const SPECS: &[Spec] = &[
     },
     Spec {
         start: Start::Sigma(0),
+        max: Some(limits::MAX_SIGMA),
         ..param(
             Id::SigmaHh,
             "sigma_hh",
@@ -418,7 +419,8 @@ pub const SPECS: &[Spec] = &[
     },
     Spec {
         start: Start::Sigma(1),
-        min: None,
+        min: Some(-limits::MAX_SIGMA),
+        max: Some(limits::MAX_SIGMA),
         ..param(
             Id::SigmaHt,
             "sigma_ht",
@@ -429,6 +431,7 @@ pub const SPECS: &[Spec] = &[
     },
     Spec {
         start: Start::Sigma(2),
+        max: Some(limits::MAX_SIGMA),
         ..param(
             Id::SigmaTt,
             "sigma_tt",

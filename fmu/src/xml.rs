@@ -265,10 +265,10 @@ fn limits_html() -> String {
         r#"<h2>Limits and failure behaviour</h2>
 <p>An FMU runs inside its importer's process, so it never aborts, hangs, panics across the C ABI or leaks. Everything refused below returns <code>fmi2Error</code> after logging (category <code>logStatusError</code>, always on) a message that starts with the function's name and names what was refused.</p>
 <table><tr><th>what</th><th>limit</th><th>refused by</th></tr>
-<tr><td>parameters</td><td>the min/max of the tables below (taken from the planner's shared limits: altitude &le; {alt} m, tau in [{tau0}, {tau1}] s, r_max &le; {rmax} km/min, v_r and v_cap &le; {v} m/s, k1, k2, k3 &le; {k:e}, horizon &le; {hor}, samples &le; {smp}), enumeration items; together: the planner's <code>Params::validate</code>, at most {gates} operating gates and horizon &times; gates &times; samples &le; {fc} forecast values per epoch (<code>Params::check_work</code>)</td><td><code>fmi2SetReal</code>/<code>fmi2SetInteger</code> (single values), <code>fmi2ExitInitializationMode</code> (together)</td></tr>
+<tr><td>parameters</td><td>the min/max of the tables below (taken from the planner's shared limits: altitude &le; {alt} m, tau in [{tau0}, {tau1}] s, r_max &le; {rmax} km/min, v_r and v_cap &le; {v} m/s, k1, k2, k3 &le; {k:e}, horizon &le; {hor}, samples &le; {smp}, sigma_hh and sigma_tt in [0, {sig}] m2/s2 and sigma_ht in [-{sig}, {sig}] m2/s2: <code>MAX_SIGMA</code> = MAX_SPEED_M_S<sup>2</sup>), enumeration items; together: the planner's <code>Params::validate</code>, at most {gates} operating gates and horizon &times; gates &times; samples &le; {fc} forecast values per epoch (<code>Params::check_work</code>), a positive semidefinite Sigma (|sigma_ht| &le; sqrt(sigma_hh sigma_tt), <code>check_sigma</code>)</td><td><code>fmi2SetReal</code>/<code>fmi2SetInteger</code> (single values), <code>fmi2ExitInitializationMode</code> (together)</td></tr>
 <tr><td>wind inputs</td><td>finite, in [0, {v}] m/s</td><td><code>fmi2SetReal</code></td></tr>
 <tr><td>times</td><td>finite; stop after start; every time t (start, stop, the end of each step) within |t| &le; {tt:e} tau, so that the time tolerance 1e-9 (1 + |t|) stays below tau/100</td><td><code>fmi2SetupExperiment</code>, <code>fmi2ExitInitializationMode</code>, <code>fmi2DoStep</code></td></tr>
-<tr><td>one communication step</td><td>finite, &gt; 0, not past the stop time, and spanning at most {msi} planning intervals (<code>MAX_STEP_INTERVALS</code>: each interval end runs one planning epoch); checked before any work</td><td><code>fmi2DoStep</code></td></tr>
+<tr><td>one communication step</td><td>finite, &gt; 0, not past the stop time, and spanning at most {msi} planning intervals (<code>MAX_STEP_INTERVALS</code>: each interval end runs one planning epoch); with an internal controller, at most {work} work units per step (<code>MAX_STEP_WORK</code>: epochs &times; horizon &times; gates &times; (samples + {cell}), about 1-2 s), the message giving the longest step that fits; checked before any work</td><td><code>fmi2DoStep</code></td></tr>
 <tr><td>outputs</td><td>finite after every <code>fmi2OK</code>: a step that would leave a non-finite output fails with an internal error instead</td><td><code>fmi2DoStep</code></td></tr>
 <tr><td>FMU states</td><td>version {ver}, exactly {len} bytes: magic, version, length and a CRC-32 (IEEE) of the payload, checked before anything else is read; then the GUID, the machine state (only Instantiated, InitializationMode, StepComplete or Terminated, consistent with the model's phase), booleans 0 or 1, every parameter and input as the setters and <code>fmi2ExitInitializationMode</code> check them, finite times with start &le; time &le; stop, the time inside the interval its count k and tau give, gate indices among the operating gates, winds in [0, {v}] m/s, finite energies of magnitude &le; {e:e} kWh, consistent counts</td><td><code>fmi2DeSerializeFMUstate</code> (and <code>fmi2SetFMUstate</code>)</td></tr>
 </table>
@@ -276,6 +276,7 @@ fn limits_html() -> String {
 <li>After a refused call the instance is Terminated (only <code>fmi2Reset</code>, <code>fmi2FreeInstance</code>, the getters and the FMU-state functions remain allowed), except for the FMU-state functions: a refused state leaves the instance exactly as it was, in its state, and the simulation can go on.</li>
 <li>A call outside a function's allowed states logs "Illegal call sequence" and returns <code>fmi2Error</code>. <code>fmi2FreeInstance</code> is allowed in every state and always frees the instance and its FMU states.</li>
 <li>A move beyond <code>r_max tau</code> asked by the external setpoint completes with <code>fmi2Warning</code>.</li>
+<li>Callbacks: a call on an instance from inside its own logger (which the standard forbids) returns <code>fmi2Error</code> without touching it; <code>fmi2FreeInstance</code> from there is deferred until the call that logs returns, and the instance logs nothing after it.</li>
 </ul>"#,
         alt = MAX_ALTITUDE_M,
         tau0 = TAU_S.0,
@@ -287,6 +288,9 @@ fn limits_html() -> String {
         smp = MAX_SAMPLES,
         gates = MAX_GATES,
         fc = MAX_FORECAST_VALUES,
+        sig = MAX_SIGMA,
+        work = MAX_STEP_WORK,
+        cell = EPOCH_CELL_SAMPLES,
         tt = MAX_TIME_OVER_TAU,
         msi = MAX_STEP_INTERVALS,
         ver = STATE_VERSION,
@@ -339,6 +343,8 @@ mod tests {
             format!("at most {} planning intervals", crate::model::MAX_STEP_INTERVALS),
             format!("exactly {} bytes", crate::model::STATE_LEN),
             format!("horizon &le; {}", planner::config::limits::MAX_HORIZON),
+            format!("at most {} work units per step", planner::config::limits::MAX_STEP_WORK),
+            format!("sigma_ht in [-{0}, {0}]", planner::config::limits::MAX_SIGMA),
             "CRC-32".to_string(),
             "Illegal call sequence".to_string(),
         ] {

@@ -2,6 +2,7 @@
 //! defaults and validation. One [`Params`] value configures every part of the
 //! chain: the planner, the season simulator, the study and the FMU.
 
+use crate::num::Num;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -9,7 +10,7 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ConfigError {
     /// A parameter is outside its range.
-    #[error("parameter `{name}` = {value:?} must lie within {}{min:?}, {max:?}]", bracket(*.min_open))]
+    #[error("parameter `{name}` = {} must lie within {}{}, {}]", Num(*.value), bracket(*.min_open), Num(*.min), Num(*.max))]
     OutOfRange {
         /// Parameter name, as in the config file and CLI.
         name: &'static str,
@@ -42,8 +43,21 @@ pub enum ConfigError {
         /// Its limit.
         limit: usize,
     },
+    /// The forecast's `Sigma` is not positive semidefinite.
+    #[error(
+        "Sigma = [[{}, {}], [{}, {}]] must be positive semidefinite: |sigma_ht| = {} exceeds sqrt(sigma_hh * sigma_tt) = {}",
+        Num(*.hh), Num(*.ht), Num(*.ht), Num(*.tt), Num(.ht.abs()), Num((.hh * .tt).sqrt())
+    )]
+    NotSemidefinite {
+        /// `sigma_hh`.
+        hh: f64,
+        /// `sigma_ht`.
+        ht: f64,
+        /// `sigma_tt`.
+        tt: f64,
+    },
     /// A single parameter is invalid for another reason.
-    #[error("parameter `{name}` = {value:?}: {reason}")]
+    #[error("parameter `{name}` = {}: {reason}", Num(*.value))]
     Invalid {
         /// Parameter name, as in the config file and CLI.
         name: &'static str,
@@ -53,7 +67,7 @@ pub enum ConfigError {
         reason: &'static str,
     },
     /// The altitude bounds are inconsistent.
-    #[error("h_min = {h_min:?} m must be below h_max = {h_max:?} m")]
+    #[error("h_min = {} m must be below h_max = {} m", Num(*.h_min), Num(*.h_max))]
     Bounds {
         /// Lower bound (m).
         h_min: f64,
@@ -61,7 +75,7 @@ pub enum ConfigError {
         h_max: f64,
     },
     /// Fewer than two record gates fall within `[h_min, h_max]`.
-    #[error("only {found} record gate(s) lie within [h_min, h_max] = [{h_min}, {h_max}] m; at least two are needed")]
+    #[error("only {found} record gate(s) lie within [h_min, h_max] = [{}, {}] m; at least two are needed", Num(*.h_min), Num(*.h_max))]
     TooFewGates {
         /// Gates found in range.
         found: usize,
@@ -72,7 +86,9 @@ pub enum ConfigError {
     },
     /// The record's interval is not the planning interval.
     #[error(
-        "record interval is {record_s} s but the planning interval tau is {tau_s} s (resample the record or set tau)"
+        "record interval is {} s but the planning interval tau is {} s (resample the record or set tau)",
+        Num(*.record_s),
+        Num(*.tau_s)
     )]
     Interval {
         /// Record interval (s).
@@ -154,12 +170,32 @@ pub mod limits {
     /// Largest forecast one epoch may build, `horizon x gates x samples`
     /// values (32 MB of `f64`).
     pub const MAX_FORECAST_VALUES: usize = 4_000_000;
+    /// The cost of one (lead, gate) cell of a planning epoch beyond its
+    /// quantile samples (the reward table and the solver), in samples: an
+    /// epoch costs about `horizon x gates x (samples + EPOCH_CELL_SAMPLES)`
+    /// work units ([`super::Params::epoch_work`]), each 25-40 ns on one core.
+    pub const EPOCH_CELL_SAMPLES: usize = 32;
+    /// Largest work of one FMU communication step with an internal
+    /// controller: the planning epochs it runs x the work of one epoch
+    /// ([`super::Params::epoch_work`]), about 1-2 s on one core. A whole
+    /// 62-day season at the defaults (2,976 epochs of 3 x 18 x 132 units,
+    /// 2.1e7) fits in one step; a longer step is refused before it runs,
+    /// with the longest step that fits.
+    pub const MAX_STEP_WORK: u64 = 50_000_000;
     /// Largest wind speed accepted anywhere (m/s). The strongest gust ever
     /// measured near the ground is 113 m/s; profiler winds in the lowest
     /// kilometre stay far below.
     pub const MAX_SPEED_M_S: f64 = 120.0;
     /// Highest altitude bound (m).
     pub const MAX_ALTITUDE_M: f64 = 20_000.0;
+    /// Largest second moment of the forecast's `Sigma` (m^2/s^2): an entry
+    /// is the mean product of two differences of wind speeds within `[0,
+    /// MAX_SPEED_M_S]`, so its magnitude is at most `MAX_SPEED_M_S^2`.
+    /// `sigma_hh` and `sigma_tt` lie in `[0, MAX_SIGMA]`, `sigma_ht` in
+    /// `[-MAX_SIGMA, MAX_SIGMA]`, and together they are positive
+    /// semidefinite (`|sigma_ht| <= sqrt(sigma_hh * sigma_tt)`):
+    /// [`super::check_sigma`].
+    pub const MAX_SIGMA: f64 = MAX_SPEED_M_S * MAX_SPEED_M_S;
     /// Shortest and longest planning interval (s): one second to one week.
     pub const TAU_S: (f64, f64) = (1.0, 604_800.0);
     /// Largest rate limit (km/min): 1 km/min, far above any tethered climb.
@@ -196,6 +232,22 @@ fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Re
     } else {
         Err(ConfigError::OutOfRange { name, value, min: lo, min_open: lo_open, max: hi })
     }
+}
+
+/// Checks the entries of the forecast's `Sigma` against
+/// [`limits::MAX_SIGMA`] (each finite; `sigma_hh`, `sigma_tt` >= 0) and the
+/// matrix for positive semidefiniteness, `sigma_ht^2 <= sigma_hh *
+/// sigma_tt`, with a relative slack of 1e-12 for an estimate of a singular
+/// matrix whose rounding lands just outside.
+pub fn check_sigma(hh: f64, ht: f64, tt: f64) -> Result<(), ConfigError> {
+    use limits::MAX_SIGMA;
+    within("sigma_hh", hh, 0.0, false, MAX_SIGMA)?;
+    within("sigma_ht", ht, -MAX_SIGMA, false, MAX_SIGMA)?;
+    within("sigma_tt", tt, 0.0, false, MAX_SIGMA)?;
+    if ht * ht > hh * tt * (1.0 + 1e-12) {
+        return Err(ConfigError::NotSemidefinite { hh, ht, tt });
+    }
+    Ok(())
 }
 
 /// Checks `1 <= value <= max` for a count.
@@ -262,6 +314,14 @@ impl Params {
         Ok(())
     }
 
+    /// The work of one planning epoch over `gates` operating gates, in the
+    /// units of [`limits::MAX_STEP_WORK`]: `horizon x gates x (samples +
+    /// EPOCH_CELL_SAMPLES)`.
+    pub fn epoch_work(&self, gates: usize) -> u64 {
+        let cells = (self.horizon as u64).saturating_mul(gates as u64);
+        cells.saturating_mul((self.samples as u64).saturating_add(limits::EPOCH_CELL_SAMPLES as u64))
+    }
+
     /// Refuses a record interval (s) other than the planning interval `tau`.
     pub fn check_interval(&self, record_s: f64) -> Result<(), ConfigError> {
         if (record_s - self.tau_s).abs() > 1e-6 {
@@ -299,9 +359,9 @@ mod tests {
                 Params { samples: limits::MAX_SAMPLES + 1, ..Params::default() },
                 "samples` = 10001 must lie within [1, 10000]",
             ),
-            (Params { k1: 1e308, ..Params::default() }, "k1` = 1e308 must lie within [0.0, 1000000.0]"),
+            (Params { k1: 1e308, ..Params::default() }, "k1` = 1e308 must lie within [0, 1e6]"),
             (Params { tau_s: 1e-300, ..Params::default() }, "tau_s"),
-            (Params { r_max: f64::INFINITY, ..Params::default() }, "r_max` = inf must lie within (0.0, 1.0]"),
+            (Params { r_max: f64::INFINITY, ..Params::default() }, "r_max` = inf must lie within (0, 1]"),
             (Params { v_r: 1e9, ..Params::default() }, "v_r"),
             (Params { h_max: 1e9, ..Params::default() }, "h_max"),
         ];
@@ -336,6 +396,27 @@ mod tests {
         assert!(e.contains("8640000 exceeds the limit of 4000000"), "{e}");
         let e = Grid::new(&(0..20).map(|i| 150.0 + 50.0 * i as f64).collect::<Vec<_>>(), &big).unwrap_err();
         assert!(matches!(e, ConfigError::Work { .. }), "{e}");
+    }
+
+    #[test]
+    fn sigma_is_bounded_and_positive_semidefinite() {
+        let m = limits::MAX_SIGMA;
+        check_sigma(1.0, 0.5, 2.0).unwrap();
+        check_sigma(m, -m, m).unwrap();
+        check_sigma(0.0, 0.0, 0.0).unwrap();
+        let cases = [
+            ((1e308, 0.0, 1.0), "parameter `sigma_hh` = 1e308 must lie within [0, 14400]"),
+            ((f64::MAX, 0.0, 1.0), "`sigma_hh` = 1.7976931348623157e308"),
+            ((1.0, 1e300, 1.0), "parameter `sigma_ht` = 1e300 must lie within [-14400, 14400]"),
+            ((1.0, 0.0, -1e-300), "parameter `sigma_tt` = -1e-300 must lie within [0, 14400]"),
+            ((1.0, f64::NAN, 1.0), "`sigma_ht` = NaN"),
+            ((1.0, 3.0, 4.0), "Sigma = [[1, 3], [3, 4]] must be positive semidefinite: |sigma_ht| = 3 exceeds sqrt(sigma_hh * sigma_tt) = 2"),
+        ];
+        for ((hh, ht, tt), want) in cases {
+            let e = check_sigma(hh, ht, tt).unwrap_err().to_string();
+            assert!(e.contains(want), "{e}");
+            assert!(e.len() < 160, "{e}");
+        }
     }
 
     #[test]

@@ -15,6 +15,7 @@ use crate::config::{ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
 use crate::names::NameError;
+use crate::num::Num;
 use crate::objective::Objective;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
@@ -158,12 +159,11 @@ impl Evaluation {
                     expected: "`full` with a given Sigma",
                 });
             }
-            let finite = s.hh.is_finite() && s.ht.is_finite() && s.tt.is_finite();
-            if !(finite && s.hh >= 0.0 && s.tt >= 0.0 && s.ht * s.ht <= s.hh * s.tt) {
+            if crate::config::check_sigma(s.hh, s.ht, s.tt).is_err() {
                 return Err(RunError::Option {
                     name: "sigma_given",
-                    value: format!("[[{}, {}], [{}, {}]]", s.hh, s.ht, s.ht, s.tt),
-                    expected: "a finite positive semidefinite matrix",
+                    value: format!("[[{}, {}], [{}, {}]]", Num(s.hh), Num(s.ht), Num(s.ht), Num(s.tt)),
+                    expected: "a positive semidefinite matrix with finite entries within [-MAX_SIGMA, MAX_SIGMA] = [-14400, 14400] m^2/s^2 (sigma_hh, sigma_tt >= 0)",
                 });
             }
         }
@@ -189,7 +189,12 @@ impl Evaluation {
                 if !(s >= 2.0 && s <= k as f64 - 2.0) {
                     return Err(RunError::Option {
                         name: "train_days",
-                        value: format!("{d} (S = {s} training intervals of tau = {} s, K = {k})", params.tau_s),
+                        value: format!(
+                            "{} (S = {} training intervals of tau = {} s, K = {k})",
+                            Num(d),
+                            Num(s),
+                            Num(params.tau_s)
+                        ),
                         expected: "S = round(D * 86400 / tau) with 2 <= S <= K - 2",
                     });
                 }

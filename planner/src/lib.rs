@@ -1,7 +1,7 @@
 //! Altitude planning for buoyant airborne wind energy (AWE) turbines.
 //!
 //! The science of `METHOD.md` as a library: parameters and their limits
-//! ([`config`]), wind records ([`record`]), the plant's power model
+//! ([`config`]), numbers in messages ([`num`]), wind records ([`record`]), the plant's power model
 //! ([`power`]), the operating gates ([`grid`]), sensor configurations
 //! ([`sensor`]), the persistence forecast ([`forecast`]), the control
 //! objectives ([`objective`]), the horizon solvers ([`solve`]), the planning
@@ -20,6 +20,7 @@ pub mod evaluation;
 pub mod forecast;
 pub mod grid;
 pub mod names;
+pub mod num;
 pub mod objective;
 pub mod power;
 pub mod record;

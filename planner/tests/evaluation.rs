@@ -541,6 +541,9 @@ fn bad_options_are_refused_naming_the_option_and_its_limit() {
     assert!(e.contains("bootstrap") && e.contains("1000000"), "{e}");
     let bad = Sigma { hh: 1.0, ht: 2.0, tt: 1.0 };
     assert!(err(Evaluation { sigma_given: Some(bad), ..Evaluation::default() }).contains("sigma_given"));
+    let huge = Sigma { hh: f64::MAX, ht: 0.0, tt: 1.0 };
+    let e = err(Evaluation { sigma_given: Some(huge), ..Evaluation::default() });
+    assert!(e.contains("sigma_given") && e.contains("1.7976931348623157e308") && e.contains("14400"), "{e}");
     let no_split = evaluation::run(&rec, &params, &Evaluation::default(), Subject::FixedTrained(true));
     assert!(no_split.unwrap_err().to_string().contains("train_days"));
     assert!("sometimes".parse::<SigmaMode>().unwrap_err().to_string().contains("full, train or online"));

@@ -142,10 +142,10 @@ def test_params_validate_like_the_cli():
     cases = [
         (dict(horizon=0), "parameter `horizon` = 0 must lie within [1, 48]"),
         (dict(horizon=49), "parameter `horizon` = 49 must lie within [1, 48]"),
-        (dict(r_max=-1.0), "parameter `r_max` = -1.0 must lie within (0.0, 1.0]"),
+        (dict(r_max=-1.0), "parameter `r_max` = -1 must lie within (0, 1]"),
         (dict(v_cap=float("nan")), "parameter `v_cap` = NaN"),
         (dict(h_start=2000.0), "h_start"),
-        (dict(h_min=1000.0, h_max=150.0), "h_min = 1000.0 m must be below h_max = 150.0 m"),
+        (dict(h_min=1000.0, h_max=150.0), "h_min = 1000 m must be below h_max = 150 m"),
         (dict(samples=-3), "parameter `samples` = 0 must lie within [1, 10000]"),
         (dict(horizn=4), "unknown parameter `horizn`"),
     ]

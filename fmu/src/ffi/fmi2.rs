@@ -17,6 +17,7 @@ use super::{fmi_functions, non_null, slice, slice_mut};
 use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
 use crate::machine::{states, Function, State, ANY_INSTANTIATED, GETTABLE, NOT_STEPPING, SETTABLE, STATUS};
 use crate::model::{Model, ModelError};
+use planner::num::Num;
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -265,7 +266,7 @@ fmi_functions! {
         then: Some(State::StepComplete),
     } |i| {
         i.model.exit_initialization().map_err(|e| e.0)?;
-        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", Num(i.model.time())));
         Ok(fmi2OK)
     }
 

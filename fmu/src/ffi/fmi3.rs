@@ -36,6 +36,7 @@ use crate::identity::{self, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR};
 use crate::machine::{states, Function, State, ANY_INSTANTIATED, GETTABLE3, SETTABLE3, STEP_MODE};
 use crate::model::{Model, ModelError};
 use crate::variables::{self as var, Fmi3Type, TIME_VR};
+use planner::num::Num;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -540,7 +541,7 @@ fmi_functions! {
     /// and enters Step Mode (no event mode).
     fn fmi3ExitInitializationMode() { mask: states(&[State::InitializationMode]), then: Some(STEP_MODE) } |i| {
         i.model.exit_initialization().map_err(|e| e.0)?;
-        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", i.model.time()));
+        i.log(Level::Ok, LOG_EVENTS, &format!("initialized at t = {} s", Num(i.model.time())));
         Ok(fmi3OK)
     }
 

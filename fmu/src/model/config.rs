@@ -6,6 +6,8 @@
 use super::{err, Model, ModelError, MAX_TIME_OVER_TAU};
 use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::variables::{self as var, Id, GATES};
+use planner::config::check_sigma;
+use planner::num::Num;
 use planner::{Grid, Params};
 
 /// Configuration derived from the parameters at initialization (not saved:
@@ -49,26 +51,17 @@ impl Model {
                 return err(format!(
                     "invalid parameter: gate_height[{}] = {} m: gate heights must be finite and strictly increasing",
                     j + 1,
-                    gate_heights[j]
+                    Num(gate_heights[j])
                 ));
             }
         }
         let grid = Grid::new(&gate_heights, &params).map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
         let alpha = r(Id::Alpha);
         if !(alpha > 0.0 && alpha <= 1.0) {
-            return err(format!("invalid parameter: alpha = {alpha} must lie in (0, 1]"));
+            return err(format!("invalid parameter: alpha = {} must lie in (0, 1]", Num(alpha)));
         }
         let sigma = [r(Id::SigmaHh), r(Id::SigmaHt), r(Id::SigmaTt)];
-        if !(sigma.iter().all(|x| x.is_finite())
-            && sigma[0] >= 0.0
-            && sigma[2] >= 0.0
-            && sigma[1] * sigma[1] <= sigma[0] * sigma[2] * (1.0 + 1e-12))
-        {
-            return err(format!(
-                "invalid parameter: Sigma = [[{}, {}], [{}, {}]] must be finite and positive semidefinite",
-                sigma[0], sigma[1], sigma[1], sigma[2]
-            ));
-        }
+        check_sigma(sigma[0], sigma[1], sigma[2]).map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
         let sensor = controller::sensor_from_fmi(i(Id::Sensor))
             .ok_or_else(|| ModelError(format!("invalid parameter: sensor = {}", i(Id::Sensor))))?;
         let kind = ControllerKind::from_fmi(i(Id::Controller))
@@ -92,8 +85,12 @@ pub(super) fn check_time_range(what: &str, t: f64, tau: f64) -> Result<(), Model
         Ok(())
     } else {
         err(format!(
-            "{what} = {t} s lies beyond |t| <= {MAX_TIME_OVER_TAU:e} tau = {max} s (tau = {tau} s): \
-             the FMU's time resolution would no longer separate planning intervals"
+            "{what} = {} s lies beyond |t| <= {} tau = {} s (tau = {} s): \
+             the FMU's time resolution would no longer separate planning intervals",
+            Num(t),
+            Num(MAX_TIME_OVER_TAU),
+            Num(max),
+            Num(tau)
         ))
     }
 }
@@ -102,6 +99,11 @@ pub(super) fn check_setpoint(params: &Params, sp: f64) -> Result<(), ModelError>
     if sp.is_finite() && sp >= params.h_min && sp <= params.h_max {
         Ok(())
     } else {
-        err(format!("altitude_setpoint = {sp} m lies outside [h_min, h_max] = [{}, {}] m", params.h_min, params.h_max))
+        err(format!(
+            "altitude_setpoint = {} m lies outside [h_min, h_max] = [{}, {}] m",
+            Num(sp),
+            Num(params.h_min),
+            Num(params.h_max)
+        ))
     }
 }

@@ -30,6 +30,7 @@ use crate::identity;
 use crate::lifecycle::State;
 use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
 use planner::config::limits::MAX_SPEED_M_S;
+use planner::num::Num;
 
 /// Magic bytes at the start of every state.
 pub const MAGIC: &[u8; 8] = b"AWEFMUST";
@@ -350,7 +351,7 @@ fn within(name: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String
     if x.is_finite() && x >= lo && x <= hi {
         Ok(())
     } else {
-        Err(format!("{name} = {x} {unit} lies outside [{lo}, {hi}] {unit}"))
+        Err(format!("{name} = {} {unit} lies outside [{}, {}] {unit}", Num(x), Num(lo), Num(hi)))
     }
 }
 
@@ -365,7 +366,7 @@ fn check(m: &mut Model) -> Result<(), String> {
             Store::Real => {
                 let x = m.reals[idx];
                 if !x.is_finite() {
-                    return Err(format!("`{}` = {x} is not finite", s.name));
+                    return Err(format!("`{}` = {} is not finite", s.name, Num(x)));
                 }
                 if s.spec.causality != Causality::Output {
                     Model::check_bounds(s, x).map_err(|e| e.0)?;
@@ -392,19 +393,22 @@ fn check(m: &mut Model) -> Result<(), String> {
     let run = m.run.clone();
     for (name, t) in [("time", run.time), ("start_time", run.start_time)] {
         if !t.is_finite() {
-            return Err(format!("{name} = {t} s is not finite"));
+            return Err(format!("{name} = {} s is not finite", Num(t)));
         }
     }
     if !(run.stop_time == f64::INFINITY || (run.stop_time.is_finite() && run.stop_time > run.start_time)) {
         return Err(format!(
             "stop_time = {} s must be finite and after start_time = {} s (or +inf: none)",
-            run.stop_time, run.start_time
+            Num(run.stop_time),
+            Num(run.start_time)
         ));
     }
     if run.time < run.start_time - time_tol(run.start_time) || run.time > run.stop_time + time_tol(run.stop_time) {
         return Err(format!(
             "time = {} s lies outside [start_time, stop_time] = [{}, {}] s",
-            run.time, run.start_time, run.stop_time
+            Num(run.time),
+            Num(run.start_time),
+            Num(run.stop_time)
         ));
     }
     match m.phase {
@@ -451,8 +455,12 @@ fn check(m: &mut Model) -> Result<(), String> {
             };
             if !in_interval {
                 return Err(format!(
-                    "time = {} s does not belong to interval k = {} (starts at {t_k} s, tau = {tau} s, begun: {})",
-                    run.time, run.k, run.open
+                    "time = {} s does not belong to interval k = {} (starts at {} s, tau = {} s, begun: {})",
+                    Num(run.time),
+                    run.k,
+                    Num(t_k),
+                    Num(tau),
+                    run.open
                 ));
             }
             within("elapsed", run.elapsed, 0.0, tau + tol, "s")?;
@@ -470,7 +478,11 @@ fn check(m: &mut Model) -> Result<(), String> {
             }
             let u = cfg.grid.move_km(run.a_prev, run.a_cur);
             if run.move_km != u {
-                return Err(format!("move_km = {} km is not the move {u} km from gate a_prev to a_cur", run.move_km));
+                return Err(format!(
+                    "move_km = {} km is not the move {} km from gate a_prev to a_cur",
+                    Num(run.move_km),
+                    Num(u)
+                ));
             }
             let (lo, hi) = (cfg.grid.heights_m()[0], cfg.grid.heights_m()[n - 1]);
             within("altitude_m", run.altitude_m, lo, hi, "m")?;

@@ -7,7 +7,9 @@ use super::config::{check_setpoint, check_time_range, Config};
 use super::{err, Model, ModelError, Phase, RunState, MAX_STEP_INTERVALS, R_OUT_START};
 use crate::controller::{ControllerKind, Motion};
 use crate::variables::{self as var, Store, GATES};
+use planner::config::limits::{EPOCH_CELL_SAMPLES, MAX_STEP_WORK};
 use planner::grid::nearest;
+use planner::num::Num;
 use planner::power::power_parts;
 
 /// What a successful step has to report (logged as warnings).
@@ -27,11 +29,15 @@ impl Model {
     /// `fmi2SetupExperiment`: start time and optional stop time.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), ModelError> {
         if !start.is_finite() {
-            return err(format!("startTime = {start} must be finite"));
+            return err(format!("startTime = {} must be finite", Num(start)));
         }
         if let Some(stop) = stop {
             if !(stop.is_finite() && stop > start) {
-                return err(format!("stopTime = {stop} must be finite and greater than startTime = {start}"));
+                return err(format!(
+                    "stopTime = {} must be finite and greater than startTime = {}",
+                    Num(stop),
+                    Num(start)
+                ));
             }
         }
         self.run.start_time = start;
@@ -83,16 +89,18 @@ impl Model {
             return err("fmi2DoStep before fmi2ExitInitializationMode");
         }
         if !(t.is_finite() && (t - self.run.time).abs() <= time_tol(self.run.time)) {
-            return err(format!("currentCommunicationPoint = {t} but the FMU is at t = {}", self.run.time));
+            return err(format!("currentCommunicationPoint = {} but the FMU is at t = {}", Num(t), Num(self.run.time)));
         }
         if !(h.is_finite() && h > 0.0) {
-            return err(format!("communicationStepSize = {h} must be finite and > 0"));
+            return err(format!("communicationStepSize = {} must be finite and > 0", Num(h)));
         }
         let end = self.run.time + h;
         if end > self.run.stop_time + time_tol(self.run.stop_time) {
             return err(format!(
-                "a step of {h} s from t = {} ends after the stop time {}",
-                self.run.time, self.run.stop_time
+                "a step of {} s from t = {} ends after the stop time {}",
+                Num(h),
+                Num(self.run.time),
+                Num(self.run.stop_time)
             ));
         }
         let Some(cfg) = self.cfg.as_ref() else {
@@ -101,11 +109,32 @@ impl Model {
         let tau = cfg.params.tau_s;
         if h > MAX_STEP_INTERVALS as f64 * tau {
             return err(format!(
-                "communicationStepSize = {h} s spans more than {MAX_STEP_INTERVALS} planning intervals of tau = {tau} s, \
-                 the most one fmi2DoStep computes (MAX_STEP_INTERVALS): split it into shorter steps"
+                "communicationStepSize = {} s spans more than {MAX_STEP_INTERVALS} planning intervals of tau = {} s, \
+                 the most one fmi2DoStep computes (MAX_STEP_INTERVALS): split it into shorter steps",
+                Num(h),
+                Num(tau)
             ));
         }
         check_time_range("the step's end time", end, tau)?;
+        if cfg.kind != ControllerKind::External {
+            let epochs = self.epochs_until(end, tau);
+            let per_epoch = cfg.params.epoch_work(cfg.grid.len());
+            let work = epochs.saturating_mul(per_epoch);
+            if work > MAX_STEP_WORK {
+                let fit = MAX_STEP_WORK / per_epoch.max(1);
+                return err(format!(
+                    "communicationStepSize = {} s runs {epochs} planning epochs of {per_epoch} work units each \
+                     (horizon x operating gates x (samples + {EPOCH_CELL_SAMPLES}) = {} x {} x {}): {work} exceeds the \
+                     limit of {MAX_STEP_WORK} per step (MAX_STEP_WORK); split it into communication steps of at most \
+                     {fit} planning intervals ({} s)",
+                    Num(h),
+                    cfg.params.horizon,
+                    cfg.grid.len(),
+                    cfg.params.samples + EPOCH_CELL_SAMPLES,
+                    Num(fit as f64 * tau)
+                ));
+            }
+        }
         let mut report = StepReport::default();
         let mut now = self.run.time;
         let mut rounds = 0u64;
@@ -135,9 +164,20 @@ impl Model {
         self.update_planned_output();
         if let Some(i) = self.reals[R_OUT_START..].iter().position(|x| !x.is_finite()) {
             let name = var::lookup(Store::Real, (R_OUT_START + i) as u32).map_or("?", |s| s.name.as_str());
-            return err(format!("internal error: output {name} = {} is not finite", self.reals[R_OUT_START + i]));
+            return err(format!("internal error: output {name} = {} is not finite", Num(self.reals[R_OUT_START + i])));
         }
         Ok(report)
+    }
+
+    /// The planning epochs a step to `end` runs: one at every interval end
+    /// it reaches, as the loop of [`Model::do_step`] counts them.
+    fn epochs_until(&self, end: f64, tau: f64) -> u64 {
+        let first = self.run.start_time + (self.run.k + 1) as f64 * tau;
+        if end < first - time_tol(first) {
+            return 0;
+        }
+        // Bounded by MAX_STEP_INTERVALS + 1 (checked before), so exact in f64.
+        ((end - first + time_tol(end)) / tau).floor() as u64 + 1
     }
 
     fn cfg(&self) -> &Config {
@@ -163,8 +203,9 @@ impl Model {
         let move_m = move_km.abs() * 1000.0;
         if cfg.kind == ControllerKind::External && move_m > cfg.grid.max_move_m() + 1e-6 {
             report.warnings.push(format!(
-                "interval {k}: the setpoint asks for a move of {move_m} m, more than r_max * tau = {} m; {}",
-                cfg.grid.max_move_m(),
+                "interval {k}: the setpoint asks for a move of {} m, more than r_max * tau = {} m; {}",
+                Num(move_m),
+                Num(cfg.grid.max_move_m()),
                 match cfg.motion {
                     Motion::Step => "applied as one step at the cost k3 v^2 |u|",
                     Motion::Ramp => "the ramp continues into the next interval",
@@ -295,7 +336,11 @@ impl Model {
         }
         for (j, &(m, s)) in fc.iter().enumerate() {
             if !(m.is_finite() && s.is_finite()) {
-                return err(format!("internal error: forecast at operating gate {j} is not finite ({m}, {s})"));
+                return err(format!(
+                    "internal error: forecast at operating gate {j} is not finite ({}, {})",
+                    Num(m),
+                    Num(s)
+                ));
             }
             self.reals[slot!(ForecastMean, record_index[j])] = m;
             self.reals[slot!(ForecastStd, record_index[j])] = s;

@@ -242,7 +242,7 @@ fn one_step_is_bounded_in_intervals_and_time() {
     assert_eq!(m.get_integer(vr(Id::Interval, 0)).unwrap(), 9999);
     let mut m = Model::new();
     m.setup_experiment(1e15, None).unwrap();
-    assert!(m.exit_initialization().unwrap_err().0.contains("startTime = 1000000000000000"));
+    assert!(m.exit_initialization().unwrap_err().0.contains("startTime = 1e15 s lies beyond"));
 }
 
 #[test]

@@ -5,6 +5,7 @@
 //! terminals turn into links. A column is a field number: the comma-separated
 //! field of a CSV line, or the whitespace-separated field of a PSL line.
 
+use crate::num::Num;
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -102,7 +103,7 @@ pub enum RecordError {
         previous_line: usize,
     },
     /// The same (time, height) appears twice.
-    #[error("{}:{line}:{column}: duplicate value for time {time} and height {height_m} m (first given on line {first_line})", path.display())]
+    #[error("{}:{line}:{column}: duplicate value for time {time} and height {} m (first given on line {first_line})", path.display(), Num(*.height_m))]
     Duplicate {
         /// The file.
         path: PathBuf,
@@ -118,7 +119,7 @@ pub enum RecordError {
         first_line: usize,
     },
     /// Consecutive times are not evenly spaced.
-    #[error("{}:{line}:{column}: time `{text}` is {found_s} s after the previous one, but the record's interval is {expected_s} s; average onto a fixed interval with the resample option (--resample SECONDS)", path.display())]
+    #[error("{}:{line}:{column}: time `{text}` is {} s after the previous one, but the record's interval is {} s; average onto a fixed interval with the resample option (--resample SECONDS)", path.display(), Num(*.found_s), Num(*.expected_s))]
     UnevenSpacing {
         /// The file.
         path: PathBuf,
@@ -140,7 +141,7 @@ pub enum RecordError {
         path: PathBuf,
     },
     /// The record has missing values and filling was not asked for.
-    #[error("{}: {count} missing value(s); the first is {} (time {first_time}, height {first_height_m} m); interpolate them with the fill option (--fill)", path.display(), location(*first_line, *first_column))]
+    #[error("{}: {count} missing value(s); the first is {} (time {first_time}, height {} m); interpolate them with the fill option (--fill)", path.display(), location(*first_line, *first_column), Num(*.first_height_m))]
     Missing {
         /// The file.
         path: PathBuf,
@@ -204,7 +205,7 @@ pub enum RecordError {
         limit_name: &'static str,
     },
     /// A read option is out of range.
-    #[error("read option {name} = {value:?}: {reason}")]
+    #[error("read option {name} = {}: {reason}", Num(*.value))]
     BadOption {
         /// Option name.
         name: &'static str,

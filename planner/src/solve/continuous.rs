@@ -13,6 +13,7 @@
 use super::status::{solve_conic, ConvexSolution, ConvexStatus};
 use super::{Plan, Problem, SolveError};
 use crate::grid::Grid;
+use crate::num::Num;
 use crate::objective::Objective;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
@@ -147,10 +148,14 @@ impl Relaxation {
             ));
         }
         if self.lo_km > self.hi_km {
-            return bad(format!("altitude bounds are empty: h_min = {} km > h_max = {} km", self.lo_km, self.hi_km));
+            return bad(format!(
+                "altitude bounds are empty: h_min = {} km > h_max = {} km",
+                Num(self.lo_km),
+                Num(self.hi_km)
+            ));
         }
         if self.max_move_km < 0.0 || self.rho < 0.0 {
-            return bad(format!("negative move limit {} km or penalty {}", self.max_move_km, self.rho));
+            return bad(format!("negative move limit {} km or penalty {}", Num(self.max_move_km), Num(self.rho)));
         }
         let gap = (self.lo_km - self.start_km).max(self.start_km - self.hi_km);
         if gap > self.max_move_km {

@@ -10,6 +10,7 @@
 use super::status::{solve_conic, ConvexSolution, ConvexStatus};
 use super::{dp, Plan, Problem, SolveError};
 use crate::grid::Grid;
+use crate::num::Num;
 use crate::objective::StageRewards;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
@@ -57,7 +58,10 @@ fn graph(grid: &Grid, rewards: &StageRewards, start: usize) -> Result<Graph, Sol
                 let g = rewards.get(s, j, i);
                 if g.is_nan() || g == f64::INFINITY {
                     return Err(SolveError::Infeasible {
-                        reason: format!("reward of the move {j} -> {i} at lead {s} is {g} (must be finite or -inf)"),
+                        reason: format!(
+                            "reward of the move {j} -> {i} at lead {s} is {} (must be finite or -inf)",
+                            Num(g)
+                        ),
                     });
                 }
                 if g > f64::NEG_INFINITY {
@@ -187,7 +191,7 @@ pub fn solve_rewards(grid: &Grid, rewards: &StageRewards, start: usize) -> Resul
     if (path_plan.value - value).abs() > tol {
         return Err(ConvexStatus::NumericalTrouble.into_error(
             NAME,
-            &format!("the recovered path is worth {} but the LP optimum is {value}", path_plan.value),
+            &format!("the recovered path is worth {} but the LP optimum is {}", Num(path_plan.value), Num(value)),
         ));
     }
     Ok(ConvexSolution {
