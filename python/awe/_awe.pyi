@@ -4,6 +4,12 @@ from typing import Any, Dict, List, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+#: The planner's size limits (``planner::config::limits``).
+MAX_RECORD_BYTES: int
+MAX_CONFIG_BYTES: int
+MAX_INTERVALS: int
+MAX_RECORD_VALUES: int
+
 class RecordError(ValueError):
     path: Optional[str]
     line: Optional[int]
@@ -57,7 +63,7 @@ def _check_study(
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
     forecast: str = "persistence",
-    bootstrap: int = 2000,
+    bootstrap: Optional[int] = None,
 ) -> List[float]: ...
 def _check_run(
     sensor: Optional[str] = None,
@@ -68,7 +74,7 @@ def _check_run(
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
     forecast: str = "persistence",
-    bootstrap: int = 2000,
+    bootstrap: Optional[int] = None,
 ) -> Tuple[str, str, str, Optional[float]]: ...
 def run(
     record: Union[Record, str, None] = None,
@@ -81,7 +87,7 @@ def run(
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
     forecast: str = "persistence",
-    bootstrap: int = 2000,
+    bootstrap: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 def study(
     record: Union[Record, str, None] = None,
@@ -91,8 +97,8 @@ def study(
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
     forecast: str = "persistence",
-    bootstrap: int = 2000,
-    threads: int = 3,
+    bootstrap: Optional[int] = None,
+    threads: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 def compare(
     record: Union[Record, str, None] = None,
@@ -104,5 +110,5 @@ def compare(
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
     forecast: str = "persistence",
-    bootstrap: int = 2000,
+    bootstrap: Optional[int] = None,
 ) -> Dict[str, Any]: ...

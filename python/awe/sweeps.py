@@ -32,6 +32,8 @@ import itertools
 import json
 import math
 import os
+import secrets
+import stat
 import sys
 import tempfile
 import time
@@ -43,7 +45,7 @@ from . import _awe
 from ._awe import Params
 
 __all__ = [
-    "SpecError", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
+    "SpecError", "OutputError", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
     "study_rows", "write_figure", "sweep", "main",
 ]
 
@@ -245,13 +247,55 @@ class SweepResult:
 
 
 def _toml_load(path: Path) -> Dict[str, Any]:
-    """The TOML file as a dict (tomllib on 3.11+, tomli before)."""
+    """The TOML file as a dict (tomllib on 3.11+, tomli before): a regular file
+    of at most ``MAX_CONFIG_BYTES`` (the planner's limit for parameter files)."""
     if sys.version_info >= (3, 11):
         import tomllib
     else:  # pragma: no cover - exercised on Python 3.9/3.10 only
         import tomli as tomllib
-    with open(path, "rb") as f:
-        return tomllib.load(f)
+    data = _read_regular(str(path), _awe.MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
+    return tomllib.loads(data.decode("utf-8"))
+
+
+class _NotRegular(OSError):
+    """A path that is not a regular file, or one over its size limit (the message says which)."""
+
+
+def _kind(mode: int) -> str:
+    """What a file that is not regular is, in a message's words."""
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISFIFO(mode):
+        return "a FIFO"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _check_size(size: int, limit: int, limit_name: str) -> None:
+    """Refuses a file larger than `limit` bytes."""
+    if size > limit:
+        raise _NotRegular(f"{size} bytes: above the limit of {limit} bytes ({limit_name})")
+
+
+def _read_regular(path: str, limit: int, limit_name: str) -> bytes:
+    """The bytes of a regular local file of at most `limit` bytes. Opened
+    without blocking, so that a FIFO is refused instead of waited on."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise _NotRegular(f"{_kind(st.st_mode)}, not a regular file")
+        _check_size(st.st_size, limit, limit_name)
+    except BaseException:
+        os.close(fd)
+        raise
+    with os.fdopen(fd, "rb") as f:
+        data = f.read(limit + 1)
+    _check_size(len(data), limit, limit_name)
+    return data
 
 
 def _is_url(record: str) -> bool:
@@ -273,12 +317,49 @@ def _read_bytes(record: str) -> bytes:
         return f.read()
 
 
+def _check_record_file(record: str) -> None:
+    """Refuses a record that is not a regular file (an object, for a URL) of
+    at most ``MAX_RECORD_BYTES``, from its metadata, before a byte is read:
+    hashing a FIFO or a device would wait or read for ever."""
+    limit = _awe.MAX_RECORD_BYTES
+    if _is_url(record):
+        import fsspec
+        from fsspec.implementations.local import LocalFileSystem
+
+        fs, path = fsspec.core.url_to_fs(record)
+        if isinstance(fs, LocalFileSystem):
+            mode = os.stat(path).st_mode
+            if not stat.S_ISREG(mode):
+                raise _NotRegular(f"{_kind(mode)}, not a regular file")
+        info = fs.info(path)
+        if info.get("type") != "file":
+            raise _NotRegular(f"{info.get('type', 'unknown')} entry, not a file (an object)")
+        size = info.get("size")
+        if size is not None:
+            _check_size(int(size), limit, "MAX_RECORD_BYTES")
+    else:
+        st = os.stat(record)
+        if not stat.S_ISREG(st.st_mode):
+            raise _NotRegular(f"{_kind(st.st_mode)}, not a regular file")
+        _check_size(st.st_size, limit, "MAX_RECORD_BYTES")
+
+
 def _sha256(record: str) -> str:
-    """The SHA-256 of a record's bytes, read in chunks (a record is not held in memory for it)."""
+    """The SHA-256 of a record's bytes, read in chunks (a record is not held in
+    memory for it) and at most ``MAX_RECORD_BYTES`` + 1 of them, whatever
+    its metadata said."""
+    _check_record_file(record)
+    limit = _awe.MAX_RECORD_BYTES
     h = hashlib.sha256()
+    read = 0
     with _open(record) as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
+        while read <= limit:
+            chunk = f.read(min(1 << 20, limit + 1 - read))
+            if not chunk:
+                break
+            read += len(chunk)
             h.update(chunk)
+    _check_size(read, limit, "MAX_RECORD_BYTES")
     return h.hexdigest()
 
 
@@ -307,10 +388,17 @@ def _expand_records(source: str, value: Any, most: int) -> Tuple[Tuple[str, str]
         elif glob.has_magic(item):
             found = sorted(glob.glob(item))
         else:
-            found = [item] if os.path.isfile(item) else []
+            found = [item] if os.path.lexists(item) else []
         if not found:
             what = "matches no file" if glob.has_magic(item) else "no such file"
             raise SpecError(source, key, f"{item}: {what} (relative paths start at {os.getcwd()})")
+        for f in found:
+            try:
+                _check_record_file(f)
+            except _NotRegular as e:
+                raise SpecError(source, key, f"{f}: {e}; records are regular files") from None
+            except (OSError, ValueError) as e:
+                raise SpecError(source, key, f"{f}: cannot be read ({e})") from None
         out.extend([f for f in found if f not in out])
     if len(out) > most:
         raise SpecError(
@@ -320,7 +408,9 @@ def _expand_records(source: str, value: Any, most: int) -> Tuple[Tuple[str, str]
     for record in out:
         try:
             hashed.append((record, _sha256(record)))
-        except OSError as e:
+        except _NotRegular as e:
+            raise SpecError(source, "records", f"{record}: {e}; records are regular files") from None
+        except (OSError, ValueError) as e:
             raise SpecError(source, "records", f"{record}: cannot be read ({e})") from None
     return tuple(hashed)
 
@@ -414,10 +504,16 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
             raw = _toml_load(Path(spec))
         except FileNotFoundError:
             raise SpecError(source, "", "no such file") from None
+        except _NotRegular as e:
+            raise SpecError(source, "", f"{e}; a spec is a regular TOML file") from None
         except OSError as e:
             raise SpecError(source, "", f"cannot be read ({e})") from None
+        except UnicodeDecodeError as e:
+            raise SpecError(source, "", f"not valid TOML (not UTF-8 text: {e})") from None
         except ValueError as e:  # tomllib.TOMLDecodeError is a ValueError
             raise SpecError(source, "", f"not valid TOML ({e})") from None
+        except RecursionError:
+            raise SpecError(source, "", "not valid TOML here: arrays or tables nested too deeply") from None
     for k in raw:
         if k not in TOP_KEYS:
             raise SpecError(source, k, f"unknown key (expected one of {', '.join(TOP_KEYS)})")
@@ -676,17 +772,50 @@ def _task_file(out: Path, task: Task) -> Path:
     return out / "tasks" / f"{task.key}.parquet"
 
 
+class OutputError(OSError):
+    """An output file or directory of the sweep could not be written (disk
+    full, no permission, a path under a file): names the path and the
+    system's reason. The files already written are kept, so a rerun resumes."""
+
+    def __init__(self, path: Union[str, os.PathLike], error: OSError) -> None:
+        self.path = str(path)
+        self.reason = error.strerror or str(error)
+        super().__init__(error.errno, self.reason, self.path)
+
+    def __str__(self) -> str:
+        return f"cannot write {self.path}: {self.reason}"
+
+
+def _make_dir(path: Path) -> None:
+    """`path` and its parents, or an :class:`OutputError`."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(path, e) from None
+
+
 def _write_atomic(path: Path, write: Any) -> None:
-    """Writes through `write(tmp_path)` to a temporary name beside `path`, then renames."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
+    """Writes through `write(tmp_path)` to a new temporary name beside `path`,
+    then renames. The file is created as any other (the umask sets its mode),
+    and any failure to write becomes an :class:`OutputError`."""
+    _make_dir(path.parent)
+    while True:
+        tmp = str(path.parent / f".{path.name}.{secrets.token_hex(6)}.tmp")
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            break
+        except FileExistsError:
+            continue
+        except OSError as e:
+            raise OutputError(path, e) from None
     try:
         write(tmp)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as e:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(e, OSError):
+            raise OutputError(path, e) from None
         raise
 
 
@@ -904,7 +1033,7 @@ def sweep(
     tasks = tasks_of(spec)
     say = (lambda msg: None) if quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
 
-    out_path.mkdir(parents=True, exist_ok=True)
+    _make_dir(out_path)
     started = time.perf_counter()
     unique: Dict[str, Task] = {}
     for t in tasks:
@@ -919,13 +1048,26 @@ def sweep(
         from distributed import Client, LocalCluster, as_completed
 
         cluster = None
+        # The local cluster's workers keep their scratch files in a folder of
+        # this sweep's own, removed with the cluster (Dask's default is a
+        # `dask-scratch-space` left in the system temp folder).
+        scratch = None
         if client is None:
             if scheduler is not None:
                 client = Client(scheduler)
             else:
-                cluster = LocalCluster(
-                    n_workers=workers or _cores(), threads_per_worker=1, processes=True, dashboard_address=":0"
+                import dask
+
+                scratch = tempfile.TemporaryDirectory(
+                    prefix="awe-sweep-dask-", dir=dask.config.get("temporary-directory", None)
                 )
+                # The scheduler takes its folder from the configuration, the
+                # workers from `local_directory`.
+                with dask.config.set({"temporary-directory": scratch.name}):
+                    cluster = LocalCluster(
+                        n_workers=workers or _cores(), threads_per_worker=1, processes=True, dashboard_address=":0",
+                        local_directory=scratch.name,
+                    )
                 client = Client(cluster)
             made = True
         else:
@@ -968,6 +1110,8 @@ def sweep(
                 client.close()
                 if cluster is not None:
                     cluster.close()
+            if scratch is not None:
+                scratch.cleanup()
 
     failed = {f.task for f in failures}
     order = {t.id: n for n, t in enumerate(tasks)}
@@ -981,7 +1125,10 @@ def sweep(
         text = json.dumps([f.__dict__ for f in failures], indent=2, default=str)
         _write_atomic(failures_path, lambda tmp: Path(tmp).write_text(text + "\n"))
     elif failures_path.exists():
-        failures_path.unlink()
+        try:
+            failures_path.unlink()
+        except OSError as e:
+            raise OutputError(failures_path, e) from None
     manifest = {
         "spec": spec.source,
         "version": _version(),
@@ -1013,7 +1160,8 @@ def _bar(total: int, progress: Optional[bool]) -> Any:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """The ``awe-sweep`` command: exit 0 when every task succeeded, 1 when
-    some failed (listed on stderr), 2 for a bad spec or usage."""
+    some failed (listed on stderr) or an output could not be written, 2 for
+    a bad spec or usage."""
     import argparse
 
     ap = argparse.ArgumentParser(
@@ -1042,6 +1190,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except SpecError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except OutputError as e:
+        print(f"error: {e} (the files already written are kept: run again to resume)", file=sys.stderr)
+        return 1
     if result.failures:
         print(f"error: {len(result.failures)} of {len(result.tasks)} tasks failed:", file=sys.stderr)
         for f in result.failures:

@@ -479,11 +479,37 @@ fn params_of(params: Option<&Bound<'_, PyAny>>) -> PyResult<planner::Params> {
     }
 }
 
-fn evaluation_of(train_days: Option<f64>, sigma: Option<&str>, forecast: &str, bootstrap: i64) -> PyResult<Evaluation> {
+/// The bootstrap's resamples when none are given (METHOD.md section 11).
+const DEFAULT_BOOTSTRAP: usize = 2000;
+
+/// A count option (`bootstrap`, `threads`): a Python or numpy integer, not a
+/// bool; any size is read, so that the message quotes the value given.
+fn option_count(name: &str, v: &Bound<'_, PyAny>, expected: &str) -> PyResult<i128> {
+    let index = if is_bool(v) { None } else { v.call_method0("__index__").ok() };
+    let Some(index) = index else {
+        return Err(PyTypeError::new_err(format!("option `{name}` = {}: expected an integer", shown(v))));
+    };
+    index
+        .extract::<i128>()
+        .map_err(|_| PyValueError::new_err(format!("option `{name}` = {}: expected {expected}", shown(&index))))
+}
+
+fn evaluation_of(
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Evaluation> {
     let sigma = sigma.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
     let forecast = forecast.parse::<ForecastKind>().map_err(value_err)?;
-    let bootstrap = usize::try_from(bootstrap)
-        .map_err(|_| PyValueError::new_err(format!("option `bootstrap` = {bootstrap}: expected a count >= 0")))?;
+    let bootstrap = match bootstrap.filter(|b| !b.is_none()) {
+        None => DEFAULT_BOOTSTRAP,
+        Some(b) => {
+            let n = option_count("bootstrap", b, "a count >= 0")?;
+            usize::try_from(n)
+                .map_err(|_| PyValueError::new_err(format!("option `bootstrap` = {n}: expected a count >= 0")))?
+        }
+    };
     let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
     e.validate().map_err(value_err)?;
     Ok(e)
@@ -545,7 +571,7 @@ fn subject_of(
 /// metrics, interval, evaluation and the trajectory's columns.
 #[pyfunction]
 #[pyo3(name = "run", signature = (record=None, sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
-                    params=None, train_days=None, sigma=None, forecast="persistence", bootstrap=2000))]
+                    params=None, train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
 #[allow(clippy::too_many_arguments)]
 fn py_run<'py>(
     py: Python<'py>,
@@ -559,7 +585,7 @@ fn py_run<'py>(
     train_days: Option<f64>,
     sigma: Option<&str>,
     forecast: &str,
-    bootstrap: i64,
+    bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
@@ -593,7 +619,7 @@ fn py_run<'py>(
 /// The study (what `awe study` writes to `study.json`), as a dict.
 #[pyfunction]
 #[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", train_days=None,
-                    sigma=None, forecast="persistence", bootstrap=2000, threads=3))]
+                    sigma=None, forecast="persistence", bootstrap=None, threads=None))]
 #[allow(clippy::too_many_arguments)]
 fn py_study<'py>(
     py: Python<'py>,
@@ -604,13 +630,17 @@ fn py_study<'py>(
     train_days: Option<f64>,
     sigma: Option<&str>,
     forecast: &str,
-    bootstrap: i64,
-    threads: i64,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+    threads: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
     let planner = planner_of(planner)?;
     let alphas = alphas_of(alphas)?;
+    let threads = match threads.filter(|t| !t.is_none()) {
+        None => Sensor::ALL.len() as i128,
+        Some(t) => option_count("threads", t, "1 to 3")?,
+    };
     if !(1..=3).contains(&threads) {
         return Err(PyValueError::new_err(format!("threads = {threads}: expected 1 to 3 (the three sensors' runs)")));
     }
@@ -625,7 +655,7 @@ fn py_study<'py>(
 #[pyfunction]
 #[pyo3(name = "compare", signature = (record=None, params=None, sensor=None, objective="expected-energy", alpha=None,
                     planners=None, train_days=None, sigma=None, forecast="persistence",
-                    bootstrap=2000))]
+                    bootstrap=None))]
 #[allow(clippy::too_many_arguments)]
 fn py_compare<'py>(
     py: Python<'py>,
@@ -638,7 +668,7 @@ fn py_compare<'py>(
     train_days: Option<f64>,
     sigma: Option<&str>,
     forecast: &str,
-    bootstrap: i64,
+    bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
@@ -686,14 +716,14 @@ fn estimate_sigma<'py>(
 /// `ValueError` naming the option, as `study` would raise it.
 #[pyfunction]
 #[pyo3(name = "_check_study", signature = (alphas="0.50:0.99:0.01", planner="dp", train_days=None, sigma=None,
-                    forecast="persistence", bootstrap=2000))]
+                    forecast="persistence", bootstrap=None))]
 fn check_study(
     alphas: &str,
     planner: &str,
     train_days: Option<f64>,
     sigma: Option<&str>,
     forecast: &str,
-    bootstrap: i64,
+    bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Vec<f64>> {
     evaluation_of(train_days, sigma, forecast, bootstrap)?;
     planner_of(planner)?;
@@ -705,7 +735,7 @@ fn check_study(
 /// `("scenario", "multiple", "ucb", 0.75)` or `("baseline", "", "fixed_best", None)`.
 #[pyfunction]
 #[pyo3(name = "_check_run", signature = (sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
-                    train_days=None, sigma=None, forecast="persistence", bootstrap=2000))]
+                    train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
 #[allow(clippy::too_many_arguments)]
 fn check_run(
     sensor: Option<&str>,
@@ -716,7 +746,7 @@ fn check_run(
     train_days: Option<f64>,
     sigma: Option<&str>,
     forecast: &str,
-    bootstrap: i64,
+    bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(&'static str, &'static str, String, Option<f64>)> {
     evaluation_of(train_days, sigma, forecast, bootstrap)?;
     Ok(match subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)? {
@@ -735,6 +765,12 @@ fn check_run(
 #[pymodule]
 fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RecordError", m.py().get_type::<RecordError>())?;
+    // The planner's size limits that the Python side checks too (the sweep's
+    // spec and records, `Record.from_arrays`).
+    m.add("MAX_RECORD_BYTES", MAX_RECORD_BYTES)?;
+    m.add("MAX_CONFIG_BYTES", planner::config::limits::MAX_CONFIG_BYTES)?;
+    m.add("MAX_INTERVALS", planner::config::limits::MAX_INTERVALS)?;
+    m.add("MAX_RECORD_VALUES", planner::config::limits::MAX_RECORD_VALUES)?;
     m.add_class::<Record>()?;
     m.add_class::<Params>()?;
     m.add_function(wrap_pyfunction!(read_record, m)?)?;

@@ -18,6 +18,7 @@ import sys
 import time
 from pathlib import Path
 
+import dask
 import pyarrow.parquet as pq
 import pytest
 from distributed import Client, LocalCluster
@@ -57,11 +58,24 @@ def hook(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def client(hook):
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", env={CRASH_HOOK: str(hook)}
+def scratch(tmp_path_factory):
+    """Dask's temporary folder for this module (so that nothing is left in the system temp folder)."""
+    return tmp_path_factory.mktemp("dask")
+
+
+@pytest.fixture(scope="module")
+def client(hook, scratch):
+    # The scheduler's scratch folder comes from the configuration, the workers' from `local_directory`.
+    with dask.config.set({"temporary-directory": str(scratch)}), LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", env={CRASH_HOOK: str(hook)},
+        local_directory=str(scratch),
     ) as cluster, Client(cluster) as c:
         yield c
+
+
+def sweep_env(scratch):
+    """The environment of an `awe-sweep` child: its own cluster's scratch under `scratch`."""
+    return {**os.environ, "DASK_TEMPORARY_DIRECTORY": str(scratch)}
 
 
 def spec_of(records, **extra):
@@ -147,7 +161,7 @@ def test_task_keys_follow_the_content(records, tmp_path):
     assert not set(t.key for t in tasks_of(load_spec(other))) & set(keys)
 
 
-def test_resume_after_killing_the_driver(client, records, reference, tmp_path):
+def test_resume_after_killing_the_driver(client, records, reference, scratch, tmp_path):
     spec = tmp_path / "sweep.toml"
     spec.write_text(
         f'records = ["{records["long"]}", "{records["a"]}", "{records["b"]}"]\n'
@@ -159,7 +173,8 @@ def test_resume_after_killing_the_driver(client, records, reference, tmp_path):
     # The driver with its own one-worker LocalCluster, killed with its workers
     # (one process group) once two tasks are done.
     proc = subprocess.Popen([str(SWEEP_BIN), str(spec), "--out", str(out), "--workers", "1"],
-                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            env=sweep_env(scratch))
     done = []
     deadline = time.monotonic() + 120
     while len(done) < 2 and proc.poll() is None and time.monotonic() < deadline:
@@ -316,3 +331,129 @@ def test_cli_refuses_a_bad_spec_with_exit_2(records, tmp_path):
     assert p.returncode == 2
     assert str(spec) in p.stderr and "v_cap" in p.stderr and "-1.0" in p.stderr
     assert "dashboard" not in p.stderr and not (tmp_path / "out").exists()
+
+
+# A spec check that reads a FIFO or a device would block or read for ever, so
+# these cases run in a child with a bounded wait: a regression fails, never hangs.
+CHECK_TIMEOUT_S = 60
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_records_that_are_not_regular_files_are_refused(records, tmp_path):
+    os.mkfifo(tmp_path / "fifo1.csv")
+    (tmp_path / "folder.csv").mkdir()
+    cases = [
+        (f"{tmp_path}/fifo*.csv", "records[0]", f"{tmp_path}/fifo1.csv: a FIFO, not a regular file"),
+        (f"{tmp_path}/fifo1.csv", "records[0]", "a FIFO, not a regular file; records are regular files"),
+        ("/dev/zer?", "records[0]", "/dev/zero: a device, not a regular file"),
+        ("file:///dev/zero", "records[0]", "file:///dev/zero: a device, not a regular file"),
+        (f"{tmp_path}/folder.csv", "records[0]", "a directory, not a regular file"),
+        (f"file://{tmp_path}/folder.csv", "records[0]", "a directory, not a regular file"),
+        (f"memory://{tmp_path}/nothing", "records[0]", "no such file"),
+    ]
+    code = (
+        "import json, sys\nfrom awe.sweeps import SpecError, load_spec\n"
+        "for record in json.loads(sys.argv[1]):\n"
+        "    try:\n        load_spec({'records': [record]})\n        print('accepted')\n"
+        "    except SpecError as e:\n        print(json.dumps([e.key, str(e)]))\n"
+    )
+    arg = json.dumps([c[0] for c in cases])
+    done = subprocess.run([sys.executable, "-c", code, arg], capture_output=True, text=True, timeout=CHECK_TIMEOUT_S)
+    assert done.returncode == 0, done.stderr
+    got = [json.loads(line) for line in done.stdout.splitlines()]
+    assert len(got) == len(cases), done.stdout
+    for (record, key, words), (k, message) in zip(cases, got):
+        assert k == key and words in message, (record, k, message)
+
+
+def test_a_spec_that_cannot_be_parsed_safely_is_a_spec_error(records, tmp_path):
+    nested = tmp_path / "nested.toml"
+    nested.write_text(f'records = ["{records["a"]}"]\nx = ' + "[" * 100_000 + "]" * 100_000 + "\n")
+    big = tmp_path / "big.toml"
+    big.write_text(f'records = ["{records["a"]}"]\n' + "# padding\n" * (awe._awe.MAX_CONFIG_BYTES // 10 + 1))
+    cases = [(nested, "nested too deeply"), (big, "above the limit of 1048576 bytes (MAX_CONFIG_BYTES)"),
+             (tmp_path, "a directory, not a regular file")]
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(tmp_path / "fifo.toml")
+        cases.append((tmp_path / "fifo.toml", "a FIFO, not a regular file; a spec is a regular TOML file"))
+    for spec, words in cases:
+        p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out")], capture_output=True,
+                           text=True, timeout=CHECK_TIMEOUT_S)
+        assert p.returncode == 2 and "Traceback" not in p.stderr, (spec, p.stderr)
+        assert p.stderr.startswith(f"error: sweep spec {spec}: ") and words in p.stderr, (spec, p.stderr)
+        assert not (tmp_path / "out").exists()
+
+
+def test_spec_values_beyond_the_packages_ranges_are_spec_errors(records, tmp_path):
+    cases = [
+        ({"evaluation": {"bootstrap": 10**30}}, "evaluation", "option `bootstrap` = 1000000000000000000000000000000"),
+        ({"evaluation": {"bootstrap": -1}}, "evaluation", "option `bootstrap` = -1: expected a count >= 0"),
+        ({"evaluation": {"alphas": "0.5:1:inf"}}, "evaluation", "step `inf` is not a finite number"),
+        ({"grid": {"k1": [0.1, 10**400]}}, "grid (k1 = 1000", "too large for a floating-point number"),
+        ({"grid": {"horizon": [2, 2**70]}}, "grid (horizon = 1180591620717411303424)", "must lie within [1, 48]"),
+    ]
+    for extra, key, words in cases:
+        with pytest.raises(SpecError) as e:
+            load_spec({"records": [str(records["a"])], **extra})
+        assert e.value.key.startswith(key) and words in str(e.value), (extra, e.value.key, str(e.value))
+
+
+def scenarios_spec(records):
+    return {"records": [str(records["a"])], "grid": {"horizon": [2]}, "evaluation": {"bootstrap": 0},
+            "run": {"scenarios": ["remote/ee", "multiple/ee"]}}
+
+
+def test_output_files_follow_the_umask(client, records, tmp_path):
+    old = os.umask(0o022)
+    try:
+        res = awe.sweep(scenarios_spec(records), tmp_path / "out", client, quiet=True)
+    finally:
+        os.umask(old)
+    assert res.ok
+    files = [p for p in (tmp_path / "out").rglob("*") if p.is_file()]
+    names = {p.relative_to(tmp_path / "out").as_posix() for p in files}
+    assert {"summary.parquet", "summary.csv", "sweep.json", "remote_vs_multiple.svg"} <= names, names
+    assert any(n.startswith("tasks/") for n in names), names
+    for p in files:
+        assert p.stat().st_mode & 0o777 == 0o644, (p, oct(p.stat().st_mode))
+
+
+def test_a_failed_write_is_one_clear_error_and_keeps_what_was_written(client, records, tmp_path, monkeypatch):
+    import pyarrow.parquet
+
+    # The summary's write fails as on a full disk; the task files stay.
+    real = pyarrow.parquet.write_table
+
+    def full(table, where, *args, **kwargs):
+        if Path(where).name.startswith(".summary.parquet."):
+            raise OSError(28, "No space left on device")
+        return real(table, where, *args, **kwargs)
+
+    monkeypatch.setattr(pyarrow.parquet, "write_table", full)
+    out = tmp_path / "out"
+    with pytest.raises(awe.sweeps.OutputError) as e:
+        awe.sweep(scenarios_spec(records), out, client, quiet=True)
+    assert e.value.errno == 28 and str(e.value) == f"cannot write {out / 'summary.parquet'}: No space left on device"
+    assert len(list((out / "tasks").glob("*.parquet"))) == 1
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")], "the temporary file is removed"
+    # The command line: an output under a file is one line and exit 1.
+    (tmp_path / "file").write_text("")
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'records = ["{records["a"]}"]\n[run]\nscenarios = ["remote/ee"]\n')
+    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "file" / "out")], capture_output=True,
+                       text=True, timeout=CHECK_TIMEOUT_S)
+    assert p.returncode == 1 and "Traceback" not in p.stderr, p.stderr
+    assert p.stderr == f"error: cannot write {tmp_path / 'file' / 'out'}: Not a directory (the files already written are kept: run again to resume)\n"
+
+
+def test_the_sweeps_own_cluster_leaves_nothing_in_the_temp_folder(records, tmp_path):
+    temp = tmp_path / "temp"
+    temp.mkdir()
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'records = ["{records["a"]}"]\n[evaluation]\nbootstrap = 0\n[run]\nscenarios = ["remote/ee"]\n')
+    env = {k: v for k, v in os.environ.items() if not k.startswith("DASK_")}
+    env["TMPDIR"] = str(temp)
+    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out"), "--workers", "1", "--no-progress"],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert list(temp.iterdir()) == [], "the cluster's scratch folder is removed with it"
