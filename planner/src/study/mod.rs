@@ -241,10 +241,13 @@ pub fn run_evaluated(
                     })
                 })
                 .collect();
-            handles
+            // Every thread joined before the first error is returned (a
+            // cancelled study leaves no thread behind).
+            let joined: Vec<_> = handles
                 .into_iter()
-                .flat_map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
-                .collect::<Result<_, RunError>>()
+                .map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+                .collect();
+            joined.into_iter().flatten().collect::<Result<_, RunError>>()
         })?
     };
 
