@@ -234,12 +234,20 @@ pub fn run_evaluated(
         std::thread::scope(|scope| {
             let handles: Vec<_> = Sensor::ALL
                 .chunks(share)
-                .map(|sensors| scope.spawn(move || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>()))
+                .map(|sensors| {
+                    let token = crate::cancel::current();
+                    scope.spawn(move || {
+                        crate::cancel::within(token, || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>())
+                    })
+                })
                 .collect();
-            handles
+            // Every thread joined before the first error is returned (a
+            // cancelled study leaves no thread behind).
+            let joined: Vec<_> = handles
                 .into_iter()
-                .flat_map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
-                .collect::<Result<_, RunError>>()
+                .map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+                .collect();
+            joined.into_iter().flatten().collect::<Result<_, RunError>>()
         })?
     };
 
