@@ -21,11 +21,11 @@ pub fn table(r: &CompareReport) -> String {
     for r in &r.rows {
         let _ = writeln!(
             s,
-            "{:<9} {:<14} {:>9.3} {:>7.4} {:>8} {:>10.2e} {:>5} {:>8} {:>8.3}ms {:>8.3}ms",
+            "{:<9} {:<14} {:>9.3} {:>7} {:>8} {:>10.2e} {:>5} {:>8} {:>8.3}ms {:>8.3}ms",
             r.sensor.name(),
             r.planner,
             r.mean_power_kw,
-            r.ratio,
+            crate::study::ratio(r.ratio),
             r.first_move_differs,
             r.max_rel_gap,
             r.ties,

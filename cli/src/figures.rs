@@ -4,7 +4,7 @@
 //! findings with their bands and intervals.
 
 use planner::sensor::Sensor;
-use planner::study::StudyReport;
+use planner::study::{StudyReport, Verdict};
 use plotters::prelude::*;
 use std::error::Error;
 use std::path::Path;
@@ -179,7 +179,7 @@ pub fn findings(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send
         let rows: Vec<(String, f64, Option<[f64; 2]>)> = if f.parts.is_empty() {
             f.value.map(|v| ("value".to_string(), v, f.ci95)).into_iter().collect()
         } else {
-            f.parts.iter().map(|p| (p.name.to_string(), p.value, p.ci95)).collect()
+            f.parts.iter().filter_map(|p| p.value.map(|v| (p.name.to_string(), v, p.ci95))).collect()
         };
         let mut xs: Vec<f64> =
             rows.iter().flat_map(|(_, v, ci)| [Some(*v), ci.map(|c| c[0]), ci.map(|c| c[1])]).flatten().collect();
@@ -188,7 +188,7 @@ pub fn findings(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send
         let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (-1.0, 1.0) };
         let pad = 0.1 * (hi - lo).max(1e-3);
         let (x0, x1) = (lo - pad, hi + pad);
-        let caption = format!("[{}] {}", if f.holds { "holds" } else { "fails" }, f.claim);
+        let caption = format!("[{}] {}", f.verdict, f.claim);
         let mut chart = ChartBuilder::on(&panel)
             .caption(caption, ("sans-serif", 14))
             .margin(8)
@@ -208,7 +208,12 @@ pub fn findings(r: &StudyReport, path: &Path) -> Result<(), Box<dyn Error + Send
             [(band.0, -0.5), (band.1, top)],
             RGBColor(44, 160, 44).mix(0.18).filled(),
         )))?;
-        let color = if f.holds { RGBColor(31, 119, 180) } else { RGBColor(214, 39, 40) };
+        let color = match f.verdict {
+            Verdict::Holds => RGBColor(31, 119, 180),
+            Verdict::Fails => RGBColor(214, 39, 40),
+            Verdict::Inconclusive => RGBColor(255, 127, 14),
+            Verdict::NotAssessable => RGBColor(127, 127, 127),
+        };
         for (k, (_, v, ci)) in rows.iter().enumerate() {
             let y = k as f64;
             if let Some([a, b]) = ci {

@@ -210,8 +210,8 @@ fn run(cli: Cli) -> Result<(), Error> {
                 String::new()
             };
             let line = format!(
-                "{label}: mean net power {:.4} kW{ci} (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {:.4}, travel {:.2} km, {} moves{part}",
-                m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, m.ratio, m.travel_km, m.moves
+                "{label}: mean net power {:.4} kW{ci} (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {}, travel {:.2} km, {} moves{part}",
+                m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, study_out::ratio(m.ratio), m.travel_km, m.moves
             );
             let csv = trajectory.as_ref().map(|_| {
                 let mut s = String::from("k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw\n");

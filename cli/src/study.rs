@@ -17,10 +17,12 @@ pub fn table(r: &StudyReport) -> String {
     let split = e.train_days.map_or("no split".to_string(), |d| {
         format!("train {d} days ({} intervals), test {} intervals", e.train_intervals, e.test_intervals)
     });
-    let boot = if e.bootstrap.resamples > 0 {
-        format!("95 % intervals from {} paired day-block resamples (seed {})", e.bootstrap.resamples, e.bootstrap.seed)
-    } else {
-        "no bootstrap".to_string()
+    let boot = match &e.bootstrap.ci95_reason {
+        None => format!(
+            "95 % intervals from {} paired resamples of {} day blocks (seed {})",
+            e.bootstrap.resamples, e.bootstrap.blocks, e.bootstrap.seed
+        ),
+        Some(why) => format!("no 95 % intervals ({why}): verdicts by the point value"),
     };
     let _ = writeln!(s, "evaluation: {split}; sigma {}; forecast {}; {boot}", e.sigma.name(), e.forecast.name());
     let _ = writeln!(s, "sigma: hh {:.4}  ht {:.4}  tt {:.4}", r.sigma[0][0], r.sigma[0][1], r.sigma[1][1]);
@@ -42,7 +44,7 @@ pub fn table(r: &StudyReport) -> String {
     let row = |s: &mut String, sensor: &str, obj: &str, alpha: String, m: &Metrics, ci: Option<[f64; 2]>| {
         let _ = writeln!(
             s,
-            "{:<10} {:<28} {:>6} {:>9.3} {:>17} {:>8.3} {:>8.3} {:>8.3} {:>7.4} {:>8.2} {:>6}",
+            "{:<10} {:<28} {:>6} {:>9.3} {:>17} {:>8.3} {:>8.3} {:>8.3} {:>7} {:>8.2} {:>6}",
             sensor,
             obj,
             alpha,
@@ -51,7 +53,7 @@ pub fn table(r: &StudyReport) -> String {
             m.p1_kw,
             m.p2_kw,
             m.p3_kw,
-            m.ratio,
+            ratio(m.ratio),
             m.travel_km,
             m.moves
         );
@@ -69,17 +71,36 @@ pub fn table(r: &StudyReport) -> String {
     }
     let _ = writeln!(s, "\nfindings of the reference study, on this record (judged by the bands of METHOD.md 8):");
     for f in &r.findings {
-        let value = f.value.map_or("n/a".to_string(), |v| format!("{v:.4}"));
-        let _ = writeln!(
-            s,
-            "  [{}] {}\n         {}; value {value} {}",
-            if f.holds { "holds" } else { "fails" },
-            f.claim,
-            f.measured,
-            interval(f.ci95, 4)
-        );
+        let judged = match (&f.reason, f.parts.is_empty()) {
+            (Some(why), _) => format!("n/a: {why}"),
+            (None, true) => value_text(f.value, f.ci95),
+            (None, false) => f
+                .parts
+                .iter()
+                .map(|p| format!("{} {} ({})", p.name, value_text(p.value, p.ci95), p.verdict))
+                .collect::<Vec<_>>()
+                .join("; "),
+        };
+        let _ = writeln!(s, "  [{}] {}\n         {}; {judged}", f.verdict, f.claim, f.measured);
     }
     s
+}
+
+/// `value V [lo, hi]` of a finding or a part (four decimals).
+fn value_text(v: Option<f64>, ci: Option<[f64; 2]>) -> String {
+    let v = v.map_or("n/a".to_string(), |v| format!("{v:.4}"));
+    let ci = interval(ci, 4);
+    if ci.is_empty() {
+        format!("value {v}")
+    } else {
+        format!("value {v} {ci}")
+    }
+}
+
+/// The actualized power ratio with four decimals, or `n/a` where it is
+/// undefined (the omniscient mean is not positive).
+pub fn ratio(r: Option<f64>) -> String {
+    r.map_or("n/a".to_string(), |x| format!("{x:.4}"))
 }
 
 /// `[lo, hi]` with `digits` decimals, or empty without the bootstrap.
@@ -117,7 +138,7 @@ pub fn csv(r: &StudyReport) -> String {
             m.p1_kw,
             m.p2_kw,
             m.p3_kw,
-            m.ratio,
+            o(m.ratio),
             m.travel_km,
             m.moves,
             o(ci.map(|c| c[0])),

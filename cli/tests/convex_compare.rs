@@ -80,7 +80,7 @@ fn compare_agrees_with_the_simulator_and_writes_json() {
         })
         .unwrap();
         assert_eq!(flow.first_move_differs, differing, "{sensor}");
-        assert!(cont.ratio <= 1.0 + 1e-12);
+        assert!(cont.ratio.unwrap() <= 1.0 + 1e-12);
         assert!(rows.iter().all(|r| r.epochs == 299));
     }
     let dir = tempfile::tempdir().unwrap();

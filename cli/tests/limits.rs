@@ -156,12 +156,12 @@ fn non_finite_output_is_refused_by_the_last_line_check() {
         p1_kw: 1.0,
         p2_kw: 0.0,
         p3_kw: 0.0,
-        ratio: 1.0,
+        ratio: Some(1.0),
         travel_km: 0.0,
         moves: 0,
     };
     check_finite("metrics", &good).unwrap();
-    let e = check_finite("metrics", &planner::sim::Metrics { ratio: f64::NAN, ..good }).unwrap_err();
+    let e = check_finite("metrics", &planner::sim::Metrics { ratio: Some(f64::NAN), ..good }).unwrap_err();
     assert!(matches!(&e, CliError::NonFinite { at, .. } if at == "ratio"), "{e}");
     assert!(e.to_string().starts_with("metrics: non-finite number `NaN` at ratio"), "{e}");
     let e = awe_cli::args::check_finite_text("trajectory t.csv", "k,net_kw\n0,1.5\n1,-inf\n").unwrap_err();

@@ -17,7 +17,7 @@ fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
     assert_eq!(report.ucb_sweep.len(), 3 * alphas.len());
     let omni = report.baselines.omniscient.metrics.mean_power_kw;
     for s in &report.scenarios {
-        assert!(s.metrics.ratio <= 1.0 + 1e-12, "{s:?}");
+        assert!(s.metrics.ratio.unwrap() <= 1.0 + 1e-12, "{s:?}");
         assert!(s.metrics.mean_power_kw <= omni + 1e-12);
         assert_eq!(s.alpha.is_some(), s.objective == "ucb");
     }

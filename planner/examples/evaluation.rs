@@ -51,7 +51,7 @@ fn main() {
         println!("sigma {:?}", r.sigma);
         for s in &r.scenarios {
             println!(
-                "{:<9} {:<27} {:>5} {:>8.3} {:<20} ratio {:.4} moves {}",
+                "{:<9} {:<27} {:>5} {:>8.3} {:<20} ratio {:?} moves {}",
                 s.sensor.name(),
                 s.objective,
                 s.alpha.map_or("-".into(), |a| format!("{a:.2}")),
@@ -71,7 +71,7 @@ fn main() {
         ] {
             if let Some(x) = x {
                 println!(
-                    "{n:<37} {:>8.3} {:<20} ratio {:.4} alt {:?}",
+                    "{n:<37} {:>8.3} {:<20} ratio {:?} alt {:?}",
                     x.metrics.mean_power_kw,
                     fmt_ci(x.ci95),
                     x.metrics.ratio,

@@ -1,7 +1,11 @@
 //! The paired day-block bootstrap of METHOD.md 11.4.
 //!
-//! The evaluated intervals are cut into blocks of `round(86400 / tau)`
-//! intervals from the first evaluated one (the last block may be shorter).
+//! The evaluated intervals are cut into `B = max(1, floor(n / L))` blocks of
+//! `L = round(86400 / tau)` intervals from the first evaluated one, the last
+//! block also taking the remaining `n - B L` intervals (so it has `L` to
+//! `2L - 1` of them, or all `n` when `n < L`): a short trailing block would
+//! otherwise weigh as much as a whole day in a resample. An interval needs at
+//! least [`MIN_BLOCKS`] blocks; with fewer the evaluation has no bootstrap.
 //! A resample draws as many blocks as there are, uniformly with replacement;
 //! its value of a per-interval series is the mean over the drawn blocks'
 //! intervals, `sum of drawn block sums / sum of drawn block lengths`. Every
@@ -22,8 +26,21 @@ pub const SEED: u64 = 20_140_701;
 /// Default number of resamples `R`.
 pub const DEFAULT_RESAMPLES: usize = 2000;
 
-/// Largest accepted number of resamples (the draws are kept in memory).
-pub const MAX_RESAMPLES: usize = 1_000_000;
+pub use crate::config::limits::MAX_RESAMPLES;
+
+/// The fewest day blocks that give a 95 % interval (METHOD.md 11.4).
+pub const MIN_BLOCKS: usize = 10;
+
+/// Number of blocks of `block` intervals (at least 1) over `intervals`
+/// intervals, the last one taking the remainder: `max(1, floor(n / L))`.
+pub fn block_count(intervals: usize, block: usize) -> usize {
+    (intervals / block.max(1)).max(1)
+}
+
+/// Why a bootstrap of `blocks` blocks gives no interval (`None`: it gives one).
+pub fn no_interval_reason(blocks: usize) -> Option<String> {
+    (blocks < MIN_BLOCKS).then(|| format!("{blocks} day blocks; an interval needs at least {MIN_BLOCKS}"))
+}
 
 /// Resampled blocks shared by every series of one evaluation.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,8 +60,8 @@ impl Bootstrap {
     /// intervals (at least 1), drawn from `seed`.
     pub fn new(intervals: usize, block: usize, resamples: usize, seed: u64) -> Bootstrap {
         let block = block.max(1);
-        let blocks = intervals.div_ceil(block);
-        let len = |b: usize| (intervals - b * block).min(block);
+        let blocks = block_count(intervals, block);
+        let len = |b: usize| if b + 1 == blocks { intervals - b * block } else { block };
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut draws = Vec::with_capacity(resamples * blocks);
         let mut lengths = Vec::with_capacity(resamples);
@@ -80,9 +97,9 @@ impl Bootstrap {
         self.seed
     }
 
-    /// Number of blocks.
+    /// Number of blocks `B`.
     pub fn blocks(&self) -> usize {
-        self.intervals.div_ceil(self.block)
+        block_count(self.intervals, self.block)
     }
 
     /// Intervals the series must have.
@@ -94,7 +111,13 @@ impl Bootstrap {
     /// [`Bootstrap::intervals`] values.
     pub fn block_sums(&self, series: &[f64]) -> Vec<f64> {
         debug_assert_eq!(series.len(), self.intervals);
-        series.chunks(self.block).map(|c| c.iter().sum()).collect()
+        let blocks = self.blocks();
+        (0..blocks)
+            .map(|b| {
+                let end = if b + 1 == blocks { series.len() } else { (b + 1) * self.block };
+                series[(b * self.block).min(end)..end].iter().sum()
+            })
+            .collect()
     }
 
     /// Each resample's sum of the drawn blocks' `sums`.
@@ -160,10 +183,19 @@ mod tests {
 
     #[test]
     fn blocks_and_lengths() {
+        // 10 intervals in blocks of 4: two blocks, the last taking the remainder
         let b = Bootstrap::new(10, 4, 50, SEED);
-        assert_eq!(b.blocks(), 3);
-        assert_eq!(b.block_sums(&[1.0; 10]), vec![4.0, 4.0, 2.0]);
-        assert!(b.lengths.iter().all(|&n| (6.0..=12.0).contains(&n)));
+        assert_eq!(b.blocks(), 2);
+        assert_eq!(b.block_sums(&[1.0; 10]), vec![4.0, 6.0]);
+        assert!(b.lengths.iter().all(|&n| [8.0, 10.0, 12.0].contains(&n)));
+        // fewer intervals than a block: one block of all of them
+        let short = Bootstrap::new(3, 4, 5, SEED);
+        assert_eq!((short.blocks(), short.block_sums(&[1.0, 2.0, 3.0])), (1, vec![6.0]));
+        assert!(short.lengths.iter().all(|&n| n == 3.0));
+        // exact days: every block a day
+        assert_eq!(Bootstrap::new(96, 48, 1, SEED).block_sums(&[1.0; 96]), vec![48.0, 48.0]);
+        assert_eq!(no_interval_reason(9).as_deref(), Some("9 day blocks; an interval needs at least 10"));
+        assert_eq!(no_interval_reason(10), None);
         assert_eq!(b, Bootstrap::new(10, 4, 50, SEED));
         assert_eq!(day_block(1800.0), 48);
         assert_eq!(day_block(f64::NAN), 1);

@@ -186,6 +186,25 @@ pub mod limits {
     pub const MAX_ABS_TIME_S: f64 = 1e12;
     /// Largest UTC offset of a PSL time line (minutes): one day.
     pub const MAX_UTC_OFFSET_MIN: i64 = 1440;
+    /// Largest number of alphas in a study's UCB sweep: a step of 0.001
+    /// over `(0, 1]`. Each alpha is a season per sensor, so the study's work
+    /// grows with it (the default sweep has 50).
+    pub const MAX_ALPHAS: usize = 1_000;
+    /// Largest number of bootstrap resamples `R` (METHOD.md 11.4).
+    pub const MAX_RESAMPLES: usize = 1_000_000;
+    /// Largest `R x B` (resamples times day blocks): the drawn block
+    /// indices are kept in memory, 4 bytes each (200 MB). The default
+    /// bootstrap on the largest record the limits allow (1e6 intervals of
+    /// 30 minutes: 20,833 days) draws 4.2e7.
+    pub const MAX_BOOTSTRAP_DRAWS: usize = 50_000_000;
+    /// Largest bootstrap work `R x B x series` (resamples times day blocks
+    /// times the resampled series of a run, a study or a comparison): one
+    /// addition each, about ten seconds of one core at the limit. The default
+    /// study on the largest record draws 4.2e7 and resamples about 180
+    /// series (7.5e9).
+    pub const MAX_BOOTSTRAP_WORK: u64 = 20_000_000_000;
+    /// Largest number of epochs `awe scale` samples per sweep point.
+    pub const MAX_SCALE_EPOCHS: usize = 10_000;
 }
 
 /// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.

@@ -11,7 +11,7 @@
 //! epoch of [`crate::sim::Policy`].
 
 use crate::bootstrap::{self, Bootstrap};
-use crate::config::{ConfigError, Params};
+use crate::config::{limits, ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
 use crate::names::NameError;
@@ -72,14 +72,19 @@ impl Default for Evaluation {
 }
 
 /// The bootstrap settings of a report.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BootstrapInfo {
-    /// Resamples `R` (0: no intervals).
+    /// Resamples `R` asked for (0: no intervals).
     pub resamples: usize,
     /// Seed of the generator (ChaCha8, `seed_from_u64`).
     pub seed: u64,
     /// Intervals per block (one day).
     pub block_intervals: usize,
+    /// Day blocks `B` of the evaluated part (the last one takes the remainder).
+    pub blocks: usize,
+    /// Why every `ci95` is `null` (`None` when there are intervals): the
+    /// bootstrap is off, or fewer than 10 day blocks were evaluated.
+    pub ci95_reason: Option<String>,
 }
 
 /// What a report says about its evaluation.
@@ -124,8 +129,11 @@ pub struct Setup {
     pub sums: Option<SigmaSums>,
     /// Which forecast.
     pub forecast: ForecastKind,
-    /// Day blocks over the evaluated part (`None` with 0 resamples).
+    /// Day blocks over the evaluated part (`None` with 0 resamples or
+    /// fewer than [`bootstrap::MIN_BLOCKS`] blocks).
     pub bootstrap: Option<Bootstrap>,
+    /// Resamples asked for.
+    pub resamples: usize,
 }
 
 /// `S = round(D * 86400 / tau)`, halves up.
@@ -167,12 +175,10 @@ impl Evaluation {
                 });
             }
         }
-        if self.bootstrap > bootstrap::MAX_RESAMPLES {
-            return Err(RunError::Option {
-                name: "bootstrap",
-                value: self.bootstrap.to_string(),
-                expected: "at most 1000000 resamples (0 = off)",
-            });
+        if self.bootstrap > limits::MAX_RESAMPLES {
+            return Err(
+                ConfigError::Count { name: "bootstrap", value: self.bootstrap, max: limits::MAX_RESAMPLES }.into()
+            );
         }
         Ok(())
     }
@@ -205,7 +211,19 @@ impl Evaluation {
             (SigmaMode::Online, _) => sums.at_epoch(k - 1),
         };
         let test = Wind { x: wind.x[first * wind.n..].to_vec(), n: wind.n };
-        let bootstrap = (self.bootstrap > 0).then(|| Bootstrap::days(test.intervals(), params.tau_s, self.bootstrap));
+        let blocks = bootstrap::block_count(test.intervals(), bootstrap::day_block(params.tau_s));
+        let draws = self.bootstrap as f64 * blocks as f64;
+        if draws > limits::MAX_BOOTSTRAP_DRAWS as f64 {
+            return Err(RunError::Limit {
+                name: "bootstrap",
+                value: self.bootstrap.to_string(),
+                what: "resamples x day blocks",
+                count: draws,
+                limit: limits::MAX_BOOTSTRAP_DRAWS as u64,
+            });
+        }
+        let bootstrap = (self.bootstrap > 0 && blocks >= bootstrap::MIN_BLOCKS)
+            .then(|| Bootstrap::days(test.intervals(), params.tau_s, self.bootstrap));
         Ok(Setup {
             params: params.clone(),
             grid,
@@ -218,6 +236,7 @@ impl Evaluation {
             sums: (mode == SigmaMode::Online).then_some(sums),
             forecast: self.forecast,
             bootstrap,
+            resamples: self.bootstrap,
         })
     }
 }
@@ -228,8 +247,37 @@ impl Setup {
         self.train_days.is_some()
     }
 
+    /// Day blocks `B` of the evaluated part.
+    pub fn blocks(&self) -> usize {
+        bootstrap::block_count(self.test.intervals(), bootstrap::day_block(self.params.tau_s))
+    }
+
+    /// Whether fewer than one day (`round(86400 / tau)` intervals) is
+    /// evaluated: then no finding can be assessed (METHOD.md 8).
+    pub fn under_a_day(&self) -> bool {
+        self.test.intervals() < bootstrap::day_block(self.params.tau_s)
+    }
+
+    /// Refuses a bootstrap whose work, resamples x day blocks x `series`
+    /// resampled series, exceeds [`limits::MAX_BOOTSTRAP_WORK`].
+    pub fn check_bootstrap_work(&self, series: usize) -> Result<(), RunError> {
+        let Some(b) = &self.bootstrap else { return Ok(()) };
+        let work = b.resamples() as f64 * b.blocks() as f64 * series as f64;
+        if work > limits::MAX_BOOTSTRAP_WORK as f64 {
+            return Err(RunError::Limit {
+                name: "bootstrap",
+                value: b.resamples().to_string(),
+                what: "the bootstrap's work (resamples x day blocks x resampled series)",
+                count: work,
+                limit: limits::MAX_BOOTSTRAP_WORK,
+            });
+        }
+        Ok(())
+    }
+
     /// What a report says about this evaluation.
     pub fn info(&self) -> EvaluationInfo {
+        let blocks = self.blocks();
         EvaluationInfo {
             train_days: self.train_days,
             train_intervals: self.first,
@@ -237,9 +285,15 @@ impl Setup {
             sigma: self.sigma_mode,
             forecast: self.forecast,
             bootstrap: BootstrapInfo {
-                resamples: self.bootstrap.as_ref().map_or(0, Bootstrap::resamples),
+                resamples: self.resamples,
                 seed: bootstrap::SEED,
                 block_intervals: bootstrap::day_block(self.params.tau_s),
+                blocks,
+                ci95_reason: if self.resamples == 0 {
+                    Some("the bootstrap is off (0 resamples)".to_string())
+                } else {
+                    bootstrap::no_interval_reason(blocks)
+                },
             },
         }
     }
@@ -378,6 +432,7 @@ pub fn run(
     subject: Subject,
 ) -> Result<RunOutcome, RunError> {
     let setup = evaluation.prepare(record, params)?;
+    setup.check_bootstrap_work(1)?;
     let omni = setup.omniscient();
     let name = |best: bool| if best { "fixed-best" } else { "fixed-worst" };
     let (label, trajectory, gate) = match subject {

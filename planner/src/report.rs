@@ -23,4 +23,18 @@ pub enum RunError {
         /// What is accepted.
         expected: &'static str,
     },
+    /// An option asks for more work than its limit allows.
+    #[error("option `{name}` = {value}: {what} is {count:?}, above the limit of {limit}")]
+    Limit {
+        /// The option, as on the command line.
+        name: &'static str,
+        /// Its value as given.
+        value: String,
+        /// What is counted.
+        what: &'static str,
+        /// The count it asks for (an `f64`, since it may exceed every integer type).
+        count: f64,
+        /// The largest accepted count.
+        limit: u64,
+    },
 }

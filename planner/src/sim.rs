@@ -233,11 +233,17 @@ impl Trajectory {
             p1_kw: mean(|p| p.p1),
             p2_kw: mean(|p| p.p2),
             p3_kw: mean(|p| p.p3),
-            ratio: mean_power_kw / omniscient_kw,
+            ratio: ratio(mean_power_kw, omniscient_kw),
             travel_km: self.moves_km.iter().map(|u| u.abs()).sum(),
             moves: self.moves_km.iter().filter(|u| **u != 0.0).count(),
         }
     }
+}
+
+/// The actualized power ratio `mean / omniscient`, defined only when the
+/// omniscient mean is positive (METHOD.md 8).
+pub fn ratio(mean_kw: f64, omniscient_kw: f64) -> Option<f64> {
+    (omniscient_kw > 0.0).then(|| mean_kw / omniscient_kw)
 }
 
 /// Season metrics of one run.
@@ -251,8 +257,11 @@ pub struct Metrics {
     pub p2_kw: f64,
     /// Mean adjustment cost `p3` (kW).
     pub p3_kw: f64,
-    /// Actualized power ratio: mean net power / omniscient mean net power.
-    pub ratio: f64,
+    /// Actualized power ratio: mean net power / omniscient mean net power;
+    /// `None` (`null`, printed `n/a`) when the omniscient mean is not
+    /// positive, where a ratio of two negative powers would rank a worse
+    /// policy above 1 (METHOD.md 8).
+    pub ratio: Option<f64>,
     /// Total climb plus descent (km).
     pub travel_km: f64,
     /// Number of intervals with a move.
@@ -521,7 +530,7 @@ mod tests {
                 let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
                 let t = simulate(&p, &wind).unwrap();
                 assert_eq!(t.gates[0], grid.start());
-                assert!(t.metrics(omni).ratio <= 1.0 + 1e-12, "{sensor} {objective}");
+                assert!(t.metrics(omni).ratio.unwrap() <= 1.0 + 1e-12, "{sensor} {objective}");
                 // every move respects the rate limit
                 assert!(t.moves_km.iter().all(|u| u.abs() <= 0.3 + 1e-12));
             }

@@ -315,8 +315,9 @@ fn memory_prefers_an_older_reading_nearer_the_candidate() {
 
 #[test]
 fn bootstrap_of_a_constant_collapses_and_a_paired_self_difference_is_zero() {
+    // 61 whole days and 31 intervals: the last block takes the remainder
     let b = Bootstrap::new(62 * 48 - 17, 48, 2000, SEED);
-    assert_eq!(b.blocks(), 62);
+    assert_eq!(b.blocks(), 61);
     for c in [0.5, 2.0, 33.25] {
         assert_eq!(interval95(&b.means(&vec![c; b.intervals()])), Some([c, c]));
     }
@@ -467,8 +468,11 @@ fn a_split_study_reports_the_trained_baselines() {
     assert_eq!(json["evaluation"]["train_days"], 3.0);
     for b in ["fixed_trained_best", "fixed_trained_worst"] {
         assert!(json["baselines"][b]["altitude_m"].is_number(), "{b}");
-        assert!(json["baselines"][b]["ci95"].is_array(), "{b}");
+        // five test days: too few blocks for an interval (METHOD.md 11.4)
+        assert!(json["baselines"][b]["ci95"].is_null(), "{b}");
     }
+    assert_eq!(json["evaluation"]["bootstrap"]["blocks"], 5);
+    assert_eq!(json["evaluation"]["bootstrap"]["ci95_reason"], "5 day blocks; an interval needs at least 10");
     let omni = r.baselines.omniscient.metrics.mean_power_kw;
     assert!(r.scenarios.iter().all(|s| s.metrics.mean_power_kw <= omni + 1e-12));
     // hindsight is at least as good as the trained choice on the test part
@@ -478,7 +482,8 @@ fn a_split_study_reports_the_trained_baselines() {
 
 #[test]
 fn single_runs_and_compare_use_the_evaluation() {
-    let rec = slice(&default_record(), 0, 6 * 48);
+    // 12 test days: enough day blocks for intervals (METHOD.md 11.4)
+    let rec = slice(&default_record(), 0, 14 * 48);
     let params = Params::default();
     let eval = Evaluation {
         train_days: Some(2.0),
@@ -493,8 +498,9 @@ fn single_runs_and_compare_use_the_evaluation() {
     };
     let one = evaluation::run(&rec, &params, &eval, subject).unwrap();
     assert_eq!(one.first, 96);
-    assert_eq!(one.trajectory.gates.len(), 6 * 48 - 96);
-    assert!(one.ci95.is_some() && one.metrics.ratio <= 1.0 + 1e-12);
+    assert_eq!(one.trajectory.gates.len(), 14 * 48 - 96);
+    assert!(one.ci95.is_some() && one.metrics.ratio.unwrap() <= 1.0 + 1e-12);
+    assert_eq!(one.evaluation.bootstrap.ci95_reason, None);
     let report = planner::study::run_evaluated(
         &rec,
         String::new(),
@@ -517,7 +523,7 @@ fn single_runs_and_compare_use_the_evaluation() {
     let cmp = planner::compare::compare_evaluated(&rec, &params, &options, &eval).unwrap();
     assert_eq!(cmp.rows[0].mean_power_kw, one.metrics.mean_power_kw);
     assert_eq!(cmp.rows[0].ci95, one.ci95);
-    assert_eq!(cmp.intervals, 6 * 48 - 96);
+    assert_eq!(cmp.intervals, 14 * 48 - 96);
     let trained = evaluation::run(&rec, &params, &eval, Subject::FixedTrained(true)).unwrap();
     assert!(trained.altitude_m.is_some());
 }

@@ -47,7 +47,7 @@ pub struct CompareRow {
     /// Mean net power over the season (kW).
     pub mean_power_kw: f64,
     /// Mean net power / omniscient mean net power.
-    pub ratio: f64,
+    pub ratio: Option<f64>,
     /// Decision epochs.
     pub epochs: usize,
     /// Epochs where the planner's first move differs from DP's.

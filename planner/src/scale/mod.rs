@@ -5,7 +5,7 @@
 //! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
 //! the growth exponent of each planner (the slope of the log-log line).
 
-use crate::config::Params;
+use crate::config::{limits, ConfigError, Params};
 use crate::forecast::Sigma;
 use crate::grid::Grid;
 use crate::objective::Objective;
@@ -186,8 +186,8 @@ fn measure(
 /// Runs the scaling study on `record` (interpolated for the spacing sweep).
 pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result<ScaleReport, RunError> {
     params.validate()?;
-    if options.epochs == 0 {
-        return Err(RunError::Option { name: "epochs", value: "0".into(), expected: "at least 1" });
+    if !(1..=limits::MAX_SCALE_EPOCHS).contains(&options.epochs) {
+        return Err(ConfigError::Count { name: "epochs", value: options.epochs, max: limits::MAX_SCALE_EPOCHS }.into());
     }
     let mut rows = Vec::new();
     for &dh in &options.spacings_m {

@@ -19,6 +19,107 @@ use crate::bootstrap::interval95;
 use crate::stats::{pct, slope};
 use serde::Serialize;
 
+/// The verdict on a claim (METHOD.md 8): whether its value lies in its band.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Verdict {
+    /// The 95 % interval (or, without one, the value) lies inside the band.
+    #[serde(rename = "holds")]
+    Holds,
+    /// The 95 % interval (or, without one, the value) lies entirely outside the band.
+    #[serde(rename = "fails")]
+    Fails,
+    /// The 95 % interval meets both the band and its outside.
+    #[serde(rename = "inconclusive")]
+    Inconclusive,
+    /// The claim cannot be assessed on this record (the finding says why).
+    #[serde(rename = "n/a")]
+    NotAssessable,
+}
+
+impl Verdict {
+    /// The word of reports and tables: `holds`, `fails`, `inconclusive`, `n/a`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::Fails => "fails",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::NotAssessable => "n/a",
+        }
+    }
+
+    /// A two-part claim's verdict from its parts' (METHOD.md 8): `holds`
+    /// when both hold, `fails` when either fails, `n/a` when either is
+    /// `n/a`, else `inconclusive`.
+    pub fn both(a: Verdict, b: Verdict) -> Verdict {
+        use Verdict::*;
+        match (a, b) {
+            (Holds, Holds) => Holds,
+            (Fails, _) | (_, Fails) => Fails,
+            (NotAssessable, _) | (_, NotAssessable) => NotAssessable,
+            _ => Inconclusive,
+        }
+    }
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What a verdict rests on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// The 95 % bootstrap interval of the value.
+    Interval,
+    /// The point value alone (no interval: the bootstrap is off or has fewer than 10 day blocks).
+    Point,
+}
+
+/// A claim's band: the values for which it holds (METHOD.md 8's table).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Lower bound (`None`: unbounded).
+    pub lo: Option<f64>,
+    /// Upper bound (`None`: unbounded).
+    pub hi: Option<f64>,
+    /// Whether the upper bound itself is outside the band (the slope's `< 0`).
+    pub strict_hi: bool,
+    /// Widening of both bounds (the decimal alpha grid's rounding).
+    pub slack: f64,
+}
+
+impl Band {
+    /// Whether `x` lies in the band.
+    pub fn contains(&self, x: f64) -> bool {
+        let above = self.lo.is_none_or(|lo| x >= lo - self.slack);
+        let below = self.hi.is_none_or(|hi| if self.strict_hi { x < hi } else { x <= hi + self.slack });
+        above && below
+    }
+
+    /// Whether no point of `[lo, hi]` lies in the band.
+    fn misses(&self, [lo, hi]: [f64; 2]) -> bool {
+        let below = self.lo.is_some_and(|b| hi < b - self.slack);
+        let above = self.hi.is_some_and(|b| if self.strict_hi { lo >= b } else { lo > b + self.slack });
+        below || above
+    }
+
+    /// The verdict on a value `x` with its 95 % interval `ci` (`None`:
+    /// judged by the point value).
+    pub fn verdict(&self, x: f64, ci: Option<[f64; 2]>) -> (Verdict, Basis) {
+        match ci {
+            // The band is an interval, so it holds the whole of [lo, hi]
+            // exactly when it holds both ends.
+            Some([lo, hi]) if self.contains(lo) && self.contains(hi) => (Verdict::Holds, Basis::Interval),
+            Some(ci) if self.misses(ci) => (Verdict::Fails, Basis::Interval),
+            Some(_) => (Verdict::Inconclusive, Basis::Interval),
+            None if self.contains(x) => (Verdict::Holds, Basis::Point),
+            None => (Verdict::Fails, Basis::Point),
+        }
+    }
+}
+
 /// A headline claim of the reference study, checked on this record.
 #[derive(Debug, Clone, Serialize)]
 pub struct Finding {
@@ -26,21 +127,29 @@ pub struct Finding {
     pub claim: String,
     /// What this run measured.
     pub measured: String,
-    /// Whether the claim holds here, by the bands of METHOD.md section 8.
+    /// The verdict (METHOD.md 8).
+    pub verdict: Verdict,
+    /// Whether the claim holds (`verdict == holds`), kept for readers of
+    /// earlier reports.
     pub holds: bool,
+    /// What the verdict rests on (`null` when `n/a`; for a two-part claim
+    /// `interval` only when both parts' verdicts rest on intervals).
+    pub basis: Option<Basis>,
+    /// Why the claim cannot be assessed (`n/a` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
     /// The band `[lo, hi]` of values for which the claim holds (`null`:
     /// unbounded), for each part of a two-part claim.
     pub band: [Option<f64>; 2],
-    /// The measured value: `d = P_a / P_b - 1` as a fraction; for the parity
-    /// claim the `d` of larger magnitude of its two parts; for PI the larger
-    /// moves fraction (moves / decision epochs) of its two parts; the slope
-    /// in kW per unit alpha; `alpha*`. `None` when undefined (a slope with
-    /// fewer than two alphas past the best).
+    /// The measured value: `d = P_a / P_b - 1` as a fraction; the slope in kW
+    /// per unit alpha; `alpha*`. `None` for a two-part claim (its parts have
+    /// the values) and where the claim cannot be assessed.
     pub value: Option<f64>,
-    /// 95 % bootstrap interval of `value` (`None` without the bootstrap).
+    /// 95 % bootstrap interval of `value` (`None` without the bootstrap, with
+    /// fewer than 10 day blocks, and for a two-part claim).
     pub ci95: Option<[f64; 2]>,
     /// The two parts of a two-sensor claim (single, multiple), each with its
-    /// value and interval; empty for the others.
+    /// value, interval and verdict; empty for the others.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub parts: Vec<FindingPart>,
 }
@@ -50,10 +159,14 @@ pub struct Finding {
 pub struct FindingPart {
     /// `single` or `multiple`.
     pub name: &'static str,
-    /// Its value (`d` or moves fraction).
-    pub value: f64,
+    /// Its value (`d` or moves fraction); `None` where it cannot be assessed.
+    pub value: Option<f64>,
     /// Its 95 % bootstrap interval.
     pub ci95: Option<[f64; 2]>,
+    /// Its verdict.
+    pub verdict: Verdict,
+    /// What its verdict rests on (`null` when `n/a`).
+    pub basis: Option<Basis>,
 }
 
 /// What the findings are computed from (sensors in `Sensor::ALL` order:
@@ -84,15 +197,6 @@ struct Values {
     /// Index of the best alpha for multiple (ties: the smallest alpha).
     best_alpha: usize,
     slope: Option<f64>,
-}
-
-/// The `d` of larger magnitude (ties: the first).
-fn larger(a: f64, b: f64) -> f64 {
-    if b.abs() > a.abs() {
-        b
-    } else {
-        a
-    }
 }
 
 /// Index of the first maximum.
@@ -126,16 +230,16 @@ fn values(s: &Sample, alphas: &[f64]) -> Values {
     }
 }
 
-/// The six statistics of one sample, in finding order, with the parts of
-/// the two-sensor findings: `[value, part single, part multiple]`.
+/// The six statistics of one sample, in finding order: `[value, NaN, NaN]`,
+/// or for a two-sensor finding `[NaN, part single, part multiple]`.
 fn statistics(s: &Sample, alphas: &[f64]) -> [[f64; 3]; 6] {
     let v = values(s, alphas);
     let nan = f64::NAN;
     [
         [v.remote_multiple, nan, nan],
         [v.remote_single, nan, nan],
-        [larger(v.single_fixed, v.multiple_fixed), v.single_fixed, v.multiple_fixed],
-        [s.pi_moves[0].max(s.pi_moves[1]), s.pi_moves[0], s.pi_moves[1]],
+        [nan, v.single_fixed, v.multiple_fixed],
+        [nan, s.pi_moves[0], s.pi_moves[1]],
         [v.slope.unwrap_or(nan), nan, nan],
         [alphas[v.best_alpha], nan, nan],
     ]
@@ -144,7 +248,7 @@ fn statistics(s: &Sample, alphas: &[f64]) -> [[f64; 3]; 6] {
 /// METHOD.md section 8's band of each claim, `[lo, hi]` (`None`: unbounded):
 /// the claim holds when its value (each part, for the two-part claims) lies in
 /// it; the slope's upper bound 0 is strict, and `alpha*` gets 1e-9 of slack
-/// for the decimal alpha grid.
+/// for the decimal alpha grid ([`band`]).
 pub const BANDS: [[Option<f64>; 2]; 6] = [
     [Some(0.055), Some(0.165)],
     [Some(0.075), Some(0.225)],
@@ -154,35 +258,70 @@ pub const BANDS: [[Option<f64>; 2]; 6] = [
     [Some(0.49), Some(0.59)],
 ];
 
-/// Whether `x` lies in `band` (`slack` widens it; `strict` excludes the upper bound).
-fn in_band(x: f64, band: [Option<f64>; 2], slack: f64, strict: bool) -> bool {
-    let above = band[0].is_none_or(|lo| x >= lo - slack);
-    let below = band[1].is_none_or(|hi| if strict { x < hi } else { x <= hi + slack });
-    above && below
+/// The band of finding `f` (index into [`BANDS`]) with its strictness and slack.
+pub fn band(f: usize) -> Band {
+    Band { lo: BANDS[f][0], hi: BANDS[f][1], strict_hi: f == SLOPE, slack: if f == ALPHA { 1e-9 } else { 0.0 } }
 }
 
-/// Whether each claim holds for the statistics `st` (value in column 0, the
-/// parts of a two-part claim in columns 1 and 2), by [`BANDS`].
-fn holds(st: &[[f64; 3]; 6]) -> [bool; 6] {
-    let b = |f: usize, c: usize| in_band(st[f][c], BANDS[f], 0.0, false);
-    [
-        b(0, 0),
-        b(1, 0),
-        b(2, 1) && b(2, 2),
-        b(3, 1) && b(3, 2),
-        in_band(st[4][0], BANDS[4], 0.0, true),
-        in_band(st[5][0], BANDS[5], 1e-9, false),
-    ]
+/// The findings in report order.
+const SLOPE: usize = 4;
+const ALPHA: usize = 5;
+
+/// Why the UCB claims (the slope, `alpha*`) cannot be assessed on `s`, if so
+/// (METHOD.md 8): a flat sweep of the multiple sensor (every alpha ties), and
+/// for the slope fewer than two swept alphas above the best.
+fn ucb_reasons(s: &Sample, alphas: &[f64]) -> [Option<String>; 2] {
+    let sweep = &s.sweep[1];
+    let (lo, hi) = sweep.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let scale = sweep.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if hi - lo <= 1e-9 * scale {
+        let why = format!(
+            "the UCB sweep of the multiple sensor is flat ({} alphas within {:.3e} kW of {hi:.3} kW): every alpha ties",
+            sweep.len(),
+            hi - lo
+        );
+        return [Some(why.clone()), Some(why)];
+    }
+    let best = argmax(sweep);
+    let above = alphas.len() - 1 - best;
+    let slope = (above < 2)
+        .then(|| format!("fewer than two swept alphas above the best ({above} above alpha* = {:.2})", alphas[best]));
+    [slope, None]
+}
+
+/// A value and its interval judged in `band`; `reason` makes it `n/a`.
+fn judge(
+    band: Band,
+    value: f64,
+    ci: Option<[f64; 2]>,
+    reason: Option<&str>,
+) -> (Verdict, Option<Basis>, Option<String>) {
+    match reason {
+        Some(why) => (Verdict::NotAssessable, None, Some(why.to_string())),
+        None if !value.is_finite() => {
+            (Verdict::NotAssessable, None, Some("the value is undefined on this record".to_string()))
+        }
+        None => {
+            let (v, b) = band.verdict(value, ci);
+            (v, Some(b), None)
+        }
+    }
 }
 
 /// The reference study's headline claims, measured on `point` (with
 /// `moves` the PI moves of single and multiple, for the text), with the
 /// intervals of `resamples` (one [`Sample`] per bootstrap resample; empty:
-/// no intervals). `alphas` is the UCB sweep, ascending.
-pub(super) fn findings(point: &Sample, moves: [usize; 2], alphas: &[f64], resamples: &[Sample]) -> Vec<Finding> {
+/// no intervals). `alphas` is the UCB sweep, ascending. `all_na` makes every
+/// claim `n/a` with that reason (fewer than one day evaluated).
+pub(super) fn findings(
+    point: &Sample,
+    moves: [usize; 2],
+    alphas: &[f64],
+    resamples: &[Sample],
+    all_na: Option<&str>,
+) -> Vec<Finding> {
     let st = statistics(point, alphas);
     let v = values(point, alphas);
-    let ok = holds(&st);
     // Resampled statistics: for finding f and column c, every resample's value.
     let mut cis = [[None; 3]; 6];
     if !resamples.is_empty() {
@@ -195,6 +334,14 @@ pub(super) fn findings(point: &Sample, moves: [usize; 2], alphas: &[f64], resamp
             }
         }
     }
+    let [slope_na, alpha_na] = ucb_reasons(point, alphas);
+    let reason = |f: usize| -> Option<String> {
+        all_na.map(str::to_string).or(match f {
+            SLOPE => slope_na.clone(),
+            ALPHA => alpha_na.clone(),
+            _ => None,
+        })
+    };
     let [single, multiple, remote] = v.best;
     let fixed = point.fixed;
     let best_alpha = alphas[v.best_alpha];
@@ -239,21 +386,58 @@ pub(super) fn findings(point: &Sample, moves: [usize; 2], alphas: &[f64], resamp
     texts
         .into_iter()
         .enumerate()
-        .map(|(f, (claim, measured))| Finding {
-            claim: claim.into(),
-            measured,
-            holds: ok[f],
-            band: BANDS[f],
-            value: (!st[f][0].is_nan()).then_some(st[f][0]),
-            ci95: cis[f][0],
-            parts: if st[f][1].is_nan() {
-                Vec::new()
-            } else {
-                vec![
-                    FindingPart { name: "single", value: st[f][1], ci95: cis[f][1] },
-                    FindingPart { name: "multiple", value: st[f][2], ci95: cis[f][2] },
-                ]
-            },
+        .map(|(f, (claim, measured))| {
+            let why = reason(f);
+            if st[f][1].is_nan() {
+                let (verdict, basis, reason) = judge(band(f), st[f][0], cis[f][0], why.as_deref());
+                let assessed = verdict != Verdict::NotAssessable;
+                return Finding {
+                    claim: claim.into(),
+                    measured,
+                    verdict,
+                    holds: verdict == Verdict::Holds,
+                    basis,
+                    reason,
+                    band: BANDS[f],
+                    value: assessed.then_some(st[f][0]),
+                    ci95: if assessed { cis[f][0] } else { None },
+                    parts: Vec::new(),
+                };
+            }
+            let parts: Vec<FindingPart> = [(1, "single"), (2, "multiple")]
+                .into_iter()
+                .map(|(c, name)| {
+                    let (verdict, basis, _) = judge(band(f), st[f][c], cis[f][c], why.as_deref());
+                    let assessed = verdict != Verdict::NotAssessable;
+                    FindingPart {
+                        name,
+                        value: assessed.then_some(st[f][c]),
+                        ci95: if assessed { cis[f][c] } else { None },
+                        verdict,
+                        basis,
+                    }
+                })
+                .collect();
+            let verdict = Verdict::both(parts[0].verdict, parts[1].verdict);
+            let basis = match (parts[0].basis, parts[1].basis) {
+                _ if verdict == Verdict::NotAssessable => None,
+                (Some(Basis::Interval), Some(Basis::Interval)) => Some(Basis::Interval),
+                _ => Some(Basis::Point),
+            };
+            let reason = (verdict == Verdict::NotAssessable)
+                .then(|| why.unwrap_or_else(|| "a part's value is undefined on this record".to_string()));
+            Finding {
+                claim: claim.into(),
+                measured,
+                verdict,
+                holds: verdict == Verdict::Holds,
+                basis,
+                reason,
+                band: BANDS[f],
+                value: None,
+                ci95: None,
+                parts,
+            }
         })
         .collect()
 }
@@ -261,12 +445,13 @@ pub(super) fn findings(point: &Sample, moves: [usize; 2], alphas: &[f64], resamp
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn sample(remote: f64, multiple: f64, single: f64, fixed: f64) -> Sample {
         Sample {
             ee: [single, multiple, remote],
             pi: [0.0; 3],
-            sweep: [vec![0.0, 0.0], vec![0.0, 0.0], vec![0.0, 0.0]],
+            sweep: [vec![0.0, 0.0], vec![2.0, 1.0], vec![0.0, 0.0]],
             fixed,
             pi_moves: [0.0, 0.02],
         }
@@ -276,19 +461,140 @@ mod tests {
     fn claims_are_judged_by_magnitude() {
         let alphas = [0.54, 0.55];
         // remote +11% over multiple, +15% over single; single -4%, multiple -3.5% vs fixed
-        let f = findings(&sample(111.0, 100.0, 111.0 / 1.15, 100.0), [0, 3], &alphas, &[]);
+        let f = findings(&sample(111.0, 100.0, 111.0 / 1.15, 100.0), [0, 3], &alphas, &[], None);
         assert!(f[0].holds && f[1].holds, "{f:?}");
+        assert_eq!((f[0].verdict, f[0].basis), (Verdict::Holds, Some(Basis::Point)));
         assert!((f[0].value.unwrap() - 0.11).abs() < 1e-12);
-        assert!(f[2].holds);
-        assert!(!f[3].holds, "multiple moves 2% of epochs");
-        assert_eq!(f[3].value, Some(0.02));
-        assert_eq!(f[5].value, Some(0.54));
-        assert!(f[5].holds);
-        assert!(!f[4].holds && f[4].value.is_none(), "one alpha past the best: no slope");
+        assert_eq!(f[2].verdict, Verdict::Holds);
+        // two-part claims: no value or interval of their own
+        assert_eq!((f[2].value, f[2].ci95, f[2].parts.len()), (None, None, 2));
+        assert_eq!(f[3].verdict, Verdict::Fails, "multiple moves 2% of epochs");
+        assert_eq!(f[3].parts[0].verdict, Verdict::Holds);
+        assert_eq!((f[3].parts[1].value, f[3].parts[1].verdict), (Some(0.02), Verdict::Fails));
+        assert_eq!((f[5].value, f[5].verdict), (Some(0.54), Verdict::Holds));
+        // best alpha 0.54 with one alpha above it: the slope cannot be assessed
+        assert_eq!((f[4].verdict, f[4].value, f[4].basis), (Verdict::NotAssessable, None, None));
+        assert!(f[4].reason.as_deref().unwrap().contains("fewer than two swept alphas above the best"), "{f:?}");
+        assert!(!f[4].holds);
         // +30% is "beats" by sign but not "by about 11%"
-        let f = findings(&sample(130.0, 100.0, 100.0, 100.0), [0, 0], &alphas, &[]);
-        assert!(!f[0].holds && !f[1].holds);
-        assert_eq!(f[2].parts.len(), 2);
-        assert!(f[2].ci95.is_none());
+        let f = findings(&sample(130.0, 100.0, 100.0, 100.0), [0, 0], &alphas, &[], None);
+        assert_eq!((f[0].verdict, f[1].verdict), (Verdict::Fails, Verdict::Fails));
+    }
+
+    #[test]
+    fn a_flat_sweep_leaves_the_alpha_claims_unassessed() {
+        let alphas = [0.5, 0.6, 0.7, 0.8];
+        let mut s = sample(111.0, 100.0, 96.0, 100.0);
+        // equal up to rounding error: the sign of the slope means nothing
+        s.sweep[1] = vec![50.809, 50.809 + 1e-12, 50.809 - 1e-12, 50.809];
+        let f = findings(&s, [0, 0], &alphas, &[], None);
+        for k in [SLOPE, ALPHA] {
+            assert_eq!(f[k].verdict, Verdict::NotAssessable, "{:?}", f[k]);
+            assert!(f[k].reason.as_deref().unwrap().contains("flat"), "{:?}", f[k]);
+        }
+        assert_eq!(f[0].verdict, Verdict::Holds);
+        // a sweep that falls by more than the rounding: assessed
+        s.sweep[1] = vec![50.7, 51.0, 50.9, 50.8];
+        let f = findings(&s, [0, 0], &alphas, &[], None);
+        assert_eq!((f[SLOPE].verdict, f[ALPHA].verdict), (Verdict::Holds, Verdict::Fails));
+    }
+
+    #[test]
+    fn under_a_day_every_claim_is_unassessed() {
+        let f = findings(&sample(111.0, 100.0, 96.0, 100.0), [0, 0], &[0.54, 0.55], &[], Some("too short"));
+        for x in &f {
+            assert_eq!((x.verdict, x.basis, x.reason.as_deref()), (Verdict::NotAssessable, None, Some("too short")));
+            assert!(x.value.is_none() && x.ci95.is_none() && !x.holds);
+            assert!(x.parts.iter().all(|p| p.verdict == Verdict::NotAssessable && p.value.is_none()));
+        }
+    }
+
+    #[test]
+    fn intervals_decide_against_the_point() {
+        // a point inside the band but an interval reaching out of it
+        let resamples: Vec<Sample> =
+            (0..41).map(|i| sample(100.0 * (1.0 + 0.005 * i as f64), 90.0, 87.0, 90.0)).collect();
+        let f = findings(&sample(100.0, 90.0, 87.0, 90.0), [0, 0], &[0.54, 0.55], &resamples, None);
+        // point d = 0.111; resampled d from 0.111 to 0.222
+        assert_eq!((f[0].verdict, f[0].basis), (Verdict::Inconclusive, Some(Basis::Interval)), "{:?}", f[0]);
+        assert!(f[0].ci95.unwrap()[1] > 0.165);
+        assert_eq!(f[2].basis, Some(Basis::Interval));
+    }
+
+    #[test]
+    fn two_part_verdicts_combine_as_method_8_says() {
+        use Verdict::*;
+        let all = [Holds, Fails, Inconclusive, NotAssessable];
+        for a in all {
+            for b in all {
+                let want = if a == Holds && b == Holds {
+                    Holds
+                } else if a == Fails || b == Fails {
+                    Fails
+                } else if a == NotAssessable || b == NotAssessable {
+                    NotAssessable
+                } else {
+                    Inconclusive
+                };
+                assert_eq!(Verdict::both(a, b), want, "{a} {b}");
+                assert_eq!(Verdict::both(a, b), Verdict::both(b, a));
+            }
+        }
+    }
+
+    /// A band's edges, from a seeded draw.
+    fn arb_band() -> impl Strategy<Value = Band> {
+        (
+            prop::option::of(-2.0f64..2.0),
+            prop::option::of(0.0f64..3.0),
+            any::<bool>(),
+            prop_oneof![Just(0.0), Just(1e-9), Just(0.1)],
+        )
+            .prop_map(|(lo, width, strict_hi, slack)| Band {
+                lo,
+                hi: width.map(|w| lo.unwrap_or(0.0) + w),
+                strict_hi,
+                slack,
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+        /// Section 8's rule, checked on the points of the interval: holds
+        /// when every point lies in the band, fails when none does,
+        /// inconclusive when some do and some do not; without an interval,
+        /// the point value alone.
+        #[test]
+        fn verdicts_follow_the_interval_and_the_band(
+            band in arb_band(),
+            a in -3.0f64..4.0,
+            w in 0.0f64..2.0,
+            x in -3.0f64..4.0,
+        ) {
+            let ci = [a, a + w];
+            let (verdict, basis) = band.verdict(x, Some(ci));
+            prop_assert_eq!(basis, Basis::Interval);
+            // The interval's ends, a fine grid inside it and the band's edges
+            // (where they fall inside it) decide membership of the whole.
+            let mut points: Vec<f64> = (0..=400).map(|i| a + w * i as f64 / 400.0).collect();
+            for edge in [band.lo.map(|l| l - band.slack), band.hi, band.hi.map(|h| h + band.slack)].into_iter().flatten() {
+                for e in [edge, edge.next_down(), edge.next_up()] {
+                    if e >= ci[0] && e <= ci[1] {
+                        points.push(e);
+                    }
+                }
+            }
+            let inside = points.iter().filter(|&&p| band.contains(p)).count();
+            let want = if inside == points.len() {
+                Verdict::Holds
+            } else if inside == 0 {
+                Verdict::Fails
+            } else {
+                Verdict::Inconclusive
+            };
+            prop_assert_eq!(verdict, want, "band {:?} interval {:?}", band, ci);
+            let point = band.verdict(x, None);
+            prop_assert_eq!(point, (if band.contains(x) { Verdict::Holds } else { Verdict::Fails }, Basis::Point));
+        }
     }
 }

@@ -7,11 +7,11 @@
 
 mod findings;
 
+pub use findings::{band, Band, Basis, Finding, FindingPart, Verdict, BANDS};
 use findings::{findings, Sample};
-pub use findings::{Finding, FindingPart};
 
 use crate::bootstrap::{interval95, Bootstrap};
-use crate::config::Params;
+use crate::config::{limits, Params};
 use crate::evaluation::{net, Evaluation, EvaluationInfo, Setup};
 use crate::objective::Objective;
 use crate::power::power;
@@ -127,21 +127,33 @@ pub struct StudyReport {
 }
 
 /// Parses a sweep `start:stop:step` (inclusive), e.g. `0.50:0.99:0.01`.
+/// The number of alphas is counted before any is built and bounded by
+/// [`limits::MAX_ALPHAS`]; each alpha is rounded to 1e-12 (so that
+/// `0.5 + 4 * 0.01` prints and compares as 0.54) and must stay in `(0, 1]`.
 pub fn parse_alphas(spec: &str) -> Result<Vec<f64>, RunError> {
-    let bad = || RunError::Option {
-        name: "alphas",
-        value: spec.to_string(),
-        expected: "start:stop:step with 0 < start <= stop <= 1, step > 0",
-    };
+    let bad = |expected| RunError::Option { name: "alphas", value: spec.to_string(), expected };
+    let form = "start:stop:step with 0 < start <= stop <= 1 and a finite step > 0";
     let parts: Vec<f64> =
-        spec.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
-    let [a, b, d] = parts[..] else { return Err(bad()) };
-    if !(a > 0.0 && a <= b && b <= 1.0 && d > 0.0) {
-        return Err(bad());
+        spec.split(':').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad(form))?;
+    let [a, b, d] = parts[..] else { return Err(bad(form)) };
+    if !(a > 0.0 && a <= b && b <= 1.0 && d > 0.0 && d.is_finite()) {
+        return Err(bad(form));
     }
-    let n = ((b - a) / d + 1e-9).floor() as usize;
-    // Rounded to 1e-12 so that 0.5 + 4 * 0.01 prints and compares as 0.54.
-    Ok((0..=n).map(|k| ((a + k as f64 * d) * 1e12).round() / 1e12).collect())
+    let count = ((b - a) / d + 1e-9).floor() + 1.0;
+    if count > limits::MAX_ALPHAS as f64 {
+        return Err(RunError::Limit {
+            name: "alphas",
+            value: spec.to_string(),
+            what: "the number of alphas",
+            count,
+            limit: limits::MAX_ALPHAS as u64,
+        });
+    }
+    let alphas: Vec<f64> = (0..count as usize).map(|k| ((a + k as f64 * d) * 1e12).round() / 1e12).collect();
+    if alphas[0] <= 0.0 {
+        return Err(bad("alphas of at least 1e-12 (each alpha is rounded to 1e-12)"));
+    }
+    Ok(alphas)
 }
 
 /// The default sweep `0.50, 0.51, ..., 0.99`.
@@ -210,6 +222,10 @@ pub fn run_evaluated(
     }
     let tick = execution.tick;
     let setup = evaluation.prepare(record, params)?;
+    // Resampled: every run, each gate's hold power (the hindsight fixed
+    // altitude is re-chosen on each resample), the baselines and the PI
+    // moves' numerators and denominators.
+    setup.check_bootstrap_work(Sensor::ALL.len() * (UCB0 + alphas.len()) + setup.grid.len() + 5 + 4)?;
     let grid = &setup.grid;
     let omni = setup.omniscient();
     let omni_kw = omni.mean_power_kw();
@@ -301,7 +317,14 @@ pub fn run_evaluated(
         None => Vec::new(),
         Some(b) => resample_findings(b, &setup, &per_sensor, &per_sensor_means, trained_best.as_ref().map(|x| &x.1)),
     };
-    let findings = findings(&point, moves, alphas, &resamples);
+    let short = setup.under_a_day().then(|| {
+        format!(
+            "fewer than one day evaluated: {} intervals, a day is {}",
+            setup.test.intervals(),
+            crate::bootstrap::day_block(params.tau_s)
+        )
+    });
+    let findings = findings(&point, moves, alphas, &resamples, short.as_deref());
     let sigma = setup.sigma;
     Ok(StudyReport {
         record: RecordInfo {
