@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from awe_mosaik.config import check_step, tau_of, turbine_scalars
+from awe_mosaik.config import check_hours, check_out_dir, check_step, check_timeout, tau_of, turbine_scalars
 from awe_mosaik.fmu import ConfigError, FmuDescription
 from awe_mosaik.network import DEFAULT_BUS, cigre_lv_feeder
 from awe_mosaik.paths import default_fmu_path, default_record_path
@@ -150,12 +150,12 @@ class FederationConfig:
         """
         if isinstance(self.step_s, bool) or not isinstance(self.step_s, (int, float)) or not self.step_s > 0:
             raise ConfigError(f"step_s = {self.step_s!r}: a positive number of seconds is required")
+        check_out_dir("out =", self.out)
         if self.core_type not in CORE_TYPES:
             raise ConfigError(f"core_type {self.core_type!r}: use one of {', '.join(CORE_TYPES)}")
         if self.broker_port is not None and not (isinstance(self.broker_port, int) and 1024 <= self.broker_port <= 65535):
             raise ConfigError(f"broker_port = {self.broker_port!r}: a port in 1024..65535 (or None for a free one)")
-        if not (isinstance(self.timeout_s, (int, float)) and self.timeout_s > 0):
-            raise ConfigError(f"timeout_s = {self.timeout_s!r} must be > 0")
+        check_timeout("timeout_s =", self.timeout_s)
         record_path = Path(self.record) if self.record is not None else default_record_path()
         fmu_path = Path(self.fmu) if self.fmu is not None else default_fmu_path()
         record = read_record(record_path)
@@ -169,19 +169,11 @@ class FederationConfig:
                 f"wind record {record.path} has {record.interval_s:g} s intervals but tau = {tau:g} s; "
                 "they must be equal (resample the record first)"
             )
-        total = self.hours * 3600.0 if isinstance(self.hours, (int, float)) else math.nan
-        steps = total / self.step_s
-        if not (math.isfinite(steps) and steps >= 1 and abs(steps - round(steps)) < 1e-9):
-            raise ConfigError(f"hours = {self.hours!r} must be a positive whole number of {self.step_s:g}-s steps")
-        steps = int(round(steps))
-        intervals = math.ceil(steps * self.step_s / tau - 1e-9)
         if isinstance(self.record_start, bool) or not isinstance(self.record_start, int) or self.record_start < 0:
             raise ConfigError(f"record_start = {self.record_start!r}: a non-negative integer (record interval) is required")
-        if self.record_start + intervals > len(record):
-            raise ConfigError(
-                f"{self.hours:g} h from record interval {self.record_start} need {intervals} intervals; "
-                f"the wind record {record.path} has {len(record)}"
-            )
+        steps, intervals = check_hours(
+            "hours =", self.hours, float(self.step_s), tau, len(record), record.path, self.record_start
+        )
         cigre_lv_feeder(self.bus)  # unknown bus: the error lists the bus names
         t0 = record.times[self.record_start]
         return Plan(

@@ -12,6 +12,7 @@ import math
 import os
 import shutil
 import weakref
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -54,15 +55,23 @@ class FmuDescription:
     """
 
     def __init__(self, path: str | os.PathLike[str] | None = None):
+        from .config import check_input_file  # the shared checks (which import this module)
+
         path = Path(path) if path is not None else default_fmu_path()
-        if not path.is_file():
+        if not path.exists():
             raise ConfigError(
                 f"AweTurbine FMU not found at {path}: build it with scripts/package-fmu "
                 "(it writes target/fmu/AweTurbine.fmu) or set AWE_FMU / the simulator's "
                 "'fmu' parameter to its path"
             )
+        check_input_file(path, "AweTurbine FMU")
+        if not zipfile.is_zipfile(path):
+            raise ConfigError(f"AweTurbine FMU {path} is not an FMU: not a zip archive")
         self.path = path
-        self.md = read_model_description(str(path))
+        try:
+            self.md = read_model_description(str(path))
+        except Exception as e:  # fmpy raises KeyError, XML and validation errors of its own
+            raise ConfigError(f"AweTurbine FMU {path}: no valid modelDescription.xml ({type(e).__name__}: {e})") from None
         if self.md.coSimulation is None:
             raise ConfigError(f"{path} is not a Co-Simulation FMU")
         self.model_identifier = self.md.coSimulation.modelIdentifier

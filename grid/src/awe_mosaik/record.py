@@ -76,9 +76,9 @@ def read_record(path: str | Path) -> Record:
         When the file is missing or the planner's reader refuses it (the
         message names the file, line and column), or a value is missing.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"wind record {path} not found")
+    from .config import check_input_file  # the shared checks (which import this module)
+
+    path = check_input_file(path, "wind record")
     awe = _awe()
     try:
         rec = awe.read_record(str(path))

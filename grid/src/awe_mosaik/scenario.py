@@ -39,6 +39,7 @@ from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
+from .config import check_hours, check_out_dir, check_step
 from .fmu import ConfigError, FmuDescription, TurbineInstance
 from .network import cigre_lv_feeder
 from .paths import default_awe_bin, default_fmu_path, default_record_path
@@ -111,20 +112,22 @@ def run_scenario(
     import mosaik
     import pandas as pd
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    # Every setting is checked before anything starts (or is written).
+    out = check_out_dir("--out", out)
+    if controller not in ("auto", "expected_energy", "trajectory"):
+        raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
     record = Path(record) if record is not None else default_record_path()
     rec = read_record(record)  # fails early on a missing or bad record
     fmu = Path(fmu) if fmu is not None else default_fmu_path()
-    until = int(round(hours * 3600))
-    if until <= 0 or until % step:
-        raise ConfigError(f"--hours {hours} must be a positive whole number of {step}-s steps")
-
     desc = FmuDescription(fmu)  # fails early on a missing FMU
     resolved = desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
     tau = float(resolved.get("tau", desc.start_value("tau")))
-    if (tau / step) != int(tau / step):
-        raise ConfigError(f"the mosaik step of {step} s does not divide the FMU's planning interval tau = {tau:g} s")
+    check_step(step, tau, f"mosaik step of {step:g} s" if isinstance(step, (int, float)) else f"mosaik step {step!r}")
+    # The record must hold every interval the run reaches (mosaik would find out only at its end).
+    steps, _ = check_hours("--hours", hours, float(step), tau, len(rec), record)
+    until = int(steps * step)
+    feeder = cigre_lv_feeder(bus)  # unknown bus: the error lists the bus names
+    out.mkdir(parents=True, exist_ok=True)
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
     params: dict[str, Any] = {"record": str(record), "sensor": "remote", **(turbine_params or {})}
@@ -133,10 +136,7 @@ def run_scenario(
         params.update(controller="external", setpoints=str(traj))
     elif controller == "expected_energy":
         params.update(controller="expected_energy")
-    else:
-        raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
 
-    feeder = cigre_lv_feeder(bus)
     net = feeder.net
     house_specs = [(h.bus, h.p_peak_mw, h.q_peak_mvar) for h in feeder.houses]
 
