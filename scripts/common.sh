@@ -16,7 +16,7 @@ ensure_venv() {
     python3 -m venv "$VENV"
   fi
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt -r docs/requirements.txt
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e grid
   "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check maturin==1.16.0
   # pyo3's build script reads the interpreter from PYO3_PYTHON: the same one

@@ -1,0 +1,131 @@
+"""The release files at the repository's root: one version across the crates,
+the Python packages, the committed model descriptions, CITATION.cff and
+CHANGELOG.md; the licence texts the metadata names; a CITATION.cff that
+parses and cites the paper the method comes from."""
+
+import re
+import tomllib
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+LICENSE = "MIT OR Apache-2.0"
+
+
+def toml(path):
+    with open(ROOT / path, "rb") as f:
+        return tomllib.load(f)
+
+
+def workspace_version():
+    return toml("Cargo.toml")["workspace"]["package"]["version"]
+
+
+def member_manifests():
+    """The Cargo.toml of every workspace member (fuzz/ is outside the
+    workspace, unpublished, and keeps cargo-fuzz's 0.0.0)."""
+    members = toml("Cargo.toml")["workspace"]["members"]
+    assert members, "the workspace lists no members"
+    return [f"{m}/Cargo.toml" for m in members]
+
+
+def crate_version(path):
+    """A crate's version: the workspace's when it inherits it."""
+    version = toml(path)["package"]["version"]
+    if version == {"workspace": True}:
+        return workspace_version()
+    return version
+
+
+def test_workspace_version_is_semver():
+    assert re.fullmatch(r"\d+\.\d+\.\d+(-[0-9A-Za-z.-]+)?", workspace_version())
+
+
+@pytest.mark.parametrize("manifest", member_manifests())
+def test_every_crate_has_the_workspace_version(manifest):
+    assert crate_version(manifest) == workspace_version(), manifest
+
+
+def test_python_package_version_is_the_crates():
+    project = toml("python/pyproject.toml")["project"]
+    if "version" in project.get("dynamic", []):
+        # maturin takes the version of the crate it builds.
+        assert toml("python/pyproject.toml")["tool"]["maturin"]["module-name"] == "awe._awe"
+        assert crate_version("python/Cargo.toml") == workspace_version()
+    else:
+        assert project["version"] == workspace_version()
+
+
+def test_grid_package_version_is_the_crates():
+    assert toml("grid/pyproject.toml")["project"]["version"] == workspace_version()
+    init = (ROOT / "grid" / "src" / "awe_mosaik" / "__init__.py").read_text()
+    m = re.search(r'^__version__ = "([^"]+)"', init, re.M)
+    assert m, "awe_mosaik/__init__.py sets no __version__"
+    assert m.group(1) == workspace_version()
+
+
+@pytest.mark.parametrize("path", ["modelDescription/modelDescription.xml", "modelDescription/fmi3/modelDescription.xml"])
+def test_committed_model_descriptions_have_the_version(path):
+    root = ET.parse(ROOT / path).getroot()
+    assert root.get("version") == workspace_version(), path
+    assert root.get("generationTool") == f"awe-fmu {workspace_version()}", path
+
+
+def test_licences_match_the_metadata():
+    assert toml("Cargo.toml")["workspace"]["package"]["license"] == LICENSE
+    for manifest in member_manifests():
+        assert toml(manifest)["package"]["license"] in ({"workspace": True}, LICENSE), manifest
+    assert toml("python/pyproject.toml")["project"]["license"] == {"text": LICENSE}
+    mit = (ROOT / "LICENSE-MIT").read_text()
+    assert "Copyright (c)" in mit and "the awe-altitude contributors" in mit
+    assert "Permission is hereby granted, free of charge" in mit
+    apache = (ROOT / "LICENSE-APACHE").read_text()
+    assert "Apache License" in apache and "Version 2.0, January 2004" in apache
+    assert "END OF TERMS AND CONDITIONS" in apache
+
+
+def citation():
+    return yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+
+
+def test_citation_is_cff_1_2_0_with_its_required_keys():
+    cff = citation()
+    assert isinstance(cff, dict), "CITATION.cff is not a YAML mapping"
+    assert cff["cff-version"] == "1.2.0"
+    for key in ("message", "title", "authors"):
+        assert cff.get(key), f"CITATION.cff lacks {key}"
+    assert all(isinstance(a, dict) and (a.get("name") or a.get("family-names")) for a in cff["authors"])
+    assert cff["type"] == "software"
+    assert cff["license"] == LICENSE
+    # YAML would read an unquoted 1.0 as a number: the version is a string.
+    assert cff["version"] == workspace_version()
+
+
+def test_citation_references_the_paper():
+    refs = citation()["references"]
+    paper = [r for r in refs if "2001.07591" in str(r.get("identifiers", "")) + str(r.get("url", ""))]
+    assert len(paper) == 1, refs
+    paper = paper[0]
+    assert paper["type"] == "article"
+    assert paper["title"] == "On Wind Speed Sensor Configurations and Altitude Control in Airborne Wind Energy Systems"
+    assert [a["family-names"] for a in paper["authors"]] == ["Dunn", "Vermillion", "Chow", "Moura"]
+    assert paper["doi"] == "10.48550/arXiv.2001.07591"
+
+
+def test_changelog_names_the_version():
+    text = (ROOT / "CHANGELOG.md").read_text(encoding="utf-8")
+    assert "keepachangelog.com" in text
+    headings = re.findall(r"^## \[([^\]]+)\]", text, re.M)
+    assert headings and headings[0] == "Unreleased", headings
+    released = headings[1:]
+    if released:
+        # The newest release on top is the version the crates carry.
+        assert released[0] == workspace_version(), released
+    else:
+        unreleased = text.split("## [Unreleased]", 1)[1].split("\n### ", 1)[0]
+        assert f"will be {workspace_version()}" in unreleased
+    for section in re.findall(r"^### (.+)$", text, re.M):
+        assert section in {"Added", "Changed", "Deprecated", "Removed", "Fixed", "Security"}, section
