@@ -13,11 +13,14 @@ The first week is flown.
 """
 
 import argparse
+import sys
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.dates as mdates  # noqa: E402
+import matplotlib.patheffects as patheffects  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from awe_mosaik.record import at_gates, fmu_inputs, read_record  # noqa: E402
@@ -37,8 +40,10 @@ def main():
     args = ap.parse_args()
 
     # The first week at the FMU's 18 gates.
-    wind = at_gates(read_record(args.wind), HEIGHTS)[: 7 * 48]
+    record = read_record(args.wind)
+    wind = at_gates(record, HEIGHTS)[: 7 * 48]
     k = wind.shape[0]
+    start = np.datetime64(record.times[0].replace(tzinfo=None), "s")  # UTC
 
     # Inputs are interval averages, one sample per interval start; the FMU
     # declares them discrete, so fmpy holds each value over its interval.
@@ -54,30 +59,48 @@ def main():
         start_values={"controller": 2, "sensor": 2},  # expected energy, multiple sensors
         output=["altitude", "net_power", "p1", "p3", "energy", "hub_wind", "moves"],
     )
-    hours = result["time"] / 3600.0
+    # Time axes in UTC dates: the FMU's time is seconds since the record's first interval.
+    def dates(seconds):
+        return start + np.asarray(np.round(seconds), dtype="timedelta64[s]")
 
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(12, 7), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
-    edges_t = np.arange(k + 1) * TAU / 3600.0
+    t = dates(result["time"])
+    # Two rows of plots and a narrow column for the colour bar: the bar takes
+    # its own column, so that both panels keep the same width and their time
+    # axes line up.
+    fig, axes = plt.subplots(
+        2, 2, figsize=(12, 7), layout="constrained",
+        gridspec_kw={"height_ratios": [3, 2], "width_ratios": [60, 1]},
+    )
+    (ax1, cax), (ax2, blank) = axes
+    blank.axis("off")
+    ax2.sharex(ax1)
+    edges_t = dates(np.arange(k + 1) * TAU)
     edges_h = np.concatenate([HEIGHTS - 25.0, [HEIGHTS[-1] + 25.0]])
     mesh = ax1.pcolormesh(edges_t, edges_h, wind.T, cmap="viridis", shading="flat")
-    fig.colorbar(mesh, ax=ax1, label="wind speed (m/s)")
-    ax1.step(hours, result["altitude"], where="pre", color="white", lw=1.5, label="altitude flown")
+    fig.colorbar(mesh, cax=cax, label="wind speed (m/s)")
+    # A dark outline keeps the white line visible on the light cells and in the legend.
+    ax1.step(t, result["altitude"], where="pre", color="white", lw=1.5, label="altitude flown",
+             path_effects=[patheffects.Stroke(linewidth=3, foreground="k"), patheffects.Normal()])
     ax1.set_ylabel("altitude (m)")
-    ax1.legend(loc="upper right")
     ax1.set_title(
         f"AweTurbine FMU, one week: {result['energy'][-1]:.0f} kWh net, {result['moves'][-1]} moves"
     )
-    ax2.step(hours, result["net_power"], where="pre", label="net power", color="k")
-    ax2.step(hours, result["p1"], where="pre", label="generated p1", color="tab:green", alpha=0.6)
-    ax2.step(hours, -result["p3"], where="pre", label="-adjustment p3", color="tab:red", alpha=0.6)
-    ax2.set_xlabel("time (h)")
+    ax1.tick_params(labelbottom=False)
+    ax2.step(t, result["net_power"], where="pre", label="net power", color="k")
+    ax2.step(t, result["p1"], where="pre", label="generated p1", color="#009E73", alpha=0.7)
+    ax2.step(t, -result["p3"], where="pre", label="-adjustment p3", color="#D55E00", alpha=0.7)
+    ax2.xaxis.set_major_locator(mdates.DayLocator())
+    ax2.xaxis.set_major_formatter(mdates.DateFormatter("%b %d"))
+    ax2.set_xlabel(f"date (UTC), {record.times[0].year}")
     ax2.set_ylabel("power (kW)")
-    ax2.legend(loc="lower left", ncol=3, framealpha=0.9)
-    fig.tight_layout()
+    # One legend for both panels, outside the data, below the time axis.
+    handles = ax1.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]
+    fig.legend(handles=handles, loc="outside lower center", ncol=4, frameon=False)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
-    print(f"wrote {out}: {result['energy'][-1]:.1f} kWh over {k} intervals")
+    print(f"{result['energy'][-1]:.1f} kWh over {k} intervals")
+    print(f"wrote {out}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -11,8 +11,9 @@ skips the finished tasks, so an interrupted sweep resumes and loses nothing.
 ``OUT/summary.parquet`` and ``OUT/summary.csv`` hold one row per task and
 scenario or baseline (named as in ``study.csv``), ``OUT/failures.json`` the
 tasks that failed (message, record, parameters), ``OUT/sweep.json`` what this
-run did, and one figure the remote-vs-multiple gain over the first two swept
-keys.
+run did, one figure the remote-vs-multiple gain over the first two swept
+keys, and ``OUT/summary.html`` the figure and the summary on one
+self-contained page.
 
 The spec is checked completely before any task starts (unknown keys, missing
 records, invalid values: a :class:`SpecError` naming the file and the key);
@@ -46,7 +47,7 @@ from ._awe import Params
 
 __all__ = [
     "SpecError", "OutputError", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
-    "study_rows", "write_figure", "sweep", "main",
+    "study_rows", "write_figure", "write_page", "sweep", "main",
 ]
 
 #: Keys of a spec's top level and of its tables.
@@ -942,14 +943,14 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
         for j, row in enumerate(z):
             for i, v in enumerate(row):
                 if math.isfinite(v):
-                    ax.text(i, j, f"{v:.2f}", ha="center", va="center", color="w", fontsize=8)
-        ax.set_xlabel(keys[0])
-        ax.set_ylabel(keys[1])
+                    ax.text(i, j, f"{v:.2f}", ha="center", va="center", color=_text_on(im.cmap(im.norm(v))), fontsize=9)
+        ax.set_xlabel(_key_label(keys[0]))
+        ax.set_ylabel(_key_label(keys[1]))
         fig.colorbar(im, ax=ax, label="gain of remote over multiple (%)")
     elif len(keys) == 1:
         xs = [v for v in dict(spec.grid)[keys[0]]]
         ax.plot([str(x) for x in xs], [mean.get((x,), math.nan) for x in xs], "o-")
-        ax.set_xlabel(keys[0])
+        ax.set_xlabel(_key_label(keys[0]))
         ax.set_ylabel("gain of remote over multiple (%)")
     else:
         ax.bar(["remote vs multiple"], [mean[()]])
@@ -959,6 +960,91 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
     path = out / "remote_vs_multiple.svg"
     _write_atomic(path, lambda tmp: fig.savefig(tmp, format="svg"))
     plt.close(fig)
+    return path
+
+
+#: Units of the keys a sweep may vary, for the figure's and the page's labels.
+_UNITS = {
+    "h_min": "m", "h_max": "m", "h_start": "m", "r_max": "km/min", "tau_s": "s", "horizon": "intervals",
+    "v_r": "m/s", "v_cap": "m/s", "k1": "kW s^3/m^3", "k2": "kW s^2/m^2", "k3": "kW s^2/(m^2 km)",
+    "train_days": "days", "bootstrap": "resamples",
+}
+
+
+def _key_label(key: str) -> str:
+    """A swept key with its unit, e.g. ``r_max (km/min)``."""
+    return f"{key} ({_UNITS[key]})" if key in _UNITS else key
+
+
+def _text_on(rgba: Sequence[float]) -> str:
+    """Black or white text, whichever contrasts more with the colour ``rgba``
+    (WCAG 2 relative luminance; the two are equal at about 0.179)."""
+    lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in rgba[:3]]
+    return "k" if 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2] > 0.179 else "w"
+
+
+def write_page(out: Path, spec: Spec, table: Any, figure: Optional[Path], failures: Sequence[Failure]) -> Path:
+    """``summary.html``: the sweep on one self-contained page (nothing fetched;
+    the figure inline as SVG): the spec, the figure, the summary table and the
+    failures.
+
+    Parameters
+    ----------
+    out : Path
+        The output directory.
+    spec : Spec
+        The spec.
+    table : pyarrow.Table
+        The summary.
+    figure : Path or None
+        The figure written by :func:`write_figure`.
+    failures : sequence of Failure
+        The tasks that failed.
+
+    Returns
+    -------
+    Path
+        The page written.
+    """
+    from html import escape
+
+    def cell(v: Any) -> str:
+        if v is None:
+            return "n/a"
+        if isinstance(v, float):
+            return f"{v:.4g}" if abs(v) < 1e-3 and v != 0 else f"{v:.3f}".rstrip("0").rstrip(".")
+        return escape(str(v))
+
+    cols = table.column_names
+    rows = "\n".join(
+        "<tr>" + "".join(f"<td>{cell(r[c])}</td>" for c in cols) + "</tr>" for r in table.to_pylist()
+    )
+    svg = ""
+    if figure is not None and figure.exists():
+        text = figure.read_text()
+        svg = f"<figure>{text[text.find('<svg'):]}</figure>"
+    grid = "\n".join(f"{_key_label(k)} = {list(v)}" for k, v in spec.grid) or "(no swept keys)"
+    failed = "".join(f"<li>{escape(f.task)}: {escape(str(f.error))}</li>" for f in failures)
+    head = "".join(f"<th>{escape(_key_label(c))}</th>" for c in cols)
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
+<title>awe sweep: {escape(str(out))}</title>
+<style>body{{font-family:system-ui,sans-serif;max-width:1160px;margin:0 auto;padding:0 14px 40px}}
+.wrap{{overflow-x:auto}}table{{border-collapse:collapse;font-size:.85em}}th,td{{padding:3px 6px;border-bottom:1px solid #e3e3e3;white-space:nowrap}}
+th{{background:#f4f4f4;text-align:left}}figure svg{{max-width:100%;height:auto}}figure{{break-inside:avoid}}
+pre{{background:#f6f6f6;padding:8px;overflow-x:auto}}@media print{{.wrap{{overflow:visible}}}}</style></head>
+<body><h1>Sweep summary</h1><p>awe {escape(_version())}; {len(set(table.column("task").to_pylist()))} tasks in the summary,
+{len(failures)} failed.</p>
+<h2>Spec</h2><p>{escape(str(spec.source))}</p><pre>{escape(grid)}</pre>
+<h2>Remote versus multiple</h2>{svg or "<p>No figure (no remote and multiple run of one objective).</p>"}
+<h2>Summary</h2><div class="wrap"><table><tr>{head}</tr>
+{rows}
+</table></div>
+{f"<h2>Failures</h2><ul>{failed}</ul>" if failed else ""}
+</body></html>
+"""
+    path = out / "summary.html"
+    _write_atomic(path, lambda tmp: Path(tmp).write_text(page))
     return path
 
 
@@ -1120,6 +1206,7 @@ def sweep(
     table = _summary(out_path, spec, tasks, failed)
     _write_summary(out_path, table)
     figure = write_figure(out_path, spec, table)
+    write_page(out_path, spec, table, figure, failures)
     failures_path = out_path / "failures.json"
     if failures:
         text = json.dumps([f.__dict__ for f in failures], indent=2, default=str)

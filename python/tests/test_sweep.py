@@ -142,9 +142,31 @@ def test_sweep_equals_cli_studies_one_by_one(reference, records, tmp_path):
     # One Parquet file per task, named by its content hash.
     files = sorted(p.name for p in (res.out / "tasks").iterdir())
     assert files == sorted(f"{t.key}.parquet" for t in res.tasks)
-    assert (res.out / "remote_vs_multiple.svg").read_text().lstrip().startswith("<?xml")
+    svg = (res.out / "remote_vs_multiple.svg").read_text()
+    assert svg.lstrip().startswith("<?xml")
     manifest = json.loads((res.out / "sweep.json").read_text())
     assert manifest["failed"] == [] and manifest["tasks"] == [t.id for t in res.tasks]
+    # The summary page: self-contained, with the figure inline, every task
+    # and the swept keys with their units.
+    page = (res.out / "summary.html").read_text()
+    assert page.startswith("<!DOCTYPE html>") and page.count("<svg") == 1
+    assert svg[svg.find("<svg"):] in page
+    lower = page.lower()
+    for bad in ("<script", "<link", "<img", "src=", "@import", "url(http"):
+        assert bad not in lower, bad
+    assert all(t.id in page for t in res.tasks)
+    assert "r_max (km/min)" in page and "horizon (intervals)" in page
+    assert page.count("<tr>") == 1 + res.summary.num_rows
+
+
+def test_cell_text_contrasts_with_its_colour():
+    from awe.sweeps import _text_on
+    import matplotlib
+
+    viridis = matplotlib.colormaps["viridis"]
+    assert _text_on(viridis(1.0)) == "k"  # yellow: dark text
+    assert _text_on(viridis(0.0)) == "w"  # purple: light text
+    assert _text_on((1.0, 1.0, 1.0, 1.0)) == "k" and _text_on((0.0, 0.0, 0.0, 1.0)) == "w"
 
 
 def test_task_keys_follow_the_content(records, tmp_path):
@@ -412,7 +434,7 @@ def test_output_files_follow_the_umask(client, records, tmp_path):
     assert res.ok
     files = [p for p in (tmp_path / "out").rglob("*") if p.is_file()]
     names = {p.relative_to(tmp_path / "out").as_posix() for p in files}
-    assert {"summary.parquet", "summary.csv", "sweep.json", "remote_vs_multiple.svg"} <= names, names
+    assert {"summary.parquet", "summary.csv", "sweep.json", "remote_vs_multiple.svg", "summary.html"} <= names, names
     assert any(n.startswith("tasks/") for n in names), names
     for p in files:
         assert p.stat().st_mode & 0o777 == 0o644, (p, oct(p.stat().st_mode))
