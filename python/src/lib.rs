@@ -12,7 +12,7 @@ use planner::compare::{self, CompareOptions};
 use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
 use planner::forecast::ForecastKind;
-use planner::record::{read_bytes, ReadOptions, RecordError as RustRecordError};
+use planner::record::{check_array_size, from_arrays, read_bytes, ReadOptions, RecordError as RustRecordError};
 use planner::solve::PlannerKind;
 use planner::{study, Objective, Sensor};
 use pyo3::create_exception;
@@ -30,7 +30,11 @@ create_exception!(_awe, RecordError, PyValueError, "A wind record could not be r
 
 /// Hex SHA-256 of bytes (as the `awe` command line reports a record).
 fn sha256(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+    hex(&Sha256::digest(bytes))
+}
+
+fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// Where a record error points: path, line and column when it has them.
@@ -49,6 +53,7 @@ fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usiz
         | E::Encoding { path, line, column, .. } => (Some(path.clone()), Some(*line), Some(*column)),
         E::Missing { path, first_line, first_column, .. } => (Some(path.clone()), *first_line, *first_column),
         E::TooLarge { path, line, .. } => (Some(path.clone()), *line, None),
+        E::BadArray { path, .. } => (Some(path.clone()), None, None),
         E::BadOption { .. } => (None, None, None),
     }
 }
@@ -175,30 +180,21 @@ impl Record {
                 h.len()
             )));
         }
-        // The arrays as the text of a wide CSV (Rust prints every f64 so that
-        // it parses back to the same bits), read by the library's own reader:
-        // one set of checks and messages for files and arrays.
-        let mut text = String::from("time");
-        for x in h.iter() {
-            text.push_str(&format!(",{x}"));
-        }
-        text.push('\n');
-        for (k, tk) in t.iter().enumerate() {
-            text.push_str(&format!("{tk}"));
-            for x in s.row(k).iter() {
-                if x.is_nan() {
-                    text.push(',');
-                } else {
-                    text.push_str(&format!(",{x}"));
-                }
-            }
-            text.push('\n');
-        }
-        let opts = ReadOptions { resample_s: None, fill };
         let source = "arrays";
-        let r = compute(py, || read_bytes(source, text.as_bytes(), &opts))?;
-        let (rec, _) = r.map_err(|e| record_err(py, &e))?;
-        Ok(Record { inner: rec, sha256: sha256(text.as_bytes()) })
+        // The sizes from the shapes, before anything is copied.
+        check_array_size(source, t.len(), h.len()).map_err(|e| record_err(py, &e))?;
+        // Row-major copies whatever the arrays' strides; the planner checks
+        // every value as it checks a file's, its errors naming array and index.
+        let (t, h, s): (Vec<f64>, Vec<f64>, Vec<f64>) =
+            (t.iter().copied().collect(), h.iter().copied().collect(), s.iter().copied().collect());
+        let opts = ReadOptions { resample_s: None, fill };
+        let (rec, _) = compute(py, || from_arrays(source, &t, &h, &s, &opts))?.map_err(|e| record_err(py, &e))?;
+        // The SHA-256 of the values given: times, gates, speeds as little-endian f64.
+        let mut hash = Sha256::new();
+        for x in t.iter().chain(&h).chain(&s) {
+            hash.update(x.to_le_bytes());
+        }
+        Ok(Record { inner: rec, sha256: hex(&hash.finalize()) })
     }
 
     /// Gate heights above ground (m).
@@ -233,7 +229,8 @@ impl Record {
         self.inner.source.clone()
     }
 
-    /// SHA-256 of the bytes read (hex), as `study.json` reports it.
+    /// SHA-256 (hex) of the bytes read, as `study.json` reports it; of a
+    /// record from arrays, of its times, gates and speeds as little-endian f64.
     #[getter]
     fn sha256(&self) -> String {
         self.sha256.clone()

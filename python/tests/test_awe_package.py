@@ -113,6 +113,38 @@ def test_record_roundtrip_and_from_arrays():
     assert frame.shape == rec.speeds.shape and list(frame.columns) == list(rec.gates_m)
 
 
+def test_from_arrays_checks_sizes_first_and_names_array_and_index():
+    # 1e8 rows of 4 gates, as zero-stride views (no memory): refused from the
+    # shapes at once, before a value is copied or read.
+    many = np.broadcast_to(np.float64(0.0), (10**8,))
+    with pytest.raises(awe.RecordError) as e:
+        awe.Record.from_arrays(many, np.array([150.0, 200.0, 250.0, 300.0]), np.broadcast_to(1.0, (10**8, 4)))
+    assert "100000000" in str(e.value) and "MAX_INTERVALS" in str(e.value), str(e.value)
+    with pytest.raises(awe.RecordError, match="MAX_RECORD_VALUES"):
+        awe.Record.from_arrays(np.arange(2.0) * 1800, np.arange(2_000_001.0), np.broadcast_to(1.0, (2, 2_000_001)))
+    t, h = np.arange(3) * 1800.0, np.array([150.0, 200.0])
+    cases = [
+        ((t, np.array([200.0, 150.0]), np.ones((3, 2))), "arrays: gates_m[1] = 150: above gates_m[0] = 200"),
+        ((t[::-1], h, np.ones((3, 2))), "arrays: times[1] = 1800: after times[0] = 3600"),
+        ((np.array([0.0, np.nan, 3600.0]), h, np.ones((3, 2))), "arrays: times[1] = NaN: a finite time"),
+        ((t, h, np.array([[1.0, 2.0], [3.0, -4.0], [5.0, 6.0]])), "arrays: speeds[1, 1] = -4: a speed (m/s) within [0, 120]"),
+        ((t, h, np.array([[1.0, 2.0], [3.0, np.nan], [5.0, 6.0]])), "arrays: 1 missing value(s)"),
+    ]
+    for args, words in cases:
+        with pytest.raises(awe.RecordError) as e:
+            awe.Record.from_arrays(*args)
+        assert str(e.value).startswith(words), str(e.value)
+    # Missing values filled as a read file's are; strided input reads row by row.
+    filled = awe.Record.from_arrays(t, h, np.array([[1.0, 2.0], [3.0, np.nan], [5.0, 6.0]]), fill=True)
+    assert filled.speeds[1, 1] == 4.0  # linear in time between 2 and 6
+    strided = awe.Record.from_arrays(t, h, np.arange(12.0).reshape(3, 4)[:, ::2])
+    assert strided.speeds.tolist() == [[0.0, 2.0], [4.0, 6.0], [8.0, 10.0]]
+    # The same values give the same record and the same SHA-256.
+    rec = awe.read_record()
+    a, b = (awe.Record.from_arrays(rec.times, rec.gates_m, rec.speeds) for _ in range(2))
+    assert a.sha256 == b.sha256 and len(a.sha256) == 64 and np.array_equal(a.speeds, rec.speeds)
+
+
 def test_record_errors_carry_path_line_column(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("time,150,200\n0,1,2\n1800,1,x\n3600,1,2\n")
@@ -126,7 +158,8 @@ def test_record_errors_carry_path_line_column(tmp_path):
     assert e.value.path == str(tmp_path / "missing.csv") and e.value.line is None and e.value.column is None
     with pytest.raises(awe.RecordError) as e:
         awe.Record.from_arrays(np.array([0.0, 1800.0, 3000.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
-    assert e.value.path == "arrays" and e.value.line == 4
+    assert e.value.path == "arrays" and e.value.line is None
+    assert str(e.value).startswith("arrays: times[2] = 3000: 1200 s after times[1], but the record's interval is 1800 s")
     with pytest.raises(ValueError, match="shape"):
         awe.Record.from_arrays(np.array([0.0, 1800.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
     # A record interval other than tau is refused by the run, naming both.

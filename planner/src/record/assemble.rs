@@ -30,14 +30,14 @@ pub(crate) struct Sample {
 }
 
 /// A grid of all times x all heights, before the interval checks.
-struct Table {
-    times: Vec<f64>,
+pub(crate) struct Table {
+    pub times: Vec<f64>,
     /// Where each time first appears.
-    time_at: Vec<(usize, usize)>,
-    heights: Vec<f64>,
-    speeds: Vec<f64>,
+    pub time_at: Vec<(usize, usize)>,
+    pub heights: Vec<f64>,
+    pub speeds: Vec<f64>,
     /// Where each cell's value came from; `None` when the file has none.
-    cell_at: Vec<Option<(usize, usize)>>,
+    pub cell_at: Vec<Option<(usize, usize)>>,
 }
 
 /// Parses a speed field: empty or `NaN` is missing; otherwise a number in
@@ -96,7 +96,7 @@ pub(crate) fn push_sample(path: &Path, samples: &mut Vec<Sample>, s: Sample) -> 
 /// Refuses a record of `intervals x gates` values beyond [`MAX_INTERVALS`]
 /// or [`MAX_RECORD_VALUES`], before it is allocated. The counts are floats so
 /// that a count too large for `usize` is still reported.
-fn check_size(path: &Path, intervals: f64, gates: usize, what: &'static str) -> Result<(), RecordError> {
+pub(crate) fn check_size(path: &Path, intervals: f64, gates: usize, what: &'static str) -> Result<(), RecordError> {
     let too_large = |what, value, limit: usize, limit_name| RecordError::TooLarge {
         path: path.to_path_buf(),
         line: None,
@@ -125,6 +125,13 @@ pub(crate) fn finish(
     format: Format,
     opts: &ReadOptions,
 ) -> Result<(Record, ReadReport), RecordError> {
+    check_resample(opts)?;
+    let table = assemble(path, samples)?;
+    finish_table(path, table, format, opts)
+}
+
+/// Refuses a resampling interval outside the range of tau.
+pub(crate) fn check_resample(opts: &ReadOptions) -> Result<(), RecordError> {
     if let Some(r) = opts.resample_s {
         if !(r.is_finite() && (TAU_S.0..=TAU_S.1).contains(&r)) {
             return Err(RecordError::BadOption {
@@ -134,7 +141,17 @@ pub(crate) fn finish(
             });
         }
     }
-    let table = assemble(path, samples)?;
+    Ok(())
+}
+
+/// Checks the table's spacing (or resamples it) and its missing values
+/// (refused, or filled), and builds the record.
+pub(crate) fn finish_table(
+    path: &Path,
+    table: Table,
+    format: Format,
+    opts: &ReadOptions,
+) -> Result<(Record, ReadReport), RecordError> {
     let source_times = table.times.len();
     let (mut table, interval_s, resampled_from) = match opts.resample_s {
         Some(r) => {
@@ -230,6 +247,13 @@ fn assemble(path: &Path, mut samples: Vec<Sample>) -> Result<Table, RecordError>
     Ok(table)
 }
 
+/// The first time `k` whose spacing from time `k - 1` differs from the
+/// interval set by the first two times: `(k, interval, spacing found)`.
+pub(crate) fn first_uneven(t: &[f64]) -> Option<(usize, f64, f64)> {
+    let interval = t.get(1).zip(t.first()).map(|(b, a)| b - a)?;
+    (2..t.len()).map(|k| (k, interval, t[k] - t[k - 1])).find(|&(_, i, found)| (found - i).abs() > SPACING_TOL * i)
+}
+
 /// The interval set by the first two times; every later spacing must match.
 fn check_spacing(path: &Path, table: &Table) -> Result<f64, RecordError> {
     let t = &table.times;
@@ -237,19 +261,16 @@ fn check_spacing(path: &Path, table: &Table) -> Result<f64, RecordError> {
         return Err(RecordError::NoInterval { path: path.to_path_buf() });
     }
     let interval = t[1] - t[0];
-    for k in 2..t.len() {
-        let found = t[k] - t[k - 1];
-        if (found - interval).abs() > SPACING_TOL * interval {
-            let (line, column) = table.time_at[k];
-            return Err(RecordError::UnevenSpacing {
-                path: path.to_path_buf(),
-                line,
-                column,
-                text: describe(t[k]),
-                expected_s: interval,
-                found_s: found,
-            });
-        }
+    if let Some((k, _, found)) = first_uneven(t) {
+        let (line, column) = table.time_at[k];
+        return Err(RecordError::UnevenSpacing {
+            path: path.to_path_buf(),
+            line,
+            column,
+            text: describe(t[k]),
+            expected_s: interval,
+            found_s: found,
+        });
     }
     Ok(interval)
 }

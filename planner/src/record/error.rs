@@ -133,6 +133,22 @@ pub enum RecordError {
         /// The spacing found (s).
         found_s: f64,
     },
+    /// A value of an array given to [`from_arrays`](super::from_arrays) is
+    /// out of range or out of order (arrays have no lines: the array and
+    /// its index say where).
+    #[error("{}: {array}[{index}] = {value}: {expected}", path.display())]
+    BadArray {
+        /// What the arrays are called in messages.
+        path: PathBuf,
+        /// The array (`times`, `gates_m`, `speeds`).
+        array: &'static str,
+        /// Where in it: `k` or `k, i` (0-based, as in numpy).
+        index: String,
+        /// The value found.
+        value: f64,
+        /// What is accepted there.
+        expected: String,
+    },
     /// Only one time, so the interval cannot be inferred.
     #[error("{}: only one time in the record, so its interval is unknown; give it with the resample option (--resample SECONDS)", path.display())]
     NoInterval {

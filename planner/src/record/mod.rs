@@ -8,9 +8,12 @@
 //! profiler file) and checks the record: times strictly increasing and evenly
 //! spaced (or averaged onto a fixed interval), heights strictly increasing and
 //! non-negative, speeds finite and non-negative, missing values refused unless
-//! filled. Every error names the file, line and column. [`synth`] generates a
+//! filled. Every error names the file, line and column. [`from_arrays`]
+//! builds a record from arrays in memory with the same checks, its errors
+//! naming the array and the index. [`synth`] generates a
 //! synthetic season; [`default_record`] is the one committed in `data/`.
 
+mod arrays;
 mod assemble;
 mod csvfmt;
 mod error;
@@ -22,6 +25,7 @@ mod stats;
 pub mod synth;
 mod time;
 
+pub use arrays::{check_array_size, from_arrays};
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
 pub use error::{RecordError, EXCERPT_CHARS};
 pub use options::{Format, ReadOptions, ReadReport};

@@ -25,6 +25,8 @@ pub enum Format {
     LongCsv,
     /// NOAA PSL 915-MHz profiler consensus winds (`$`-separated records).
     Psl,
+    /// Arrays in memory ([`from_arrays`](super::from_arrays)), not a file.
+    Arrays,
 }
 
 /// What reading did besides parsing.

@@ -47,7 +47,8 @@ impl Record {
             Some(Format::WideCsv) => csvfmt::parse_wide_csv(text, path, opts),
             Some(Format::LongCsv) => csvfmt::parse_long_csv(text, path, opts),
             Some(Format::Psl) => psl::parse_psl(text, path, opts),
-            None => {
+            // `detect` never names arrays: they are not text.
+            Some(Format::Arrays) | None => {
                 let (n, line) = text.lines().enumerate().find(|(_, l)| !l.trim().is_empty()).unwrap_or((0, ""));
                 if line.is_empty() {
                     return Err(RecordError::Empty { path: path.to_path_buf(), reason: "the file is empty" });
