@@ -146,7 +146,7 @@ fn speeds_above_the_limit_are_refused_with_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("r.csv"), "time,150,200\n0,1,2\n1800,1e300,2\n").unwrap();
     refused(dir.path(), &with(&["--record", "r.csv"]), &["r.csv:3:2:", "MAX_SPEED_M_S"]);
-    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "1000000.0]"]);
+    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "[0, 1e6]"]);
 }
 
 #[test]
@@ -156,12 +156,12 @@ fn non_finite_output_is_refused_by_the_last_line_check() {
         p1_kw: 1.0,
         p2_kw: 0.0,
         p3_kw: 0.0,
-        ratio: 1.0,
+        ratio: Some(1.0),
         travel_km: 0.0,
         moves: 0,
     };
     check_finite("metrics", &good).unwrap();
-    let e = check_finite("metrics", &planner::sim::Metrics { ratio: f64::NAN, ..good }).unwrap_err();
+    let e = check_finite("metrics", &planner::sim::Metrics { ratio: Some(f64::NAN), ..good }).unwrap_err();
     assert!(matches!(&e, CliError::NonFinite { at, .. } if at == "ratio"), "{e}");
     assert!(e.to_string().starts_with("metrics: non-finite number `NaN` at ratio"), "{e}");
     let e = awe_cli::args::check_finite_text("trajectory t.csv", "k,net_kw\n0,1.5\n1,-inf\n").unwrap_err();
