@@ -512,26 +512,6 @@ fn evaluation_of(
     Ok(e)
 }
 
-/// The alpha sweep `start:stop:step` as `study::parse_alphas` reads it, with
-/// the two cases its range check lets through named in the user's terms: a
-/// part that is not finite (`0.5:1:inf` would sweep NaN), and an alpha that
-/// is positive as written but rounds to 0 at the sweep's 1e-12 resolution.
-fn alphas_of(spec: &str) -> PyResult<Vec<f64>> {
-    let option = |why: String| PyValueError::new_err(format!("option `alphas` = {spec:?}: {why}"));
-    for (part, name) in spec.split(':').zip(["start", "stop", "step"]) {
-        if part.trim().parse::<f64>().is_ok_and(|x| !x.is_finite()) {
-            return Err(option(format!("{name} `{}` is not a finite number", part.trim())));
-        }
-    }
-    let alphas = study::parse_alphas(spec).map_err(value_err)?;
-    if let Some(&a) = alphas.iter().find(|a| !(**a > 0.0 && **a <= 1.0)) {
-        return Err(option(format!(
-            "alpha {a} lies outside (0, 1] once rounded to 1e-12 (the sweep's resolution); start at 1e-12 or above"
-        )));
-    }
-    Ok(alphas)
-}
-
 fn planner_of(planner: &str) -> PyResult<PlannerKind> {
     planner.parse::<PlannerKind>().map_err(value_err)
 }
@@ -633,7 +613,7 @@ fn py_study<'py>(
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
     let planner = planner_of(planner)?;
-    let alphas = alphas_of(alphas)?;
+    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
         Some(t) => option_count("threads", t, "1 to 3")?,
@@ -724,7 +704,7 @@ fn check_study(
 ) -> PyResult<Vec<f64>> {
     evaluation_of(train_days, sigma, forecast, bootstrap)?;
     planner_of(planner)?;
-    alphas_of(alphas)
+    study::parse_alphas(alphas).map_err(value_err)
 }
 
 /// Checks the options of `run` without a record and names what it flies as

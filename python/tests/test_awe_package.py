@@ -220,12 +220,13 @@ def test_numpy_scalars_and_messages_in_the_users_terms():
         with pytest.raises(kind) as e:
             awe.Params(**kwargs)
         assert words in str(e.value), (kwargs, str(e.value))
-    # The alpha sweep: a part that is not finite, an alpha that rounds to 0.
+    # The alpha sweep (the planner's parser): a step that is not finite, an
+    # alpha that rounds to 0, too many alphas, in the user's own text.
     alphas = [
-        ("0.5:1:inf", "option `alphas` = \"0.5:1:inf\": step `inf` is not a finite number"),
-        ("nan:1:0.1", "start `nan` is not a finite number"),
-        ("5e-324:5e-324:1", "alpha 0 lies outside (0, 1] once rounded to 1e-12"),
-        ("0.5:2:0.1", "start:stop:step with 0 < start <= stop <= 1"),
+        ("0.5:1:inf", "option `alphas` = 0.5:1:inf: expected start:stop:step with 0 < start <= stop <= 1 and a finite step"),
+        ("nan:1:0.1", "option `alphas` = nan:1:0.1: expected start:stop:step"),
+        ("5e-324:5e-324:1", "option `alphas` = 5e-324:5e-324:1: expected alphas of at least 1e-12"),
+        ("0.5:1:1e-300", "the number of alphas"),
     ]
     for text, words in alphas:
         for check in (lambda: awe.study(alphas=text), lambda: awe._awe._check_study(alphas=text)):

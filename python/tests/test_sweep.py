@@ -388,7 +388,8 @@ def test_spec_values_beyond_the_packages_ranges_are_spec_errors(records, tmp_pat
     cases = [
         ({"evaluation": {"bootstrap": 10**30}}, "evaluation", "option `bootstrap` = 1000000000000000000000000000000"),
         ({"evaluation": {"bootstrap": -1}}, "evaluation", "option `bootstrap` = -1: expected a count >= 0"),
-        ({"evaluation": {"alphas": "0.5:1:inf"}}, "evaluation", "step `inf` is not a finite number"),
+        ({"evaluation": {"alphas": "0.5:1:inf"}}, "evaluation", "option `alphas` = 0.5:1:inf: expected start:stop:step"),
+        ({"evaluation": {"alphas": "0.5:1:1e-10"}}, "evaluation", "the number of alphas"),
         ({"grid": {"k1": [0.1, 10**400]}}, "grid (k1 = 1000", "too large for a floating-point number"),
         ({"grid": {"horizon": [2, 2**70]}}, "grid (horizon = 1180591620717411303424)", "must lie within [1, 48]"),
     ]
