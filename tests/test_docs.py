@@ -1,0 +1,77 @@
+"""The documentation book (docs/, mkdocs.yml): the method is the project's
+own chapter with every section of the specification, every chapter is in
+the navigation, and the README points into the book, not outside the
+repository. `mkdocs build --strict` (scripts/test.sh) checks the links."""
+
+import re
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+
+# The section headings of the method specification (sections 1-12), as the
+# specification words them: the chapter must keep every one.
+METHOD_HEADINGS = [
+    "## 1. Grid, time, units",
+    "## 2. Power (paper eq. 7)",
+    "## 3. Sensors: what is observed after interval k",
+    "## 4. Persistence forecast (paper eqs. 1-2)",
+    "## 5. Objectives: stage reward of one move",
+    "## 6. The horizon problem and its exact solution",
+    "## 7. Closed loop and baselines",
+    "## 8. Metrics and the study",
+    "## 9. Convex formulations (Clarabel)",
+    "## 10. Co-simulation semantics (the FMU)",
+    "## 11. Beyond the paper: honest evaluation (options; defaults keep 1-10)",
+    "### 11.1 Train/test split (`train_days = D`)",
+    "### 11.2 Online Sigma (`sigma = online`, needs a split)",
+    "### 11.3 Memory-aware persistence (`forecast = memory`)",
+    "### 11.4 Uncertainty: paired day-block bootstrap",
+    "## 12. Beyond the paper: the turbine's power as a table (option; default keeps section 2)",
+]
+
+
+def test_method_chapter_has_every_section_in_order():
+    lines = (DOCS / "method.md").read_text(encoding="utf-8").splitlines()
+    assert lines[0] == "# Method specification"
+    found = [line for line in lines if line in METHOD_HEADINGS]
+    assert found == METHOD_HEADINGS, "docs/method.md lost, renamed or reordered a section"
+    # Each section has a body, not just its heading.
+    text = "\n".join(lines)
+    for here, nxt in zip(METHOD_HEADINGS, METHOD_HEADINGS[1:] + [None]):
+        body = text.split(here + "\n", 1)[1]
+        if nxt:
+            body = body.split(nxt + "\n", 1)[0]
+        assert len(body.split()) >= 20, f"{here} has almost no text"
+    assert "arXiv:2001.07591" in text
+
+
+def nav_pages(nav):
+    for item in nav:
+        value = next(iter(item.values())) if isinstance(item, dict) else item
+        if isinstance(value, list):
+            yield from nav_pages(value)
+        else:
+            yield value
+
+
+def test_every_chapter_is_in_the_navigation():
+    config = yaml.safe_load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"))
+    assert config["docs_dir"] == "docs"
+    listed = list(nav_pages(config["nav"]))
+    assert len(listed) == len(set(listed)), "a page is listed twice"
+    on_disk = sorted(str(p.relative_to(DOCS)) for p in DOCS.rglob("*.md"))
+    assert sorted(listed) == on_disk
+    for page in ("method.md", "limits.md", "benchmarks.md", "architecture.md", "contributing.md"):
+        assert page in listed
+
+
+def test_readme_points_into_the_book():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "shared specification" not in readme
+    assert "(docs/method.md)" in readme
+    # Every link from the README into docs/ names a file that exists.
+    for target in re.findall(r"\]\((docs/[^)#\s]+)", readme):
+        assert (ROOT / target).is_file(), target
