@@ -45,7 +45,7 @@ from . import _awe
 from ._awe import Params
 
 __all__ = [
-    "SpecError", "OutputError", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
+    "SpecError", "OutputError", "SweepInterrupted", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
     "study_rows", "write_figure", "sweep", "main",
 ]
 
@@ -772,6 +772,24 @@ def _task_file(out: Path, task: Task) -> Path:
     return out / "tasks" / f"{task.key}.parquet"
 
 
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C (SIGINT) during a sweep: the finished tasks' files are kept, so
+    a rerun resumes; says how many of the tasks were done.
+
+    Attributes
+    ----------
+    done, total : int
+        Tasks with a result file (this run's and earlier ones'), and all the spec's tasks.
+    """
+
+    def __init__(self, done: int, total: int) -> None:
+        self.done, self.total = done, total
+        super().__init__(f"interrupted: {done} of {total} tasks done; run again to resume")
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
 class OutputError(OSError):
     """An output file or directory of the sweep could not be written (disk
     full, no permission, a path under a file): names the path and the
@@ -1102,6 +1120,9 @@ def sweep(
                     fut.release()
                     if bar is not None:
                         bar.update(1)
+            except KeyboardInterrupt:
+                # The files written so far stay: a rerun skips them.
+                raise SweepInterrupted(len(skipped) + len(ran), len(unique)) from None
             finally:
                 if bar is not None:
                     bar.close()
@@ -1161,7 +1182,7 @@ def _bar(total: int, progress: Optional[bool]) -> Any:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """The ``awe-sweep`` command: exit 0 when every task succeeded, 1 when
     some failed (listed on stderr) or an output could not be written, 2 for
-    a bad spec or usage."""
+    a bad spec or usage, 130 when interrupted (Ctrl-C; a rerun resumes)."""
     import argparse
 
     ap = argparse.ArgumentParser(
@@ -1193,6 +1214,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except OutputError as e:
         print(f"error: {e} (the files already written are kept: run again to resume)", file=sys.stderr)
         return 1
+    except SweepInterrupted as e:
+        print(e, file=sys.stderr)
+        return 130
     if result.failures:
         print(f"error: {len(result.failures)} of {len(result.tasks)} tasks failed:", file=sys.stderr)
         for f in result.failures:

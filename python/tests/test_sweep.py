@@ -458,3 +458,37 @@ def test_the_sweeps_own_cluster_leaves_nothing_in_the_temp_folder(records, tmp_p
                        capture_output=True, text=True, env=env, timeout=300)
     assert p.returncode == 0, p.stderr
     assert list(temp.iterdir()) == [], "the cluster's scratch folder is removed with it"
+
+
+def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scratch, tmp_path):
+    spec = tmp_path / "sweep.toml"
+    # Ten alphas, so that a task takes a second or so and the signal (sent
+    # within 20 ms of the first result) lands mid-sweep.
+    spec.write_text(
+        f'records = ["{records["long"]}", "{records["a"]}", "{records["b"]}"]\n'
+        '[grid]\nhorizon = [2, 3]\n[evaluation]\nalphas = "0.50:0.95:0.05"\nbootstrap = 0\n'
+    )
+    out = tmp_path / "out"
+    proc = subprocess.Popen([str(SWEEP_BIN), str(spec), "--out", str(out), "--workers", "1", "--no-progress"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=sweep_env(scratch))
+    try:
+        deadline = time.monotonic() + 240
+        while proc.poll() is None and time.monotonic() < deadline:
+            if (out / "tasks").exists() and list((out / "tasks").glob("*.parquet")):
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, f"the sweep ended first: {proc.stderr.read()}"
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    done = len(list((out / "tasks").glob("*.parquet")))
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err, err
+    assert err.endswith(f"interrupted: {done} of 6 tasks done; run again to resume\n"), err
+    assert 1 <= done < 6
+    # The rerun resumes: the finished tasks are skipped.
+    res = awe.sweep(spec, out, client, quiet=True)
+    assert res.ok and len(res.skipped) == done and len(res.ran) == 6 - done
