@@ -40,13 +40,123 @@ def _frame(columns: Dict[str, Any]) -> Any:
     return pandas.DataFrame({c: columns[c] for c in TRAJECTORY_COLUMNS}, columns=list(TRAJECTORY_COLUMNS))
 
 
+def _datetimes(times: Any) -> Any:
+    """A pandas ``DatetimeIndex`` or Series of datetimes as naive UTC
+    ``datetime64`` (tz-aware converted to UTC, naive taken as UTC); anything
+    else as given."""
+    try:
+        import pandas
+    except ImportError:  # pragma: no cover - pandas is optional
+        return times
+    if isinstance(times, (pandas.DatetimeIndex, pandas.Series)):
+        if isinstance(times.dtype, pandas.DatetimeTZDtype) or times.dtype.kind == "M":
+            index = pandas.DatetimeIndex(times)
+            if index.tz is not None:
+                index = index.tz_convert("UTC").tz_localize(None)
+            return index.to_numpy()
+    return times
+
+
+def _seconds(a: Any) -> Any:
+    """Interval start times as float64 seconds since 1970-01-01 UTC, from
+    numbers (seconds) or ``datetime64`` values. NaT becomes NaN, which the
+    record's checks refuse naming the row."""
+    import numpy as np
+
+    if a.dtype.kind == "M":
+        return (a - np.datetime64(0, "s")) / np.timedelta64(1, "s")
+    return _floats("times", a)
+
+
+def _array(name: str, values: Any, ndim: int) -> Any:
+    """`values` as a numpy array of `ndim` dimensions, or a TypeError naming the argument."""
+    import numpy as np
+
+    try:
+        a = np.asarray(values)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{name}: cannot be read as an array ({e})") from None
+    if a.ndim != ndim:
+        raise ValueError(f"{name} has {a.ndim} dimension(s) (shape {a.shape}); expected {ndim}")
+    return a
+
+
+def _floats(name: str, a: Any) -> Any:
+    """A numeric (not bool) array as float64, or a TypeError naming the argument."""
+    import numpy as np
+
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name}: expected numbers, got an array of {a.dtype}")
+    return np.asarray(a, dtype=np.float64)  # no copy of a float64 array, whatever its strides
+
+
+_from_float64_arrays = Record.from_arrays
+
+
+def _from_arrays(times: Any, gates_m: Any, speeds: Any, fill: bool = False) -> Record:
+    """Builds a record from array-likes, checked as a read file is.
+
+    Parameters
+    ----------
+    times : array-like
+        Interval start times: seconds (since 1970-01-01 UTC or any origin;
+        ints, floats, float32), ``datetime64`` values or a pandas
+        ``DatetimeIndex`` (tz-aware times are converted to UTC; naive ones
+        are taken as UTC).
+    gates_m : array-like
+        Gate heights above ground (m), strictly increasing.
+    speeds : array-like
+        Speeds (m/s), shape ``(len(times), len(gates_m))``; NaN = missing.
+    fill : bool
+        Fill missing values as ``read_record(fill=True)`` does.
+
+    Raises
+    ------
+    RecordError
+        Naming the array and the index (``arrays: times[2] = 3000: ...``), or
+        the size limit, checked from the shapes before anything is copied.
+    TypeError, ValueError
+        For an argument that is not numbers, or of the wrong shape.
+    """
+    t = _array("times", _datetimes(times), 1)
+    h = _array("gates_m", gates_m, 1)
+    # The sizes from the shapes, before any conversion copies a value.
+    _awe._check_array_size(len(t), len(h))
+    return _from_float64_arrays(_seconds(t), _floats("gates_m", h), _floats("speeds", _array("speeds", speeds, 2)), fill)
+
+
+def _from_pandas(frame: Any, fill: bool = False) -> Record:
+    """Builds a record from a pandas DataFrame: one row per interval, one
+    column per gate height (m, numbers or numeric strings); the times are the
+    index (a ``DatetimeIndex`` or seconds) or a ``time`` column.
+
+    Raises
+    ------
+    RecordError, TypeError, ValueError
+        As :meth:`Record.from_arrays`; a column that is not a height is named.
+    """
+    if "time" in frame.columns:
+        times, frame = frame["time"], frame.drop(columns="time")
+    else:
+        times = frame.index
+    heights = []
+    for c in frame.columns:
+        try:
+            heights.append(float(c))
+        except (TypeError, ValueError):
+            raise ValueError(f"column {c!r}: expected a gate height in m (or `time`)") from None
+    return _from_arrays(times, heights, frame.to_numpy(), fill)
+
+
 def _to_pandas(self: Record) -> Any:
     """The record as a pandas DataFrame: one row per interval, one column per gate height (m).
 
     Returns
     -------
     pandas.DataFrame
-        Indexed by the interval start times (s); NaN marks a missing value.
+        Indexed by the interval start times, a UTC ``DatetimeIndex`` named
+        ``time`` (a record in plain seconds counts from 1970-01-01); NaN
+        marks a missing value. ``Record.from_pandas`` reads it back.
 
     Raises
     ------
@@ -55,9 +165,12 @@ def _to_pandas(self: Record) -> Any:
     """
     import pandas
 
-    return pandas.DataFrame(self.speeds, index=pandas.Index(self.times, name="time"), columns=list(self.gates_m))
+    index = pandas.DatetimeIndex(pandas.to_datetime(self.times, unit="s", utc=True), name="time")
+    return pandas.DataFrame(self.speeds, index=index, columns=list(self.gates_m))
 
 
+Record.from_arrays = staticmethod(_from_arrays)  # type: ignore[method-assign]
+Record.from_pandas = staticmethod(_from_pandas)  # type: ignore[attr-defined]
 Record.to_pandas = _to_pandas  # type: ignore[attr-defined]
 
 

@@ -738,6 +738,15 @@ fn check_run(
     })
 }
 
+/// Refuses arrays of `rows x gates` values beyond the record's size limits
+/// (`RecordError`, as `Record.from_arrays` words it), before the Python
+/// side converts array-likes to float64.
+#[pyfunction]
+#[pyo3(name = "_check_array_size")]
+fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize) -> PyResult<()> {
+    check_array_size("arrays", rows, gates).map_err(|e| record_err(py, &e))
+}
+
 /// The extension module `awe._awe`.
 #[pymodule]
 fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -757,5 +766,6 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(estimate_sigma, m)?)?;
     m.add_function(wrap_pyfunction!(check_study, m)?)?;
     m.add_function(wrap_pyfunction!(check_run, m)?)?;
+    m.add_function(wrap_pyfunction!(check_array_size_py, m)?)?;
     Ok(())
 }

@@ -145,6 +145,46 @@ def test_from_arrays_checks_sizes_first_and_names_array_and_index():
     assert a.sha256 == b.sha256 and len(a.sha256) == 64 and np.array_equal(a.speeds, rec.speeds)
 
 
+def test_from_arrays_takes_array_likes_and_datetimes_and_pandas_round_trips():
+    import pandas as pd
+
+    rec = awe.read_record()
+    want = awe.Record.from_arrays(rec.times[:4], rec.gates_m, rec.speeds[:4])
+    # Lists, ints, float32 speeds exactly representable: the same record.
+    t = [int(x) for x in rec.times[:4]]
+    h = [int(x) for x in rec.gates_m]
+    halves = np.round(rec.speeds[:4] * 2) / 2  # float32 holds halves exactly
+    a = awe.Record.from_arrays(t, h, halves.astype(np.float32))
+    assert np.array_equal(a.times, want.times) and np.array_equal(a.gates_m, want.gates_m)
+    assert np.array_equal(a.speeds, halves)
+    # datetime64, a naive DatetimeIndex (taken as UTC) and a tz-aware one (converted to UTC).
+    utc = pd.to_datetime(rec.times[:4], unit="s", utc=True)
+    for times in (utc.tz_localize(None).to_numpy(), utc.tz_localize(None), utc.tz_convert("America/Denver")):
+        b = awe.Record.from_arrays(times, rec.gates_m, rec.speeds[:4])
+        assert np.array_equal(b.times, want.times) and b.sha256 == want.sha256, type(times)
+    # to_pandas: a UTC DatetimeIndex; from_pandas reads it back (index or a time column).
+    frame = rec.to_pandas()
+    assert str(frame.index.tz) == "UTC" and frame.index[0] == pd.Timestamp("2014-07-01T00:00:00Z")
+    back = awe.Record.from_pandas(frame)
+    assert np.array_equal(back.times, rec.times) and np.array_equal(back.speeds, rec.speeds)
+    assert np.array_equal(back.gates_m, rec.gates_m)
+    with_column = frame.reset_index()
+    with_column.columns = ["time"] + [str(c) for c in frame.columns]
+    assert np.array_equal(awe.Record.from_pandas(with_column).times, rec.times)
+    # Bad input names the argument, the column or the row.
+    with pytest.raises(TypeError, match="times: expected numbers, got an array of <U"):
+        awe.Record.from_arrays(["a", "b"], [150.0], [[1.0], [2.0]])
+    with pytest.raises(ValueError, match=r"speeds has 1 dimension\(s\)"):
+        awe.Record.from_arrays([0, 1800], [150.0], [1.0, 2.0])
+    with pytest.raises(awe.RecordError, match=r"arrays: times\[1\] = NaN"):
+        awe.Record.from_arrays(np.array(["2014-07-01T00:00", "NaT"], dtype="datetime64[s]"), [150.0], [[1.0], [2.0]])
+    with pytest.raises(ValueError, match="column 'wind': expected a gate height in m"):
+        awe.Record.from_pandas(pd.DataFrame({"wind": [1.0, 2.0]}, index=[0.0, 1800.0]))
+    # Sizes from the shapes, before int times would be converted (1e8 zero-stride rows).
+    with pytest.raises(awe.RecordError, match="MAX_INTERVALS"):
+        awe.Record.from_arrays(np.broadcast_to(np.int64(0), (10**8,)), [150], np.broadcast_to(1, (10**8, 1)))
+
+
 def test_record_errors_carry_path_line_column(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("time,150,200\n0,1,2\n1800,1,x\n3600,1,2\n")
