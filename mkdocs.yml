@@ -34,6 +34,7 @@ nav:
   - The method:
       - Method specification: method.md
       - From equations to code: method-code.md
+  - CLI reference: cli.md
   - Limits and failure behaviour: limits.md
   - Benchmarks: benchmarks.md
   - Architecture: architecture.md

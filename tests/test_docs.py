@@ -64,7 +64,7 @@ def test_every_chapter_is_in_the_navigation():
     assert len(listed) == len(set(listed)), "a page is listed twice"
     on_disk = sorted(str(p.relative_to(DOCS)) for p in DOCS.rglob("*.md"))
     assert sorted(listed) == on_disk
-    for page in ("method.md", "limits.md", "benchmarks.md", "architecture.md", "contributing.md"):
+    for page in ("method.md", "cli.md", "limits.md", "benchmarks.md", "architecture.md", "contributing.md"):
         assert page in listed
 
 
