@@ -1189,6 +1189,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         prog="awe-sweep",
         description="Run a sweep of awe studies (records x parameter grid) on Dask; results in OUT.",
     )
+    ap.add_argument("--version", action="version", version=f"awe-sweep {_version()}")
     ap.add_argument("spec", help="sweep spec (TOML)")
     ap.add_argument("--out", required=True, metavar="DIR", help="output directory (a rerun resumes it)")
     ap.add_argument("--workers", type=int, default=None, metavar="N",

@@ -492,3 +492,8 @@ def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scra
     # The rerun resumes: the finished tasks are skipped.
     res = awe.sweep(spec, out, client, quiet=True)
     assert res.ok and len(res.skipped) == done and len(res.ran) == 6 - done
+
+
+def test_version():
+    p = subprocess.run([str(SWEEP_BIN), "--version"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and p.stdout == f"awe-sweep {awe.__version__}\n", (p.stdout, p.stderr)
