@@ -361,3 +361,85 @@ fn study_threads_outside_one_to_three_are_refused_naming_the_option() {
         assert!(!dir.path().join("o").exists());
     }
 }
+
+/// A wide CSV record of `k` 30-minute intervals at two gates.
+fn long_record(dir: &std::path::Path, k: usize) -> String {
+    let mut s = String::from("time,150,200\n");
+    for i in 0..k {
+        s.push_str(&format!("{},{},{}\n", 1800 * i, 5 + i % 7, 6 + i % 5));
+    }
+    std::fs::write(dir.join("long.csv"), s).unwrap();
+    "long.csv".to_string()
+}
+
+#[test]
+fn alphas_are_counted_and_bounded_before_any_is_built() {
+    // Once: a 40 GB allocation (SIGABRT), a "capacity overflow" panic, NaN and 0.0 alphas.
+    let dir = tempfile::tempdir().unwrap();
+    fn study(alphas: &str) -> Vec<&str> {
+        vec!["study", "--out", "o", "--bootstrap", "0", "--alphas", alphas]
+    }
+    let limit = limits::MAX_ALPHAS.to_string();
+    refused(dir.path(), &study("0.5:1:1e-10"), &["`alphas` = 0.5:1:1e-10", "5000000001", &limit]);
+    refused(dir.path(), &study("0.5:1:1e-300"), &["`alphas` = 0.5:1:1e-300", "5e299", &limit]);
+    refused(dir.path(), &study("0.5:1:1e-7"), &["alphas", &limit]);
+    refused(dir.path(), &study("0.5:1:inf"), &["`alphas` = 0.5:1:inf", "finite step"]);
+    refused(dir.path(), &study("5e-324:5e-324:1"), &["alphas", "at least 1e-12"]);
+    assert!(!dir.path().join("o").exists(), "a refused study writes nothing");
+    // the limit itself is accepted by the parser
+    let most = planner::study::parse_alphas("0.001:1:0.001").unwrap();
+    assert_eq!((most.len(), most[0], most[most.len() - 1]), (limits::MAX_ALPHAS, 0.001, 1.0));
+}
+
+#[test]
+fn scale_epochs_are_bounded() {
+    // Once: a 160 GB allocation (SIGABRT) and an arithmetic overflow panic.
+    let dir = tempfile::tempdir().unwrap();
+    let limit = format!("[1, {}]", limits::MAX_SCALE_EPOCHS);
+    for n in ["10000000000", "18446744073709551615", "0"] {
+        refused(dir.path(), &["scale", "--epochs", n, "--out", "o"], &[&format!("`epochs` = {n}"), &limit]);
+    }
+}
+
+#[test]
+fn the_bootstrap_is_bounded_before_it_draws() {
+    // Once: an 83 GB allocation (SIGABRT) on a long record with a million resamples.
+    let dir = tempfile::tempdir().unwrap();
+    let rec = long_record(dir.path(), 100_000); // 2083 day blocks
+    refused(
+        dir.path(),
+        &with(&["--record", &rec, "--bootstrap", "1000000"]),
+        &["`bootstrap` = 1000000", "resamples x day blocks", "2083000000", &limits::MAX_BOOTSTRAP_DRAWS.to_string()],
+    );
+    // a study multiplies the draws by the series it resamples: 20,000
+    // resamples of 2083 blocks fit, but not over a thousand alphas
+    refused(
+        dir.path(),
+        &["study", "--record", &rec, "--bootstrap", "20000", "--alphas", "0.001:1:0.001", "--out", "o"],
+        &["`bootstrap` = 20000", "the bootstrap's work", &limits::MAX_BOOTSTRAP_WORK.to_string()],
+    );
+    refused(dir.path(), &with(&["--bootstrap", "1000001"]), &["`bootstrap` = 1000001", "[1, 1000000]"]);
+}
+
+#[test]
+fn a_ratio_without_positive_omniscient_power_prints_n_a() {
+    // Once: "ratio 2.5893" for a worse policy when every power is negative.
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = awe(dir.path(), &["run", "--baseline", "fixed-worst", "--v-r", "1e-3", "--bootstrap", "0"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("ratio n/a"), "{out}");
+    assert!(out.contains("mean net power -"), "{out}");
+    let (code, out, err) = awe(
+        dir.path(),
+        &["study", "--v-r", "1e-3", "--bootstrap", "0", "--alphas", "0.5:0.9:0.4", "--out", "o", "--threads", "1"],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains(" n/a "), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("o/study.json")).unwrap()).unwrap();
+    assert!(json["scenarios"].as_array().unwrap().iter().all(|s| s["ratio"].is_null()));
+    let csv = std::fs::read_to_string(dir.path().join("o/study.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "ratio").unwrap();
+    assert!(csv.lines().skip(1).all(|l| l.split(',').nth(col) == Some("")), "{csv}");
+}

@@ -183,8 +183,23 @@ impl Evaluation {
         Ok(())
     }
 
-    /// Checks the options against `record` and `params` and prepares the runs.
+    /// Checks the options against `record` and `params` and prepares the
+    /// runs, for one resampled series per run.
     pub fn prepare(&self, record: &Record, params: &Params) -> Result<Setup, RunError> {
+        self.prepare_resampled(record, params, &|_| 1)
+    }
+
+    /// [`Evaluation::prepare`] for a computation that resamples
+    /// `series(gates)` series over `gates` operating gates: the bootstrap's
+    /// memory (resamples x day blocks, [`limits::MAX_BOOTSTRAP_DRAWS`]) and
+    /// work (times the series, [`limits::MAX_BOOTSTRAP_WORK`]) are checked
+    /// before anything is drawn.
+    pub fn prepare_resampled(
+        &self,
+        record: &Record,
+        params: &Params,
+        series: &dyn Fn(usize) -> usize,
+    ) -> Result<Setup, RunError> {
         self.validate()?;
         let Season { grid, wind } = Season::new(record, params)?;
         let k = wind.intervals();
@@ -222,6 +237,16 @@ impl Evaluation {
                 limit: limits::MAX_BOOTSTRAP_DRAWS as u64,
             });
         }
+        let work = draws * series(grid.len()) as f64;
+        if work > limits::MAX_BOOTSTRAP_WORK as f64 {
+            return Err(RunError::Limit {
+                name: "bootstrap",
+                value: self.bootstrap.to_string(),
+                what: "the bootstrap's work (resamples x day blocks x resampled series)",
+                count: work,
+                limit: limits::MAX_BOOTSTRAP_WORK,
+            });
+        }
         let bootstrap = (self.bootstrap > 0 && blocks >= bootstrap::MIN_BLOCKS)
             .then(|| Bootstrap::days(test.intervals(), params.tau_s, self.bootstrap));
         Ok(Setup {
@@ -256,23 +281,6 @@ impl Setup {
     /// evaluated: then no finding can be assessed (METHOD.md 8).
     pub fn under_a_day(&self) -> bool {
         self.test.intervals() < bootstrap::day_block(self.params.tau_s)
-    }
-
-    /// Refuses a bootstrap whose work, resamples x day blocks x `series`
-    /// resampled series, exceeds [`limits::MAX_BOOTSTRAP_WORK`].
-    pub fn check_bootstrap_work(&self, series: usize) -> Result<(), RunError> {
-        let Some(b) = &self.bootstrap else { return Ok(()) };
-        let work = b.resamples() as f64 * b.blocks() as f64 * series as f64;
-        if work > limits::MAX_BOOTSTRAP_WORK as f64 {
-            return Err(RunError::Limit {
-                name: "bootstrap",
-                value: b.resamples().to_string(),
-                what: "the bootstrap's work (resamples x day blocks x resampled series)",
-                count: work,
-                limit: limits::MAX_BOOTSTRAP_WORK,
-            });
-        }
-        Ok(())
     }
 
     /// What a report says about this evaluation.
@@ -444,7 +452,6 @@ pub fn run_with_progress(
     tick: &(dyn Fn() + Sync),
 ) -> Result<RunOutcome, RunError> {
     let setup = evaluation.prepare(record, params)?;
-    setup.check_bootstrap_work(1)?;
     let omni = setup.omniscient();
     let name = |best: bool| if best { "fixed-best" } else { "fixed-worst" };
     let (label, trajectory, gate) = match subject {

@@ -107,7 +107,9 @@ pub fn compare_evaluated(
     evaluation: &Evaluation,
 ) -> Result<CompareReport, RunError> {
     options.objective.validate()?;
-    let setup = evaluation.prepare(record, params)?;
+    // One resampled series per closed loop, and the omniscient optimum.
+    let setup =
+        evaluation.prepare_resampled(record, params, &|_| options.sensors.len() * options.planners.len() + 1)?;
     let grid = &setup.grid;
     let omni = setup.omniscient().mean_power_kw();
     let k_count = setup.test.intervals();

@@ -221,11 +221,11 @@ pub fn run_evaluated(
         return Err(RunError::Option { name: "threads", value: "0".into(), expected: "at least 1" });
     }
     let tick = execution.tick;
-    let setup = evaluation.prepare(record, params)?;
     // Resampled: every run, each gate's hold power (the hindsight fixed
-    // altitude is re-chosen on each resample), the baselines and the PI
+    // altitude is re-chosen on each resample), the five baselines and the PI
     // moves' numerators and denominators.
-    setup.check_bootstrap_work(Sensor::ALL.len() * (UCB0 + alphas.len()) + setup.grid.len() + 5 + 4)?;
+    let series = |gates: usize| Sensor::ALL.len() * (UCB0 + alphas.len()) + gates + 5 + 4;
+    let setup = evaluation.prepare_resampled(record, params, &series)?;
     let grid = &setup.grid;
     let omni = setup.omniscient();
     let omni_kw = omni.mean_power_kw();
