@@ -173,3 +173,74 @@ def test_omniscient_dp_with_tie_rule_matches(record, tmp_path, split):
     assert [float(r["altitude_m"]) for r in rows] == path
     mean = sum(float(r["net_kw"]) for r in rows) / len(part)
     assert abs(mean - total / len(part)) <= 1e-9 * abs(mean)
+
+
+# Verdicts (METHOD.md 8) and day blocks (11.4), restated in Python and
+# checked against the report: the number of blocks and the reason an
+# interval is missing, and every verdict from its value, interval and band.
+
+FINDING_SLACK = [0.0, 0.0, 0.0, 0.0, 0.0, 1e-9]  # alpha* has 1e-9 for the decimal grid
+STRICT_UPPER = [False, False, False, False, True, False]  # the slope's band is (-inf, 0)
+
+
+def verdict_of(value, ci, band, strict, slack):
+    lo_b = -float("inf") if band[0] is None else band[0] - slack
+    hi_b = float("inf") if band[1] is None else band[1] + (0.0 if strict else slack)
+
+    def inside(x):
+        return lo_b <= x and (x < hi_b if strict else x <= hi_b)
+
+    if ci is None:
+        return ("holds" if inside(value) else "fails"), "point"
+    lo, hi = ci
+    if inside(lo) and inside(hi):
+        return "holds", "interval"
+    if hi < lo_b or (lo >= hi_b if strict else lo > hi_b):
+        return "fails", "interval"
+    return "inconclusive", "interval"
+
+
+def combined(a, b):
+    if a == b == "holds":
+        return "holds"
+    if "fails" in (a, b):
+        return "fails"
+    if "n/a" in (a, b):
+        return "n/a"
+    return "inconclusive"
+
+
+@pytest.mark.parametrize("train_days,test_days", [(52, 10), (53, 9)])
+def test_day_blocks_and_verdicts_match_method_8(record, tmp_path, train_days, test_days):
+    """A test part of ten days has intervals, nine has none (and says why);
+    either way every verdict is the one METHOD.md 8's rule gives."""
+    _, _, x = record
+    out = tmp_path / "study"
+    awe("study", "--out", str(out), "--alphas", "0.5:0.99:0.07", "--bootstrap", "200",
+        "--train-days", str(train_days), "--threads", "1")
+    report = json.loads((out / "study.json").read_text())
+    n = len(x) - round(train_days * 86400 / 1800)
+    blocks = max(1, n // 48)
+    boot = report["evaluation"]["bootstrap"]
+    assert (boot["blocks"], blocks) == (test_days, test_days)
+    if blocks < 10:
+        assert boot["ci95_reason"] == f"{blocks} day blocks; an interval needs at least 10"
+        assert all(s["ci95"] is None for s in report["scenarios"])
+    else:
+        assert boot["ci95_reason"] is None
+        assert all(s["ci95"][0] <= s["mean_power_kw"] <= s["ci95"][1] for s in report["scenarios"])
+    for f, finding in enumerate(report["findings"]):
+        assert finding["holds"] == (finding["verdict"] == "holds")
+        rule = (finding["band"], STRICT_UPPER[f], FINDING_SLACK[f])
+        if finding.get("parts"):
+            assert finding["value"] is None and finding["ci95"] is None
+            verdicts = []
+            for part in finding["parts"]:
+                if part["verdict"] != "n/a":
+                    assert (part["verdict"], part["basis"]) == verdict_of(part["value"], part["ci95"], *rule)
+                verdicts.append(part["verdict"])
+            assert finding["verdict"] == combined(*verdicts)
+        elif finding["verdict"] == "n/a":
+            assert finding["reason"] and finding["value"] is None and finding["basis"] is None
+        else:
+            assert (finding["verdict"], finding["basis"]) == verdict_of(finding["value"], finding["ci95"], *rule)

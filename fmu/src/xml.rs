@@ -304,6 +304,7 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 <li><b>Step motion</b> (default): the altitude jumps at the start of the interval; <code>p1</code>, <code>p2</code>, <code>p3</code> are held at their interval values (<code>p3 = k3 v^2 |u|</code>), so any communication step that divides <code>tau</code> reproduces the season simulator exactly.</li>
 <li><b>Ramp motion</b>: the altitude moves toward the gate at <code>r_max</code>; the hub wind is interpolated linearly between gates at the step's mid altitude; <code>p3 = k3 v^2 |dh/dt| tau</code> (dh/dt in km/s). Results converge as the step shrinks. Sensors observe relative to the interval's target gate.</li>
 <li><b>Parameters</b> (limits below) are checked at <code>fmi2SetReal</code>/<code>fmi2SetInteger</code> against their declared min/max and enumeration items, and all together at <code>fmi2ExitInitializationMode</code> (the planner's own validation, strictly increasing gate heights, at least two gates within [<code>h_min</code>, <code>h_max</code>], <code>alpha</code> in (0, 1], a positive semidefinite Sigma); a refused value returns <code>fmi2Error</code> with a message naming it. The Sigma defaults are estimated from the planner's embedded default record, so an FMU at its defaults forecasts as <code>awe run</code> does.</li>
+<li>The FMU reports power and energy, not the actualized power ratio of METHOD.md section 8: that ratio is a study metric (mean net power over the omniscient optimum's, <code>awe run --baseline omniscient</code>), and it is undefined (<code>null</code>, printed <code>n/a</code>) when the omniscient mean net power is not positive.</li>
 <li>Outputs change only in <code>fmi2DoStep</code> and describe the last step; <code>energy</code> is cumulative net energy in kWh. Readings of unobserved gates are 0 with <code>observed[i] = false</code>.</li>
 <li>FMU state: <code>fmi2GetFMUstate</code> and the serialized form are the same versioned, checksummed, pointer-free bytes, the FMI machine state included; they restore into any instance of this FMU (same GUID), also in another process.</li>
 </ul>"#;
@@ -341,6 +342,7 @@ mod tests {
             format!("horizon &le; {}", planner::config::limits::MAX_HORIZON),
             "CRC-32".to_string(),
             "Illegal call sequence".to_string(),
+            "not the actualized power ratio".to_string(),
         ] {
             assert!(h.contains(&needle), "documentation lacks `{needle}`");
         }
