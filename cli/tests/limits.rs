@@ -146,7 +146,7 @@ fn speeds_above_the_limit_are_refused_with_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("r.csv"), "time,150,200\n0,1,2\n1800,1e300,2\n").unwrap();
     refused(dir.path(), &with(&["--record", "r.csv"]), &["r.csv:3:2:", "MAX_SPEED_M_S"]);
-    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "1000000.0]"]);
+    refused(dir.path(), &with(&["--k1", "1e308"]), &["`k1` = 1e308", "[0, 1e6]"]);
 }
 
 #[test]
@@ -380,7 +380,7 @@ fn alphas_are_counted_and_bounded_before_any_is_built() {
         vec!["study", "--out", "o", "--bootstrap", "0", "--alphas", alphas]
     }
     let limit = limits::MAX_ALPHAS.to_string();
-    refused(dir.path(), &study("0.5:1:1e-10"), &["`alphas` = 0.5:1:1e-10", "5000000001", &limit]);
+    refused(dir.path(), &study("0.5:1:1e-10"), &["`alphas` = 0.5:1:1e-10", "is 5.000000001e9, above the limit of 1000"]);
     refused(dir.path(), &study("0.5:1:1e-300"), &["`alphas` = 0.5:1:1e-300", "5e299", &limit]);
     refused(dir.path(), &study("0.5:1:1e-7"), &["alphas", &limit]);
     refused(dir.path(), &study("0.5:1:inf"), &["`alphas` = 0.5:1:inf", "finite step"]);
@@ -409,7 +409,7 @@ fn the_bootstrap_is_bounded_before_it_draws() {
     refused(
         dir.path(),
         &with(&["--record", &rec, "--bootstrap", "1000000"]),
-        &["`bootstrap` = 1000000", "resamples x day blocks", "2083000000", &limits::MAX_BOOTSTRAP_DRAWS.to_string()],
+        &["`bootstrap` = 1000000", "resamples x day blocks is 2.083e9", &limits::MAX_BOOTSTRAP_DRAWS.to_string()],
     );
     // a study multiplies the draws by the series it resamples: 20,000
     // resamples of 2083 blocks fit, but not over a thousand alphas
