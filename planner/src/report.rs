@@ -1,6 +1,7 @@
 //! The error of the report-producing runs (study, compare, scale).
 
 use crate::config::ConfigError;
+use crate::num::Num;
 use crate::solve::SolveError;
 use thiserror::Error;
 
@@ -24,7 +25,7 @@ pub enum RunError {
         expected: &'static str,
     },
     /// An option asks for more work than its limit allows.
-    #[error("option `{name}` = {value}: {what} is {count:?}, above the limit of {limit}")]
+    #[error("option `{name}` = {value}: {what} is {}, above the limit of {limit}", Num(*.count))]
     Limit {
         /// The option, as on the command line.
         name: &'static str,
