@@ -380,7 +380,11 @@ fn alphas_are_counted_and_bounded_before_any_is_built() {
         vec!["study", "--out", "o", "--bootstrap", "0", "--alphas", alphas]
     }
     let limit = limits::MAX_ALPHAS.to_string();
-    refused(dir.path(), &study("0.5:1:1e-10"), &["`alphas` = 0.5:1:1e-10", "is 5.000000001e9, above the limit of 1000"]);
+    refused(
+        dir.path(),
+        &study("0.5:1:1e-10"),
+        &["`alphas` = 0.5:1:1e-10", "is 5.000000001e9, above the limit of 1000"],
+    );
     refused(dir.path(), &study("0.5:1:1e-300"), &["`alphas` = 0.5:1:1e-300", "5e299", &limit]);
     refused(dir.path(), &study("0.5:1:1e-7"), &["alphas", &limit]);
     refused(dir.path(), &study("0.5:1:inf"), &["`alphas` = 0.5:1:inf", "finite step"]);

@@ -232,26 +232,17 @@ impl Evaluation {
         };
         let test = Wind { x: wind.x[first * wind.n..].to_vec(), n: wind.n };
         let blocks = bootstrap::block_count(test.intervals(), bootstrap::day_block(params.tau_s));
+        let bounded = |what, count: f64, limit: u64| {
+            if count > limit as f64 {
+                Err(RunError::Limit { name: "bootstrap", value: self.bootstrap.to_string(), what, count, limit })
+            } else {
+                Ok(())
+            }
+        };
         let draws = self.bootstrap as f64 * blocks as f64;
-        if draws > limits::MAX_BOOTSTRAP_DRAWS as f64 {
-            return Err(RunError::Limit {
-                name: "bootstrap",
-                value: self.bootstrap.to_string(),
-                what: "resamples x day blocks",
-                count: draws,
-                limit: limits::MAX_BOOTSTRAP_DRAWS as u64,
-            });
-        }
+        bounded("resamples x day blocks", draws, limits::MAX_BOOTSTRAP_DRAWS as u64)?;
         let work = draws * series(grid.len()) as f64;
-        if work > limits::MAX_BOOTSTRAP_WORK as f64 {
-            return Err(RunError::Limit {
-                name: "bootstrap",
-                value: self.bootstrap.to_string(),
-                what: "the bootstrap's work (resamples x day blocks x resampled series)",
-                count: work,
-                limit: limits::MAX_BOOTSTRAP_WORK,
-            });
-        }
+        bounded("the bootstrap's work (resamples x day blocks x resampled series)", work, limits::MAX_BOOTSTRAP_WORK)?;
         let bootstrap = (self.bootstrap > 0 && blocks >= bootstrap::MIN_BLOCKS)
             .then(|| Bootstrap::days(test.intervals(), params.tau_s, self.bootstrap));
         Ok(Setup {

@@ -388,44 +388,37 @@ pub(super) fn findings(
         .enumerate()
         .map(|(f, (claim, measured))| {
             let why = reason(f);
-            if st[f][1].is_nan() {
+            // (verdict, basis, reason, value, interval, parts)
+            let (verdict, basis, reason, value, ci95, parts) = if st[f][1].is_nan() {
                 let (verdict, basis, reason) = judge(band(f), st[f][0], cis[f][0], why.as_deref());
                 let assessed = verdict != Verdict::NotAssessable;
-                return Finding {
-                    claim: claim.into(),
-                    measured,
-                    verdict,
-                    holds: verdict == Verdict::Holds,
-                    basis,
-                    reason,
-                    band: BANDS[f],
-                    value: assessed.then_some(st[f][0]),
-                    ci95: if assessed { cis[f][0] } else { None },
-                    parts: Vec::new(),
+                let ci = if assessed { cis[f][0] } else { None };
+                (verdict, basis, reason, assessed.then_some(st[f][0]), ci, Vec::new())
+            } else {
+                let parts: Vec<FindingPart> = [(1, "single"), (2, "multiple")]
+                    .into_iter()
+                    .map(|(c, name)| {
+                        let (verdict, basis, _) = judge(band(f), st[f][c], cis[f][c], why.as_deref());
+                        let assessed = verdict != Verdict::NotAssessable;
+                        FindingPart {
+                            name,
+                            value: assessed.then_some(st[f][c]),
+                            ci95: if assessed { cis[f][c] } else { None },
+                            verdict,
+                            basis,
+                        }
+                    })
+                    .collect();
+                let verdict = Verdict::both(parts[0].verdict, parts[1].verdict);
+                let basis = match (parts[0].basis, parts[1].basis) {
+                    _ if verdict == Verdict::NotAssessable => None,
+                    (Some(Basis::Interval), Some(Basis::Interval)) => Some(Basis::Interval),
+                    _ => Some(Basis::Point),
                 };
-            }
-            let parts: Vec<FindingPart> = [(1, "single"), (2, "multiple")]
-                .into_iter()
-                .map(|(c, name)| {
-                    let (verdict, basis, _) = judge(band(f), st[f][c], cis[f][c], why.as_deref());
-                    let assessed = verdict != Verdict::NotAssessable;
-                    FindingPart {
-                        name,
-                        value: assessed.then_some(st[f][c]),
-                        ci95: if assessed { cis[f][c] } else { None },
-                        verdict,
-                        basis,
-                    }
-                })
-                .collect();
-            let verdict = Verdict::both(parts[0].verdict, parts[1].verdict);
-            let basis = match (parts[0].basis, parts[1].basis) {
-                _ if verdict == Verdict::NotAssessable => None,
-                (Some(Basis::Interval), Some(Basis::Interval)) => Some(Basis::Interval),
-                _ => Some(Basis::Point),
+                let reason = (verdict == Verdict::NotAssessable)
+                    .then(|| why.unwrap_or_else(|| "a part's value is undefined on this record".to_string()));
+                (verdict, basis, reason, None, None, parts)
             };
-            let reason = (verdict == Verdict::NotAssessable)
-                .then(|| why.unwrap_or_else(|| "a part's value is undefined on this record".to_string()));
             Finding {
                 claim: claim.into(),
                 measured,
@@ -434,8 +427,8 @@ pub(super) fn findings(
                 basis,
                 reason,
                 band: BANDS[f],
-                value: None,
-                ci95: None,
+                value,
+                ci95,
                 parts,
             }
         })
