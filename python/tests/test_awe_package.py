@@ -113,6 +113,78 @@ def test_record_roundtrip_and_from_arrays():
     assert frame.shape == rec.speeds.shape and list(frame.columns) == list(rec.gates_m)
 
 
+def test_from_arrays_checks_sizes_first_and_names_array_and_index():
+    # 1e8 rows of 4 gates, as zero-stride views (no memory): refused from the
+    # shapes at once, before a value is copied or read.
+    many = np.broadcast_to(np.float64(0.0), (10**8,))
+    with pytest.raises(awe.RecordError) as e:
+        awe.Record.from_arrays(many, np.array([150.0, 200.0, 250.0, 300.0]), np.broadcast_to(1.0, (10**8, 4)))
+    assert "100000000" in str(e.value) and "MAX_INTERVALS" in str(e.value), str(e.value)
+    with pytest.raises(awe.RecordError, match="MAX_RECORD_VALUES"):
+        awe.Record.from_arrays(np.arange(2.0) * 1800, np.arange(2_000_001.0), np.broadcast_to(1.0, (2, 2_000_001)))
+    t, h = np.arange(3) * 1800.0, np.array([150.0, 200.0])
+    cases = [
+        ((t, np.array([200.0, 150.0]), np.ones((3, 2))), "arrays: gates_m[1] = 150: above gates_m[0] = 200"),
+        ((t[::-1], h, np.ones((3, 2))), "arrays: times[1] = 1800: after times[0] = 3600"),
+        ((np.array([0.0, np.nan, 3600.0]), h, np.ones((3, 2))), "arrays: times[1] = NaN: a finite time"),
+        ((t, h, np.array([[1.0, 2.0], [3.0, -4.0], [5.0, 6.0]])), "arrays: speeds[1, 1] = -4: a speed (m/s) within [0, 120]"),
+        ((t, h, np.array([[1.0, 2.0], [3.0, np.nan], [5.0, 6.0]])), "arrays: 1 missing value(s)"),
+    ]
+    for args, words in cases:
+        with pytest.raises(awe.RecordError) as e:
+            awe.Record.from_arrays(*args)
+        assert str(e.value).startswith(words), str(e.value)
+    # Missing values filled as a read file's are; strided input reads row by row.
+    filled = awe.Record.from_arrays(t, h, np.array([[1.0, 2.0], [3.0, np.nan], [5.0, 6.0]]), fill=True)
+    assert filled.speeds[1, 1] == 4.0  # linear in time between 2 and 6
+    strided = awe.Record.from_arrays(t, h, np.arange(12.0).reshape(3, 4)[:, ::2])
+    assert strided.speeds.tolist() == [[0.0, 2.0], [4.0, 6.0], [8.0, 10.0]]
+    # The same values give the same record and the same SHA-256.
+    rec = awe.read_record()
+    a, b = (awe.Record.from_arrays(rec.times, rec.gates_m, rec.speeds) for _ in range(2))
+    assert a.sha256 == b.sha256 and len(a.sha256) == 64 and np.array_equal(a.speeds, rec.speeds)
+
+
+def test_from_arrays_takes_array_likes_and_datetimes_and_pandas_round_trips():
+    import pandas as pd
+
+    rec = awe.read_record()
+    want = awe.Record.from_arrays(rec.times[:4], rec.gates_m, rec.speeds[:4])
+    # Lists, ints, float32 speeds exactly representable: the same record.
+    t = [int(x) for x in rec.times[:4]]
+    h = [int(x) for x in rec.gates_m]
+    halves = np.round(rec.speeds[:4] * 2) / 2  # float32 holds halves exactly
+    a = awe.Record.from_arrays(t, h, halves.astype(np.float32))
+    assert np.array_equal(a.times, want.times) and np.array_equal(a.gates_m, want.gates_m)
+    assert np.array_equal(a.speeds, halves)
+    # datetime64, a naive DatetimeIndex (taken as UTC) and a tz-aware one (converted to UTC).
+    utc = pd.to_datetime(rec.times[:4], unit="s", utc=True)
+    for times in (utc.tz_localize(None).to_numpy(), utc.tz_localize(None), utc.tz_convert("America/Denver")):
+        b = awe.Record.from_arrays(times, rec.gates_m, rec.speeds[:4])
+        assert np.array_equal(b.times, want.times) and b.sha256 == want.sha256, type(times)
+    # to_pandas: a UTC DatetimeIndex; from_pandas reads it back (index or a time column).
+    frame = rec.to_pandas()
+    assert str(frame.index.tz) == "UTC" and frame.index[0] == pd.Timestamp("2014-07-01T00:00:00Z")
+    back = awe.Record.from_pandas(frame)
+    assert np.array_equal(back.times, rec.times) and np.array_equal(back.speeds, rec.speeds)
+    assert np.array_equal(back.gates_m, rec.gates_m)
+    with_column = frame.reset_index()
+    with_column.columns = ["time"] + [str(c) for c in frame.columns]
+    assert np.array_equal(awe.Record.from_pandas(with_column).times, rec.times)
+    # Bad input names the argument, the column or the row.
+    with pytest.raises(TypeError, match="times: expected numbers, got an array of <U"):
+        awe.Record.from_arrays(["a", "b"], [150.0], [[1.0], [2.0]])
+    with pytest.raises(ValueError, match=r"speeds has 1 dimension\(s\)"):
+        awe.Record.from_arrays([0, 1800], [150.0], [1.0, 2.0])
+    with pytest.raises(awe.RecordError, match=r"arrays: times\[1\] = NaN"):
+        awe.Record.from_arrays(np.array(["2014-07-01T00:00", "NaT"], dtype="datetime64[s]"), [150.0], [[1.0], [2.0]])
+    with pytest.raises(ValueError, match="column 'wind': expected a gate height in m"):
+        awe.Record.from_pandas(pd.DataFrame({"wind": [1.0, 2.0]}, index=[0.0, 1800.0]))
+    # Sizes from the shapes, before int times would be converted (1e8 zero-stride rows).
+    with pytest.raises(awe.RecordError, match="MAX_INTERVALS"):
+        awe.Record.from_arrays(np.broadcast_to(np.int64(0), (10**8,)), [150], np.broadcast_to(1, (10**8, 1)))
+
+
 def test_record_errors_carry_path_line_column(tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("time,150,200\n0,1,2\n1800,1,x\n3600,1,2\n")
@@ -126,7 +198,8 @@ def test_record_errors_carry_path_line_column(tmp_path):
     assert e.value.path == str(tmp_path / "missing.csv") and e.value.line is None and e.value.column is None
     with pytest.raises(awe.RecordError) as e:
         awe.Record.from_arrays(np.array([0.0, 1800.0, 3000.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
-    assert e.value.path == "arrays" and e.value.line == 4
+    assert e.value.path == "arrays" and e.value.line is None
+    assert str(e.value).startswith("arrays: times[2] = 3000: 1200 s after times[1], but the record's interval is 1800 s")
     with pytest.raises(ValueError, match="shape"):
         awe.Record.from_arrays(np.array([0.0, 1800.0]), np.array([150.0, 200.0]), np.ones((3, 2)))
     # A record interval other than tau is refused by the run, naming both.
@@ -187,12 +260,13 @@ def test_numpy_scalars_and_messages_in_the_users_terms():
         with pytest.raises(kind) as e:
             awe.Params(**kwargs)
         assert words in str(e.value), (kwargs, str(e.value))
-    # The alpha sweep: a part that is not finite, an alpha that rounds to 0.
+    # The alpha sweep (the planner's parser): a step that is not finite, an
+    # alpha that rounds to 0, too many alphas, in the user's own text.
     alphas = [
-        ("0.5:1:inf", "option `alphas` = \"0.5:1:inf\": step `inf` is not a finite number"),
-        ("nan:1:0.1", "start `nan` is not a finite number"),
-        ("5e-324:5e-324:1", "alpha 0 lies outside (0, 1] once rounded to 1e-12"),
-        ("0.5:2:0.1", "start:stop:step with 0 < start <= stop <= 1"),
+        ("0.5:1:inf", "option `alphas` = 0.5:1:inf: expected start:stop:step with 0 < start <= stop <= 1 and a finite step"),
+        ("nan:1:0.1", "option `alphas` = nan:1:0.1: expected start:stop:step"),
+        ("5e-324:5e-324:1", "option `alphas` = 5e-324:5e-324:1: expected alphas of at least 1e-12"),
+        ("0.5:1:1e-300", "the number of alphas"),
     ]
     for text, words in alphas:
         for check in (lambda: awe.study(alphas=text), lambda: awe._awe._check_study(alphas=text)):
