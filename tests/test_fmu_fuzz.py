@@ -77,6 +77,8 @@ def reseal(blob: bytes) -> bytes:
     return blob[:16] + struct.pack("<I", zlib.crc32(blob[STATE_HEADER:])) + blob[STATE_HEADER:]
 SEQUENCES_PER_CHILD = 50
 CHILD_TIMEOUT_S = 60.0
+# The folder a child extracts the FMU into, made and removed by the parent.
+UNZIPDIR_ENV = "AWE_FUZZ_UNZIPDIR"
 # A single FMI call slower than this is reported (with its sequence) even
 # when the child finishes within its timeout.
 SLOW_CALL_S = 5.0
@@ -107,7 +109,16 @@ class Child:
 
         self.fmilog = fmilog
         self.md = read_model_description(fmu)
-        self.unzipdir = extract(fmu, unzipdir=tempfile.mkdtemp(prefix="awefuzz"))
+        # The parent gives the folder (and removes it, whatever the child's
+        # fate); a child run by hand removes its own at exit.
+        unzipdir = os.environ.get(UNZIPDIR_ENV)
+        if unzipdir is None:
+            import atexit
+            import shutil
+
+            unzipdir = tempfile.mkdtemp(prefix="awefuzz")
+            atexit.register(shutil.rmtree, unzipdir, True)
+        self.unzipdir = extract(fmu, unzipdir=unzipdir)
         vars_ = self.md.modelVariables
         self.vr = {v.name: v.valueReference for v in vars_}
         self.type = {v.name: v.type for v in vars_}
@@ -835,8 +846,8 @@ def run_child(fmu: str, *args: str, timeout: float = CHILD_TIMEOUT_S, seq_timeou
     ``seq_timeout`` in one sequence (a hang). Returns (stdout, stderr,
     returncode or None, hung)."""
     cmd = [sys.executable, __file__, args[0], fmu, *args[1:]]
-    env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONFAULTHANDLER": "1"}
-    with tempfile.TemporaryFile("w+") as errf:
+    with tempfile.TemporaryFile("w+") as errf, tempfile.TemporaryDirectory(prefix="awefuzz") as unzipdir:
+        env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONFAULTHANDLER": "1", UNZIPDIR_ENV: unzipdir}
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=errf, text=True, env=env)
         lines: list[str] = []
         began = [time.monotonic()]

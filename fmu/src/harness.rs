@@ -8,6 +8,7 @@
 use crate::lifecycle::State;
 use crate::model::{state, Model, Phase};
 use crate::variables::{self as var, vr, Id, N_REAL};
+use std::sync::atomic::{AtomicU8, AtomicUsize, Ordering};
 
 /// What [`fmu_state`] did with the bytes.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,11 +97,22 @@ pub struct CallsOutcome {
     pub completed: usize,
     /// Calls that returned `fmi3Error`.
     pub refused: usize,
+    /// Instances freed by their own `logMessage` during a refused call.
+    pub freed_in_callback: usize,
+    /// Steps refused by the work bound (`MAX_STEP_WORK`).
+    pub over_budget: usize,
 }
 
 /// Messages of the [`fmi3_calls`] instances (one process-wide list: the
 /// FMI 3.0 logger gets no instance, and fuzz inputs run one at a time).
 static CALL_LOG: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// An instance the next message frees from inside the callback (0: none),
+/// as a hostile importer would.
+static FREE_ON_LOG: AtomicUsize = AtomicUsize::new(0);
+/// The status of a call on that instance made from the callback before
+/// freeing it (`u8::MAX`: none made).
+static REENTERED: AtomicU8 = AtomicU8::new(u8::MAX);
 
 unsafe extern "C" fn call_logger(
     _: *mut std::ffi::c_void,
@@ -108,46 +120,87 @@ unsafe extern "C" fn call_logger(
     _: *const std::ffi::c_char,
     msg: *const std::ffi::c_char,
 ) {
+    use crate::ffi::fmi3::{fmi3FreeInstance, fmi3GetFloat64};
     // SAFETY: the FMU passes a valid NUL-terminated message.
     let text = unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy().into_owned();
     CALL_LOG.lock().unwrap_or_else(|p| p.into_inner()).push(text);
+    let c = FREE_ON_LOG.swap(0, Ordering::SeqCst) as *mut std::ffi::c_void;
+    if !c.is_null() {
+        let mut t = 0.0;
+        // SAFETY: one value reference, one value; `c` is the instance
+        // logging, which the FMU must refuse without touching it.
+        let s = unsafe { fmi3GetFloat64(c, &crate::variables::TIME_VR, 1, &mut t, 1) };
+        REENTERED.store(s as u8, Ordering::SeqCst);
+        fmi3FreeInstance(c);
+    }
+}
+
+/// The work figures of a refusal by `MAX_STEP_WORK`: `(work units per
+/// epoch, the longest step that fits in intervals)`, read from its message.
+fn budget_hint(msg: &str) -> Option<(u64, u64)> {
+    let number_after = |key: &str| -> Option<u64> {
+        let rest = &msg[msg.find(key)? + key.len()..];
+        rest.split(|c: char| !c.is_ascii_digit()).next()?.parse().ok()
+    };
+    Some((number_after("planning epochs of ")?, number_after("steps of at most ")?))
 }
 
 /// Drives one FMI 3.0 instance through the C ABI with a call sequence
 /// decoded from `bytes` (4 bytes a call: which call, and three argument
 /// bytes): array getters and setters with value references among the
 /// variables, `time` and unknown ones, right and wrong `nValues`, values in
-/// and out of range, steps of every size, the lifecycle calls and FMU-state
-/// round trips, in any order.
+/// and out of range, steps of every size (one over the work bound), the
+/// lifecycle calls, FMU-state round trips and a `logMessage` that frees its
+/// instance, in any order.
 ///
 /// # Panics
 /// When a call returns anything but OK, Warning or Error, when a getter or
 /// setter completes although `nValues` is not the number of elements of its
 /// value references, when a Float64 read after `fmi3OK` is not finite, when
 /// `fmi3DoStep` completes with a flag set or a wrong last successful time,
-/// or when any message reports an internal error (a caught panic).
+/// when `fmi3SetFloat64` accepts a value outside its variable's min/max,
+/// when a step refused by the work bound proposes a step that does not fit,
+/// when a call made from `logMessage` on the instance that is logging is
+/// not refused or an instance freed there stays alive (an operation frees
+/// it from its callback during a refused step, then goes on with a new
+/// one), or when any message reports an internal error (a caught panic).
 pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
     use crate::ffi::fmi3::*;
     use crate::variables::{vars3, TIME_VR};
+    use planner::config::limits::MAX_STEP_WORK;
     let token = std::ffi::CString::new(crate::xml3::instantiation_token()).expect("no NUL in the token");
-    // SAFETY: valid strings, no intermediate variables, a valid logger.
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(
-            c"fuzz".as_ptr(),
-            token.as_ptr(),
-            std::ptr::null(),
-            0,
-            1,
-            0,
-            0,
-            std::ptr::null(),
-            0,
-            std::ptr::null_mut(),
-            Some(call_logger),
-            None,
-        )
+    let instantiate = || {
+        // SAFETY: valid strings, no intermediate variables, a valid logger.
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                c"fuzz".as_ptr(),
+                token.as_ptr(),
+                std::ptr::null(),
+                0,
+                1,
+                0,
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null_mut(),
+                Some(call_logger),
+                None,
+            )
+        };
+        assert!(!c.is_null(), "instantiation failed");
+        c
     };
-    assert!(!c.is_null(), "instantiation failed");
+    let mut c = instantiate();
+    // Whether the last message refuses a step by the work bound; if so, the
+    // step it proposes fits and one more interval does not.
+    let over_budget = || {
+        let log = CALL_LOG.lock().unwrap_or_else(|p| p.into_inner());
+        let Some(m) = log.last().filter(|m| m.contains("MAX_STEP_WORK")) else { return false };
+        let (per_epoch, fit) = budget_hint(m).unwrap_or_else(|| panic!("no figures in `{m}`"));
+        assert!(fit >= 1 && fit * per_epoch <= MAX_STEP_WORK, "{m}");
+        assert!((fit + 1) * per_epoch > MAX_STEP_WORK, "{m}");
+        true
+    };
     let mut vrs: Vec<(u32, usize)> = vars3().map(|v| (v.vr, v.spec.count)).collect();
     vrs.extend([(TIME_VR, 1), (vr(Id::Wind, 1), 0), (9999, 0), (u32::MAX, 0)]);
     let count = |r: u32| vrs.iter().find(|x| x.0 == r).map_or(0, |x| x.1);
@@ -171,15 +224,39 @@ pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
                 }
                 s
             }
-            // SAFETY: arrays of the stated lengths.
-            1 => unsafe { fmi3SetFloat64(c, refs.as_ptr(), refs.len(), values.as_ptr(), n) },
+            1 => {
+                // SAFETY: arrays of the stated lengths.
+                let s = unsafe { fmi3SetFloat64(c, refs.as_ptr(), refs.len(), values.as_ptr(), n) };
+                if s == fmi3Status::fmi3OK {
+                    // Every value accepted lies within its variable's min/max
+                    // (the Sigma entries' physical bounds among them).
+                    let scalars = refs.iter().flat_map(|&r| (0..count(r) as u32).map(move |j| r + j));
+                    for (x, r) in values.iter().zip(scalars) {
+                        if let Some(v) = var::lookup(var::Store::Real, r) {
+                            let within = v.spec.min.is_none_or(|m| *x >= m) && v.spec.max.is_none_or(|m| *x <= m);
+                            assert!(within, "fmi3SetFloat64 accepted {} = {x}, outside its bounds", v.name);
+                        }
+                    }
+                }
+                s
+            }
             2 => {
                 let ints: Vec<i64> = values.iter().map(|&x| if x.is_finite() { x as i64 } else { i64::MIN }).collect();
                 // SAFETY: arrays of the stated lengths.
                 unsafe { fmi3SetInt64(c, refs.as_ptr(), refs.len(), ints.as_ptr(), n) }
             }
             3 => {
-                let h = [60.0, 600.0, 1800.0, 1e-3, 0.0, -60.0, f64::NAN, 1e12][usize::from(a) % 8];
+                let mut h = [60.0, 600.0, 1800.0, 1e-3, 0.0, -60.0, f64::NAN, 1e12, 1.8e7][usize::from(a) % 9];
+                let mut controller = 0i64;
+                let cv = vr(Id::Controller, 0);
+                // SAFETY: one value reference, one value.
+                let read = unsafe { fmi3GetInt64(c, &cv, 1, &mut controller, 1) };
+                if h == 1.8e7 && (read != fmi3Status::fmi3OK || controller == 1) {
+                    // 10,000 intervals: cheap for the external controller,
+                    // but too slow for a fuzz run; over the budget for the
+                    // internal ones at their default settings.
+                    h = 1e12;
+                }
                 let (mut e, mut t, mut r, mut last) = (true, true, true, f64::NAN);
                 // SAFETY: writable out-values.
                 let s = unsafe { fmi3DoStep(c, time, h, 1, &mut e, &mut t, &mut r, &mut last) };
@@ -191,10 +268,52 @@ pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
                     assert_eq!((st, last), (fmi3Status::fmi3OK, now), "lastSuccessfulTime is not the time reached");
                     assert!((last - (time + h)).abs() <= 1e-6 * (1.0 + last.abs()), "{last} after {time} + {h}");
                     time = last;
+                } else if over_budget() {
+                    out.over_budget += 1;
                 }
                 s
             }
-            4 => match a % 4 {
+            4 if a % 5 == 4 => {
+                // A logMessage that frees the instance that is logging, during
+                // a refused call (a NaN step), after calling it once more.
+                FREE_ON_LOG.store(c as usize, Ordering::SeqCst);
+                REENTERED.store(u8::MAX, Ordering::SeqCst);
+                let (mut e, mut t, mut r, mut last) = (true, true, true, f64::NAN);
+                // SAFETY: writable out-values.
+                let s = unsafe { fmi3DoStep(c, time, f64::NAN, 1, &mut e, &mut t, &mut r, &mut last) };
+                assert_eq!(s, fmi3Status::fmi3Error, "a NaN step completed");
+                if FREE_ON_LOG.swap(0, Ordering::SeqCst) == 0 {
+                    // It logged (logging is on unless switched off), so it is gone.
+                    assert_eq!(
+                        REENTERED.load(Ordering::SeqCst),
+                        fmi3Status::fmi3Error as u8,
+                        "a call from the callback on the logging instance was not refused"
+                    );
+                    assert_eq!(fmi3Reset(c), fmi3Status::fmi3Error, "an instance freed in its callback lives on");
+                    out.freed_in_callback += 1;
+                    c = instantiate();
+                    // The new instance plans itself (EE, UCB or PI), so that
+                    // later steps meet the planner's work bound too ...
+                    let (cv, kind) = (vr(Id::Controller, 0), 2 + i64::from(b % 3));
+                    // SAFETY: one value reference, one value.
+                    let set = unsafe { fmi3SetInt64(c, &cv, 1, &kind, 1) };
+                    assert_eq!(set, fmi3Status::fmi3OK, "controller {kind} refused");
+                    if d % 2 == 0 {
+                        // ... and takes a step over the bound at its defaults
+                        // (10,000 epochs of 3 x 18 x 132 units), refused.
+                        assert_eq!(fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 0, 0.0), fmi3Status::fmi3OK);
+                        assert_eq!(fmi3ExitInitializationMode(c), fmi3Status::fmi3OK);
+                        // SAFETY: writable out-values.
+                        let s = unsafe { fmi3DoStep(c, 0.0, 1.8e7, 1, &mut e, &mut t, &mut r, &mut last) };
+                        assert!(s == fmi3Status::fmi3Error && over_budget(), "a step over the work bound ran");
+                        out.over_budget += 1;
+                    }
+                    time = 0.0;
+                    state = std::ptr::null_mut(); // freed with its instance
+                }
+                s
+            }
+            4 => match a % 5 {
                 0 => fmi3EnterInitializationMode(c, 0, 0.0, 0.0, b % 2, f64::from(d) * 1800.0),
                 1 => fmi3ExitInitializationMode(c),
                 2 => fmi3Terminate(c),

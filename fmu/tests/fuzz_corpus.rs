@@ -212,7 +212,11 @@ fn random_fmi3_call_sequences() {
         let out = harness::fmi3_calls(&bytes);
         total.completed += out.completed;
         total.refused += out.refused;
+        total.freed_in_callback += out.freed_in_callback;
+        total.over_budget += out.over_budget;
     }
     println!("{total:?}");
     assert!(total.completed > 1000 && total.refused > 1000, "{total:?}: both outcomes are exercised");
+    assert!(total.freed_in_callback > 10, "{total:?}: instances freed from their own logMessage");
+    assert!(total.over_budget > 0, "{total:?}: steps over the work bound");
 }
