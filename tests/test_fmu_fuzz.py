@@ -817,11 +817,105 @@ def param_cases(c: Child):
     return cases
 
 
+def fmi3_limits(fmu3: str) -> dict:
+    """The FMI 3.0 cases of the second hardening round through fmpy's
+    FMU3Slave, in a child: Sigma beyond its physical bound (setter and a
+    resealed state blob), one doStep over the work bound (it took 80 s), and
+    a logMessage that frees the instance that is logging. Each is refused
+    with a message, the instance unchanged or freed, the process alive.
+    Returns counts for the summary; raises AssertionError on a violation."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi3 import FMU3Slave
+
+    md = read_model_description(fmu3)
+    unzipdir = extract(fmu3, unzipdir=os.environ[UNZIPDIR_ENV])
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    stats = {"refused": 0, "freed_in_callback": 0}
+
+    def make(name: str, on_message=None):
+        messages: list[str] = []
+        s = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName=name)
+
+        def log(_env, _status, _category, message):
+            messages.append(message.decode())
+            if on_message is not None:
+                on_message(s)
+
+        s.instantiate(loggingOn=True, logMessage=log)
+        return s, messages
+
+    def refused(call, *args, **kwargs) -> None:
+        try:
+            call(*args, **kwargs)
+        except Exception:  # fmpy raises FMICallException on fmi3Error
+            stats["refused"] += 1
+            return
+        raise AssertionError(f"{call.__name__}{args} was accepted")
+
+    # Sigma beyond MAX_SIGMA through fmi3SetFloat64: refused, named, unchanged.
+    s, log = make("sigma")
+    before = s.getFloat64([vr["sigma_hh"]])
+    refused(s.setFloat64, [vr["sigma_hh"]], [1e308])
+    assert any("sigma_hh = 1e308 m2/s2 is above its maximum 14400 m2/s2" in m for m in log), log
+    assert s.getFloat64([vr["sigma_hh"]]) == before
+    s.freeInstance()
+
+    # A running state with sigma_hh = f64::MAX, resealed: refused, instance unchanged.
+    s, log = make("blob")
+    s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    s.setFloat64([vr["wind"]], [8.0] * 18)
+    s.doStep(0.0, 1800.0)
+    blob = bytes(s.serializeFMUState(s.getFMUState()))
+    sigma_hh = struct.pack("<d", s.getFloat64([vr["sigma_hh"]])[0])
+    assert blob.count(sigma_hh) == 1, "sigma_hh's bytes are not unique in the state"
+    bad = reseal(blob.replace(sigma_hh, struct.pack("<d", sys.float_info.max)))
+    values = s.getFloat64([vr["energy"], vr["altitude"], vr["time"]])
+    refused(s.deserializeFMUState, bad)
+    assert any("sigma_hh = 1.7976931348623157e308" in m for m in log), log
+    assert s.getFloat64([vr["energy"], vr["altitude"], vr["time"]]) == values
+    s.doStep(1800.0, 1800.0)  # the instance goes on
+    s.freeInstance()
+
+    # One doStep of 1,000 intervals with PI at horizon 48, samples 4629: refused
+    # before any work, with the longest step that fits.
+    s, log = make("budget")
+    s.setInt32([vr["horizon"], vr["samples"]], [48, 4629])
+    s.setInt64([vr["controller"]], [4])
+    s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    s.setFloat64([vr["wind"]], [8.0] * 18)
+    refused(s.doStep, 0.0, 1000 * 1800.0)
+    assert any("MAX_STEP_WORK" in m and "split it into communication steps of at most 12 planning intervals" in m
+               for m in log), log
+    assert s.getFloat64([vr["time"]]) == [0.0]
+    s.freeInstance()
+
+    # A logMessage that frees the instance that is logging, during a refused
+    # step. fmi3FreeInstance itself: fmpy's freeInstance also unloads the
+    # library, which no FMU can survive from inside its own call.
+    def free_me(slave):
+        stats["freed_in_callback"] += 1
+        slave.fmi3FreeInstance(slave.component)
+
+    s, log = make("reentrant", on_message=free_me)
+    refused(s.doStep, 0.0, 1800.0)  # in Instantiated: "Illegal call sequence", logged
+    assert len(log) == 1 and "Illegal call sequence" in log[0], log
+    refused(s.terminate)  # the freed handle is refused without a message
+    assert len(log) == 1, log
+    s.freeLibrary()
+    return stats
+
+
 def child_main(argv: list[str]) -> None:
     import resource
 
     resource.setrlimit(resource.RLIMIT_AS, (CHILD_MEMORY_BYTES, CHILD_MEMORY_BYTES))
     mode, fmu = argv[0], argv[1]
+    if mode == "fmi3limits":
+        print("DONE " + json.dumps({"stats": fmi3_limits(fmu), "violations": 0}), flush=True)
+        return
     c = Child(fmu)
     if mode == "random":
         c.run_random(int(argv[2]), int(argv[3]), int(argv[4]))
@@ -1014,6 +1108,13 @@ def test_huge_finite_step_returns(fmu):
     (fmi2OK with finite outputs, or a logged error) rather than run forever."""
     out, err, rc, hung = run_child(fmu, "hugestep", timeout=10.0)
     check_child(out, err, rc, hung, "huge step", timeout=10.0)
+
+
+def test_fmi3_sigma_bounds_step_budget_and_a_log_message_that_frees(fmu3):
+    """The FMI 3.0 cases of the second hardening round (see `fmi3_limits`),
+    in a child so that a crash is reported, not suffered."""
+    stats = check_child(*run_child(fmu3, "fmi3limits"), "FMI 3.0 limits")
+    assert stats == {"refused": 5, "freed_in_callback": 1}, stats
 
 
 if __name__ == "__main__":
