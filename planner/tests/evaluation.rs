@@ -538,6 +538,9 @@ fn bad_options_are_refused_naming_the_option_and_its_limit() {
     let e = err(Evaluation { train_days: Some(3.99), ..Evaluation::default() }); // S = 192 = K
     assert!(e.contains("train_days") && e.contains("K = 192"), "{e}");
     assert!(err(Evaluation { train_days: Some(f64::NAN), ..Evaluation::default() }).contains("train_days"));
+    // a tiny value prints as itself, not as 300 digits
+    let e = err(Evaluation { train_days: Some(1e-300), ..Evaluation::default() });
+    assert!(e.contains("train_days` = 1e-300 (S = 0 training intervals") && e.len() < 200, "{e}");
     assert!(err(Evaluation { train_days: Some(-1.0), ..Evaluation::default() }).contains("train_days"));
     for mode in [SigmaMode::Train, SigmaMode::Online] {
         let e = err(Evaluation { sigma: Some(mode), ..Evaluation::default() });
