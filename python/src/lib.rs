@@ -12,7 +12,7 @@ use planner::compare::{self, CompareOptions};
 use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
 use planner::forecast::ForecastKind;
-use planner::record::{read_bytes, ReadOptions, RecordError as RustRecordError};
+use planner::record::{check_array_size, from_arrays, read_bytes, ReadOptions, RecordError as RustRecordError};
 use planner::solve::PlannerKind;
 use planner::{study, Objective, Sensor};
 use pyo3::create_exception;
@@ -30,7 +30,11 @@ create_exception!(_awe, RecordError, PyValueError, "A wind record could not be r
 
 /// Hex SHA-256 of bytes (as the `awe` command line reports a record).
 fn sha256(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+    hex(&Sha256::digest(bytes))
+}
+
+fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// Where a record error points: path, line and column when it has them.
@@ -49,6 +53,7 @@ fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usiz
         | E::Encoding { path, line, column, .. } => (Some(path.clone()), Some(*line), Some(*column)),
         E::Missing { path, first_line, first_column, .. } => (Some(path.clone()), *first_line, *first_column),
         E::TooLarge { path, line, .. } => (Some(path.clone()), *line, None),
+        E::BadArray { path, .. } => (Some(path.clone()), None, None),
         E::BadOption { .. } => (None, None, None),
     }
 }
@@ -175,30 +180,21 @@ impl Record {
                 h.len()
             )));
         }
-        // The arrays as the text of a wide CSV (Rust prints every f64 so that
-        // it parses back to the same bits), read by the library's own reader:
-        // one set of checks and messages for files and arrays.
-        let mut text = String::from("time");
-        for x in h.iter() {
-            text.push_str(&format!(",{x}"));
-        }
-        text.push('\n');
-        for (k, tk) in t.iter().enumerate() {
-            text.push_str(&format!("{tk}"));
-            for x in s.row(k).iter() {
-                if x.is_nan() {
-                    text.push(',');
-                } else {
-                    text.push_str(&format!(",{x}"));
-                }
-            }
-            text.push('\n');
-        }
-        let opts = ReadOptions { resample_s: None, fill };
         let source = "arrays";
-        let r = compute(py, || read_bytes(source, text.as_bytes(), &opts))?;
-        let (rec, _) = r.map_err(|e| record_err(py, &e))?;
-        Ok(Record { inner: rec, sha256: sha256(text.as_bytes()) })
+        // The sizes from the shapes, before anything is copied.
+        check_array_size(source, t.len(), h.len()).map_err(|e| record_err(py, &e))?;
+        // Row-major copies whatever the arrays' strides; the planner checks
+        // every value as it checks a file's, its errors naming array and index.
+        let (t, h, s): (Vec<f64>, Vec<f64>, Vec<f64>) =
+            (t.iter().copied().collect(), h.iter().copied().collect(), s.iter().copied().collect());
+        let opts = ReadOptions { resample_s: None, fill };
+        let (rec, _) = compute(py, || from_arrays(source, &t, &h, &s, &opts))?.map_err(|e| record_err(py, &e))?;
+        // The SHA-256 of the values given: times, gates, speeds as little-endian f64.
+        let mut hash = Sha256::new();
+        for x in t.iter().chain(&h).chain(&s) {
+            hash.update(x.to_le_bytes());
+        }
+        Ok(Record { inner: rec, sha256: hex(&hash.finalize()) })
     }
 
     /// Gate heights above ground (m).
@@ -233,7 +229,8 @@ impl Record {
         self.inner.source.clone()
     }
 
-    /// SHA-256 of the bytes read (hex), as `study.json` reports it.
+    /// SHA-256 (hex) of the bytes read, as `study.json` reports it; of a
+    /// record from arrays, of its times, gates and speeds as little-endian f64.
     #[getter]
     fn sha256(&self) -> String {
         self.sha256.clone()
@@ -515,26 +512,6 @@ fn evaluation_of(
     Ok(e)
 }
 
-/// The alpha sweep `start:stop:step` as `study::parse_alphas` reads it, with
-/// the two cases its range check lets through named in the user's terms: a
-/// part that is not finite (`0.5:1:inf` would sweep NaN), and an alpha that
-/// is positive as written but rounds to 0 at the sweep's 1e-12 resolution.
-fn alphas_of(spec: &str) -> PyResult<Vec<f64>> {
-    let option = |why: String| PyValueError::new_err(format!("option `alphas` = {spec:?}: {why}"));
-    for (part, name) in spec.split(':').zip(["start", "stop", "step"]) {
-        if part.trim().parse::<f64>().is_ok_and(|x| !x.is_finite()) {
-            return Err(option(format!("{name} `{}` is not a finite number", part.trim())));
-        }
-    }
-    let alphas = study::parse_alphas(spec).map_err(value_err)?;
-    if let Some(&a) = alphas.iter().find(|a| !(**a > 0.0 && **a <= 1.0)) {
-        return Err(option(format!(
-            "alpha {a} lies outside (0, 1] once rounded to 1e-12 (the sweep's resolution); start at 1e-12 or above"
-        )));
-    }
-    Ok(alphas)
-}
-
 fn planner_of(planner: &str) -> PyResult<PlannerKind> {
     planner.parse::<PlannerKind>().map_err(value_err)
 }
@@ -636,7 +613,7 @@ fn py_study<'py>(
     let p = params_of(params)?;
     let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
     let planner = planner_of(planner)?;
-    let alphas = alphas_of(alphas)?;
+    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
         Some(t) => option_count("threads", t, "1 to 3")?,
@@ -727,7 +704,7 @@ fn check_study(
 ) -> PyResult<Vec<f64>> {
     evaluation_of(train_days, sigma, forecast, bootstrap)?;
     planner_of(planner)?;
-    alphas_of(alphas)
+    study::parse_alphas(alphas).map_err(value_err)
 }
 
 /// Checks the options of `run` without a record and names what it flies as
@@ -761,6 +738,15 @@ fn check_run(
     })
 }
 
+/// Refuses arrays of `rows x gates` values beyond the record's size limits
+/// (`RecordError`, as `Record.from_arrays` words it), before the Python
+/// side converts array-likes to float64.
+#[pyfunction]
+#[pyo3(name = "_check_array_size")]
+fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize) -> PyResult<()> {
+    check_array_size("arrays", rows, gates).map_err(|e| record_err(py, &e))
+}
+
 /// The extension module `awe._awe`.
 #[pymodule]
 fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -780,5 +766,6 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(estimate_sigma, m)?)?;
     m.add_function(wrap_pyfunction!(check_study, m)?)?;
     m.add_function(wrap_pyfunction!(check_run, m)?)?;
+    m.add_function(wrap_pyfunction!(check_array_size_py, m)?)?;
     Ok(())
 }
