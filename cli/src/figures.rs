@@ -82,7 +82,7 @@ pub fn verdict_color(v: Verdict) -> RGBColor {
         Verdict::Holds => RGBColor(0, 130, 90),
         Verdict::Fails => RGBColor(200, 50, 30),
         Verdict::Inconclusive => RGBColor(170, 95, 0),
-        Verdict::NotApplicable => RGBColor(110, 110, 110),
+        Verdict::NotAssessable => RGBColor(110, 110, 110),
     }
 }
 

@@ -1,48 +1,11 @@
 //! The findings as the figures and `report.html` show them: each claim's
-//! verdict of METHOD.md section 8 (holds, fails, inconclusive, n/a), the
-//! basis it was judged on, its rows of values (the value itself, or the two
-//! parts of a two-sensor claim) and the unit of those values.
-//!
-//! A finding is read through its JSON form (the very fields of
-//! `study.json`), so that what the outputs show is what the report says; a
-//! verdict missing from it is derived from `holds`, and a part's from its
-//! value and the band.
+//! verdict of METHOD.md section 8 (holds, fails, inconclusive, n/a, the
+//! planner's [`Verdict`]), the basis it was judged on, its rows of values
+//! (the value itself, or the two parts of a two-sensor claim) and the unit of
+//! those values.
 
-use planner::study::Finding;
-use serde::Deserialize;
-
-/// The four verdicts of METHOD.md section 8.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Verdict {
-    /// The 95 % interval (or the point value) lies inside the band.
-    Holds,
-    /// The 95 % interval (or the point value) lies outside the band.
-    Fails,
-    /// The interval meets both the band and its outside.
-    Inconclusive,
-    /// The claim cannot be assessed on this record.
-    NotApplicable,
-}
-
-impl Verdict {
-    /// Every verdict, in the order legends list them.
-    pub const ALL: [Verdict; 4] = [Verdict::Holds, Verdict::Fails, Verdict::Inconclusive, Verdict::NotApplicable];
-
-    /// The name `study.json` gives it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Verdict::Holds => "holds",
-            Verdict::Fails => "fails",
-            Verdict::Inconclusive => "inconclusive",
-            Verdict::NotApplicable => "n/a",
-        }
-    }
-
-    /// The verdict named `s` (as in `study.json`).
-    pub fn parse(s: &str) -> Option<Verdict> {
-        Verdict::ALL.into_iter().find(|v| v.name() == s)
-    }
-}
+pub use planner::study::Verdict;
+use planner::study::{Basis, Finding};
 
 /// One row of values of a finding: the value itself or one part.
 #[derive(Debug, Clone)]
@@ -67,7 +30,7 @@ pub struct FindingView {
     pub measured: String,
     /// The verdict.
     pub verdict: Verdict,
-    /// `interval` or `point` (`None` when the report does not say).
+    /// `interval` or `point` (`None` when the claim is `n/a`).
     pub basis: Option<String>,
     /// Why the claim is `n/a`.
     pub reason: Option<String>,
@@ -81,89 +44,26 @@ pub struct FindingView {
     pub parts: Vec<Row>,
 }
 
-#[derive(Deserialize)]
-struct RawPart {
-    name: String,
-    #[serde(default)]
-    value: Option<f64>,
-    #[serde(default)]
-    ci95: Option<[f64; 2]>,
-    #[serde(default)]
-    verdict: Option<String>,
-}
-
-#[derive(Deserialize)]
-struct Raw {
-    claim: String,
-    #[serde(default)]
-    measured: String,
-    #[serde(default)]
-    holds: bool,
-    #[serde(default)]
-    verdict: Option<String>,
-    #[serde(default)]
-    basis: Option<String>,
-    #[serde(default)]
-    reason: Option<String>,
-    #[serde(default)]
-    band: [Option<f64>; 2],
-    #[serde(default)]
-    value: Option<f64>,
-    #[serde(default)]
-    ci95: Option<[f64; 2]>,
-    #[serde(default)]
-    parts: Vec<RawPart>,
-}
-
-fn in_band(x: f64, band: [Option<f64>; 2]) -> bool {
-    band[0].is_none_or(|lo| x >= lo) && band[1].is_none_or(|hi| x <= hi)
-}
-
 impl FindingView {
-    /// The view of `f`, read from its JSON form.
+    /// The view of `f`.
     pub fn of(f: &Finding) -> FindingView {
-        let raw: Raw =
-            serde_json::to_value(f).ok().and_then(|v| serde_json::from_value(v).ok()).unwrap_or_else(|| Raw {
-                claim: f.claim.clone(),
-                measured: f.measured.clone(),
-                holds: false,
-                verdict: Some("n/a".into()),
-                basis: None,
-                reason: Some("the finding could not be read".into()),
-                band: [None, None],
-                value: None,
-                ci95: None,
-                parts: Vec::new(),
-            });
-        let verdict = raw.verdict.as_deref().and_then(Verdict::parse).unwrap_or(if raw.holds {
-            Verdict::Holds
-        } else {
-            Verdict::Fails
-        });
-        let band = raw.band;
-        let parts = raw
+        let parts = f
             .parts
-            .into_iter()
-            .map(|p| Row {
-                verdict: p.verdict.as_deref().and_then(Verdict::parse).unwrap_or(match p.value {
-                    Some(v) if in_band(v, band) => Verdict::Holds,
-                    Some(_) => Verdict::Fails,
-                    None => Verdict::NotApplicable,
-                }),
-                label: p.name,
-                value: p.value,
-                ci95: p.ci95,
-            })
+            .iter()
+            .map(|p| Row { label: p.name.to_string(), value: p.value, ci95: p.ci95, verdict: p.verdict })
             .collect();
         FindingView {
-            claim: raw.claim,
-            measured: raw.measured,
-            verdict,
-            basis: raw.basis,
-            reason: raw.reason,
-            band,
-            value: raw.value,
-            ci95: raw.ci95,
+            claim: f.claim.clone(),
+            measured: f.measured.clone(),
+            verdict: f.verdict,
+            basis: f.basis.map(|b| match b {
+                Basis::Interval => "interval".to_string(),
+                Basis::Point => "point".to_string(),
+            }),
+            reason: f.reason.clone(),
+            band: f.band,
+            value: f.value,
+            ci95: f.ci95,
             parts,
         }
     }

@@ -37,6 +37,9 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// Every verdict, in the order legends list them.
+    pub const ALL: [Verdict; 4] = [Verdict::Holds, Verdict::Fails, Verdict::Inconclusive, Verdict::NotAssessable];
+
     /// The word of reports and tables: `holds`, `fails`, `inconclusive`, `n/a`.
     pub fn name(self) -> &'static str {
         match self {
