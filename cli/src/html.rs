@@ -225,6 +225,10 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
     s.push_str("</table></div>\n");
 
     s.push_str("<h2 id=findings>Findings</h2>\n");
+    if let Some(why) = &r.evaluation.bootstrap.ci95_reason {
+        let _ =
+            writeln!(s, "<p><b>No 95 % intervals</b> ({}): the verdicts rest on the point values.</p>", escape(why));
+    }
     s.push_str(
         "<p>Each claim of the reference study, judged by METHOD.md section 8: <b>holds</b> when the 95 % interval lies \
          inside the band, <b>fails</b> when it lies outside, <b>inconclusive</b> when it meets both, <b>n/a</b> when the \

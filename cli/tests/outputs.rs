@@ -288,3 +288,22 @@ fn completions_and_the_manual_page_generate() {
     assert!(stdout.starts_with(".ie") || stdout.contains(".TH awe"), "{}", &stdout[..200]);
     assert!(stdout.contains("study") && stdout.contains("quiet"));
 }
+
+#[test]
+fn report_html_says_why_a_short_record_has_no_intervals() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("time,150,200,250\n");
+    for k in 0..3 * 48 {
+        csv.push_str(&format!("{},{},{},{}\n", 1800 * k, 5 + k % 4, 6 + k % 3, 7 + k % 5));
+    }
+    std::fs::write(dir.path().join("short.csv"), csv).unwrap();
+    let (ok, out, err) =
+        awe(dir.path(), &["study", "--record", "short.csv", "--alphas", "0.5:0.9:0.2", "--out", "o", "--quiet"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("no 95 % intervals (3 day blocks; an interval needs at least 10)"), "{out}");
+    let html = std::fs::read_to_string(dir.path().join("o/report.html")).unwrap();
+    assert!(
+        html.contains("<b>No 95 % intervals</b> (3 day blocks; an interval needs at least 10): the verdicts rest on the point values."),
+        "report.html does not say why"
+    );
+}

@@ -359,3 +359,14 @@ def test_estimate_sigma_is_the_study_sigma(tmp_path):
     assert full != narrow
     with pytest.raises(ValueError, match="h_min"):
         awe.estimate_sigma(params=dict(h_min=990.0, h_max=1000.0))
+
+
+def test_ratio_is_none_without_positive_omniscient_power():
+    """METHOD.md 8: with every power negative (a rated speed of 1 mm/s) a
+    ratio of two negative powers would rank a worse policy above 1, so it is
+    undefined; with positive power it is a number at most 1."""
+    worst = awe.run(baseline="fixed-worst", params={"v_r": 1e-3}, bootstrap=0)
+    assert worst["metrics"]["mean_power_kw"] < 0
+    assert worst["metrics"]["ratio"] is None
+    ok = awe.run(baseline="fixed-worst", bootstrap=0)
+    assert 0 < ok["metrics"]["ratio"] <= 1
