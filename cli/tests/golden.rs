@@ -1,8 +1,8 @@
-//! Golden report: the study's CSV on the first 10 days of the default record
-//! must match the committed file (numbers to 1e-9 relative), so that any
-//! change in the science shows up as a reviewed change of
-//! `tests/golden/study_10days.csv`. Regenerate with
-//! `UPDATE_GOLDEN=1 cargo test -p awe-cli --test golden`.
+//! Golden reports: the study's CSV and its findings (verdicts, bases,
+//! values, intervals, parts) on the first 10 days of the default record must
+//! match the committed files (numbers to 1e-9 relative), so that any change
+//! in the science shows up as a reviewed change of `tests/golden/`.
+//! Regenerate with `UPDATE_GOLDEN=1 cargo test -p awe-cli --test golden`.
 
 use planner::record::{default_record, Record};
 use planner::solve::PlannerKind;
@@ -16,12 +16,56 @@ fn first_days(days: usize) -> Record {
     r
 }
 
-#[test]
-fn study_csv_matches_the_golden_file() {
+/// The study of the golden files: ten days, so ten day blocks, the fewest
+/// that give intervals (METHOD.md 11.4).
+fn golden_study() -> study::StudyReport {
     let rec = first_days(10);
     let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-    let report =
-        study::run(&rec, String::new(), &Params::default(), &alphas, PlannerKind::Dp, &Default::default()).unwrap();
+    study::run(&rec, String::new(), &Params::default(), &alphas, PlannerKind::Dp, &Default::default()).unwrap()
+}
+
+/// Numbers equal to 1e-9 relative (the same tolerance as the CSV: the
+/// golden files guard the science, not the last bits of the summation
+/// order); everything else exactly.
+fn same(got: &serde_json::Value, want: &serde_json::Value, at: &str) {
+    use serde_json::Value;
+    match (got, want) {
+        (Value::Number(a), Value::Number(b)) => {
+            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "{at}: {x} vs {y}");
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            assert_eq!(a.len(), b.len(), "{at}");
+            for (k, (x, y)) in a.iter().zip(b).enumerate() {
+                same(x, y, &format!("{at}[{k}]"));
+            }
+        }
+        (Value::Object(a), Value::Object(b)) => {
+            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{at}");
+            for (k, x) in a {
+                same(x, &b[k], &format!("{at}.{k}"));
+            }
+        }
+        _ => assert_eq!(got, want, "{at}"),
+    }
+}
+
+#[test]
+fn study_findings_match_the_golden_file() {
+    let report = golden_study();
+    let got = serde_json::to_value(&report.findings).unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/study_10days_findings.json");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(path, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap();
+    }
+    let want: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("golden file (UPDATE_GOLDEN=1 writes it)")).unwrap();
+    same(&got, &want, "findings");
+}
+
+#[test]
+fn study_csv_matches_the_golden_file() {
+    let report = golden_study();
     let got = awe_cli::study::csv(&report);
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/study_10days.csv");
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
