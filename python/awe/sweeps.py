@@ -44,6 +44,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _awe
 from ._awe import Params
+from .files import file_kind
 
 __all__ = [
     "SpecError", "OutputError", "SweepInterrupted", "Scenario", "Spec", "Task", "Failure", "SweepResult", "load_spec", "tasks_of", "run_task",
@@ -262,19 +263,6 @@ class _NotRegular(OSError):
     """A path that is not a regular file, or one over its size limit (the message says which)."""
 
 
-def _kind(mode: int) -> str:
-    """What a file that is not regular is, in a message's words."""
-    if stat.S_ISDIR(mode):
-        return "a directory"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "not a regular file"
-
-
 def _check_size(size: int, limit: int, limit_name: str) -> None:
     """Refuses a file larger than `limit` bytes."""
     if size > limit:
@@ -288,7 +276,7 @@ def _read_regular(path: str, limit: int, limit_name: str) -> bytes:
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
-            raise _NotRegular(f"{_kind(st.st_mode)}, not a regular file")
+            raise _NotRegular(f"{file_kind(st.st_mode)}, not a regular file")
         _check_size(st.st_size, limit, limit_name)
     except BaseException:
         os.close(fd)
@@ -331,7 +319,7 @@ def _check_record_file(record: str) -> None:
         if isinstance(fs, LocalFileSystem):
             mode = os.stat(path).st_mode
             if not stat.S_ISREG(mode):
-                raise _NotRegular(f"{_kind(mode)}, not a regular file")
+                raise _NotRegular(f"{file_kind(mode)}, not a regular file")
         info = fs.info(path)
         if info.get("type") != "file":
             raise _NotRegular(f"{info.get('type', 'unknown')} entry, not a file (an object)")
@@ -341,7 +329,7 @@ def _check_record_file(record: str) -> None:
     else:
         st = os.stat(record)
         if not stat.S_ISREG(st.st_mode):
-            raise _NotRegular(f"{_kind(st.st_mode)}, not a regular file")
+            raise _NotRegular(f"{file_kind(st.st_mode)}, not a regular file")
         _check_size(st.st_size, limit, "MAX_RECORD_BYTES")
 
 

@@ -22,6 +22,8 @@ import stat
 from pathlib import Path
 from typing import Any, Mapping
 
+from awe.files import file_kind
+
 from .fmu import GATES, ConfigError, FmuDescription
 from .record import Record, estimate_sigma
 
@@ -187,16 +189,6 @@ def check_timeout(name: str, timeout_s: Any) -> float:
     return t
 
 
-def _kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a directory"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    return "not a regular file"
-
-
 def check_input_file(path: str | os.PathLike[str], what: str, hint: str = "") -> Path:
     """An input file (the wind record, the FMU) that exists and is a regular
     file; a FIFO, a device or a directory is named as such, not "not found"
@@ -209,7 +201,7 @@ def check_input_file(path: str | os.PathLike[str], what: str, hint: str = "") ->
     except OSError as e:
         raise ConfigError(f"{what} {path} cannot be read: {e.strerror or e}") from None
     if not stat.S_ISREG(mode):
-        raise ConfigError(f"{what} {path} is {_kind(mode)}, not a regular file")
+        raise ConfigError(f"{what} {path} is {file_kind(mode)}, not a regular file")
     return path
 
 
