@@ -11,7 +11,10 @@ dangling. So the tests never pass `logger=`: every instance's messages reach
 awe_mosaik.fmilog's one callback, which hands them to the instance's own log
 (Slave.log) and to MESSAGES (every instance, for simulate_fmu runs)."""
 
+import datetime
 import os
+import re
+import subprocess
 import threading
 from pathlib import Path
 
@@ -200,6 +203,38 @@ class Slave:
 # ---------------------------------------------------------------------------
 
 FMU3 = ROOT / "target" / "fmu" / "AweTurbine-fmi3.fmu"
+
+
+# generationDateAndTime of a source tree without git (fmu/src/xml.rs)
+FALLBACK_GENERATION_DATE = "2026-01-01T00:00:00Z"
+
+
+def commit_date() -> str:
+    """The FMUs' expected generationDateAndTime: SOURCE_DATE_EPOCH when set,
+    else the committer date of HEAD in UTC (git's own %ct, formatted here,
+    independently of the packager), else the fixed fallback."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is None:
+        try:
+            out = subprocess.run(
+                ["git", "-C", str(ROOT), "log", "-1", "--format=%ct"], capture_output=True, text=True, check=True
+            ).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return FALLBACK_GENERATION_DATE
+        epoch = out
+    return datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def undated(description: str) -> str:
+    """A packaged model description without its generationDateAndTime: the
+    committed (generated) one, which carries no date, so that it stays the
+    same from commit to commit."""
+    return re.sub(r' generationDateAndTime="[^"]*"', "", description, count=1)
+
+
+def generation_date(description: str) -> str | None:
+    m = re.search(r' generationDateAndTime="([^"]*)"', description)
+    return m.group(1) if m else None
 #: The per-gate rows, arrays of GATES elements in FMI 3 (scalars name[i] in FMI 2).
 ARRAYS = ["gate_height", "wind", "reading", "forecast_mean", "forecast_std", "observed"]
 #: Every output of the model.
@@ -345,8 +380,10 @@ class Slave3:
             modelIdentifier=model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        # loggingOn: with it off, an FMI 3.0 FMU does not call logMessage at all
-        self.fmu.instantiate(loggingOn=True, logMessage=log)
+        # loggingOn = false, fmusim's default: the FMU logs its warnings and
+        # errors all the same (the tests read the reasons from them), only
+        # its debug messages wait for loggingOn
+        self.fmu.instantiate(loggingOn=False, logMessage=log)
         self.freed = False
         self.time = 0.0
 

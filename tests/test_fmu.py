@@ -13,6 +13,9 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fmuhelp import (
+    commit_date,
+    generation_date,
+    undated,
     GATES,
     HEIGHTS,
     INTERVAL_OUTPUTS,
@@ -38,7 +41,9 @@ def test_packed_model_description_is_the_committed_one(fmu):
         names = set(z.namelist())
         packed = z.read("modelDescription.xml").decode()
     assert {"modelDescription.xml", "binaries/linux64/AweTurbine.so", "documentation/index.html"} <= names
-    assert packed == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
+    # the committed description, plus the date of the commit it was built from
+    assert undated(packed) == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
+    assert generation_date(packed) == commit_date()
 
 
 def test_interface(model_description):

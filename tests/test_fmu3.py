@@ -15,6 +15,9 @@ import pytest
 from fmpy.validation import validate_fmu
 
 from fmuhelp import (
+    commit_date,
+    generation_date,
+    undated,
     ALL_OUTPUTS,
     ARRAYS,
     GATES,
@@ -44,7 +47,9 @@ def test_packed_files_and_the_same_library_as_the_fmi2_fmu(fmu, fmu3):
         so2 = z2.read("binaries/linux64/AweTurbine.so")
         doc = z3.read("documentation/index.html").decode()
     assert {"modelDescription.xml", "binaries/x86_64-linux/AweTurbine.so", "documentation/index.html"} <= names
-    assert packed == (ROOT / "modelDescription" / "fmi3" / "modelDescription.xml").read_text()
+    # the committed description, plus the date of the commit it was built from
+    assert undated(packed) == (ROOT / "modelDescription" / "fmi3" / "modelDescription.xml").read_text()
+    assert generation_date(packed) == commit_date()
     assert so3 == so2, "both FMUs carry the same library"
     assert "FMI 3.0 interface" in doc
 
@@ -59,7 +64,17 @@ def test_arrays_enumerations_and_capabilities(model_description3, model_descript
     v = {x.name: x for x in md.modelVariables}
     for name in ARRAYS:
         assert v[name].shape == (GATES,), name
-    assert (v["wind"].causality, v["wind"].variability, v["wind"].unit) == ("input", "discrete", "m/s")
+    assert (v["wind"].causality, v["wind"].variability) == ("input", "discrete")
+    # units through declared types (Float64Type), as the Reference FMUs have
+    # them: every Float64 with a unit in FMI 2.0 has the same unit there
+    for name, x in v.items():
+        assert x.unit is None, f"{name} has a unit attribute"
+    fmi2 = {x.name: x for x in model_description.modelVariables}
+    for name, x in v.items():
+        u2 = fmi2.get(f"{name}[1]" if x.shape else name)
+        if u2 is not None and u2.type == "Real" and u2.unit:
+            assert x.declaredType is not None and x.declaredType.unit == u2.unit, name
+    assert v["wind"].declaredType.unit == "m/s" and v["time"].declaredType.unit == "s"
     assert [float(x) for x in v["gate_height"].start.split()] == list(HEIGHTS)
     assert v["observed"].type == "Boolean" and v["reading"].type == "Float64"
     for name, ty in [("sensor", "Sensor"), ("controller", "Controller"), ("motion", "Motion")]:

@@ -74,6 +74,19 @@ def test_committed_model_descriptions_have_the_version(path):
     assert root.get("generationTool") == f"awe-fmu {workspace_version()}", path
 
 
+@pytest.mark.parametrize("path", ["modelDescription/modelDescription.xml", "modelDescription/fmi3/modelDescription.xml"])
+def test_model_descriptions_name_author_copyright_and_licence_of_the_project(path):
+    root = ET.parse(ROOT / path).getroot()
+    assert root.get("license") == LICENSE, path
+    # the copyright notice of LICENSE-MIT, word for word
+    notice = next(line for line in (ROOT / "LICENSE-MIT").read_text().splitlines() if line.startswith("Copyright"))
+    assert root.get("copyright") == notice, path
+    assert root.get("author") == citation()["authors"][0]["name"], path
+    # the packager adds the commit's date; the committed files carry none,
+    # so that they do not change from commit to commit
+    assert root.get("generationDateAndTime") is None, path
+
+
 def test_licences_match_the_metadata():
     assert toml("Cargo.toml")["workspace"]["package"]["license"] == LICENSE
     for manifest in member_manifests():

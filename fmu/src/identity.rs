@@ -28,6 +28,15 @@ pub const FMI_VERSION: &CStr = c"2.0";
 /// The FMI 3.0 version implemented (`fmiVersion`, `fmi3GetVersion`).
 pub const FMI3_VERSION: &CStr = c"3.0";
 
+/// `author` of both model descriptions (as in `CITATION.cff`).
+pub const AUTHOR: &str = "The awe-altitude contributors";
+
+/// `copyright` of both model descriptions: the notice of `LICENSE-MIT`.
+pub const COPYRIGHT: &str = "Copyright (c) 2026 the awe-altitude contributors";
+
+/// `license` of both model descriptions: the workspace's licence.
+pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
+
 /// The types platform (`fmi2GetTypesPlatform`).
 pub const TYPES_PLATFORM: &CStr = c"default";
 

@@ -281,24 +281,70 @@ pub struct Unit {
     pub s: i32,
     /// Factor to the SI base unit.
     pub factor: f64,
+    /// Name of the FMI 3.0 `Float64Type` that carries this unit (FMI 3.0
+    /// variables name their unit through `declaredType`, as the Reference
+    /// FMUs do).
+    pub type_name: &'static str,
+    /// Its `quantity`.
+    pub quantity: &'static str,
 }
 
 /// Every unit used by [`SPECS`].
 pub const UNITS: &[Unit] = &[
-    Unit { name: "m", kg: 0, m: 1, s: 0, factor: 1.0 },
-    Unit { name: "km", kg: 0, m: 1, s: 0, factor: 1000.0 },
-    Unit { name: "s", kg: 0, m: 0, s: 1, factor: 1.0 },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, factor: 1.0 },
-    Unit { name: "km/min", kg: 0, m: 1, s: -1, factor: 1000.0 / 60.0 },
-    Unit { name: "m2/s2", kg: 0, m: 2, s: -2, factor: 1.0 },
-    Unit { name: "kW", kg: 1, m: 2, s: -3, factor: 1000.0 },
-    Unit { name: "kWh", kg: 1, m: 2, s: -2, factor: 3.6e6 },
+    Unit { name: "m", kg: 0, m: 1, s: 0, factor: 1.0, type_name: "Length", quantity: "Length" },
+    Unit { name: "km", kg: 0, m: 1, s: 0, factor: 1000.0, type_name: "LengthKm", quantity: "Length" },
+    Unit { name: "s", kg: 0, m: 0, s: 1, factor: 1.0, type_name: "Time", quantity: "Time" },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, factor: 1.0, type_name: "Velocity", quantity: "Velocity" },
+    Unit {
+        name: "km/min",
+        kg: 0,
+        m: 1,
+        s: -1,
+        factor: 1000.0 / 60.0,
+        type_name: "VelocityKmPerMin",
+        quantity: "Velocity",
+    },
+    Unit {
+        name: "m2/s2",
+        kg: 0,
+        m: 2,
+        s: -2,
+        factor: 1.0,
+        type_name: "VelocityVariance",
+        quantity: "VelocityVariance",
+    },
+    Unit { name: "kW", kg: 1, m: 2, s: -3, factor: 1000.0, type_name: "Power", quantity: "Power" },
+    Unit { name: "kWh", kg: 1, m: 2, s: -2, factor: 3.6e6, type_name: "Energy", quantity: "Energy" },
     // k1: kW s^3/m^3 = 1000 kg m^-1
-    Unit { name: "kW.s3/m3", kg: 1, m: -1, s: 0, factor: 1000.0 },
+    Unit {
+        name: "kW.s3/m3",
+        kg: 1,
+        m: -1,
+        s: 0,
+        factor: 1000.0,
+        type_name: "PowerPerCubicVelocity",
+        quantity: "PowerCoefficient",
+    },
     // k2: kW s^2/m^2 = 1000 kg s^-1
-    Unit { name: "kW.s2/m2", kg: 1, m: 0, s: -1, factor: 1000.0 },
+    Unit {
+        name: "kW.s2/m2",
+        kg: 1,
+        m: 0,
+        s: -1,
+        factor: 1000.0,
+        type_name: "PowerPerSquaredVelocity",
+        quantity: "PowerCoefficient",
+    },
     // k3: kW s^2/(m^2 km) = 1 kg m^-1 s^-1
-    Unit { name: "kW.s2/(m2.km)", kg: 1, m: -1, s: -1, factor: 1.0 },
+    Unit {
+        name: "kW.s2/(m2.km)",
+        kg: 1,
+        m: -1,
+        s: -1,
+        factor: 1.0,
+        type_name: "PowerPerSquaredVelocityAndClimb",
+        quantity: "PowerCoefficient",
+    },
 ];
 
 use crate::controller;

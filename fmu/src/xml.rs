@@ -8,7 +8,7 @@
 //! follows the FMI 2.0 XSD (fmpy validates against it). Nothing in the FMU
 //! depends on this module; the tools and the tests do.
 
-use crate::identity::{self, GUID_PLACEHOLDER, LOG_CATEGORIES, MODEL_IDENTIFIER};
+use crate::identity::{self, AUTHOR, COPYRIGHT, GUID_PLACEHOLDER, LICENSE, LOG_CATEGORIES, MODEL_IDENTIFIER};
 use crate::variables::{self as var, Causality, Scalar, Ty, Variability, SPECS, UNITS};
 use std::fmt::Write;
 
@@ -56,16 +56,55 @@ fn indices_of(ids: &[var::Id]) -> Vec<usize> {
     var::scalars().iter().enumerate().filter(|(_, s)| ids.contains(&s.spec.id)).map(|(p, _)| p + 1).collect()
 }
 
+/// The attributes `author`, `copyright`, `license` and `generationTool`
+/// of both descriptions' root element. `generationDateAndTime` is not among
+/// them: the packager adds it ([`with_generation_date`]), so that the
+/// committed descriptions, their GUID and the binary do not change with
+/// every commit.
+pub(crate) fn provenance() -> String {
+    format!(
+        r#"author="{}" copyright="{}" license="{}" generationTool="awe-fmu {}""#,
+        escape(AUTHOR),
+        escape(COPYRIGHT),
+        escape(LICENSE),
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// `generationDateAndTime` when neither `SOURCE_DATE_EPOCH` nor the commit
+/// date is known (a source tree without git): 2026-01-01T00:00:00Z, fixed,
+/// so that such builds are reproducible too.
+pub const FALLBACK_GENERATION_EPOCH_S: i64 = 1_767_225_600;
+
+/// `generationDateAndTime` of `epoch_s` (seconds since 1970-01-01 UTC):
+/// ISO 8601 UTC, `2026-01-01T00:00:00Z`.
+pub fn generation_date(epoch_s: i64) -> String {
+    planner::record::format_iso(epoch_s as f64)
+}
+
+/// The model description `md` (either version, as generated) with
+/// `generationDateAndTime` set to `epoch_s` (seconds since 1970-01-01 UTC)
+/// as ISO 8601 UTC, right after `generationTool`: what the packager writes
+/// into the FMU. The date is the commit's (or `SOURCE_DATE_EPOCH`), so two
+/// packagings of one commit are identical.
+pub fn with_generation_date(md: &str, epoch_s: i64) -> String {
+    let key = r#"generationTool=""#;
+    let Some(at) = md.find(key).map(|i| i + key.len()) else { return md.to_string() };
+    let end = at + md[at..].find('"').map_or(0, |n| n + 1);
+    let date = generation_date(epoch_s);
+    format!(r#"{} generationDateAndTime="{date}"{}"#, &md[..end], &md[end..])
+}
+
 fn body(guid: &str) -> String {
     let mut x = String::new();
     let w = &mut x;
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="{}" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" generationTool="awe-fmu {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        r#"<fmiModelDescription fmiVersion="{}" modelName="{MODEL_IDENTIFIER}" guid="{guid}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" {} variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         identity::FMI_VERSION.to_string_lossy(),
         env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION")
+        provenance()
     );
     let _ = writeln!(
         w,
@@ -316,6 +355,24 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_generation_date_goes_after_the_tool_in_either_version() {
+        assert_eq!(generation_date(FALLBACK_GENERATION_EPOCH_S), "2026-01-01T00:00:00Z");
+        assert_eq!(generation_date(1_404_172_800), "2014-07-01T00:00:00Z");
+        for md in [model_description(), crate::xml3::model_description()] {
+            assert!(!md.contains("generationDateAndTime"), "the committed descriptions carry no date");
+            let dated = with_generation_date(&md, 1_404_172_800);
+            let tool = format!(
+                r#"generationTool="awe-fmu {}" generationDateAndTime="2014-07-01T00:00:00Z" "#,
+                env!("CARGO_PKG_VERSION")
+            );
+            assert!(dated.contains(&tool), "{}", &dated[..400]);
+            assert_eq!(dated.replace(r#" generationDateAndTime="2014-07-01T00:00:00Z""#, ""), md);
+        }
+        assert!(model_description()
+            .contains(&format!(r#"author="{AUTHOR}" copyright="{COPYRIGHT}" license="MIT OR Apache-2.0""#)));
+    }
 
     #[test]
     fn the_binary_carries_the_guid_of_the_generated_description() {

@@ -13,7 +13,7 @@
 
 use crate::identity::{self, GUID_PLACEHOLDER, LOG_CATEGORIES, MODEL_IDENTIFIER};
 use crate::variables::{self as var, Causality, Fmi3Type, Start, Var3, SPECS, TIME_VR, UNITS};
-use crate::xml::{causality, escape, num, variability, DEFAULT_STOP_S};
+use crate::xml::{causality, escape, num, provenance, variability, DEFAULT_STOP_S};
 use std::fmt::Write;
 
 /// The value references of the rows in `ids`, space-separated.
@@ -33,6 +33,12 @@ fn start_of(x: &Var3) -> Option<String> {
         .map(|s| num(s.start.expect("a row with a start has one per element")))
         .collect();
     Some(elems.join(" "))
+}
+
+/// The `Float64Type` of unit `name` ([`var::Unit::type_name`]); the unit
+/// itself when the table lacks it (a test of the table fails then).
+fn unit_type(name: &'static str) -> &'static str {
+    UNITS.iter().find(|u| u.name == name).map_or(name, |u| u.type_name)
 }
 
 fn variable(w: &mut String, x: &Var3) {
@@ -58,7 +64,7 @@ fn variable(w: &mut String, x: &Var3) {
     }
     if ty == Fmi3Type::Float64 {
         if let Some(u) = spec.unit {
-            let _ = write!(a, r#" unit="{}""#, escape(u));
+            let _ = write!(a, r#" declaredType="{}""#, unit_type(u));
         }
     }
     if ty != Fmi3Type::Boolean {
@@ -88,10 +94,10 @@ fn body(token: &str) -> String {
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="{}" modelName="{MODEL_IDENTIFIER}" instantiationToken="{token}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" generationTool="awe-fmu {}" variableNamingConvention="structured">"#,
+        r#"<fmiModelDescription fmiVersion="{}" modelName="{MODEL_IDENTIFIER}" instantiationToken="{token}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="{}" {} variableNamingConvention="structured">"#,
         identity::FMI3_VERSION.to_string_lossy(),
         env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION")
+        provenance()
     );
     let _ = writeln!(
         w,
@@ -112,6 +118,15 @@ fn body(token: &str) -> String {
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
     let _ = writeln!(w, "  <TypeDefinitions>");
+    for u in UNITS {
+        let _ = writeln!(
+            w,
+            r#"    <Float64Type name="{}" quantity="{}" unit="{}"/>"#,
+            u.type_name,
+            u.quantity,
+            escape(u.name)
+        );
+    }
     for e in [var::EnumType::Sensor, var::EnumType::Controller, var::EnumType::Motion] {
         let _ = writeln!(w, r#"    <EnumerationType name="{}">"#, e.name());
         for (v, n, d) in e.items() {
@@ -129,7 +144,8 @@ fn body(token: &str) -> String {
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
         w,
-        r#"    <Float64 name="time" valueReference="{TIME_VR}" description="Simulation time: the current communication point" causality="independent" variability="continuous" unit="s"/>"#
+        r#"    <Float64 name="time" valueReference="{TIME_VR}" description="Simulation time: the current communication point" causality="independent" variability="continuous" declaredType="{}"/>"#,
+        unit_type("s")
     );
     for x in var::vars3() {
         variable(w, &x);
@@ -254,6 +270,19 @@ mod tests {
         assert_eq!(md.matches(r#"causality="independent""#).count(), 1);
         assert!(!md.contains("wind[1]"), "no scalar per gate in FMI 3");
         assert!(!md.contains(GUID_PLACEHOLDER));
+        // units through declared types only (the Reference FMUs' way, which
+        // the Rust `fmi` crate's reader needs): one Float64Type per unit,
+        // no unit attribute on a variable
+        let types = md.matches("<Float64Type ").count();
+        assert_eq!(types, UNITS.len());
+        assert_eq!(md.matches(" unit=").count(), types, "a unit attribute outside a Float64Type");
+        assert!(md.contains(r#"<Float64Type name="Velocity" quantity="Velocity" unit="m/s"/>"#));
+        let wind = &md[md.find(r#"<Float64 name="wind" "#).expect("wind")..];
+        assert!(wind[..wind.find('>').expect("a tag")].contains(r#"declaredType="Velocity""#));
+        let mut names: Vec<&str> = UNITS.iter().map(|u| u.type_name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), UNITS.len(), "two units share a type name");
         assert_ne!(instantiation_token(), crate::xml::guid());
     }
 

@@ -409,17 +409,25 @@ fn instantiation_refusals_are_logged_and_return_null() {
     assert!(!c.is_null());
     assert_eq!(fmu.do_step3(c, 0.0, 1.0).0, fmi3Error);
     fmu.free3(c);
-    // loggingOn = false: logMessage is never called (FMI 3.0 2.3.1) until
-    // fmi3SetDebugLogging switches logging on; a refused instantiation is
-    // still explained
+    // loggingOn = false: errors are logged all the same (a refused
+    // instantiation, a failed call), debug messages (the initialization
+    // summary in logEvents) only once fmi3SetDebugLogging switches logging on
     refused(fmu.instantiate3_logging(c"x", &guid, false, &[], env, Some(logger3), false), "does not match");
     let c = fmu.instantiate3_logging(c"off", &token, false, &[], env, Some(logger3), false);
-    assert_eq!(fmu.do_step3(c, 0.0, 1.0).0, fmi3Error);
-    assert!(take_log3(env).is_empty(), "logged with loggingOn = false");
+    fmu.init3(c, None);
+    assert!(take_log3(env).is_empty(), "a debug message with loggingOn = false");
+    assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
+    expect_error(env, fmu.do_step3(c, 0.0, 1.0).0, "fmi3DoStep: Illegal call sequence");
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
     let debug = sym!(fmu, fmi3SetDebugLogging: unsafe extern "C" fn(C, u8, usize, *const *const c_char) -> fmi3Status);
     // SAFETY: no categories (all).
     assert_eq!(unsafe { debug(c, 1, 0, null()) }, fmi3OK);
+    fmu.init3(c, None);
+    let log = take_log3(env);
+    assert!(log.iter().any(|(s, m)| *s == fmi3OK && m.contains("initialized at t = 0")), "no debug message in {log:?}");
+    assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);
+    // SAFETY: logging off again, for all categories.
+    assert_eq!(unsafe { debug(c, 0, 0, null()) }, fmi3OK);
     expect_error(env, fmu.do_step3(c, 0.0, 1.0).0, "fmi3DoStep: Illegal call sequence");
     fmu.free3(c);
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{396d6388-d775-20f0-2c2b-8584b565424c}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{6b87706e-b910-855a-697d-440d56f6c1c6}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -15,6 +15,17 @@
     <Unit name="kW.s2/(m2.km)"><BaseUnit kg="1" m="-1" s="-1"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="Length" quantity="Length" unit="m"/>
+    <Float64Type name="LengthKm" quantity="Length" unit="km"/>
+    <Float64Type name="Time" quantity="Time" unit="s"/>
+    <Float64Type name="Velocity" quantity="Velocity" unit="m/s"/>
+    <Float64Type name="VelocityKmPerMin" quantity="Velocity" unit="km/min"/>
+    <Float64Type name="VelocityVariance" quantity="VelocityVariance" unit="m2/s2"/>
+    <Float64Type name="Power" quantity="Power" unit="kW"/>
+    <Float64Type name="Energy" quantity="Energy" unit="kWh"/>
+    <Float64Type name="PowerPerCubicVelocity" quantity="PowerCoefficient" unit="kW.s3/m3"/>
+    <Float64Type name="PowerPerSquaredVelocity" quantity="PowerCoefficient" unit="kW.s2/m2"/>
+    <Float64Type name="PowerPerSquaredVelocityAndClimb" quantity="PowerCoefficient" unit="kW.s2/(m2.km)"/>
     <EnumerationType name="Sensor">
       <Item name="single" value="1" description="anemometer at the hub: observes the flown gate only"/>
       <Item name="multiple" value="2" description="sensors along the tether: observe every gate at or below the flown gate"/>
@@ -38,22 +49,22 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="5356800" stepSize="1800"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="3000" description="Simulation time: the current communication point" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="h_min" valueReference="0" description="Lowest operating altitude h_min" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150"/>
-    <Float64 name="h_max" valueReference="1" description="Highest operating altitude h_max" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="1000"/>
-    <Float64 name="r_max" valueReference="2" description="Climb/descent rate limit r_max (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="km/min" min="0" max="1" start="0.01"/>
-    <Float64 name="tau" valueReference="3" description="Planning interval tau: wind inputs are averages over intervals of this length, epochs fall every tau" causality="parameter" variability="fixed" initial="exact" unit="s" min="1" max="604800" start="1800"/>
-    <Float64 name="v_r" valueReference="4" description="Rated wind speed v_r (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0" max="120" start="12"/>
-    <Float64 name="k1" valueReference="5" description="Generation constant k1 of p1 = k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact" unit="kW.s3/m3" min="0" max="1000000" start="0.0579"/>
-    <Float64 name="k2" valueReference="6" description="Hold constant k2 of p2 = k2 v^2" causality="parameter" variability="fixed" initial="exact" unit="kW.s2/m2" min="0" max="1000000" start="0.09"/>
-    <Float64 name="k3" valueReference="7" description="Adjustment constant k3 of p3 = k3 v^2 |u|" causality="parameter" variability="fixed" initial="exact" unit="kW.s2/(m2.km)" min="0" max="1000000" start="1.08"/>
-    <Float64 name="v_cap" valueReference="8" description="Forecast truncation bound v_cap (&gt; 0)" causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0" max="120" start="17"/>
-    <Float64 name="h_start" valueReference="9" description="Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150"/>
+    <Float64 name="time" valueReference="3000" description="Simulation time: the current communication point" causality="independent" variability="continuous" declaredType="Time"/>
+    <Float64 name="h_min" valueReference="0" description="Lowest operating altitude h_min" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0" max="20000" start="150"/>
+    <Float64 name="h_max" valueReference="1" description="Highest operating altitude h_max" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0" max="20000" start="1000"/>
+    <Float64 name="r_max" valueReference="2" description="Climb/descent rate limit r_max (&gt; 0)" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityKmPerMin" min="0" max="1" start="0.01"/>
+    <Float64 name="tau" valueReference="3" description="Planning interval tau: wind inputs are averages over intervals of this length, epochs fall every tau" causality="parameter" variability="fixed" initial="exact" declaredType="Time" min="1" max="604800" start="1800"/>
+    <Float64 name="v_r" valueReference="4" description="Rated wind speed v_r (&gt; 0)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="0" max="120" start="12"/>
+    <Float64 name="k1" valueReference="5" description="Generation constant k1 of p1 = k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact" declaredType="PowerPerCubicVelocity" min="0" max="1000000" start="0.0579"/>
+    <Float64 name="k2" valueReference="6" description="Hold constant k2 of p2 = k2 v^2" causality="parameter" variability="fixed" initial="exact" declaredType="PowerPerSquaredVelocity" min="0" max="1000000" start="0.09"/>
+    <Float64 name="k3" valueReference="7" description="Adjustment constant k3 of p3 = k3 v^2 |u|" causality="parameter" variability="fixed" initial="exact" declaredType="PowerPerSquaredVelocityAndClimb" min="0" max="1000000" start="1.08"/>
+    <Float64 name="v_cap" valueReference="8" description="Forecast truncation bound v_cap (&gt; 0)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="0" max="120" start="17"/>
+    <Float64 name="h_start" valueReference="9" description="Altitude before the first interval (snapped to the nearest operating gate, ties lower); within [h_min, h_max]" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0" max="20000" start="150"/>
     <Float64 name="alpha" valueReference="10" description="Quantile level alpha of the UCB objective, in (0, 1]" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0.6"/>
-    <Float64 name="sigma_hh" valueReference="11" description="Forecast Sigma entry E[D_h^2] (gate-to-gate differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" min="0" max="14400" start="1.0529735719228608"/>
-    <Float64 name="sigma_ht" valueReference="12" description="Forecast Sigma entry E[D_h D_t]; default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" min="-14400" max="14400" start="0.0891383470093918"/>
-    <Float64 name="sigma_tt" valueReference="13" description="Forecast Sigma entry E[D_t^2] (interval-to-interval differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" unit="m2/s2" min="0" max="14400" start="1.3051919604547537"/>
-    <Float64 name="gate_height" valueReference="14" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes" causality="parameter" variability="fixed" initial="exact" unit="m" min="0" max="20000" start="150 200 250 300 350 400 450 500 550 600 650 700 750 800 850 900 950 1000">
+    <Float64 name="sigma_hh" valueReference="11" description="Forecast Sigma entry E[D_h^2] (gate-to-gate differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityVariance" min="0" max="14400" start="1.0529735719228608"/>
+    <Float64 name="sigma_ht" valueReference="12" description="Forecast Sigma entry E[D_h D_t]; default estimated from the default record" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityVariance" min="-14400" max="14400" start="0.0891383470093918"/>
+    <Float64 name="sigma_tt" valueReference="13" description="Forecast Sigma entry E[D_t^2] (interval-to-interval differences); default estimated from the default record" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityVariance" min="0" max="14400" start="1.3051919604547537"/>
+    <Float64 name="gate_height" valueReference="14" description="Height of the gate whose wind is input wind[i]; strictly increasing; gates within [h_min, h_max] are operating altitudes" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0" max="20000" start="150 200 250 300 350 400 450 500 550 600 650 700 750 800 850 900 950 1000">
       <Dimension start="18"/>
     </Float64>
     <Int32 name="horizon" valueReference="1000" description="Planning horizon T in intervals" causality="parameter" variability="fixed" initial="exact" min="1" max="48" start="3"/>
@@ -61,26 +72,26 @@
     <Enumeration name="sensor" valueReference="1002" description="Wind sensor configuration (what is observed after each interval)" causality="parameter" variability="fixed" initial="exact" declaredType="Sensor" min="1" max="3" start="2"/>
     <Enumeration name="controller" valueReference="1003" description="Altitude controller: external setpoint or the internal planner" causality="parameter" variability="fixed" initial="exact" declaredType="Controller" min="1" max="4" start="1"/>
     <Enumeration name="motion" valueReference="1004" description="Altitude motion between gates: step (exact interval semantics) or ramp" causality="parameter" variability="fixed" initial="exact" declaredType="Motion" min="1" max="2" start="1"/>
-    <Float64 name="wind" valueReference="32" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max]" causality="input" variability="discrete" unit="m/s" min="0" max="120" start="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0">
+    <Float64 name="wind" valueReference="32" description="Wind speed at gate i averaged over the current interval (held over the interval); finite and within [min, max]" causality="input" variability="discrete" declaredType="Velocity" min="0" max="120" start="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0">
       <Dimension start="18"/>
     </Float64>
-    <Float64 name="altitude_setpoint" valueReference="50" description="External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]" causality="input" variability="discrete" unit="m" min="0" max="20000" start="150"/>
-    <Float64 name="altitude" valueReference="51" description="Altitude flown at the end of the last step" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="net_power" valueReference="52" description="Net power p1 - p2 - p3 over the last step (may be negative)" causality="output" variability="continuous" initial="calculated" unit="kW"/>
-    <Float64 name="p1" valueReference="53" description="Generated power k1 min(v_r, v)^3 over the last step" causality="output" variability="continuous" initial="calculated" unit="kW"/>
-    <Float64 name="p2" valueReference="54" description="Holding cost k2 v^2 over the last step" causality="output" variability="continuous" initial="calculated" unit="kW"/>
-    <Float64 name="p3" valueReference="55" description="Adjustment cost over the last step (step motion: k3 v^2 |u| spread evenly over the interval)" causality="output" variability="continuous" initial="calculated" unit="kW"/>
-    <Float64 name="energy" valueReference="56" description="Cumulative net energy since the start time" causality="output" variability="continuous" initial="calculated" unit="kWh"/>
-    <Float64 name="hub_wind" valueReference="57" description="Wind speed at the hub over the last step" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="move" valueReference="58" description="Move u = a_k - a_(k-1) commanded at the start of the current interval" causality="output" variability="discrete" initial="calculated" unit="km"/>
-    <Float64 name="planned_altitude" valueReference="59" description="Gate to fly in the next interval: the internal controller's decision once the current interval is complete, else the snapped setpoint" causality="output" variability="discrete" initial="calculated" unit="m"/>
-    <Float64 name="reading" valueReference="60" description="Sensor reading at gate i: time average of wind[i] over the current interval so far when observed, else 0" causality="output" variability="discrete" initial="calculated" unit="m/s">
+    <Float64 name="altitude_setpoint" valueReference="50" description="External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]" causality="input" variability="discrete" declaredType="Length" min="0" max="20000" start="150"/>
+    <Float64 name="altitude" valueReference="51" description="Altitude flown at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="Length"/>
+    <Float64 name="net_power" valueReference="52" description="Net power p1 - p2 - p3 over the last step (may be negative)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="p1" valueReference="53" description="Generated power k1 min(v_r, v)^3 over the last step" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="p2" valueReference="54" description="Holding cost k2 v^2 over the last step" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="p3" valueReference="55" description="Adjustment cost over the last step (step motion: k3 v^2 |u| spread evenly over the interval)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="energy" valueReference="56" description="Cumulative net energy since the start time" causality="output" variability="continuous" initial="calculated" declaredType="Energy"/>
+    <Float64 name="hub_wind" valueReference="57" description="Wind speed at the hub over the last step" causality="output" variability="continuous" initial="calculated" declaredType="Velocity"/>
+    <Float64 name="move" valueReference="58" description="Move u = a_k - a_(k-1) commanded at the start of the current interval" causality="output" variability="discrete" initial="calculated" declaredType="LengthKm"/>
+    <Float64 name="planned_altitude" valueReference="59" description="Gate to fly in the next interval: the internal controller's decision once the current interval is complete, else the snapped setpoint" causality="output" variability="discrete" initial="calculated" declaredType="Length"/>
+    <Float64 name="reading" valueReference="60" description="Sensor reading at gate i: time average of wind[i] over the current interval so far when observed, else 0" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
-    <Float64 name="forecast_mean" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" unit="m/s">
+    <Float64 name="forecast_mean" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
-    <Float64 name="forecast_std" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" unit="m/s">
+    <Float64 name="forecast_std" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
     <UInt64 name="moves" valueReference="1005" description="Number of intervals started with a nonzero move" causality="output" variability="discrete" initial="calculated"/>

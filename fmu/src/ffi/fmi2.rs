@@ -115,10 +115,6 @@ impl Sink for Logger {
         false
     }
 
-    fn always(&self, level: Level) -> bool {
-        level >= Level::Warning
-    }
-
     fn localize(&self, msg: &str) -> String {
         msg.to_string()
     }

@@ -164,10 +164,6 @@ impl Sink for Logger {
         true
     }
 
-    fn always(&self, _: Level) -> bool {
-        false
-    }
-
     fn localize(&self, msg: &str) -> String {
         fmi3_names(msg)
     }
@@ -219,7 +215,8 @@ fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str, 
 /// NULL (after logging why, when a logger was given, whatever `loggingOn`:
 /// the standard asks for the reason of a failed instantiation) on failure.
 /// `logMessage` may be NULL (no logging); with `loggingOn == false` the
-/// instance logs nothing until `fmi3SetDebugLogging` switches logging on.
+/// instance still logs its warnings and errors (with the reason), and its
+/// debug messages once `fmi3SetDebugLogging` switches logging on.
 ///
 /// # Safety
 /// String arguments must be NULL or NUL-terminated; the callbacks NULL or valid.

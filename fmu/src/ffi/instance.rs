@@ -61,11 +61,11 @@ impl Instance {
         }
     }
 
-    /// Logs `msg` in category `cat`: when the interface always sends
-    /// `level`, or while debug logging is on for the category; the message
-    /// gets the interface's function names.
+    /// Logs `msg` in category `cat`: always for warnings and errors
+    /// ([`Level::always_logged`]), otherwise while debug logging is on for
+    /// the category; the message gets the interface's function names.
     pub(crate) fn log(&self, level: Level, cat: usize, msg: &str) {
-        if self.sink.always(level) || (self.logging_on && self.categories[cat]) {
+        if level.always_logged() || (self.logging_on && self.categories[cat]) {
             self.send(level, cat, &self.sink.localize(msg));
         }
     }

@@ -19,14 +19,23 @@ pub(crate) enum Level {
     Error,
 }
 
+impl Level {
+    /// Whether a message of this level is sent whatever `loggingOn` and the
+    /// debug-logging categories say: warnings and worse, in both
+    /// interfaces. The FMI 3.0 standard's development branch makes error
+    /// logging mandatory ("Make error logging mandatory"); without it an
+    /// importer that starts with `loggingOn = false` (fmusim's default)
+    /// shows only that a call failed, never why. Information (debug
+    /// logging) still waits for `loggingOn` or `fmiXSetDebugLogging`.
+    pub(crate) fn always_logged(self) -> bool {
+        self >= Level::Warning
+    }
+}
+
 /// The importer's logging callback of one instance, with its environment.
 pub(crate) trait Sink {
     /// Whether the instance was created through the FMI 3.0 interface.
     fn fmi3(&self) -> bool;
-    /// Whether a message of `level` is sent even while debug logging is off
-    /// (FMI 2.0: warnings and worse; FMI 3.0: nothing, `loggingOn ==
-    /// fmi3False` means the FMU does not call `logMessage`).
-    fn always(&self, level: Level) -> bool;
     /// A message of the shared model (which names FMI 2.0 functions) in
     /// this interface's terms.
     fn localize(&self, msg: &str) -> String;
@@ -49,6 +58,12 @@ pub(crate) fn c_message(msg: &str, escape: char) -> CString {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn warnings_and_errors_are_always_logged_information_is_not() {
+        assert!(!Level::Ok.always_logged());
+        assert!(Level::Warning.always_logged() && Level::Discard.always_logged() && Level::Error.always_logged());
+    }
 
     #[test]
     fn messages_lose_nul_bytes_and_double_the_escape() {

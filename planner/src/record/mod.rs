@@ -32,6 +32,7 @@ pub use options::{Format, ReadOptions, ReadReport};
 pub use psl::parse_psl;
 pub use read::{detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv};
 pub use stats::{stats, RecordStats, DAY_HOURS_UTC, HIGH_SPEED_M_S, NIGHT_HOURS_UTC};
+pub use time::format_iso;
 
 use crate::grid::Grid;
 

@@ -38,8 +38,8 @@ pub(crate) fn looks_like_epoch(times_s: &[f64]) -> bool {
     !times_s.is_empty() && times_s.iter().all(|&t| t.fract() == 0.0 && (EPOCH_FLOOR_S..=253_402_300_799.0).contains(&t))
 }
 
-/// `2014-07-01T00:00:00Z` for whole epoch seconds.
-pub(crate) fn format_iso(t_s: f64) -> String {
+/// `2014-07-01T00:00:00Z` for whole epoch seconds (ISO 8601 UTC).
+pub fn format_iso(t_s: f64) -> String {
     DateTime::from_timestamp(t_s as i64, 0)
         .map_or_else(|| t_s.to_string(), |t| t.format("%Y-%m-%dT%H:%M:%SZ").to_string())
 }
