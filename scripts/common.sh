@@ -24,11 +24,16 @@ ensure_venv() {
   export PYO3_PYTHON="$VENV/bin/python"
 }
 
-# The `awe` Python package (python/, PyO3 abi3 extension) into .venv, built
-# by maturin in the workspace's target directory (release profile), so that
-# the planner's artefacts of earlier builds are reused.
+# The Python package (distribution awe-altitude, import name awe; python/,
+# PyO3 abi3 extension) into .venv, built by maturin in the workspace's target
+# directory (release profile), so that the planner's artefacts of earlier
+# builds are reused. A distribution of the package's former name `awe` (the
+# same files) is removed first, so that one distribution owns awe/.
 install_python_package() {
-  step "Python package awe (maturin develop --release -m python/Cargo.toml)"
+  step "Python package awe-altitude (maturin develop --release -m python/Cargo.toml)"
+  if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
+    "$VENV/bin/python" -m pip uninstall --quiet --yes awe
+  fi
   PYO3_PYTHON="$VENV/bin/python" VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" \
     "$VENV/bin/maturin" develop --release --quiet -m python/Cargo.toml
 }

@@ -51,6 +51,11 @@ def test_every_crate_has_the_workspace_version(manifest):
 
 def test_python_package_version_is_the_crates():
     project = toml("python/pyproject.toml")["project"]
+    # The distribution is awe-altitude (`awe` on the public index is another
+    # project); the package reads its version from that distribution's metadata.
+    assert project["name"] == "awe-altitude"
+    init = (ROOT / "python" / "awe" / "__init__.py").read_text()
+    assert '_metadata.version("awe-altitude")' in init
     if "version" in project.get("dynamic", []):
         # maturin takes the version of the crate it builds.
         assert toml("python/pyproject.toml")["tool"]["maturin"]["module-name"] == "awe._awe"

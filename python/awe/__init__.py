@@ -1,177 +1,71 @@
 """Altitude control of buoyant airborne wind energy turbines, from Python.
 
 The ``planner`` library of the ``awe`` command line as a package: wind
-records (:func:`read_record`, :class:`Record`), validated parameters
+records (:func:`read_record`, :class:`Record`: text and netCDF files,
+numpy, pandas and xarray, module :mod:`awe.records`), validated parameters
 (:class:`Params`), single runs (:func:`run`), the study (:func:`study`) and
 the planner comparison (:func:`compare`), the forecast's Sigma of a record
 (:func:`estimate_sigma`), and sweeps of studies over records and parameter
 grids on Dask (:func:`sweep`, module :mod:`awe.sweeps`, command ``awe-sweep``;
 extra ``sweep``). Every computation releases the GIL, so Python threads run
-studies in parallel. Reports are the very JSON that ``awe study`` and ``awe
-compare`` write, parsed into dicts.
+studies in parallel. Results (module :mod:`awe.results`) are the very JSON
+that ``awe study`` and ``awe compare`` write, parsed into dicts, with their
+tables as pandas DataFrames; :mod:`awe.fmu` runs the package's FMUs in fmpy.
 """
 
 from __future__ import annotations
 
+import os
 from importlib import metadata as _metadata
 from typing import Any, Dict, Optional, Union
 
 from . import _awe
-from ._awe import Params, Record, RecordError, estimate_sigma, read_record
+from ._awe import Params, Record, RecordError
+from .records import read_record
+from .results import TRAJECTORY_COLUMNS, CompareResult, RunResult, StudyResult, trajectory_frame
 
-__all__ = ["Params", "Record", "RecordError", "read_record", "estimate_sigma", "run", "study", "compare", "sweep"]
+__all__ = [
+    "Params",
+    "Record",
+    "RecordError",
+    "read_record",
+    "estimate_sigma",
+    "run",
+    "study",
+    "compare",
+    "sweep",
+    "RunResult",
+    "StudyResult",
+    "CompareResult",
+]
 
 try:
     #: The package version (part of every sweep task's key).
-    __version__ = _metadata.version("awe")
+    __version__ = _metadata.version("awe-altitude")
 except _metadata.PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
     __version__ = "0+unknown"
 
-#: Columns of the trajectory, as ``awe run --trajectory`` writes them.
-TRAJECTORY_COLUMNS = ("k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw")
+
+def _record(record: Any) -> Any:
+    """The record argument with a path read here (so that a netCDF path reads too)."""
+    if isinstance(record, (str, os.PathLike)):
+        return read_record(record)
+    return record
 
 
-def _frame(columns: Dict[str, Any]) -> Any:
-    """The trajectory columns as a pandas DataFrame, or the dict of numpy arrays without pandas."""
-    try:
-        import pandas
-    except ImportError:  # pragma: no cover - pandas is optional
-        return columns
-    return pandas.DataFrame({c: columns[c] for c in TRAJECTORY_COLUMNS}, columns=list(TRAJECTORY_COLUMNS))
-
-
-def _datetimes(times: Any) -> Any:
-    """A pandas ``DatetimeIndex`` or Series of datetimes as naive UTC
-    ``datetime64`` (tz-aware converted to UTC, naive taken as UTC); anything
-    else as given."""
-    try:
-        import pandas
-    except ImportError:  # pragma: no cover - pandas is optional
-        return times
-    if isinstance(times, (pandas.DatetimeIndex, pandas.Series)):
-        if isinstance(times.dtype, pandas.DatetimeTZDtype) or times.dtype.kind == "M":
-            index = pandas.DatetimeIndex(times)
-            if index.tz is not None:
-                index = index.tz_convert("UTC").tz_localize(None)
-            return index.to_numpy()
-    return times
-
-
-def _seconds(a: Any) -> Any:
-    """Interval start times as float64 seconds since 1970-01-01 UTC, from
-    numbers (seconds) or ``datetime64`` values. NaT becomes NaN, which the
-    record's checks refuse naming the row."""
-    import numpy as np
-
-    if a.dtype.kind == "M":
-        return (a - np.datetime64(0, "s")) / np.timedelta64(1, "s")
-    return _floats("times", a)
-
-
-def _array(name: str, values: Any, ndim: int) -> Any:
-    """`values` as a numpy array of `ndim` dimensions, or a TypeError naming the argument."""
-    import numpy as np
-
-    try:
-        a = np.asarray(values)
-    except (TypeError, ValueError) as e:
-        raise TypeError(f"{name}: cannot be read as an array ({e})") from None
-    if a.ndim != ndim:
-        raise ValueError(f"{name} has {a.ndim} dimension(s) (shape {a.shape}); expected {ndim}")
-    return a
-
-
-def _floats(name: str, a: Any) -> Any:
-    """A numeric (not bool) array as float64, or a TypeError naming the argument."""
-    import numpy as np
-
-    if a.dtype.kind not in "iuf":
-        raise TypeError(f"{name}: expected numbers, got an array of {a.dtype}")
-    return np.asarray(a, dtype=np.float64)  # no copy of a float64 array, whatever its strides
-
-
-_from_float64_arrays = Record.from_arrays
-
-
-def _from_arrays(times: Any, gates_m: Any, speeds: Any, fill: bool = False) -> Record:
-    """Builds a record from array-likes, checked as a read file is.
+def estimate_sigma(record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None) -> Any:
+    """The forecast's Sigma ``(hh, ht, tt)`` of a record over the operating
+    gates of `params` (``h_min``..``h_max``), as ``awe run`` estimates it
+    from the whole record.
 
     Parameters
     ----------
-    times : array-like
-        Interval start times: seconds (since 1970-01-01 UTC or any origin;
-        ints, floats, float32), ``datetime64`` values or a pandas
-        ``DatetimeIndex`` (tz-aware times are converted to UTC; naive ones
-        are taken as UTC).
-    gates_m : array-like
-        Gate heights above ground (m), strictly increasing.
-    speeds : array-like
-        Speeds (m/s), shape ``(len(times), len(gates_m))``; NaN = missing.
-    fill : bool
-        Fill missing values as ``read_record(fill=True)`` does.
-
-    Raises
-    ------
-    RecordError
-        Naming the array and the index (``arrays: times[2] = 3000: ...``), or
-        the size limit, checked from the shapes before anything is copied.
-    TypeError, ValueError
-        For an argument that is not numbers, or of the wrong shape.
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
     """
-    t = _array("times", _datetimes(times), 1)
-    h = _array("gates_m", gates_m, 1)
-    # The sizes from the shapes, before any conversion copies a value.
-    _awe._check_array_size(len(t), len(h))
-    return _from_float64_arrays(_seconds(t), _floats("gates_m", h), _floats("speeds", _array("speeds", speeds, 2)), fill)
-
-
-def _from_pandas(frame: Any, fill: bool = False) -> Record:
-    """Builds a record from a pandas DataFrame: one row per interval, one
-    column per gate height (m, numbers or numeric strings); the times are the
-    index (a ``DatetimeIndex`` or seconds) or a ``time`` column.
-
-    Raises
-    ------
-    RecordError, TypeError, ValueError
-        As :meth:`Record.from_arrays`; a column that is not a height is named.
-    """
-    if "time" in frame.columns:
-        times, frame = frame["time"], frame.drop(columns="time")
-    else:
-        times = frame.index
-    heights = []
-    for c in frame.columns:
-        try:
-            heights.append(float(c))
-        except (TypeError, ValueError):
-            raise ValueError(f"column {c!r}: expected a gate height in m (or `time`)") from None
-    return _from_arrays(times, heights, frame.to_numpy(), fill)
-
-
-def _to_pandas(self: Record) -> Any:
-    """The record as a pandas DataFrame: one row per interval, one column per gate height (m).
-
-    Returns
-    -------
-    pandas.DataFrame
-        Indexed by the interval start times, a UTC ``DatetimeIndex`` named
-        ``time`` (a record in plain seconds counts from 1970-01-01); NaN
-        marks a missing value. ``Record.from_pandas`` reads it back.
-
-    Raises
-    ------
-    ImportError
-        When pandas is not installed.
-    """
-    import pandas
-
-    index = pandas.DatetimeIndex(pandas.to_datetime(self.times, unit="s", utc=True), name="time")
-    return pandas.DataFrame(self.speeds, index=index, columns=list(self.gates_m))
-
-
-Record.from_arrays = staticmethod(_from_arrays)  # type: ignore[method-assign]
-Record.from_pandas = staticmethod(_from_pandas)  # type: ignore[attr-defined]
-Record.to_pandas = _to_pandas  # type: ignore[attr-defined]
+    return _awe.estimate_sigma(_record(record), params)
 
 
 def run(
@@ -186,7 +80,7 @@ def run(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
-) -> Dict[str, Any]:
+) -> RunResult:
     """One scenario or baseline over a record, as ``awe run``.
 
     Parameters
@@ -217,13 +111,13 @@ def run(
 
     Returns
     -------
-    dict
-        ``label``, ``first`` (first evaluated interval of the record),
-        ``metrics`` (mean_power_kw, p1_kw, p2_kw, p3_kw, ratio, travel_km,
-        moves), ``ci95`` (a pair or None), ``altitude_m`` (fixed runs),
-        ``heights_m``, ``evaluation`` and ``trajectory``: a pandas DataFrame
-        with the columns of ``awe run --trajectory`` (``time`` in seconds),
-        or a dict of numpy arrays without pandas.
+    RunResult
+        A dict (attributes too): ``label``, ``first`` (first evaluated
+        interval of the record), ``metrics`` (mean_power_kw, p1_kw, p2_kw,
+        p3_kw, ratio, travel_km, moves), ``ci95`` (a pair or None),
+        ``altitude_m`` (fixed runs), ``heights_m``, ``evaluation`` and
+        ``trajectory``: a DataFrame with the columns of ``awe run
+        --trajectory``, ``time`` in UTC datetimes.
 
     Raises
     ------
@@ -232,9 +126,9 @@ def run(
     RecordError
         When a record path cannot be read.
     """
-    out = _awe.run(record, sensor, objective, alpha, baseline, planner, params, train_days, sigma, forecast, bootstrap)
-    out["trajectory"] = _frame(out["trajectory"])
-    return out
+    out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, train_days, sigma, forecast, bootstrap)
+    out["trajectory"] = trajectory_frame(out["trajectory"])
+    return RunResult(out)
 
 
 def study(
@@ -247,7 +141,7 @@ def study(
     forecast: str = "persistence",
     bootstrap: int = 2000,
     threads: int = 3,
-) -> Dict[str, Any]:
+) -> StudyResult:
     """The study of METHOD.md section 8, as ``awe study``.
 
     Parameters
@@ -268,16 +162,19 @@ def study(
 
     Returns
     -------
-    dict
-        The content of ``study.json``: record, params, planner, evaluation,
-        sigma, baselines, scenarios, ucb_sweep, findings, wall_time_s.
+    StudyResult
+        The content of ``study.json`` as a dict (record, params, planner,
+        evaluation, sigma, baselines, scenarios, ucb_sweep, findings,
+        wall_time_s), with ``scenarios``, ``baselines``, ``ucb_sweep`` and
+        ``findings`` as DataFrames (intervals as ``ci_lo``/``ci_hi``),
+        ``report`` (the plain dict), ``to_json()`` and an HTML summary.
 
     Raises
     ------
     ValueError
         For a bad option or parameter.
     """
-    return _awe.study(record, params, alphas, planner, train_days, sigma, forecast, bootstrap, threads)
+    return StudyResult(_awe.study(_record(record), params, alphas, planner, train_days, sigma, forecast, bootstrap, threads))
 
 
 def compare(
@@ -291,7 +188,7 @@ def compare(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
-) -> Dict[str, Any]:
+) -> CompareResult:
     """DP against the convex planners over one season, as ``awe compare``.
 
     Parameters
@@ -313,15 +210,18 @@ def compare(
 
     Returns
     -------
-    dict
-        The content of ``compare.json``.
+    CompareResult
+        The content of ``compare.json`` as a dict, with ``rows`` as a
+        DataFrame, ``report``, ``to_json()`` and an HTML summary.
 
     Raises
     ------
     ValueError
         For a bad option or parameter.
     """
-    return _awe.compare(record, params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)
+    return CompareResult(
+        _awe.compare(_record(record), params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)
+    )
 
 
 def sweep(spec: Any, out: Any = None, client: Any = None, **kwargs: Any) -> Any:

@@ -22,6 +22,16 @@ class Record:
     ) -> Record: ...
     @staticmethod
     def from_pandas(frame: Any, fill: bool = False) -> Record: ...
+    @staticmethod
+    def from_xarray(
+        obj: Any,
+        speed: Optional[str] = None,
+        height: Optional[str] = None,
+        time: Optional[str] = None,
+        height_offset: float = 0.0,
+        fill: bool = False,
+    ) -> Record: ...
+    def to_xarray(self) -> Any: ...
     @property
     def gates_m(self) -> npt.NDArray[np.float64]: ...
     @property

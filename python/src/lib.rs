@@ -61,7 +61,7 @@ fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usiz
 /// A [`RecordError`] with `path`, `line` and `column` attributes (`None`
 /// where the error has none).
 fn record_err(py: Python<'_>, e: &RustRecordError) -> PyErr {
-    let err = RecordError::new_err(e.to_string());
+    let err = RecordError::new_err(python_spelling(&e.to_string()));
     let (path, line, column) = location(e);
     let value = err.value(py);
     let path = path.map(|p| p.display().to_string());
@@ -78,7 +78,36 @@ fn record_err(py: Python<'_>, e: &RustRecordError) -> PyErr {
 }
 
 fn value_err(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    PyValueError::new_err(python_spelling(&e.to_string()))
+}
+
+/// The command line's options that take no value: a Python argument `NAME=True`.
+const SWITCHES: [&str; 1] = ["fill"];
+
+/// A planner message with the command line's options spelt as the Python
+/// arguments they are here: `(--alpha)` becomes `(alpha=)`, `(--resample
+/// SECONDS)` `(resample=SECONDS)`, `(--fill)` `(fill=True)`, `--train-days`
+/// `train_days`. Only options in parentheses are rewritten: the planner
+/// writes its hints that way, and text quoted from a file never is.
+fn python_spelling(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len());
+    let mut rest = msg;
+    while let Some(at) = rest.find("(--") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + 3..];
+        let Some(end) = after.find(')') else {
+            out.push_str(&rest[at..]);
+            return out;
+        };
+        let inner = &after[..end];
+        let (name, value) = inner.split_once(' ').unwrap_or((inner, ""));
+        let name = name.replace('-', "_");
+        let value = if value.is_empty() && SWITCHES.contains(&name.as_str()) { "True" } else { value };
+        out.push_str(&format!("({name}={value})"));
+        rest = &after[end + 1..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// How often the waiting thread wakes to check for Ctrl-C while `compute` runs.
@@ -163,13 +192,20 @@ pub struct Record {
 impl Record {
     /// Builds a record from arrays, checked as a read file is.
     #[staticmethod]
-    #[pyo3(signature = (times, gates_m, speeds, fill=false))]
+    ///
+    /// `source` names the record in its errors and as its `source` (a
+    /// netCDF file's path, say); `sha256` replaces the hash of the values
+    /// (a netCDF record reports its file's, as a read text record does).
+    #[pyo3(signature = (times, gates_m, speeds, fill=false, source="arrays", sha256=None))]
+    #[allow(clippy::too_many_arguments)]
     fn from_arrays(
         py: Python<'_>,
         times: PyReadonlyArray1<'_, f64>,
         gates_m: PyReadonlyArray1<'_, f64>,
         speeds: PyReadonlyArray2<'_, f64>,
         fill: bool,
+        source: &str,
+        sha256: Option<String>,
     ) -> PyResult<Record> {
         let (t, h, s) = (times.as_array(), gates_m.as_array(), speeds.as_array());
         if s.shape() != [t.len(), h.len()] {
@@ -180,7 +216,6 @@ impl Record {
                 h.len()
             )));
         }
-        let source = "arrays";
         // The sizes from the shapes, before anything is copied.
         check_array_size(source, t.len(), h.len()).map_err(|e| record_err(py, &e))?;
         // Row-major copies whatever the arrays' strides; the planner checks
@@ -189,6 +224,9 @@ impl Record {
             (t.iter().copied().collect(), h.iter().copied().collect(), s.iter().copied().collect());
         let opts = ReadOptions { resample_s: None, fill };
         let (rec, _) = compute(py, || from_arrays(source, &t, &h, &s, &opts))?.map_err(|e| record_err(py, &e))?;
+        if let Some(sha256) = sha256 {
+            return Ok(Record { inner: rec, sha256 });
+        }
         // The SHA-256 of the values given: times, gates, speeds as little-endian f64.
         let mut hash = Sha256::new();
         for x in t.iter().chain(&h).chain(&s) {

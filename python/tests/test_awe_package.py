@@ -87,6 +87,9 @@ def test_run_equals_cli_trajectory_to_the_bit(tmp_path, cli_args, kwargs):
     for c, name in enumerate(rows[0]):
         want = [seconds(r[c]) if name == "time" else float(r[c]) for r in rows[1:]]
         got = frame[name].tolist()
+        if name == "time":  # UTC datetimes in Python, ISO 8601 UTC in the CSV
+            assert frame[name].dt.tz is not None and str(frame[name].dt.tz) == "UTC"
+            got = [t.timestamp() for t in got]
         assert got == want, name
     assert math.isclose(out["metrics"]["mean_power_kw"], frame["net_kw"].mean(), rel_tol=1e-12)
 

@@ -1,0 +1,486 @@
+"""Wind records from and to the data structures of Python users: array-likes
+(:meth:`Record.from_arrays`), pandas frames (:meth:`Record.from_pandas`,
+:meth:`Record.to_pandas`), xarray objects and netCDF files
+(:meth:`Record.from_xarray`, :meth:`Record.to_xarray`, :func:`read_record`
+of a ``.nc`` file). Every path ends in the extension's ``from_arrays``, so a
+record from any of them is checked as a read file is, and bad input is named
+in the user's terms (the argument, the column, the variable, the dimension)
+rather than with a numpy or Rust traceback."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from typing import Any, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _awe
+from ._awe import Record, RecordError
+
+__all__ = ["read_record", "SPEED_NAMES", "HEIGHT_NAMES", "COMPONENT_NAMES", "NETCDF_SUFFIXES"]
+
+#: Names of a wind speed variable that :meth:`Record.from_xarray` recognises, in order.
+SPEED_NAMES = ("wind_speed", "wspd", "ws")
+#: Names of the height dimension (or coordinate) it recognises, in order.
+HEIGHT_NAMES = ("height", "alt", "range", "z")
+#: Eastward / northward wind components combined into the speed when no speed variable is there.
+COMPONENT_NAMES = (("u", "v"), ("u_wind", "v_wind"), ("eastward_wind", "northward_wind"))
+#: CF standard names of a wind speed and of the two components.
+_SPEED_STANDARD = "wind_speed"
+_COMPONENT_STANDARD = ("eastward_wind", "northward_wind")
+#: File name endings read as netCDF by :func:`read_record`.
+NETCDF_SUFFIXES = (".nc", ".nc4", ".netcdf", ".cdf")
+#: The first bytes of netCDF-3 (classic, 64-bit offset, 64-bit data) and of netCDF-4 (HDF5) files.
+_NETCDF_MAGIC = (b"CDF\x01", b"CDF\x02", b"CDF\x05", b"\x89HDF\r\n\x1a\n")
+#: Spellings of m/s in a ``units`` attribute (CF's, udunits', the usual ones).
+_METRES_PER_SECOND = {"m s-1", "m/s", "m s**-1", "m.s-1", "m s^-1", "meter/second", "meters/second", "metre/second", "metres/second", "ms-1", "mps"}
+#: Spellings of metres.
+_METRES = {"m", "meter", "meters", "metre", "metres"}
+
+_from_float64_arrays = Record.from_arrays
+
+
+def _datetimes(times: Any) -> Any:
+    """A pandas ``DatetimeIndex`` or Series of datetimes as naive UTC
+    ``datetime64`` (tz-aware converted to UTC, naive taken as UTC); anything
+    else as given."""
+    import pandas
+
+    if isinstance(times, (pandas.DatetimeIndex, pandas.Series)):
+        if isinstance(times.dtype, pandas.DatetimeTZDtype) or times.dtype.kind == "M":
+            index = pandas.DatetimeIndex(times)
+            if index.tz is not None:
+                index = index.tz_convert("UTC").tz_localize(None)
+            return index.to_numpy()
+    return times
+
+
+def _seconds(name: str, a: Any) -> Any:
+    """Interval start times as float64 seconds since 1970-01-01 UTC, from
+    numbers (seconds) or ``datetime64`` values. NaT becomes NaN, which the
+    record's checks refuse naming the row."""
+    if a.dtype.kind == "M":
+        return (a - np.datetime64(0, "s")) / np.timedelta64(1, "s")
+    return _floats(name, a)
+
+
+def _array(name: str, values: Any, ndim: int) -> Any:
+    """`values` as a numpy array of `ndim` dimensions, or a TypeError naming the argument."""
+    try:
+        a = np.asarray(values)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{name}: cannot be read as an array ({e})") from None
+    if a.ndim != ndim:
+        raise ValueError(f"{name} has {a.ndim} dimension(s) (shape {a.shape}); expected {ndim}")
+    return a
+
+
+def _floats(name: str, a: Any) -> Any:
+    """A numeric (not bool) array as float64, or a TypeError naming the argument."""
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name}: expected numbers, got an array of {a.dtype}")
+    return np.asarray(a, dtype=np.float64)  # no copy of a float64 array, whatever its strides
+
+
+def _record(
+    times: Any,
+    gates_m: Any,
+    speeds: Any,
+    fill: bool,
+    source: str,
+    names: Tuple[str, str, str] = ("times", "gates_m", "speeds"),
+    sha256: Optional[str] = None,
+) -> Record:
+    """The record of array-likes, the arguments named `names` in messages;
+    `sha256` (a file's) replaces the hash of the values."""
+    t = _array(names[0], _datetimes(times), 1)
+    h = _array(names[1], gates_m, 1)
+    # The sizes from the shapes, before any conversion copies a value.
+    _awe._check_array_size(len(t), len(h))
+    s = _floats(names[2], _array(names[2], speeds, 2))
+    return _from_float64_arrays(_seconds(names[0], t), _floats(names[1], h), s, fill, source, sha256)
+
+
+def from_arrays(times: Any, gates_m: Any, speeds: Any, fill: bool = False) -> Record:
+    """Builds a record from array-likes, checked as a read file is.
+
+    Parameters
+    ----------
+    times : array-like
+        Interval start times: seconds (since 1970-01-01 UTC or any origin;
+        ints, floats, float32), ``datetime64`` values or a pandas
+        ``DatetimeIndex`` (tz-aware times are converted to UTC; naive ones
+        are taken as UTC).
+    gates_m : array-like
+        Gate heights above ground (m), strictly increasing.
+    speeds : array-like
+        Speeds (m/s), shape ``(len(times), len(gates_m))``; NaN = missing.
+    fill : bool
+        Fill missing values as ``read_record(fill=True)`` does.
+
+    Raises
+    ------
+    RecordError
+        Naming the array and the index (``arrays: times[2] = 3000: ...``), or
+        the size limit, checked from the shapes before anything is copied.
+    TypeError, ValueError
+        For an argument that is not numbers, or of the wrong shape.
+    """
+    return _record(times, gates_m, speeds, fill, "arrays")
+
+
+def from_pandas(frame: Any, fill: bool = False) -> Record:
+    """Builds a record from a pandas DataFrame: one row per interval, one
+    column per gate height (m, numbers or numeric strings); the times are the
+    index (a ``DatetimeIndex`` or seconds) or a ``time`` column.
+
+    Raises
+    ------
+    RecordError, TypeError, ValueError
+        As :meth:`Record.from_arrays`; a column that is not a height is named.
+    """
+    if "time" in frame.columns:
+        times, frame = frame["time"], frame.drop(columns="time")
+    else:
+        times = frame.index
+    heights = []
+    for c in frame.columns:
+        try:
+            heights.append(float(c))
+        except (TypeError, ValueError):
+            raise ValueError(f"column {c!r}: expected a gate height in m (or `time`)") from None
+    return _record(times, heights, frame.to_numpy(), fill, "arrays")
+
+
+def to_pandas(self: Record) -> Any:
+    """The record as a pandas DataFrame: one row per interval, one column per gate height (m).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by the interval start times, a UTC ``DatetimeIndex`` named
+        ``time`` (a record in plain seconds counts from 1970-01-01); NaN
+        marks a missing value. ``Record.from_pandas`` reads it back.
+    """
+    import pandas
+
+    index = pandas.DatetimeIndex(pandas.to_datetime(self.times, unit="s", utc=True), name="time")
+    return pandas.DataFrame(self.speeds, index=index, columns=list(self.gates_m))
+
+
+# ------------------------------------------------------------------ xarray
+
+
+def _names(obj: Any) -> str:
+    return ", ".join(f"`{n}`" for n in obj) or "none"
+
+
+def _pick(where: str, given: Optional[str], candidates: Sequence[str], present: Sequence[str], argument: str) -> Optional[str]:
+    """The name `given` (which must be present) or the first candidate present; None if none is."""
+    if given is not None:
+        if given not in present:
+            raise ValueError(f"{argument}={given!r}: no {where} of that name (there are: {_names(present)})")
+        return given
+    return next((c for c in candidates if c in present), None)
+
+
+def _unit_check(what: str, name: str, var: Any, accepted: set, expected: str) -> None:
+    units = var.attrs.get("units")
+    if units is not None and str(units).strip().lower() not in accepted:
+        raise ValueError(f"{what} `{name}` has units {units!r}; expected {expected} (convert it first)")
+
+
+def _speed_of(ds: Any, speed: Optional[str]) -> Tuple[Any, str]:
+    """The wind speed DataArray of a Dataset and the name it goes by."""
+    variables = list(ds.data_vars)
+    name = _pick("variable", speed, SPEED_NAMES, variables, "speed")
+    if name is None:
+        name = next((v for v in variables if ds[v].attrs.get("standard_name") == _SPEED_STANDARD), None)
+    if name is not None:
+        _unit_check("speed variable", name, ds[name], _METRES_PER_SECOND, "m/s")
+        return ds[name], name
+    pairs = list(COMPONENT_NAMES)
+    by_standard = [next((v for v in variables if ds[v].attrs.get("standard_name") == s), None) for s in _COMPONENT_STANDARD]
+    if all(by_standard):
+        pairs.append(tuple(by_standard))
+    for u, v in pairs:
+        if u in variables and v in variables:
+            for n in (u, v):
+                _unit_check("wind component", n, ds[n], _METRES_PER_SECOND, "m/s")
+            if ds[u].dims != ds[v].dims:
+                raise ValueError(f"wind components `{u}` {ds[u].dims} and `{v}` {ds[v].dims} have different dimensions")
+            return np.hypot(ds[u], ds[v]), f"hypot({u}, {v})"
+    raise ValueError(
+        f"no wind speed variable: expected one of {_names(SPEED_NAMES)} (or standard_name wind_speed), or "
+        f"eastward/northward components ({', '.join(f'`{u}`/`{v}`' for u, v in COMPONENT_NAMES)}); "
+        f"the dataset has {_names(variables)}: name it with speed="
+    )
+
+
+def _dim(da: Any, given: Optional[str], candidates: Sequence[str], what: str, argument: str, label: str) -> str:
+    dims = list(da.dims)
+    name = _pick(f"dimension of {label}", given, candidates, dims, argument)
+    if name is None:
+        # A coordinate of a recognised name along an unnamed dimension (height(range), say).
+        for c in candidates:
+            if c in da.coords and da[c].ndim == 1 and da[c].dims[0] in dims:
+                return da[c].dims[0]
+        raise ValueError(
+            f"{label} has dimensions {_names(dims)}, none a {what} dimension ({_names(candidates)}): name it with {argument}="
+        )
+    return name
+
+
+def _coordinate(da: Any, dim: str, candidates: Sequence[str]) -> Any:
+    """The values along dimension `dim`: its coordinate, or a 1-d coordinate of a candidate name on it."""
+    if dim in da.coords:
+        return da[dim]
+    for c in candidates:
+        if c in da.coords and da[c].dims == (dim,):
+            return da[c]
+    raise ValueError(f"dimension `{dim}` has no coordinate values: assign them (obj.assign_coords({dim}=...))")
+
+
+def from_xarray(
+    obj: Any,
+    speed: Optional[str] = None,
+    height: Optional[str] = None,
+    time: Optional[str] = None,
+    height_offset: float = 0.0,
+    fill: bool = False,
+) -> Record:
+    """Builds a record from an xarray Dataset or DataArray (profiler, lidar,
+    reanalysis data), checked as a read file is.
+
+    Parameters
+    ----------
+    obj : xarray.Dataset or xarray.DataArray
+        The data. A DataArray is the speed itself; in a Dataset the speed is
+        the variable `speed`, else the first of ``wind_speed``, ``wspd``,
+        ``ws`` (or one with ``standard_name = "wind_speed"``), else the
+        speed of eastward/northward components ``u``/``v``,
+        ``u_wind``/``v_wind`` or ``eastward_wind``/``northward_wind``.
+    speed : str, optional
+        The speed variable's name.
+    height : str, optional
+        The height dimension's name (default: the first of ``height``,
+        ``alt``, ``range``, ``z``); its coordinate gives the gate heights in
+        m, increasing or decreasing.
+    time : str, optional
+        The time dimension's name (default ``time``): ``datetime64`` values
+        (naive ones taken as UTC) or seconds.
+    height_offset : float
+        Subtracted from the heights to give heights above ground (m): the
+        ground's height in the data's datum, e.g. the site's altitude for
+        heights above sea level.
+    fill : bool
+        Fill missing values (NaN, netCDF fill values) as ``read_record(fill=True)`` does.
+
+    Raises
+    ------
+    ValueError
+        Naming the variable, the dimension or the units that do not fit.
+    RecordError
+        For values that a record refuses, naming the variable, the
+        coordinate and the index (``ws[3, 0] = -1: ...``).
+    """
+    return _from_xarray(obj, speed, height, time, height_offset, fill, None, None)
+
+
+def _renamed(e: RecordError, source: str, names: Sequence[Tuple[str, str]]) -> RecordError:
+    """`e` with the extension's array names (``times[2]``) replaced by the
+    data's own (``time coordinate `time`[2]``), its location kept."""
+    text = str(e)
+    head = f"{source}: "
+    if text.startswith(head):
+        body = text[len(head) :]
+        for old, new in names:
+            body = body.replace(f"{old}[", f"{new}[")
+        text = head + body
+    out = RecordError(text)
+    out.path, out.line, out.column = e.path, e.line, e.column
+    return out
+
+
+def _from_xarray(
+    obj: Any,
+    speed: Optional[str],
+    height: Optional[str],
+    time: Optional[str],
+    height_offset: float,
+    fill: bool,
+    source: Optional[str],
+    sha256: Optional[str],
+) -> Record:
+    """:meth:`Record.from_xarray`, the record named `source` (default: the
+    speed variable) with the SHA-256 `sha256` (default: of the values)."""
+    import xarray
+
+    if isinstance(obj, xarray.Dataset):
+        da, name = _speed_of(obj, speed)
+    elif isinstance(obj, xarray.DataArray):
+        da, name = obj, str(obj.name) if obj.name is not None else "the DataArray"
+        _unit_check("speed variable", name, da, _METRES_PER_SECOND, "m/s")
+    else:
+        raise TypeError(f"from_xarray: expected an xarray Dataset or DataArray, got {type(obj).__name__}")
+    label = f"speed variable `{name}`"
+    tdim = _dim(da, time, ("time",), "time", "time", label)
+    hdim = _dim(da, height, HEIGHT_NAMES, "height", "height", label)
+    if tdim == hdim:
+        raise ValueError(f"time= and height= name the same dimension `{tdim}`")
+    # Other dimensions of size 1 (a station, a latitude) are dropped; larger ones must be selected.
+    for d in da.dims:
+        if d not in (tdim, hdim):
+            if da.sizes[d] != 1:
+                raise ValueError(
+                    f"{label} has dimension `{d}` of size {da.sizes[d]} besides time and height: "
+                    f"select one (obj.isel({d}=0))"
+                )
+            da = da.isel({d: 0}, drop=True)
+    heights = _coordinate(da, hdim, HEIGHT_NAMES)
+    _unit_check("height coordinate", str(heights.name), heights, _METRES, "m")
+    da = da.transpose(tdim, hdim)
+    h = _floats(f"height coordinate `{heights.name}`", np.asarray(heights.values)) - float(height_offset)
+    values = np.asarray(da.values)
+    if len(h) > 1 and h[0] > h[-1]:  # a profile from the top down, as some lidars write it
+        h, values = h[::-1], values[:, ::-1]
+    t = _coordinate(da, tdim, ("time",))
+    if t.dtype.kind == "O":
+        raise ValueError(
+            f"time coordinate `{t.name}` holds {type(t.values.flat[0]).__name__ if t.size else 'objects'} "
+            "values (a non-standard calendar?): convert them to datetime64 (obj.convert_calendar('standard'))"
+        )
+    source = source or name
+    names = (f"time coordinate `{t.name}`", f"height coordinate `{heights.name}`", label)
+    try:
+        return _record(t.values, h, values, fill, source, names, sha256)
+    except RecordError as e:
+        shown = (f"`{t.name}`", f"`{heights.name}`", f"`{name}`")
+        raise _renamed(e, source, list(zip(("times", "gates_m", "speeds"), shown))) from None
+
+
+def to_xarray(self: Record) -> Any:
+    """The record as an xarray Dataset with CF attributes.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variable ``wind_speed`` (time, height) in m s-1 (standard name
+        ``wind_speed``, NaN = missing), coordinates ``time`` (datetime64, UTC;
+        a record in plain seconds counts from 1970-01-01) and ``height``
+        (m above ground, standard name ``height``). ``Record.from_xarray``
+        reads it back, and ``ds.to_netcdf(path)`` writes a file that
+        :func:`read_record` reads.
+    """
+    import xarray
+
+    import pandas
+
+    times = pandas.to_datetime(np.asarray(self.times), unit="s").to_numpy()
+    ds = xarray.Dataset(
+        {"wind_speed": (("time", "height"), self.speeds)},
+        coords={"time": times, "height": np.asarray(self.gates_m)},
+        attrs={
+            "Conventions": "CF-1.8",
+            "title": "wind record",
+            "source": self.source,
+            "record_sha256": self.sha256,
+            "interval_s": self.interval_s,
+        },
+    )
+    ds["wind_speed"].attrs.update(units="m s-1", standard_name="wind_speed", long_name="horizontal wind speed")
+    ds["height"].attrs.update(units="m", standard_name="height", long_name="height above ground", positive="up", axis="Z")
+    ds["time"].attrs.update(standard_name="time", long_name="start of the interval (UTC)", axis="T")
+    return ds
+
+
+def _is_netcdf(path: str) -> bool:
+    if path.lower().endswith(NETCDF_SUFFIXES):
+        return True
+    try:
+        with open(path, "rb") as f:
+            head = f.read(8)
+    except OSError:
+        return False  # the reader names the problem
+    return any(head.startswith(m) for m in _NETCDF_MAGIC)
+
+
+def _read_netcdf(path: str, fill: bool, resample: Optional[float], **names: Any) -> Record:
+    import xarray
+
+    if resample is not None:
+        raise ValueError(
+            f"{path}: resample= is for text records; resample a netCDF record in xarray "
+            "(ds.resample(time='30min').mean()), then Record.from_xarray(ds)"
+        )
+    st = os.stat(path)  # FileNotFoundError names the path
+    if st.st_size > _awe.MAX_RECORD_BYTES:
+        raise RecordError(f"{path}: {st.st_size} bytes, above the limit of {_awe.MAX_RECORD_BYTES} (MAX_RECORD_BYTES)")
+    try:
+        ds = xarray.open_dataset(path)
+    except ValueError as e:
+        # xarray's words for an HDF5 file without h5netcdf (or netCDF4) installed.
+        raise RecordError(f"{path}: cannot be opened as netCDF ({e}); netCDF-4 files need the extra [netcdf]") from None
+    except OSError as e:
+        raise RecordError(f"{path}: cannot be read as netCDF ({e})") from None
+    with ds:
+        return _from_xarray(ds, fill=fill, source=path, sha256=_file_sha256(path), **names)
+
+
+def _file_sha256(path: str) -> str:
+    """The SHA-256 of a file's bytes, read in chunks (as ``study.json`` reports a text record's)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def read_record(
+    path: Any = None,
+    fill: bool = False,
+    resample: Optional[float] = None,
+    *,
+    speed: Optional[str] = None,
+    height: Optional[str] = None,
+    time: Optional[str] = None,
+    height_offset: float = 0.0,
+) -> Record:
+    """Reads a wind record: a text record (format detected by content), a
+    netCDF file (``.nc`` or netCDF content, through :meth:`Record.from_xarray`),
+    or the embedded default season when `path` is None.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The file.
+    fill : bool
+        Interpolate missing values.
+    resample : float, optional
+        Average a text record onto a fixed interval (s).
+    speed, height, time, height_offset
+        For a netCDF file: as :meth:`Record.from_xarray`.
+
+    Raises
+    ------
+    RecordError
+        Naming the path and, for text, the line and column.
+    ValueError
+        For a netCDF file whose variables or dimensions do not fit, named.
+    """
+    if path is not None:
+        p = os.fspath(path)
+        if _is_netcdf(p):
+            return _read_netcdf(p, fill, resample, speed=speed, height=height, time=time, height_offset=height_offset)
+        path = p
+    if any(v is not None for v in (speed, height, time)) or height_offset:
+        raise ValueError("speed=, height=, time= and height_offset= are for netCDF records")
+    return _awe.read_record(path, fill, resample)
+
+
+Record.from_arrays = staticmethod(from_arrays)  # type: ignore[method-assign]
+Record.from_pandas = staticmethod(from_pandas)  # type: ignore[attr-defined]
+Record.to_pandas = to_pandas  # type: ignore[attr-defined]
+Record.from_xarray = staticmethod(from_xarray)  # type: ignore[attr-defined]
+Record.to_xarray = to_xarray  # type: ignore[attr-defined]

@@ -1,0 +1,235 @@
+"""The results of :func:`awe.run`, :func:`awe.study` and :func:`awe.compare`
+as objects a pandas user reads: each is the dict it always was (the report
+of ``awe study`` / ``awe compare``, ``result["scenarios"]`` and
+``json.dumps(result)`` keep working) with its tables as DataFrames on top,
+every 95 % interval as two columns ``ci_lo`` / ``ci_hi``, and an HTML
+summary for notebooks."""
+
+from __future__ import annotations
+
+import html
+import json
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
+
+__all__ = ["RunResult", "StudyResult", "CompareResult", "table", "TRAJECTORY_COLUMNS"]
+
+#: Columns of the trajectory, as ``awe run --trajectory`` writes them.
+TRAJECTORY_COLUMNS = ("k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw")
+
+#: Pairs of a report split into two columns: name -> (low column, high column).
+_PAIRS = {"ci95": ("ci_lo", "ci_hi"), "band": ("band_lo", "band_hi")}
+
+
+def _number(x: Any) -> float:
+    return float("nan") if x is None else float(x)
+
+
+def _flat(row: Mapping[str, Any]) -> Dict[str, Any]:
+    """One report row with its pairs (``ci95``, ``band``) as two columns (NaN
+    where the report has none) and None as NaN in number columns."""
+    out: Dict[str, Any] = {}
+    for k, v in row.items():
+        if k in _PAIRS:
+            lo, hi = _PAIRS[k]
+            out[lo], out[hi] = (_number(v[0]), _number(v[1])) if v is not None else (float("nan"), float("nan"))
+        else:
+            out[k] = v
+    return out
+
+
+def table(rows: Iterable[Mapping[str, Any]], index: Optional[str] = None) -> Any:
+    """Report rows (dicts) as a DataFrame, each interval as ``ci_lo``/``ci_hi``.
+
+    Parameters
+    ----------
+    rows : iterable of dict
+        The rows.
+    index : str, optional
+        A column to index by.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    import pandas
+
+    frame = pandas.DataFrame([_flat(r) for r in rows])
+    if index is not None and index in frame.columns:
+        frame = frame.set_index(index)
+    return frame
+
+
+def _html_table(frame: Any) -> str:
+    return frame.to_html(float_format=lambda x: f"{x:.4g}", na_rep="", border=0)
+
+
+class _Report(dict):
+    """A report dict with its tables: the base of the result objects."""
+
+    #: (title, attribute) of the tables the HTML summary shows.
+    _shown: Tuple[Tuple[str, str], ...] = ()
+
+    @property
+    def report(self) -> Dict[str, Any]:
+        """The report as a plain dict (what the command line writes as JSON)."""
+        return dict(self)
+
+    def to_json(self, path: Any = None, indent: Optional[int] = 2) -> str:
+        """The report as JSON text (as the command line writes it); written to `path` if given.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            A file to write.
+        indent : int or None
+            Indentation (None: one line).
+
+        Returns
+        -------
+        str
+            The JSON text.
+        """
+        text = json.dumps(self.report, indent=indent) + "\n"
+        if path is not None:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+        return text
+
+    def _heading(self) -> str:
+        return type(self).__name__
+
+    def _repr_html_(self) -> str:
+        parts = [f"<h4>{html.escape(self._heading())}</h4>"]
+        for title, attr in self._shown:
+            parts.append(f"<p><b>{html.escape(title)}</b></p>{_html_table(getattr(self, attr))}")
+        return "\n".join(parts)
+
+
+def _record_line(report: Mapping[str, Any]) -> str:
+    rec = report.get("record") or {}
+    path = rec.get("path", report.get("source", "?"))
+    ev = report.get("evaluation") or {}
+    return f"{path}: {ev.get('test_intervals', '?')} evaluated intervals"
+
+
+class StudyResult(_Report):
+    """The study of :func:`awe.study`: the dict of ``study.json``, with its tables.
+
+    Attributes
+    ----------
+    scenarios : pandas.DataFrame
+        One row per scenario (sensor, objective, alpha, metrics, ci_lo, ci_hi).
+    baselines : pandas.DataFrame
+        One row per baseline, indexed by its name.
+    ucb_sweep : pandas.DataFrame
+        The UCB alpha sweep: sensor, alpha, mean_power_kw, ci_lo, ci_hi.
+    findings : pandas.DataFrame
+        The paper's claims: claim, measured, verdict, holds, basis, band_lo,
+        band_hi, value, ci_lo, ci_hi, ...
+    report : dict
+        The plain dict of ``study.json``.
+    """
+
+    _shown = (("Findings", "findings"), ("Scenarios", "scenarios"), ("Baselines", "baselines"))
+
+    @property
+    def scenarios(self) -> Any:
+        return table(self["scenarios"])
+
+    @property
+    def baselines(self) -> Any:
+        rows = [{"baseline": name, **b} for name, b in self["baselines"].items() if b is not None]
+        return table(rows, index="baseline")
+
+    @property
+    def ucb_sweep(self) -> Any:
+        return table(self["ucb_sweep"])
+
+    @property
+    def findings(self) -> Any:
+        return table(self["findings"])
+
+    def _heading(self) -> str:
+        return f"awe study, planner {self.get('planner')}; {_record_line(self)}"
+
+    def __repr__(self) -> str:
+        return f"StudyResult({_record_line(self)}; {len(self['scenarios'])} scenarios, {len(self['findings'])} findings)"
+
+
+class CompareResult(_Report):
+    """The planner comparison of :func:`awe.compare`: the dict of ``compare.json``, with its table.
+
+    Attributes
+    ----------
+    rows : pandas.DataFrame
+        One row per sensor and planner (mean power, ratio, gaps, timings, ci_lo, ci_hi).
+    report : dict
+        The plain dict of ``compare.json``.
+    """
+
+    _shown = (("Planners", "rows"),)
+
+    @property
+    def rows(self) -> Any:
+        return table(self["rows"])
+
+    def _heading(self) -> str:
+        return f"awe compare; {_record_line(self)}"
+
+    def __repr__(self) -> str:
+        return f"CompareResult({_record_line(self)}; {len(self['rows'])} rows)"
+
+
+class RunResult(dict):
+    """One run of :func:`awe.run`: the dict of before (``result["metrics"]``)
+    with attributes.
+
+    Attributes
+    ----------
+    label : str
+        What flew (``"multiple ucb@0.6"``, ``"omniscient"``).
+    trajectory : pandas.DataFrame
+        One row per evaluated interval, the columns of ``awe run
+        --trajectory``; ``time`` is the interval's start, datetime64 in UTC
+        (a record in plain seconds counts from 1970-01-01).
+    metrics : dict
+        mean_power_kw, p1_kw, p2_kw, p3_kw, ratio, travel_km, moves.
+    ci95 : tuple of float or None
+        The 95 % interval of the mean power (kW).
+    """
+
+    @property
+    def label(self) -> str:
+        return self["label"]
+
+    @property
+    def trajectory(self) -> Any:
+        return self["trajectory"]
+
+    @property
+    def metrics(self) -> Dict[str, Any]:
+        return self["metrics"]
+
+    @property
+    def ci95(self) -> Optional[Tuple[float, float]]:
+        return self["ci95"]
+
+    def __repr__(self) -> str:
+        m = self["metrics"]
+        return f"RunResult({self['label']}: {m['mean_power_kw']:.4g} kW over {len(self['trajectory'])} intervals)"
+
+    def _repr_html_(self) -> str:
+        lo, hi = self["ci95"] or (float("nan"), float("nan"))
+        metrics = table([{**self["metrics"], "ci95": (lo, hi)}])
+        return f"<h4>awe run: {html.escape(self['label'])}</h4>{_html_table(metrics)}"
+
+
+def trajectory_frame(columns: Mapping[str, Any]) -> Any:
+    """The trajectory columns of the extension (``time`` in seconds) as a
+    DataFrame with ``time`` in UTC datetimes."""
+    import pandas
+
+    data: Dict[str, Any] = {c: columns[c] for c in TRAJECTORY_COLUMNS}
+    data["time"] = pandas.to_datetime(columns["time"], unit="s", utc=True)
+    return pandas.DataFrame(data, columns=list(TRAJECTORY_COLUMNS))
+
