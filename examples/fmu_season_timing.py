@@ -1,6 +1,6 @@
 """Wall time of a full 62-day season of the AweTurbine FMU through fmpy,
 next to fmpy's own overhead, and ramp against step motion: the figures the
-README reports.
+book's FMU chapter (docs/guide/fmu.md) reports.
 
     .venv/bin/python examples/fmu_season_timing.py [--fmu target/fmu/AweTurbine.fmu]
 

@@ -72,6 +72,12 @@ def test_readme_points_into_the_book():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert "shared specification" not in readme
     assert "(docs/method.md)" in readme
+    # A short front page: what it is, install, quick start, where the book
+    # is, citation and licence; the rest lives in the book.
+    assert len(readme.splitlines()) <= 200
+    for heading in ("## Two commands", "## Install", "## Quick start", "## Documentation", "## How to cite", "## Licence"):
+        assert heading + "\n" in readme, heading
+    assert "scripts/setup.sh" in readme and "scripts/test.sh" in readme
     # Every link from the README into docs/ names a file that exists.
     for target in re.findall(r"\]\((docs/[^)#\s]+)", readme):
         assert (ROOT / target).is_file(), target

@@ -103,7 +103,7 @@ def test_ramp_converges_as_the_step_shrinks(fmu):
     errs = [abs(energies[h] - ref) for h in [1800.0, 600.0, 60.0, 10.0]]
     assert errs[0] > errs[1] > errs[2] > errs[3]
     assert errs[3] < 1e-5 * abs(ref)
-    # how far ramp is from step motion (reported in the README)
+    # how far ramp is from step motion (reported in docs/guide/fmu.md)
     print(f"ramp vs step season energy: {(ref - step_energy) / abs(step_energy):+.4%}")
 
 

@@ -1,7 +1,7 @@
 """Sweep throughput on this machine: studies per second with 1 and 2 Dask
 workers, against the same studies run one after the other by a bare
 ``awe study --threads 1``, which is what one single-threaded worker pays
-per study. Prints a Markdown table for the README.
+per study. Prints a Markdown table for the book (docs/guide/sweeps.md).
 
 Usage (from the repository root, after ``scripts/setup.sh``)::
 
