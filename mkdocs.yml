@@ -1,6 +1,7 @@
-# The documentation book (docs/). Built by scripts/test.sh with
-# `.venv/bin/mkdocs build --strict --site-dir target/docs-site`, which fails
-# on a broken internal link or anchor; `mkdocs serve` previews it.
+# The documentation book (docs/). tests/test_docs.py builds it with
+# `mkdocs build --strict`, which fails on a broken internal link or anchor;
+# `.venv/bin/mkdocs serve` previews it. The Python API chapter needs the
+# `awe` package installed (scripts/setup.sh does it).
 site_name: awe-altitude
 site_description: Altitude control of airborne wind energy turbines in co-simulation
 docs_dir: docs
@@ -13,7 +14,33 @@ markdown_extensions:
   - fenced_code
   - toc:
       permalink: true
+plugins:
+  - search
+  # The Python API chapter (docs/api.md) from the package's docstrings:
+  # the pure-Python modules by static analysis, the package
+  # itself by inspection of the installed module (docs/api.md asks for it),
+  # because its core is a native extension whose documentation exists only
+  # at run time.
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          options:
+            docstring_style: numpy
+            extensions:
+              - docs/hooks/griffe_builtin_docs.py:DropBuiltinDocstrings
+            show_source: false
+            show_root_heading: false
+            heading_level: 3
+            members_order: source
+            # Public names only; constants (upper case) would show the
+            # built-in type's docstring under inspection.
+            filters: ["!^_", "!^[A-Z][A-Z0-9_]+$"]
+            show_if_no_docstring: false
+            docstring_options:
+              ignore_init_summary: true
 exclude_docs: |
+  hooks/
   requirements.txt
 validation:
   omitted_files: warn
@@ -35,6 +62,7 @@ nav:
       - Method specification: method.md
       - From equations to code: method-code.md
   - CLI reference: cli.md
+  - Python API: api.md
   - Limits and failure behaviour: limits.md
   - Benchmarks: benchmarks.md
   - Architecture: architecture.md

@@ -6,10 +6,6 @@ ensure_venv
 ensure_chromium
 step "cargo fmt --check"
 cargo fmt --all -- --check
-# The documentation book (mkdocs.yml, docs/): --strict fails on a broken
-# internal link or anchor and on a page missing from the navigation.
-step "Documentation book (mkdocs build --strict)"
-"$VENV/bin/mkdocs" build --strict --site-dir "$ROOT/target/docs-site"
 build_release
 install_python_package
 package_fmu

@@ -1,10 +1,18 @@
 """The documentation book (docs/, mkdocs.yml): the method is the project's
 own chapter with every section of the specification, every chapter is in
 the navigation, and the README points into the book, not outside the
-repository. `mkdocs build --strict` (scripts/test.sh) checks the links."""
+repository. The book builds with `mkdocs build --strict` (no broken internal
+link or anchor, no page outside the navigation), and its Python API chapter
+documents every public name of the installed `awe` package."""
 
+import html
+import inspect
 import re
+import subprocess
+import sys
 from pathlib import Path
+
+import awe
 
 import yaml
 
@@ -81,3 +89,30 @@ def test_readme_points_into_the_book():
     # Every link from the README into docs/ names a file that exists.
     for target in re.findall(r"\]\((docs/[^)#\s]+)", readme):
         assert (ROOT / target).is_file(), target
+
+
+def test_the_book_builds_strict_with_the_python_api(tmp_path):
+    site = tmp_path / "site"
+    done = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(site)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    page = (site / "api" / "index.html").read_text(encoding="utf-8")
+    text = html.unescape(re.sub(r"<[^>]+>", " ", page))
+    words = " ".join(re.findall(r"[A-Za-z0-9]+", text))
+    # Every public name, with the first line of its docstring (compared word
+    # for word: markup renders as text around them): the chapter is
+    # generated from the package itself, so a name added without a
+    # docstring, or a page that stopped rendering, fails here.
+    for name in awe.__all__:
+        doc = inspect.getdoc(getattr(awe, name))
+        assert doc, f"awe.{name} has no docstring"
+        first = " ".join(re.findall(r"[A-Za-z0-9]+", doc.strip().splitlines()[0]))
+        assert first in words, (name, first)
+    # Inspection of native classes would otherwise list dunders and the
+    # built-in types' docstrings.
+    assert "__eq__" not in text and "str(object=" not in text
