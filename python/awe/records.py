@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import stat
 from typing import Any, Optional, Sequence, Tuple
 
 import numpy as np
@@ -396,13 +397,22 @@ def to_xarray(self: Record) -> Any:
 
 
 def _is_netcdf(path: str) -> bool:
+    """Whether `path` names a netCDF file: by its ending, or by the first
+    bytes of a regular file (a FIFO or a device is never opened here: that
+    would block or read for ever; the text reader refuses it in words)."""
+    try:
+        regular = stat.S_ISREG(os.stat(path).st_mode)
+    except OSError:
+        return False  # the reader names the problem
+    if not regular:
+        return False
     if path.lower().endswith(NETCDF_SUFFIXES):
         return True
     try:
         with open(path, "rb") as f:
             head = f.read(8)
     except OSError:
-        return False  # the reader names the problem
+        return False
     return any(head.startswith(m) for m in _NETCDF_MAGIC)
 
 
