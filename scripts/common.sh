@@ -30,12 +30,43 @@ ensure_venv() {
 # builds are reused. A distribution of the package's former name `awe` (the
 # same files) is removed first, so that one distribution owns awe/.
 install_python_package() {
+  stage_fmus
   step "Python package awe-altitude (maturin develop --release -m python/Cargo.toml)"
   if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
     "$VENV/bin/python" -m pip uninstall --quiet --yes awe
   fi
   PYO3_PYTHON="$VENV/bin/python" VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" \
     "$VENV/bin/maturin" develop --release --quiet -m python/Cargo.toml
+}
+
+# The FMUs of target/fmu/ copied into the package (python/awe/fmus/, ignored
+# by git, shipped in the wheel by [tool.maturin] include), where awe.fmu.path()
+# finds them: run after package_fmu, before a build of the package.
+stage_fmus() {
+  local fmu
+  mkdir -p python/awe/fmus
+  for fmu in AweTurbine.fmu AweTurbine-fmi3.fmu; do
+    if [ ! -f "target/fmu/$fmu" ]; then
+      echo "target/fmu/$fmu is missing: build the FMUs first (scripts/package-fmu)" >&2
+      return 1
+    fi
+    cp "target/fmu/$fmu" "python/awe/fmus/$fmu"
+  done
+}
+
+# The package's wheel (abi3, the FMUs inside) into directory $1 (default
+# target/wheels), by maturin build on the release profile; further arguments
+# go to maturin (e.g. --zig --compatibility manylinux2014). Needs ensure_venv
+# and the FMUs (package_fmu) first. Prints the wheel's path as its last line.
+build_wheel() {
+  local out="${1:-$ROOT/target/wheels}"
+  shift || true
+  stage_fmus
+  step "Python wheel awe-altitude (maturin build --release -m python/Cargo.toml --out $out)"
+  rm -f "$out"/awe_altitude-*.whl
+  PYO3_PYTHON="$VENV/bin/python" PATH="$VENV/bin:$PATH" \
+    "$VENV/bin/maturin" build --release --quiet -m python/Cargo.toml --out "$out" "$@" >&2
+  ls "$out"/awe_altitude-*.whl
 }
 
 build_release() {
@@ -47,6 +78,8 @@ package_fmu() {
   if [ -x scripts/package-fmu ]; then
     step "FMU package (scripts/package-fmu)"
     scripts/package-fmu
+    # The package's copies are the FMUs just built.
+    stage_fmus
   fi
 }
 

@@ -5,7 +5,8 @@
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 ensure_venv
 build_release
-install_python_package
+# The FMUs before the package: the package ships them.
 package_fmu
+install_python_package
 step "Study on the embedded default record (target/release/awe study --out out/study)"
 target/release/awe study --out out/study "$@"

@@ -7,8 +7,9 @@ ensure_chromium
 step "cargo fmt --check"
 cargo fmt --all -- --check
 build_release
-install_python_package
+# The FMUs before the package: the package ships them.
 package_fmu
+install_python_package
 # After the release build and on its profile, so that clippy reuses its
 # build scripts and proc macros.
 step "cargo clippy --all-targets -D warnings"

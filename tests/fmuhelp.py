@@ -19,6 +19,7 @@ import numpy as np
 from fmpy import simulate_fmu
 
 import awe
+import awe.fmu
 from awe_mosaik import fmilog
 from awe_mosaik.record import fmu_inputs
 
@@ -233,11 +234,10 @@ def run3(
 ) -> np.ndarray:
     """Simulates the whole record through simulate_fmu on the FMI 3 FMU.
 
-    fmpy 0.3.32's input table cannot hold array inputs (it stacks the
-    signals of one type into one table and diffs along the wrong axis), so
-    the wind array and the setpoint are set as fmpy would hold them: the
-    values of interval 0 as start values, then those of each interval from
-    the step_finished callback at the communication point where it starts.
+    fmpy 0.3.32's input table cannot hold array inputs, so the wind array
+    and the setpoint are set as fmpy would hold them, by the package's
+    ``awe.fmu.feeder``: the values of interval 0 as start values, then those
+    of each interval from the step_finished callback.
 
     Parameters
     ----------
@@ -261,20 +261,17 @@ def run3(
     numpy.ndarray
         fmpy's result, arrays as (rows, GATES) fields.
     """
+    fields = [("time", np.float64), ("wind", np.float64, (wind.shape[1],))]
+    if setpoint is not None:
+        fields.append(("altitude_setpoint", np.float64))
+    table = np.zeros(wind.shape[0], dtype=fields)
+    table["time"] = TAU * np.arange(wind.shape[0])
+    table["wind"] = wind
     sv = dict(start_values or {})
     sv["wind"] = list(map(float, wind[0]))
     if setpoint is not None:
+        table["altitude_setpoint"] = setpoint
         sv["altitude_setpoint"] = float(setpoint[0])
-
-    def feed(time, recorder):
-        k = int(round(time / TAU))
-        if np.isclose(time, k * TAU) and k < wind.shape[0]:
-            vr = {v.name: v.valueReference for v in recorder.modelDescription.modelVariables}
-            recorder.fmu.setFloat64([vr["wind"]], list(map(float, wind[k])))
-            if setpoint is not None:
-                recorder.fmu.setFloat64([vr["altitude_setpoint"]], [float(setpoint[k])])
-        return True
-
     return simulate_fmu(
         fmu3,
         start_time=0.0,
@@ -282,7 +279,7 @@ def run3(
         output_interval=step,
         start_values=sv,
         output=output or ALL_OUTPUTS,
-        step_finished=feed,
+        step_finished=awe.fmu.feeder(table, TAU),
         **kw,
     )
 
