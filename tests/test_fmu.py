@@ -43,7 +43,7 @@ def test_packed_model_description_is_the_committed_one(fmu):
     assert {"modelDescription.xml", "binaries/linux64/AweTurbine.so", "documentation/index.html"} <= names
     # the committed description, plus the date of the commit it was built from
     assert undated(packed) == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
-    assert generation_date(packed) == commit_date()
+    assert generation_date(packed) == commit_date(), "packaged at another commit: run scripts/package-fmu"
 
 
 def test_interface(model_description):

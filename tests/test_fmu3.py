@@ -49,7 +49,7 @@ def test_packed_files_and_the_same_library_as_the_fmi2_fmu(fmu, fmu3):
     assert {"modelDescription.xml", "binaries/x86_64-linux/AweTurbine.so", "documentation/index.html"} <= names
     # the committed description, plus the date of the commit it was built from
     assert undated(packed) == (ROOT / "modelDescription" / "fmi3" / "modelDescription.xml").read_text()
-    assert generation_date(packed) == commit_date()
+    assert generation_date(packed) == commit_date(), "packaged at another commit: run scripts/package-fmu"
     assert so3 == so2, "both FMUs carry the same library"
     assert "FMI 3.0 interface" in doc
 
