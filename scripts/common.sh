@@ -42,15 +42,16 @@ install_python_package() {
 # The FMUs of target/fmu/ copied into the package (python/awe/fmus/, ignored
 # by git, shipped in the wheel by [tool.maturin] include), where awe.fmu.path()
 # finds them: run after package_fmu, before a build of the package.
+# FMU_DIR names another folder of FMUs (scripts/dist: the release FMUs).
 stage_fmus() {
-  local fmu
+  local fmu from="${FMU_DIR:-target/fmu}"
   mkdir -p python/awe/fmus
   for fmu in AweTurbine.fmu AweTurbine-fmi3.fmu; do
-    if [ ! -f "target/fmu/$fmu" ]; then
-      echo "target/fmu/$fmu is missing: build the FMUs first (scripts/package-fmu)" >&2
+    if [ ! -f "$from/$fmu" ]; then
+      echo "$from/$fmu is missing: build the FMUs first (scripts/package-fmu)" >&2
       return 1
     fi
-    cp "target/fmu/$fmu" "python/awe/fmus/$fmu"
+    cp "$from/$fmu" "python/awe/fmus/$fmu"
   done
 }
 
@@ -69,6 +70,12 @@ build_wheel() {
   ls "$out"/awe_altitude-*.whl
 }
 
+# The release build of the workspace. Every later build of scripts/test.sh
+# and scripts/setup.sh reuses it: the FMU package packages its library
+# (--prebuilt), and maturin (the Python package alone) and the tests (with
+# their dev-dependencies) resolve the same features of every shared
+# dependency (python/Cargo.toml's feature unification), so cargo compiles
+# each of them once.
 build_release() {
   step "Release build (cargo build --release --workspace)"
   cargo build --release --workspace
@@ -76,8 +83,8 @@ build_release() {
 
 package_fmu() {
   if [ -x scripts/package-fmu ]; then
-    step "FMU package (scripts/package-fmu)"
-    scripts/package-fmu
+    step "FMU package (scripts/package-fmu --prebuilt)"
+    scripts/package-fmu --prebuilt
     # The package's copies are the FMUs just built.
     stage_fmus
   fi
@@ -99,4 +106,49 @@ ensure_chromium() {
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
   chromium --version
+}
+
+cargo_target_dir() { echo "${CARGO_TARGET_DIR:-$ROOT/target}"; }
+
+# The cross-build tools of scripts/dist: zig (PyPI ziglang) and
+# cargo-zigbuild (PyPI) into .venv, whose bin/ goes first on PATH, and the
+# auditwheel-style checkers (scripts/artifacts.py). Needs ensure_venv.
+ensure_cross_tools() {
+  step "Cross-build tools (ziglang, cargo-zigbuild, auditwheel into .venv)"
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r scripts/dist-requirements.txt
+  export PATH="$VENV/bin:$PATH"
+  cargo zigbuild --version
+}
+
+# Cross-builds the FMU library for FMI 3 platform tuple $1 with cargo
+# zigbuild (release profile; Linux targets against glibc 2.17) after adding
+# the Rust target with rustup when it is missing; prints the library's path
+# as its only output line. Fails with a message naming the platform when the
+# target cannot be installed or built here.
+cross_build_fmu() {
+  local platform="$1" tuple rust file zig_target glibc
+  read -r tuple rust file < <("$(cargo_target_dir)/release/awe-fmu-package" --list-platforms | awk -v p="$platform" '$1 == p')
+  if [ -z "${rust:-}" ]; then
+    echo "scripts/dist: unknown platform $platform" >&2
+    return 1
+  fi
+  step "FMU library for $platform (cargo zigbuild --target $rust)" >&2
+  if ! rustup target list --installed 2>/dev/null | grep -qx "$rust"; then
+    if ! rustup target add "$rust" >&2; then
+      echo "scripts/dist: $platform NOT BUILT: rustup cannot install the Rust target $rust here (no network to the Rust distribution server?)" >&2
+      return 1
+    fi
+  fi
+  zig_target="$rust"
+  case "$rust" in
+    *-linux-gnu)
+      glibc="$("$VENV/bin/python" scripts/artifacts.py --glibc-baseline)"
+      zig_target="$rust.$glibc"
+      ;;
+  esac
+  if ! cargo zigbuild --release -p awe-fmu --lib --target "$zig_target" >&2; then
+    echo "scripts/dist: $platform NOT BUILT: cargo zigbuild --target $zig_target failed (see above)" >&2
+    return 1
+  fi
+  echo "$(cargo_target_dir)/$rust/release/$file"
 }

@@ -23,7 +23,12 @@ else
   cargo test --workspace --release --no-fail-fast
 fi
 cargo test --workspace --release --doc
-# One run (pytest.ini at the root collects the three folders).
-step "Python tests of the FMU, the planner, the grid co-simulation and the awe package (pytest tests grid/tests python/tests)"
-"$VENV/bin/python" -m pytest tests grid/tests python/tests -q
+# One run (pytest.ini at the root collects the three folders), on two
+# processes (pytest-xdist): the tests share no files or ports (tmp_path,
+# free ports), and --dist loadfile keeps each file's tests, and so its
+# module fixtures (the wheel of python/tests/test_wheel.py), in one process.
+# --durations lists the slowest tests, the first place to look when the
+# suite grows slow.
+step "Python tests of the FMU, the planner, the grid co-simulation and the awe package (pytest -n 2 tests grid/tests python/tests)"
+"$VENV/bin/python" -m pytest tests grid/tests python/tests -q -n 2 --dist loadfile --durations=20
 step "Done"

@@ -11,6 +11,7 @@ dangling. So the tests never pass `logger=`: every instance's messages reach
 awe_mosaik.fmilog's one callback, which hands them to the instance's own log
 (Slave.log) and to MESSAGES (every instance, for simulate_fmu runs)."""
 
+import csv
 import datetime
 import os
 import re
@@ -432,3 +433,20 @@ class Slave3:
         if not self.freed:
             self.freed = True
             self.fmu.freeInstance()
+
+
+def trajectory(awe, tmp_path, *args):
+    """`awe run ARGS --trajectory`: its columns by name (time left out)."""
+    path = tmp_path / "trajectory.csv"
+    subprocess.check_call([awe, "run", *args, "--trajectory", str(path)])
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw"]
+    cols = {name: np.array([float(r[j]) for r in rows[1:]]) for j, name in enumerate(rows[0]) if name != "time"}
+    return cols
+
+
+def assert_rel(got, want, rtol=1e-9):
+    """The cross-check's tolerance (DESIGN.md: energy 1e-9 relative): the
+    FMU and the season simulator sum the same terms in a different order."""
+    np.testing.assert_allclose(got, want, rtol=rtol, atol=rtol * np.max(np.abs(want)))

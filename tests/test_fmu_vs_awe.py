@@ -6,13 +6,10 @@ The wind comes from `planner/data/default_record.csv`, the file the planner
 embeds as its default record; `awe run --trajectory` writes rows
 k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw."""
 
-import csv
-import subprocess
-
 import numpy as np
 import pytest
 
-from fmuhelp import HEIGHTS, ROOT, TAU, per_interval, record_wind, run
+from fmuhelp import HEIGHTS, ROOT, TAU, assert_rel, per_interval, record_wind, run, trajectory
 
 RECORD = ROOT / "planner" / "data" / "default_record.csv"
 
@@ -21,20 +18,6 @@ RECORD = ROOT / "planner" / "data" / "default_record.csv"
 def default_record():
     """The default record's wind at the 18 operating gates (intervals x 18)."""
     return record_wind(RECORD)
-
-
-def trajectory(awe, tmp_path, *args):
-    path = tmp_path / "trajectory.csv"
-    subprocess.check_call([awe, "run", *args, "--trajectory", str(path)])
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    assert rows[0] == ["k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw"]
-    cols = {name: np.array([float(r[j]) for r in rows[1:]]) for j, name in enumerate(rows[0]) if name != "time"}
-    return cols
-
-
-def assert_rel(got, want, rtol=1e-9):
-    np.testing.assert_allclose(got, want, rtol=rtol, atol=rtol * np.max(np.abs(want)))
 
 
 @pytest.mark.parametrize(

@@ -37,8 +37,18 @@ print(json.dumps({
 """
 
 
+# scripts/dist runs this file on its manylinux wheel (AWE_DIST=dist), whose
+# FMUs are the release FMUs of dist/; the test suite on a wheel it builds.
+DIST = os.environ.get("AWE_DIST")
+FMUS = Path(DIST) if DIST else ROOT / "target" / "fmu"
+
+
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
+    if DIST:
+        wheels = sorted(Path(DIST).glob("awe_altitude-*-manylinux_2_17_x86_64*.whl"))
+        assert len(wheels) == 1, wheels
+        return wheels[0]
     out = tmp_path_factory.mktemp("wheels")
     done = subprocess.run(
         ["bash", "-c", 'source scripts/common.sh && build_wheel "$1"', "build_wheel", str(out)],
@@ -58,7 +68,7 @@ def test_the_wheel_holds_the_package_and_both_fmus(wheel):
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
         for fmu in ("AweTurbine.fmu", "AweTurbine-fmi3.fmu"):
-            assert z.read(f"awe/fmus/{fmu}") == (ROOT / "target" / "fmu" / fmu).read_bytes(), fmu
+            assert z.read(f"awe/fmus/{fmu}") == (FMUS / fmu).read_bytes(), fmu
         meta = z.read(f"awe_altitude-{awe.__version__}.dist-info/METADATA").decode()
     assert {"awe/__init__.py", "awe/records.py", "awe/results.py", "awe/fmu.py", "awe/py.typed"} <= names
     assert "Name: awe-altitude" in meta

@@ -16,7 +16,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: awe-fmu-package --out FILE.fmu [--out3 FILE-fmi3.fmu] (--lib LIB.so | --binary PLATFORM=LIB)...";
+    "usage: awe-fmu-package --out FILE.fmu [--out3 FILE-fmi3.fmu] (--lib LIB.so | --binary PLATFORM=LIB)... \
+                     | awe-fmu-package --list-platforms";
 
 fn run() -> Result<Vec<PathBuf>, String> {
     let (mut out2, mut out3, mut binaries) = (None, None, Vec::new());
@@ -24,6 +25,14 @@ fn run() -> Result<Vec<PathBuf>, String> {
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("`{a}` needs a value; {USAGE}"));
         match a.as_str() {
+            "--list-platforms" => {
+                // for scripts/dist: FMI 3 tuple, Rust target, library file name
+                for p in PLATFORMS {
+                    let file = if p.extension == "dll" { "awe_fmu.dll" } else { "libawe_fmu.so" };
+                    println!("{} {} {file}", p.fmi3, p.rust_target);
+                }
+                return Ok(Vec::new());
+            }
             "--lib" => binaries.push((PLATFORMS[0], PathBuf::from(value()?))),
             "--binary" => {
                 let v = value()?;
