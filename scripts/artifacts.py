@@ -170,8 +170,10 @@ def check_fmu(fmu: Path, reference: set[str]) -> list[str]:
 def check_wheel(wheel: Path) -> list[str]:
     """Problems of a manylinux wheel: its tag and its extension modules."""
     problems = []
-    if not re.search(r"-manylinux_2_17_x86_64(\.manylinux2014_x86_64)?\.whl$", wheel.name):
-        problems.append(f"{wheel.name}: not tagged manylinux_2_17_x86_64")
+    # the platform tags: the last dash-separated field, dot-separated
+    tags = set(wheel.name.removesuffix(".whl").rsplit("-", 1)[-1].split("."))
+    if "manylinux_2_17_x86_64" not in tags:
+        problems.append(f"{wheel.name}: not tagged manylinux_2_17_x86_64 (tags {sorted(tags)})")
     with zipfile.ZipFile(wheel) as z:
         exts = [n for n in z.namelist() if re.search(r"\.so(\.\d+)*$", n)]
         if not exts:

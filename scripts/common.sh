@@ -11,14 +11,23 @@ START_S=$(date +%s)
 step() { printf '\n==> [%ds] %s\n' "$(( $(date +%s) - START_S ))" "$*"; }
 
 ensure_venv() {
-  step "Python environment (.venv)"
+  step "Python environment (.venv, uv pip install)"
   if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
   fi
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt -r docs/requirements.txt
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e grid
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check maturin==1.16.0
+  # uv (from PyPI) installs the pinned requirements in parallel: measured
+  # 86 s into a fresh venv with a cold cache against pip's 492 s with a warm
+  # one, on the same loaded machine. pip's find-links (local wheels) carry over.
+  if [ ! -x "$VENV/bin/uv" ]; then
+    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15
+  fi
+  local links=()
+  if [ -n "${PIP_FIND_LINKS:-}" ]; then
+    links=(--find-links "$PIP_FIND_LINKS")
+  fi
+  "$VENV/bin/uv" pip install --quiet --python "$VENV/bin/python" "${links[@]}" \
+    -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt -r docs/requirements.txt \
+    maturin==1.16.0 -e grid
   # pyo3's build script reads the interpreter from PYO3_PYTHON: the same one
   # for cargo and maturin, so that neither rebuilds pyo3 after the other.
   export PYO3_PYTHON="$VENV/bin/python"
@@ -115,9 +124,9 @@ cargo_target_dir() { echo "${CARGO_TARGET_DIR:-$ROOT/target}"; }
 # auditwheel-style checkers (scripts/artifacts.py). Needs ensure_venv.
 ensure_cross_tools() {
   step "Cross-build tools (ziglang, cargo-zigbuild, auditwheel into .venv)"
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r scripts/dist-requirements.txt
+  "$VENV/bin/uv" pip install --quiet --python "$VENV/bin/python" -r scripts/dist-requirements.txt
   export PATH="$VENV/bin:$PATH"
-  cargo zigbuild --version
+  "$VENV/bin/cargo-zigbuild" --version
 }
 
 # Cross-builds the FMU library for FMI 3 platform tuple $1 with cargo

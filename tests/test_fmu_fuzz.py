@@ -937,14 +937,17 @@ def child_main(argv: list[str]) -> None:
 
 def run_child(fmu: str, *args: str, timeout: float = CHILD_TIMEOUT_S, seq_timeout: float | None = None):
     """Runs a child; kills it when it runs longer than ``timeout`` in all or
-    ``seq_timeout`` in one sequence (a hang). Returns (stdout, stderr,
+    ``seq_timeout`` in one begun sequence (a hang). Returns (stdout, stderr,
     returncode or None, hung)."""
     cmd = [sys.executable, __file__, args[0], fmu, *args[1:]]
     with tempfile.TemporaryFile("w+") as errf, tempfile.TemporaryDirectory(prefix="awefuzz") as unzipdir:
         env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONFAULTHANDLER": "1", UNZIPDIR_ENV: unzipdir}
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=errf, text=True, env=env)
         lines: list[str] = []
-        began = [time.monotonic()]
+        # start of the running sequence; None until the first one begins, so
+        # that the child's start-up (imports, unzipping, which a loaded
+        # machine slows) counts against ``timeout`` only, not ``seq_timeout``
+        began: list[float | None] = [None]
 
         def read():
             for line in p.stdout:
@@ -958,7 +961,8 @@ def run_child(fmu: str, *args: str, timeout: float = CHILD_TIMEOUT_S, seq_timeou
         hung = False
         while p.poll() is None:
             now = time.monotonic()
-            if now - t0 > timeout or (seq_timeout is not None and now - began[0] > seq_timeout):
+            seq_hung = seq_timeout is not None and began[0] is not None and now - began[0] > seq_timeout
+            if now - t0 > timeout or seq_hung:
                 p.kill()
                 hung = True
                 break

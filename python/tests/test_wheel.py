@@ -46,7 +46,7 @@ FMUS = Path(DIST) if DIST else ROOT / "target" / "fmu"
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
     if DIST:
-        wheels = sorted(Path(DIST).glob("awe_altitude-*-manylinux_2_17_x86_64*.whl"))
+        wheels = sorted(Path(DIST).glob("awe_altitude-*manylinux_2_17_x86_64*.whl"))
         assert len(wheels) == 1, wheels
         return wheels[0]
     out = tmp_path_factory.mktemp("wheels")
