@@ -46,7 +46,7 @@ fn case(label: &'static str, record: &Record, spacing_m: Option<f64>) -> Case {
         .map(|(k, a_t)| {
             let mut readings = vec![f64::NAN; grid.len()];
             mask(Sensor::Remote, a_t, wind.row(k - 1), &mut readings);
-            let p_ref = power(&params, 0.0, wind.at(k - 1, a_t));
+            let p_ref = power(&params, 0.0, wind.at(k - 1, a_t), grid.heights_m()[a_t]);
             (a_t, readings, p_ref)
         })
         .collect();

@@ -37,7 +37,7 @@ fn stages(c: &mut Criterion) {
     let (params, grid, wind, sigma) = setup();
     let mut g = c.benchmark_group("stage");
     let (a_t, row) = (8, wind.row(1000).to_vec());
-    let p_ref = power(&params, 0.0, row[a_t]);
+    let p_ref = power(&params, 0.0, row[a_t], grid.heights_m()[a_t]);
     for sensor in [Sensor::Remote, Sensor::Multiple] {
         let persistence = Persistence::new(&params, sigma, sensor);
         let mut readings = vec![f64::NAN; grid.len()];

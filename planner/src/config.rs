@@ -3,6 +3,7 @@
 //! chain: the planner, the season simulator, the study and the FMU.
 
 use crate::num::Num;
+use crate::power::PowerModel;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -65,6 +66,13 @@ pub enum ConfigError {
         value: f64,
         /// What the valid range is.
         reason: &'static str,
+    },
+    /// A power table was named (`power_table`) but not read: the front end
+    /// that reads parameter files reads it ([`PowerModel::resolve`]).
+    #[error("parameter `power_table` = {}: the table was named but not read", path.display())]
+    PowerTableUnread {
+        /// The table's path, as named.
+        path: std::path::PathBuf,
     },
     /// The altitude bounds are inconsistent.
     #[error("h_min = {} m must be below h_max = {} m", Num(*.h_min), Num(*.h_max))]
@@ -136,6 +144,11 @@ pub struct Params {
     /// Altitude before the first interval (m); `None` means `h_min`
     /// (the lowest operating gate when `h_min` is not a gate).
     pub h_start: Option<f64>,
+    /// The generated power `p1` (METHOD.md sections 2 and 12): the paper's
+    /// `k1 min(v_r, v)^3` or a table. In parameter files and reports the key
+    /// `power_table`, the table's path; absent for the paper's model.
+    #[serde(rename = "power_table", skip_serializing_if = "PowerModel::is_paper")]
+    pub power: PowerModel,
 }
 
 impl Default for Params {
@@ -153,6 +166,7 @@ impl Default for Params {
             v_cap: 17.0,
             samples: 100,
             h_start: None,
+            power: PowerModel::Paper,
         }
     }
 }
@@ -241,6 +255,17 @@ pub mod limits {
     pub const MAX_BOOTSTRAP_WORK: u64 = 20_000_000_000;
     /// Largest number of epochs `awe scale` samples per sweep point.
     pub const MAX_SCALE_EPOCHS: usize = 10_000;
+    /// Largest number of speeds (rows) of a power table (METHOD.md section
+    /// 12): a step of 0.1 m/s up to 25.5 m/s.
+    pub const MAX_TABLE_SPEEDS: usize = 256;
+    /// Largest number of heights (columns) of a power table.
+    pub const MAX_TABLE_HEIGHTS: usize = 64;
+    /// Largest power table file (bytes): 256 x 65 fields of up to 60 bytes.
+    pub const MAX_TABLE_BYTES: u64 = 1024 * 1024;
+    /// Largest magnitude of a power table's `P_gen` (kW): a terawatt, far
+    /// beyond any airborne system, and small enough that every power stays
+    /// finite.
+    pub const MAX_TABLE_POWER_KW: f64 = 1e9;
 }
 
 /// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.
@@ -301,6 +326,9 @@ impl Params {
         within("k3", self.k3, 0.0, false, MAX_K)?;
         within("v_cap", self.v_cap, 0.0, true, MAX_SPEED_M_S)?;
         count("samples", self.samples, MAX_SAMPLES)?;
+        if let PowerModel::Unread(path) = &self.power {
+            return Err(ConfigError::PowerTableUnread { path: path.clone() });
+        }
         if let Some(h) = self.h_start {
             if !(h.is_finite() && h >= self.h_min && h <= self.h_max) {
                 return Err(ConfigError::OutOfRange {

@@ -367,7 +367,7 @@ impl Setup {
         }
         let train = Wind { x: self.wind.x[..self.first * self.wind.n].to_vec(), n: self.wind.n };
         let gate = sim::fixed_gate(&self.params, &self.grid, &train, best);
-        Some((gate, sim::fixed_at(&self.params, &self.test, gate)))
+        Some((gate, sim::fixed_at(&self.params, &self.grid, &self.test, gate)))
     }
 
     /// The 95 % interval of a run's mean net power over the evaluated part.

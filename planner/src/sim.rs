@@ -122,7 +122,8 @@ impl Policy {
         reading: f64,
     ) -> Result<(StageRewards, Solution, (f64, f64)), SolveError> {
         let t0 = Instant::now();
-        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading), a_t);
+        let h = self.grid.heights_m()[a_t];
+        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading, h), a_t);
         let t1 = Instant::now();
         let solution = solve::solve(
             self.planner,
@@ -213,7 +214,7 @@ impl Trajectory {
             let v = wind.at(k, a);
             moves_km.push(u);
             winds.push(v);
-            pw.push(power_parts(params, u, v));
+            pw.push(power_parts(params, u, v, grid.heights_m()[a]));
             prev = a;
         }
         Trajectory { gates, moves_km, wind: winds, power: pw }
@@ -284,7 +285,7 @@ impl Tally {
     pub fn fly(&mut self, params: &Params, grid: &Grid, wind: &Wind, bootstrap: Option<&Bootstrap>, gate: usize) {
         let k = self.intervals;
         let u = grid.move_km(self.prev, gate);
-        let p = power_parts(params, u, wind.at(k, gate));
+        let p = power_parts(params, u, wind.at(k, gate), grid.heights_m()[gate]);
         let net = p.net();
         for (sum, x) in self.sums.iter_mut().zip([net, p.p1, p.p2, p.p3, u.abs()]) {
             *sum += x;
@@ -594,7 +595,7 @@ pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
 /// The omniscient optimum: one DP over the whole record with perfect knowledge.
 pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
     let plan = dp::solve_with(grid, wind.intervals(), grid.start(), |s, from, to| {
-        power(params, grid.move_km(from, to), wind.at(s - 1, to))
+        power(params, grid.move_km(from, to), wind.at(s - 1, to), grid.heights_m()[to])
     });
     Trajectory::evaluate(params, grid, wind, plan.path)
 }
@@ -603,15 +604,17 @@ pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
 /// power, flown for the whole record; also returns its gate.
 pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, Trajectory) {
     let pick = fixed_gate(params, grid, wind, best);
-    (pick, fixed_at(params, wind, pick))
+    (pick, fixed_at(params, grid, wind, pick))
 }
 
 /// The gate with the highest (`best = true`) or lowest mean hold power
 /// `mean_k p(0, X_k(h))` over `wind` (ties: the lower gate).
 pub fn fixed_gate(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> usize {
     let k = wind.intervals();
-    let means: Vec<f64> =
-        (0..grid.len()).map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i))).sum::<f64>() / k as f64).collect();
+    let h = grid.heights_m();
+    let means: Vec<f64> = (0..grid.len())
+        .map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i), h[i])).sum::<f64>() / k as f64)
+        .collect();
     let mut pick = 0;
     for i in 1..grid.len() {
         if (best && means[i] > means[pick]) || (!best && means[i] < means[pick]) {
@@ -624,10 +627,11 @@ pub fn fixed_gate(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> usiz
 /// Gate `pick` flown over the whole of `wind`. A fixed run flies `h` from
 /// the first interval on, with no move at all (METHOD.md section 7), so it
 /// pays no climb from `h_start`.
-pub fn fixed_at(params: &Params, wind: &Wind, pick: usize) -> Trajectory {
+pub fn fixed_at(params: &Params, grid: &Grid, wind: &Wind, pick: usize) -> Trajectory {
     let k = wind.intervals();
     let winds: Vec<f64> = (0..k).map(|t| wind.at(t, pick)).collect();
-    let power = winds.iter().map(|&v| power_parts(params, 0.0, v)).collect();
+    let h = grid.heights_m()[pick];
+    let power = winds.iter().map(|&v| power_parts(params, 0.0, v, h)).collect();
     Trajectory { gates: vec![pick; k], moves_km: vec![0.0; k], wind: winds, power }
 }
 

@@ -5,12 +5,13 @@
 
 use planner::forecast::{Forecast, Persistence, Sigma};
 use planner::objective::{Evaluator, StageRewards};
-use planner::power::power;
+use planner::power::{power, PowerModel, PowerTable};
 use planner::solve::continuous::{Lead, Relaxation};
 use planner::solve::{continuous, dp, flow, solve, PlannerKind, Problem, SolveError};
 use planner::{Grid, Objective, Params, Sensor};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
+use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestCaseError};
+use std::sync::Arc;
 
 /// The default 18 gates (150..1000 m every 50 m), moves of up to 6 gates.
 fn grid(params: &Params) -> Grid {
@@ -24,8 +25,9 @@ fn exact(params: &Params, readings: &[f64]) -> Forecast {
     Persistence::new(params, Sigma { hh: 0.0, ht: 0.0, tt: 0.0 }, Sensor::Remote).forecast(0, readings)
 }
 
+/// Hold power with the paper's model (any height: it has none).
 fn gen(params: &Params, v: f64) -> f64 {
-    power(params, 0.0, v)
+    power(params, 0.0, v, 150.0)
 }
 
 struct Case {
@@ -220,8 +222,35 @@ fn instance() -> impl Strategy<Value = Instance> {
 proptest! {
     #![proptest_config(Config { cases: 150, rng_algorithm: RngAlgorithm::ChaCha, rng_seed: RngSeed::Fixed(2014), ..Config::default() })]
     #[test]
-    fn random_instances((n, leads, speeds, (hh, ht, tt), sensor, start, reach) in instance()) {
+    fn random_instances(inst in instance()) {
+        check_instance(inst, PowerModel::Paper)?;
+    }
+
+    /// DP = flow LP with a power table (METHOD.md section 12) whose power
+    /// rises and falls with height and is not monotone in speed.
+    #[test]
+    fn random_instances_with_a_table(inst in instance()) {
+        check_instance(inst, wavy_table())?;
+    }
+}
+
+fn wavy_table() -> PowerModel {
+    let speeds: Vec<f64> = (0..15).map(|i| 1.25 * i as f64).collect();
+    let heights: Vec<f64> = vec![120.0, 260.0, 410.0, 800.0];
+    let values = speeds
+        .iter()
+        .flat_map(|&v| heights.iter().map(move |&h| 20.0 * (0.35 * v).sin() * (h / 300.0).cos() + 0.4 * v * v - 3.0))
+        .collect();
+    PowerModel::Table(Arc::new(PowerTable::from_arrays("wavy", speeds, heights, values).unwrap()))
+}
+
+fn check_instance(
+    (n, leads, speeds, (hh, ht, tt), sensor, start, reach): Instance,
+    power_model: PowerModel,
+) -> Result<(), TestCaseError> {
+    {
         let params = Params {
+            power: power_model,
             h_max: 150.0 + 50.0 * (n - 1) as f64,
             horizon: leads,
             samples: 12,
@@ -235,21 +264,33 @@ proptest! {
         let start = start % n;
         let f = Persistence::new(&params, sigma, sensor).forecast(start, &speeds[..n]);
         let ev = Evaluator::new(&params, &g, &f);
-        let p_ref = power(&params, 0.0, speeds[start]);
-        for objective in [Objective::ExpectedEnergy, Objective::Ucb { alpha: 0.6 }, Objective::ProbabilityOfImprovement] {
+        let p_ref = power(&params, 0.0, speeds[start], heights[start]);
+        for objective in [Objective::ExpectedEnergy, Objective::Ucb { alpha: 0.6 }, Objective::ProbabilityOfImprovement]
+        {
             let rewards = ev.rewards(&objective, p_ref, start);
             let problem = Problem { grid: &g, rewards: &rewards, evaluator: &ev, start, objective };
             let d = dp::solve(&g, &rewards, start);
             let fl = flow::solve(&problem).unwrap();
             prop_assert!(close(fl.plan.value, d.value), "{objective}: flow {} dp {}", fl.plan.value, d.value);
-            let path_value: f64 = fl.plan.path.iter().enumerate()
-                .fold((0.0, start), |(acc, at), (k, &to)| (acc + rewards.get(k + 1, at, to), to)).0;
+            let path_value: f64 = fl
+                .plan
+                .path
+                .iter()
+                .enumerate()
+                .fold((0.0, start), |(acc, at), (k, &to)| (acc + rewards.get(k + 1, at, to), to))
+                .0;
             prop_assert!(close(path_value, d.value), "recovered path is optimal");
             if objective == Objective::ExpectedEnergy {
                 let c = continuous::solve(&problem, 0.0).unwrap();
-                prop_assert!(c.plan.value >= d.value - 1e-7 * d.value.abs().max(1.0), "bound {} < dp {}", c.plan.value, d.value);
+                prop_assert!(
+                    c.plan.value >= d.value - 1e-7 * d.value.abs().max(1.0),
+                    "bound {} < dp {}",
+                    c.plan.value,
+                    d.value
+                );
                 prop_assert!(g.reachable(start, c.plan.path[0]));
             }
         }
     }
+    Ok(())
 }

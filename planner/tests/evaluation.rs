@@ -72,8 +72,8 @@ fn split_with_full_sigma_equals_the_test_part_as_a_record_of_its_own() {
     let trained = gb.fixed_trained_best.as_ref().unwrap();
     assert_eq!(trained.altitude_m, train.baselines.fixed_best.altitude_m);
     let gate = got.record.gates_m.iter().position(|&h| Some(h) == trained.altitude_m).unwrap();
-    let (_, test_wind) = operating(&test);
-    let flown = sim::fixed_at(&Params::default(), &test_wind, gate);
+    let (test_grid, test_wind) = operating(&test);
+    let flown = sim::fixed_at(&Params::default(), &test_grid, &test_wind, gate);
     assert_eq!(trained.metrics, flown.metrics(wb.omniscient.metrics.mean_power_kw));
     assert_eq!(gb.fixed_trained_worst.as_ref().unwrap().altitude_m, train.baselines.fixed_worst.altitude_m);
     for (g, w) in got.findings.iter().zip(&want.findings) {

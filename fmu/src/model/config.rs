@@ -42,6 +42,7 @@ impl Model {
             v_cap: r(Id::VCap),
             samples: i(Id::Samples).max(0) as usize,
             h_start: Some(r(Id::HStart)),
+            power: planner::power::PowerModel::Paper,
         };
         params.validate().map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
         let mut gate_heights = [0.0; GATES];

@@ -264,7 +264,10 @@ impl Model {
         let (v, parts, altitude) = match cfg.motion {
             Motion::Step => {
                 let v = wind[cfg.grid.record_index()[self.run.a_cur]];
-                (v, power_parts(p, self.run.move_km, v), cfg.grid.heights_m()[self.run.a_cur])
+                {
+                    let h = cfg.grid.heights_m()[self.run.a_cur];
+                    (v, power_parts(p, self.run.move_km, v, h), h)
+                }
             }
             Motion::Ramp => {
                 // The altitude moves at r_max until it reaches the target, then
@@ -278,8 +281,8 @@ impl Model {
                 let t_rest = dt - t_move;
                 let v_move = interpolate(&cfg.gate_heights, &wind, self.run.altitude_m + 0.5 * dh);
                 let v_rest = interpolate(&cfg.gate_heights, &wind, self.run.altitude_m + dh);
-                let moving = power_parts(p, 0.0, v_move);
-                let resting = power_parts(p, 0.0, v_rest);
+                let moving = power_parts(p, 0.0, v_move, self.run.altitude_m + 0.5 * dh);
+                let resting = power_parts(p, 0.0, v_rest, self.run.altitude_m + dh);
                 let avg = |a: f64, b: f64| (a * t_move + b * t_rest) / dt;
                 let parts = planner::power::Power {
                     p1: avg(moving.p1, resting.p1),

@@ -56,7 +56,7 @@ fn step_motion_reproduces_the_interval_power_model() {
         let gate = 150.0 + 50.0 * ((k * 2) % 7) as f64;
         assert_eq!(alt, gate);
         let v = wind_row(k)[((gate - 150.0) / 50.0) as usize];
-        let want = power(&p, (gate - prev) / 1000.0, v);
+        let want = power(&p, (gate - prev) / 1000.0, v, gate);
         assert!((net - want).abs() <= 1e-12 * want.abs().max(1.0), "k={k}: {net} vs {want}");
         energy += want * 0.5;
         assert!((e - energy).abs() <= 1e-9 * energy.abs());

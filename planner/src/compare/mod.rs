@@ -9,6 +9,7 @@
 use crate::config::Params;
 use crate::evaluation::{Evaluation, EvaluationInfo};
 use crate::objective::Objective;
+use crate::power::PowerInfo;
 use crate::record::Record;
 use crate::report::RunError;
 use crate::sensor::Sensor;
@@ -79,6 +80,9 @@ pub struct CompareReport {
     pub objective: Objective,
     /// Intervals evaluated (the test part with a split).
     pub intervals: usize,
+    /// The power model (METHOD.md sections 2 and 12).
+    #[serde(default)]
+    pub power: PowerInfo,
     /// How the runs were evaluated (METHOD.md section 11).
     #[serde(default)]
     pub evaluation: Option<EvaluationInfo>,
@@ -159,6 +163,7 @@ pub fn compare_evaluated(
         source: record.source.clone(),
         objective: options.objective,
         intervals: k_count,
+        power: params.power.info(),
         evaluation: Some(setup.info()),
         omniscient_kw: omni,
         rows,

@@ -10,7 +10,7 @@ use crate::floatkey::BitsMap;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
-use crate::power::power_at_hold;
+use crate::power::{generation, power_at_hold};
 use serde::{Deserialize, Serialize};
 use std::cell::{OnceCell, RefCell};
 use std::fmt;
@@ -171,16 +171,17 @@ impl<'a> Evaluator<'a> {
 
     fn means(&self) -> &(Vec<f64>, Vec<f64>) {
         self.means.get_or_init(|| {
-            let (params, forecast) = (self.params, self.forecast);
+            let (params, forecast, heights) = (self.params, self.forecast, self.grid.heights_m());
             let cells = forecast.leads * forecast.gates;
             let mut gen = Vec::with_capacity(cells);
             let mut v2 = Vec::with_capacity(cells);
             let inv_n = 1.0 / forecast.n as f64;
             for s in 1..=forecast.leads {
-                for i in 0..forecast.gates {
+                for (i, &h) in heights.iter().enumerate().take(forecast.gates) {
                     let (mut a, mut b) = (0.0, 0.0);
+                    let p1 = generation(params, h);
                     for &v in forecast.samples(s, i) {
-                        a += power_at_hold(params, params.k2, v);
+                        a += power_at_hold(&p1, params.k2, v);
                         b += v * v;
                     }
                     gen.push(a * inv_n);
@@ -239,8 +240,9 @@ impl<'a> Evaluator<'a> {
     /// computed from the destination's forecast samples.
     fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
         let hold = self.params.k2 + self.params.k3 * u;
+        let gen = generation(self.params, self.grid.heights_m()[to]);
         out.clear();
-        out.extend(self.forecast.samples(s, to).iter().map(|&v| power_at_hold(self.params, hold, v)));
+        out.extend(self.forecast.samples(s, to).iter().map(|&v| power_at_hold(&gen, hold, v)));
     }
 
     /// Sorted power samples of move `from -> to` at lead `s`, computed once
@@ -258,10 +260,18 @@ impl<'a> Evaluator<'a> {
                 self.powers_into(s, to, u, powers);
                 let mut out: Rc<[f64]> = std::iter::repeat_n(0.0, powers.len()).collect();
                 let fresh = Rc::get_mut(&mut out).expect("a new Rc is unique");
-                merge_monotone_runs_with(powers, fresh, merge);
+                if self.params.power.is_paper() {
+                    merge_monotone_runs_with(powers, fresh, merge);
+                } else {
+                    // A table's power over ascending speeds has no known runs.
+                    fresh.copy_from_slice(powers);
+                    fresh.sort_unstable_by(f64::total_cmp);
+                }
                 out
             };
-            match self.cache {
+            // The cache is keyed by the forecast cell and the move, not the
+            // height: a table's powers also depend on the gate's height.
+            match self.cache.filter(|_| self.params.power.is_paper()) {
                 None => sort(),
                 Some(cache) => {
                     let (mu, sd) = (self.forecast.mean(s, to), self.forecast.std(s, to));
@@ -347,20 +357,26 @@ impl<'a> Evaluator<'a> {
                         _ => {
                             let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
                             if memo[c].is_nan() {
-                                memo[c] = if let Objective::Ucb { .. } = objective {
-                                    let u = self.grid.move_km(from, to).abs();
-                                    let v = self.forecast.samples(s, to);
-                                    let b2 = &mut below_rated[(s - 1) * gates + to];
-                                    if *b2 == usize::MAX {
-                                        *b2 = v.partition_point(|&x| x < self.params.v_r);
-                                    }
-                                    power_rank_split(self.params, v, *b2, u, rank)
-                                } else {
-                                    let powers = &mut scratch.0;
-                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
-                                    let above = powers.iter().filter(|&&p| p > p_ref).count();
-                                    ((above as f64).max(0.5) / n as f64).ln()
-                                };
+                                memo[c] =
+                                    if let (Objective::Ucb { .. }, false) = (objective, self.params.power.is_paper()) {
+                                        // A table: select the rank among the powers.
+                                        let powers = &mut scratch.0;
+                                        self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
+                                        *powers.select_nth_unstable_by(rank - 1, f64::total_cmp).1
+                                    } else if let Objective::Ucb { .. } = objective {
+                                        let u = self.grid.move_km(from, to).abs();
+                                        let v = self.forecast.samples(s, to);
+                                        let b2 = &mut below_rated[(s - 1) * gates + to];
+                                        if *b2 == usize::MAX {
+                                            *b2 = v.partition_point(|&x| x < self.params.v_r);
+                                        }
+                                        power_rank_split(self.params, v, *b2, u, rank)
+                                    } else {
+                                        let powers = &mut scratch.0;
+                                        self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
+                                        let above = powers.iter().filter(|&&p| p > p_ref).count();
+                                        ((above as f64).max(0.5) / n as f64).ln()
+                                    };
                             }
                             memo[c]
                         }
@@ -400,11 +416,29 @@ mod tests {
         (params, grid, f)
     }
 
+    /// A table with heights between and beyond the gates, not monotone in
+    /// `v` (so that UCB cannot rely on the paper's runs).
+    fn table_params() -> Params {
+        let speeds: Vec<f64> = (0..12).map(|i| 1.5 * i as f64).collect();
+        let heights = vec![100.0, 420.0, 700.0, 1200.0];
+        let values = speeds
+            .iter()
+            .flat_map(|&v| heights.iter().map(move |&h| 30.0 * (0.4 * v).sin() + 0.01 * h * v - 5.0))
+            .collect();
+        let t = crate::power::PowerTable::from_arrays("wavy", speeds, heights, values).unwrap();
+        Params { power: crate::power::PowerModel::Table(std::sync::Arc::new(t)), ..setup().0 }
+    }
+
     #[test]
     fn objectives_match_their_definitions_on_raw_samples() {
         let (params, grid, f) = setup();
-        let ev = Evaluator::new(&params, &grid, &f);
-        let p_ref = power(&params, 0.0, 8.0);
+        check_definitions(&params, &grid, &f);
+        check_definitions(&table_params(), &grid, &f);
+    }
+
+    fn check_definitions(params: &Params, grid: &Grid, f: &Forecast) {
+        let ev = Evaluator::new(params, grid, f);
+        let p_ref = power(params, 0.0, 8.0, 300.0);
         for from in [0, 8, 17] {
             let ee = ev.rewards(&Objective::ExpectedEnergy, p_ref, from);
             let ucb = ev.rewards(&Objective::Ucb { alpha: 0.7 }, p_ref, from);
@@ -416,7 +450,8 @@ mod tests {
                         continue;
                     }
                     let u = grid.move_km(from, to);
-                    let mut p: Vec<f64> = f.samples(s, to).iter().map(|&v| power(&params, u, v)).collect();
+                    let h = grid.heights_m()[to];
+                    let mut p: Vec<f64> = f.samples(s, to).iter().map(|&v| power(params, u, v, h)).collect();
                     let mean = p.iter().sum::<f64>() / p.len() as f64;
                     assert!((ee.get(s, from, to) - mean).abs() < 1e-12);
                     let count = p.iter().filter(|&&x| x > p_ref).count();
@@ -430,12 +465,17 @@ mod tests {
 
     #[test]
     fn shared_and_single_ucb_agree() {
-        let (params, grid, f) = setup();
-        let single = Evaluator::new(&params, &grid, &f);
-        let shared = Evaluator::new(&params, &grid, &f).shared();
-        for alpha in [0.01, 0.3, 0.5, 0.54, 0.9, 1.0] {
-            let o = Objective::Ucb { alpha };
-            assert_eq!(single.rewards(&o, 0.0, 5), shared.rewards(&o, 0.0, 5));
+        let (paper, grid, f) = setup();
+        for params in [paper, table_params()] {
+            let single = Evaluator::new(&params, &grid, &f);
+            let shared = Evaluator::new(&params, &grid, &f).shared();
+            let cache = RefCell::new(PowerCache::default());
+            let cached = Evaluator::new(&params, &grid, &f).shared_with(&cache);
+            for alpha in [0.01, 0.3, 0.5, 0.54, 0.9, 1.0] {
+                let o = Objective::Ucb { alpha };
+                assert_eq!(single.rewards(&o, 0.0, 5), shared.rewards(&o, 0.0, 5));
+                assert_eq!(single.rewards(&o, 0.0, 5), cached.rewards(&o, 0.0, 5));
+            }
         }
     }
 

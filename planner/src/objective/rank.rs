@@ -3,10 +3,12 @@
 //! `O(log n)` power evaluations, and all of them by merging the runs.
 
 use crate::config::Params;
-use crate::power::power_at_hold;
+use crate::power::{power_at_hold, Generation};
 
-/// The `rank`-th smallest (1-based) net power `p(u, v)` over ascending wind
-/// samples `v`, without computing them all. Power falls below
+/// The `rank`-th smallest (1-based) net power `p(u, v)` of the paper's model
+/// (METHOD.md section 2) over ascending wind samples `v`, without computing
+/// them all (a table's power has no such known runs: the objectives select
+/// its rank instead). Power falls below
 /// `v* = 2 (k2 + k3 |u|) / (3 k1)`, rises from there to `v_r` and falls above
 /// it, so the samples split into three monotone runs at known places; the
 /// rank is then found by discarding, a third of the remaining rank at a time,
@@ -18,7 +20,8 @@ pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
 /// [`power_rank`] with `b2`, the number of samples below `v_r`, known.
 pub(super) fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64, rank: usize) -> f64 {
     let hold = params.k2 + params.k3 * u_km;
-    let pw = |q: usize| power_at_hold(params, hold, v[q]);
+    let gen = Generation::Paper { k1: params.k1, v_r: params.v_r };
+    let pw = |q: usize| power_at_hold(&gen, hold, v[q]);
     let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
     let n = v.len();
     let b1 = v[..b2].partition_point(|&x| x < v_star);
@@ -193,7 +196,7 @@ mod tests {
             let mut v: Vec<f64> = (0..n).map(|_| (mu + spread * (next() - 0.5)).clamp(0.0, 17.0)).collect();
             v.sort_by(f64::total_cmp);
             let u = [0.0, 0.1, 0.3][case % 3];
-            let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x)).collect();
+            let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x, 300.0)).collect();
             let mut want = p.clone();
             want.sort_by(f64::total_cmp);
             let mut got = vec![f64::NAN; n];
@@ -223,7 +226,7 @@ mod tests {
             }
             v.sort_by(f64::total_cmp);
             let u = [0.0, 0.05, 0.3][case % 3];
-            let mut p: Vec<f64> = v.iter().map(|&x| power(&params, u, x)).collect();
+            let mut p: Vec<f64> = v.iter().map(|&x| power(&params, u, x, 300.0)).collect();
             p.sort_by(f64::total_cmp);
             for rank in 1..=n {
                 assert_eq!(power_rank(&params, &v, u, rank), p[rank - 1], "case {case} rank {rank}");

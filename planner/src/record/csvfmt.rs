@@ -168,16 +168,16 @@ impl Record {
 /// rather than in a general CSV parser, keeps the numbers exact across blank
 /// and comment lines; the files hold numbers and times, so quoted commas are
 /// not supported.
-struct Rows<'a> {
+pub(crate) struct Rows<'a> {
     lines: std::iter::Enumerate<std::str::Split<'a, char>>,
 }
 
 impl<'a> Rows<'a> {
-    fn new(text: &'a str) -> Rows<'a> {
+    pub(crate) fn new(text: &'a str) -> Rows<'a> {
         Rows { lines: text.trim_start_matches('\u{feff}').split('\n').enumerate() }
     }
 
-    fn next_row(&mut self) -> Option<(usize, Vec<&'a str>)> {
+    pub(crate) fn next_row(&mut self) -> Option<(usize, Vec<&'a str>)> {
         for (n, line) in self.lines.by_ref() {
             let line = line.trim();
             if !line.is_empty() && !line.starts_with('#') {

@@ -15,12 +15,12 @@
 
 mod arrays;
 mod assemble;
-mod csvfmt;
-mod error;
+pub(crate) mod csvfmt;
+pub(crate) mod error;
 pub mod fuzz;
 mod options;
 mod psl;
-mod read;
+pub(crate) mod read;
 mod stats;
 pub mod synth;
 mod time;

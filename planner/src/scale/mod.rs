@@ -9,6 +9,7 @@ use crate::config::{limits, ConfigError, Params};
 use crate::forecast::Sigma;
 use crate::grid::Grid;
 use crate::objective::Objective;
+use crate::power::PowerInfo;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
@@ -80,6 +81,9 @@ pub struct Slope {
 pub struct ScaleReport {
     /// Where the record came from.
     pub source: String,
+    /// The power model (METHOD.md sections 2 and 12).
+    #[serde(default)]
+    pub power: PowerInfo,
     /// The sweep settings.
     pub options: ScaleOptions,
     /// Every measured point.
@@ -215,7 +219,13 @@ pub fn scale(record: &Record, params: &Params, options: &ScaleOptions) -> Result
             }
         }
     }
-    Ok(ScaleReport { source: record.source.clone(), options: options.clone(), rows, slopes })
+    Ok(ScaleReport {
+        source: record.source.clone(),
+        power: params.power.info(),
+        options: options.clone(),
+        rows,
+        slopes,
+    })
 }
 
 #[cfg(test)]

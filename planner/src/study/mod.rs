@@ -14,7 +14,7 @@ use crate::bootstrap::{interval95, Bootstrap};
 use crate::config::{limits, Params};
 use crate::evaluation::{net, Evaluation, EvaluationInfo, Setup};
 use crate::objective::Objective;
-use crate::power::power;
+use crate::power::{power, PowerInfo};
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
@@ -101,6 +101,8 @@ pub struct StudyReport {
     pub record: RecordInfo,
     /// Parameters used.
     pub params: Params,
+    /// The power model (METHOD.md sections 2 and 12).
+    pub power: PowerInfo,
     /// Horizon solver used.
     pub planner: PlannerKind,
     /// How the runs were evaluated (METHOD.md section 11).
@@ -354,6 +356,7 @@ pub fn run_evaluated(
             gates_m: grid.heights_m().to_vec(),
         },
         params: params.clone(),
+        power: params.power.info(),
         planner,
         evaluation: setup.info(),
         sigma: [[sigma.hh, sigma.ht], [sigma.ht, sigma.tt]],
@@ -385,7 +388,8 @@ fn resample_findings(
             let (params, test) = (&setup.params, &setup.test);
             let gates: Vec<Vec<f64>> = (0..setup.grid.len())
                 .map(|i| {
-                    let hold: Vec<f64> = (0..test.intervals()).map(|k| power(params, 0.0, test.at(k, i))).collect();
+                    let h = setup.grid.heights_m()[i];
+                    let hold: Vec<f64> = (0..test.intervals()).map(|k| power(params, 0.0, test.at(k, i), h)).collect();
                     boot.means(&hold)
                 })
                 .collect();

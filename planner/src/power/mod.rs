@@ -1,0 +1,219 @@
+//! The plant's power model (METHOD.md section 2, paper eq. 7, and section
+//! 12): generated power minus the cost of holding and of adjusting altitude.
+//!
+//! The generated power `p1` is the paper's buoyant turbine, `k1 min(v_r,
+//! v)^3`, or a power surface `P_gen(v, h)` read from a table ([`table`]);
+//! [`PowerModel`] says which, and every power of the library (objectives,
+//! simulator, baselines, convex planners, metrics, the FMU) is computed by
+//! the functions of this module.
+
+pub mod table;
+
+use crate::config::Params;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+pub use table::{PowerTable, PowerTableError, TableColumn};
+
+/// Power of one interval, split into its three parts (kW).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Power {
+    /// Generated power `P_gen(v, h)`: `k1 * min(v_r, v)^3` with the paper's model.
+    pub p1: f64,
+    /// Holding cost `k2 * v^2`.
+    pub p2: f64,
+    /// Adjustment cost `k3 * v^2 * |u|`.
+    pub p3: f64,
+}
+
+impl Power {
+    /// Net power `p1 - p2 - p3` (kW); may be negative.
+    pub fn net(&self) -> f64 {
+        self.p1 - self.p2 - self.p3
+    }
+}
+
+/// Where the generated power `p1` comes from.
+///
+/// In parameter files and in the `params` of reports it is the key
+/// `power_table`: absent for the paper's model, else the table's path.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum PowerModel {
+    /// METHOD.md section 2: `k1 min(v_r, v)^3`.
+    #[default]
+    Paper,
+    /// METHOD.md section 12: `P_gen(v, h)` from a table.
+    Table(Arc<PowerTable>),
+    /// A table named by a parameter file (`power_table = "FILE"`) and not read
+    /// yet: [`PowerModel::resolve`] reads it; [`Params::validate`] refuses it.
+    Unread(PathBuf),
+}
+
+/// The power model as reports name it (`"power"`): `{"model": "paper"}` or
+/// `{"model": "table", "path", "sha256", "speeds", "heights"}`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum PowerInfo {
+    /// METHOD.md section 2.
+    #[default]
+    Paper,
+    /// A table (METHOD.md section 12).
+    Table {
+        /// Where the table was read from.
+        path: String,
+        /// SHA-256 of its bytes (hex).
+        sha256: String,
+        /// Its wind speeds (m/s).
+        speeds: Vec<f64>,
+        /// Its heights (m).
+        heights: Vec<f64>,
+    },
+}
+
+impl PowerModel {
+    /// Whether this is the paper's model.
+    pub fn is_paper(&self) -> bool {
+        matches!(self, PowerModel::Paper)
+    }
+
+    /// The table, if the model is one that has been read.
+    pub fn table(&self) -> Option<&PowerTable> {
+        match self {
+            PowerModel::Table(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// A table model read from `path`.
+    pub fn read(path: impl AsRef<Path>) -> Result<PowerModel, PowerTableError> {
+        Ok(PowerModel::Table(Arc::new(PowerTable::read(path)?)))
+    }
+
+    /// Reads an [`PowerModel::Unread`] table, its relative path taken from
+    /// `base` (the folder of the parameter file that named it); the other
+    /// models are returned as they are.
+    pub fn resolve(self, base: &Path) -> Result<PowerModel, PowerTableError> {
+        match self {
+            PowerModel::Unread(p) => PowerModel::read(base.join(p)),
+            other => Ok(other),
+        }
+    }
+
+    /// What reports say of the model.
+    pub fn info(&self) -> PowerInfo {
+        match self {
+            PowerModel::Table(t) => PowerInfo::Table {
+                path: t.path.clone(),
+                sha256: t.sha256.clone(),
+                speeds: t.speeds().to_vec(),
+                heights: t.heights().to_vec(),
+            },
+            PowerModel::Unread(p) => PowerInfo::Table {
+                path: p.display().to_string(),
+                sha256: String::new(),
+                speeds: Vec::new(),
+                heights: Vec::new(),
+            },
+            PowerModel::Paper => PowerInfo::Paper,
+        }
+    }
+}
+
+impl Serialize for PowerModel {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            PowerModel::Paper => s.serialize_none(),
+            PowerModel::Table(t) => s.serialize_str(&t.path),
+            PowerModel::Unread(p) => s.serialize_str(&p.display().to_string()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for PowerModel {
+    /// A path (the table is read later, [`PowerModel::resolve`]).
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(PowerModel::Unread(PathBuf::deserialize(d)?))
+    }
+}
+
+/// The generated power `p1` at one height, for evaluating many wind speeds there.
+#[derive(Debug, Clone, Copy)]
+pub enum Generation<'a> {
+    /// `k1 min(v_r, v)^3`.
+    Paper {
+        /// Generation constant.
+        k1: f64,
+        /// Rated wind speed (m/s).
+        v_r: f64,
+    },
+    /// `P_gen(v, h)` of a table at the height.
+    Table(TableColumn<'a>),
+    /// A table not read: every power is NaN (never reached: validation
+    /// refuses such parameters).
+    Unread,
+}
+
+impl Generation<'_> {
+    /// `p1` (kW) at wind speed `v` (m/s).
+    #[inline]
+    pub fn p1(&self, v: f64) -> f64 {
+        match self {
+            Generation::Paper { k1, v_r } => {
+                let vg = v.min(*v_r);
+                k1 * vg * vg * vg
+            }
+            Generation::Table(c) => c.p_gen(v),
+            Generation::Unread => f64::NAN,
+        }
+    }
+}
+
+/// The generated power of `params`' model at height `h_m` (m).
+#[inline]
+pub fn generation(params: &Params, h_m: f64) -> Generation<'_> {
+    match &params.power {
+        PowerModel::Paper => Generation::Paper { k1: params.k1, v_r: params.v_r },
+        PowerModel::Table(t) => Generation::Table(t.column(h_m)),
+        PowerModel::Unread(_) => Generation::Unread,
+    }
+}
+
+/// The three parts of `p(u, v, h)` for a move of `u_km` kilometres into
+/// height `h_m` (m) at wind `v` (m/s).
+#[inline]
+pub fn power_parts(params: &Params, u_km: f64, v: f64, h_m: f64) -> Power {
+    let v2 = v * v;
+    Power { p1: generation(params, h_m).p1(v), p2: params.k2 * v2, p3: params.k3 * v2 * u_km.abs() }
+}
+
+/// Net power `p(u, v, h)` (kW).
+#[inline]
+pub fn power(params: &Params, u_km: f64, v: f64, h_m: f64) -> f64 {
+    power_at_hold(&generation(params, h_m), params.k2 + params.k3 * u_km.abs(), v)
+}
+
+/// Net power `p1(v) - hold v^2` (kW) for the hold coefficient `hold = k2 +
+/// k3 |u|`: the form the objectives evaluate once per move length.
+#[inline]
+pub fn power_at_hold(gen: &Generation<'_>, hold: f64, v: f64) -> f64 {
+    gen.p1(v) - hold * v * v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_checked_values() {
+        let p = Params::default();
+        // v = 10, no move: 0.0579*1000 - 0.09*100 = 57.9 - 9 = 48.9
+        assert!((power(&p, 0.0, 10.0, 300.0) - 48.9).abs() < 1e-12);
+        // v = 15 above rated, move 0.3 km: 0.0579*1728 - 0.09*225 - 1.08*225*0.3
+        let want = 0.0579 * 1728.0 - 0.09 * 225.0 - 1.08 * 225.0 * 0.3;
+        assert!((power(&p, -0.3, 15.0, 300.0) - want).abs() < 1e-12);
+        let parts = power_parts(&p, 0.3, 15.0, 300.0);
+        assert!((parts.net() - want).abs() < 1e-12);
+        assert!((parts.p3 - 72.9).abs() < 1e-12);
+        assert_eq!(power(&p, 0.0, 0.0, 300.0), 0.0);
+    }
+}

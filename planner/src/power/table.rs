@@ -1,0 +1,639 @@
+//! The power surface as a table (METHOD.md section 12): the file format,
+//! its validation, and the bilinear interpolation of `P_gen(v, h)`.
+//!
+//! A table is a CSV file, UTF-8: the header `v_m_s` then one column per
+//! height in m above ground, strictly increasing; then one row per wind
+//! speed in m/s, strictly increasing and `>= 0`, with `P_gen` in kW at each
+//! height (finite; negative for a system that consumes power to stay
+//! aloft). Fields are trimmed; blank lines and lines starting with `#` are
+//! skipped, as in records. Every error names the line and the column (the
+//! comma-separated field) in the `file:line:column: message` form; a table
+//! given as arrays names the cell as if it were the file
+//! [`PowerTable::to_csv`] writes (row `r`, column `c` of the values at line
+//! `r + 2`, column `c + 2`).
+
+use crate::config::limits::{
+    MAX_ALTITUDE_M, MAX_SPEED_M_S, MAX_TABLE_BYTES, MAX_TABLE_HEIGHTS, MAX_TABLE_POWER_KW, MAX_TABLE_SPEEDS,
+};
+use crate::num::Num;
+use crate::record::csvfmt::Rows;
+use crate::record::error::excerpt;
+use crate::record::RecordError;
+use sha2::{Digest, Sha256};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The first header field of a table.
+pub const SPEED_COLUMN: &str = "v_m_s";
+
+/// Why a power table was refused.
+#[derive(Debug, Error)]
+pub enum PowerTableError {
+    /// The file could not be opened or read.
+    #[error("power table {}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is larger than [`MAX_TABLE_BYTES`].
+    #[error("power table {name}: larger than the limit of {limit} bytes (limits::MAX_TABLE_BYTES)")]
+    TooLarge {
+        /// The table.
+        name: String,
+        /// The limit (bytes).
+        limit: u64,
+    },
+    /// The bytes are not UTF-8 text (the message has line and column).
+    #[error("power table {source}")]
+    Encoding {
+        /// The decoder's error, with line and column.
+        #[source]
+        source: RecordError,
+    },
+    /// The file has no header line.
+    #[error("power table {name}: no header line (expected `v_m_s,<height_1>,...`)")]
+    Empty {
+        /// The table.
+        name: String,
+    },
+    /// A header field is malformed.
+    #[error("{name}:{line}:{column}: bad power table header field `{text}`: {reason}")]
+    BadHeader {
+        /// The table.
+        name: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The offending field.
+        text: String,
+        /// What was expected.
+        reason: &'static str,
+    },
+    /// A line has the wrong number of fields: a missing or surplus cell.
+    #[error("{name}:{line}:{column}: expected {expected} fields (a speed and one value per height), found {found}")]
+    Ragged {
+        /// The table.
+        name: String,
+        /// Line (1-based).
+        line: usize,
+        /// The first missing or surplus field (1-based).
+        column: usize,
+        /// Fields expected.
+        expected: usize,
+        /// Fields found.
+        found: usize,
+    },
+    /// A speed or power does not parse or is out of range.
+    #[error("{name}:{line}:{column}: bad value `{text}`: expected {expected}")]
+    BadValue {
+        /// The table.
+        name: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The offending field.
+        text: String,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// A speed or height is not above the one before it.
+    #[error("{name}:{line}:{column}: {what} `{text}` is not above the previous one ({}); {what}s must be strictly increasing", Num(*.previous))]
+    NotIncreasing {
+        /// The table.
+        name: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The offending field.
+        text: String,
+        /// `"speed"` or `"height"`.
+        what: &'static str,
+        /// The value before it.
+        previous: f64,
+    },
+    /// More speeds or heights than the limit.
+    #[error("{name}:{line}:{column}: more than {limit} {what} ({limit_name})")]
+    TooMany {
+        /// The table.
+        name: String,
+        /// Line (1-based) where the limit was crossed.
+        line: usize,
+        /// Column (1-based) where the limit was crossed.
+        column: usize,
+        /// `"speeds (rows)"` or `"heights (columns)"`.
+        what: &'static str,
+        /// The limit.
+        limit: usize,
+        /// The limit's name in [`crate::config::limits`].
+        limit_name: &'static str,
+    },
+    /// Fewer than two speeds.
+    #[error("{name}:{line}:{column}: {found} speed row(s); a power table needs at least two")]
+    TooFewSpeeds {
+        /// The table.
+        name: String,
+        /// Line (1-based) where the next row was expected.
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// Rows found.
+        found: usize,
+    },
+    /// Arrays whose shapes do not fit together (a table given as arrays).
+    #[error("power table {name}: {values} values for {speeds} speeds x {heights} heights")]
+    Shape {
+        /// The table.
+        name: String,
+        /// Number of speeds.
+        speeds: usize,
+        /// Number of heights.
+        heights: usize,
+        /// Number of values.
+        values: usize,
+    },
+}
+
+/// `P_gen(v, h)` on a grid of speeds x heights (METHOD.md section 12),
+/// validated: speeds and heights strictly increasing within their limits,
+/// at least two speeds and one height, every value finite within
+/// [`MAX_TABLE_POWER_KW`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerTable {
+    /// Where the table came from (a path, or a description of arrays).
+    pub path: String,
+    /// SHA-256 of the file's bytes (hex); of [`PowerTable::to_csv`]'s text
+    /// for a table given as arrays.
+    pub sha256: String,
+    speeds: Vec<f64>,
+    heights: Vec<f64>,
+    /// Row-major: `values[r * heights.len() + c]` at speed `r`, height `c`.
+    values: Vec<f64>,
+}
+
+/// SHA-256 of bytes, as lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().fold(String::with_capacity(64), |mut s, b| {
+        let _ = write!(s, "{b:02x}");
+        s
+    })
+}
+
+/// Where `x` falls among ascending `xs`: the two neighbours and the weight
+/// of the upper one, `x = xs[i0] + t (xs[i1] - xs[i0])`; outside the range,
+/// the end point with weight 0. A NaN `x` gives a NaN weight.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bracket {
+    i0: usize,
+    i1: usize,
+    t: f64,
+}
+
+impl Bracket {
+    fn of(xs: &[f64], x: f64) -> Bracket {
+        let last = xs.len() - 1;
+        if x <= xs[0] {
+            return Bracket { i0: 0, i1: 0, t: 0.0 };
+        }
+        if x >= xs[last] {
+            return Bracket { i0: last, i1: last, t: 0.0 };
+        }
+        if x.is_nan() {
+            return Bracket { i0: 0, i1: 0, t: f64::NAN };
+        }
+        // xs[0] < x < xs[last]: the first point above x is within 1..=last.
+        let i1 = xs.partition_point(|&s| s <= x);
+        let i0 = i1 - 1;
+        Bracket { i0, i1, t: (x - xs[i0]) / (xs[i1] - xs[i0]) }
+    }
+}
+
+/// `y0 + (y1 - y0) t`, exactly `y0` at `t = 0` (an end value or a grid point).
+#[inline]
+fn lerp(y0: f64, y1: f64, t: f64) -> f64 {
+    if t == 0.0 {
+        y0
+    } else {
+        y0 + (y1 - y0) * t
+    }
+}
+
+/// A table's `P_gen(., h)` at one height: the two neighbouring columns and
+/// the weight of the upper one, computed once per gate.
+#[derive(Debug, Clone, Copy)]
+pub struct TableColumn<'a> {
+    table: &'a PowerTable,
+    at: Bracket,
+}
+
+impl TableColumn<'_> {
+    /// `P_gen(v, h)` (kW): first in `v` at the two neighbouring heights,
+    /// then in `h` (METHOD.md section 12's `lerp_h(lerp_v(...))`).
+    #[inline]
+    pub fn p_gen(&self, v: f64) -> f64 {
+        let t = self.table;
+        let b = Bracket::of(&t.speeds, v);
+        let at = |c: usize| lerp(t.value(b.i0, c), t.value(b.i1, c), b.t);
+        let low = at(self.at.i0);
+        if self.at.t == 0.0 {
+            low
+        } else {
+            lerp(low, at(self.at.i1), self.at.t)
+        }
+    }
+}
+
+impl PowerTable {
+    /// A table from its grid and values (row-major, `values[r * heights.len()
+    /// + c]`), checked as a file is; `path` names it in messages. Its
+    /// `sha256` is that of [`PowerTable::to_csv`]'s text.
+    pub fn from_arrays(
+        path: &str,
+        speeds: Vec<f64>,
+        heights: Vec<f64>,
+        values: Vec<f64>,
+    ) -> Result<PowerTable, PowerTableError> {
+        let name = || path.to_string();
+        if heights.len() > MAX_TABLE_HEIGHTS {
+            return Err(too_many_heights(path, 1, MAX_TABLE_HEIGHTS + 2));
+        }
+        if speeds.len() > MAX_TABLE_SPEEDS {
+            return Err(too_many_speeds(path, MAX_TABLE_SPEEDS + 2));
+        }
+        if heights.is_empty() {
+            return Err(no_heights(path, 1));
+        }
+        if values.len() != speeds.len().saturating_mul(heights.len()) {
+            return Err(PowerTableError::Shape {
+                name: name(),
+                speeds: speeds.len(),
+                heights: heights.len(),
+                values: values.len(),
+            });
+        }
+        for (c, &h) in heights.iter().enumerate() {
+            let text = Num(h).to_string();
+            check_height(path, 1, c + 2, &text, Some(h), c.checked_sub(1).map(|p| heights[p]))?;
+        }
+        let width = heights.len();
+        for (r, &v) in speeds.iter().enumerate() {
+            check_speed(path, r + 2, &Num(v).to_string(), Some(v), r.checked_sub(1).map(|p| speeds[p]))?;
+            for c in 0..width {
+                let p = values[r * width + c];
+                check_power(path, r + 2, c + 2, &Num(p).to_string(), Some(p))?;
+            }
+        }
+        if speeds.len() < 2 {
+            return Err(too_few(path, speeds.len() + 2, speeds.len()));
+        }
+        let norm = |x: Vec<f64>| x.into_iter().map(|v| v + 0.0).collect::<Vec<f64>>();
+        let mut t = PowerTable {
+            path: name(),
+            sha256: String::new(),
+            speeds: norm(speeds),
+            heights: norm(heights),
+            values: norm(values),
+        };
+        t.sha256 = sha256_hex(t.to_csv().as_bytes());
+        Ok(t)
+    }
+
+    /// Parses a table's bytes; `path` names it in messages and in the table.
+    pub fn parse(path: &str, bytes: &[u8]) -> Result<PowerTable, PowerTableError> {
+        if bytes.len() as u64 > MAX_TABLE_BYTES {
+            return Err(PowerTableError::TooLarge { name: path.to_string(), limit: MAX_TABLE_BYTES });
+        }
+        let text = crate::record::read::decode(Path::new(path), bytes)
+            .map_err(|source| PowerTableError::Encoding { source })?;
+        let mut rows = Rows::new(text);
+        let (hl, header) = rows.next_row().ok_or_else(|| PowerTableError::Empty { name: path.to_string() })?;
+        let first = header[0];
+        if !first.eq_ignore_ascii_case(SPEED_COLUMN) {
+            return Err(PowerTableError::BadHeader {
+                name: path.to_string(),
+                line: hl,
+                column: 1,
+                text: excerpt(first),
+                reason: "expected `v_m_s` as the first column (the wind speed in m/s)",
+            });
+        }
+        if header.len() > MAX_TABLE_HEIGHTS + 1 {
+            return Err(too_many_heights(path, hl, MAX_TABLE_HEIGHTS + 2));
+        }
+        if header.len() < 2 {
+            return Err(no_heights(path, hl));
+        }
+        let mut heights = Vec::with_capacity(header.len() - 1);
+        for (c, text) in header.iter().enumerate().skip(1) {
+            let h = check_height(path, hl, c + 1, text, text.parse().ok(), heights.last().copied())?;
+            heights.push(h);
+        }
+        let width = header.len();
+        let (mut speeds, mut values) = (Vec::new(), Vec::new());
+        let mut last_line = hl;
+        while let Some((line, row)) = rows.next_row() {
+            last_line = line;
+            if speeds.len() == MAX_TABLE_SPEEDS {
+                return Err(too_many_speeds(path, line));
+            }
+            if row.len() != width {
+                return Err(PowerTableError::Ragged {
+                    name: path.to_string(),
+                    line,
+                    column: row.len().min(width) + 1,
+                    expected: width,
+                    found: row.len(),
+                });
+            }
+            speeds.push(check_speed(path, line, row[0], row[0].parse().ok(), speeds.last().copied())?);
+            for (c, text) in row.iter().enumerate().skip(1) {
+                values.push(check_power(path, line, c + 1, text, text.parse().ok())?);
+            }
+        }
+        if speeds.len() < 2 {
+            return Err(too_few(path, last_line + 1, speeds.len()));
+        }
+        Ok(PowerTable { path: path.to_string(), sha256: sha256_hex(bytes), speeds, heights, values })
+    }
+
+    /// Reads a table file (at most [`MAX_TABLE_BYTES`] are read).
+    pub fn read(path: impl AsRef<Path>) -> Result<PowerTable, PowerTableError> {
+        use std::io::Read as _;
+        let path = path.as_ref();
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_TABLE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|source| PowerTableError::Io { path: path.to_path_buf(), source })?;
+        PowerTable::parse(&path.display().to_string(), &bytes)
+    }
+
+    /// The table as CSV, every number in the shortest form that reads back
+    /// to the same `f64`: reading the text gives back this table.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from(SPEED_COLUMN);
+        for h in &self.heights {
+            let _ = write!(s, ",{h}");
+        }
+        s.push('\n');
+        for (r, v) in self.speeds.iter().enumerate() {
+            let _ = write!(s, "{v}");
+            for p in self.row(r) {
+                let _ = write!(s, ",{p}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// Wind speeds of the rows (m/s), strictly increasing.
+    pub fn speeds(&self) -> &[f64] {
+        &self.speeds
+    }
+
+    /// Heights of the columns (m), strictly increasing.
+    pub fn heights(&self) -> &[f64] {
+        &self.heights
+    }
+
+    /// All values, row-major (`values[r * heights.len() + c]`, kW).
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The values of speed row `r` (kW), one per height.
+    pub fn row(&self, r: usize) -> &[f64] {
+        let w = self.heights.len();
+        &self.values[r * w..(r + 1) * w]
+    }
+
+    #[inline]
+    fn value(&self, r: usize, c: usize) -> f64 {
+        self.values[r * self.heights.len() + c]
+    }
+
+    /// `P_gen(., h)` at height `h` (m), for evaluating many speeds there.
+    pub fn column(&self, h: f64) -> TableColumn<'_> {
+        TableColumn { table: self, at: Bracket::of(&self.heights, h) }
+    }
+
+    /// `P_gen(v, h)` (kW) by METHOD.md section 12's bilinear interpolation.
+    pub fn p_gen(&self, v: f64, h: f64) -> f64 {
+        self.column(h).p_gen(v)
+    }
+}
+
+fn bad_value(path: &str, line: usize, column: usize, text: &str, expected: &'static str) -> PowerTableError {
+    PowerTableError::BadValue { name: path.to_string(), line, column, text: excerpt(text), expected }
+}
+
+fn not_increasing(
+    path: &str,
+    line: usize,
+    column: usize,
+    text: &str,
+    what: &'static str,
+    previous: f64,
+) -> PowerTableError {
+    PowerTableError::NotIncreasing { name: path.to_string(), line, column, text: excerpt(text), what, previous }
+}
+
+fn too_many_heights(path: &str, line: usize, column: usize) -> PowerTableError {
+    PowerTableError::TooMany {
+        name: path.to_string(),
+        line,
+        column,
+        what: "heights (columns)",
+        limit: MAX_TABLE_HEIGHTS,
+        limit_name: "limits::MAX_TABLE_HEIGHTS",
+    }
+}
+
+fn too_many_speeds(path: &str, line: usize) -> PowerTableError {
+    PowerTableError::TooMany {
+        name: path.to_string(),
+        line,
+        column: 1,
+        what: "speeds (rows)",
+        limit: MAX_TABLE_SPEEDS,
+        limit_name: "limits::MAX_TABLE_SPEEDS",
+    }
+}
+
+fn too_few(path: &str, line: usize, found: usize) -> PowerTableError {
+    PowerTableError::TooFewSpeeds { name: path.to_string(), line, column: 1, found }
+}
+
+fn no_heights(path: &str, line: usize) -> PowerTableError {
+    PowerTableError::BadHeader {
+        name: path.to_string(),
+        line,
+        column: 2,
+        text: String::new(),
+        reason: "expected at least one height (m) after `v_m_s`",
+    }
+}
+
+/// A header height: a number within `[0, MAX_ALTITUDE_M]`, above `previous`.
+fn check_height(
+    path: &str,
+    line: usize,
+    column: usize,
+    text: &str,
+    parsed: Option<f64>,
+    previous: Option<f64>,
+) -> Result<f64, PowerTableError> {
+    let h = parsed.filter(|h| (0.0..=MAX_ALTITUDE_M).contains(h)).ok_or_else(|| PowerTableError::BadHeader {
+        name: path.to_string(),
+        line,
+        column,
+        text: excerpt(text),
+        reason: "expected a height in m above ground (a number within [0, 20000], limits::MAX_ALTITUDE_M)",
+    })?;
+    match previous {
+        Some(p) if h <= p => Err(not_increasing(path, line, column, text, "height", p)),
+        _ => Ok(h + 0.0),
+    }
+}
+
+/// A row's speed: a number within `[0, MAX_SPEED_M_S]`, above `previous`.
+fn check_speed(
+    path: &str,
+    line: usize,
+    text: &str,
+    parsed: Option<f64>,
+    previous: Option<f64>,
+) -> Result<f64, PowerTableError> {
+    let v = parsed
+        .filter(|v| (0.0..=MAX_SPEED_M_S).contains(v))
+        .ok_or_else(|| bad_value(path, line, 1, text, "a wind speed in m/s within [0, 120] (limits::MAX_SPEED_M_S)"))?;
+    match previous {
+        Some(p) if v <= p => Err(not_increasing(path, line, 1, text, "speed", p)),
+        _ => Ok(v + 0.0),
+    }
+}
+
+/// A cell: a finite power in kW within `[-MAX_TABLE_POWER_KW, MAX_TABLE_POWER_KW]`.
+fn check_power(
+    path: &str,
+    line: usize,
+    column: usize,
+    text: &str,
+    parsed: Option<f64>,
+) -> Result<f64, PowerTableError> {
+    parsed.filter(|p| p.abs() <= MAX_TABLE_POWER_KW).map(|p| p + 0.0).ok_or_else(|| {
+        bad_value(path, line, column, text, "a finite power in kW within [-1e9, 1e9] (limits::MAX_TABLE_POWER_KW)")
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<PowerTable, PowerTableError> {
+        PowerTable::parse("t.csv", text.as_bytes())
+    }
+
+    fn at(e: &PowerTableError) -> (usize, usize) {
+        match *e {
+            PowerTableError::BadHeader { line, column, .. }
+            | PowerTableError::Ragged { line, column, .. }
+            | PowerTableError::BadValue { line, column, .. }
+            | PowerTableError::NotIncreasing { line, column, .. }
+            | PowerTableError::TooMany { line, column, .. }
+            | PowerTableError::TooFewSpeeds { line, column, .. } => (line, column),
+            _ => panic!("no location: {e}"),
+        }
+    }
+
+    #[test]
+    fn reads_and_interpolates_in_the_order_of_section_12() {
+        let t = parse("# a comment\nv_m_s, 100, 300\n0,0,0\n10,100,300\n20,50,-10\n").unwrap();
+        assert_eq!(t.speeds(), [0.0, 10.0, 20.0]);
+        assert_eq!(t.heights(), [100.0, 300.0]);
+        assert_eq!(t.row(2), [50.0, -10.0]);
+        // grid points exactly
+        assert_eq!(t.p_gen(10.0, 300.0), 300.0);
+        // in v at both heights, then in h: lerp(lerp(0,100,.5), lerp(0,300,.5), .25)
+        assert_eq!(t.p_gen(5.0, 150.0), 50.0 + (150.0 - 50.0) * 0.25);
+        // outside: the end row and the end column
+        assert_eq!(t.p_gen(25.0, 300.0), -10.0);
+        assert_eq!(t.p_gen(25.0, 1000.0), -10.0);
+        assert_eq!(t.p_gen(15.0, 50.0), 75.0);
+        assert!(t.p_gen(f64::NAN, 150.0).is_nan());
+        assert_eq!(t.sha256, sha256_hex(b"# a comment\nv_m_s, 100, 300\n0,0,0\n10,100,300\n20,50,-10\n"));
+        // one column: no height dependence
+        let one = parse("v_m_s,200\n0,0\n10,10\n").unwrap();
+        assert_eq!(one.p_gen(5.0, 0.0), one.p_gen(5.0, 5000.0));
+        assert_eq!(one.p_gen(5.0, 200.0), 5.0);
+    }
+
+    #[test]
+    fn csv_and_arrays_round_trip() {
+        let t = parse("v_m_s,100,300\n0,0,-0\n10,100.5,300\n").unwrap();
+        let back = parse(&t.to_csv()).unwrap();
+        assert_eq!((back.speeds(), back.heights(), back.values()), (t.speeds(), t.heights(), t.values()));
+        assert_eq!(back.values()[1].to_bits(), 0.0f64.to_bits(), "-0 is read as 0");
+        let a = PowerTable::from_arrays("a", t.speeds().to_vec(), t.heights().to_vec(), t.values().to_vec()).unwrap();
+        assert_eq!(a.values(), t.values());
+        assert_eq!(a.sha256, sha256_hex(t.to_csv().as_bytes()));
+    }
+
+    #[test]
+    fn bad_tables_name_line_and_column() {
+        let many_rows: String =
+            "v_m_s,100\n".to_string() + &(0..=MAX_TABLE_SPEEDS).map(|i| format!("{},1\n", i as f64 * 0.1)).collect::<String>();
+        let many_cols = "v_m_s".to_string() + &(0..=MAX_TABLE_HEIGHTS).map(|i| format!(",{i}")).collect::<String>();
+        let cases: Vec<(String, (usize, usize), &str)> = vec![
+            ("speed,100\n0,1\n1,2\n".into(), (1, 1), "`v_m_s`"),
+            ("v_m_s,100,high\n0,1,1\n1,2,2\n".into(), (1, 3), "bad power table header field `high`"),
+            ("v_m_s,100,100\n0,1,1\n1,2,2\n".into(), (1, 3), "height `100` is not above"),
+            ("v_m_s,300,100\n0,1,1\n1,2,2\n".into(), (1, 3), "heights must be strictly increasing"),
+            ("v_m_s\n0\n1\n".into(), (1, 2), "at least one height"),
+            ("v_m_s,100\n0,1\n0,2\n".into(), (3, 1), "speed `0` is not above the previous one (0)"),
+            ("v_m_s,100\n2,1\n1,2\n".into(), (3, 1), "speeds must be strictly increasing"),
+            ("v_m_s,100\n0,1\n1,NaN\n".into(), (3, 2), "bad value `NaN`: expected a finite power"),
+            ("v_m_s,100\n0,1\n1,inf\n".into(), (3, 2), "finite power"),
+            ("v_m_s,100\n-1,1\n1,2\n".into(), (2, 1), "a wind speed in m/s"),
+            ("v_m_s,100,200\n0,1,1\n1,2\n".into(), (3, 3), "expected 3 fields"),
+            ("v_m_s,100,200\n0,1,1\n1,2,\n".into(), (3, 3), "bad value ``"),
+            ("v_m_s,100\n0,1\n".into(), (3, 1), "1 speed row(s); a power table needs at least two"),
+            (many_rows, (MAX_TABLE_SPEEDS + 2, 1), "more than 256 speeds (rows)"),
+            (many_cols + "\n0,1\n", (1, MAX_TABLE_HEIGHTS + 2), "more than 64 heights (columns)"),
+        ];
+        for (text, want, words) in cases {
+            let e = parse(&text).unwrap_err();
+            assert_eq!(at(&e), want, "{:?}: {e}", &text[..text.len().min(60)]);
+            let msg = e.to_string();
+            assert!(msg.starts_with(&format!("t.csv:{}:{}: ", want.0, want.1)), "{msg}");
+            assert!(msg.contains(words), "{msg} should say {words}");
+        }
+        assert!(matches!(parse("\n# only a comment\n"), Err(PowerTableError::Empty { .. })));
+        let e = PowerTable::parse("t.csv", b"v_m_s,100\n0,1\n\xff,2\n").unwrap_err();
+        assert!(e.to_string().contains("t.csv:3:1: byte 0xFF"), "{e}");
+        let e = PowerTable::read("/nonexistent/kite.csv").unwrap_err();
+        assert!(e.to_string().starts_with("power table /nonexistent/kite.csv: "), "{e}");
+    }
+
+    #[test]
+    fn arrays_are_checked_like_files() {
+        let ok = |s: Vec<f64>, h: Vec<f64>, v: Vec<f64>| PowerTable::from_arrays("arrays", s, h, v);
+        let e = ok(vec![0.0, 1.0], vec![100.0], vec![1.0, f64::NAN]).unwrap_err();
+        assert_eq!(at(&e), (3, 2), "{e}");
+        let e = ok(vec![0.0, 0.0], vec![100.0], vec![1.0, 2.0]).unwrap_err();
+        assert_eq!(at(&e), (3, 1), "{e}");
+        let e = ok(vec![0.0, 1.0], vec![200.0, 100.0], vec![1.0; 4]).unwrap_err();
+        assert_eq!(at(&e), (1, 3), "{e}");
+        let e = ok(vec![0.0], vec![100.0], vec![1.0]).unwrap_err();
+        assert_eq!(at(&e), (3, 1), "{e}");
+        let e = ok(vec![0.0, 1.0], vec![100.0], vec![1.0]).unwrap_err();
+        assert!(matches!(e, PowerTableError::Shape { values: 1, .. }), "{e}");
+        let e = ok(vec![0.0, 1.0], vec![], vec![]).unwrap_err();
+        assert_eq!(at(&e), (1, 2), "{e}");
+    }
+}
