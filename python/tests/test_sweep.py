@@ -24,7 +24,7 @@ import pytest
 from distributed import Client, LocalCluster
 
 import awe
-from awe.sweeps import CRASH_HOOK, SpecError, load_spec, tasks_of
+from awe.sweeps import CRASH_HOOK, FINDING_COLUMNS, SpecError, load_spec, tasks_of
 
 ROOT = Path(__file__).resolve().parents[2]
 AWE_BIN = Path(os.environ.get("AWE_BIN", ROOT / "target" / "release" / "awe"))
@@ -132,6 +132,11 @@ def test_sweep_equals_cli_studies_one_by_one(reference, records, tmp_path):
         assert {r["record_sha256"] for r in got} == {task.record_sha256}
         want = cli_study(task.record, tmp_path / str(n), task.point["r_max"], task.point["horizon"])
         assert len(got) == len(want) == 9 + 5  # nine scenarios; five baselines with a split
+        # The claims' verdicts, one column each, as awe study's study.json has them.
+        findings = json.loads((tmp_path / str(n) / "study.json").read_text())["findings"]
+        assert len(findings) == len(FINDING_COLUMNS)
+        for g in got:
+            assert [g[c] for c in FINDING_COLUMNS] == [f["verdict"] for f in findings], task.id
         for g, w in zip(got, want):
             assert (g["record"], float(g["r_max"]), int(g["horizon"])) == (task.record, *task.point.values())
             assert [g[c] for c in ("kind", "sensor", "objective")] == [w[c] for c in ("kind", "sensor", "objective")]
@@ -160,13 +165,36 @@ def test_sweep_equals_cli_studies_one_by_one(reference, records, tmp_path):
 
 
 def test_cell_text_contrasts_with_its_colour():
-    from awe.sweeps import _text_on
+    from awe.sweeps.outputs import _text_on
     import matplotlib
 
     viridis = matplotlib.colormaps["viridis"]
     assert _text_on(viridis(1.0)) == "k"  # yellow: dark text
     assert _text_on(viridis(0.0)) == "w"  # purple: light text
     assert _text_on((1.0, 1.0, 1.0, 1.0)) == "k" and _text_on((0.0, 0.0, 0.0, 1.0)) == "w"
+
+
+def test_relative_paths_start_at_the_spec_folder(records, tmp_path, monkeypatch):
+    folder = tmp_path / "site"
+    (folder / "data").mkdir(parents=True)
+    (folder / "data" / "a.csv").write_bytes(Path(records["a"]).read_bytes())
+    spec = folder / "sweep.toml"
+    spec.write_text('records = ["data/*.csv"]\nout = "results"\n[evaluation]\nbootstrap = 0\n')
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    s = load_spec(spec)
+    assert s.records == (str(folder / "data" / "a.csv"),) and s.out == str(folder / "results")
+    # A relative spec path too: its folder, relative to the working directory.
+    monkeypatch.chdir(tmp_path)
+    assert load_spec(Path("site") / "sweep.toml").records == (str(Path("site") / "data" / "a.csv"),)
+    spec.write_text('records = ["missing.csv"]\n')
+    with pytest.raises(SpecError) as e:
+        load_spec(spec)
+    assert f"relative paths start at the spec's folder {folder}" in str(e.value)
+    # A dict has no folder: the working directory.
+    with pytest.raises(SpecError, match=f"relative paths start at {tmp_path}"):
+        load_spec({"records": ["missing.csv"]})
 
 
 def test_task_keys_follow_the_content(records, tmp_path):
@@ -243,7 +271,7 @@ def test_a_worker_killed_mid_task_changes_nothing(client, records, reference, ho
     client.wait_for_workers(2, timeout=60)
 
 
-def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_path):
+def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_path, capfd):
     bad = tmp_path / "bad.csv"
     text = Path(records["a"]).read_text().splitlines()
     text[2] = text[2].rsplit(",", 1)[0] + ",fast"
@@ -256,10 +284,15 @@ def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_p
     )
     out = tmp_path / "out"
     scheduler = client.scheduler.address
-    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(out), "--scheduler", scheduler, "--no-progress"],
+    p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(out), "--scheduler", scheduler],
                        capture_output=True, text=True)
     assert p.returncode == 1, p.stderr
     assert "3 of 4 tasks failed" in p.stderr
+    # Not on a terminal: one progress line per finished task, in the order they finished.
+    lines = [line for line in p.stderr.splitlines() if line.startswith("[")]
+    assert [line.split("]")[0] for line in lines] == ["[1/4", "[2/4", "[3/4", "[4/4"], p.stderr
+    assert sum(line.endswith(" failed") for line in lines) == 3
+    assert sum(" done in " in line for line in lines) == 1 and "\r" not in p.stderr
     failures = json.loads((out / "failures.json").read_text())
     assert len(failures) == 3
     by = {(Path(f["record"]).name, f["point"]["train_days"]): f["error"] for f in failures}
@@ -271,9 +304,12 @@ def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_p
     rows = read_csv(out / "summary.csv")
     assert {(Path(r["record"]).name, r["train_days"]) for r in rows} == {("a.csv", "1.0")}
     assert len(rows) == 9 + 5
-    # The rerun retries the failed tasks only, and fails the same way.
-    again = awe.sweep(spec, out, client, quiet=True)
+    # The rerun retries the failed tasks only, and fails the same way; from
+    # Python it prints nothing unless asked.
+    capfd.readouterr()
+    again = awe.sweep(spec, out, client)
     assert len(again.skipped) == 1 and len(again.ran) == 0 and len(again.failures) == 3
+    assert capfd.readouterr() == ("", "")
 
 
 def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
