@@ -339,6 +339,9 @@ def _from_xarray(
                     f"select one (obj.isel({d}=0))"
                 )
             da = da.isel({d: 0}, drop=True)
+    # The sizes from the dimensions, before a lazily opened (perhaps
+    # compressed) variable is read into memory.
+    _awe._check_array_size(da.sizes[tdim], da.sizes[hdim])
     heights = _coordinate(da, hdim, HEIGHT_NAMES)
     _unit_check("height coordinate", str(heights.name), heights, _METRES, "m")
     da = da.transpose(tdim, hdim)

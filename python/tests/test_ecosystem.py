@@ -80,6 +80,7 @@ def test_from_xarray_recognises_common_names_components_and_offsets(season):
 
 def test_from_xarray_names_what_does_not_fit(tmp_path, season):
     ds = season.to_xarray().isel(time=slice(0, 6))
+    h4 = [150.0, 200.0, 250.0, 300.0]
     cases = [
         (ds.rename(wind_speed="temperature").drop_attrs(), ValueError, "no wind speed variable: expected one of `wind_speed`"),
         (ds.rename(height="level"), ValueError, "speed variable `wind_speed` has dimensions `time`, `level`, none a height"),
@@ -108,6 +109,11 @@ def test_from_xarray_names_what_does_not_fit(tmp_path, season):
         awe.Record.from_xarray(gap)
     filled = awe.Record.from_xarray(gap, fill=True)
     assert filled.speeds[3, 2] == pytest.approx((ds.wind_speed[2, 2] + ds.wind_speed[4, 2]).item() / 2, rel=1e-12)
+    # 1e8 intervals (a zero-stride view: no memory) refused from the
+    # dimensions, before the values are read.
+    huge = xr.DataArray(np.broadcast_to(1.0, (10**8, 4)), dims=("time", "height"), coords={"height": h4})
+    with pytest.raises(awe.RecordError, match="MAX_INTERVALS"):
+        awe.Record.from_xarray(huge)
     # Not netCDF at all, though named .nc; netCDF options on a text record.
     junk = tmp_path / "junk.nc"
     junk.write_text("time,150\n")
