@@ -45,8 +45,13 @@ def test_netcdf_round_trip_gives_the_same_study(tmp_path, season, engine, extens
     import hashlib
 
     assert rec.sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
+    # The same study of the file and of the record (on its first 4 days: a study in a second).
+    short = path.with_name(f"short.{extension}")
+    season.to_xarray().isel(time=slice(0, 192)).to_netcdf(short, engine=engine)
+    first = awe.Record.from_arrays(season.times[:192], season.gates_m, season.speeds[:192])
     args = dict(alphas="0.6:0.6:0.1", bootstrap=0, threads=1)
-    got, want = awe.study(str(path), **args).report, awe.study(season, **args).report
+    got, want = awe.study(str(short), **args).report, awe.study(first, **args).report
+    path = short
     assert got["record"]["path"] == str(path)
     for d in (got, want):
         del d["wall_time_s"], d["record"]
@@ -158,7 +163,8 @@ def test_run_and_compare_results(season):
     assert list(t["time"].map(pd.Timestamp.timestamp)) == list(season.times)
     assert out.metrics["mean_power_kw"] == pytest.approx(t["net_kw"].mean(), rel=1e-12)  # a mean, summed in two orders
     assert "<table" in out._repr_html_()
-    cmp = awe.compare(season, sensor="single", planners=["dp", "flow"], bootstrap=0)
+    first = awe.Record.from_arrays(season.times[:192], season.gates_m, season.speeds[:192])
+    cmp = awe.compare(first, sensor="single", planners=["dp", "flow"], bootstrap=0)
     assert list(cmp.rows["planner"]) == ["dp", "flow"] and cmp.rows["mean_power_kw"].tolist() == [
         r["mean_power_kw"] for r in cmp["rows"]
     ]
