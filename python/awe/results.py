@@ -66,8 +66,8 @@ def _html_table(frame: Any) -> str:
 class _Report(dict):
     """A report dict with its tables: the base of the result objects."""
 
-    #: (title, attribute) of the tables the HTML summary shows.
-    _shown: Tuple[Tuple[str, str], ...] = ()
+    #: (title, attribute, columns or None for all) of the tables the HTML summary shows.
+    _shown: Tuple[Tuple[str, str, Optional[Tuple[str, ...]]], ...] = ()
 
     @property
     def report(self) -> Dict[str, Any]:
@@ -100,8 +100,11 @@ class _Report(dict):
 
     def _repr_html_(self) -> str:
         parts = [f"<h4>{html.escape(self._heading())}</h4>"]
-        for title, attr in self._shown:
-            parts.append(f"<p><b>{html.escape(title)}</b></p>{_html_table(getattr(self, attr))}")
+        for title, attr, columns in self._shown:
+            frame = getattr(self, attr)
+            if columns is not None:
+                frame = frame[[c for c in columns if c in frame.columns]]
+            parts.append(f"<p><b>{html.escape(title)}</b></p>{_html_table(frame)}")
         return "\n".join(parts)
 
 
@@ -130,7 +133,11 @@ class StudyResult(_Report):
         The plain dict of ``study.json``.
     """
 
-    _shown = (("Findings", "findings"), ("Scenarios", "scenarios"), ("Baselines", "baselines"))
+    _shown = (
+        ("Findings", "findings", ("claim", "verdict", "basis", "measured")),
+        ("Scenarios", "scenarios", None),
+        ("Baselines", "baselines", None),
+    )
 
     @property
     def scenarios(self) -> Any:
@@ -167,7 +174,7 @@ class CompareResult(_Report):
         The plain dict of ``compare.json``.
     """
 
-    _shown = (("Planners", "rows"),)
+    _shown = (("Planners", "rows", None),)
 
     @property
     def rows(self) -> Any:
