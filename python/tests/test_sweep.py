@@ -312,6 +312,25 @@ def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_p
     assert capfd.readouterr() == ("", "")
 
 
+def test_a_netcdf_record_sweeps_as_its_csv(client, records, tmp_path):
+    nc = tmp_path / "a.nc"
+    awe.read_record(records["a"]).to_xarray().to_netcdf(nc)
+    spec = {
+        "records": [str(records["a"]), str(nc)],
+        "evaluation": {"bootstrap": 0},
+        "run": {"scenarios": ["remote/ee", "omniscient"]},
+    }
+    res = awe.sweep(spec, tmp_path / "out", client)
+    assert res.ok, res.failures
+    rows = res.summary.to_pylist()
+    # The netCDF file's own SHA-256, as the sweep hashed it; the same numbers as the CSV's.
+    assert rows[2]["record_sha256"] == hashlib.sha256(nc.read_bytes()).hexdigest()
+    drop = ("task", "record", "record_sha256")
+    assert [{k: v for k, v in r.items() if k not in drop} for r in rows[:2]] == [
+        {k: v for k, v in r.items() if k not in drop} for r in rows[2:]
+    ]
+
+
 def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
     url = "file://" + str(records["a"])
     spec = {
