@@ -11,7 +11,10 @@ dangling. So the tests never pass `logger=`: every instance's messages reach
 awe_mosaik.fmilog's one callback, which hands them to the instance's own log
 (Slave.log) and to MESSAGES (every instance, for simulate_fmu runs)."""
 
+import datetime
 import os
+import re
+import subprocess
 import threading
 from pathlib import Path
 
@@ -19,6 +22,7 @@ import numpy as np
 from fmpy import simulate_fmu
 
 import awe
+import awe.fmu
 from awe_mosaik import fmilog
 from awe_mosaik.record import fmu_inputs
 
@@ -200,6 +204,38 @@ class Slave:
 # ---------------------------------------------------------------------------
 
 FMU3 = ROOT / "target" / "fmu" / "AweTurbine-fmi3.fmu"
+
+
+# generationDateAndTime of a source tree without git (fmu/src/xml.rs)
+FALLBACK_GENERATION_DATE = "2026-01-01T00:00:00Z"
+
+
+def commit_date() -> str:
+    """The FMUs' expected generationDateAndTime: SOURCE_DATE_EPOCH when set,
+    else the committer date of HEAD in UTC (git's own %ct, formatted here,
+    independently of the packager), else the fixed fallback."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is None:
+        try:
+            out = subprocess.run(
+                ["git", "-C", str(ROOT), "log", "-1", "--format=%ct"], capture_output=True, text=True, check=True
+            ).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return FALLBACK_GENERATION_DATE
+        epoch = out
+    return datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def undated(description: str) -> str:
+    """A packaged model description without its generationDateAndTime: the
+    committed (generated) one, which carries no date, so that it stays the
+    same from commit to commit."""
+    return re.sub(r' generationDateAndTime="[^"]*"', "", description, count=1)
+
+
+def generation_date(description: str) -> str | None:
+    m = re.search(r' generationDateAndTime="([^"]*)"', description)
+    return m.group(1) if m else None
 #: The per-gate rows, arrays of GATES elements in FMI 3 (scalars name[i] in FMI 2).
 ARRAYS = ["gate_height", "wind", "reading", "forecast_mean", "forecast_std", "observed"]
 #: Every output of the model.
@@ -233,11 +269,10 @@ def run3(
 ) -> np.ndarray:
     """Simulates the whole record through simulate_fmu on the FMI 3 FMU.
 
-    fmpy 0.3.32's input table cannot hold array inputs (it stacks the
-    signals of one type into one table and diffs along the wrong axis), so
-    the wind array and the setpoint are set as fmpy would hold them: the
-    values of interval 0 as start values, then those of each interval from
-    the step_finished callback at the communication point where it starts.
+    fmpy 0.3.32's input table cannot hold array inputs, so the wind array
+    and the setpoint are set as fmpy would hold them, by the package's
+    ``awe.fmu.feeder``: the values of interval 0 as start values, then those
+    of each interval from the step_finished callback.
 
     Parameters
     ----------
@@ -261,20 +296,17 @@ def run3(
     numpy.ndarray
         fmpy's result, arrays as (rows, GATES) fields.
     """
+    fields = [("time", np.float64), ("wind", np.float64, (wind.shape[1],))]
+    if setpoint is not None:
+        fields.append(("altitude_setpoint", np.float64))
+    table = np.zeros(wind.shape[0], dtype=fields)
+    table["time"] = TAU * np.arange(wind.shape[0])
+    table["wind"] = wind
     sv = dict(start_values or {})
     sv["wind"] = list(map(float, wind[0]))
     if setpoint is not None:
+        table["altitude_setpoint"] = setpoint
         sv["altitude_setpoint"] = float(setpoint[0])
-
-    def feed(time, recorder):
-        k = int(round(time / TAU))
-        if np.isclose(time, k * TAU) and k < wind.shape[0]:
-            vr = {v.name: v.valueReference for v in recorder.modelDescription.modelVariables}
-            recorder.fmu.setFloat64([vr["wind"]], list(map(float, wind[k])))
-            if setpoint is not None:
-                recorder.fmu.setFloat64([vr["altitude_setpoint"]], [float(setpoint[k])])
-        return True
-
     return simulate_fmu(
         fmu3,
         start_time=0.0,
@@ -282,7 +314,7 @@ def run3(
         output_interval=step,
         start_values=sv,
         output=output or ALL_OUTPUTS,
-        step_finished=feed,
+        step_finished=awe.fmu.feeder(table, TAU),
         **kw,
     )
 
@@ -345,8 +377,10 @@ class Slave3:
             modelIdentifier=model_description.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        # loggingOn: with it off, an FMI 3.0 FMU does not call logMessage at all
-        self.fmu.instantiate(loggingOn=True, logMessage=log)
+        # loggingOn = false, fmusim's default: the FMU logs its warnings and
+        # errors all the same (the tests read the reasons from them), only
+        # its debug messages wait for loggingOn
+        self.fmu.instantiate(loggingOn=False, logMessage=log)
         self.freed = False
         self.time = 0.0
 

@@ -13,6 +13,9 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fmuhelp import (
+    commit_date,
+    generation_date,
+    undated,
     GATES,
     HEIGHTS,
     INTERVAL_OUTPUTS,
@@ -38,7 +41,9 @@ def test_packed_model_description_is_the_committed_one(fmu):
         names = set(z.namelist())
         packed = z.read("modelDescription.xml").decode()
     assert {"modelDescription.xml", "binaries/linux64/AweTurbine.so", "documentation/index.html"} <= names
-    assert packed == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
+    # the committed description, plus the date of the commit it was built from
+    assert undated(packed) == (ROOT / "modelDescription" / "modelDescription.xml").read_text()
+    assert generation_date(packed) == commit_date(), "packaged at another commit: run scripts/package-fmu"
 
 
 def test_interface(model_description):
@@ -103,7 +108,7 @@ def test_ramp_converges_as_the_step_shrinks(fmu):
     errs = [abs(energies[h] - ref) for h in [1800.0, 600.0, 60.0, 10.0]]
     assert errs[0] > errs[1] > errs[2] > errs[3]
     assert errs[3] < 1e-5 * abs(ref)
-    # how far ramp is from step motion (reported in the README)
+    # how far ramp is from step motion (reported in docs/guide/fmu.md)
     print(f"ramp vs step season energy: {(ref - step_energy) / abs(step_energy):+.4%}")
 
 
