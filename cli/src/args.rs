@@ -7,6 +7,7 @@ use planner::config::{ConfigError, Params};
 use planner::evaluation::{Evaluation, SigmaMode};
 use planner::forecast::ForecastKind;
 use planner::grid::Grid;
+use planner::power::{PowerModel, PowerTableError};
 use planner::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
 use planner::report::RunError;
 use planner::solve::PlannerKind;
@@ -28,6 +29,9 @@ pub enum CliError {
     /// The config file could not be read, parsed or validated.
     #[error(transparent)]
     ConfigFile(#[from] ConfigFileError),
+    /// The power table of `--power-table` could not be read or checked.
+    #[error(transparent)]
+    PowerTable(#[from] PowerTableError),
     /// An output would carry a non-finite number: refused, never written.
     #[error(
         "{what}: non-finite number `{value}` at {at}; refusing to report it (check the record and the parameters)"
@@ -200,6 +204,12 @@ pub struct ParamArgs {
     /// Altitude before the first interval (m) [h_min].
     #[arg(long)]
     pub h_start: Option<f64>,
+    /// The generated power as a table P_gen(v, h) (CSV: header `v_m_s`
+    /// then heights in m; one row per wind speed in m/s; kW) instead of
+    /// the paper's k1 min(v_r, v)^3 (METHOD.md 12) [paper; or the config
+    /// file's `power_table`].
+    #[arg(long, value_name = "FILE")]
+    pub power_table: Option<PathBuf>,
     /// Horizon solver.
     #[arg(long, default_value = "dp")]
     pub planner: PlannerKind,
@@ -219,6 +229,9 @@ impl ParamArgs {
              k1 => k1, k2 => k2, k3 => k3, v_cap => v_cap, samples => samples);
         if self.h_start.is_some() {
             p.h_start = self.h_start;
+        }
+        if let Some(path) = &self.power_table {
+            p.power = PowerModel::read(path)?;
         }
         p.validate()?;
         Ok(p)

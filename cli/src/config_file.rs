@@ -1,9 +1,11 @@
 //! Parameter files: TOML (`.toml`, any case) or JSON, UTF-8 with or without a
 //! byte order mark, whose top level is a table (object) of `Params` keys:
 //! missing keys keep their defaults, unknown keys are refused, and the result
-//! is validated like every other parameter source.
+//! is validated like every other parameter source. The key `power_table`
+//! names a power table (METHOD.md 12) relative to the file's folder.
 
 use planner::config::limits;
+use planner::power::PowerTableError;
 use planner::{ConfigError, Grid, Params};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -63,6 +65,15 @@ pub enum ConfigFileError {
         /// What the top level is (`an array`, `a number`, ...).
         found: &'static str,
     },
+    /// The file's `power_table` could not be read or checked.
+    #[error("config file {name}: {source}")]
+    PowerTable {
+        /// The file.
+        name: String,
+        /// Why the table was refused (with its line and column).
+        #[source]
+        source: PowerTableError,
+    },
     /// The parameters parse but are out of range.
     #[error("config file {name}: {source}")]
     Invalid {
@@ -87,17 +98,20 @@ pub fn read(path: &Path) -> Result<Params, ConfigFileError> {
         return Err(ConfigFileError::TooLarge { name, limit: limits::MAX_CONFIG_BYTES });
     }
     let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    parse(&name, &bytes, toml)
+    let base = path.parent().unwrap_or(Path::new(""));
+    parse(&name, &bytes, toml, Some(base))
 }
 
 /// Parses and validates the bytes of a parameter file: TOML when `toml`,
-/// else JSON. `name` names the bytes in messages. The entry point of
-/// [`read`] and of the `params` fuzz target.
-pub fn parse(name: &str, bytes: &[u8], toml: bool) -> Result<Params, ConfigFileError> {
+/// else JSON. `name` names the bytes in messages. A `power_table` is read
+/// relative to `base` (the file's folder); without a `base` it is refused
+/// ([`ConfigError::PowerTableUnread`]). The entry point of [`read`] and of
+/// the `params` fuzz target.
+pub fn parse(name: &str, bytes: &[u8], toml: bool, base: Option<&Path>) -> Result<Params, ConfigFileError> {
     let name_s = || name.to_string();
     let text = std::str::from_utf8(bytes).map_err(|source| ConfigFileError::NotUtf8 { name: name_s(), source })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let params: Params = if toml {
+    let mut params: Params = if toml {
         toml::from_str(text).map_err(|source| ConfigFileError::Toml { name: name_s(), source })?
     } else {
         let json = |source| ConfigFileError::Json { name: name_s(), source };
@@ -118,6 +132,10 @@ pub fn parse(name: &str, bytes: &[u8], toml: bool) -> Result<Params, ConfigFileE
         // Parsed again from the text so that errors keep line and column.
         serde_json::from_str(text).map_err(json)?
     };
+    if let Some(base) = base {
+        let model = std::mem::take(&mut params.power);
+        params.power = model.resolve(base).map_err(|source| ConfigFileError::PowerTable { name: name_s(), source })?;
+    }
     params.validate().map_err(|source| ConfigFileError::Invalid { name: name_s(), source })?;
     Ok(params)
 }
@@ -130,7 +148,7 @@ pub fn parse(name: &str, bytes: &[u8], toml: bool) -> Result<Params, ConfigFileE
 /// 50 m) within the work limits or be refused by [`Grid::new`]
 /// with an error. Panics on a violated invariant.
 pub fn check_config_bytes(data: &[u8], toml: bool) -> Result<Params, ConfigFileError> {
-    let result = parse("fuzz", data, toml);
+    let result = parse("fuzz", data, toml, None);
     if let Ok(p) = &result {
         p.validate().expect("accepted parameters validate");
         let gates: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * f64::from(i)).collect();

@@ -10,6 +10,7 @@
 use crate::figures::{text_on, tick, verdict_color};
 use crate::study::Extras;
 use crate::verdicts::{FindingView, Verdict};
+use planner::power::PowerInfo;
 use planner::study::StudyReport;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -86,6 +87,24 @@ fn leaves(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
         Value::String(s) => out.push((prefix.to_string(), s.clone())),
         Value::Number(n) => out.push((prefix.to_string(), n.as_f64().map_or(n.to_string(), |x| tick(&x)))),
         x => out.push((prefix.to_string(), x.to_string())),
+    }
+}
+
+/// What the report says of the power model (METHOD.md sections 2 and 12).
+fn power_rows(power: &PowerInfo) -> Vec<(String, String)> {
+    let range = |x: &[f64], unit: &str| match (x.first(), x.last()) {
+        (Some(a), Some(b)) => format!("{}, {} to {} {unit}", x.len(), tick(a), tick(b)),
+        _ => "none".to_string(),
+    };
+    match power {
+        PowerInfo::Paper => vec![("model".to_string(), "paper: p1 = k1 min(v_r, v)³ (METHOD.md 2)".to_string())],
+        PowerInfo::Table { path, sha256, speeds, heights } => vec![
+            ("model".to_string(), "table: p1 = P_gen(v, h), bilinear (METHOD.md 12); v_r and k1 unused".to_string()),
+            ("path".to_string(), path.clone()),
+            ("sha256".to_string(), sha256.clone()),
+            ("speeds".to_string(), range(speeds, "m/s")),
+            ("heights".to_string(), range(heights, "m")),
+        ],
     }
 }
 
@@ -193,6 +212,8 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
     leaves("", &json["params"], &mut rows);
     let rows: Vec<(String, String)> = rows.into_iter().map(|(k, v)| (with_unit(&k), v)).collect();
     definitions(&mut s, &rows);
+    s.push_str("<h2 id=power>Power model</h2>\n");
+    definitions(&mut s, &power_rows(&r.power));
     s.push_str("<h2 id=evaluation>Evaluation</h2>\n");
     let mut rows = vec![("planner".to_string(), r.planner.name().to_string())];
     leaves("", &json["evaluation"], &mut rows);

@@ -294,8 +294,8 @@ fn fill_note_counts_the_fills_on_operating_gates() {
 
 #[test]
 fn config_files_bom_case_and_top_level() {
-    let json = |t: &str| config_file::parse("p.json", t.as_bytes(), false);
-    let toml = |t: &str| config_file::parse("p.toml", t.as_bytes(), true);
+    let json = |t: &str| config_file::parse("p.json", t.as_bytes(), false, None);
+    let toml = |t: &str| config_file::parse("p.toml", t.as_bytes(), true, None);
     assert_eq!(json("\u{feff}{\"horizon\": 4}").unwrap().horizon, 4);
     assert_eq!(toml("\u{feff}horizon = 4\n").unwrap().horizon, 4);
     // Once accepted: a top-level JSON array filled the fields by position.
