@@ -72,7 +72,7 @@ pub enum ConfigFileError {
         name: String,
         /// Why the table was refused (with its line and column).
         #[source]
-        source: PowerTableError,
+        source: Box<PowerTableError>,
     },
     /// The parameters parse but are out of range.
     #[error("config file {name}: {source}")]
@@ -134,7 +134,8 @@ pub fn parse(name: &str, bytes: &[u8], toml: bool, base: Option<&Path>) -> Resul
     };
     if let Some(base) = base {
         let model = std::mem::take(&mut params.power);
-        params.power = model.resolve(base).map_err(|source| ConfigFileError::PowerTable { name: name_s(), source })?;
+        params.power =
+            model.resolve(base).map_err(|e| ConfigFileError::PowerTable { name: name_s(), source: Box::new(e) })?;
     }
     params.validate().map_err(|source| ConfigFileError::Invalid { name: name_s(), source })?;
     Ok(params)
