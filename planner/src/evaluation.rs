@@ -318,7 +318,7 @@ impl Setup {
 
     /// Runs `policies` in lockstep over the evaluated part.
     pub fn simulate_many(&self, policies: &[Policy], tick: &(dyn Fn() + Sync)) -> Result<Vec<Trajectory>, SolveError> {
-        sim::season(policies, &self.test, self.schedule(), tick, &mut |_| {})
+        sim::season_unobserved(policies, &self.test, self.schedule(), tick)
     }
 
     /// Runs `policies` in lockstep over the evaluated part, keeping of each
@@ -333,7 +333,7 @@ impl Setup {
     ) -> Result<Vec<Tally>, SolveError> {
         let boot = self.bootstrap.as_ref();
         let mut tallies: Vec<Tally> = policies.iter().map(|_| Tally::new(self.grid.start(), boot, keep)).collect();
-        sim::season_flown(policies, &self.test, self.schedule(), tick, &mut |_| {}, &mut |run, _, gate| {
+        sim::season_flown_unobserved(policies, &self.test, self.schedule(), tick, &mut |run, _, gate| {
             tallies[run].fly(&self.params, &self.grid, &self.test, boot, gate)
         })?;
         Ok(tallies)

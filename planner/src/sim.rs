@@ -8,7 +8,7 @@ use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
 };
 use crate::grid::Grid;
-use crate::objective::{Evaluator, Objective, PowerCache, StageRewards};
+use crate::objective::{ucb_rank, Evaluator, Objective, PowerCache, StageRewards, UcbPlanes};
 use crate::power::{power, power_parts, Power};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
@@ -130,6 +130,16 @@ impl Policy {
         )?;
         let times = ((t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64());
         Ok((rewards, solution, times))
+    }
+
+    /// The UCB rank of this controller when its horizon problem can be
+    /// solved from shared [`UcbPlanes`] (UCB with the exact DP) for `n`
+    /// samples per forecast; `None` for every other controller.
+    fn plane_rank(&self, n: usize) -> Option<usize> {
+        match (self.objective, self.planner) {
+            (Objective::Ucb { alpha }, PlannerKind::Dp) => Some(ucb_rank(alpha, n)),
+            _ => None,
+        }
     }
 
     /// Mean and standard deviation of the lead-1 forecast at every gate.
@@ -407,7 +417,7 @@ pub fn simulate_many_with(
     wind: &Wind,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Trajectory>, SolveError> {
-    season(policies, wind, SigmaSchedule::Fixed, tick, &mut |_| {})
+    season_unobserved(policies, wind, SigmaSchedule::Fixed, tick)
 }
 
 /// Runs one controller over the record.
@@ -436,8 +446,33 @@ pub fn season(
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
 ) -> Result<Vec<Trajectory>, SolveError> {
+    trajectories(policies, wind, |flown| lockstep(policies, wind, schedule, tick, Some(observe), flown))
+}
+
+/// [`season`] with no observer: the runs' horizon problems are solved
+/// without building what only an observer reads (a UCB sweep's runs read
+/// shared [`UcbPlanes`] instead of each building a reward table). The
+/// trajectories are the same.
+pub fn season_unobserved(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Trajectory>, SolveError> {
+    trajectories(policies, wind, |flown| lockstep(policies, wind, schedule, tick, None, flown))
+}
+
+/// What a season tells of every run's gate of every interval: `(run, k, gate)`.
+type Flown<'a> = dyn FnMut(usize, usize, usize) + 'a;
+
+/// Every run's trajectory from the gates that `run` tells its `flown`.
+fn trajectories(
+    policies: &[Policy],
+    wind: &Wind,
+    run: impl FnOnce(&mut Flown<'_>) -> Result<(), SolveError>,
+) -> Result<Vec<Trajectory>, SolveError> {
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(wind.intervals()); policies.len()];
-    season_flown(policies, wind, schedule, tick, observe, &mut |run, _, gate| gates[run].push(gate))?;
+    run(&mut |run, _, gate| gates[run].push(gate))?;
     Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
 }
 
@@ -451,6 +486,30 @@ pub fn season_flown(
     schedule: SigmaSchedule<'_>,
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
+    flown: &mut dyn FnMut(usize, usize, usize),
+) -> Result<(), SolveError> {
+    lockstep(policies, wind, schedule, tick, Some(observe), flown)
+}
+
+/// [`season_flown`] with no observer, as [`season_unobserved`] solves.
+pub fn season_flown_unobserved(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+    flown: &mut dyn FnMut(usize, usize, usize),
+) -> Result<(), SolveError> {
+    lockstep(policies, wind, schedule, tick, None, flown)
+}
+
+/// The loop of [`season_flown`]; without an observer, the UCB runs with the
+/// exact DP that decide on one forecast solve from shared [`UcbPlanes`].
+fn lockstep(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+    mut observe: Option<&mut dyn FnMut(&EpochView<'_>)>,
     flown: &mut dyn FnMut(usize, usize, usize),
 ) -> Result<(), SolveError> {
     let Some(first) = policies.first() else { return Ok(()) };
@@ -478,6 +537,7 @@ pub fn season_flown(
     // sorted powers across forecasts: the caches are cleared at each epoch.
     let mut cache = SampleCache::default();
     let powers = RefCell::new(PowerCache::default());
+    let (mut planes, mut ranks, mut starts) = (UcbPlanes::default(), Vec::new(), Vec::new());
     let mut decide = |at: &[usize],
                       k: usize,
                       last: &[usize],
@@ -500,8 +560,33 @@ pub fn season_flown(
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
         let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
+        // Unobserved, the UCB runs with the exact DP share one set of
+        // planes of their ranks' rewards.
+        let blind = observe.is_none();
+        let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
+        ranks.clear();
+        starts.clear();
+        for &i in at {
+            if let Some(rank) = plane_rank(i) {
+                ranks.push(rank);
+                starts.push(last[i]);
+            }
+        }
+        if !ranks.is_empty() {
+            ev.ucb_planes(&ranks, &starts, &mut planes);
+        }
         for &i in at {
             let a_t = last[i];
+            if let Some(rank) = plane_rank(i) {
+                next[i] = planes.plan(&p0.grid, f.leads, rank, a_t).path[0];
+                flown(i, k, next[i]);
+                continue;
+            }
+            let Some(observe) = observe.as_mut() else {
+                next[i] = policies[i].plan(&ev, a_t, row[a_t])?.1.first();
+                flown(i, k, next[i]);
+                continue;
+            };
             let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
             let view = EpochView {
                 policy: i,

@@ -18,8 +18,10 @@ use std::rc::Rc;
 use std::str::FromStr;
 
 mod rank;
+mod sweep;
 pub use rank::{merge_monotone_runs, power_rank};
 use rank::{merge_monotone_runs_with, power_rank_split};
+pub use sweep::UcbPlanes;
 
 /// What the planner maximizes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

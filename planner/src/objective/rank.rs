@@ -19,9 +19,25 @@ pub fn power_rank(params: &Params, v: &[f64], u_km: f64, rank: usize) -> f64 {
 pub(super) fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64, rank: usize) -> f64 {
     let hold = params.k2 + params.k3 * u_km;
     let pw = |q: usize| power_at_hold(params, hold, v[q]);
+    rank_in_runs(pw, v.len(), falling_end(params, v, b2, hold), b2, rank)
+}
+
+/// Where power's first (falling) run over the ascending samples `v` ends,
+/// for the hold coefficient `hold`: the samples below
+/// `v* = 2 hold / (3 k1)` among the `b2` below `v_r` (none when the first
+/// is not, the common case, without a search).
+pub(super) fn falling_end(params: &Params, v: &[f64], b2: usize, hold: f64) -> usize {
     let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
-    let n = v.len();
-    let b1 = v[..b2].partition_point(|&x| x < v_star);
+    if b2 == 0 || v[0] >= v_star {
+        return 0;
+    }
+    v[..b2].partition_point(|&x| x < v_star)
+}
+
+/// The `rank`-th smallest (1-based) of `n` values `pw(0..n)` that form
+/// three monotone runs, falling on `[0, b1)`, rising on `[b1, b2)` and
+/// falling on `[b2, n)`: [`power_rank_split`]'s elimination.
+pub(super) fn rank_in_runs(pw: impl Fn(usize) -> f64, n: usize, b1: usize, b2: usize, rank: usize) -> f64 {
     // Run r's i-th smallest element, each run read in ascending power order.
     let at = |r: usize, i: usize| match r {
         0 => pw(b1 - 1 - i),
@@ -58,6 +74,87 @@ pub(super) fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64,
         }
         off[r] += t;
         k -= t;
+    }
+}
+
+/// [`rank_in_runs`] by a binary search over the two upper runs alone: the
+/// `rank`-th smallest of the `n` values `pw(0..n)` in three runs (falling
+/// on `[0, b1)`, rising on `[b1, b2)`, falling on `[b2, n)`), when the
+/// first run lies wholly below it; `None` when it does not (then the first
+/// run takes part and the elimination must be used). About `2 log2(n)`
+/// values are read.
+pub(super) fn rank_in_upper_runs(
+    pw: impl Fn(usize) -> f64,
+    n: usize,
+    b1: usize,
+    b2: usize,
+    rank: usize,
+) -> Option<f64> {
+    // The rising run ascending, A[i] = pw(b1 + i), and the last run
+    // reversed, B[j] = pw(n - 1 - j): the (rank - b1)-th smallest of both.
+    let (a, b) = (b2 - b1, n - b2);
+    let r = rank.checked_sub(b1).filter(|&r| r >= 1)?;
+    let (mut lo, mut hi) = (r.saturating_sub(b), r.min(a));
+    // The fewest of A to take: the first i whose A[i] is not below B[r - i - 1].
+    while lo < hi {
+        let i = (lo + hi) / 2;
+        if pw(b1 + i) < pw(n - (r - i)) {
+            lo = i + 1;
+        } else {
+            hi = i;
+        }
+    }
+    let i = lo;
+    let w = match (i > 0, r - i > 0) {
+        (true, true) => pw(b1 + i - 1).max(pw(n - (r - i))),
+        (true, false) => pw(b1 + i - 1),
+        (false, _) => pw(n - (r - i)),
+    };
+    // Valid when no value of the first run exceeds it (its largest is its
+    // first): then the b1 values of the first run all sort below or equal.
+    (b1 == 0 || pw(0) <= w).then_some(w)
+}
+
+/// The values at the sorted positions `ranks` (1-based, ascending) of
+/// finite `values` in three monotone runs, falling on `[0, b1)`, rising on
+/// `[b1, b2)` and falling on `[b2, n)`, into `out` (one per
+/// rank): the runs are merged from the largest value down to the smallest
+/// rank asked, so that the upper ranks of a UCB sweep cost half a merge.
+/// Equal finite values are the same bits unless they are zeros of opposite
+/// sign, which power never gives (see [`merge_monotone_runs_with`]), so the
+/// values are a sort's.
+pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) {
+    let n = values.len();
+    let head = |i: usize, j: usize, l: usize| {
+        let x = if i < b1 { values[i] } else { f64::NEG_INFINITY };
+        let y = if j > b1 { values[j - 1] } else { f64::NEG_INFINITY };
+        let z = if l < n { values[l] } else { f64::NEG_INFINITY };
+        (x, y, z)
+    };
+    // The heads: the falling runs read forwards, the rising one backwards.
+    let (mut i, mut j, mut l) = (0, b2, b2);
+    let mut want = ranks.len();
+    let mut pos = n;
+    while want > 0 {
+        // Branch-free: which run gives the next value is not predictable.
+        let (x, y, z) = head(i, j, l);
+        let take_x = x >= y && x >= z;
+        let take_y = !take_x && y >= z;
+        let top = if take_x {
+            x
+        } else if take_y {
+            y
+        } else {
+            z
+        };
+        i += usize::from(take_x);
+        j -= usize::from(take_y);
+        l += usize::from(!take_x && !take_y);
+        if pos == ranks[want - 1] {
+            want -= 1;
+            out[want] = top;
+        }
+        pos -= 1;
     }
 }
 
@@ -204,6 +301,46 @@ mod tests {
                 "case {case}"
             );
         }
+    }
+
+    #[test]
+    fn top_ranks_and_the_elimination_read_the_sorted_powers() {
+        let params = Params::default();
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut upper, mut with_first_run) = (0, 0);
+        for case in 0..300 {
+            let n = 1 + case % 120;
+            let (mu, spread) = (18.0 * next(), 14.0 * next());
+            let mut v: Vec<f64> = (0..n).map(|_| (mu + spread * (next() - 0.5)).clamp(0.0, 17.0)).collect();
+            v.sort_by(f64::total_cmp);
+            let u = [0.0, 0.1, 0.3][case % 3];
+            let hold = params.k2 + params.k3 * u;
+            let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x)).collect();
+            let b2 = v.partition_point(|&x| x < params.v_r);
+            let b1 = falling_end(&params, &v, b2, hold);
+            let mut want = p.clone();
+            want.sort_by(f64::total_cmp);
+            let ranks: Vec<usize> = (1..=n).filter(|r| (r + case) % 3 != 0 || *r == n).collect();
+            let mut got = vec![f64::NAN; ranks.len()];
+            top_ranks(&p, b1, b2, &ranks, &mut got);
+            if b1 > 0 {
+                with_first_run += 1;
+            }
+            for (&r, &g) in ranks.iter().zip(&got) {
+                assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r}");
+                assert_eq!(rank_in_runs(|q| p[q], n, b1, b2, r).to_bits(), g.to_bits(), "case {case} rank {r}");
+                if let Some(w) = rank_in_upper_runs(|q| p[q], n, b1, b2, r) {
+                    assert_eq!(w.to_bits(), g.to_bits(), "case {case} rank {r}");
+                    upper += 1;
+                }
+            }
+        }
+        // Both searches and all three runs were exercised.
+        assert!(upper > 1000 && with_first_run > 20, "{upper} {with_first_run}");
     }
 
     #[test]

@@ -18,9 +18,22 @@ pub fn solve_with(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usiz
     let mut cur = vec![0.0; n];
     let mut choice = vec![0usize; stages * n];
     let mut tie = false;
+    // Only gates that a path from `start` reaches in `s - 1` moves can be
+    // the origin of stage `s`; the values of the others would feed no
+    // reachable gate, so they are not computed (the path, its value and the
+    // tie flag are those of the full recursion). Reach sets are intervals
+    // containing their gate, so those gates form an interval per stage.
+    let mut span = Vec::with_capacity(stages);
+    let (mut lo, mut hi) = (start, start);
+    for s in 1..=stages {
+        if s > 1 {
+            (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
+        }
+        span.push((lo, hi));
+    }
     for s in (1..=stages).rev() {
-        let froms: &mut dyn Iterator<Item = usize> = if s == 1 { &mut std::iter::once(start) } else { &mut (0..n) };
-        for from in froms {
+        let (lo, hi) = span[s - 1];
+        for from in lo..=hi {
             let mut best = f64::NEG_INFINITY;
             let mut arg = usize::MAX;
             for &to in grid.order(from) {
