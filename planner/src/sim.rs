@@ -422,7 +422,7 @@ pub fn simulate_many_with(
 
 /// Runs one controller over the record.
 pub fn simulate(policy: &Policy, wind: &Wind) -> Result<Trajectory, SolveError> {
-    simulate_observed(policy, wind, &mut |_| {})
+    Ok(season_unobserved(std::slice::from_ref(policy), wind, SigmaSchedule::Fixed, &|| {})?.remove(0))
 }
 
 /// As [`simulate`], showing every planning epoch to `observe`.

@@ -17,12 +17,6 @@ use crate::grid::Grid;
 use crate::power::power_at_hold;
 use crate::solve::{dp, Plan};
 
-/// At most this many ranks are found by a search among the runs of each
-/// move class's powers (about `2 log2(n)` powers each); more are read off
-/// one merge of the runs from the top down to the smallest rank (about
-/// `n / 2` steps for the upper ranks of a sweep).
-const SELECT_MAX: usize = 5;
-
 /// The UCB stage rewards of several ranks on one forecast: for each rank,
 /// the `rank`-th smallest power sample of every (lead, move class) that a
 /// path from one of the starting gates can take. Reused from epoch to
@@ -79,6 +73,17 @@ impl Evaluator<'_> {
         planes.classes = grid.class_count();
         planes.width = leads * planes.classes;
         let width = planes.width;
+        let n = forecast.n;
+        // A search per rank reads about 2 log2(n) + 3 powers; the merge from
+        // the top takes n - (smallest rank) + 1 steps after the n powers
+        // (about a third of a search's cost each: they vectorize).
+        let search = match planes.ranks.first() {
+            Some(&rmin) => {
+                let per_rank = 2 * (usize::BITS - n.leading_zeros()) as usize + 3;
+                planes.ranks.len() * per_rank <= n - rmin + 1 + n / 3
+            }
+            None => true,
+        };
         planes.values.clear();
         planes.values.resize(planes.ranks.len() * width, f64::NEG_INFINITY);
         planes.below_rated.clear();
@@ -135,7 +140,7 @@ impl Evaluator<'_> {
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
                             *g = power_at_hold(params, hold, v[rank - 1]);
                         }
-                    } else if planes.ranks.len() <= SELECT_MAX {
+                    } else if search {
                         let pw = |q: usize| power_at_hold(params, hold, v[q]);
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
                             *g = rank_in_upper_runs(pw, v.len(), b1, b2, rank)
