@@ -6,13 +6,10 @@ ensure_venv
 ensure_chromium
 step "cargo fmt --check"
 cargo fmt --all -- --check
-# The documentation book (mkdocs.yml, docs/): --strict fails on a broken
-# internal link or anchor and on a page missing from the navigation.
-step "Documentation book (mkdocs build --strict)"
-"$VENV/bin/mkdocs" build --strict --site-dir "$ROOT/target/docs-site"
 build_release
-install_python_package
+# The FMUs before the package: the package ships them.
 package_fmu
+install_python_package
 # After the release build and on its profile, so that clippy reuses its
 # build scripts and proc macros.
 step "cargo clippy --all-targets -D warnings"

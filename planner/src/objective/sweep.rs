@@ -14,7 +14,7 @@
 use super::rank::{falling_end, rank_in_runs, rank_in_upper_runs, top_ranks};
 use super::{power_rank_split, Evaluator};
 use crate::grid::Grid;
-use crate::power::power_at_hold;
+use crate::power::{power_at_hold, Generation};
 use crate::solve::{dp, Plan};
 
 /// The UCB stage rewards of several ranks on one forecast: for each rank,
@@ -62,9 +62,12 @@ impl Evaluator<'_> {
     /// Fills `planes` with the UCB rewards of `ranks` (1-based, any order,
     /// repeats allowed) for horizon problems starting at any gate of
     /// `starts`. Relies on the three monotone runs of the paper's power
-    /// curve.
+    /// curve: for the paper's model only (a table's powers have no known
+    /// runs; its runs take [`Evaluator::rewards`]).
     pub fn ucb_planes(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
         let (grid, forecast, params) = (self.grid, self.forecast, self.params);
+        assert!(params.power.is_paper(), "UCB planes rely on the paper's power curve");
+        let gen = Generation::Paper { k1: params.k1, v_r: params.v_r };
         let (leads, gates) = (forecast.leads, forecast.gates);
         planes.ranks.clear();
         planes.ranks.extend_from_slice(ranks);
@@ -130,7 +133,7 @@ impl Evaluator<'_> {
                         // for a shared evaluator, else the elimination.
                         let p = &mut planes.scratch.0;
                         p.clear();
-                        p.extend(v.iter().map(|&x| power_at_hold(params, hold, x)));
+                        p.extend(v.iter().map(|&x| power_at_hold(&gen, hold, x)));
                         p.sort_unstable_by(f64::total_cmp);
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
                             *g = if self.share { p[rank - 1] } else { power_rank_split(params, v, b2, u, rank) };
@@ -138,10 +141,10 @@ impl Evaluator<'_> {
                     } else if b1 == 0 && b2 == v.len() {
                         // One rising run: the powers are in order already.
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
-                            *g = power_at_hold(params, hold, v[rank - 1]);
+                            *g = power_at_hold(&gen, hold, v[rank - 1]);
                         }
                     } else if search {
-                        let pw = |q: usize| power_at_hold(params, hold, v[q]);
+                        let pw = |q: usize| power_at_hold(&gen, hold, v[q]);
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
                             *g = rank_in_upper_runs(pw, v.len(), b1, b2, rank)
                                 .unwrap_or_else(|| rank_in_runs(pw, v.len(), b1, b2, rank));
@@ -149,7 +152,7 @@ impl Evaluator<'_> {
                     } else {
                         let p = &mut planes.scratch.0;
                         p.clear();
-                        p.extend(v.iter().map(|&x| power_at_hold(params, hold, x)));
+                        p.extend(v.iter().map(|&x| power_at_hold(&gen, hold, x)));
                         top_ranks(p, b1, b2, &planes.ranks, got);
                     }
                     for (k, &g) in got.iter().enumerate() {
