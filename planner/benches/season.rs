@@ -1,7 +1,8 @@
 //! Benchmarks of the planner's hot paths on the embedded default record, per
 //! stage: the forecast (remote and multiple sensors), the objectives' stage
 //! rewards (expected energy, and the 50 UCB ranks of the study's sweep from
-//! one shared evaluator), the DP solve, one planning epoch per objective and
+//! one shared evaluator, as reward tables and as the unobserved sweep's
+//! planes with a DP per rank), the DP solve, one planning epoch per objective and
 //! one season run; and one sensor's 52 lockstep runs of the study.
 //!
 //! `cargo bench -p awe-planner --bench season`
@@ -11,7 +12,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use planner::evaluation::Evaluation;
 use planner::forecast::{Persistence, Sigma};
-use planner::objective::Evaluator;
+use planner::objective::{ucb_rank, Evaluator, UcbPlanes};
 use planner::power::power;
 use planner::record::default_record;
 use planner::sim::{mask, simulate, Policy};
@@ -62,6 +63,21 @@ fn stages(c: &mut Criterion) {
             }
         })
     });
+    // The unobserved sweep's runs at one gate: one set of planes for their
+    // ranks, then a DP per rank (the study's path without an observer).
+    let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, params.samples)).collect();
+    for (name, ranks) in [("50_ranks", &ranks[..]), ("3_ranks", &ranks[10..13])] {
+        let mut planes = UcbPlanes::default();
+        g.bench_function(format!("ucb_planes/{name}"), |b| {
+            b.iter(|| {
+                let ev = Evaluator::new(&params, &grid, &f);
+                ev.ucb_planes(black_box(ranks), &[a_t], &mut planes);
+                for &rank in ranks {
+                    black_box(planes.plan(&grid, params.horizon, rank, a_t));
+                }
+            })
+        });
+    }
     let rewards = Evaluator::new(&params, &grid, &f).rewards(&Objective::ExpectedEnergy, p_ref, a_t);
     g.bench_function("dp_solve", |b| b.iter(|| dp::solve(&grid, black_box(&rewards), a_t)));
     g.finish();
