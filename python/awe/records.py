@@ -234,12 +234,14 @@ def _dim(da: Any, given: Optional[str], candidates: Sequence[str], what: str, ar
 
 
 def _coordinate(da: Any, dim: str, candidates: Sequence[str]) -> Any:
-    """The values along dimension `dim`: its coordinate, or a 1-d coordinate of a candidate name on it."""
-    if dim in da.coords:
-        return da[dim]
+    """The values along dimension `dim`: the first candidate that is a 1-d
+    coordinate on it (so a lidar's ``height(range)`` wins over its slant
+    ``range``), else the dimension's own coordinate."""
     for c in candidates:
         if c in da.coords and da[c].dims == (dim,):
             return da[c]
+    if dim in da.coords:
+        return da[dim]
     raise ValueError(f"dimension `{dim}` has no coordinate values: assign them (obj.assign_coords({dim}=...))")
 
 

@@ -77,6 +77,11 @@ def test_from_xarray_recognises_common_names_components_and_offsets(season):
     )
     rec = awe.Record.from_xarray(ds, height_offset=1600.0)
     assert np.array_equal(rec.gates_m, h) and np.array_equal(rec.speeds, speeds)
+    # A lidar's gates along its slant `range`, with their heights as a coordinate: the heights count.
+    ds = xr.Dataset(
+        {"ws": (("time", "range"), speeds)}, coords={"time": t, "range": h * 1.25, "height": ("range", h)}
+    )
+    assert np.array_equal(awe.Record.from_xarray(ds).gates_m, h)
     # Names given explicitly; a numeric time in seconds.
     ds = xr.Dataset({"hws": (("t", "gate"), speeds)}, coords={"t": season.times[:6], "gate": h})
     rec = awe.Record.from_xarray(ds, speed="hws", height="gate", time="t")
