@@ -268,8 +268,9 @@ def from_xarray(
         The speed variable's name.
     height : str, optional
         The height dimension's name (default: the first of ``height``,
-        ``alt``, ``range``, ``z``); its coordinate gives the gate heights in
-        m, increasing or decreasing.
+        ``alt``, ``range``, ``z``); the first of those names that is a
+        coordinate along it (a lidar's ``height(range)``), else its own
+        coordinate, gives the gate heights in m, increasing or decreasing.
     time : str, optional
         The time dimension's name (default ``time``): ``datetime64`` values
         (naive ones taken as UTC) or seconds.
