@@ -586,8 +586,8 @@ mod tests {
 
     #[test]
     fn bad_tables_name_line_and_column() {
-        let many_rows: String =
-            "v_m_s,100\n".to_string() + &(0..=MAX_TABLE_SPEEDS).map(|i| format!("{},1\n", i as f64 * 0.1)).collect::<String>();
+        let many_rows: String = "v_m_s,100\n".to_string()
+            + &(0..=MAX_TABLE_SPEEDS).map(|i| format!("{},1\n", i as f64 * 0.1)).collect::<String>();
         let many_cols = "v_m_s".to_string() + &(0..=MAX_TABLE_HEIGHTS).map(|i| format!(",{i}")).collect::<String>();
         let cases: Vec<(String, (usize, usize), &str)> = vec![
             ("speed,100\n0,1\n1,2\n".into(), (1, 1), "`v_m_s`"),
