@@ -275,8 +275,12 @@ def simulate(
     step = tau if step is None else float(step)
     if not (step > 0 and abs(tau / step - round(tau / step)) < 1e-9):
         raise ValueError(f"step={step!r}: expected a divisor of tau_s = {tau:g} s")
+    given = p.to_dict()
+    unknown = [k for k, v in given.items() if k not in _PARAMS and v is not None]
+    if unknown:
+        raise ValueError(f"params: the FMU has no parameter for {', '.join(unknown)}; simulate it with awe.run")
     hh, ht, tt = _awe.estimate_sigma(rec, p)
-    start: Dict[str, Any] = {_PARAMS[k]: v for k, v in p.to_dict().items() if k in _PARAMS and v is not None}
+    start: Dict[str, Any] = {_PARAMS[k]: v for k, v in given.items() if k in _PARAMS and v is not None}
     start.update(
         sensor=_item(kinds, "Sensor", "sensor", sensor),
         controller=ctl,
