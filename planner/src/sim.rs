@@ -8,7 +8,7 @@ use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
 };
 use crate::grid::Grid;
-use crate::objective::{Evaluator, Objective, PowerCache, StageRewards};
+use crate::objective::{ucb_rank, Evaluator, Objective, PowerCache, StageRewards, UcbPlanes};
 use crate::power::{power, power_parts, Power};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
@@ -122,7 +122,8 @@ impl Policy {
         reading: f64,
     ) -> Result<(StageRewards, Solution, (f64, f64)), SolveError> {
         let t0 = Instant::now();
-        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading), a_t);
+        let h = self.grid.heights_m()[a_t];
+        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading, h), a_t);
         let t1 = Instant::now();
         let solution = solve::solve(
             self.planner,
@@ -130,6 +131,17 @@ impl Policy {
         )?;
         let times = ((t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64());
         Ok((rewards, solution, times))
+    }
+
+    /// The UCB rank of this controller when its horizon problem can be
+    /// solved from shared [`UcbPlanes`] (UCB with the exact DP and the
+    /// paper's power model, whose runs the planes rely on) for `n` samples
+    /// per forecast; `None` for every other controller.
+    fn plane_rank(&self, n: usize) -> Option<usize> {
+        match (self.objective, self.planner) {
+            (Objective::Ucb { alpha }, PlannerKind::Dp) if self.params.power.is_paper() => Some(ucb_rank(alpha, n)),
+            _ => None,
+        }
     }
 
     /// Mean and standard deviation of the lead-1 forecast at every gate.
@@ -213,7 +225,7 @@ impl Trajectory {
             let v = wind.at(k, a);
             moves_km.push(u);
             winds.push(v);
-            pw.push(power_parts(params, u, v));
+            pw.push(power_parts(params, u, v, grid.heights_m()[a]));
             prev = a;
         }
         Trajectory { gates, moves_km, wind: winds, power: pw }
@@ -284,7 +296,7 @@ impl Tally {
     pub fn fly(&mut self, params: &Params, grid: &Grid, wind: &Wind, bootstrap: Option<&Bootstrap>, gate: usize) {
         let k = self.intervals;
         let u = grid.move_km(self.prev, gate);
-        let p = power_parts(params, u, wind.at(k, gate));
+        let p = power_parts(params, u, wind.at(k, gate), grid.heights_m()[gate]);
         let net = p.net();
         for (sum, x) in self.sums.iter_mut().zip([net, p.p1, p.p2, p.p3, u.abs()]) {
             *sum += x;
@@ -407,12 +419,12 @@ pub fn simulate_many_with(
     wind: &Wind,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Trajectory>, SolveError> {
-    season(policies, wind, SigmaSchedule::Fixed, tick, &mut |_| {})
+    season_unobserved(policies, wind, SigmaSchedule::Fixed, tick)
 }
 
 /// Runs one controller over the record.
 pub fn simulate(policy: &Policy, wind: &Wind) -> Result<Trajectory, SolveError> {
-    simulate_observed(policy, wind, &mut |_| {})
+    Ok(season_unobserved(std::slice::from_ref(policy), wind, SigmaSchedule::Fixed, &|| {})?.remove(0))
 }
 
 /// As [`simulate`], showing every planning epoch to `observe`.
@@ -436,8 +448,33 @@ pub fn season(
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
 ) -> Result<Vec<Trajectory>, SolveError> {
+    trajectories(policies, wind, |flown| lockstep(policies, wind, schedule, tick, Some(observe), flown))
+}
+
+/// [`season`] with no observer: the runs' horizon problems are solved
+/// without building what only an observer reads (a UCB sweep's runs read
+/// shared [`UcbPlanes`] instead of each building a reward table). The
+/// trajectories are the same.
+pub fn season_unobserved(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Trajectory>, SolveError> {
+    trajectories(policies, wind, |flown| lockstep(policies, wind, schedule, tick, None, flown))
+}
+
+/// What a season tells of every run's gate of every interval: `(run, k, gate)`.
+type Flown<'a> = dyn FnMut(usize, usize, usize) + 'a;
+
+/// Every run's trajectory from the gates that `run` tells its `flown`.
+fn trajectories(
+    policies: &[Policy],
+    wind: &Wind,
+    run: impl FnOnce(&mut Flown<'_>) -> Result<(), SolveError>,
+) -> Result<Vec<Trajectory>, SolveError> {
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(wind.intervals()); policies.len()];
-    season_flown(policies, wind, schedule, tick, observe, &mut |run, _, gate| gates[run].push(gate))?;
+    run(&mut |run, _, gate| gates[run].push(gate))?;
     Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
 }
 
@@ -451,6 +488,30 @@ pub fn season_flown(
     schedule: SigmaSchedule<'_>,
     tick: &(dyn Fn() + Sync),
     observe: &mut dyn FnMut(&EpochView<'_>),
+    flown: &mut dyn FnMut(usize, usize, usize),
+) -> Result<(), SolveError> {
+    lockstep(policies, wind, schedule, tick, Some(observe), flown)
+}
+
+/// [`season_flown`] with no observer, as [`season_unobserved`] solves.
+pub fn season_flown_unobserved(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+    flown: &mut dyn FnMut(usize, usize, usize),
+) -> Result<(), SolveError> {
+    lockstep(policies, wind, schedule, tick, None, flown)
+}
+
+/// The loop of [`season_flown`]; without an observer, the UCB runs with the
+/// exact DP that decide on one forecast solve from shared [`UcbPlanes`].
+fn lockstep(
+    policies: &[Policy],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    tick: &(dyn Fn() + Sync),
+    mut observe: Option<&mut dyn FnMut(&EpochView<'_>)>,
     flown: &mut dyn FnMut(usize, usize, usize),
 ) -> Result<(), SolveError> {
     let Some(first) = policies.first() else { return Ok(()) };
@@ -478,6 +539,7 @@ pub fn season_flown(
     // sorted powers across forecasts: the caches are cleared at each epoch.
     let mut cache = SampleCache::default();
     let powers = RefCell::new(PowerCache::default());
+    let (mut planes, mut ranks, mut starts) = (UcbPlanes::default(), Vec::new(), Vec::new());
     let mut decide = |at: &[usize],
                       k: usize,
                       last: &[usize],
@@ -500,8 +562,33 @@ pub fn season_flown(
         let ev = Evaluator::new(&p0.params, &p0.grid, &f);
         let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
+        // Unobserved, the UCB runs with the exact DP share one set of
+        // planes of their ranks' rewards.
+        let blind = observe.is_none();
+        let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
+        ranks.clear();
+        starts.clear();
+        for &i in at {
+            if let Some(rank) = plane_rank(i) {
+                ranks.push(rank);
+                starts.push(last[i]);
+            }
+        }
+        if !ranks.is_empty() {
+            ev.ucb_planes(&ranks, &starts, &mut planes);
+        }
         for &i in at {
             let a_t = last[i];
+            if let Some(rank) = plane_rank(i) {
+                next[i] = planes.plan(&p0.grid, f.leads, rank, a_t).path[0];
+                flown(i, k, next[i]);
+                continue;
+            }
+            let Some(observe) = observe.as_mut() else {
+                next[i] = policies[i].plan(&ev, a_t, row[a_t])?.1.first();
+                flown(i, k, next[i]);
+                continue;
+            };
             let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
             let view = EpochView {
                 policy: i,
@@ -594,7 +681,7 @@ pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
 /// The omniscient optimum: one DP over the whole record with perfect knowledge.
 pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
     let plan = dp::solve_with(grid, wind.intervals(), grid.start(), |s, from, to| {
-        power(params, grid.move_km(from, to), wind.at(s - 1, to))
+        power(params, grid.move_km(from, to), wind.at(s - 1, to), grid.heights_m()[to])
     });
     Trajectory::evaluate(params, grid, wind, plan.path)
 }
@@ -603,15 +690,17 @@ pub fn omniscient(params: &Params, grid: &Grid, wind: &Wind) -> Trajectory {
 /// power, flown for the whole record; also returns its gate.
 pub fn fixed(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> (usize, Trajectory) {
     let pick = fixed_gate(params, grid, wind, best);
-    (pick, fixed_at(params, wind, pick))
+    (pick, fixed_at(params, grid, wind, pick))
 }
 
 /// The gate with the highest (`best = true`) or lowest mean hold power
 /// `mean_k p(0, X_k(h))` over `wind` (ties: the lower gate).
 pub fn fixed_gate(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> usize {
     let k = wind.intervals();
-    let means: Vec<f64> =
-        (0..grid.len()).map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i))).sum::<f64>() / k as f64).collect();
+    let h = grid.heights_m();
+    let means: Vec<f64> = (0..grid.len())
+        .map(|i| (0..k).map(|t| power(params, 0.0, wind.at(t, i), h[i])).sum::<f64>() / k as f64)
+        .collect();
     let mut pick = 0;
     for i in 1..grid.len() {
         if (best && means[i] > means[pick]) || (!best && means[i] < means[pick]) {
@@ -624,10 +713,11 @@ pub fn fixed_gate(params: &Params, grid: &Grid, wind: &Wind, best: bool) -> usiz
 /// Gate `pick` flown over the whole of `wind`. A fixed run flies `h` from
 /// the first interval on, with no move at all (METHOD.md section 7), so it
 /// pays no climb from `h_start`.
-pub fn fixed_at(params: &Params, wind: &Wind, pick: usize) -> Trajectory {
+pub fn fixed_at(params: &Params, grid: &Grid, wind: &Wind, pick: usize) -> Trajectory {
     let k = wind.intervals();
     let winds: Vec<f64> = (0..k).map(|t| wind.at(t, pick)).collect();
-    let power = winds.iter().map(|&v| power_parts(params, 0.0, v)).collect();
+    let h = grid.heights_m()[pick];
+    let power = winds.iter().map(|&v| power_parts(params, 0.0, v, h)).collect();
     Trajectory { gates: vec![pick; k], moves_km: vec![0.0; k], wind: winds, power }
 }
 

@@ -45,8 +45,13 @@ def test_netcdf_round_trip_gives_the_same_study(tmp_path, season, engine, extens
     import hashlib
 
     assert rec.sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
+    # The same study of the file and of the record (on its first 4 days: a study in a second).
+    short = path.with_name(f"short.{extension}")
+    season.to_xarray().isel(time=slice(0, 192)).to_netcdf(short, engine=engine)
+    first = awe.Record.from_arrays(season.times[:192], season.gates_m, season.speeds[:192])
     args = dict(alphas="0.6:0.6:0.1", bootstrap=0, threads=1)
-    got, want = awe.study(str(path), **args).report, awe.study(season, **args).report
+    got, want = awe.study(str(short), **args).report, awe.study(first, **args).report
+    path = short
     assert got["record"]["path"] == str(path)
     for d in (got, want):
         del d["wall_time_s"], d["record"]
@@ -72,6 +77,11 @@ def test_from_xarray_recognises_common_names_components_and_offsets(season):
     )
     rec = awe.Record.from_xarray(ds, height_offset=1600.0)
     assert np.array_equal(rec.gates_m, h) and np.array_equal(rec.speeds, speeds)
+    # A lidar's gates along its slant `range`, with their heights as a coordinate: the heights count.
+    ds = xr.Dataset(
+        {"ws": (("time", "range"), speeds)}, coords={"time": t, "range": h * 1.25, "height": ("range", h)}
+    )
+    assert np.array_equal(awe.Record.from_xarray(ds).gates_m, h)
     # Names given explicitly; a numeric time in seconds.
     ds = xr.Dataset({"hws": (("t", "gate"), speeds)}, coords={"t": season.times[:6], "gate": h})
     rec = awe.Record.from_xarray(ds, speed="hws", height="gate", time="t")
@@ -80,6 +90,7 @@ def test_from_xarray_recognises_common_names_components_and_offsets(season):
 
 def test_from_xarray_names_what_does_not_fit(tmp_path, season):
     ds = season.to_xarray().isel(time=slice(0, 6))
+    h4 = [150.0, 200.0, 250.0, 300.0]
     cases = [
         (ds.rename(wind_speed="temperature").drop_attrs(), ValueError, "no wind speed variable: expected one of `wind_speed`"),
         (ds.rename(height="level"), ValueError, "speed variable `wind_speed` has dimensions `time`, `level`, none a height"),
@@ -108,6 +119,11 @@ def test_from_xarray_names_what_does_not_fit(tmp_path, season):
         awe.Record.from_xarray(gap)
     filled = awe.Record.from_xarray(gap, fill=True)
     assert filled.speeds[3, 2] == pytest.approx((ds.wind_speed[2, 2] + ds.wind_speed[4, 2]).item() / 2, rel=1e-12)
+    # 1e8 intervals (a zero-stride view: no memory) refused from the
+    # dimensions, before the values are read.
+    huge = xr.DataArray(np.broadcast_to(1.0, (10**8, 4)), dims=("time", "height"), coords={"height": h4})
+    with pytest.raises(awe.RecordError, match="MAX_INTERVALS"):
+        awe.Record.from_xarray(huge)
     # Not netCDF at all, though named .nc; netCDF options on a text record.
     junk = tmp_path / "junk.nc"
     junk.write_text("time,150\n")
@@ -152,7 +168,8 @@ def test_run_and_compare_results(season):
     assert list(t["time"].map(pd.Timestamp.timestamp)) == list(season.times)
     assert out.metrics["mean_power_kw"] == pytest.approx(t["net_kw"].mean(), rel=1e-12)  # a mean, summed in two orders
     assert "<table" in out._repr_html_()
-    cmp = awe.compare(season, sensor="single", planners=["dp", "flow"], bootstrap=0)
+    first = awe.Record.from_arrays(season.times[:192], season.gates_m, season.speeds[:192])
+    cmp = awe.compare(first, sensor="single", planners=["dp", "flow"], bootstrap=0)
     assert list(cmp.rows["planner"]) == ["dp", "flow"] and cmp.rows["mean_power_kw"].tolist() == [
         r["mean_power_kw"] for r in cmp["rows"]
     ]
