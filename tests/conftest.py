@@ -2,6 +2,7 @@
 extracted directory, the `awe` CLI, and a factory of FMU2Slave wrappers
 (helpers live in fmuhelp.py, a plain module)."""
 
+import os
 import subprocess
 
 import pytest
@@ -10,9 +11,17 @@ from fmpy import read_model_description
 from fmuhelp import FMU, ROOT, TARGET, Slave
 
 
+def _given(path):
+    """An FMU of AWE_FMU_DIR (scripts/dist's folder) must be there: the
+    packager writes target/fmu/, not that folder."""
+    if "AWE_FMU_DIR" in os.environ and not path.exists():
+        pytest.fail(f"{path} is missing (AWE_FMU_DIR={os.environ['AWE_FMU_DIR']})", pytrace=False)
+
+
 @pytest.fixture(scope="session")
 def fmu():
     """Path of the packaged FMU (built by scripts/package-fmu when missing)."""
+    _given(FMU)
     if not FMU.exists():
         subprocess.check_call([str(ROOT / "scripts" / "package-fmu")], cwd=ROOT)
     return str(FMU)
@@ -67,6 +76,7 @@ def fmu3():
     """Path of the packaged FMI 3.0 FMU (built by scripts/package-fmu when missing)."""
     from fmuhelp import FMU3
 
+    _given(FMU3)
     if not FMU3.exists():
         subprocess.check_call([str(ROOT / "scripts" / "package-fmu")], cwd=ROOT)
     return str(FMU3)

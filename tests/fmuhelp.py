@@ -28,7 +28,10 @@ from awe_mosaik import fmilog
 from awe_mosaik.record import fmu_inputs
 
 ROOT = Path(__file__).resolve().parent.parent
-FMU = ROOT / "target" / "fmu" / "AweTurbine.fmu"
+# The FMUs under test: target/fmu/ (scripts/package-fmu), or the folder
+# AWE_FMU_DIR names (scripts/dist runs the FMU tests on its release FMUs).
+FMU_DIR = Path(os.environ.get("AWE_FMU_DIR", ROOT / "target" / "fmu"))
+FMU = FMU_DIR / "AweTurbine.fmu"
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
 TAU = 1800.0
 GATES = 18
@@ -201,10 +204,10 @@ class Slave:
 
 
 # ---------------------------------------------------------------------------
-# FMI 3.0: target/fmu/AweTurbine-fmi3.fmu, the same model with arrays.
+# FMI 3.0: AweTurbine-fmi3.fmu beside FMU, the same model with arrays.
 # ---------------------------------------------------------------------------
 
-FMU3 = ROOT / "target" / "fmu" / "AweTurbine-fmi3.fmu"
+FMU3 = FMU_DIR / "AweTurbine-fmi3.fmu"
 
 
 # generationDateAndTime of a source tree without git (fmu/src/xml.rs)

@@ -1109,8 +1109,11 @@ def test_extreme_parameters_give_finite_outputs_or_a_logged_error(fmu):
 
 def test_huge_finite_step_returns(fmu):
     """doStep(0, 1e300): a finite step of ~5e296 planning intervals must return
-    (fmi2OK with finite outputs, or a logged error) rather than run forever."""
-    out, err, rc, hung = run_child(fmu, "hugestep", timeout=10.0)
+    (fmi2OK with finite outputs, or a logged error) rather than run forever.
+    Each of the three cases has 10 s from its BEGIN line; the child's start-up
+    (imports, unzipping), which a loaded machine slows, counts against the
+    whole child's timeout only."""
+    out, err, rc, hung = run_child(fmu, "hugestep", seq_timeout=10.0)
     check_child(out, err, rc, hung, "huge step", timeout=10.0)
 
 
