@@ -60,8 +60,11 @@ class Params:
     v_cap: float
     samples: int
     h_start: Optional[float]
+    #: The table's path; absent (AttributeError) with the paper's model.
+    power_table: str
     def __init__(self, **kwargs: Any) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
+    def power(self) -> Dict[str, Any]: ...
 
 def read_record(
     path: Union[str, PathLike, None] = None, fill: bool = False, resample: Optional[float] = None

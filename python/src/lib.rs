@@ -9,9 +9,10 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use planner::cancel;
 use planner::compare::{self, CompareOptions};
-use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES};
+use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES, MAX_TABLE_SPEEDS};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
 use planner::forecast::ForecastKind;
+use planner::power::{PowerModel, PowerTable, PowerTableError};
 use planner::record::{check_array_size, from_arrays, read_bytes, ReadOptions, RecordError as RustRecordError};
 use planner::solve::PlannerKind;
 use planner::{study, Objective, Sensor};
@@ -354,7 +355,95 @@ pub struct Params {
     inner: planner::Params,
 }
 
-const PARAM_KEYS: &str = "h_min, h_max, r_max, tau_s, horizon, v_r, k1, k2, k3, v_cap, samples, h_start";
+const PARAM_KEYS: &str = "h_min, h_max, r_max, tau_s, horizon, v_r, k1, k2, k3, v_cap, samples, h_start, power_table";
+
+/// The items of a Python sequence, a numpy array or a pandas index
+/// (`tolist()` when it has one, so numpy scalars become Python numbers).
+fn items<'py>(v: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    let list = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
+    if list.is_instance_of::<pyo3::types::PyString>() {
+        return Err(PyTypeError::new_err("power_table: expected a sequence of numbers, not a string"));
+    }
+    list.try_iter()?.collect()
+}
+
+/// `power_table`: a path (str or os.PathLike) to a table file, a pandas
+/// DataFrame (index: wind speed in m/s; columns: heights in m; kW), or
+/// `(speeds, heights, values)` with `values[i][j]` at speed `i`, height
+/// `j`; `None` for the paper's model. Every refusal names the line and
+/// column the cell would have in the table's file.
+fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
+    if v.is_none() {
+        return Ok(PowerModel::Paper);
+    }
+    if let Ok(path) = v.extract::<PathBuf>() {
+        return PowerModel::read(path).map_err(value_err);
+    }
+    let frame = v.hasattr("index")? && v.hasattr("columns")? && v.hasattr("to_numpy")?;
+    let (name, speeds, heights, rows) = if frame {
+        let rows = v.call_method0("to_numpy")?;
+        ("power_table (DataFrame)", v.getattr("index")?, v.getattr("columns")?, rows)
+    } else if let Ok((speeds, heights, rows)) = v.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
+        ("power_table (arrays)", speeds, heights, rows)
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "parameter `power_table` = {}: expected a path, a DataFrame (index: wind speed in m/s, columns: heights in m) or (speeds, heights, values)",
+            shown(v)
+        )));
+    };
+    let cell = |x: &Bound<'_, PyAny>, line: usize, column: usize| -> PyResult<f64> {
+        let parsed = if is_bool(x) {
+            None
+        } else if let Ok(t) = x.extract::<String>() {
+            t.trim().parse().ok()
+        } else {
+            x.extract::<f64>().ok()
+        };
+        parsed.ok_or_else(|| {
+            value_err(PowerTableError::BadValue {
+                name: name.to_string(),
+                line,
+                column,
+                text: shown(x),
+                expected: "a number",
+            })
+        })
+    };
+    let mut hs = Vec::new();
+    for (c, h) in items(&heights)?.iter().enumerate() {
+        hs.push(cell(h, 1, c + 2).map_err(|_| {
+            value_err(PowerTableError::BadHeader {
+                name: name.to_string(),
+                line: 1,
+                column: c + 2,
+                text: shown(h),
+                reason: "expected a height in m above ground (a number)",
+            })
+        })?);
+    }
+    let (mut vs, mut values) = (Vec::new(), Vec::new());
+    for (r, (speed, row)) in items(&speeds)?.iter().zip(items(&rows)?).enumerate() {
+        vs.push(cell(speed, r + 2, 1)?);
+        let row = items(&row)?;
+        if row.len() != hs.len() {
+            return Err(value_err(PowerTableError::Ragged {
+                name: name.to_string(),
+                line: r + 2,
+                column: row.len().min(hs.len()) + 2,
+                expected: hs.len() + 1,
+                found: row.len() + 1,
+            }));
+        }
+        for (c, x) in row.iter().enumerate() {
+            values.push(cell(x, r + 2, c + 2)?);
+        }
+        if vs.len() > MAX_TABLE_SPEEDS {
+            break; // refused below, with its line
+        }
+    }
+    let table = PowerTable::from_arrays(name, vs, hs, values).map_err(value_err)?;
+    Ok(PowerModel::Table(std::sync::Arc::new(table)))
+}
 
 /// Whether `v` is a Python or numpy bool (both convert to numbers, and
 /// neither is meant as one).
@@ -436,6 +525,7 @@ impl Params {
                     "v_cap" => p.v_cap = float_of(&key, &v)?,
                     "samples" => p.samples = count_of(&key, &v)?,
                     "h_start" => p.h_start = if v.is_none() { None } else { Some(float_of(&key, &v)?) },
+                    "power_table" => p.power = power_table_of(&v)?,
                     _ => {
                         return Err(PyValueError::new_err(format!(
                             "unknown parameter `{key}` (expected one of {PARAM_KEYS})"
@@ -460,6 +550,12 @@ impl Params {
     /// The parameters as a dict (as `study.json` writes them).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.inner)
+    }
+
+    /// The power model as reports name it: `{"model": "paper"}` or
+    /// `{"model": "table", "path", "sha256", "speeds", "heights"}`.
+    fn power<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.inner.power.info())
     }
 
     fn __getattr__(&self, py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {

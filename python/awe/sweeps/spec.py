@@ -27,8 +27,9 @@ TOP_KEYS = ("records", "out", "params", "grid", "evaluation", "run")
 #: The study options of :func:`awe.study` (``alphas`` only for the full study).
 EVALUATION_KEYS = ("alphas", "planner", "train_days", "sigma", "forecast", "bootstrap")
 RUN_KEYS = ("what", "scenarios")
-#: The parameters of :class:`awe.Params`, in the order of a parameter file.
-PARAM_KEYS = tuple(Params().to_dict().keys())
+#: The parameters of :class:`awe.Params`, in the order of a parameter file,
+#: then ``power_table`` (a table file, relative to the spec's folder).
+PARAM_KEYS = tuple(Params().to_dict().keys()) + ("power_table",)
 #: Evaluation options that may be swept as well as parameters.
 GRID_OPTION_KEYS = ("planner", "train_days", "sigma", "forecast", "bootstrap")
 EVALUATION_DEFAULTS: Dict[str, Any] = {
@@ -436,6 +437,11 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
         sizes = " x ".join(str(len(v)) for _, v in grid)
         raise SpecError(source, "grid", f"{sizes} = {points} grid points: at most MAX_TASKS = {MAX_TASKS}")
 
+    # Power tables, like records, are relative to the spec's folder.
+    if isinstance(params.get("power_table"), str):
+        params["power_table"] = _located(params["power_table"], base)
+    grid = [(k, tuple(_located(v, base) if isinstance(v, str) else v for v in vs) if k == "power_table" else vs)
+            for k, vs in grid]
     records = _expand_records(source, raw["records"], MAX_TASKS // points, base)
     fixed_eval = {**EVALUATION_DEFAULTS, **evaluation}
     # Every grid point's parameters and options, as the package checks them.

@@ -160,6 +160,9 @@ def tasks_of(spec: Spec) -> List[Task]:
                 "scenarios": [[s.kind, s.sensor, s.objective, s.alpha] for s in spec.scenarios],
                 "version": _version(),
             }
+            if "power_table" in params:
+                # The table's content, not only its path, names the task.
+                identity["power"] = Params(**params).power()
             key = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()
             path = record if _is_url(record) else os.path.abspath(record)
             tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path))
