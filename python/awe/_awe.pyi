@@ -60,11 +60,19 @@ class Params:
     v_cap: float
     samples: int
     h_start: Optional[float]
-    #: The table's path; absent (AttributeError) with the paper's model.
+    #: The power table's path (``power_table (arrays)`` / ``power_table
+    #: (DataFrame)`` for one given so); absent (AttributeError) with the
+    #: paper's model.
     power_table: str
-    def __init__(self, **kwargs: Any) -> None: ...
+    def __init__(self, **kwargs: Any) -> None:
+        """Keys as in a parameter file; ``power_table``: a path (str or
+        os.PathLike), a pandas DataFrame (index: wind speed in m/s, columns:
+        heights in m, values: P_gen in kW) or ``(speeds, heights, values)``,
+        read and checked here (ValueError names the line and column)."""
     def to_dict(self) -> Dict[str, Any]: ...
-    def power(self) -> Dict[str, Any]: ...
+    def power(self) -> Dict[str, Any]:
+        """The power model as reports name it: ``{"model": "paper"}`` or
+        ``{"model": "table", "path", "sha256", "speeds", "heights"}``."""
 
 def read_record(
     path: Union[str, PathLike, None] = None, fill: bool = False, resample: Optional[float] = None

@@ -9,9 +9,10 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use planner::cancel;
 use planner::compare::{self, CompareOptions};
-use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES, MAX_TABLE_SPEEDS};
+use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES, MAX_TABLE_HEIGHTS, MAX_TABLE_SPEEDS};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
 use planner::forecast::ForecastKind;
+use planner::power::table::SPEED_COLUMN;
 use planner::power::{PowerModel, PowerTable, PowerTableError};
 use planner::record::{check_array_size, from_arrays, read_bytes, ReadOptions, RecordError as RustRecordError};
 use planner::solve::PlannerKind;
@@ -358,20 +359,42 @@ pub struct Params {
 const PARAM_KEYS: &str = "h_min, h_max, r_max, tau_s, horizon, v_r, k1, k2, k3, v_cap, samples, h_start, power_table";
 
 /// The items of a Python sequence, a numpy array or a pandas index
-/// (`tolist()` when it has one, so numpy scalars become Python numbers).
-fn items<'py>(v: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
-    let list = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
-    if list.is_instance_of::<pyo3::types::PyString>() {
-        return Err(PyTypeError::new_err("power_table: expected a sequence of numbers, not a string"));
+/// (`tolist()` when it has one, so numpy scalars become Python numbers);
+/// `Err(n)` when it has `n > most` items, told from its length before any
+/// item is converted (a zero-stride array of 1e9 rows costs nothing).
+fn items<'py>(v: &Bound<'py, PyAny>, most: usize, what: &str) -> PyResult<Result<Vec<Bound<'py, PyAny>>, usize>> {
+    if v.is_instance_of::<pyo3::types::PyString>() || v.is_instance_of::<pyo3::types::PyBytes>() {
+        return Err(PyTypeError::new_err(format!(
+            "parameter `power_table`: {what}: expected a sequence of numbers, not a string"
+        )));
     }
-    list.try_iter()?.collect()
+    let not_sequence = || {
+        PyTypeError::new_err(format!(
+            "parameter `power_table`: {what}: expected a sequence of numbers, got {}",
+            v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+        ))
+    };
+    match v.len() {
+        Ok(n) if n > most => return Ok(Err(n)),
+        Ok(_) => {}
+        Err(_) => return Err(not_sequence()),
+    }
+    let list = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
+    let list: Vec<Bound<'py, PyAny>> =
+        list.try_iter().map_err(|_| not_sequence())?.take(most + 1).collect::<PyResult<_>>()?;
+    if list.len() > most {
+        return Ok(Err(list.len()));
+    }
+    Ok(Ok(list))
 }
 
 /// `power_table`: a path (str or os.PathLike) to a table file, a pandas
-/// DataFrame (index: wind speed in m/s; columns: heights in m; kW), or
-/// `(speeds, heights, values)` with `values[i][j]` at speed `i`, height
-/// `j`; `None` for the paper's model. Every refusal names the line and
-/// column the cell would have in the table's file.
+/// DataFrame (index: wind speed in m/s; columns: heights in m; kW; or the
+/// file's layout, a first column `v_m_s`), or `(speeds, heights, values)`
+/// with `values[i][j]` at speed `i`, height `j`; `None` for the paper's
+/// model. Every refusal names the line and column the cell would have in
+/// the table's file ([`PowerTable::to_csv`]), and sizes are checked before
+/// any value is converted.
 fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
     if v.is_none() {
         return Ok(PowerModel::Paper);
@@ -381,8 +404,14 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
     }
     let frame = v.hasattr("index")? && v.hasattr("columns")? && v.hasattr("to_numpy")?;
     let (name, speeds, heights, rows) = if frame {
-        let rows = v.call_method0("to_numpy")?;
-        ("power_table (DataFrame)", v.getattr("index")?, v.getattr("columns")?, rows)
+        let mut f = v.clone();
+        // A frame read from a table file without index_col: the file's layout.
+        let first = f.getattr("columns")?.get_item(0).ok();
+        if first.is_some_and(|c| c.extract::<String>().is_ok_and(|c| c.trim().eq_ignore_ascii_case(SPEED_COLUMN))) {
+            f = f.call_method1("set_index", (f.getattr("columns")?.get_item(0)?,))?;
+        }
+        let rows = f.call_method0("to_numpy")?;
+        ("power_table (DataFrame)", f.getattr("index")?, f.getattr("columns")?, rows)
     } else if let Ok((speeds, heights, rows)) = v.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
         ("power_table (arrays)", speeds, heights, rows)
     } else {
@@ -409,8 +438,18 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })
     };
-    let mut hs = Vec::new();
-    for (c, h) in items(&heights)?.iter().enumerate() {
+    let too_many = |line: usize, column: usize, heights: bool| {
+        let (what, limit, limit_name) = if heights {
+            ("heights (columns)", MAX_TABLE_HEIGHTS, "limits::MAX_TABLE_HEIGHTS")
+        } else {
+            ("speeds (rows)", MAX_TABLE_SPEEDS, "limits::MAX_TABLE_SPEEDS")
+        };
+        value_err(PowerTableError::TooMany { name: name.to_string(), line, column, what, limit, limit_name })
+    };
+    let heights =
+        items(&heights, MAX_TABLE_HEIGHTS, "heights")?.map_err(|_| too_many(1, MAX_TABLE_HEIGHTS + 2, true))?;
+    let mut hs = Vec::with_capacity(heights.len());
+    for (c, h) in heights.iter().enumerate() {
         hs.push(cell(h, 1, c + 2).map_err(|_| {
             value_err(PowerTableError::BadHeader {
                 name: name.to_string(),
@@ -421,24 +460,37 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })?);
     }
-    let (mut vs, mut values) = (Vec::new(), Vec::new());
-    for (r, (speed, row)) in items(&speeds)?.iter().zip(items(&rows)?).enumerate() {
+    let speeds = items(&speeds, MAX_TABLE_SPEEDS, "speeds")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
+    let rows = items(&rows, MAX_TABLE_SPEEDS, "values")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
+    if rows.len() != speeds.len() {
+        return Err(PyValueError::new_err(format!(
+            "parameter `power_table`: {name}: {} speeds but {} rows of values (one row per speed)",
+            speeds.len(),
+            rows.len()
+        )));
+    }
+    let (mut vs, mut values) = (Vec::with_capacity(speeds.len()), Vec::with_capacity(speeds.len() * hs.len()));
+    for (r, (speed, row)) in speeds.iter().zip(&rows).enumerate() {
         vs.push(cell(speed, r + 2, 1)?);
-        let row = items(&row)?;
-        if row.len() != hs.len() {
+        let line = r + 2;
+        let (row, found) = match items(row, MAX_TABLE_HEIGHTS, "a row of values")? {
+            Ok(row) => {
+                let n = row.len();
+                (row, n)
+            }
+            Err(n) => (Vec::new(), n),
+        };
+        if found != hs.len() {
             return Err(value_err(PowerTableError::Ragged {
                 name: name.to_string(),
-                line: r + 2,
-                column: row.len().min(hs.len()) + 2,
+                line,
+                column: found.min(hs.len()) + 2,
                 expected: hs.len() + 1,
-                found: row.len() + 1,
+                found: found + 1,
             }));
         }
         for (c, x) in row.iter().enumerate() {
-            values.push(cell(x, r + 2, c + 2)?);
-        }
-        if vs.len() > MAX_TABLE_SPEEDS {
-            break; // refused below, with its line
+            values.push(cell(x, line, c + 2)?);
         }
     }
     let table = PowerTable::from_arrays(name, vs, hs, values).map_err(value_err)?;

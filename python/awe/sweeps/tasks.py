@@ -93,6 +93,9 @@ class Task:
         The scenarios of a ``scenarios`` task.
     path : str
         Where the worker reads the record: the absolute path, or the URL.
+    power_sha256 : str
+        SHA-256 of the power table (``power_table``, its absolute path in
+        `params`) when the spec was checked; ``""`` for the paper's model.
     """
 
     key: str
@@ -104,6 +107,7 @@ class Task:
     what: str
     scenarios: Tuple[Scenario, ...] = ()
     path: str = ""
+    power_sha256: str = ""
 
     @property
     def id(self) -> str:
@@ -142,30 +146,40 @@ def tasks_of(spec: Spec) -> List[Task]:
     Returns
     -------
     list of Task
-        Keyed by the SHA-256 of (record SHA-256, every parameter, the options,
-        what to run, the package version).
+        Keyed by the SHA-256 of (record SHA-256, every parameter, the power
+        table's SHA-256 in place of its path, the options, what to run, the
+        package version).
     """
     tasks = []
     for record, sha in zip(spec.records, spec.record_sha256):
         for point in _points(spec.grid):
             params = {**spec.params, **{k: v for k, v in point.items() if k in PARAM_KEYS}}
+            if isinstance(params.get("power_table"), str):
+                # Workers may run elsewhere: the table's absolute path.
+                params["power_table"] = os.path.abspath(params["power_table"])
             options = _options_for(
                 spec.what, {**spec.evaluation, **{k: v for k, v in point.items() if k not in PARAM_KEYS}}
             )
+            checked = Params(**params)
             identity = {
                 "record_sha256": sha,
-                "params": Params(**params).to_dict(),
+                "params": checked.to_dict(),
                 "options": options,
                 "what": spec.what,
                 "scenarios": [[s.kind, s.sensor, s.objective, s.alpha] for s in spec.scenarios],
                 "version": _version(),
             }
-            if "power_table" in params:
-                # The table's content, not only its path, names the task.
-                identity["power"] = Params(**params).power()
+            power = checked.power()
+            if power["model"] != "paper":
+                # The table's content names the task, not its path (as for
+                # records): a copy elsewhere is the same task, an edit another.
+                del identity["params"]["power_table"]
+                identity["power_table_sha256"] = power["sha256"]
             key = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()
             path = record if _is_url(record) else os.path.abspath(record)
-            tasks.append(Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path))
+            tasks.append(
+                Task(key, record, sha, point, params, options, spec.what, spec.scenarios, path, power.get("sha256", ""))
+            )
     return tasks
 
 
@@ -256,10 +270,16 @@ def run_task(task: Task) -> Dict[str, Any]:
     started = time.perf_counter()
     try:
         rec = _load_record(task)
+        params = Params(**task.params)
+        if params.power().get("sha256", "") != task.power_sha256:
+            raise ValueError(
+                f"power table {task.params['power_table']} changed since the sweep was planned "
+                f"(SHA-256 {params.power()['sha256']})"
+            )
         if task.what == "study":
             # One thread of computation per Dask thread, so that a worker
             # of N threads uses N cores, not 3N.
-            report = study(rec, params=task.params, threads=1, **task.options)
+            report = study(rec, params=params, threads=1, **task.options)
             rows = study_rows(report)
             # The claims' verdicts, the same on each of the task's rows.
             verdicts = finding_verdicts(report)
@@ -267,7 +287,7 @@ def run_task(task: Task) -> Dict[str, Any]:
         else:
             runs, rows = [], []
             for s in task.scenarios:
-                out = run(rec, **_subject(s), params=task.params, **task.options)
+                out = run(rec, **_subject(s), params=params, **task.options)
                 runs.append({"name": s.name, "label": out["label"], "evaluation": out["evaluation"]})
                 rows.append(_row(s.kind, s.sensor, s.objective, s.alpha, out["altitude_m"], out["metrics"], out["ci95"]))
             report = {"runs": runs}
