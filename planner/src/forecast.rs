@@ -216,6 +216,24 @@ impl SampleCache {
         self.map.clear();
         self.store.clear();
     }
+
+    /// Forgets every sample if more than `max` are kept, so that a cache
+    /// kept across epochs stays within `max` plus one epoch's samples.
+    pub fn bound(&mut self, max: usize) {
+        if self.store.len() > max {
+            self.clear();
+        }
+    }
+
+    /// Samples kept.
+    pub fn len(&self) -> usize {
+        self.store.len()
+    }
+
+    /// Whether no sample is kept.
+    pub fn is_empty(&self) -> bool {
+        self.store.is_empty()
+    }
 }
 
 /// Tolerance of METHOD.md 11.3's replacement rule on the variance.

@@ -536,7 +536,12 @@ fn lockstep(
     // observation (or, when they share a forecaster, from its sources);
     // each plans from its own last gate. Runs that share a forecaster also
     // share, within an epoch, the samples of equal `(mu, sigma)` and their
-    // sorted powers across forecasts: the caches are cleared at each epoch.
+    // sorted powers across forecasts. A single run keeps its samples from
+    // epoch to epoch, up to [`SAMPLE_CACHE_MAX`] (winds recorded to 0.01 m/s
+    // recur, and so do a cell's mean and deviation); many runs in lockstep, which share each epoch's
+    // samples already and run beside other groups in a study, clear them
+    // at each epoch, so that a study's memory does not grow.
+    let keep_samples = if policies.len() == 1 { SAMPLE_CACHE_MAX } else { 0 };
     let mut cache = SampleCache::default();
     let powers = RefCell::new(PowerCache::default());
     let (mut planes, mut ranks, mut starts) = (UcbPlanes::default(), Vec::new(), Vec::new());
@@ -623,7 +628,7 @@ fn lockstep(
         }
         let sigma = schedule.at(k);
         if shared {
-            cache.clear();
+            cache.bound(keep_samples);
             powers.borrow_mut().clear();
             // Without memory the forecast depends on the last gate only:
             // groups of equal last gate, in order of the gate (one group
@@ -670,6 +675,10 @@ fn lockstep(
     }
     Ok(())
 }
+
+/// How many forecast samples a single run's season keeps for reuse across
+/// epochs (8 MiB, beyond one epoch's own).
+pub const SAMPLE_CACHE_MAX: usize = 1 << 20;
 
 /// Copies the readings the sensor observes after flying `a_t`; the rest become NaN.
 pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
