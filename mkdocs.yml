@@ -58,6 +58,7 @@ nav:
       - Grid co-simulation: guide/grid.md
       - The Python package: guide/python.md
       - Sweeps on Dask: guide/sweeps.md
+      - Any airborne system (power tables): guide/power.md
   - The method:
       - Method specification: method.md
       - From equations to code: method-code.md
