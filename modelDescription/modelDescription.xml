@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{19309931-6694-5a4f-3d99-517edb84f0c3}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{56e5f806-089b-b6d2-eb08-4dcd73caaa6e}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -277,7 +277,7 @@
       <Real unit="kW"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="p1" valueReference="53" description="Generated power k1 min(v_r, v)^3 over the last step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="p1" valueReference="53" description="Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table" causality="output" variability="continuous" initial="calculated">
       <Real unit="kW"/>
     </ScalarVariable>
     <!-- 60 -->
@@ -599,6 +599,10 @@
     <!-- 139 -->
     <ScalarVariable name="observed[18]" valueReference="2017" description="Whether the sensor configuration observes gate i in the current interval (gate 18)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
+    </ScalarVariable>
+    <!-- 140 -->
+    <ScalarVariable name="power_table" valueReference="4000" description="Power table (METHOD.md section 12): a CSV file of the generated power P_gen(v, h) in kW, header v_m_s then one height (m) per column, one row per wind speed (m/s), bilinear in between; a path, or a file name inside the FMU's resources folder; read and checked at fmi2ExitInitializationMode (an error names its line and column); empty: the paper's k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -159,6 +159,8 @@ class Slave:
         vr = [self.vr[name]]
         if self.type[name] == "Real":
             self.fmu.setReal(vr, [float(value)])
+        elif self.type[name] == "String":
+            self.fmu.setString(vr, [str(value)])
         else:
             self.fmu.setInteger(vr, [int(value)])
 
@@ -172,6 +174,8 @@ class Slave:
         t = self.type[name]
         if t == "Real":
             return self.fmu.getReal(vr)[0]
+        if t == "String":
+            return self.fmu.getString(vr)[0].decode()
         if t == "Boolean":
             return self.fmu.getBoolean(vr)[0]
         return self.fmu.getInteger(vr)[0]

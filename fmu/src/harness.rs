@@ -201,7 +201,10 @@ pub fn fmi3_calls(bytes: &[u8]) -> CallsOutcome {
         assert!((fit + 1) * per_epoch > MAX_STEP_WORK, "{m}");
         true
     };
-    let mut vrs: Vec<(u32, usize)> = vars3().map(|v| (v.vr, v.spec.count)).collect();
+    // The numeric variables (none of these calls reads or sets a String),
+    // so that the committed call sequences keep their value references.
+    let mut vrs: Vec<(u32, usize)> =
+        vars3().filter(|v| v.ty() != crate::variables::Fmi3Type::String).map(|v| (v.vr, v.spec.count)).collect();
     vrs.extend([(TIME_VR, 1), (vr(Id::Wind, 1), 0), (9999, 0), (u32::MAX, 0)]);
     let count = |r: u32| vrs.iter().find(|x| x.0 == r).map_or(0, |x| x.1);
     let xs = [0.0, 1.0, 5.5, 150.0, 1800.0, -1.0, f64::NAN, f64::INFINITY, 1e300, 3.0];

@@ -15,10 +15,11 @@
 
 use crate::controller::ControllerKind;
 use crate::lifecycle::State;
-use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
-use config::{check_setpoint, Config};
+use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, MAX_STRING_BYTES, N_BOOL, N_INT, N_REAL};
+use config::{check_setpoint, Config, LoadedTable};
 use planner::num::Num;
 use std::fmt;
+use std::path::PathBuf;
 
 /// Store slot of element `j` of row `id`.
 macro_rules! slot {
@@ -36,7 +37,7 @@ pub mod step;
 #[cfg(test)]
 mod tests;
 
-pub use state::{FieldKind, StateField, STATE_LEN, STATE_VERSION};
+pub use state::{FieldKind, StateField, MAX_STATE_LEN, STATE_LEN, STATE_VERSION};
 pub use step::StepReport;
 
 /// Most planning intervals one `fmi2DoStep` may span: a longer step is
@@ -144,9 +145,18 @@ pub struct Model {
     reals: Vec<f64>,
     ints: Vec<i32>,
     bools: Vec<bool>,
+    /// The String variables (`power_table`).
+    strings: Vec<String>,
     phase: Phase,
     run: RunState,
+    /// The power table read at initialization (saved with the state, so
+    /// that a restored state does not read the file again).
+    table: Option<LoadedTable>,
     cfg: Option<Config>,
+    /// The FMU's `resources` folder, where a bare `power_table` file name
+    /// is looked for: of the instance, not of its state (kept by reset and
+    /// restore).
+    resources: Option<PathBuf>,
 }
 
 impl Default for Model {
@@ -170,21 +180,44 @@ impl Model {
         let mut reals = vec![0.0; N_REAL];
         let mut ints = vec![0; N_INT];
         let bools = vec![false; N_BOOL];
+        let mut strings = Vec::new();
         for s in var::scalars() {
+            if let Some(t) = s.text {
+                strings.push(t.to_string());
+            }
             let Some(x) = s.start else { continue };
             let idx = (s.vr - s.spec.ty.store().base()) as usize;
             match s.spec.ty.store() {
                 Store::Real => reals[idx] = x,
                 Store::Int => ints[idx] = x as i32,
-                Store::Bool => {}
+                Store::Bool | Store::String => {}
             }
         }
-        Model { reals, ints, bools, phase: Phase::Configuring, run: RunState::default(), cfg: None }
+        Model {
+            reals,
+            ints,
+            bools,
+            strings,
+            phase: Phase::Configuring,
+            run: RunState::default(),
+            table: None,
+            cfg: None,
+            resources: None,
+        }
     }
 
-    /// Back to the state right after instantiation (`fmi2Reset`).
+    /// Back to the state right after instantiation (`fmi2Reset`); the
+    /// resources folder stays.
     pub fn reset(&mut self) {
+        let resources = self.resources.take();
         *self = Model::new();
+        self.resources = resources;
+    }
+
+    /// Sets the FMU's `resources` folder (from the resource location given
+    /// at instantiation), where a bare `power_table` file name is looked for.
+    pub fn set_resources(&mut self, dir: Option<PathBuf>) {
+        self.resources = dir;
     }
 
     /// Current phase.
@@ -219,6 +252,33 @@ impl Model {
     pub fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
         Model::scalar(Store::Bool, vr, "fmi2GetBoolean")?;
         Ok(self.bools[(vr - var::BOOL_BASE) as usize])
+    }
+
+    /// Value of the String variable `vr`.
+    pub fn get_string(&self, vr: u32) -> Result<&str, ModelError> {
+        Model::scalar(Store::String, vr, "fmi2GetString")?;
+        Ok(&self.strings[(vr - var::STRING_BASE) as usize])
+    }
+
+    /// Sets the String variable `vr` (`power_table`, a fixed parameter:
+    /// before `fmi2ExitInitializationMode` only); at most
+    /// [`MAX_STRING_BYTES`] bytes, no NUL. The file it names is read at
+    /// `fmi2ExitInitializationMode`.
+    pub fn set_string(&mut self, vr: u32, x: &str) -> Result<(), ModelError> {
+        let s = Model::scalar(Store::String, vr, "fmi2SetString")?;
+        self.check_settable(s)?;
+        if x.len() > MAX_STRING_BYTES {
+            return err(format!(
+                "{} is {} bytes long, above the limit of {MAX_STRING_BYTES} bytes (a path)",
+                s.name,
+                x.len()
+            ));
+        }
+        if x.contains('\0') {
+            return err(format!("{} contains a NUL character", s.name));
+        }
+        self.strings[(vr - var::STRING_BASE) as usize] = x.to_string();
+        Ok(())
     }
 
     fn check_settable(&self, s: &var::Scalar) -> Result<(), ModelError> {
@@ -310,8 +370,9 @@ impl Model {
     /// are untrusted: everything is validated ([`state`]), and when they are
     /// refused the message names what was wrong and `self` is unchanged.
     pub fn restore(&mut self, bytes: &[u8]) -> Result<State, ModelError> {
-        let (machine, model) =
+        let (machine, mut model) =
             state::decode(bytes).map_err(|m| ModelError(format!("serialized FMU state refused: {m}")))?;
+        model.resources = self.resources.take();
         *self = model;
         Ok(machine)
     }

@@ -4,7 +4,8 @@
 //! reference block, name, causality, variability, type, unit, description,
 //! start, min/max, initial dependencies). The model stores values in three
 //! flat stores (Real, Integer incl. Enumeration, Boolean) whose offsets are
-//! computed from this table at compile time, and `modelDescription.xml` plus
+//! computed from this table at compile time (a fourth store holds the
+//! String parameter `power_table`), and `modelDescription.xml` plus
 //! `documentation/index.html` are generated from it ([`crate::xml`]).
 //!
 //! The FMI 3.0 interface is a view of the same table, not a second one
@@ -22,6 +23,10 @@ pub const GATES: usize = 18;
 pub const INT_BASE: u32 = 1000;
 /// First value reference of Boolean variables.
 pub const BOOL_BASE: u32 = 2000;
+/// First value reference of String variables (above FMI 3's `time`).
+pub const STRING_BASE: u32 = 4000;
+/// Longest value of a String variable (bytes): a path of `PATH_MAX`.
+pub const MAX_STRING_BYTES: usize = 4096;
 
 /// Identifies one row of [`SPECS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,6 +52,7 @@ pub enum Id {
     Sensor,
     Controller,
     Motion,
+    PowerTable,
     Wind,
     Setpoint,
     Altitude,
@@ -133,6 +139,8 @@ pub enum Ty {
     Enum(EnumType),
     /// `fmi2Boolean`.
     Boolean,
+    /// `fmi2String`.
+    String,
 }
 
 impl Ty {
@@ -142,6 +150,7 @@ impl Ty {
             Ty::Real => Store::Real,
             Ty::Integer | Ty::Count | Ty::Enum(_) => Store::Int,
             Ty::Boolean => Store::Bool,
+            Ty::String => Store::String,
         }
     }
 }
@@ -159,6 +168,8 @@ pub enum Fmi3Type {
     Enumeration(EnumType),
     /// `fmi3Boolean`.
     Boolean,
+    /// `fmi3String`.
+    String,
 }
 
 impl Fmi3Type {
@@ -170,6 +181,7 @@ impl Fmi3Type {
             Fmi3Type::UInt64 => "UInt64",
             Fmi3Type::Enumeration(_) => "Enumeration",
             Fmi3Type::Boolean => "Boolean",
+            Fmi3Type::String => "String",
         }
     }
 }
@@ -183,11 +195,12 @@ impl Ty {
             Ty::Count => Fmi3Type::UInt64,
             Ty::Enum(e) => Fmi3Type::Enumeration(e),
             Ty::Boolean => Fmi3Type::Boolean,
+            Ty::String => Fmi3Type::String,
         }
     }
 }
 
-/// The three value stores of the model.
+/// The four value stores of the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Store {
     /// `f64` values, value references `0..`.
@@ -196,6 +209,8 @@ pub enum Store {
     Int,
     /// `bool` values, value references `BOOL_BASE..`.
     Bool,
+    /// Text values, value references `STRING_BASE..`.
+    String,
 }
 
 impl Store {
@@ -205,6 +220,7 @@ impl Store {
             Store::Real => 0,
             Store::Int => INT_BASE,
             Store::Bool => BOOL_BASE,
+            Store::String => STRING_BASE,
         }
     }
 
@@ -215,6 +231,7 @@ impl Store {
             Store::Real => N_REAL,
             Store::Int => N_INT,
             Store::Bool => N_BOOL,
+            Store::String => N_STRING,
         }
     }
 }
@@ -236,6 +253,8 @@ pub enum Start {
     /// Entry `0` (hh), `1` (ht) or `2` (tt) of the Sigma estimated from the
     /// default record ([`crate::controller::default_sigma`]).
     Sigma(usize),
+    /// A text (String variables).
+    Text(&'static str),
 }
 
 /// One row of the table: a scalar (`count == 1`) or a per-gate array.
@@ -559,7 +578,7 @@ pub const SPECS: &[Spec] = &[
         ..out(Id::Altitude, "altitude", 1, Continuous, Ty::Real, Some("m"), "Altitude flown at the end of the last step")
     },
     out(Id::NetPower, "net_power", 1, Continuous, Ty::Real, Some("kW"), "Net power p1 - p2 - p3 over the last step (may be negative)"),
-    out(Id::P1, "p1", 1, Continuous, Ty::Real, Some("kW"), "Generated power k1 min(v_r, v)^3 over the last step"),
+    out(Id::P1, "p1", 1, Continuous, Ty::Real, Some("kW"), "Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table"),
     out(Id::P2, "p2", 1, Continuous, Ty::Real, Some("kW"), "Holding cost k2 v^2 over the last step"),
     out(
         Id::P3,
@@ -623,6 +642,22 @@ pub const SPECS: &[Spec] = &[
         None,
         "Whether the sensor configuration observes gate i in the current interval",
     ),
+    // --- a String parameter, last, so that the other rows keep their
+    // positions (and the indices of the FMI 2.0 ModelVariables) ---
+    Spec {
+        id: Id::PowerTable,
+        name: "power_table",
+        count: 1,
+        causality: Parameter,
+        variability: Fixed,
+        ty: Ty::String,
+        unit: None,
+        description: "Power table (METHOD.md section 12): a CSV file of the generated power P_gen(v, h) in kW, header v_m_s then one height (m) per column, one row per wind speed (m/s), bilinear in between; a path, or a file name inside the FMU's resources folder; read and checked at fmi2ExitInitializationMode (an error names its line and column); empty: the paper's k1 min(v_r, v)^3",
+        start: Start::Text(""),
+        min: None,
+        max: None,
+        initial_deps: &[],
+    },
 ];
 
 /// Index of `id` in [`SPECS`].
@@ -675,6 +710,8 @@ pub const N_REAL: usize = store_len(Store::Real);
 pub const N_INT: usize = store_len(Store::Int);
 /// Number of Boolean values.
 pub const N_BOOL: usize = store_len(Store::Bool);
+/// Number of String values.
+pub const N_STRING: usize = store_len(Store::String);
 
 /// Value reference of element `j` (0-based) of row `id`.
 pub const fn vr(id: Id, j: usize) -> u32 {
@@ -694,8 +731,10 @@ pub struct Scalar {
     pub name: String,
     /// Description, with the gate number for arrays.
     pub description: String,
-    /// Start value, resolved.
+    /// Start value, resolved (`None` for String variables: [`Scalar::text`]).
     pub start: Option<f64>,
+    /// Start value of a String variable.
+    pub text: Option<&'static str>,
 }
 
 /// Every scalar variable in model-description order (1-based index = position + 1).
@@ -711,13 +750,14 @@ pub fn scalars() -> &'static [Scalar] {
                 } else {
                     (format!("{}[{}]", spec.name, j + 1), format!("{} (gate {})", spec.description, j + 1))
                 };
-                let start = match spec.start {
-                    Start::None => None,
-                    Start::Value(x) => Some(x),
-                    Start::Gates { first, spacing } => Some(first + spacing * j as f64),
-                    Start::Sigma(e) => Some(sigma[e]),
+                let (start, text) = match spec.start {
+                    Start::None => (None, None),
+                    Start::Value(x) => (Some(x), None),
+                    Start::Gates { first, spacing } => (Some(first + spacing * j as f64), None),
+                    Start::Sigma(e) => (Some(sigma[e]), None),
+                    Start::Text(t) => (None, Some(t)),
                 };
-                v.push(Scalar { spec, element: j, vr: vr(spec.id, j), name, description, start });
+                v.push(Scalar { spec, element: j, vr: vr(spec.id, j), name, description, start, text });
             }
         }
         v
@@ -737,9 +777,9 @@ pub fn lookup(store: Store, vr: u32) -> Option<&'static Scalar> {
 
 /// Position in [`scalars`] of store slot `idx` (cached per store).
 fn position(store: Store, idx: usize) -> usize {
-    static CELL: std::sync::OnceLock<[Vec<usize>; 3]> = std::sync::OnceLock::new();
+    static CELL: std::sync::OnceLock<[Vec<usize>; 4]> = std::sync::OnceLock::new();
     let maps = CELL.get_or_init(|| {
-        let mut maps: [Vec<usize>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        let mut maps: [Vec<usize>; 4] = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
         for (p, s) in scalars().iter().enumerate() {
             maps[s.spec.ty.store() as usize].push(p);
         }
@@ -778,7 +818,9 @@ pub fn vars3() -> impl Iterator<Item = Var3> {
 pub fn lookup3(vr: u32) -> Option<Var3> {
     // A first-element value reference identifies its row; the store lookup
     // is O(1), and the row's first element must be this very scalar.
-    let store = if vr >= BOOL_BASE {
+    let store = if vr >= STRING_BASE {
+        Store::String
+    } else if vr >= BOOL_BASE {
         Store::Bool
     } else if vr >= INT_BASE {
         Store::Int
@@ -820,7 +862,9 @@ mod tests {
             assert!(seen.insert(s.vr), "duplicate vr {}", s.vr);
             assert_eq!(lookup(s.spec.ty.store(), s.vr).unwrap().name, s.name);
         }
-        assert_eq!(all.len(), N_REAL + N_INT + N_BOOL);
+        assert_eq!(all.len(), N_REAL + N_INT + N_BOOL + N_STRING);
+        assert_eq!(lookup(Store::String, STRING_BASE).unwrap().name, "power_table");
+        assert_eq!(lookup3(STRING_BASE).unwrap().ty(), Fmi3Type::String);
         assert!(lookup(Store::Real, N_REAL as u32).is_none());
         assert!(lookup(Store::Int, 0).is_none());
         assert!(lookup(Store::Bool, BOOL_BASE + N_BOOL as u32).is_none());
@@ -840,7 +884,9 @@ mod tests {
                 assert!(!matches!(s.spec.min, Some(m) if x < m), "{} start below min", s.name);
                 assert!(!matches!(s.spec.max, Some(m) if x > m), "{} start above max", s.name);
             }
-            assert_eq!(s.start.is_none(), s.spec.causality == Causality::Output, "{}", s.name);
+            let started = s.start.is_some() || s.text.is_some();
+            assert_eq!(!started, s.spec.causality == Causality::Output, "{}", s.name);
+            assert_eq!(s.text.is_some(), s.spec.ty == Ty::String, "{}", s.name);
         }
     }
 }

@@ -197,7 +197,7 @@ fn type_element(s: &Scalar) -> String {
         Ty::Enum(e) => {
             let _ = write!(a, r#" declaredType="{}""#, e.name());
         }
-        Ty::Integer | Ty::Count | Ty::Boolean => {}
+        Ty::Integer | Ty::Count | Ty::Boolean | Ty::String => {}
     }
     if s.spec.ty != Ty::Boolean {
         if let Some(m) = s.spec.min {
@@ -210,11 +210,15 @@ fn type_element(s: &Scalar) -> String {
     if let Some(x) = s.start {
         let _ = write!(a, r#" start="{}""#, num(x));
     }
+    if let Some(t) = s.text {
+        let _ = write!(a, r#" start="{}""#, escape(t));
+    }
     let tag = match s.spec.ty {
         Ty::Real => "Real",
         Ty::Integer | Ty::Count => "Integer",
         Ty::Enum(_) => "Enumeration",
         Ty::Boolean => "Boolean",
+        Ty::String => "String",
     };
     format!("<{tag}{a}/>")
 }
@@ -261,6 +265,7 @@ pub fn documentation_html() -> String {
                 Ty::Real => "Real".to_string(),
                 Ty::Integer | Ty::Count => "Integer".to_string(),
                 Ty::Boolean => "Boolean".to_string(),
+                Ty::String => "String".to_string(),
                 Ty::Enum(e) => {
                     let items: Vec<String> = e.items().iter().map(|(v, n, _)| format!("{v}={n}")).collect();
                     format!("Enumeration {} ({})", e.name(), items.join(", "))
@@ -275,6 +280,7 @@ pub fn documentation_html() -> String {
                         num(first + spacing * (spec.count - 1) as f64)
                     )
                 }
+                var::Start::Text(t) => format!("\"{t}\""),
                 _ => first.start.map(num).unwrap_or_default(),
             };
             let _ = writeln!(
@@ -298,18 +304,22 @@ pub fn documentation_html() -> String {
 
 /// The limits and the failure behaviour, with the numbers from the code.
 fn limits_html() -> String {
-    use crate::model::{MAX_ENERGY_KWH, MAX_STEP_INTERVALS, MAX_TIME_OVER_TAU, STATE_LEN, STATE_VERSION};
+    use crate::model::{
+        MAX_ENERGY_KWH, MAX_STATE_LEN, MAX_STEP_INTERVALS, MAX_TIME_OVER_TAU, STATE_LEN, STATE_VERSION,
+    };
+    use crate::variables::MAX_STRING_BYTES;
     use planner::config::limits::*;
     format!(
         r#"<h2>Limits and failure behaviour</h2>
 <p>An FMU runs inside its importer's process, so it never aborts, hangs, panics across the C ABI or leaks. Everything refused below returns <code>fmi2Error</code> after logging (category <code>logStatusError</code>, always on) a message that starts with the function's name and names what was refused.</p>
 <table><tr><th>what</th><th>limit</th><th>refused by</th></tr>
 <tr><td>parameters</td><td>the min/max of the tables below (taken from the planner's shared limits: altitude &le; {alt} m, tau in [{tau0}, {tau1}] s, r_max &le; {rmax} km/min, v_r and v_cap &le; {v} m/s, k1, k2, k3 &le; {k:e}, horizon &le; {hor}, samples &le; {smp}, sigma_hh and sigma_tt in [0, {sig}] m2/s2 and sigma_ht in [-{sig}, {sig}] m2/s2: <code>MAX_SIGMA</code> = MAX_SPEED_M_S<sup>2</sup>), enumeration items; together: the planner's <code>Params::validate</code>, at most {gates} operating gates and horizon &times; gates &times; samples &le; {fc} forecast values per epoch (<code>Params::check_work</code>), a positive semidefinite Sigma (|sigma_ht| &le; sqrt(sigma_hh sigma_tt), <code>check_sigma</code>)</td><td><code>fmi2SetReal</code>/<code>fmi2SetInteger</code> (single values), <code>fmi2ExitInitializationMode</code> (together)</td></tr>
+<tr><td><code>power_table</code></td><td>a text of at most {msb} bytes (a path; a bare file name is looked for in the FMU's <code>resources</code> folder first); the file a regular file of at most {tb} bytes, CSV as METHOD.md section 12 specifies (header <code>v_m_s</code> then heights strictly increasing, speeds strictly increasing and &ge; 0, at least two speeds, at most {ts} speeds and {th} heights, finite powers within &plusmn;{tp:e} kW); the message names the file, the line and the column</td><td><code>fmi2SetString</code> (the text), <code>fmi2ExitInitializationMode</code> (the file)</td></tr>
 <tr><td>wind inputs</td><td>finite, in [0, {v}] m/s</td><td><code>fmi2SetReal</code></td></tr>
 <tr><td>times</td><td>finite; stop after start; every time t (start, stop, the end of each step) within |t| &le; {tt:e} tau, so that the time tolerance 1e-9 (1 + |t|) stays below tau/100</td><td><code>fmi2SetupExperiment</code>, <code>fmi2ExitInitializationMode</code>, <code>fmi2DoStep</code></td></tr>
 <tr><td>one communication step</td><td>finite, &gt; 0, not past the stop time, and spanning at most {msi} planning intervals (<code>MAX_STEP_INTERVALS</code>: each interval end runs one planning epoch); with an internal controller, at most {work} work units per step (<code>MAX_STEP_WORK</code>: epochs &times; horizon &times; gates &times; (samples + {cell}), about 1-2 s), the message giving the longest step that fits; checked before any work</td><td><code>fmi2DoStep</code></td></tr>
 <tr><td>outputs</td><td>finite after every <code>fmi2OK</code>: a step that would leave a non-finite output fails with an internal error instead</td><td><code>fmi2DoStep</code></td></tr>
-<tr><td>FMU states</td><td>version {ver}, exactly {len} bytes: magic, version, length and a CRC-32 (IEEE) of the payload, checked before anything else is read; then the GUID, the machine state (only Instantiated, InitializationMode, StepComplete or Terminated, consistent with the model's phase), booleans 0 or 1, every parameter and input as the setters and <code>fmi2ExitInitializationMode</code> check them, finite times with start &le; time &le; stop, the time inside the interval its count k and tau give, gate indices among the operating gates, winds in [0, {v}] m/s, finite energies of magnitude &le; {e:e} kWh, consistent counts</td><td><code>fmi2DeSerializeFMUstate</code> (and <code>fmi2SetFMUstate</code>)</td></tr>
+<tr><td>FMU states</td><td>version {ver}, {len} bytes with an empty <code>power_table</code> and at most {maxlen} with one (the text and the table file's bytes as read at initialization, inside the checksummed payload): magic, version, length and a CRC-32 (IEEE) of the payload, checked before anything else is read; then the GUID, the machine state (only Instantiated, InitializationMode, StepComplete or Terminated, consistent with the model's phase), booleans 0 or 1, every parameter and input as the setters and <code>fmi2ExitInitializationMode</code> check them, finite times with start &le; time &le; stop, the time inside the interval its count k and tau give, gate indices among the operating gates, winds in [0, {v}] m/s, finite energies of magnitude &le; {e:e} kWh, consistent counts, every length within its limit and the bytes left, the power table parsed and checked as its file was</td><td><code>fmi2DeSerializeFMUstate</code> (and <code>fmi2SetFMUstate</code>)</td></tr>
 </table>
 <ul>
 <li>After a refused call the instance is Terminated (only <code>fmi2Reset</code>, <code>fmi2FreeInstance</code>, the getters and the FMU-state functions remain allowed), except for the FMU-state functions: a refused state leaves the instance exactly as it was, in its state, and the simulation can go on.</li>
@@ -334,6 +344,12 @@ fn limits_html() -> String {
         msi = MAX_STEP_INTERVALS,
         ver = STATE_VERSION,
         len = STATE_LEN,
+        maxlen = MAX_STATE_LEN,
+        msb = MAX_STRING_BYTES,
+        tb = MAX_TABLE_BYTES,
+        ts = MAX_TABLE_SPEEDS,
+        th = MAX_TABLE_HEIGHTS,
+        tp = MAX_TABLE_POWER_KW,
         e = MAX_ENERGY_KWH,
     )
 }
@@ -346,6 +362,7 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 <li>An interval completes when a step reaches its end. Then the sensor readings (time averages of the inputs at the observed gates) are final, <code>forecast_mean</code>/<code>forecast_std</code> give the persistence forecast for the next interval, and the internal controller's decision appears as <code>planned_altitude</code>.</li>
 <li><b>Step motion</b> (default): the altitude jumps at the start of the interval; <code>p1</code>, <code>p2</code>, <code>p3</code> are held at their interval values (<code>p3 = k3 v^2 |u|</code>), so any communication step that divides <code>tau</code> reproduces the season simulator exactly.</li>
 <li><b>Ramp motion</b>: the altitude moves toward the gate at <code>r_max</code>; the hub wind is interpolated linearly between gates at the step's mid altitude; <code>p3 = k3 v^2 |dh/dt| tau</code> (dh/dt in km/s). Results converge as the step shrinks. Sensors observe relative to the interval's target gate.</li>
+<li><b>Power table</b> (METHOD.md section 12): with <code>power_table</code> empty (the default) the generated power is the paper's <code>p1 = k1 min(v_r, v)^3</code>; with a file, <code>p1 = P_gen(v, h)</code> read from it (linear in v between rows, then in h between columns, the end row or column outside them; <code>k1</code> and <code>v_r</code> unused), and <code>p2</code>, <code>p3</code> as before. The file is read once, at <code>fmi2ExitInitializationMode</code>, and saved in FMU states, so that a restored state computes with the table it was saved with.</li>
 <li><b>Parameters</b> (limits below) are checked at <code>fmi2SetReal</code>/<code>fmi2SetInteger</code> against their declared min/max and enumeration items, and all together at <code>fmi2ExitInitializationMode</code> (the planner's own validation, strictly increasing gate heights, at least two gates within [<code>h_min</code>, <code>h_max</code>], <code>alpha</code> in (0, 1], a positive semidefinite Sigma); a refused value returns <code>fmi2Error</code> with a message naming it. The Sigma defaults are estimated from the planner's embedded default record, so an FMU at its defaults forecasts as <code>awe run</code> does.</li>
 <li>The FMU reports power and energy, not the actualized power ratio of METHOD.md section 8: that ratio is a study metric (mean net power over the omniscient optimum's, <code>awe run --baseline omniscient</code>), and it is undefined (<code>null</code>, printed <code>n/a</code>) when the omniscient mean net power is not positive.</li>
 <li>Outputs change only in <code>fmi2DoStep</code> and describe the last step; <code>energy</code> is cumulative net energy in kWh. Readings of unobserved gates are 0 with <code>observed[i] = false</code>.</li>
@@ -399,7 +416,9 @@ mod tests {
         let h = documentation_html();
         for needle in [
             format!("at most {} planning intervals", crate::model::MAX_STEP_INTERVALS),
-            format!("exactly {} bytes", crate::model::STATE_LEN),
+            format!("{} bytes with an empty <code>power_table</code>", crate::model::STATE_LEN),
+            format!("at most {} with one", crate::model::MAX_STATE_LEN),
+            format!("at most {} speeds", planner::config::limits::MAX_TABLE_SPEEDS),
             format!("horizon &le; {}", planner::config::limits::MAX_HORIZON),
             format!("at most {} work units per step", planner::config::limits::MAX_STEP_WORK),
             format!("sigma_ht in [-{0}, {0}]", planner::config::limits::MAX_SIGMA),

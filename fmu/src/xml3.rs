@@ -2,7 +2,7 @@
 //! table as the FMI 2.0 one ([`crate::xml`]), through its FMI 3 view
 //! ([`var::vars3`]): one variable per row, the per-gate rows as arrays of
 //! [`var::GATES`] elements (`<Dimension start="18"/>`), FMI 3 types
-//! (`Float64`, `Int32`, `UInt64`, `Enumeration`, `Boolean`) and the
+//! (`Float64`, `Int32`, `UInt64`, `Enumeration`, `Boolean`, `String`) and the
 //! independent variable `time`.
 //!
 //! The `instantiationToken` is the hash of this description written with a
@@ -24,7 +24,7 @@ fn vrs_of(ids: &[var::Id]) -> String {
 
 /// The start value(s) of a variable: one number, or one per array element.
 fn start_of(x: &Var3) -> Option<String> {
-    if matches!(x.spec.start, Start::None) {
+    if matches!(x.spec.start, Start::None | Start::Text(_)) {
         return None;
     }
     let elems: Vec<String> = var::scalars()
@@ -79,7 +79,12 @@ fn variable(w: &mut String, x: &Var3) {
         let _ = write!(a, r#" start="{s}""#);
     }
     let tag = ty.name();
-    if spec.count == 1 {
+    if let Start::Text(t) = spec.start {
+        // FMI 3.0 gives a String's start as a child element.
+        let _ = writeln!(w, "    <{tag}{a}>");
+        let _ = writeln!(w, r#"      <Start value="{}"/>"#, escape(t));
+        let _ = writeln!(w, "    </{tag}>");
+    } else if spec.count == 1 {
         let _ = writeln!(w, "    <{tag}{a}/>");
     } else {
         let _ = writeln!(w, "    <{tag}{a}>");

@@ -217,10 +217,28 @@ fn bad_arguments_return_error_with_a_message() {
     reset(&fmu);
     fmu.init(c, None);
     let mut sv: fmi2String = null();
-    expect_error(20, ffi!(get_string(c, &b, 1, &mut sv)), "no String variables");
+    expect_error(20, ffi!(get_string(c, &b, 1, &mut sv)), "unknown value reference 2000 for fmi2GetString");
     reset(&fmu);
     fmu.init(c, None);
     assert_eq!(ffi!(get_string(c, null(), 0, null_mut())), fmi2OK);
+    // The String parameter power_table: empty by default, set before
+    // initialization, read back as set, fixed after it.
+    let set_string = sym!(fmu, fmi2SetString: unsafe extern "C" fn(C, Vr, usize, *const fmi2String) -> fmi2Status);
+    let s = awe_fmu::variables::STRING_BASE;
+    assert_eq!(ffi!(get_string(c, &s, 1, &mut sv)), fmi2OK);
+    // SAFETY: the FMU returned a NUL-terminated string, valid until the next call.
+    assert_eq!(unsafe { std::ffi::CStr::from_ptr(sv) }.to_bytes(), b"");
+    expect_error(20, ffi!(set_string(c, &s, 1, &c"kite.csv".as_ptr())), "parameter `power_table` is fixed");
+    reset(&fmu);
+    assert_eq!(ffi!(set_string(c, &s, 1, &c"kite.csv".as_ptr())), fmi2OK);
+    assert_eq!(fmu.setup(c, 0.0, None), fmi2OK);
+    assert_eq!(fmu.unit(c, "fmi2EnterInitializationMode"), fmi2OK);
+    assert_eq!(ffi!(get_string(c, &s, 1, &mut sv)), fmi2OK);
+    // SAFETY: as above.
+    assert_eq!(unsafe { std::ffi::CStr::from_ptr(sv) }.to_bytes(), b"kite.csv");
+    expect_error(20, ffi!(set_string(c, &s, 1, &null())), "must not be NULL");
+    reset(&fmu);
+    fmu.init(c, None);
 
     // Unsupported functions.
     let dd = sym!(fmu, fmi2GetDirectionalDerivative: unsafe extern "C" fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> fmi2Status);

@@ -313,7 +313,7 @@ fn null_pointers_unknown_value_references_and_wrong_sizes() {
         ("`time` is the independent variable", Box::new(|f, c| f.set_f64(c, &[TIME_VR], &[1.0]))),
         ("wind speed must be finite", Box::new(move |f, c| f.set_f64(c, &[wind], &[f64::NAN; GATES]))),
         (
-            "this FMU has no String variables",
+            "a Float64 variable: use fmi3GetFloat64/fmi3SetFloat64",
             Box::new(|f, c| {
                 let g = sym!(f, fmi3GetString: Get3<*const c_char>);
                 let mut s = [null::<c_char>()];

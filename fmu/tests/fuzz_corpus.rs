@@ -49,6 +49,25 @@ fn seeds() -> Vec<(&'static str, Vec<u8>)> {
     m.do_step(t, 600.0).unwrap();
     v.push(("seed-running-mid-interval.bin", m.save(State::StepComplete)));
     v.push(("seed-terminated.bin", m.save(State::Terminated)));
+    // With a power table (METHOD.md section 12): the state carries its text
+    // and bytes. A bare name, read from a folder of this process alone, so
+    // that the seed's bytes do not depend on the process.
+    let dir = std::env::temp_dir().join(format!("awe-fmu-corpus-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("table.csv"), "v_m_s,150,1000\n0,-1,-1\n5,4,6\n12,60,80\n").unwrap();
+    let mut m = Model::new();
+    m.setup_experiment(0.0, Some(48.0 * 1800.0)).unwrap();
+    m.set_resources(Some(dir.clone()));
+    m.set_string(awe_fmu::variables::STRING_BASE, "table.csv").unwrap();
+    m.set_integer(vr(Id::Controller, 0), 2).unwrap();
+    m.exit_initialization().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    for k in 0..2 {
+        winds(&mut m, k);
+        let t = m.time();
+        m.do_step(t, 1800.0).unwrap();
+    }
+    v.push(("seed-running-power-table.bin", m.save(State::StepComplete)));
     v
 }
 

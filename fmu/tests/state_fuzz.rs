@@ -214,11 +214,35 @@ fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
     assert_eq!(fmu.do_step(c, 9.0 * 600.0, 600.0), fmi2OK);
     out.push(("running mid-interval, internal EE, ramp", fmu.state_bytes(c)));
     fmu.free(c);
+    // With a power table (METHOD.md section 12): the state holds the text
+    // of `power_table` and the table's bytes after the fixed fields.
+    let table = std::env::temp_dir().join(format!("awe-fmu-fuzz-{}-{}.csv", std::process::id(), batch()));
+    std::fs::write(&table, TABLE).unwrap();
+    let c = fmu.instantiate(&cb);
+    assert_eq!(fmu.set_string(c, awe_fmu::variables::STRING_BASE, table.to_str().unwrap()), fmi2OK);
+    assert_eq!(fmu.set_int(c, vr(Id::Controller, 0), 2), fmi2OK);
+    fmu.init(c, None);
+    std::fs::remove_file(&table).unwrap();
+    for k in 0..3 {
+        winds(fmu, c, k);
+        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
+    }
+    winds(fmu, c, 3);
+    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
+    out.push(("running mid-interval with a power table, internal EE", fmu.state_bytes(c)));
+    fmu.free(c);
     for (name, b) in &out {
-        assert_eq!(b.len(), STATE_LEN, "{name}");
+        let extra = if name.contains("power table") { table.to_str().unwrap().len() + TABLE.len() } else { 0 };
+        assert_eq!(b.len(), STATE_LEN + extra, "{name}");
     }
     out
 }
+
+/// The power table of the base state that has one: negative in light wind,
+/// rising with height.
+const TABLE: &str = "v_m_s,150,500,1000\n0,-1,-1,-1\n4,2,3,4\n9,25,32,40\n12,55,66,80\n40,55,66,80\n";
+/// The base state with a power table.
+const WITH_TABLE: usize = 6;
 
 /// The reference state every case starts from (and returns to when refused).
 const REFERENCE: usize = 5;
@@ -243,6 +267,9 @@ enum Mutation {
     RandomSealed { seed: u64 },
     /// One field set to `value` (its little-endian bytes) and resealed.
     Field { field: usize, value: u64 },
+    /// The byte `back` bytes before the end set to `value` and resealed
+    /// (the texts and the power table at the end of a state).
+    Poke { back: usize, value: u8 },
 }
 
 #[derive(Debug, Clone)]
@@ -276,8 +303,8 @@ fn cases(layout: &[StateField], n_bases: usize) -> Vec<Case> {
         }
     }
     // one bit in every field of the reference state, and random ones elsewhere
-    for f in layout {
-        let byte = f.offset + rng.below(f.kind.len().max(1));
+    for f in layout.iter().filter(|f| !f.kind.is_empty()) {
+        let byte = f.offset + rng.below(f.kind.len());
         v.push(Case { base: REFERENCE, m: Mutation::Flip { byte, bit: rng.below(8) as u8 } });
     }
     for _ in 0..300 {
@@ -309,6 +336,22 @@ fn cases(layout: &[StateField], n_bases: usize) -> Vec<Case> {
     }
     for _ in 0..60 {
         v.push(Case { base: rng.below(n_bases), m: Mutation::RandomSealed { seed: rng.next() } });
+    }
+    // the power table's state: flips anywhere in it (the checksum), and its
+    // last bytes (lengths, path, table) edited behind a valid checksum
+    for _ in 0..60 {
+        v.push(Case {
+            base: WITH_TABLE,
+            m: Mutation::Flip { byte: STATE_LEN + rng.below(TABLE.len()), bit: rng.below(8) as u8 },
+        });
+    }
+    let tail = TABLE.len() + 80;
+    for _ in 0..120 {
+        let value = [b'0', b'9', b',', b'\n', b'-', b'x', 0, 0xff, b'.', b'e'][rng.below(10)];
+        v.push(Case { base: WITH_TABLE, m: Mutation::Poke { back: 1 + rng.below(tail), value } });
+    }
+    for len in [STATE_LEN, STATE_LEN + 4, STATE_LEN + TABLE.len()] {
+        v.push(Case { base: WITH_TABLE, m: Mutation::Truncate { len } });
     }
     // field-aware: every field of the reference state at every special value;
     // every third field of the other bases
@@ -360,6 +403,13 @@ fn apply(case: &Case, bases: &[(&str, Vec<u8>)], layout: &[StateField]) -> Vec<u
             let mut rng = Rng(seed);
             let mut b = base.clone();
             b[HEADER_LEN..].iter_mut().for_each(|x| *x = rng.next() as u8);
+            reseal(&mut b);
+            b
+        }
+        Mutation::Poke { back, value } => {
+            let mut b = base.clone();
+            let at = b.len() - back;
+            b[at] = value;
             reseal(&mut b);
             b
         }

@@ -48,6 +48,7 @@ _PARAMS = {
     "h_start": "h_start",
     "horizon": "horizon",
     "samples": "samples",
+    "power_table": "power_table",
 }
 
 
@@ -223,7 +224,10 @@ def simulate(
         ``expected_energy`` (``ee``), ``ucb`` (needs `alpha`) or
         ``probability_of_improvement`` (``pi``); ``-`` or ``_`` alike.
     params : Params or dict, optional
-        Parameters (default: METHOD.md's table); ``tau_s`` is the FMU's ``tau``.
+        Parameters (default: METHOD.md's table); ``tau_s`` is the FMU's
+        ``tau``; a ``power_table`` read from a file goes to the FMU's
+        ``power_table`` parameter as that file's absolute path (a table
+        given as a DataFrame or arrays has no file: ValueError).
     step : float, optional
         Communication step (s), a divisor of ``tau_s`` (default: ``tau_s``).
     alpha : float, optional
@@ -281,6 +285,8 @@ def simulate(
         raise ValueError(f"params: the FMU has no parameter for {', '.join(unknown)}; simulate it with awe.run")
     hh, ht, tt = _awe.estimate_sigma(rec, p)
     start: Dict[str, Any] = {_PARAMS[k]: v for k, v in given.items() if k in _PARAMS and v is not None}
+    if "power_table" in start:
+        start["power_table"] = _table_file(p)
     start.update(
         sensor=_item(kinds, "Sensor", "sensor", sensor),
         controller=ctl,
@@ -328,6 +334,26 @@ def simulate(
     for name, column in OUTPUTS.items():
         frame[column] = rows[name]
     return frame
+
+
+def _table_file(p: Params) -> str:
+    """The absolute path of `p`'s power table file, for the FMU's
+    ``power_table`` (which reads the file itself at initialization): the
+    file `p` read, unchanged since."""
+    import hashlib
+    import os
+
+    info = p.power()
+    path = info["path"]
+    if not os.path.isfile(path):
+        raise ValueError(
+            f"params: power_table = {path!r} is not a file: the FMU reads its power table from a file; "
+            "write the table (v_m_s, then one column per height) and give its path"
+        )
+    with open(path, "rb") as f:
+        if hashlib.sha256(f.read()).hexdigest() != info["sha256"]:
+            raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
+    return os.path.abspath(path)
 
 
 def feeder(table: np.ndarray, tau: float) -> Any:

@@ -9,8 +9,8 @@
 
 use super::guard::{self, FmiStatus};
 use super::instance::{
-    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    set_debug_logging, set_fmu_state, Instance,
+    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, get_strings, serialize_fmu_state,
+    set_debug_logging, set_fmu_state, set_strings, Instance,
 };
 use super::log::{c_message, Level, Sink};
 use super::{fmi_functions, non_null, slice, slice_mut};
@@ -158,7 +158,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
-    _fmuResourceLocation: fmi2String,
+    fmuResourceLocation: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
@@ -205,7 +205,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 identity::GUID
             ));
         }
-        guard::register(Instance::new(Box::new(logger), loggingOn != 0))
+        let resources = if fmuResourceLocation.is_null() {
+            None
+        } else {
+            // SAFETY: non-null and NUL-terminated by the caller's contract.
+            super::path_of_file_uri(&unsafe { CStr::from_ptr(fmuResourceLocation) }.to_string_lossy())
+        };
+        guard::register(Instance::new(Box::new(logger), loggingOn != 0, resources))
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -305,13 +311,18 @@ fmi_functions! {
         unsafe { get(i, vr, nvr, value, |m, r| m.get_boolean(r).map(c_int::from)) }
     }
 
-    /// `fmi2GetString`: this FMU has no String variables.
+    /// `fmi2GetString` (`power_table`): the texts stay valid until the
+    /// next call on the instance.
     ///
     /// # Safety
     /// `vr` and `value` must be NULL or point to `nvr` elements.
     unsafe fn fmi2GetString(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) { mask: GETTABLE } |i| {
         // SAFETY: forwarded contract.
-        unsafe { get(i, vr, nvr, value, |_, r| no_string(r)) }
+        let vr = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: forwarded contract.
+        let value = unsafe { slice_mut(value, nvr, "value") }?;
+        get_strings(i, vr, value)?;
+        Ok(fmi2OK)
     }
 
     /// `fmi2SetReal`.
@@ -341,13 +352,20 @@ fmi_functions! {
         unsafe { set(i, vr, nvr, value, |m, r, v| m.set_boolean(r, v != 0)) }
     }
 
-    /// `fmi2SetString`: this FMU has no String variables.
+    /// `fmi2SetString` (`power_table`, a fixed parameter: before
+    /// `fmi2ExitInitializationMode`).
     ///
     /// # Safety
-    /// `vr` and `value` must be NULL or point to `nvr` elements.
+    /// `vr` and `value` must be NULL or point to `nvr` elements, each
+    /// string NULL or NUL-terminated.
     unsafe fn fmi2SetString(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) { mask: SETTABLE } |i| {
         // SAFETY: forwarded contract.
-        unsafe { set(i, vr, nvr, value, |_, r, _| no_string(r)) }
+        let vr = unsafe { slice(vr, nvr, "vr") }?;
+        // SAFETY: forwarded contract.
+        let value = unsafe { slice(value, nvr, "value") }?;
+        // SAFETY: forwarded contract.
+        unsafe { set_strings(i, vr, value) }?;
+        Ok(fmi2OK)
     }
 
     /// `fmi2GetFMUstate`: saves the complete state.
@@ -569,11 +587,6 @@ unsafe fn set<T: Copy>(
         f(&mut i.model, r, v).map_err(|e| e.0)?;
     }
     Ok(fmi2OK)
-}
-
-/// The refusal of every String value reference.
-fn no_string<T>(r: u32) -> Result<T, ModelError> {
-    Err(ModelError(format!("unknown value reference {r}: this FMU has no String variables")))
 }
 
 /// Shared body of the status inquiries: writes `known`, the value of the

@@ -27,8 +27,8 @@
 
 use super::guard::{self, FmiStatus};
 use super::instance::{
-    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, serialize_fmu_state,
-    set_debug_logging, set_fmu_state, Instance,
+    deserialize_fmu_state, do_step, fmu_state_size, free_fmu_state, get_fmu_state, get_strings, serialize_fmu_state,
+    set_debug_logging, set_fmu_state, set_strings, Instance,
 };
 use super::log::{c_message, Level, Sink};
 use super::{fmi_functions, non_null, slice, slice_mut};
@@ -224,7 +224,7 @@ fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str, 
 pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     instanceName: fmi3String,
     instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
+    resourcePath: fmi3String,
     _visible: fmi3BooleanIn,
     loggingOn: fmi3BooleanIn,
     eventModeUsed: fmi3BooleanIn,
@@ -269,7 +269,14 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             );
             return refuse(logMessage, env, F, &msg);
         }
-        guard::register(Instance::new(Box::new(Logger { logger: logMessage, env }), loggingOn != 0))
+        let resources = if resourcePath.is_null() {
+            None
+        } else {
+            // SAFETY: non-null and NUL-terminated by the caller's contract.
+            let dir = unsafe { CStr::from_ptr(resourcePath) }.to_string_lossy().into_owned();
+            (!dir.is_empty()).then(|| std::path::PathBuf::from(dir))
+        };
+        guard::register(Instance::new(Box::new(Logger { logger: logMessage, env }), loggingOn != 0, resources))
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -343,6 +350,7 @@ enum Access {
     Int64,
     UInt64,
     Boolean,
+    String,
 }
 
 impl Access {
@@ -353,6 +361,7 @@ impl Access {
             Fmi3Type::UInt64 => Access::UInt64,
             Fmi3Type::Enumeration(_) => Access::Int64,
             Fmi3Type::Boolean => Access::Boolean,
+            Fmi3Type::String => Access::String,
         }
     }
 
@@ -363,6 +372,7 @@ impl Access {
             Access::Int64 => "Int64",
             Access::UInt64 => "UInt64",
             Access::Boolean => "Boolean",
+            Access::String => "String",
         }
     }
 }
@@ -667,15 +677,21 @@ fmi_functions! {
         unsafe { get3(i, vr, nvr, values, nValues, Access::Boolean, Model::get_boolean) }
     }
 
-    /// `fmi3GetString`: no String variables.
+    /// `fmi3GetString` (`power_table`): the texts stay valid until the
+    /// next call on the instance.
     ///
     /// # Safety
-    /// `vr` must be NULL or point to `nvr` elements.
-    unsafe fn fmi3GetString(vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3String, nValues: usize) {
+    /// `vr` must be NULL or point to `nvr` elements, `values` to `nValues`.
+    unsafe fn fmi3GetString(vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3String, nValues: usize) {
         mask: GETTABLE3,
-    } |_| {
+    } |i| {
         // SAFETY: forwarded contract.
-        unsafe { none_of(vr, nvr, nValues, "String") }
+        let vrs = unsafe { slice(vr, nvr, "valueReferences") }?;
+        resolve_all(vrs, Access::String, nValues)?;
+        // SAFETY: forwarded contract.
+        let out = unsafe { slice_mut(values, nValues, "values") }?;
+        get_strings(i, vrs, out)?;
+        Ok(fmi3OK)
     }
 
     /// `fmi3GetBinary`: no Binary variables.
@@ -818,15 +834,23 @@ fmi_functions! {
         unsafe { set3(i, vr, nvr, values, nValues, Access::Boolean, |m, r, x| m.set_boolean(r, x != 0)) }
     }
 
-    /// `fmi3SetString`: no String variables.
+    /// `fmi3SetString` (`power_table`, a fixed parameter: before
+    /// `fmi3ExitInitializationMode`).
     ///
     /// # Safety
-    /// `vr` must be NULL or point to `nvr` elements.
-    unsafe fn fmi3SetString(vr: *const fmi3ValueReference, nvr: usize, _values: *const fmi3String, nValues: usize) {
+    /// `vr` must be NULL or point to `nvr` elements, `values` to `nValues`
+    /// strings, each NULL or NUL-terminated.
+    unsafe fn fmi3SetString(vr: *const fmi3ValueReference, nvr: usize, values: *const fmi3String, nValues: usize) {
         mask: SETTABLE3,
-    } |_| {
+    } |i| {
         // SAFETY: forwarded contract.
-        unsafe { none_of(vr, nvr, nValues, "String") }
+        let vrs = unsafe { slice(vr, nvr, "valueReferences") }?;
+        resolve_all(vrs, Access::String, nValues)?;
+        // SAFETY: forwarded contract.
+        let values = unsafe { slice(values, nValues, "values") }?;
+        // SAFETY: forwarded contract.
+        unsafe { set_strings(i, vrs, values) }?;
+        Ok(fmi3OK)
     }
 
     /// `fmi3SetBinary`: no Binary variables.

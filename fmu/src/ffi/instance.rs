@@ -9,7 +9,7 @@ use crate::identity::{LOG_CATEGORIES, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
 use crate::machine::{Function, State};
 use crate::model::Model;
 use std::collections::HashSet;
-use std::ffi::{c_char, c_void, CStr};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
@@ -26,6 +26,9 @@ pub(crate) struct Instance {
     pub(crate) model: Model,
     /// FMU states handed out by this instance and not yet freed.
     fmu_states: HashSet<usize>,
+    /// The texts of the last String getter call: the pointers it returned
+    /// point into them, valid until the next call (FMI 2.0 section 2.1.7).
+    texts: Vec<CString>,
 }
 
 /// A saved FMU state: the model's bytes ([`Model::save`]), which carry the
@@ -35,16 +38,21 @@ struct Snapshot {
 }
 
 impl Instance {
-    /// A new instance in state Instantiated that logs through `sink`.
-    pub(crate) fn new(sink: Box<dyn Sink>, logging_on: bool) -> Instance {
+    /// A new instance in state Instantiated that logs through `sink`, with
+    /// the FMU's resources folder `resources` (where a bare `power_table`
+    /// file name is looked for).
+    pub(crate) fn new(sink: Box<dyn Sink>, logging_on: bool, resources: Option<std::path::PathBuf>) -> Instance {
+        let mut model = Model::new();
+        model.set_resources(resources);
         Instance {
             sink,
             logging_on,
             categories: [true; LOG_CATEGORIES.len()],
             released: Arc::new(AtomicBool::new(false)),
             state: State::Instantiated,
-            model: Model::new(),
+            model,
             fmu_states: HashSet::new(),
+            texts: Vec::new(),
         }
     }
 
@@ -116,6 +124,38 @@ pub(crate) unsafe fn set_debug_logging(
         if cats.is_empty() || listed {
             *flag = on;
         }
+    }
+    Ok(())
+}
+
+/// Shared body of the String getters: the texts of `vrs` into `out`, as
+/// pointers that stay valid until the next call on the instance.
+pub(crate) fn get_strings(i: &mut Instance, vrs: &[u32], out: &mut [*const c_char]) -> Result<(), String> {
+    let mut texts = Vec::with_capacity(vrs.len());
+    for &r in vrs {
+        let text = i.model.get_string(r).map_err(|e| e.0)?;
+        // The model refuses NUL in its texts, so this cannot fail.
+        texts.push(CString::new(text).map_err(|_| format!("value reference {r}: the text holds a NUL"))?);
+    }
+    i.texts = texts;
+    for (o, t) in out.iter_mut().zip(&i.texts) {
+        *o = t.as_ptr();
+    }
+    Ok(())
+}
+
+/// Shared body of the String setters: each of `values` (NUL-terminated
+/// UTF-8) into the variable of the same index in `vrs`.
+///
+/// # Safety
+/// Every pointer of `values` must be NULL or NUL-terminated.
+pub(crate) unsafe fn set_strings(i: &mut Instance, vrs: &[u32], values: &[*const c_char]) -> Result<(), String> {
+    for (&r, &p) in vrs.iter().zip(values) {
+        non_null(p, "value[i]")?;
+        // SAFETY: non-null, NUL-terminated by contract.
+        let text = unsafe { CStr::from_ptr(p) };
+        let text = text.to_str().map_err(|_| format!("value reference {r}: the text is not UTF-8"))?;
+        i.model.set_string(r, text).map_err(|e| e.0)?;
     }
     Ok(())
 }

@@ -56,6 +56,30 @@ pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// The folder of a `file:` URI (FMI 2.0's `fmuResourceLocation`:
+/// `file:///dir`, `file://localhost/dir` or `file:/dir`, percent-encoded);
+/// `None` for another scheme or a malformed escape.
+pub(crate) fn path_of_file_uri(uri: &str) -> Option<std::path::PathBuf> {
+    let rest = match uri.strip_prefix("file://") {
+        Some(r) => r.strip_prefix("localhost").unwrap_or(r),
+        None => uri.strip_prefix("file:")?,
+    };
+    if !rest.starts_with('/') {
+        return None;
+    }
+    let mut bytes = Vec::with_capacity(rest.len());
+    let mut it = rest.bytes();
+    while let Some(b) = it.next() {
+        if b == b'%' {
+            let hex = [it.next()?, it.next()?];
+            bytes.push(u8::from_str_radix(std::str::from_utf8(&hex).ok()?, 16).ok()?);
+        } else {
+            bytes.push(b);
+        }
+    }
+    Some(std::path::PathBuf::from(String::from_utf8(bytes).ok()?))
+}
+
 pub(crate) fn non_null<T>(p: *const T, what: &str) -> Result<(), String> {
     if p.is_null() {
         Err(format!("argument `{what}` must not be NULL"))
@@ -125,3 +149,19 @@ macro_rules! fmi_functions {
     };
 }
 pub(crate) use fmi_functions;
+
+#[cfg(test)]
+mod tests {
+    use super::path_of_file_uri;
+    use std::path::PathBuf;
+
+    #[test]
+    fn file_uris_give_their_folder() {
+        assert_eq!(path_of_file_uri("file:///tmp/fmu/resources"), Some(PathBuf::from("/tmp/fmu/resources")));
+        assert_eq!(path_of_file_uri("file://localhost/a%20b/"), Some(PathBuf::from("/a b/")));
+        assert_eq!(path_of_file_uri("file:/x"), Some(PathBuf::from("/x")));
+        for bad in ["http://x/y", "file://host/x", "file:///a%2", "file:///a%zz", "relative"] {
+            assert_eq!(path_of_file_uri(bad), None, "{bad}");
+        }
+    }
+}

@@ -7,8 +7,29 @@ use super::{err, Model, ModelError, MAX_TIME_OVER_TAU};
 use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::variables::{self as var, Id, GATES};
 use planner::config::check_sigma;
+use planner::config::limits::MAX_TABLE_BYTES;
 use planner::num::Num;
+use planner::power::{PowerModel, PowerTable};
 use planner::{Grid, Params};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The power table of a run (METHOD.md section 12): the file's bytes as
+/// read at initialization (what a saved state holds) and the table parsed
+/// from them, named by the `power_table` parameter as given.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct LoadedTable {
+    pub(super) bytes: Vec<u8>,
+    pub(super) table: Arc<PowerTable>,
+}
+
+impl LoadedTable {
+    /// Parses `bytes` as the table `name` (the `power_table` parameter).
+    pub(super) fn parse(name: &str, bytes: Vec<u8>) -> Result<LoadedTable, String> {
+        let table = PowerTable::parse(name, &bytes).map_err(|e| e.to_string())?;
+        Ok(LoadedTable { bytes, table: Arc::new(table) })
+    }
+}
 
 /// Configuration derived from the parameters at initialization (not saved:
 /// rebuilt from the stored parameter values on restore).
@@ -42,7 +63,10 @@ impl Model {
             v_cap: r(Id::VCap),
             samples: i(Id::Samples).max(0) as usize,
             h_start: Some(r(Id::HStart)),
-            power: planner::power::PowerModel::Paper,
+            power: match &self.table {
+                Some(t) => PowerModel::Table(t.table.clone()),
+                None => PowerModel::Paper,
+            },
         };
         params.validate().map_err(|e| ModelError(format!("invalid parameter: {e}")))?;
         let mut gate_heights = [0.0; GATES];
@@ -76,6 +100,56 @@ impl Model {
             operating[rec] = Some(j);
         }
         Ok(Config { params, grid, sensor, kind, motion, operating, gate_heights, policy })
+    }
+}
+
+impl Model {
+    /// Where the `power_table` parameter `given` is read from: as given when
+    /// absolute; else the file of that name in the FMU's resources folder
+    /// when there is one; else relative to the working directory.
+    fn table_path(&self, given: &str) -> PathBuf {
+        let p = Path::new(given);
+        if p.is_absolute() {
+            return p.to_path_buf();
+        }
+        match &self.resources {
+            Some(dir) if dir.join(p).is_file() => dir.join(p),
+            _ => p.to_path_buf(),
+        }
+    }
+
+    /// Reads and checks the table the `power_table` parameter names (none
+    /// when it is empty): a regular file (a FIFO or a device is refused from
+    /// its metadata, before it could block the host) of at most
+    /// `MAX_TABLE_BYTES`, parsed as METHOD.md section 12 specifies; an error
+    /// names the file, and the line and column of a bad cell.
+    pub(super) fn load_table(&self) -> Result<Option<LoadedTable>, ModelError> {
+        use std::io::Read as _;
+        let given = &self.strings[var::offset(Id::PowerTable)];
+        if given.is_empty() {
+            return Ok(None);
+        }
+        let path = self.table_path(given);
+        let refuse = |why: String| {
+            let looked = match &self.resources {
+                Some(dir) if !Path::new(given).is_absolute() => {
+                    format!(" (looked for in the FMU's resources folder {} and as given)", dir.display())
+                }
+                _ => String::new(),
+            };
+            ModelError(format!("invalid parameter: power_table = \"{given}\": {}: {why}{looked}", path.display()))
+        };
+        let meta = std::fs::metadata(&path).map_err(|e| refuse(e.to_string()))?;
+        if !meta.is_file() {
+            return Err(refuse("not a regular file".into()));
+        }
+        let mut bytes = Vec::new();
+        std::fs::File::open(&path)
+            .and_then(|f| f.take(MAX_TABLE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| refuse(e.to_string()))?;
+        let t = LoadedTable::parse(given, bytes)
+            .map_err(|e| ModelError(format!("invalid parameter: power_table (read from {}): {e}", path.display())))?;
+        Ok(Some(t))
     }
 }
 

@@ -3,7 +3,8 @@
 //! untrusted input (importers keep it in files), so [`decode`] refuses
 //! anything [`encode`] could not have written for a reachable instance.
 //!
-//! Layout (little-endian, [`STATE_LEN`] bytes in all):
+//! Layout (little-endian; [`STATE_LEN`] bytes with an empty `power_table`,
+//! at most [`MAX_STATE_LEN`] with one):
 //!
 //! | bytes | field |
 //! |---|---|
@@ -11,38 +12,51 @@
 //! | 8..12 | format version ([`STATE_VERSION`]) |
 //! | 12..16 | total length in bytes |
 //! | 16..20 | CRC-32 (IEEE 802.3, as zlib's `crc32`) of bytes 20.. |
-//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the run state |
+//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the run state, the String store (its u32 count, then each text's u32 length and UTF-8 bytes), the power table file's bytes as read at initialization (u32 length, 0 for none, then the bytes) |
 //!
 //! Checks, in order: the header is complete, magic, version, declared and
-//! actual length equal [`STATE_LEN`], the checksum (before any payload field
-//! is read), the GUID, the machine state (only those `fmi2GetFMUstate` can
+//! actual length equal and within [`STATE_LEN`]..=[`MAX_STATE_LEN`], the
+//! checksum (before any payload field is read), the GUID, the machine state (only those `fmi2GetFMUstate` can
 //! produce, consistent with the phase), the counts, booleans 0 or 1, and then
 //! every value against the bounds the setters and the parameters' own
-//! validation (`Params::validate`, `Params::check_work` via `Grid::new`) use.
+//! validation (`Params::validate`, `Params::check_work` via `Grid::new`) use;
+//! every length against its limit and the bytes left, the texts UTF-8, and
+//! the power table parsed and checked as a file is (its size, line and
+//! column limits: `planner::power::table`), present exactly when running
+//! with a non-empty `power_table`.
 //! [`Model::state_layout`] lists every field with its offset, for tools
 //! that mutate states on purpose (the fuzz tests).
 
+use super::config::LoadedTable;
 use super::config::{check_setpoint, check_time_range};
 use super::step::time_tol;
 use super::{Model, Phase, RunState, MAX_ENERGY_KWH, MAX_TIME_OVER_TAU, R_OUT_START};
 use crate::controller::ControllerKind;
 use crate::identity;
 use crate::lifecycle::State;
-use crate::variables::{self as var, Causality, Id, Store, Ty, GATES, N_BOOL, N_INT, N_REAL};
-use planner::config::limits::MAX_SPEED_M_S;
+use crate::variables::{
+    self as var, Causality, Id, Store, Ty, GATES, MAX_STRING_BYTES, N_BOOL, N_INT, N_REAL, N_STRING,
+};
+use planner::config::limits::{MAX_SPEED_M_S, MAX_TABLE_BYTES, MAX_TABLE_POWER_KW};
 use planner::num::Num;
 
 /// Magic bytes at the start of every state.
 pub const MAGIC: &[u8; 8] = b"AWEFMUST";
 /// Version of the serialized state format; bump on any layout change.
-pub const STATE_VERSION: u32 = 2;
+pub const STATE_VERSION: u32 = 3;
 /// Bytes before the checksummed payload (magic, version, length, checksum).
 pub const HEADER_LEN: usize = 20;
 /// Offset of the CRC-32 in the header.
 pub const CHECKSUM_OFFSET: usize = 16;
-/// Length of every serialized state of this format (bytes).
-pub const STATE_LEN: usize =
+/// Length of the fields every state has (bytes): all but the texts and the table.
+const FIXED_LEN: usize =
     HEADER_LEN + 8 + 1 + 1 + 4 + 8 * N_REAL + 4 + 4 * N_INT + 4 + N_BOOL + 8 * 8 + 8 * 5 + 1 + 4 + GATES * (8 + 8 + 1);
+/// Length of a serialized state with empty texts and no power table (bytes):
+/// the shortest, and the length of every state with the paper's model.
+pub const STATE_LEN: usize = FIXED_LEN + 4 + 4 * N_STRING + 4;
+/// Longest serialized state (bytes): every text at [`MAX_STRING_BYTES`] and
+/// a power table of `MAX_TABLE_BYTES`.
+pub const MAX_STATE_LEN: usize = STATE_LEN + N_STRING * MAX_STRING_BYTES + MAX_TABLE_BYTES as usize;
 
 /// How a field of the state is encoded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -213,8 +227,17 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
         w.f64(|| format!("wind_first[{}]", i + 1), s.wind_first[i]);
         w.bool(|| format!("wind_const[{}]", i + 1), s.wind_const[i]);
     }
+    w.u32(|| "n_string".into(), N_STRING as u32);
+    for (i, x) in m.strings.iter().enumerate() {
+        let name = scalar_name(Store::String, i);
+        w.u32(|| format!("string_len:{name}"), x.len() as u32);
+        w.put(|| format!("string:{name}"), FieldKind::Bytes(x.len()), x.as_bytes());
+    }
+    let table: &[u8] = m.table.as_ref().map_or(&[], |t| &t.bytes);
+    w.u32(|| "table_len".into(), table.len() as u32);
+    w.put(|| "table".into(), FieldKind::Bytes(table.len()), table);
     let mut buf = w.buf;
-    debug_assert_eq!(buf.len(), STATE_LEN);
+    debug_assert!((STATE_LEN..=MAX_STATE_LEN).contains(&buf.len()));
     seal(&mut buf);
     (buf, w.layout.unwrap_or_default())
 }
@@ -260,6 +283,17 @@ impl<'a> Reader<'a> {
     fn f64(&mut self) -> Result<f64, String> {
         Ok(f64::from_bits(self.u64()?))
     }
+    /// A u32 length, then that many bytes: at most `limit` and no more than are left.
+    fn bytes(&mut self, name: &str, limit: usize) -> Result<&'a [u8], String> {
+        let n = self.u32()? as usize;
+        let left = self.b.len() - self.pos;
+        if n > limit || n > left {
+            return Err(format!("{name} has length {n}: above its limit of {limit} bytes or the {left} bytes left"));
+        }
+        let s = &self.b[self.pos..self.pos + n];
+        self.pos += n;
+        Ok(s)
+    }
 }
 
 /// Reads and validates a state; the message says what was refused.
@@ -276,9 +310,9 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
         return Err(format!("format version {version}, this FMU reads version {STATE_VERSION}"));
     }
     let declared = word(12) as usize;
-    if declared != STATE_LEN || bytes.len() != STATE_LEN {
+    if declared != bytes.len() || !(STATE_LEN..=MAX_STATE_LEN).contains(&bytes.len()) {
         return Err(format!(
-            "length {} bytes (header says {declared}), a version {STATE_VERSION} state has {STATE_LEN} (truncated, extended or corrupt)",
+            "length {} bytes (header says {declared}), a version {STATE_VERSION} state has {STATE_LEN} to {MAX_STATE_LEN} (truncated, extended or corrupt)",
             bytes.len()
         ));
     }
@@ -339,10 +373,38 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
         run.wind_first[i] = r.f64()?;
         run.wind_const[i] = r.bool(|| format!("wind_const[{}]", i + 1))?;
     }
-    if r.pos != STATE_LEN {
+    if r.pos != FIXED_LEN {
         return Err("internal error: state layout and length disagree".into());
     }
-    let mut model = Model { reals, ints, bools, phase, run, cfg: None };
+    r.count("n_string", N_STRING)?;
+    let mut strings = Vec::with_capacity(N_STRING);
+    for i in 0..N_STRING {
+        let name = scalar_name(Store::String, i);
+        let text = r.bytes(&format!("string `{name}`"), MAX_STRING_BYTES)?;
+        let text = std::str::from_utf8(text).map_err(|e| format!("string `{name}` is not UTF-8 text ({e})"))?;
+        if text.contains('\0') {
+            return Err(format!("string `{name}` contains a NUL character"));
+        }
+        strings.push(text.to_string());
+    }
+    let table = r.bytes("power table", MAX_TABLE_BYTES as usize)?;
+    if r.pos != bytes.len() {
+        return Err(format!("{} bytes after the last field", bytes.len() - r.pos));
+    }
+    let given = &strings[var::offset(Id::PowerTable)];
+    let table = match (phase, given.is_empty(), table.is_empty()) {
+        (_, true, true) | (Phase::Configuring, false, true) => None,
+        (Phase::Running, false, false) => {
+            Some(LoadedTable::parse(given, table.to_vec()).map_err(|e| format!("its power table is refused: {e}"))?)
+        }
+        (Phase::Running, false, true) => {
+            return Err(format!("power_table = \"{given}\" while running, but the state holds no table"))
+        }
+        (_, _, false) => {
+            return Err("a power table, but the state is not running with a power_table".into());
+        }
+    };
+    let mut model = Model { reals, ints, bools, strings, phase, run, table, cfg: None, resources: None };
     check(&mut model)?;
     Ok((machine, model))
 }
@@ -387,7 +449,7 @@ fn check(m: &mut Model) -> Result<(), String> {
                     Model::check_bounds(s, f64::from(x)).map_err(|e| e.0)?;
                 }
             }
-            Store::Bool => {}
+            Store::Bool | Store::String => {}
         }
     }
     let run = m.run.clone();
@@ -507,7 +569,10 @@ fn check(m: &mut Model) -> Result<(), String> {
                     "m/s",
                 )?;
             }
-            for (name, id) in [("p1", Id::P1), ("p2", Id::P2), ("p3", Id::P3)] {
+            // A table's generation may be negative (METHOD.md section 12).
+            let p1_min = if m.table.is_some() { -MAX_TABLE_POWER_KW } else { 0.0 };
+            within("output p1", m.reals[var::offset(Id::P1)], p1_min, f64::MAX, "kW")?;
+            for (name, id) in [("p2", Id::P2), ("p3", Id::P3)] {
                 within(&format!("output {name}"), m.reals[var::offset(id)], 0.0, f64::MAX, "kW")?;
             }
             for (name, e) in [

@@ -49,6 +49,16 @@ impl Model {
     /// `fmi2ExitInitializationMode`: validates every parameter, builds the
     /// grid and the controller, and computes the initial outputs.
     pub fn exit_initialization(&mut self) -> Result<(), ModelError> {
+        // The power table is read now, once: a saved state carries it.
+        self.table = self.load_table()?;
+        let result = self.initialize();
+        if result.is_err() {
+            self.table = None;
+        }
+        result
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
         let cfg = self.configure()?;
         if cfg.kind == ControllerKind::External {
             check_setpoint(&cfg.params, self.reals[slot!(Setpoint)])?;

@@ -264,3 +264,152 @@ fn bad_values_are_refused_with_a_message() {
     assert!(m.do_step(0.0, 0.0).is_err());
     assert!(m.do_step(0.0, 1e9).unwrap_err().0.contains("stop time"));
 }
+
+/// A power table file in the system's temporary folder, removed on drop.
+struct TableFile(std::path::PathBuf);
+
+impl TableFile {
+    fn new(name: &str, text: &str) -> TableFile {
+        let p = std::env::temp_dir().join(format!("awe-fmu-{}-{name}", std::process::id()));
+        std::fs::write(&p, text).unwrap();
+        TableFile(p)
+    }
+    fn path(&self) -> &str {
+        self.0.to_str().unwrap()
+    }
+}
+
+impl Drop for TableFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+/// A surface that depends on height and goes negative in light wind.
+const KITE: &str = "v_m_s,150,400,800\n0,-2,-2,-2\n3,1,1.5,2\n8,20,25,31\n12,60,70,80\n25,60,70,80\n26,0,0,0\n";
+
+fn running_with_table(path: &str) -> Model {
+    let mut m = Model::new();
+    m.setup_experiment(0.0, Some(20.0 * 1800.0)).unwrap();
+    m.set_string(var::STRING_BASE, path).unwrap();
+    m.exit_initialization().unwrap();
+    m
+}
+
+#[test]
+fn a_power_table_gives_p_gen_of_the_flown_height() {
+    let f = TableFile::new("kite.csv", KITE);
+    let mut m = running_with_table(f.path());
+    assert_eq!(m.get_string(var::STRING_BASE).unwrap(), f.path());
+    let got = drive(&mut m, 600.0, 10);
+    let p = Params { power: planner::power::PowerModel::read(f.path()).unwrap(), ..Params::default() };
+    let mut prev = 150.0;
+    for (k, &(alt, net, _)) in got.iter().enumerate() {
+        let v = wind_row(k)[((alt - 150.0) / 50.0) as usize];
+        let want = power(&p, (alt - prev) / 1000.0, v, alt);
+        assert!((net - want).abs() <= 1e-12 * want.abs().max(1.0), "k={k}: {net} vs {want}");
+        prev = alt;
+    }
+    // The paper's model gives other numbers on the same wind.
+    assert_ne!(drive(&mut running(1), 600.0, 10), got);
+    // A fixed parameter: refused once running.
+    let e = m.set_string(var::STRING_BASE, "other.csv").unwrap_err();
+    assert!(e.0.contains("parameter `power_table` is fixed"), "{e}");
+}
+
+#[test]
+fn a_saved_state_carries_its_table() {
+    let f = TableFile::new("saved.csv", KITE);
+    let mut a = running_with_table(f.path());
+    drive(&mut a, 600.0, 3);
+    let bytes = a.save(State::StepComplete);
+    assert_eq!(bytes.len(), STATE_LEN + f.path().len() + KITE.len());
+    let rest_a = drive(&mut a, 600.0, 4);
+    // The file is gone: the state holds the table, not a reference to it.
+    drop(f);
+    let mut b = Model::new();
+    assert_eq!(b.restore(&bytes).unwrap(), State::StepComplete);
+    assert_eq!(drive(&mut b, 600.0, 4), rest_a);
+    // A table in the state that does not parse is refused with its line and column.
+    let mut bad = bytes.clone();
+    let at = bad.len() - KITE.len() + KITE.find("-2,-2,-2").unwrap();
+    bad[at] = b'x';
+    state::seal(&mut bad);
+    let e = b.restore(&bad).unwrap_err().0;
+    assert!(e.contains("its power table is refused") && e.contains(":2:2: bad value `x2`"), "{e}");
+    // A length beyond the bytes left, or a state cut short, is refused.
+    let mut long = bytes.clone();
+    let len_at = bytes.len() - KITE.len() - 4;
+    long[len_at..len_at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+    state::seal(&mut long);
+    assert!(b.restore(&long).unwrap_err().0.contains("power table has length 4294967295"));
+    let mut cut = bytes[..bytes.len() - 1].to_vec();
+    state::seal(&mut cut);
+    assert!(b.restore(&cut).unwrap_err().0.contains("power table has length"));
+    // A table without the parameter that names it is refused.
+    let mut none = bytes.clone();
+    let s_at = Model::state_layout().iter().find(|x| x.name == "string_len:power_table").unwrap().offset;
+    none[s_at..s_at + 4].copy_from_slice(&0u32.to_le_bytes());
+    let mut none = [&none[..s_at + 4], &none[s_at + 4 + f_len(&bytes, s_at)..]].concat();
+    state::seal(&mut none);
+    assert!(b.restore(&none).unwrap_err().0.contains("not running with a power_table"));
+    assert_eq!(drive(&mut b, 600.0, 1), drive(&mut a, 600.0, 1), "refusals left b alone");
+}
+
+fn f_len(bytes: &[u8], at: usize) -> usize {
+    u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize
+}
+
+#[test]
+fn bad_tables_are_refused_at_initialization_with_line_and_column() {
+    let cases = [
+        ("v_m_s,150\n0,1\n5,NaN\n", ":3:2: bad value `NaN`"),
+        ("v_m_s,400,150\n0,1,1\n5,2,2\n", ":1:3: height `150` is not above"),
+        ("v_m_s,150\n0,1\n", ":3:1: 1 speed row(s)"),
+    ];
+    for (i, (text, words)) in cases.iter().enumerate() {
+        let f = TableFile::new(&format!("bad{i}.csv"), text);
+        let mut m = Model::new();
+        m.setup_experiment(0.0, None).unwrap();
+        m.set_string(var::STRING_BASE, f.path()).unwrap();
+        let e = m.exit_initialization().unwrap_err().0;
+        assert!(e.starts_with("invalid parameter: power_table (read from "), "{e}");
+        assert!(e.contains(&format!("{}{words}", f.path())), "{e}");
+        assert_eq!(m.phase(), Phase::Configuring);
+        // The failed initialization keeps no table: its state restores.
+        Model::new().restore(&m.save(State::Terminated)).unwrap();
+    }
+    let mut m = Model::new();
+    m.set_string(var::STRING_BASE, "/nonexistent/kite.csv").unwrap();
+    let e = m.exit_initialization().unwrap_err().0;
+    assert!(
+        e.starts_with("invalid parameter: power_table = \"/nonexistent/kite.csv\": /nonexistent/kite.csv: "),
+        "{e}"
+    );
+    let dir = std::env::temp_dir();
+    m.set_string(var::STRING_BASE, dir.to_str().unwrap()).unwrap();
+    assert!(m.exit_initialization().unwrap_err().0.contains("not a regular file"));
+    let long = "x".repeat(var::MAX_STRING_BYTES + 1);
+    assert!(m.set_string(var::STRING_BASE, &long).unwrap_err().0.contains("above the limit of 4096 bytes"));
+}
+
+#[test]
+fn a_bare_name_is_looked_for_in_the_resources_folder() {
+    let f = TableFile::new("res-kite.csv", KITE);
+    let name = f.0.file_name().unwrap().to_str().unwrap().to_string();
+    let mut m = Model::new();
+    m.set_resources(Some(std::env::temp_dir()));
+    m.set_string(var::STRING_BASE, &name).unwrap();
+    m.exit_initialization().unwrap();
+    let mut direct = running_with_table(f.path());
+    assert_eq!(drive(&mut m, 1800.0, 3), drive(&mut direct, 1800.0, 3));
+    // Reset keeps the folder (it belongs to the instance).
+    m.reset();
+    m.set_string(var::STRING_BASE, &name).unwrap();
+    m.exit_initialization().unwrap();
+    let mut none = Model::new();
+    none.set_string(var::STRING_BASE, "surely-not-here-kite.csv").unwrap();
+    none.set_resources(Some(std::env::temp_dir()));
+    let e = none.exit_initialization().unwrap_err().0;
+    assert!(e.contains("looked for in the FMU's resources folder"), "{e}");
+}

@@ -159,6 +159,13 @@ impl Fmu {
         unsafe { f(c, &r, 1, &v) }
     }
 
+    pub fn set_string(&self, c: C, r: u32, v: &str) -> fmi2Status {
+        let f = sym!(self, fmi2SetString: unsafe extern "C" fn(C, Vr, usize, *const *const c_char) -> fmi2Status);
+        let v = std::ffi::CString::new(v).unwrap();
+        // SAFETY: one-element arrays, a NUL-terminated string.
+        unsafe { f(c, &r, 1, &v.as_ptr()) }
+    }
+
     pub fn do_step(&self, c: C, t: f64, h: f64) -> fmi2Status {
         let f = sym!(self, fmi2DoStep: unsafe extern "C" fn(C, f64, f64, c_int) -> fmi2Status);
         // SAFETY: plain values.
