@@ -377,8 +377,10 @@ impl Model {
         Ok(machine)
     }
 
-    /// Every field of the serialized state with its offset and encoding
-    /// (the same for every state of this format).
+    /// Every field of the serialized state with its offset and encoding:
+    /// those of a state with an empty `power_table` (the fixed fields keep
+    /// their offsets in every state of this format; the texts and the table
+    /// come last, each after its length).
     pub fn state_layout() -> Vec<StateField> {
         state::encode(&Model::new(), State::Instantiated, true).1
     }
