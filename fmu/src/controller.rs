@@ -8,8 +8,10 @@
 
 use planner::forecast::Sigma;
 use planner::objective::Objective;
+use planner::sim::PlanCache;
 use planner::solve::PlannerKind;
 use planner::{Grid, Params};
+use std::cell::RefCell;
 
 pub use planner::sensor::Sensor;
 
@@ -142,7 +144,15 @@ pub struct Setup<'a> {
 #[derive(Debug, Clone)]
 pub struct Controller {
     policy: planner::sim::Policy,
+    /// What the planner keeps from epoch to epoch (the forecast samples
+    /// and their means by `(mu, sigma)`): the same decisions, drawn faster
+    /// when a cell's mean and deviation recur.
+    cache: RefCell<PlanCache>,
 }
+
+/// How many forecast samples an instance keeps from epoch to epoch (1 MiB):
+/// less than `awe run` keeps, since an importer may run many instances.
+pub const SAMPLE_CACHE_MAX: usize = 1 << 17;
 
 impl Controller {
     /// Builds the policy; refuses parameters the planner refuses.
@@ -156,7 +166,7 @@ impl Controller {
         let policy =
             planner::sim::Policy::new(s.params.clone(), s.grid.clone(), sigma, s.sensor, objective, PlannerKind::Dp)
                 .map_err(|e| format!("invalid parameter: {e}"))?;
-        Ok(Controller { policy })
+        Ok(Controller { policy, cache: RefCell::new(PlanCache::new(SAMPLE_CACHE_MAX)) })
     }
 
     /// One epoch after the interval flown at gate `a_t` with `readings`
@@ -164,14 +174,15 @@ impl Controller {
     /// standard deviation (m/s) per gate for the next interval (lead 1) and,
     /// when `decide`, the next gate (operating index).
     ///
-    /// Deciding runs the planner's own epoch (`Policy::epoch`) and reads the
-    /// lead-1 moments from its forecast, so the FMU's epoch is the planner's.
+    /// Deciding runs the planner's own epoch (`Policy::epoch_cached`, as the
+    /// season simulator plans) and reads the lead-1 moments from its
+    /// forecast, so the FMU's epoch is the planner's.
     pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool) -> Result<Epoch, String> {
         let p = &self.policy;
         if !decide {
             return Ok((p.forecast_mean_std(a_t, readings), None));
         }
-        let e = p.epoch(a_t, readings).map_err(|e| format!("planner: {e}"))?;
+        let e = p.epoch_cached(a_t, readings, &mut self.cache.borrow_mut()).map_err(|e| format!("planner: {e}"))?;
         let moments = (0..p.grid.len()).map(|i| (e.forecast.mean(1, i), e.forecast.std(1, i))).collect();
         Ok((moments, Some(e.solution.first())))
     }

@@ -2,8 +2,10 @@
 //! stage: the forecast (remote and multiple sensors), the objectives' stage
 //! rewards (expected energy, and the 50 UCB ranks of the study's sweep from
 //! one shared evaluator, as reward tables and as the unobserved sweep's
-//! planes with a DP per rank), the DP solve, one planning epoch per objective and
-//! one season run; and one sensor's 52 lockstep runs of the study.
+//! planes with a DP per rank), the DP solve, one planning epoch per objective
+//! (alone, and within a season as the FMU plans it, with what it kept of the
+//! earlier epochs), one season run; one sensor's 52 lockstep runs of the
+//! study, and the whole default study.
 //!
 //! `cargo bench -p awe-planner --bench season`
 
@@ -15,7 +17,7 @@ use planner::forecast::{Persistence, Sigma};
 use planner::objective::{ucb_rank, Evaluator, UcbPlanes};
 use planner::power::power;
 use planner::record::default_record;
-use planner::sim::{mask, simulate, Policy};
+use planner::sim::{mask, simulate, PlanCache, Policy};
 use planner::solve::{dp, PlannerKind};
 use planner::{study, Grid, Objective, Params, Sensor};
 
@@ -112,6 +114,31 @@ fn epoch(c: &mut Criterion) {
     g.finish();
 }
 
+/// One epoch as a controller that plans epoch after epoch (the FMU's)
+/// plans it: with the samples and means it kept ([`PlanCache`]), at the
+/// next interval of the default record each time, flying its own decisions,
+/// so that the cache sees the record's recurrence and no more.
+fn epoch_in_season(c: &mut Criterion) {
+    let (params, grid, wind, sigma) = setup();
+    let mut g = c.benchmark_group("epoch_in_season");
+    for (sensor, (name, objective)) in
+        [(Sensor::Multiple, OBJECTIVES[0]), (Sensor::Remote, OBJECTIVES[0]), (Sensor::Multiple, OBJECTIVES[1])]
+    {
+        let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
+        let mut cache = PlanCache::new(1 << 17);
+        let (mut k, mut a_t) = (1, grid.start());
+        let mut readings = vec![f64::NAN; grid.len()];
+        g.bench_function(format!("{sensor}/{name}"), |b| {
+            b.iter(|| {
+                mask(sensor, a_t, wind.row(k - 1), &mut readings);
+                a_t = p.epoch_cached(a_t, black_box(&readings), &mut cache).unwrap().solution.first();
+                k = if k + 1 < wind.intervals() { k + 1 } else { 1 };
+            })
+        });
+    }
+    g.finish();
+}
+
 fn season(c: &mut Criterion) {
     let (params, grid, wind, sigma) = setup();
     let mut g = c.benchmark_group("season");
@@ -120,8 +147,30 @@ fn season(c: &mut Criterion) {
         let p = Policy::new(params.clone(), grid.clone(), sigma, Sensor::Multiple, objective, PlannerKind::Dp).unwrap();
         g.bench_function(name, |b| b.iter(|| simulate(&p, black_box(&wind)).unwrap()));
     }
+    // `awe run --sensor remote --objective expected_energy`'s season.
+    let p =
+        Policy::new(params.clone(), grid.clone(), sigma, Sensor::Remote, Objective::ExpectedEnergy, PlannerKind::Dp)
+            .unwrap();
+    g.bench_function("remote_expected_energy", |b| b.iter(|| simulate(&p, black_box(&wind)).unwrap()));
     g.finish();
 }
 
-criterion_group!(benches, stages, epoch, season, study_sensor);
+/// The whole default study (`awe study`: 156 runs, the baselines and the
+/// bootstrap of 2000 resamples) on both cores and on one thread.
+fn whole_study(c: &mut Criterion) {
+    let params = Params::default();
+    let rec = default_record();
+    let alphas = study::default_alphas();
+    let mut g = c.benchmark_group("study");
+    g.sample_size(10);
+    for threads in [3, 1] {
+        let execution = study::Execution { threads, tick: &|| {} };
+        g.bench_function(format!("default_threads_{threads}"), |b| {
+            b.iter(|| study::run(&rec, String::new(), &params, &alphas, PlannerKind::Dp, &execution).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, stages, epoch, epoch_in_season, season, study_sensor, whole_study);
 criterion_main!(benches);

@@ -389,19 +389,25 @@ impl Persistence {
             n,
             mean: Vec::with_capacity(sources.len()),
             std: Vec::with_capacity(sources.len()),
-            samples: vec![0.0; sources.len() * n],
+            samples: Vec::with_capacity(sources.len() * n),
         };
-        for (c, src) in sources.iter().enumerate() {
+        for src in sources {
             let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
-            let out = &mut f.samples[c * n..(c + 1) * n];
-            match cache.map.get(&(mu.to_bits(), sd.to_bits())) {
-                Some(&at) => out.copy_from_slice(&cache.store[at..at + n]),
+            let key = (mu.to_bits(), sd.to_bits());
+            let at = match cache.map.get(&key) {
+                Some(&at) => at,
                 None => {
-                    TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }.quantiles_into(&self.probs, out);
-                    cache.map.insert((mu.to_bits(), sd.to_bits()), cache.store.len());
-                    cache.store.extend_from_slice(out);
+                    // Drawn into the cache, then copied: no sample array is
+                    // zeroed first.
+                    let at = cache.store.len();
+                    cache.store.resize(at + n, 0.0);
+                    TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
+                        .quantiles_into(&self.probs, &mut cache.store[at..]);
+                    cache.map.insert(key, at);
+                    at
                 }
-            }
+            };
+            f.samples.extend_from_slice(&cache.store[at..at + n]);
             f.mean.push(mu);
             f.std.push(sd);
         }

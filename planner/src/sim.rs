@@ -8,7 +8,7 @@ use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
 };
 use crate::grid::Grid;
-use crate::objective::{ucb_rank, Evaluator, Objective, PowerCache, StageRewards, UcbPlanes};
+use crate::objective::{ucb_rank, Evaluator, MeanCache, Objective, PowerCache, StageRewards, UcbPlanes};
 use crate::power::{power, power_parts, Power};
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
@@ -102,6 +102,21 @@ impl Policy {
         let ev = Evaluator::new(&self.params, &self.grid, &forecast);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, obs.a_t, obs.readings[obs.a_t])?;
+        drop(ev);
+        Ok(Epoch { forecast, rewards, solution, forecast_s: forecast_s + times.0, solve_s: times.1 })
+    }
+
+    /// [`Policy::epoch`] with what `cache` kept of the earlier epochs (the
+    /// same epoch, bit for bit, as the season simulator plans it): for a
+    /// controller that plans epoch after epoch (the FMU's).
+    pub fn epoch_cached(&self, a_t: usize, readings: &[f64], cache: &mut PlanCache) -> Result<Epoch, SolveError> {
+        let t0 = Instant::now();
+        cache.bound();
+        let sources = self.persistence.sources(&Observation::last(a_t, readings));
+        let forecast = self.persistence.forecast_from(&sources, &mut cache.samples);
+        let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means);
+        let forecast_s = t0.elapsed().as_secs_f64();
+        let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
         drop(ev);
         Ok(Epoch { forecast, rewards, solution, forecast_s: forecast_s + times.0, solve_s: times.1 })
     }
@@ -541,8 +556,7 @@ fn lockstep(
     // recur, and so do a cell's mean and deviation); many runs in lockstep, which share each epoch's
     // samples already and run beside other groups in a study, clear them
     // at each epoch, so that a study's memory does not grow.
-    let keep_samples = if policies.len() == 1 { SAMPLE_CACHE_MAX } else { 0 };
-    let mut cache = SampleCache::default();
+    let mut cache = PlanCache::new(if policies.len() == 1 { SAMPLE_CACHE_MAX } else { 0 });
     let powers = RefCell::new(PowerCache::default());
     let (mut planes, mut ranks, mut starts) = (UcbPlanes::default(), Vec::new(), Vec::new());
     let mut decide = |at: &[usize],
@@ -553,18 +567,18 @@ fn lockstep(
                       memory: Option<&Memory>,
                       sources: Option<&[Source]>,
                       sigma: Option<Sigma>,
-                      cache: &mut SampleCache| {
+                      cache: &mut PlanCache| {
         let p0 = &policies[at[0]];
         let a0 = last[at[0]];
         let t0 = Instant::now();
         let f = match sources {
-            Some(sources) => p0.persistence.forecast_from(sources, cache),
+            Some(sources) => p0.persistence.forecast_from(sources, &mut cache.samples),
             None => {
                 mask(p0.sensor(), a0, row, &mut readings);
                 p0.persistence.forecast_observed(&Observation { a_t: a0, readings: &readings, memory, sigma })
             }
         };
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&cache.means);
         let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
@@ -628,7 +642,7 @@ fn lockstep(
         }
         let sigma = schedule.at(k);
         if shared {
-            cache.bound(keep_samples);
+            cache.bound();
             powers.borrow_mut().clear();
             // Without memory the forecast depends on the last gate only:
             // groups of equal last gate, in order of the gate (one group
@@ -679,6 +693,45 @@ fn lockstep(
 /// How many forecast samples a single run's season keeps for reuse across
 /// epochs (8 MiB, beyond one epoch's own).
 pub const SAMPLE_CACHE_MAX: usize = 1 << 20;
+
+/// What a controller keeps from epoch to epoch so as to plan faster with
+/// the same decisions: the forecast samples already drawn and their cells'
+/// expected-energy sums, by `(mu, sigma)` (winds recorded to 0.01 m/s
+/// recur, and so do a cell's mean and deviation), up to a bound on the
+/// samples kept. One cache serves one forecaster and one set of parameters.
+#[derive(Debug, Clone, Default)]
+pub struct PlanCache {
+    samples: SampleCache,
+    means: RefCell<MeanCache>,
+    max: usize,
+}
+
+impl PlanCache {
+    /// Keeps up to `max_samples` samples (plus one epoch's own) from
+    /// epoch to epoch; 0 keeps none.
+    pub fn new(max_samples: usize) -> PlanCache {
+        PlanCache { max: max_samples, ..PlanCache::default() }
+    }
+
+    /// Forgets everything once more than the bound is kept (called at
+    /// each epoch's start).
+    pub fn bound(&mut self) {
+        if self.samples.len() > self.max {
+            self.samples.clear();
+            self.means.get_mut().clear();
+        }
+    }
+
+    /// Samples kept.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// Whether no sample is kept.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+}
 
 /// Copies the readings the sensor observes after flying `a_t`; the rest become NaN.
 pub fn mask(sensor: Sensor, a_t: usize, row: &[f64], out: &mut [f64]) {
@@ -791,6 +844,45 @@ mod tests {
             let moved: Vec<f64> = t.moves_km.iter().map(|&u| if u != 0.0 { 1.0 } else { 0.0 }).collect();
             assert_eq!(tally.moved_block_sums(), boot.block_sums(&moved));
             assert_eq!(tally.head(), &t.gates[..10]);
+        }
+    }
+
+    #[test]
+    fn a_cached_epoch_is_the_epoch_and_the_cache_is_bounded() {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        for (sensor, objective) in [
+            (Sensor::Remote, Objective::ExpectedEnergy),
+            (Sensor::Multiple, Objective::ExpectedEnergy),
+            (Sensor::Single, Objective::Ucb { alpha: 0.7 }),
+        ] {
+            let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, objective, PlannerKind::Dp).unwrap();
+            // A bound of two epochs' samples: the cache is cleared on the
+            // way; and one never reached, so that the second pass over the
+            // wind (the same gates flown) finds every cell again.
+            let cells = params.horizon * grid.len() * params.samples;
+            let (mut small, mut big) = (PlanCache::new(2 * cells), PlanCache::new(usize::MAX));
+            let (mut a_t, mut readings, mut most) = (grid.start(), vec![f64::NAN; grid.len()], 0);
+            let mut after_first_pass = 0;
+            for (pass, k) in (1..wind.intervals()).map(|k| (0, k)).chain((1..wind.intervals()).map(|k| (1, k))) {
+                if pass == 1 && after_first_pass == 0 {
+                    (a_t, after_first_pass) = (grid.start(), big.len());
+                }
+                mask(sensor, a_t, wind.row(k - 1), &mut readings);
+                let want = p.epoch(a_t, &readings).unwrap();
+                for cache in [&mut small, &mut big] {
+                    let got = p.epoch_cached(a_t, &readings, cache).unwrap();
+                    assert_eq!(
+                        (&got.forecast, &got.rewards, &got.solution),
+                        (&want.forecast, &want.rewards, &want.solution)
+                    );
+                }
+                most = most.max(small.len());
+                a_t = want.solution.first();
+            }
+            assert!(most <= 3 * cells && most > cells, "{sensor} {most}");
+            // Nothing new was drawn in the second pass: all of it came from the cache.
+            assert_eq!(big.len(), after_first_pass, "{sensor}");
         }
     }
 

@@ -99,6 +99,22 @@ impl FromStr for Objective {
     }
 }
 
+/// The paper's net power `k1 min(v, v_r)^3 - hold v^2`, with the
+/// operations of [`power_at_hold`] in its order (so the same bits), for
+/// loops in which the power model is known.
+#[inline(always)]
+pub(crate) fn paper_power(k1: f64, v_r: f64, hold: f64, v: f64) -> f64 {
+    let vg = v.min(v_r);
+    k1 * vg * vg * vg - hold * v * v
+}
+
+/// [`paper_power`] of every sample into `out`: a loop without the power
+/// model's dispatch, which the compiler vectorizes.
+pub(crate) fn paper_powers(k1: f64, v_r: f64, hold: f64, v: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(v.iter().map(|&x| paper_power(k1, v_r, hold, x)));
+}
+
 /// 1-based rank of the UCB quantile: `ceil(alpha * n - 1e-9)` clamped to `1..n`.
 pub fn ucb_rank(alpha: f64, n: usize) -> usize {
     ((alpha * n as f64 - 1e-9).ceil() as i64).clamp(1, n as i64) as usize
@@ -152,6 +168,24 @@ impl PowerCache {
     }
 }
 
+/// The sums over a forecast cell's samples of `p1 - p2` and of `V^2` (the
+/// expected-energy objective's), by the cell's `(mu, sigma)`: for one
+/// forecaster and the paper's power model they depend on nothing else, so
+/// a run kept over many epochs finds most of them again (winds recorded to
+/// 0.01 m/s recur). One cache serves one forecaster and one set of
+/// parameters; clear it with the samples it was computed from.
+#[derive(Debug, Clone, Default)]
+pub struct MeanCache {
+    map: BitsMap<(u64, u64), (f64, f64)>,
+}
+
+impl MeanCache {
+    /// Forgets every sum.
+    pub fn clear(&mut self) {
+        self.map.clear();
+    }
+}
+
 /// Shared per-forecast work for the objectives.
 pub struct Evaluator<'a> {
     params: &'a Params,
@@ -163,12 +197,31 @@ pub struct Evaluator<'a> {
     sorted: OnceCell<Vec<OnceCell<Rc<[f64]>>>>,
     share: bool,
     cache: Option<&'a RefCell<PowerCache>>,
+    mean_cache: Option<&'a RefCell<MeanCache>>,
 }
 
 impl<'a> Evaluator<'a> {
     /// Prepares the evaluation of one forecast.
     pub fn new(params: &'a Params, grid: &'a Grid, forecast: &'a Forecast) -> Evaluator<'a> {
-        Evaluator { params, grid, forecast, means: OnceCell::new(), sorted: OnceCell::new(), share: false, cache: None }
+        Evaluator {
+            params,
+            grid,
+            forecast,
+            means: OnceCell::new(),
+            sorted: OnceCell::new(),
+            share: false,
+            cache: None,
+            mean_cache: None,
+        }
+    }
+
+    /// The same evaluator, taking and leaving its cells' sample means in
+    /// `cache` (the forecaster's and parameters' of this evaluator), for
+    /// the paper's power model, whose means depend on the cell's `(mu,
+    /// sigma)` alone (a table's also depend on the height).
+    pub fn with_means(mut self, cache: &'a RefCell<MeanCache>) -> Evaluator<'a> {
+        self.mean_cache = Some(cache);
+        self
     }
 
     fn means(&self) -> &(Vec<f64>, Vec<f64>) {
@@ -178,14 +231,30 @@ impl<'a> Evaluator<'a> {
             let mut gen = Vec::with_capacity(cells);
             let mut v2 = Vec::with_capacity(cells);
             let inv_n = 1.0 / forecast.n as f64;
+            let cache = self.mean_cache.filter(|_| params.power.is_paper());
             for s in 1..=forecast.leads {
                 for (i, &h) in heights.iter().enumerate().take(forecast.gates) {
-                    let (mut a, mut b) = (0.0, 0.0);
-                    let p1 = generation(params, h);
-                    for &v in forecast.samples(s, i) {
-                        a += power_at_hold(&p1, params.k2, v);
-                        b += v * v;
-                    }
+                    let sums = || {
+                        let (mut a, mut b) = (0.0, 0.0);
+                        let p1 = generation(params, h);
+                        for &v in forecast.samples(s, i) {
+                            a += power_at_hold(&p1, params.k2, v);
+                            b += v * v;
+                        }
+                        (a, b)
+                    };
+                    let (a, b) = match cache {
+                        None => sums(),
+                        Some(cache) => {
+                            let key = (forecast.mean(s, i).to_bits(), forecast.std(s, i).to_bits());
+                            let hit = cache.borrow().map.get(&key).copied();
+                            hit.unwrap_or_else(|| {
+                                let got = sums();
+                                cache.borrow_mut().map.insert(key, got);
+                                got
+                            })
+                        }
+                    };
                     gen.push(a * inv_n);
                     v2.push(b * inv_n);
                 }
@@ -242,9 +311,13 @@ impl<'a> Evaluator<'a> {
     /// computed from the destination's forecast samples.
     fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
         let hold = self.params.k2 + self.params.k3 * u;
+        let samples = self.forecast.samples(s, to);
+        if self.params.power.is_paper() {
+            return paper_powers(self.params.k1, self.params.v_r, hold, samples, out);
+        }
         let gen = generation(self.params, self.grid.heights_m()[to]);
         out.clear();
-        out.extend(self.forecast.samples(s, to).iter().map(|&v| power_at_hold(&gen, hold, v)));
+        out.extend(samples.iter().map(|&v| power_at_hold(&gen, hold, v)));
     }
 
     /// Sorted power samples of move `from -> to` at lead `s`, computed once
@@ -314,6 +387,28 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// Expected energy's stage rewards `E[p1 - p2] - k3 |u| E[V^2]` of the
+    /// moves that [`Evaluator::rewards`] fills (from gates reachable from
+    /// `start`), each cell's two means read once for all its moves.
+    fn expected_energy_rewards(&self, start: usize, out: &mut StageRewards) {
+        let (gen, v2) = self.means();
+        let (grid, k3, gates) = (self.grid, self.params.k3, self.forecast.gates);
+        let (mut lo, mut hi) = (start, start);
+        for s in 1..=self.forecast.leads {
+            if s > 1 {
+                (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
+            }
+            for to in 0..gates {
+                let (g, w) = (gen[(s - 1) * gates + to], v2[(s - 1) * gates + to]);
+                let reach = grid.reach(to);
+                for from in lo.max(*reach.start())..=hi.min(*reach.end()) {
+                    let u = grid.move_km(from, to).abs();
+                    out.set(s, from, to, g - k3 * u * w);
+                }
+            }
+        }
+    }
+
     /// The stage rewards of `objective` for a horizon problem starting at gate
     /// `start` (moves from gates no path from `start` reaches are left
     /// infeasible); `p_ref`
@@ -325,6 +420,10 @@ impl<'a> Evaluator<'a> {
             Objective::Ucb { alpha } => ucb_rank(*alpha, n),
             _ => 0,
         };
+        if let Objective::ExpectedEnergy = objective {
+            self.expected_energy_rewards(start, &mut out);
+            return out;
+        }
         let mut scratch = (Vec::with_capacity(n), Vec::with_capacity(n));
         if rank > 0 && self.share {
             self.ucb_sorted_rewards(rank, start, &mut out, &mut scratch);
@@ -333,10 +432,9 @@ impl<'a> Evaluator<'a> {
         // UCB and PI depend on the move only through its length: evaluate
         // each (lead, destination, move length) class once.
         let classes = self.grid.class_count();
-        let per_class = !matches!(objective, Objective::ExpectedEnergy);
-        let mut memo = if per_class { vec![f64::NAN; leads * classes] } else { Vec::new() };
+        let mut memo = vec![f64::NAN; leads * classes];
         // Samples below rated speed, per (lead, destination): shared by its move classes.
-        let mut below_rated = if per_class { vec![usize::MAX; leads * gates] } else { Vec::new() };
+        let mut below_rated = vec![usize::MAX; leads * gates];
         // Only moves from gates reachable from `start` in s - 1 moves can
         // lie on a path; the others stay infeasible.
         // Reach sets are intervals containing their gate, so the gates
@@ -352,10 +450,7 @@ impl<'a> Evaluator<'a> {
                         continue;
                     }
                     let g = match objective {
-                        Objective::ExpectedEnergy => {
-                            let u = self.grid.move_km(from, to).abs();
-                            self.expected_gen(s, to) - self.params.k3 * u * self.expected_v2(s, to)
-                        }
+                        Objective::ExpectedEnergy => unreachable!("expected energy returned above"),
                         _ => {
                             let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
                             if memo[c].is_nan() {

@@ -127,6 +127,9 @@ pub(super) fn rank_in_upper_runs(
 /// sign, which power never gives (see [`merge_monotone_runs_with`]), so the
 /// values are a sort's.
 pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) {
+    if top_ranks_upper(values, b1, b2, ranks, out) {
+        return;
+    }
     let n = values.len();
     let head = |i: usize, j: usize, l: usize| {
         let x = if i < b1 { values[i] } else { f64::NEG_INFINITY };
@@ -159,6 +162,52 @@ pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], o
         }
         pos -= 1;
     }
+}
+
+/// [`top_ranks`] from the two upper runs alone, when the first run lies
+/// wholly below the smallest rank asked: the rising run read from its top
+/// and the last run from its start are merged from the largest value down
+/// only while both last (the last run, above rated speed, is short and its
+/// values sit near the top), and the rest of the ranks are read off the
+/// one run left by their index. Returns `false`, with `out` to be
+/// overwritten, when the first run reaches the smallest rank asked (its
+/// largest value, its first, lies above the value found there) or could
+/// (it has at least that many values).
+fn top_ranks_upper(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) -> bool {
+    let n = values.len();
+    let Some(&rmin) = ranks.first() else { return true };
+    if b1 >= rmin {
+        return false;
+    }
+    // The rising run from its top, values[b2 - 1 - t], and the last run
+    // from its start, values[b2 + u]: both descending.
+    let (la, lb) = (b2 - b1, n - b2);
+    let (mut t, mut u) = (0, 0);
+    let mut want = ranks.len();
+    let mut pos = n;
+    while want > 0 && t < la && u < lb {
+        let (x, y) = (values[b2 - 1 - t], values[b2 + u]);
+        let top = if x >= y {
+            t += 1;
+            x
+        } else {
+            u += 1;
+            y
+        };
+        if pos == ranks[want - 1] {
+            want -= 1;
+            out[want] = top;
+        }
+        pos -= 1;
+    }
+    // One run left: the value at position `r <= pos` is its (pos - r)-th
+    // next one; the two runs hold pos - b1 > pos - rmin values still.
+    while want > 0 {
+        let skip = pos - ranks[want - 1];
+        want -= 1;
+        out[want] = if t < la { values[b2 - 1 - t - skip] } else { values[b2 + u + skip] };
+    }
+    b1 == 0 || values[0] <= out[0]
 }
 
 /// Splits values into three runs `[0, b1) [b1, b2) [b2, n)`, falling, rising,
@@ -315,6 +364,7 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let (mut upper, mut with_first_run) = (0, 0);
+        let (mut fast_upper, mut three_runs_needed) = (0, 0);
         for case in 0..300 {
             let n = 1 + case % 120;
             let (mu, spread) = (18.0 * next(), 14.0 * next());
@@ -330,6 +380,17 @@ mod tests {
             let ranks: Vec<usize> = (1..=n).filter(|r| (r + case) % 3 != 0 || *r == n).collect();
             let mut got = vec![f64::NAN; ranks.len()];
             top_ranks(&p, b1, b2, &ranks, &mut got);
+            // The upper ranks alone: the two upper runs' merge, where it
+            // claims to hold, reads the same values.
+            let upper_ranks = &ranks[ranks.len() / 2..];
+            let mut fast = vec![f64::NAN; upper_ranks.len()];
+            if top_ranks_upper(&p, b1, b2, upper_ranks, &mut fast) {
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fast), bits(&got[ranks.len() / 2..]), "case {case}");
+                fast_upper += 1;
+            } else {
+                three_runs_needed += 1;
+            }
             if b1 > 0 {
                 with_first_run += 1;
             }
@@ -342,8 +403,10 @@ mod tests {
                 }
             }
         }
-        // Both searches and all three runs were exercised.
+        // Both searches and all three runs were exercised, and the upper
+        // runs' merge both held and fell back to the three runs.
         assert!(upper > 1000 && with_first_run > 20, "{upper} {with_first_run}");
+        assert!(fast_upper > 100 && three_runs_needed > 5, "{fast_upper} {three_runs_needed}");
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! merging the runs from the top down to the smallest rank.
 
 use super::rank::{falling_end, rank_in_runs, rank_in_upper_runs, top_ranks};
-use super::{power_rank_split, Evaluator};
+use super::{paper_power, paper_powers, power_rank_split, Evaluator};
 use crate::grid::Grid;
 use crate::power::{power_at_hold, Generation};
 use crate::solve::{dp, Plan};
@@ -144,15 +144,14 @@ impl Evaluator<'_> {
                             *g = power_at_hold(&gen, hold, v[rank - 1]);
                         }
                     } else if search {
-                        let pw = |q: usize| power_at_hold(&gen, hold, v[q]);
+                        let pw = |q: usize| paper_power(params.k1, params.v_r, hold, v[q]);
                         for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
                             *g = rank_in_upper_runs(pw, v.len(), b1, b2, rank)
                                 .unwrap_or_else(|| rank_in_runs(pw, v.len(), b1, b2, rank));
                         }
                     } else {
                         let p = &mut planes.scratch.0;
-                        p.clear();
-                        p.extend(v.iter().map(|&x| power_at_hold(&gen, hold, x)));
+                        paper_powers(params.k1, params.v_r, hold, v, p);
                         top_ranks(p, b1, b2, &planes.ranks, got);
                     }
                     for (k, &g) in got.iter().enumerate() {
@@ -180,12 +179,13 @@ mod tests {
         let grid = Grid::new(&heights, &params).unwrap();
         // Light to strong wind, so that every run of the power curve occurs.
         let readings: Vec<f64> = (0..18).map(|i| 0.5 + 0.95 * i as f64).collect();
-        let f =
-            Persistence::new(&params, Sigma { hh: 0.4, ht: 0.05, tt: 2.5 }, Sensor::Multiple).forecast(9, &readings);
-        let ev = Evaluator::new(&params, &grid, &f);
+        let sigma = Sigma { hh: 0.4, ht: 0.05, tt: 2.5 };
+        let forecasts =
+            [Sensor::Multiple, Sensor::Single].map(|s| Persistence::new(&params, sigma, s).forecast(9, &readings));
         let few = [0.3, 0.7, 0.7];
         let many: Vec<f64> = (1..=40).map(|k| k as f64 / 40.0).collect();
-        for alphas in [&few[..], &many[..]] {
+        for (f, alphas) in forecasts.iter().flat_map(|f| [(f, &few[..]), (f, &many[..])]) {
+            let ev = Evaluator::new(&params, &grid, f);
             let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, 40)).collect();
             let starts = [0, 9, 17];
             let mut planes = UcbPlanes::default();
