@@ -44,8 +44,10 @@ install_python_package() {
   if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
     "$VENV/bin/python" -m pip uninstall --quiet --yes awe
   fi
+  # --uv: the package's dependencies checked by uv (ensure_venv installs it),
+  # not pip (measured on the loaded machine: a no-op develop in 4 s, 17 s with pip).
   PYO3_PYTHON="$VENV/bin/python" VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" \
-    "$VENV/bin/maturin" develop --release --quiet -m python/Cargo.toml
+    "$VENV/bin/maturin" develop --release --quiet --uv -m python/Cargo.toml
 }
 
 # The FMUs of target/fmu/ copied into the package (python/awe/fmus/, ignored
@@ -86,8 +88,30 @@ build_wheel() {
 # dependency (python/Cargo.toml's feature unification), so cargo compiles
 # each of them once.
 build_release() {
-  step "Release build (cargo build --release --workspace)"
-  cargo build --release --workspace
+  step "Release build (cargo build --release --workspace $*)"
+  cargo build --release --workspace "$@"
+}
+
+# Clippy as the compiler of the workspace's own crates, with -D warnings
+# (scripts/test.sh): RUSTC_WORKSPACE_WRAPPER and CLIPPY_ARGS, exported, are
+# what `cargo clippy` sets for the `cargo check` it runs; here every later
+# build (the release build of all targets, maturin, nextest, the wheel test)
+# compiles and lints in one pass, and a lint fails that build. A separate
+# `cargo clippy` would check every dependency a second time in check mode
+# (measured: 165 s of a loaded test run). Dependencies are built by plain
+# rustc as always; clippy-driver compiles like rustc, with --cfg clippy and
+# MIR optimizations off (LLVM optimizes as always), and its artefacts sit
+# beside those of plain builds (another metadata hash), so a later plain
+# `cargo build` rebuilds the workspace's crates, not their dependencies.
+lint_while_building() {
+  local driver
+  driver="$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver || true)"
+  if [ -z "$driver" ]; then
+    echo "clippy-driver is missing: rustup component add clippy" >&2
+    return 1
+  fi
+  export RUSTC_WORKSPACE_WRAPPER="$driver"
+  export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 }
 
 package_fmu() {

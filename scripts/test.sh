@@ -6,14 +6,15 @@ ensure_venv
 ensure_chromium
 step "cargo fmt --check"
 cargo fmt --all -- --check
-build_release
+# Clippy (-D warnings) compiles the workspace's crates in every build below:
+# the release build of every target (libraries, programs, tests, benches,
+# examples) is the lint pass of `cargo clippy --workspace --all-targets
+# --release -- -D warnings`, with each dependency compiled once.
+lint_while_building
+build_release --all-targets
 # The FMUs before the package: the package ships them.
 package_fmu
 install_python_package
-# After the release build and on its profile, so that clippy reuses its
-# build scripts and proc macros.
-step "cargo clippy --all-targets -D warnings"
-cargo clippy --workspace --all-targets --release -- -D warnings
 step "Rust tests"
 # On the release profile, so that the dependencies built for the FMU and the
 # CLI above serve the tests too.
