@@ -40,7 +40,7 @@ ensure_venv() {
 # same files) is removed first, so that one distribution owns awe/.
 install_python_package() {
   stage_fmus
-  step "Python package awe-altitude (maturin develop --release -m python/Cargo.toml)"
+  step "Python package awe-altitude (maturin develop --release --uv -m python/Cargo.toml)"
   if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
     "$VENV/bin/python" -m pip uninstall --quiet --yes awe
   fi
