@@ -176,16 +176,22 @@ def test_a_bad_table_is_refused_with_its_line_and_column(fmu, slave3, tmp_path):
     assert np.isfinite(run(fmu, wind)["energy"][-1])
 
 
-def test_a_bare_name_is_read_from_the_resources_folder(model_description, unzipdir, table, tmp_path):
-    from fmuhelp import Slave
+@pytest.mark.parametrize("version", [2, 3])
+def test_a_bare_name_is_read_from_the_resources_folder(
+    model_description, model_description3, unzipdir, unzipdir3, table, tmp_path, version
+):
+    """fmpy passes the extracted FMU's resources folder: as a file: URI to
+    fmi2Instantiate, as a path to fmi3InstantiateCoSimulation."""
+    from fmuhelp import Slave, Slave3
 
-    copy = tmp_path / "fmu"
-    shutil.copytree(unzipdir, copy)
+    cls, md = (Slave, model_description) if version == 2 else (Slave3, model_description3)
+    copy = tmp_path / "fmu with space"  # percent-encoded in the FMI 2.0 URI
+    shutil.copytree(unzipdir if version == 2 else unzipdir3, copy)
     (copy / "resources").mkdir(exist_ok=True)
     shutil.copy(table, copy / "resources" / "kite.csv")
     wind = synthetic_wind(8)
-    a = Slave(str(copy), model_description, "resources")
-    b = Slave(str(copy), model_description, "path")
+    a = cls(str(copy), md, "resources")
+    b = cls(str(copy), md, "path")
     try:
         a.init({"controller": 2, "power_table": "kite.csv"})
         b.init({"controller": 2, "power_table": str(table)})
