@@ -10,7 +10,7 @@ use crate::floatkey::BitsMap;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
-use crate::power::{generation, power_at_hold};
+use crate::power::{generation, power_at_hold, Generation};
 use serde::{Deserialize, Serialize};
 use std::cell::{OnceCell, RefCell};
 use std::fmt;
@@ -135,14 +135,16 @@ impl StageRewards {
 }
 
 /// Sorted power samples by `(mu, sigma, |u|)` of the forecast cell and the
-/// move: the samples of a cell depend only on its `(mu, sigma)` (for one
-/// forecaster), so the evaluators of one epoch's forecasts, which differ at
+/// move, and with a table the cell's height (a table's power depends on it;
+/// the paper's does not, so its key leaves the height out and equal cells of
+/// any gates share): the samples of a cell depend only on its `(mu, sigma)`
+/// (for one forecaster), so the evaluators of one epoch's forecasts, which differ at
 /// some gates and agree at others, share the sorting of the others. One
 /// cache serves one forecaster and one set of parameters; clear it at each
 /// epoch to bound its memory.
 #[derive(Debug, Default)]
 pub struct PowerCache {
-    map: BitsMap<(u64, u64, u64), Rc<[f64]>>,
+    map: BitsMap<(u64, u64, u64, u64), Rc<[f64]>>,
 }
 
 impl PowerCache {
@@ -160,6 +162,11 @@ pub struct Evaluator<'a> {
     /// Per (lead, gate): mean of `p1 - p2` and of `V^2` over the samples,
     /// computed on first use (UCB and PI never need them).
     means: OnceCell<(Vec<f64>, Vec<f64>)>,
+    /// With a table: `P_gen` at every forecast sample, laid out as the
+    /// samples are, computed on first use. A move's powers differ from it
+    /// only by their hold cost, so each sample's table lookup (a search for
+    /// its row and three interpolations) is done once, not once per move.
+    gens: OnceCell<Vec<f64>>,
     sorted: OnceCell<Vec<OnceCell<Rc<[f64]>>>>,
     share: bool,
     cache: Option<&'a RefCell<PowerCache>>,
@@ -168,7 +175,16 @@ pub struct Evaluator<'a> {
 impl<'a> Evaluator<'a> {
     /// Prepares the evaluation of one forecast.
     pub fn new(params: &'a Params, grid: &'a Grid, forecast: &'a Forecast) -> Evaluator<'a> {
-        Evaluator { params, grid, forecast, means: OnceCell::new(), sorted: OnceCell::new(), share: false, cache: None }
+        Evaluator {
+            params,
+            grid,
+            forecast,
+            means: OnceCell::new(),
+            gens: OnceCell::new(),
+            sorted: OnceCell::new(),
+            share: false,
+            cache: None,
+        }
     }
 
     fn means(&self) -> &(Vec<f64>, Vec<f64>) {
@@ -243,8 +259,31 @@ impl<'a> Evaluator<'a> {
     fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
         let hold = self.params.k2 + self.params.k3 * u;
         let gen = generation(self.params, self.grid.heights_m()[to]);
+        let samples = self.forecast.samples(s, to);
         out.clear();
-        out.extend(self.forecast.samples(s, to).iter().map(|&v| power_at_hold(&gen, hold, v)));
+        if let Generation::Table(_) = gen {
+            let at = ((s - 1) * self.forecast.gates + to) * self.forecast.n;
+            let p1 = &self.table_gens()[at..at + samples.len()];
+            // power_at_hold's `p1(v) - hold v^2` with p1(v) looked up once
+            out.extend(p1.iter().zip(samples).map(|(&p1, &v)| p1 - hold * v * v));
+        } else {
+            out.extend(samples.iter().map(|&v| power_at_hold(&gen, hold, v)));
+        }
+    }
+
+    /// The `gens` of a table: `P_gen` at every sample, leads x gates x samples.
+    fn table_gens(&self) -> &[f64] {
+        self.gens.get_or_init(|| {
+            let (forecast, heights) = (self.forecast, self.grid.heights_m());
+            let mut out = Vec::with_capacity(forecast.leads * forecast.gates * forecast.n);
+            for s in 1..=forecast.leads {
+                for (i, &h) in heights.iter().enumerate().take(forecast.gates) {
+                    let gen = generation(self.params, h);
+                    out.extend(forecast.samples(s, i).iter().map(|&v| gen.p1(v)));
+                }
+            }
+            out
+        })
     }
 
     /// Sorted power samples of move `from -> to` at lead `s`, computed once
@@ -271,13 +310,12 @@ impl<'a> Evaluator<'a> {
                 }
                 out
             };
-            // The cache is keyed by the forecast cell and the move, not the
-            // height: a table's powers also depend on the gate's height.
-            match self.cache.filter(|_| self.params.power.is_paper()) {
+            match self.cache {
                 None => sort(),
                 Some(cache) => {
                     let (mu, sd) = (self.forecast.mean(s, to), self.forecast.std(s, to));
-                    let key = (mu.to_bits(), sd.to_bits(), u.to_bits());
+                    let h = if self.params.power.is_paper() { 0 } else { self.grid.heights_m()[to].to_bits() };
+                    let key = (mu.to_bits(), sd.to_bits(), u.to_bits(), h);
                     if let Some(hit) = cache.borrow().map.get(&key) {
                         return Rc::clone(hit);
                     }

@@ -175,6 +175,8 @@ pub struct PowerTable {
     heights: Vec<f64>,
     /// Row-major: `values[r * heights.len() + c]` at speed `r`, height `c`.
     values: Vec<f64>,
+    /// Where to start looking for a speed's row (derived from `speeds`).
+    index: SpeedIndex,
 }
 
 /// SHA-256 of bytes, as lowercase hex.
@@ -197,6 +199,13 @@ struct Bracket {
 
 impl Bracket {
     fn of(xs: &[f64], x: f64) -> Bracket {
+        Bracket::found(xs, x, |xs, x| xs.partition_point(|&s| s <= x))
+    }
+
+    /// [`Bracket::of`] with `first_above(xs, x)`, the index of the first
+    /// point above `x`, called only for `xs[0] < x < xs[last]`.
+    #[inline]
+    fn found(xs: &[f64], x: f64, first_above: impl FnOnce(&[f64], f64) -> usize) -> Bracket {
         let last = xs.len() - 1;
         if x <= xs[0] {
             return Bracket { i0: 0, i1: 0, t: 0.0 };
@@ -208,9 +217,56 @@ impl Bracket {
             return Bracket { i0: 0, i1: 0, t: f64::NAN };
         }
         // xs[0] < x < xs[last]: the first point above x is within 1..=last.
-        let i1 = xs.partition_point(|&s| s <= x);
+        let i1 = first_above(xs, x);
         let i0 = i1 - 1;
         Bracket { i0, i1, t: (x - xs[i0]) / (xs[i1] - xs[i0]) }
+    }
+}
+
+/// Buckets of equal width over the speeds' range, each with the first speed
+/// row above its lower edge: where a search for a speed's row starts. The
+/// objectives evaluate the table at every forecast sample, and a binary
+/// search over the rows was most of a study's time with a table; from the
+/// bucket's row the answer is a step or two away for a table of about even
+/// steps, and at most the table's rows for any other. The row found is the
+/// binary search's (the first row above the speed is unique), so every
+/// power is the same.
+#[derive(Debug, Clone, PartialEq)]
+struct SpeedIndex {
+    lo: f64,
+    /// Buckets per m/s.
+    per_m_s: f64,
+    first_above: Vec<u32>,
+}
+
+impl SpeedIndex {
+    /// Buckets per speed row.
+    const PER_ROW: usize = 4;
+
+    fn new(speeds: &[f64]) -> SpeedIndex {
+        let (lo, hi) = (speeds[0], speeds[speeds.len() - 1]);
+        let buckets = Self::PER_ROW * speeds.len();
+        let per_m_s = buckets as f64 / (hi - lo);
+        let first_above =
+            (0..buckets).map(|k| speeds.partition_point(|&s| s <= lo + k as f64 / per_m_s) as u32).collect();
+        SpeedIndex { lo, per_m_s, first_above }
+    }
+
+    /// The index of the first of `speeds` above `v`, for `speeds[0] < v <
+    /// speeds[last]`.
+    #[inline]
+    fn first_above(&self, speeds: &[f64], v: f64) -> usize {
+        // saturating: a huge quotient lands in the last bucket
+        let k = (((v - self.lo) * self.per_m_s) as usize).min(self.first_above.len() - 1);
+        let mut i = (self.first_above[k] as usize).clamp(1, speeds.len() - 1);
+        // speeds[0] < v stops this at 1, and speeds[last] > v the next at last
+        while speeds[i - 1] > v {
+            i -= 1;
+        }
+        while speeds[i] <= v {
+            i += 1;
+        }
+        i
     }
 }
 
@@ -238,7 +294,7 @@ impl TableColumn<'_> {
     #[inline]
     pub fn p_gen(&self, v: f64) -> f64 {
         let t = self.table;
-        let b = Bracket::of(&t.speeds, v);
+        let b = Bracket::found(&t.speeds, v, |xs, x| t.index.first_above(xs, x));
         let at = |c: usize| lerp(t.value(b.i0, c), t.value(b.i1, c), b.t);
         let low = at(self.at.i0);
         if self.at.t == 0.0 {
@@ -293,10 +349,12 @@ impl PowerTable {
             return Err(too_few(path, speeds.len() + 2, speeds.len()));
         }
         let norm = |x: Vec<f64>| x.into_iter().map(|v| v + 0.0).collect::<Vec<f64>>();
+        let speeds = norm(speeds);
         let mut t = PowerTable {
             path: name(),
             sha256: String::new(),
-            speeds: norm(speeds),
+            index: SpeedIndex::new(&speeds),
+            speeds,
             heights: norm(heights),
             values: norm(values),
         };
@@ -359,7 +417,14 @@ impl PowerTable {
         if speeds.len() < 2 {
             return Err(too_few(path, last_line + 1, speeds.len()));
         }
-        Ok(PowerTable { path: path.to_string(), sha256: sha256_hex(bytes), speeds, heights, values })
+        Ok(PowerTable {
+            path: path.to_string(),
+            sha256: sha256_hex(bytes),
+            index: SpeedIndex::new(&speeds),
+            speeds,
+            heights,
+            values,
+        })
     }
 
     /// Reads a table file (at most [`MAX_TABLE_BYTES`] are read).
@@ -635,5 +700,36 @@ mod tests {
         assert!(matches!(e, PowerTableError::Shape { values: 1, .. }), "{e}");
         let e = ok(vec![0.0, 1.0], vec![], vec![]).unwrap_err();
         assert_eq!(at(&e), (1, 2), "{e}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config { cases: 300, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..Default::default() })]
+        /// The bucket index finds the binary search's row for any strictly
+        /// increasing speeds, even or wildly uneven, at grid points, just
+        /// beside them and between.
+        #[test]
+        fn speed_index_finds_the_binary_searchs_row(
+            first in 0.0f64..50.0,
+            steps in proptest::collection::vec((1e-6f64..1.0, 0u32..4), 1..256),
+            fractions in proptest::collection::vec(0.0f64..1.0, 1..64),
+        ) {
+            // a step's scale: 1e-6 to 1e3 m/s, so that buckets hold from none to many rows
+            let mut speeds = vec![first];
+            for (step, scale) in steps {
+                let next = speeds[speeds.len() - 1] + step * 10f64.powi(3 * scale as i32 - 6);
+                proptest::prop_assume!(next > speeds[speeds.len() - 1]);
+                speeds.push(next);
+            }
+            let index = SpeedIndex::new(&speeds);
+            let (lo, hi) = (speeds[0], speeds[speeds.len() - 1]);
+            let mut probes: Vec<f64> = fractions.iter().map(|f| lo + f * (hi - lo)).collect();
+            for &s in &speeds {
+                probes.extend([s, s.next_down(), s.next_up()]);
+            }
+            for v in probes.into_iter().filter(|&v| lo < v && v < hi) {
+                let want = speeds.partition_point(|&s| s <= v);
+                proptest::prop_assert_eq!(index.first_above(&speeds, v), want, "v = {}", v);
+            }
+        }
     }
 }
