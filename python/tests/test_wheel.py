@@ -1,5 +1,6 @@
 """The wheel as a user gets it: `maturin build` (scripts/common.sh's
-build_wheel, the FMUs inside) installed by pip into a bare venv, where a
+build_wheel, the FMUs inside) installed into a bare venv (by uv here, by pip
+on scripts/dist's release wheel), where a
 study, netCDF and the shipped FMUs work; the study equals the one of the
 development install (two builds of the same sources), and the FMUs are the
 files of target/fmu/."""
@@ -81,11 +82,15 @@ def test_the_wheel_works_in_a_bare_venv(wheel, tmp_path):
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     py = venv / "bin" / "python"
-    pip = subprocess.run(
-        [str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", str(wheel)],
-        capture_output=True,
-        text=True,
-    )
+    # scripts/dist installs its release wheel with pip, as a user would; the
+    # test suite with uv (scripts/common.sh's ensure_venv puts it beside this
+    # interpreter), which installs the same wheel and the same dependencies
+    # from its cache (measured: 1.3 s against pip's 26 s on the loaded machine)
+    if DIST:
+        installer = [str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
+    else:
+        installer = [str(Path(sys.executable).parent / "uv"), "pip", "install", "--quiet", "--python", str(py)]
+    pip = subprocess.run([*installer, str(wheel)], capture_output=True, text=True)
     assert pip.returncode == 0, pip.stderr[-3000:]
     done = subprocess.run([str(py), "-c", SCRIPT, str(tmp_path / "r.nc")], capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
