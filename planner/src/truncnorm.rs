@@ -47,7 +47,7 @@ fn mills_inv(x: f64) -> f64 {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn horner(c: &[f64; 8], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &k| acc * x + k)
 }
@@ -55,7 +55,7 @@ fn horner(c: &[f64; 8], x: f64) -> f64 {
 /// AS 241 in its central region `|p - 1/2| <= 0.425`, as a function of
 /// `q = p - 1/2`: branch-free, so loops over it vectorize.
 #[allow(clippy::excessive_precision)]
-#[inline]
+#[inline(always)]
 fn phi_inv_central(q: f64) -> f64 {
     const A: [f64; 8] = [
         3.387_132_872_796_366_608,
@@ -79,6 +79,35 @@ fn phi_inv_central(q: f64) -> f64 {
     ];
     let r = 0.180625 - q * q;
     q * horner(&A, r) / horner(&B, r)
+}
+
+/// [`phi_inv_central`] of `x - 1/2` in place, for a run of arguments in the
+/// central region.
+#[inline(always)]
+fn central_run_portable(xs: &mut [f64]) {
+    for x in xs {
+        *x = phi_inv_central(*x - 0.5);
+    }
+}
+
+/// [`central_run_portable`], four lanes at a time where the CPU has AVX2:
+/// the same IEEE operations in the same order on each element (no fused
+/// multiply-add: Rust never contracts `a * b + c`), so the same bits.
+fn central_run(xs: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        unsafe { central_run_avx2(xs) };
+        return;
+    }
+    central_run_portable(xs);
+}
+
+/// [`central_run_portable`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn central_run_avx2(xs: &mut [f64]) {
+    central_run_portable(xs);
 }
 
 /// Inverse standard normal CDF, Wichura's algorithm AS 241 (about 1e-16 relative).
@@ -210,9 +239,7 @@ impl TruncNormal {
             let central = |x: f64| (x - 0.5).abs() <= 0.425;
             let first = out.iter().position(|&x| central(x)).unwrap_or(out.len());
             let len = out[first..].iter().take_while(|&&x| central(x)).count();
-            for o in &mut out[first..first + len] {
-                *o = phi_inv_central(*o - 0.5);
-            }
+            central_run(&mut out[first..first + len]);
             let (head, rest) = out.split_at_mut(first);
             for o in head.iter_mut().chain(rest[len..].iter_mut()) {
                 *o = phi_inv(*o);
@@ -329,6 +356,21 @@ mod tests {
                 assert!((got - want).abs() < 1e-9, "mu={mu} sigma={sigma} p={p}: {got} vs {want}");
                 assert!((0.0..=17.0).contains(&got));
             }
+        }
+    }
+
+    #[test]
+    fn the_vectorized_central_run_is_the_portable_one_bit_for_bit() {
+        // Arguments across the whole central region, at lengths that leave
+        // every remainder of a four-lane loop.
+        for len in [0, 1, 3, 4, 7, 85, 100, 1001] {
+            let xs: Vec<f64> = (0..len).map(|k| 0.075 + 0.85 * (k as f64 + 0.37) / len.max(1) as f64).collect();
+            let (mut fast, mut portable) = (xs.clone(), xs);
+            central_run(&mut fast);
+            central_run_portable(&mut portable);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&portable), "len {len}");
+            assert!(fast.iter().all(|z| z.is_finite() && z.abs() < 1.5));
         }
     }
 
