@@ -2,7 +2,7 @@
 //! table as the FMI 2.0 one ([`crate::xml`]), through its FMI 3 view
 //! ([`var::vars3`]): one variable per row, the per-gate rows as arrays of
 //! [`var::GATES`] elements (`<Dimension start="18"/>`), FMI 3 types
-//! (`Float64`, `Int32`, `UInt64`, `Enumeration`, `Boolean`) and the
+//! (`Float64`, `Int32`, `UInt64`, `Enumeration`, `Boolean`, `String`) and the
 //! independent variable `time`.
 //!
 //! The `instantiationToken` is the hash of this description written with a
@@ -24,7 +24,7 @@ fn vrs_of(ids: &[var::Id]) -> String {
 
 /// The start value(s) of a variable: one number, or one per array element.
 fn start_of(x: &Var3) -> Option<String> {
-    if matches!(x.spec.start, Start::None) {
+    if matches!(x.spec.start, Start::None | Start::Text(_)) {
         return None;
     }
     let elems: Vec<String> = var::scalars()
@@ -79,7 +79,12 @@ fn variable(w: &mut String, x: &Var3) {
         let _ = write!(a, r#" start="{s}""#);
     }
     let tag = ty.name();
-    if spec.count == 1 {
+    if let Start::Text(t) = spec.start {
+        // FMI 3.0 gives a String's start as a child element.
+        let _ = writeln!(w, "    <{tag}{a}>");
+        let _ = writeln!(w, r#"      <Start value="{}"/>"#, escape(t));
+        let _ = writeln!(w, "    </{tag}>");
+    } else if spec.count == 1 {
         let _ = writeln!(w, "    <{tag}{a}/>");
     } else {
         let _ = writeln!(w, "    <{tag}{a}>");
@@ -194,7 +199,7 @@ pub fn documentation_html() -> String {
     let _ = writeln!(w, "<h2>FMI 3.0 interface</h2>");
     let _ = writeln!(
         w,
-        "<p>The FMI 3.0 FMU (instantiation token <code>{}</code>) has the same model, variables and limits as the FMI 2.0 one described on this page; only the interface differs. Each per-gate row is one array variable of {} elements whose value reference is its first element's; <code>sensor</code>, <code>controller</code> and <code>motion</code> are Enumerations (read and set with <code>fmi3GetInt64</code>/<code>fmi3SetInt64</code>), <code>horizon</code> and <code>samples</code> Int32, <code>moves</code> and <code>interval</code> UInt64, and <code>time</code> (value reference {TIME_VR}) is the independent variable. The function names above read as their FMI 3.0 counterparts: <code>fmi2SetReal</code> is <code>fmi3SetFloat64</code>, <code>fmi2SetupExperiment</code> plus <code>fmi2EnterInitializationMode</code> is <code>fmi3EnterInitializationMode</code>, <code>fmi2DeSerializeFMUstate</code> is <code>fmi3DeserializeFMUState</code>, StepComplete is StepMode. A getter or setter whose <code>nValues</code> differs from the number of elements of its value references fails with <code>fmi3Error</code>. No event mode, clocks, intermediate update or derivatives: those functions return <code>fmi3Error</code> with a message.</p>",
+        "<p>The FMI 3.0 FMU (instantiation token <code>{}</code>) has the same model, variables and limits as the FMI 2.0 one described on this page; only the interface differs. Each per-gate row is one array variable of {} elements whose value reference is its first element's; <code>sensor</code>, <code>controller</code> and <code>motion</code> are Enumerations (read and set with <code>fmi3GetInt64</code>/<code>fmi3SetInt64</code>), <code>horizon</code> and <code>samples</code> Int32, <code>moves</code> and <code>interval</code> UInt64, <code>power_table</code> a String (<code>fmi3GetString</code>/<code>fmi3SetString</code>; a bare file name is looked for in the <code>resourcePath</code> given to <code>fmi3InstantiateCoSimulation</code>), and <code>time</code> (value reference {TIME_VR}) is the independent variable. The function names above read as their FMI 3.0 counterparts: <code>fmi2SetReal</code> is <code>fmi3SetFloat64</code>, <code>fmi2SetupExperiment</code> plus <code>fmi2EnterInitializationMode</code> is <code>fmi3EnterInitializationMode</code>, <code>fmi2DeSerializeFMUstate</code> is <code>fmi3DeserializeFMUState</code>, StepComplete is StepMode. A getter or setter whose <code>nValues</code> differs from the number of elements of its value references fails with <code>fmi3Error</code>. No event mode, clocks, intermediate update or derivatives: those functions return <code>fmi3Error</code> with a message.</p>",
         instantiation_token(),
         var::GATES
     );
