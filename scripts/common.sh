@@ -11,14 +11,23 @@ START_S=$(date +%s)
 step() { printf '\n==> [%ds] %s\n' "$(( $(date +%s) - START_S ))" "$*"; }
 
 ensure_venv() {
-  step "Python environment (.venv)"
+  step "Python environment (.venv, uv pip install)"
   if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
   fi
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt -r docs/requirements.txt
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -e grid
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check maturin==1.16.0
+  # uv (from PyPI) installs the pinned requirements in parallel: measured
+  # 86 s into a fresh venv with a cold cache against pip's 492 s with a warm
+  # one, on the same loaded machine. pip's find-links (local wheels) carry over.
+  if [ ! -x "$VENV/bin/uv" ]; then
+    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15
+  fi
+  local links=()
+  if [ -n "${PIP_FIND_LINKS:-}" ]; then
+    links=(--find-links "$PIP_FIND_LINKS")
+  fi
+  "$VENV/bin/uv" pip install --quiet --python "$VENV/bin/python" "${links[@]}" \
+    -r tests/requirements.txt -r grid/requirements.txt -r python/requirements.txt -r docs/requirements.txt \
+    maturin==1.16.0 -e grid
   # pyo3's build script reads the interpreter from PYO3_PYTHON: the same one
   # for cargo and maturin, so that neither rebuilds pyo3 after the other.
   export PYO3_PYTHON="$VENV/bin/python"
@@ -31,26 +40,29 @@ ensure_venv() {
 # same files) is removed first, so that one distribution owns awe/.
 install_python_package() {
   stage_fmus
-  step "Python package awe-altitude (maturin develop --release -m python/Cargo.toml)"
+  step "Python package awe-altitude (maturin develop --release --uv -m python/Cargo.toml)"
   if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
     "$VENV/bin/python" -m pip uninstall --quiet --yes awe
   fi
+  # --uv: the package's dependencies checked by uv (ensure_venv installs it),
+  # not pip (measured on the loaded machine: a no-op develop in 4 s, 17 s with pip).
   PYO3_PYTHON="$VENV/bin/python" VIRTUAL_ENV="$VENV" PATH="$VENV/bin:$PATH" \
-    "$VENV/bin/maturin" develop --release --quiet -m python/Cargo.toml
+    "$VENV/bin/maturin" develop --release --quiet --uv -m python/Cargo.toml
 }
 
 # The FMUs of target/fmu/ copied into the package (python/awe/fmus/, ignored
 # by git, shipped in the wheel by [tool.maturin] include), where awe.fmu.path()
 # finds them: run after package_fmu, before a build of the package.
+# FMU_DIR names another folder of FMUs (scripts/dist: the release FMUs).
 stage_fmus() {
-  local fmu
+  local fmu from="${FMU_DIR:-target/fmu}"
   mkdir -p python/awe/fmus
   for fmu in AweTurbine.fmu AweTurbine-fmi3.fmu; do
-    if [ ! -f "target/fmu/$fmu" ]; then
-      echo "target/fmu/$fmu is missing: build the FMUs first (scripts/package-fmu)" >&2
+    if [ ! -f "$from/$fmu" ]; then
+      echo "$from/$fmu is missing: build the FMUs first (scripts/package-fmu)" >&2
       return 1
     fi
-    cp "target/fmu/$fmu" "python/awe/fmus/$fmu"
+    cp "$from/$fmu" "python/awe/fmus/$fmu"
   done
 }
 
@@ -69,15 +81,43 @@ build_wheel() {
   ls "$out"/awe_altitude-*.whl
 }
 
+# The release build of the workspace. Every later build of scripts/test.sh
+# and scripts/setup.sh reuses it: the FMU package packages its library
+# (--prebuilt), and maturin (the Python package alone) and the tests (with
+# their dev-dependencies) resolve the same features of every shared
+# dependency (python/Cargo.toml's feature unification), so cargo compiles
+# each of them once.
 build_release() {
-  step "Release build (cargo build --release --workspace)"
-  cargo build --release --workspace
+  step "Release build (cargo build --release --workspace $*)"
+  cargo build --release --workspace "$@"
+}
+
+# Clippy as the compiler of the workspace's own crates, with -D warnings
+# (scripts/test.sh): RUSTC_WORKSPACE_WRAPPER and CLIPPY_ARGS, exported, are
+# what `cargo clippy` sets for the `cargo check` it runs; here every later
+# build (the release build of all targets, maturin, nextest, the wheel test)
+# compiles and lints in one pass, and a lint fails that build. A separate
+# `cargo clippy` would check every dependency a second time in check mode
+# (measured: 165 s of a loaded test run). Dependencies are built by plain
+# rustc as always; clippy-driver compiles like rustc, with --cfg clippy and
+# MIR optimizations off (LLVM optimizes as always), and its artefacts sit
+# beside those of plain builds (another metadata hash), so a later plain
+# `cargo build` rebuilds the workspace's crates, not their dependencies.
+lint_while_building() {
+  local driver
+  driver="$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver || true)"
+  if [ -z "$driver" ]; then
+    echo "clippy-driver is missing: rustup component add clippy" >&2
+    return 1
+  fi
+  export RUSTC_WORKSPACE_WRAPPER="$driver"
+  export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 }
 
 package_fmu() {
   if [ -x scripts/package-fmu ]; then
-    step "FMU package (scripts/package-fmu)"
-    scripts/package-fmu
+    step "FMU package (scripts/package-fmu --prebuilt)"
+    scripts/package-fmu --prebuilt
     # The package's copies are the FMUs just built.
     stage_fmus
   fi
@@ -99,4 +139,49 @@ ensure_chromium() {
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
   chromium --version
+}
+
+cargo_target_dir() { echo "${CARGO_TARGET_DIR:-$ROOT/target}"; }
+
+# The cross-build tools of scripts/dist: zig (PyPI ziglang) and
+# cargo-zigbuild (PyPI) into .venv, whose bin/ goes first on PATH, and the
+# auditwheel-style checkers (scripts/artifacts.py). Needs ensure_venv.
+ensure_cross_tools() {
+  step "Cross-build tools (ziglang, cargo-zigbuild, auditwheel into .venv)"
+  "$VENV/bin/uv" pip install --quiet --python "$VENV/bin/python" -r scripts/dist-requirements.txt
+  export PATH="$VENV/bin:$PATH"
+  "$VENV/bin/cargo-zigbuild" --version
+}
+
+# Cross-builds the FMU library for FMI 3 platform tuple $1 with cargo
+# zigbuild (release profile; Linux targets against glibc 2.17) after adding
+# the Rust target with rustup when it is missing; prints the library's path
+# as its only output line. Fails with a message naming the platform when the
+# target cannot be installed or built here.
+cross_build_fmu() {
+  local platform="$1" tuple rust file zig_target glibc
+  read -r tuple rust file < <("$(cargo_target_dir)/release/awe-fmu-package" --list-platforms | awk -v p="$platform" '$1 == p')
+  if [ -z "${rust:-}" ]; then
+    echo "scripts/dist: unknown platform $platform" >&2
+    return 1
+  fi
+  step "FMU library for $platform (cargo zigbuild --target $rust)" >&2
+  if ! rustup target list --installed 2>/dev/null | grep -qx "$rust"; then
+    if ! rustup target add "$rust" >&2; then
+      echo "scripts/dist: $platform NOT BUILT: rustup cannot install the Rust target $rust here (no network to the Rust distribution server?)" >&2
+      return 1
+    fi
+  fi
+  zig_target="$rust"
+  case "$rust" in
+    *-linux-gnu)
+      glibc="$("$VENV/bin/python" scripts/artifacts.py --glibc-baseline)"
+      zig_target="$rust.$glibc"
+      ;;
+  esac
+  if ! cargo zigbuild --release -p awe-fmu --lib --target "$zig_target" >&2; then
+    echo "scripts/dist: $platform NOT BUILT: cargo zigbuild --target $zig_target failed (see above)" >&2
+    return 1
+  fi
+  echo "$(cargo_target_dir)/$rust/release/$file"
 }

@@ -937,14 +937,17 @@ def child_main(argv: list[str]) -> None:
 
 def run_child(fmu: str, *args: str, timeout: float = CHILD_TIMEOUT_S, seq_timeout: float | None = None):
     """Runs a child; kills it when it runs longer than ``timeout`` in all or
-    ``seq_timeout`` in one sequence (a hang). Returns (stdout, stderr,
+    ``seq_timeout`` in one begun sequence (a hang). Returns (stdout, stderr,
     returncode or None, hung)."""
     cmd = [sys.executable, __file__, args[0], fmu, *args[1:]]
     with tempfile.TemporaryFile("w+") as errf, tempfile.TemporaryDirectory(prefix="awefuzz") as unzipdir:
         env = {**os.environ, "PYTHONUNBUFFERED": "1", "PYTHONFAULTHANDLER": "1", UNZIPDIR_ENV: unzipdir}
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=errf, text=True, env=env)
         lines: list[str] = []
-        began = [time.monotonic()]
+        # start of the running sequence; None until the first one begins, so
+        # that the child's start-up (imports, unzipping, which a loaded
+        # machine slows) counts against ``timeout`` only, not ``seq_timeout``
+        began: list[float | None] = [None]
 
         def read():
             for line in p.stdout:
@@ -958,7 +961,8 @@ def run_child(fmu: str, *args: str, timeout: float = CHILD_TIMEOUT_S, seq_timeou
         hung = False
         while p.poll() is None:
             now = time.monotonic()
-            if now - t0 > timeout or (seq_timeout is not None and now - began[0] > seq_timeout):
+            seq_hung = seq_timeout is not None and began[0] is not None and now - began[0] > seq_timeout
+            if now - t0 > timeout or seq_hung:
                 p.kill()
                 hung = True
                 break
@@ -1105,8 +1109,11 @@ def test_extreme_parameters_give_finite_outputs_or_a_logged_error(fmu):
 
 def test_huge_finite_step_returns(fmu):
     """doStep(0, 1e300): a finite step of ~5e296 planning intervals must return
-    (fmi2OK with finite outputs, or a logged error) rather than run forever."""
-    out, err, rc, hung = run_child(fmu, "hugestep", timeout=10.0)
+    (fmi2OK with finite outputs, or a logged error) rather than run forever.
+    Each of the three cases has 10 s from its BEGIN line; the child's start-up
+    (imports, unzipping), which a loaded machine slows, counts against the
+    whole child's timeout only."""
+    out, err, rc, hung = run_child(fmu, "hugestep", seq_timeout=10.0)
     check_child(out, err, rc, hung, "huge step", timeout=10.0)
 
 
