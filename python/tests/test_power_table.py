@@ -10,6 +10,7 @@ import csv
 import json
 import os
 import subprocess
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -249,8 +250,14 @@ def test_the_sweep_sweeps_over_tables_keyed_by_content(tmp_path, monkeypatch):
     with dask.config.set({"temporary-directory": str(scratch)}), LocalCluster(
         n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0", local_directory=str(scratch)
     ) as cluster, Client(cluster) as client:
-        res = awe.sweep(spec, out, client, quiet=True)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            res = awe.sweep(spec, out, client, quiet=True)
         assert res.ok and len(res.ran) == 2
+        # The figure labels the tables by file name: whole paths crowded the
+        # axes out of the figure (matplotlib's tight layout gave up).
+        assert not [w for w in caught if "layout" in str(w.message)], [str(w.message) for w in caught]
+        assert (out / "remote_vs_multiple.svg").stat().st_size > 0
         rows = res.summary.to_pylist()
         by = {}
         for r in rows:
@@ -269,3 +276,30 @@ def test_the_sweep_sweeps_over_tables_keyed_by_content(tmp_path, monkeypatch):
         write_table(site / "tables" / "kite-b.csv", scale=2.0)
         edited = awe.sweep(spec, out, client, quiet=True)
         assert edited.skipped == [tasks[0].id] and len(edited.ran) == 1 and edited.ran != [tasks[1].id]
+
+
+def test_swept_tables_are_ticked_by_file_name(tmp_path):
+    """The sweep's figure labels swept tables by file name: whole paths
+    crowded the axes out of the figure (matplotlib gave up its layout)."""
+    from types import SimpleNamespace
+
+    import matplotlib
+    import pyarrow as pa
+    from awe.sweeps.outputs import _tick, write_figure
+
+    assert _tick("power_table", "/a/long/folder/kite-a.csv") == "kite-a.csv"
+    assert _tick("r_max", 0.02) == "0.02"
+    deep = "/".join(["a-folder-with-a-rather-long-name"] * 4)
+    tables = [f"/{deep}/kite-{c}.csv" for c in "ab"]
+    spec = SimpleNamespace(swept=("power_table",), grid=(("power_table", tuple(tables)),))
+    rows = [
+        dict(task=f"t{i}", record="r.csv", kind="scenario", objective="expected_energy", alpha=None,
+             sensor=sensor, mean_power_kw=power, power_table=table)
+        for i, table in enumerate(tables)
+        for sensor, power in (("remote", 30.0 + i), ("multiple", 27.0))
+    ]
+    with warnings.catch_warnings(), matplotlib.rc_context({"svg.fonttype": "none"}):
+        warnings.simplefilter("error")
+        path = write_figure(tmp_path, spec, pa.Table.from_pylist(rows))
+    svg = path.read_text(encoding="utf-8")
+    assert "kite-a.csv" in svg and "kite-b.csv" in svg and deep not in svg

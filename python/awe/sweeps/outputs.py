@@ -213,8 +213,8 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
         ys = [v for v in dict(spec.grid)[keys[1]]]
         z = [[mean.get((x, y), math.nan) for x in xs] for y in ys]
         im = ax.imshow(z, origin="lower", aspect="auto", cmap="viridis")
-        ax.set_xticks(range(len(xs)), [str(x) for x in xs])
-        ax.set_yticks(range(len(ys)), [str(y) for y in ys])
+        ax.set_xticks(range(len(xs)), [_tick(keys[0], x) for x in xs])
+        ax.set_yticks(range(len(ys)), [_tick(keys[1], y) for y in ys])
         for j, row in enumerate(z):
             for i, v in enumerate(row):
                 if math.isfinite(v):
@@ -224,7 +224,7 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
         fig.colorbar(im, ax=ax, label="gain of remote over multiple (%)")
     elif len(keys) == 1:
         xs = [v for v in dict(spec.grid)[keys[0]]]
-        ax.plot([str(x) for x in xs], [mean.get((x,), math.nan) for x in xs], "o-")
+        ax.plot([_tick(keys[0], x) for x in xs], [mean.get((x,), math.nan) for x in xs], "o-")
         ax.set_xlabel(_key_label(keys[0]))
         ax.set_ylabel("gain of remote over multiple (%)")
     else:
@@ -244,6 +244,12 @@ _UNITS = {
     "v_r": "m/s", "v_cap": "m/s", "k1": "kW s^3/m^3", "k2": "kW s^2/m^2", "k3": "kW s^2/(m^2 km)",
     "train_days": "days", "bootstrap": "resamples",
 }
+
+
+def _tick(key: str, value: Any) -> str:
+    """A swept value as a tick label: a power table by its file name (its
+    absolute path would crowd out the axes), anything else as it is."""
+    return os.path.basename(str(value)) if key == "power_table" and value is not None else str(value)
 
 
 def _key_label(key: str) -> str:
