@@ -10,7 +10,7 @@ use crate::floatkey::BitsMap;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
-use crate::power::{generation, power_at_hold};
+use crate::power::{generation, net_at_hold, paper_p1, power_at_hold};
 use serde::{Deserialize, Serialize};
 use std::cell::{OnceCell, RefCell};
 use std::fmt;
@@ -99,13 +99,12 @@ impl FromStr for Objective {
     }
 }
 
-/// The paper's net power `k1 min(v, v_r)^3 - hold v^2`, with the
-/// operations of [`power_at_hold`] in its order (so the same bits), for
-/// loops in which the power model is known.
+/// The paper's net power `k1 min(v, v_r)^3 - hold v^2` ([`power_at_hold`]
+/// of [`crate::power::Generation::Paper`], the same bits), for loops in which the power
+/// model is known, without its dispatch.
 #[inline(always)]
 pub(crate) fn paper_power(k1: f64, v_r: f64, hold: f64, v: f64) -> f64 {
-    let vg = v.min(v_r);
-    k1 * vg * vg * vg - hold * v * v
+    net_at_hold(paper_p1(k1, v_r, v), hold, v)
 }
 
 /// [`paper_power`] of every sample into `out`: a loop without the power
@@ -324,10 +323,10 @@ impl<'a> Evaluator<'a> {
             return paper_powers(self.params.k1, self.params.v_r, hold, samples, out);
         }
         out.clear();
-        // power_at_hold's `p1(v) - hold v^2` with p1(v) looked up once
+        // power_at_hold with p1(v) looked up once per forecast
         let at = ((s - 1) * self.forecast.gates + to) * self.forecast.n;
         let p1 = &self.table_gens()[at..at + samples.len()];
-        out.extend(p1.iter().zip(samples).map(|(&p1, &v)| p1 - hold * v * v));
+        out.extend(p1.iter().zip(samples).map(|(&p1, &v)| net_at_hold(p1, hold, v)));
     }
 
     /// The `gens` of a table: `P_gen` at every sample, leads x gates x samples.

@@ -158,10 +158,7 @@ impl Generation<'_> {
     #[inline]
     pub fn p1(&self, v: f64) -> f64 {
         match self {
-            Generation::Paper { k1, v_r } => {
-                let vg = v.min(*v_r);
-                k1 * vg * vg * vg
-            }
+            Generation::Paper { k1, v_r } => paper_p1(*k1, *v_r, v),
             Generation::Table(c) => c.p_gen(v),
             Generation::Unread => f64::NAN,
         }
@@ -196,7 +193,23 @@ pub fn power(params: &Params, u_km: f64, v: f64, h_m: f64) -> f64 {
 /// k3 |u|`: the form the objectives evaluate once per move length.
 #[inline]
 pub fn power_at_hold(gen: &Generation<'_>, hold: f64, v: f64) -> f64 {
-    gen.p1(v) - hold * v * v
+    net_at_hold(gen.p1(v), hold, v)
+}
+
+/// The paper's generated power `k1 min(v_r, v)^3` (kW): the one place its
+/// formula is written.
+#[inline(always)]
+pub fn paper_p1(k1: f64, v_r: f64, v: f64) -> f64 {
+    let vg = v.min(v_r);
+    k1 * vg * vg * vg
+}
+
+/// Net power `p1 - hold v^2` (kW) from a generated power `p1` already known
+/// at wind `v`: the one place the costs are subtracted, for loops that
+/// look `p1` up once and evaluate many holds.
+#[inline(always)]
+pub fn net_at_hold(p1: f64, hold: f64, v: f64) -> f64 {
+    p1 - hold * v * v
 }
 
 #[cfg(test)]
