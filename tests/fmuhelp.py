@@ -20,10 +20,10 @@ import threading
 from pathlib import Path
 
 import numpy as np
-from fmpy import simulate_fmu
 
 import awe
 import awe.fmu
+from awe.fmu import simulate_fmu
 from awe_mosaik import fmilog
 from awe_mosaik.record import fmu_inputs
 

@@ -99,6 +99,7 @@ res["final"] = {n: list(t.log.messages) for n, t in {"A": A, "B": B, "D": D}.ite
 res["c_final"] = list(c_log.messages)
 for t in (A, B, D):
     t.free()
+d.cleanup()  # the unzipped FMU
 print(json.dumps(res))
 """
 

@@ -8,6 +8,9 @@ and returns one row per interval with the columns of ``awe run
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
@@ -16,7 +19,7 @@ import numpy as np
 from . import _awe
 from ._awe import Params, Record
 
-__all__ = ["path", "input_table", "simulate", "feeder", "GATES", "OUTPUTS"]
+__all__ = ["path", "input_table", "simulate", "simulate_fmu", "feeder", "GATES", "OUTPUTS"]
 
 #: Gates of the FMUs' wind input (``wind[1]`` .. ``wind[18]`` in FMI 2, the array ``wind`` in FMI 3).
 GATES = 18
@@ -256,7 +259,7 @@ def simulate(
         Without fmpy (``pip install fmpy``).
     """
     import pandas
-    from fmpy import read_model_description, simulate_fmu
+    from fmpy import read_model_description
 
     version = _version(version)
     rec, p = _record(record), _params(params)
@@ -354,6 +357,38 @@ def _table_file(p: Params) -> str:
         if hashlib.sha256(f.read()).hexdigest() != info["sha256"]:
             raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
     return os.path.abspath(path)
+
+
+def simulate_fmu(fmu: Union[str, os.PathLike], **kwargs: Any) -> np.ndarray:
+    """fmpy's ``simulate_fmu`` of the FMU file ``fmu``, unzipped into a
+    temporary folder that is removed however the call ends.
+
+    fmpy unzips an FMU file into a temporary folder of its own and removes it
+    only when the simulation succeeds: a refused parameter or a failing step
+    leaves it behind. This unzips it first and always removes the folder.
+
+    Parameters
+    ----------
+    fmu : str or os.PathLike
+        The FMU file (e.g. :func:`path`).
+    **kwargs
+        fmpy's ``simulate_fmu`` arguments.
+
+    Returns
+    -------
+    numpy.ndarray
+        fmpy's result.
+    """
+    from fmpy import extract
+    from fmpy import simulate_fmu as fmpy_simulate_fmu
+
+    unzipdir = tempfile.mkdtemp(prefix="awe-fmu-")
+    try:
+        return fmpy_simulate_fmu(extract(os.fspath(fmu), unzipdir=unzipdir), **kwargs)
+    finally:
+        # ignore_errors: on Windows a library an aborted simulation did not
+        # free stays locked; the folder is then left to the system
+        shutil.rmtree(unzipdir, ignore_errors=True)
 
 
 def feeder(table: np.ndarray, tau: float) -> Any:

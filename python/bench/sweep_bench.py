@@ -66,8 +66,14 @@ def swept(g: dict, alphas: str, bootstrap: int, out: Path, workers: int) -> tupl
 
     spec = {"records": [str(RECORD)], "grid": g, "evaluation": {"alphas": alphas, "bootstrap": bootstrap}}
     started = time.perf_counter()
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
-            Client(cluster) as client:
+    import dask
+
+    # the scheduler's and workers' scratch in `out`, not a dask-scratch-space
+    # left in the system temp folder
+    scratch = out / f"dask{workers}"
+    with dask.config.set({"temporary-directory": str(scratch)}), LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0", local_directory=str(scratch)
+    ) as cluster, Client(cluster) as client:
         client.wait_for_workers(workers)
         up = time.perf_counter() - started
         t0 = time.perf_counter()
