@@ -104,3 +104,18 @@ def test_simulate_names_bad_arguments(ten_days):
     for kwargs, words in cases:
         with pytest.raises(ValueError, match=words):
             awe.fmu.simulate(ten_days, **kwargs)
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_simulate_fmu_removes_its_folder_when_the_simulation_fails(version, tmp_path, monkeypatch):
+    import tempfile
+
+    # every temporary folder of the call (ours and fmpy's) lands here
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    with pytest.raises(Exception):
+        # h_max below h_min: refused at the end of initialization
+        awe.fmu.simulate_fmu(awe.fmu.path(version=version), stop_time=1800.0,
+                             start_values={"h_min": 500.0, "h_max": 200.0})
+    assert list(scratch.iterdir()) == []
