@@ -5,6 +5,7 @@ table it used."""
 
 import csv
 import hashlib
+import importlib.util
 import json
 import subprocess
 import sys
@@ -12,8 +13,11 @@ import sys
 from fmuhelp import ROOT
 
 EXAMPLES = ROOT / "examples" / "power"
-sys.path.insert(0, str(EXAMPLES))
-import tables  # noqa: E402
+# The example's script as a module of its own name (on sys.path as
+# `tables` it would shadow the PyTables package for the whole session).
+_spec = importlib.util.spec_from_file_location("awe_example_power_tables", EXAMPLES / "tables.py")
+tables = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(tables)
 
 
 def short_record(tmp_path, days):
