@@ -41,10 +41,11 @@ enum Command {
         /// UCB alpha sweep, start:stop:step (inclusive).
         #[arg(long, default_value = "0.50:0.99:0.01")]
         alphas: String,
-        /// Threads of computation (1 to 3: the three sensors' runs; 1 runs
-        /// them one after another, as a worker of a sweep does). The results
-        /// do not depend on it.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=3))]
+        /// Threads of computation, 1 to 16 (1 runs the three sensors' runs
+        /// one after another, as a worker of a sweep does; more run them side
+        /// by side, a thread with no sensor to take helping another's). The
+        /// results do not depend on it.
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=planner::sim::MAX_THREADS as i64))]
         threads: u8,
         #[command(flatten)]
         eval: EvalArgs,

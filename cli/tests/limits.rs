@@ -350,9 +350,10 @@ fn no_rust_source_reads_outside_the_repository() {
 }
 
 #[test]
-fn study_threads_outside_one_to_three_are_refused_naming_the_option() {
+fn study_threads_outside_one_to_sixteen_are_refused_naming_the_option() {
     let dir = tempfile::tempdir().unwrap();
-    for value in ["0", "4", "-1", "x"] {
+    assert_eq!(planner::sim::MAX_THREADS, 16);
+    for value in ["0", "17", "-1", "x"] {
         let arg = format!("--threads={value}");
         let (code, out, err) = awe(dir.path(), &["study", &arg, "--out", "o"]);
         // A usage error (clap's exit code 2), before any work or file.

@@ -15,6 +15,7 @@ use crate::sensor::Sensor;
 use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
+use std::sync::{Condvar, Mutex, MutexGuard, PoisonError, RwLock};
 use std::time::Instant;
 
 /// A season's operating gates and the record's wind on them, checked once
@@ -529,83 +530,259 @@ fn lockstep(
     mut observe: Option<&mut dyn FnMut(&EpochView<'_>)>,
     flown: &mut dyn FnMut(usize, usize, usize),
 ) -> Result<(), SolveError> {
-    let Some(first) = policies.first() else { return Ok(()) };
-    let (grid, k_count) = (&first.grid, wind.intervals());
-    // Each run's gate in the last interval, and in the one being decided.
-    let mut last = vec![grid.start(); policies.len()]; // launch interval
-    let mut next = last.clone();
-    if k_count > 0 {
-        for i in 0..policies.len() {
-            flown(i, 0, grid.start());
+    let Some(mut step) = Lockstep::new(policies, wind, schedule) else { return Ok(()) };
+    step.launch(flown);
+    // A single run keeps its samples from epoch to epoch, up to
+    // [`SAMPLE_CACHE_MAX`] (winds recorded to 0.01 m/s recur, and so do a
+    // cell's mean and deviation); many runs in lockstep, which share each
+    // epoch's samples already and run beside other groups in a study,
+    // clear them at each epoch, so that a study's memory does not grow.
+    let mut ws = Workspace::new(grid_len(policies), if policies.len() == 1 { SAMPLE_CACHE_MAX } else { 0 });
+    let mut decided = Vec::new();
+    while step.begin() {
+        if step.shared {
+            ws.clear_epoch();
+        }
+        for g in 0..step.groups.len() {
+            decided.clear();
+            step.decide(g, &mut ws, observe.as_deref_mut(), &mut decided)?;
+            for &(i, gate) in &decided {
+                step.next[i] = gate;
+            }
+        }
+        step.end(flown);
+        tick();
+        crate::cancel::check()?;
+    }
+    Ok(())
+}
+
+fn grid_len(policies: &[Policy]) -> usize {
+    policies.first().map_or(0, |p| p.grid.len())
+}
+
+/// What a thread keeps to decide groups of runs: scratch and the caches
+/// of one epoch (of one lockstep), so that no epoch allocates.
+struct Workspace {
+    readings: Vec<f64>,
+    cache: PlanCache,
+    powers: RefCell<PowerCache>,
+    planes: UcbPlanes,
+    ranks: Vec<usize>,
+    starts: Vec<usize>,
+}
+
+impl Workspace {
+    fn new(gates: usize, max_samples: usize) -> Workspace {
+        Workspace {
+            readings: vec![f64::NAN; gates],
+            cache: PlanCache::new(max_samples),
+            powers: RefCell::new(PowerCache::default()),
+            planes: UcbPlanes::default(),
+            ranks: Vec::new(),
+            starts: Vec::new(),
         }
     }
-    // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
-    let mut memories: Vec<Option<Memory>> = policies
-        .iter()
-        .map(|p| (p.persistence.kind == ForecastKind::Memory).then(|| Memory::new(p.grid.len())))
-        .collect();
-    let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
-    let shared = policies.iter().all(same);
-    let mut readings = vec![f64::NAN; grid.len()];
-    // The runs `at` decide on one forecast, made from the first one's
-    // observation (or, when they share a forecaster, from its sources);
-    // each plans from its own last gate. Runs that share a forecaster also
-    // share, within an epoch, the samples of equal `(mu, sigma)` and their
-    // sorted powers across forecasts. A single run keeps its samples from
-    // epoch to epoch, up to [`SAMPLE_CACHE_MAX`] (winds recorded to 0.01 m/s
-    // recur, and so do a cell's mean and deviation); many runs in lockstep, which share each epoch's
-    // samples already and run beside other groups in a study, clear them
-    // at each epoch, so that a study's memory does not grow.
-    let mut cache = PlanCache::new(if policies.len() == 1 { SAMPLE_CACHE_MAX } else { 0 });
-    let powers = RefCell::new(PowerCache::default());
-    let (mut planes, mut ranks, mut starts) = (UcbPlanes::default(), Vec::new(), Vec::new());
-    let mut decide = |at: &[usize],
-                      k: usize,
-                      last: &[usize],
-                      next: &mut [usize],
-                      row: &[f64],
-                      memory: Option<&Memory>,
-                      sources: Option<&[Source]>,
-                      sigma: Option<Sigma>,
-                      cache: &mut PlanCache| {
+
+    /// At an epoch's start: the samples are kept within the cache's bound,
+    /// the sorted powers of the last epoch's forecasts are forgotten.
+    fn clear_epoch(&mut self) {
+        self.cache.bound();
+        self.powers.get_mut().clear();
+    }
+
+    /// Forgets every cache (before another season's epoch).
+    fn forget(&mut self) {
+        self.cache.samples.clear();
+        self.cache.means.get_mut().clear();
+        self.powers.get_mut().clear();
+    }
+}
+
+/// The state of several controllers' season in lockstep between epochs:
+/// every run's last gate and memory, and the epoch's groups of runs that
+/// decide on one forecast. The groups of an epoch are independent of one
+/// another (each reads only the state of the last epoch), so that they may
+/// be decided in any order, by any thread: a group's decisions are the
+/// same alone or beside others, only the caches it finds filled differ.
+struct Lockstep<'p> {
+    policies: &'p [Policy],
+    wind: &'p Wind,
+    schedule: SigmaSchedule<'p>,
+    /// All runs share a forecaster (else each decides alone).
+    shared: bool,
+    with_memory: bool,
+    /// The forecast depends on the last gate (not for a sensor that
+    /// observes every gate).
+    by_gate: bool,
+    /// The interval being decided.
+    k: usize,
+    /// Each run's gate in the last interval, and in the one being decided.
+    last: Vec<usize>,
+    next: Vec<usize>,
+    memories: Vec<Option<Memory>>,
+    sigma: Option<Sigma>,
+    sources: Vec<Vec<Source>>,
+    keys: Vec<Vec<(usize, usize)>>,
+    order: Vec<usize>,
+    /// The epoch's groups; the first run of each is the one whose
+    /// observation (or sources) makes the group's forecast.
+    groups: Vec<Vec<usize>>,
+}
+
+impl<'p> Lockstep<'p> {
+    fn new(policies: &'p [Policy], wind: &'p Wind, schedule: SigmaSchedule<'p>) -> Option<Lockstep<'p>> {
+        let first = policies.first()?;
+        let grid = &first.grid;
+        // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
+        let memories: Vec<Option<Memory>> = policies
+            .iter()
+            .map(|p| (p.persistence.kind == ForecastKind::Memory).then(|| Memory::new(p.grid.len())))
+            .collect();
+        let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
+        let shared = policies.iter().all(same);
+        Some(Lockstep {
+            policies,
+            wind,
+            schedule,
+            shared,
+            with_memory: shared && memories.iter().any(Option::is_some),
+            // A sensor that observes every gate forecasts the same whatever
+            // the gate flown: then one forecast serves all runs.
+            by_gate: !first.sensor().observes_every_gate(),
+            k: 0,
+            last: vec![grid.start(); policies.len()], // launch interval
+            next: vec![grid.start(); policies.len()],
+            memories,
+            sigma: None,
+            sources: vec![Vec::new(); policies.len()],
+            keys: vec![Vec::new(); policies.len()],
+            order: (0..policies.len()).collect(),
+            groups: Vec::new(),
+        })
+    }
+
+    /// Tells `flown` every run's launch gate (interval 0).
+    fn launch(&mut self, flown: &mut dyn FnMut(usize, usize, usize)) {
+        if self.wind.intervals() > 0 {
+            for i in 0..self.policies.len() {
+                flown(i, 0, self.last[i]);
+            }
+        }
+        self.k = 1;
+    }
+
+    /// Prepares the next epoch (its memories, `Sigma_k` and groups);
+    /// `false` once every interval is decided.
+    fn begin(&mut self) -> bool {
+        let k = self.k;
+        if k >= self.wind.intervals() {
+            self.groups.clear();
+            return false;
+        }
+        let (policies, last) = (self.policies, &self.last);
+        let row = self.wind.row(k - 1);
+        for (i, m) in self.memories.iter_mut().enumerate() {
+            if let Some(m) = m {
+                m.observe(k - 1, policies[i].sensor(), last[i], row);
+            }
+        }
+        self.sigma = self.schedule.at(k);
+        self.groups.clear();
+        if !self.shared {
+            self.groups.extend((0..policies.len()).map(|i| vec![i]));
+            return true;
+        }
+        // Without memory the forecast depends on the last gate only: groups
+        // of equal last gate, in order of the gate (one group when the
+        // sensor observes every gate). With memory, groups of equal sources
+        // (gate and age of every lead and gate's mean, METHOD.md 11.3),
+        // which fix the forecast: runs with equal last gate and last-seen
+        // intervals are among them, and so are runs whose memories differ
+        // only where no source is taken.
+        let sigma = self.sigma;
+        if self.with_memory {
+            for i in 0..policies.len() {
+                // The sources read the readings at observed gates only, so
+                // the unmasked row serves.
+                let obs = Observation { a_t: last[i], readings: row, memory: self.memories[i].as_ref(), sigma };
+                self.sources[i] = policies[i].persistence.sources(&obs);
+                self.keys[i] = self.sources[i].iter().map(|s| (s.gate, s.age)).collect();
+            }
+        }
+        let (with_memory, by_gate, keys) = (self.with_memory, self.by_gate, &self.keys);
+        let key = |i: usize| (if with_memory || !by_gate { 0 } else { last[i] }, &keys[i]);
+        self.order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
+        for (n, &i) in self.order.iter().enumerate() {
+            match self.groups.last_mut() {
+                Some(g) if key(self.order[n - 1]) == key(i) => g.push(i),
+                _ => self.groups.push(vec![i]),
+            }
+        }
+        if !with_memory {
+            for runs in &self.groups {
+                // Section 4's sources (the unmasked row serves, as above).
+                let obs = Observation { a_t: last[runs[0]], readings: row, memory: None, sigma };
+                self.sources[runs[0]] = policies[0].persistence.sources(&obs);
+            }
+        }
+        true
+    }
+
+    /// Decides group `g` of the epoch: pushes `(run, gate)` for each of its
+    /// runs onto `decided`. The runs decide on one forecast, made from the
+    /// first one's observation (or, when they share a forecaster, from its
+    /// sources); each plans from its own last gate. Runs that share a
+    /// forecaster also share, within an epoch, the samples of equal `(mu,
+    /// sigma)` and their sorted powers across forecasts (what `ws` kept of
+    /// the epoch's groups it decided before).
+    fn decide<'f>(
+        &self,
+        g: usize,
+        ws: &mut Workspace,
+        mut observe: Option<&mut (dyn FnMut(&EpochView<'_>) + 'f)>,
+        decided: &mut Vec<(usize, usize)>,
+    ) -> Result<(), SolveError> {
+        let (policies, last, k) = (self.policies, &self.last, self.k);
+        let at = &self.groups[g][..];
+        let row = self.wind.row(k - 1);
         let p0 = &policies[at[0]];
         let a0 = last[at[0]];
         let t0 = Instant::now();
-        let f = match sources {
-            Some(sources) => p0.persistence.forecast_from(sources, &mut cache.samples),
-            None => {
-                mask(p0.sensor(), a0, row, &mut readings);
-                p0.persistence.forecast_observed(&Observation { a_t: a0, readings: &readings, memory, sigma })
-            }
+        let f = if self.shared {
+            p0.persistence.forecast_from(&self.sources[at[0]], &mut ws.cache.samples)
+        } else {
+            mask(p0.sensor(), a0, row, &mut ws.readings);
+            let memory = self.memories[at[0]].as_ref();
+            let obs = Observation { a_t: a0, readings: &ws.readings, memory, sigma: self.sigma };
+            p0.persistence.forecast_observed(&obs)
         };
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&cache.means);
-        let ev = if at.len() > 1 { ev.shared_with(&powers) } else { ev };
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means);
+        let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
         let blind = observe.is_none();
         let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
-        ranks.clear();
-        starts.clear();
+        ws.ranks.clear();
+        ws.starts.clear();
         for &i in at {
             if let Some(rank) = plane_rank(i) {
-                ranks.push(rank);
-                starts.push(last[i]);
+                ws.ranks.push(rank);
+                ws.starts.push(last[i]);
             }
         }
-        if !ranks.is_empty() {
-            ev.ucb_planes(&ranks, &starts, &mut planes);
+        if !ws.ranks.is_empty() {
+            ev.ucb_planes(&ws.ranks, &ws.starts, &mut ws.planes);
         }
         for &i in at {
             let a_t = last[i];
             if let Some(rank) = plane_rank(i) {
-                next[i] = planes.plan(&p0.grid, f.leads, rank, a_t).path[0];
-                flown(i, k, next[i]);
+                decided.push((i, ws.planes.plan(&p0.grid, f.leads, rank, a_t).path[0]));
                 continue;
             }
             let Some(observe) = observe.as_mut() else {
-                next[i] = policies[i].plan(&ev, a_t, row[a_t])?.1.first();
-                flown(i, k, next[i]);
+                decided.push((i, policies[i].plan(&ev, a_t, row[a_t])?.1.first()));
                 continue;
             };
             let (rewards, solution, (rewards_s, solve_s)) = policies[i].plan(&ev, a_t, row[a_t])?;
@@ -621,73 +798,319 @@ fn lockstep(
                 shared_by: at.len(),
             };
             observe(&view);
-            next[i] = solution.first();
-            flown(i, k, next[i]);
+            decided.push((i, solution.first()));
         }
-        Ok::<(), SolveError>(())
-    };
-    let with_memory = shared && memories.iter().any(Option::is_some);
-    // A sensor that observes every gate forecasts the same whatever the
-    // gate flown: then one forecast serves all runs.
-    let by_gate = !first.sensor().observes_every_gate();
-    let mut order: Vec<usize> = (0..policies.len()).collect();
-    let mut sources: Vec<Vec<Source>> = vec![Vec::new(); policies.len()];
-    let mut keys: Vec<Vec<(usize, usize)>> = vec![Vec::new(); policies.len()];
-    for k in 1..k_count {
-        let row = wind.row(k - 1);
-        for (i, m) in memories.iter_mut().enumerate() {
-            if let Some(m) = m {
-                m.observe(k - 1, policies[i].sensor(), last[i], row);
-            }
-        }
-        let sigma = schedule.at(k);
-        if shared {
-            cache.bound();
-            powers.borrow_mut().clear();
-            // Without memory the forecast depends on the last gate only:
-            // groups of equal last gate, in order of the gate (one group
-            // when the sensor observes every gate). With memory,
-            // groups of equal sources (gate and age of every lead and gate's
-            // mean, METHOD.md 11.3), which fix the forecast: runs with equal
-            // last gate and last-seen intervals are among them, and so are
-            // runs whose memories differ only where no source is taken.
-            if with_memory {
-                for i in 0..policies.len() {
-                    // The sources read the readings at observed gates only,
-                    // so the unmasked row serves.
-                    let obs = Observation { a_t: last[i], readings: row, memory: memories[i].as_ref(), sigma };
-                    sources[i] = policies[i].persistence.sources(&obs);
-                    keys[i] = sources[i].iter().map(|s| (s.gate, s.age)).collect();
-                }
-            }
-            let key = |i: usize| (if with_memory || !by_gate { 0 } else { last[i] }, &keys[i]);
-            order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
-            let mut groups: Vec<Vec<usize>> = Vec::new();
-            for (n, &i) in order.iter().enumerate() {
-                match groups.last_mut() {
-                    Some(g) if key(order[n - 1]) == key(i) => g.push(i),
-                    _ => groups.push(vec![i]),
-                }
-            }
-            for runs in groups {
-                if !with_memory {
-                    // Section 4's sources (the unmasked row serves, as above).
-                    let obs = Observation { a_t: last[runs[0]], readings: row, memory: None, sigma };
-                    sources[runs[0]] = first.persistence.sources(&obs);
-                }
-                let src = Some(sources[runs[0]].as_slice());
-                decide(&runs, k, &last, &mut next, row, memories[runs[0]].as_ref(), src, sigma, &mut cache)?;
-            }
-        } else {
-            for (i, memory) in memories.iter().enumerate() {
-                decide(&[i], k, &last, &mut next, row, memory.as_ref(), None, sigma, &mut cache)?;
-            }
-        }
-        last.copy_from_slice(&next);
-        tick();
-        crate::cancel::check()?;
+        Ok(())
     }
-    Ok(())
+
+    /// Ends the epoch once every group is decided (`next` filled): tells
+    /// `flown` every run's gate, in the order of the runs.
+    fn end(&mut self, flown: &mut dyn FnMut(usize, usize, usize)) {
+        for (i, &gate) in self.next.iter().enumerate() {
+            flown(i, self.k, gate);
+        }
+        self.last.copy_from_slice(&self.next);
+        self.k += 1;
+    }
+}
+
+/// One of several lockstep seasons run side by side by
+/// [`seasons_flown_unobserved`]: its runs and what it tells of their gates.
+pub struct Unit<'a> {
+    /// The runs, in lockstep (as [`season_flown_unobserved`]'s `policies`).
+    pub policies: &'a [Policy],
+    /// Told every run's gate of every interval, as [`season_flown`]'s `flown`.
+    pub flown: &'a mut (dyn FnMut(usize, usize, usize) + Send),
+}
+
+/// Most threads of computation [`seasons_flown_unobserved`] (and a study)
+/// takes. A study's three sensors decide on about 1 to 10 forecasts per
+/// epoch each (the single sensor about 10, the multiple 5, the remote 1),
+/// so that past 16 threads none would find work.
+pub const MAX_THREADS: usize = 16;
+
+/// [`season_flown_unobserved`] for several lockstep seasons over the same
+/// wind, on `threads` threads of computation (the calling thread among
+/// them; at most [`MAX_THREADS`]). With one thread the seasons run one
+/// after another, each as [`season_flown_unobserved`] runs it. With more,
+/// each epoch of a season is one task for the thread that takes it, and a
+/// thread that finds no season's epoch to take helps decide the groups of
+/// one under way (the runs that decide on one forecast): a group decides
+/// the same alone or beside others, so the results do not depend on the
+/// threads, only the caches a group finds filled do. `tick` is called
+/// after every epoch of every season. On an error every thread stops and
+/// the error of the first season (in the order of `units`) that failed is
+/// returned.
+pub fn seasons_flown_unobserved(
+    units: &mut [Unit<'_>],
+    wind: &Wind,
+    schedule: SigmaSchedule<'_>,
+    threads: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Result<(), SolveError> {
+    let threads = threads.clamp(1, MAX_THREADS);
+    if threads == 1 {
+        for unit in units.iter_mut() {
+            lockstep(unit.policies, wind, schedule, tick, None, unit.flown)?;
+        }
+        return Ok(());
+    }
+    let mut slots = Vec::new();
+    let mut progress = Vec::new();
+    for unit in units.iter_mut() {
+        let Some(mut step) = Lockstep::new(unit.policies, wind, schedule) else { continue };
+        step.launch(unit.flown);
+        progress.push(Progress { left: wind.intervals().saturating_sub(1), ..Progress::default() });
+        slots.push(Slot {
+            step: RwLock::new(step),
+            decided: Mutex::new(Vec::new()),
+            flown: Mutex::new(&mut *unit.flown),
+            gates: grid_len(unit.policies),
+        });
+    }
+    let pool =
+        Pool { sched: Mutex::new(Sched { units: progress, failed: None, stop: false }), wake: Condvar::new(), slots };
+    std::thread::scope(|scope| {
+        let helpers: Vec<_> = (1..threads)
+            .map(|_| {
+                let (token, pool) = (crate::cancel::current(), &pool);
+                scope.spawn(move || crate::cancel::within(token, || pool.work(tick)))
+            })
+            .collect();
+        pool.work(tick);
+        for h in helpers {
+            h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        }
+    });
+    match pool.sched.into_inner().unwrap_or_else(PoisonError::into_inner).failed {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// A season of [`seasons_flown_unobserved`]: its state between epochs,
+/// the decisions of the epoch under way, its `flown`.
+struct Slot<'p, 'f> {
+    step: RwLock<Lockstep<'p>>,
+    decided: Mutex<Vec<(usize, usize)>>,
+    flown: Mutex<&'f mut (dyn FnMut(usize, usize, usize) + Send)>,
+    gates: usize,
+}
+
+/// Where a season of the pool is, as the threads see it (under the
+/// pool's lock).
+#[derive(Default)]
+struct Progress {
+    /// A thread runs its epoch under way (or is about to).
+    owned: bool,
+    done: bool,
+    /// The epoch under way: its groups, how many are taken, how many
+    /// being decided, and the order they are taken in (the largest first,
+    /// so that the last ones taken are short).
+    groups: usize,
+    claimed: usize,
+    running: usize,
+    claim: Vec<usize>,
+    /// Epochs done and left, and the seconds they took, to estimate the
+    /// work left.
+    epochs: usize,
+    left: usize,
+    spent: f64,
+}
+
+impl Progress {
+    /// Seconds of work left, as the epochs so far took (a season not yet
+    /// begun comes first).
+    fn work_left(&self) -> f64 {
+        if self.epochs == 0 {
+            f64::INFINITY
+        } else {
+            self.left as f64 * self.spent / self.epochs as f64
+        }
+    }
+}
+
+struct Sched {
+    units: Vec<Progress>,
+    /// The first season (by index) that failed, and its error.
+    failed: Option<(usize, SolveError)>,
+    stop: bool,
+}
+
+struct Pool<'p, 'f> {
+    sched: Mutex<Sched>,
+    /// Signalled whenever an epoch may be taken, a group may be helped
+    /// with, an epoch's last group is decided, or the pool stops.
+    wake: Condvar,
+    slots: Vec<Slot<'p, 'f>>,
+}
+
+/// Stops the pool if its thread panics, so that no other waits for it.
+struct StopOnPanic<'a, 'p, 'f>(&'a Pool<'p, 'f>);
+
+impl Drop for StopOnPanic<'_, '_, '_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.lock().stop = true;
+            self.0.wake.notify_all();
+        }
+    }
+}
+
+/// A thread's workspace and which season's epoch its caches hold.
+struct Hand {
+    ws: Workspace,
+    holds: Option<(usize, usize)>,
+    decided: Vec<(usize, usize)>,
+}
+
+impl Pool<'_, '_> {
+    fn lock(&self) -> MutexGuard<'_, Sched> {
+        self.sched.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    fn wait<'g>(&self, guard: MutexGuard<'g, Sched>) -> MutexGuard<'g, Sched> {
+        self.wake.wait(guard).unwrap_or_else(PoisonError::into_inner)
+    }
+
+    fn fail(&self, unit: usize, e: SolveError) {
+        let mut s = self.lock();
+        if s.failed.as_ref().is_none_or(|(u, _)| unit < *u) {
+            s.failed = Some((unit, e));
+        }
+        s.stop = true;
+        drop(s);
+        self.wake.notify_all();
+    }
+
+    /// A thread's loop: takes the epoch of the season with the most work
+    /// left that no thread runs, else helps with the epoch under way that
+    /// has the most groups not yet taken, else waits.
+    fn work(&self, tick: &(dyn Fn() + Sync)) {
+        let _stop = StopOnPanic(self);
+        let gates = self.slots.iter().map(|s| s.gates).max().unwrap_or(0);
+        let mut hand = Hand { ws: Workspace::new(gates, 0), holds: None, decided: Vec::new() };
+        let mut s = self.lock();
+        loop {
+            if s.stop || s.units.iter().all(|p| p.done) {
+                return;
+            }
+            let free = (0..s.units.len()).filter(|&u| !s.units[u].owned && !s.units[u].done);
+            if let Some(u) =
+                free.max_by(|&a, &b| s.units[a].work_left().total_cmp(&s.units[b].work_left()).then(b.cmp(&a)))
+            {
+                s.units[u].owned = true;
+                drop(s);
+                self.epoch(u, &mut hand, tick);
+                s = self.lock();
+                continue;
+            }
+            let open = (0..s.units.len()).filter(|&u| s.units[u].owned && s.units[u].claimed < s.units[u].groups);
+            if let Some(u) = open.max_by_key(|&u| (s.units[u].groups - s.units[u].claimed, std::cmp::Reverse(u))) {
+                let p = &mut s.units[u];
+                let (g, epoch) = (p.claim[p.claimed], p.epochs);
+                p.claimed += 1;
+                p.running += 1;
+                drop(s);
+                self.group(u, epoch, g, &mut hand);
+                s = self.lock();
+                let p = &mut s.units[u];
+                p.running -= 1;
+                if p.running == 0 && p.claimed == p.groups {
+                    self.wake.notify_all();
+                }
+                continue;
+            }
+            s = self.wait(s);
+        }
+    }
+
+    /// Decides group `g` of season `u`'s epoch (the `epoch`-th).
+    fn group(&self, u: usize, epoch: usize, g: usize, hand: &mut Hand) {
+        if hand.holds != Some((u, epoch)) {
+            // The caches are one season's, of one epoch (as one thread's
+            // season keeps them).
+            hand.ws.forget();
+            hand.holds = Some((u, epoch));
+        }
+        let slot = &self.slots[u];
+        hand.decided.clear();
+        let step = slot.step.read().unwrap_or_else(PoisonError::into_inner);
+        let decided = step.decide(g, &mut hand.ws, None, &mut hand.decided);
+        drop(step);
+        match decided {
+            Ok(()) => slot.decided.lock().unwrap_or_else(PoisonError::into_inner).extend_from_slice(&hand.decided),
+            Err(e) => self.fail(u, e),
+        }
+    }
+
+    /// Runs the next epoch of season `u`, which this thread took: begins
+    /// it, decides its groups (others may help), ends it.
+    fn epoch(&self, u: usize, hand: &mut Hand, tick: &(dyn Fn() + Sync)) {
+        let started = Instant::now();
+        let slot = &self.slots[u];
+        let mut step = slot.step.write().unwrap_or_else(PoisonError::into_inner);
+        let more = step.begin();
+        let groups = step.groups.len();
+        let mut claim: Vec<usize> = (0..groups).collect();
+        claim.sort_by_key(|&g| std::cmp::Reverse(step.groups[g].len()));
+        drop(step);
+        let mut s = self.lock();
+        let p = &mut s.units[u];
+        if !more {
+            (p.done, p.owned) = (true, false);
+            drop(s);
+            self.wake.notify_all();
+            return;
+        }
+        let epoch = p.epochs;
+        (p.groups, p.claimed, p.running, p.claim) = (groups, 0, 0, claim);
+        if groups > 1 {
+            self.wake.notify_all();
+        }
+        loop {
+            if s.stop {
+                return;
+            }
+            let p = &mut s.units[u];
+            if p.claimed == p.groups {
+                break;
+            }
+            let g = p.claim[p.claimed];
+            p.claimed += 1;
+            p.running += 1;
+            drop(s);
+            self.group(u, epoch, g, hand);
+            s = self.lock();
+            s.units[u].running -= 1;
+        }
+        while s.units[u].running > 0 && !s.stop {
+            s = self.wait(s);
+        }
+        if s.stop {
+            return;
+        }
+        drop(s);
+        let mut step = slot.step.write().unwrap_or_else(PoisonError::into_inner);
+        for (i, gate) in slot.decided.lock().unwrap_or_else(PoisonError::into_inner).drain(..) {
+            step.next[i] = gate;
+        }
+        step.end(&mut **slot.flown.lock().unwrap_or_else(PoisonError::into_inner));
+        drop(step);
+        tick();
+        if let Err(e) = crate::cancel::check() {
+            self.fail(u, e.into());
+            return;
+        }
+        let mut s = self.lock();
+        let p = &mut s.units[u];
+        p.owned = false;
+        p.epochs += 1;
+        p.left = p.left.saturating_sub(1);
+        p.spent += started.elapsed().as_secs_f64();
+        drop(s);
+        self.wake.notify_all();
+    }
 }
 
 /// How many forecast samples a single run's season keeps for reuse across
@@ -907,6 +1330,114 @@ mod tests {
         let many = simulate_many(&policies, &wind).unwrap();
         for (p, t) in policies.iter().zip(&many) {
             assert_eq!(&simulate(p, &wind).unwrap(), t);
+        }
+    }
+
+    /// Every sensor's runs (EE, PI, three UCB levels) of `toy`, as a study
+    /// has them, with memory or without.
+    fn study_like(memory: bool) -> (Params, Grid, Wind, Vec<Vec<Policy>>) {
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let kind = if memory { ForecastKind::Memory } else { ForecastKind::Persistence };
+        let objectives = [
+            Objective::ExpectedEnergy,
+            Objective::ProbabilityOfImprovement,
+            Objective::Ucb { alpha: 0.5 },
+            Objective::Ucb { alpha: 0.7 },
+            Objective::Ucb { alpha: 0.95 },
+        ];
+        let policies = Sensor::ALL
+            .into_iter()
+            .map(|sensor| {
+                objectives
+                    .iter()
+                    .map(|&o| {
+                        let p = Policy::new(params.clone(), grid.clone(), sigma, sensor, o, PlannerKind::Dp).unwrap();
+                        p.with_forecast(kind)
+                    })
+                    .collect()
+            })
+            .collect();
+        (params, grid, wind, policies)
+    }
+
+    /// Every season's `(run, k, gate)`, in the order told.
+    type Told = Vec<Vec<(usize, usize, usize)>>;
+
+    /// What `seasons_flown_unobserved` returns and tells on `threads`
+    /// threads, and its ticks.
+    fn side_by_side(
+        policies: &[Vec<Policy>],
+        wind: &Wind,
+        threads: usize,
+    ) -> (Result<(), SolveError>, Told, usize) {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let mut told: Told = vec![Vec::new(); policies.len()];
+        let mut flown: Vec<_> =
+            told.iter_mut().map(|t| move |run: usize, k: usize, gate: usize| t.push((run, k, gate))).collect();
+        let mut units: Vec<Unit<'_>> =
+            policies.iter().zip(&mut flown).map(|(policies, flown)| Unit { policies, flown }).collect();
+        let ticks = AtomicUsize::new(0);
+        let tick = || {
+            ticks.fetch_add(1, Ordering::Relaxed);
+        };
+        let done = seasons_flown_unobserved(&mut units, wind, SigmaSchedule::Fixed, threads, &tick);
+        drop(units);
+        drop(flown);
+        (done, told, ticks.into_inner())
+    }
+
+    #[test]
+    fn seasons_side_by_side_do_not_depend_on_the_threads() {
+        for memory in [false, true] {
+            let (_, _, wind, policies) = study_like(memory);
+            // Alone, one run at a time: what every thread count must give.
+            let alone: Vec<Vec<Vec<usize>>> =
+                policies.iter().map(|runs| runs.iter().map(|p| simulate(p, &wind).unwrap().gates).collect()).collect();
+            for threads in [1, 2, 3, 8, MAX_THREADS, MAX_THREADS + 5] {
+                let (done, told, ticks) = side_by_side(&policies, &wind, threads);
+                done.unwrap();
+                assert_eq!(ticks, policies.len() * (wind.intervals() - 1), "threads {threads}");
+                for (unit, told) in told.iter().enumerate() {
+                    // Each run's gates are told in the order of the intervals.
+                    let mut gates = vec![Vec::new(); policies[unit].len()];
+                    for &(run, k, gate) in told {
+                        assert_eq!(k, gates[run].len(), "threads {threads} unit {unit} run {run}");
+                        gates[run].push(gate);
+                    }
+                    assert_eq!(gates, alone[unit], "memory {memory} threads {threads} unit {unit}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn seasons_side_by_side_stop_on_cancellation_and_on_a_panic() {
+        let (_, _, wind, policies) = study_like(false);
+        for threads in [1, 3, 8] {
+            let token = crate::cancel::Token::new();
+            token.cancel();
+            let (done, told, ticks) = crate::cancel::scope(token, || side_by_side(&policies, &wind, threads));
+            assert!(matches!(done, Err(SolveError::Cancelled(_))), "threads {threads}: {done:?}");
+            // Each season stops after its first epoch at the latest.
+            assert!(ticks <= policies.len(), "threads {threads}: {ticks} epochs");
+            assert!(told.iter().all(|t| t.len() <= 2 * policies[0].len()), "threads {threads}");
+        }
+        // A panic in one season's `flown` reaches the caller: no thread is
+        // left waiting for the one that panicked.
+        for threads in [1, 3, 8] {
+            let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                let mut quiet = |_: usize, _: usize, _: usize| {};
+                let mut loud = |_: usize, k: usize, _: usize| assert!(k < 5, "interval {k}");
+                let mut units = vec![
+                    Unit { policies: &policies[0], flown: &mut quiet },
+                    Unit { policies: &policies[1], flown: &mut loud },
+                ];
+                seasons_flown_unobserved(&mut units, &wind, SigmaSchedule::Fixed, threads, &|| {})
+            }));
+            let panic = caught.expect_err("the panic reaches the caller");
+            let message = panic.downcast_ref::<String>().map(String::as_str).unwrap_or_default();
+            assert!(message.contains("interval 5"), "threads {threads}: {message}");
         }
     }
 

@@ -449,14 +449,18 @@ fn the_study_does_not_depend_on_its_threads_and_counts_every_epoch() {
     let one = run(1);
     // One tick per epoch of each of the three sensors' lockstep groups.
     assert_eq!(one.3, 3 * (4 * 48 - 1));
-    for threads in [2, 3, 8] {
+    // More threads than the three sensors help with one another's groups.
+    for threads in [2, 3, 8, planner::sim::MAX_THREADS] {
         assert_eq!(run(threads), one, "threads = {threads}");
     }
-    let zero = study::Execution { threads: 0, tick: &|| {} };
-    let err = study::run_evaluated(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &eval, &zero)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("threads") && err.contains("at least 1"), "{err}");
+    for threads in [0, planner::sim::MAX_THREADS + 1] {
+        let bad = study::Execution { threads, tick: &|| {} };
+        let err =
+            study::run_evaluated(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &eval, &bad)
+                .unwrap_err()
+                .to_string();
+        assert!(err.contains(&format!("`threads` = {threads}")) && err.contains("1 to 16"), "{err}");
+    }
 }
 
 #[test]

@@ -157,8 +157,10 @@ def study(
     train_days, sigma, forecast, bootstrap
         The evaluation, as for :func:`run`.
     threads : int
-        Threads of computation, 1 to 3 (the three sensors' runs; 1 runs them
-        one after another in the calling thread). The results do not depend on it.
+        Threads of computation, 1 to 16 (1 runs the three sensors' runs one
+        after another in the calling thread; more run them side by side, a
+        thread with no sensor to take helping another's). The results do not
+        depend on it.
 
     Returns
     -------

@@ -802,10 +802,13 @@ fn py_study<'py>(
     let alphas = study::parse_alphas(alphas).map_err(value_err)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
-        Some(t) => option_count("threads", t, "1 to 3")?,
+        Some(t) => option_count("threads", t, "1 to 16")?,
     };
-    if !(1..=3).contains(&threads) {
-        return Err(PyValueError::new_err(format!("threads = {threads}: expected 1 to 3 (the three sensors' runs)")));
+    if !(1..=planner::sim::MAX_THREADS as i128).contains(&threads) {
+        return Err(PyValueError::new_err(format!(
+            "threads = {threads}: expected 1 to {} (threads of computation)",
+            planner::sim::MAX_THREADS
+        )));
     }
     let (rec, sha) = record_of(py, record)?;
     let execution = study::Execution { threads: threads as usize, tick: &|| {} };

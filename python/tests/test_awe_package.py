@@ -237,8 +237,8 @@ def test_params_validate_like_the_cli():
         awe.run(baseline="fixed-trained-best")
     with pytest.raises(ValueError, match="unknown sensor"):
         awe.run(sensor="dual", objective="ee")
-    for threads in (0, 4):
-        with pytest.raises(ValueError, match=f"threads = {threads}: expected 1 to 3"):
+    for threads in (0, 17):
+        with pytest.raises(ValueError, match=f"threads = {threads}: expected 1 to 16"):
             awe.study(threads=threads)
     assert awe.run(baseline="omniscient", params={"horizon": 2}, bootstrap=0)["metrics"]["ratio"] == 1.0
 

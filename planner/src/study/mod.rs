@@ -18,7 +18,7 @@ use crate::power::{power, PowerInfo};
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
-use crate::sim::{Metrics, Tally, Trajectory};
+use crate::sim::{self, Metrics, Policy, Tally, Trajectory};
 use crate::solve::PlannerKind;
 use serde::Serialize;
 
@@ -171,18 +171,25 @@ pub fn default_alphas() -> Vec<f64> {
     parse_alphas("0.50:0.99:0.01").expect("valid default")
 }
 
-/// How a study computes: how many threads its three sensors' runs share,
-/// and a progress callback.
+/// How a study computes: how many threads of computation its three
+/// sensors' runs share, and a progress callback.
 #[derive(Clone, Copy)]
 pub struct Execution<'a> {
-    /// Threads (at least 1; more than one per sensor gains nothing). With 1
-    /// the sensors run one after another in the calling thread, which is
-    /// what a worker of a sweep wants: one thread of computation per core.
-    /// The results do not depend on it.
+    /// Threads of computation, the calling thread among them: 1 to
+    /// [`sim::MAX_THREADS`]. With 1 the sensors run one after another in
+    /// the calling thread, which is what a worker of a sweep wants: one
+    /// thread of computation per core. With more, the three sensors'
+    /// seasons run side by side and a thread with no season to take helps
+    /// decide another's runs ([`sim::seasons_flown_unobserved`]). The
+    /// results do not depend on it.
     pub threads: usize,
     /// Called once per epoch of each sensor's runs.
     pub tick: &'a (dyn Fn() + Sync),
 }
+
+/// What `threads` accepts, in words (for the error).
+const THREADS_EXPECTED: &str = "1 to 16";
+const _: () = assert!(sim::MAX_THREADS == 16, "THREADS_EXPECTED names sim::MAX_THREADS");
 
 impl Default for Execution<'_> {
     /// One thread per sensor, no progress.
@@ -227,8 +234,12 @@ pub fn run_evaluated(
     if alphas.is_empty() {
         return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
     }
-    if execution.threads == 0 {
-        return Err(RunError::Option { name: "threads", value: "0".into(), expected: "at least 1" });
+    if !(1..=sim::MAX_THREADS).contains(&execution.threads) {
+        return Err(RunError::Option {
+            name: "threads",
+            value: execution.threads.to_string(),
+            expected: THREADS_EXPECTED,
+        });
     }
     let tick = execution.tick;
     // Resampled: every run, each gate's hold power (the hindsight fixed
@@ -246,37 +257,41 @@ pub fn run_evaluated(
 
     // The figures' intervals: the first week, as the heat map draws it.
     let keep = ((FIGURE_S / params.tau_s).round() as usize).min(setup.test.intervals());
-    let sensor_runs = |sensor: Sensor| -> Result<Vec<Tally>, RunError> {
-        let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
-        objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
-        let policies =
-            objectives.into_iter().map(|o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>()?;
-        Ok(setup.simulate_tallied(&policies, tick, keep)?)
+    let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
+    objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
+    let sensor_policies =
+        |sensor: Sensor| objectives.iter().map(|&o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>();
+    // Each sensor's runs in lockstep (they share each epoch's forecasts).
+    // The three lockstep seasons share nothing: on one thread they run one
+    // after another (each sensor's policies built only for its season),
+    // on more side by side, the threads helping with one another's groups
+    // of runs.
+    let boot = setup.bootstrap.as_ref();
+    let (test, p) = (&setup.test, &setup.params);
+    let tallies =
+        |policies: &[Policy]| -> Vec<Tally> { policies.iter().map(|_| Tally::new(grid.start(), boot, keep)).collect() };
+    let seasons = |policies: &[Vec<Policy>], threads: usize| -> Result<Vec<Vec<Tally>>, RunError> {
+        let mut per_sensor: Vec<Vec<Tally>> = policies.iter().map(|p| tallies(p)).collect();
+        let mut flown: Vec<_> = per_sensor
+            .iter_mut()
+            .map(|tallies| move |run: usize, _: usize, gate: usize| tallies[run].fly(p, grid, test, boot, gate))
+            .collect();
+        let mut units: Vec<sim::Unit<'_>> =
+            policies.iter().zip(&mut flown).map(|(policies, flown)| sim::Unit { policies, flown }).collect();
+        sim::seasons_flown_unobserved(&mut units, test, setup.schedule(), threads, tick)?;
+        drop(units);
+        drop(flown);
+        Ok(per_sensor)
     };
-    // The three sensors' lockstep groups share nothing: each thread takes a
-    // contiguous share of them, in sensor order.
-    let share = Sensor::ALL.len().div_ceil(execution.threads.min(Sensor::ALL.len()));
-    let per_sensor: Vec<Vec<Tally>> = if share == Sensor::ALL.len() {
-        Sensor::ALL.into_iter().map(sensor_runs).collect::<Result<_, RunError>>()?
+    let per_sensor: Vec<Vec<Tally>> = if execution.threads == 1 {
+        let mut per_sensor = Vec::new();
+        for sensor in Sensor::ALL {
+            per_sensor.extend(seasons(&[sensor_policies(sensor)?], 1)?);
+        }
+        per_sensor
     } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = Sensor::ALL
-                .chunks(share)
-                .map(|sensors| {
-                    let token = crate::cancel::current();
-                    scope.spawn(move || {
-                        crate::cancel::within(token, || sensors.iter().map(|&s| sensor_runs(s)).collect::<Vec<_>>())
-                    })
-                })
-                .collect();
-            // Every thread joined before the first error is returned (a
-            // cancelled study leaves no thread behind).
-            let joined: Vec<_> = handles
-                .into_iter()
-                .map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
-                .collect();
-            joined.into_iter().flatten().collect::<Result<_, RunError>>()
-        })?
+        let policies = Sensor::ALL.into_iter().map(sensor_policies).collect::<Result<Vec<_>, _>>()?;
+        seasons(&policies, execution.threads)?
     };
 
     // Every run's resampled mean powers (the same blocks for all: paired).
