@@ -112,12 +112,7 @@ impl RecordArgs {
                         (r, report.filled)
                     }
                 };
-                Ok(Loaded {
-                    record,
-                    sha256: sha256(planner::record::DEFAULT_RECORD_CSV.as_bytes()),
-                    note: None,
-                    filled,
-                })
+                Ok(Loaded { record, sha256: planner::record::DEFAULT_RECORD_SHA256.to_string(), note: None, filled })
             }
             Some(path) => {
                 let bytes = read_file(path)?;

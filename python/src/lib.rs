@@ -337,7 +337,7 @@ fn read_record(py: Python<'_>, path: Option<PathBuf>, fill: bool, resample: Opti
                     read_bytes(name, bytes_of_default, &opts)?.0
                 };
                 r.source = name.to_string();
-                Ok(Record { inner: r, sha256: sha256(bytes_of_default) })
+                Ok(Record { inner: r, sha256: planner::record::DEFAULT_RECORD_SHA256.to_string() })
             }
             Some(p) => {
                 let bytes = read_regular_file(p)?;

@@ -125,11 +125,84 @@ impl Wind {
 /// runs without a data file (and so that its bytes can be hashed).
 pub const DEFAULT_RECORD_CSV: &str = include_str!("../../data/default_record.csv");
 
-/// The embedded default record, [`DEFAULT_RECORD_CSV`] parsed.
+/// The hex SHA-256 of [`DEFAULT_RECORD_CSV`]'s bytes, computed when the
+/// crate is built (what a study reports as the record's digest).
+pub const DEFAULT_RECORD_SHA256: &str = include_str!(concat!(env!("OUT_DIR"), "/default_record.sha256"));
+
+/// [`DEFAULT_RECORD_CSV`]'s numbers as the build script read them (see
+/// `build.rs`): `K`, `G`, the interval, the times, the heights and the
+/// speeds, little-endian `f64`s; empty when the text is not of the plain
+/// shape the build script reads, and then the text is parsed at run time.
+const DEFAULT_RECORD_BIN: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/default_record.bin"));
+
+/// Where the embedded default record came from, as its `source` says.
+const DEFAULT_RECORD_SOURCE: &str = "embedded default record (synthetic, seed 2014)";
+
+/// The embedded default record, [`DEFAULT_RECORD_CSV`] parsed: read from the
+/// numbers the build script stored (no text is parsed at run time), the
+/// same record bit for bit (a test compares it with the parsed text).
 pub fn default_record() -> Record {
-    let (mut record, _) =
+    let mut record = decode_built(DEFAULT_RECORD_BIN).unwrap_or_else(default_record_parsed);
+    record.source = DEFAULT_RECORD_SOURCE.to_string();
+    record
+}
+
+/// [`DEFAULT_RECORD_CSV`] parsed by the reader.
+fn default_record_parsed() -> Record {
+    let (record, _) =
         parse_wide_csv(DEFAULT_RECORD_CSV, std::path::Path::new("default_record.csv"), &ReadOptions::default())
             .expect("the committed default record is valid");
-    record.source = "embedded default record (synthetic, seed 2014)".to_string();
     record
+}
+
+/// The record of `bin` (laid out as [`DEFAULT_RECORD_BIN`]); `None` when
+/// the build script stored none (or what it stored does not add up).
+fn decode_built(bin: &[u8]) -> Option<Record> {
+    let mut values = bin.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes")));
+    let (k, g, interval_s) = (values.next()?, values.next()?, values.next()?);
+    let (k, g) = (k as usize, g as usize);
+    if bin.len() != 8 * (3 + k + g + k * g) {
+        return None;
+    }
+    let times_s: Vec<f64> = values.by_ref().take(k).collect();
+    let heights_m: Vec<f64> = values.by_ref().take(g).collect();
+    let speeds: Vec<f64> = values.collect();
+    Some(Record { times_s, heights_m, speeds, interval_s, source: String::new() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every field of two records, floats by their bits.
+    fn bits(r: &Record) -> (Vec<u64>, Vec<u64>, Vec<u64>, u64, &str) {
+        let b = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        (b(&r.times_s), b(&r.heights_m), b(&r.speeds), r.interval_s.to_bits(), &r.source)
+    }
+
+    #[test]
+    fn the_built_default_record_is_the_parsed_text_bit_for_bit() {
+        let built = decode_built(DEFAULT_RECORD_BIN).expect("the build script stores the committed record");
+        let mut parsed = default_record_parsed();
+        parsed.source = String::new();
+        assert_eq!(bits(&built), bits(&parsed));
+        assert_eq!(built.intervals(), DEFAULT_RECORD_CSV.lines().count() - 1);
+        // What callers get: the same, with its source named.
+        let mut want = parsed;
+        want.source = DEFAULT_RECORD_SOURCE.to_string();
+        assert_eq!(bits(&default_record()), bits(&want));
+    }
+
+    #[test]
+    fn a_missing_or_short_built_record_is_refused() {
+        assert!(decode_built(&[]).is_none());
+        assert!(decode_built(&DEFAULT_RECORD_BIN[..DEFAULT_RECORD_BIN.len() - 8]).is_none());
+        assert!(decode_built(&DEFAULT_RECORD_BIN[..16]).is_none());
+    }
+
+    #[test]
+    fn the_built_digest_is_the_texts() {
+        assert_eq!(DEFAULT_RECORD_SHA256, crate::power::table::sha256_hex(DEFAULT_RECORD_CSV.as_bytes()));
+        assert_eq!(DEFAULT_RECORD_SHA256.len(), 64);
+    }
 }
