@@ -8,6 +8,7 @@ use crate::record::Wind;
 use crate::sensor::Sensor;
 use crate::truncnorm::{midpoints, TruncNormal};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Second moments of the height and time differences of the wind.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -203,18 +204,34 @@ impl<'a> Observation<'a> {
 
 /// Forecast samples already drawn, by `(mu, sigma)`: the truncated normal's
 /// midpoint quantiles depend on nothing else (for one forecaster), so runs
-/// whose forecasts differ at some gates share the others' samples.
+/// whose forecasts differ at some gates share the others' samples. The
+/// forecasts made from the cache read their samples in its store, which
+/// they share (nothing is copied); the store grows only while no forecast
+/// made from it is alive, and is started afresh otherwise.
 #[derive(Debug, Clone, Default)]
 pub struct SampleCache {
     map: crate::floatkey::BitsMap<(u64, u64), usize>,
-    store: Vec<f64>,
+    store: Arc<Vec<f64>>,
 }
 
 impl SampleCache {
     /// Forgets every sample (e.g. at each epoch, to bound the memory).
     pub fn clear(&mut self) {
         self.map.clear();
-        self.store.clear();
+        match Arc::get_mut(&mut self.store) {
+            Some(store) => store.clear(),
+            None => self.store = Arc::default(),
+        }
+    }
+
+    /// The map and the store, to append to: a fresh store (and the map
+    /// forgotten) when a forecast still reads the current one.
+    fn parts_mut(&mut self) -> (&mut crate::floatkey::BitsMap<(u64, u64), usize>, &mut Vec<f64>) {
+        if Arc::get_mut(&mut self.store).is_none() {
+            self.map.clear();
+            self.store = Arc::default();
+        }
+        (&mut self.map, Arc::get_mut(&mut self.store).expect("a store no forecast reads"))
     }
 
     /// Forgets every sample if more than `max` are kept, so that a cache
@@ -240,7 +257,7 @@ impl SampleCache {
 pub const MEMORY_TIE_TOL: f64 = 1e-12;
 
 /// Forecast samples for leads `s = 1..T` at every operating gate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct Forecast {
     /// Horizon `T`.
     pub leads: usize,
@@ -250,7 +267,34 @@ pub struct Forecast {
     pub n: usize,
     mean: Vec<f64>,
     std: Vec<f64>,
-    samples: Vec<f64>,
+    /// Where each cell's `n` samples start in `store` (lead outer).
+    at: Vec<usize>,
+    /// The samples: the forecast's own, or a [`SampleCache`]'s store.
+    store: Arc<Vec<f64>>,
+}
+
+/// Equal when the shapes, the moments and every cell's samples are (as
+/// `f64`s), wherever the samples are stored.
+impl PartialEq for Forecast {
+    fn eq(&self, other: &Forecast) -> bool {
+        (self.leads, self.gates, self.n) == (other.leads, other.gates, other.n)
+            && self.mean == other.mean
+            && self.std == other.std
+            && self.cells().eq(other.cells())
+    }
+}
+
+impl std::fmt::Debug for Forecast {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Forecast")
+            .field("leads", &self.leads)
+            .field("gates", &self.gates)
+            .field("n", &self.n)
+            .field("mean", &self.mean)
+            .field("std", &self.std)
+            .field("samples", &self.cells().collect::<Vec<_>>())
+            .finish()
+    }
 }
 
 /// Per-study constants of the forecast: the sample probabilities.
@@ -383,35 +427,30 @@ impl Persistence {
     pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
         let n = self.probs.len();
         let gates = sources.len() / self.leads.max(1);
-        let mut f = Forecast {
-            leads: self.leads,
-            gates,
-            n,
-            mean: Vec::with_capacity(sources.len()),
-            std: Vec::with_capacity(sources.len()),
-            samples: Vec::with_capacity(sources.len() * n),
-        };
+        let mut mean = Vec::with_capacity(sources.len());
+        let mut std = Vec::with_capacity(sources.len());
+        let mut offsets = Vec::with_capacity(sources.len());
+        let (map, store) = cache.parts_mut();
         for src in sources {
             let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
             let key = (mu.to_bits(), sd.to_bits());
-            let at = match cache.map.get(&key) {
+            let at = match map.get(&key) {
                 Some(&at) => at,
                 None => {
-                    // Drawn into the cache, then copied: no sample array is
-                    // zeroed first.
-                    let at = cache.store.len();
-                    cache.store.resize(at + n, 0.0);
+                    // Drawn into the cache's store, which the forecast reads.
+                    let at = store.len();
+                    store.resize(at + n, 0.0);
                     TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
-                        .quantiles_into(&self.probs, &mut cache.store[at..]);
-                    cache.map.insert(key, at);
+                        .quantiles_into(&self.probs, &mut store[at..]);
+                    map.insert(key, at);
                     at
                 }
             };
-            f.samples.extend_from_slice(&cache.store[at..at + n]);
-            f.mean.push(mu);
-            f.std.push(sd);
+            offsets.push(at);
+            mean.push(mu);
+            std.push(sd);
         }
-        f
+        Forecast { leads: self.leads, gates, n, mean, std, at: offsets, store: Arc::clone(&cache.store) }
     }
 
     /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
@@ -433,14 +472,10 @@ impl Persistence {
         let sigma = obs.sigma.unwrap_or(self.sigma);
         let gates = obs.readings.len();
         let n = self.probs.len();
-        let mut f = Forecast {
-            leads: self.leads,
-            gates,
-            n,
-            mean: Vec::with_capacity(self.leads * gates),
-            std: Vec::with_capacity(self.leads * gates),
-            samples: vec![0.0; self.leads * gates * n],
-        };
+        let cells = self.leads * gates;
+        let mut mean = Vec::with_capacity(cells);
+        let mut std = Vec::with_capacity(cells);
+        let mut samples = vec![0.0; cells * n];
         for s in 1..=self.leads {
             for i in 0..gates {
                 // Section 4 (with 11.2's Sigma_k when given).
@@ -448,12 +483,13 @@ impl Persistence {
                 let (mu, sd) = (obs.readings[j], sigma.variance(i as f64 - j as f64, s as f64).sqrt());
                 let at = ((s - 1) * gates + i) * n;
                 TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
-                    .quantiles_into(&self.probs, &mut f.samples[at..at + n]);
-                f.mean.push(mu);
-                f.std.push(sd);
+                    .quantiles_into(&self.probs, &mut samples[at..at + n]);
+                mean.push(mu);
+                std.push(sd);
             }
         }
-        f
+        let at = (0..cells).map(|c| c * n).collect();
+        Forecast { leads: self.leads, gates, n, mean, std, at, store: Arc::new(samples) }
     }
 }
 
@@ -461,8 +497,13 @@ impl Forecast {
     /// Samples (ascending) at lead `s` (1-based) and gate `i`.
     #[inline]
     pub fn samples(&self, s: usize, i: usize) -> &[f64] {
-        let at = ((s - 1) * self.gates + i) * self.n;
-        &self.samples[at..at + self.n]
+        let at = self.at[(s - 1) * self.gates + i];
+        &self.store[at..at + self.n]
+    }
+
+    /// Every cell's samples, lead outer.
+    fn cells(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        self.at.iter().map(|&at| &self.store[at..at + self.n])
     }
 
     /// Mean `mu` of the parent normal at lead `s`, gate `i`.
@@ -493,6 +534,50 @@ mod tests {
         assert!((s.ht - 1.0 / 4.0).abs() < 1e-15);
         assert!((s.tt - 6.0 / 4.0).abs() < 1e-15);
         assert_eq!(s.variance(1.0, 2.0), 1.25 + 2.0 * 0.25 * 2.0 + 1.5 * 4.0);
+    }
+
+    /// Every cell's samples and moments, floats by their bits.
+    fn bits(f: &Forecast) -> Vec<u64> {
+        let mut out = vec![f.leads as u64, f.gates as u64, f.n as u64];
+        for s in 1..=f.leads {
+            for i in 0..f.gates {
+                out.extend([f.mean(s, i).to_bits(), f.std(s, i).to_bits()]);
+                out.extend(f.samples(s, i).iter().map(|v| v.to_bits()));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn forecasts_from_a_kept_cache_are_the_fresh_ones_bit_for_bit() {
+        let params = Params { horizon: 3, samples: 20, ..Params::default() };
+        let sigma = Sigma { hh: 0.3, ht: 0.05, tt: 1.2 };
+        for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
+            let p = Persistence::new(&params, sigma, sensor);
+            let mut cache = SampleCache::default();
+            let mut alive = Vec::new();
+            // Readings that recur (so cells are found again) and gates that change.
+            for (epoch, a_t) in [0usize, 2, 2, 5, 1, 2, 0, 5].into_iter().enumerate() {
+                let readings: Vec<f64> = (0..6).map(|g| 3.0 + ((g + epoch % 3) % 4) as f64 * 1.5).collect();
+                let fresh = p.forecast(a_t, &readings);
+                let sources = p.sources(&Observation::last(a_t, &readings));
+                let kept = p.forecast_from(&sources, &mut cache);
+                assert_eq!(bits(&kept), bits(&fresh), "{sensor:?} epoch {epoch}");
+                assert_eq!(kept, fresh);
+                // Some forecasts outlive the next epoch: the cache then starts
+                // a store of its own, and the kept forecast is unchanged.
+                if epoch % 3 == 0 {
+                    alive.push((bits(&kept), kept));
+                }
+                if epoch == 4 {
+                    cache.bound(0);
+                    assert!(cache.is_empty());
+                }
+            }
+            for (want, f) in &alive {
+                assert_eq!(&bits(f), want);
+            }
+        }
     }
 
     #[test]
