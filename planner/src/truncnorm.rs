@@ -90,50 +90,35 @@ fn central_run_portable(xs: &mut [f64]) {
     }
 }
 
-/// [`central_run_portable`], four lanes at a time where the CPU has AVX2:
-/// the same IEEE operations in the same order on each element (no fused
-/// multiply-add: Rust never contracts `a * b + c`), so the same bits.
-fn central_run(xs: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2, checked just above.
-        unsafe { central_run_avx2(xs) };
-        return;
-    }
-    central_run_portable(xs);
-}
-
-/// [`central_run_portable`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn central_run_avx2(xs: &mut [f64]) {
-    central_run_portable(xs);
-}
+/// AS 241's coefficients of its intermediate tail, `r = sqrt(-ln p) <= 5`.
+// The coefficients are quoted as published, beyond double precision.
+#[allow(clippy::excessive_precision)]
+const TAIL_C: [f64; 8] = [
+    1.423_437_110_749_683_577_34,
+    4.630_337_846_156_545_295_9,
+    5.769_497_221_460_691_405_5,
+    3.647_848_324_763_204_605_04,
+    1.270_458_252_452_368_382_58,
+    0.241_780_725_177_450_611_77,
+    0.022_723_844_989_269_184_583_3,
+    7.745_450_142_783_414_076_4e-4,
+];
+#[allow(clippy::excessive_precision)]
+const TAIL_D: [f64; 8] = [
+    1.0,
+    2.053_191_626_637_758_821_87,
+    1.676_384_830_183_803_849_4,
+    0.689_767_334_985_100_004_55,
+    0.148_103_976_427_480_074_59,
+    0.015_198_666_563_616_457_196_6,
+    5.475_938_084_995_344_946e-4,
+    1.050_750_071_644_416_843_24e-9,
+];
 
 /// Inverse standard normal CDF, Wichura's algorithm AS 241 (about 1e-16 relative).
 // The coefficients are quoted as published, beyond double precision.
 #[allow(clippy::excessive_precision)]
 pub fn phi_inv(p: f64) -> f64 {
-    const C: [f64; 8] = [
-        1.423_437_110_749_683_577_34,
-        4.630_337_846_156_545_295_9,
-        5.769_497_221_460_691_405_5,
-        3.647_848_324_763_204_605_04,
-        1.270_458_252_452_368_382_58,
-        0.241_780_725_177_450_611_77,
-        0.022_723_844_989_269_184_583_3,
-        7.745_450_142_783_414_076_4e-4,
-    ];
-    const D: [f64; 8] = [
-        1.0,
-        2.053_191_626_637_758_821_87,
-        1.676_384_830_183_803_849_4,
-        0.689_767_334_985_100_004_55,
-        0.148_103_976_427_480_074_59,
-        0.015_198_666_563_616_457_196_6,
-        5.475_938_084_995_344_946e-4,
-        1.050_750_071_644_416_843_24e-9,
-    ];
     const E: [f64; 8] = [
         6.657_904_643_501_103_777_2,
         5.463_784_911_164_114_369_9,
@@ -166,12 +151,54 @@ pub fn phi_inv(p: f64) -> f64 {
     }
     let r = if q < 0.0 { p } else { 1.0 - p };
     let r = (-r.ln()).sqrt();
-    let x =
-        if r <= 5.0 { horner(&C, r - 1.6) / horner(&D, r - 1.6) } else { horner(&E, r - 5.0) / horner(&F, r - 5.0) };
+    let x = if r <= 5.0 { tail_rational(r) } else { horner(&E, r - 5.0) / horner(&F, r - 5.0) };
     if q < 0.0 {
         -x
     } else {
         x
+    }
+}
+
+/// AS 241's rational function of its intermediate tail, at `r = sqrt(-ln p) <= 5`.
+#[inline(always)]
+fn tail_rational(r: f64) -> f64 {
+    horner(&TAIL_C, r - 1.6) / horner(&TAIL_D, r - 1.6)
+}
+
+/// [`phi_inv`] in place over a run of arguments outside the central region,
+/// four at a time: each one's `ln` and `sqrt` as [`phi_inv`] takes them
+/// (the system's `ln`, one by one), then the four tails' rational
+/// functions side by side, the same operations in the same order, so the
+/// same bits. A group of four that is not all inside `(0, 1)`, outside the
+/// central region and within `r <= 5`, and the last few, go through
+/// [`phi_inv`] itself.
+#[inline(always)]
+fn tail_run_portable(xs: &mut [f64]) {
+    let mut groups = xs.chunks_exact_mut(4);
+    for g in &mut groups {
+        let (mut r, mut neg, mut plain) = ([0.0; 4], [false; 4], true);
+        for j in 0..4 {
+            let p = g[j];
+            let q = p - 0.5;
+            neg[j] = q < 0.0;
+            // `ln` of 0 or of a negative number is harmless here: the
+            // group then leaves `plain` and goes through `phi_inv`.
+            r[j] = (-(if q < 0.0 { p } else { 1.0 - p }).ln()).sqrt();
+            plain &= p > 0.0 && p < 1.0 && q.abs() > 0.425 && r[j] <= 5.0;
+        }
+        if plain {
+            for j in 0..4 {
+                let x = tail_rational(r[j]);
+                g[j] = if neg[j] { -x } else { x };
+            }
+        } else {
+            for x in g.iter_mut() {
+                *x = phi_inv(*x);
+            }
+        }
+    }
+    for x in groups.into_remainder() {
+        *x = phi_inv(*x);
     }
 }
 
@@ -214,8 +241,30 @@ impl TruncNormal {
     }
 
     /// Quantiles for every probability in `ps`, written to `out`; shares the
-    /// per-distribution work across them.
+    /// per-distribution work across them. Where the CPU has AVX2 the whole
+    /// computation is compiled for it (the same IEEE operations in the same
+    /// order: Rust never fuses a multiply and an add, and `ln`, `exp` and
+    /// `erfc` are the same functions), so the same bits.
     pub fn quantiles_into(&self, ps: &[f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.quantiles_avx2(ps, out) };
+            return;
+        }
+        self.quantiles_portable(ps, out);
+    }
+
+    /// [`TruncNormal::quantiles_portable`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn quantiles_avx2(&self, ps: &[f64], out: &mut [f64]) {
+        self.quantiles_portable(ps, out);
+    }
+
+    /// [`TruncNormal::quantiles_into`] for any CPU.
+    #[inline(always)]
+    fn quantiles_portable(&self, ps: &[f64], out: &mut [f64]) {
         debug_assert_eq!(ps.len(), out.len());
         let TruncNormal { mu, sigma, lo, hi } = *self;
         if sigma.is_nan() || sigma <= 0.0 || sigma.is_infinite() {
@@ -230,23 +279,39 @@ impl TruncNormal {
         let pb = phi_cdf(b);
         if pb > 1e-300 {
             let pa = phi_cdf(a);
-            for (o, &p) in out.iter_mut().zip(ps) {
-                let p = if mirror { 1.0 - p } else { p };
-                *o = pa + p * (pb - pa);
+            let width = pb - pa;
+            if mirror {
+                for (o, &p) in out.iter_mut().zip(ps) {
+                    *o = pa + (1.0 - p) * width;
+                }
+            } else {
+                for (o, &p) in out.iter_mut().zip(ps) {
+                    *o = pa + p * width;
+                }
             }
-            // The arguments are monotone in the sample index, so AS 241's
-            // central region is one contiguous run: evaluate it branch-free.
+            // For sorted `ps` the arguments are monotone in the sample
+            // index, so AS 241's central region is one contiguous run:
+            // evaluate it branch-free, and the tails on either side four at
+            // a time (any argument the run leaves out goes the tails' way,
+            // which handles every argument).
             let central = |x: f64| (x - 0.5).abs() <= 0.425;
             let first = out.iter().position(|&x| central(x)).unwrap_or(out.len());
             let len = out[first..].iter().take_while(|&&x| central(x)).count();
-            central_run(&mut out[first..first + len]);
             let (head, rest) = out.split_at_mut(first);
-            for o in head.iter_mut().chain(rest[len..].iter_mut()) {
-                *o = phi_inv(*o);
-            }
-            for o in out.iter_mut() {
-                let z = o.clamp(a, b);
-                *o = if mirror { mu - sigma * z } else { mu + sigma * z };
+            let (run, tail) = rest.split_at_mut(len);
+            central_run_portable(run);
+            tail_run_portable(head);
+            tail_run_portable(tail);
+            // Clamped to the standardized interval, scaled, then clamped to
+            // [lo, hi]: one pass.
+            if mirror {
+                for o in out.iter_mut() {
+                    *o = (mu - sigma * o.clamp(a, b)).clamp(lo, hi);
+                }
+            } else {
+                for o in out.iter_mut() {
+                    *o = (mu + sigma * o.clamp(a, b)).clamp(lo, hi);
+                }
             }
         } else {
             // Phi(b) underflows: work with logarithms.
@@ -256,11 +321,8 @@ impl TruncNormal {
                 let p = if mirror { 1.0 - p } else { p };
                 let target = lb + (ratio + p * (1.0 - ratio)).ln();
                 let z = phi_inv_ln(target, a, b);
-                *o = if mirror { mu - sigma * z } else { mu + sigma * z };
+                *o = (if mirror { mu - sigma * z } else { mu + sigma * z }).clamp(lo, hi);
             }
-        }
-        for o in out.iter_mut() {
-            *o = o.clamp(lo, hi);
         }
     }
 }
@@ -359,19 +421,67 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_vectorized_central_run_is_the_portable_one_bit_for_bit() {
-        // Arguments across the whole central region, at lengths that leave
-        // every remainder of a four-lane loop.
-        for len in [0, 1, 3, 4, 7, 85, 100, 1001] {
-            let xs: Vec<f64> = (0..len).map(|k| 0.075 + 0.85 * (k as f64 + 0.37) / len.max(1) as f64).collect();
-            let (mut fast, mut portable) = (xs.clone(), xs);
-            central_run(&mut fast);
-            central_run_portable(&mut portable);
-            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&fast), bits(&portable), "len {len}");
-            assert!(fast.iter().all(|z| z.is_finite() && z.abs() < 1.5));
+    /// The plain scalar algorithm, one probability at a time: AS 241 per
+    /// argument through [`phi_inv`], each step on its own.
+    fn scalar_quantile(d: &TruncNormal, p: f64) -> f64 {
+        let TruncNormal { mu, sigma, lo, hi } = *d;
+        if sigma.is_nan() || sigma <= 0.0 || sigma.is_infinite() {
+            return mu.clamp(lo, hi);
         }
+        let (a, b) = ((lo - mu) / sigma, (hi - mu) / sigma);
+        let mirror = a + b > 0.0;
+        let (a, b) = if mirror { (-b, -a) } else { (a, b) };
+        let p = if mirror { 1.0 - p } else { p };
+        let pb = phi_cdf(b);
+        let z = if pb > 1e-300 {
+            let pa = phi_cdf(a);
+            phi_inv(pa + p * (pb - pa)).clamp(a, b)
+        } else {
+            let lb = ln_phi_cdf(b);
+            let ratio = (ln_phi_cdf(a) - lb).exp();
+            phi_inv_ln(lb + (ratio + p * (1.0 - ratio)).ln(), a, b)
+        };
+        let v = if mirror { mu - sigma * z } else { mu + sigma * z };
+        v.clamp(lo, hi)
+    }
+
+    #[test]
+    fn quantiles_are_the_plain_scalar_ones_bit_for_bit() {
+        // Means from far below 0 to far above v_cap (both tails, both
+        // mirrorings, the log-space branch), deviations from tiny to huge and
+        // the degenerate ones, midpoints of every remainder of a four-wide
+        // group, unsorted and extreme probabilities.
+        let mut mus: Vec<f64> = (-40..=40).map(|k| k as f64 * 0.53).collect();
+        mus.extend([-300.0, -40.0, -9.0, 17.0, 17.0 + 1e-9, 25.0, 26.5, 40.0, 100.0, 1e6, -0.0]);
+        let sigmas =
+            [1e-9, 1e-3, 0.05, 0.3, 1.0, 1.14, 2.5, 4.0, 9.0, 30.0, 1e3, 1e9, 0.0, -1.0, f64::NAN, f64::INFINITY];
+        let mut prob_sets: Vec<Vec<f64>> =
+            [1, 2, 3, 4, 5, 7, 8, 9, 13, 100, 257].iter().map(|&n| midpoints(n)).collect();
+        let mut rev = midpoints(100);
+        rev.reverse();
+        prob_sets.push(rev);
+        prob_sets.push(vec![0.5, 0.001, 0.999, 0.3, 1e-300, 1.0 - 1e-16, 0.07, 0.93, 0.0, 1.0, 0.2, 0.8, 1e-12]);
+        prob_sets.push((1..=40).map(|k| (k as f64 * 0.618_033_988_7).fract()).collect());
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let mut cases = 0;
+        for (lo, hi) in [(0.0, 17.0), (0.0, 30.0), (2.0, 2.5)] {
+            for &mu in &mus {
+                for &sigma in &sigmas {
+                    let d = TruncNormal { mu, sigma, lo, hi };
+                    for ps in &prob_sets {
+                        let want: Vec<f64> = ps.iter().map(|&p| scalar_quantile(&d, p)).collect();
+                        let mut got = vec![f64::NAN; ps.len()];
+                        d.quantiles_into(ps, &mut got);
+                        assert_eq!(bits(&got), bits(&want), "{d:?} {ps:?}");
+                        let mut portable = vec![f64::NAN; ps.len()];
+                        d.quantiles_portable(ps, &mut portable);
+                        assert_eq!(bits(&portable), bits(&want), "portable {d:?} {ps:?}");
+                        cases += ps.len();
+                    }
+                }
+            }
+        }
+        assert!(cases > 500_000, "{cases}");
     }
 
     #[test]
