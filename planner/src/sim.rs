@@ -1366,11 +1366,7 @@ mod tests {
 
     /// What `seasons_flown_unobserved` returns and tells on `threads`
     /// threads, and its ticks.
-    fn side_by_side(
-        policies: &[Vec<Policy>],
-        wind: &Wind,
-        threads: usize,
-    ) -> (Result<(), SolveError>, Told, usize) {
+    fn side_by_side(policies: &[Vec<Policy>], wind: &Wind, threads: usize) -> (Result<(), SolveError>, Told, usize) {
         use std::sync::atomic::{AtomicUsize, Ordering};
         let mut told: Told = vec![Vec::new(); policies.len()];
         let mut flown: Vec<_> =
