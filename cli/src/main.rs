@@ -261,9 +261,9 @@ fn run(command: Command, say: Say) -> Result<(), Error> {
                     planner: params.planner,
                 },
             };
-            let epochs = eval.prepare(&rec, &p)?.test.intervals().saturating_sub(1);
-            let bar = say.progress(epochs, "run");
-            let out = evaluation::run_with_progress(&rec, &p, &eval, subject, &|| bar.inc(1))?;
+            let setup = eval.prepare(&rec, &p)?;
+            let bar = say.progress(setup.test.intervals().saturating_sub(1), "run");
+            let out = evaluation::run_prepared(&setup, subject, &|| bar.inc(1))?;
             bar.finish_and_clear();
             let (label, t, m) = (&out.label, &out.trajectory, &out.metrics);
             finite("metrics", m)?;

@@ -465,7 +465,13 @@ pub fn run_with_progress(
     subject: Subject,
     tick: &(dyn Fn() + Sync),
 ) -> Result<RunOutcome, RunError> {
-    let setup = evaluation.prepare(record, params)?;
+    run_prepared(&evaluation.prepare(record, params)?, subject, tick)
+}
+
+/// As [`run_with_progress`], on runs already prepared by
+/// [`Evaluation::prepare`] (so that a caller that needs the setup first,
+/// say for the number of epochs, prepares once).
+pub fn run_prepared(setup: &Setup, subject: Subject, tick: &(dyn Fn() + Sync)) -> Result<RunOutcome, RunError> {
     let omni = setup.omniscient();
     let name = |best: bool| if best { "fixed-best" } else { "fixed-worst" };
     let (label, trajectory, gate) = match subject {
