@@ -1,5 +1,6 @@
 //! Benchmarks of the planner's hot paths on the embedded default record, per
-//! stage: the forecast (remote and multiple sensors), the objectives' stage
+//! stage: the forecast (remote and multiple sensors; one cell's quantiles;
+//! the remote forecast from a sample cache that holds it), the objectives' stage
 //! rewards (expected energy, and the 50 UCB ranks of the study's sweep from
 //! one shared evaluator, as reward tables and as the unobserved sweep's
 //! planes with a DP per rank), the DP solve, one planning epoch per objective
@@ -13,12 +14,13 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use planner::evaluation::Evaluation;
-use planner::forecast::{Persistence, Sigma};
+use planner::forecast::{Observation, Persistence, SampleCache, Sigma};
 use planner::objective::{ucb_rank, Evaluator, UcbPlanes};
 use planner::power::power;
 use planner::record::default_record;
 use planner::sim::{mask, simulate, PlanCache, Policy};
 use planner::solve::{dp, PlannerKind};
+use planner::truncnorm::{midpoints, TruncNormal};
 use planner::{study, Grid, Objective, Params, Sensor};
 
 fn setup() -> (Params, Grid, planner::record::Wind, Sigma) {
@@ -49,6 +51,21 @@ fn stages(c: &mut Criterion) {
             b.iter(|| persistence.forecast(black_box(a_t), black_box(&readings)))
         });
     }
+    // One cell's midpoint quantiles: a lightly truncated normal, and one
+    // whose mean lies near v_cap (mirrored, heavily truncated).
+    let probs = midpoints(params.samples);
+    let mut out = vec![0.0; probs.len()];
+    for (name, mu, sd) in [("body", 8.0, 1.5), ("near_v_cap", 16.0, 2.5)] {
+        let d = TruncNormal { mu, sigma: sd, lo: 0.0, hi: params.v_cap };
+        g.bench_function(format!("quantiles/{name}"), |b| b.iter(|| black_box(&d).quantiles_into(&probs, &mut out)));
+    }
+    // The remote sensor's forecast from a sample cache that holds every
+    // cell: what a season's epoch pays for cells it has drawn before.
+    let remote = Persistence::new(&params, sigma, Sensor::Remote);
+    let sources = remote.sources(&Observation::last(a_t, &row));
+    let mut cache = SampleCache::default();
+    drop(remote.forecast_from(&sources, &mut cache));
+    g.bench_function("forecast_cached/remote", |b| b.iter(|| remote.forecast_from(black_box(&sources), &mut cache)));
     let persistence = Persistence::new(&params, sigma, Sensor::Multiple);
     let mut readings = vec![f64::NAN; grid.len()];
     mask(Sensor::Multiple, a_t, &row, &mut readings);
