@@ -30,11 +30,33 @@ pub(super) fn power_rank_split(params: &Params, v: &[f64], b2: usize, u_km: f64,
 /// `v* = 2 hold / (3 k1)` among the `b2` below `v_r` (none when the first
 /// is not, the common case, without a search).
 pub(super) fn falling_end(params: &Params, v: &[f64], b2: usize, hold: f64) -> usize {
-    let v_star = if params.k1 > 0.0 { 2.0 * hold / (3.0 * params.k1) } else { f64::INFINITY };
+    falling_end_from(v, b2, falling_bound(params, hold), 0)
+}
+
+/// `v* = 2 hold / (3 k1)`, below which power falls as the wind grows.
+pub(super) fn falling_bound(params: &Params, hold: f64) -> f64 {
+    if params.k1 > 0.0 {
+        2.0 * hold / (3.0 * params.k1)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// [`falling_end`] for a known `v_star`, searching from `from`, which
+/// must not lie past the end (it does not when it is the end for a
+/// smaller `v*`).
+pub(super) fn falling_end_from(v: &[f64], b2: usize, v_star: f64, from: usize) -> usize {
     if b2 == 0 || v[0] >= v_star {
         return 0;
     }
-    v[..b2].partition_point(|&x| x < v_star)
+    from + count_below(&v[from..b2], v_star)
+}
+
+/// How many of the ascending `v` lie below `bound` (their partition
+/// point), counted rather than searched: a count over a hundred samples
+/// vectorizes, while each step of a binary search waits for the last.
+pub(super) fn count_below(v: &[f64], bound: f64) -> usize {
+    v.iter().map(|&x| usize::from(x < bound)).sum()
 }
 
 /// The `rank`-th smallest (1-based) of `n` values `pw(0..n)` that form
@@ -80,42 +102,92 @@ pub(super) fn rank_in_runs(pw: impl Fn(usize) -> f64, n: usize, b1: usize, b2: u
     }
 }
 
-/// [`rank_in_runs`] by a binary search over the two upper runs alone: the
-/// `rank`-th smallest of the `n` values `pw(0..n)` in three runs (falling
-/// on `[0, b1)`, rising on `[b1, b2)`, falling on `[b2, n)`), when the
-/// first run lies wholly below it; `None` when it does not (then the first
-/// run takes part and the elimination must be used). About `2 log2(n)`
-/// values are read.
-pub(super) fn rank_in_upper_runs(
-    pw: impl Fn(usize) -> f64,
-    n: usize,
-    b1: usize,
-    b2: usize,
-    rank: usize,
-) -> Option<f64> {
-    // The rising run ascending, A[i] = pw(b1 + i), and the last run
-    // reversed, B[j] = pw(n - 1 - j): the (rank - b1)-th smallest of both.
-    let (a, b) = (b2 - b1, n - b2);
-    let r = rank.checked_sub(b1).filter(|&r| r >= 1)?;
-    let (mut lo, mut hi) = (r.saturating_sub(b), r.min(a));
-    // The fewest of A to take: the first i whose A[i] is not below B[r - i - 1].
+/// The values at the sorted positions `ranks` (1-based, ascending,
+/// distinct) of the `n` finite `values` in three monotone runs, falling
+/// on `[0, b1)`, rising on `[b1, b2)` and falling on `[b2, n)`, into `out`
+/// (one per rank), read from the two upper runs alone. Each group of
+/// neighbouring ranks costs a binary search for how the two runs share
+/// its largest rank ([`co_rank`]), then a merge of the
+/// two runs downwards from there while both last, and the rest of the
+/// group is read off the run left by index (above rated speed the last
+/// run is often short). Returns `false`, with `out` to be overwritten, when
+/// the first run reaches the smallest rank asked (its largest value, its
+/// first, lies above the value found there) or could (it has at least that
+/// many values). The values are a sort's (see [`top_ranks`] on equal
+/// values).
+pub(crate) fn ranks_in_upper_runs(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) -> bool {
+    let Some(&rmin) = ranks.first() else { return true };
+    if b1 >= rmin {
+        return false;
+    }
+    // Ranks further apart than a search costs in merge steps are found by
+    // a search of their own.
+    let mut k = 0;
+    while k < ranks.len() {
+        let mut e = k + 1;
+        while e < ranks.len() && ranks[e] - ranks[e - 1] <= MERGE_GAP {
+            e += 1;
+        }
+        merge_upper_runs(values, b1, b2, &ranks[k..e], &mut out[k..e]);
+        k = e;
+    }
+    b1 == 0 || values[0] <= out[0]
+}
+
+/// Positions between two ranks beyond which [`ranks_in_upper_runs`] finds
+/// the upper one by a search of its own rather than by merging down to it.
+const MERGE_GAP: usize = 12;
+
+/// How the smallest `r` values of the two upper runs (the rising one
+/// ascending, A[i] = values[b1 + i], and the last one reversed, B[j] =
+/// values[n - 1 - j]) split between them: the count `i` taken from A, the
+/// fewest of A whose next is not below B's (a branch-free binary search).
+fn co_rank(values: &[f64], b1: usize, b2: usize, r: usize) -> usize {
+    let n = values.len();
+    let (la, lb) = (b2 - b1, n - b2);
+    let (mut lo, mut hi) = (r.saturating_sub(lb), r.min(la));
     while lo < hi {
         let i = (lo + hi) / 2;
-        if pw(b1 + i) < pw(n - (r - i)) {
-            lo = i + 1;
-        } else {
-            hi = i;
-        }
+        let below = values[b1 + i] < values[n - (r - i)];
+        lo = if below { i + 1 } else { lo };
+        hi = if below { hi } else { i };
     }
-    let i = lo;
-    let w = match (i > 0, r - i > 0) {
-        (true, true) => pw(b1 + i - 1).max(pw(n - (r - i))),
-        (true, false) => pw(b1 + i - 1),
-        (false, _) => pw(n - (r - i)),
-    };
-    // Valid when no value of the first run exceeds it (its largest is its
-    // first): then the b1 values of the first run all sort below or equal.
-    (b1 == 0 || pw(0) <= w).then_some(w)
+    lo
+}
+
+/// [`ranks_in_upper_runs`] for one group of ranks, the first run known to
+/// lie below the smallest.
+fn merge_upper_runs(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) {
+    let n = values.len();
+    let Some(&rtop) = ranks.last() else { return };
+    // The smallest rtop - b1 of the two runs: A[..i] = values[b1..b1 + i]
+    // and B[..j] = values[n - j..] reversed; the heads are A[i - 1] and
+    // B[j - 1] = values[n - j], the largest of each.
+    let r = rtop - b1;
+    let mut i = co_rank(values, b1, b2, r);
+    let mut j = r - i;
+    let mut want = ranks.len();
+    let mut pos = rtop;
+    while want > 0 && i > 0 && j > 0 {
+        let (x, y) = (values[b1 + i - 1], values[n - j]);
+        let take_x = x >= y;
+        let top = if take_x { x } else { y };
+        i -= usize::from(take_x);
+        j -= usize::from(!take_x);
+        if pos == ranks[want - 1] {
+            want -= 1;
+            out[want] = top;
+        }
+        pos -= 1;
+    }
+    // One run left: the value at position p <= pos is its (pos - p)-th
+    // next one (the runs hold pos - b1 values still, rmin - b1 of them at
+    // least).
+    while want > 0 {
+        let skip = pos - ranks[want - 1];
+        want -= 1;
+        out[want] = if i > 0 { values[b1 + i - 1 - skip] } else { values[n - j + skip] };
+    }
 }
 
 /// The values at the sorted positions `ranks` (1-based, ascending) of
@@ -365,6 +437,7 @@ mod tests {
         };
         let (mut upper, mut with_first_run) = (0, 0);
         let (mut fast_upper, mut three_runs_needed) = (0, 0);
+        let (mut from_upper, mut not_from_upper) = (0, 0);
         for case in 0..300 {
             let n = 1 + case % 120;
             let (mu, spread) = (18.0 * next(), 14.0 * next());
@@ -394,11 +467,30 @@ mod tests {
             if b1 > 0 {
                 with_first_run += 1;
             }
+            // Any contiguous or scattered subset of the ranks, from the
+            // two upper runs, where it claims to hold.
+            for sub in [
+                &ranks[..],
+                &ranks[ranks.len() / 3..],
+                &ranks[ranks.len() - 1..],
+                &ranks[ranks.len() / 2..ranks.len() / 2 + 1],
+            ] {
+                let mut part = vec![f64::NAN; sub.len()];
+                if ranks_in_upper_runs(&p, b1, b2, sub, &mut part) {
+                    for (&r, &g) in sub.iter().zip(&part) {
+                        assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r} of {sub:?}");
+                    }
+                    from_upper += 1;
+                } else {
+                    not_from_upper += 1;
+                }
+            }
             for (&r, &g) in ranks.iter().zip(&got) {
                 assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r}");
                 assert_eq!(rank_in_runs(|q| p[q], n, b1, b2, r).to_bits(), g.to_bits(), "case {case} rank {r}");
-                if let Some(w) = rank_in_upper_runs(|q| p[q], n, b1, b2, r) {
-                    assert_eq!(w.to_bits(), g.to_bits(), "case {case} rank {r}");
+                let mut w = [f64::NAN];
+                if ranks_in_upper_runs(&p, b1, b2, &[r], &mut w) {
+                    assert_eq!(w[0].to_bits(), g.to_bits(), "case {case} rank {r}");
                     upper += 1;
                 }
             }
@@ -407,6 +499,7 @@ mod tests {
         // runs' merge both held and fell back to the three runs.
         assert!(upper > 1000 && with_first_run > 20, "{upper} {with_first_run}");
         assert!(fast_upper > 100 && three_runs_needed > 5, "{fast_upper} {three_runs_needed}");
+        assert!(from_upper > 600 && not_from_upper > 20, "{from_upper} {not_from_upper}");
     }
 
     #[test]

@@ -8,13 +8,14 @@
 //! three monotone runs of the paper's power curve over ascending samples
 //! (power is monotone between its extremes `v*` and `v_r`, and adjacent
 //! samples differ far beyond rounding, as `rank.rs`'s tests check against
-//! a sort), by elimination ([`super::power_rank`]) when few ranks are asked, else by
-//! merging the runs from the top down to the smallest rank.
+//! a sort): a binary search for each group of neighbouring ranks, then a
+//! merge of the two upper runs down through the group
+//! ([`super::rank::ranks_in_upper_runs`]), or all three runs merged in light wind.
 
-use super::rank::{falling_end, rank_in_runs, rank_in_upper_runs, top_ranks};
-use super::{paper_power, paper_powers, power_rank_split, Evaluator};
+use super::rank::{count_below, falling_bound, falling_end_from, ranks_in_upper_runs, top_ranks};
+use super::{power_rank_split, Evaluator};
 use crate::grid::Grid;
-use crate::power::{power_at_hold, Generation};
+use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
 use crate::solve::{dp, Plan};
 
 /// The UCB stage rewards of several ranks on one forecast: for each rank,
@@ -28,11 +29,9 @@ pub struct UcbPlanes {
     width: usize,
     classes: usize,
     values: Vec<f64>,
-    below_rated: Vec<usize>,
-    /// Per destination gate: whether its samples are all finite (2: not known yet).
-    finite: Vec<u8>,
-    done: Vec<bool>,
-    scratch: (Vec<f64>, Vec<f64>),
+    /// Which move classes into the gate at hand a path can take.
+    needed: Vec<bool>,
+    scratch: (Vec<f64>, Vec<f64>, Vec<f64>),
 }
 
 impl UcbPlanes {
@@ -76,86 +75,83 @@ impl Evaluator<'_> {
         planes.classes = grid.class_count();
         planes.width = leads * planes.classes;
         let width = planes.width;
-        let n = forecast.n;
-        // A search per rank reads about 2 log2(n) + 3 powers; the merge from
-        // the top takes n - (smallest rank) + 1 steps after the n powers
-        // (about a third of a search's cost each: they vectorize).
-        let search = match planes.ranks.first() {
-            Some(&rmin) => {
-                let per_rank = 2 * (usize::BITS - n.leading_zeros()) as usize + 3;
-                planes.ranks.len() * per_rank <= n - rmin + 1 + n / 3
-            }
-            None => true,
-        };
         planes.values.clear();
         planes.values.resize(planes.ranks.len() * width, f64::NEG_INFINITY);
-        planes.below_rated.clear();
-        planes.below_rated.resize(gates, usize::MAX);
         let (mut lo, mut hi) = (
             starts.iter().copied().min().expect("at least one start"),
             starts.iter().copied().max().expect("at least one start"),
         );
+        let UcbPlanes { ranks, classes, values, needed, scratch: (powers, got, p1), .. } = planes;
+        got.clear();
+        got.resize(ranks.len(), f64::NAN);
         for s in 1..=leads {
             if s > 1 {
                 (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
             }
-            planes.done.clear();
-            planes.done.resize(planes.classes, false);
-            planes.below_rated.fill(usize::MAX);
-            planes.finite.clear();
-            planes.finite.resize(gates, 2);
             for to in 0..gates {
+                // The move classes into `to` from the gates a path reaches
+                // in s - 1 moves.
                 let reach = grid.reach(to);
-                for from in lo.max(*reach.start())..=hi.min(*reach.end()) {
-                    let c = grid.flat_class(from, to).expect("reachable move");
-                    if std::mem::replace(&mut planes.done[c], true) {
+                let (first, last) = (lo.max(*reach.start()), hi.min(*reach.end()));
+                if first > last {
+                    continue;
+                }
+                let base = grid.flat_class_base(to);
+                let lengths = grid.move_classes(to);
+                needed.clear();
+                needed.resize(lengths.len(), false);
+                for from in first..=last {
+                    needed[grid.flat_class(from, to).expect("reachable move") - base] = true;
+                }
+                let v = forecast.samples(s, to);
+                // A fold rather than `all`, so that the test vectorizes.
+                let finite = v.iter().fold(true, |ok, x| ok & x.is_finite());
+                // (Counted, not searched: see `count_below`; samples that are
+                // not all finite take a search, as before.)
+                let b2 = if finite { count_below(v, params.v_r) } else { v.partition_point(|&x| x < params.v_r) };
+                // The generated power of each sample, for every class.
+                p1.clear();
+                p1.extend(v.iter().map(|&x| paper_p1(params.k1, params.v_r, x)));
+                // The classes in order of move length: `v*` grows with the
+                // hold coefficient, so each first run's end is searched
+                // from the last one's.
+                let (mut b1, mut v_star_before) = (0, f64::NEG_INFINITY);
+                for (c, &u) in lengths.iter().enumerate() {
+                    if !needed[c] {
                         continue;
                     }
-                    let slot = (s - 1) * planes.classes + c;
-                    let u = grid.move_km(from, to).abs();
-                    let v = forecast.samples(s, to);
-                    let b2 = &mut planes.below_rated[to];
-                    if *b2 == usize::MAX {
-                        *b2 = v.partition_point(|&x| x < params.v_r);
-                    }
-                    let b2 = *b2;
+                    let slot = (s - 1) * *classes + base + c;
                     let hold = params.k2 + params.k3 * u;
-                    let b1 = falling_end(params, v, b2, hold);
-                    let got = &mut planes.scratch.1;
-                    got.clear();
-                    got.resize(planes.ranks.len(), f64::NAN);
-                    let finite = &mut planes.finite[to];
-                    if *finite == 2 {
-                        *finite = u8::from(v.iter().fold(true, |ok, x| ok & x.is_finite()));
+                    let v_star = falling_bound(params, hold);
+                    if v_star < v_star_before {
+                        b1 = 0;
                     }
-                    if *finite == 0 {
+                    v_star_before = v_star;
+                    b1 = falling_end_from(v, b2, v_star, b1);
+                    if !finite {
                         // Not the three runs: as the old paths did, a sort
                         // for a shared evaluator, else the elimination.
-                        let p = &mut planes.scratch.0;
-                        p.clear();
-                        p.extend(v.iter().map(|&x| power_at_hold(&gen, hold, x)));
-                        p.sort_unstable_by(f64::total_cmp);
-                        for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
-                            *g = if self.share { p[rank - 1] } else { power_rank_split(params, v, b2, u, rank) };
+                        powers.clear();
+                        powers.extend(v.iter().map(|&x| power_at_hold(&gen, hold, x)));
+                        powers.sort_unstable_by(f64::total_cmp);
+                        for (g, &rank) in got.iter_mut().zip(ranks.iter()) {
+                            *g = if self.share { powers[rank - 1] } else { power_rank_split(params, v, b2, u, rank) };
                         }
                     } else if b1 == 0 && b2 == v.len() {
                         // One rising run: the powers are in order already.
-                        for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
+                        for (g, &rank) in got.iter_mut().zip(ranks.iter()) {
                             *g = power_at_hold(&gen, hold, v[rank - 1]);
                         }
-                    } else if search {
-                        let pw = |q: usize| paper_power(params.k1, params.v_r, hold, v[q]);
-                        for (g, &rank) in got.iter_mut().zip(&planes.ranks) {
-                            *g = rank_in_upper_runs(pw, v.len(), b1, b2, rank)
-                                .unwrap_or_else(|| rank_in_runs(pw, v.len(), b1, b2, rank));
-                        }
                     } else {
-                        let p = &mut planes.scratch.0;
-                        paper_powers(params.k1, params.v_r, hold, v, p);
-                        top_ranks(p, b1, b2, &planes.ranks, got);
+                        powers.clear();
+                        powers.extend(p1.iter().zip(v).map(|(&p, &x)| net_at_hold(p, hold, x)));
+                        if !ranks_in_upper_runs(powers, b1, b2, ranks, got) {
+                            // The first run (light wind) reaches the ranks: merge all three.
+                            top_ranks(powers, b1, b2, ranks, got);
+                        }
                     }
                     for (k, &g) in got.iter().enumerate() {
-                        planes.values[k * width + slot] = g;
+                        values[k * width + slot] = g;
                     }
                 }
             }
