@@ -868,8 +868,11 @@ pub fn seasons_flown_unobserved(
             gates: grid_len(unit.policies),
         });
     }
-    let pool =
-        Pool { sched: Mutex::new(Sched { units: progress, failed: None, stop: false }), wake: Condvar::new(), slots };
+    let pool = Pool {
+        sched: Mutex::new(Sched { units: progress, failed: None, stop: false, waiting: 0 }),
+        wake: Condvar::new(),
+        slots,
+    };
     std::thread::scope(|scope| {
         let helpers: Vec<_> = (1..threads)
             .map(|_| {
@@ -935,6 +938,8 @@ struct Sched {
     /// The first season (by index) that failed, and its error.
     failed: Option<(usize, SolveError)>,
     stop: bool,
+    /// Threads waiting on the pool's condition variable.
+    waiting: usize,
 }
 
 struct Pool<'p, 'f> {
@@ -969,8 +974,19 @@ impl Pool<'_, '_> {
         self.sched.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
-    fn wait<'g>(&self, guard: MutexGuard<'g, Sched>) -> MutexGuard<'g, Sched> {
-        self.wake.wait(guard).unwrap_or_else(PoisonError::into_inner)
+    fn wait<'g>(&self, mut guard: MutexGuard<'g, Sched>) -> MutexGuard<'g, Sched> {
+        guard.waiting += 1;
+        let mut guard = self.wake.wait(guard).unwrap_or_else(PoisonError::into_inner);
+        guard.waiting -= 1;
+        guard
+    }
+
+    /// Wakes the waiting threads, if any (a notification is a system call
+    /// even when no thread waits: an epoch makes several).
+    fn notify(&self, s: &Sched) {
+        if s.waiting > 0 {
+            self.wake.notify_all();
+        }
     }
 
     fn fail(&self, unit: usize, e: SolveError) {
@@ -1017,7 +1033,7 @@ impl Pool<'_, '_> {
                 let p = &mut s.units[u];
                 p.running -= 1;
                 if p.running == 0 && p.claimed == p.groups {
-                    self.wake.notify_all();
+                    self.notify(&s);
                 }
                 continue;
             }
@@ -1059,14 +1075,13 @@ impl Pool<'_, '_> {
         let p = &mut s.units[u];
         if !more {
             (p.done, p.owned) = (true, false);
-            drop(s);
-            self.wake.notify_all();
+            self.notify(&s);
             return;
         }
         let epoch = p.epochs;
         (p.groups, p.claimed, p.running, p.claim) = (groups, 0, 0, claim);
         if groups > 1 {
-            self.wake.notify_all();
+            self.notify(&s);
         }
         loop {
             if s.stop {
@@ -1108,8 +1123,7 @@ impl Pool<'_, '_> {
         p.epochs += 1;
         p.left = p.left.saturating_sub(1);
         p.spent += started.elapsed().as_secs_f64();
-        drop(s);
-        self.wake.notify_all();
+        self.notify(&s);
     }
 }
 
