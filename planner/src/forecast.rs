@@ -388,6 +388,23 @@ impl Persistence {
             },
             None => Vec::new(),
         };
+        if older.is_empty() {
+            // Section 4's sources only (no memory, or nothing older than
+            // `t`): each lead and gate's nearest observed gate, lead outer.
+            let mut out = Vec::with_capacity(self.leads * gates);
+            for s in 1..=self.leads {
+                out.extend((0..gates).map(|i| {
+                    let j = self.sensor.nearest_observed(obs.a_t, i);
+                    Source {
+                        gate: j,
+                        age: 0,
+                        mean: obs.readings[j],
+                        variance: sigma.quadratic(i as f64 - j as f64, s as f64),
+                    }
+                }));
+            }
+            return out;
+        }
         let blank = Source { gate: 0, age: 0, mean: f64::NAN, variance: f64::NAN };
         let mut out = vec![blank; self.leads * gates];
         let mut cands = older.clone();
@@ -560,7 +577,16 @@ mod tests {
             for (epoch, a_t) in [0usize, 2, 2, 5, 1, 2, 0, 5].into_iter().enumerate() {
                 let readings: Vec<f64> = (0..6).map(|g| 3.0 + ((g + epoch % 3) % 4) as f64 * 1.5).collect();
                 let fresh = p.forecast(a_t, &readings);
-                let sources = p.sources(&Observation::last(a_t, &readings));
+                let obs = Observation::last(a_t, &readings);
+                let sources = p.sources(&obs);
+                for (c, src) in sources.iter().enumerate() {
+                    let one = p.source(&obs, c / readings.len() + 1, c % readings.len());
+                    assert_eq!((src.gate, src.age), (one.gate, one.age));
+                    assert_eq!(
+                        (src.mean.to_bits(), src.variance.to_bits()),
+                        (one.mean.to_bits(), one.variance.to_bits())
+                    );
+                }
                 let kept = p.forecast_from(&sources, &mut cache);
                 assert_eq!(bits(&kept), bits(&fresh), "{sensor:?} epoch {epoch}");
                 assert_eq!(kept, fresh);
