@@ -22,6 +22,8 @@ pub struct Grid {
     start: usize,
     /// Successors of each gate in tie-rule order (METHOD.md section 6).
     order: Vec<Vec<usize>>,
+    /// The flat move class of each successor in `order`.
+    order_classes: Vec<Vec<usize>>,
     /// Distinct move lengths `|u|` (km) into each gate, ascending.
     classes: Vec<Vec<f64>>,
     /// Offset of each gate's first class in a flat list of all classes.
@@ -88,6 +90,7 @@ impl Grid {
             reach,
             start,
             order: Vec::new(),
+            order_classes: Vec::new(),
             classes: Vec::new(),
             class_base: Vec::new(),
             class_of: vec![usize::MAX; n * n],
@@ -106,6 +109,14 @@ impl Grid {
             base += lens.len();
             grid.classes.push(lens);
         }
+        grid.order_classes = (0..n)
+            .map(|from| {
+                grid.order[from]
+                    .iter()
+                    .map(|&to| grid.flat_class(from, to).expect("a successor is reachable"))
+                    .collect()
+            })
+            .collect();
         Ok(grid)
     }
 
@@ -113,6 +124,13 @@ impl Grid {
     #[inline]
     pub fn order(&self, from: usize) -> &[usize] {
         &self.order[from]
+    }
+
+    /// The flat move class ([`Grid::flat_class`]) of each successor of
+    /// `from` in [`Grid::order`].
+    #[inline]
+    pub fn order_classes(&self, from: usize) -> &[usize] {
+        &self.order_classes[from]
     }
 
     /// Distinct move lengths `|u|` (km) that reach gate `to`, ascending.

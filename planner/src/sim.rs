@@ -599,7 +599,7 @@ fn lockstep(
         for &i in at {
             let a_t = last[i];
             if let Some(rank) = plane_rank(i) {
-                next[i] = planes.plan(&p0.grid, f.leads, rank, a_t).path[0];
+                next[i] = planes.first_move(&p0.grid, f.leads, rank, a_t);
                 flown(i, k, next[i]);
                 continue;
             }

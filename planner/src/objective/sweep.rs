@@ -16,19 +16,24 @@ use super::rank::{count_below, falling_bound, falling_end_from, ranks_in_upper_r
 use super::{power_rank_split, Evaluator};
 use crate::grid::Grid;
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
-use crate::solve::{dp, Plan};
+use crate::solve::dp::{self, LaneScratch};
+use crate::solve::Plan;
+use std::cell::RefCell;
 
 /// The UCB stage rewards of several ranks on one forecast: for each rank,
 /// the `rank`-th smallest power sample of every (lead, move class) that a
-/// path from one of the starting gates can take. Reused from epoch to
-/// epoch, so that no epoch allocates.
+/// path from one of the starting gates can take, the ranks of a slot side
+/// by side. Reused from epoch to epoch, so that no epoch allocates.
 #[derive(Debug, Clone, Default)]
 pub struct UcbPlanes {
     ranks: Vec<usize>,
-    /// Slots per plane: leads x the grid's move classes.
-    width: usize,
     classes: usize,
+    /// Rewards at `((s - 1) * classes + class) * ranks + k` for the `k`-th rank.
     values: Vec<f64>,
+    /// The one starting gate the planes were filled for, if only one.
+    start: Option<usize>,
+    /// The first move of each rank's plan from `start`, once asked for.
+    first: RefCell<(bool, Vec<usize>, LaneScratch)>,
     /// Which move classes into the gate at hand a path can take.
     needed: Vec<bool>,
     scratch: (Vec<f64>, Vec<f64>, Vec<f64>),
@@ -40,20 +45,32 @@ impl UcbPlanes {
         &self.ranks
     }
 
-    /// The plane of `rank` (one of [`UcbPlanes::ranks`]).
-    fn plane(&self, rank: usize) -> &[f64] {
-        let k = self.ranks.binary_search(&rank).expect("a rank of the planes");
-        &self.values[k * self.width..(k + 1) * self.width]
-    }
-
     /// The exact DP's plan ([`dp::solve`]) of the horizon problem from gate
     /// `start` (one of the starting gates the planes were filled for) with
     /// the UCB rewards of `rank`.
     pub fn plan(&self, grid: &Grid, leads: usize, rank: usize, start: usize) -> Plan {
-        let (plane, classes) = (self.plane(rank), self.classes);
-        dp::solve_with(grid, leads, start, |s, from, to| {
-            plane[(s - 1) * classes + grid.flat_class(from, to).expect("a candidate move is reachable")]
-        })
+        let k = self.ranks.binary_search(&rank).expect("a rank of the planes");
+        let (values, lanes, classes) = (&self.values, self.ranks.len(), self.classes);
+        dp::solve_by_class(grid, leads, start, |s, class| values[((s - 1) * classes + class) * lanes + k])
+    }
+
+    /// The first gate of [`UcbPlanes::plan`]'s path. When the planes were
+    /// filled for one starting gate, the first call solves every rank's
+    /// problem at once ([`dp::first_moves_by_class`]) and the others read
+    /// theirs.
+    pub fn first_move(&self, grid: &Grid, leads: usize, rank: usize, start: usize) -> usize {
+        if self.start != Some(start) || self.ranks.len() == 1 {
+            return self.plan(grid, leads, rank, start).path[0];
+        }
+        let k = self.ranks.binary_search(&rank).expect("a rank of the planes");
+        let mut first = self.first.borrow_mut();
+        let (solved, moves, scratch) = &mut *first;
+        if !*solved {
+            moves.resize(self.ranks.len(), 0);
+            dp::first_moves_by_class(grid, leads, start, self.classes, self.ranks.len(), &self.values, scratch, moves);
+            *solved = true;
+        }
+        moves[k]
     }
 }
 
@@ -64,6 +81,27 @@ impl Evaluator<'_> {
     /// curve: for the paper's model only (a table's powers have no known
     /// runs; its runs take [`Evaluator::rewards`]).
     pub fn ucb_planes(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.ucb_planes_avx2(ranks, starts, planes) };
+            return;
+        }
+        self.ucb_planes_portable(ranks, starts, planes);
+    }
+
+    /// [`Evaluator::ucb_planes_portable`] compiled for AVX2: the same IEEE
+    /// operations in the same order (Rust never fuses a multiply and an
+    /// add), four samples at a time.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn ucb_planes_avx2(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
+        self.ucb_planes_portable(ranks, starts, planes);
+    }
+
+    /// [`Evaluator::ucb_planes`] for any CPU.
+    #[inline(always)]
+    fn ucb_planes_portable(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
         let (grid, forecast, params) = (self.grid, self.forecast, self.params);
         assert!(params.power.is_paper(), "UCB planes rely on the paper's power curve");
         let gen = Generation::Paper { k1: params.k1, v_r: params.v_r };
@@ -73,10 +111,11 @@ impl Evaluator<'_> {
         planes.ranks.sort_unstable();
         planes.ranks.dedup();
         planes.classes = grid.class_count();
-        planes.width = leads * planes.classes;
-        let width = planes.width;
+        let lanes = planes.ranks.len();
         planes.values.clear();
-        planes.values.resize(planes.ranks.len() * width, f64::NEG_INFINITY);
+        planes.values.resize(leads * planes.classes * lanes, f64::NEG_INFINITY);
+        planes.start = starts.first().copied().filter(|&a| starts.iter().all(|&b| b == a));
+        planes.first.get_mut().0 = false;
         let (mut lo, mut hi) = (
             starts.iter().copied().min().expect("at least one start"),
             starts.iter().copied().max().expect("at least one start"),
@@ -110,8 +149,10 @@ impl Evaluator<'_> {
                 // not all finite take a search, as before.)
                 let b2 = if finite { count_below(v, params.v_r) } else { v.partition_point(|&x| x < params.v_r) };
                 // The generated power of each sample, for every class.
-                p1.clear();
-                p1.extend(v.iter().map(|&x| paper_p1(params.k1, params.v_r, x)));
+                p1.resize(v.len(), 0.0);
+                for (o, &x) in p1.iter_mut().zip(v) {
+                    *o = paper_p1(params.k1, params.v_r, x);
+                }
                 // The classes in order of move length: `v*` grows with the
                 // hold coefficient, so each first run's end is searched
                 // from the last one's.
@@ -143,16 +184,16 @@ impl Evaluator<'_> {
                             *g = power_at_hold(&gen, hold, v[rank - 1]);
                         }
                     } else {
-                        powers.clear();
-                        powers.extend(p1.iter().zip(v).map(|(&p, &x)| net_at_hold(p, hold, x)));
+                        powers.resize(v.len(), 0.0);
+                        for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
+                            *o = net_at_hold(p, hold, x);
+                        }
                         if !ranks_in_upper_runs(powers, b1, b2, ranks, got) {
                             // The first run (light wind) reaches the ranks: merge all three.
                             top_ranks(powers, b1, b2, ranks, got);
                         }
                     }
-                    for (k, &g) in got.iter().enumerate() {
-                        values[k * width + slot] = g;
-                    }
+                    values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
                 }
             }
         }
@@ -191,6 +232,16 @@ mod tests {
                     let table = ev.rewards(&Objective::Ucb { alpha }, 0.0, start);
                     let want = dp::solve(&grid, &table, start);
                     assert_eq!(planes.plan(&grid, 3, ucb_rank(alpha, 40), start), want, "alpha {alpha} start {start}");
+                    assert_eq!(planes.first_move(&grid, 3, ucb_rank(alpha, 40), start), want.path[0]);
+                }
+            }
+            // Planes of one start solve all their ranks at once.
+            for &start in &starts {
+                let mut one = UcbPlanes::default();
+                ev.ucb_planes(&ranks, &[start], &mut one);
+                for &alpha in alphas {
+                    let want = dp::solve(&grid, &ev.rewards(&Objective::Ucb { alpha }, 0.0, start), start);
+                    assert_eq!(one.first_move(&grid, 3, ucb_rank(alpha, 40), start), want.path[0], "alpha {alpha}");
                 }
             }
         }

@@ -13,31 +13,30 @@ pub const TIE_EPS: f64 = 1e-9;
 /// Best path over `stages` steps from `start`, with `reward(s, from, to)` for
 /// step `s = 1..=stages`. Returns the gates of steps `1..=stages`.
 pub fn solve_with(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usize, usize, usize) -> f64) -> Plan {
+    solve_core(grid, stages, start, |s, from, to, _| reward(s, from, to))
+}
+
+/// [`solve_with`] for rewards that depend on a move only through its flat
+/// move class ([`Grid::flat_class`]): `reward(s, class)`.
+pub fn solve_by_class(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usize, usize) -> f64) -> Plan {
+    solve_core(grid, stages, start, |s, _, _, class| reward(s, class))
+}
+
+/// The recursion of [`solve_with`], with `reward(s, from, to, class)`.
+fn solve_core(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usize, usize, usize, usize) -> f64) -> Plan {
     let n = grid.len();
     let mut next = vec![0.0; n]; // value-to-go after the last stage
     let mut cur = vec![0.0; n];
     let mut choice = vec![0usize; stages * n];
     let mut tie = false;
-    // Only gates that a path from `start` reaches in `s - 1` moves can be
-    // the origin of stage `s`; the values of the others would feed no
-    // reachable gate, so they are not computed (the path, its value and the
-    // tie flag are those of the full recursion). Reach sets are intervals
-    // containing their gate, so those gates form an interval per stage.
-    let mut span = Vec::with_capacity(stages);
-    let (mut lo, mut hi) = (start, start);
-    for s in 1..=stages {
-        if s > 1 {
-            (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
-        }
-        span.push((lo, hi));
-    }
+    let span = spans(grid, stages, start);
     for s in (1..=stages).rev() {
         let (lo, hi) = span[s - 1];
         for from in lo..=hi {
             let mut best = f64::NEG_INFINITY;
             let mut arg = usize::MAX;
-            for &to in grid.order(from) {
-                let v = reward(s, from, to) + next[to];
+            for (&to, &class) in grid.order(from).iter().zip(grid.order_classes(from)) {
+                let v = reward(s, from, to, class) + next[to];
                 if arg == usize::MAX || v > best + TIE_EPS {
                     best = v;
                     arg = to;
@@ -57,6 +56,103 @@ pub fn solve_with(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usiz
         path.push(at);
     }
     Plan { path, value: next[start], tie }
+}
+
+/// The gates that can be the origin of each stage `s = 1..=stages` of a
+/// path from `start`, as `(lo, hi)`. Only gates that a path from `start`
+/// reaches in `s - 1` moves can be the origin of stage `s`; the values of
+/// the others would feed no reachable gate, so they are not computed (the
+/// path, its value and the tie flag are those of the full recursion).
+/// Reach sets are intervals containing their gate, so those gates form an
+/// interval per stage.
+fn spans(grid: &Grid, stages: usize, start: usize) -> Vec<(usize, usize)> {
+    let mut span = Vec::with_capacity(stages);
+    let (mut lo, mut hi) = (start, start);
+    for s in 1..=stages {
+        if s > 1 {
+            (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
+        }
+        span.push((lo, hi));
+    }
+    span
+}
+
+/// Buffers of [`first_moves_by_class`], kept by the caller.
+#[derive(Debug, Clone, Default)]
+pub struct LaneScratch {
+    next: Vec<f64>,
+    cur: Vec<f64>,
+    best: Vec<f64>,
+}
+
+/// The first move of [`solve_by_class`]'s path for `lanes` reward tables
+/// at once, side by side: the reward of class `c` at step `s` in table
+/// `k` is `rewards[((s - 1) * classes + c) * lanes + k]`. Each table's
+/// recursion is [`solve_by_class`]'s, with the same operations in the same
+/// order and the same tie rule, so each first move is its path's first
+/// gate; the tables share the loops, which run over them side by side
+/// (and vectorize). Writes `first[k]` for each table.
+#[allow(clippy::too_many_arguments)] // the layout of the tables is part of the call
+pub fn first_moves_by_class(
+    grid: &Grid,
+    stages: usize,
+    start: usize,
+    classes: usize,
+    lanes: usize,
+    rewards: &[f64],
+    scratch: &mut LaneScratch,
+    first: &mut [usize],
+) {
+    let n = grid.len();
+    let LaneScratch { next, cur, best } = scratch;
+    next.clear();
+    next.resize(n * lanes, 0.0);
+    cur.clear();
+    cur.resize(n * lanes, 0.0);
+    best.clear();
+    best.resize(lanes, 0.0);
+    let span = spans(grid, stages, start);
+    // Stages after the first need only their values: the first move is
+    // stage 1's choice from `start`.
+    for s in (2..=stages).rev() {
+        let (lo, hi) = span[s - 1];
+        for from in lo..=hi {
+            let best = &mut cur[from * lanes..(from + 1) * lanes];
+            let plane = &rewards[(s - 1) * classes * lanes..s * classes * lanes];
+            let mut candidates = grid.order(from).iter().zip(grid.order_classes(from));
+            let (&to, &class) = candidates.next().expect("a gate reaches itself");
+            let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
+            for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
+                *b = r + g;
+            }
+            for (&to, &class) in candidates {
+                let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
+                for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
+                    let v = r + g;
+                    *b = if v > *b + TIE_EPS { v } else { *b };
+                }
+            }
+        }
+        std::mem::swap(cur, next);
+    }
+    let plane = &rewards[..classes * lanes];
+    let mut candidates = grid.order(start).iter().zip(grid.order_classes(start));
+    let (&to, &class) = candidates.next().expect("a gate reaches itself");
+    let first = &mut first[..lanes];
+    first.fill(to);
+    let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
+    for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
+        *b = r + g;
+    }
+    for (&to, &class) in candidates {
+        let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
+        for (((b, f), &r), &g) in best.iter_mut().zip(first.iter_mut()).zip(r).zip(to_go) {
+            let v = r + g;
+            let better = v > *b + TIE_EPS;
+            *b = if better { v } else { *b };
+            *f = if better { to } else { *f };
+        }
+    }
 }
 
 /// Solves the horizon problem over a stage-reward table.
@@ -145,6 +241,37 @@ mod tests {
             let plan = solve(&g, &r, 0);
             let (_, optimal) = brute(&g, &r, 0);
             prop_assert_eq!(plan.path[0], optimal[0][0]);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha, ..ProptestConfig::default() })]
+        #[test]
+        fn lanes_give_each_tables_first_move(n in 2usize..9, leads in 1usize..4, reach in 1usize..4, start_pick in 0usize..9,
+                                             lanes in 1usize..7, values in proptest::collection::vec(0i32..4, 1..200),
+                                             scale in prop_oneof![Just(1.0), Just(1e-10), Just(0.3)]) {
+            // Small integers (scaled) make exact ties and ties within the
+            // margin common, so the tie rule decides many first moves.
+            let g = grid(n, 50.0, 50.0 * reach as f64);
+            let start = start_pick % n;
+            let classes = g.class_count();
+            let rewards: Vec<f64> = (0..leads * classes * lanes).map(|i| values[i % values.len()] as f64 * scale).collect();
+            let mut first = vec![usize::MAX; lanes];
+            first_moves_by_class(&g, leads, start, classes, lanes, &rewards, &mut LaneScratch::default(), &mut first);
+            for (k, &got) in first.iter().enumerate() {
+                let plan = solve_by_class(&g, leads, start, |s, c| rewards[((s - 1) * classes + c) * lanes + k]);
+                // The same recursion through the table API.
+                let mut r = StageRewards::new(leads, n);
+                for s in 1..=leads {
+                    for to in 0..n {
+                        for from in g.reach(to) {
+                            r.set(s, from, to, rewards[((s - 1) * classes + g.flat_class(from, to).unwrap()) * lanes + k]);
+                        }
+                    }
+                }
+                prop_assert_eq!(&plan, &solve(&g, &r, start));
+                prop_assert_eq!(got, plan.path[0], "lane {}", k);
+            }
         }
     }
 
