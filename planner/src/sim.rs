@@ -778,7 +778,7 @@ impl<'p> Lockstep<'p> {
         for &i in at {
             let a_t = last[i];
             if let Some(rank) = plane_rank(i) {
-                decided.push((i, ws.planes.plan(&p0.grid, f.leads, rank, a_t).path[0]));
+                decided.push((i, ws.planes.first_move(&p0.grid, f.leads, rank, a_t)));
                 continue;
             }
             let Some(observe) = observe.as_mut() else {
