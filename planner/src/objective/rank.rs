@@ -193,13 +193,14 @@ fn merge_upper_runs(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: 
 /// The values at the sorted positions `ranks` (1-based, ascending) of
 /// finite `values` in three monotone runs, falling on `[0, b1)`, rising on
 /// `[b1, b2)` and falling on `[b2, n)`, into `out` (one per
-/// rank): the runs are merged from the largest value down to the smallest
-/// rank asked, so that the upper ranks of a UCB sweep cost half a merge.
+/// rank): from the two upper runs alone where the first lies below the
+/// ranks ([`ranks_in_upper_runs`]), else (light wind) the three runs are
+/// merged from the largest value down to the smallest rank asked.
 /// Equal finite values are the same bits unless they are zeros of opposite
 /// sign, which power never gives (see [`merge_monotone_runs_with`]), so the
 /// values are a sort's.
 pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) {
-    if top_ranks_upper(values, b1, b2, ranks, out) {
+    if ranks_in_upper_runs(values, b1, b2, ranks, out) {
         return;
     }
     let n = values.len();
@@ -234,52 +235,6 @@ pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], o
         }
         pos -= 1;
     }
-}
-
-/// [`top_ranks`] from the two upper runs alone, when the first run lies
-/// wholly below the smallest rank asked: the rising run read from its top
-/// and the last run from its start are merged from the largest value down
-/// only while both last (the last run, above rated speed, is short and its
-/// values sit near the top), and the rest of the ranks are read off the
-/// one run left by their index. Returns `false`, with `out` to be
-/// overwritten, when the first run reaches the smallest rank asked (its
-/// largest value, its first, lies above the value found there) or could
-/// (it has at least that many values).
-fn top_ranks_upper(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) -> bool {
-    let n = values.len();
-    let Some(&rmin) = ranks.first() else { return true };
-    if b1 >= rmin {
-        return false;
-    }
-    // The rising run from its top, values[b2 - 1 - t], and the last run
-    // from its start, values[b2 + u]: both descending.
-    let (la, lb) = (b2 - b1, n - b2);
-    let (mut t, mut u) = (0, 0);
-    let mut want = ranks.len();
-    let mut pos = n;
-    while want > 0 && t < la && u < lb {
-        let (x, y) = (values[b2 - 1 - t], values[b2 + u]);
-        let top = if x >= y {
-            t += 1;
-            x
-        } else {
-            u += 1;
-            y
-        };
-        if pos == ranks[want - 1] {
-            want -= 1;
-            out[want] = top;
-        }
-        pos -= 1;
-    }
-    // One run left: the value at position `r <= pos` is its (pos - r)-th
-    // next one; the two runs hold pos - b1 > pos - rmin values still.
-    while want > 0 {
-        let skip = pos - ranks[want - 1];
-        want -= 1;
-        out[want] = if t < la { values[b2 - 1 - t - skip] } else { values[b2 + u + skip] };
-    }
-    b1 == 0 || values[0] <= out[0]
 }
 
 /// Splits values into three runs `[0, b1) [b1, b2) [b2, n)`, falling, rising,
@@ -457,7 +412,7 @@ mod tests {
             // claims to hold, reads the same values.
             let upper_ranks = &ranks[ranks.len() / 2..];
             let mut fast = vec![f64::NAN; upper_ranks.len()];
-            if top_ranks_upper(&p, b1, b2, upper_ranks, &mut fast) {
+            if ranks_in_upper_runs(&p, b1, b2, upper_ranks, &mut fast) {
                 let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&fast), bits(&got[ranks.len() / 2..]), "case {case}");
                 fast_upper += 1;

@@ -12,7 +12,7 @@
 //! merge of the two upper runs down through the group
 //! ([`super::rank::ranks_in_upper_runs`]), or all three runs merged in light wind.
 
-use super::rank::{count_below, falling_bound, falling_end_from, ranks_in_upper_runs, top_ranks};
+use super::rank::{count_below, falling_bound, falling_end_from, top_ranks};
 use super::{power_rank_split, Evaluator};
 use crate::grid::Grid;
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
@@ -188,10 +188,7 @@ impl Evaluator<'_> {
                         for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
                             *o = net_at_hold(p, hold, x);
                         }
-                        if !ranks_in_upper_runs(powers, b1, b2, ranks, got) {
-                            // The first run (light wind) reaches the ranks: merge all three.
-                            top_ranks(powers, b1, b2, ranks, got);
-                        }
+                        top_ranks(powers, b1, b2, ranks, got);
                     }
                     values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
                 }
