@@ -148,11 +148,9 @@ impl Evaluator<'_> {
                 // (Counted, not searched: see `count_below`; samples that are
                 // not all finite take a search, as before.)
                 let b2 = if finite { count_below(v, params.v_r) } else { v.partition_point(|&x| x < params.v_r) };
-                // The generated power of each sample, for every class.
-                p1.resize(v.len(), 0.0);
-                for (o, &x) in p1.iter_mut().zip(v) {
-                    *o = paper_p1(params.k1, params.v_r, x);
-                }
+                // The generated power of each sample, for every class that
+                // merges powers (filled when the first one does).
+                let mut p1_ready = false;
                 // The classes in order of move length: `v*` grows with the
                 // hold coefficient, so each first run's end is searched
                 // from the last one's.
@@ -184,6 +182,13 @@ impl Evaluator<'_> {
                             *g = power_at_hold(&gen, hold, v[rank - 1]);
                         }
                     } else {
+                        if !p1_ready {
+                            p1.resize(v.len(), 0.0);
+                            for (o, &x) in p1.iter_mut().zip(v) {
+                                *o = paper_p1(params.k1, params.v_r, x);
+                            }
+                            p1_ready = true;
+                        }
                         powers.resize(v.len(), 0.0);
                         for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
                             *o = net_at_hold(p, hold, x);

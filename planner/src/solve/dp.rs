@@ -77,6 +77,53 @@ fn spans(grid: &Grid, stages: usize, start: usize) -> Vec<(usize, usize)> {
     span
 }
 
+/// One stage of [`first_moves_by_class`] from `from`: into `best`, each
+/// table's value over `from`'s candidates in tie-rule order (the first
+/// taken, a later one only if better by more than [`TIE_EPS`]), the
+/// rewards of the stage's `plane` plus the values to go `next`; with
+/// `first`, each table's chosen gate too.
+fn best_over_lanes(
+    grid: &Grid,
+    from: usize,
+    lanes: usize,
+    plane: &[f64],
+    next: &[f64],
+    best: &mut [f64],
+    mut first: Option<&mut [usize]>,
+) {
+    fn lane(v: &[f64], i: usize, lanes: usize) -> &[f64] {
+        &v[i * lanes..(i + 1) * lanes]
+    }
+    for (k, (&to, &class)) in grid.order(from).iter().zip(grid.order_classes(from)).enumerate() {
+        let (r, to_go) = (lane(plane, class, lanes), lane(next, to, lanes));
+        if k == 0 {
+            for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
+                *b = r + g;
+            }
+            if let Some(f) = first.as_deref_mut() {
+                f.fill(to);
+            }
+            continue;
+        }
+        match first.as_deref_mut() {
+            None => {
+                for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
+                    let v = r + g;
+                    *b = if v > *b + TIE_EPS { v } else { *b };
+                }
+            }
+            Some(f) => {
+                for (((b, f), &r), &g) in best.iter_mut().zip(f.iter_mut()).zip(r).zip(to_go) {
+                    let v = r + g;
+                    let better = v > *b + TIE_EPS;
+                    *b = if better { v } else { *b };
+                    *f = if better { to } else { *f };
+                }
+            }
+        }
+    }
+}
+
 /// Buffers of [`first_moves_by_class`], kept by the caller.
 #[derive(Debug, Clone, Default)]
 pub struct LaneScratch {
@@ -116,43 +163,14 @@ pub fn first_moves_by_class(
     // stage 1's choice from `start`.
     for s in (2..=stages).rev() {
         let (lo, hi) = span[s - 1];
+        let plane = &rewards[(s - 1) * classes * lanes..s * classes * lanes];
         for from in lo..=hi {
             let best = &mut cur[from * lanes..(from + 1) * lanes];
-            let plane = &rewards[(s - 1) * classes * lanes..s * classes * lanes];
-            let mut candidates = grid.order(from).iter().zip(grid.order_classes(from));
-            let (&to, &class) = candidates.next().expect("a gate reaches itself");
-            let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
-            for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
-                *b = r + g;
-            }
-            for (&to, &class) in candidates {
-                let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
-                for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
-                    let v = r + g;
-                    *b = if v > *b + TIE_EPS { v } else { *b };
-                }
-            }
+            best_over_lanes(grid, from, lanes, plane, next, best, None);
         }
         std::mem::swap(cur, next);
     }
-    let plane = &rewards[..classes * lanes];
-    let mut candidates = grid.order(start).iter().zip(grid.order_classes(start));
-    let (&to, &class) = candidates.next().expect("a gate reaches itself");
-    let first = &mut first[..lanes];
-    first.fill(to);
-    let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
-    for ((b, &r), &g) in best.iter_mut().zip(r).zip(to_go) {
-        *b = r + g;
-    }
-    for (&to, &class) in candidates {
-        let (r, to_go) = (&plane[class * lanes..(class + 1) * lanes], &next[to * lanes..(to + 1) * lanes]);
-        for (((b, f), &r), &g) in best.iter_mut().zip(first.iter_mut()).zip(r).zip(to_go) {
-            let v = r + g;
-            let better = v > *b + TIE_EPS;
-            *b = if better { v } else { *b };
-            *f = if better { to } else { *f };
-        }
-    }
+    best_over_lanes(grid, start, lanes, &rewards[..classes * lanes], next, best, Some(&mut first[..lanes]));
 }
 
 /// Solves the horizon problem over a stage-reward table.
