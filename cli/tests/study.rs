@@ -147,3 +147,57 @@ fn run_with_a_split_evaluates_the_test_part() {
     assert!(ok, "{err}");
     assert!(!out.contains("95 %"), "{out}");
 }
+
+/// METHOD.md 8's `d = (P_a - P_b) / |P_b|` on a study whose powers are all
+/// negative (`--k2 3`: the climb costs more than the turbine makes): remote
+/// makes more than multiple and single, so "remote beats ..." measures
+/// `d > 0` (the former `P_a / P_b - 1` gave `d < 0`), each `d` recomputed here
+/// from the scenarios' mean powers (best strategy per sensor).
+#[test]
+fn findings_against_negative_powers_keep_their_direction() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let (ok, json, err) = awe(&[
+        "study",
+        "--quiet",
+        "--json",
+        "--k2",
+        "3",
+        "--alphas",
+        "0.5:0.9:0.2",
+        "--bootstrap",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let report: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let best = |sensor: &str| {
+        report["scenarios"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["sensor"] == sensor)
+            .map(|s| s["mean_power_kw"].as_f64().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (remote, multiple, single) = (best("remote"), best("multiple"), best("single"));
+    assert!(multiple < remote && single < remote && remote < 0.0, "{remote} {multiple} {single}");
+    let findings = report["findings"].as_array().unwrap();
+    for (f, reference) in [(0, multiple), (1, single)] {
+        let d = findings[f]["value"].as_f64().unwrap();
+        let want = (remote - reference) / reference.abs();
+        assert!(d > 0.0 && (d - want).abs() <= 1e-12 * want, "{}: {d} vs {want}", findings[f]["claim"]);
+        let [lo, hi] = [0, 1].map(|i| findings[f]["ci95"][i].as_f64().unwrap());
+        assert!(lo <= hi && lo > -1.0, "{}", findings[f]);
+        let text = findings[f]["measured"].as_str().unwrap();
+        assert!(text.ends_with(&format!(": +{:.1}%", 100.0 * want)), "{text}");
+    }
+    // parity: each sensor against the best fixed altitude, also negative
+    let fixed = report["baselines"]["fixed_best"]["mean_power_kw"].as_f64().unwrap();
+    assert!(fixed < 0.0, "{fixed}");
+    for (part, power) in findings[2]["parts"].as_array().unwrap().iter().zip([single, multiple]) {
+        let want = (power - fixed) / fixed.abs();
+        assert!((part["value"].as_f64().unwrap() - want).abs() <= 1e-12 * want.abs().max(1e-3), "{part}");
+    }
+}

@@ -16,7 +16,7 @@
 //! the best) is left out of that finding's interval.
 
 use crate::bootstrap::interval95;
-use crate::stats::{pct, slope};
+use crate::stats::{pct, relative, slope};
 use serde::Serialize;
 
 /// The verdict on a claim (METHOD.md 8): whether its value lies in its band.
@@ -144,7 +144,7 @@ pub struct Finding {
     /// The band `[lo, hi]` of values for which the claim holds (`null`:
     /// unbounded), for each part of a two-part claim.
     pub band: [Option<f64>; 2],
-    /// The measured value: `d = P_a / P_b - 1` as a fraction; the slope in kW
+    /// The measured value: `d = (P_a - P_b) / |P_b|` as a fraction; the slope in kW
     /// per unit alpha; `alpha*`. `None` for a two-part claim (its parts have
     /// the values) and where the claim cannot be assessed.
     pub value: Option<f64>,
@@ -219,7 +219,7 @@ fn values(s: &Sample, alphas: &[f64]) -> Values {
         s.ee[j].max(ucb).max(s.pi[j])
     });
     let [single, multiple, remote] = best;
-    let d = |a: f64, b: f64| a / b - 1.0;
+    let d = relative;
     let best_alpha = argmax(&s.sweep[1]);
     let past: Vec<(f64, f64)> = alphas.iter().zip(&s.sweep[1]).skip(best_alpha + 1).map(|(&a, &p)| (a, p)).collect();
     Values {
@@ -269,6 +269,20 @@ pub fn band(f: usize) -> Band {
 /// The findings in report order.
 const SLOPE: usize = 4;
 const ALPHA: usize = 5;
+
+/// Why a claim comparing `P_a` with a reference power `P_b = 0` cannot be
+/// assessed (METHOD.md 8): `d = (P_a - P_b) / |P_b|` is undefined.
+const ZERO_REFERENCE: &str = "reference power is zero";
+
+/// `P_a` against `P_b` for a claim's text: `+3.0%`, or `n/a` when the
+/// reference is zero.
+fn pct_text(a: f64, b: f64) -> String {
+    if b == 0.0 {
+        "n/a".to_string()
+    } else {
+        format!("{:+.1}%", pct(a, b))
+    }
+}
 
 /// Why the UCB claims (the slope, `alpha*`) cannot be assessed on `s`, if so
 /// (METHOD.md 8): a flat sweep of the multiple sensor (every alpha ties), and
@@ -338,33 +352,36 @@ pub(super) fn findings(
         }
     }
     let [slope_na, alpha_na] = ucb_reasons(point, alphas);
+    let [single, multiple, remote] = v.best;
+    let fixed = point.fixed;
+    // The reference power `P_b` of the claims judged by `d`, in finding order.
+    let references = [multiple, single, fixed];
     let reason = |f: usize| -> Option<String> {
         all_na.map(str::to_string).or(match f {
             SLOPE => slope_na.clone(),
             ALPHA => alpha_na.clone(),
+            _ if references.get(f) == Some(&0.0) => Some(ZERO_REFERENCE.to_string()),
             _ => None,
         })
     };
-    let [single, multiple, remote] = v.best;
-    let fixed = point.fixed;
     let best_alpha = alphas[v.best_alpha];
     let best_kw = point.sweep[1][v.best_alpha];
     let (last_alpha, last_kw) = (alphas[alphas.len() - 1], point.sweep[1][alphas.len() - 1]);
     let texts = [
         (
             "remote beats multiple by about 11% (best strategy per sensor)",
-            format!("remote {remote:.3} kW vs multiple {multiple:.3} kW: {:+.1}%", pct(remote, multiple)),
+            format!("remote {remote:.3} kW vs multiple {multiple:.3} kW: {}", pct_text(remote, multiple)),
         ),
         (
             "remote beats single by about 15% (best strategy per sensor)",
-            format!("remote {remote:.3} kW vs single {single:.3} kW: {:+.1}%", pct(remote, single)),
+            format!("remote {remote:.3} kW vs single {single:.3} kW: {}", pct_text(remote, single)),
         ),
         (
             "single and multiple perform about on par with the best fixed altitude (within 5%)",
             format!(
-                "single {:+.1}%, multiple {:+.1}% vs fixed best {fixed:.3} kW",
-                pct(single, fixed),
-                pct(multiple, fixed)
+                "single {}, multiple {} vs fixed best {fixed:.3} kW",
+                pct_text(single, fixed),
+                pct_text(multiple, fixed)
             ),
         ),
         (
@@ -475,6 +492,69 @@ mod tests {
         // +30% is "beats" by sign but not "by about 11%"
         let f = findings(&sample(130.0, 100.0, 100.0, 100.0), [0, 0], &alphas, &[], None);
         assert_eq!((f[0].verdict, f[1].verdict), (Verdict::Fails, Verdict::Fails));
+    }
+
+    /// `sample(...)` with PI and the UCB sweeps far below EE, so that EE is
+    /// every sensor's best whatever its sign.
+    fn ee_best(remote: f64, multiple: f64, single: f64, fixed: f64) -> Sample {
+        let low = -1e4;
+        Sample {
+            pi: [low; 3],
+            sweep: [vec![low, low], vec![low + 2.0, low + 1.0], vec![low, low]],
+            ..sample(remote, multiple, single, fixed)
+        }
+    }
+
+    #[test]
+    fn negative_references_keep_the_direction_of_a_claim() {
+        let alphas = [0.54, 0.55];
+        // Both negative: remote -715 kW against multiple -737 kW makes 22 kW
+        // more, so remote beats multiple (by 3 %): `d > 0`, as for positive powers.
+        let f = findings(&ee_best(-715.0, -737.0, -900.0, -740.0), [0, 0], &alphas, &[], None);
+        let d = f[0].value.unwrap();
+        assert!(d > 0.0 && (d - 22.0 / 737.0).abs() < 1e-12, "{:?}", f[0]);
+        assert_eq!(f[0].verdict, Verdict::Fails, "3 % is not about 11 %");
+        assert!(f[0].measured.ends_with(": +3.0%"), "{}", f[0].measured);
+        // remote against single: 185 kW more than -900 kW
+        assert!((f[1].value.unwrap() - 185.0 / 900.0).abs() < 1e-12, "{:?}", f[1]);
+        assert_eq!(f[1].verdict, Verdict::Holds);
+        // single 160 kW below the fixed -740 kW, multiple 3 kW above it
+        let parts: Vec<f64> = f[2].parts.iter().map(|p| p.value.unwrap()).collect();
+        assert!((parts[0] + 160.0 / 740.0).abs() < 1e-12 && (parts[1] - 3.0 / 740.0).abs() < 1e-12, "{parts:?}");
+        assert_eq!((f[2].parts[0].verdict, f[2].parts[1].verdict), (Verdict::Fails, Verdict::Holds));
+        assert!(
+            f[2].measured.starts_with("single -21.6%, multiple +0.4% vs fixed best -740.000 kW"),
+            "{}",
+            f[2].measured
+        );
+        // The intervals use the same `d`: resamples where remote gains 1 to 40
+        // kW on a negative multiple all have d > 0.
+        let resamples: Vec<Sample> = (1..=40).map(|i| ee_best(-737.0 + i as f64, -737.0, -900.0, -740.0)).collect();
+        let f = findings(&ee_best(-715.0, -737.0, -900.0, -740.0), [0, 0], &alphas, &resamples, None);
+        let [lo, hi] = f[0].ci95.unwrap();
+        assert!(lo > 0.0 && hi < 41.0 / 737.0, "{:?}", f[0]);
+    }
+
+    #[test]
+    fn a_zero_reference_power_leaves_its_claims_unassessed() {
+        let alphas = [0.54, 0.55];
+        let f = findings(&ee_best(5.0, 0.0, 0.0, 0.0), [0, 0], &alphas, &[], None);
+        for x in &f[..3] {
+            assert_eq!((x.verdict, x.value, x.basis), (Verdict::NotAssessable, None, None), "{x:?}");
+            assert_eq!(x.reason.as_deref(), Some("reference power is zero"), "{x:?}");
+            assert!(x.parts.iter().all(|p| p.verdict == Verdict::NotAssessable && p.value.is_none()), "{x:?}");
+            assert!(x.measured.contains("n/a") && !x.measured.contains("NaN"), "{}", x.measured);
+        }
+        // Only the claims against a zero power: remote against a positive single holds.
+        let f = findings(&ee_best(111.0, 0.0, 111.0 / 1.15, 100.0), [0, 0], &alphas, &[], None);
+        assert_eq!(f[0].reason.as_deref(), Some("reference power is zero"));
+        assert_eq!((f[1].verdict, f[1].reason.as_deref()), (Verdict::Holds, None));
+        // A resample whose reference is zero is left out of the interval.
+        let resamples: Vec<Sample> =
+            (0..41).map(|i| ee_best(111.0, if i == 0 { 0.0 } else { 100.0 }, 96.0, 100.0)).collect();
+        let f = findings(&ee_best(111.0, 100.0, 96.0, 100.0), [0, 0], &alphas, &resamples, None);
+        let d = f[0].value.unwrap();
+        assert_eq!(f[0].ci95, Some([d, d]), "the 40 resamples of d = 0.11, the zero one left out");
     }
 
     #[test]
