@@ -9,6 +9,7 @@ use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::Record;
 use crate::config::limits::{MAX_ALTITUDE_M, MAX_SPEED_M_S};
+use crate::num::Num;
 use std::path::Path;
 
 /// Refuses arrays of `rows x gates` values beyond `MAX_INTERVALS` or
@@ -63,7 +64,8 @@ pub fn from_arrays(
             return Err(bad("gates_m", i.to_string(), h, expected));
         }
         if i > 0 && h <= heights_m[i - 1] {
-            let expected = format!("above gates_m[{}] = {} (heights strictly increasing)", i - 1, heights_m[i - 1]);
+            let expected =
+                format!("above gates_m[{}] = {} (heights strictly increasing)", i - 1, Num(heights_m[i - 1]));
             return Err(bad("gates_m", i.to_string(), h, expected));
         }
     }
@@ -73,7 +75,7 @@ pub fn from_arrays(
             return Err(bad("times", k.to_string(), t, expected));
         }
         if k > 0 && t <= times[k - 1] {
-            let expected = format!("after times[{}] = {} (times strictly increasing)", k - 1, times[k - 1]);
+            let expected = format!("after times[{}] = {} (times strictly increasing)", k - 1, Num(times[k - 1]));
             return Err(bad("times", k.to_string(), t, expected));
         }
     }
@@ -84,9 +86,11 @@ pub fn from_arrays(
     if opts.resample_s.is_none() {
         if let Some((k, interval, found)) = first_uneven(times) {
             let expected = format!(
-                "{found} s after times[{}], but the record's interval is {interval} s; average onto a fixed interval \
+                "{} s after times[{}], but the record's interval is {} s; average onto a fixed interval \
                  with the resample option",
-                k - 1
+                Num(found),
+                k - 1,
+                Num(interval)
             );
             return Err(bad("times", k.to_string(), times[k], expected));
         }
@@ -123,13 +127,18 @@ mod tests {
     fn errors_name_the_array_and_index() {
         /// Times, heights, speeds and the message's start.
         type Case<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a str);
-        let cases: [Case; 6] = [
+        let cases: [Case; 10] = [
             (&[0.0, 1800.0], &[150.0, 150.0], &[1.0; 4], "arrays: gates_m[1] = 150: above gates_m[0] = 150"),
             (&[0.0, 1800.0], &[-1.0, 150.0], &[1.0; 4], "arrays: gates_m[0] = -1: a height (m) within [0, 20000]"),
             (&[0.0, 0.0], &[150.0], &[1.0; 2], "arrays: times[1] = 0: after times[0] = 0"),
             (&[0.0, f64::INFINITY], &[150.0], &[1.0; 2], "arrays: times[1] = inf: a finite time"),
             (&[0.0, 1800.0], &[150.0, 200.0], &[1.0, 1.0, 1.0, 121.0], "arrays: speeds[1, 1] = 121: a speed (m/s)"),
             (&[0.0, 1800.0, 3000.0], &[150.0], &[1.0; 3], "arrays: times[2] = 3000: 1200 s after times[1]"),
+            // Numbers of any size in the fewest digits (planner::num), never 301 of them.
+            (&[0.0, 1e300], &[150.0], &[1.0; 2], "arrays: times[1] = 1e300: a finite time"),
+            (&[1e11, 1e11], &[150.0], &[1.0; 2], "arrays: times[1] = 1e11: after times[0] = 1e11"),
+            (&[0.0, 1800.0], &[-1e308, 150.0], &[1.0; 4], "arrays: gates_m[0] = -1e308: a height (m)"),
+            (&[0.0, 1.5e-7, 3e-7 + 1e-6], &[150.0], &[1.0, 1e300, 1.0], "arrays: speeds[1, 0] = 1e300: a speed"),
         ];
         for (t, h, s, want) in cases {
             let e = read(t, h, s).unwrap_err().to_string();

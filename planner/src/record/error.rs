@@ -137,7 +137,7 @@ pub enum RecordError {
     /// A value of an array given to [`from_arrays`](super::from_arrays) is
     /// out of range or out of order (arrays have no lines: the array and
     /// its index say where).
-    #[error("{}: {array}[{index}] = {value}: {expected}", path.display())]
+    #[error("{}: {array}[{index}] = {}: {expected}", path.display(), Num(*.value))]
     BadArray {
         /// What the arrays are called in messages.
         path: PathBuf,
