@@ -249,7 +249,7 @@ pub struct EvalArgs {
     #[arg(long, default_value = "persistence")]
     pub forecast: ForecastKind,
     /// Paired day-block bootstrap resamples for the 95 % intervals (0 = off).
-    #[arg(long, value_name = "R", default_value_t = 2000)]
+    #[arg(long, value_name = "R", default_value_t = 2000, value_parser = resamples)]
     pub bootstrap: usize,
 }
 
@@ -265,6 +265,21 @@ impl EvalArgs {
         };
         e.validate()?;
         Ok(e)
+    }
+}
+
+/// `--bootstrap R`: any count that fits in `usize` (the planner checks
+/// its bound, [`planner::evaluation::BOOTSTRAP_EXPECTED`]); a negative
+/// integer or one beyond `usize` is refused here with the same words, so no
+/// message says less than the bound.
+fn resamples(text: &str) -> Result<usize, String> {
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(text);
+    match text.parse::<usize>() {
+        Ok(n) => Ok(n),
+        Err(_) if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) => {
+            Err(format!("expected {}", planner::evaluation::BOOTSTRAP_EXPECTED))
+        }
+        Err(e) => Err(e.to_string()),
     }
 }
 

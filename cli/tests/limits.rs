@@ -423,7 +423,16 @@ fn the_bootstrap_is_bounded_before_it_draws() {
         &["study", "--record", &rec, "--bootstrap", "20000", "--alphas", "0.001:1:0.001", "--out", "o"],
         &["`bootstrap` = 20000", "the bootstrap's work", &limits::MAX_BOOTSTRAP_WORK.to_string()],
     );
-    refused(dir.path(), &with(&["--bootstrap", "1000001"]), &["`bootstrap` = 1000001", "[1, 1000000]"]);
+    // The bound as it is: 0 (off) is accepted, so it starts at 0, whatever the
+    // value (negative or beyond any integer type: clap's usage error, exit 2).
+    let bound = "a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)";
+    refused(dir.path(), &with(&["--bootstrap", "1000001"]), &["option `bootstrap` = 1000001: expected", bound]);
+    assert!(bound.contains(&limits::MAX_RESAMPLES.to_string()));
+    for n in ["18446744073709551616", "-1", "100000000000000000000000000000000000000000"] {
+        let (code, _, err) = awe(dir.path(), &with(&[&format!("--bootstrap={n}")]));
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains(&format!("invalid value '{n}' for '--bootstrap <R>': expected {bound}")), "{err}");
+    }
 }
 
 #[test]

@@ -42,6 +42,11 @@ crate::names::named!(SigmaMode, "sigma", "full, train or online", [
     Online => "online",
 ]);
 
+/// What the `bootstrap` option accepts, as every front end's refusal says
+/// it (a value above the limit here; a negative one or one beyond any
+/// integer type where a front end reads it): 0 turns the bootstrap off.
+pub const BOOTSTRAP_EXPECTED: &str = "a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)";
+
 /// The options of METHOD.md section 11, shared by the study, single runs
 /// and the comparison. `Evaluation::default()` is sections 1-10 (plus the
 /// bootstrap's intervals, which change no number).
@@ -176,9 +181,11 @@ impl Evaluation {
             }
         }
         if self.bootstrap > limits::MAX_RESAMPLES {
-            return Err(
-                ConfigError::Count { name: "bootstrap", value: self.bootstrap, max: limits::MAX_RESAMPLES }.into()
-            );
+            return Err(RunError::Option {
+                name: "bootstrap",
+                value: self.bootstrap.to_string(),
+                expected: BOOTSTRAP_EXPECTED,
+            });
         }
         Ok(())
     }
