@@ -457,3 +457,35 @@ fn a_ratio_without_positive_omniscient_power_prints_n_a() {
     let col = header.iter().position(|h| *h == "ratio").unwrap();
     assert!(csv.lines().skip(1).all(|l| l.split(',').nth(col) == Some("")), "{csv}");
 }
+
+#[test]
+fn a_convex_season_beyond_its_work_bound_is_refused_before_it_runs() {
+    // Once: `awe run --planner flow --horizon 24` ran for minutes without a word.
+    let dir = tempfile::tempdir().unwrap();
+    let limit = limits::MAX_CONVEX_WORK.to_string();
+    let words =
+        ["planner `flow` runs 2975 planning epochs", &limit, "MAX_CONVEX_WORK", "the largest horizon that fits is 17"];
+    refused(dir.path(), &with(&["--planner", "flow", "--horizon", "24"]), &words);
+    // compare checks every planner's season before the first runs
+    refused(dir.path(), &["compare", "--horizon", "24", "--sensor", "single", "--out", "o"], &words);
+    assert!(!dir.path().join("o").exists());
+    // a shorter season fits at the same horizon (two days of the default record)
+    let rec = dir.path().join("days.csv");
+    let full = planner::record::default_record();
+    let mut text = String::from("time");
+    for h in &full.heights_m {
+        text.push_str(&format!(",{h}"));
+    }
+    text.push('\n');
+    for k in 0..96 {
+        text.push_str(&full.times_s[k].to_string());
+        for g in 0..full.gates() {
+            text.push_str(&format!(",{}", full.speed(k, g)));
+        }
+        text.push('\n');
+    }
+    std::fs::write(&rec, text).unwrap();
+    let (code, out, err) =
+        awe(dir.path(), &with(&["--planner", "flow", "--horizon", "24", "--bootstrap", "0", "--record", "days.csv"]));
+    assert_eq!(code, Some(0), "{out}{err}");
+}

@@ -309,10 +309,19 @@ impl Setup {
         }
     }
 
-    /// A controller under this evaluation (its `Sigma` and forecast kind).
+    /// A controller under this evaluation (its `Sigma` and forecast kind);
+    /// a convex planner's season is first checked against its work bound
+    /// ([`Setup::check_season_work`]).
     pub fn policy(&self, sensor: Sensor, objective: Objective, planner: PlannerKind) -> Result<Policy, ConfigError> {
+        self.check_season_work(planner)?;
         Ok(Policy::new(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner)?
             .with_forecast(self.forecast))
+    }
+
+    /// Refuses a season of `planner` over the evaluated part beyond
+    /// `MAX_CONVEX_WORK` ([`Params::check_season_work`]), before it runs.
+    pub fn check_season_work(&self, planner: PlannerKind) -> Result<(), ConfigError> {
+        self.params.check_season_work(planner, &self.grid, self.test.intervals().saturating_sub(1))
     }
 
     /// Which `Sigma` the runs use at each epoch.

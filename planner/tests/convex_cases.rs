@@ -81,6 +81,34 @@ fn single_obvious_best_altitude() {
     assert!(close(c.value, bound), "{} vs {bound}", c.value);
 }
 
+/// The work bound of a convex season (`limits::MAX_CONVEX_WORK`) counts
+/// horizon x `lead_size` units per epoch: at least the variables of each
+/// flow LP and the rows of each continuous relaxation that Clarabel solves,
+/// from every start gate, at every horizon up to 12.
+#[test]
+fn the_work_bound_counts_at_least_the_programs_solved() {
+    let readings: Vec<f64> = (0..18).map(|i| 6.0 + (i as f64 * 1.7).sin().abs() * 5.0).collect();
+    for horizon in 1..=12 {
+        let case = Case::new(horizon, &readings);
+        let ev = Evaluator::new(&case.params, &case.grid, &case.forecast);
+        let flow_lead = planner::solve::lead_size(PlannerKind::Flow, &case.grid).unwrap();
+        let continuous_kind = "continuous".parse().unwrap();
+        let cont_lead = planner::solve::lead_size(continuous_kind, &case.grid).unwrap();
+        assert_eq!(planner::solve::lead_size(PlannerKind::Dp, &case.grid), None);
+        // 18 gates, each reaching up to 6 gates either way.
+        assert_eq!((flow_lead, cont_lead), (192, 25));
+        for start in 0..18 {
+            let objective = Objective::ExpectedEnergy;
+            let rewards = ev.rewards(&objective, 0.0, start);
+            let problem = Problem { grid: &case.grid, rewards: &rewards, evaluator: &ev, start, objective };
+            let (variables, _) = solve(PlannerKind::Flow, &problem).unwrap().convex.unwrap().size;
+            assert!(variables as u64 <= horizon as u64 * flow_lead, "horizon {horizon} from {start}: {variables}");
+            let (_, rows) = solve(continuous_kind, &problem).unwrap().convex.unwrap().size;
+            assert!(rows as u64 <= horizon as u64 * cont_lead, "horizon {horizon} from {start}: {rows}");
+        }
+    }
+}
+
 #[test]
 fn tie_between_two_peaks_is_reported_and_broken_by_the_tie_rule() {
     // From gate 5, gates 3 and 7 are equally windy and equally far.

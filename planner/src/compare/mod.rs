@@ -117,11 +117,16 @@ pub fn compare_evaluated(
     let grid = &setup.grid;
     let omni = setup.omniscient().mean_power_kw();
     let k_count = setup.test.intervals();
+    // Every planner's season checked before the first one runs.
+    let skips = |kind| matches!(kind, PlannerKind::Continuous { .. }) && options.objective != Objective::ExpectedEnergy;
+    for &kind in options.planners.iter().filter(|&&k| !skips(k)) {
+        setup.check_season_work(kind)?;
+    }
     let mut rows = Vec::new();
     let mut skipped = Vec::new();
     for &sensor in &options.sensors {
         for &kind in &options.planners {
-            if matches!(kind, PlannerKind::Continuous { .. }) && options.objective != Objective::ExpectedEnergy {
+            if skips(kind) {
                 skipped.push(format!("{kind} with {} ({sensor}): expected energy only", options.objective));
                 continue;
             }

@@ -240,6 +240,30 @@ impl From<status::ConvexSolution> for Solution {
     }
 }
 
+/// What one lead of the horizon adds to the program of a convex planner
+/// on `grid`, in the work units of [`crate::config::limits::MAX_CONVEX_WORK`]
+/// ([`lead_unit`] says what they count): the flow LP's variables, one per
+/// move between gates (`sum_j |reach(j)|`, at least the pruned graph's
+/// edges of a lead); the continuous relaxation's constraint rows (at most
+/// one envelope piece per gate, and seven more). `None` for DP, whose
+/// epochs [`crate::config::limits::MAX_FORECAST_VALUES`] bounds.
+pub fn lead_size(kind: PlannerKind, grid: &Grid) -> Option<u64> {
+    match kind {
+        PlannerKind::Dp => None,
+        PlannerKind::Flow => Some((0..grid.len()).map(|j| grid.reach(j).count() as u64).sum()),
+        PlannerKind::Continuous { .. } => Some(grid.len() as u64 + 7),
+    }
+}
+
+/// What [`lead_size`] counts for planner `kind`, as messages say it.
+pub fn lead_unit(kind: PlannerKind) -> &'static str {
+    match kind {
+        PlannerKind::Dp => "nothing",
+        PlannerKind::Flow => "moves between gates",
+        PlannerKind::Continuous { .. } => "(gates + 7)",
+    }
+}
+
 /// Solves `problem` with the chosen planner.
 pub fn solve(kind: PlannerKind, problem: &Problem<'_>) -> Result<Solution, SolveError> {
     Ok(match kind {
