@@ -80,6 +80,10 @@ def read_record(
 def estimate_sigma(
     record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None
 ) -> Tuple[float, float, float]: ...
+def _num(x: float) -> str:
+    """`x` as every message of the package prints a number: the shortest
+    round trip, in scientific notation outside [1e-4, 1e6) (``1e300``)."""
+def _params(params: Union[Params, Dict[str, Any], None] = None) -> Params: ...
 def _check_study(
     alphas: str = "0.50:0.99:0.01",
     planner: str = "dp",

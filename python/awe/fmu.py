@@ -103,13 +103,9 @@ def _record(record: Union[Record, str, None]) -> Record:
 
 
 def _params(params: Union[Params, Dict[str, Any], None]) -> Params:
-    if params is None:
-        return Params()
-    if isinstance(params, Params):
-        return params
-    if isinstance(params, Mapping):
-        return Params(**params)
-    raise TypeError("params: expected awe.Params, a dict or None")
+    """`params` checked as :func:`awe.run` checks it (a key that is not a
+    parameter name, such as ``{1: 2}``, is named)."""
+    return _awe._params(dict(params) if isinstance(params, Mapping) else params)
 
 
 def _gates(rec: Record, p: Params) -> np.ndarray:
@@ -122,7 +118,7 @@ def _gates(rec: Record, p: Params) -> np.ndarray:
         return operating
     raise ValueError(
         f"record {rec.source}: {len(h)} gates, {len(operating)} of them within [h_min, h_max] = "
-        f"[{p.h_min:g}, {p.h_max:g}] m; the FMU takes the wind at {GATES} gates"
+        f"[{_awe._num(p.h_min)}, {_awe._num(p.h_max)}] m; the FMU takes the wind at {GATES} gates"
     )
 
 
@@ -280,8 +276,8 @@ def simulate(
     gates = np.asarray(rec.gates_m)[_gates(rec, p)]
     tau = p.tau_s
     step = tau if step is None else float(step)
-    if not (step > 0 and abs(tau / step - round(tau / step)) < 1e-9):
-        raise ValueError(f"step={step!r}: expected a divisor of tau_s = {tau:g} s")
+    if not (np.isfinite(step) and step > 0 and abs(tau / step - round(tau / step)) < 1e-9):
+        raise ValueError(f"step={step!r}: expected a divisor of tau_s = {_awe._num(tau)} s")
     given = p.to_dict()
     unknown = [k for k, v in given.items() if k not in _PARAMS and v is not None]
     if unknown:

@@ -292,13 +292,16 @@ def from_xarray(
     return _from_xarray(obj, speed, height, time, height_offset, fill, None, None)
 
 
-def _renamed(e: RecordError, source: str, names: Sequence[Tuple[str, str]]) -> RecordError:
+def _renamed(e: RecordError, source: str, names: Sequence[Tuple[str, str]], height_note: str = "") -> RecordError:
     """`e` with the extension's array names (``times[2]``) replaced by the
-    data's own (``time coordinate `time`[2]``), its location kept."""
+    data's own (``time coordinate `time`[2]``), its location kept;
+    `height_note` ends a message about the heights (``gates_m``)."""
     text = str(e)
     head = f"{source}: "
     if text.startswith(head):
         body = text[len(head) :]
+        if body.startswith("gates_m["):
+            body += height_note
         for old, new in names:
             body = body.replace(f"{old}[", f"{new}[")
         text = head + body
@@ -348,7 +351,10 @@ def _from_xarray(
     heights = _coordinate(da, hdim, HEIGHT_NAMES)
     _unit_check("height coordinate", str(heights.name), heights, _METRES, "m")
     da = da.transpose(tdim, hdim)
-    h = _floats(f"height coordinate `{heights.name}`", np.asarray(heights.values)) - float(height_offset)
+    offset = float(height_offset)
+    if not np.isfinite(offset):
+        raise ValueError(f"height_offset = {_awe._num(offset)}: expected the ground's height (m, finite) on the height coordinate")
+    h = _floats(f"height coordinate `{heights.name}`", np.asarray(heights.values)) - offset
     values = np.asarray(da.values)
     if len(h) > 1 and h[0] > h[-1]:  # a profile from the top down, as some lidars write it
         h, values = h[::-1], values[:, ::-1]
@@ -364,7 +370,9 @@ def _from_xarray(
         return _record(t.values, h, values, fill, source, names, sha256)
     except RecordError as e:
         shown = (f"`{t.name}`", f"`{heights.name}`", f"`{name}`")
-        raise _renamed(e, source, list(zip(("times", "gates_m", "speeds"), shown))) from None
+        # The heights as checked are the coordinate's less the offset: say so.
+        note = f" (the height coordinate less height_offset = {_awe._num(offset)} m)" if offset else ""
+        raise _renamed(e, source, list(zip(("times", "gates_m", "speeds"), shown)), note) from None
 
 
 def to_xarray(self: Record) -> Any:

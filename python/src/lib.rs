@@ -10,7 +10,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2}
 use planner::cancel;
 use planner::compare::{self, CompareOptions};
 use planner::config::limits::{MAX_HORIZON, MAX_RECORD_BYTES, MAX_SAMPLES, MAX_TABLE_HEIGHTS, MAX_TABLE_SPEEDS};
-use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
+use planner::evaluation::{self, Evaluation, SigmaMode, Subject, BOOTSTRAP_EXPECTED};
 use planner::forecast::ForecastKind;
 use planner::power::table::SPEED_COLUMN;
 use planner::power::{PowerModel, PowerTable, PowerTableError};
@@ -504,7 +504,10 @@ fn is_bool(v: &Bound<'_, PyAny>) -> bool {
         || v.get_type().name().is_ok_and(|n| matches!(n.to_string().as_str(), "bool" | "bool_"))
 }
 
-/// `repr(v)`, at most 40 characters (an integer of 400 digits stays readable).
+/// `repr(v)`, at most 40 characters (an integer of 400 digits stays
+/// readable): the value as the user wrote it, type and all (`3.0`, not `3`,
+/// where an integer was expected). A number checked against its range is
+/// printed by the planner's messages instead ([`planner::num::Num`]).
 fn shown(v: &Bound<'_, PyAny>) -> String {
     let text = v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
     if text.chars().count() <= 40 {
@@ -563,7 +566,13 @@ impl Params {
         let mut p = planner::Params::default();
         if let Some(kw) = kwargs {
             for (k, v) in kw.iter() {
-                let key: String = k.extract()?;
+                let key: String = k.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "params: key {} ({}): expected a parameter name, a str (one of {PARAM_KEYS})",
+                        shown(&k),
+                        k.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+                    ))
+                })?;
                 match key.as_str() {
                     "h_min" => p.h_min = float_of(&key, &v)?,
                     "h_max" => p.h_max = float_of(&key, &v)?,
@@ -688,9 +697,10 @@ fn evaluation_of(
     let bootstrap = match bootstrap.filter(|b| !b.is_none()) {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
-            let n = option_count("bootstrap", b, "a count >= 0")?;
-            usize::try_from(n)
-                .map_err(|_| PyValueError::new_err(format!("option `bootstrap` = {n}: expected a count >= 0")))?
+            let n = option_count("bootstrap", b, BOOTSTRAP_EXPECTED)?;
+            usize::try_from(n).map_err(|_| {
+                PyValueError::new_err(format!("option `bootstrap` = {n}: expected {BOOTSTRAP_EXPECTED}"))
+            })?
         }
     };
     let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
@@ -936,6 +946,23 @@ fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize) -> PyResult<()
     check_array_size("arrays", rows, gates).map_err(|e| record_err(py, &e))
 }
 
+/// `x` as the planner's messages print a number ([`planner::num::Num`]):
+/// the fewest digits that read back as `x`, in scientific notation outside
+/// `[1e-4, 1e6)`. The one number format of the package's messages.
+#[pyfunction]
+#[pyo3(name = "_num")]
+fn num_py(x: f64) -> String {
+    planner::num::num(x)
+}
+
+/// `params` (awe.Params, a dict or None) as `awe.run` reads it: the
+/// package's other entry points (`awe.fmu.simulate`) check it in the same words.
+#[pyfunction]
+#[pyo3(name = "_params", signature = (params=None))]
+fn params_py(params: Option<&Bound<'_, PyAny>>) -> PyResult<Params> {
+    Ok(Params { inner: params_of(params)? })
+}
+
 /// The extension module `awe._awe`.
 #[pymodule]
 fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -956,5 +983,7 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_study, m)?)?;
     m.add_function(wrap_pyfunction!(check_run, m)?)?;
     m.add_function(wrap_pyfunction!(check_array_size_py, m)?)?;
+    m.add_function(wrap_pyfunction!(num_py, m)?)?;
+    m.add_function(wrap_pyfunction!(params_py, m)?)?;
     Ok(())
 }

@@ -9,6 +9,7 @@ import os
 import subprocess
 import threading
 from datetime import datetime, timezone
+from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
@@ -373,3 +374,121 @@ def test_ratio_is_none_without_positive_omniscient_power():
     assert worst["metrics"]["ratio"] is None
     ok = awe.run(baseline="fixed-worst", bootstrap=0)
     assert 0 < ok["metrics"]["ratio"] <= 1
+
+
+def _num_rule(x):
+    """The number format of every message (the CLI's and the FMU's
+    ``planner::num``), restated from Python's ``repr`` (itself the shortest
+    round trip): positional within [1e-4, 1e6), else scientific as
+    ``1.5e-7`` (no ``+``, no leading zeros in the exponent)."""
+    if math.isnan(x):
+        return "NaN"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    sign = "-" if math.copysign(1.0, x) < 0 else ""
+    if x == 0:
+        return sign + "0"
+    _, digits, exp = Decimal(repr(abs(x))).normalize().as_tuple()
+    digits = "".join(map(str, digits))
+    if 1e-4 <= abs(x) < 1e6:
+        if exp >= 0:
+            return sign + digits + "0" * exp
+        point = len(digits) + exp
+        if point > 0:
+            return sign + digits[:point] + "." + digits[point:]
+        return sign + "0." + "0" * -point + digits
+    mantissa = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+    return f"{sign}{mantissa}e{exp + len(digits) - 1}"
+
+
+def test_numbers_in_messages_have_one_format():
+    """`awe._awe._num` is the planner's number format (the one helper of the
+    package's messages): equal to its rule restated here on thousands of
+    doubles of every magnitude, and read back exactly."""
+    rng = np.random.default_rng(20140701)
+    values = [0.0, -0.0, 1800.0, 0.0579, 1e6, 999999.0, 1e-4, 9e-5, 1e300, -1e308, 5e-324, 2.2250738585072014e-308,
+              1.7976931348623157e308, float("nan"), float("inf"), -float("inf"), 0.1 + 0.2, 1 / 3, 1234567.0]
+    for edge in (1e-4, 1e6):
+        values += [math.nextafter(edge, 0.0), math.nextafter(edge, math.inf), -edge]
+    values += list(rng.integers(0, 2**63, size=5000, dtype=np.uint64).view(np.float64))  # random bit patterns
+    values += list(10.0 ** rng.uniform(-320, 308, size=3000) * rng.choice([-1.0, 1.0], size=3000))
+    for x in map(float, values):
+        text = awe._awe._num(x)
+        assert text == _num_rule(x), (x, text)
+        if math.isfinite(x):
+            assert float(text) == x and math.copysign(1.0, float(text)) == math.copysign(1.0, x), (x, text)
+            assert len(text) <= 25, text
+    assert (awe._awe._num(1e300), awe._awe._num(1.5e-7), awe._awe._num(1234567.0)) == ("1e300", "1.5e-7", "1.234567e6")
+
+
+def test_the_record_path_prints_numbers_short():
+    # Once: `gates_m[0] = 1000...` (301 digits) for 1e300, and so for speeds, times and height_offset.
+    t, h, ones = np.arange(3) * 1800.0, np.array([150.0, 200.0]), np.ones((3, 2))
+    cases = [
+        ((np.array([0.0, 1800.0, 1e300]), h, ones), "arrays: times[2] = 1e300: a finite time"),
+        ((np.array([1e11, 1e11, 1e11]), h, ones), "arrays: times[1] = 1e11: after times[0] = 1e11"),
+        ((t, np.array([1e300, 2e300]), ones), "arrays: gates_m[0] = 1e300: a height (m) within [0, 20000]"),
+        ((t, np.array([150.0, 1.5e-7]), ones), "arrays: gates_m[1] = 1.5e-7: above gates_m[0] = 150"),
+        ((t, h, np.array([[1.0, 2.0], [3.0, 1e300], [5.0, 6.0]])), "arrays: speeds[1, 1] = 1e300: a speed (m/s)"),
+        ((np.array([0.0, 1.8e6, 3.6e6 + 7]), h, ones),
+         "arrays: times[2] = 3.600007e6: 1.800007e6 s after times[1], but the record's interval is 1.8e6 s"),
+    ]
+    for args, words in cases:
+        with pytest.raises(awe.RecordError) as e:
+            awe.Record.from_arrays(*args)
+        assert str(e.value).startswith(words), str(e.value)
+    ds = awe.read_record().to_xarray()
+    with pytest.raises(awe.RecordError) as e:
+        awe.Record.from_xarray(ds, height_offset=1e308)
+    assert str(e.value) == (
+        "wind_speed: `height`[0] = -1e308: a height (m) within [0, 20000] (limits::MAX_ALTITUDE_M) "
+        "(the height coordinate less height_offset = 1e308 m)"
+    ), str(e.value)
+    for offset in (math.inf, math.nan):
+        with pytest.raises(ValueError, match=f"height_offset = {awe._awe._num(offset)}: expected the ground's height"):
+            awe.Record.from_xarray(ds, height_offset=offset)
+
+
+def test_the_bootstrap_bound_reads_as_it_is():
+    # Once: "[1, 1000000]" although 0 (off) is accepted, and "expected a count >= 0" for 2**64.
+    assert awe.run(baseline="omniscient", bootstrap=0)["ci95"] is None
+    bound = "expected a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)"
+    given = [(-1, "-1"), (10**6 + 1, "1000001"), (2**64, "18446744073709551616"), (np.int64(-5), "-5"),
+             (10**40, "10000000000000000000... (41 characters)")]
+    for n, text in given:
+        for check in (lambda: awe.run(baseline="omniscient", bootstrap=n), lambda: awe._awe._check_study(bootstrap=n)):
+            with pytest.raises(ValueError) as e:
+                check()
+            assert str(e.value) == f"option `bootstrap` = {text}: {bound}", str(e.value)
+
+
+def test_a_params_key_that_is_not_a_name_is_named():
+    # Once: a bare PyO3 TypeError ("'int' object cannot be converted to 'PyString'").
+    words = "params: key 1 (int): expected a parameter name, a str (one of h_min, h_max"
+    calls = [
+        lambda p: awe.run(baseline="omniscient", params=p, bootstrap=0),
+        lambda p: awe.study(params=p, bootstrap=0),
+        lambda p: awe.compare(params=p, bootstrap=0),
+        lambda p: awe.estimate_sigma(params=p),
+        lambda p: awe.fmu.simulate(params=p, setpoint=[150.0] * 2976),
+    ]
+    for call in calls:
+        for params in ({1: 2}, {"horizon": 2, 1: 2}):
+            with pytest.raises(TypeError) as e:
+                call(params)
+            assert str(e.value).startswith(words), str(e.value)
+    with pytest.raises(TypeError, match=r"params: key b'horizon' \(bytes\): expected a parameter name"):
+        awe.run(baseline="omniscient", params={b"horizon": 2})
+
+
+def test_a_convex_season_beyond_its_work_bound_is_refused_before_it_runs():
+    # Once: `awe.run(planner="flow")` at horizon 24 computed for minutes.
+    words = ["planner `flow` runs 2975 planning epochs", "(MAX_CONVEX_WORK)", "the largest horizon that fits is 17 (horizon=17)"]
+    for call in (
+        lambda: awe.run(sensor="remote", objective="ee", planner="flow", params={"horizon": 24}, bootstrap=0),
+        lambda: awe.compare(sensor="single", params={"horizon": 24}, bootstrap=0),
+        lambda: awe.study(planner="flow", params={"horizon": 24}, alphas="0.5:0.5:0.1", bootstrap=0),
+    ):
+        with pytest.raises(ValueError) as e:
+            call()
+        assert all(w in str(e.value) for w in words), str(e.value)

@@ -99,6 +99,7 @@ def test_simulate_names_bad_arguments(ten_days):
         (dict(controller="external"), "controller='external' flies setpoint="),
         (dict(controller="ee", setpoint=np.full(480, 300.0)), "setpoint= is for controller='external'"),
         (dict(controller="ee", step=700.0), "step=700.0: expected a divisor of tau_s = 1800 s"),
+        (dict(controller="ee", step=float("inf")), "step=inf: expected a divisor of tau_s = 1800 s"),
         (dict(controller="ee", version=1), "version=1: expected 2"),
     ]
     for kwargs, words in cases:

@@ -464,7 +464,11 @@ def test_a_spec_that_cannot_be_parsed_safely_is_a_spec_error(records, tmp_path):
 def test_spec_values_beyond_the_packages_ranges_are_spec_errors(records, tmp_path):
     cases = [
         ({"evaluation": {"bootstrap": 10**30}}, "evaluation", "option `bootstrap` = 1000000000000000000000000000000"),
-        ({"evaluation": {"bootstrap": -1}}, "evaluation", "option `bootstrap` = -1: expected a count >= 0"),
+        # The bound as it is (0 is off), whatever the value's size.
+        ({"evaluation": {"bootstrap": -1}}, "evaluation",
+         "option `bootstrap` = -1: expected a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)"),
+        ({"grid": {"bootstrap": [0, 2**63 - 1]}}, "grid (bootstrap = 9223372036854775807)",
+         "option `bootstrap` = 9223372036854775807: expected a count within [0, 1000000] (0 = off"),
         ({"evaluation": {"alphas": "0.5:1:inf"}}, "evaluation", "option `alphas` = 0.5:1:inf: expected start:stop:step"),
         ({"evaluation": {"alphas": "0.5:1:1e-10"}}, "evaluation", "the number of alphas"),
         ({"grid": {"k1": [0.1, 10**400]}}, "grid (k1 = 1000", "too large for a floating-point number"),
