@@ -9,7 +9,6 @@ import csv
 import dataclasses
 import json
 import math
-import subprocess
 from pathlib import Path
 
 import pytest
@@ -191,18 +190,8 @@ def test_a_federation_past_its_timeout_is_killed(tmp_path, fmu_path, record_path
             raise
 
 
-@pytest.fixture
-def no_process(monkeypatch):
-    """Makes any process start fail the test: configuration errors must come first."""
-
-    def refuse(*args, **kwargs):
-        raise AssertionError(f"a process was started: {args[0] if args else kwargs}")
-
-    monkeypatch.setattr(subprocess, "Popen", refuse)
-
-
 @pytest.mark.parametrize("step", [420, 7, 3600])
-def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_path, record_path, no_process):
+def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_path, record_path, nothing_starts):
     config = FederationConfig(out=tmp_path / "out", hours=2, step_s=step, fmu=fmu_path, record=record_path)
     with pytest.raises(ConfigError, match=rf"HELICS time step of {step} s does not divide .* tau = 1800 s; .* 600 s"):
         run_federation(config)
@@ -221,7 +210,8 @@ def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_p
         ({"core_type": "mpi"}, "core_type 'mpi': use one of tcp_ss"),
     ],
 )
-def test_bad_configuration_is_refused_before_the_start(change, message, tmp_path, fmu_path, record_path, no_process):
+def test_bad_configuration_is_refused_before_the_start(change, message, tmp_path, fmu_path, record_path,
+                                                       nothing_starts):
     base = {"out": tmp_path / "out", "hours": 2, "step_s": STEP, "fmu": fmu_path, "record": record_path}
     for key in ("fmu", "record"):
         if key in change:

@@ -18,18 +18,6 @@ from awe_mosaik.fmu import ConfigError
 from awe_mosaik.scenario import run_scenario
 
 
-@pytest.fixture
-def nothing_starts(monkeypatch):
-    """Makes a process start, or a mosaik world, fail the test: the checks must come first."""
-    import mosaik
-
-    def refuse(*args, **kwargs):
-        raise AssertionError(f"started: {args[0] if args else kwargs}")
-
-    monkeypatch.setattr(subprocess, "Popen", refuse)
-    monkeypatch.setattr(mosaik, "World", refuse)
-
-
 def bad_inputs(tmp_path):
     """A FIFO, a directory, a device, a CSV given as the FMU, a path under a file."""
     (tmp_path / "folder").mkdir()
@@ -102,6 +90,18 @@ def test_mosaik_settings_are_checked_before_the_world_starts(change, message, tm
     config = _apply(change, bad_inputs(tmp_path), base) if isinstance(change, str) else {**base, **change}
     with pytest.raises(ConfigError, match=message):
         run_scenario(**config)
+    assert not (tmp_path / "out").exists()
+
+
+def test_both_worlds_name_the_fmi_version_they_take(tmp_path, fmu_path, record_path, nothing_starts):
+    # Once: "has no variable 'wind[1]': not an AweTurbine FMU?" for the FMI 3.0 FMU of the same model.
+    fmi3 = fmu_path.with_name("AweTurbine-fmi3.fmu")
+    assert fmi3.is_file(), f"{fmi3}: scripts/package-fmu writes it beside {fmu_path.name}"
+    message = r"AweTurbine FMU .*AweTurbine-fmi3.fmu is an FMI 3.0 FMU; the grid examples take the FMI 2.0 one"
+    with pytest.raises(ConfigError, match=message):
+        run_scenario(out=tmp_path / "out", hours=2, step=300, fmu=fmi3, record=record_path)
+    with pytest.raises(ConfigError, match=message):
+        run_federation(FederationConfig(out=tmp_path / "out", hours=2, step_s=600, fmu=fmi3, record=record_path))
     assert not (tmp_path / "out").exists()
 
 

@@ -116,6 +116,9 @@ def test_unknown_parameter_names_fail(fmu_path, record_path, tmp_path):
     # the adapter's own check (used by the scenario and by non-mosaik callers)
     with pytest.raises(ConfigError, match="unknown FMU parameter 'h_minimum'.*h_min, h_max"):
         run_scenario(out=tmp_path, hours=1, fmu=fmu_path, record=record_path, turbine_params={"h_minimum": 100})
+    # a name that is not a str: named, with the valid ones (once a bare TypeError from `name + "["`)
+    with pytest.raises(ConfigError, match=r"FMU parameter name 1 \(int\): expected a str; .*h_min, h_max"):
+        run_scenario(out=tmp_path, hours=1, fmu=fmu_path, record=record_path, turbine_params={1: 2})
 
 
 def test_bad_values_and_conflicts_fail(fmu_path, record_path, tmp_path):

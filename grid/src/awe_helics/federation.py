@@ -11,13 +11,18 @@ unless one is given), waits until it listens, starts the federates
 for all of them:
 
 - every federate exits 0 and the broker ends: done;
-- a federate exits non-zero: the others get a moment to stop on their own
-  (the failing one raised a HELICS global error), then every process still
-  running is killed and :class:`FederateFailed` names the federate that
-  failed (exit code :data:`~awe_helics.common.EXIT_FAILED`; the others exit
-  with :data:`~awe_helics.common.EXIT_ABORTED`), with the end of its log;
-- the broker exits first, or ``timeout_s`` passes: everything is killed,
-  :class:`FederateFailed` (``"broker"``) or :class:`FederationTimeout`.
+- a federate exits non-zero, or the broker ends (it does right after a
+  federate's global error, before that federate has exited): the others
+  are waited for until they have stopped on their own (the failing one
+  raised a HELICS global error), every process still running is then
+  killed, and :class:`FederateFailed` names the federate that failed (exit
+  code :data:`~awe_helics.common.EXIT_FAILED`; the others exit with
+  :data:`~awe_helics.common.EXIT_ABORTED`), with the end of its log. The
+  wait ends when they have: a deadline (:data:`GRACE_S` while the broker
+  runs, :data:`STOP_S` after) only guards against one that does not;
+- the broker exits first with no federate failing, or ``timeout_s`` passes:
+  everything is killed, :class:`FederateFailed` (``"broker"``) or
+  :class:`FederationTimeout`.
 
 Whatever happens, nothing started here outlives :func:`run_federation`: each
 process runs in its own session and is killed with its process group, then
@@ -52,8 +57,15 @@ from .common import EXIT_ABORTED, EXIT_FAILED
 FEDERATES = {"wind": "awe_helics.wind", "turbine": "awe_helics.turbine", "grid": "awe_helics.feeder"}
 #: Core types accepted (tcp_ss: one listening socket, the broker's; the cores only connect out).
 CORE_TYPES = ("tcp_ss", "tcp", "zmq", "zmq_ss")
-#: How long the other processes may take to stop by themselves after a failure (s).
-GRACE_S = 3.0
+#: How long the federates may take to stop by themselves after a failure
+#: while the broker still runs (s): a federate that failed before it joined
+#: raised no global error, and the others wait for it in the broker for ever.
+GRACE_S = 10.0
+#: How long the federates may take to stop once the broker has ended (s):
+#: they have nothing left to wait for, so this deadline is only a guard, and
+#: generous, since a loaded machine stretches a Python process's exit (after
+#: a global error it still disconnects and frees its federate) to seconds.
+STOP_S = 120.0
 
 
 class FederationError(RuntimeError):
@@ -365,6 +377,18 @@ def run_federation(config: FederationConfig, plan: Plan | None = None) -> Federa
     )
 
 
+def _wait_for_federates(procs: dict[str, subprocess.Popen], federates: list[str]) -> None:
+    """Waits until every federate has ended: at most :data:`GRACE_S` while
+    the broker runs, :data:`STOP_S` once it has ended (the federation is over
+    then, and each federate ends by itself, reporting why)."""
+    start = time.monotonic()
+    while any(procs[n].poll() is None for n in federates):
+        limit = STOP_S if procs["broker"].poll() is not None else GRACE_S
+        if time.monotonic() - start > limit:
+            return
+        time.sleep(0.02)
+
+
 def _supervise(
     procs: dict[str, subprocess.Popen], logs: dict[str, Path], deadline: float, pids: Callable[[], dict[str, int]]
 ) -> None:
@@ -377,9 +401,7 @@ def _supervise(
         if failed:
             # let the others stop on the global error, then pick the one that failed by itself
             # (a federate that never joined sent none: the others are killed after GRACE_S)
-            end = time.monotonic() + GRACE_S
-            while time.monotonic() < end and any(procs[n].poll() is None for n in federates):
-                time.sleep(0.02)
+            _wait_for_federates(procs, federates)
             codes = {n: procs[n].poll() for n in federates}
             order = failed + [n for n in federates if n not in failed and codes[n] not in (None, 0)]
             own = [n for n in order if codes[n] == EXIT_FAILED]
@@ -393,10 +415,9 @@ def _supervise(
                 pass  # the federates are done; the broker is killed by the caller
             return
         if procs["broker"].poll() is not None:
-            # give the federates a moment: the broker ends right after a federate's error
-            end = time.monotonic() + GRACE_S
-            while time.monotonic() < end and any(procs[n].poll() is None for n in federates):
-                time.sleep(0.02)
+            # the broker ends right after a federate's global error, before that federate
+            # has exited: wait for every federate to end, and name the one that failed
+            _wait_for_federates(procs, federates)
             if any(procs[n].poll() not in (None, 0) for n in federates):
                 continue  # a federate failed: named above
             if all(procs[n].poll() == 0 for n in federates):

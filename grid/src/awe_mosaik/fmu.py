@@ -72,6 +72,13 @@ class FmuDescription:
             self.md = read_model_description(str(path))
         except Exception as e:  # fmpy raises KeyError, XML and validation errors of its own
             raise ConfigError(f"AweTurbine FMU {path}: no valid modelDescription.xml ({type(e).__name__}: {e})") from None
+        if self.md.fmiVersion != "2.0":
+            # The FMI 3.0 FMU of the same model has arrays where this wrapper
+            # (fmpy's FMU2Slave) sets and gets scalars: say which one to take.
+            raise ConfigError(
+                f"AweTurbine FMU {path} is an FMI {self.md.fmiVersion} FMU; the grid examples take the FMI 2.0 one "
+                "(AweTurbine.fmu, which scripts/package-fmu writes beside AweTurbine-fmi3.fmu)"
+            )
         if self.md.coSimulation is None:
             raise ConfigError(f"{path} is not a Co-Simulation FMU")
         self.model_identifier = self.md.coSimulation.modelIdentifier
@@ -128,6 +135,11 @@ class FmuDescription:
         """
         out: dict[str, Any] = {}
         for name, value in params.items():
+            if not isinstance(name, str):
+                raise ConfigError(
+                    f"FMU parameter name {name!r} ({type(name).__name__}): expected a str; the AweTurbine FMU's "
+                    "parameters are: " + ", ".join(self.parameter_names())
+                )
             if name in self.vars:
                 pass
             elif any(p.startswith(name + "[") for p in self.parameters):
