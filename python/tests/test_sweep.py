@@ -14,6 +14,7 @@ import json
 import os
 import signal
 import subprocess
+import re
 import sys
 import time
 from pathlib import Path
@@ -293,6 +294,13 @@ def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_p
     assert [line.split("]")[0] for line in lines] == ["[1/4", "[2/4", "[3/4", "[4/4"], p.stderr
     assert sum(line.endswith(" failed") for line in lines) == 3
     assert sum(" done in " in line for line in lines) == 1 and "\r" not in p.stderr
+    # The count comes first, before the scheduler is reached; each line but
+    # the last says about how long the rest will take.
+    err = p.stderr.splitlines()
+    count = err.index(f"4 tasks: 4 to run, 0 already done, in {out}")
+    assert count < err.index(lines[0]) and all(count < n for n, line in enumerate(err) if line.startswith("dashboard"))
+    assert all(re.match(r"\[\d/4\] \(about \d+ (s|min|h \d+ min) left\) task ", line) for line in lines[:-1]), lines
+    assert re.match(r"\[4/4\] task ", lines[-1]), lines
     failures = json.loads((out / "failures.json").read_text())
     assert len(failures) == 3
     by = {(Path(f["record"]).name, f["point"]["train_days"]): f["error"] for f in failures}
@@ -573,6 +581,14 @@ def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scra
     # The rerun resumes: the finished tasks are skipped.
     res = awe.sweep(spec, out, client, quiet=True)
     assert res.ok and len(res.skipped) == done and len(res.ran) == 6 - done
+
+
+def test_the_time_left_reads_as_a_duration():
+    from awe.sweeps.driver import _duration
+
+    cases = [(0.2, "1 s"), (40.4, "40 s"), (89, "89 s"), (91, "2 min"), (45 * 60, "45 min"), (89 * 60, "89 min"),
+             (4.5 * 3600, "4 h 30 min"), (100 * 3600 + 59, "100 h 1 min")]
+    assert [(x, _duration(x)) for x, _ in cases] == cases
 
 
 def test_version():

@@ -155,6 +155,9 @@ def sweep(
     seconds: Dict[str, float] = {}
     failures: List[Failure] = []
     dashboard = None
+    # The count before anything slow (the cluster's start, the submission):
+    # a sweep of MAX_TASKS tasks says at once what it will do.
+    say(f"{len(tasks)} tasks: {len(todo)} to run, {len(skipped)} already done, in {out_path}")
     if todo:
         from distributed import Client, LocalCluster, as_completed
 
@@ -192,7 +195,6 @@ def sweep(
                     say(f"dashboard: {dashboard}")
                 except ImportError:
                     say(f"dashboard: {dashboard} (needs bokeh: pip install bokeh)")
-            say(f"{len(tasks)} tasks: {len(todo)} to run, {len(skipped)} already done, in {out_path}")
             futures = {
                 client.submit(run_task, t, key=f"awe-sweep-{t.key}", retries=retries, pure=False): t for t in todo
             }
@@ -261,12 +263,31 @@ def sweep(
     return SweepResult(out_path, table, list(tasks), ran, skipped, failures, dashboard)
 
 
+def _duration(seconds: float) -> str:
+    """A time left as a person reads it: ``40 s``, ``12 min``, ``4 h 30 min``."""
+    if seconds < 90:
+        return f"{max(1, round(seconds))} s"
+    minutes = round(seconds / 60)
+    if minutes < 90:
+        return f"{minutes} min"
+    return f"{minutes // 60} h {minutes % 60} min"
+
+
 class _Progress:
-    """Progress on stderr: a tqdm bar, or one line per finished task (for a
-    log file or a pipe, where a bar would be one long line of redraws)."""
+    """Progress on stderr: a tqdm bar (which shows the time left itself), or
+    one line per finished task (for a log file or a pipe, where a bar would
+    be one long line of redraws) with an estimate of the time left, from
+    the rate at which this run's tasks have finished so far."""
 
     def __init__(self, total: int, bar: Any) -> None:
         self.total, self.done, self.bar = total, 0, bar
+        self.started = time.monotonic()
+
+    def left(self) -> Optional[float]:
+        """Seconds until the last task is done at the rate so far (None before the first)."""
+        if self.done == 0:
+            return None
+        return (time.monotonic() - self.started) / self.done * (self.total - self.done)
 
     def finished(self, task: Task, result: Mapping[str, Any]) -> None:
         self.done += 1
@@ -275,7 +296,9 @@ class _Progress:
             return
         point = "".join(f", {k}={v!r}" for k, v in task.point.items())
         how = f"done in {result['seconds']:.1f} s" if result["ok"] else "failed"
-        print(f"[{self.done}/{self.total}] task {task.id} ({task.record}{point}) {how}", file=sys.stderr, flush=True)
+        left = self.left()
+        eta = f"(about {_duration(left)} left) " if left is not None and self.done < self.total else ""
+        print(f"[{self.done}/{self.total}] {eta}task {task.id} ({task.record}{point}) {how}", file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
