@@ -583,6 +583,29 @@ def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scra
     assert res.ok and len(res.skipped) == done and len(res.ran) == 6 - done
 
 
+def test_ctrl_c_while_a_result_is_saved_is_held_until_it_is_counted():
+    # Once, under load: "interrupted: 0 of 6 tasks done" with one task's file
+    # written (the signal landed between the save and the count), and a
+    # traceback of distributed's on stderr (the signal landed in its sync()).
+    from awe.sweeps.driver import _sigint_deferred
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        steps = []
+        with pytest.raises(KeyboardInterrupt):
+            with _sigint_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                steps.append("saved")
+                steps.append("counted")
+        assert steps == ["saved", "counted"], "the block ran to its end before the interrupt"
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        with _sigint_deferred():
+            steps.append("no signal")
+        assert steps[-1] == "no signal"
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def test_the_time_left_reads_as_a_duration():
     from awe.sweeps.driver import _duration
 

@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 import tempfile
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 
 from .outputs import OutputError, _make_dir, _save_task, _summary, _task_file, _write_atomic, _write_summary, write_figure, write_page
 from .spec import Spec, SpecError, load_spec
@@ -195,26 +198,31 @@ def sweep(
                     say(f"dashboard: {dashboard}")
                 except ImportError:
                     say(f"dashboard: {dashboard} (needs bokeh: pip install bokeh)")
-            futures = {
-                client.submit(run_task, t, key=f"awe-sweep-{t.key}", retries=retries, pure=False): t for t in todo
-            }
-            bar = _progress(len(todo), progress)
+            bar = None
             try:
+                futures = {
+                    client.submit(run_task, t, key=f"awe-sweep-{t.key}", retries=retries, pure=False): t for t in todo
+                }
+                bar = _progress(len(todo), progress)
+                # Ctrl-C lands while the loop waits for the next task (a plain
+                # wait, safe to leave); a finished task is fetched, saved and
+                # counted whole first.
                 for fut in as_completed(futures):
-                    task = futures[fut]
-                    try:
-                        result = fut.result()
-                    except Exception as e:  # a task that kept raising, or kept killing its workers
-                        result = {"key": task.key, "ok": False, "error": f"{type(e).__name__}: {e}"}
-                    if result["ok"]:
-                        _save_task(out_path, spec, task, result)
-                        ran.append(task.id)
-                        seconds[task.id] = result["seconds"]
-                    else:
-                        failures.append(Failure(task.id, task.record, dict(task.point), result["error"]))
-                    fut.release()
-                    if bar is not None:
-                        bar.finished(task, result)
+                    with _sigint_deferred():
+                        task = futures[fut]
+                        try:
+                            result = fut.result()
+                        except Exception as e:  # a task that kept raising, or kept killing its workers
+                            result = {"key": task.key, "ok": False, "error": f"{type(e).__name__}: {e}"}
+                        if result["ok"]:
+                            _save_task(out_path, spec, task, result)
+                            ran.append(task.id)
+                            seconds[task.id] = result["seconds"]
+                        else:
+                            failures.append(Failure(task.id, task.record, dict(task.point), result["error"]))
+                        fut.release()
+                        if bar is not None:
+                            bar.finished(task, result)
             except KeyboardInterrupt:
                 # The files written so far stay: a rerun skips them.
                 raise SweepInterrupted(len(skipped) + len(ran), len(unique)) from None
@@ -261,6 +269,29 @@ def sweep(
     _write_atomic(out_path / "sweep.json", lambda tmp: Path(tmp).write_text(json.dumps(manifest, indent=2) + "\n"))
     say(f"done: {len(ran)} ran, {len(skipped)} already done, {len(failures)} failed; summary in {out_path / 'summary.csv'}")
     return SweepResult(out_path, table, list(tasks), ran, skipped, failures, dashboard)
+
+
+@contextmanager
+def _sigint_deferred() -> Iterator[None]:
+    """Holds Ctrl-C (SIGINT) back for the block and delivers it after: while
+    a finished task's result is fetched (a KeyboardInterrupt inside
+    distributed's ``sync`` leaves distributed's own traceback on stderr)
+    and saved (the file would be written but not counted). Outside the main
+    thread, where Python takes no signal, the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: List[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held:
+            if callable(previous):
+                previous(signal.SIGINT, None)  # Python's default raises KeyboardInterrupt
+            elif previous == signal.SIG_DFL:
+                raise KeyboardInterrupt
 
 
 def _duration(seconds: float) -> str:
