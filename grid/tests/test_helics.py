@@ -9,12 +9,14 @@ import csv
 import dataclasses
 import json
 import math
+import subprocess
 from pathlib import Path
 
 import pytest
 
 from awe_helics.common import EXIT_ABORTED, FAIL_ENV
-from awe_helics.federation import FederateFailed, FederationConfig, FederationTimeout, run_federation
+import awe_helics.federation as runner
+from awe_helics.federation import FederateFailed, FederationConfig, FederationError, FederationTimeout, run_federation
 from awe_helics.scenario import COLUMNS, run_scenario
 from awe_mosaik.fmu import ConfigError
 from awe_mosaik.scenario import awe_run_trajectory
@@ -166,6 +168,80 @@ def test_a_failing_federate_stops_the_federation(federate, tmp_path, fmu_path, r
     for other in DEPENDENTS[federate]:
         log = (tmp_path / "logs" / f"{other}.log").read_text()
         assert f"{other}: aborted" in log and federate in log, f"{other} (exit code {EXIT_ABORTED} expected):\n{log}"
+
+
+class _Clock:
+    """Virtual time for the supervisor (its ``time`` module): ``sleep`` moves it on at once."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def monotonic(self):
+        return self.now
+
+    def sleep(self, seconds):
+        self.now += seconds
+
+
+class _Process:
+    """A stand-in for a ``subprocess.Popen`` that exits with ``code`` at virtual time ``at`` (None: never)."""
+
+    def __init__(self, clock, code, at):
+        self.clock, self.code, self.at, self.pid = clock, code, at, 0
+
+    def poll(self):
+        return self.code if self.at is not None and self.clock.now >= self.at else None
+
+    @property
+    def returncode(self):
+        return self.poll()
+
+    def wait(self, timeout=None):
+        if self.at is None:
+            self.clock.now += timeout
+            raise subprocess.TimeoutExpired("stand-in", timeout)
+        self.clock.now = max(self.clock.now, self.at)
+        return self.code
+
+
+def _supervised(monkeypatch, tmp_path, ends):
+    """Runs the supervisor over processes that end as `ends` says: name -> (exit code, virtual time or None)."""
+    clock = _Clock()
+    monkeypatch.setattr(runner, "time", clock)
+    procs = {name: _Process(clock, code, at) for name, (code, at) in ends.items()}
+    logs = {name: tmp_path / f"{name}.log" for name in ends}
+    for name, path in logs.items():
+        path.write_text(f"{name}: error: failing on purpose\n" if ends[name][0] == 1 else f"{name}: aborted: ...\n")
+    with pytest.raises(FederationError) as e:
+        runner._supervise(procs, logs, 1e9, lambda: {})
+    return e.value, clock.now
+
+
+def test_the_failing_federate_is_named_however_long_it_takes_to_exit(monkeypatch, tmp_path):
+    # Once, under load: "federate 'broker' failed (exit code 0)". The broker ends at once on the
+    # grid's global error, and every federate's Python process takes seconds to exit after it
+    # (disconnecting and freeing its federate): a wait of 3 s for them named the broker.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 0.5), "wind": (EXIT_ABORTED, 4.0), "turbine": (EXIT_ABORTED, 4.5), "grid": (1, 5.5)})
+    assert isinstance(e, FederateFailed) and (e.federate, e.returncode) == ("grid", 1), e
+    assert waited < 6.0, "the wait ends when the last federate has"
+    # A federate seen failing first, the others stopping long after it (the broker ended on its error).
+    e, _ = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 1.0), "wind": (1, 0.5), "turbine": (EXIT_ABORTED, 40.0), "grid": (EXIT_ABORTED, 41.0)})
+    assert (e.federate, e.returncode) == ("wind", 1), e
+
+
+def test_a_wait_for_federates_that_do_not_end_is_bounded(monkeypatch, tmp_path):
+    # A federate that failed before joining: the others wait for it in the broker, which runs on.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, None), "wind": (3, None), "turbine": (1, 0.5), "grid": (3, None)})
+    assert (e.federate, e.returncode) == ("turbine", 1), e
+    assert runner.GRACE_S <= waited < runner.GRACE_S + 1.0, waited
+    # The broker gone and a federate that never ends: named after STOP_S, not waited for for ever.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 0.5), "wind": (0, 1.0), "turbine": (0, None), "grid": (0, 1.0)})
+    assert (e.federate, e.returncode) == ("broker", 0), e
+    assert runner.STOP_S <= waited < runner.STOP_S + 1.0, waited
 
 
 def test_a_federate_that_cannot_start_stops_the_federation(tmp_path, fmu_path, record_path):
