@@ -76,11 +76,14 @@ def reseal(blob: bytes) -> bytes:
         return blob
     return blob[:16] + struct.pack("<I", zlib.crc32(blob[STATE_HEADER:])) + blob[STATE_HEADER:]
 SEQUENCES_PER_CHILD = 50
-CHILD_TIMEOUT_S = 60.0
+# A hang bound for a whole child, generous enough for a machine whose cores
+# are all busy (the children take seconds each on an idle one).
+CHILD_TIMEOUT_S = 300.0
 # The folder a child extracts the FMU into, made and removed by the parent.
 UNZIPDIR_ENV = "AWE_FUZZ_UNZIPDIR"
-# A single FMI call slower than this is reported (with its sequence) even
-# when the child finishes within its timeout.
+# A single FMI call that computes longer than this (CPU seconds of the child,
+# so that a loaded machine does not make a bounded call look slow) is
+# reported with its sequence even when the child finishes within its timeout.
 SLOW_CALL_S = 5.0
 # Address-space limit of a child: an FMU that tries to allocate gigabytes
 # (e.g. for a corrupt sample count) fails inside the child instead of
@@ -196,14 +199,14 @@ class Child:
         self.stats["calls"] += 1
         self.op(f"{inst.name}.{text}")
         mark = inst.log.mark()
-        t0 = time.monotonic()
+        t0 = time.process_time()
         try:
             try:
                 res = f(*args, **kw)
             finally:
-                dt = time.monotonic() - t0
+                dt = time.process_time() - t0
                 if dt > SLOW_CALL_S:
-                    self.violate("slow call", f"{inst.name}.{text} took {dt:.1f} s")
+                    self.violate("slow call", f"{inst.name}.{text} computed for {dt:.1f} s (CPU)")
         except FMICallException as e:
             self.stats["errors"] += 1
             msgs = [m for st, _, m in inst.log.since(mark) if st in (3, 4) and m.strip()]
@@ -1096,7 +1099,7 @@ def test_corrupted_state_blobs_are_refused_or_harmless(fmu):
     time; every call returns or raises with a logged message, outputs after
     a successful step are finite, and reset then works."""
     deaths, viols, stats, note = run_resumable(
-        fmu, "blobs", lambda start: ("blobs", str(start)), "blobs:", budget_s=40.0, seq_timeout=3.0
+        fmu, "blobs", lambda start: ("blobs", str(start)), "blobs:", budget_s=40.0, seq_timeout=20.0
     )
     report(f"corrupted state blobs{note}", deaths, viols)
     assert stats["deserialized_mutated"] >= 1 and stats["steps_ok"] >= 1, stats
@@ -1110,11 +1113,12 @@ def test_extreme_parameters_give_finite_outputs_or_a_logged_error(fmu):
 def test_huge_finite_step_returns(fmu):
     """doStep(0, 1e300): a finite step of ~5e296 planning intervals must return
     (fmi2OK with finite outputs, or a logged error) rather than run forever.
-    Each of the three cases has 10 s from its BEGIN line; the child's start-up
-    (imports, unzipping), which a loaded machine slows, counts against the
-    whole child's timeout only."""
-    out, err, rc, hung = run_child(fmu, "hugestep", seq_timeout=10.0)
-    check_child(out, err, rc, hung, "huge step", timeout=10.0)
+    Each of the three cases has 30 s from its BEGIN line (a refused step
+    takes milliseconds; the bound is for a busy machine, not for the step);
+    the child's start-up (imports, unzipping), which a loaded machine slows,
+    counts against the whole child's timeout only."""
+    out, err, rc, hung = run_child(fmu, "hugestep", seq_timeout=30.0)
+    check_child(out, err, rc, hung, "huge step", timeout=30.0)
 
 
 def test_fmi3_sigma_bounds_step_budget_and_a_log_message_that_frees(fmu3):

@@ -11,6 +11,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import pytest
 
@@ -58,6 +59,22 @@ CALLS = {
 EXIT_TIMEOUT_S = 30
 
 
+def _computing(pid):
+    """Whether process `pid` has the package's computing thread (named `awe-compute`)."""
+    try:
+        tasks = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return False
+    for t in tasks:
+        try:
+            with open(f"/proc/{pid}/task/{t}/comm") as f:
+                if f.read().strip() == "awe-compute":
+                    return True
+        except OSError:
+            pass
+    return False
+
+
 @pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="counts threads through /proc")
 @pytest.mark.parametrize("name", sorted(CALLS))
 def test_sigint_interrupts_the_computation_and_leaves_no_thread(name):
@@ -67,12 +84,12 @@ def test_sigint_interrupts_the_computation_and_leaves_no_thread(name):
     )
     try:
         assert child.stdout.readline().strip() == "started"
-        # Let the computation get going (past reading and preparing).
-        try:
-            child.wait(timeout=1.0)
-        except subprocess.TimeoutExpired:
-            pass
+        # The signal goes once the computation runs: its thread (`awe-compute`) exists.
+        deadline = time.monotonic() + EXIT_TIMEOUT_S
+        while not _computing(child.pid) and child.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.01)
         assert child.poll() is None, f"{name} ended before the signal: {child.stderr.read()}"
+        assert _computing(child.pid), f"{name}: no computing thread within {EXIT_TIMEOUT_S} s"
         child.send_signal(signal.SIGINT)
         out, err = child.communicate(timeout=EXIT_TIMEOUT_S)
     finally:
