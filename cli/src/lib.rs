@@ -1,8 +1,9 @@
-//! The front end of the `awe` program: command-line arguments, parameter
-//! files, the record loading the subcommands share, and the outputs (tables,
-//! report files, figures). The science lives in the `planner` library; this
-//! crate only reads, calls it and writes, so that the FMU and the Python
-//! package link the science without any of this.
+//! The front end of the `awe` program: the program itself as a function
+//! ([`program::run`], which the binary and the Python package's console
+//! script call), command-line arguments, parameter files, the record loading
+//! the subcommands share, and the outputs (tables, report files, figures).
+//! The science lives in the `planner` library; this crate only reads, calls
+//! it and writes, so that the FMU links the science without any of this.
 
 pub mod args;
 pub mod compare;
@@ -11,6 +12,7 @@ pub mod figures;
 pub mod files;
 pub mod finite;
 pub mod html;
+pub mod program;
 pub mod scale;
 pub mod study;
 pub mod verdicts;

@@ -83,8 +83,22 @@ fn render() -> String {
          ```\n\n\
          (`cli/tests/cli_reference.rs`, which fails when this page is stale). The same\n\
          definitions give a man page (`awe man > awe.1`) and shell completions\n\
-         (`awe completions bash`, also `zsh`, `fish`, `elvish`, `powershell`).\n\n",
+         (`awe completions bash`, also `zsh`, `fish`, `elvish`, `powershell`).\n\n\
+         The exit status is 0 on success, 1 when a subcommand fails (`error: ...` on\n\
+         stderr) and 2 for a usage error (an unknown option, a value that does not\n\
+         parse). With `--json` (`study`, `compare`, `scale`) an error is also printed\n\
+         on stdout as one JSON line, `{\"error\": {\"kind\": KIND, \"message\": TEXT}}`:\n\
+         TEXT is what stderr shows after `error: ` (the first line of a usage error),\n\
+         KIND one of ",
     );
+    let kinds: Vec<String> = awe_cli::program::ERROR_KINDS.iter().map(|k| format!("`{k}`")).collect();
+    out.push_str(&format!(
+        "{} or {}.\n\
+         The Python package's `awe` command (`pip install awe-altitude`) is this same\n\
+         program.\n\n",
+        kinds[..kinds.len() - 1].join(", "),
+        kinds[kinds.len() - 1]
+    ));
     section(&[], &mut out);
     format!("{}\n", out.trim_end())
 }
