@@ -135,3 +135,6 @@ def compare(
     forecast: str = "persistence",
     bootstrap: Optional[int] = None,
 ) -> Dict[str, Any]: ...
+def cli_main(args: List[str]) -> int:
+    """The ``awe`` program on `args` (its name first); its exit status."""
+    ...

@@ -28,6 +28,8 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
+mod cli;
+
 create_exception!(_awe, RecordError, PyValueError, "A wind record could not be read or checked.");
 
 /// Hex SHA-256 of bytes (as the `awe` command line reports a record).
@@ -956,5 +958,6 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_study, m)?)?;
     m.add_function(wrap_pyfunction!(check_run, m)?)?;
     m.add_function(wrap_pyfunction!(check_array_size_py, m)?)?;
+    cli::register(m)?;
     Ok(())
 }
