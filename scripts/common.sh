@@ -31,6 +31,35 @@ ensure_venv() {
   # pyo3's build script reads the interpreter from PYO3_PYTHON: the same one
   # for cargo and maturin, so that neither rebuilds pyo3 after the other.
   export PYO3_PYTHON="$VENV/bin/python"
+  use_pyo3_config
+}
+
+# One pyo3 build configuration for cargo and maturin: maturin hands pyo3 a
+# configuration file of its own (PYO3_CONFIG_FILE), and pyo3's build script
+# runs again whenever that variable differs from the last build's, which
+# rebuilt pyo3, numpy and the extension at each switch between `cargo
+# build` and maturin (measured: 40 s in scripts/dist right after
+# scripts/setup.sh). Both read this file instead (maturin keeps a
+# PYO3_CONFIG_FILE it is given). Its content is what maturin writes for the
+# package's abi3 build (the stable ABI of its oldest Python, python/Cargo.toml's
+# abi3-py3N feature); the file is rewritten only when that changes, since
+# pyo3 also reruns when the file is touched.
+use_pyo3_config() {
+  local file abi want
+  file="$(cargo_target_dir)/pyo3-build-config.txt"
+  abi="$(grep -o 'abi3-py3[0-9]*' "$ROOT/python/Cargo.toml" | head -n 1)"
+  abi="3.${abi#abi3-py3}"
+  want="implementation=CPython
+version=$abi
+target_abi=CPython-abi3-$abi
+shared=true
+build_flags=
+suppress_build_script_link_lines=false"
+  if [ ! -f "$file" ] || [ "$(cat "$file")" != "$want" ]; then
+    mkdir -p "$(dirname "$file")"
+    printf '%s\n' "$want" > "$file"
+  fi
+  export PYO3_CONFIG_FILE="$file"
 }
 
 # The Python package (distribution awe-altitude, import name awe; python/,
@@ -39,6 +68,7 @@ ensure_venv() {
 # builds are reused. A distribution of the package's former name `awe` (the
 # same files) is removed first, so that one distribution owns awe/.
 install_python_package() {
+  use_pyo3_config
   stage_fmus
   step "Python package awe-altitude (maturin develop --release --uv -m python/Cargo.toml)"
   if "$VENV/bin/python" -m pip show awe 2>/dev/null | grep -q '^Summary: Altitude control of buoyant airborne wind'; then
@@ -73,6 +103,7 @@ stage_fmus() {
 build_wheel() {
   local out="${1:-$ROOT/target/wheels}"
   shift || true
+  use_pyo3_config
   stage_fmus
   step "Python wheel awe-altitude (maturin build --release -m python/Cargo.toml --out $out)"
   rm -f "$out"/awe_altitude-*.whl
