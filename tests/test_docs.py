@@ -7,6 +7,7 @@ documents every public name of the installed `awe` package."""
 
 import html
 import inspect
+import os
 import re
 import subprocess
 import sys
@@ -15,6 +16,8 @@ from pathlib import Path
 import awe
 
 import yaml
+
+import readme_snippets
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
@@ -116,3 +119,35 @@ def test_the_book_builds_strict_with_the_python_api(tmp_path):
     # Inspection of native classes would otherwise list dunders and the
     # built-in types' docstrings.
     assert "__eq__" not in text and "str(object=" not in text
+
+
+def test_every_readme_snippet_is_run_by_a_test():
+    """The README's blocks: the two commands of a clone (CI runs them:
+    .ci/run execs scripts/test.sh, and scripts/setup.sh is its first half),
+    and the rest, shell and Python, which python/tests/test_wheel.py runs as
+    printed in a bare venv with the wheel."""
+    blocks = readme_snippets.snippets()
+    source = [b for b in blocks if b.section == readme_snippets.SOURCE_TREE_SECTION]
+    assert len(source) == 1 and source[0].language == "sh", source
+    commands = [line.split("#", 1)[0].strip() for line in source[0].code.splitlines()]
+    assert commands == ["scripts/setup.sh", "scripts/test.sh"], commands
+    for command in commands:
+        assert (ROOT / command).is_file() and os.access(ROOT / command, os.X_OK), command
+    assert "exec bash scripts/test.sh" in (ROOT / ".ci" / "run").read_text()
+    wheel = readme_snippets.for_the_wheel()
+    assert wheel == [b for b in blocks if b not in source]
+    assert {b.language for b in wheel} == set(readme_snippets.RUNNABLE), [(b.line, b.language) for b in wheel]
+    # the Python quick start and a newcomer's own lidar CSV are among them
+    code = "".join(b.code for b in wheel)
+    for used in ("awe.fmu.simulate", "awe study --record", "--resample 1800", "Record.from_pandas", "to_netcdf"):
+        assert used in code, used
+    assert readme_snippets.extras(readme_snippets.install_command()) == ["netcdf", "fmu"]
+
+
+def test_the_front_pages_name_the_method_by_its_file():
+    # The specification is docs/method.md: the README links it and names no
+    # file METHOD.md, which a reader of the repository would not find.
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "METHOD.md" not in readme
+    index = (DOCS / "index.md").read_text(encoding="utf-8")
+    assert "[The method](method.md) (`docs/method.md`" in index
