@@ -1,9 +1,13 @@
 """The release files at the repository's root: one version across the crates,
 the Python packages, the committed model descriptions, CITATION.cff and
 CHANGELOG.md; the licence texts the metadata names; a CITATION.cff that
-parses and cites the paper the method comes from."""
+validates against CFF 1.2.0 (cffconvert), names the newest release of the
+changelog and cites the paper the method comes from; a changelog whose
+version headings are link references."""
 
 import re
+import subprocess
+import sys
 import tomllib
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -96,7 +100,13 @@ def test_licences_match_the_metadata():
     assert toml("Cargo.toml")["workspace"]["package"]["license"] == LICENSE
     for manifest in member_manifests():
         assert toml(manifest)["package"]["license"] in ({"workspace": True}, LICENSE), manifest
-    assert toml("python/pyproject.toml")["project"]["license"] == {"text": LICENSE}
+    project = toml("python/pyproject.toml")["project"]
+    # PEP 639: the SPDX expression and the licence texts the wheel carries
+    # (python/tests/test_wheel.py finds them in its .dist-info/licenses/)
+    assert project["license"] == LICENSE
+    assert project["license-files"] == ["LICENSE-MIT", "LICENSE-APACHE"]
+    for name in project["license-files"]:
+        assert (ROOT / "python" / name).read_bytes() == (ROOT / name).read_bytes(), name
     mit = (ROOT / "LICENSE-MIT").read_text()
     assert "Copyright (c)" in mit and "the awe-altitude contributors" in mit
     assert "Permission is hereby granted, free of charge" in mit
@@ -117,9 +127,60 @@ def test_citation_is_cff_1_2_0_with_its_required_keys():
         assert cff.get(key), f"CITATION.cff lacks {key}"
     assert all(isinstance(a, dict) and (a.get("name") or a.get("family-names")) for a in cff["authors"])
     assert cff["type"] == "software"
-    assert cff["license"] == LICENSE
+    # CFF takes SPDX identifiers, a list for "either of them"
+    assert cff["license"] == LICENSE.split(" OR ")
     # YAML would read an unquoted 1.0 as a number: the version is a string.
     assert cff["version"] == workspace_version()
+
+
+def cffconvert(path):
+    """`cffconvert --validate` of the test environment on `path`."""
+    exe = Path(sys.executable).parent / "cffconvert"
+    return subprocess.run([str(exe), "--validate", "-i", str(path)], capture_output=True, text=True)
+
+
+def test_citation_validates_against_cff_1_2_0(tmp_path):
+    done = cffconvert(ROOT / "CITATION.cff")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "valid according to schema version 1.2.0" in done.stdout
+    # the validator is strict: the licence as an SPDX expression (as it was)
+    # is refused
+    text = (ROOT / "CITATION.cff").read_text(encoding="utf-8")
+    bad = re.sub(r"^license:\n(  - .*\n)+", f'license: "{LICENSE}"\n', text, flags=re.M)
+    assert bad != text
+    (tmp_path / "CITATION.cff").write_text(bad, encoding="utf-8")
+    done = cffconvert(tmp_path / "CITATION.cff")
+    assert done.returncode != 0 and f"'{LICENSE}' is not one of" in done.stderr, done.stderr[-500:]
+
+
+def newest_release():
+    """(version, date) of the changelog's newest release heading."""
+    text = (ROOT / "CHANGELOG.md").read_text(encoding="utf-8")
+    releases = re.findall(r"^## \[(\d[^\]]*)\] - (\d{4}-\d{2}-\d{2})$", text, re.M)
+    assert releases, "CHANGELOG.md has no release"
+    return releases[0]
+
+
+def test_citation_names_the_newest_release_of_the_changelog():
+    version, date = newest_release()
+    cff = citation()
+    assert (cff["version"], cff["date-released"]) == (version, date)
+    assert version == workspace_version()
+
+
+def test_changelog_headings_are_link_references_to_sections():
+    # Keep a Changelog's `## [version]` headings are link references; with no
+    # published repository (no compare view to link yet) each one names its
+    # own section, by the anchor a Markdown renderer gives the heading.
+    text = (ROOT / "CHANGELOG.md").read_text(encoding="utf-8")
+    headings = re.findall(r"^## (\[([^\]]+)\].*)$", text, re.M)
+    anchors = {re.sub(r"[^a-z0-9 -]", "", h.lower()).replace(" ", "-") for h, _ in headings}
+    definitions = dict(re.findall(r"^\[([^\]]+)\]: (\S+)$", text, re.M))
+    assert [name for _, name in headings] == list(definitions), definitions
+    for _, name in headings:
+        target = definitions[name]
+        assert target.startswith("#") and target[1:] in anchors, (name, target)
+    assert definitions["Unreleased"] == "#unreleased"
 
 
 def test_citation_references_the_paper():
