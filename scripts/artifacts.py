@@ -5,7 +5,8 @@ themselves (ELF through pyelftools, PE through pefile), not by loading them:
   PE x86-64), exports the same fmi2* and fmi3* functions as the reference
   library (the host build, whose exports the Rust tests check one by one),
   needs no GLIBC symbol version newer than 2.17 (Linux) and imports only
-  Windows system DLLs (Windows);
+  functions of the list of what Windows ships (WINDOWS_IMPORTS), none newer
+  than the Windows the README promises (Windows 10);
 - the wheel is tagged manylinux 2.17 and its extension module needs no
   GLIBC symbol newer than 2.17;
 - SHA256SUMS lists every artifact with its digest.
@@ -37,13 +38,83 @@ PLATFORM_MACHINE = {
     "win64": ("PE", "AMD64"),
 }
 
-# DLLs a Windows binary may import: parts of Windows itself (the MinGW
-# target links its C runtime and libgcc statically, or uses msvcrt / the
-# UCRT API sets that every Windows 10 has)
-WINDOWS_SYSTEM_DLLS = re.compile(
-    r"^(kernel32|ntdll|advapi32|bcrypt|bcryptprimitives|userenv|ws2_32|msvcrt|ucrtbase|shell32|ole32|user32|"
-    r"synchronization|api-ms-win-[a-z0-9-]+)\.dll$"
-)
+# Windows versions, as (major, minor): what the imports below need.
+WINDOWS_7, WINDOWS_8, WINDOWS_10 = (6, 1), (6, 2), (10, 0)
+WINDOWS_NAMES = {WINDOWS_7: "Windows 7", WINDOWS_8: "Windows 8", WINDOWS_10: "Windows 10"}
+# The oldest Windows the binaries must run on: what README.md says of them
+# (x86_64 Windows 10 or newer, the minimum of Rust's x86_64-pc-windows-gnu
+# target).
+WINDOWS_MINIMUM = WINDOWS_10
+
+# What Windows ships of what the Windows binary imports: DLL -> {the first
+# Windows that has them: functions}, after Microsoft's "minimum supported
+# client" of each function. Only the functions the release binary imports
+# are listed (all those of Windows 7 or older under WINDOWS_7): an import
+# missing here is reported, to be looked up and added, so that no new
+# requirement (a Rust release that calls a newer function) goes unseen.
+# The MinGW target of zig links the Universal C Runtime through its API
+# sets, part of Windows since Windows 10 (older versions need an update).
+WINDOWS_IMPORTS: dict[str, dict[tuple[int, int], str]] = {
+    "kernel32.dll": {
+        WINDOWS_7: """
+            AddVectoredExceptionHandler CancelIo CloseHandle CompareStringOrdinal CopyFileExW CreateDirectoryW
+            CreateEventW CreateFileMappingA CreateFileW CreateHardLinkW CreatePipe CreateProcessW
+            CreateSymbolicLinkW CreateThread CreateToolhelp32Snapshot CreateWaitableTimerExW DeleteCriticalSection
+            DeleteFileW DeleteProcThreadAttributeList DeviceIoControl DuplicateHandle EnterCriticalSection
+            ExitProcess FindClose FindFirstFileExW FindNextFileW FlushFileBuffers FormatMessageW
+            FreeEnvironmentStringsW GetCommandLineW GetConsoleMode GetConsoleOutputCP GetCurrentDirectoryW
+            GetCurrentProcess GetCurrentProcessId GetCurrentThread GetCurrentThreadId GetEnvironmentStringsW
+            GetEnvironmentVariableW GetExitCodeProcess GetFileAttributesW GetFileInformationByHandle
+            GetFileInformationByHandleEx GetFileSizeEx GetFileType GetFinalPathNameByHandleW GetFullPathNameW
+            GetLastError GetModuleFileNameW GetModuleHandleA GetModuleHandleW GetOverlappedResult GetProcAddress
+            GetProcessHeap GetProcessId GetStdHandle GetSystemDirectoryW GetSystemInfo GetTempPathW
+            GetTimeZoneInformationForYear GetWindowsDirectoryW HeapAlloc HeapFree HeapReAlloc
+            InitOnceBeginInitialize InitOnceComplete InitializeCriticalSection InitializeProcThreadAttributeList
+            LeaveCriticalSection LockFileEx MapViewOfFile Module32FirstW Module32NextW MoveFileExW
+            MultiByteToWideChar QueryPerformanceCounter QueryPerformanceFrequency RaiseException ReadConsoleW
+            ReadFile ReadFileEx RemoveDirectoryW RtlCaptureContext RtlLookupFunctionEntry RtlRestoreContext
+            RtlUnwindEx RtlVirtualUnwind SetCurrentDirectoryW SetEnvironmentVariableW SetFileAttributesW
+            SetFileInformationByHandle SetFilePointerEx SetFileTime SetHandleInformation SetLastError
+            SetThreadStackGuarantee SetWaitableTimer Sleep SleepEx SwitchToThread TerminateProcess TlsAlloc
+            TlsFree TlsGetValue TlsSetValue UnlockFile UnmapViewOfFile UpdateProcThreadAttribute VirtualProtect
+            VirtualQuery WaitForMultipleObjects WaitForSingleObject WideCharToMultiByte WriteConsoleW WriteFileEx
+            lstrlenW
+        """,
+        WINDOWS_8: "GetSystemTimePreciseAsFileTime",
+    },
+    "ntdll.dll": {
+        WINDOWS_7: "NtCreateFile NtCreateNamedPipeFile NtOpenFile NtReadFile NtWriteFile RtlNtStatusToDosError",
+    },
+    "ws2_32.dll": {
+        WINDOWS_7: """
+            WSACleanup WSADuplicateSocketW WSAGetLastError WSARecv WSASend WSASocketW WSAStartup accept bind
+            closesocket connect freeaddrinfo getaddrinfo getpeername getsockname getsockopt ioctlsocket listen recv
+            recvfrom select send sendto setsockopt shutdown
+        """,
+        WINDOWS_8: "GetHostNameW",
+    },
+    "userenv.dll": {WINDOWS_7: "GetUserProfileDirectoryW"},
+    "api-ms-win-core-synch-l1-2-0.dll": {WINDOWS_8: "WaitOnAddress WakeByAddressAll WakeByAddressSingle"},
+    # Rust's random keys (HashMap): absent from Windows 7, whose Rust target
+    # (x86_64-win7-windows-gnu) calls RtlGenRandom instead.
+    "bcryptprimitives.dll": {WINDOWS_10: "ProcessPrng"},
+    "api-ms-win-crt-runtime-l1-1-0.dll": {
+        WINDOWS_10: "_execute_onexit_table _exit _initialize_onexit_table _initterm _initterm_e _register_onexit_function abort",
+    },
+    "api-ms-win-crt-string-l1-1-0.dll": {WINDOWS_10: "strlen strncmp"},
+    "api-ms-win-crt-math-l1-1-0.dll": {WINDOWS_10: "pow"},
+    "api-ms-win-crt-stdio-l1-1-0.dll": {WINDOWS_10: "__acrt_iob_func __stdio_common_vfprintf fflush fwrite"},
+    "api-ms-win-crt-heap-l1-1-0.dll": {WINDOWS_10: "calloc free"},
+}
+
+
+def windows_version_of(dll: str, function: str) -> tuple[int, int] | None:
+    """The first Windows that ships `function` of `dll` (WINDOWS_IMPORTS),
+    or None when the list does not know it."""
+    for version, names in WINDOWS_IMPORTS.get(dll.lower(), {}).items():
+        if function in names.split():
+            return version
+    return None
 
 
 @dataclass
@@ -55,6 +126,7 @@ class Binary:
     exports: set[str] = field(default_factory=set)
     glibc: list[tuple[int, ...]] = field(default_factory=list)  # GLIBC_x.y versions needed
     imports: set[str] = field(default_factory=set)  # DLLs (PE) or DT_NEEDED (ELF)
+    functions: set[tuple[str, str]] = field(default_factory=set)  # (DLL, function) imported (PE)
 
     def fmi_exports(self) -> set[str]:
         return {s for s in self.exports if s.startswith(("fmi2", "fmi3"))}
@@ -110,8 +182,30 @@ def _read_pe(data: bytes) -> Binary:
         if s.name:
             b.exports.add(s.name.decode())
     for entry in getattr(pe, "DIRECTORY_ENTRY_IMPORT", []):
-        b.imports.add(entry.dll.decode().lower())
+        dll = entry.dll.decode().lower()
+        b.imports.add(dll)
+        # by name, or by ordinal (`#N`, which no list names)
+        b.functions.update((dll, i.name.decode() if i.name else f"#{i.ordinal}") for i in entry.imports)
     return b
+
+
+def windows_needed(b: Binary) -> tuple[tuple[int, int], list[str], list[str]]:
+    """What a Windows binary needs: the newest Windows version of its
+    imports, the DLLs whose imports need it (`dll!function` for one
+    function), and the imports (`dll!function`) the list of what Windows
+    ships does not know."""
+    newest, needing, unknown = WINDOWS_7, {}, []
+    for dll, function in sorted(b.functions):
+        version = windows_version_of(dll, function)
+        if version is None:
+            unknown.append(f"{dll}!{function}")
+            continue
+        if version > newest:
+            newest, needing = version, {}
+        if version == newest:
+            needing.setdefault(dll, []).append(function)
+    why = [f"{d}!{f[0]}" if len(f) == 1 else f"{d} ({len(f)} functions)" for d, f in sorted(needing.items())]
+    return newest, why if newest > WINDOWS_7 else [], unknown
 
 
 def check_binary(where: str, folder: str, b: Binary, reference: set[str]) -> list[str]:
@@ -135,9 +229,21 @@ def check_binary(where: str, folder: str, b: Binary, reference: set[str]) -> lis
             f"GLIBC_{'.'.join(map(str, GLIBC_BASELINE))}"
         )
     if b.format == "PE":
-        foreign = sorted(d for d in b.imports if not WINDOWS_SYSTEM_DLLS.match(d))
+        foreign = sorted(d for d in b.imports if d not in WINDOWS_IMPORTS)
         if foreign:
             problems.append(f"{where}: imports DLLs that Windows does not ship: {foreign}")
+        newest, why, unknown = windows_needed(b)
+        unknown = [u for u in unknown if u.split("!")[0] in WINDOWS_IMPORTS]
+        if unknown:
+            problems.append(
+                f"{where}: imports functions the list of what Windows ships does not know (look up the first "
+                f"Windows that has each, add it to WINDOWS_IMPORTS in scripts/artifacts.py): {unknown[:8]}"
+            )
+        if newest > WINDOWS_MINIMUM:
+            problems.append(
+                f"{where}: needs {WINDOWS_NAMES[newest]} ({', '.join(why[:4])}), newer than the "
+                f"{WINDOWS_NAMES[WINDOWS_MINIMUM]} the README promises"
+            )
     return problems
 
 
@@ -206,6 +312,19 @@ def check_sums(dist: Path) -> list[str]:
     return problems
 
 
+def windows_summary(dist: Path) -> list[str]:
+    """One line per Windows binary of the FMUs in `dist`: the Windows it
+    needs and the imports that need it."""
+    lines = []
+    for fmu in sorted(dist.glob("*.fmu")):
+        for folder, data in sorted(fmu_binaries(fmu).items()):
+            b = read_binary(data)
+            if b.format == "PE":
+                newest, why, _ = windows_needed(b)
+                lines.append(f"{fmu.name}: binaries/{folder} needs {WINDOWS_NAMES[newest]} ({', '.join(why)})")
+    return lines
+
+
 def check_dist(dist: Path, reference_lib: Path, wheel: bool = True) -> list[str]:
     """Every check of a dist/ folder; `reference_lib` is the host build;
     `wheel`: whether a wheel must be there."""
@@ -237,8 +356,13 @@ def main(argv: list[str]) -> int:
     problems = check_dist(Path(args[0]), Path(args[1]), wheel=wheel)
     for p in problems:
         print(f"artifacts: {p}", file=sys.stderr)
+    for line in windows_summary(Path(args[0])):
+        print(f"artifacts: {line}")
     if not problems:
-        print(f"artifacts: {args[0]} checked: binaries, exports, GLIBC <= 2.17, {'wheel tag, ' if wheel else ''}SHA256SUMS")
+        print(
+            f"artifacts: {args[0]} checked: binaries, exports, GLIBC <= 2.17, Windows imports, "
+            f"{'wheel tag, ' if wheel else ''}SHA256SUMS"
+        )
     return 1 if problems else 0
 
 

@@ -97,6 +97,29 @@ def test_the_checker_reports_wrong_platforms_exports_and_glibc(tmp_path):
     assert len(got) == 2 and "missing ['fmi3DoStep']" in got[0] and "libwinpthread-1.dll" in got[1], got
 
 
+def test_the_checker_holds_windows_imports_against_what_windows_10_ships(monkeypatch):
+    reference = artifacts.read_binary(HOST_LIB.read_bytes()).fmi_exports()
+    fns = {("kernel32.dll", "CloseHandle"), ("bcryptprimitives.dll", "ProcessPrng"), ("ntdll.dll", "NtReadFile")}
+    dll = artifacts.Binary("PE", "AMD64", set(reference), imports={d for d, _ in fns}, functions=fns)
+    assert artifacts.check_binary("dll", "win64", dll, reference) == []
+    assert artifacts.windows_needed(dll) == (artifacts.WINDOWS_10, ["bcryptprimitives.dll!ProcessPrng"], [])
+    # a function the list does not know is reported by name, to be looked up
+    odd = artifacts.Binary("PE", "AMD64", set(reference), imports={"kernel32.dll"}, functions={("kernel32.dll", "GetSystemCpuSetInformation")})
+    (problem,) = artifacts.check_binary("dll", "win64", odd, reference)
+    assert "kernel32.dll!GetSystemCpuSetInformation" in problem and "WINDOWS_IMPORTS" in problem, problem
+    # a binary that needs more than the promised minimum is refused
+    monkeypatch.setattr(artifacts, "WINDOWS_MINIMUM", artifacts.WINDOWS_8)
+    assert artifacts.check_binary("dll", "win64", dll, reference) == [
+        "dll: needs Windows 10 (bcryptprimitives.dll!ProcessPrng), newer than the Windows 8 the README promises"
+    ]
+
+
+def test_the_readme_promises_the_windows_the_checker_holds():
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert f"x86_64 Windows {artifacts.WINDOWS_NAMES[artifacts.WINDOWS_MINIMUM].removeprefix('Windows ')} or newer" in readme
+    assert "`ProcessPrng` of `bcryptprimitives.dll`" in readme
+
+
 def test_the_fmus_have_every_platform_folder_documentation_and_sources(dist):
     built = PLATFORMS if RELEASE else {"x86_64-linux": PLATFORMS["x86_64-linux"]}
     for name, version in [("AweTurbine.fmu", 2), ("AweTurbine-fmi3.fmu", 3)]:
