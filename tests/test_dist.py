@@ -12,6 +12,7 @@ platform folder and a GLIBC symbol newer than 2.17.
 """
 
 import hashlib
+import json
 import importlib.util
 import os
 import re
@@ -159,3 +160,38 @@ def test_the_x86_64_linux_fmu_runs_a_season_equal_to_awe_run(dist, awe, tmp_path
     assert np.array_equal(r["altitude"], t["altitude_m"])
     assert_rel(r["net_power"], t["net_kw"])
     assert_rel(r["energy"][-1], t["net_kw"].sum() * TAU / 3600.0)
+
+
+def normal_dependencies(package):
+    """The names of every crate `package` links (its normal dependencies,
+    transitively), from cargo's resolve of the workspace."""
+    meta = json.loads(
+        subprocess.run(
+            ["cargo", "metadata", "--format-version", "1", "--offline", "--locked"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+    )
+    names = {p["id"]: p["name"] for p in meta["packages"]}
+    nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
+    start = next(i for i, name in names.items() if name == package)
+    seen, todo = set(), [start]
+    while todo:
+        for dep in nodes[todo.pop()]["deps"]:
+            if any(k["kind"] is None for k in dep["dep_kinds"]) and dep["pkg"] not in seen:
+                seen.add(dep["pkg"])
+                todo.append(dep["pkg"])
+    return {names[i] for i in seen}
+
+
+def test_the_fmu_links_the_science_only():
+    # The Python extension links the CLI (the wheel's `awe` program); the
+    # FMU's library must not: no argument parser, figures, progress bars or
+    # TOML in what an importer loads.
+    fmu = normal_dependencies("awe-fmu")
+    assert "awe-planner" in fmu
+    assert not fmu & {"awe-cli", "clap", "plotters", "indicatif", "toml", "pyo3"}, sorted(fmu)
+    # the cross-check: the same walk finds them in the extension
+    assert {"awe-cli", "clap", "plotters", "indicatif", "toml", "pyo3"} <= normal_dependencies("awe-python")
