@@ -67,6 +67,17 @@ pub enum ConfigError {
         /// What the valid range is.
         reason: &'static str,
     },
+    /// A parameter with one value per operating gate has another number of
+    /// values.
+    #[error("parameter `{name}` has {found} value(s); expected one per operating gate ({expected})")]
+    PerGate {
+        /// Parameter name.
+        name: &'static str,
+        /// Values given.
+        found: usize,
+        /// Operating gates.
+        expected: usize,
+    },
     /// A power table was named (`power_table`) but not read: the front end
     /// that reads parameter files reads it ([`PowerModel::resolve`]).
     #[error("parameter `power_table` = {}: the table was named but not read", path.display())]
@@ -266,10 +277,48 @@ pub mod limits {
     /// beyond any airborne system, and small enough that every power stays
     /// finite.
     pub const MAX_TABLE_POWER_KW: f64 = 1e9;
+    /// Bounds of the shear exponent `beta` (`shear_exponent`, METHOD.md
+    /// 13.1). Measured exponents lie within about `[-0.3, 1]` (a low-level
+    /// jet below the top gate, a stable night); `[-2, 2]` is far beyond, and
+    /// with gates within `[MIN_SHEAR_HEIGHT_M, MAX_ALTITUDE_M]` keeps every
+    /// extrapolated mean `X (h / h')^beta` finite.
+    pub const SHEAR_EXPONENT: (f64, f64) = (-2.0, 2.0);
+    /// Lowest operating gate of the shear forecast (m): a power law in
+    /// height has no value at the ground.
+    pub const MIN_SHEAR_HEIGHT_M: f64 = 1.0;
+    /// Largest variance `q` of the GP-KF's residual field (`gp_variance`,
+    /// m^2/s^2, METHOD.md 13.2), from 0: a variance of speeds within `[0,
+    /// MAX_SPEED_M_S]` is at most `MAX_SPEED_M_S^2 / 4`, below [`MAX_SIGMA`].
+    pub const MAX_GP_VARIANCE: f64 = MAX_SIGMA;
+    /// Bounds of the GP-KF's length over height `l_h` (`gp_length_height`,
+    /// m): from a millimetre to 10,000 km, beyond the grid search's
+    /// `64 dh` for any gate spacing within [`MAX_ALTITUDE_M`].
+    pub const GP_LENGTH_HEIGHT_M: (f64, f64) = (1e-3, 1e7);
+    /// Bounds of the GP-KF's length in time `l_t` (`gp_length_time`, in
+    /// intervals): with `rho = exp(-1 / l_t)`, from a field new every
+    /// interval (`rho = e^-100`) to one that keeps its anomaly for a million
+    /// intervals (`1 - rho^2` still exact to 1e-10).
+    pub const GP_LENGTH_TIME: (f64, f64) = (1e-2, 1e6);
+    /// Bounds of the GP-KF's measurement noise `r` (`gp_noise`, a variance
+    /// in m^2/s^2): from (1 mm/s)^2, which keeps every innovation variance
+    /// `S = P_jj + r` positive, to [`MAX_SIGMA`].
+    pub const GP_NOISE: (f64, f64) = (1e-6, MAX_SIGMA);
+    /// Largest number of operating gates of the GP-KF: its filter costs
+    /// `gates^2` per observed gate, up to `gates^3` (8e6) per interval with a
+    /// profiler, and keeps `gates^2` values per run.
+    pub const MAX_GP_GATES: usize = 200;
+    /// Largest grid of the GP-KF's hyperparameter search (points: kernels x
+    /// `l_h` x `l_t` x `r`; METHOD.md's grid has 768).
+    pub const MAX_GP_GRID_POINTS: usize = 10_000;
+    /// Largest work of the GP-KF's grid search, `points x intervals x
+    /// gates^3` (one unit per multiply-add of the filter's updates when no
+    /// covariance converges): the default record's fit is 1.3e10, about a
+    /// second; at the limit a minute or two of one core.
+    pub const MAX_GP_FIT_WORK: u64 = 200_000_000_000;
 }
 
 /// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.
-fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ConfigError> {
+pub(crate) fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ConfigError> {
     let above = if lo_open { value > lo } else { value >= lo };
     if value.is_finite() && above && value <= hi {
         Ok(())

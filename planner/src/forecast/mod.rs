@@ -1,7 +1,34 @@
-//! The persistence forecast with its Gaussian uncertainty model
-//! (METHOD.md section 4, paper eqs. 1-2): the mean is the nearest observed
-//! reading, the variance grows with the distance in gates and in intervals
-//! through the second-moment matrix `Sigma` of the record's finite differences.
+//! The forecasts (METHOD.md sections 4, 11.3 and 13): at each decision
+//! epoch, for every lead `s = 1..T` and operating gate, the mean `mu` and
+//! standard deviation `sigma` of a normal that is truncated to `[0, v_cap]`
+//! and sampled at its midpoint quantiles. Four models make the moments, one
+//! interface ([`Model`], dispatched by [`Forecaster`]) serves them all:
+//!
+//! - **persistence** (section 4, paper eqs. 1-2, [`Persistence`]): the mean
+//!   is the nearest observed reading, the variance grows with the distance
+//!   in gates and in intervals through the second-moment matrix [`Sigma`] of
+//!   the record's finite differences;
+//! - **memory** (11.3, [`Persistence`] with [`ForecastKind::Memory`]): also
+//!   every gate's last observation before the last interval ([`Memory`]);
+//! - **shear** (13.1, [`shear`]): the nearest reading extrapolated by a
+//!   power law whose exponent is fitted once, with the residuals' `Sigma_b`;
+//! - **gpkf** (13.2, [`gpkf`]): a Gaussian process over height filtered in
+//!   time, whose hyperparameters are found once by a grid search on the
+//!   likelihood, and whose filter each run keeps.
+//!
+//! The fits ([`fit`], [`Fitted`]) are plain values shared by every run; the
+//! per-run state ([`Model::State`]) is what each run keeps between epochs.
+//! [`skill`] scores the forecasts (13.3). Every model's moments are sampled
+//! by the same code ([`Sampler`], [`Persistence::forecast_from`]).
+
+mod error;
+pub mod gpkf;
+mod model;
+pub mod shear;
+pub mod skill;
+
+pub use error::FitError;
+pub use model::{fit, Fitted, ForecastModel, Forecaster, Model, RunState};
 
 use crate::config::Params;
 use crate::record::Wind;
@@ -55,13 +82,20 @@ pub struct SigmaSums {
 impl SigmaSums {
     /// The running sums over every `(k, i)` of the record.
     pub fn new(wind: &Wind) -> SigmaSums {
+        SigmaSums::of_height_differences(wind, |k, i| wind.at(k, i + 1) - wind.at(k, i))
+    }
+
+    /// The running sums with `D_h` at `(k, i)` given by `dh(k, i)` (`D_t`
+    /// unchanged): section 4's with `X_k(h_{i+1}) - X_k(h_i)`, 13.1's
+    /// `Sigma_b` with the shear residual.
+    pub(crate) fn of_height_differences(wind: &Wind, height_difference: impl Fn(usize, usize) -> f64) -> SigmaSums {
         let (mut hh, mut ht, mut tt, mut m) = (0.0, 0.0, 0.0, 0usize);
         let k_count = wind.intervals();
         let mut after = Vec::with_capacity(k_count.saturating_sub(1));
         for k in 0..k_count.saturating_sub(1) {
             for i in 0..wind.n.saturating_sub(1) {
                 let x = wind.at(k, i);
-                let dh = wind.at(k, i + 1) - x;
+                let dh = height_difference(k, i);
                 let dt = wind.at(k + 1, i) - x;
                 if dh.is_finite() && dt.is_finite() {
                     hh += dh * dh;
@@ -442,32 +476,7 @@ impl Persistence {
     /// variance of `sources`; samples already drawn for the same `(mu,
     /// sigma)` are copied from `cache`, and new ones stored there.
     pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        let n = self.probs.len();
-        let gates = sources.len() / self.leads.max(1);
-        let mut mean = Vec::with_capacity(sources.len());
-        let mut std = Vec::with_capacity(sources.len());
-        let mut offsets = Vec::with_capacity(sources.len());
-        let (map, store) = cache.parts_mut();
-        for src in sources {
-            let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
-            let key = (mu.to_bits(), sd.to_bits());
-            let at = match map.get(&key) {
-                Some(&at) => at,
-                None => {
-                    // Drawn into the cache's store, which the forecast reads.
-                    let at = store.len();
-                    store.resize(at + n, 0.0);
-                    TruncNormal { mu, sigma: sd, lo: 0.0, hi: self.v_cap }
-                        .quantiles_into(&self.probs, &mut store[at..]);
-                    map.insert(key, at);
-                    at
-                }
-            };
-            offsets.push(at);
-            mean.push(mu);
-            std.push(sd);
-        }
-        Forecast { leads: self.leads, gates, n, mean, std, at: offsets, store: Arc::clone(&cache.store) }
+        draw(self.leads, self.v_cap, &self.probs, sources, cache)
     }
 
     /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
@@ -507,6 +516,71 @@ impl Persistence {
         }
         let at = (0..cells).map(|c| c * n).collect();
         Forecast { leads: self.leads, gates, n, mean, std, at, store: Arc::new(samples) }
+    }
+}
+
+/// Section 4's samples for every lead and gate of `sources` (lead outer):
+/// the truncated normal's midpoint quantiles at `probs` on `[0, v_cap]`,
+/// with standard deviation `sqrt(max(variance, 0))`; samples already drawn
+/// for the same `(mu, sigma)` are read from `cache`, new ones stored there.
+/// Every model's forecast is sampled here ([`Persistence::forecast_from`],
+/// [`Sampler::forecast_from`]).
+fn draw(leads: usize, v_cap: f64, probs: &[f64], sources: &[Source], cache: &mut SampleCache) -> Forecast {
+    let n = probs.len();
+    let gates = sources.len() / leads.max(1);
+    let mut mean = Vec::with_capacity(sources.len());
+    let mut std = Vec::with_capacity(sources.len());
+    let mut offsets = Vec::with_capacity(sources.len());
+    let (map, store) = cache.parts_mut();
+    for src in sources {
+        let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
+        let key = (mu.to_bits(), sd.to_bits());
+        let at = match map.get(&key) {
+            Some(&at) => at,
+            None => {
+                // Drawn into the cache's store, which the forecast reads.
+                let at = store.len();
+                store.resize(at + n, 0.0);
+                TruncNormal { mu, sigma: sd, lo: 0.0, hi: v_cap }.quantiles_into(probs, &mut store[at..]);
+                map.insert(key, at);
+                at
+            }
+        };
+        offsets.push(at);
+        mean.push(mu);
+        std.push(sd);
+    }
+    Forecast { leads, gates, n, mean, std, at: offsets, store: Arc::clone(&cache.store) }
+}
+
+/// The sampling every forecast model shares (METHOD.md 4 and 13): the
+/// normal of each lead and gate's `(mu, sigma)` truncated to `[0, v_cap]`,
+/// at the `n` midpoint probabilities `(q - 1/2) / n`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sampler {
+    /// Horizon `T`.
+    pub leads: usize,
+    /// Truncation bound `v_cap` (m/s).
+    pub v_cap: f64,
+    probs: Vec<f64>,
+}
+
+impl Sampler {
+    /// The sampler of `params` (horizon, `v_cap`, samples).
+    pub fn new(params: &Params) -> Sampler {
+        Sampler { leads: params.horizon, v_cap: params.v_cap, probs: midpoints(params.samples) }
+    }
+
+    /// Samples per forecast `n`.
+    pub fn samples(&self) -> usize {
+        self.probs.len()
+    }
+
+    /// The forecast of `sources` (lead outer, as [`Model::sources_into`]
+    /// writes them), sampled through `cache` as
+    /// [`Persistence::forecast_from`] samples.
+    pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
+        draw(self.leads, self.v_cap, &self.probs, sources, cache)
     }
 }
 
