@@ -19,7 +19,7 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 
-# The section headings of the method specification (sections 1-12), as the
+# The section headings of the method specification (sections 1-13), as the
 # specification words them: the chapter must keep every one.
 METHOD_HEADINGS = [
     "## 1. Grid, time, units",
@@ -38,6 +38,11 @@ METHOD_HEADINGS = [
     "### 11.3 Memory-aware persistence (`forecast = memory`)",
     "### 11.4 Uncertainty: paired day-block bootstrap",
     "## 12. Beyond the paper: the turbine's power as a table (option; default keeps section 2)",
+    "## 13. Beyond the paper: statistical forecasts (option `forecast = shear | gpkf`; default keeps section 4)",
+    "### 13.1 Shear (`forecast = shear`): power-law extrapolation",
+    "### 13.2 GP-KF (`forecast = gpkf`): a Gaussian process over height, filtered in time",
+    "### 13.3 Forecast skill",
+    "### 13.4 A study of several forecasts",
 ]
 
 
