@@ -298,7 +298,7 @@ fn the_interface_is_each_model_used_directly() {
 }
 
 #[test]
-fn fitted_values_round_trip_through_json_under_their_parameter_names() {
+fn fitted_values_round_trip_through_json_and_toml_under_their_parameter_names() {
     let (heights, wind) = default_wind();
     let part = Wind { x: wind.x[..200 * wind.n].to_vec(), n: wind.n };
     for model in [ForecastModel::Shear, ForecastModel::Gpkf] {
@@ -313,6 +313,10 @@ fn fitted_values_round_trip_through_json_under_their_parameter_names() {
             assert!(text.contains(&format!("\"{name}\":")), "{name} in {text}");
         }
         assert_eq!(serde_json::from_str::<Fitted>(&text).unwrap(), f);
+        // As a parameter file (`awe fit` prints TOML): the same values back.
+        let text = toml::to_string(&f).unwrap();
+        assert!(text.contains(&format!("forecast = \"{model}\"")), "{text}");
+        assert_eq!(toml::from_str::<Fitted>(&text).unwrap(), f, "{text}");
     }
 }
 

@@ -86,8 +86,8 @@ pub trait Model {
     /// unobserved ones unread), into `out`: every lead's [`Source`] at
     /// every gate, lead outer (`out[(s - 1) * N + i]`). `sigma` is the
     /// epoch's `Sigma` under 11.2 (`Sigma_b` for shear); `None`: the
-    /// model's own. Allocates nothing once `out` has its capacity (but
-    /// for the memory's candidate lists).
+    /// model's own. Shear and GP-KF allocate nothing once `out` has its
+    /// capacity; persistence and memory build their sources as before.
     fn sources_into(
         &self,
         state: &Self::State,
