@@ -4,8 +4,8 @@
 //! The residual field `f_k = X_k - M` over the `N` operating gates follows
 //! `f_{k+1} = rho f_k + w_k`, `w_k ~ Normal(0, (1 - rho^2) C)`, `rho = exp(-1
 //! / l_t)`, with the stationary covariance over height `C_ij = q k(|h_i -
-//! h_j|)` ([`Kernel`]); observing gate `j` gives `y = X_k(h_j) - M_j = f_k[j]
-//! + e`, `e ~ Normal(0, r)`. Each run keeps its own [`GpFilter`] (the mean
+//! h_j|)` ([`Kernel`]); observing gate `j` gives `y = X_k(h_j) - M_j =
+//! f_k[j] + e`, `e ~ Normal(0, r)`. Each run keeps its own [`GpFilter`] (the mean
 //! `m` and covariance `P` of `f` given what its sensor saw), started at the
 //! first evaluated interval with `m = 0`, `P = C`; the fitted values
 //! ([`GpFit`]: `M`, `q`, the kernel, `l_h`, `l_t`, `r`) are found once by
@@ -110,11 +110,6 @@ impl GpFit {
         within("gp_length_time", self.gp_length_time, GP_LENGTH_TIME.0, false, GP_LENGTH_TIME.1)?;
         within("gp_noise", self.gp_noise, GP_NOISE.0, false, GP_NOISE.1)?;
         Ok(())
-    }
-
-    /// `rho = exp(-1 / l_t)`.
-    pub fn rho(&self) -> f64 {
-        libm::exp(-1.0 / self.gp_length_time)
     }
 }
 

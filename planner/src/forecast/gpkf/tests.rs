@@ -83,8 +83,7 @@ fn a_saved_state_restores_the_same_filter() {
         let row: Vec<f64> = (0..6).map(|i| 4.0 + ((t * 3 + i) % 5) as f64).collect();
         g.observe(&mut f, (t * 2) % 6, &row);
     }
-    let state = g.filter_state_round_trip(&f);
-    assert_eq!(state, f);
+    assert_eq!(g.restore(&f.state()).unwrap(), f);
     let json = serde_json::to_string(&f.state()).unwrap();
     let back: FilterState = serde_json::from_str(&json).unwrap();
     assert_eq!(g.restore(&back).unwrap(), f);
@@ -95,13 +94,6 @@ fn a_saved_state_restores_the_same_filter() {
     g.observe(&mut a, 3, &row);
     g.observe(&mut b, 3, &row);
     assert_eq!(a, b);
-}
-
-impl Gpkf {
-    /// The filter restored from its own state.
-    fn filter_state_round_trip(&self, f: &GpFilter) -> GpFilter {
-        self.restore(&f.state()).unwrap()
-    }
 }
 
 #[test]
