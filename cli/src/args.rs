@@ -2,6 +2,7 @@
 //! subcommands. The binary only parses, calls the library and prints.
 
 use crate::config_file::{self, ConfigFileError};
+use clap::builder::TypedValueParser as _;
 use clap::Args;
 use planner::config::{ConfigError, Params};
 use planner::evaluation::{Evaluation, SigmaMode};
@@ -201,9 +202,10 @@ pub struct ParamArgs {
     pub h_start: Option<f64>,
     /// The generated power as a table P_gen(v, h) (CSV: header `v_m_s`
     /// then heights in m; one row per wind speed in m/s; kW) instead of
-    /// the paper's k1 min(v_r, v)^3 (METHOD.md 12) [paper; or the config
-    /// file's `power_table`].
-    #[arg(long, value_name = "FILE")]
+    /// the paper's k1 min(v_r, v)^3 (METHOD.md 12); `--power-table ""`:
+    /// the paper's model [paper; or the config file's `power_table`].
+    // An empty value is allowed (clap's path parser refuses it): no table.
+    #[arg(long, value_name = "FILE", value_parser = clap::builder::OsStringValueParser::new().map(PathBuf::from))]
     pub power_table: Option<PathBuf>,
     /// Horizon solver.
     #[arg(long, default_value = "dp")]

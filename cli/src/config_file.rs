@@ -5,30 +5,22 @@
 //! names a power table (METHOD.md 12) relative to the file's folder.
 
 use planner::config::limits;
+use planner::files::FileError;
 use planner::power::PowerTableError;
 use planner::{ConfigError, Grid, Params};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// Why a parameter file was refused.
 #[derive(Debug, Error)]
 pub enum ConfigFileError {
-    /// The file could not be read.
-    #[error("config file {}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What the system said.
+    /// The file was not read: not there, not a regular file, or larger
+    /// than [`limits::MAX_CONFIG_BYTES`] ([`planner::files`]).
+    #[error("config file {source}")]
+    File {
+        /// Why, with the file.
         #[source]
-        source: std::io::Error,
-    },
-    /// The file is larger than [`limits::MAX_CONFIG_BYTES`].
-    #[error("config file {name}: larger than the limit of {limit} bytes (MAX_CONFIG_BYTES)")]
-    TooLarge {
-        /// The file.
-        name: String,
-        /// The limit (bytes).
-        limit: u64,
+        source: FileError,
     },
     /// The bytes are not UTF-8 text.
     #[error("config file {name}: not UTF-8 text: {source}")]
@@ -86,17 +78,12 @@ pub enum ConfigFileError {
 }
 
 /// Reads a parameter file (TOML when the extension is `.toml` in any case,
-/// else JSON); at most [`limits::MAX_CONFIG_BYTES`] are read.
+/// else JSON): a regular file of at most [`limits::MAX_CONFIG_BYTES`], checked
+/// before it is opened ([`planner::files::read_regular`]).
 pub fn read(path: &Path) -> Result<Params, ConfigFileError> {
-    use std::io::Read as _;
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(limits::MAX_CONFIG_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|source| ConfigFileError::Io { path: path.to_path_buf(), source })?;
+    let bytes = planner::files::read_regular(path, limits::MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
+        .map_err(|source| ConfigFileError::File { source })?;
     let name = path.display().to_string();
-    if bytes.len() as u64 > limits::MAX_CONFIG_BYTES {
-        return Err(ConfigFileError::TooLarge { name, limit: limits::MAX_CONFIG_BYTES });
-    }
     let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     let base = path.parent().unwrap_or(Path::new(""));
     parse(&name, &bytes, toml, Some(base))

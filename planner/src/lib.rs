@@ -10,8 +10,9 @@
 //! paired day-block [`bootstrap`]), and the runs that produce reports: the
 //! study ([`study`]), the planner
 //! comparison ([`compare`]) and the scaling study ([`scale`]). It reads no
-//! file but the wind records and writes none (long runs can be stopped
-//! early through [`cancel`]): the front end (`awe-cli`), the
+//! file but the wind records and the power tables, each through the one
+//! check of a file's kind and size ([`files`]), and writes none (long runs
+//! can be stopped early through [`cancel`]): the front end (`awe-cli`), the
 //! FMU (`awe-fmu`) and other callers do their own input and output.
 
 pub mod bootstrap;
@@ -19,6 +20,7 @@ pub mod cancel;
 pub mod compare;
 pub mod config;
 pub mod evaluation;
+pub mod files;
 mod floatkey;
 pub mod forecast;
 pub mod grid;

@@ -22,9 +22,8 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sha2::{Digest, Sha256};
-use std::io::Read as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
@@ -44,6 +43,7 @@ fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usiz
     use RustRecordError as E;
     match e {
         E::Io { path, .. } | E::Empty { path, .. } | E::NoInterval { path, .. } => (Some(path.clone()), None, None),
+        E::File(f) => (Some(f.path().to_path_buf()), None, None),
         E::UnknownFormat { path, line, column, .. }
         | E::BadHeader { path, line, column, .. }
         | E::Ragged { path, line, column, .. }
@@ -291,36 +291,6 @@ impl Record {
     }
 }
 
-/// The bytes of a regular file, as `planner::record::read_file` reads them
-/// (at most `MAX_RECORD_BYTES`), refusing anything else (a FIFO, a device, a
-/// directory, a socket) with a message that says so: opening a FIFO blocks
-/// until a writer comes and a read from one cannot be interrupted, so the
-/// file is opened without blocking and checked before a byte is read.
-fn read_regular_file(path: &Path) -> Result<Vec<u8>, RustRecordError> {
-    let io = |source| RustRecordError::Io { path: path.to_path_buf(), source };
-    let mut open = std::fs::OpenOptions::new();
-    open.read(true);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        open.custom_flags(libc::O_NONBLOCK);
-    }
-    let file = open.open(path).map_err(io)?;
-    let kind = file.metadata().map_err(io)?.file_type();
-    if !kind.is_file() {
-        let what = if kind.is_dir() { "a directory" } else { "not a regular file (a FIFO, device or socket)" };
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{what}; awe.read_record reads regular files only (copy the data into a file first)"),
-        )));
-    }
-    // One byte over the limit is enough for `read_bytes` to refuse the file
-    // with the planner's own message.
-    let mut bytes = Vec::new();
-    file.take(MAX_RECORD_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
-    Ok(bytes)
-}
-
 /// Reads a record file (format detected by content); `None`: the embedded default season.
 #[pyfunction]
 #[pyo3(signature = (path=None, fill=false, resample=None))]
@@ -340,7 +310,7 @@ fn read_record(py: Python<'_>, path: Option<PathBuf>, fill: bool, resample: Opti
                 Ok(Record { inner: r, sha256: planner::record::DEFAULT_RECORD_SHA256.to_string() })
             }
             Some(p) => {
-                let bytes = read_regular_file(p)?;
+                let bytes = planner::record::read_file(p)?;
                 let (r, _) = read_bytes(p, &bytes, &opts)?;
                 Ok(Record { inner: r, sha256: sha256(&bytes) })
             }

@@ -8,6 +8,7 @@ use crate::controller::{self, Controller, ControllerKind, Motion, Sensor};
 use crate::variables::{self as var, Id, GATES};
 use planner::config::check_sigma;
 use planner::config::limits::MAX_TABLE_BYTES;
+use planner::files;
 use planner::num::Num;
 use planner::power::{PowerModel, PowerTable};
 use planner::{Grid, Params};
@@ -105,47 +106,61 @@ impl Model {
 
 impl Model {
     /// Where the `power_table` parameter `given` is read from: as given when
-    /// absolute; else the file of that name in the FMU's resources folder
-    /// when there is one; else relative to the working directory.
-    fn table_path(&self, given: &str) -> PathBuf {
+    /// absolute; a relative name (without `..`) inside the FMU's resources
+    /// folder when the instance has one, resolved through symlinks and
+    /// refused when it resolves outside the folder; relative to the working
+    /// directory when the importer gave no resources folder.
+    fn table_path(&self, given: &str) -> Result<PathBuf, String> {
+        use std::path::Component;
         let p = Path::new(given);
         if p.is_absolute() {
-            return p.to_path_buf();
+            return Ok(p.to_path_buf());
         }
-        match &self.resources {
-            Some(dir) if dir.join(p).is_file() => dir.join(p),
-            _ => p.to_path_buf(),
+        if !p.components().all(|c| matches!(c, Component::Normal(_) | Component::CurDir)) {
+            return Err("a relative name may not contain `..` (it names a file inside the FMU's resources \
+                        folder); give an absolute path for a file elsewhere"
+                .into());
         }
+        let Some(dir) = &self.resources else {
+            return Ok(p.to_path_buf());
+        };
+        let candidate = dir.join(p);
+        let io = |what: &Path, e: std::io::Error| format!("{}: {e}", what.display());
+        let root = dir.canonicalize().map_err(|e| io(dir, e))?;
+        let real = candidate.canonicalize().map_err(|e| io(&candidate, e))?;
+        if !real.starts_with(&root) {
+            return Err(format!(
+                "{} resolves outside the FMU's resources folder {} (a symbolic link out of it); \
+                 give the file's absolute path to read it",
+                candidate.display(),
+                root.display()
+            ));
+        }
+        Ok(real)
     }
 
     /// Reads and checks the table the `power_table` parameter names (none
-    /// when it is empty): a regular file (a FIFO or a device is refused from
-    /// its metadata, before it could block the host) of at most
-    /// `MAX_TABLE_BYTES`, parsed as METHOD.md section 12 specifies; an error
+    /// when it is empty, the paper's power model): a regular file of at most
+    /// `MAX_TABLE_BYTES`, checked before it is opened (a FIFO or a device
+    /// is refused from its metadata, before it could block the host;
+    /// `planner::files`), parsed as METHOD.md section 12 specifies; an error
     /// names the file, and the line and column of a bad cell.
     pub(super) fn load_table(&self) -> Result<Option<LoadedTable>, ModelError> {
-        use std::io::Read as _;
         let given = &self.strings[var::offset(Id::PowerTable)];
         if given.is_empty() {
             return Ok(None);
         }
-        let path = self.table_path(given);
         let refuse = |why: String| {
             let looked = match &self.resources {
                 Some(dir) if !Path::new(given).is_absolute() => {
-                    format!(" (looked for in the FMU's resources folder {} and as given)", dir.display())
+                    format!(" (a relative name is looked for in the FMU's resources folder {})", dir.display())
                 }
                 _ => String::new(),
             };
-            ModelError(format!("invalid parameter: power_table = \"{given}\": {}: {why}{looked}", path.display()))
+            ModelError(format!("invalid parameter: power_table = {given:?}: {why}{looked}"))
         };
-        let meta = std::fs::metadata(&path).map_err(|e| refuse(e.to_string()))?;
-        if !meta.is_file() {
-            return Err(refuse("not a regular file".into()));
-        }
-        let mut bytes = Vec::new();
-        std::fs::File::open(&path)
-            .and_then(|f| f.take(MAX_TABLE_BYTES + 1).read_to_end(&mut bytes))
+        let path = self.table_path(given).map_err(refuse)?;
+        let bytes = files::read_regular(&path, MAX_TABLE_BYTES, "limits::MAX_TABLE_BYTES")
             .map_err(|e| refuse(e.to_string()))?;
         let t = LoadedTable::parse(given, bytes)
             .map_err(|e| ModelError(format!("invalid parameter: power_table (read from {}): {e}", path.display())))?;

@@ -36,7 +36,8 @@ impl Power {
 /// Where the generated power `p1` comes from.
 ///
 /// In parameter files and in the `params` of reports it is the key
-/// `power_table`: absent for the paper's model, else the table's path.
+/// `power_table`: absent (or empty in a parameter file) for the paper's
+/// model, else the table's path.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum PowerModel {
     /// METHOD.md section 2: `k1 min(v_r, v)^3`.
@@ -84,8 +85,14 @@ impl PowerModel {
         }
     }
 
-    /// A table model read from `path`.
+    /// A table model read from `path`; the empty path names no table: the
+    /// paper's model, as an empty `power_table` does everywhere (the CLI's
+    /// `--power-table ""`, a parameter file, Python, a sweep, the FMU).
     pub fn read(path: impl AsRef<Path>) -> Result<PowerModel, PowerTableError> {
+        let path = path.as_ref();
+        if path.as_os_str().is_empty() {
+            return Ok(PowerModel::Paper);
+        }
         Ok(PowerModel::Table(Arc::new(PowerTable::read(path)?)))
     }
 
@@ -130,9 +137,11 @@ impl Serialize for PowerModel {
 }
 
 impl<'de> Deserialize<'de> for PowerModel {
-    /// A path (the table is read later, [`PowerModel::resolve`]).
+    /// A path (the table is read later, [`PowerModel::resolve`]); the empty
+    /// path is the paper's model.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        Ok(PowerModel::Unread(PathBuf::deserialize(d)?))
+        let path = PathBuf::deserialize(d)?;
+        Ok(if path.as_os_str().is_empty() { PowerModel::Paper } else { PowerModel::Unread(path) })
     }
 }
 
@@ -215,6 +224,18 @@ pub fn net_at_hold(p1: f64, hold: f64, v: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_empty_table_name_is_the_papers_model() {
+        assert_eq!(PowerModel::read("").unwrap(), PowerModel::Paper);
+        let p: Params = serde_json::from_str(r#"{"power_table": ""}"#).unwrap();
+        assert_eq!(p.power, PowerModel::Paper);
+        assert_eq!(p.power.clone().resolve(Path::new("/nonexistent")).unwrap(), PowerModel::Paper);
+        p.validate().unwrap();
+        // A name is a table to read.
+        let p: Params = serde_json::from_str(r#"{"power_table": "kite.csv"}"#).unwrap();
+        assert_eq!(p.power, PowerModel::Unread("kite.csv".into()));
+    }
 
     #[test]
     fn hand_checked_values() {

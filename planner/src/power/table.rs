@@ -15,13 +15,14 @@
 use crate::config::limits::{
     MAX_ALTITUDE_M, MAX_SPEED_M_S, MAX_TABLE_BYTES, MAX_TABLE_HEIGHTS, MAX_TABLE_POWER_KW, MAX_TABLE_SPEEDS,
 };
+use crate::files::{self, FileError};
 use crate::num::Num;
 use crate::record::csvfmt::Rows;
-use crate::record::error::excerpt;
+use crate::record::error::{excerpt, token};
 use crate::record::RecordError;
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// The first header field of a table.
@@ -30,14 +31,13 @@ pub const SPEED_COLUMN: &str = "v_m_s";
 /// Why a power table was refused.
 #[derive(Debug, Error)]
 pub enum PowerTableError {
-    /// The file could not be opened or read.
-    #[error("power table {}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The operating system's error.
+    /// The file was not read: not there, not a regular file, or larger
+    /// than [`MAX_TABLE_BYTES`] ([`files`]).
+    #[error("power table {source}")]
+    File {
+        /// Why, with the file.
         #[source]
-        source: std::io::Error,
+        source: FileError,
     },
     /// The file is larger than [`MAX_TABLE_BYTES`].
     #[error("power table {name}: larger than the limit of {limit} bytes (limits::MAX_TABLE_BYTES)")]
@@ -377,7 +377,7 @@ impl PowerTable {
                 name: path.to_string(),
                 line: hl,
                 column: 1,
-                text: excerpt(first),
+                text: token(first),
                 reason: "expected `v_m_s` as the first column (the wind speed in m/s)",
             });
         }
@@ -427,14 +427,12 @@ impl PowerTable {
         })
     }
 
-    /// Reads a table file (at most [`MAX_TABLE_BYTES`] are read).
+    /// Reads a table file: a regular file of at most [`MAX_TABLE_BYTES`],
+    /// checked before it is opened ([`files::read_regular`]).
     pub fn read(path: impl AsRef<Path>) -> Result<PowerTable, PowerTableError> {
-        use std::io::Read as _;
         let path = path.as_ref();
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(MAX_TABLE_BYTES + 1).read_to_end(&mut bytes))
-            .map_err(|source| PowerTableError::Io { path: path.to_path_buf(), source })?;
+        let bytes = files::read_regular(path, MAX_TABLE_BYTES, "limits::MAX_TABLE_BYTES")
+            .map_err(|source| PowerTableError::File { source })?;
         PowerTable::parse(&path.display().to_string(), &bytes)
     }
 
@@ -683,6 +681,47 @@ mod tests {
         assert!(e.to_string().contains("t.csv:3:1: byte 0xFF"), "{e}");
         let e = PowerTable::read("/nonexistent/kite.csv").unwrap_err();
         assert!(e.to_string().starts_with("power table /nonexistent/kite.csv: "), "{e}");
+    }
+
+    #[test]
+    fn a_file_that_is_no_table_has_a_word_quoted_not_a_line() {
+        // The first line of /etc/passwd, as a table named by mistake.
+        let e = PowerTable::parse("passwd", b"root:x:0:0:root:/root:/bin/bash\nbin:x:1:1::/:\n").unwrap_err();
+        assert!(
+            matches!(&e, PowerTableError::BadHeader { line: 1, column: 1, text, .. } if text == "root\u{2026}"),
+            "{e}"
+        );
+        assert!(!e.to_string().contains("x:0"), "{e}");
+        // At most TOKEN_CHARS characters of a long word, control characters never.
+        let e = PowerTable::parse("t", format!("{}\n", "w".repeat(100)).as_bytes()).unwrap_err();
+        let quoted = format!("`{}\u{2026}`", "w".repeat(crate::record::TOKEN_CHARS));
+        assert!(e.to_string().contains(&quoted), "{e}");
+        let e = PowerTable::parse("t", b"speed\x1b[2J,100\n").unwrap_err();
+        assert!(e.to_string().contains("`speed\u{2026}`"), "{e}");
+        // A file that is a table has its bad cells quoted as before.
+        let e = PowerTable::parse("t", b"v_m_s,100\n0,1\n1,abc def\n").unwrap_err();
+        assert!(e.to_string().contains("bad value `abc def`"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn special_files_are_refused_before_they_are_opened() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("kite.csv");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        for (path, kind) in
+            [(fifo.as_path(), "a FIFO"), (Path::new("/dev/zero"), "a device"), (dir.path(), "a directory")]
+        {
+            let e = PowerTable::read(path).unwrap_err();
+            assert!(matches!(e, PowerTableError::File { source: FileError::NotRegular { .. } }), "{e}");
+            let want = format!("power table {}: {kind}, not a regular file", path.display());
+            assert!(e.to_string().starts_with(&want), "{e}");
+        }
+        let big = dir.path().join("big.csv");
+        std::fs::write(&big, vec![b'#'; MAX_TABLE_BYTES as usize + 1]).unwrap();
+        let e = PowerTable::read(&big).unwrap_err();
+        assert!(matches!(e, PowerTableError::File { source: FileError::TooLarge { .. } }), "{e}");
+        assert!(e.to_string().ends_with("1048577 exceeds the limit of 1048576 (limits::MAX_TABLE_BYTES)"), "{e}");
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! with `#` are comments and blank lines are skipped.
 
 use super::assemble::{bad_value, finish, parse_height, parse_speed, push_sample, time_in_range, Sample};
-use super::error::{excerpt, RecordError};
+use super::error::{excerpt, token, RecordError};
 use super::options::{Format, ReadOptions, ReadReport};
 use super::time::{format_iso, looks_like_epoch, parse_time};
 use super::Record;
@@ -223,7 +223,7 @@ fn expect_time_column(path: &Path, line: usize, header: &[&str]) -> Result<(), R
         path: path.into(),
         line,
         column: 1,
-        text: excerpt(first),
+        text: token(first),
         reason: "expected `time` as the first column".into(),
     })
 }

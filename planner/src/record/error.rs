@@ -5,6 +5,7 @@
 //! terminals turn into links. A column is a field number: the comma-separated
 //! field of a CSV line, or the whitespace-separated field of a PSL line.
 
+use crate::files::FileError;
 use crate::num::Num;
 use std::path::PathBuf;
 use thiserror::Error;
@@ -12,6 +13,10 @@ use thiserror::Error;
 /// Longest excerpt of a file quoted in a message (characters); longer text
 /// is cut there and ends with an ellipsis.
 pub const EXCERPT_CHARS: usize = 40;
+
+/// Longest token quoted from the first field of a file that may be no
+/// record or table at all (characters): see [`token`].
+pub const TOKEN_CHARS: usize = 16;
 
 /// Why a wind record could not be read, checked or written.
 #[derive(Debug, Error)]
@@ -24,6 +29,10 @@ pub enum RecordError {
         /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file was not read: not a regular file, too large, or not there
+    /// ([`crate::files`]).
+    #[error(transparent)]
+    File(#[from] FileError),
     /// The file holds no data.
     #[error("{}: {reason}", path.display())]
     Empty {
@@ -256,6 +265,24 @@ pub(crate) fn excerpt(text: &str) -> String {
         } else {
             out.push(c);
         }
+    }
+    out
+}
+
+/// The start of the first field of a file that is not what it was read as
+/// (a header that is no record's or table's), as a message quotes it: at
+/// most [`TOKEN_CHARS`] letters, digits and `_ - . +`, cut at the first
+/// other character with an ellipsis. A file named by mistake
+/// (`/etc/passwd` as a power table) never has a line quoted, only a word
+/// (`root…`).
+pub(crate) fn token(text: &str) -> String {
+    let mut out = String::new();
+    for (n, c) in text.chars().enumerate() {
+        if n == TOKEN_CHARS || !(c.is_alphanumeric() || "_-.+".contains(c)) {
+            out.push('\u{2026}');
+            break;
+        }
+        out.push(c);
     }
     out
 }

@@ -27,7 +27,7 @@ mod time;
 
 pub use arrays::{check_array_size, from_arrays};
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
-pub use error::{RecordError, EXCERPT_CHARS};
+pub use error::{RecordError, EXCERPT_CHARS, TOKEN_CHARS};
 pub use options::{Format, ReadOptions, ReadReport};
 pub use psl::parse_psl;
 pub use read::{detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv};

@@ -1,11 +1,11 @@
 //! Reading a record from a file whose format is detected by content, and the
 //! options and report shared by every reader.
 
-use super::error::{excerpt, RecordError};
+use super::error::{token, RecordError};
 use super::options::{Format, ReadOptions, ReadReport};
 use super::{csvfmt, psl, Record};
 use crate::config::limits::MAX_RECORD_BYTES;
-use std::io::Read as _;
+use crate::files;
 use std::path::Path;
 
 /// Detects the format from the first lines: a PSL file has a `WINDS` line
@@ -57,7 +57,7 @@ impl Record {
                     path: path.to_path_buf(),
                     line: n + 1,
                     column: 1,
-                    text: excerpt(line.trim()),
+                    text: token(line.trim()),
                 })
             }
         }
@@ -158,16 +158,11 @@ fn too_large(path: &Path, len: usize) -> RecordError {
     }
 }
 
-/// The bytes of a file, refusing more than [`MAX_RECORD_BYTES`] while
-/// reading (so a device such as `/dev/zero` is refused, not read forever).
+/// The bytes of a record file: a regular file of at most
+/// [`MAX_RECORD_BYTES`], checked before it is opened ([`files::read_regular`]),
+/// so that a FIFO or a device such as `/dev/zero` is refused at once.
 pub fn read_file(path: &Path) -> Result<Vec<u8>, RecordError> {
-    let io = |source| RecordError::Io { path: path.to_path_buf(), source };
-    let mut bytes = Vec::new();
-    std::fs::File::open(path).and_then(|f| f.take(MAX_RECORD_BYTES + 1).read_to_end(&mut bytes)).map_err(io)?;
-    if bytes.len() as u64 > MAX_RECORD_BYTES {
-        return Err(too_large(path, bytes.len()));
-    }
-    Ok(bytes)
+    Ok(files::read_regular(path, MAX_RECORD_BYTES, "MAX_RECORD_BYTES")?)
 }
 
 fn read_text(path: &Path) -> Result<String, RecordError> {
@@ -198,9 +193,40 @@ mod tests {
     }
 
     #[test]
+    fn a_file_that_is_no_record_has_a_word_quoted_not_a_line() {
+        let e = Record::parse("root:x:0:0:root:/root:/bin/bash\n", "passwd", &ReadOptions::default()).unwrap_err();
+        assert!(
+            matches!(&e, RecordError::UnknownFormat { line: 1, column: 1, text, .. } if text == "root\u{2026}"),
+            "{e}"
+        );
+        assert!(!e.to_string().contains("x:0"), "{e}");
+        let e = read_wide_csv_text("date time:0:1,150\n0,1\n");
+        assert!(matches!(&e, RecordError::BadHeader { column: 1, text, .. } if text == "date\u{2026}"), "{e}");
+    }
+
+    fn read_wide_csv_text(text: &str) -> RecordError {
+        csvfmt::parse_wide_csv(text, Path::new("w.csv"), &ReadOptions::default()).unwrap_err()
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn special_files_are_refused_before_they_are_opened() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("wind.csv");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        for (path, kind) in
+            [(fifo.as_path(), "a FIFO"), (Path::new("/dev/zero"), "a device"), (dir.path(), "a directory")]
+        {
+            let e = Record::read(path, &ReadOptions::default()).unwrap_err();
+            assert!(matches!(e, RecordError::File(files::FileError::NotRegular { .. })), "{e}");
+            assert!(e.to_string().starts_with(&format!("{}: {kind}, not a regular file", path.display())), "{e}");
+        }
+    }
+
+    #[test]
     fn io_error_names_file() {
         let e = Record::read("/nonexistent/wind.csv", &ReadOptions::default()).unwrap_err();
-        assert!(matches!(e, RecordError::Io { .. }));
+        assert!(matches!(e, RecordError::File(files::FileError::Io { .. })));
         assert!(e.to_string().starts_with("/nonexistent/wind.csv: "), "{e}");
     }
 }
