@@ -202,6 +202,68 @@ def test_a_bare_name_is_read_from_the_resources_folder(
         b.free()
 
 
+NAMES_CHILD = r"""
+import json, sys
+sys.path.insert(0, {tests!r})
+from fmpy import read_model_description
+from fmuhelp import {cls} as cls
+md = read_model_description({unzipdir!r})
+out = {{}}
+for name in {names!r}:
+    s = cls({unzipdir!r}, md, "names")
+    try:
+        s.init({{"power_table": name}})
+        out[name] = None
+    except Exception:
+        messages = s.log.messages if hasattr(s, "log") else s.messages
+        out[name] = "\n".join(m[-1] for m in messages)
+    finally:
+        s.free()
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_a_relative_name_stays_in_resources_and_special_files_are_refused(unzipdir, unzipdir3, table, tmp_path, version):
+    """A relative name resolves inside the FMU's resources folder (no `..`,
+    no symlink out); an absolute path is read as given; a FIFO or a device
+    is refused before it is opened (in a child process with a deadline, so
+    a regression that blocks in open() fails instead of hanging); a file
+    that is no table has a word quoted, never a line."""
+    import os
+
+    copy = tmp_path / "fmu"
+    shutil.copytree(unzipdir if version == 2 else unzipdir3, copy)
+    resources = copy / "resources"
+    resources.mkdir(exist_ok=True)
+    shutil.copy(table, resources / "kite.csv")
+    secret = shutil.copy(table, tmp_path / "secret.csv")
+    (resources / "out.csv").symlink_to(secret)
+    os.mkfifo(tmp_path / "kite.fifo")
+    passwd = tmp_path / "passwd"
+    passwd.write_text("root:x:0:0:root:/root:/bin/bash\n")
+    want = {
+        "kite.csv": None,
+        str(secret): None,
+        "../secret.csv": "power_table = \"../secret.csv\": a relative name may not contain `..`",
+        "out.csv": "out.csv resolves outside the FMU's resources folder",
+        str(tmp_path / "kite.fifo"): f"{tmp_path / 'kite.fifo'}: a FIFO, not a regular file",
+        "/dev/zero": "/dev/zero: a device, not a regular file",
+        str(passwd): "bad power table header field `root\u2026`",
+    }
+    child = NAMES_CHILD.format(tests=str(ROOT / "tests"), cls="Slave" if version == 2 else "Slave3",
+                               unzipdir=str(copy), names=list(want))
+    done = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    got = json.loads(done.stdout.strip().splitlines()[-1])
+    for name, words in want.items():
+        if words is None:
+            assert got[name] is None, f"{name}: {got[name]}"
+        else:
+            assert got[name] is not None and words in got[name], f"{name}: {got[name]}"
+    assert "x:0" not in got[str(passwd)], "a line of the file is quoted"
+
+
 def test_awe_fmu_simulate_passes_the_table_to_the_fmu(table):
     rec = awe.read_record()
     rec = awe.Record.from_arrays(rec.times[:96], rec.gates_m, rec.speeds[:96])

@@ -413,3 +413,73 @@ fn a_bare_name_is_looked_for_in_the_resources_folder() {
     let e = none.exit_initialization().unwrap_err().0;
     assert!(e.contains("looked for in the FMU's resources folder"), "{e}");
 }
+
+/// A model whose resources folder is `resources` with `power_table` = `name`:
+/// the message its initialization fails with, or `None` when it starts.
+fn initialized_with(resources: &std::path::Path, name: &str) -> Option<String> {
+    let mut m = Model::new();
+    m.set_resources(Some(resources.to_path_buf()));
+    m.set_string(var::STRING_BASE, name).unwrap();
+    m.exit_initialization().err().map(|e| e.0)
+}
+
+#[cfg(unix)]
+#[test]
+fn a_relative_name_stays_inside_the_resources_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let resources = dir.path().join("resources");
+    std::fs::create_dir_all(resources.join("tables")).unwrap();
+    std::fs::write(resources.join("tables/kite.csv"), KITE).unwrap();
+    std::fs::write(dir.path().join("secret.csv"), KITE).unwrap();
+    // Inside, also through a folder or a symlink that stays inside.
+    assert_eq!(initialized_with(&resources, "tables/kite.csv"), None);
+    assert_eq!(initialized_with(&resources, "./tables/kite.csv"), None);
+    std::os::unix::fs::symlink("tables/kite.csv", resources.join("inside.csv")).unwrap();
+    assert_eq!(initialized_with(&resources, "inside.csv"), None);
+    // `..` leaves the folder: refused although the file is there.
+    for name in ["../secret.csv", "tables/../../secret.csv"] {
+        let e = initialized_with(&resources, name).unwrap();
+        assert!(
+            e.starts_with(&format!(
+                "invalid parameter: power_table = \"{name}\": a relative name may not contain `..`"
+            )),
+            "{e}"
+        );
+    }
+    // A symlink out of the folder, to a file or to a folder.
+    std::os::unix::fs::symlink(dir.path().join("secret.csv"), resources.join("out.csv")).unwrap();
+    std::os::unix::fs::symlink(dir.path(), resources.join("up")).unwrap();
+    for name in ["out.csv", "up/secret.csv"] {
+        let e = initialized_with(&resources, name).unwrap();
+        assert!(e.contains("resolves outside the FMU's resources folder"), "{e}");
+    }
+    // A relative name is not looked for elsewhere (the working directory).
+    let e = initialized_with(&resources, "secret.csv").unwrap();
+    assert!(e.contains("No such file"), "{e}");
+    assert!(e.contains("(a relative name is looked for in the FMU's resources folder"), "{e}");
+    // An absolute path is read as given.
+    assert_eq!(initialized_with(&resources, dir.path().join("secret.csv").to_str().unwrap()), None);
+}
+
+#[cfg(unix)]
+#[test]
+fn special_files_are_refused_and_a_file_that_is_no_table_is_not_quoted() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("kite.fifo");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    // The FIFO would block the importer's thread in open() for ever.
+    for (path, kind) in [(fifo.to_str().unwrap(), "a FIFO"), ("/dev/zero", "a device")] {
+        let e = initialized_with(dir.path(), path).unwrap();
+        assert!(e.contains(&format!("{path}: {kind}, not a regular file")), "{e}");
+    }
+    let e = initialized_with(dir.path(), "kite.fifo").unwrap();
+    assert!(e.contains("kite.fifo: a FIFO, not a regular file"), "{e}");
+    let passwd = dir.path().join("passwd");
+    std::fs::write(&passwd, "root:x:0:0:root:/root:/bin/bash\n").unwrap();
+    let e = initialized_with(dir.path(), "passwd").unwrap();
+    assert!(e.contains("bad power table header field `root\u{2026}`"), "{e}");
+    assert!(!e.contains("x:0"), "a line of the file is quoted: {e}");
+    // The name given is quoted escaped.
+    let e = initialized_with(dir.path(), "/nonexistent/\u{1b}[2J.csv").unwrap();
+    assert!(e.starts_with("invalid parameter: power_table = \"/nonexistent/\\u{1b}[2J.csv\": "), "{e}");
+}
