@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import json
 import subprocess
+import sys
 from datetime import datetime, timezone
 
 import numpy as np
@@ -59,3 +60,30 @@ def test_sigma_is_the_one_awe_study_reports(record_path, awe_bin, tmp_path):
     assert estimate_sigma(plain, h_min, h_max) == (hh, ht, tt)
     with pytest.raises(ConfigError, match="Sigma over"):
         estimate_sigma(rec, 990.0, 1000.0)
+
+
+def test_a_setpoint_trajectory_is_a_regular_file(tmp_path):
+    """The trajectory the mosaik adapter reads its setpoints from: a FIFO
+    would block the adapter, a directory is no data; named as such."""
+    import os
+
+    from awe_mosaik.record import read_trajectory_altitudes
+
+    good = tmp_path / "trajectory.csv"
+    good.write_text("k,time,altitude_m\n0,0,150\n1,1800,200\n")
+    assert read_trajectory_altitudes(good).tolist() == [150.0, 200.0]
+    (tmp_path / "folder").mkdir()
+    cases = [(tmp_path / "folder", "is a directory, not a regular file"), ("/dev/zero", "is a device, not a regular file"),
+             (tmp_path / "none.csv", "not found")]
+    for path, words in cases:
+        with pytest.raises(ConfigError, match=f"trajectory {path} {words}"):
+            read_trajectory_altitudes(path)
+    if hasattr(os, "mkfifo"):
+        # In a child with a generous bound: a regression that opens the
+        # FIFO blocks there, and fails here instead of hanging the suite.
+        fifo = tmp_path / "fifo.csv"
+        os.mkfifo(fifo)
+        code = ("import sys\nfrom awe_mosaik.record import read_trajectory_altitudes\n"
+                "try:\n    read_trajectory_altitudes(sys.argv[1])\nexcept Exception as e:\n    print(e)\n")
+        done = subprocess.run([sys.executable, "-c", code, str(fifo)], capture_output=True, text=True, timeout=60)
+        assert done.stdout.strip() == f"trajectory {fifo} is a FIFO, not a regular file", done.stdout + done.stderr

@@ -13,6 +13,7 @@ import sys
 
 import pytest
 
+from awe.files import MAX_FMU_BYTES, MAX_RECORD_BYTES
 from awe_helics.federation import FederationConfig, run_federation
 from awe_mosaik.fmu import ConfigError
 from awe_mosaik.scenario import run_scenario
@@ -31,11 +32,17 @@ def nothing_starts(monkeypatch):
 
 
 def bad_inputs(tmp_path):
-    """A FIFO, a directory, a device, a CSV given as the FMU, a path under a file."""
+    """A FIFO, a directory, a device, a CSV given as the FMU, a path under a
+    file, a file one byte over the record limit and one over the FMU limit
+    (sparse: no disk space)."""
     (tmp_path / "folder").mkdir()
     (tmp_path / "plain.csv").write_text("time,150\n0,1\n")
+    for name, size in (("big.csv", MAX_RECORD_BYTES + 1), ("big.fmu", MAX_FMU_BYTES + 1)):
+        with open(tmp_path / name, "wb") as f:
+            f.truncate(size)
     inputs = {"dir": tmp_path / "folder", "dev": "/dev/zero", "csv": tmp_path / "plain.csv",
-              "under_file": tmp_path / "plain.csv" / "out"}
+              "under_file": tmp_path / "plain.csv" / "out", "big_record": tmp_path / "big.csv",
+              "big_fmu": tmp_path / "big.fmu"}
     if hasattr(os, "mkfifo"):
         os.mkfifo(tmp_path / "fifo.csv")
         inputs["fifo"] = tmp_path / "fifo.csv"
@@ -51,6 +58,11 @@ COMMON = [
     ("fmu:dir", r"AweTurbine FMU .*folder is a directory, not a regular file"),
     ("fmu:fifo", r"AweTurbine FMU .*fifo.csv is a FIFO, not a regular file"),
     ("out:under_file", r"cannot be a directory: .*plain.csv is not a directory"),
+    # From the size, before a byte is read.
+    ("record:big_record", rf"wind record .*big.csv: {MAX_RECORD_BYTES + 1} bytes: above the limit of "
+                          rf"{MAX_RECORD_BYTES} bytes \(MAX_RECORD_BYTES\)"),
+    ("fmu:big_fmu", rf"AweTurbine FMU .*big.fmu: {MAX_FMU_BYTES + 1} bytes: above the limit of "
+                    rf"{MAX_FMU_BYTES} bytes \(MAX_FMU_BYTES\)"),
 ]
 
 

@@ -62,7 +62,7 @@ impl FileKind {
     fn hint(self) -> &'static str {
         match self {
             FileKind::Directory => "",
-            _ => " (reading it could block or never end); copy the data into a regular file first",
+            _ => " (reading it could block or never end): regular files only; copy the data into one first",
         }
     }
 }
@@ -211,8 +211,8 @@ mod tests {
         assert!(matches!(e, FileError::NotRegular { kind: FileKind::Device, .. }), "{e}");
         assert_eq!(
             e.to_string(),
-            "/dev/zero: a device, not a regular file (reading it could block or never end); \
-             copy the data into a regular file first"
+            "/dev/zero: a device, not a regular file (reading it could block or never end): \
+             regular files only; copy the data into one first"
         );
     }
 }

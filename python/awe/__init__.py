@@ -19,7 +19,7 @@ import os
 from importlib import metadata as _metadata
 from typing import Any, Dict, Optional, Union
 
-from . import _awe, fmu
+from . import _awe, files, fmu
 from ._awe import Params, Record, RecordError
 from .records import read_record
 from .results import TRAJECTORY_COLUMNS, CompareResult, RunResult, StudyResult, trajectory_frame

@@ -7,6 +7,7 @@ import numpy.typing as npt
 #: The planner's size limits (``planner::config::limits``).
 MAX_RECORD_BYTES: int
 MAX_CONFIG_BYTES: int
+MAX_TABLE_BYTES: int
 MAX_INTERVALS: int
 MAX_RECORD_VALUES: int
 

@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _awe
 from ._awe import Params, Record
+from .files import MAX_FMU_BYTES, MAX_TABLE_BYTES, NotRegularFile, check_regular, read_regular
 
 __all__ = ["path", "input_table", "simulate", "simulate_fmu", "feeder", "GATES", "OUTPUTS"]
 
@@ -348,14 +349,17 @@ def _table_file(p: Params) -> str:
 
     info = p.power()
     path = info["path"]
-    if not os.path.isfile(path):
+    try:
+        data = read_regular(path, MAX_TABLE_BYTES, "MAX_TABLE_BYTES")
+    except FileNotFoundError:
         raise ValueError(
             f"params: power_table = {path!r} is not a file: the FMU reads its power table from a file; "
             "write the table (v_m_s, then one column per height) and give its path"
-        )
-    with open(path, "rb") as f:
-        if hashlib.sha256(f.read()).hexdigest() != info["sha256"]:
-            raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
+        ) from None
+    except OSError as e:  # NotRegularFile (a FIFO put in its place, a file grown past the limit) among them
+        raise ValueError(f"params: power table {path}: {e}") from None
+    if hashlib.sha256(data).hexdigest() != info["sha256"]:
+        raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
     return os.path.abspath(path)
 
 
@@ -382,6 +386,10 @@ def simulate_fmu(fmu: Union[str, os.PathLike], **kwargs: Any) -> np.ndarray:
     from fmpy import extract
     from fmpy import simulate_fmu as fmpy_simulate_fmu
 
+    try:
+        check_regular(fmu, MAX_FMU_BYTES, "MAX_FMU_BYTES")
+    except NotRegularFile as e:  # a FIFO would block the unzipping for ever
+        raise ValueError(f"FMU {os.fspath(fmu)}: {e}") from None
     unzipdir = tempfile.mkdtemp(prefix="awe-fmu-")
     try:
         return fmpy_simulate_fmu(extract(os.fspath(fmu), unzipdir=unzipdir), **kwargs)

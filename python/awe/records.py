@@ -10,6 +10,7 @@ rather than with a numpy or Rust traceback."""
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import stat
 from typing import Any, Optional, Sequence, Tuple
@@ -18,6 +19,7 @@ import numpy as np
 
 from . import _awe
 from ._awe import Record, RecordError
+from .files import MAX_RECORD_BYTES, NotRegularFile, check_regular
 
 __all__ = ["read_record", "SPEED_NAMES", "HEIGHT_NAMES", "COMPONENT_NAMES", "NETCDF_SUFFIXES"]
 
@@ -192,15 +194,17 @@ def _unit_check(what: str, name: str, var: Any, accepted: set, expected: str) ->
         raise ValueError(f"{what} `{name}` has units {units!r}; expected {expected} (convert it first)")
 
 
-def _speed_of(ds: Any, speed: Optional[str]) -> Tuple[Any, str]:
-    """The wind speed DataArray of a Dataset and the name it goes by."""
+def _speed_of(ds: Any, speed: Optional[str]) -> Tuple[Tuple[Any, ...], str]:
+    """The wind speed of a Dataset and the name it goes by: its DataArray, or
+    the two components whose ``hypot`` it is (computed once the sizes are
+    checked: on lazily opened variables it reads them)."""
     variables = list(ds.data_vars)
     name = _pick("variable", speed, SPEED_NAMES, variables, "speed")
     if name is None:
         name = next((v for v in variables if ds[v].attrs.get("standard_name") == _SPEED_STANDARD), None)
     if name is not None:
         _unit_check("speed variable", name, ds[name], _METRES_PER_SECOND, "m/s")
-        return ds[name], name
+        return (ds[name],), name
     pairs = list(COMPONENT_NAMES)
     by_standard = [next((v for v in variables if ds[v].attrs.get("standard_name") == s), None) for s in _COMPONENT_STANDARD]
     if all(by_standard):
@@ -211,7 +215,7 @@ def _speed_of(ds: Any, speed: Optional[str]) -> Tuple[Any, str]:
                 _unit_check("wind component", n, ds[n], _METRES_PER_SECOND, "m/s")
             if ds[u].dims != ds[v].dims:
                 raise ValueError(f"wind components `{u}` {ds[u].dims} and `{v}` {ds[v].dims} have different dimensions")
-            return np.hypot(ds[u], ds[v]), f"hypot({u}, {v})"
+            return (ds[u], ds[v]), f"hypot({u}, {v})"
     raise ValueError(
         f"no wind speed variable: expected one of {_names(SPEED_NAMES)} (or standard_name wind_speed), or "
         f"eastward/northward components ({', '.join(f'`{u}`/`{v}`' for u, v in COMPONENT_NAMES)}); "
@@ -316,18 +320,22 @@ def _from_xarray(
     fill: bool,
     source: Optional[str],
     sha256: Optional[str],
+    decode: bool = False,
 ) -> Record:
     """:meth:`Record.from_xarray`, the record named `source` (default: the
-    speed variable) with the SHA-256 `sha256` (default: of the values)."""
+    speed variable) with the SHA-256 `sha256` (default: of the values).
+    With `decode`, `obj` is a file opened without decoding its times: the
+    speed and its coordinates are decoded once their sizes are checked."""
     import xarray
 
     if isinstance(obj, xarray.Dataset):
-        da, name = _speed_of(obj, speed)
+        parts, name = _speed_of(obj, speed)
     elif isinstance(obj, xarray.DataArray):
-        da, name = obj, str(obj.name) if obj.name is not None else "the DataArray"
-        _unit_check("speed variable", name, da, _METRES_PER_SECOND, "m/s")
+        parts, name = (obj,), str(obj.name) if obj.name is not None else "the DataArray"
+        _unit_check("speed variable", name, obj, _METRES_PER_SECOND, "m/s")
     else:
         raise TypeError(f"from_xarray: expected an xarray Dataset or DataArray, got {type(obj).__name__}")
+    da = parts[0]
     label = f"speed variable `{name}`"
     tdim = _dim(da, time, ("time",), "time", "time", label)
     hdim = _dim(da, height, HEIGHT_NAMES, "height", "height", label)
@@ -341,10 +349,14 @@ def _from_xarray(
                     f"{label} has dimension `{d}` of size {da.sizes[d]} besides time and height: "
                     f"select one (obj.isel({d}=0))"
                 )
-            da = da.isel({d: 0}, drop=True)
+            parts = tuple(p.isel({d: 0}, drop=True) for p in parts)
+            da = parts[0]
     # The sizes from the dimensions, before a lazily opened (perhaps
     # compressed) variable is read into memory.
-    _awe._check_array_size(da.sizes[tdim], da.sizes[hdim])
+    _awe._check_array_size(da.sizes[tdim], da.sizes[hdim], source or name)
+    if decode:
+        parts = tuple(xarray.decode_cf(p.to_dataset(name="speed"))["speed"] for p in parts)
+    da = parts[0] if len(parts) == 1 else np.hypot(*parts)
     heights = _coordinate(da, hdim, HEIGHT_NAMES)
     _unit_check("height coordinate", str(heights.name), heights, _METRES, "m")
     da = da.transpose(tdim, hdim)
@@ -422,7 +434,137 @@ def _is_netcdf(path: str) -> bool:
     return any(head.startswith(m) for m in _NETCDF_MAGIC)
 
 
+def _netcdf_engine(path: str, head: bytes) -> str:
+    """The xarray engine for a netCDF file by its first bytes, or a
+    RecordError that says what the file is when it is not one this reads."""
+    import importlib.util
+
+    if head.startswith(_NETCDF_MAGIC[3]):
+        for engine, module in (("h5netcdf", "h5netcdf"), ("netcdf4", "netCDF4")):
+            if importlib.util.find_spec(module) is not None:
+                return engine
+        raise RecordError(
+            f"{path}: cannot be read as netCDF: a netCDF-4 (HDF5) file, which needs h5netcdf: "
+            "install the extra [netcdf] (pip install \"awe-altitude[netcdf]\")"
+        )
+    if head.startswith(_NETCDF_MAGIC[:2]):
+        return "scipy"
+    if head.startswith(_NETCDF_MAGIC[2]):
+        if importlib.util.find_spec("netCDF4") is not None:
+            return "netcdf4"
+        raise RecordError(
+            f"{path}: cannot be read as netCDF: a netCDF-3 64-bit data (CDF-5) file, which scipy does not read: "
+            "convert it to netCDF-4 (nccopy -k nc4) or install netCDF4"
+        )
+    try:
+        text = b"\0" not in head and bool(head.decode("utf-8"))
+    except UnicodeDecodeError:
+        text = False
+    what = (
+        "it is text (a text record? name it .csv to read it by its content)"
+        if text
+        else "its first bytes are neither netCDF-3's `CDF` signature nor netCDF-4's HDF5 one"
+    )
+    raise RecordError(f"{path}: cannot be read as netCDF: not a netCDF file: {what}")
+
+
+class _Truncated(Exception):
+    """A netCDF-3 header that ends before it is complete."""
+
+
+def _netcdf3_extent(f: Any) -> int:
+    """The bytes a netCDF-3 file's header declares (header and data, at
+    least), read from its header (classic, 64-bit offset or 64-bit data
+    format; NetCDF Classic Format Specification)."""
+    import struct
+
+    def take(n: int) -> bytes:
+        b = f.read(n)
+        if len(b) < n:
+            raise _Truncated()
+        return b
+
+    version = take(4)[3]
+    count_bytes = 8 if version == 5 else 4  # NON_NEG
+    offset_bytes = 4 if version == 1 else 8  # OFFSET
+    sizes = {1: 1, 2: 1, 3: 2, 4: 4, 5: 4, 6: 8, 7: 1, 8: 2, 9: 4, 10: 8, 11: 8}
+
+    def count() -> int:
+        return int.from_bytes(take(count_bytes), "big")
+
+    def name() -> None:
+        n = count()
+        take((n + 3) // 4 * 4)
+
+    def attributes() -> None:
+        take(4)  # NC_ATTRIBUTE or ABSENT
+        for _ in range(count()):
+            name()
+            nc_type = struct.unpack(">i", take(4))[0]
+            n = count() * sizes.get(nc_type, 1)
+            f.seek((n + 3) // 4 * 4, 1)
+
+    numrecs = count()
+    if numrecs == (1 << (8 * count_bytes)) - 1:
+        numrecs = 0  # STREAMING: the records written so far, not declared
+    take(4)  # NC_DIMENSION or ABSENT
+    dims = []
+    for _ in range(count()):
+        name()
+        dims.append(count())
+    attributes()
+    take(4)  # NC_VARIABLE or ABSENT
+    end, records = f.tell(), []
+    for _ in range(count()):
+        name()
+        ids = [count() for _ in range(count())]
+        attributes()
+        nc_type = struct.unpack(">i", take(4))[0]
+        take(count_bytes)  # vsize (rounded, or a sentinel for large variables)
+        begin = int.from_bytes(take(offset_bytes), "big")
+        shape = [dims[i] if i < len(dims) else 0 for i in ids]
+        one = sizes.get(nc_type, 1) * math.prod(n for n in shape if n)
+        if shape and shape[0] == 0:  # a record variable: one slice per record
+            records.append((begin, one))
+        else:
+            end = max(end, begin + one)
+        end = max(end, f.tell())
+    if records and numrecs:
+        record_size = sum(one for _, one in records) if len(records) > 1 else records[0][1]
+        end = max(end, max(begin + (numrecs - 1) * record_size + one for begin, one in records))
+    return end
+
+
+def _open_failure(path: str, head: bytes, size: int, e: BaseException) -> RecordError:
+    """The RecordError of a netCDF file that xarray could not open: what the
+    file is (truncated, damaged) rather than the backend's advice."""
+    if head.startswith(_NETCDF_MAGIC[:3]):
+        try:
+            with open(path, "rb") as f:
+                need = _netcdf3_extent(f)
+        except _Truncated:
+            return RecordError(f"{path}: cannot be read as netCDF: a truncated netCDF-3 file (it ends inside its header)")
+        except (OSError, ValueError, OverflowError):
+            need = 0
+        if need > size:
+            return RecordError(
+                f"{path}: cannot be read as netCDF: a truncated netCDF-3 file "
+                f"(its header declares {need} bytes, the file has {size})"
+            )
+        return RecordError(f"{path}: cannot be read as netCDF: a damaged netCDF-3 file ({type(e).__name__}: {e})")
+    if "truncated" in str(e):
+        return RecordError(f"{path}: cannot be read as netCDF: a truncated netCDF-4 file ({e})")
+    return RecordError(f"{path}: cannot be read as netCDF: a damaged netCDF-4 file ({type(e).__name__}: {e})")
+
+
 def _read_netcdf(path: str, fill: bool, resample: Optional[float], **names: Any) -> Record:
+    """A netCDF record: a regular file within MAX_RECORD_BYTES (from its
+    metadata), opened lazily without decoding its times (and without the
+    indexes xarray builds by loading every dimension coordinate, where the
+    installed xarray can), its declared sizes checked against the record's
+    limits, then its times decoded."""
+    import inspect
+
     import xarray
 
     if resample is not None:
@@ -430,18 +572,22 @@ def _read_netcdf(path: str, fill: bool, resample: Optional[float], **names: Any)
             f"{path}: resample= is for text records; resample a netCDF record in xarray "
             "(ds.resample(time='30min').mean()), then Record.from_xarray(ds)"
         )
-    st = os.stat(path)  # FileNotFoundError names the path
-    if st.st_size > _awe.MAX_RECORD_BYTES:
-        raise RecordError(f"{path}: {st.st_size} bytes, above the limit of {_awe.MAX_RECORD_BYTES} (MAX_RECORD_BYTES)")
     try:
-        ds = xarray.open_dataset(path)
-    except ValueError as e:
-        # xarray's words for an HDF5 file without h5netcdf (or netCDF4) installed.
-        raise RecordError(f"{path}: cannot be opened as netCDF ({e}); netCDF-4 files need the extra [netcdf]") from None
-    except OSError as e:
-        raise RecordError(f"{path}: cannot be read as netCDF ({e})") from None
+        size = check_regular(path, MAX_RECORD_BYTES, "MAX_RECORD_BYTES").st_size
+    except NotRegularFile as e:
+        raise RecordError(f"{path}: {e}") from None
+    with open(path, "rb") as f:
+        head = f.read(512)
+    engine = _netcdf_engine(path, head)
+    lazy: dict = {"decode_times": False, "cache": False}
+    if "create_default_indexes" in inspect.signature(xarray.open_dataset).parameters:
+        lazy["create_default_indexes"] = False
+    try:
+        ds = xarray.open_dataset(path, engine=engine, **lazy)
+    except Exception as e:  # each backend raises its own: OSError, ValueError, TypeError, IndexError, ...
+        raise _open_failure(path, head, size, e) from None
     with ds:
-        return _from_xarray(ds, fill=fill, source=path, sha256=_file_sha256(path), **names)
+        return _from_xarray(ds, fill=fill, source=path, sha256=_file_sha256(path), decode=True, **names)
 
 
 def _file_sha256(path: str) -> str:

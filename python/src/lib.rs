@@ -349,7 +349,10 @@ fn items<'py>(v: &Bound<'py, PyAny>, most: usize, what: &str) -> PyResult<Result
         Ok(_) => {}
         Err(_) => return Err(not_sequence()),
     }
-    let list = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
+    // A 2-D array is iterated by rows, each converted when its own length
+    // is checked: its `tolist()` would convert every value first.
+    let nested = v.getattr("ndim").ok().and_then(|n| n.extract::<usize>().ok()).is_some_and(|n| n > 1);
+    let list = if !nested && v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
     let list: Vec<Bound<'py, PyAny>> =
         list.try_iter().map_err(|_| not_sequence())?.take(most + 1).collect::<PyResult<_>>()?;
     if list.len() > most {
@@ -358,11 +361,22 @@ fn items<'py>(v: &Bound<'py, PyAny>, most: usize, what: &str) -> PyResult<Result
     Ok(Ok(list))
 }
 
+/// A table given as arrays with more heights (`heights`) or speeds than its
+/// limit, refused where the cell past the limit would be in the table's file.
+fn too_many(name: &str, heights: bool) -> PyErr {
+    let (what, limit, limit_name, line, column) = if heights {
+        ("heights (columns)", MAX_TABLE_HEIGHTS, "limits::MAX_TABLE_HEIGHTS", 1, MAX_TABLE_HEIGHTS + 2)
+    } else {
+        ("speeds (rows)", MAX_TABLE_SPEEDS, "limits::MAX_TABLE_SPEEDS", MAX_TABLE_SPEEDS + 2, 1)
+    };
+    value_err(PowerTableError::TooMany { name: name.to_string(), line, column, what, limit, limit_name })
+}
+
 /// `power_table`: a path (str or os.PathLike) to a table file, a pandas
 /// DataFrame (index: wind speed in m/s; columns: heights in m; kW; or the
 /// file's layout, a first column `v_m_s`), or `(speeds, heights, values)`
-/// with `values[i][j]` at speed `i`, height `j`; `None` for the paper's
-/// model. Every refusal names the line and column the cell would have in
+/// with `values[i][j]` at speed `i`, height `j`; `None` or `""` for the
+/// paper's model. Every refusal names the line and column the cell would have in
 /// the table's file ([`PowerTable::to_csv`]), and sizes are checked before
 /// any value is converted.
 fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
@@ -375,13 +389,24 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
     let frame = v.hasattr("index")? && v.hasattr("columns")? && v.hasattr("to_numpy")?;
     let (name, speeds, heights, rows) = if frame {
         let mut f = v.clone();
+        let name = "power_table (DataFrame)";
         // A frame read from a table file without index_col: the file's layout.
         let first = f.getattr("columns")?.get_item(0).ok();
-        if first.is_some_and(|c| c.extract::<String>().is_ok_and(|c| c.trim().eq_ignore_ascii_case(SPEED_COLUMN))) {
+        let speed_column =
+            first.is_some_and(|c| c.extract::<String>().is_ok_and(|c| c.trim().eq_ignore_ascii_case(SPEED_COLUMN)));
+        // The shape first: indexing or converting a frame of 1e8 rows takes seconds.
+        let (n_rows, n_columns): (usize, usize) = f.getattr("shape")?.extract()?;
+        if n_rows > MAX_TABLE_SPEEDS {
+            return Err(too_many(name, false));
+        }
+        if n_columns > MAX_TABLE_HEIGHTS + usize::from(speed_column) {
+            return Err(too_many(name, true));
+        }
+        if speed_column {
             f = f.call_method1("set_index", (f.getattr("columns")?.get_item(0)?,))?;
         }
         let rows = f.call_method0("to_numpy")?;
-        ("power_table (DataFrame)", f.getattr("index")?, f.getattr("columns")?, rows)
+        (name, f.getattr("index")?, f.getattr("columns")?, rows)
     } else if let Ok((speeds, heights, rows)) = v.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
         ("power_table (arrays)", speeds, heights, rows)
     } else {
@@ -408,16 +433,7 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })
     };
-    let too_many = |line: usize, column: usize, heights: bool| {
-        let (what, limit, limit_name) = if heights {
-            ("heights (columns)", MAX_TABLE_HEIGHTS, "limits::MAX_TABLE_HEIGHTS")
-        } else {
-            ("speeds (rows)", MAX_TABLE_SPEEDS, "limits::MAX_TABLE_SPEEDS")
-        };
-        value_err(PowerTableError::TooMany { name: name.to_string(), line, column, what, limit, limit_name })
-    };
-    let heights =
-        items(&heights, MAX_TABLE_HEIGHTS, "heights")?.map_err(|_| too_many(1, MAX_TABLE_HEIGHTS + 2, true))?;
+    let heights = items(&heights, MAX_TABLE_HEIGHTS, "heights")?.map_err(|_| too_many(name, true))?;
     let mut hs = Vec::with_capacity(heights.len());
     for (c, h) in heights.iter().enumerate() {
         hs.push(cell(h, 1, c + 2).map_err(|_| {
@@ -430,8 +446,8 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })?);
     }
-    let speeds = items(&speeds, MAX_TABLE_SPEEDS, "speeds")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
-    let rows = items(&rows, MAX_TABLE_SPEEDS, "values")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
+    let speeds = items(&speeds, MAX_TABLE_SPEEDS, "speeds")?.map_err(|_| too_many(name, false))?;
+    let rows = items(&rows, MAX_TABLE_SPEEDS, "values")?.map_err(|_| too_many(name, false))?;
     if rows.len() != speeds.len() {
         return Err(PyValueError::new_err(format!(
             "parameter `power_table`: {name}: {} speeds but {} rows of values (one row per speed)",
@@ -898,12 +914,12 @@ fn check_run(
 }
 
 /// Refuses arrays of `rows x gates` values beyond the record's size limits
-/// (`RecordError`, as `Record.from_arrays` words it), before the Python
-/// side converts array-likes to float64.
+/// (`RecordError`, as `Record.from_arrays` words it, naming `source`),
+/// before the Python side converts array-likes to float64.
 #[pyfunction]
-#[pyo3(name = "_check_array_size")]
-fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize) -> PyResult<()> {
-    check_array_size("arrays", rows, gates).map_err(|e| record_err(py, &e))
+#[pyo3(name = "_check_array_size", signature = (rows, gates, source = "arrays"))]
+fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize, source: &str) -> PyResult<()> {
+    check_array_size(source, rows, gates).map_err(|e| record_err(py, &e))
 }
 
 /// The extension module `awe._awe`.
@@ -914,6 +930,7 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // spec and records, `Record.from_arrays`).
     m.add("MAX_RECORD_BYTES", MAX_RECORD_BYTES)?;
     m.add("MAX_CONFIG_BYTES", planner::config::limits::MAX_CONFIG_BYTES)?;
+    m.add("MAX_TABLE_BYTES", planner::config::limits::MAX_TABLE_BYTES)?;
     m.add("MAX_INTERVALS", planner::config::limits::MAX_INTERVALS)?;
     m.add("MAX_RECORD_VALUES", planner::config::limits::MAX_RECORD_VALUES)?;
     m.add_class::<Record>()?;

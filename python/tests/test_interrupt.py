@@ -107,7 +107,8 @@ def test_read_record_refuses_a_fifo_without_blocking(tmp_path):
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert len(lines) == 3, done.stdout
-    assert lines[0].startswith(f"{fifo} | {fifo}: not a regular file (a FIFO, device or socket)"), lines[0]
+    # Each named for what it is (planner::files, the check every reader makes).
+    assert lines[0].startswith(f"{fifo} | {fifo}: a FIFO, not a regular file (reading it could block"), lines[0]
     assert "regular files only" in lines[0]
-    assert lines[1].startswith(f"{tmp_path} | {tmp_path}: a directory"), lines[1]
-    assert lines[2].startswith("/dev/zero | /dev/zero: not a regular file"), lines[2]
+    assert lines[1] == f"{tmp_path} | {tmp_path}: a directory, not a regular file", lines[1]
+    assert lines[2].startswith("/dev/zero | /dev/zero: a device, not a regular file"), lines[2]

@@ -443,6 +443,40 @@ def test_records_that_are_not_regular_files_are_refused(records, tmp_path):
         assert k == key and words in message, (record, k, message)
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_power_tables_that_are_not_regular_files_are_refused(records, tmp_path):
+    """Once, `awe-sweep` hung silently in its spec check on a FIFO table in
+    [params] or [grid]: now refused at once (exit 2), naming the table."""
+    os.mkfifo(tmp_path / "fifo.csv")
+    (tmp_path / "folder.csv").mkdir()
+    table = tmp_path / "kite.csv"
+    table.write_text("v_m_s,150,1000\n0,0,0\n20,300,400\n")
+    for name, kind in [("fifo.csv", "a FIFO"), ("/dev/zero", "a device"), ("folder.csv", "a directory")]:
+        shown = name if name.startswith("/") else str(tmp_path / name)
+        for section, key in [(f'[params]\npower_table = "{name}"\n', "params"),
+                             (f'[grid]\npower_table = ["kite.csv", "{name}"]\n', "grid (power_table = ")]:
+            spec = tmp_path / "spec.toml"
+            spec.write_text(f'records = ["{records["a"]}"]\n' + section)
+            p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out")], capture_output=True,
+                               text=True, timeout=CHECK_TIMEOUT_S)
+            assert p.returncode == 2 and "Traceback" not in p.stderr, (name, p.stderr)
+            assert f"error: sweep spec {spec}: {key}" in p.stderr, (name, p.stderr)
+            assert f"power table {shown}: {kind}, not a regular file" in p.stderr, (name, p.stderr)
+            assert not (tmp_path / "out").exists()
+
+
+def test_an_empty_power_table_is_the_papers_model(records, tmp_path):
+    table = tmp_path / "kite.csv"
+    table.write_text("v_m_s,150,1000\n0,0,0\n20,300,400\n")
+    paper = [t.key for t in tasks_of(load_spec(spec_of([records["a"]])))]
+    empty = [t.key for t in tasks_of(load_spec(spec_of([records["a"]], params={"power_table": ""})))]
+    assert empty == paper
+    swept = tasks_of(load_spec(spec_of([records["a"]], grid={"r_max": [0.01, 0.02], "power_table": ["", str(table)]})))
+    by_table = {t.point["power_table"]: t for t in swept if t.point["r_max"] == 0.01}
+    assert by_table[""].params["power_table"] == "" and by_table[""].power_sha256 == ""
+    assert by_table[str(table)].power_sha256 == hashlib.sha256(table.read_bytes()).hexdigest()
+
+
 def test_a_spec_that_cannot_be_parsed_safely_is_a_spec_error(records, tmp_path):
     nested = tmp_path / "nested.toml"
     nested.write_text(f'records = ["{records["a"]}"]\nx = ' + "[" * 100_000 + "]" * 100_000 + "\n")

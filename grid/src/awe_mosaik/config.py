@@ -18,11 +18,10 @@ from __future__ import annotations
 
 import math
 import os
-import stat
 from pathlib import Path
 from typing import Any, Mapping
 
-from awe.files import file_kind
+from awe.files import FileTooLarge, NotRegularFile, check_regular
 
 from .fmu import GATES, ConfigError, FmuDescription
 from .record import Record, estimate_sigma
@@ -189,19 +188,25 @@ def check_timeout(name: str, timeout_s: Any) -> float:
     return t
 
 
-def check_input_file(path: str | os.PathLike[str], what: str, hint: str = "") -> Path:
-    """An input file (the wind record, the FMU) that exists and is a regular
-    file; a FIFO, a device or a directory is named as such, not "not found"
-    (reading a FIFO would wait for ever, a device read for ever)."""
+def check_input_file(
+    path: str | os.PathLike[str], what: str, limit: int, limit_name: str, hint: str = ""
+) -> Path:
+    """An input file (the wind record, the FMU, a trajectory) that exists and
+    is a regular file of at most `limit` bytes, from its metadata before it
+    is opened (:func:`awe.files.check_regular`): a FIFO, a device or a
+    directory is named as such, not "not found" (reading a FIFO would wait
+    for ever, a device read for ever)."""
     path = Path(path)
     try:
-        mode = path.stat().st_mode
+        check_regular(path, limit, limit_name)
     except FileNotFoundError:
         raise ConfigError(f"{what} {path} not found{hint}") from None
+    except FileTooLarge as e:
+        raise ConfigError(f"{what} {path}: {e}") from None
+    except NotRegularFile as e:
+        raise ConfigError(f"{what} {path} is {e}") from None
     except OSError as e:
         raise ConfigError(f"{what} {path} cannot be read: {e.strerror or e}") from None
-    if not stat.S_ISREG(mode):
-        raise ConfigError(f"{what} {path} is {file_kind(mode)}, not a regular file")
     return path
 
 

@@ -55,6 +55,8 @@ class FmuDescription:
     """
 
     def __init__(self, path: str | os.PathLike[str] | None = None):
+        from awe.files import MAX_FMU_BYTES
+
         from .config import check_input_file  # the shared checks (which import this module)
 
         path = Path(path) if path is not None else default_fmu_path()
@@ -64,7 +66,7 @@ class FmuDescription:
                 "(it writes target/fmu/AweTurbine.fmu) or set AWE_FMU / the simulator's "
                 "'fmu' parameter to its path"
             )
-        check_input_file(path, "AweTurbine FMU")
+        check_input_file(path, "AweTurbine FMU", MAX_FMU_BYTES, "MAX_FMU_BYTES")
         if not zipfile.is_zipfile(path):
             raise ConfigError(f"AweTurbine FMU {path} is not an FMU: not a zip archive")
         self.path = path

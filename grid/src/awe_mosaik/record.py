@@ -78,8 +78,8 @@ def read_record(path: str | Path) -> Record:
     """
     from .config import check_input_file  # the shared checks (which import this module)
 
-    path = check_input_file(path, "wind record")
     awe = _awe()
+    path = check_input_file(path, "wind record", awe.files.MAX_RECORD_BYTES, "MAX_RECORD_BYTES")
     try:
         rec = awe.read_record(str(path))
     except awe.RecordError as e:
@@ -126,9 +126,9 @@ def fmu_inputs(wind: np.ndarray, tau: float = 1800.0, setpoint=None) -> np.ndarr
 def read_trajectory_altitudes(path: str | Path) -> np.ndarray:
     """Altitude (m) per interval from an ``awe run --trajectory`` CSV
     (``k,time,altitude_m,...``), indexed by ``k``."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"trajectory {path} not found")
+    from .config import check_input_file  # the shared checks (which import this module)
+
+    path = check_input_file(path, "trajectory", _awe().files.MAX_RECORD_BYTES, "MAX_RECORD_BYTES")
     with path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows or "altitude_m" not in rows[0] or "k" not in rows[0]:

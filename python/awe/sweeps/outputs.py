@@ -248,7 +248,10 @@ _UNITS = {
 
 def _tick(key: str, value: Any) -> str:
     """A swept value as a tick label: a power table by its file name (its
-    absolute path would crowd out the axes), anything else as it is."""
+    absolute path would crowd out the axes; ``""``, no table, as ``paper``),
+    anything else as it is."""
+    if key == "power_table" and value == "":
+        return "paper"
     return os.path.basename(str(value)) if key == "power_table" and value is not None else str(value)
 
 

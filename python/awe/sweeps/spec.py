@@ -10,7 +10,6 @@ import hashlib
 import itertools
 import math
 import os
-import stat
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,7 +17,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .. import _awe
 from .._awe import Params
-from ..files import file_kind
+from ..files import NotRegularFile as _NotRegular
+from ..files import check_regular, check_size, read_regular
 
 __all__ = ["SpecError", "Scenario", "Spec", "load_spec", "MAX_TASKS"]
 
@@ -129,36 +129,8 @@ def _toml_load(path: Path) -> Dict[str, Any]:
         import tomllib
     else:  # pragma: no cover - exercised on Python 3.9/3.10 only
         import tomli as tomllib
-    data = _read_regular(str(path), _awe.MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
+    data = read_regular(str(path), _awe.MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
     return tomllib.loads(data.decode("utf-8"))
-
-
-class _NotRegular(OSError):
-    """A path that is not a regular file, or one over its size limit (the message says which)."""
-
-
-def _check_size(size: int, limit: int, limit_name: str) -> None:
-    """Refuses a file larger than `limit` bytes."""
-    if size > limit:
-        raise _NotRegular(f"{size} bytes: above the limit of {limit} bytes ({limit_name})")
-
-
-def _read_regular(path: str, limit: int, limit_name: str) -> bytes:
-    """The bytes of a regular local file of at most `limit` bytes. Opened
-    without blocking, so that a FIFO is refused instead of waited on."""
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    try:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            raise _NotRegular(f"{file_kind(st.st_mode)}, not a regular file")
-        _check_size(st.st_size, limit, limit_name)
-    except BaseException:
-        os.close(fd)
-        raise
-    with os.fdopen(fd, "rb") as f:
-        data = f.read(limit + 1)
-    _check_size(len(data), limit, limit_name)
-    return data
 
 
 def _is_url(record: str) -> bool:
@@ -191,20 +163,15 @@ def _check_record_file(record: str) -> None:
 
         fs, path = fsspec.core.url_to_fs(record)
         if isinstance(fs, LocalFileSystem):
-            mode = os.stat(path).st_mode
-            if not stat.S_ISREG(mode):
-                raise _NotRegular(f"{file_kind(mode)}, not a regular file")
+            check_regular(path, limit, "MAX_RECORD_BYTES")
         info = fs.info(path)
         if info.get("type") != "file":
             raise _NotRegular(f"{info.get('type', 'unknown')} entry, not a file (an object)")
         size = info.get("size")
         if size is not None:
-            _check_size(int(size), limit, "MAX_RECORD_BYTES")
+            check_size(int(size), limit, "MAX_RECORD_BYTES")
     else:
-        st = os.stat(record)
-        if not stat.S_ISREG(st.st_mode):
-            raise _NotRegular(f"{file_kind(st.st_mode)}, not a regular file")
-        _check_size(st.st_size, limit, "MAX_RECORD_BYTES")
+        check_regular(record, limit, "MAX_RECORD_BYTES")
 
 
 def _sha256(record: str) -> str:
@@ -222,7 +189,7 @@ def _sha256(record: str) -> str:
                 break
             read += len(chunk)
             h.update(chunk)
-    _check_size(read, limit, "MAX_RECORD_BYTES")
+    check_size(read, limit, "MAX_RECORD_BYTES")
     return h.hexdigest()
 
 
@@ -285,8 +252,9 @@ def _expand_records(source: str, value: Any, most: int, base: Optional[str]) -> 
 
 def _located(path: str, base: Optional[str]) -> str:
     """`path` of a spec file in folder `base`: as given when absolute (or
-    without a base), else joined to the folder, as configuration files do."""
-    if not base or os.path.isabs(path):
+    without a base, or empty: a ``power_table`` of ``""`` is no table, the
+    paper's model), else joined to the folder, as configuration files do."""
+    if not base or not path or os.path.isabs(path):
         return path
     return os.path.join(base, path)
 

@@ -154,8 +154,8 @@ def tasks_of(spec: Spec) -> List[Task]:
     for record, sha in zip(spec.records, spec.record_sha256):
         for point in _points(spec.grid):
             params = {**spec.params, **{k: v for k, v in point.items() if k in PARAM_KEYS}}
-            if isinstance(params.get("power_table"), str):
-                # Workers may run elsewhere: the table's absolute path.
+            if isinstance(params.get("power_table"), str) and params["power_table"]:
+                # Workers may run elsewhere: the table's absolute path ("" is no table).
                 params["power_table"] = os.path.abspath(params["power_table"])
             options = _options_for(
                 spec.what, {**spec.evaluation, **{k: v for k, v in point.items() if k not in PARAM_KEYS}}
