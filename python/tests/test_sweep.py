@@ -453,8 +453,8 @@ def test_power_tables_that_are_not_regular_files_are_refused(records, tmp_path):
     table.write_text("v_m_s,150,1000\n0,0,0\n20,300,400\n")
     for name, kind in [("fifo.csv", "a FIFO"), ("/dev/zero", "a device"), ("folder.csv", "a directory")]:
         shown = name if name.startswith("/") else str(tmp_path / name)
-        for section, key in [(f'[params]\npower_table = "{name}"\n', "params"),
-                             (f'[grid]\npower_table = ["kite.csv", "{name}"]\n', "grid (power_table = ")]:
+        for section, key in [(f'[params]\npower_table = "{name}"\n', "`params`"),
+                             (f'[grid]\npower_table = ["kite.csv", "{name}"]\n', "`grid (power_table = ")]:
             spec = tmp_path / "spec.toml"
             spec.write_text(f'records = ["{records["a"]}"]\n' + section)
             p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out")], capture_output=True,
