@@ -458,8 +458,8 @@ def _netcdf_engine(path: str, head: bytes) -> str:
         )
     try:
         text = b"\0" not in head and bool(head.decode("utf-8"))
-    except UnicodeDecodeError:
-        text = False
+    except UnicodeDecodeError as e:  # text whose last character the 512 bytes cut is text
+        text = b"\0" not in head and e.start >= len(head) - 3
     what = (
         "it is text (a text record? name it .csv to read it by its content)"
         if text
@@ -478,11 +478,13 @@ def _netcdf3_extent(f: Any) -> int:
     format; NetCDF Classic Format Specification)."""
     import struct
 
+    size = os.fstat(f.fileno()).st_size
+
     def take(n: int) -> bytes:
-        b = f.read(n)
-        if len(b) < n:
+        # A length past the file's end (a cut or a damaged header) is not read.
+        if f.tell() + n > size:
             raise _Truncated()
-        return b
+        return f.read(n)
 
     version = take(4)[3]
     count_bytes = 8 if version == 5 else 4  # NON_NEG
