@@ -22,9 +22,8 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sha2::{Digest, Sha256};
-use std::io::Read as _;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
@@ -46,6 +45,7 @@ fn location(e: &RustRecordError) -> (Option<PathBuf>, Option<usize>, Option<usiz
     use RustRecordError as E;
     match e {
         E::Io { path, .. } | E::Empty { path, .. } | E::NoInterval { path, .. } => (Some(path.clone()), None, None),
+        E::File(f) => (Some(f.path().to_path_buf()), None, None),
         E::UnknownFormat { path, line, column, .. }
         | E::BadHeader { path, line, column, .. }
         | E::Ragged { path, line, column, .. }
@@ -293,36 +293,6 @@ impl Record {
     }
 }
 
-/// The bytes of a regular file, as `planner::record::read_file` reads them
-/// (at most `MAX_RECORD_BYTES`), refusing anything else (a FIFO, a device, a
-/// directory, a socket) with a message that says so: opening a FIFO blocks
-/// until a writer comes and a read from one cannot be interrupted, so the
-/// file is opened without blocking and checked before a byte is read.
-fn read_regular_file(path: &Path) -> Result<Vec<u8>, RustRecordError> {
-    let io = |source| RustRecordError::Io { path: path.to_path_buf(), source };
-    let mut open = std::fs::OpenOptions::new();
-    open.read(true);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::OpenOptionsExt;
-        open.custom_flags(libc::O_NONBLOCK);
-    }
-    let file = open.open(path).map_err(io)?;
-    let kind = file.metadata().map_err(io)?.file_type();
-    if !kind.is_file() {
-        let what = if kind.is_dir() { "a directory" } else { "not a regular file (a FIFO, device or socket)" };
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{what}; awe.read_record reads regular files only (copy the data into a file first)"),
-        )));
-    }
-    // One byte over the limit is enough for `read_bytes` to refuse the file
-    // with the planner's own message.
-    let mut bytes = Vec::new();
-    file.take(MAX_RECORD_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
-    Ok(bytes)
-}
-
 /// Reads a record file (format detected by content); `None`: the embedded default season.
 #[pyfunction]
 #[pyo3(signature = (path=None, fill=false, resample=None))]
@@ -342,7 +312,7 @@ fn read_record(py: Python<'_>, path: Option<PathBuf>, fill: bool, resample: Opti
                 Ok(Record { inner: r, sha256: planner::record::DEFAULT_RECORD_SHA256.to_string() })
             }
             Some(p) => {
-                let bytes = read_regular_file(p)?;
+                let bytes = planner::record::read_file(p)?;
                 let (r, _) = read_bytes(p, &bytes, &opts)?;
                 Ok(Record { inner: r, sha256: sha256(&bytes) })
             }
@@ -381,7 +351,10 @@ fn items<'py>(v: &Bound<'py, PyAny>, most: usize, what: &str) -> PyResult<Result
         Ok(_) => {}
         Err(_) => return Err(not_sequence()),
     }
-    let list = if v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
+    // A 2-D array is iterated by rows, each converted when its own length
+    // is checked: its `tolist()` would convert every value first.
+    let nested = v.getattr("ndim").ok().and_then(|n| n.extract::<usize>().ok()).is_some_and(|n| n > 1);
+    let list = if !nested && v.hasattr("tolist")? { v.call_method0("tolist")? } else { v.clone() };
     let list: Vec<Bound<'py, PyAny>> =
         list.try_iter().map_err(|_| not_sequence())?.take(most + 1).collect::<PyResult<_>>()?;
     if list.len() > most {
@@ -390,11 +363,22 @@ fn items<'py>(v: &Bound<'py, PyAny>, most: usize, what: &str) -> PyResult<Result
     Ok(Ok(list))
 }
 
+/// A table given as arrays with more heights (`heights`) or speeds than its
+/// limit, refused where the cell past the limit would be in the table's file.
+fn too_many(name: &str, heights: bool) -> PyErr {
+    let (what, limit, limit_name, line, column) = if heights {
+        ("heights (columns)", MAX_TABLE_HEIGHTS, "limits::MAX_TABLE_HEIGHTS", 1, MAX_TABLE_HEIGHTS + 2)
+    } else {
+        ("speeds (rows)", MAX_TABLE_SPEEDS, "limits::MAX_TABLE_SPEEDS", MAX_TABLE_SPEEDS + 2, 1)
+    };
+    value_err(PowerTableError::TooMany { name: name.to_string(), line, column, what, limit, limit_name })
+}
+
 /// `power_table`: a path (str or os.PathLike) to a table file, a pandas
 /// DataFrame (index: wind speed in m/s; columns: heights in m; kW; or the
 /// file's layout, a first column `v_m_s`), or `(speeds, heights, values)`
-/// with `values[i][j]` at speed `i`, height `j`; `None` for the paper's
-/// model. Every refusal names the line and column the cell would have in
+/// with `values[i][j]` at speed `i`, height `j`; `None` or `""` for the
+/// paper's model. Every refusal names the line and column the cell would have in
 /// the table's file ([`PowerTable::to_csv`]), and sizes are checked before
 /// any value is converted.
 fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
@@ -407,13 +391,24 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
     let frame = v.hasattr("index")? && v.hasattr("columns")? && v.hasattr("to_numpy")?;
     let (name, speeds, heights, rows) = if frame {
         let mut f = v.clone();
+        let name = "power_table (DataFrame)";
         // A frame read from a table file without index_col: the file's layout.
         let first = f.getattr("columns")?.get_item(0).ok();
-        if first.is_some_and(|c| c.extract::<String>().is_ok_and(|c| c.trim().eq_ignore_ascii_case(SPEED_COLUMN))) {
+        let speed_column =
+            first.is_some_and(|c| c.extract::<String>().is_ok_and(|c| c.trim().eq_ignore_ascii_case(SPEED_COLUMN)));
+        // The shape first: indexing or converting a frame of 1e8 rows takes seconds.
+        let (n_rows, n_columns): (usize, usize) = f.getattr("shape")?.extract()?;
+        if n_rows > MAX_TABLE_SPEEDS {
+            return Err(too_many(name, false));
+        }
+        if n_columns > MAX_TABLE_HEIGHTS + usize::from(speed_column) {
+            return Err(too_many(name, true));
+        }
+        if speed_column {
             f = f.call_method1("set_index", (f.getattr("columns")?.get_item(0)?,))?;
         }
         let rows = f.call_method0("to_numpy")?;
-        ("power_table (DataFrame)", f.getattr("index")?, f.getattr("columns")?, rows)
+        (name, f.getattr("index")?, f.getattr("columns")?, rows)
     } else if let Ok((speeds, heights, rows)) = v.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
         ("power_table (arrays)", speeds, heights, rows)
     } else {
@@ -440,16 +435,7 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })
     };
-    let too_many = |line: usize, column: usize, heights: bool| {
-        let (what, limit, limit_name) = if heights {
-            ("heights (columns)", MAX_TABLE_HEIGHTS, "limits::MAX_TABLE_HEIGHTS")
-        } else {
-            ("speeds (rows)", MAX_TABLE_SPEEDS, "limits::MAX_TABLE_SPEEDS")
-        };
-        value_err(PowerTableError::TooMany { name: name.to_string(), line, column, what, limit, limit_name })
-    };
-    let heights =
-        items(&heights, MAX_TABLE_HEIGHTS, "heights")?.map_err(|_| too_many(1, MAX_TABLE_HEIGHTS + 2, true))?;
+    let heights = items(&heights, MAX_TABLE_HEIGHTS, "heights")?.map_err(|_| too_many(name, true))?;
     let mut hs = Vec::with_capacity(heights.len());
     for (c, h) in heights.iter().enumerate() {
         hs.push(cell(h, 1, c + 2).map_err(|_| {
@@ -462,8 +448,8 @@ fn power_table_of(v: &Bound<'_, PyAny>) -> PyResult<PowerModel> {
             })
         })?);
     }
-    let speeds = items(&speeds, MAX_TABLE_SPEEDS, "speeds")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
-    let rows = items(&rows, MAX_TABLE_SPEEDS, "values")?.map_err(|_| too_many(MAX_TABLE_SPEEDS + 2, 1, false))?;
+    let speeds = items(&speeds, MAX_TABLE_SPEEDS, "speeds")?.map_err(|_| too_many(name, false))?;
+    let rows = items(&rows, MAX_TABLE_SPEEDS, "values")?.map_err(|_| too_many(name, false))?;
     if rows.len() != speeds.len() {
         return Err(PyValueError::new_err(format!(
             "parameter `power_table`: {name}: {} speeds but {} rows of values (one row per speed)",
@@ -930,12 +916,12 @@ fn check_run(
 }
 
 /// Refuses arrays of `rows x gates` values beyond the record's size limits
-/// (`RecordError`, as `Record.from_arrays` words it), before the Python
-/// side converts array-likes to float64.
+/// (`RecordError`, as `Record.from_arrays` words it, naming `source`),
+/// before the Python side converts array-likes to float64.
 #[pyfunction]
-#[pyo3(name = "_check_array_size")]
-fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize) -> PyResult<()> {
-    check_array_size("arrays", rows, gates).map_err(|e| record_err(py, &e))
+#[pyo3(name = "_check_array_size", signature = (rows, gates, source = "arrays"))]
+fn check_array_size_py(py: Python<'_>, rows: usize, gates: usize, source: &str) -> PyResult<()> {
+    check_array_size(source, rows, gates).map_err(|e| record_err(py, &e))
 }
 
 /// The extension module `awe._awe`.
@@ -946,6 +932,7 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // spec and records, `Record.from_arrays`).
     m.add("MAX_RECORD_BYTES", MAX_RECORD_BYTES)?;
     m.add("MAX_CONFIG_BYTES", planner::config::limits::MAX_CONFIG_BYTES)?;
+    m.add("MAX_TABLE_BYTES", planner::config::limits::MAX_TABLE_BYTES)?;
     m.add("MAX_INTERVALS", planner::config::limits::MAX_INTERVALS)?;
     m.add("MAX_RECORD_VALUES", planner::config::limits::MAX_RECORD_VALUES)?;
     m.add_class::<Record>()?;
