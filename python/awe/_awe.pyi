@@ -7,6 +7,7 @@ import numpy.typing as npt
 #: The planner's size limits (``planner::config::limits``).
 MAX_RECORD_BYTES: int
 MAX_CONFIG_BYTES: int
+MAX_TABLE_BYTES: int
 MAX_INTERVALS: int
 MAX_RECORD_VALUES: int
 
@@ -139,3 +140,6 @@ def compare(
     forecast: str = "persistence",
     bootstrap: Optional[int] = None,
 ) -> Dict[str, Any]: ...
+def cli_main(args: List[str]) -> int:
+    """The ``awe`` program on `args` (its name first); its exit status."""
+    ...
