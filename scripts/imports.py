@@ -10,9 +10,10 @@ circle of modules that name each other, and exits 1 when there is one.
 `--graph` prints every edge as well.
 
 A circle is looked for on every floor of the module tree: the children of one
-module (and that module's own items, written `(self)`) form the nodes, and an
-edge `a -> b` says that code in `a` (or below it) names an item of `b` (or
-below it). A path through a re-export (`pub use child::Item`) counts as a use
+module form the nodes, and an edge `a -> b` says that code in `a` (or below
+it) names an item of `b` (or below it). A module's own items (`(self)` in the
+graph) are the face of its children: a child may use them and they may use a
+child, which is no circle. A path through a re-export (`pub use child::Item`) counts as a use
 of the module that defines the item. Comments, strings and `#[cfg(test)]`
 modules are left out: a test may use the layer above the code it tests.
 """
@@ -270,9 +271,14 @@ def edges(mods: dict[tuple[str, ...], Module]) -> dict[tuple[str, ...], set[tupl
 
 
 def circles(es: set[tuple[str, str]]) -> list[list[str]]:
-    """The strongly connected components with more than one node (Tarjan)."""
+    """The strongly connected components with more than one node (Tarjan)
+    among the children of a floor: a module's own items (`(self)`) are its
+    face, which its children may use and which may use (and re-export)
+    them, as a parent module does in Rust."""
     graph: dict[str, set[str]] = {}
     for a, b in es:
+        if "(self)" in (a, b):
+            continue
         graph.setdefault(a, set()).add(b)
         graph.setdefault(b, set())
     index: dict[str, int] = {}

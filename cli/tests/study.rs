@@ -75,7 +75,7 @@ fn run_writes_a_trajectory_whose_energy_matches_the_library() {
         let f = |i: usize| r[i].parse::<f64>().unwrap();
         let (alt, u, v) = (f(2), f(3), f(4));
         assert!(((alt - prev) / 1000.0 - u).abs() < 1e-12);
-        let want = planner::power::power(&params, u, v, alt);
+        let want = planner::plant::power(&params, u, v, alt);
         assert!((f(8) - want).abs() <= 1e-12 * want.abs().max(1.0));
         assert!((f(5) - f(6) - f(7) - f(8)).abs() < 1e-9);
         prev = alt;

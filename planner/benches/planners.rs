@@ -11,7 +11,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use planner::forecast::{Forecast, Persistence, Sigma};
 use planner::objective::{Evaluator, StageRewards};
-use planner::power::power;
+use planner::plant::power;
 use planner::record::default_record;
 use planner::scale::{interpolate_heights, sample_epochs};
 use planner::sim::mask;

@@ -16,7 +16,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use planner::evaluation::Evaluation;
 use planner::forecast::{Observation, Persistence, SampleCache, Sigma};
 use planner::objective::{ucb_rank, Evaluator, UcbPlanes};
-use planner::power::power;
+use planner::plant::power;
 use planner::record::default_record;
 use planner::sim::{mask, simulate, PlanCache, Policy};
 use planner::solve::{dp, PlannerKind};

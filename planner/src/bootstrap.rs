@@ -26,7 +26,7 @@ pub const SEED: u64 = 20_140_701;
 /// Default number of resamples `R`.
 pub const DEFAULT_RESAMPLES: usize = 2000;
 
-pub use crate::config::limits::MAX_RESAMPLES;
+pub use crate::limits::MAX_RESAMPLES;
 
 /// The fewest day blocks that give a 95 % interval (METHOD.md 11.4).
 pub const MIN_BLOCKS: usize = 10;

@@ -11,9 +11,10 @@
 //! epoch of [`crate::sim::Policy`].
 
 use crate::bootstrap::{self, Bootstrap};
-use crate::config::{limits, ConfigError, Params};
+use crate::config::{ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
+use crate::limits;
 use crate::names::NameError;
 use crate::num::Num;
 use crate::objective::Objective;

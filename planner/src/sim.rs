@@ -9,7 +9,8 @@ use crate::forecast::{
 };
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, MeanCache, Objective, PowerCache, StageRewards, UcbPlanes};
-use crate::power::{power, power_parts, Power};
+use crate::plant::{power, power_parts};
+use crate::power::Power;
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
 use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};

@@ -5,7 +5,8 @@
 
 use planner::forecast::{Forecast, Persistence, Sigma};
 use planner::objective::{Evaluator, StageRewards};
-use planner::power::{power, PowerModel, PowerTable};
+use planner::plant::power;
+use planner::power::{PowerModel, PowerTable};
 use planner::solve::continuous::{Lead, Relaxation};
 use planner::solve::{continuous, dp, flow, solve, PlannerKind, Problem, SolveError};
 use planner::{Grid, Objective, Params, Sensor};

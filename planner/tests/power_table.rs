@@ -4,7 +4,8 @@
 //! error bound, and a bilinear surface is reproduced at arbitrary points.
 
 use planner::config::limits::MAX_TABLE_SPEEDS;
-use planner::power::{power, power_parts, PowerModel, PowerTable};
+use planner::plant::{power, power_parts};
+use planner::power::{PowerModel, PowerTable};
 use planner::record::default_record;
 use planner::solve::PlannerKind;
 use planner::{study, Params};

@@ -10,7 +10,7 @@ use crate::variables::{self as var, Store, GATES};
 use planner::config::limits::{EPOCH_CELL_SAMPLES, MAX_STEP_WORK};
 use planner::grid::nearest;
 use planner::num::Num;
-use planner::power::power_parts;
+use planner::plant::power_parts;
 
 /// What a successful step has to report (logged as warnings).
 #[derive(Debug, Default, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 
 use super::*;
 use crate::controller;
-use planner::power::power;
+use planner::plant::power;
 use planner::{Grid, Params};
 
 fn vr(id: Id, j: usize) -> u32 {

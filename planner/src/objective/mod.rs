@@ -10,7 +10,8 @@ use crate::floatkey::BitsMap;
 use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
-use crate::power::{generation, net_at_hold, paper_p1, power_at_hold};
+use crate::plant::generation;
+use crate::power::{net_at_hold, paper_p1, power_at_hold};
 use serde::{Deserialize, Serialize};
 use std::cell::{OnceCell, RefCell};
 use std::fmt;
@@ -513,7 +514,7 @@ impl<'a> Evaluator<'a> {
 mod tests {
     use super::*;
     use crate::forecast::{Persistence, Sigma};
-    use crate::power::power;
+    use crate::plant::power;
     use crate::sensor::Sensor;
 
     #[test]

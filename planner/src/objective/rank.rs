@@ -327,7 +327,7 @@ fn merge_two(p: &[f64], q: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::power::power;
+    use crate::plant::power;
 
     #[test]
     fn merge_sorts_piecewise_monotone_sequences() {

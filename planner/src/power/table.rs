@@ -12,13 +12,11 @@
 //! [`PowerTable::to_csv`] writes (row `r`, column `c` of the values at line
 //! `r + 2`, column `c + 2`).
 
-use crate::config::limits::{
+use crate::limits::{
     MAX_ALTITUDE_M, MAX_SPEED_M_S, MAX_TABLE_BYTES, MAX_TABLE_HEIGHTS, MAX_TABLE_POWER_KW, MAX_TABLE_SPEEDS,
 };
 use crate::num::Num;
-use crate::record::csvfmt::Rows;
-use crate::record::error::excerpt;
-use crate::record::RecordError;
+use crate::text::{self, excerpt, EncodingError, Fields, Rows};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -52,7 +50,7 @@ pub enum PowerTableError {
     Encoding {
         /// The decoder's error, with line and column.
         #[source]
-        source: RecordError,
+        source: EncodingError,
     },
     /// The file has no header line.
     #[error("power table {name}: no header line (expected `v_m_s,<height_1>,...`)")]
@@ -131,7 +129,7 @@ pub enum PowerTableError {
         what: &'static str,
         /// The limit.
         limit: usize,
-        /// The limit's name in [`crate::config::limits`].
+        /// The limit's name in [`crate::limits`].
         limit_name: &'static str,
     },
     /// Fewer than two speeds.
@@ -367,7 +365,7 @@ impl PowerTable {
         if bytes.len() as u64 > MAX_TABLE_BYTES {
             return Err(PowerTableError::TooLarge { name: path.to_string(), limit: MAX_TABLE_BYTES });
         }
-        let text = crate::record::read::decode(Path::new(path), bytes)
+        let text = text::decode(Path::new(path), bytes, |_| Fields::Commas)
             .map_err(|source| PowerTableError::Encoding { source })?;
         let mut rows = Rows::new(text);
         let (hl, header) = rows.next_row().ok_or_else(|| PowerTableError::Empty { name: path.to_string() })?;

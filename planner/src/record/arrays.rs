@@ -8,7 +8,7 @@ use super::assemble::{check_resample, check_size, finish_table, first_uneven, ti
 use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::Record;
-use crate::config::limits::{MAX_ALTITUDE_M, MAX_SPEED_M_S};
+use crate::limits::{MAX_ALTITUDE_M, MAX_SPEED_M_S};
 use std::path::Path;
 
 /// Refuses arrays of `rows x gates` values beyond `MAX_INTERVALS` or
@@ -140,7 +140,7 @@ mod tests {
     #[test]
     fn sizes_are_checked_from_the_lengths_first() {
         // Four gates of a million and one rows: refused before any value is looked at.
-        let rows = crate::config::limits::MAX_INTERVALS + 1;
+        let rows = crate::limits::MAX_INTERVALS + 1;
         let times = vec![f64::NAN; rows];
         let e = read(&times, &[150.0], &[]).unwrap_err();
         assert!(matches!(e, RecordError::TooLarge { limit_name: "MAX_INTERVALS", .. }), "{e}");

@@ -4,11 +4,12 @@
 //! filled, and the [`Record`] is built. Readers only parse and report where
 //! each value came from, so that every check names the line and column.
 
-use super::error::{excerpt, RecordError};
+use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::time::describe;
 use super::Record;
-use crate::config::limits::{MAX_ABS_TIME_S, MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S, TAU_S};
+use crate::limits::{MAX_ABS_TIME_S, MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S, TAU_S};
+use crate::text::excerpt;
 use std::path::Path;
 
 /// Relative tolerance on even spacing, for times given as decimal seconds.

@@ -12,10 +12,11 @@
 //! with `#` are comments and blank lines are skipped.
 
 use super::assemble::{bad_value, finish, parse_height, parse_speed, push_sample, time_in_range, Sample};
-use super::error::{excerpt, RecordError};
+use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::time::{format_iso, looks_like_epoch, parse_time};
 use super::Record;
+use crate::text::{excerpt, Rows};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -160,32 +161,6 @@ impl Record {
     pub fn write_wide_csv(&self, path: impl AsRef<Path>) -> Result<(), RecordError> {
         let path = path.as_ref();
         std::fs::write(path, self.to_wide_csv()).map_err(|source| RecordError::Io { path: path.into(), source })
-    }
-}
-
-/// The data lines of a CSV text, with their 1-based line numbers, split into
-/// trimmed fields (surrounding double quotes removed). Counting lines here,
-/// rather than in a general CSV parser, keeps the numbers exact across blank
-/// and comment lines; the files hold numbers and times, so quoted commas are
-/// not supported.
-pub(crate) struct Rows<'a> {
-    lines: std::iter::Enumerate<std::str::Split<'a, char>>,
-}
-
-impl<'a> Rows<'a> {
-    pub(crate) fn new(text: &'a str) -> Rows<'a> {
-        Rows { lines: text.trim_start_matches('\u{feff}').split('\n').enumerate() }
-    }
-
-    pub(crate) fn next_row(&mut self) -> Option<(usize, Vec<&'a str>)> {
-        for (n, line) in self.lines.by_ref() {
-            let line = line.trim();
-            if !line.is_empty() && !line.starts_with('#') {
-                let fields = line.split(',').map(|f| f.trim().trim_matches('"').trim()).collect();
-                return Some((n + 1, fields));
-            }
-        }
-        None
     }
 }
 

@@ -6,12 +6,9 @@
 //! field of a CSV line, or the whitespace-separated field of a PSL line.
 
 use crate::num::Num;
+use crate::text::EncodingError;
 use std::path::PathBuf;
 use thiserror::Error;
-
-/// Longest excerpt of a file quoted in a message (characters); longer text
-/// is cut there and ends with an ellipsis.
-pub const EXCERPT_CHARS: usize = 40;
 
 /// Why a wind record could not be read, checked or written.
 #[derive(Debug, Error)]
@@ -187,8 +184,9 @@ pub enum RecordError {
         /// What was expected.
         reason: String,
     },
-    /// The bytes are not UTF-8 text, or hold a NUL byte.
-    #[error("{}:{line}:{column}: byte 0x{byte:02X} at offset {offset}: {reason}; save the file as UTF-8 text", path.display())]
+    /// The bytes are not UTF-8 text, or hold a NUL byte (the message is
+    /// [`EncodingError`]'s).
+    #[error("{}", EncodingError { path: path.clone(), line: *line, column: *column, offset: *offset, byte: *byte, reason })]
     Encoding {
         /// The file.
         path: PathBuf,
@@ -203,7 +201,7 @@ pub enum RecordError {
         /// What the byte suggests (UTF-16, Latin-1, binary data).
         reason: &'static str,
     },
-    /// The record would exceed a size limit of [`crate::config::limits`];
+    /// The record would exceed a size limit of [`crate::limits`];
     /// checked before the record is allocated.
     #[error("{}{}: {what}: {} exceeds the limit of {limit} ({limit_name})", path.display(), line.map_or(String::new(), |l| format!(":{l}")), count_text(*value))]
     TooLarge {
@@ -217,7 +215,7 @@ pub enum RecordError {
         value: f64,
         /// The limit.
         limit: u64,
-        /// The name of the limit in [`crate::config::limits`].
+        /// The name of the limit in [`crate::limits`].
         limit_name: &'static str,
     },
     /// A read option is out of range.
@@ -232,6 +230,13 @@ pub enum RecordError {
     },
 }
 
+impl From<EncodingError> for RecordError {
+    fn from(e: EncodingError) -> RecordError {
+        let EncodingError { path, line, column, offset, byte, reason } = e;
+        RecordError::Encoding { path, line, column, offset, byte, reason }
+    }
+}
+
 /// A count for messages: the integer when it is one, else scientific.
 fn count_text(value: f64) -> String {
     if value.is_finite() && value.fract() == 0.0 && value.abs() < 1e15 {
@@ -239,25 +244,6 @@ fn count_text(value: f64) -> String {
     } else {
         format!("{value:e}")
     }
-}
-
-/// The text of a file quoted in a message: control characters escaped, cut
-/// after [`EXCERPT_CHARS`] characters with an ellipsis, so that a message
-/// never carries a whole 10 MB field or raw NUL bytes.
-pub(crate) fn excerpt(text: &str) -> String {
-    let mut out = String::new();
-    for (n, c) in text.chars().enumerate() {
-        if n == EXCERPT_CHARS {
-            out.push('\u{2026}');
-            break;
-        }
-        if c.is_control() {
-            out.extend(c.escape_debug());
-        } else {
-            out.push(c);
-        }
-    }
-    out
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {

@@ -4,7 +4,7 @@
 //! same thing. A violated invariant panics, which is what a fuzzer reports.
 
 use super::{read_bytes, ReadOptions, ReadReport, Record, RecordError};
-use crate::config::limits::{MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S};
+use crate::limits::{MAX_ALTITUDE_M, MAX_INTERVALS, MAX_RECORD_VALUES, MAX_SPEED_M_S};
 use crate::{Grid, Params};
 
 /// Read options derived from the first byte, so that a fuzzer explores

@@ -15,19 +15,20 @@
 
 mod arrays;
 mod assemble;
-pub(crate) mod csvfmt;
-pub(crate) mod error;
+mod csvfmt;
+mod error;
 pub mod fuzz;
 mod options;
 mod psl;
-pub(crate) mod read;
+mod read;
 mod stats;
 pub mod synth;
 mod time;
 
+pub use crate::text::EXCERPT_CHARS;
 pub use arrays::{check_array_size, from_arrays};
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
-pub use error::{RecordError, EXCERPT_CHARS};
+pub use error::RecordError;
 pub use options::{Format, ReadOptions, ReadReport};
 pub use psl::parse_psl;
 pub use read::{detect, read_bytes, read_file, read_long_csv, read_psl, read_wide_csv};

@@ -25,10 +25,11 @@
 //! drops nothing and lets the operating grid choose the gates within bounds.
 
 use super::assemble::{finish, parse_speed, push_sample, time_in_range, Sample};
-use super::error::{excerpt, RecordError};
+use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::Record;
-use crate::config::limits::{MAX_ALTITUDE_M, MAX_UTC_OFFSET_MIN};
+use crate::limits::{MAX_ALTITUDE_M, MAX_UTC_OFFSET_MIN};
+use crate::text::excerpt;
 use chrono::NaiveDate;
 use std::path::Path;
 

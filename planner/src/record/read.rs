@@ -1,10 +1,11 @@
 //! Reading a record from a file whose format is detected by content, and the
 //! options and report shared by every reader.
 
-use super::error::{excerpt, RecordError};
+use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::{csvfmt, psl, Record};
-use crate::config::limits::MAX_RECORD_BYTES;
+use crate::limits::MAX_RECORD_BYTES;
+use crate::text::{self, excerpt, Fields};
 use std::io::Read as _;
 use std::path::Path;
 
@@ -69,7 +70,7 @@ impl Record {
 /// and of the fuzz targets. `source` names the bytes in messages and becomes
 /// [`Record::source`]. The bytes must be UTF-8 text (a leading byte order
 /// mark is skipped) without NUL bytes, and at most
-/// [`limits::MAX_RECORD_BYTES`](crate::config::limits::MAX_RECORD_BYTES)
+/// [`limits::MAX_RECORD_BYTES`](crate::limits::MAX_RECORD_BYTES)
 /// long; an encoding error names the line and column of the bad byte.
 pub fn read_bytes(
     source: impl AsRef<Path>,
@@ -80,53 +81,16 @@ pub fn read_bytes(
     Record::parse(decode(path, bytes)?, path, opts)
 }
 
-/// The bytes as UTF-8 text without a byte order mark, or an
-/// [`RecordError::Encoding`] at the first bad byte.
+/// The bytes as UTF-8 text without a byte order mark, at most
+/// [`MAX_RECORD_BYTES`] long, or a [`RecordError::Encoding`] at the first
+/// bad byte (its column a whitespace field in a PSL file, a comma-separated
+/// one otherwise).
 pub(crate) fn decode<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a str, RecordError> {
     if bytes.len() as u64 > MAX_RECORD_BYTES {
         return Err(too_large(path, bytes.len()));
     }
-    let all_len = bytes.len();
-    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-    let (bad, reason) = match std::str::from_utf8(bytes) {
-        Ok(text) => match text.bytes().position(|b| b == 0) {
-            None => return Ok(text),
-            Some(at) => (at, "a NUL byte (UTF-16 text or binary data?)"),
-        },
-        Err(e) => {
-            let at = e.valid_up_to();
-            let reason = if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
-                "a UTF-16 byte order mark: the file is UTF-16 text"
-            } else {
-                "not UTF-8 (Latin-1 or another 8-bit encoding?)"
-            };
-            (at, reason)
-        }
-    };
-    // Everything before the bad byte is valid UTF-8 without NUL.
-    let before = std::str::from_utf8(&bytes[..bad]).unwrap_or("");
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let in_line = &before[line_start..];
-    // The column is a field number, as in every other error: whitespace
-    // fields for a PSL file, comma-separated fields otherwise.
-    let column = if detect(before) == Some(Format::Psl) {
-        let fields = in_line.split_whitespace().count();
-        if in_line.is_empty() || in_line.ends_with(char::is_whitespace) {
-            fields + 1
-        } else {
-            fields
-        }
-    } else {
-        in_line.matches(',').count() + 1
-    };
-    Err(RecordError::Encoding {
-        path: path.to_path_buf(),
-        line: before.matches('\n').count() + 1,
-        column,
-        offset: bad + all_len - bytes.len(),
-        byte: bytes[bad],
-        reason,
-    })
+    let fields = |before: &str| if detect(before) == Some(Format::Psl) { Fields::Whitespace } else { Fields::Commas };
+    Ok(text::decode(path, bytes, fields)?)
 }
 
 /// Reads a wide CSV file (see [`parse_wide_csv`](super::parse_wide_csv)).

@@ -5,9 +5,10 @@
 //! a table, `scale.csv`, `scale.json` and a log-log plot `scale.svg`, and fits
 //! the growth exponent of each planner (the slope of the log-log line).
 
-use crate::config::{limits, ConfigError, Params};
+use crate::config::{ConfigError, Params};
 use crate::forecast::Sigma;
 use crate::grid::Grid;
+use crate::limits;
 use crate::objective::Objective;
 use crate::power::PowerInfo;
 use crate::record::{Record, Wind};

@@ -11,10 +11,12 @@ pub use findings::{band, Band, Basis, Finding, FindingPart, Verdict, BANDS};
 use findings::{findings, Sample};
 
 use crate::bootstrap::{interval95, Bootstrap};
-use crate::config::{limits, Params};
+use crate::config::Params;
 use crate::evaluation::{net, Evaluation, EvaluationInfo, Setup};
+use crate::limits;
 use crate::objective::Objective;
-use crate::power::{power, PowerInfo};
+use crate::plant::power;
+use crate::power::PowerInfo;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;

@@ -1,0 +1,98 @@
+//! Limits shared by every front end (the CLI, the FMU, the library): each
+//! bounds the work or memory of one run before anything is allocated, or
+//! keeps every computed power finite. They are far beyond any physical use.
+//!
+//! [`Params::epoch_work`]: crate::config::Params::epoch_work
+//! [`check_sigma`]: crate::config::check_sigma
+
+/// Largest planning horizon (intervals): a day of 30-minute intervals.
+pub const MAX_HORIZON: usize = 48;
+/// Largest number of quantile samples per forecast.
+pub const MAX_SAMPLES: usize = 10_000;
+/// Largest number of operating gates (1 m spacing over 1 km).
+pub const MAX_GATES: usize = 1_000;
+/// Largest forecast one epoch may build, `horizon x gates x samples`
+/// values (32 MB of `f64`).
+pub const MAX_FORECAST_VALUES: usize = 4_000_000;
+/// The cost of one (lead, gate) cell of a planning epoch beyond its
+/// quantile samples (the reward table and the solver), in samples: an
+/// epoch costs about `horizon x gates x (samples + EPOCH_CELL_SAMPLES)`
+/// work units ([`Params::epoch_work`]), each 25-40 ns on one core.
+pub const EPOCH_CELL_SAMPLES: usize = 32;
+/// Largest work of one FMU communication step with an internal
+/// controller: the planning epochs it runs x the work of one epoch
+/// ([`Params::epoch_work`]), about 1-2 s on one core. A whole
+/// 62-day season at the defaults (2,976 epochs of 3 x 18 x 132 units,
+/// 2.1e7) fits in one step; a longer step is refused before it runs,
+/// with the longest step that fits.
+pub const MAX_STEP_WORK: u64 = 50_000_000;
+/// Largest wind speed accepted anywhere (m/s). The strongest gust ever
+/// measured near the ground is 113 m/s; profiler winds in the lowest
+/// kilometre stay far below.
+pub const MAX_SPEED_M_S: f64 = 120.0;
+/// Highest altitude bound (m).
+pub const MAX_ALTITUDE_M: f64 = 20_000.0;
+/// Largest second moment of the forecast's `Sigma` (m^2/s^2): an entry
+/// is the mean product of two differences of wind speeds within `[0,
+/// MAX_SPEED_M_S]`, so its magnitude is at most `MAX_SPEED_M_S^2`.
+/// `sigma_hh` and `sigma_tt` lie in `[0, MAX_SIGMA]`, `sigma_ht` in
+/// `[-MAX_SIGMA, MAX_SIGMA]`, and together they are positive
+/// semidefinite (`|sigma_ht| <= sqrt(sigma_hh * sigma_tt)`):
+/// [`check_sigma`].
+pub const MAX_SIGMA: f64 = MAX_SPEED_M_S * MAX_SPEED_M_S;
+/// Shortest and longest planning interval (s): one second to one week.
+pub const TAU_S: (f64, f64) = (1.0, 604_800.0);
+/// Largest rate limit (km/min): 1 km/min, far above any tethered climb.
+pub const MAX_R_MAX: f64 = 1.0;
+/// Largest power constant `k1`, `k2` or `k3`: with speeds below
+/// [`MAX_SPEED_M_S`] every power stays far inside `f64`.
+pub const MAX_K: f64 = 1e6;
+/// Largest number of intervals in a record, as read or after resampling
+/// (57 years of 30-minute intervals, 11.6 days of 1-second ones).
+pub const MAX_INTERVALS: usize = 1_000_000;
+/// Largest number of values in a record, `intervals x gates`, as read
+/// (every value parsed) or after resampling: checked before the record
+/// is allocated (the reader needs about 100 bytes per value).
+pub const MAX_RECORD_VALUES: usize = 4_000_000;
+/// Largest record file (bytes), checked while reading, so a device or a
+/// runaway file is refused instead of read into memory.
+pub const MAX_RECORD_BYTES: u64 = 256 * 1024 * 1024;
+/// Largest parameter file (bytes).
+pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
+/// Largest magnitude of a record time (s since 1970-01-01 UTC, or since
+/// the file's own origin): about 31,700 years, beyond any ISO 8601 year
+/// 0000-9999, and small enough that every whole second and every
+/// resampling bin index is exact in `f64`.
+pub const MAX_ABS_TIME_S: f64 = 1e12;
+/// Largest UTC offset of a PSL time line (minutes): one day.
+pub const MAX_UTC_OFFSET_MIN: i64 = 1440;
+/// Largest number of alphas in a study's UCB sweep: a step of 0.001
+/// over `(0, 1]`. Each alpha is a season per sensor, so the study's work
+/// grows with it (the default sweep has 50).
+pub const MAX_ALPHAS: usize = 1_000;
+/// Largest number of bootstrap resamples `R` (METHOD.md 11.4).
+pub const MAX_RESAMPLES: usize = 1_000_000;
+/// Largest `R x B` (resamples times day blocks): the drawn block
+/// indices are kept in memory, 4 bytes each (200 MB). The default
+/// bootstrap on the largest record the limits allow (1e6 intervals of
+/// 30 minutes: 20,833 days) draws 4.2e7.
+pub const MAX_BOOTSTRAP_DRAWS: usize = 50_000_000;
+/// Largest bootstrap work `R x B x series` (resamples times day blocks
+/// times the resampled series of a run, a study or a comparison): one
+/// addition each, about ten seconds of one core at the limit. The default
+/// study on the largest record draws 4.2e7 and resamples about 180
+/// series (7.5e9).
+pub const MAX_BOOTSTRAP_WORK: u64 = 20_000_000_000;
+/// Largest number of epochs `awe scale` samples per sweep point.
+pub const MAX_SCALE_EPOCHS: usize = 10_000;
+/// Largest number of speeds (rows) of a power table (METHOD.md section
+/// 12): a step of 0.1 m/s up to 25.5 m/s.
+pub const MAX_TABLE_SPEEDS: usize = 256;
+/// Largest number of heights (columns) of a power table.
+pub const MAX_TABLE_HEIGHTS: usize = 64;
+/// Largest power table file (bytes): 256 x 65 fields of up to 60 bytes.
+pub const MAX_TABLE_BYTES: u64 = 1024 * 1024;
+/// Largest magnitude of a power table's `P_gen` (kW): a terawatt, far
+/// beyond any airborne system, and small enough that every power stays
+/// finite.
+pub const MAX_TABLE_POWER_KW: f64 = 1e9;
