@@ -15,10 +15,11 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use planner::evaluation::Evaluation;
 use planner::forecast::{Observation, Persistence, SampleCache, Sigma};
-use planner::objective::{ucb_rank, Evaluator, UcbPlanes};
+use planner::objective::{ucb_rank, Evaluator};
 use planner::plant::power;
 use planner::record::default_record;
 use planner::sim::{mask, simulate, PlanCache, Policy};
+use planner::solve::planes::UcbPlans;
 use planner::solve::{dp, PlannerKind};
 use planner::truncnorm::{midpoints, TruncNormal};
 use planner::{study, Grid, Objective, Params, Sensor};
@@ -86,11 +87,11 @@ fn stages(c: &mut Criterion) {
     // ranks, then a DP per rank (the study's path without an observer).
     let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, params.samples)).collect();
     for (name, ranks) in [("50_ranks", &ranks[..]), ("3_ranks", &ranks[10..13])] {
-        let mut planes = UcbPlanes::default();
+        let mut planes = UcbPlans::default();
         g.bench_function(format!("ucb_planes/{name}"), |b| {
             b.iter(|| {
                 let ev = Evaluator::new(&params, &grid, &f);
-                ev.ucb_planes(black_box(ranks), &[a_t], &mut planes);
+                planes.fill(&ev, black_box(ranks), &[a_t]);
                 for &rank in ranks {
                     black_box(planes.plan(&grid, params.horizon, rank, a_t));
                 }

@@ -1,9 +1,6 @@
 //! Limits shared by every front end (the CLI, the FMU, the library): each
 //! bounds the work or memory of one run before anything is allocated, or
 //! keeps every computed power finite. They are far beyond any physical use.
-//!
-//! [`Params::epoch_work`]: crate::config::Params::epoch_work
-//! [`check_sigma`]: crate::config::check_sigma
 
 /// Largest planning horizon (intervals): a day of 30-minute intervals.
 pub const MAX_HORIZON: usize = 48;
@@ -17,14 +14,15 @@ pub const MAX_FORECAST_VALUES: usize = 4_000_000;
 /// The cost of one (lead, gate) cell of a planning epoch beyond its
 /// quantile samples (the reward table and the solver), in samples: an
 /// epoch costs about `horizon x gates x (samples + EPOCH_CELL_SAMPLES)`
-/// work units ([`Params::epoch_work`]), each 25-40 ns on one core.
+/// work units ([`Params::epoch_work`](crate::config::Params::epoch_work)),
+/// each 25-40 ns on one core.
 pub const EPOCH_CELL_SAMPLES: usize = 32;
 /// Largest work of one FMU communication step with an internal
 /// controller: the planning epochs it runs x the work of one epoch
-/// ([`Params::epoch_work`]), about 1-2 s on one core. A whole
-/// 62-day season at the defaults (2,976 epochs of 3 x 18 x 132 units,
-/// 2.1e7) fits in one step; a longer step is refused before it runs,
-/// with the longest step that fits.
+/// ([`Params::epoch_work`](crate::config::Params::epoch_work)), about 1-2 s
+/// on one core. A whole 62-day season at the defaults (2,976 epochs of 3 x
+/// 18 x 132 units, 2.1e7) fits in one step; a longer step is refused before
+/// it runs, with the longest step that fits.
 pub const MAX_STEP_WORK: u64 = 50_000_000;
 /// Largest wind speed accepted anywhere (m/s). The strongest gust ever
 /// measured near the ground is 113 m/s; profiler winds in the lowest
@@ -38,7 +36,7 @@ pub const MAX_ALTITUDE_M: f64 = 20_000.0;
 /// `sigma_hh` and `sigma_tt` lie in `[0, MAX_SIGMA]`, `sigma_ht` in
 /// `[-MAX_SIGMA, MAX_SIGMA]`, and together they are positive
 /// semidefinite (`|sigma_ht| <= sqrt(sigma_hh * sigma_tt)`):
-/// [`check_sigma`].
+/// [`check_sigma`](crate::config::check_sigma).
 pub const MAX_SIGMA: f64 = MAX_SPEED_M_S * MAX_SPEED_M_S;
 /// Shortest and longest planning interval (s): one second to one week.
 pub const TAU_S: (f64, f64) = (1.0, 604_800.0);

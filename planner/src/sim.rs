@@ -8,11 +8,12 @@ use crate::forecast::{
     Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, SigmaSums, Source,
 };
 use crate::grid::Grid;
-use crate::objective::{ucb_rank, Evaluator, MeanCache, Objective, PowerCache, StageRewards, UcbPlanes};
+use crate::objective::{ucb_rank, Evaluator, MeanCache, Objective, PowerCache, StageRewards};
 use crate::plant::{power, power_parts};
 use crate::power::Power;
 use crate::record::{Record, Wind};
 use crate::sensor::Sensor;
+use crate::solve::planes::UcbPlans;
 use crate::solve::{self, dp, PlannerKind, Problem, Solution, SolveError};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -151,7 +152,7 @@ impl Policy {
     }
 
     /// The UCB rank of this controller when its horizon problem can be
-    /// solved from shared [`UcbPlanes`] (UCB with the exact DP and the
+    /// solved from shared [`UcbPlanes`](crate::objective::UcbPlanes) (UCB with the exact DP and the
     /// paper's power model, whose runs the planes rely on) for `n` samples
     /// per forecast; `None` for every other controller.
     fn plane_rank(&self, n: usize) -> Option<usize> {
@@ -470,7 +471,7 @@ pub fn season(
 
 /// [`season`] with no observer: the runs' horizon problems are solved
 /// without building what only an observer reads (a UCB sweep's runs read
-/// shared [`UcbPlanes`] instead of each building a reward table). The
+/// shared [`UcbPlanes`](crate::objective::UcbPlanes) instead of each building a reward table). The
 /// trajectories are the same.
 pub fn season_unobserved(
     policies: &[Policy],
@@ -522,7 +523,7 @@ pub fn season_flown_unobserved(
 }
 
 /// The loop of [`season_flown`]; without an observer, the UCB runs with the
-/// exact DP that decide on one forecast solve from shared [`UcbPlanes`].
+/// exact DP that decide on one forecast solve from shared [`UcbPlanes`](crate::objective::UcbPlanes).
 fn lockstep(
     policies: &[Policy],
     wind: &Wind,
@@ -568,7 +569,7 @@ struct Workspace {
     readings: Vec<f64>,
     cache: PlanCache,
     powers: RefCell<PowerCache>,
-    planes: UcbPlanes,
+    planes: UcbPlans,
     ranks: Vec<usize>,
     starts: Vec<usize>,
 }
@@ -579,7 +580,7 @@ impl Workspace {
             readings: vec![f64::NAN; gates],
             cache: PlanCache::new(max_samples),
             powers: RefCell::new(PowerCache::default()),
-            planes: UcbPlanes::default(),
+            planes: UcbPlans::default(),
             ranks: Vec::new(),
             starts: Vec::new(),
         }
@@ -774,7 +775,7 @@ impl<'p> Lockstep<'p> {
             }
         }
         if !ws.ranks.is_empty() {
-            ev.ucb_planes(&ws.ranks, &ws.starts, &mut ws.planes);
+            ws.planes.fill(&ev, &ws.ranks, &ws.starts);
         }
         for &i in at {
             let a_t = last[i];

@@ -14,16 +14,14 @@
 
 use super::rank::{count_below, falling_bound, falling_end_from, top_ranks};
 use super::{power_rank_split, Evaluator};
-use crate::grid::Grid;
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
-use crate::solve::dp::{self, LaneScratch};
-use crate::solve::Plan;
-use std::cell::RefCell;
 
 /// The UCB stage rewards of several ranks on one forecast: for each rank,
 /// the `rank`-th smallest power sample of every (lead, move class) that a
 /// path from one of the starting gates can take, the ranks of a slot side
-/// by side. Reused from epoch to epoch, so that no epoch allocates.
+/// by side. Reused from epoch to epoch, so that no epoch allocates. The
+/// horizon problems of the ranks are solved from them by
+/// [`crate::solve::planes`].
 #[derive(Debug, Clone, Default)]
 pub struct UcbPlanes {
     ranks: Vec<usize>,
@@ -32,8 +30,6 @@ pub struct UcbPlanes {
     values: Vec<f64>,
     /// The one starting gate the planes were filled for, if only one.
     start: Option<usize>,
-    /// The first move of each rank's plan from `start`, once asked for.
-    first: RefCell<(bool, Vec<usize>, LaneScratch)>,
     /// Which move classes into the gate at hand a path can take.
     needed: Vec<bool>,
     scratch: (Vec<f64>, Vec<f64>, Vec<f64>),
@@ -45,32 +41,22 @@ impl UcbPlanes {
         &self.ranks
     }
 
-    /// The exact DP's plan ([`dp::solve`]) of the horizon problem from gate
-    /// `start` (one of the starting gates the planes were filled for) with
-    /// the UCB rewards of `rank`.
-    pub fn plan(&self, grid: &Grid, leads: usize, rank: usize, start: usize) -> Plan {
-        let k = self.ranks.binary_search(&rank).expect("a rank of the planes");
-        let (values, lanes, classes) = (&self.values, self.ranks.len(), self.classes);
-        dp::solve_by_class(grid, leads, start, |s, class| values[((s - 1) * classes + class) * lanes + k])
+    /// The move classes of the grid the planes were filled for
+    /// ([`Grid::class_count`](crate::grid::Grid::class_count)).
+    pub fn classes(&self) -> usize {
+        self.classes
     }
 
-    /// The first gate of [`UcbPlanes::plan`]'s path. When the planes were
-    /// filled for one starting gate, the first call solves every rank's
-    /// problem at once ([`dp::first_moves_by_class`]) and the others read
-    /// theirs.
-    pub fn first_move(&self, grid: &Grid, leads: usize, rank: usize, start: usize) -> usize {
-        if self.start != Some(start) || self.ranks.len() == 1 {
-            return self.plan(grid, leads, rank, start).path[0];
-        }
-        let k = self.ranks.binary_search(&rank).expect("a rank of the planes");
-        let mut first = self.first.borrow_mut();
-        let (solved, moves, scratch) = &mut *first;
-        if !*solved {
-            moves.resize(self.ranks.len(), 0);
-            dp::first_moves_by_class(grid, leads, start, self.classes, self.ranks.len(), &self.values, scratch, moves);
-            *solved = true;
-        }
-        moves[k]
+    /// The rewards: that of the `k`-th rank of [`UcbPlanes::ranks`] for
+    /// lead `s` (1-based) and move class `class` at `((s - 1) * classes +
+    /// class) * ranks + k`.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The one starting gate the planes were filled for, if only one.
+    pub fn start(&self) -> Option<usize> {
+        self.start
     }
 }
 
@@ -115,7 +101,6 @@ impl Evaluator<'_> {
         planes.values.clear();
         planes.values.resize(leads * planes.classes * lanes, f64::NEG_INFINITY);
         planes.start = starts.first().copied().filter(|&a| starts.iter().all(|&b| b == a));
-        planes.first.get_mut().0 = false;
         let (mut lo, mut hi) = (
             starts.iter().copied().min().expect("at least one start"),
             starts.iter().copied().max().expect("at least one start"),
@@ -196,54 +181,6 @@ impl Evaluator<'_> {
                         top_ranks(powers, b1, b2, ranks, got);
                     }
                     values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
-                }
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::config::Params;
-    use crate::forecast::{Persistence, Sigma};
-    use crate::objective::{ucb_rank, Objective};
-    use crate::sensor::Sensor;
-    use crate::solve::dp;
-
-    #[test]
-    fn planes_plan_as_the_reward_tables_do_for_few_and_many_ranks() {
-        let params = Params { samples: 40, ..Params::default() };
-        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
-        let grid = Grid::new(&heights, &params).unwrap();
-        // Light to strong wind, so that every run of the power curve occurs.
-        let readings: Vec<f64> = (0..18).map(|i| 0.5 + 0.95 * i as f64).collect();
-        let sigma = Sigma { hh: 0.4, ht: 0.05, tt: 2.5 };
-        let forecasts =
-            [Sensor::Multiple, Sensor::Single].map(|s| Persistence::new(&params, sigma, s).forecast(9, &readings));
-        let few = [0.3, 0.7, 0.7];
-        let many: Vec<f64> = (1..=40).map(|k| k as f64 / 40.0).collect();
-        for (f, alphas) in forecasts.iter().flat_map(|f| [(f, &few[..]), (f, &many[..])]) {
-            let ev = Evaluator::new(&params, &grid, f);
-            let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, 40)).collect();
-            let starts = [0, 9, 17];
-            let mut planes = UcbPlanes::default();
-            ev.ucb_planes(&ranks, &starts, &mut planes);
-            for &alpha in alphas {
-                for &start in &starts {
-                    let table = ev.rewards(&Objective::Ucb { alpha }, 0.0, start);
-                    let want = dp::solve(&grid, &table, start);
-                    assert_eq!(planes.plan(&grid, 3, ucb_rank(alpha, 40), start), want, "alpha {alpha} start {start}");
-                    assert_eq!(planes.first_move(&grid, 3, ucb_rank(alpha, 40), start), want.path[0]);
-                }
-            }
-            // Planes of one start solve all their ranks at once.
-            for &start in &starts {
-                let mut one = UcbPlanes::default();
-                ev.ucb_planes(&ranks, &[start], &mut one);
-                for &alpha in alphas {
-                    let want = dp::solve(&grid, &ev.rewards(&Objective::Ucb { alpha }, 0.0, start), start);
-                    assert_eq!(one.first_move(&grid, 3, ucb_rank(alpha, 40), start), want.path[0], "alpha {alpha}");
                 }
             }
         }

@@ -46,7 +46,7 @@ pub enum PowerModel {
     /// METHOD.md section 12: `P_gen(v, h)` from a table.
     Table(Arc<PowerTable>),
     /// A table named by a parameter file (`power_table = "FILE"`) and not read
-    /// yet: [`PowerModel::resolve`] reads it; [`Params::validate`] refuses it.
+    /// yet: [`PowerModel::resolve`] reads it; [`Params::validate`](crate::config::Params::validate) refuses it.
     Unread(PathBuf),
 }
 

@@ -3,10 +3,12 @@
 //! the convex formulations of section 9 sit beside it behind [`solve()`]:
 //! [`flow`] (the LP over the time-expanded gate graph, an exact cross-check)
 //! and [`continuous`] (the continuous-altitude relaxation, a planner of its own).
+//! [`planes`] solves the problems of many UCB ranks on one forecast at once.
 
 pub mod continuous;
 pub mod dp;
 pub mod flow;
+pub mod planes;
 pub mod status;
 
 use crate::config::ConfigError;
