@@ -8,7 +8,7 @@
 //! `n/a`).
 
 use crate::figures::{text_on, tick, verdict_color};
-use crate::study::Extras;
+use crate::report::{baselines, Extras};
 use crate::verdicts::{FindingView, Verdict};
 use planner::power::PowerInfo;
 use planner::study::StudyReport;
@@ -237,7 +237,7 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
 
     s.push_str("<h2 id=baselines>Baselines</h2>\n<div class=wrap><table>\n");
     let _ = writeln!(s, "<tr><th>baseline</th><th class=n>altitude m</th>{RUN_COLUMNS}</tr>");
-    for (name, b) in crate::study::baselines(r) {
+    for (name, b) in baselines(r) {
         let v = &serde_json::to_value(b).unwrap_or(Value::Null);
         let alt = if v["altitude_m"].is_null() { "-".to_string() } else { num(&v["altitude_m"], 0) };
         let _ =

@@ -11,6 +11,7 @@ pub mod figures;
 pub mod files;
 pub mod finite;
 pub mod html;
+pub mod report;
 pub mod scale;
 pub mod study;
 pub mod verdicts;

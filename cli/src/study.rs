@@ -1,11 +1,11 @@
 //! The study's outputs: the table printed on stdout, `study.csv`,
 //! `study.json` and the figures.
 
-use crate::args::{date_time, format_time, Loaded};
 use crate::figures;
 use crate::files::{create_dir, write_file, ReportError};
+pub use crate::report::{baselines, Extras};
 use planner::sim::Metrics;
-use planner::study::{Baseline, StudyReport};
+use planner::study::StudyReport;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -109,19 +109,6 @@ fn interval(ci: Option<[f64; 2]>, digits: usize) -> String {
     ci.map_or(String::new(), |[lo, hi]| format!("[{lo:.digits$}, {hi:.digits$}]"))
 }
 
-/// The baselines in report order, named as in `study.csv`.
-pub fn baselines(r: &StudyReport) -> Vec<(&'static str, &Baseline)> {
-    let b = &r.baselines;
-    let mut out = vec![("omniscient", &b.omniscient), ("fixed_best", &b.fixed_best), ("fixed_worst", &b.fixed_worst)];
-    if let Some(x) = &b.fixed_trained_best {
-        out.push(("fixed_trained_best", x));
-    }
-    if let Some(x) = &b.fixed_trained_worst {
-        out.push(("fixed_trained_worst", x));
-    }
-    out
-}
-
 /// One CSV row per scenario and baseline.
 pub fn csv(r: &StudyReport) -> String {
     let mut s = String::from(
@@ -153,35 +140,6 @@ pub fn csv(r: &StudyReport) -> String {
         row(("baseline", "", name, None, b.altitude_m, &b.metrics, b.ci95));
     }
     s
-}
-
-/// What the report files say about the study beyond its report: when the
-/// record's intervals are (for dated axes and the span), how many values
-/// reading filled, and the program's version.
-#[derive(Debug, Clone, Default)]
-pub struct Extras {
-    /// The record's times (for the figures' time axes).
-    pub timeline: figures::Timeline,
-    /// The record's first and last interval start, as written in a trajectory.
-    pub span: Option<[String; 2]>,
-    /// Values reading filled (`--fill`).
-    pub filled: usize,
-    /// What reading did (fills, resampling), as stderr said it.
-    pub note: Option<String>,
-}
-
-impl Extras {
-    /// The extras of a study of `r` on the record `loaded`.
-    pub fn new(loaded: &Loaded, r: &StudyReport) -> Extras {
-        let times = &loaded.record.times_s;
-        let first = r.evaluation.train_intervals;
-        Extras {
-            timeline: figures::Timeline { start_s: times.get(first).copied().filter(|&t| date_time(t).is_some()) },
-            span: times.first().zip(times.last()).map(|(&a, &b)| [format_time(a), format_time(b)]),
-            filled: loaded.filled,
-            note: loaded.note.clone(),
-        }
-    }
 }
 
 /// `study.json`'s text: what `--json` prints.
