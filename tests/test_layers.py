@@ -1,0 +1,156 @@
+"""The house's order, measured from the code (docs/architecture.md): no
+import circle among the modules of any Rust crate (scripts/imports.py), and
+no source file over about 700 lines that does not say at its top why it is
+one file."""
+
+import functools
+import importlib.util
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPT = ROOT / "scripts" / "imports.py"
+# A source file longer than this says why in its opening comment.
+LONG_LINES = 700
+
+
+@functools.cache
+def imports():
+    """scripts/imports.py as a module."""
+    spec = importlib.util.spec_from_file_location("awe_imports", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def run(*args):
+    return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=120)
+
+
+def test_no_crate_has_an_import_circle():
+    done = run()
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.stdout.strip() == "no import circle"
+
+
+def crate(tmp_path, files):
+    """A crate folder with the given src/ files (paths relative to src/)."""
+    for name, text in files.items():
+        path = tmp_path / "src" / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(textwrap.dedent(text))
+    return tmp_path
+
+
+def test_a_circle_between_top_modules_is_found(tmp_path):
+    c = crate(
+        tmp_path,
+        {
+            "lib.rs": "pub mod a;\npub mod b;\npub mod c;\npub use a::Alpha;\n",
+            "a.rs": "use crate::b::Beta;\npub struct Alpha(Beta);\n",
+            "b.rs": "pub struct Beta;\npub fn gamma() -> crate::c::Gamma { crate::c::Gamma }\n",
+            # through the crate root's re-export of a::Alpha
+            "c.rs": "pub struct Gamma;\npub fn alpha(x: crate::Alpha) -> crate::Alpha { x }\n",
+        },
+    )
+    done = run(c)
+    assert done.returncode == 1
+    assert "circle in crate: a, b, c" in done.stdout, done.stdout
+
+
+def test_a_circle_among_a_modules_children_is_found(tmp_path):
+    c = crate(
+        tmp_path,
+        {
+            "lib.rs": "pub mod sim;\n",
+            "sim/mod.rs": "mod pool;\nmod tally;\npub use tally::Tally;\n",
+            "sim/pool.rs": "use super::Tally;\npub struct Pool(Tally);\n",
+            "sim/tally.rs": "pub struct Tally;\nfn f(_: super::pool::Pool) {}\n",
+        },
+    )
+    done = run(c)
+    assert done.returncode == 1
+    assert "circle in crate::sim: pool, tally" in done.stdout, done.stdout
+
+
+def test_parents_tests_comments_and_strings_make_no_circle(tmp_path):
+    c = crate(
+        tmp_path,
+        {
+            "lib.rs": "pub mod low;\npub mod high;\n",
+            # a parent module and its children name each other: its face
+            "low/mod.rs": "mod part;\npub use part::Part;\npub struct Face;\n",
+            "low/part.rs": "use super::Face;\npub struct Part(Face);\n",
+            "high.rs": "use crate::low::Part;\npub struct High(Part);\n",
+            # a test of the lower module may use the higher one
+            "low/extra.rs": "",
+        },
+    )
+    (c / "src" / "low" / "mod.rs").write_text(
+        textwrap.dedent(
+            """\
+            mod part;
+            pub use part::Part;
+            // crate::high::High in a comment
+            /// and [`crate::high::High`] in a doc comment
+            pub struct Face;
+            pub const NAME: &str = "crate::high::High";
+            #[cfg(test)]
+            mod tests {
+                use crate::high::High;
+                fn t(_: High) {}
+            }
+            """
+        )
+    )
+    done = run(c)
+    assert done.returncode == 0, done.stdout
+    graph = run("--graph", c).stdout
+    assert "crate: high -> low" in graph
+    assert "low -> high" not in graph
+
+
+def test_the_use_trees_are_read_with_groups_renames_and_globs():
+    m = imports()
+    code = "use crate::{a::{self, X as Y}, b::*};\npub use super::c::Z;\n"
+    got = list(m.use_trees(code))
+    assert got == [(False, ["crate::a", "crate::a::X@Y", "crate::b::*"]), (True, ["super::c::Z"])]
+
+
+def rust_sources():
+    """Every Rust source of the workspace's crates (src, tests, benches, examples)."""
+    for member in imports().workspace_crates():
+        for folder in ("src", "tests", "benches", "examples"):
+            yield from sorted((member / folder).rglob("*.rs"))
+
+
+def opening_comment(text):
+    """The comment lines a file opens with."""
+    lines = []
+    for line in text.splitlines():
+        if line.startswith("//"):
+            lines.append(line)
+        elif line.strip() or lines:
+            break
+    return "\n".join(lines)
+
+
+def test_long_files_say_why_they_are_one_file():
+    files = list(rust_sources())
+    assert len(files) > 50, "the crates' sources were not found"
+    long = []
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        if text.count("\n") > LONG_LINES and "one file" not in opening_comment(text).lower():
+            long.append(f"{f.relative_to(ROOT)}: {text.count(chr(10))} lines")
+    assert not long, "over %d lines without saying why it is one file:\n%s" % (LONG_LINES, "\n".join(long))
+
+
+@pytest.mark.parametrize("text,want", [("//! a\n//! One file: b\nfn x() {}\n", True), ("fn x() {}\n// one file\n", False)])
+def test_the_opening_comment_is_the_files_first_comment_lines(text, want):
+    assert ("one file" in opening_comment(text).lower()) == want
