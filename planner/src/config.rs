@@ -67,6 +67,17 @@ pub enum ConfigError {
         /// What the valid range is.
         reason: &'static str,
     },
+    /// A parameter with one value per operating gate has another number of
+    /// values.
+    #[error("parameter `{name}` has {found} value(s); expected one per operating gate ({expected})")]
+    PerGate {
+        /// Parameter name.
+        name: &'static str,
+        /// Values given.
+        found: usize,
+        /// Operating gates.
+        expected: usize,
+    },
     /// A power table was named (`power_table`) but not read: the front end
     /// that reads parameter files reads it ([`PowerModel::resolve`]).
     #[error("parameter `power_table` = {}: the table was named but not read", path.display())]
@@ -176,7 +187,7 @@ impl Default for Params {
 pub use crate::limits;
 
 /// Checks `lo <= value <= hi` (finite); `lo_open` excludes `lo` itself.
-fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ConfigError> {
+pub(crate) fn within(name: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ConfigError> {
     let above = if lo_open { value > lo } else { value >= lo };
     if value.is_finite() && above && value <= hi {
         Ok(())
