@@ -3,8 +3,9 @@
 //! part that neither of them is imported by. The layers, top-down:
 //!
 //! 1. [`fmi2`] and [`fmi3`]: the C types of each interface and its
-//!    functions, the instance functions generated from one table per
-//!    interface ([`fmi_functions!`]): each row writes an FMI function once,
+//!    functions, the instance functions generated from tables
+//!    ([`fmi_functions!`]; one for FMI 2.0, the provided and the unsupported
+//!    functions for FMI 3.0): each row writes an FMI function once,
 //!    with its allowed-state mask (and, where the call changes the state,
 //!    the state after it) beside it, and a body that runs through
 //!    [`guard::call`];
@@ -122,7 +123,7 @@ macro_rules! fmi_functions {
     ) => {
         /// The state-machine half of every row of the table.
         #[allow(non_upper_case_globals)]
-        mod spec {
+        pub(super) mod spec {
             use super::*;
             $(
                 pub(super) const $name: $crate::machine::Function =
@@ -130,7 +131,7 @@ macro_rules! fmi_functions {
             )*
             /// Every row of the table.
             #[cfg(test)]
-            pub(super) const ALL: &[$crate::machine::Function] = &[$($name),*];
+            pub(crate) const ALL: &[$crate::machine::Function] = &[$($name),*];
         }
         $(
             $(#[$doc])*

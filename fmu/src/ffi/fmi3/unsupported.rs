@@ -1,0 +1,311 @@
+//! The table of the FMI 3.0 instance functions this FMU does not provide:
+//! the accessors of the types it has no variables of (only the empty call
+//! succeeds), and Model Exchange, Scheduled Execution, event mode, clocks,
+//! configuration mode, derivatives and dependencies. Each exists, as the
+//! ABI asks, and fails with `fmi3Error` and a message saying why.
+
+use super::types::*;
+use super::values::none_of;
+use crate::ffi::fmi_functions;
+use crate::machine::{Function, ANY_INSTANTIATED, GETTABLE3, SETTABLE3};
+
+/// The message of a function this FMU does not provide.
+fn unsupported<T>(why: &str) -> Result<T, String> {
+    Err(format!("not supported: {why}"))
+}
+
+const NO_ME: &str = "this FMU implements Co-Simulation only, not Model Exchange";
+const NO_EVENTS: &str =
+    "this FMU has no event mode (hasEventMode=\"false\"): fmi3ExitInitializationMode enters Step Mode";
+const NO_CLOCKS: &str = "this FMU has no clocks";
+const NO_CONFIG: &str =
+    "this FMU has no structural parameters (the number of gates is fixed), so no configuration mode";
+
+/// The table, with a getter and a setter for each type of `absent` (the
+/// types of which this FMU has no variables, and whose accessors take
+/// nothing but value references and `nValues`): rows of one shape, one per
+/// exported symbol, written once here.
+macro_rules! unsupported_functions {
+    (absent: [$($get:ident / $set:ident: $ty:ty = $label:literal;)*] $($rows:tt)*) => {
+        fmi_functions! {
+            instance: fmi3Instance, status: fmi3Status, defaults: Function::DEFAULT3;
+            $(
+                #[doc = concat!("`", stringify!($get), "`: no ", $label, " variables.")]
+                ///
+                /// # Safety
+                /// `vr` must be NULL or point to `nvr` elements.
+                unsafe fn $get(vr: *const fmi3ValueReference, nvr: usize, _values: *mut $ty, nValues: usize) {
+                    mask: GETTABLE3,
+                } |_| {
+                    // SAFETY: forwarded contract.
+                    unsafe { none_of(vr, nvr, nValues, $label) }
+                }
+
+                #[doc = concat!("`", stringify!($set), "`: no ", $label, " variables.")]
+                ///
+                /// # Safety
+                /// `vr` must be NULL or point to `nvr` elements.
+                unsafe fn $set(vr: *const fmi3ValueReference, nvr: usize, _values: *const $ty, nValues: usize) {
+                    mask: SETTABLE3,
+                } |_| {
+                    // SAFETY: forwarded contract.
+                    unsafe { none_of(vr, nvr, nValues, $label) }
+                }
+            )*
+            $($rows)*
+        }
+    };
+}
+
+unsupported_functions! {
+    absent: [
+        fmi3GetFloat32 / fmi3SetFloat32: fmi3Float32 = "Float32";
+        fmi3GetInt8 / fmi3SetInt8: i8 = "Int8";
+        fmi3GetUInt8 / fmi3SetUInt8: u8 = "UInt8";
+        fmi3GetInt16 / fmi3SetInt16: i16 = "Int16";
+        fmi3GetUInt16 / fmi3SetUInt16: u16 = "UInt16";
+        fmi3GetUInt32 / fmi3SetUInt32: u32 = "UInt32";
+    ]
+
+    /// `fmi3EnterEventMode`: not supported (no event mode).
+    fn fmi3EnterEventMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
+
+    /// `fmi3GetBinary`: no Binary variables.
+    ///
+    /// # Safety
+    /// `vr` must be NULL or point to `nvr` elements.
+    unsafe fn fmi3GetBinary(
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _valueSizes: *mut usize,
+        _values: *mut fmi3Binary,
+        nValues: usize,
+    ) { mask: GETTABLE3 } |_| {
+        // SAFETY: forwarded contract.
+        unsafe { none_of(vr, nvr, nValues, "Binary") }
+    }
+
+    /// `fmi3GetClock`: no clocks.
+    ///
+    /// # Safety
+    /// `vr` must be NULL or point to `nvr` elements.
+    unsafe fn fmi3GetClock(vr: *const fmi3ValueReference, nvr: usize, _values: *mut fmi3Clock) { mask: GETTABLE3 } |_| {
+        // SAFETY: forwarded contract.
+        unsafe { none_of(vr, nvr, nvr, "Clock") }
+    }
+
+    /// `fmi3SetBinary`: no Binary variables.
+    ///
+    /// # Safety
+    /// `vr` must be NULL or point to `nvr` elements.
+    unsafe fn fmi3SetBinary(
+        vr: *const fmi3ValueReference,
+        nvr: usize,
+        _valueSizes: *const usize,
+        _values: *const fmi3Binary,
+        nValues: usize,
+    ) { mask: SETTABLE3 } |_| {
+        // SAFETY: forwarded contract.
+        unsafe { none_of(vr, nvr, nValues, "Binary") }
+    }
+
+    /// `fmi3SetClock`: no clocks.
+    ///
+    /// # Safety
+    /// `vr` must be NULL or point to `nvr` elements.
+    unsafe fn fmi3SetClock(vr: *const fmi3ValueReference, nvr: usize, _values: *const fmi3Clock) { mask: SETTABLE3 } |_| {
+        // SAFETY: forwarded contract.
+        unsafe { none_of(vr, nvr, nvr, "Clock") }
+    }
+
+    /// `fmi3GetNumberOfVariableDependencies`: not provided.
+    fn fmi3GetNumberOfVariableDependencies(_valueReference: fmi3ValueReference, _nDependencies: *mut usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| {
+        unsupported("the dependencies are those of ModelStructure in modelDescription.xml (providesPerElementDependencies=\"false\")")
+    }
+
+    /// `fmi3GetVariableDependencies`: not provided.
+    fn fmi3GetVariableDependencies(
+        _dependent: fmi3ValueReference,
+        _elementIndicesOfDependent: *mut usize,
+        _independents: *mut fmi3ValueReference,
+        _elementIndicesOfIndependents: *mut usize,
+        _dependencyKinds: *mut fmi3DependencyKind,
+        _nDependencies: usize,
+    ) { mask: ANY_INSTANTIATED } |_| {
+        unsupported("the dependencies are those of ModelStructure in modelDescription.xml (providesPerElementDependencies=\"false\")")
+    }
+
+    /// `fmi3GetDirectionalDerivative`: not provided.
+    fn fmi3GetDirectionalDerivative(
+        _unknowns: *const fmi3ValueReference,
+        _nUnknowns: usize,
+        _knowns: *const fmi3ValueReference,
+        _nKnowns: usize,
+        _seed: *const fmi3Float64,
+        _nSeed: usize,
+        _sensitivity: *mut fmi3Float64,
+        _nSensitivity: usize,
+    ) { mask: ANY_INSTANTIATED } |_| {
+        unsupported("providesDirectionalDerivatives=\"false\"")
+    }
+
+    /// `fmi3GetAdjointDerivative`: not provided.
+    fn fmi3GetAdjointDerivative(
+        _unknowns: *const fmi3ValueReference,
+        _nUnknowns: usize,
+        _knowns: *const fmi3ValueReference,
+        _nKnowns: usize,
+        _seed: *const fmi3Float64,
+        _nSeed: usize,
+        _sensitivity: *mut fmi3Float64,
+        _nSensitivity: usize,
+    ) { mask: ANY_INSTANTIATED } |_| {
+        unsupported("providesAdjointDerivatives=\"false\"")
+    }
+
+    /// `fmi3EnterConfigurationMode`: not supported (no structural parameters).
+    fn fmi3EnterConfigurationMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CONFIG) }
+
+    /// `fmi3ExitConfigurationMode`: not supported (no structural parameters).
+    fn fmi3ExitConfigurationMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CONFIG) }
+
+    /// `fmi3GetIntervalDecimal`: no clocks.
+    fn fmi3GetIntervalDecimal(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _intervals: *mut fmi3Float64,
+        _qualifiers: *mut fmi3IntervalQualifier,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3GetIntervalFraction`: no clocks.
+    fn fmi3GetIntervalFraction(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *mut fmi3UInt64,
+        _resolutions: *mut fmi3UInt64,
+        _qualifiers: *mut fmi3IntervalQualifier,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3GetShiftDecimal`: no clocks.
+    fn fmi3GetShiftDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _shifts: *mut fmi3Float64) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3GetShiftFraction`: no clocks.
+    fn fmi3GetShiftFraction(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *mut fmi3UInt64,
+        _resolutions: *mut fmi3UInt64,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3SetIntervalDecimal`: no clocks.
+    fn fmi3SetIntervalDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _intervals: *const fmi3Float64) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3SetIntervalFraction`: no clocks.
+    fn fmi3SetIntervalFraction(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *const fmi3UInt64,
+        _resolutions: *const fmi3UInt64,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3SetShiftDecimal`: no clocks.
+    fn fmi3SetShiftDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _shifts: *const fmi3Float64) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3SetShiftFraction`: no clocks.
+    fn fmi3SetShiftFraction(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _counters: *const fmi3UInt64,
+        _resolutions: *const fmi3UInt64,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
+
+    /// `fmi3EvaluateDiscreteStates`: not supported (no event mode).
+    fn fmi3EvaluateDiscreteStates() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
+
+    /// `fmi3UpdateDiscreteStates`: not supported (no event mode).
+    fn fmi3UpdateDiscreteStates(
+        _discreteStatesNeedUpdate: *mut fmi3Boolean,
+        _terminateSimulation: *mut fmi3Boolean,
+        _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+        _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+        _nextEventTimeDefined: *mut fmi3Boolean,
+        _nextEventTime: *mut fmi3Float64,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
+
+    /// `fmi3EnterContinuousTimeMode`: Model Exchange only.
+    fn fmi3EnterContinuousTimeMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
+
+    /// `fmi3CompletedIntegratorStep`: Model Exchange only.
+    fn fmi3CompletedIntegratorStep(
+        _noSetFMUStatePriorToCurrentPoint: fmi3BooleanIn,
+        _enterEventMode: *mut fmi3Boolean,
+        _terminateSimulation: *mut fmi3Boolean,
+    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
+
+    /// `fmi3SetTime`: Model Exchange only.
+    fn fmi3SetTime(_time: fmi3Float64) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
+
+    /// `fmi3SetContinuousStates`: Model Exchange only.
+    fn fmi3SetContinuousStates(_continuousStates: *const fmi3Float64, _nContinuousStates: usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_ME) }
+
+    /// `fmi3GetContinuousStateDerivatives`: Model Exchange only.
+    fn fmi3GetContinuousStateDerivatives(_derivatives: *mut fmi3Float64, _nContinuousStates: usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_ME) }
+
+    /// `fmi3GetEventIndicators`: Model Exchange only.
+    fn fmi3GetEventIndicators(_eventIndicators: *mut fmi3Float64, _nEventIndicators: usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_ME) }
+
+    /// `fmi3GetContinuousStates`: Model Exchange only.
+    fn fmi3GetContinuousStates(_continuousStates: *mut fmi3Float64, _nContinuousStates: usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_ME) }
+
+    /// `fmi3GetNominalsOfContinuousStates`: Model Exchange only.
+    fn fmi3GetNominalsOfContinuousStates(_nominals: *mut fmi3Float64, _nContinuousStates: usize) {
+        mask: ANY_INSTANTIATED,
+    } |_| { unsupported(NO_ME) }
+
+    /// `fmi3GetNumberOfEventIndicators`: Model Exchange only.
+    fn fmi3GetNumberOfEventIndicators(_nEventIndicators: *mut usize) { mask: ANY_INSTANTIATED } |_| {
+        unsupported(NO_ME)
+    }
+
+    /// `fmi3GetNumberOfContinuousStates`: Model Exchange only.
+    fn fmi3GetNumberOfContinuousStates(_nContinuousStates: *mut usize) { mask: ANY_INSTANTIATED } |_| {
+        unsupported(NO_ME)
+    }
+
+    /// `fmi3EnterStepMode`: not supported (no event mode to leave).
+    fn fmi3EnterStepMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
+
+    /// `fmi3GetOutputDerivatives`: not provided.
+    fn fmi3GetOutputDerivatives(
+        _vr: *const fmi3ValueReference,
+        _nvr: usize,
+        _orders: *const fmi3Int32,
+        _values: *mut fmi3Float64,
+        _nValues: usize,
+    ) { mask: ANY_INSTANTIATED } |_| {
+        unsupported("maxOutputDerivativeOrder=\"0\"")
+    }
+
+    /// `fmi3ActivateModelPartition`: Scheduled Execution only.
+    fn fmi3ActivateModelPartition(_clockReference: fmi3ValueReference, _activationTime: fmi3Float64) {
+        mask: ANY_INSTANTIATED,
+    } |_| {
+        unsupported("this FMU implements Co-Simulation only, not Scheduled Execution")
+    }
+}
