@@ -378,7 +378,7 @@ mod tests {
             "sources/README.md",
             "sources/planner/src/lib.rs",
             "sources/planner/data/default_record.csv",
-            "sources/fmu/src/ffi/fmi3.rs",
+            "sources/fmu/src/ffi/fmi3/mod.rs",
             "sources/fmu/benches/do_step.rs",
             "sources/modelDescription/fmi3/modelDescription.xml",
         ] {

@@ -9,7 +9,7 @@
 //! depends on this module; the tools and the tests do.
 
 use crate::identity::{self, AUTHOR, COPYRIGHT, GUID_PLACEHOLDER, LICENSE, LOG_CATEGORIES, MODEL_IDENTIFIER};
-use crate::variables::{self as var, Causality, Scalar, Ty, Variability, SPECS, UNITS};
+use crate::variables::{self as var, Causality, Scalar, Spec, Ty, Variability, SPECS, UNITS};
 use std::fmt::Write;
 
 /// Length of 62 days (s): the default experiment's stop time.
@@ -49,6 +49,59 @@ pub(crate) fn variability(v: Variability) -> &'static str {
         Variability::Discrete => "discrete",
         Variability::Continuous => "continuous",
     }
+}
+
+/// The `initial` attribute of a variable of causality `c` (with its
+/// leading space; none for an input): both descriptions' rule.
+pub(crate) fn initial(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => r#" initial="exact""#,
+        Causality::Output => r#" initial="calculated""#,
+        Causality::Input => "",
+    }
+}
+
+/// The `min` and `max` attributes of a row's variables, as both
+/// descriptions write them (a Boolean has none).
+pub(crate) fn bounds(a: &mut String, spec: &Spec) {
+    if spec.ty != Ty::Boolean {
+        if let Some(m) = spec.min {
+            let _ = write!(a, r#" min="{}""#, num(m));
+        }
+        if let Some(m) = spec.max {
+            let _ = write!(a, r#" max="{}""#, num(m));
+        }
+    }
+}
+
+/// `UnitDefinitions`, the same in both descriptions.
+pub(crate) fn unit_definitions(w: &mut String) {
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in UNITS {
+        let mut base = String::new();
+        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        if u.factor != 1.0 {
+            let _ = write!(base, r#" factor="{}""#, num(u.factor));
+        }
+        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(u.name));
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+}
+
+/// `LogCategories`, each description through `describe` (FMI 3.0 names its
+/// own functions), then the `DefaultExperiment`: the same in both
+/// descriptions.
+pub(crate) fn log_categories_and_experiment(w: &mut String, describe: impl Fn(&str) -> String) {
+    let _ = writeln!(w, "  <LogCategories>");
+    for (name, d) in LOG_CATEGORIES {
+        let _ = writeln!(w, r#"    <Category name="{name}" description="{}"/>"#, escape(&describe(d)));
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="1800"/>"#, num(DEFAULT_STOP_S));
 }
 
 /// 1-based index in `ModelVariables` of every scalar of the rows in `ids`.
@@ -110,20 +163,7 @@ fn body(guid: &str) -> String {
         w,
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for u in UNITS {
-        let mut base = String::new();
-        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
-            if e != 0 {
-                let _ = write!(base, r#" {name}="{e}""#);
-            }
-        }
-        if u.factor != 1.0 {
-            let _ = write!(base, r#" factor="{}""#, num(u.factor));
-        }
-        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(u.name));
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
+    unit_definitions(w);
     let _ = writeln!(w, "  <TypeDefinitions>");
     for e in [var::EnumType::Sensor, var::EnumType::Controller, var::EnumType::Motion] {
         let _ = writeln!(w, r#"    <SimpleType name="{}">"#, e.name());
@@ -135,12 +175,7 @@ fn body(guid: &str) -> String {
         let _ = writeln!(w, "    </SimpleType>");
     }
     let _ = writeln!(w, "  </TypeDefinitions>");
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in LOG_CATEGORIES {
-        let _ = writeln!(w, r#"    <Category name="{name}" description="{}"/>"#, escape(d));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="1800"/>"#, num(DEFAULT_STOP_S));
+    log_categories_and_experiment(w, |d| d.to_string());
     let _ = writeln!(w, "  <ModelVariables>");
     for (p, s) in var::scalars().iter().enumerate() {
         let _ = writeln!(w, "    <!-- {} -->", p + 1);
@@ -152,11 +187,7 @@ fn body(guid: &str) -> String {
             escape(&s.description),
             causality(s.spec.causality),
             variability(s.spec.variability),
-            match s.spec.causality {
-                Causality::Parameter => r#" initial="exact""#,
-                Causality::Output => r#" initial="calculated""#,
-                Causality::Input => "",
-            }
+            initial(s.spec.causality)
         );
         let _ = writeln!(w, "      {}", type_element(s));
         let _ = writeln!(w, "    </ScalarVariable>");
@@ -199,14 +230,7 @@ fn type_element(s: &Scalar) -> String {
         }
         Ty::Integer | Ty::Count | Ty::Boolean | Ty::String => {}
     }
-    if s.spec.ty != Ty::Boolean {
-        if let Some(m) = s.spec.min {
-            let _ = write!(a, r#" min="{}""#, num(m));
-        }
-        if let Some(m) = s.spec.max {
-            let _ = write!(a, r#" max="{}""#, num(m));
-        }
-    }
+    bounds(&mut a, s.spec);
     if let Some(x) = s.start {
         let _ = write!(a, r#" start="{}""#, num(x));
     }
@@ -370,7 +394,7 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 </ul>"#;
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]
@@ -391,24 +415,31 @@ mod tests {
             .contains(&format!(r#"author="{AUTHOR}" copyright="{COPYRIGHT}" license="MIT OR Apache-2.0""#)));
     }
 
+    /// Fails when the binary's `stamp` (GUID or instantiation token) is not
+    /// that of the description as generated now.
+    pub(crate) fn assert_stamp(what: &str, binary: &str, generated: &str) {
+        assert!(
+            binary == generated,
+            "the committed {what} {binary} is stale (now {generated}): run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`"
+        );
+    }
+
+    /// Fails when the committed file `path` (from the repository's root) is
+    /// not `generated`.
+    pub(crate) fn assert_committed(path: &str, generated: &str) {
+        let committed =
+            std::fs::read_to_string(format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))).unwrap_or_default();
+        assert!(committed == generated, "{path} is stale: run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`");
+    }
+
     #[test]
     fn the_binary_carries_the_guid_of_the_generated_description() {
-        assert!(
-            identity::GUID == guid(),
-            "the committed model description's GUID {} is stale (now {}): run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`",
-            identity::GUID,
-            guid()
-        );
+        assert_stamp("model description's GUID", identity::GUID, guid());
     }
 
     #[test]
     fn committed_model_description_is_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/modelDescription.xml");
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(
-            committed == model_description(),
-            "modelDescription/modelDescription.xml is stale: run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`"
-        );
+        assert_committed("modelDescription/modelDescription.xml", &model_description());
     }
 
     #[test]

@@ -11,9 +11,11 @@
 //! ([`identity::INSTANTIATION_TOKEN`]) and a test fails when the two differ.
 //! Element order follows the FMI 3.0 XSD (fmpy validates against it).
 
-use crate::identity::{self, GUID_PLACEHOLDER, LOG_CATEGORIES, MODEL_IDENTIFIER};
+use crate::identity::{self, GUID_PLACEHOLDER, MODEL_IDENTIFIER};
 use crate::variables::{self as var, Causality, Fmi3Type, Start, Var3, SPECS, TIME_VR, UNITS};
-use crate::xml::{causality, escape, num, provenance, variability, DEFAULT_STOP_S};
+use crate::xml::{
+    bounds, causality, escape, initial, log_categories_and_experiment, num, provenance, unit_definitions, variability,
+};
 use std::fmt::Write;
 
 /// The value references of the rows in `ids`, space-separated.
@@ -54,11 +56,7 @@ fn variable(w: &mut String, x: &Var3) {
         causality(spec.causality),
         variability(spec.variability)
     );
-    match spec.causality {
-        Causality::Parameter => a.push_str(r#" initial="exact""#),
-        Causality::Output => a.push_str(r#" initial="calculated""#),
-        Causality::Input => {}
-    }
+    a.push_str(initial(spec.causality));
     if let Fmi3Type::Enumeration(e) = ty {
         let _ = write!(a, r#" declaredType="{}""#, e.name());
     }
@@ -67,14 +65,7 @@ fn variable(w: &mut String, x: &Var3) {
             let _ = write!(a, r#" declaredType="{}""#, unit_type(u));
         }
     }
-    if ty != Fmi3Type::Boolean {
-        if let Some(m) = spec.min {
-            let _ = write!(a, r#" min="{}""#, num(m));
-        }
-        if let Some(m) = spec.max {
-            let _ = write!(a, r#" max="{}""#, num(m));
-        }
-    }
+    bounds(&mut a, spec);
     if let Some(s) = start_of(x) {
         let _ = write!(a, r#" start="{s}""#);
     }
@@ -108,20 +99,7 @@ fn body(token: &str) -> String {
         w,
         r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#
     );
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for u in UNITS {
-        let mut base = String::new();
-        for (name, e) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
-            if e != 0 {
-                let _ = write!(base, r#" {name}="{e}""#);
-            }
-        }
-        if u.factor != 1.0 {
-            let _ = write!(base, r#" factor="{}""#, num(u.factor));
-        }
-        let _ = writeln!(w, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(u.name));
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
+    unit_definitions(w);
     let _ = writeln!(w, "  <TypeDefinitions>");
     for u in UNITS {
         let _ = writeln!(
@@ -140,12 +118,7 @@ fn body(token: &str) -> String {
         let _ = writeln!(w, "    </EnumerationType>");
     }
     let _ = writeln!(w, "  </TypeDefinitions>");
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in LOG_CATEGORIES {
-        let _ = writeln!(w, r#"    <Category name="{name}" description="{}"/>"#, escape(&d.replace("fmi2", "fmi3")));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let _ = writeln!(w, r#"  <DefaultExperiment startTime="0" stopTime="{}" stepSize="1800"/>"#, num(DEFAULT_STOP_S));
+    log_categories_and_experiment(w, |d| d.replace("fmi2", "fmi3"));
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
         w,
@@ -231,25 +204,16 @@ pub fn documentation_page() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::xml::tests::{assert_committed, assert_stamp};
 
     #[test]
     fn the_binary_carries_the_token_of_the_generated_description() {
-        assert!(
-            identity::INSTANTIATION_TOKEN == instantiation_token(),
-            "the committed FMI 3 model description's token {} is stale (now {}): run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`",
-            identity::INSTANTIATION_TOKEN,
-            instantiation_token()
-        );
+        assert_stamp("FMI 3 model description's token", identity::INSTANTIATION_TOKEN, instantiation_token());
     }
 
     #[test]
     fn committed_fmi3_model_description_is_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../modelDescription/fmi3/modelDescription.xml");
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(
-            committed == model_description(),
-            "modelDescription/fmi3/modelDescription.xml is stale: run `cargo run -p awe-fmu-tools --bin awe-fmu-xml`"
-        );
+        assert_committed("modelDescription/fmi3/modelDescription.xml", &model_description());
     }
 
     #[test]

@@ -38,6 +38,16 @@ fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str, 
     std::ptr::null_mut()
 }
 
+/// What an instantiation of another interface than Co-Simulation (`func`)
+/// returns: NULL, after logging why.
+fn co_simulation_only(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str) -> fmi3Instance {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
+        refuse(logger, env, func, msg)
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
 /// `fmi3InstantiateCoSimulation`: checks the name, the token and the
 /// requested features (no event mode, no intermediate variables); returns
 /// NULL (after logging why, when a logger was given, whatever `loggingOn`:
@@ -124,11 +134,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
-        refuse(logMessage, instanceEnvironment, "fmi3InstantiateModelExchange", msg)
-    }));
-    result.unwrap_or(std::ptr::null_mut())
+    co_simulation_only(logMessage, instanceEnvironment, "fmi3InstantiateModelExchange")
 }
 
 /// `fmi3InstantiateScheduledExecution`: this FMU is Co-Simulation only;
@@ -149,11 +155,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lockPreemption: fmi3Callback,
     _unlockPreemption: fmi3Callback,
 ) -> fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
-        refuse(logMessage, instanceEnvironment, "fmi3InstantiateScheduledExecution", msg)
-    }));
-    result.unwrap_or(std::ptr::null_mut())
+    co_simulation_only(logMessage, instanceEnvironment, "fmi3InstantiateScheduledExecution")
 }
 
 /// `fmi3FreeInstance`: frees the instance and its FMU states, in every

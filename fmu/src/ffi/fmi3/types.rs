@@ -1,6 +1,7 @@
 //! The C types of FMI 3.0 (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`)
 //! as this FMU reads and writes them, and `fmi3Status` as the shared guard
-//! and logger see it.
+//! and logger see it. One alias per typedef of the headers, as `fmi2.rs`
+//! writes FMI 2.0's: the two lists are alike because the two ABIs are.
 
 use crate::ffi::guard::FmiStatus;
 use crate::ffi::log::Level;

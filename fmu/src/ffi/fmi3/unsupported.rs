@@ -3,6 +3,10 @@
 //! succeeds), and Model Exchange, Scheduled Execution, event mode, clocks,
 //! configuration mode, derivatives and dependencies. Each exists, as the
 //! ABI asks, and fails with `fmi3Error` and a message saying why.
+//!
+//! The rows that differ only in their C signature (the clock functions,
+//! Model Exchange's) repeat one shape: that is the shape of the ABI, one
+//! function per exported symbol, each body one call, and they stay rows.
 
 use super::types::*;
 use super::values::none_of;
