@@ -8,7 +8,8 @@ use super::assemble::{check_resample, check_size, finish_table, first_uneven, ti
 use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::Record;
-use crate::config::limits::{MAX_ALTITUDE_M, MAX_SPEED_M_S};
+
+use crate::limits::{MAX_ALTITUDE_M, MAX_SPEED_M_S};
 use crate::num::Num;
 use std::path::Path;
 
@@ -149,7 +150,7 @@ mod tests {
     #[test]
     fn sizes_are_checked_from_the_lengths_first() {
         // Four gates of a million and one rows: refused before any value is looked at.
-        let rows = crate::config::limits::MAX_INTERVALS + 1;
+        let rows = crate::limits::MAX_INTERVALS + 1;
         let times = vec![f64::NAN; rows];
         let e = read(&times, &[150.0], &[]).unwrap_err();
         assert!(matches!(e, RecordError::TooLarge { limit_name: "MAX_INTERVALS", .. }), "{e}");

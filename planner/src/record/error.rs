@@ -7,16 +7,9 @@
 
 use crate::files::FileError;
 use crate::num::Num;
+use crate::text::EncodingError;
 use std::path::PathBuf;
 use thiserror::Error;
-
-/// Longest excerpt of a file quoted in a message (characters); longer text
-/// is cut there and ends with an ellipsis.
-pub const EXCERPT_CHARS: usize = 40;
-
-/// Longest token quoted from the first field of a file that may be no
-/// record or table at all (characters): see [`token`].
-pub const TOKEN_CHARS: usize = 16;
 
 /// Why a wind record could not be read, checked or written.
 #[derive(Debug, Error)]
@@ -196,8 +189,9 @@ pub enum RecordError {
         /// What was expected.
         reason: String,
     },
-    /// The bytes are not UTF-8 text, or hold a NUL byte.
-    #[error("{}:{line}:{column}: byte 0x{byte:02X} at offset {offset}: {reason}; save the file as UTF-8 text", path.display())]
+    /// The bytes are not UTF-8 text, or hold a NUL byte (the message is
+    /// [`EncodingError`]'s).
+    #[error("{}", EncodingError { path: path.clone(), line: *line, column: *column, offset: *offset, byte: *byte, reason })]
     Encoding {
         /// The file.
         path: PathBuf,
@@ -212,7 +206,7 @@ pub enum RecordError {
         /// What the byte suggests (UTF-16, Latin-1, binary data).
         reason: &'static str,
     },
-    /// The record would exceed a size limit of [`crate::config::limits`];
+    /// The record would exceed a size limit of [`crate::limits`];
     /// checked before the record is allocated.
     #[error("{}{}: {what}: {} exceeds the limit of {limit} ({limit_name})", path.display(), line.map_or(String::new(), |l| format!(":{l}")), count_text(*value))]
     TooLarge {
@@ -226,7 +220,7 @@ pub enum RecordError {
         value: f64,
         /// The limit.
         limit: u64,
-        /// The name of the limit in [`crate::config::limits`].
+        /// The name of the limit in [`crate::limits`].
         limit_name: &'static str,
     },
     /// A read option is out of range.
@@ -241,6 +235,13 @@ pub enum RecordError {
     },
 }
 
+impl From<EncodingError> for RecordError {
+    fn from(e: EncodingError) -> RecordError {
+        let EncodingError { path, line, column, offset, byte, reason } = e;
+        RecordError::Encoding { path, line, column, offset, byte, reason }
+    }
+}
+
 /// A count for messages: the integer when it is one, else scientific.
 fn count_text(value: f64) -> String {
     if value.is_finite() && value.fract() == 0.0 && value.abs() < 1e15 {
@@ -248,43 +249,6 @@ fn count_text(value: f64) -> String {
     } else {
         format!("{value:e}")
     }
-}
-
-/// The text of a file quoted in a message: control characters escaped, cut
-/// after [`EXCERPT_CHARS`] characters with an ellipsis, so that a message
-/// never carries a whole 10 MB field or raw NUL bytes.
-pub(crate) fn excerpt(text: &str) -> String {
-    let mut out = String::new();
-    for (n, c) in text.chars().enumerate() {
-        if n == EXCERPT_CHARS {
-            out.push('\u{2026}');
-            break;
-        }
-        if c.is_control() {
-            out.extend(c.escape_debug());
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
-/// The start of the first field of a file that is not what it was read as
-/// (a header that is no record's or table's), as a message quotes it: at
-/// most [`TOKEN_CHARS`] letters, digits and `_ - . +`, cut at the first
-/// other character with an ellipsis. A file named by mistake
-/// (`/etc/passwd` as a power table) never has a line quoted, only a word
-/// (`root…`).
-pub(crate) fn token(text: &str) -> String {
-    let mut out = String::new();
-    for (n, c) in text.chars().enumerate() {
-        if n == TOKEN_CHARS || !(c.is_alphanumeric() || "_-.+".contains(c)) {
-            out.push('\u{2026}');
-            break;
-        }
-        out.push(c);
-    }
-    out
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {
