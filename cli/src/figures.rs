@@ -125,10 +125,7 @@ fn font(size: u32) -> TextStyle<'static> {
     ("sans-serif", size).into_font().color(&BLACK)
 }
 
-fn svg(
-    size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), FigureError>,
-) -> Result<String, FigureError> {
+fn svg(size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> Result<(), FigureError>) -> Result<String, FigureError> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
@@ -137,6 +134,27 @@ fn svg(
         root.present()?;
     }
     Ok(text)
+}
+
+/// A drawing area of an SVG figure.
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// The page of a plot: `title` centred in a strip at the top of `root`;
+/// returns the plot's area and, `foot` pixels high, the strip of its
+/// legends below it.
+fn page<'a>(root: &Area<'a>, title: &str, foot: u32) -> Result<(Area<'a>, Area<'a>), FigureError> {
+    let (top, rest) = root.split_vertically(44);
+    let (body, foot) = rest.split_vertically(rest.dim_in_pixel().1 - foot);
+    top.draw(&Text::new(title, (WIDTH as i32 / 2, 24), font(TITLE).pos(Pos::new(HPos::Center, VPos::Center))))?;
+    Ok((body, foot))
+}
+
+/// A plot on `area` with the margins and label areas the plots share
+/// (`right`: the right margin).
+fn plot_on<'a, 'b>(area: &'a Area<'b>, right: u32) -> ChartBuilder<'a, 'b, SVGBackend<'b>> {
+    let mut plot = ChartBuilder::on(area);
+    plot.margin_left(10).margin_right(right).margin_top(8).x_label_area_size(56).y_label_area_size(84);
+    plot
 }
 
 /// One entry of a legend strip.
@@ -150,7 +168,7 @@ enum Key {
 }
 
 /// A legend as a row of keys, centred in `area` (outside the data).
-fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, keys: &[(String, Key)]) -> Result<(), FigureError> {
+fn legend(area: &Area<'_>, keys: &[(String, Key)]) -> Result<(), FigureError> {
     let style = font(SMALL).pos(Pos::new(HPos::Left, VPos::Center));
     let widths: Vec<i32> =
         keys.iter().map(|(name, _)| area.estimate_text_size(name, &style).map_or(100, |(w, _)| w as i32)).collect();
@@ -184,11 +202,7 @@ type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64
 /// Ticks of the x axis at chosen places with chosen labels (plotters picks
 /// its own places; a time axis wants midnights, a bar chart its bars):
 /// drawn on `root` below the plotting area.
-fn x_ticks(
-    root: &DrawingArea<SVGBackend<'_>, Shift>,
-    chart: &Chart<'_, '_>,
-    ticks: &[(f64, String)],
-) -> Result<(), FigureError> {
+fn x_ticks(root: &Area<'_>, chart: &Chart<'_, '_>, ticks: &[(f64, String)]) -> Result<(), FigureError> {
     let (_, ys) = chart.plotting_area().get_pixel_range();
     let y0 = chart.y_range().start;
     let style = font(SMALL).pos(Pos::new(HPos::Center, VPos::Top));
@@ -266,17 +280,9 @@ pub fn heatmap(r: &StudyReport, time: &Timeline) -> Result<String, FigureError> 
         None => "Wind speed and flown altitude, first week evaluated".to_string(),
     };
     svg((WIDTH, 620), |root| {
-        let (top, rest) = root.split_vertically(44);
-        let (body, foot) = rest.split_vertically(620 - 44 - 44);
-        top.draw(&Text::new(title, (WIDTH as i32 / 2, 24), font(TITLE).pos(Pos::new(HPos::Center, VPos::Center))))?;
+        let (body, foot) = page(root, &title, 44)?;
         let (main, bar) = body.split_horizontally(WIDTH - 150);
-        let mut chart = ChartBuilder::on(&main)
-            .margin_left(10)
-            .margin_right(16)
-            .margin_top(8)
-            .x_label_area_size(56)
-            .y_label_area_size(84)
-            .build_cartesian_2d(0.0..span_h, y0..y1)?;
+        let mut chart = plot_on(&main, 16).build_cartesian_2d(0.0..span_h, y0..y1)?;
         chart
             .configure_mesh()
             .disable_mesh()
@@ -363,20 +369,8 @@ pub fn power_vs_alpha(r: &StudyReport, _: &Timeline) -> Result<String, FigureErr
     let (a0, a1) = r.ucb_sweep.iter().fold((1.0f64, 0.0f64), |(a, b), p| (a.min(p.alpha), b.max(p.alpha)));
     let banded = r.ucb_sweep.iter().any(|p| p.ci95.is_some());
     svg((WIDTH, 600), |root| {
-        let (top, rest) = root.split_vertically(44);
-        let (body, foot) = rest.split_vertically(600 - 44 - 44);
-        top.draw(&Text::new(
-            "UCB: mean net power versus alpha, per sensor",
-            (WIDTH as i32 / 2, 24),
-            font(TITLE).pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(10)
-            .margin_right(24)
-            .margin_top(8)
-            .x_label_area_size(56)
-            .y_label_area_size(84)
-            .build_cartesian_2d(a0..a1.max(a0 + 1e-3), (lo - pad)..(hi + pad))?;
+        let (body, foot) = page(root, "UCB: mean net power versus alpha, per sensor", 44)?;
+        let mut chart = plot_on(&body, 24).build_cartesian_2d(a0..a1.max(a0 + 1e-3), (lo - pad)..(hi + pad))?;
         chart
             .configure_mesh()
             .x_desc("UCB quantile level alpha (dimensionless)")
@@ -462,21 +456,10 @@ pub fn scenarios(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
     let names: Vec<String> = r.scenarios.iter().map(|s| objective_label(s.objective, s.alpha)).collect();
     let ticks: Vec<(f64, String)> = names.iter().enumerate().map(|(k, s)| (k as f64 + 0.5, s.clone())).collect();
     svg((WIDTH, 640), |root| {
-        let (top, rest) = root.split_vertically(44);
-        let (body, foot) = rest.split_vertically(640 - 44 - 84);
+        let (body, foot) = page(root, "Mean net power per scenario (95 % intervals) against the baselines", 84)?;
         let (keys1, keys2) = foot.split_vertically(40);
-        top.draw(&Text::new(
-            "Mean net power per scenario (95 % intervals) against the baselines",
-            (WIDTH as i32 / 2, 24),
-            font(TITLE).pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(10)
-            .margin_right(24)
-            .margin_top(8)
-            .x_label_area_size(56)
-            .y_label_area_size(84)
-            .build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
+        let mut chart =
+            plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
         chart
             .configure_mesh()
             .disable_x_mesh()
@@ -560,7 +543,7 @@ pub fn findings(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
     })
 }
 
-fn finding_panel(panel: &DrawingArea<SVGBackend<'_>, Shift>, f: &FindingView) -> Result<(), FigureError> {
+fn finding_panel(panel: &Area<'_>, f: &FindingView) -> Result<(), FigureError> {
     let rows = f.rows();
     let mut xs: Vec<f64> =
         rows.iter().flat_map(|r| [r.value, r.ci95.map(|c| c[0]), r.ci95.map(|c| c[1])]).flatten().collect();

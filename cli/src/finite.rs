@@ -95,6 +95,14 @@ macro_rules! ok {
     ($($name:ident($($t:ty),*)),*) => { $(fn $name(self, $(_: $t),*) -> Result<(), Found> { Ok(()) })* };
 }
 
+/// The serializer's methods that start a compound value: each checks its
+/// elements through a [`Compound`] from index 0.
+macro_rules! compound {
+    ($($name:ident($($t:ty),*) -> $kind:ident),*) => {
+        $(fn $name(self, $(_: $t),*) -> Result<Self::$kind, Found> { Ok(Compound { check: self, index: 0 }) })*
+    };
+}
+
 impl<'a> ser::Serializer for &'a mut Check {
     type Ok = ();
     type Error = Found;
@@ -146,39 +154,16 @@ impl<'a> ser::Serializer for &'a mut Check {
     ) -> Result<(), Found> {
         self.at(format!(".{variant}"), value)
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Compound<'a>, Found> {
-        Ok(Compound { check: self, index: 0 })
-    }
+
+    compound!(
+        serialize_seq(Option<usize>) -> SerializeSeq,
+        serialize_tuple(usize) -> SerializeTuple,
+        serialize_tuple_struct(&'static str, usize) -> SerializeTupleStruct,
+        serialize_tuple_variant(&'static str, u32, &'static str, usize) -> SerializeTupleVariant,
+        serialize_map(Option<usize>) -> SerializeMap,
+        serialize_struct(&'static str, usize) -> SerializeStruct,
+        serialize_struct_variant(&'static str, u32, &'static str, usize) -> SerializeStructVariant
+    );
 }
 
 macro_rules! elements {
