@@ -1,0 +1,56 @@
+//! `awe.compare`: the planner comparison as `awe compare` writes it to
+//! `compare.json`.
+
+use crate::compute::compute;
+use crate::convert::to_python;
+use crate::errors::value_err;
+use crate::options::{evaluation_of, planner_of};
+use crate::params::params_of;
+use crate::records::record_of;
+use planner::compare::{self, CompareOptions};
+use planner::{Objective, Sensor};
+use pyo3::prelude::*;
+
+/// The planner comparison (what `awe compare` writes to `compare.json`), as a dict.
+#[pyfunction]
+#[pyo3(name = "compare", signature = (record=None, params=None, sensor=None, objective="expected-energy", alpha=None,
+                    planners=None, train_days=None, sigma=None, forecast="persistence",
+                    bootstrap=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn py_compare<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    sensor: Option<&str>,
+    objective: &str,
+    alpha: Option<f64>,
+    planners: Option<&Bound<'py, PyAny>>,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let names: Vec<String> = if let Some(planners) = planners.filter(|p| !p.is_none()) {
+        if let Ok(s) = planners.extract::<String>() {
+            s.split(',').map(str::to_string).collect()
+        } else {
+            planners.extract()?
+        }
+    } else {
+        vec!["dp".into(), "flow".into(), "continuous".into()]
+    };
+    let planners = names.iter().map(|n| planner_of(n.trim())).collect::<PyResult<Vec<_>>>()?;
+    let options = CompareOptions {
+        objective: Objective::parse(objective, alpha).map_err(value_err)?,
+        sensors: match sensor {
+            None => Sensor::ALL.to_vec(),
+            Some(s) => vec![s.parse::<Sensor>().map_err(value_err)?],
+        },
+        planners,
+    };
+    let (rec, _) = record_of(py, record)?;
+    let report = compute(py, || compare::compare_evaluated(&rec, &p, &options, &eval))?.map_err(value_err)?;
+    to_python(py, &report)
+}

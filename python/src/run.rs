@@ -1,0 +1,94 @@
+//! `awe.run`: one scenario or baseline, as `awe run` prints it, and the
+//! check of its options without a record (`_check_run`).
+
+use crate::compute::compute;
+use crate::convert::to_python;
+use crate::errors::value_err;
+use crate::options::{evaluation_of, planner_of, subject_of};
+use crate::params::params_of;
+use crate::records::record_of;
+use numpy::IntoPyArray;
+use planner::evaluation::{self, Subject};
+use planner::Objective;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// One scenario or baseline (what `awe run` prints): a dict of the label,
+/// metrics, interval, evaluation and the trajectory's columns.
+#[pyfunction]
+#[pyo3(name = "run", signature = (record=None, sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
+                    params=None, train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn py_run<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    sensor: Option<&str>,
+    objective: Option<&str>,
+    alpha: Option<f64>,
+    baseline: Option<&str>,
+    planner: &str,
+    params: Option<&Bound<'py, PyAny>>,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let subject = subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)?;
+    let (rec, _) = record_of(py, record)?;
+    let out = compute(py, || evaluation::run(&rec, &p, &eval, subject))?.map_err(value_err)?;
+    let t = &out.trajectory;
+    let d = PyDict::new(py);
+    d.set_item("label", &out.label)?;
+    d.set_item("first", out.first)?;
+    d.set_item("metrics", to_python(py, &out.metrics)?)?;
+    d.set_item("ci95", out.ci95.map(|[a, b]| (a, b)))?;
+    d.set_item("altitude_m", out.altitude_m)?;
+    d.set_item("heights_m", out.heights_m.clone().into_pyarray(py))?;
+    d.set_item("evaluation", to_python(py, &out.evaluation)?)?;
+    let n = t.gates.len();
+    let cols = PyDict::new(py);
+    cols.set_item("k", (0..n as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("time", rec.times_s[out.first..out.first + n].to_vec().into_pyarray(py))?;
+    cols.set_item("altitude_m", t.gates.iter().map(|&g| out.heights_m[g]).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("move_km", t.moves_km.clone().into_pyarray(py))?;
+    cols.set_item("wind_m_s", t.wind.clone().into_pyarray(py))?;
+    cols.set_item("p1_kw", t.power.iter().map(|p| p.p1).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("p2_kw", t.power.iter().map(|p| p.p2).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("p3_kw", t.power.iter().map(|p| p.p3).collect::<Vec<_>>().into_pyarray(py))?;
+    cols.set_item("net_kw", t.power.iter().map(|p| p.net()).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("trajectory", cols)?;
+    Ok(d)
+}
+
+/// Checks the options of `run` without a record and names what it flies as
+/// `study.csv` does: `(kind, sensor, objective, alpha)`, e.g.
+/// `("scenario", "multiple", "ucb", 0.75)` or `("baseline", "", "fixed_best", None)`.
+#[pyfunction]
+#[pyo3(name = "_check_run", signature = (sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
+                    train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn check_run(
+    sensor: Option<&str>,
+    objective: Option<&str>,
+    alpha: Option<f64>,
+    baseline: Option<&str>,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(&'static str, &'static str, String, Option<f64>)> {
+    evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    Ok(match subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)? {
+        Subject::Controller { sensor, objective, .. } => {
+            let alpha = match objective {
+                Objective::Ucb { alpha } => Some(alpha),
+                _ => None,
+            };
+            ("scenario", sensor.name(), objective.name().to_string(), alpha)
+        }
+        _ => ("baseline", "", baseline.unwrap_or_default().replace('-', "_"), None),
+    })
+}

@@ -1,0 +1,68 @@
+//! `awe.study`: the study as `awe study` writes it to `study.json`, and the
+//! check of its options without a record (`_check_study`).
+
+use crate::compute::compute;
+use crate::convert::to_python;
+use crate::errors::value_err;
+use crate::options::{evaluation_of, option_count, planner_of};
+use crate::params::params_of;
+use crate::records::record_of;
+use planner::{study, Sensor};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+/// The study (what `awe study` writes to `study.json`), as a dict.
+#[pyfunction]
+#[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", train_days=None,
+                    sigma=None, forecast="persistence", bootstrap=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn py_study<'py>(
+    py: Python<'py>,
+    record: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    alphas: &str,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+    threads: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let p = params_of(params)?;
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let planner = planner_of(planner)?;
+    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    let threads = match threads.filter(|t| !t.is_none()) {
+        None => Sensor::ALL.len() as i128,
+        Some(t) => option_count("threads", t, "1 to 16")?,
+    };
+    if !(1..=planner::sim::MAX_THREADS as i128).contains(&threads) {
+        return Err(PyValueError::new_err(format!(
+            "threads = {threads}: expected 1 to {} (threads of computation)",
+            planner::sim::MAX_THREADS
+        )));
+    }
+    let (rec, sha) = record_of(py, record)?;
+    let execution = study::Execution { threads: threads as usize, tick: &|| {} };
+    let report =
+        compute(py, || study::run_evaluated(&rec, sha, &p, &alphas, planner, &eval, &execution))?.map_err(value_err)?;
+    to_python(py, &report)
+}
+
+/// Checks the options of `study` without a record (the sweep's spec check):
+/// `ValueError` naming the option, as `study` would raise it.
+#[pyfunction]
+#[pyo3(name = "_check_study", signature = (alphas="0.50:0.99:0.01", planner="dp", train_days=None, sigma=None,
+                    forecast="persistence", bootstrap=None))]
+pub(crate) fn check_study(
+    alphas: &str,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<f64>> {
+    evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    planner_of(planner)?;
+    study::parse_alphas(alphas).map_err(value_err)
+}
