@@ -96,7 +96,7 @@ def _version(version: Any) -> int:
 
 
 def _record(record: Union[Record, str, None]) -> Record:
-    from . import read_record
+    from .records import read_record
 
     if isinstance(record, Record):
         return record

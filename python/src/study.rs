@@ -49,6 +49,8 @@ pub(crate) fn py_study<'py>(
     to_python(py, &report)
 }
 
+// `_check_study` takes `study`'s options with `study`'s defaults and
+// spelling: the repeated signature is the interface, kept in step by hand.
 /// Checks the options of `study` without a record (the sweep's spec check):
 /// `ValueError` naming the option, as `study` would raise it.
 #[pyfunction]

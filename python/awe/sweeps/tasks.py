@@ -130,7 +130,7 @@ class Failure:
 
 
 def _version() -> str:
-    from .. import __version__
+    from .._version import __version__
 
     return __version__
 
@@ -197,7 +197,8 @@ def _crash_hook() -> None:
 
 def _load_record(task: Task) -> Any:
     """The task's record read by the package (a URL through a local copy)."""
-    from .. import RecordError, read_record
+    from .._awe import RecordError
+    from ..records import read_record
 
     if not _is_url(task.path):
         rec = read_record(task.path)
@@ -224,6 +225,8 @@ def _row(kind: str, sensor: str, objective: str, alpha: Any, altitude: Any, metr
     return row
 
 
+# `finding_verdicts` and `study_rows` take the same report, and their
+# numpydoc sections say so each: what help() shows of each function.
 def study_rows(report: Mapping[str, Any]) -> List[Dict[str, Any]]:
     """The rows of ``study.csv`` from a study report (:func:`awe.study`'s dict).
 
@@ -265,7 +268,7 @@ def run_task(task: Task) -> Dict[str, Any]:
         do not fit it. Other exceptions propagate (Dask retries them).
     """
     _crash_hook()
-    from .. import run, study
+    from ..evaluation import run, study
 
     started = time.perf_counter()
     try:

@@ -1,0 +1,200 @@
+"""The planner's computations over a record, as the package exposes them
+(:func:`awe.run`, :func:`awe.study`, :func:`awe.compare`,
+:func:`awe.estimate_sigma`): the extension's calls with a record path read
+by :func:`awe.records.read_record` and the reports wrapped in the result
+types of :mod:`awe.results`. Re-exported by the package, whose names they are.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, Optional, Union
+
+from . import _awe
+from ._awe import Params, Record
+from .records import read_record
+from .results import CompareResult, RunResult, StudyResult, trajectory_frame
+
+
+def _record(record: Any) -> Any:
+    """The record argument with a path read here (so that a netCDF path reads too)."""
+    if isinstance(record, (str, os.PathLike)):
+        return read_record(record)
+    return record
+
+
+def estimate_sigma(record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None) -> Any:
+    """The forecast's Sigma ``(hh, ht, tt)`` of a record over the operating
+    gates of `params` (``h_min``..``h_max``), as ``awe run`` estimates it
+    from the whole record.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
+    """
+    return _awe.estimate_sigma(_record(record), params)
+
+
+# `run`, `study` and `compare` each spell out the options they share, in
+# their signatures and numpydoc sections: those are what help() and
+# inspect.signature show a user (and what _awe.pyi restates for the
+# extension), so the repetition is the public interface's shape, left so.
+def run(
+    record: Union[Record, str, None] = None,
+    sensor: Optional[str] = None,
+    objective: Optional[str] = None,
+    alpha: Optional[float] = None,
+    baseline: Optional[str] = None,
+    planner: str = "dp",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> RunResult:
+    """One scenario or baseline over a record, as ``awe run``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    sensor : {"single", "multiple", "remote"}, optional
+        Sensor configuration of a controller (with `objective`).
+    objective : {"expected-energy", "ucb", "probability-of-improvement"}, optional
+        Objective of a controller; ``ucb`` needs `alpha`.
+    alpha : float, optional
+        UCB quantile level in (0, 1].
+    baseline : str, optional
+        Instead of a controller: ``omniscient``, ``fixed-best``, ``fixed-worst``,
+        ``fixed-trained-best`` or ``fixed-trained-worst`` (the last two need `train_days`).
+    planner : str
+        Horizon solver: ``dp``, ``flow``, ``continuous`` or ``continuous:RHO``.
+    params : Params or dict, optional
+        Parameters (default: METHOD.md's table).
+    train_days : float, optional
+        Train/test split: the first D days train, the rest is evaluated.
+    sigma : {"full", "train", "online"}, optional
+        Which Sigma the forecast uses.
+    forecast : {"persistence", "memory"}
+        The forecast.
+    bootstrap : int
+        Paired day-block bootstrap resamples for the 95 % interval (0 = off).
+
+    Returns
+    -------
+    RunResult
+        A dict (attributes too): ``label``, ``first`` (first evaluated
+        interval of the record), ``metrics`` (mean_power_kw, p1_kw, p2_kw,
+        p3_kw, ratio, travel_km, moves), ``ci95`` (a pair or None),
+        ``altitude_m`` (fixed runs), ``heights_m``, ``evaluation`` and
+        ``trajectory``: a DataFrame with the columns of ``awe run
+        --trajectory``, ``time`` in UTC datetimes.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter, or parameters that do not fit the record.
+    RecordError
+        When a record path cannot be read.
+    """
+    out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, train_days, sigma, forecast, bootstrap)
+    out["trajectory"] = trajectory_frame(out["trajectory"])
+    return RunResult(out)
+
+
+def study(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    alphas: str = "0.50:0.99:0.01",
+    planner: str = "dp",
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+    threads: int = 3,
+) -> StudyResult:
+    """The study of METHOD.md section 8, as ``awe study``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
+    alphas : str
+        UCB alpha sweep ``start:stop:step`` (inclusive).
+    planner : str
+        Horizon solver.
+    train_days, sigma, forecast, bootstrap
+        The evaluation, as for :func:`run`.
+    threads : int
+        Threads of computation, 1 to 16 (1 runs the three sensors' runs one
+        after another in the calling thread; more run them side by side, a
+        thread with no sensor to take helping another's). The results do not
+        depend on it.
+
+    Returns
+    -------
+    StudyResult
+        The content of ``study.json`` as a dict (record, params, planner,
+        evaluation, sigma, baselines, scenarios, ucb_sweep, findings,
+        wall_time_s), with ``scenarios``, ``baselines``, ``ucb_sweep`` and
+        ``findings`` as DataFrames (intervals as ``ci_lo``/``ci_hi``),
+        ``report`` (the plain dict), ``to_json()`` and an HTML summary.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter.
+    """
+    return StudyResult(_awe.study(_record(record), params, alphas, planner, train_days, sigma, forecast, bootstrap, threads))
+
+
+def compare(
+    record: Union[Record, str, None] = None,
+    params: Union[Params, Dict[str, Any], None] = None,
+    sensor: Optional[str] = None,
+    objective: str = "expected-energy",
+    alpha: Optional[float] = None,
+    planners: Union[str, list, None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+    forecast: str = "persistence",
+    bootstrap: int = 2000,
+) -> CompareResult:
+    """DP against the convex planners over one season, as ``awe compare``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    params : Params or dict, optional
+        Parameters.
+    sensor : str, optional
+        One sensor configuration (default: all three).
+    objective : str
+        Objective every planner maximizes.
+    alpha : float, optional
+        UCB quantile level.
+    planners : str or list of str, optional
+        Planners (``"dp,flow,continuous"`` by default).
+    train_days, sigma, forecast, bootstrap
+        The evaluation, as for :func:`run`.
+
+    Returns
+    -------
+    CompareResult
+        The content of ``compare.json`` as a dict, with ``rows`` as a
+        DataFrame, ``report``, ``to_json()`` and an HTML summary.
+
+    Raises
+    ------
+    ValueError
+        For a bad option or parameter.
+    """
+    return CompareResult(
+        _awe.compare(_record(record), params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)
+    )
