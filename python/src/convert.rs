@@ -18,7 +18,10 @@ pub(crate) fn is_bool(v: &Bound<'_, PyAny>) -> bool {
         || v.get_type().name().is_ok_and(|n| matches!(n.to_string().as_str(), "bool" | "bool_"))
 }
 
-/// `repr(v)`, at most 40 characters (an integer of 400 digits stays readable).
+/// `repr(v)`, at most 40 characters (an integer of 400 digits stays
+/// readable): the value as the user wrote it, type and all (`3.0`, not `3`,
+/// where an integer was expected). A number checked against its range is
+/// printed by the planner's messages instead ([`planner::num::Num`]).
 pub(crate) fn shown(v: &Bound<'_, PyAny>) -> String {
     let text = v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
     if text.chars().count() <= 40 {

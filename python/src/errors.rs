@@ -1,6 +1,7 @@
 //! Errors as the package raises them: the `RecordError` exception with its
 //! `path`, `line` and `column`, and the planner's messages with the command
-//! line's options spelt as the Python arguments they are here.
+//! line's options spelt as the Python arguments they are here, numbers
+//! printed as the planner prints them (`_num`).
 
 use planner::record::RecordError as RustRecordError;
 use pyo3::create_exception;
@@ -82,4 +83,13 @@ fn python_spelling(msg: &str) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// `x` as the planner's messages print a number ([`planner::num::Num`]):
+/// the fewest digits that read back as `x`, in scientific notation outside
+/// `[1e-4, 1e6)`. The one number format of the package's messages.
+#[pyfunction]
+#[pyo3(name = "_num")]
+pub(crate) fn num_py(x: f64) -> String {
+    planner::num::num(x)
 }

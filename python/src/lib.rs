@@ -52,6 +52,8 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::check_study, m)?)?;
     m.add_function(wrap_pyfunction!(run::check_run, m)?)?;
     m.add_function(wrap_pyfunction!(records::check_array_size_py, m)?)?;
+    m.add_function(wrap_pyfunction!(errors::num_py, m)?)?;
+    m.add_function(wrap_pyfunction!(params::params_py, m)?)?;
     cli::register(m)?;
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use crate::convert::{is_bool, shown};
 use crate::errors::value_err;
-use planner::evaluation::{Evaluation, SigmaMode, Subject};
+use planner::evaluation::{Evaluation, SigmaMode, Subject, BOOTSTRAP_EXPECTED};
 use planner::forecast::ForecastKind;
 use planner::solve::PlannerKind;
 use planner::{Objective, Sensor};
@@ -36,9 +36,10 @@ pub(crate) fn evaluation_of(
     let bootstrap = match bootstrap.filter(|b| !b.is_none()) {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
-            let n = option_count("bootstrap", b, "a count >= 0")?;
-            usize::try_from(n)
-                .map_err(|_| PyValueError::new_err(format!("option `bootstrap` = {n}: expected a count >= 0")))?
+            let n = option_count("bootstrap", b, BOOTSTRAP_EXPECTED)?;
+            usize::try_from(n).map_err(|_| {
+                PyValueError::new_err(format!("option `bootstrap` = {n}: expected {BOOTSTRAP_EXPECTED}"))
+            })?
         }
     };
     let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };

@@ -66,7 +66,13 @@ impl Params {
         let mut p = planner::Params::default();
         if let Some(kw) = kwargs {
             for (k, v) in kw.iter() {
-                let key: String = k.extract()?;
+                let key: String = k.extract().map_err(|_| {
+                    PyTypeError::new_err(format!(
+                        "params: key {} ({}): expected a parameter name, a str (one of {PARAM_KEYS})",
+                        shown(&k),
+                        k.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+                    ))
+                })?;
                 match key.as_str() {
                     "h_min" => p.h_min = float_of(&key, &v)?,
                     "h_max" => p.h_max = float_of(&key, &v)?,
@@ -144,4 +150,12 @@ pub(crate) fn params_of(params: Option<&Bound<'_, PyAny>>) -> PyResult<planner::
             }
         }
     }
+}
+
+/// `params` (awe.Params, a dict or None) as `awe.run` reads it: the
+/// package's other entry points (`awe.fmu.simulate`) check it in the same words.
+#[pyfunction]
+#[pyo3(name = "_params", signature = (params=None))]
+pub(crate) fn params_py(params: Option<&Bound<'_, PyAny>>) -> PyResult<Params> {
+    Ok(Params { inner: params_of(params)? })
 }
