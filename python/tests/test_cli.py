@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 import pytest
+from childproc import default_sigint
 
 import awe
 
@@ -107,7 +108,8 @@ def running_the_program(pid, binary):
 @pytest.mark.parametrize("binary", [True, False], ids=["binary", "console script"])
 def test_ctrl_c_ends_the_command_as_it_ends_the_binary(binary, tmp_path):
     cmd = [str(AWE_BIN if binary else SCRIPT), *SLOW]
-    child = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    child = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             preexec_fn=default_sigint)
     try:
         deadline = time.monotonic() + EXIT_TIMEOUT_S
         while not running_the_program(child.pid, binary):

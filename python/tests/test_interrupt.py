@@ -14,6 +14,7 @@ import textwrap
 import time
 
 import pytest
+from childproc import default_sigint
 
 # A child that starts `CALL`, prints `started`, and reports how the call
 # ended, how long after SIGINT's arrival (measured by the child's own clock
@@ -80,7 +81,8 @@ def _computing(pid):
 def test_sigint_interrupts_the_computation_and_leaves_no_thread(name):
     code = CHILD.replace("CALL", CALLS[name])
     child = subprocess.Popen(
-        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=default_sigint,
     )
     try:
         assert child.stdout.readline().strip() == "started"

@@ -22,6 +22,7 @@ from pathlib import Path
 import dask
 import pyarrow.parquet as pq
 import pytest
+from childproc import default_sigint
 from distributed import Client, LocalCluster
 
 import awe
@@ -593,7 +594,8 @@ def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scra
     )
     out = tmp_path / "out"
     proc = subprocess.Popen([str(SWEEP_BIN), str(spec), "--out", str(out), "--workers", "1", "--no-progress"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=sweep_env(scratch))
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=sweep_env(scratch),
+                            preexec_fn=default_sigint)
     try:
         deadline = time.monotonic() + 240
         while proc.poll() is None and time.monotonic() < deadline:
