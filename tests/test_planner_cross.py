@@ -229,6 +229,13 @@ def test_day_blocks_and_verdicts_match_method_8(record, tmp_path, train_days, te
     else:
         assert boot["ci95_reason"] is None
         assert all(s["ci95"][0] <= s["mean_power_kw"] <= s["ci95"][1] for s in report["scenarios"])
+    # d = (P_a - P_b) / |P_b| of the two "remote beats" claims, from each
+    # sensor's best scenario.
+    best = {sensor: max(s["mean_power_kw"] for s in report["scenarios"] if s["sensor"] == sensor)
+            for sensor in ("single", "multiple", "remote")}
+    for f, reference in ((0, "multiple"), (1, "single")):
+        want = (best["remote"] - best[reference]) / abs(best[reference])
+        assert abs(report["findings"][f]["value"] - want) <= 1e-12 * abs(want), (report["findings"][f], want)
     for f, finding in enumerate(report["findings"]):
         assert finding["holds"] == (finding["verdict"] == "holds")
         rule = (finding["band"], STRICT_UPPER[f], FINDING_SLACK[f])
