@@ -13,6 +13,7 @@ pub mod files;
 pub mod finite;
 pub mod html;
 pub mod program;
+pub mod report;
 pub mod scale;
 pub mod study;
 pub mod verdicts;
