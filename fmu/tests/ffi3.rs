@@ -381,14 +381,14 @@ fn instantiation_refusals_are_logged_and_return_null() {
         assert!(c.is_null(), "{needle}");
         expect_error(env, fmi3Error, needle);
     };
-    refused(fmu.instantiate3_with(c"x", &guid, false, &[], env, Some(logger3)), "does not match this binary's");
+    refused(fmu.instantiate3_with(c"x", &guid, false, &[], env, Some(logger3), true), "does not match this binary's");
     refused(
-        fmu.instantiate3_with(c"", &token, false, &[], env, Some(logger3)),
+        fmu.instantiate3_with(c"", &token, false, &[], env, Some(logger3), true),
         "instanceName must be a non-empty string",
     );
-    refused(fmu.instantiate3_with(c"x", &token, true, &[], env, Some(logger3)), "no event mode");
-    refused(fmu.instantiate3_with(c"x", &token, false, &[1, 2], env, Some(logger3)), "no intermediate update");
-    assert!(fmu.instantiate3_with(c"x", &guid, false, &[], env, None).is_null(), "refused without a logger too");
+    refused(fmu.instantiate3_with(c"x", &token, true, &[], env, Some(logger3), true), "no event mode");
+    refused(fmu.instantiate3_with(c"x", &token, false, &[1, 2], env, Some(logger3), true), "no intermediate update");
+    assert!(fmu.instantiate3_with(c"x", &guid, false, &[], env, None, true).is_null(), "refused without a logger too");
     type Me = unsafe extern "C" fn(
         *const c_char,
         *const c_char,
@@ -405,15 +405,15 @@ fn instantiation_refusals_are_logged_and_return_null() {
         "Co-Simulation only",
     );
     // no logger: an instance that never logs, and still works
-    let c = fmu.instantiate3_with(c"quiet", &token, false, &[], env, None);
+    let c = fmu.instantiate3_with(c"quiet", &token, false, &[], env, None, true);
     assert!(!c.is_null());
     assert_eq!(fmu.do_step3(c, 0.0, 1.0).0, fmi3Error);
     fmu.free3(c);
     // loggingOn = false: errors are logged all the same (a refused
     // instantiation, a failed call), debug messages (the initialization
     // summary in logEvents) only once fmi3SetDebugLogging switches logging on
-    refused(fmu.instantiate3_logging(c"x", &guid, false, &[], env, Some(logger3), false), "does not match");
-    let c = fmu.instantiate3_logging(c"off", &token, false, &[], env, Some(logger3), false);
+    refused(fmu.instantiate3_with(c"x", &guid, false, &[], env, Some(logger3), false), "does not match");
+    let c = fmu.instantiate3_with(c"off", &token, false, &[], env, Some(logger3), false);
     fmu.init3(c, None);
     assert!(take_log3(env).is_empty(), "a debug message with loggingOn = false");
     assert_eq!(fmu.unit3(c, "fmi3Reset"), fmi3OK);

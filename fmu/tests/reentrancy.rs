@@ -101,7 +101,9 @@ fn fmi3_log_message_that_frees_the_logging_instance_during_a_refused_step() {
             let s = unsafe { get(c, &TIME_VR, 1, &mut t, 1) };
             s == fmi3Error
         }),
-        renew: Box::new(move || fmu_ref.instantiate3_with(c"renewed", &token2, false, &[], 0x3e3e, Some(logger3))),
+        renew: Box::new(move || {
+            fmu_ref.instantiate3_with(c"renewed", &token2, false, &[], 0x3e3e, Some(logger3), true)
+        }),
         messages: RefCell::new(Vec::new()),
         refused: Cell::new(None),
         after_free: Cell::new(0),
@@ -109,7 +111,7 @@ fn fmi3_log_message_that_frees_the_logging_instance_during_a_refused_step() {
         renewed: Cell::new(null_mut()),
     });
     let env = &*probe as *const Probe as usize;
-    let c = fmu.instantiate3_with(c"frees", &token, false, &[], env, Some(free_on_log3));
+    let c = fmu.instantiate3_with(c"frees", &token, false, &[], env, Some(free_on_log3), true);
     assert!(!c.is_null());
     probe.instance.set(c);
     // fmi3DoStep in Instantiated: refused, logged, and (before the guard)

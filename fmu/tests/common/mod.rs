@@ -337,22 +337,9 @@ type Instantiate3 = unsafe extern "C" fn(
 type DoStep3 = unsafe extern "C" fn(C, f64, f64, u8, *mut bool, *mut bool, *mut bool, *mut f64) -> fmi3Status;
 
 impl Fmu {
-    /// `fmi3InstantiateCoSimulation` with every argument given (logging on).
-    pub fn instantiate3_with(
-        &self,
-        name: &CStr,
-        token: &CStr,
-        event_mode: bool,
-        required: &[u32],
-        env: usize,
-        log: Option<fmi3LogMessageCallback>,
-    ) -> C {
-        self.instantiate3_logging(name, token, event_mode, required, env, log, true)
-    }
-
-    /// `fmi3InstantiateCoSimulation` with `loggingOn` given too.
+    /// `fmi3InstantiateCoSimulation` with every argument given.
     #[allow(clippy::too_many_arguments)]
-    pub fn instantiate3_logging(
+    pub fn instantiate3_with(
         &self,
         name: &CStr,
         token: &CStr,
@@ -385,7 +372,7 @@ impl Fmu {
     /// A new FMI 3.0 instance logging to [`logger3`] under `env`.
     pub fn instantiate3(&self, env: usize) -> C {
         let token = CString::new(awe_fmu::xml3::instantiation_token()).unwrap();
-        let c = self.instantiate3_with(c"test3", &token, false, &[], env, Some(logger3));
+        let c = self.instantiate3_with(c"test3", &token, false, &[], env, Some(logger3), true);
         assert!(!c.is_null());
         c
     }
