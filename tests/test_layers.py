@@ -47,6 +47,13 @@ def crate(tmp_path, files):
     return tmp_path
 
 
+def assert_circle(crate_dir, line):
+    """The script fails on the crate and names the circle."""
+    done = run(crate_dir)
+    assert done.returncode == 1
+    assert line in done.stdout, done.stdout
+
+
 def test_a_circle_between_top_modules_is_found(tmp_path):
     c = crate(
         tmp_path,
@@ -58,9 +65,7 @@ def test_a_circle_between_top_modules_is_found(tmp_path):
             "c.rs": "pub struct Gamma;\npub fn alpha(x: crate::Alpha) -> crate::Alpha { x }\n",
         },
     )
-    done = run(c)
-    assert done.returncode == 1
-    assert "circle in crate: a, b, c" in done.stdout, done.stdout
+    assert_circle(c, "circle in crate: a, b, c")
 
 
 def test_a_circle_among_a_modules_children_is_found(tmp_path):
@@ -73,9 +78,7 @@ def test_a_circle_among_a_modules_children_is_found(tmp_path):
             "sim/tally.rs": "pub struct Tally;\nfn f(_: super::pool::Pool) {}\n",
         },
     )
-    done = run(c)
-    assert done.returncode == 1
-    assert "circle in crate::sim: pool, tally" in done.stdout, done.stdout
+    assert_circle(c, "circle in crate::sim: pool, tally")
 
 
 def test_parents_tests_comments_and_strings_make_no_circle(tmp_path):

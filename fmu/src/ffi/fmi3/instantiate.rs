@@ -39,7 +39,8 @@ fn refuse(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str, 
 }
 
 /// What an instantiation of another interface than Co-Simulation (`func`)
-/// returns: NULL, after logging why.
+/// returns: NULL, after logging why. The body of the two functions below,
+/// whose alike parameter lists are the ABI's (one function per symbol).
 fn co_simulation_only(logger: Option<fmi3LogMessageCallback>, env: *mut c_void, func: &str) -> fmi3Instance {
     let result = catch_unwind(AssertUnwindSafe(|| {
         let msg = "not supported: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)";
