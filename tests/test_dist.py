@@ -12,6 +12,7 @@ platform folder and a GLIBC symbol newer than 2.17.
 """
 
 import hashlib
+import json
 import importlib.util
 import os
 import re
@@ -97,6 +98,29 @@ def test_the_checker_reports_wrong_platforms_exports_and_glibc(tmp_path):
     assert len(got) == 2 and "missing ['fmi3DoStep']" in got[0] and "libwinpthread-1.dll" in got[1], got
 
 
+def test_the_checker_holds_windows_imports_against_what_windows_10_ships(monkeypatch):
+    reference = artifacts.read_binary(HOST_LIB.read_bytes()).fmi_exports()
+    fns = {("kernel32.dll", "CloseHandle"), ("bcryptprimitives.dll", "ProcessPrng"), ("ntdll.dll", "NtReadFile")}
+    dll = artifacts.Binary("PE", "AMD64", set(reference), imports={d for d, _ in fns}, functions=fns)
+    assert artifacts.check_binary("dll", "win64", dll, reference) == []
+    assert artifacts.windows_needed(dll) == (artifacts.WINDOWS_10, ["bcryptprimitives.dll!ProcessPrng"], [])
+    # a function the list does not know is reported by name, to be looked up
+    odd = artifacts.Binary("PE", "AMD64", set(reference), imports={"kernel32.dll"}, functions={("kernel32.dll", "GetSystemCpuSetInformation")})
+    (problem,) = artifacts.check_binary("dll", "win64", odd, reference)
+    assert "kernel32.dll!GetSystemCpuSetInformation" in problem and "WINDOWS_IMPORTS" in problem, problem
+    # a binary that needs more than the promised minimum is refused
+    monkeypatch.setattr(artifacts, "WINDOWS_MINIMUM", artifacts.WINDOWS_8)
+    assert artifacts.check_binary("dll", "win64", dll, reference) == [
+        "dll: needs Windows 10 (bcryptprimitives.dll!ProcessPrng), newer than the Windows 8 the README promises"
+    ]
+
+
+def test_the_readme_promises_the_windows_the_checker_holds():
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert f"x86_64 Windows {artifacts.WINDOWS_NAMES[artifacts.WINDOWS_MINIMUM].removeprefix('Windows ')} or newer" in readme
+    assert "`ProcessPrng` of `bcryptprimitives.dll`" in readme
+
+
 def test_the_fmus_have_every_platform_folder_documentation_and_sources(dist):
     built = PLATFORMS if RELEASE else {"x86_64-linux": PLATFORMS["x86_64-linux"]}
     for name, version in [("AweTurbine.fmu", 2), ("AweTurbine-fmi3.fmu", 3)]:
@@ -136,3 +160,38 @@ def test_the_x86_64_linux_fmu_runs_a_season_equal_to_awe_run(dist, awe, tmp_path
     assert np.array_equal(r["altitude"], t["altitude_m"])
     assert_rel(r["net_power"], t["net_kw"])
     assert_rel(r["energy"][-1], t["net_kw"].sum() * TAU / 3600.0)
+
+
+def normal_dependencies(package):
+    """The names of every crate `package` links (its normal dependencies,
+    transitively), from cargo's resolve of the workspace."""
+    meta = json.loads(
+        subprocess.run(
+            ["cargo", "metadata", "--format-version", "1", "--offline", "--locked"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+    )
+    names = {p["id"]: p["name"] for p in meta["packages"]}
+    nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
+    start = next(i for i, name in names.items() if name == package)
+    seen, todo = set(), [start]
+    while todo:
+        for dep in nodes[todo.pop()]["deps"]:
+            if any(k["kind"] is None for k in dep["dep_kinds"]) and dep["pkg"] not in seen:
+                seen.add(dep["pkg"])
+                todo.append(dep["pkg"])
+    return {names[i] for i in seen}
+
+
+def test_the_fmu_links_the_science_only():
+    # The Python extension links the CLI (the wheel's `awe` program); the
+    # FMU's library must not: no argument parser, figures, progress bars or
+    # TOML in what an importer loads.
+    fmu = normal_dependencies("awe-fmu")
+    assert "awe-planner" in fmu
+    assert not fmu & {"awe-cli", "clap", "plotters", "indicatif", "toml", "pyo3"}, sorted(fmu)
+    # the cross-check: the same walk finds them in the extension
+    assert {"awe-cli", "clap", "plotters", "indicatif", "toml", "pyo3"} <= normal_dependencies("awe-python")

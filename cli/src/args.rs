@@ -2,6 +2,7 @@
 //! subcommands. The binary only parses, calls the library and prints.
 
 use crate::config_file::{self, ConfigFileError};
+use clap::builder::TypedValueParser as _;
 use clap::Args;
 use planner::config::{ConfigError, Params};
 use planner::evaluation::{Evaluation, SigmaMode};
@@ -201,9 +202,10 @@ pub struct ParamArgs {
     pub h_start: Option<f64>,
     /// The generated power as a table P_gen(v, h) (CSV: header `v_m_s`
     /// then heights in m; one row per wind speed in m/s; kW) instead of
-    /// the paper's k1 min(v_r, v)^3 (METHOD.md 12) [paper; or the config
-    /// file's `power_table`].
-    #[arg(long, value_name = "FILE")]
+    /// the paper's k1 min(v_r, v)^3 (METHOD.md 12); `--power-table ""`:
+    /// the paper's model [paper; or the config file's `power_table`].
+    // An empty value is allowed (clap's path parser refuses it): no table.
+    #[arg(long, value_name = "FILE", value_parser = clap::builder::OsStringValueParser::new().map(PathBuf::from))]
     pub power_table: Option<PathBuf>,
     /// Horizon solver.
     #[arg(long, default_value = "dp")]
@@ -249,7 +251,7 @@ pub struct EvalArgs {
     #[arg(long, default_value = "persistence")]
     pub forecast: ForecastKind,
     /// Paired day-block bootstrap resamples for the 95 % intervals (0 = off).
-    #[arg(long, value_name = "R", default_value_t = 2000)]
+    #[arg(long, value_name = "R", default_value_t = 2000, value_parser = resamples)]
     pub bootstrap: usize,
 }
 
@@ -265,6 +267,21 @@ impl EvalArgs {
         };
         e.validate()?;
         Ok(e)
+    }
+}
+
+/// `--bootstrap R`: any count that fits in `usize` (the planner checks
+/// its bound, [`planner::evaluation::BOOTSTRAP_EXPECTED`]); a negative
+/// integer or one beyond `usize` is refused here with the same words, so no
+/// message says less than the bound.
+fn resamples(text: &str) -> Result<usize, String> {
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(text);
+    match text.parse::<usize>() {
+        Ok(n) => Ok(n),
+        Err(_) if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) => {
+            Err(format!("expected {}", planner::evaluation::BOOTSTRAP_EXPECTED))
+        }
+        Err(e) => Err(e.to_string()),
     }
 }
 

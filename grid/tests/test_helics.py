@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 from awe_helics.common import EXIT_ABORTED, FAIL_ENV
-from awe_helics.federation import FederateFailed, FederationConfig, FederationTimeout, run_federation
+import awe_helics.federation as runner
+from awe_helics.federation import FederateFailed, FederationConfig, FederationError, FederationTimeout, run_federation
 from awe_helics.scenario import COLUMNS, run_scenario
 from awe_mosaik.fmu import ConfigError
 from awe_mosaik.scenario import awe_run_trajectory
@@ -169,6 +170,80 @@ def test_a_failing_federate_stops_the_federation(federate, tmp_path, fmu_path, r
         assert f"{other}: aborted" in log and federate in log, f"{other} (exit code {EXIT_ABORTED} expected):\n{log}"
 
 
+class _Clock:
+    """Virtual time for the supervisor (its ``time`` module): ``sleep`` moves it on at once."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def monotonic(self):
+        return self.now
+
+    def sleep(self, seconds):
+        self.now += seconds
+
+
+class _Process:
+    """A stand-in for a ``subprocess.Popen`` that exits with ``code`` at virtual time ``at`` (None: never)."""
+
+    def __init__(self, clock, code, at):
+        self.clock, self.code, self.at, self.pid = clock, code, at, 0
+
+    def poll(self):
+        return self.code if self.at is not None and self.clock.now >= self.at else None
+
+    @property
+    def returncode(self):
+        return self.poll()
+
+    def wait(self, timeout=None):
+        if self.at is None:
+            self.clock.now += timeout
+            raise subprocess.TimeoutExpired("stand-in", timeout)
+        self.clock.now = max(self.clock.now, self.at)
+        return self.code
+
+
+def _supervised(monkeypatch, tmp_path, ends):
+    """Runs the supervisor over processes that end as `ends` says: name -> (exit code, virtual time or None)."""
+    clock = _Clock()
+    monkeypatch.setattr(runner, "time", clock)
+    procs = {name: _Process(clock, code, at) for name, (code, at) in ends.items()}
+    logs = {name: tmp_path / f"{name}.log" for name in ends}
+    for name, path in logs.items():
+        path.write_text(f"{name}: error: failing on purpose\n" if ends[name][0] == 1 else f"{name}: aborted: ...\n")
+    with pytest.raises(FederationError) as e:
+        runner._supervise(procs, logs, 1e9, lambda: {})
+    return e.value, clock.now
+
+
+def test_the_failing_federate_is_named_however_long_it_takes_to_exit(monkeypatch, tmp_path):
+    # Once, under load: "federate 'broker' failed (exit code 0)". The broker ends at once on the
+    # grid's global error, and every federate's Python process takes seconds to exit after it
+    # (disconnecting and freeing its federate): a wait of 3 s for them named the broker.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 0.5), "wind": (EXIT_ABORTED, 4.0), "turbine": (EXIT_ABORTED, 4.5), "grid": (1, 5.5)})
+    assert isinstance(e, FederateFailed) and (e.federate, e.returncode) == ("grid", 1), e
+    assert waited < 6.0, "the wait ends when the last federate has"
+    # A federate seen failing first, the others stopping long after it (the broker ended on its error).
+    e, _ = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 1.0), "wind": (1, 0.5), "turbine": (EXIT_ABORTED, 40.0), "grid": (EXIT_ABORTED, 41.0)})
+    assert (e.federate, e.returncode) == ("wind", 1), e
+
+
+def test_a_wait_for_federates_that_do_not_end_is_bounded(monkeypatch, tmp_path):
+    # A federate that failed before joining: the others wait for it in the broker, which runs on.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, None), "wind": (3, None), "turbine": (1, 0.5), "grid": (3, None)})
+    assert (e.federate, e.returncode) == ("turbine", 1), e
+    assert runner.GRACE_S <= waited < runner.GRACE_S + 1.0, waited
+    # The broker gone and a federate that never ends: named after STOP_S, not waited for for ever.
+    e, waited = _supervised(monkeypatch, tmp_path, {
+        "broker": (0, 0.5), "wind": (0, 1.0), "turbine": (0, None), "grid": (0, 1.0)})
+    assert (e.federate, e.returncode) == ("broker", 0), e
+    assert runner.STOP_S <= waited < runner.STOP_S + 1.0, waited
+
+
 def test_a_federate_that_cannot_start_stops_the_federation(tmp_path, fmu_path, record_path):
     # validated with the real FMU, then the turbine federate is handed a missing one: it fails
     # before joining, and the others (waiting for it in the broker) are killed
@@ -191,18 +266,8 @@ def test_a_federation_past_its_timeout_is_killed(tmp_path, fmu_path, record_path
             raise
 
 
-@pytest.fixture
-def no_process(monkeypatch):
-    """Makes any process start fail the test: configuration errors must come first."""
-
-    def refuse(*args, **kwargs):
-        raise AssertionError(f"a process was started: {args[0] if args else kwargs}")
-
-    monkeypatch.setattr(subprocess, "Popen", refuse)
-
-
 @pytest.mark.parametrize("step", [420, 7, 3600])
-def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_path, record_path, no_process):
+def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_path, record_path, nothing_starts):
     config = FederationConfig(out=tmp_path / "out", hours=2, step_s=step, fmu=fmu_path, record=record_path)
     with pytest.raises(ConfigError, match=rf"HELICS time step of {step} s does not divide .* tau = 1800 s; .* 600 s"):
         run_federation(config)
@@ -221,7 +286,8 @@ def test_step_not_dividing_tau_is_refused_before_the_start(step, tmp_path, fmu_p
         ({"core_type": "mpi"}, "core_type 'mpi': use one of tcp_ss"),
     ],
 )
-def test_bad_configuration_is_refused_before_the_start(change, message, tmp_path, fmu_path, record_path, no_process):
+def test_bad_configuration_is_refused_before_the_start(change, message, tmp_path, fmu_path, record_path,
+                                                       nothing_starts):
     base = {"out": tmp_path / "out", "hours": 2, "step_s": STEP, "fmu": fmu_path, "record": record_path}
     for key in ("fmu", "record"):
         if key in change:

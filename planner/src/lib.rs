@@ -11,7 +11,8 @@
 //! evaluation of METHOD.md section 11 ([`evaluation`], with the paired
 //! day-block [`bootstrap`]), and the runs that produce reports: the study
 //! ([`study`]), the planner comparison ([`compare`]) and the scaling study
-//! ([`scale`]). It reads no file but the wind records and power tables and
+//! ([`scale`]). It reads no file but the wind records and power tables,
+//! each through the one check of a file's kind and size ([`files`]), and
 //! writes none (long runs can be stopped early through [`cancel`]): the
 //! front end (`awe-cli`), the FMU (`awe-fmu`) and other callers do their own
 //! input and output. `docs/architecture.md` draws the modules' floors.
@@ -21,6 +22,7 @@ pub mod cancel;
 pub mod compare;
 pub mod config;
 pub mod evaluation;
+pub mod files;
 mod floatkey;
 pub mod forecast;
 pub mod grid;

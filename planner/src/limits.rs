@@ -24,6 +24,18 @@ pub const EPOCH_CELL_SAMPLES: usize = 32;
 /// 18 x 132 units, 2.1e7) fits in one step; a longer step is refused before
 /// it runs, with the longest step that fits.
 pub const MAX_STEP_WORK: u64 = 50_000_000;
+/// Largest work of one season (a closed loop over a record) of a convex
+/// planner, `flow` or `continuous`: its planning epochs x the size of
+/// one epoch's program, horizon x [`crate::solve::lead_size`] (the flow
+/// LP's variables, one per move between gates and lead; the continuous
+/// relaxation's rows). Measured on one core of a loaded machine, a flow
+/// variable costs 5-25 us per epoch and a continuous row about 1.5 us,
+/// so a flow season at the limit takes one to three minutes. The default
+/// record (2,975 epochs, 192 moves between its 18 gates) fits up to
+/// horizon 17 with `flow`, and at every horizon with `continuous`; a
+/// longer season is refused before it runs, with the largest horizon
+/// that fits.
+pub const MAX_CONVEX_WORK: u64 = 10_000_000;
 /// Largest wind speed accepted anywhere (m/s). The strongest gust ever
 /// measured near the ground is 113 m/s; profiler winds in the lowest
 /// kilometre stay far below.

@@ -35,6 +35,19 @@ pub fn power(params: &Params, u_km: f64, v: f64, h_m: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn an_empty_table_name_is_the_papers_model() {
+        assert_eq!(PowerModel::read("").unwrap(), PowerModel::Paper);
+        let p: Params = serde_json::from_str(r#"{"power_table": ""}"#).unwrap();
+        assert_eq!(p.power, PowerModel::Paper);
+        assert_eq!(p.power.clone().resolve(Path::new("/nonexistent")).unwrap(), PowerModel::Paper);
+        p.validate().unwrap();
+        // A name is a table to read.
+        let p: Params = serde_json::from_str(r#"{"power_table": "kite.csv"}"#).unwrap();
+        assert_eq!(p.power, PowerModel::Unread("kite.csv".into()));
+    }
 
     #[test]
     fn hand_checked_values() {

@@ -16,6 +16,10 @@ use thiserror::Error;
 /// is cut there and ends with an ellipsis.
 pub const EXCERPT_CHARS: usize = 40;
 
+/// Longest token quoted from the first field of a file that may be no
+/// record or table at all (characters): see [`token`].
+pub const TOKEN_CHARS: usize = 16;
+
 /// The bytes of a file are not UTF-8 text, or hold a NUL byte.
 #[derive(Debug, Error, Clone, PartialEq)]
 #[error("{}:{line}:{column}: byte 0x{byte:02X} at offset {offset}: {reason}; save the file as UTF-8 text", path.display())]
@@ -135,6 +139,24 @@ pub(crate) fn excerpt(text: &str) -> String {
         } else {
             out.push(c);
         }
+    }
+    out
+}
+
+/// The start of the first field of a file that is not what it was read as
+/// (a header that is no record's or table's), as a message quotes it: at
+/// most [`TOKEN_CHARS`] letters, digits and `_ - . +`, cut at the first
+/// other character with an ellipsis. A file named by mistake
+/// (`/etc/passwd` as a power table) never has a line quoted, only a word
+/// (`root…`).
+pub(crate) fn token(text: &str) -> String {
+    let mut out = String::new();
+    for (n, c) in text.chars().enumerate() {
+        if n == TOKEN_CHARS || !(c.is_alphanumeric() || "_-.+".contains(c)) {
+            out.push('\u{2026}');
+            break;
+        }
+        out.push(c);
     }
     out
 }

@@ -1,3 +1,8 @@
+# The extension module `awe._awe` as type checkers read it (python/src/).
+# A stub must restate every signature it types, so its parameter lists repeat
+# those of the wrappers in awe/__init__.py and awe/records.py, and
+# `_check_study`/`_check_run` repeat `study`'s and `run`'s options: the shape
+# of the interface, not code to fold.
 from os import PathLike
 from typing import Any, Dict, List, Optional, Tuple, Union
 
@@ -7,6 +12,7 @@ import numpy.typing as npt
 #: The planner's size limits (``planner::config::limits``).
 MAX_RECORD_BYTES: int
 MAX_CONFIG_BYTES: int
+MAX_TABLE_BYTES: int
 MAX_INTERVALS: int
 MAX_RECORD_VALUES: int
 
@@ -80,6 +86,10 @@ def read_record(
 def estimate_sigma(
     record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None
 ) -> Tuple[float, float, float]: ...
+def _num(x: float) -> str:
+    """`x` as every message of the package prints a number: the shortest
+    round trip, in scientific notation outside [1e-4, 1e6) (``1e300``)."""
+def _params(params: Union[Params, Dict[str, Any], None] = None) -> Params: ...
 def _check_study(
     alphas: str = "0.50:0.99:0.01",
     planner: str = "dp",
@@ -135,3 +145,6 @@ def compare(
     forecast: str = "persistence",
     bootstrap: Optional[int] = None,
 ) -> Dict[str, Any]: ...
+def cli_main(args: List[str]) -> int:
+    """The ``awe`` program on `args` (its name first); its exit status."""
+    ...

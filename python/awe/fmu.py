@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _awe
 from ._awe import Params, Record
+from .files import MAX_FMU_BYTES, MAX_TABLE_BYTES, NotRegularFile, check_regular, read_regular
 
 __all__ = ["path", "input_table", "simulate", "simulate_fmu", "feeder", "GATES", "OUTPUTS"]
 
@@ -95,7 +96,7 @@ def _version(version: Any) -> int:
 
 
 def _record(record: Union[Record, str, None]) -> Record:
-    from . import read_record
+    from .records import read_record
 
     if isinstance(record, Record):
         return record
@@ -103,13 +104,9 @@ def _record(record: Union[Record, str, None]) -> Record:
 
 
 def _params(params: Union[Params, Dict[str, Any], None]) -> Params:
-    if params is None:
-        return Params()
-    if isinstance(params, Params):
-        return params
-    if isinstance(params, Mapping):
-        return Params(**params)
-    raise TypeError("params: expected awe.Params, a dict or None")
+    """`params` checked as :func:`awe.run` checks it (a key that is not a
+    parameter name, such as ``{1: 2}``, is named)."""
+    return _awe._params(dict(params) if isinstance(params, Mapping) else params)
 
 
 def _gates(rec: Record, p: Params) -> np.ndarray:
@@ -122,7 +119,7 @@ def _gates(rec: Record, p: Params) -> np.ndarray:
         return operating
     raise ValueError(
         f"record {rec.source}: {len(h)} gates, {len(operating)} of them within [h_min, h_max] = "
-        f"[{p.h_min:g}, {p.h_max:g}] m; the FMU takes the wind at {GATES} gates"
+        f"[{_awe._num(p.h_min)}, {_awe._num(p.h_max)}] m; the FMU takes the wind at {GATES} gates"
     )
 
 
@@ -280,8 +277,8 @@ def simulate(
     gates = np.asarray(rec.gates_m)[_gates(rec, p)]
     tau = p.tau_s
     step = tau if step is None else float(step)
-    if not (step > 0 and abs(tau / step - round(tau / step)) < 1e-9):
-        raise ValueError(f"step={step!r}: expected a divisor of tau_s = {tau:g} s")
+    if not (np.isfinite(step) and step > 0 and abs(tau / step - round(tau / step)) < 1e-9):
+        raise ValueError(f"step={step!r}: expected a divisor of tau_s = {_awe._num(tau)} s")
     given = p.to_dict()
     unknown = [k for k, v in given.items() if k not in _PARAMS and v is not None]
     if unknown:
@@ -348,14 +345,17 @@ def _table_file(p: Params) -> str:
 
     info = p.power()
     path = info["path"]
-    if not os.path.isfile(path):
+    try:
+        data = read_regular(path, MAX_TABLE_BYTES, "MAX_TABLE_BYTES")
+    except FileNotFoundError:
         raise ValueError(
             f"params: power_table = {path!r} is not a file: the FMU reads its power table from a file; "
             "write the table (v_m_s, then one column per height) and give its path"
-        )
-    with open(path, "rb") as f:
-        if hashlib.sha256(f.read()).hexdigest() != info["sha256"]:
-            raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
+        ) from None
+    except OSError as e:  # NotRegularFile (a FIFO put in its place, a file grown past the limit) among them
+        raise ValueError(f"params: power table {path}: {e}") from None
+    if hashlib.sha256(data).hexdigest() != info["sha256"]:
+        raise ValueError(f"params: power table {path} changed since it was read: read it again (awe.Params)")
     return os.path.abspath(path)
 
 
@@ -382,6 +382,10 @@ def simulate_fmu(fmu: Union[str, os.PathLike], **kwargs: Any) -> np.ndarray:
     from fmpy import extract
     from fmpy import simulate_fmu as fmpy_simulate_fmu
 
+    try:
+        check_regular(fmu, MAX_FMU_BYTES, "MAX_FMU_BYTES")
+    except NotRegularFile as e:  # a FIFO would block the unzipping for ever
+        raise ValueError(f"FMU {os.fspath(fmu)}: {e}") from None
     unzipdir = tempfile.mkdtemp(prefix="awe-fmu-")
     try:
         return fmpy_simulate_fmu(extract(os.fspath(fmu), unzipdir=unzipdir), **kwargs)

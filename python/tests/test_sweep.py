@@ -14,6 +14,7 @@ import json
 import os
 import signal
 import subprocess
+import re
 import sys
 import time
 from pathlib import Path
@@ -293,6 +294,13 @@ def test_failing_tasks_are_listed_and_the_others_complete(client, records, tmp_p
     assert [line.split("]")[0] for line in lines] == ["[1/4", "[2/4", "[3/4", "[4/4"], p.stderr
     assert sum(line.endswith(" failed") for line in lines) == 3
     assert sum(" done in " in line for line in lines) == 1 and "\r" not in p.stderr
+    # The count comes first, before the scheduler is reached; each line but
+    # the last says about how long the rest will take.
+    err = p.stderr.splitlines()
+    count = err.index(f"4 tasks: 4 to run, 0 already done, in {out}")
+    assert count < err.index(lines[0]) and all(count < n for n, line in enumerate(err) if line.startswith("dashboard"))
+    assert all(re.match(r"\[\d/4\] \(about \d+ (s|min|h \d+ min) left\) task ", line) for line in lines[:-1]), lines
+    assert re.match(r"\[4/4\] task ", lines[-1]), lines
     failures = json.loads((out / "failures.json").read_text())
     assert len(failures) == 3
     by = {(Path(f["record"]).name, f["point"]["train_days"]): f["error"] for f in failures}
@@ -443,6 +451,40 @@ def test_records_that_are_not_regular_files_are_refused(records, tmp_path):
         assert k == key and words in message, (record, k, message)
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_power_tables_that_are_not_regular_files_are_refused(records, tmp_path):
+    """Once, `awe-sweep` hung silently in its spec check on a FIFO table in
+    [params] or [grid]: now refused at once (exit 2), naming the table."""
+    os.mkfifo(tmp_path / "fifo.csv")
+    (tmp_path / "folder.csv").mkdir()
+    table = tmp_path / "kite.csv"
+    table.write_text("v_m_s,150,1000\n0,0,0\n20,300,400\n")
+    for name, kind in [("fifo.csv", "a FIFO"), ("/dev/zero", "a device"), ("folder.csv", "a directory")]:
+        shown = name if name.startswith("/") else str(tmp_path / name)
+        for section, key in [(f'[params]\npower_table = "{name}"\n', "`params`"),
+                             (f'[grid]\npower_table = ["kite.csv", "{name}"]\n', "`grid (power_table = ")]:
+            spec = tmp_path / "spec.toml"
+            spec.write_text(f'records = ["{records["a"]}"]\n' + section)
+            p = subprocess.run([str(SWEEP_BIN), str(spec), "--out", str(tmp_path / "out")], capture_output=True,
+                               text=True, timeout=CHECK_TIMEOUT_S)
+            assert p.returncode == 2 and "Traceback" not in p.stderr, (name, p.stderr)
+            assert f"error: sweep spec {spec}: {key}" in p.stderr, (name, p.stderr)
+            assert f"power table {shown}: {kind}, not a regular file" in p.stderr, (name, p.stderr)
+            assert not (tmp_path / "out").exists()
+
+
+def test_an_empty_power_table_is_the_papers_model(records, tmp_path):
+    table = tmp_path / "kite.csv"
+    table.write_text("v_m_s,150,1000\n0,0,0\n20,300,400\n")
+    paper = [t.key for t in tasks_of(load_spec(spec_of([records["a"]])))]
+    empty = [t.key for t in tasks_of(load_spec(spec_of([records["a"]], params={"power_table": ""})))]
+    assert empty == paper
+    swept = tasks_of(load_spec(spec_of([records["a"]], grid={"r_max": [0.01, 0.02], "power_table": ["", str(table)]})))
+    by_table = {t.point["power_table"]: t for t in swept if t.point["r_max"] == 0.01}
+    assert by_table[""].params["power_table"] == "" and by_table[""].power_sha256 == ""
+    assert by_table[str(table)].power_sha256 == hashlib.sha256(table.read_bytes()).hexdigest()
+
+
 def test_a_spec_that_cannot_be_parsed_safely_is_a_spec_error(records, tmp_path):
     nested = tmp_path / "nested.toml"
     nested.write_text(f'records = ["{records["a"]}"]\nx = ' + "[" * 100_000 + "]" * 100_000 + "\n")
@@ -464,7 +506,11 @@ def test_a_spec_that_cannot_be_parsed_safely_is_a_spec_error(records, tmp_path):
 def test_spec_values_beyond_the_packages_ranges_are_spec_errors(records, tmp_path):
     cases = [
         ({"evaluation": {"bootstrap": 10**30}}, "evaluation", "option `bootstrap` = 1000000000000000000000000000000"),
-        ({"evaluation": {"bootstrap": -1}}, "evaluation", "option `bootstrap` = -1: expected a count >= 0"),
+        # The bound as it is (0 is off), whatever the value's size.
+        ({"evaluation": {"bootstrap": -1}}, "evaluation",
+         "option `bootstrap` = -1: expected a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)"),
+        ({"grid": {"bootstrap": [0, 2**63 - 1]}}, "grid (bootstrap = 9223372036854775807)",
+         "option `bootstrap` = 9223372036854775807: expected a count within [0, 1000000] (0 = off"),
         ({"evaluation": {"alphas": "0.5:1:inf"}}, "evaluation", "option `alphas` = 0.5:1:inf: expected start:stop:step"),
         ({"evaluation": {"alphas": "0.5:1:1e-10"}}, "evaluation", "the number of alphas"),
         ({"grid": {"k1": [0.1, 10**400]}}, "grid (k1 = 1000", "too large for a floating-point number"),
@@ -569,6 +615,37 @@ def test_ctrl_c_says_how_many_tasks_are_done_and_exits_130(client, records, scra
     # The rerun resumes: the finished tasks are skipped.
     res = awe.sweep(spec, out, client, quiet=True)
     assert res.ok and len(res.skipped) == done and len(res.ran) == 6 - done
+
+
+def test_ctrl_c_while_a_result_is_saved_is_held_until_it_is_counted():
+    # Once, under load: "interrupted: 0 of 6 tasks done" with one task's file
+    # written (the signal landed between the save and the count), and a
+    # traceback of distributed's on stderr (the signal landed in its sync()).
+    from awe.sweeps.driver import _sigint_deferred
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        steps = []
+        with pytest.raises(KeyboardInterrupt):
+            with _sigint_deferred():
+                os.kill(os.getpid(), signal.SIGINT)
+                steps.append("saved")
+                steps.append("counted")
+        assert steps == ["saved", "counted"], "the block ran to its end before the interrupt"
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        with _sigint_deferred():
+            steps.append("no signal")
+        assert steps[-1] == "no signal"
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_the_time_left_reads_as_a_duration():
+    from awe.sweeps.driver import _duration
+
+    cases = [(0.2, "1 s"), (40.4, "40 s"), (89, "89 s"), (91, "2 min"), (45 * 60, "45 min"), (89 * 60, "89 min"),
+             (4.5 * 3600, "4 h 30 min"), (100 * 3600 + 59, "100 h 1 min")]
+    assert [(x, _duration(x)) for x, _ in cases] == cases
 
 
 def test_version():

@@ -55,6 +55,8 @@ class FmuDescription:
     """
 
     def __init__(self, path: str | os.PathLike[str] | None = None):
+        from awe.files import MAX_FMU_BYTES
+
         from .config import check_input_file  # the shared checks (which import this module)
 
         path = Path(path) if path is not None else default_fmu_path()
@@ -64,7 +66,7 @@ class FmuDescription:
                 "(it writes target/fmu/AweTurbine.fmu) or set AWE_FMU / the simulator's "
                 "'fmu' parameter to its path"
             )
-        check_input_file(path, "AweTurbine FMU")
+        check_input_file(path, "AweTurbine FMU", MAX_FMU_BYTES, "MAX_FMU_BYTES")
         if not zipfile.is_zipfile(path):
             raise ConfigError(f"AweTurbine FMU {path} is not an FMU: not a zip archive")
         self.path = path
@@ -72,6 +74,13 @@ class FmuDescription:
             self.md = read_model_description(str(path))
         except Exception as e:  # fmpy raises KeyError, XML and validation errors of its own
             raise ConfigError(f"AweTurbine FMU {path}: no valid modelDescription.xml ({type(e).__name__}: {e})") from None
+        if self.md.fmiVersion != "2.0":
+            # The FMI 3.0 FMU of the same model has arrays where this wrapper
+            # (fmpy's FMU2Slave) sets and gets scalars: say which one to take.
+            raise ConfigError(
+                f"AweTurbine FMU {path} is an FMI {self.md.fmiVersion} FMU; the grid examples take the FMI 2.0 one "
+                "(AweTurbine.fmu, which scripts/package-fmu writes beside AweTurbine-fmi3.fmu)"
+            )
         if self.md.coSimulation is None:
             raise ConfigError(f"{path} is not a Co-Simulation FMU")
         self.model_identifier = self.md.coSimulation.modelIdentifier
@@ -128,6 +137,11 @@ class FmuDescription:
         """
         out: dict[str, Any] = {}
         for name, value in params.items():
+            if not isinstance(name, str):
+                raise ConfigError(
+                    f"FMU parameter name {name!r} ({type(name).__name__}): expected a str; the AweTurbine FMU's "
+                    "parameters are: " + ", ".join(self.parameter_names())
+                )
             if name in self.vars:
                 pass
             elif any(p.startswith(name + "[") for p in self.parameters):

@@ -37,7 +37,8 @@ impl Power {
 /// Where the generated power `p1` comes from.
 ///
 /// In parameter files and in the `params` of reports it is the key
-/// `power_table`: absent for the paper's model, else the table's path.
+/// `power_table`: absent (or empty in a parameter file) for the paper's
+/// model, else the table's path.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum PowerModel {
     /// METHOD.md section 2: `k1 min(v_r, v)^3`.
@@ -85,8 +86,14 @@ impl PowerModel {
         }
     }
 
-    /// A table model read from `path`.
+    /// A table model read from `path`; the empty path names no table: the
+    /// paper's model, as an empty `power_table` does everywhere (the CLI's
+    /// `--power-table ""`, a parameter file, Python, a sweep, the FMU).
     pub fn read(path: impl AsRef<Path>) -> Result<PowerModel, PowerTableError> {
+        let path = path.as_ref();
+        if path.as_os_str().is_empty() {
+            return Ok(PowerModel::Paper);
+        }
         Ok(PowerModel::Table(Arc::new(PowerTable::read(path)?)))
     }
 
@@ -131,9 +138,11 @@ impl Serialize for PowerModel {
 }
 
 impl<'de> Deserialize<'de> for PowerModel {
-    /// A path (the table is read later, [`PowerModel::resolve`]).
+    /// A path (the table is read later, [`PowerModel::resolve`]); the empty
+    /// path is the paper's model.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        Ok(PowerModel::Unread(PathBuf::deserialize(d)?))
+        let path = PathBuf::deserialize(d)?;
+        Ok(if path.as_os_str().is_empty() { PowerModel::Paper } else { PowerModel::Unread(path) })
     }
 }
 

@@ -16,7 +16,7 @@ use super::error::RecordError;
 use super::options::{Format, ReadOptions, ReadReport};
 use super::time::{format_iso, looks_like_epoch, parse_time};
 use super::Record;
-use crate::text::{excerpt, Rows};
+use crate::text::{excerpt, token, Rows};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -198,7 +198,7 @@ fn expect_time_column(path: &Path, line: usize, header: &[&str]) -> Result<(), R
         path: path.into(),
         line,
         column: 1,
-        text: excerpt(first),
+        text: token(first),
         reason: "expected `time` as the first column".into(),
     })
 }

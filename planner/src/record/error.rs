@@ -5,6 +5,7 @@
 //! terminals turn into links. A column is a field number: the comma-separated
 //! field of a CSV line, or the whitespace-separated field of a PSL line.
 
+use crate::files::FileError;
 use crate::num::Num;
 use crate::text::EncodingError;
 use std::path::PathBuf;
@@ -21,6 +22,10 @@ pub enum RecordError {
         /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file was not read: not a regular file, too large, or not there
+    /// ([`crate::files`]).
+    #[error(transparent)]
+    File(#[from] FileError),
     /// The file holds no data.
     #[error("{}: {reason}", path.display())]
     Empty {
@@ -134,7 +139,7 @@ pub enum RecordError {
     /// A value of an array given to [`from_arrays`](super::from_arrays) is
     /// out of range or out of order (arrays have no lines: the array and
     /// its index say where).
-    #[error("{}: {array}[{index}] = {value}: {expected}", path.display())]
+    #[error("{}: {array}[{index}] = {}: {expected}", path.display(), Num(*.value))]
     BadArray {
         /// What the arrays are called in messages.
         path: PathBuf,

@@ -25,7 +25,7 @@ mod stats;
 pub mod synth;
 mod time;
 
-pub use crate::text::EXCERPT_CHARS;
+pub use crate::text::{EXCERPT_CHARS, TOKEN_CHARS};
 pub use arrays::{check_array_size, from_arrays};
 pub use csvfmt::{parse_long_csv, parse_wide_csv};
 pub use error::RecordError;

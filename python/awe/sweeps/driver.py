@@ -6,12 +6,15 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
 import tempfile
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 
 from .outputs import OutputError, _make_dir, _save_task, _summary, _task_file, _write_atomic, _write_summary, write_figure, write_page
 from .spec import Spec, SpecError, load_spec
@@ -155,6 +158,9 @@ def sweep(
     seconds: Dict[str, float] = {}
     failures: List[Failure] = []
     dashboard = None
+    # The count before anything slow (the cluster's start, the submission):
+    # a sweep of MAX_TASKS tasks says at once what it will do.
+    say(f"{len(tasks)} tasks: {len(todo)} to run, {len(skipped)} already done, in {out_path}")
     if todo:
         from distributed import Client, LocalCluster, as_completed
 
@@ -192,27 +198,31 @@ def sweep(
                     say(f"dashboard: {dashboard}")
                 except ImportError:
                     say(f"dashboard: {dashboard} (needs bokeh: pip install bokeh)")
-            say(f"{len(tasks)} tasks: {len(todo)} to run, {len(skipped)} already done, in {out_path}")
-            futures = {
-                client.submit(run_task, t, key=f"awe-sweep-{t.key}", retries=retries, pure=False): t for t in todo
-            }
-            bar = _progress(len(todo), progress)
+            bar = None
             try:
+                futures = {
+                    client.submit(run_task, t, key=f"awe-sweep-{t.key}", retries=retries, pure=False): t for t in todo
+                }
+                bar = _progress(len(todo), progress)
+                # Ctrl-C lands while the loop waits for the next task (a plain
+                # wait, safe to leave); a finished task is fetched, saved and
+                # counted whole first.
                 for fut in as_completed(futures):
-                    task = futures[fut]
-                    try:
-                        result = fut.result()
-                    except Exception as e:  # a task that kept raising, or kept killing its workers
-                        result = {"key": task.key, "ok": False, "error": f"{type(e).__name__}: {e}"}
-                    if result["ok"]:
-                        _save_task(out_path, spec, task, result)
-                        ran.append(task.id)
-                        seconds[task.id] = result["seconds"]
-                    else:
-                        failures.append(Failure(task.id, task.record, dict(task.point), result["error"]))
-                    fut.release()
-                    if bar is not None:
-                        bar.finished(task, result)
+                    with _sigint_deferred():
+                        task = futures[fut]
+                        try:
+                            result = fut.result()
+                        except Exception as e:  # a task that kept raising, or kept killing its workers
+                            result = {"key": task.key, "ok": False, "error": f"{type(e).__name__}: {e}"}
+                        if result["ok"]:
+                            _save_task(out_path, spec, task, result)
+                            ran.append(task.id)
+                            seconds[task.id] = result["seconds"]
+                        else:
+                            failures.append(Failure(task.id, task.record, dict(task.point), result["error"]))
+                        fut.release()
+                        if bar is not None:
+                            bar.finished(task, result)
             except KeyboardInterrupt:
                 # The files written so far stay: a rerun skips them.
                 raise SweepInterrupted(len(skipped) + len(ran), len(unique)) from None
@@ -261,12 +271,54 @@ def sweep(
     return SweepResult(out_path, table, list(tasks), ran, skipped, failures, dashboard)
 
 
+@contextmanager
+def _sigint_deferred() -> Iterator[None]:
+    """Holds Ctrl-C (SIGINT) back for the block and delivers it after: while
+    a finished task's result is fetched (a KeyboardInterrupt inside
+    distributed's ``sync`` leaves distributed's own traceback on stderr)
+    and saved (the file would be written but not counted). Outside the main
+    thread, where Python takes no signal, the block runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: List[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if held:
+            if callable(previous):
+                previous(signal.SIGINT, None)  # Python's default raises KeyboardInterrupt
+            elif previous == signal.SIG_DFL:
+                raise KeyboardInterrupt
+
+
+def _duration(seconds: float) -> str:
+    """A time left as a person reads it: ``40 s``, ``12 min``, ``4 h 30 min``."""
+    if seconds < 90:
+        return f"{max(1, round(seconds))} s"
+    minutes = round(seconds / 60)
+    if minutes < 90:
+        return f"{minutes} min"
+    return f"{minutes // 60} h {minutes % 60} min"
+
+
 class _Progress:
-    """Progress on stderr: a tqdm bar, or one line per finished task (for a
-    log file or a pipe, where a bar would be one long line of redraws)."""
+    """Progress on stderr: a tqdm bar (which shows the time left itself), or
+    one line per finished task (for a log file or a pipe, where a bar would
+    be one long line of redraws) with an estimate of the time left, from
+    the rate at which this run's tasks have finished so far."""
 
     def __init__(self, total: int, bar: Any) -> None:
         self.total, self.done, self.bar = total, 0, bar
+        self.started = time.monotonic()
+
+    def left(self) -> Optional[float]:
+        """Seconds until the last task is done at the rate so far (None before the first)."""
+        if self.done == 0:
+            return None
+        return (time.monotonic() - self.started) / self.done * (self.total - self.done)
 
     def finished(self, task: Task, result: Mapping[str, Any]) -> None:
         self.done += 1
@@ -275,7 +327,9 @@ class _Progress:
             return
         point = "".join(f", {k}={v!r}" for k, v in task.point.items())
         how = f"done in {result['seconds']:.1f} s" if result["ok"] else "failed"
-        print(f"[{self.done}/{self.total}] task {task.id} ({task.record}{point}) {how}", file=sys.stderr, flush=True)
+        left = self.left()
+        eta = f"(about {_duration(left)} left) " if left is not None and self.done < self.total else ""
+        print(f"[{self.done}/{self.total}] {eta}task {task.id} ({task.record}{point}) {how}", file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
