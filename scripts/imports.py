@@ -216,6 +216,13 @@ def crate_modules(crate: Path) -> dict[tuple[str, ...], Module]:
     files = module_files(src, root)
     mods: dict[tuple[str, ...], Module] = {}
     codes: dict[tuple[str, ...], str] = {}
+    # modules declared `#[cfg(test)] mod name;` live in files of their own:
+    # left out with their children, as inline test modules are
+    test_only: set[tuple[str, ...]] = set()
+    for path, f in files.items():
+        decl = r"#\[cfg\(test\)\]\s*(?:pub(?:\([^)]*\))?\s+)?mod\s+(\w+)\s*;"
+        test_only.update(path + (m.group(1),) for m in re.finditer(decl, strip_code(f.read_text(encoding="utf-8"))))
+    files = {p: f for p, f in files.items() if not any(p[: len(t)] == t for t in test_only)}
     for path, f in files.items():
         code = without_test_modules(strip_code(f.read_text(encoding="utf-8")))
         pending = [(path, code)]

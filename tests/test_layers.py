@@ -108,9 +108,13 @@ def test_parents_tests_comments_and_strings_make_no_circle(tmp_path):
                 use crate::high::High;
                 fn t(_: High) {}
             }
+            #[cfg(test)]
+            mod checks;
             """
         )
     )
+    # a test module in a file of its own
+    (c / "src" / "low" / "checks.rs").write_text("use crate::high::High;\nfn t(_: High) {}\n")
     done = run(c)
     assert done.returncode == 0, done.stdout
     graph = run("--graph", c).stdout

@@ -2,10 +2,8 @@
 //! defaults and validation. One [`Params`] value configures every part of the
 //! chain: the planner, the season simulator, the study and the FMU.
 
-use crate::grid::Grid;
 use crate::num::Num;
 use crate::power::PowerModel;
-use crate::solve::PlannerKind;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -52,14 +50,16 @@ pub enum ConfigError {
         "planner `{planner}` runs {epochs} planning epochs of {} work units each (horizon x {} = {horizon} x \
          {per_lead}): {} exceeds the limit of {} per season (MAX_CONVEX_WORK); {}",
         season_work(*.horizon, *.per_lead, 1),
-        crate::solve::lead_unit(*.planner),
+        .unit,
         season_work(*.horizon, *.per_lead, *.epochs),
         limits::MAX_CONVEX_WORK,
         fit_text(*.fit, *.epochs)
     )]
     ConvexWork {
-        /// The planner (`flow`, `continuous`).
-        planner: PlannerKind,
+        /// The planner, as `--planner` names it (`flow`, `continuous:0.5`).
+        planner: String,
+        /// What a work unit of the planner counts ([`crate::solve::lead_unit`]).
+        unit: &'static str,
         /// Planning epochs of the season.
         epochs: u64,
         /// The horizon asked for.
@@ -144,7 +144,7 @@ pub enum ConfigError {
 
 /// The work of a convex season ([`limits::MAX_CONVEX_WORK`]): `epochs x
 /// horizon x per_lead` units (saturating).
-fn season_work(horizon: usize, per_lead: u64, epochs: u64) -> u64 {
+pub(crate) fn season_work(horizon: usize, per_lead: u64, epochs: u64) -> u64 {
     per_lead.saturating_mul(horizon as u64).saturating_mul(epochs)
 }
 
@@ -327,27 +327,6 @@ impl Params {
         cells.saturating_mul((self.samples as u64).saturating_add(limits::EPOCH_CELL_SAMPLES as u64))
     }
 
-    /// Refuses a season of `epochs` planning epochs of the convex planner
-    /// `planner` on `grid` beyond [`limits::MAX_CONVEX_WORK`], naming the
-    /// largest horizon that fits; DP is bounded per epoch by [`Params::check_work`].
-    pub fn check_season_work(&self, planner: PlannerKind, grid: &Grid, epochs: usize) -> Result<(), ConfigError> {
-        let Some(per_lead) = crate::solve::lead_size(planner, grid) else {
-            return Ok(());
-        };
-        let epochs = epochs as u64;
-        if season_work(self.horizon, per_lead, epochs) <= limits::MAX_CONVEX_WORK {
-            return Ok(());
-        }
-        let fit = limits::MAX_CONVEX_WORK / epochs.saturating_mul(per_lead).max(1);
-        Err(ConfigError::ConvexWork {
-            planner,
-            epochs,
-            horizon: self.horizon,
-            per_lead,
-            fit: fit.min(limits::MAX_HORIZON as u64) as usize,
-        })
-    }
-
     /// Refuses a record interval (s) other than the planning interval `tau`.
     pub fn check_interval(&self, record_s: f64) -> Result<(), ConfigError> {
         if (record_s - self.tau_s).abs() > 1e-6 {
@@ -422,40 +401,6 @@ mod tests {
         assert!(e.contains("8640000 exceeds the limit of 4000000"), "{e}");
         let e = Grid::new(&(0..20).map(|i| 150.0 + 50.0 * i as f64).collect::<Vec<_>>(), &big).unwrap_err();
         assert!(matches!(e, ConfigError::Work { .. }), "{e}");
-    }
-
-    #[test]
-    fn a_convex_season_is_bounded_before_it_runs() {
-        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
-        let flow = PlannerKind::Flow;
-        let season = |horizon: usize, planner: PlannerKind, epochs: usize| {
-            let p = Params { horizon, ..Params::default() };
-            p.check_season_work(planner, &Grid::new(&heights, &p).unwrap(), epochs)
-        };
-        // The default season (2,975 epochs, 192 moves between 18 gates) fits
-        // up to horizon 17 with flow: 17 x 192 x 2975 = 9.7e6 <= 1e7 < 18 x 192 x 2975.
-        const { assert!(17 * 192 * 2975 <= limits::MAX_CONVEX_WORK && 18 * 192 * 2975 > limits::MAX_CONVEX_WORK) };
-        season(3, flow, 2975).unwrap();
-        season(17, flow, 2975).unwrap();
-        let e = season(24, flow, 2975).unwrap_err();
-        assert!(matches!(e, ConfigError::ConvexWork { fit: 17, per_lead: 192, epochs: 2975, .. }), "{e:?}");
-        assert_eq!(
-            e.to_string(),
-            "planner `flow` runs 2975 planning epochs of 4608 work units each (horizon x moves between gates = 24 \
-             x 192): 13708800 exceeds the limit of 10000000 per season (MAX_CONVEX_WORK); the largest horizon that \
-             fits is 17 (--horizon 17), or plan with dp (--planner dp)"
-        );
-        // The continuous relaxation (25 rows per lead) fits every horizon there,
-        // DP is bounded per epoch instead, and a record too long for any horizon says so.
-        season(limits::MAX_HORIZON, "continuous:0.5".parse().unwrap(), 2975).unwrap();
-        season(limits::MAX_HORIZON, PlannerKind::Dp, usize::MAX).unwrap();
-        let e = season(1, flow, 1_000_000).unwrap_err().to_string();
-        assert!(
-            e.ends_with("no horizon fits 1000000 epochs: plan with dp (--planner dp) or evaluate a shorter record"),
-            "{e}"
-        );
-        let e = season(1, "continuous".parse().unwrap(), 1_000_000).unwrap_err().to_string();
-        assert!(e.contains("horizon x (gates + 7) = 1 x 25): 25000000 exceeds"), "{e}");
     }
 
     #[test]

@@ -22,7 +22,7 @@ use crate::record::{Record, Wind};
 use crate::report::RunError;
 use crate::sensor::Sensor;
 use crate::sim::{self, EpochView, Metrics, Policy, Season, SigmaSchedule, Tally, Trajectory};
-use crate::solve::{PlannerKind, SolveError};
+use crate::solve::{self, PlannerKind, SolveError};
 use serde::{Deserialize, Serialize};
 
 /// Which `Sigma` the forecast uses (METHOD.md 4, 11.1, 11.2).
@@ -320,9 +320,9 @@ impl Setup {
     }
 
     /// Refuses a season of `planner` over the evaluated part beyond
-    /// `MAX_CONVEX_WORK` ([`Params::check_season_work`]), before it runs.
+    /// `MAX_CONVEX_WORK` ([`solve::check_season_work`]), before it runs.
     pub fn check_season_work(&self, planner: PlannerKind) -> Result<(), ConfigError> {
-        self.params.check_season_work(planner, &self.grid, self.test.intervals().saturating_sub(1))
+        solve::check_season_work(&self.params, planner, &self.grid, self.test.intervals().saturating_sub(1))
     }
 
     /// Which `Sigma` the runs use at each epoch.

@@ -17,7 +17,7 @@ use thiserror::Error;
 pub const EXCERPT_CHARS: usize = 40;
 
 /// Longest token quoted from the first field of a file that may be no
-/// record or table at all (characters): see [`token`].
+/// record or table at all (characters): see `token`.
 pub const TOKEN_CHARS: usize = 16;
 
 /// The bytes of a file are not UTF-8 text, or hold a NUL byte.

@@ -1,6 +1,6 @@
-//! The one interface of the four forecast models ([`Model`]), the models
-//! as one value the planner can hold ([`Forecaster`], with each run's
-//! [`RunState`]), and their fits ([`fit`], [`Fitted`]).
+//! The one interface of the four forecast models ([`Model`]), which each
+//! model implements (persistence and memory here), and which of them a
+//! run uses ([`ForecastModel`]); [`super::Forecaster`] holds one of them.
 //!
 //! A run starts its state at the first evaluated interval
 //! ([`Model::start`]), shows it every interval it flew ([`Model::observe`]:
@@ -10,11 +10,7 @@
 //! [`Model::forecast_from`] samples. The objectives, the solvers and the
 //! season simulator see only the [`Forecast`].
 
-use super::gpkf::{fit_gpkf, GpFilter, GpFitReport, GpGrid, Gpkf};
-use super::shear::{fit_shear, Shear, ShearFitReport};
-use super::{FitError, Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, Source};
-use crate::config::{ConfigError, Params};
-use crate::record::Wind;
+use super::{Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, Source};
 use crate::sensor::Sensor;
 use serde::{Deserialize, Serialize};
 
@@ -148,169 +144,4 @@ impl Model for Persistence {
     fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
         Persistence::forecast_from(self, sources, cache)
     }
-}
-
-/// One of the four models, as a policy holds it.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Forecaster {
-    /// Persistence (section 4) or memory (11.3), by its kind.
-    Persistence(Persistence),
-    /// Shear (13.1).
-    Shear(Shear),
-    /// GP-KF (13.2).
-    Gpkf(Gpkf),
-}
-
-/// One run's state under a [`Forecaster`], made by its [`Model::start`].
-#[derive(Debug, Clone, PartialEq)]
-pub enum RunState {
-    /// Persistence's: the memory under 11.3, else nothing.
-    Persistence(Option<Memory>),
-    /// Shear keeps nothing.
-    Shear,
-    /// The GP-KF's filter.
-    Gpkf(GpFilter),
-}
-
-impl Forecaster {
-    /// The forecaster of `fitted`'s model for `sensor` on the operating
-    /// gates at `heights` (m): persistence and memory with section 4's
-    /// `sigma`, shear and GP-KF with their fitted values (checked against
-    /// the limits; `sigma` unused).
-    pub fn new(
-        params: &Params,
-        heights: &[f64],
-        sigma: Sigma,
-        sensor: Sensor,
-        fitted: &Fitted,
-    ) -> Result<Forecaster, ConfigError> {
-        Ok(match fitted {
-            Fitted::Persistence => Forecaster::Persistence(Persistence::new(params, sigma, sensor)),
-            Fitted::Memory => {
-                Forecaster::Persistence(Persistence::new(params, sigma, sensor).with_kind(ForecastKind::Memory))
-            }
-            Fitted::Shear(report) => Forecaster::Shear(Shear::new(params, heights, report.fit, sensor)?),
-            Fitted::Gpkf(report) => Forecaster::Gpkf(Gpkf::new(params, heights, report.fit.clone(), sensor)?),
-        })
-    }
-}
-
-/// Panics with the message of a run state made by another forecaster.
-fn mismatch() -> ! {
-    panic!("a run's state comes from its own forecaster's `start`")
-}
-
-/// Dispatches to the model held.
-///
-/// # Panics
-///
-/// When given a [`RunState`] that another kind of forecaster started.
-impl Model for Forecaster {
-    type State = RunState;
-
-    fn model(&self) -> ForecastModel {
-        match self {
-            Forecaster::Persistence(p) => p.model(),
-            Forecaster::Shear(s) => s.model(),
-            Forecaster::Gpkf(g) => g.model(),
-        }
-    }
-
-    fn sensor(&self) -> Sensor {
-        match self {
-            Forecaster::Persistence(p) => p.sensor,
-            Forecaster::Shear(s) => s.sensor,
-            Forecaster::Gpkf(g) => g.sensor,
-        }
-    }
-
-    fn leads(&self) -> usize {
-        match self {
-            Forecaster::Persistence(p) => Model::leads(p),
-            Forecaster::Shear(s) => s.leads(),
-            Forecaster::Gpkf(g) => g.leads(),
-        }
-    }
-
-    fn start(&self, gates: usize) -> RunState {
-        match self {
-            Forecaster::Persistence(p) => RunState::Persistence(p.start(gates)),
-            Forecaster::Shear(_) => RunState::Shear,
-            Forecaster::Gpkf(g) => RunState::Gpkf(g.filter()),
-        }
-    }
-
-    fn observe(&self, state: &mut RunState, t: usize, a_t: usize, row: &[f64]) {
-        match (self, state) {
-            (Forecaster::Persistence(p), RunState::Persistence(m)) => Model::observe(p, m, t, a_t, row),
-            (Forecaster::Shear(_), RunState::Shear) => {}
-            (Forecaster::Gpkf(g), RunState::Gpkf(f)) => g.observe(f, a_t, row),
-            _ => mismatch(),
-        }
-    }
-
-    fn sources_into(
-        &self,
-        state: &RunState,
-        a_t: usize,
-        readings: &[f64],
-        sigma: Option<Sigma>,
-        out: &mut Vec<Source>,
-    ) {
-        match (self, state) {
-            (Forecaster::Persistence(p), RunState::Persistence(m)) => p.sources_into(m, a_t, readings, sigma, out),
-            (Forecaster::Shear(s), RunState::Shear) => s.sources_into(&(), a_t, readings, sigma, out),
-            (Forecaster::Gpkf(g), RunState::Gpkf(f)) => g.sources_into(f, a_t, readings, sigma, out),
-            _ => mismatch(),
-        }
-    }
-
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        match self {
-            Forecaster::Persistence(p) => p.forecast_from(sources, cache),
-            Forecaster::Shear(s) => Model::forecast_from(s, sources, cache),
-            Forecaster::Gpkf(g) => Model::forecast_from(g, sources, cache),
-        }
-    }
-}
-
-/// A model's fitted values (METHOD.md 13), done once and shared by every
-/// run: nothing for persistence and memory (section 4's `Sigma` is
-/// estimated where it always was), 13.1's for shear, 13.2's for GP-KF. In
-/// files, the model under `forecast` beside its values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "forecast", rename_all = "snake_case")]
-pub enum Fitted {
-    /// Section 4.
-    Persistence,
-    /// Section 11.3.
-    Memory,
-    /// Section 13.1.
-    Shear(ShearFitReport),
-    /// Section 13.2.
-    Gpkf(GpFitReport),
-}
-
-impl Fitted {
-    /// Which model.
-    pub fn model(&self) -> ForecastModel {
-        match self {
-            Fitted::Persistence => ForecastModel::Persistence,
-            Fitted::Memory => ForecastModel::Memory,
-            Fitted::Shear(_) => ForecastModel::Shear,
-            Fitted::Gpkf(_) => ForecastModel::Gpkf,
-        }
-    }
-}
-
-/// Fits `model` to `wind`, the fitting data (METHOD.md 13: the whole
-/// record, or its training part under `sigma = train | online`) on the
-/// operating gates at `heights` (m); the GP-KF searches `grid`.
-pub fn fit(model: ForecastModel, wind: &Wind, heights: &[f64], grid: &GpGrid) -> Result<Fitted, FitError> {
-    Ok(match model {
-        ForecastModel::Persistence => Fitted::Persistence,
-        ForecastModel::Memory => Fitted::Memory,
-        ForecastModel::Shear => Fitted::Shear(fit_shear(wind, heights)?),
-        ForecastModel::Gpkf => Fitted::Gpkf(fit_gpkf(wind, heights, grid)?),
-    })
 }

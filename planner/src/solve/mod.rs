@@ -11,8 +11,9 @@ pub mod flow;
 pub mod planes;
 pub mod status;
 
-use crate::config::ConfigError;
+use crate::config::{season_work, ConfigError, Params};
 use crate::grid::Grid;
+use crate::limits;
 use crate::names::NameError;
 use crate::objective::{Evaluator, Objective, StageRewards};
 use serde::{Deserialize, Serialize};
@@ -266,6 +267,29 @@ pub fn lead_unit(kind: PlannerKind) -> &'static str {
     }
 }
 
+/// Refuses a season of `epochs` planning epochs of the convex planner
+/// `planner` on `grid` under `params` beyond [`limits::MAX_CONVEX_WORK`],
+/// naming the largest horizon that fits; DP is bounded per epoch by
+/// [`Params::check_work`].
+pub fn check_season_work(params: &Params, planner: PlannerKind, grid: &Grid, epochs: usize) -> Result<(), ConfigError> {
+    let Some(per_lead) = lead_size(planner, grid) else {
+        return Ok(());
+    };
+    let epochs = epochs as u64;
+    if season_work(params.horizon, per_lead, epochs) <= limits::MAX_CONVEX_WORK {
+        return Ok(());
+    }
+    let fit = limits::MAX_CONVEX_WORK / epochs.saturating_mul(per_lead).max(1);
+    Err(ConfigError::ConvexWork {
+        planner: planner.to_string(),
+        unit: lead_unit(planner),
+        epochs,
+        horizon: params.horizon,
+        per_lead,
+        fit: fit.min(limits::MAX_HORIZON as u64) as usize,
+    })
+}
+
 /// Solves `problem` with the chosen planner.
 pub fn solve(kind: PlannerKind, problem: &Problem<'_>) -> Result<Solution, SolveError> {
     Ok(match kind {
@@ -294,5 +318,39 @@ mod tests {
         assert!("simplex".parse::<PlannerKind>().unwrap_err().to_string().contains("continuous"));
         assert!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{"rho":-1.0}}"#).is_err());
         assert_eq!(serde_json::from_str::<PlannerKind>(r#"{"continuous":{}}"#).unwrap().to_string(), "continuous");
+    }
+
+    #[test]
+    fn a_convex_season_is_bounded_before_it_runs() {
+        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let flow = PlannerKind::Flow;
+        let season = |horizon: usize, planner: PlannerKind, epochs: usize| {
+            let p = Params { horizon, ..Params::default() };
+            check_season_work(&p, planner, &Grid::new(&heights, &p).unwrap(), epochs)
+        };
+        // The default season (2,975 epochs, 192 moves between 18 gates) fits
+        // up to horizon 17 with flow: 17 x 192 x 2975 = 9.7e6 <= 1e7 < 18 x 192 x 2975.
+        const { assert!(17 * 192 * 2975 <= limits::MAX_CONVEX_WORK && 18 * 192 * 2975 > limits::MAX_CONVEX_WORK) };
+        season(3, flow, 2975).unwrap();
+        season(17, flow, 2975).unwrap();
+        let e = season(24, flow, 2975).unwrap_err();
+        assert!(matches!(e, ConfigError::ConvexWork { fit: 17, per_lead: 192, epochs: 2975, .. }), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "planner `flow` runs 2975 planning epochs of 4608 work units each (horizon x moves between gates = 24 \
+             x 192): 13708800 exceeds the limit of 10000000 per season (MAX_CONVEX_WORK); the largest horizon that \
+             fits is 17 (--horizon 17), or plan with dp (--planner dp)"
+        );
+        // The continuous relaxation (25 rows per lead) fits every horizon there,
+        // DP is bounded per epoch instead, and a record too long for any horizon says so.
+        season(limits::MAX_HORIZON, "continuous:0.5".parse().unwrap(), 2975).unwrap();
+        season(limits::MAX_HORIZON, PlannerKind::Dp, usize::MAX).unwrap();
+        let e = season(1, flow, 1_000_000).unwrap_err().to_string();
+        assert!(
+            e.ends_with("no horizon fits 1000000 epochs: plan with dp (--planner dp) or evaluate a shorter record"),
+            "{e}"
+        );
+        let e = season(1, "continuous".parse().unwrap(), 1_000_000).unwrap_err().to_string();
+        assert!(e.contains("horizon x (gates + 7) = 1 x 25): 25000000 exceeds"), "{e}");
     }
 }
