@@ -58,8 +58,10 @@ def test_python_package_version_is_the_crates():
     # The distribution is awe-altitude (`awe` on the public index is another
     # project); the package reads its version from that distribution's metadata.
     assert project["name"] == "awe-altitude"
+    version = (ROOT / "python" / "awe" / "_version.py").read_text()
+    assert '_metadata.version("awe-altitude")' in version
     init = (ROOT / "python" / "awe" / "__init__.py").read_text()
-    assert '_metadata.version("awe-altitude")' in init
+    assert "from ._version import __version__" in init
     if "version" in project.get("dynamic", []):
         # maturin takes the version of the crate it builds.
         assert toml("python/pyproject.toml")["tool"]["maturin"]["module-name"] == "awe._awe"

@@ -11,6 +11,10 @@
 //! given as arrays names the cell as if it were the file
 //! [`PowerTable::to_csv`] writes (row `r`, column `c` of the values at line
 //! `r + 2`, column `c + 2`).
+//!
+//! One file, for one concept: the table's format, every check of it and its
+//! interpolation are written against the same rows and columns, and a
+//! quarter of the file is the tests that read and write tables both ways.
 
 use crate::files::{self, FileError};
 use crate::limits::{
