@@ -8,11 +8,10 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
-from childproc import default_sigint
+from childproc import default_sigint, interrupt_when, killed_on_exit
 
 import awe
 
@@ -110,18 +109,8 @@ def test_ctrl_c_ends_the_command_as_it_ends_the_binary(binary, tmp_path):
     cmd = [str(AWE_BIN if binary else SCRIPT), *SLOW]
     child = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              preexec_fn=default_sigint)
-    try:
-        deadline = time.monotonic() + EXIT_TIMEOUT_S
-        while not running_the_program(child.pid, binary):
-            assert child.poll() is None, child.communicate()
-            assert time.monotonic() < deadline, "the command never started the program"
-            time.sleep(0.01)
-        child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=EXIT_TIMEOUT_S)
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.wait()
+    with killed_on_exit(child):
+        out, err = interrupt_when(child, lambda: running_the_program(child.pid, binary), EXIT_TIMEOUT_S, "the command")
     # Ended by the signal (its shell status 130), before it wrote anything.
     assert child.returncode == -signal.SIGINT, (child.returncode, err)
     assert not (tmp_path / "out" / "study.json").exists()

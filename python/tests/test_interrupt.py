@@ -14,7 +14,7 @@ import textwrap
 import time
 
 import pytest
-from childproc import default_sigint
+from childproc import default_sigint, interrupt_when, killed_on_exit
 
 # A child that starts `CALL`, prints `started`, and reports how the call
 # ended, how long after SIGINT's arrival (measured by the child's own clock
@@ -84,20 +84,10 @@ def test_sigint_interrupts_the_computation_and_leaves_no_thread(name):
         [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         preexec_fn=default_sigint,
     )
-    try:
+    with killed_on_exit(child):
         assert child.stdout.readline().strip() == "started"
         # The signal goes once the computation runs: its thread (`awe-compute`) exists.
-        deadline = time.monotonic() + EXIT_TIMEOUT_S
-        while not _computing(child.pid) and child.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert child.poll() is None, f"{name} ended before the signal: {child.stderr.read()}"
-        assert _computing(child.pid), f"{name}: no computing thread within {EXIT_TIMEOUT_S} s"
-        child.send_signal(signal.SIGINT)
-        out, err = child.communicate(timeout=EXIT_TIMEOUT_S)
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.wait()
+        out, err = interrupt_when(child, lambda: _computing(child.pid), EXIT_TIMEOUT_S, name)
     words = out.split()
     assert words and words[0] == "interrupted", f"{name}: {out!r} {err!r}"
     latency_s, before, after = float(words[1]), int(words[2]), int(words[3])
