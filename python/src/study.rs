@@ -7,6 +7,8 @@ use crate::errors::value_err;
 use crate::options::{evaluation_of, option_count, planner_of};
 use crate::params::params_of;
 use crate::records::record_of;
+use planner::evaluation::Evaluation;
+use planner::solve::PlannerKind;
 use planner::{study, Sensor};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -29,9 +31,7 @@ pub(crate) fn py_study<'py>(
     threads: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
-    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
-    let planner = planner_of(planner)?;
-    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    let (eval, planner, alphas) = study_options(alphas, planner, train_days, sigma, forecast, bootstrap)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
         Some(t) => option_count("threads", t, "1 to 16")?,
@@ -64,7 +64,21 @@ pub(crate) fn check_study(
     forecast: &str,
     bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Vec<f64>> {
-    evaluation_of(train_days, sigma, forecast, bootstrap)?;
-    planner_of(planner)?;
-    study::parse_alphas(alphas).map_err(value_err)
+    study_options(alphas, planner, train_days, sigma, forecast, bootstrap).map(|(_, _, alphas)| alphas)
+}
+
+/// The options `study` and `_check_study` share, checked in one order, so
+/// that both raise the same `ValueError` for the same options.
+fn study_options(
+    alphas: &str,
+    planner: &str,
+    train_days: Option<f64>,
+    sigma: Option<&str>,
+    forecast: &str,
+    bootstrap: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Evaluation, PlannerKind, Vec<f64>)> {
+    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let planner = planner_of(planner)?;
+    let alphas = study::parse_alphas(alphas).map_err(value_err)?;
+    Ok((eval, planner, alphas))
 }
