@@ -11,152 +11,30 @@
 //! given as arrays names the cell as if it were the file
 //! [`PowerTable::to_csv`] writes (row `r`, column `c` of the values at line
 //! `r + 2`, column `c + 2`).
+//!
+//! Here the table, its reading and checks and its evaluation; its errors
+//! are `error`'s ([`PowerTableError`]), the interpolation's steps
+//! `interp`'s.
 
-use crate::files::{self, FileError};
+use crate::files;
 use crate::limits::{
     MAX_ALTITUDE_M, MAX_SPEED_M_S, MAX_TABLE_BYTES, MAX_TABLE_HEIGHTS, MAX_TABLE_POWER_KW, MAX_TABLE_SPEEDS,
 };
 use crate::num::Num;
-use crate::text::{self, excerpt, token, EncodingError, Fields, Rows};
+use crate::text::{self, excerpt, token, Fields, Rows};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use std::path::Path;
-use thiserror::Error;
+
+mod error;
+mod interp;
+
+pub use error::PowerTableError;
+use error::{bad_value, no_heights, not_increasing, too_few, too_many_heights, too_many_speeds};
+use interp::{lerp, Bracket, SpeedIndex};
 
 /// The first header field of a table.
 pub const SPEED_COLUMN: &str = "v_m_s";
-
-/// Why a power table was refused.
-#[derive(Debug, Error)]
-pub enum PowerTableError {
-    /// The file was not read: not there, not a regular file, or larger
-    /// than [`MAX_TABLE_BYTES`] ([`files`]).
-    #[error("power table {source}")]
-    File {
-        /// Why, with the file.
-        #[source]
-        source: FileError,
-    },
-    /// The file is larger than [`MAX_TABLE_BYTES`].
-    #[error("power table {name}: larger than the limit of {limit} bytes (limits::MAX_TABLE_BYTES)")]
-    TooLarge {
-        /// The table.
-        name: String,
-        /// The limit (bytes).
-        limit: u64,
-    },
-    /// The bytes are not UTF-8 text (the message has line and column).
-    #[error("power table {source}")]
-    Encoding {
-        /// The decoder's error, with line and column.
-        #[source]
-        source: EncodingError,
-    },
-    /// The file has no header line.
-    #[error("power table {name}: no header line (expected `v_m_s,<height_1>,...`)")]
-    Empty {
-        /// The table.
-        name: String,
-    },
-    /// A header field is malformed.
-    #[error("{name}:{line}:{column}: bad power table header field `{text}`: {reason}")]
-    BadHeader {
-        /// The table.
-        name: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// The offending field.
-        text: String,
-        /// What was expected.
-        reason: &'static str,
-    },
-    /// A line has the wrong number of fields: a missing or surplus cell.
-    #[error("{name}:{line}:{column}: expected {expected} fields (a speed and one value per height), found {found}")]
-    Ragged {
-        /// The table.
-        name: String,
-        /// Line (1-based).
-        line: usize,
-        /// The first missing or surplus field (1-based).
-        column: usize,
-        /// Fields expected.
-        expected: usize,
-        /// Fields found.
-        found: usize,
-    },
-    /// A speed or power does not parse or is out of range.
-    #[error("{name}:{line}:{column}: bad value `{text}`: expected {expected}")]
-    BadValue {
-        /// The table.
-        name: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// The offending field.
-        text: String,
-        /// What was expected.
-        expected: &'static str,
-    },
-    /// A speed or height is not above the one before it.
-    #[error("{name}:{line}:{column}: {what} `{text}` is not above the previous one ({}); {what}s must be strictly increasing", Num(*.previous))]
-    NotIncreasing {
-        /// The table.
-        name: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// The offending field.
-        text: String,
-        /// `"speed"` or `"height"`.
-        what: &'static str,
-        /// The value before it.
-        previous: f64,
-    },
-    /// More speeds or heights than the limit.
-    #[error("{name}:{line}:{column}: more than {limit} {what} ({limit_name})")]
-    TooMany {
-        /// The table.
-        name: String,
-        /// Line (1-based) where the limit was crossed.
-        line: usize,
-        /// Column (1-based) where the limit was crossed.
-        column: usize,
-        /// `"speeds (rows)"` or `"heights (columns)"`.
-        what: &'static str,
-        /// The limit.
-        limit: usize,
-        /// The limit's name in [`crate::limits`].
-        limit_name: &'static str,
-    },
-    /// Fewer than two speeds.
-    #[error("{name}:{line}:{column}: {found} speed row(s); a power table needs at least two")]
-    TooFewSpeeds {
-        /// The table.
-        name: String,
-        /// Line (1-based) where the next row was expected.
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// Rows found.
-        found: usize,
-    },
-    /// Arrays whose shapes do not fit together (a table given as arrays).
-    #[error("power table {name}: {values} values for {speeds} speeds x {heights} heights")]
-    Shape {
-        /// The table.
-        name: String,
-        /// Number of speeds.
-        speeds: usize,
-        /// Number of heights.
-        heights: usize,
-        /// Number of values.
-        values: usize,
-    },
-}
 
 /// `P_gen(v, h)` on a grid of speeds x heights (METHOD.md section 12),
 /// validated: speeds and heights strictly increasing within their limits,
@@ -183,99 +61,6 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         let _ = write!(s, "{b:02x}");
         s
     })
-}
-
-/// Where `x` falls among ascending `xs`: the two neighbours and the weight
-/// of the upper one, `x = xs[i0] + t (xs[i1] - xs[i0])`; outside the range,
-/// the end point with weight 0. A NaN `x` gives a NaN weight.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Bracket {
-    i0: usize,
-    i1: usize,
-    t: f64,
-}
-
-impl Bracket {
-    fn of(xs: &[f64], x: f64) -> Bracket {
-        Bracket::found(xs, x, |xs, x| xs.partition_point(|&s| s <= x))
-    }
-
-    /// [`Bracket::of`] with `first_above(xs, x)`, the index of the first
-    /// point above `x`, called only for `xs[0] < x < xs[last]`.
-    #[inline]
-    fn found(xs: &[f64], x: f64, first_above: impl FnOnce(&[f64], f64) -> usize) -> Bracket {
-        let last = xs.len() - 1;
-        if x <= xs[0] {
-            return Bracket { i0: 0, i1: 0, t: 0.0 };
-        }
-        if x >= xs[last] {
-            return Bracket { i0: last, i1: last, t: 0.0 };
-        }
-        if x.is_nan() {
-            return Bracket { i0: 0, i1: 0, t: f64::NAN };
-        }
-        // xs[0] < x < xs[last]: the first point above x is within 1..=last.
-        let i1 = first_above(xs, x);
-        let i0 = i1 - 1;
-        Bracket { i0, i1, t: (x - xs[i0]) / (xs[i1] - xs[i0]) }
-    }
-}
-
-/// Buckets of equal width over the speeds' range, each with the first speed
-/// row above its lower edge: where a search for a speed's row starts. The
-/// objectives evaluate the table at every forecast sample, and a binary
-/// search over the rows was most of a study's time with a table; from the
-/// bucket's row the answer is a step or two away for a table of about even
-/// steps, and at most the table's rows for any other. The row found is the
-/// binary search's (the first row above the speed is unique), so every
-/// power is the same.
-#[derive(Debug, Clone, PartialEq)]
-struct SpeedIndex {
-    lo: f64,
-    /// Buckets per m/s.
-    per_m_s: f64,
-    first_above: Vec<u32>,
-}
-
-impl SpeedIndex {
-    /// Buckets per speed row.
-    const PER_ROW: usize = 4;
-
-    fn new(speeds: &[f64]) -> SpeedIndex {
-        let (lo, hi) = (speeds[0], speeds[speeds.len() - 1]);
-        let buckets = Self::PER_ROW * speeds.len();
-        let per_m_s = buckets as f64 / (hi - lo);
-        let first_above =
-            (0..buckets).map(|k| speeds.partition_point(|&s| s <= lo + k as f64 / per_m_s) as u32).collect();
-        SpeedIndex { lo, per_m_s, first_above }
-    }
-
-    /// The index of the first of `speeds` above `v`, for `speeds[0] < v <
-    /// speeds[last]`.
-    #[inline]
-    fn first_above(&self, speeds: &[f64], v: f64) -> usize {
-        // saturating: a huge quotient lands in the last bucket
-        let k = (((v - self.lo) * self.per_m_s) as usize).min(self.first_above.len() - 1);
-        let mut i = (self.first_above[k] as usize).clamp(1, speeds.len() - 1);
-        // speeds[0] < v stops this at 1, and speeds[last] > v the next at last
-        while speeds[i - 1] > v {
-            i -= 1;
-        }
-        while speeds[i] <= v {
-            i += 1;
-        }
-        i
-    }
-}
-
-/// `y0 + (y1 - y0) t`, exactly `y0` at `t = 0` (an end value or a grid point).
-#[inline]
-fn lerp(y0: f64, y1: f64, t: f64) -> f64 {
-    if t == 0.0 {
-        y0
-    } else {
-        y0 + (y1 - y0) * t
-    }
 }
 
 /// A table's `P_gen(., h)` at one height: the two neighbouring columns and
@@ -489,57 +274,6 @@ impl PowerTable {
     }
 }
 
-fn bad_value(path: &str, line: usize, column: usize, text: &str, expected: &'static str) -> PowerTableError {
-    PowerTableError::BadValue { name: path.to_string(), line, column, text: excerpt(text), expected }
-}
-
-fn not_increasing(
-    path: &str,
-    line: usize,
-    column: usize,
-    text: &str,
-    what: &'static str,
-    previous: f64,
-) -> PowerTableError {
-    PowerTableError::NotIncreasing { name: path.to_string(), line, column, text: excerpt(text), what, previous }
-}
-
-fn too_many_heights(path: &str, line: usize, column: usize) -> PowerTableError {
-    PowerTableError::TooMany {
-        name: path.to_string(),
-        line,
-        column,
-        what: "heights (columns)",
-        limit: MAX_TABLE_HEIGHTS,
-        limit_name: "limits::MAX_TABLE_HEIGHTS",
-    }
-}
-
-fn too_many_speeds(path: &str, line: usize) -> PowerTableError {
-    PowerTableError::TooMany {
-        name: path.to_string(),
-        line,
-        column: 1,
-        what: "speeds (rows)",
-        limit: MAX_TABLE_SPEEDS,
-        limit_name: "limits::MAX_TABLE_SPEEDS",
-    }
-}
-
-fn too_few(path: &str, line: usize, found: usize) -> PowerTableError {
-    PowerTableError::TooFewSpeeds { name: path.to_string(), line, column: 1, found }
-}
-
-fn no_heights(path: &str, line: usize) -> PowerTableError {
-    PowerTableError::BadHeader {
-        name: path.to_string(),
-        line,
-        column: 2,
-        text: String::new(),
-        reason: "expected at least one height (m) after `v_m_s`",
-    }
-}
-
 /// A header height: a number within `[0, MAX_ALTITUDE_M]`, above `previous`.
 fn check_height(
     path: &str,
@@ -595,6 +329,7 @@ fn check_power(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::files::FileError;
 
     fn parse(text: &str) -> Result<PowerTable, PowerTableError> {
         PowerTable::parse("t.csv", text.as_bytes())
