@@ -116,14 +116,20 @@ def test_a_season_of_each_controller_equals_the_fmi2_fmu_bit_for_bit(fmu, fmu3, 
     assert np.all(np.isfinite(r3["energy"]))
 
 
-def test_get_and_set_state_continue_exactly(slave3):
-    wind = synthetic_wind(30)
+def a_third_into_interval_10(slave3, wind, init: dict):
+    """An instance under `init` flown over 10 intervals of `wind` and a third of the 11th."""
     a = slave3("a")
-    a.init({"controller": 2, "sensor": 3})
+    a.init(init)
     for k in range(10):
         a.interval(wind[k], step=600.0)
     a.set("wind", wind[10])
-    a.step(600.0)  # a third into interval 10
+    a.step(600.0)
+    return a
+
+
+def test_get_and_set_state_continue_exactly(slave3):
+    wind = synthetic_wind(30)
+    a = a_third_into_interval_10(slave3, wind, {"controller": 2, "sensor": 3})
     state = a.fmu.getFMUState()
     straight = [a.interval(wind[k], step=600.0) for k in range(11, 20)]
     a.fmu.setFMUState(state)
@@ -164,12 +170,7 @@ def hexes(outs: list[tuple]) -> list[list[str]]:
 
 def test_serialized_state_continues_in_a_fresh_process(slave3, unzipdir3, tmp_path):
     wind = synthetic_wind(30)
-    a = slave3("a")
-    a.init({"controller": 3, "sensor": 2})
-    for k in range(10):
-        a.interval(wind[k], step=600.0)
-    a.set("wind", wind[10])
-    a.step(600.0)
+    a = a_third_into_interval_10(slave3, wind, {"controller": 3, "sensor": 2})
     blob = a.fmu.serializeFMUState(a.fmu.getFMUState())
     straight = [a.interval(wind[k], step=600.0) for k in range(11, 20)]
     (tmp_path / "state.bin").write_bytes(blob)

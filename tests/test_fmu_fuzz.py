@@ -441,6 +441,10 @@ REAL_POOL = [NAN, INF, -INF, -1.0, -0.0, 0.0, 5e-324, 1e-300, 0.6, 1.0, 2.5, 8.0
              1500.0, 1800.0, 1e200, 1e308, -1e308]
 INT_POOL = [-(2**31), -1, 0, 1, 2, 3, 4, 5, 48, 49, 100, 10001, 100000, 2**31 - 1]
 BOOL_POOL = [0, 1, 2, -1]
+#: The setters the fuzz calls, with the variable type they take and the values it draws.
+SETTERS = {"setReal": ("Real", REAL_POOL), "setInteger": ("Integer", INT_POOL), "setBoolean": ("Boolean", BOOL_POOL)}
+#: The getters the fuzz calls, with the variable type they read.
+GETTERS = {"getReal": "Real", "getInteger": "Integer", "getBoolean": "Boolean"}
 STEP_POOL = [1800.0, 1800.0, 600.0, 600.0, 60.0, 1.0, 0.25, 1e-9, 5e-324, 3600.0, 5400.0, 86400.0, 0.0, -0.0,
              -600.0, NAN, INF, -INF]
 CATEGORIES = ["logEvents", "logStatusWarning", "logStatusError", "nope", "100%s%n", ""]
@@ -593,27 +597,14 @@ class Sequence:
             ok, _ = c.call(inst, "exitInitializationMode()", s.exitInitializationMode)
             if ok and inst.t is None:
                 inst.t = 0.0
-        elif kind == "setReal":
-            vrs = self.pick_vrs("Real")
-            vals = [rng.choice(REAL_POOL) for _ in vrs]
-            c.call(inst, f"setReal({vrs}, {vals!r})", s.setReal, vrs, vals)
-        elif kind == "setInteger":
-            vrs = self.pick_vrs("Integer")
-            vals = [rng.choice(INT_POOL) for _ in vrs]
-            c.call(inst, f"setInteger({vrs}, {vals})", s.setInteger, vrs, vals)
-        elif kind == "setBoolean":
-            vrs = self.pick_vrs("Boolean")
-            vals = [rng.choice(BOOL_POOL) for _ in vrs]
-            c.call(inst, f"setBoolean({vrs}, {vals})", s.setBoolean, vrs, vals)
-        elif kind == "getReal":
-            vrs = self.pick_vrs("Real")
-            c.call(inst, f"getReal({vrs})", s.getReal, vrs)
-        elif kind == "getInteger":
-            vrs = self.pick_vrs("Integer")
-            c.call(inst, f"getInteger({vrs})", s.getInteger, vrs)
-        elif kind == "getBoolean":
-            vrs = self.pick_vrs("Boolean")
-            c.call(inst, f"getBoolean({vrs})", s.getBoolean, vrs)
+        elif kind in SETTERS:
+            ty, pool = SETTERS[kind]
+            vrs = self.pick_vrs(ty)
+            vals = [rng.choice(pool) for _ in vrs]
+            c.call(inst, f"{kind}({vrs}, {vals!r})", getattr(s, kind), vrs, vals)
+        elif kind in GETTERS:
+            vrs = self.pick_vrs(GETTERS[kind])
+            c.call(inst, f"{kind}({vrs})", getattr(s, kind), vrs)
         elif kind == "wind":
             self.op_wind(inst)
         elif kind == "step":

@@ -344,13 +344,13 @@ fn gp_fit_strategy(gates: usize) -> impl Strategy<Value = GpFit> {
         0.05..1000.0f64,
         1e-6..10.0f64,
     )
-        .prop_map(|(climatology, q, kernel, l_h, l_t, r)| GpFit {
+        .prop_map(|(climatology, gp_variance, gp_kernel, gp_length_height, gp_length_time, gp_noise)| GpFit {
             climatology,
-            gp_variance: q,
-            gp_kernel: kernel,
-            gp_length_height: l_h,
-            gp_length_time: l_t,
-            gp_noise: r,
+            gp_variance,
+            gp_kernel,
+            gp_length_height,
+            gp_length_time,
+            gp_noise,
         })
 }
 

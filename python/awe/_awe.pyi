@@ -90,60 +90,43 @@ def _num(x: float) -> str:
     """`x` as every message of the package prints a number: the shortest
     round trip, in scientific notation outside [1e-4, 1e6) (``1e300``)."""
 def _params(params: Union[Params, Dict[str, Any], None] = None) -> Params: ...
+#: The evaluation options (METHOD.md section 11) as `run`, `study` and
+#: `compare` pass them on: ``train_days``, ``sigma``, ``forecast``,
+#: ``bootstrap``; an absent or None value is the default.
+Evaluation = Dict[str, Any]
+
 def _check_study(
-    alphas: str = "0.50:0.99:0.01",
-    planner: str = "dp",
-    train_days: Optional[float] = None,
-    sigma: Optional[str] = None,
-    forecast: str = "persistence",
-    bootstrap: Optional[int] = None,
+    alphas: str = "0.50:0.99:0.01", planner: str = "dp", evaluation: Optional[Evaluation] = None
 ) -> List[float]: ...
 def _check_run(
-    sensor: Optional[str] = None,
-    objective: Optional[str] = None,
-    alpha: Optional[float] = None,
-    baseline: Optional[str] = None,
-    planner: str = "dp",
-    train_days: Optional[float] = None,
-    sigma: Optional[str] = None,
-    forecast: str = "persistence",
-    bootstrap: Optional[int] = None,
+    subject: Dict[str, Any], planner: str = "dp", evaluation: Optional[Evaluation] = None
 ) -> Tuple[str, str, str, Optional[float]]: ...
 def run(
-    record: Union[Record, str, None] = None,
-    sensor: Optional[str] = None,
-    objective: Optional[str] = None,
-    alpha: Optional[float] = None,
-    baseline: Optional[str] = None,
-    planner: str = "dp",
-    params: Union[Params, Dict[str, Any], None] = None,
-    train_days: Optional[float] = None,
-    sigma: Optional[str] = None,
-    forecast: str = "persistence",
-    bootstrap: Optional[int] = None,
+    record: Optional[Record],
+    sensor: Optional[str],
+    objective: Optional[str],
+    alpha: Optional[float],
+    baseline: Optional[str],
+    planner: str,
+    params: Union[Params, Dict[str, Any], None],
+    evaluation: Optional[Evaluation] = None,
 ) -> Dict[str, Any]: ...
 def study(
-    record: Union[Record, str, None] = None,
-    params: Union[Params, Dict[str, Any], None] = None,
-    alphas: str = "0.50:0.99:0.01",
-    planner: str = "dp",
-    train_days: Optional[float] = None,
-    sigma: Optional[str] = None,
-    forecast: str = "persistence",
-    bootstrap: Optional[int] = None,
+    record: Optional[Record],
+    params: Union[Params, Dict[str, Any], None],
+    alphas: str,
+    planner: str,
+    evaluation: Optional[Evaluation] = None,
     threads: Optional[int] = None,
 ) -> Dict[str, Any]: ...
 def compare(
-    record: Union[Record, str, None] = None,
-    params: Union[Params, Dict[str, Any], None] = None,
-    sensor: Optional[str] = None,
-    objective: str = "expected-energy",
-    alpha: Optional[float] = None,
-    planners: Union[str, List[str], None] = None,
-    train_days: Optional[float] = None,
-    sigma: Optional[str] = None,
-    forecast: str = "persistence",
-    bootstrap: Optional[int] = None,
+    record: Optional[Record],
+    params: Union[Params, Dict[str, Any], None],
+    sensor: Optional[str],
+    objective: str,
+    alpha: Optional[float],
+    planners: Union[str, List[str], None],
+    evaluation: Optional[Evaluation] = None,
 ) -> Dict[str, Any]: ...
 def cli_main(args: List[str]) -> int:
     """The ``awe`` program on `args` (its name first); its exit status."""

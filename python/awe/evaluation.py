@@ -23,6 +23,11 @@ def _record(record: Any) -> Any:
     return record
 
 
+def _evaluation(train_days: Optional[float], sigma: Optional[str], forecast: str, bootstrap: int) -> Dict[str, Any]:
+    """The evaluation options as the extension takes them: one dict."""
+    return {"train_days": train_days, "sigma": sigma, "forecast": forecast, "bootstrap": bootstrap}
+
+
 def estimate_sigma(record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None) -> Any:
     """The forecast's Sigma ``(hh, ht, tt)`` of a record over the operating
     gates of `params` (``h_min``..``h_max``), as ``awe run`` estimates it
@@ -100,7 +105,8 @@ def run(
     RecordError
         When a record path cannot be read.
     """
-    out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, evaluation)
     out["trajectory"] = trajectory_frame(out["trajectory"])
     return RunResult(out)
 
@@ -150,7 +156,8 @@ def study(
     ValueError
         For a bad option or parameter.
     """
-    return StudyResult(_awe.study(_record(record), params, alphas, planner, train_days, sigma, forecast, bootstrap, threads))
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    return StudyResult(_awe.study(_record(record), params, alphas, planner, evaluation, threads))
 
 
 def compare(
@@ -195,6 +202,5 @@ def compare(
     ValueError
         For a bad option or parameter.
     """
-    return CompareResult(
-        _awe.compare(_record(record), params, sensor, objective, alpha, planners, train_days, sigma, forecast, bootstrap)
-    )
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    return CompareResult(_awe.compare(_record(record), params, sensor, objective, alpha, planners, evaluation))

@@ -10,12 +10,12 @@ use crate::records::record_of;
 use planner::compare::{self, CompareOptions};
 use planner::{Objective, Sensor};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// The planner comparison (what `awe compare` writes to `compare.json`), as a dict.
 #[pyfunction]
 #[pyo3(name = "compare", signature = (record=None, params=None, sensor=None, objective="expected-energy", alpha=None,
-                    planners=None, train_days=None, sigma=None, forecast="persistence",
-                    bootstrap=None))]
+                    planners=None, evaluation=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn py_compare<'py>(
     py: Python<'py>,
@@ -25,13 +25,10 @@ pub(crate) fn py_compare<'py>(
     objective: &str,
     alpha: Option<f64>,
     planners: Option<&Bound<'py, PyAny>>,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
+    evaluation: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
-    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let eval = evaluation_of(evaluation)?;
     let names: Vec<String> = if let Some(planners) = planners.filter(|p| !p.is_none()) {
         if let Ok(s) = planners.extract::<String>() {
             s.split(',').map(str::to_string).collect()

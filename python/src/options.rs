@@ -9,6 +9,7 @@ use planner::solve::PlannerKind;
 use planner::{Objective, Sensor};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// The bootstrap's resamples when none are given (METHOD.md section 11).
 const DEFAULT_BOOTSTRAP: usize = 2000;
@@ -25,18 +26,41 @@ pub(crate) fn option_count(name: &str, v: &Bound<'_, PyAny>, expected: &str) -> 
         .map_err(|_| PyValueError::new_err(format!("option `{name}` = {}: expected {expected}", shown(&index))))
 }
 
-pub(crate) fn evaluation_of(
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Evaluation> {
-    let sigma = sigma.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
-    let forecast = forecast.parse::<ForecastKind>().map_err(value_err)?;
-    let bootstrap = match bootstrap.filter(|b| !b.is_none()) {
+/// The names of the evaluation options, as `run`, `study` and `compare`
+/// take them and pass them on in one dict.
+const EVALUATION_OPTIONS: [&str; 4] = ["train_days", "sigma", "forecast", "bootstrap"];
+
+/// The evaluation (METHOD.md section 11) from the options `run`, `study`
+/// and `compare` pass on as one dict (absent or `None`: the default): a key
+/// that is not an option, or a value of the wrong type, is a `TypeError`
+/// naming it; a value out of its range a `ValueError`.
+pub(crate) fn evaluation_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<Evaluation> {
+    let get = |name: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
+        Ok(options.map(|d| d.get_item(name)).transpose()?.flatten().filter(|v| !v.is_none()))
+    };
+    if let Some(d) = options {
+        for key in d.keys() {
+            let known = key.extract::<String>().is_ok_and(|k| EVALUATION_OPTIONS.contains(&k.as_str()));
+            if !known {
+                return Err(PyTypeError::new_err(format!(
+                    "unknown evaluation option {}: expected one of {}",
+                    shown(&key),
+                    EVALUATION_OPTIONS.join(", ")
+                )));
+            }
+        }
+    }
+    let train_days: Option<f64> = match options {
+        Some(d) => optional(d, "train_days", "a number of days")?,
+        None => None,
+    };
+    let text = |name: &str| -> PyResult<Option<String>> { options.map_or(Ok(None), |d| optional(d, name, "a string")) };
+    let sigma = text("sigma")?.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
+    let forecast = text("forecast")?.as_deref().unwrap_or("persistence").parse::<ForecastKind>().map_err(value_err)?;
+    let bootstrap = match get("bootstrap")? {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
-            let n = option_count("bootstrap", b, BOOTSTRAP_EXPECTED)?;
+            let n = option_count("bootstrap", &b, BOOTSTRAP_EXPECTED)?;
             usize::try_from(n).map_err(|_| {
                 PyValueError::new_err(format!("option `bootstrap` = {n}: expected {BOOTSTRAP_EXPECTED}"))
             })?
@@ -45,6 +69,22 @@ pub(crate) fn evaluation_of(
     let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
     e.validate().map_err(value_err)?;
     Ok(e)
+}
+
+/// The value of option `name` in `options` (absent or `None`: `None`); a
+/// value that is not `expected` (a bool is not a number) is a `TypeError`
+/// naming the option.
+pub(crate) fn optional<'py, T: for<'a> FromPyObject<'a, 'py>>(
+    options: &Bound<'py, PyDict>,
+    name: &str,
+    expected: &str,
+) -> PyResult<Option<T>> {
+    let Some(v) = options.get_item(name)?.filter(|v| !v.is_none()) else { return Ok(None) };
+    let refused = || PyTypeError::new_err(format!("option `{name}` = {}: expected {expected}", shown(&v)));
+    if is_bool(&v) {
+        return Err(refused());
+    }
+    v.extract::<T>().map(Some).map_err(|_| refused())
 }
 
 pub(crate) fn planner_of(planner: &str) -> PyResult<PlannerKind> {

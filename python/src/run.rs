@@ -2,22 +2,27 @@
 //! check of its options without a record (`_check_run`).
 
 use crate::compute::compute;
+use crate::convert::shown;
 use crate::convert::to_python;
 use crate::errors::value_err;
-use crate::options::{evaluation_of, planner_of, subject_of};
+use crate::options::{evaluation_of, optional, planner_of, subject_of};
 use crate::params::params_of;
 use crate::records::record_of;
 use numpy::IntoPyArray;
 use planner::evaluation::{self, Subject};
 use planner::Objective;
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// The keywords of `run` that name what it flies.
+const SUBJECT_KEYS: [&str; 4] = ["sensor", "objective", "alpha", "baseline"];
 
 /// One scenario or baseline (what `awe run` prints): a dict of the label,
 /// metrics, interval, evaluation and the trajectory's columns.
 #[pyfunction]
 #[pyo3(name = "run", signature = (record=None, sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
-                    params=None, train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
+                    params=None, evaluation=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn py_run<'py>(
     py: Python<'py>,
@@ -28,13 +33,10 @@ pub(crate) fn py_run<'py>(
     baseline: Option<&str>,
     planner: &str,
     params: Option<&Bound<'py, PyAny>>,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
+    evaluation: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_of(params)?;
-    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let eval = evaluation_of(evaluation)?;
     let subject = subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)?;
     let (rec, _) = record_of(py, record)?;
     let out = compute(py, || evaluation::run(&rec, &p, &eval, subject))?.map_err(value_err)?;
@@ -65,22 +67,29 @@ pub(crate) fn py_run<'py>(
 /// Checks the options of `run` without a record and names what it flies as
 /// `study.csv` does: `(kind, sensor, objective, alpha)`, e.g.
 /// `("scenario", "multiple", "ucb", 0.75)` or `("baseline", "", "fixed_best", None)`.
+/// `subject` holds what `run` flies as `run`'s keywords name it (`sensor`,
+/// `objective`, `alpha`, `baseline`), as the sweep's scenarios hold it.
 #[pyfunction]
-#[pyo3(name = "_check_run", signature = (sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
-                    train_days=None, sigma=None, forecast="persistence", bootstrap=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(name = "_check_run", signature = (subject, planner="dp", evaluation=None))]
 pub(crate) fn check_run(
-    sensor: Option<&str>,
-    objective: Option<&str>,
-    alpha: Option<f64>,
-    baseline: Option<&str>,
+    subject: &Bound<'_, PyDict>,
     planner: &str,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
+    evaluation: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<(&'static str, &'static str, String, Option<f64>)> {
-    evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    evaluation_of(evaluation)?;
+    let text = |name: &str| -> PyResult<Option<String>> { optional(subject, name, "a string") };
+    let (sensor, objective, baseline) = (text("sensor")?, text("objective")?, text("baseline")?);
+    let alpha: Option<f64> = optional(subject, "alpha", "a number")?;
+    for key in subject.keys() {
+        if !key.extract::<String>().is_ok_and(|k| SUBJECT_KEYS.contains(&k.as_str())) {
+            return Err(PyTypeError::new_err(format!(
+                "unknown key {} of what `run` flies: expected one of {}",
+                shown(&key),
+                SUBJECT_KEYS.join(", ")
+            )));
+        }
+    }
+    let (sensor, objective, baseline) = (sensor.as_deref(), objective.as_deref(), baseline.as_deref());
     Ok(match subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)? {
         Subject::Controller { sensor, objective, .. } => {
             let alpha = match objective {

@@ -12,26 +12,23 @@ use planner::solve::PlannerKind;
 use planner::{study, Sensor};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// The study (what `awe study` writes to `study.json`), as a dict.
 #[pyfunction]
-#[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", train_days=None,
-                    sigma=None, forecast="persistence", bootstrap=None, threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", evaluation=None,
+                    threads=None))]
 pub(crate) fn py_study<'py>(
     py: Python<'py>,
     record: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyAny>>,
     alphas: &str,
     planner: &str,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
+    evaluation: Option<&Bound<'py, PyDict>>,
     threads: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
-    let (eval, planner, alphas) = study_options(alphas, planner, train_days, sigma, forecast, bootstrap)?;
+    let (eval, planner, alphas) = study_options(alphas, planner, evaluation)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
         Some(t) => option_count("threads", t, "1 to 16")?,
@@ -49,22 +46,12 @@ pub(crate) fn py_study<'py>(
     to_python(py, &report)
 }
 
-// `_check_study` takes `study`'s options with `study`'s defaults and
-// spelling: the repeated signature is the interface, kept in step by hand.
 /// Checks the options of `study` without a record (the sweep's spec check):
 /// `ValueError` naming the option, as `study` would raise it.
 #[pyfunction]
-#[pyo3(name = "_check_study", signature = (alphas="0.50:0.99:0.01", planner="dp", train_days=None, sigma=None,
-                    forecast="persistence", bootstrap=None))]
-pub(crate) fn check_study(
-    alphas: &str,
-    planner: &str,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Vec<f64>> {
-    study_options(alphas, planner, train_days, sigma, forecast, bootstrap).map(|(_, _, alphas)| alphas)
+#[pyo3(name = "_check_study", signature = (alphas="0.50:0.99:0.01", planner="dp", evaluation=None))]
+pub(crate) fn check_study(alphas: &str, planner: &str, evaluation: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<f64>> {
+    study_options(alphas, planner, evaluation).map(|(_, _, alphas)| alphas)
 }
 
 /// The options `study` and `_check_study` share, checked in one order, so
@@ -72,12 +59,9 @@ pub(crate) fn check_study(
 fn study_options(
     alphas: &str,
     planner: &str,
-    train_days: Option<f64>,
-    sigma: Option<&str>,
-    forecast: &str,
-    bootstrap: Option<&Bound<'_, PyAny>>,
+    evaluation: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<(Evaluation, PlannerKind, Vec<f64>)> {
-    let eval = evaluation_of(train_days, sigma, forecast, bootstrap)?;
+    let eval = evaluation_of(evaluation)?;
     let planner = planner_of(planner)?;
     let alphas = study::parse_alphas(alphas).map_err(value_err)?;
     Ok((eval, planner, alphas))

@@ -456,10 +456,47 @@ def test_the_bootstrap_bound_reads_as_it_is():
     given = [(-1, "-1"), (10**6 + 1, "1000001"), (2**64, "18446744073709551616"), (np.int64(-5), "-5"),
              (10**40, "10000000000000000000... (41 characters)")]
     for n, text in given:
-        for check in (lambda: awe.run(baseline="omniscient", bootstrap=n), lambda: awe._awe._check_study(bootstrap=n)):
+        for check in (lambda: awe.run(baseline="omniscient", bootstrap=n), lambda: awe._awe._check_study(evaluation={"bootstrap": n})):
             with pytest.raises(ValueError) as e:
                 check()
             assert str(e.value) == f"option `bootstrap` = {text}: {bound}", str(e.value)
+
+
+def test_the_evaluation_options_reach_the_extension_as_one_checked_dict():
+    # run, study and compare pass train_days, sigma, forecast and bootstrap
+    # on as one dict: each is read by its name, the same check for every
+    # entry point, and a key or type the extension does not know is named.
+    checks = [
+        lambda e: awe._awe._check_study(evaluation=e),
+        lambda e: awe._awe._check_run({"baseline": "omniscient"}, evaluation=e),
+    ]
+    for check in checks:
+        assert check(None) is not None and check({}) is not None
+        with pytest.raises(TypeError, match="unknown evaluation option 'seed': expected one of train_days, sigma"):
+            check({"seed": 1})
+        with pytest.raises(TypeError, match="option `train_days` = 'ten': expected a number of days"):
+            check({"train_days": "ten"})
+        with pytest.raises(TypeError, match="option `train_days` = True: expected a number of days"):
+            check({"train_days": True})
+        with pytest.raises(TypeError, match="option `sigma` = 3: expected a string"):
+            check({"sigma": 3})
+        with pytest.raises(ValueError, match="forecast"):
+            check({"forecast": "crystal-ball"})
+        with pytest.raises(ValueError, match="train_days"):
+            check({"sigma": "train"})
+    with pytest.raises(TypeError, match="unknown key 'altitude' of what `run` flies: expected one of sensor"):
+        awe._awe._check_run({"altitude": 300})
+    with pytest.raises(TypeError, match="option `alpha` = '0.9': expected a number"):
+        awe._awe._check_run({"sensor": "single", "objective": "ucb", "alpha": "0.9"})
+    assert awe._awe._check_run({"sensor": "multiple", "objective": "ucb", "alpha": 0.75}) == (
+        "scenario", "multiple", "ucb", 0.75)
+    # The public functions build the dict from their keywords: the same
+    # refusals, and None for an option is its default.
+    with pytest.raises(TypeError, match="option `train_days` = 'ten'"):
+        awe.run(baseline="omniscient", train_days="ten")
+    a = awe.run(baseline="fixed-best", bootstrap=0)
+    b = awe.run(baseline="fixed-best", bootstrap=0, sigma=None, train_days=None)
+    assert a["metrics"] == b["metrics"]
 
 
 def test_a_params_key_that_is_not_a_name_is_named():

@@ -279,12 +279,13 @@ def _check_params(source: str, key: str, kwargs: Mapping[str, Any]) -> Params:
 def _check_options(source: str, key: str, what: str, options: Mapping[str, Any], scenarios: Sequence[Scenario]) -> None:
     """The evaluation options checked by the package itself (as the study or the run would)."""
     try:
+        evaluation = {k: v for k, v in options.items() if k not in ("alphas", "planner")}
+        planner = options.get("planner", "dp")
         if what == "study":
-            _awe._check_study(**options)
+            _awe._check_study(options.get("alphas", EVALUATION_DEFAULTS["alphas"]), planner, evaluation)
         else:
-            run_opts = {k: v for k, v in options.items() if k != "alphas"}
             for s in scenarios:
-                _awe._check_run(**_subject(s), **run_opts)
+                _awe._check_run(_subject(s), planner, evaluation)
                 if s.objective.startswith("fixed_trained") and options.get("train_days") is None:
                     raise ValueError(f"scenario `{s.name}` is chosen on a training part: it needs train_days")
     except (TypeError, ValueError) as e:
@@ -306,14 +307,14 @@ def _scenario(source: str, key: str, name: Any) -> Scenario:
     head, _, tail = name.partition("/")
     try:
         if not tail or head == "baseline":
-            kind, sensor, objective, alpha = _awe._check_run(baseline=tail if tail else head)
+            kind, sensor, objective, alpha = _awe._check_run({"baseline": tail if tail else head})
         else:
             objective, at, a = tail.partition("@")
             try:
                 alpha = float(a) if at else None
             except ValueError:
                 raise ValueError(f"alpha `{a}` of `{name}` is not a number") from None
-            kind, sensor, objective, alpha = _awe._check_run(sensor=head, objective=objective, alpha=alpha)
+            kind, sensor, objective, alpha = _awe._check_run({"sensor": head, "objective": objective, "alpha": alpha})
     except (TypeError, ValueError) as e:
         raise SpecError(source, key, f"{name}: {e}") from None
     return Scenario(name=name, kind=kind, sensor=sensor, objective=objective, alpha=alpha)

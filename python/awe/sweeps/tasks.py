@@ -48,7 +48,8 @@ def finding_verdicts(report: Mapping[str, Any]) -> Dict[str, Optional[str]]:
     Parameters
     ----------
     report : dict
-        The study report.
+        A study report whose ``findings`` are read (:func:`awe.study`'s
+        dict, or ``study.json`` loaded).
 
     Returns
     -------
@@ -225,8 +226,6 @@ def _row(kind: str, sensor: str, objective: str, alpha: Any, altitude: Any, metr
     return row
 
 
-# `finding_verdicts` and `study_rows` take the same report, and their
-# numpydoc sections say so each: what help() shows of each function.
 def study_rows(report: Mapping[str, Any]) -> List[Dict[str, Any]]:
     """The rows of ``study.csv`` from a study report (:func:`awe.study`'s dict).
 

@@ -120,6 +120,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     result.unwrap_or(std::ptr::null_mut())
 }
 
+// The two refused instantiations below share their parameters because the
+// ABI does: one exported symbol each, each body one call to
+// `co_simulation_only`, so the likeness is the headers', not a repeated concept.
+
 /// `fmi3InstantiateModelExchange`: this FMU is Co-Simulation only; logs
 /// why and returns NULL.
 ///
