@@ -18,7 +18,7 @@ import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from awe_mosaik.record import at_gates, fmu_inputs, read_record
+from awe_grid.record import at_gates, fmu_inputs, read_record
 
 ROOT = Path(__file__).resolve().parent.parent
 TAU = 1800.0

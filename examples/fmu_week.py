@@ -23,7 +23,7 @@ import matplotlib.dates as mdates  # noqa: E402
 import matplotlib.patheffects as patheffects  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from awe_mosaik.record import at_gates, fmu_inputs, read_record  # noqa: E402
+from awe_grid.record import at_gates, fmu_inputs, read_record  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent

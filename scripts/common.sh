@@ -21,6 +21,21 @@ ensure_venv() {
   if [ ! -x "$VENV/bin/uv" ]; then
     "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15
   fi
+  # The grid package's former distribution `awe-mosaik` (the same folder,
+  # grid/) is removed first, so that one distribution, awe-grid, owns the
+  # console scripts; so are its metadata in grid/src (which is on sys.path)
+  # and the folders of its packages awe_mosaik and awe_helics when nothing
+  # but compiled files is left in them.
+  if "$VENV/bin/uv" pip show --quiet --python "$VENV/bin/python" awe-mosaik >/dev/null 2>&1; then
+    "$VENV/bin/uv" pip uninstall --quiet --python "$VENV/bin/python" awe-mosaik
+  fi
+  rm -rf grid/src/awe_mosaik.egg-info
+  local old
+  for old in grid/src/awe_mosaik grid/src/awe_helics; do
+    if [ -d "$old" ] && [ -z "$(find "$old" -name '*.py' -print -quit)" ]; then
+      rm -rf "$old"
+    fi
+  done
   local links=()
   if [ -n "${PIP_FIND_LINKS:-}" ]; then
     links=(--find-links "$PIP_FIND_LINKS")

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""The module import graph of each Rust crate of the workspace, measured from
-the code's own paths (`use crate::...`, `super::...`, `self::...` and a
-module's children named in its code), and the circles in it.
+"""The module import graph of each Rust crate and Python package of the
+workspace, measured from the code's own paths (`use crate::...`,
+`super::...`, `self::...` and a module's children named in its code; a
+Python module's `import` and `from ... import`), and the circles in it.
 
-    scripts/imports.py [--graph] [CRATE_DIR ...]
+    scripts/imports.py [--graph] [CRATE_OR_PACKAGE_DIR ...]
 
-Prints, for every crate (default: the workspace members of Cargo.toml), each
-circle of modules that name each other, and exits 1 when there is one.
-`--graph` prints every edge as well.
+Prints, for every crate (default: the workspace members of Cargo.toml) and
+Python package (a folder with `__init__.py`; default: the grid's
+`grid/src/awe_grid`), each circle of modules that name each other, and
+exits 1 when there is one. `--graph` prints every edge as well.
 
 A circle is looked for on every floor of the module tree: the children of one
 module form the nodes, and an edge `a -> b` says that code in `a` (or below
@@ -16,11 +18,21 @@ graph) are the face of its children: a child may use them and they may use a
 child, which is no circle. A path through a re-export (`pub use child::Item`) counts as a use
 of the module that defines the item. Comments, strings and `#[cfg(test)]`
 modules are left out: a test may use the layer above the code it tests.
+
+A Python package's face (its `__init__.py`) is a node of its floor like its
+children: Python runs the face before it returns a name from it, so a child
+that imports its package's face while the face imports that child is a
+circle. Every import counts, at a module's top or inside a function (a lazy
+import only hides a circle until the call); importing a submodule runs its
+parent packages first, which is the package structure, not an edge; a name
+imported from a package that is not a submodule of it (`from . import
+read_record`) is an edge to the package's face.
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import re
 import sys
 import tomllib
@@ -28,6 +40,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+#: The Python packages checked by default (python/awe has its own check,
+#: python/tests/test_imports.py).
+PYTHON_PACKAGES = [ROOT / "grid" / "src" / "awe_grid"]
 
 
 @dataclass
@@ -277,14 +292,15 @@ def edges(mods: dict[tuple[str, ...], Module]) -> dict[tuple[str, ...], set[tupl
     return floors
 
 
-def circles(es: set[tuple[str, str]]) -> list[list[str]]:
+def circles(es: set[tuple[str, str]], face_is_node: bool = False) -> list[list[str]]:
     """The strongly connected components with more than one node (Tarjan)
     among the children of a floor: a module's own items (`(self)`) are its
     face, which its children may use and which may use (and re-export)
-    them, as a parent module does in Rust."""
+    them, as a parent module does in Rust; with `face_is_node` (a Python
+    package's `__init__.py`) the face is a node like the children."""
     graph: dict[str, set[str]] = {}
     for a, b in es:
-        if "(self)" in (a, b):
+        if "(self)" in (a, b) and not face_is_node:
             continue
         graph.setdefault(a, set()).add(b)
         graph.setdefault(b, set())
@@ -321,34 +337,94 @@ def circles(es: set[tuple[str, str]]) -> list[list[str]]:
     return out
 
 
+def is_python_package(folder: Path) -> bool:
+    return (folder / "__init__.py").is_file()
+
+
+def python_modules(package: Path) -> dict[tuple[str, ...], Module]:
+    """Every module of a Python package by its path below the package (its
+    `__init__.py` is `()`), with the package modules each one imports. A
+    stub (`.pyi`) stands for an extension module that has no `.py`."""
+    files: dict[tuple[str, ...], Path] = {}
+    for f in sorted(package.rglob("*.py*")):
+        if f.suffix not in (".py", ".pyi") or "__pycache__" in f.parts:
+            continue
+        parts = tuple(f.relative_to(package).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if f.suffix == ".py" or parts not in files:
+            files[parts] = f
+    mods = {path: Module(path, f) for path, f in files.items()}
+    for path in mods:
+        if path:
+            mods[path[:-1]].children.add(path[-1]) if path[:-1] in mods else None
+    for path, m in mods.items():
+        m.uses = python_uses(package.name, path, m.file, mods)
+    return mods
+
+
+def python_uses(name: str, here: tuple[str, ...], file: Path, mods: dict) -> list[tuple[str, ...]]:
+    """The modules of package `name` that module `here` (in `file`) imports."""
+    package = here if file.stem == "__init__" else here[:-1]  # where a relative import starts
+    uses: list[tuple[str, ...]] = []
+    for node in ast.walk(ast.parse(file.read_text(encoding="utf-8"), str(file))):
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                first, *rest = alias.name.split(".")
+                if first == name and tuple(rest) in mods:
+                    uses.append(tuple(rest))
+        elif isinstance(node, ast.ImportFrom):
+            module = tuple(node.module.split(".")) if node.module else ()
+            if node.level:
+                if node.level - 1 > len(package):
+                    continue  # above the package
+                target = package[: len(package) - (node.level - 1)] + module
+            elif module[:1] == (name,):
+                target = module[1:]
+            else:
+                continue  # another package
+            if target not in mods:
+                continue
+            for alias in node.names:
+                sub = target + (alias.name,)
+                uses.append(sub if sub in mods else target)
+    return [u for u in uses if u != here]
+
+
 def workspace_crates() -> list[Path]:
     members = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["members"]
     return [ROOT / m for m in members]
 
 
-def report(crate: Path, graph: bool) -> list[str]:
-    """The circles of one crate, as printable lines."""
-    mods = crate_modules(crate)
+def report(folder: Path, graph: bool) -> list[str]:
+    """The circles of one crate or Python package, as printable lines."""
+    if is_python_package(folder):
+        mods, root, sep, face_is_node = python_modules(folder), folder.name, ".", True
+    else:
+        mods, root, sep, face_is_node = crate_modules(folder), "crate", "::", False
     lines = []
     for floor, es in sorted(edges(mods).items()):
-        name = "::".join(("crate",) + floor)
+        name = sep.join((root,) + floor)
         if graph:
             for a, b in sorted(es):
-                print(f"{crate.name}: {name}: {a} -> {b}")
-        for comp in circles(es):
+                print(f"{folder.name}: {name}: {a} -> {b}")
+        for comp in circles(es, face_is_node):
             inner = [(a, b) for a, b in sorted(es) if a in comp and b in comp]
-            lines.append(f"{crate.name}: circle in {name}: {', '.join(comp)} ({'; '.join(f'{a} -> {b}' for a, b in inner)})")
+            lines.append(f"{folder.name}: circle in {name}: {', '.join(comp)} ({'; '.join(f'{a} -> {b}' for a, b in inner)})")
     return lines
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("crates", nargs="*", type=Path, help="crate folders (default: the workspace members)")
+    ap.add_argument(
+        "folders", nargs="*", type=Path,
+        help="crate folders and Python package folders (default: the workspace members and the grid's package)",
+    )
     ap.add_argument("--graph", action="store_true", help="print every edge too")
     args = ap.parse_args()
     found = []
-    for crate in args.crates or workspace_crates():
-        found += report(crate.resolve(), args.graph)
+    for folder in args.folders or workspace_crates() + PYTHON_PACKAGES:
+        found += report(folder.resolve(), args.graph)
     for line in found:
         print(line)
     if not found:

@@ -2,13 +2,13 @@
 folder): paths, wind fields, a `run` helper that drives the FMU through fmpy's
 simulate_fmu with the wind (and setpoint) as held, discrete inputs, an
 FMU2Slave wrapper, and the FMU messages collected by the process-wide logger
-of `awe_mosaik.fmilog`.
+of `awe_grid.fmilog`.
 
 fmpy formats FMU messages through one native proxy that forwards to a single
 global Python callback (fmpy/logging); a callback created per
 simulate_fmu(logger=...) call dies with that call and leaves the proxy
 dangling. So the tests never pass `logger=`: every instance's messages reach
-awe_mosaik.fmilog's one callback, which hands them to the instance's own log
+awe_grid.fmilog's one callback, which hands them to the instance's own log
 (Slave.log) and to MESSAGES (every instance, for simulate_fmu runs)."""
 
 import csv
@@ -24,8 +24,8 @@ import numpy as np
 import awe
 import awe.fmu
 from awe.fmu import simulate_fmu
-from awe_mosaik import fmilog
-from awe_mosaik.record import fmu_inputs
+from awe_grid import fmilog
+from awe_grid.record import fmu_inputs
 
 ROOT = Path(__file__).resolve().parent.parent
 # The FMUs under test: target/fmu/ (scripts/package-fmu), or the folder

@@ -10,7 +10,7 @@ Properties, checked at every call:
   exception is a violation;
 - every fmi2Error / fmi2Fatal comes with at least one non-empty error
   message logged by that instance during that call (collected per instance
-  by the process-wide logger of ``awe_mosaik.fmilog``);
+  by the process-wide logger of ``awe_grid.fmilog``);
 - after any error, ``fmi2Reset`` works (returns fmi2OK), and at the end of
   every sequence each live instance is reset, initialized with default
   parameters, stepped once and freed without error;
@@ -108,7 +108,7 @@ class Child:
     def __init__(self, fmu: str):
         from fmpy import extract, read_model_description
 
-        from awe_mosaik import fmilog
+        from awe_grid import fmilog
 
         self.fmilog = fmilog
         self.md = read_model_description(fmu)

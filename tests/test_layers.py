@@ -1,5 +1,7 @@
 """The house's order, measured from the code (docs/architecture.md): no
-import circle among the modules of any Rust crate (scripts/imports.py), and
+import circle among the modules of any Rust crate or of the grid's Python
+package (scripts/imports.py); the grid package's core imports none of its
+two faces (mosaik, HELICS), which import the core and never each other; and
 no source file over about 700 lines that does not say at its top why it is
 one file."""
 
@@ -14,6 +16,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "scripts" / "imports.py"
+# The grid's package: a core under two faces (docs/architecture.md).
+GRID = ROOT / "grid" / "src" / "awe_grid"
+FACES = ("mosaik", "helics")
 # A source file longer than this says why in its opening comment.
 LONG_LINES = 700
 
@@ -32,10 +37,12 @@ def run(*args):
     return subprocess.run([sys.executable, str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=120)
 
 
-def test_no_crate_has_an_import_circle():
+def test_no_crate_or_package_has_an_import_circle():
     done = run()
     assert done.returncode == 0, done.stdout + done.stderr
     assert done.stdout.strip() == "no import circle"
+    # the default run reads the grid's package too
+    assert "awe_grid: awe_grid.helics: scenario -> federation" in run("--graph").stdout
 
 
 def crate(tmp_path, files):
@@ -127,6 +134,103 @@ def test_the_use_trees_are_read_with_groups_renames_and_globs():
     code = "use crate::{a::{self, X as Y}, b::*};\npub use super::c::Z;\n"
     got = list(m.use_trees(code))
     assert got == [(False, ["crate::a", "crate::a::X@Y", "crate::b::*"]), (True, ["super::c::Z"])]
+
+
+def package(tmp_path, files):
+    """A Python package `pkg` with the given files (paths relative to it)."""
+    return crate(tmp_path, {f"../pkg/{name}": text for name, text in files.items()}) / "pkg"
+
+
+def test_a_circle_in_a_python_package_is_found(tmp_path):
+    # a lazy import inside a function is an edge as well
+    pkg = package(tmp_path, {
+        "__init__.py": "",
+        "a.py": "def f():\n    from .b import g\n    return g\n",
+        "b.py": "import pkg.a\ndef g():\n    pass\n",
+    })  # fmt: skip
+    assert_circle(pkg, "pkg: circle in pkg: a, b (a -> b; b -> a)")
+
+
+def test_a_package_face_and_its_child_that_import_each_other_are_a_circle(tmp_path):
+    # Python runs the face before it hands out its names: a child that takes
+    # one while the face imports that child is a circle
+    pkg = package(tmp_path, {
+        "__init__.py": "from .low import Low\nNAME = 'pkg'\n",
+        "low.py": "from . import NAME\nclass Low: pass\n",
+    })  # fmt: skip
+    assert_circle(pkg, "pkg: circle in pkg: (self), low")
+
+
+def test_a_circle_between_a_subpackage_and_a_module_is_found(tmp_path):
+    pkg = package(tmp_path, {
+        "__init__.py": "",
+        "core.py": "from .face.run import main\n",
+        "face/__init__.py": "",
+        "face/run.py": "from ..core import main as _\ndef main(): pass\n",
+    })  # fmt: skip
+    assert_circle(pkg, "pkg: circle in pkg: core, face")
+
+
+def test_python_imports_that_make_no_circle(tmp_path):
+    pkg = package(tmp_path, {
+        # the face takes its children's names; a child imports a sibling
+        # (not through the face) and another package
+        "__init__.py": "from .high import High\n",
+        "high.py": "import os\nfrom pkg import low\nfrom .low import Low\nclass High(Low): pass\n",
+        "low.py": "from json import dumps\nclass Low: pass\n",
+        # a subpackage's module takes the parent's face and a module two floors up
+        "sub/__init__.py": "",
+        "sub/deep.py": "from .. import High\nfrom ..low import Low\n",
+    })  # fmt: skip
+    done = run(pkg)
+    assert done.returncode == 0, done.stdout
+    graph = run("--graph", pkg).stdout
+    for edge in ("(self) -> high", "high -> low", "sub -> (self)", "sub -> low"):
+        assert f"pkg: pkg: {edge}" in graph, graph
+    assert "-> os" not in graph and "-> json" not in graph
+
+
+def layer(path):
+    """The layer of a grid module: its face, or the core."""
+    return path[0] if path and path[0] in FACES else "core"
+
+
+def test_the_grid_core_imports_no_face_and_the_faces_not_each_other():
+    mods = imports().python_modules(GRID)
+    # the graph is read at all: each face on the core, each within itself
+    assert ("fmu",) in mods[("mosaik", "simulator")].uses
+    assert ("settings",) in mods[("helics", "federation")].uses
+    assert ("helics", "common") in mods[("helics", "turbine")].uses
+    wrong = []
+    for path, m in sorted(mods.items()):
+        for use in m.uses:
+            if layer(use) not in ("core", layer(path)):
+                wrong.append(f"{'.'.join(('awe_grid',) + path)} ({layer(path)}) imports {'.'.join(('awe_grid',) + use)}")
+    assert not wrong, "imports against the layers:\n" + "\n".join(wrong)
+
+
+@pytest.mark.parametrize("face", (None,) + FACES)
+def test_importing_a_grid_layer_loads_no_other_face(face):
+    # The same from the interpreter's side: every module of the core (and of
+    # `face`) imported, and no module of another face, nor that face's
+    # framework, is loaded.
+    mods = [p for p in imports().python_modules(GRID) if layer(p) in ("core", face) and p[-1:] != ("__main__",)]
+    names = [".".join(("awe_grid",) + p) for p in mods]
+    frameworks = {"mosaik": "mosaik_api_v3", "helics": "helics"}
+    others = [f for f in FACES if f != face]
+    code = textwrap.dedent(f"""\
+        import importlib, json, sys
+        for name in {names!r}:
+            importlib.import_module(name)
+        print(json.dumps(sorted(sys.modules)))
+        """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    loaded = set(__import__("json").loads(done.stdout))
+    assert set(names) <= loaded
+    for other in others:
+        assert not any(m == f"awe_grid.{other}" or m.startswith(f"awe_grid.{other}.") for m in loaded), other
+        assert frameworks[other] not in loaded, frameworks[other]
 
 
 def rust_sources():

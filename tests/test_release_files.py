@@ -72,9 +72,9 @@ def test_python_package_version_is_the_crates():
 
 def test_grid_package_version_is_the_crates():
     assert toml("grid/pyproject.toml")["project"]["version"] == workspace_version()
-    init = (ROOT / "grid" / "src" / "awe_mosaik" / "__init__.py").read_text()
+    init = (ROOT / "grid" / "src" / "awe_grid" / "__init__.py").read_text()
     m = re.search(r'^__version__ = "([^"]+)"', init, re.M)
-    assert m, "awe_mosaik/__init__.py sets no __version__"
+    assert m, "awe_grid/__init__.py sets no __version__"
     assert m.group(1) == workspace_version()
 
 

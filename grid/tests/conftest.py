@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from awe_mosaik.paths import default_awe_bin, default_fmu_path, default_record_path
+from awe_grid.paths import default_awe_bin, default_fmu_path, default_record_path
 
 
 def _need(path: Path, what: str, how: str) -> Path:

@@ -1,7 +1,7 @@
 """FMU messages reach the instance that logged them, with several turbines in
 one process, errors, and instances freed and garbage-collected in between.
 
-fmpy's logger proxy has one static callback; before awe_mosaik.fmilog each
+fmpy's logger proxy has one static callback; before awe_grid.fmilog each
 turbine installed its own, so instance A's error landed in the log of the
 turbine created last, and once that turbine was freed and collected A's next
 message called freed memory (SIGSEGV). These tests run in a child process
@@ -41,7 +41,7 @@ def run_child(tmp_path: Path, code: str, *args: str, timeout: float = 120.0) -> 
 
 ADAPTER_CHILD = """
 import gc, json, math, sys
-from awe_mosaik.fmu import FmuDescription, TurbineInstance
+from awe_grid.fmu import FmuDescription, TurbineInstance
 
 d = FmuDescription(sys.argv[1])
 ext = d.resolve({"controller": "external"})
@@ -144,7 +144,7 @@ def test_three_turbines_each_log_their_own_messages_across_free_and_gc(tmp_path,
 
 FAULTY_MODULE = """
 import mosaik_api_v3
-from awe_mosaik.simulator import AweSim
+from awe_grid.mosaik.simulator import AweSim
 
 
 class TrackedAweSim(AweSim):

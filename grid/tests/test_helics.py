@@ -1,4 +1,4 @@
-"""The HELICS federation (awe_helics): two days of the default record at
+"""The HELICS federation (awe_grid.helics): two days of the default record at
 1800 s steps; what the grid federate receives is the FMU's net power at every
 step, the energy is `awe run`'s, a failing federate stops everything, and bad
 configurations are refused before any process starts."""
@@ -14,13 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from awe_helics.common import EXIT_ABORTED, FAIL_ENV
-import awe_helics.federation as runner
-from awe_helics.federation import FederateFailed, FederationConfig, FederationError, FederationTimeout, run_federation
-from awe_helics.scenario import COLUMNS, run_scenario
-from awe_mosaik.fmu import ConfigError
-from awe_mosaik.scenario import awe_run_trajectory
-from awe_mosaik.scenario import run_scenario as run_scenario_mosaik
+from awe_grid.errors import ConfigError
+from awe_grid.helics.common import EXIT_ABORTED, FAIL_ENV
+import awe_grid.helics.federation as runner
+from awe_grid.helics.federation import FederateFailed, FederationConfig, FederationError, FederationTimeout, run_federation
+from awe_grid.helics.scenario import COLUMNS, run_scenario
+from awe_grid.mosaik.scenario import awe_run_trajectory
+from awe_grid.mosaik.scenario import run_scenario as run_scenario_mosaik
 
 HOURS = 48
 STEP = 1800

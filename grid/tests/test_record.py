@@ -1,4 +1,4 @@
-"""`awe_mosaik.record` reads records with the `awe` package (the planner's
+"""`awe_grid.record` reads records with the `awe` package (the planner's
 reader) and takes the forecast's Sigma from the planner: checked against the
 record file's own text and against `awe study`'s study.json."""
 
@@ -13,8 +13,8 @@ from datetime import datetime, timezone
 import numpy as np
 import pytest
 
-from awe_mosaik.fmu import ConfigError
-from awe_mosaik.record import estimate_sigma, read_record
+from awe_grid.errors import ConfigError
+from awe_grid.record import estimate_sigma, read_record
 
 
 def test_read_record_matches_the_file_text(record_path):
@@ -67,7 +67,7 @@ def test_a_setpoint_trajectory_is_a_regular_file(tmp_path):
     would block the adapter, a directory is no data; named as such."""
     import os
 
-    from awe_mosaik.record import read_trajectory_altitudes
+    from awe_grid.record import read_trajectory_altitudes
 
     good = tmp_path / "trajectory.csv"
     good.write_text("k,time,altitude_m\n0,0,150\n1,1800,200\n")
@@ -83,7 +83,7 @@ def test_a_setpoint_trajectory_is_a_regular_file(tmp_path):
         # FIFO blocks there, and fails here instead of hanging the suite.
         fifo = tmp_path / "fifo.csv"
         os.mkfifo(fifo)
-        code = ("import sys\nfrom awe_mosaik.record import read_trajectory_altitudes\n"
+        code = ("import sys\nfrom awe_grid.record import read_trajectory_altitudes\n"
                 "try:\n    read_trajectory_altitudes(sys.argv[1])\nexcept Exception as e:\n    print(e)\n")
         done = subprocess.run([sys.executable, "-c", code, str(fifo)], capture_output=True, text=True, timeout=60)
         assert done.stdout.strip() == f"trajectory {fifo} is a FIFO, not a regular file", done.stdout + done.stderr

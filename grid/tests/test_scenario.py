@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from awe_mosaik.scenario import run_scenario
+from awe_grid.mosaik.scenario import run_scenario
 
 HOURS = 4
 STEP = 300

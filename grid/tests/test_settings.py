@@ -1,5 +1,5 @@
 """Both example worlds (mosaik, HELICS) check every setting before anything
-starts, with the shared checks of :mod:`awe_mosaik.config`: the step, the
+starts, with the shared checks of :mod:`awe_grid.settings`: the step, the
 hours against the step and the record's length, the wind record and the FMU
 (regular files; the FMU a zip archive), the output directory and the
 wall-clock limit. A bad setting is one line and exit 2 on the command line,
@@ -14,9 +14,9 @@ import sys
 import pytest
 
 from awe.files import MAX_FMU_BYTES, MAX_RECORD_BYTES
-from awe_helics.federation import FederationConfig, run_federation
-from awe_mosaik.fmu import ConfigError
-from awe_mosaik.scenario import run_scenario
+from awe_grid.errors import ConfigError
+from awe_grid.helics.federation import FederationConfig, run_federation
+from awe_grid.mosaik.scenario import run_scenario
 
 
 def bad_inputs(tmp_path):
@@ -120,10 +120,10 @@ def test_both_worlds_name_the_fmi_version_they_take(tmp_path, fmu_path, record_p
 @pytest.mark.parametrize(
     "command, words",
     [
-        (["-m", "awe_mosaik.scenario", "--step", "0"], "mosaik step of 0 s is below the shortest step of 1 s"),
-        (["-m", "awe_mosaik.scenario", "--hours", "inf"], "--hours inf: expected a finite number"),
-        (["-m", "awe_helics.scenario", "--timeout", "inf"], "timeout_s = inf: expected a finite number"),
-        (["-m", "awe_helics.scenario", "--step", "1e-300"], "below the shortest step of 1 s"),
+        (["-m", "awe_grid.mosaik.scenario", "--step", "0"], "mosaik step of 0 s is below the shortest step of 1 s"),
+        (["-m", "awe_grid.mosaik.scenario", "--hours", "inf"], "--hours inf: expected a finite number"),
+        (["-m", "awe_grid.helics.scenario", "--timeout", "inf"], "timeout_s = inf: expected a finite number"),
+        (["-m", "awe_grid.helics.scenario", "--step", "1e-300"], "below the shortest step of 1 s"),
     ],
 )
 def test_the_commands_say_one_line_and_exit_2(command, words, tmp_path, fmu_path, record_path):

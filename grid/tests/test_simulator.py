@@ -9,13 +9,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from awe_mosaik import ConfigError
-from awe_mosaik.scenario import run_scenario
+from awe_grid import ConfigError
+from awe_grid.mosaik.scenario import run_scenario
 
 SIM_CONFIG = {
-    "AWE": {"python": "awe_mosaik.simulator:AweSim"},
-    "Wind": {"python": "awe_mosaik.windsim:WindProfileSim"},
-    "Monitor": {"python": "awe_mosaik.monitor:MonitorSim"},
+    "AWE": {"python": "awe_grid.mosaik.simulator:AweSim"},
+    "Wind": {"python": "awe_grid.mosaik.windsim:WindProfileSim"},
+    "Monitor": {"python": "awe_grid.mosaik.monitor:MonitorSim"},
 }
 # A fixed altitude schedule for the external controller: climbs within r_max.
 SETPOINTS = [150, 300, 450, 450, 600, 500]
@@ -149,8 +149,8 @@ def test_runs_as_a_separate_process(tmp_path, fmu_path, record_path):
     import sys
 
     cfg = {
-        "AWE": {"cmd": f"{sys.executable} -m awe_mosaik %(addr)s"},
-        "Monitor": {"python": "awe_mosaik.monitor:MonitorSim"},
+        "AWE": {"cmd": f"{sys.executable} -m awe_grid.mosaik %(addr)s"},
+        "Monitor": {"python": "awe_grid.mosaik.monitor:MonitorSim"},
     }
     w = mosaik.World(cfg, skip_greetings=True)
     awe = w.start("AWE", step_size=300, fmu=str(fmu_path))

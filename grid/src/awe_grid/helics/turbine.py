@@ -1,24 +1,24 @@
 """The turbine federate: the AweTurbine FMU (over fmpy, through
-:class:`awe_mosaik.fmu.TurbineInstance`) as a HELICS value federate.
+:class:`awe_grid.fmu.TurbineInstance`) as a HELICS value federate.
 
-Subscribes to :data:`~awe_helics.common.WIND_KEY` (the 18 gate speeds, m/s)
+Subscribes to :data:`~awe_grid.helics.common.WIND_KEY` (the 18 gate speeds, m/s)
 and publishes, every communication step ``step_s`` at ``t = n step_s``, the
 FMU's outputs after its step ``[t, t + step_s]``, that is over the step that
 starts at ``t``:
 
-- :data:`~awe_helics.common.NET_POWER_KEY`: ``net_power`` in kW (positive =
+- :data:`~awe_grid.helics.common.NET_POWER_KEY`: ``net_power`` in kW (positive =
   generation, ``p1 - p2 - p3``);
-- :data:`~awe_helics.common.ALTITUDE_KEY`: ``altitude`` in m;
-- :data:`~awe_helics.common.ENERGY_KEY`: ``energy`` in kWh, cumulative at the
+- :data:`~awe_grid.helics.common.ALTITUDE_KEY`: ``altitude`` in m;
+- :data:`~awe_grid.helics.common.ENERGY_KEY`: ``energy`` in kWh, cumulative at the
   end of the step.
 
 It also writes those values, step by step, to its own CSV (``out``), the
 turbine side of the results. Run by the federation runner as
-``python -m awe_helics.turbine --config FILE.json``.
+``python -m awe_grid.helics.turbine --config FILE.json``.
 
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``fmu``,
 ``scalars`` (the FMU's scalar parameters, resolved and checked by the runner
-with :func:`awe_mosaik.config.turbine_scalars`), ``tau``, ``step_s``,
+with :func:`awe_grid.turbine.turbine_scalars`), ``tau``, ``step_s``,
 ``steps``, ``out``.
 """
 
@@ -28,20 +28,18 @@ import math
 import sys
 from typing import Any
 
-from awe_mosaik.fmu import GATES, FmuDescription, TurbineInstance
-
+from ..fmu import GATES, FmuDescription, TurbineInstance
 from .common import (
     ALTITUDE_KEY,
     ENERGY_KEY,
     NET_POWER_KEY,
     UNITS,
     WIND_KEY,
-    enter_executing,
-    fail_hook,
     federate_main,
     finite,
     read_input,
-    request_time,
+    subscribe,
+    time_steps,
     value_federate,
     write_rows,
 )
@@ -61,18 +59,12 @@ def run(cfg: dict[str, Any]) -> None:
     inst = TurbineInstance(desc, cfg["name"], cfg["scalars"], start_time=0.0)
     try:
         with value_federate(cfg, period_s=step, waits_for_sources=True) as fed:
-            wind = h.helicsFederateRegisterSubscription(fed, WIND_KEY, UNITS[WIND_KEY])
-            h.helicsInputSetOption(wind, h.HELICS_HANDLE_OPTION_ONLY_UPDATE_ON_CHANGE, False)
+            wind = subscribe(fed, WIND_KEY)
             pubs = {
                 key: h.helicsFederateRegisterGlobalPublication(fed, key, h.HELICS_DATA_TYPE_DOUBLE, UNITS[key])
                 for key in (NET_POWER_KEY, ALTITUDE_KEY, ENERGY_KEY)
             }
-            enter_executing(fed)
-            for i in range(n):
-                t = i * step
-                if i > 0:
-                    request_time(fed, t)
-                fail_hook(cfg["name"], i)
+            for i, t in time_steps(fed, cfg["name"], n, step):
                 k = i // per
                 speeds = read_input(wind, WIND_KEY, t, k * tau, vector=True)
                 if len(speeds) != GATES or not all(math.isfinite(x) for x in speeds):
@@ -94,8 +86,8 @@ def run(cfg: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m awe_helics.turbine --config FILE.json``."""
-    return federate_main("awe_helics.turbine", run, argv)
+    """``python -m awe_grid.helics.turbine --config FILE.json``."""
+    return federate_main("awe_grid.helics.turbine", run, argv)
 
 
 if __name__ == "__main__":

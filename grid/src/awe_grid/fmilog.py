@@ -12,7 +12,7 @@ FMU passes back to a handler registered for that name.
 
 Use::
 
-    from awe_mosaik import fmilog
+    from awe_grid import fmilog
 
     log = fmilog.claim("turbine-1")           # unique name, registered
     slave = FMU2Slave(..., instanceName=log.name)

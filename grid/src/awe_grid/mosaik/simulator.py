@@ -3,7 +3,7 @@
 One entity per turbine (model ``Turbine``), each its own FMU instance. Start
 it in a mosaik world with::
 
-    SIM_CONFIG = {"AWE": {"python": "awe_mosaik:AweSim"}}
+    SIM_CONFIG = {"AWE": {"python": "awe_grid.mosaik:AweSim"}}
     awe = world.start("AWE", step_size=300)            # fmu=... optional
     turbine = awe.Turbine(record="planner/data/default_record.csv",
                           sensor="remote", controller="expected_energy")
@@ -58,9 +58,11 @@ from typing import Any
 
 import mosaik_api_v3
 
-from .config import check_step, tau_of, turbine_scalars
-from .fmu import GATES, ConfigError, FmuDescription, TurbineInstance
-from .record import Record, read_record, read_trajectory_altitudes
+from ..errors import ConfigError
+from ..fmu import GATES, FmuDescription, TurbineInstance
+from ..record import Record, read_record, read_trajectory_altitudes
+from ..settings import check_step
+from ..turbine import tau_of, turbine_scalars
 
 #: Entity parameters of the adapter itself (the FMU's parameters come on top).
 ADAPTER_PARAMS = ["record", "record_start", "setpoints"]
@@ -264,7 +266,7 @@ def _wind_input(eid: str, data: dict) -> list[float] | None:
 
 
 def main() -> None:
-    """Runs the simulator as a separate process (``"cmd": "awe-mosaik-sim %(addr)s"`` or ``"python -m awe_mosaik %(addr)s"``)."""
+    """Runs the simulator as a separate process (``"cmd": "awe-mosaik-sim %(addr)s"`` or ``"python -m awe_grid.mosaik %(addr)s"``)."""
     mosaik_api_v3.start_simulation(AweSim(), "AweTurbine FMU (airborne wind energy) over fmpy")
 
 

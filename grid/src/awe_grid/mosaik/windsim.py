@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import mosaik_api_v3
 
-from .fmu import ConfigError
-from .record import read_record
+from ..errors import ConfigError
+from ..record import read_record
 
 META = {
     "api_version": "3.0",

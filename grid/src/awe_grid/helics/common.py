@@ -20,7 +20,7 @@ federation ended under it (another member's error, or the broker gone). A
 HELICS error can reach a federate as a time request that fails, but also as
 a call that returns with no data; a missing or stale input is therefore an
 abort, not a failure of the federate that reads it. The runner
-(:mod:`awe_helics.federation`) names the federate that exited with
+(:mod:`awe_grid.helics.federation`) names the federate that exited with
 :data:`EXIT_FAILED`.
 """
 
@@ -141,6 +141,32 @@ def request_time(fed: Any, t: float) -> float:
     return granted
 
 
+def subscribe(fed: Any, key: str) -> Any:
+    """An input of ``fed`` subscribed to publication ``key`` in its units
+    (:data:`UNITS`), with ``only_update_on_change`` off (see the module
+    documentation)."""
+    import helics as h
+
+    inp = h.helicsFederateRegisterSubscription(fed, key, UNITS[key])
+    h.helicsInputSetOption(inp, h.HELICS_HANDLE_OPTION_ONLY_UPDATE_ON_CHANGE, False)
+    return inp
+
+
+def time_steps(fed: Any, name: str, n: int, period_s: float) -> Iterator[tuple[int, float]]:
+    """A federate's ``n`` steps: enters executing mode (time 0), then yields
+    ``(i, t)`` with ``t = i * period_s`` once ``t`` is granted
+    (:func:`request_time`) and the test hook (:func:`fail_hook`) has passed
+    step ``i`` of federate ``name``. Register the interfaces before the first
+    step."""
+    enter_executing(fed)
+    for i in range(n):
+        t = i * period_s
+        if i > 0:
+            request_time(fed, t)
+        fail_hook(name, i)
+        yield i, t
+
+
 #: What HELICS returns for a value it does not have (the C API's HELICS_INVALID_DOUBLE).
 INVALID_DOUBLE = -1e49
 
@@ -192,7 +218,7 @@ def federate_main(prog: str, body: Callable[[dict[str, Any]], None], argv: list[
     Returns the exit code (see the module documentation); errors go to stderr
     with the federate's name."""
     ap = argparse.ArgumentParser(prog=prog, description="a federate of the AweTurbine HELICS federation")
-    ap.add_argument("--config", required=True, help="JSON configuration written by awe_helics.federation")
+    ap.add_argument("--config", required=True, help="JSON configuration written by awe_grid.helics.federation")
     a = ap.parse_args(argv)
     cfg = json.loads(Path(a.config).read_text())
     try:

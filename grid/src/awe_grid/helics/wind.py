@@ -1,10 +1,10 @@
 """The wind federate: replays a wind record into the federation.
 
-Publishes :data:`~awe_helics.common.WIND_KEY` (a vector of the record's gate
+Publishes :data:`~awe_grid.helics.common.WIND_KEY` (a vector of the record's gate
 speeds in m/s, one per gate, in the record's gate order) once per record
 interval ``tau``: at ``t = k tau`` the averages of record row
 ``record_start + k``, for ``intervals`` intervals. Run by the federation
-runner as ``python -m awe_helics.wind --config FILE.json``.
+runner as ``python -m awe_grid.helics.wind --config FILE.json``.
 
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``record``
 (wide CSV), ``record_start``, ``intervals``, ``tau`` (s, the record's
@@ -16,9 +16,8 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from awe_mosaik.record import read_record
-
-from .common import UNITS, WIND_KEY, enter_executing, fail_hook, federate_main, request_time, value_federate
+from ..record import read_record
+from .common import UNITS, WIND_KEY, federate_main, time_steps, value_federate
 
 
 def run(cfg: dict[str, Any]) -> None:
@@ -31,17 +30,13 @@ def run(cfg: dict[str, Any]) -> None:
         raise RuntimeError(f"wind record {rec.path} has {len(rec)} intervals; {start} + {n} are needed")
     with value_federate(cfg, period_s=tau, waits_for_sources=False) as fed:
         pub = h.helicsFederateRegisterGlobalPublication(fed, WIND_KEY, h.HELICS_DATA_TYPE_VECTOR, UNITS[WIND_KEY])
-        enter_executing(fed)
-        for k in range(n):
-            if k > 0:
-                request_time(fed, k * tau)
-            fail_hook(cfg["name"], k)
+        for k, _ in time_steps(fed, cfg["name"], n, tau):
             h.helicsPublicationPublishVector(pub, [float(x) for x in rec.speeds[start + k]])
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m awe_helics.wind --config FILE.json``."""
-    return federate_main("awe_helics.wind", run, argv)
+    """``python -m awe_grid.helics.wind --config FILE.json``."""
+    return federate_main("awe_grid.helics.wind", run, argv)
 
 
 if __name__ == "__main__":

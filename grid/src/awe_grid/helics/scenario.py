@@ -2,9 +2,9 @@
 federation (a wind, a turbine and a grid federate around ``helics_broker``).
 
     awe-helics-scenario                      # two days, results in out/helics/
-    python -m awe_helics.scenario --hours 6 --step 1800 --out /tmp/helics
+    python -m awe_grid.helics.scenario --hours 6 --step 1800 --out /tmp/helics
 
-The same world as the mosaik example (:mod:`awe_mosaik.scenario`): the
+The same world as the mosaik example (:mod:`awe_grid.mosaik.scenario`): the
 default record from its first interval, remote sensor, the FMU's internal
 expected-energy controller, the turbine as a static generator at ``Bus R14``
 of pandapower's CIGRE LV network with the household loads. The turbine and
@@ -28,10 +28,8 @@ from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
-from awe_mosaik.fmu import ConfigError
-from awe_mosaik.network import DEFAULT_BUS
-from awe_mosaik.scenario import print_summary
-
+from ..cli import add_input_options, add_run_options, scenario_main
+from ..report import plot
 from .federation import FederationConfig, FederationError, FederationRun, run_federation
 
 #: Result columns (results.csv) and their meaning.
@@ -90,8 +88,8 @@ def merge(run: FederationRun) -> list[dict[str, Any]]:
 def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any]:
     """Runs the federation; writes results.csv, summary.json and the figure.
 
-    Returns the summary. Raises :class:`ConfigError` before anything starts on
-    a bad configuration, :class:`~awe_helics.federation.FederationError` when
+    Returns the summary. Raises :class:`~awe_grid.errors.ConfigError` before anything starts on
+    a bad configuration, :class:`~awe_grid.helics.federation.FederationError` when
     the federation fails (no process left running)."""
     import helics
 
@@ -128,8 +126,6 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     if figure:
         import pandas as pd
 
-        from awe_mosaik.scenario import plot
-
         plot(pd.DataFrame(rows), out / "helics_scenario.png", bus=config.bus, title=f"HELICS federation, {step:g} s steps")
         summary["figure"] = str(out / "helics_scenario.png")
     summary["wall_s"] = time.perf_counter() - wall0
@@ -138,14 +134,10 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``awe-helics-scenario`` (= ``python -m awe_helics.scenario``)."""
+    """``awe-helics-scenario`` (= ``python -m awe_grid.helics.scenario``)."""
     ap = argparse.ArgumentParser(prog="awe-helics-scenario", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", default="out/helics", help="output directory [out/helics]")
-    ap.add_argument("--hours", type=float, default=48.0, help="simulated hours from the record's start [48]")
-    ap.add_argument("--step", type=float, default=600.0, help="time step (s) of the turbine and the grid [600]")
-    ap.add_argument("--bus", default=DEFAULT_BUS, help=f"name of the CIGRE LV bus of the turbine [{DEFAULT_BUS}]")
-    ap.add_argument("--record", default=None, help="wind record (wide CSV) [$AWE_RECORD or planner/data/default_record.csv]")
-    ap.add_argument("--fmu", default=None, help="AweTurbine.fmu [$AWE_FMU or target/fmu/AweTurbine.fmu]")
+    add_run_options(ap, "out/helics", float, 600.0, "time step (s) of the turbine and the grid")
+    add_input_options(ap)
     ap.add_argument("--port", type=int, default=None, help="broker port [a free one]")
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock limit of the run (s) [600]")
     ap.add_argument("--no-figure", action="store_true")
@@ -155,17 +147,12 @@ def main(argv: list[str] | None = None) -> int:
         record=Path(a.record) if a.record else None, fmu=Path(a.fmu) if a.fmu else None,
         broker_port=a.port, timeout_s=a.timeout,
     )  # fmt: skip
-    try:
-        s = run_scenario(config, figure=not a.no_figure)
-    except ConfigError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except FederationError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
-    print(f"{s['framework']}: {s['steps']} steps of {s['step_s']:g} s, wall time {s['wall_s']:.1f} s")
-    print_summary(s, Path(a.out))
-    return 0
+    return scenario_main(
+        lambda: run_scenario(config, figure=not a.no_figure),
+        lambda s: f"{s['framework']}: {s['steps']} steps of {s['step_s']:g} s, wall time {s['wall_s']:.1f} s",
+        a.out,
+        failures=(FederationError,),
+    )
 
 
 if __name__ == "__main__":

@@ -1,16 +1,16 @@
 """The grid federate: the example's pandapower feeder, solved every step.
 
-The same network as the mosaik example (:func:`awe_mosaik.network.cigre_lv_feeder`:
+The same network as the mosaik example (:func:`awe_grid.network.cigre_lv_feeder`:
 pandapower's CIGRE LV network, household loads from the daily profile of
-:mod:`awe_mosaik.households`, industrial and commercial loads off) with the
+:mod:`awe_grid.households`, industrial and commercial loads off) with the
 turbine as a static generator (``sgen``) at ``bus``. It subscribes to
-:data:`~awe_helics.common.NET_POWER_KEY` in kW (the publication's own unit,
+:data:`~awe_grid.helics.common.NET_POWER_KEY` in kW (the publication's own unit,
 so the value arrives unconverted, bit for bit), and at every step
 ``t = n step_s`` sets the sgen to that power (MW = kW / 1000, positive =
 generation), the households to their demand at ``t``, runs the power flow
 and records the sgen's power, the bus voltage and power, and the feeder's
 import to its CSV (``out``). Run by the federation runner as
-``python -m awe_helics.feeder --config FILE.json``.
+``python -m awe_grid.helics.feeder --config FILE.json``.
 
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``bus`` (bus
 name), ``step_s``, ``steps``, ``start_hour`` (local hour of ``t = 0`` for the
@@ -22,21 +22,9 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from awe_mosaik.households import H0_SUMMER_WEEKDAY, household_load
-from awe_mosaik.network import cigre_lv_feeder
-
-from .common import (
-    NET_POWER_KEY,
-    UNITS,
-    enter_executing,
-    fail_hook,
-    federate_main,
-    finite,
-    read_input,
-    request_time,
-    value_federate,
-    write_rows,
-)
+from ..households import H0_SUMMER_WEEKDAY, household_load
+from ..network import cigre_lv_feeder
+from .common import NET_POWER_KEY, federate_main, finite, read_input, subscribe, time_steps, value_federate, write_rows
 
 #: Columns of the grid federate's CSV.
 COLUMNS = [
@@ -53,7 +41,6 @@ COLUMNS = [
 
 def run(cfg: dict[str, Any]) -> None:
     """Runs the grid federate for ``steps`` steps (see the module documentation)."""
-    import helics as h
     import pandapower as pp
 
     step, n, hour0 = float(cfg["step_s"]), int(cfg["steps"]), float(cfg["start_hour"])
@@ -65,14 +52,8 @@ def run(cfg: dict[str, Any]) -> None:
     rows: list[list[Any]] = []
     try:
         with value_federate(cfg, period_s=step, waits_for_sources=True) as fed:
-            power = h.helicsFederateRegisterSubscription(fed, NET_POWER_KEY, UNITS[NET_POWER_KEY])
-            h.helicsInputSetOption(power, h.HELICS_HANDLE_OPTION_ONLY_UPDATE_ON_CHANGE, False)
-            enter_executing(fed)
-            for i in range(n):
-                t = i * step
-                if i > 0:
-                    request_time(fed, t)
-                fail_hook(cfg["name"], i)
+            power = subscribe(fed, NET_POWER_KEY)
+            for _, t in time_steps(fed, cfg["name"], n, step):
                 p_kw = finite(read_input(power, NET_POWER_KEY, t, t), f"{NET_POWER_KEY} at t = {t:g} s")
                 net.sgen.at[sgen, "p_mw"] = p_kw / 1000.0
                 for ld, hs in zip(loads, feeder.houses):
@@ -102,8 +83,8 @@ def run(cfg: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m awe_helics.feeder --config FILE.json``."""
-    return federate_main("awe_helics.feeder", run, argv)
+    """``python -m awe_grid.helics.feeder --config FILE.json``."""
+    return federate_main("awe_grid.helics.feeder", run, argv)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ planner's own reader: wide or long CSV and the other formats ``awe`` reads,
 with the same checks and messages), and the forecast's Sigma is the planner's
 estimate (``awe.estimate_sigma``), so the turbines fly exactly what ``awe run``
 flies. The ``awe`` package is built from this workspace (``python/``, by
-``scripts/setup.sh``); it is not a PyPI dependency of ``awe-mosaik``, since the
+``scripts/setup.sh``); it is not a PyPI dependency of ``awe-grid``, since the
 package of that name there is another project. Records must be complete: a
 missing value is an error here (``awe.read_record(path, fill=True)`` fills).
 """
@@ -20,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from .fmu import ConfigError
+from .errors import ConfigError
+from .settings import check_input_file
 
 
 def _awe() -> Any:
@@ -29,7 +30,7 @@ def _awe() -> Any:
         import awe
     except ImportError as e:
         raise ConfigError(
-            "awe_mosaik reads wind records with the `awe` Python package of this workspace, which is not "
+            "awe_grid reads wind records with the `awe` Python package of this workspace, which is not "
             "installed: build it with scripts/setup.sh or `maturin develop --release -m python/Cargo.toml` "
             f"({e})"
         ) from None
@@ -76,8 +77,6 @@ def read_record(path: str | Path) -> Record:
         When the file is missing or the planner's reader refuses it (the
         message names the file, line and column), or a value is missing.
     """
-    from .config import check_input_file  # the shared checks (which import this module)
-
     awe = _awe()
     path = check_input_file(path, "wind record", awe.files.MAX_RECORD_BYTES, "MAX_RECORD_BYTES")
     try:
@@ -126,8 +125,6 @@ def fmu_inputs(wind: np.ndarray, tau: float = 1800.0, setpoint=None) -> np.ndarr
 def read_trajectory_altitudes(path: str | Path) -> np.ndarray:
     """Altitude (m) per interval from an ``awe run --trajectory`` CSV
     (``k,time,altitude_m,...``), indexed by ``k``."""
-    from .config import check_input_file  # the shared checks (which import this module)
-
     path = check_input_file(path, "trajectory", _awe().files.MAX_RECORD_BYTES, "MAX_RECORD_BYTES")
     with path.open(newline="") as f:
         rows = list(csv.DictReader(f))

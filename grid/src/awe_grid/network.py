@@ -1,12 +1,12 @@
 """The example grid: pandapower's CIGRE LV network with the turbine's bus and
 the residential household loads, shared by the mosaik scenario
-(:mod:`awe_mosaik.scenario`) and the HELICS grid federate
-(:mod:`awe_helics.feeder`) so both solve the same feeder.
+(:mod:`awe_grid.mosaik.scenario`) and the HELICS grid federate
+(:mod:`awe_grid.helics.feeder`) so both solve the same feeder.
 
 The network is ``pandapower.networks.create_cigre_network_lv``; every CIGRE
 load is switched off: the six residential ones (``Load R1``, ``R11``,
 ``R15`` .. ``R18``) are replaced by household loads following the daily
-profile of :mod:`awe_mosaik.households` (each CIGRE ``p_mw`` / ``q_mvar`` taken
+profile of :mod:`awe_grid.households` (each CIGRE ``p_mw`` / ``q_mvar`` taken
 as the peak), the industrial and commercial ones stay off, so the external
 grid's power is the residential feeder's import from the upstream grid.
 """
@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .fmu import ConfigError
+from .errors import ConfigError
 
 #: The bus of the turbine in the examples: residential, no load of its own.
 DEFAULT_BUS = "Bus R14"

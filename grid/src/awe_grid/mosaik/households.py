@@ -3,16 +3,13 @@
 Model ``Household``: one load with peak demand ``p_peak_mw`` (and
 ``q_peak_mvar``); its demand at time ``t`` is the peak times the profile
 factor at the local hour ``start_hour + t / 3600`` (mod 24), interpolated
-linearly between the hourly points. Outputs ``P_load[MW]`` and
-``Q_load[MVar]`` (load sign convention: positive = consumed), ready to connect
-to a mosaik-pandapower-2 ``Bus``.
+linearly between the hourly points (:func:`awe_grid.households.household_load`).
+Outputs ``P_load[MW]`` and ``Q_load[MVar]`` (load sign convention: positive =
+consumed), ready to connect to a mosaik-pandapower-2 ``Bus``.
 
-The default profile, :data:`H0_SUMMER_WEEKDAY`, is a *stylised* residential
-day shaped like the German BDEW H0 standard load profile for a summer weekday
-(night trough around 03:00-04:00, a late-morning and midday plateau, the
-evening peak at 20:00), normalised to a peak of 1. It is hand-made for the
-example (24 hourly values, listed below), not the BDEW data set itself; give
-your own 24 factors with the ``profile`` parameter.
+The default profile is :data:`awe_grid.households.H0_SUMMER_WEEKDAY`, a
+stylised residential summer weekday; give your own 24 factors with the
+``profile`` parameter.
 """
 
 from __future__ import annotations
@@ -21,11 +18,7 @@ from typing import Any
 
 import mosaik_api_v3
 
-#: Factor of the peak demand at hour 0, 1, ..., 23 (local time), interpolated linearly.
-H0_SUMMER_WEEKDAY = [
-    0.45, 0.37, 0.33, 0.31, 0.31, 0.34, 0.45, 0.58, 0.64, 0.66, 0.68, 0.74,
-    0.80, 0.76, 0.68, 0.63, 0.64, 0.72, 0.85, 0.95, 1.00, 0.97, 0.82, 0.62,
-]  # fmt: skip
+from ..households import H0_SUMMER_WEEKDAY, household_load
 
 META = {
     "api_version": "3.0",
@@ -38,21 +31,6 @@ META = {
         }
     },
 }
-
-
-def profile_factor(profile: list[float], hour: float) -> float:
-    """Linear interpolation of the 24 hourly ``profile`` values at ``hour`` (wraps at 24)."""
-    h = hour % 24.0
-    i = int(h)
-    frac = h - i
-    return profile[i] * (1.0 - frac) + profile[(i + 1) % 24] * frac
-
-
-def household_load(p_peak_mw: float, q_peak_mvar: float, profile: list[float], hour: float) -> tuple[float, float]:
-    """Demand ``(P in MW, Q in MVAr)`` of a household with the given peak at
-    local ``hour`` (the peak times :func:`profile_factor`)."""
-    f = profile_factor(profile, hour)
-    return (p_peak_mw * f, q_peak_mvar * f)
 
 
 class HouseholdSim(mosaik_api_v3.Simulator):

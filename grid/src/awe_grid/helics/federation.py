@@ -7,7 +7,7 @@ the bus) *before* any process starts and returns the :class:`Plan` the
 processes are configured from. :func:`run_federation` then starts
 ``helics_broker`` (the binary the ``helics`` wheel ships, on a free local port
 unless one is given), waits until it listens, starts the federates
-(``python -m awe_helics.wind|turbine|feeder --config FILE.json``), and waits
+(``python -m awe_grid.helics.wind|turbine|feeder --config FILE.json``), and waits
 for all of them:
 
 - every federate exits 0 and the broker ends: done;
@@ -16,8 +16,8 @@ for all of them:
   are waited for until they have stopped on their own (the failing one
   raised a HELICS global error), every process still running is then
   killed, and :class:`FederateFailed` names the federate that failed (exit
-  code :data:`~awe_helics.common.EXIT_FAILED`; the others exit with
-  :data:`~awe_helics.common.EXIT_ABORTED`), with the end of its log. The
+  code :data:`~awe_grid.helics.common.EXIT_FAILED`; the others exit with
+  :data:`~awe_grid.helics.common.EXIT_ABORTED`), with the end of its log. The
   wait ends when they have: a deadline (:data:`GRACE_S` while the broker
   runs, :data:`STOP_S` after) only guards against one that does not;
 - the broker exits first with no federate failing, or ``timeout_s`` passes:
@@ -45,16 +45,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from awe_mosaik.config import check_hours, check_out_dir, check_step, check_timeout, tau_of, turbine_scalars
-from awe_mosaik.fmu import ConfigError, FmuDescription
-from awe_mosaik.network import DEFAULT_BUS, cigre_lv_feeder
-from awe_mosaik.paths import default_fmu_path, default_record_path
-from awe_mosaik.record import Record, read_record
-
+from ..errors import ConfigError
+from ..fmu import FmuDescription
+from ..network import DEFAULT_BUS, cigre_lv_feeder
+from ..paths import default_fmu_path, default_record_path
+from ..record import Record, read_record
+from ..settings import check_hours, check_out_dir, check_step, check_timeout
+from ..turbine import tau_of, turbine_scalars
 from .common import EXIT_ABORTED, EXIT_FAILED
 
 #: The federates, in start order: name -> module run as ``python -m``.
-FEDERATES = {"wind": "awe_helics.wind", "turbine": "awe_helics.turbine", "grid": "awe_helics.feeder"}
+FEDERATES = {"wind": "awe_grid.helics.wind", "turbine": "awe_grid.helics.turbine", "grid": "awe_grid.helics.feeder"}
 #: Core types accepted (tcp_ss: one listening socket, the broker's; the cores only connect out).
 CORE_TYPES = ("tcp_ss", "tcp", "zmq", "zmq_ss")
 #: How long the federates may take to stop by themselves after a failure

@@ -1,15 +1,15 @@
 """Example scenario: the AweTurbine FMU on a CIGRE low-voltage feeder.
 
-    python -m awe_mosaik.scenario                 # two days, results in out/grid/
-    python -m awe_mosaik.scenario --hours 6 --out /tmp/grid
+    python -m awe_grid.mosaik.scenario            # two days, results in out/grid/
+    python -m awe_grid.mosaik.scenario --hours 6 --out /tmp/grid
 
-The world: the AweTurbine FMU (:class:`awe_mosaik.AweSim`) driven by the wind
+The world: the AweTurbine FMU (:class:`awe_grid.mosaik.AweSim`) driven by the wind
 record (default ``planner/data/default_record.csv``, from its first interval),
 remote sensor, expected-energy objective; pandapower's CIGRE LV network
 (``pandapower.networks.create_cigre_network_lv``) through mosaik-pandapower-2;
 the turbine as a static generator at a named bus (default ``Bus R14``, on the
 residential feeder, which has no load of its own); household loads at the
-residential load buses from the daily profile of :mod:`awe_mosaik.households`
+residential load buses from the daily profile of :mod:`awe_grid.households`
 (each CIGRE residential load's ``p_mw``/``q_mvar`` taken as its peak). The
 industrial and commercial subnetworks' loads are switched off, so the external
 grid's ``P[MW]`` is the residential feeder's import from the upstream grid
@@ -39,17 +39,21 @@ from datetime import timedelta
 from pathlib import Path
 from typing import Any
 
-from .config import check_hours, check_out_dir, check_step
-from .fmu import ConfigError, FmuDescription, TurbineInstance
-from .network import cigre_lv_feeder
-from .paths import default_awe_bin, default_fmu_path, default_record_path
-from .record import read_record
+from ..cli import add_input_options, add_run_options, scenario_main
+from ..errors import ConfigError
+from ..fmu import FmuDescription, TurbineInstance
+from ..network import cigre_lv_feeder
+from ..paths import default_awe_bin, default_fmu_path, default_record_path
+from ..record import read_record
+from ..report import plot
+from ..settings import check_hours, check_out_dir, check_step
+from ..turbine import tau_of
 
 SIM_CONFIG = {
-    "AWE": {"python": "awe_mosaik.simulator:AweSim"},
+    "AWE": {"python": "awe_grid.mosaik.simulator:AweSim"},
     "Grid": {"python": "mosaik_components.pandapower:Simulator"},
-    "Households": {"python": "awe_mosaik.households:HouseholdSim"},
-    "Monitor": {"python": "awe_mosaik.monitor:MonitorSim"},
+    "Households": {"python": "awe_grid.mosaik.households:HouseholdSim"},
+    "Monitor": {"python": "awe_grid.mosaik.monitor:MonitorSim"},
 }
 
 #: Result columns (results.csv) and their meaning.
@@ -121,7 +125,7 @@ def run_scenario(
     fmu = Path(fmu) if fmu is not None else default_fmu_path()
     desc = FmuDescription(fmu)  # fails early on a missing FMU
     resolved = desc.resolve(turbine_params or {})  # unknown names and bad values, with the list of valid ones
-    tau = float(resolved.get("tau", desc.start_value("tau")))
+    tau = tau_of(desc, resolved)
     check_step(step, tau, f"mosaik step of {step:g} s" if isinstance(step, (int, float)) else f"mosaik step {step!r}")
     # The record must hold every interval the run reaches (mosaik would find out only at its end).
     steps, _ = check_hours("--hours", hours, float(step), tau, len(rec), record)
@@ -212,70 +216,26 @@ def run_scenario(
     return summary
 
 
-def plot(df, path: Path, bus: str, title: str = "") -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = df["time_s"] / 3600.0
-    fig, ax = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
-    ax[0].step(t, df["turbine_net_kw"], where="post", color="tab:blue")
-    ax[0].axhline(0, color="0.6", lw=0.6)
-    ax[0].set_ylabel("turbine net\npower (kW)")
-    ax[1].step(t, df["turbine_altitude_m"], where="post", color="tab:green")
-    ax[1].set_ylabel("altitude (m)")
-    ax[2].plot(t, df["bus_vm_pu"], color="tab:red")
-    ax[2].set_ylabel(f"voltage at\n{bus} (p.u.)")
-    ax[3].plot(t, df["feeder_import_mw"] * 1000.0, color="tab:purple", label="import from upstream grid")
-    ax[3].plot(t, df["households_mw"] * 1000.0, color="0.5", lw=0.8, ls="--", label="household load")
-    ax[3].axhline(0, color="0.6", lw=0.6)
-    ax[3].set_ylabel("feeder (kW)")
-    ax[3].legend(loc="upper right", fontsize=8)
-    ax[3].set_xlabel(f"hours since {df['time_utc'].iloc[0]}")
-    if title:
-        fig.suptitle(f"AweTurbine on the CIGRE LV feeder: {title}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def print_summary(s: dict, out: Path) -> None:
-    """The lines both example scenarios (mosaik, HELICS) end with: energies,
-    the bus voltage range and the files written."""
-    print(f"turbine energy {s['turbine_energy_kwh']:.3f} kWh, seen by the grid {s['grid_energy_kwh']:.3f} kWh")
-    print(f"voltage at {s['bus']}: {s['min_bus_vm_pu']:.4f} .. {s['max_bus_vm_pu']:.4f} p.u.")
-    figure = f", {s['figure']}" if s.get("figure") else ""
-    print(f"wrote {out / 'results.csv'}, {out / 'summary.json'}{figure}")
-
-
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m awe_mosaik.scenario", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", default="out/grid", help="output directory [out/grid]")
-    ap.add_argument("--hours", type=float, default=48.0, help="simulated hours from the record's start [48]")
-    ap.add_argument("--step", type=int, default=300, help="mosaik step (s) of every simulator [300]")
-    ap.add_argument("--bus", default="Bus R14", help="name of the CIGRE LV bus of the turbine [Bus R14]")
+    ap = argparse.ArgumentParser(prog="python -m awe_grid.mosaik.scenario", description=__doc__.split("\n\n")[0])
+    add_run_options(ap, "out/grid", int, 300, "mosaik step (s) of every simulator")
     ap.add_argument(
         "--controller", default="expected_energy", choices=["expected_energy", "trajectory", "auto"],
         help="the FMU's internal controller [expected_energy], the altitudes of `awe run` (trajectory), "
         "or auto: internal if the FMU has it",
     )
-    ap.add_argument("--record", default=None, help="wind record (wide CSV) [$AWE_RECORD or planner/data/default_record.csv]")
-    ap.add_argument("--fmu", default=None, help="AweTurbine.fmu [$AWE_FMU or target/fmu/AweTurbine.fmu]")
+    add_input_options(ap)
     ap.add_argument("--awe", default=None, help="awe binary, for --controller trajectory [$AWE_BIN or target/release/awe]")
     ap.add_argument("--no-figure", action="store_true")
     a = ap.parse_args(argv)
-    try:
-        s = run_scenario(
+    return scenario_main(
+        lambda: run_scenario(
             out=a.out, hours=a.hours, step=a.step, bus=a.bus, controller=a.controller,
             record=a.record, fmu=a.fmu, awe_bin=a.awe, figure=not a.no_figure,
-        )  # fmt: skip
-    except ConfigError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    print(f"controller: {s['controller_note']}")
-    print_summary(s, Path(a.out))
-    return 0
+        ),
+        lambda s: f"controller: {s['controller_note']}",
+        a.out,
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

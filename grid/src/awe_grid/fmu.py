@@ -17,18 +17,17 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
+from awe.files import MAX_FMU_BYTES
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from . import fmilog
+from .errors import ConfigError
 from .paths import default_fmu_path
+from .settings import check_input_file
 
 #: Number of gates of the FMU's wind inputs (``wind[1]..wind[18]``).
 GATES = 18
-
-
-class ConfigError(ValueError):
-    """A configuration error found before the simulation starts."""
 
 
 @dataclass(frozen=True)
@@ -55,10 +54,6 @@ class FmuDescription:
     """
 
     def __init__(self, path: str | os.PathLike[str] | None = None):
-        from awe.files import MAX_FMU_BYTES
-
-        from .config import check_input_file  # the shared checks (which import this module)
-
         path = Path(path) if path is not None else default_fmu_path()
         if not path.exists():
             raise ConfigError(
@@ -215,7 +210,7 @@ class TurbineInstance:
     """One running FMU instance: parameters set, initialized, stepped.
 
     Its FMU messages go to :attr:`log` through the process-wide logger of
-    :mod:`awe_mosaik.fmilog`, by instance name: ``name``, or ``name#2``, ...
+    :mod:`awe_grid.fmilog`, by instance name: ``name``, or ``name#2``, ...
     when another live instance in this process already uses ``name``
     (:attr:`instance_name` is the one in use)."""
 

@@ -1,17 +1,13 @@
-"""Turbine configuration and run settings shared by every co-simulation
-adapter of the FMU.
+"""The run settings both example scenarios check before anything starts.
 
-The mosaik simulator (:mod:`awe_mosaik.simulator`) and the HELICS turbine
-federate (:mod:`awe_helics.turbine`) configure the FMU the same way: the wind
-record's gate heights become ``gate_height``, the forecast's Sigma is
-estimated from the record as ``awe run`` does unless given, and the
-co-simulation's communication step must divide the FMU's planning interval
-``tau``. The two example scenarios check their settings the same way before
-anything starts: the step (:func:`check_step`), the simulated hours against
-the step and the record's length (:func:`check_hours`), the input files
+The mosaik scenario (:mod:`awe_grid.mosaik.scenario`) and the HELICS
+federation (:mod:`awe_grid.helics.federation`) check their settings the same
+way: the step (:func:`check_step`), the simulated hours against the step and
+the record's length (:func:`check_hours`), the input files
 (:func:`check_input_file`), the output directory (:func:`check_out_dir`) and
 a wall-clock limit (:func:`check_timeout`). Written once here so that both
 worlds refuse and accept the same configurations, with the same messages.
+The FMU and the wind record check their files here too.
 """
 
 from __future__ import annotations
@@ -19,68 +15,11 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from awe.files import FileTooLarge, NotRegularFile, check_regular
 
-from .fmu import GATES, ConfigError, FmuDescription
-from .record import Record, estimate_sigma
-
-#: The forecast's covariance parameters, estimated from the record unless given.
-SIGMA_PARAMS = ("sigma_hh", "sigma_ht", "sigma_tt")
-
-
-def turbine_scalars(desc: FmuDescription, params: Mapping[str, Any], record: Record | None) -> dict[str, Any]:
-    """Validates FMU parameters and expands them to the FMU's scalar names.
-
-    Parameters
-    ----------
-    desc
-        The FMU's model description.
-    params
-        FMU parameters by model-description name (see
-        :meth:`FmuDescription.resolve`); no ``gate_height`` when ``record`` is
-        given.
-    record
-        The wind record that drives the turbine, or None. Its gate heights
-        become ``gate_height``; without ``sigma_*`` parameters the forecast's
-        Sigma is estimated from the whole record over its operating gates
-        (``h_min`` .. ``h_max``), as ``awe run`` does for the record it is given.
-
-    Returns
-    -------
-    dict
-        Scalar variable name -> value, ready for :class:`TurbineInstance`.
-
-    Raises
-    ------
-    ConfigError
-        Unknown names, values out of bounds, a record without the FMU's 18
-        gates or a record together with ``gate_height``.
-    """
-    fmu_params = dict(params)
-    if record is not None:
-        if len(record.heights_m) != GATES:
-            raise ConfigError(
-                f"wind record {record.path} has {len(record.heights_m)} gates; the FMU has {GATES} wind inputs"
-            )
-        if "gate_height" in fmu_params or any(k.startswith("gate_height[") for k in fmu_params):
-            raise ConfigError("give either 'record' (its gate heights are used) or 'gate_height', not both")
-        fmu_params["gate_height"] = [float(h) for h in record.heights_m]
-    scalars = desc.resolve(fmu_params)
-    if record is not None and not any(k in scalars for k in SIGMA_PARAMS):
-        start = desc.start_value
-        h_lo = float(scalars.get("h_min", start("h_min")))
-        h_hi = float(scalars.get("h_max", start("h_max")))
-        sigma = estimate_sigma(record, h_lo, h_hi)
-        scalars.update(desc.resolve(dict(zip(SIGMA_PARAMS, sigma))))
-    return scalars
-
-
-def tau_of(desc: FmuDescription, scalars: Mapping[str, Any]) -> float:
-    """The planning interval ``tau`` (s) of a configured turbine."""
-    return float(scalars.get("tau", desc.start_value("tau")))
-
+from .errors import ConfigError
 
 #: The shortest communication step (s) of either world: the FMU's shortest
 #: planning interval is 1 s (``planner::config::limits::TAU_S``), and a finer
