@@ -5,8 +5,10 @@ two faces (mosaik, HELICS), which import the core and never each other; and
 no source file over about 700 lines that does not say at its top why it is
 one file."""
 
+import ast
 import functools
 import importlib.util
+import json
 import subprocess
 import sys
 import textwrap
@@ -209,7 +211,7 @@ def test_the_grid_core_imports_no_face_and_the_faces_not_each_other():
     assert not wrong, "imports against the layers:\n" + "\n".join(wrong)
 
 
-@pytest.mark.parametrize("face", (None,) + FACES)
+@pytest.mark.parametrize("face", (None,) + FACES, ids=("core",) + FACES)
 def test_importing_a_grid_layer_loads_no_other_face(face):
     # The same from the interpreter's side: every module of the core (and of
     # `face`) imported, and no module of another face, nor that face's
@@ -226,7 +228,7 @@ def test_importing_a_grid_layer_loads_no_other_face(face):
         """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    loaded = set(__import__("json").loads(done.stdout))
+    loaded = set(json.loads(done.stdout))
     assert set(names) <= loaded
     for other in others:
         assert not any(m == f"awe_grid.{other}" or m.startswith(f"awe_grid.{other}.") for m in loaded), other
@@ -251,14 +253,29 @@ def opening_comment(text):
     return "\n".join(lines)
 
 
-def test_long_files_say_why_they_are_one_file():
-    files = list(rust_sources())
-    assert len(files) > 50, "the crates' sources were not found"
+def unexplained_long_files(files, opening):
+    """The files over LONG_LINES lines whose opening (`opening(text)`) does
+    not say why each is one file, with their line counts."""
     long = []
     for f in files:
         text = f.read_text(encoding="utf-8")
-        if text.count("\n") > LONG_LINES and "one file" not in opening_comment(text).lower():
+        if text.count("\n") > LONG_LINES and "one file" not in opening(text).lower():
             long.append(f"{f.relative_to(ROOT)}: {text.count(chr(10))} lines")
+    return long
+
+
+def test_long_files_say_why_they_are_one_file():
+    files = list(rust_sources())
+    assert len(files) > 50, "the crates' sources were not found"
+    long = unexplained_long_files(files, opening_comment)
+    assert not long, "over %d lines without saying why it is one file:\n%s" % (LONG_LINES, "\n".join(long))
+
+
+def test_long_grid_modules_say_why_they_are_one_file():
+    files = sorted(GRID.rglob("*.py"))
+    assert len(files) > 15, "the grid package's sources were not found"
+    # a Python module's opening is its docstring
+    long = unexplained_long_files(files, lambda text: ast.get_docstring(ast.parse(text)) or "")
     assert not long, "over %d lines without saying why it is one file:\n%s" % (LONG_LINES, "\n".join(long))
 
 
