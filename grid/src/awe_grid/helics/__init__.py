@@ -1,4 +1,4 @@
-"""awe-helics: the AweTurbine FMU in a HELICS federation.
+"""The HELICS face of awe-grid: the AweTurbine FMU in a HELICS federation.
 
 Three value federates around ``helics_broker``: :mod:`awe_grid.helics.wind`
 replays a wind record, :mod:`awe_grid.helics.turbine` runs the FMU (over fmpy,
