@@ -34,6 +34,7 @@ pub fn table(r: &CompareReport) -> String {
             r.solve_ms_p99
         );
     }
+    s.push_str(&crate::cap::compare_line(r));
     for note in &r.skipped {
         let _ = writeln!(s, "skipped: {note}");
     }

@@ -244,6 +244,7 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
             writeln!(s, "<tr><td>{}</td><td class=n>{alt}</td>{}</tr>", escape(&name.replace('_', " ")), run_cells(v));
     }
     s.push_str("</table></div>\n");
+    s.push_str(&crate::cap::html(r));
 
     s.push_str("<h2 id=findings>Findings</h2>\n");
     if let Some(why) = &r.evaluation.bootstrap.ci95_reason {

@@ -6,6 +6,7 @@
 //! it and writes, so that the FMU links the science without any of this.
 
 pub mod args;
+pub mod cap;
 pub mod compare;
 pub mod config_file;
 pub mod figures;

@@ -6,6 +6,7 @@
 //! library and the output modules of this crate.
 
 use crate::args::{check_finite, check_finite_text, format_time, CliError, EvalArgs, Loaded, ParamArgs, RecordArgs};
+use crate::cap::CapArgs;
 use crate::files::ReportError;
 use crate::{compare as compare_out, scale as scale_out, study as study_out};
 use clap::{CommandFactory, Parser, Subcommand};
@@ -60,6 +61,8 @@ enum Command {
         threads: u8,
         #[command(flatten)]
         eval: EvalArgs,
+        #[command(flatten)]
+        cap: CapArgs,
     },
     /// One scenario or baseline over the record, with its per-interval trajectory.
     Run {
@@ -86,6 +89,12 @@ enum Command {
         trajectory: Option<PathBuf>,
         #[command(flatten)]
         eval: EvalArgs,
+        #[command(flatten)]
+        cap: CapArgs,
+        /// Under an export limit, plan as if there were none (the cap-blind
+        /// controller of METHOD.md 14), the cap still curtailing what is flown.
+        #[arg(long, requires = "export")]
+        cap_blind: bool,
     },
     /// DP against the convex planners over one season: power, agreement, objective gap, solve time.
     Compare {
@@ -114,6 +123,12 @@ enum Command {
         planners: Vec<PlannerKind>,
         #[command(flatten)]
         eval: EvalArgs,
+        #[command(flatten)]
+        cap: CapArgs,
+        /// Under an export limit, plan as if there were none (the cap-blind
+        /// controller of METHOD.md 14), the cap still curtailing what is flown.
+        #[arg(long, requires = "export")]
+        cap_blind: bool,
     },
     /// Per-epoch solve time of each planner as the gates get finer and the horizon longer.
     Scale {
@@ -298,8 +313,19 @@ pub enum Error {
 
 /// Every kind [`Error::kind`] (and a usage error of the argument parser)
 /// gives in `--json` output.
-pub const ERROR_KINDS: [&str; 10] =
-    ["usage", "record", "parameter", "config_file", "power_table", "option", "limit", "solver", "non_finite", "output"];
+pub const ERROR_KINDS: [&str; 11] = [
+    "usage",
+    "record",
+    "parameter",
+    "config_file",
+    "power_table",
+    "export_limit",
+    "option",
+    "limit",
+    "solver",
+    "non_finite",
+    "output",
+];
 
 impl Error {
     /// The error's kind in `--json` output, one of [`ERROR_KINDS`].
@@ -312,6 +338,7 @@ impl Error {
             Error::Cli(CliError::NonFinite { .. }) => "non_finite",
             Error::Run(RunError::Option { .. }) | Error::Name(_) => "option",
             Error::Run(RunError::Limit { .. }) => "limit",
+            Error::Run(RunError::ExportLimit { .. }) => "export_limit",
             // The program runs in no cancellation scope: a `Cancelled` (a
             // solver's error) cannot happen here.
             Error::Run(RunError::Solve(_)) => "solver",
@@ -333,21 +360,25 @@ impl Command {
 
 fn dispatch(command: Command, say: Say) -> Result<(), Error> {
     match command {
-        Command::Study { record, params, out, json, alphas, threads, eval } => {
+        Command::Study { record, params, out, json, alphas, threads, eval, cap } => {
             let p = params_of(&params)?;
             let eval = eval.evaluation()?;
             let loaded = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas)?;
+            let limit = cap.limit(&loaded.record)?;
             let epochs = eval.prepare(&loaded.record, &p)?.test.intervals().saturating_sub(1);
-            let bar = say.progress(3 * epochs, "study");
+            // Under an export limit every run is flown twice (cap-aware and -blind).
+            let ways = if limit.is_none() { 1 } else { 2 };
+            let bar = say.progress(ways * 3 * epochs, "study");
             let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-            let report = study::run_evaluated(
+            let report = study::run_capped(
                 &loaded.record,
                 loaded.sha256.clone(),
                 &p,
                 &alphas,
                 params.planner,
                 &eval,
+                &limit,
                 &execution,
             )?;
             bar.finish_and_clear();
@@ -366,7 +397,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             say.note(&format!("study wall time: {:.2} s", report.wall_time_s));
             Ok(())
         }
-        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval } => {
+        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval, cap, cap_blind } => {
             let p = params_of(&params)?;
             let eval = eval.evaluation()?;
             let rec = load(&record, &p)?.record;
@@ -378,7 +409,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                     planner: params.planner,
                 },
             };
-            let setup = eval.prepare(&rec, &p)?;
+            let setup = eval.prepare(&rec, &p)?.with_export_limit(cap.limit(&rec)?, cap_blind)?;
             let bar = say.progress(setup.test.intervals().saturating_sub(1), "run");
             let out = evaluation::run_prepared(&setup, subject, &|| bar.inc(1))?;
             bar.finish_and_clear();
@@ -391,15 +422,18 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             } else {
                 String::new()
             };
+            let cut = m.p1_curtailed_kw.map_or(String::new(), |c| format!(", curtailed {c:.4}"));
             let line = format!(
-                "{label}: mean net power {:.4} kW{ci} (p1 {:.4}, p2 {:.4}, p3 {:.4}), ratio {}, travel {:.2} km, {} moves{part}",
+                "{label}: mean net power {:.4} kW{ci} (p1 {:.4}, p2 {:.4}, p3 {:.4}{cut}), ratio {}, travel {:.2} km, {} moves{part}",
                 m.mean_power_kw, m.p1_kw, m.p2_kw, m.p3_kw, study_out::ratio(m.ratio), m.travel_km, m.moves
             );
+            let limit = setup.test_limit();
             let csv = trajectory.as_ref().map(|_| {
-                let mut s = String::from("k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw\n");
+                let mut s = String::from("k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw");
+                s.push_str(if t.curtailed.is_some() { ",cap_kw,p1_curtailed_kw\n" } else { "\n" });
                 for (k, (&g, pw)) in t.gates.iter().zip(&t.power).enumerate() {
                     s.push_str(&format!(
-                        "{k},{},{},{},{},{},{},{},{}\n",
+                        "{k},{},{},{},{},{},{},{},{}",
                         format_time(rec.times_s[out.first + k]),
                         out.heights_m[g],
                         t.moves_km[k],
@@ -409,6 +443,13 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                         pw.p3,
                         pw.net()
                     ));
+                    if let Some(cut) = &t.curtailed {
+                        // No cap: an empty field (the file carries no infinity).
+                        let c = limit.at(k);
+                        let c = if c.is_finite() { c.to_string() } else { String::new() };
+                        s.push_str(&format!(",{c},{}", cut[k]));
+                    }
+                    s.push('\n');
                 }
                 s
             });
@@ -422,7 +463,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval } => {
+        Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval, cap, cap_blind } => {
             let p = params_for_all_planners(&params)?;
             let eval = eval.evaluation()?;
             let rec = load(&record, &p)?.record;
@@ -431,7 +472,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };
-            let report = compare::compare_evaluated(&rec, &p, &options, &eval)?;
+            let report = compare::compare_capped(&rec, &p, &options, &eval, &cap.limit(&rec)?, cap_blind)?;
             let table = compare_out::table(&report);
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;

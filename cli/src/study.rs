@@ -84,6 +84,7 @@ pub fn table(r: &StudyReport) -> String {
         };
         let _ = writeln!(s, "  [{}] {}\n         {}; {judged}", f.verdict, f.claim, f.measured);
     }
+    s.push_str(&crate::cap::table(r));
     s
 }
 
@@ -109,15 +110,18 @@ fn interval(ci: Option<[f64; 2]>, digits: usize) -> String {
     ci.map_or(String::new(), |[lo, hi]| format!("[{lo:.digits$}, {hi:.digits$}]"))
 }
 
-/// One CSV row per scenario and baseline.
+/// One CSV row per scenario and baseline; under an export limit also one
+/// per cap-blind scenario, and a last column of the curtailed power.
 pub fn csv(r: &StudyReport) -> String {
+    let capped = r.export_limit.is_some();
     let mut s = String::from(
-        "kind,sensor,objective,alpha,altitude_m,mean_power_kw,p1_kw,p2_kw,p3_kw,ratio,travel_km,moves,ci_lo,ci_hi\n",
+        "kind,sensor,objective,alpha,altitude_m,mean_power_kw,p1_kw,p2_kw,p3_kw,ratio,travel_km,moves,ci_lo,ci_hi",
     );
+    s.push_str(if capped { ",p1_curtailed_kw\n" } else { "\n" });
     type Row<'a> = (&'a str, &'a str, &'a str, Option<f64>, Option<f64>, &'a Metrics, Option<[f64; 2]>);
     let mut row = |(kind, sensor, obj, alpha, alt, m, ci): Row<'_>| {
         let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
-        let _ = writeln!(
+        let _ = write!(
             s,
             "{kind},{sensor},{obj},{},{},{},{},{},{},{},{},{},{},{}",
             o(alpha),
@@ -132,9 +136,16 @@ pub fn csv(r: &StudyReport) -> String {
             o(ci.map(|c| c[0])),
             o(ci.map(|c| c[1]))
         );
+        if capped {
+            let _ = write!(s, ",{}", o(m.p1_curtailed_kw));
+        }
+        s.push('\n');
     };
     for sc in &r.scenarios {
         row(("scenario", sc.sensor.name(), sc.objective, sc.alpha, None, &sc.metrics, sc.ci95));
+    }
+    for sc in &r.cap_blind_scenarios {
+        row(("cap_blind_scenario", sc.sensor.name(), sc.objective, sc.alpha, None, &sc.metrics, sc.ci95));
     }
     for (name, b) in baselines(r) {
         row(("baseline", "", name, None, b.altitude_m, &b.metrics, b.ci95));

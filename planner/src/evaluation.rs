@@ -11,6 +11,7 @@
 //! epoch of [`crate::sim::Policy`].
 
 use crate::bootstrap::{self, Bootstrap};
+use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
 use crate::forecast::{ForecastKind, Sigma, SigmaSums};
 use crate::grid::Grid;
@@ -141,6 +142,11 @@ pub struct Setup {
     pub bootstrap: Option<Bootstrap>,
     /// Resamples asked for.
     pub resamples: usize,
+    /// The export limit over the whole record (METHOD.md 14; none unless
+    /// [`Setup::with_export_limit`] sets one).
+    pub export_limit: ExportLimit,
+    /// Whether the controllers plan cap-blind (METHOD.md 14).
+    pub cap_blind: bool,
 }
 
 /// `S = round(D * 86400 / tau)`, halves up.
@@ -266,11 +272,31 @@ impl Evaluation {
             forecast: self.forecast,
             bootstrap,
             resamples: self.bootstrap,
+            export_limit: ExportLimit::None,
+            cap_blind: false,
         })
     }
 }
 
 impl Setup {
+    /// The same runs under the export limit `limit` over the whole record
+    /// (METHOD.md 14; a series needs one cap per record interval, and the
+    /// test part uses its own rows), the controllers planning with it or,
+    /// `blind`, as if there were none. The default, no limit, keeps every
+    /// run as it is.
+    pub fn with_export_limit(mut self, limit: ExportLimit, blind: bool) -> Result<Setup, RunError> {
+        limit.fits(self.wind.intervals())?;
+        self.export_limit = limit;
+        self.cap_blind = blind;
+        Ok(self)
+    }
+
+    /// The export limit over the evaluated part (its interval 0 is the
+    /// part's first).
+    pub fn test_limit(&self) -> ExportLimit {
+        self.export_limit.part(self.first)
+    }
+
     /// Whether the record is split into training and test parts.
     pub fn split(&self) -> bool {
         self.train_days.is_some()
@@ -316,7 +342,8 @@ impl Setup {
     pub fn policy(&self, sensor: Sensor, objective: Objective, planner: PlannerKind) -> Result<Policy, ConfigError> {
         self.check_season_work(planner)?;
         Ok(Policy::new(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner)?
-            .with_forecast(self.forecast))
+            .with_forecast(self.forecast)
+            .with_export_limit(self.test_limit(), self.cap_blind))
     }
 
     /// Refuses a season of `planner` over the evaluated part beyond
@@ -349,11 +376,18 @@ impl Setup {
         keep: usize,
     ) -> Result<Vec<Tally>, SolveError> {
         let boot = self.bootstrap.as_ref();
-        let mut tallies: Vec<Tally> = policies.iter().map(|_| Tally::new(self.grid.start(), boot, keep)).collect();
+        let mut tallies: Vec<Tally> = policies.iter().map(|_| self.tally(keep)).collect();
         sim::season_flown_unobserved(policies, &self.test, self.schedule(), tick, &mut |run, _, gate| {
             tallies[run].fly(&self.params, &self.grid, &self.test, boot, gate)
         })?;
         Ok(tallies)
+    }
+
+    /// A run's [`Tally`] over the evaluated part: block sums for this
+    /// evaluation's bootstrap, the first `keep` gates, flown under the
+    /// export limit.
+    pub fn tally(&self, keep: usize) -> Tally {
+        Tally::new(self.grid.start(), self.bootstrap.as_ref(), keep).capped(self.test_limit())
     }
 
     /// Runs one policy over the evaluated part, showing every epoch to `observe`.
@@ -367,13 +401,13 @@ impl Setup {
 
     /// The omniscient optimum over the evaluated part (from `a_{S-1} = h_start`).
     pub fn omniscient(&self) -> Trajectory {
-        sim::omniscient(&self.params, &self.grid, &self.test)
+        sim::omniscient_capped(&self.params, &self.grid, &self.test, &self.test_limit())
     }
 
     /// Section 7's fixed best (`best`) or worst altitude chosen on the
     /// evaluated part itself (hindsight), with its gate.
     pub fn fixed_hindsight(&self, best: bool) -> (usize, Trajectory) {
-        sim::fixed(&self.params, &self.grid, &self.test, best)
+        sim::fixed_capped(&self.params, &self.grid, &self.test, &self.test_limit(), best)
     }
 
     /// Section 11.1's fixed trained best or worst: the gate chosen on the
@@ -383,8 +417,9 @@ impl Setup {
             return None;
         }
         let train = Wind { x: self.wind.x[..self.first * self.wind.n].to_vec(), n: self.wind.n };
-        let gate = sim::fixed_gate(&self.params, &self.grid, &train, best);
-        Some((gate, sim::fixed_at(&self.params, &self.grid, &self.test, gate)))
+        // The training part's caps are the record's first rows.
+        let gate = sim::fixed_gate_capped(&self.params, &self.grid, &train, &self.export_limit, best);
+        Some((gate, sim::fixed_at_capped(&self.params, &self.grid, &self.test, &self.test_limit(), gate)))
     }
 
     /// The 95 % interval of a run's mean net power over the evaluated part.
@@ -511,7 +546,9 @@ pub fn run_prepared(setup: &Setup, subject: Subject, tick: &(dyn Fn() + Sync)) -
         Subject::Controller { sensor, objective, planner } => {
             objective.validate()?;
             let policy = setup.policy(sensor, objective, planner)?;
-            (format!("{sensor} {objective}"), setup.simulate_many(std::slice::from_ref(&policy), tick)?.remove(0), None)
+            let blind = if setup.cap_blind && !setup.export_limit.is_none() { " cap-blind" } else { "" };
+            let label = format!("{sensor} {objective}{blind}");
+            (label, setup.simulate_many(std::slice::from_ref(&policy), tick)?.remove(0), None)
         }
     };
     Ok(RunOutcome {

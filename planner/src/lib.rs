@@ -4,6 +4,7 @@
 //! their limits ([`limits`]), numbers in messages ([`num`]), the reading of
 //! text files ([`text`]), wind records ([`record`]), the plant's power model
 //! ([`power`]) and its power under a set of parameters ([`plant`]), the
+//! export limit of the grid ([`cap`]), the
 //! operating gates ([`grid`]), sensor configurations ([`sensor`]), the
 //! persistence forecast ([`forecast`]), the control objectives
 //! ([`objective`]), the horizon solvers ([`solve`]), the planning epoch and
@@ -19,6 +20,7 @@
 
 pub mod bootstrap;
 pub mod cancel;
+pub mod cap;
 pub mod compare;
 pub mod config;
 pub mod evaluation;

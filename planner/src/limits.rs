@@ -67,6 +67,9 @@ pub const MAX_RECORD_VALUES: usize = 4_000_000;
 /// Largest record file (bytes), checked while reading, so a device or a
 /// runaway file is refused instead of read into memory.
 pub const MAX_RECORD_BYTES: u64 = 256 * 1024 * 1024;
+/// Largest export limit series file (bytes): one `time,cap_kw` row per
+/// record interval, up to [`MAX_INTERVALS`] rows of about 30 bytes.
+pub const MAX_CAP_BYTES: u64 = 64 * 1024 * 1024;
 /// Largest parameter file (bytes).
 pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
 /// Largest magnitude of a record time (s since 1970-01-01 UTC, or since

@@ -6,7 +6,7 @@
 //! value, and the power a model gives under them is computed here.
 
 use crate::config::Params;
-use crate::power::{power_at_hold, Generation, Power, PowerModel};
+use crate::power::{cap_p1, net_at_hold, power_at_hold, Generation, Power, PowerModel};
 
 /// The generated power of `params`' model at height `h_m` (m).
 #[inline]
@@ -30,6 +30,25 @@ pub fn power_parts(params: &Params, u_km: f64, v: f64, h_m: f64) -> Power {
 #[inline]
 pub fn power(params: &Params, u_km: f64, v: f64, h_m: f64) -> f64 {
     power_at_hold(&generation(params, h_m), params.k2 + params.k3 * u_km.abs(), v)
+}
+
+/// The three parts of section 14's capped power `p(u, v, h) = min(P_gen,
+/// c) - k2 v^2 - k3 v^2 |u|` under the cap `c` (kW; `+inf` for none), with
+/// `p1 = min(P_gen, c)`, and the curtailed part `P_gen - p1`. With no cap
+/// the parts are [`power_parts`]' and the curtailed part is 0.
+#[inline]
+pub fn capped_parts(params: &Params, u_km: f64, v: f64, h_m: f64, c: f64) -> (Power, f64) {
+    let mut p = power_parts(params, u_km, v, h_m);
+    let gen = p.p1;
+    p.p1 = cap_p1(gen, c);
+    (p, gen - p.p1)
+}
+
+/// Net power under the cap `c` (kW; `+inf` for none): [`power`] with
+/// `p1 = min(P_gen, c)`, the same bits as [`power`] with no cap.
+#[inline]
+pub fn capped_power(params: &Params, u_km: f64, v: f64, h_m: f64, c: f64) -> f64 {
+    net_at_hold(cap_p1(generation(params, h_m).p1(v), c), params.k2 + params.k3 * u_km.abs(), v)
 }
 
 #[cfg(test)]

@@ -14,6 +14,13 @@ pub enum RunError {
     /// A planner failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The export limit is invalid or does not fit the record (METHOD.md 14).
+    #[error(transparent)]
+    ExportLimit {
+        /// Why.
+        #[from]
+        source: crate::cap::CapError,
+    },
     /// An option of the run itself is out of range.
     #[error("option `{name}` = {value}: expected {expected}")]
     Option {

@@ -6,6 +6,7 @@
 //! largest relative objective gap to DP (the flow LP: solver tolerance; the
 //! continuous relaxation: its bound gap) and the solve time per epoch.
 
+use crate::cap::{ExportLimit, ExportLimitInfo};
 use crate::config::Params;
 use crate::evaluation::{Evaluation, EvaluationInfo};
 use crate::objective::Objective;
@@ -49,6 +50,10 @@ pub struct CompareRow {
     pub mean_power_kw: f64,
     /// Mean net power / omniscient mean net power.
     pub ratio: Option<f64>,
+    /// Under an export limit (METHOD.md 14), the mean curtailed power (kW);
+    /// absent without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p1_curtailed_kw: Option<f64>,
     /// Decision epochs.
     pub epochs: usize,
     /// Epochs where the planner's first move differs from DP's.
@@ -88,6 +93,13 @@ pub struct CompareReport {
     pub evaluation: Option<EvaluationInfo>,
     /// Omniscient mean net power (kW).
     pub omniscient_kw: f64,
+    /// The export limit the loops flew under (METHOD.md 14), and whether
+    /// they planned cap-blind; absent without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub export_limit: Option<ExportLimitInfo>,
+    /// Whether the loops planned cap-blind (METHOD.md 14); absent unless so.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub cap_blind: bool,
     /// One row per sensor and planner.
     pub rows: Vec<CompareRow>,
     /// Planner/objective pairs left out, with the reason.
@@ -110,10 +122,25 @@ pub fn compare_evaluated(
     options: &CompareOptions,
     evaluation: &Evaluation,
 ) -> Result<CompareReport, RunError> {
+    compare_capped(record, params, options, evaluation, &ExportLimit::None, false)
+}
+
+/// As [`compare_evaluated`], under the export limit `limit` over the whole
+/// record (METHOD.md 14): every closed loop and the omniscient optimum fly
+/// under the cap, the planners planning with it or, `blind`, without.
+pub fn compare_capped(
+    record: &Record,
+    params: &Params,
+    options: &CompareOptions,
+    evaluation: &Evaluation,
+    limit: &ExportLimit,
+    blind: bool,
+) -> Result<CompareReport, RunError> {
     options.objective.validate()?;
     // One resampled series per closed loop, and the omniscient optimum.
-    let setup =
-        evaluation.prepare_resampled(record, params, &|_| options.sensors.len() * options.planners.len() + 1)?;
+    let setup = evaluation
+        .prepare_resampled(record, params, &|_| options.sensors.len() * options.planners.len() + 1)?
+        .with_export_limit(limit.clone(), blind)?;
     let grid = &setup.grid;
     let omni = setup.omniscient().mean_power_kw();
     let k_count = setup.test.intervals();
@@ -152,6 +179,7 @@ pub fn compare_evaluated(
                 planner: kind.to_string(),
                 mean_power_kw: metrics.mean_power_kw,
                 ratio: metrics.ratio,
+                p1_curtailed_kw: metrics.p1_curtailed_kw,
                 epochs: k_count.saturating_sub(1),
                 first_move_differs: differs,
                 max_rel_gap: gap,
@@ -171,6 +199,8 @@ pub fn compare_evaluated(
         power: params.power.info(),
         evaluation: Some(setup.info()),
         omniscient_kw: omni,
+        export_limit: setup.test_limit().info(),
+        cap_blind: blind && !limit.is_none(),
         rows,
         skipped,
     })

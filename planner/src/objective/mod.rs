@@ -11,7 +11,7 @@ use crate::forecast::Forecast;
 use crate::grid::Grid;
 use crate::names::NameError;
 use crate::plant::generation;
-use crate::power::{net_at_hold, paper_p1, power_at_hold};
+use crate::power::{cap_p1, net_at_hold, paper_p1};
 use serde::{Deserialize, Serialize};
 use std::cell::{OnceCell, RefCell};
 use std::fmt;
@@ -160,7 +160,10 @@ impl StageRewards {
 /// epoch to bound its memory.
 #[derive(Debug, Default)]
 pub struct PowerCache {
-    map: BitsMap<(u64, u64, u64, u64), Rc<[f64]>>,
+    /// By `(mu, sigma, |u|, height, cap)`: the cap of the evaluator's
+    /// epoch too (METHOD.md 14), so that no sorted powers of one cap are
+    /// read under another.
+    map: BitsMap<(u64, u64, u64, u64, u64), Rc<[f64]>>,
 }
 
 impl PowerCache {
@@ -205,6 +208,9 @@ pub struct Evaluator<'a> {
     share: bool,
     cache: Option<&'a RefCell<PowerCache>>,
     mean_cache: Option<&'a RefCell<MeanCache>>,
+    /// The export limit the horizon is planned with (kW, METHOD.md 14):
+    /// every sample's generated power is capped by it; `+inf` for none.
+    cap: f64,
 }
 
 impl<'a> Evaluator<'a> {
@@ -220,7 +226,27 @@ impl<'a> Evaluator<'a> {
             share: false,
             cache: None,
             mean_cache: None,
+            cap: f64::INFINITY,
         }
+    }
+
+    /// The same evaluator planning under the export limit `cap` (kW;
+    /// `+inf` for none, METHOD.md 14): every sample's generated power is
+    /// `min(P_gen, cap)` before an objective averages, ranks or counts it.
+    pub fn with_cap(mut self, cap: f64) -> Evaluator<'a> {
+        self.cap = cap;
+        self
+    }
+
+    /// The export limit the rewards are computed under (kW; `+inf` for none).
+    pub fn cap(&self) -> f64 {
+        self.cap
+    }
+
+    /// Whether the power is the paper's, uncapped: the form whose
+    /// monotone runs and `(mu, sigma)`-keyed sums the fast paths rely on.
+    fn plain_paper(&self) -> bool {
+        self.params.power.is_paper() && self.cap == f64::INFINITY
     }
 
     /// The same evaluator, taking and leaving its cells' sample means in
@@ -239,14 +265,15 @@ impl<'a> Evaluator<'a> {
             let mut gen = Vec::with_capacity(cells);
             let mut v2 = Vec::with_capacity(cells);
             let inv_n = 1.0 / forecast.n as f64;
-            let cache = self.mean_cache.filter(|_| params.power.is_paper());
+            let cache = self.mean_cache.filter(|_| self.plain_paper());
+            let cap = self.cap;
             for s in 1..=forecast.leads {
                 for (i, &h) in heights.iter().enumerate().take(forecast.gates) {
                     let sums = || {
                         let (mut a, mut b) = (0.0, 0.0);
                         let p1 = generation(params, h);
                         for &v in forecast.samples(s, i) {
-                            a += power_at_hold(&p1, params.k2, v);
+                            a += net_at_hold(cap_p1(p1.p1(v), cap), params.k2, v);
                             b += v * v;
                         }
                         (a, b)
@@ -320,17 +347,18 @@ impl<'a> Evaluator<'a> {
     fn powers_into(&self, s: usize, to: usize, u: f64, out: &mut Vec<f64>) {
         let hold = self.params.k2 + self.params.k3 * u;
         let samples = self.forecast.samples(s, to);
-        if self.params.power.is_paper() {
+        if self.plain_paper() {
             return paper_powers(self.params.k1, self.params.v_r, hold, samples, out);
         }
         out.clear();
-        // power_at_hold with p1(v) looked up once per forecast
+        // power_at_hold with the capped p1(v) looked up once per forecast
         let at = ((s - 1) * self.forecast.gates + to) * self.forecast.n;
         let p1 = &self.table_gens()[at..at + samples.len()];
         out.extend(p1.iter().zip(samples).map(|(&p1, &v)| net_at_hold(p1, hold, v)));
     }
 
-    /// The `gens` of a table: `P_gen` at every sample, leads x gates x samples.
+    /// The `gens` of a table or of a capped model: `min(P_gen, cap)` at
+    /// every sample, leads x gates x samples.
     fn table_gens(&self) -> &[f64] {
         self.gens.get_or_init(|| {
             let (forecast, heights) = (self.forecast, self.grid.heights_m());
@@ -338,7 +366,7 @@ impl<'a> Evaluator<'a> {
             for s in 1..=forecast.leads {
                 for (i, &h) in heights.iter().enumerate().take(forecast.gates) {
                     let gen = generation(self.params, h);
-                    out.extend(forecast.samples(s, i).iter().map(|&v| gen.p1(v)));
+                    out.extend(forecast.samples(s, i).iter().map(|&v| cap_p1(gen.p1(v), self.cap)));
                 }
             }
             out
@@ -360,10 +388,10 @@ impl<'a> Evaluator<'a> {
                 self.powers_into(s, to, u, powers);
                 let mut out: Rc<[f64]> = std::iter::repeat_n(0.0, powers.len()).collect();
                 let fresh = Rc::get_mut(&mut out).expect("a new Rc is unique");
-                if self.params.power.is_paper() {
+                if self.plain_paper() {
                     merge_monotone_runs_with(powers, fresh, merge);
                 } else {
-                    // A table's power over ascending speeds has no known runs.
+                    // A table's (or a capped) power over ascending speeds has no known runs.
                     fresh.copy_from_slice(powers);
                     fresh.sort_unstable_by(f64::total_cmp);
                 }
@@ -374,7 +402,7 @@ impl<'a> Evaluator<'a> {
                 Some(cache) => {
                     let (mu, sd) = (self.forecast.mean(s, to), self.forecast.std(s, to));
                     let h = if self.params.power.is_paper() { 0 } else { self.grid.heights_m()[to].to_bits() };
-                    let key = (mu.to_bits(), sd.to_bits(), u.to_bits(), h);
+                    let key = (mu.to_bits(), sd.to_bits(), u.to_bits(), h, self.cap.to_bits());
                     if let Some(hit) = cache.borrow().map.get(&key) {
                         return Rc::clone(hit);
                     }
@@ -478,26 +506,25 @@ impl<'a> Evaluator<'a> {
                         _ => {
                             let c = (s - 1) * classes + self.grid.flat_class(from, to).expect("reachable");
                             if memo[c].is_nan() {
-                                memo[c] =
-                                    if let (Objective::Ucb { .. }, false) = (objective, self.params.power.is_paper()) {
-                                        // A table: select the rank among the powers.
-                                        let powers = &mut scratch.0;
-                                        self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
-                                        *powers.select_nth_unstable_by(rank - 1, f64::total_cmp).1
-                                    } else if let Objective::Ucb { .. } = objective {
-                                        let u = self.grid.move_km(from, to).abs();
-                                        let v = self.forecast.samples(s, to);
-                                        let b2 = &mut below_rated[(s - 1) * gates + to];
-                                        if *b2 == usize::MAX {
-                                            *b2 = v.partition_point(|&x| x < self.params.v_r);
-                                        }
-                                        power_rank_split(self.params, v, *b2, u, rank)
-                                    } else {
-                                        let powers = &mut scratch.0;
-                                        self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
-                                        let above = powers.iter().filter(|&&p| p > p_ref).count();
-                                        ((above as f64).max(0.5) / n as f64).ln()
-                                    };
+                                memo[c] = if let (Objective::Ucb { .. }, false) = (objective, self.plain_paper()) {
+                                    // A table or a cap: select the rank among the powers.
+                                    let powers = &mut scratch.0;
+                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
+                                    *powers.select_nth_unstable_by(rank - 1, f64::total_cmp).1
+                                } else if let Objective::Ucb { .. } = objective {
+                                    let u = self.grid.move_km(from, to).abs();
+                                    let v = self.forecast.samples(s, to);
+                                    let b2 = &mut below_rated[(s - 1) * gates + to];
+                                    if *b2 == usize::MAX {
+                                        *b2 = v.partition_point(|&x| x < self.params.v_r);
+                                    }
+                                    power_rank_split(self.params, v, *b2, u, rank)
+                                } else {
+                                    let powers = &mut scratch.0;
+                                    self.powers_into(s, to, self.grid.move_km(from, to).abs(), powers);
+                                    let above = powers.iter().filter(|&&p| p > p_ref).count();
+                                    ((above as f64).max(0.5) / n as f64).ln()
+                                };
                             }
                             memo[c]
                         }

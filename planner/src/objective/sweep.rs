@@ -64,8 +64,8 @@ impl Evaluator<'_> {
     /// Fills `planes` with the UCB rewards of `ranks` (1-based, any order,
     /// repeats allowed) for horizon problems starting at any gate of
     /// `starts`. Relies on the three monotone runs of the paper's power
-    /// curve: for the paper's model only (a table's powers have no known
-    /// runs; its runs take [`Evaluator::rewards`]).
+    /// curve: for the paper's model only, uncapped (a table's or a capped
+    /// model's powers have no known runs; its runs take [`Evaluator::rewards`]).
     pub fn ucb_planes(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -89,7 +89,7 @@ impl Evaluator<'_> {
     #[inline(always)]
     fn ucb_planes_portable(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
         let (grid, forecast, params) = (self.grid, self.forecast, self.params);
-        assert!(params.power.is_paper(), "UCB planes rely on the paper's power curve");
+        assert!(self.plain_paper(), "UCB planes rely on the paper's uncapped power curve");
         let gen = Generation::Paper { k1: params.k1, v_r: params.v_r };
         let (leads, gates) = (forecast.leads, forecast.gates);
         planes.ranks.clear();

@@ -197,3 +197,15 @@ pub fn paper_p1(k1: f64, v_r: f64, v: f64) -> f64 {
 pub fn net_at_hold(p1: f64, hold: f64, v: f64) -> f64 {
     p1 - hold * v * v
 }
+
+/// The generated power under an export limit `c` (kW, METHOD.md 14):
+/// `min(p1, c)`, the one place the cap is applied. A cap of `+inf` (none)
+/// leaves `p1`'s bits as they are, and so does a NaN `p1`.
+#[inline(always)]
+pub fn cap_p1(p1: f64, c: f64) -> f64 {
+    if p1 > c {
+        c
+    } else {
+        p1
+    }
+}

@@ -23,7 +23,7 @@ mod psl;
 mod read;
 mod stats;
 pub mod synth;
-mod time;
+pub(crate) mod time;
 
 pub use crate::text::{EXCERPT_CHARS, TOKEN_CHARS};
 pub use arrays::{check_array_size, from_arrays};

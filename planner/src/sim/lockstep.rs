@@ -159,7 +159,12 @@ impl<'p> Lockstep<'p> {
             .iter()
             .map(|p| (p.persistence.kind == ForecastKind::Memory).then(|| Memory::new(p.grid.len())))
             .collect();
-        let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
+        let same = |p: &Policy| {
+            p.persistence == first.persistence
+                && p.params == first.params
+                && p.grid == *grid
+                && (p.export_limit == first.export_limit && p.cap_blind == first.cap_blind)
+        };
         let shared = policies.iter().all(same);
         Some(Lockstep {
             policies,
@@ -277,12 +282,15 @@ impl<'p> Lockstep<'p> {
             let obs = Observation { a_t: a0, readings: &ws.readings, memory, sigma: self.sigma };
             p0.persistence.forecast_observed(&obs)
         };
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means);
+        // The runs of a group share their export limit (METHOD.md 14).
+        let cap = p0.planning_cap(k);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
         let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
-        let blind = observe.is_none();
+        // (The planes rely on the uncapped power curve.)
+        let blind = observe.is_none() && cap == f64::INFINITY;
         let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
         ws.ranks.clear();
         ws.starts.clear();

@@ -26,7 +26,9 @@ pub mod policy;
 pub mod pool;
 pub mod trajectory;
 
-pub use baselines::{fixed, fixed_at, fixed_gate, omniscient};
+pub use baselines::{
+    fixed, fixed_at, fixed_at_capped, fixed_capped, fixed_gate, fixed_gate_capped, omniscient, omniscient_capped,
+};
 pub use cache::{PlanCache, SAMPLE_CACHE_MAX};
 pub use lockstep::SigmaSchedule;
 pub use mpc::{

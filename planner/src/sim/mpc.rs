@@ -104,7 +104,11 @@ fn trajectories(
 ) -> Result<Vec<Trajectory>, SolveError> {
     let mut gates: Vec<Vec<usize>> = vec![Vec::with_capacity(wind.intervals()); policies.len()];
     run(&mut |run, _, gate| gates[run].push(gate))?;
-    Ok(policies.iter().zip(gates).map(|(p, g)| Trajectory::evaluate(&p.params, &p.grid, wind, g)).collect())
+    Ok(policies
+        .iter()
+        .zip(gates)
+        .map(|(p, g)| Trajectory::evaluate_capped(&p.params, &p.grid, wind, &p.export_limit, g))
+        .collect())
 }
 
 /// The loop of [`season`], keeping only each run's last gate: `flown(run,

@@ -4,11 +4,12 @@
 //! what a sensor observes of an interval ([`mask`]).
 
 use super::cache::PlanCache;
+use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
 use crate::forecast::{Forecast, ForecastKind, Observation, Persistence, Sigma};
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, Objective, StageRewards};
-use crate::plant::power;
+use crate::plant::capped_power;
 use crate::sensor::Sensor;
 use crate::solve::{self, PlannerKind, Problem, Solution, SolveError};
 use std::time::Instant;
@@ -26,6 +27,12 @@ pub struct Policy {
     pub objective: Objective,
     /// Which horizon solver.
     pub planner: PlannerKind,
+    /// The export limit over the season flown (METHOD.md 14; none by
+    /// default): its interval `k` is the season's.
+    pub export_limit: ExportLimit,
+    /// Plan as if there were no export limit (the cap-blind variant of
+    /// METHOD.md 14), the limit still curtailing what is flown.
+    pub cap_blind: bool,
 }
 
 impl Policy {
@@ -41,7 +48,7 @@ impl Policy {
         params.validate()?;
         objective.validate()?;
         let persistence = Persistence::new(&params, sigma, sensor);
-        Ok(Policy { params, grid, persistence, objective, planner })
+        Ok(Policy { params, grid, persistence, objective, planner, export_limit: ExportLimit::None, cap_blind: false })
     }
 
     /// The same controller with section 4's forecast or 11.3's memory-aware
@@ -49,6 +56,25 @@ impl Policy {
     pub fn with_forecast(mut self, kind: ForecastKind) -> Policy {
         self.persistence = self.persistence.with_kind(kind);
         self
+    }
+
+    /// The same controller under the export limit `limit` (METHOD.md 14),
+    /// planning with it (`blind = false`: the cap of the epoch held over
+    /// the horizon) or as if there were none (`blind = true`).
+    pub fn with_export_limit(mut self, limit: ExportLimit, blind: bool) -> Policy {
+        self.export_limit = limit;
+        self.cap_blind = blind;
+        self
+    }
+
+    /// The cap the controller plans its horizon with at epoch `k` (the
+    /// one deciding interval `k`): `c_k`, or `+inf` for none or when blind.
+    pub fn planning_cap(&self, k: usize) -> f64 {
+        if self.cap_blind {
+            f64::INFINITY
+        } else {
+            self.export_limit.at(k)
+        }
     }
 
     /// The sensor configuration.
@@ -102,8 +128,9 @@ impl Policy {
 
     /// The rewards and solution of an epoch whose forecast is already
     /// evaluated (shared by runs that see the same forecast); `reading` is the
-    /// wind at `a_t`. Also returns the seconds spent on the rewards and on the
-    /// solve.
+    /// wind at `a_t`. PI's reference is the hold power at that reading
+    /// under the evaluator's cap (METHOD.md 14). Also returns the seconds
+    /// spent on the rewards and on the solve.
     pub(super) fn plan(
         &self,
         ev: &Evaluator<'_>,
@@ -112,7 +139,7 @@ impl Policy {
     ) -> Result<(StageRewards, Solution, (f64, f64)), SolveError> {
         let t0 = Instant::now();
         let h = self.grid.heights_m()[a_t];
-        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading, h), a_t);
+        let rewards = ev.rewards(&self.objective, capped_power(&self.params, 0.0, reading, h, ev.cap()), a_t);
         let t1 = Instant::now();
         let solution = solve::solve(
             self.planner,

@@ -3,9 +3,10 @@
 //! section 8 ([`Metrics`], [`ratio`]).
 
 use crate::bootstrap::Bootstrap;
+use crate::cap::ExportLimit;
 use crate::config::Params;
 use crate::grid::Grid;
-use crate::plant::power_parts;
+use crate::plant::capped_parts;
 use crate::power::Power;
 use crate::record::Wind;
 use serde::{Deserialize, Serialize};
@@ -19,24 +20,42 @@ pub struct Trajectory {
     pub moves_km: Vec<f64>,
     /// Wind at the flown gate (m/s).
     pub wind: Vec<f64>,
-    /// Power of each interval.
+    /// Power of each interval (under an export limit, `p1 = min(P_gen, c_k)`).
     pub power: Vec<Power>,
+    /// Under an export limit (METHOD.md 14), the curtailed power `P_gen -
+    /// p1` of each interval (kW); `None` without one.
+    pub curtailed: Option<Vec<f64>>,
 }
 
 impl Trajectory {
     /// Evaluates a gate sequence on the record, moving from `h_start`.
     pub fn evaluate(params: &Params, grid: &Grid, wind: &Wind, gates: Vec<usize>) -> Trajectory {
+        Trajectory::evaluate_capped(params, grid, wind, &ExportLimit::None, gates)
+    }
+
+    /// [`Trajectory::evaluate`] under the export limit `limit` (its
+    /// interval `k` that of `wind`, METHOD.md 14).
+    pub fn evaluate_capped(
+        params: &Params,
+        grid: &Grid,
+        wind: &Wind,
+        limit: &ExportLimit,
+        gates: Vec<usize>,
+    ) -> Trajectory {
         let mut prev = grid.start();
-        let (mut moves_km, mut winds, mut pw) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut moves_km, mut winds, mut pw, mut cut) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (k, &a) in gates.iter().enumerate() {
             let u = grid.move_km(prev, a);
             let v = wind.at(k, a);
             moves_km.push(u);
             winds.push(v);
-            pw.push(power_parts(params, u, v, grid.heights_m()[a]));
+            let (p, curtailed) = capped_parts(params, u, v, grid.heights_m()[a], limit.at(k));
+            pw.push(p);
+            cut.push(curtailed);
             prev = a;
         }
-        Trajectory { gates, moves_km, wind: winds, power: pw }
+        let curtailed = (!limit.is_none()).then_some(cut);
+        Trajectory { gates, moves_km, wind: winds, power: pw, curtailed }
     }
 
     /// Mean net power (kW) over all intervals.
@@ -55,6 +74,7 @@ impl Trajectory {
             p1_kw: mean(|p| p.p1),
             p2_kw: mean(|p| p.p2),
             p3_kw: mean(|p| p.p3),
+            p1_curtailed_kw: self.curtailed.as_ref().map(|c| c.iter().sum::<f64>() / k),
             ratio: ratio(mean_power_kw, omniscient_kw),
             travel_km: self.moves_km.iter().map(|u| u.abs()).sum(),
             moves: self.moves_km.iter().filter(|u| **u != 0.0).count(),
@@ -79,6 +99,9 @@ pub struct Tally {
     moved_blocks: Vec<f64>,
     head: Vec<usize>,
     keep: usize,
+    /// The export limit flown under, and the sum of the curtailed power.
+    limit: ExportLimit,
+    curtailed: f64,
 }
 
 impl Tally {
@@ -95,7 +118,16 @@ impl Tally {
             moved_blocks: vec![-0.0; blocks],
             head: Vec::with_capacity(keep),
             keep,
+            limit: ExportLimit::None,
+            curtailed: -0.0,
         }
+    }
+
+    /// The same tally of a run flown under the export limit `limit` (its
+    /// interval `k` that of the wind flown, METHOD.md 14).
+    pub fn capped(mut self, limit: ExportLimit) -> Tally {
+        self.limit = limit;
+        self
     }
 
     /// Interval `k` (the next one) flown at `gate` over `wind`, as
@@ -104,7 +136,8 @@ impl Tally {
     pub fn fly(&mut self, params: &Params, grid: &Grid, wind: &Wind, bootstrap: Option<&Bootstrap>, gate: usize) {
         let k = self.intervals;
         let u = grid.move_km(self.prev, gate);
-        let p = power_parts(params, u, wind.at(k, gate), grid.heights_m()[gate]);
+        let (p, curtailed) = capped_parts(params, u, wind.at(k, gate), grid.heights_m()[gate], self.limit.at(k));
+        self.curtailed += curtailed;
         let net = p.net();
         for (sum, x) in self.sums.iter_mut().zip([net, p.p1, p.p2, p.p3, u.abs()]) {
             *sum += x;
@@ -136,6 +169,7 @@ impl Tally {
             p1_kw: self.sums[1] / k,
             p2_kw: self.sums[2] / k,
             p3_kw: self.sums[3] / k,
+            p1_curtailed_kw: (!self.limit.is_none()).then(|| self.curtailed / k),
             ratio: ratio(mean_power_kw, omniscient_kw),
             travel_km: self.sums[4],
             moves: self.moves,
@@ -175,6 +209,10 @@ pub struct Metrics {
     pub p2_kw: f64,
     /// Mean adjustment cost `p3` (kW).
     pub p3_kw: f64,
+    /// Under an export limit (METHOD.md 14), the mean curtailed power
+    /// `P_gen - p1` (kW); absent without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p1_curtailed_kw: Option<f64>,
     /// Actualized power ratio: mean net power / omniscient mean net power;
     /// `None` (`null`, printed `n/a`) when the omniscient mean is not
     /// positive, where a ratio of two negative powers would rank a worse

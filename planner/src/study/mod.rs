@@ -5,17 +5,21 @@
 //! METHOD.md section 11 ([`Evaluation`]) every run is evaluated on the test
 //! part, and every mean power and finding has a bootstrap interval.
 
+mod cap;
 mod findings;
+
+pub use cap::CapComparison;
 
 pub use findings::{band, Band, Basis, Finding, FindingPart, Verdict, BANDS};
 use findings::{findings, Sample};
 
 use crate::bootstrap::{interval95, Bootstrap};
+use crate::cap::{ExportLimit, ExportLimitInfo};
 use crate::config::Params;
 use crate::evaluation::{net, Evaluation, EvaluationInfo, Setup};
 use crate::limits;
 use crate::objective::Objective;
-use crate::plant::power;
+use crate::plant::capped_power;
 use crate::power::PowerInfo;
 use crate::record::{Record, Wind};
 use crate::report::RunError;
@@ -120,6 +124,17 @@ pub struct StudyReport {
     pub ucb_sweep: Vec<SweepPoint>,
     /// The reference study's claims, checked.
     pub findings: Vec<Finding>,
+    /// The export limit the runs flew under (METHOD.md 14); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub export_limit: Option<ExportLimitInfo>,
+    /// Under an export limit: the nine scenarios planned cap-blind (UCB at
+    /// the best alpha of their own sweep) and curtailed; empty without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cap_blind_scenarios: Vec<Scenario>,
+    /// Under an export limit: per sensor, the best cap-aware strategy
+    /// against the best cap-blind one; empty without one.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub cap_comparison: Vec<CapComparison>,
     /// Wall time of the computation (s).
     pub wall_time_s: f64,
     /// The trajectories of the omniscient optimum and of the nine
@@ -215,14 +230,8 @@ pub fn run(
     run_evaluated(record, sha256, params, alphas, planner, &Evaluation::default(), execution)
 }
 
-/// The runs of one sensor, in order: EE, PI, then UCB at every alpha.
-const EE: usize = 0;
-const PI: usize = 1;
-const UCB0: usize = 2;
-
-/// Runs the study under `evaluation` (METHOD.md section 11): the runs and
-/// baselines over the evaluated part, the bootstrap intervals of every
-/// mean power and finding.
+/// Runs the study under `evaluation` without an export limit:
+/// [`run_capped`] with [`ExportLimit::None`].
 pub fn run_evaluated(
     record: &Record,
     sha256: String,
@@ -230,6 +239,31 @@ pub fn run_evaluated(
     alphas: &[f64],
     planner: PlannerKind,
     evaluation: &Evaluation,
+    execution: &Execution,
+) -> Result<StudyReport, RunError> {
+    run_capped(record, sha256, params, alphas, planner, evaluation, &ExportLimit::None, execution)
+}
+
+/// The runs of one sensor, in order: EE, PI, then UCB at every alpha.
+const EE: usize = 0;
+const PI: usize = 1;
+const UCB0: usize = 2;
+
+/// Runs the study under `evaluation` (METHOD.md section 11): the runs and
+/// baselines over the evaluated part, the bootstrap intervals of every
+/// mean power and finding. Under an export limit (METHOD.md 14, `limit`
+/// over the whole record) every run and baseline flies under the cap, and
+/// the nine scenarios run twice, cap-aware and cap-blind, for the
+/// comparison of their best strategies per sensor ([`CapComparison`]).
+#[allow(clippy::too_many_arguments)]
+pub fn run_capped(
+    record: &Record,
+    sha256: String,
+    params: &Params,
+    alphas: &[f64],
+    planner: PlannerKind,
+    evaluation: &Evaluation,
+    limit: &ExportLimit,
     execution: &Execution,
 ) -> Result<StudyReport, RunError> {
     let started = std::time::Instant::now();
@@ -247,8 +281,10 @@ pub fn run_evaluated(
     // Resampled: every run, each gate's hold power (the hindsight fixed
     // altitude is re-chosen on each resample), the five baselines and the PI
     // moves' numerators and denominators.
-    let series = |gates: usize| Sensor::ALL.len() * (UCB0 + alphas.len()) + gates + 5 + 4;
-    let setup = evaluation.prepare_resampled(record, params, &series)?;
+    // Under an export limit the runs are flown twice (cap-aware and -blind).
+    let ways = if limit.is_none() { 1 } else { 2 };
+    let series = |gates: usize| ways * Sensor::ALL.len() * (UCB0 + alphas.len()) + gates + 5 + 4;
+    let setup = evaluation.prepare_resampled(record, params, &series)?.with_export_limit(limit.clone(), false)?;
     let grid = &setup.grid;
     let omni = setup.omniscient();
     let omni_kw = omni.mean_power_kw();
@@ -261,8 +297,13 @@ pub fn run_evaluated(
     let keep = ((FIGURE_S / params.tau_s).round() as usize).min(setup.test.intervals());
     let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
     objectives.extend(alphas.iter().map(|&alpha| Objective::Ucb { alpha }));
-    let sensor_policies =
-        |sensor: Sensor| objectives.iter().map(|&o| setup.policy(sensor, o, planner)).collect::<Result<Vec<_>, _>>();
+    let sensor_policies_of = |sensor: Sensor, blind: bool| {
+        objectives
+            .iter()
+            .map(|&o| Ok(setup.policy(sensor, o, planner)?.with_export_limit(setup.test_limit(), blind)))
+            .collect::<Result<Vec<_>, RunError>>()
+    };
+    let sensor_policies = |sensor: Sensor| sensor_policies_of(sensor, false);
     // Each sensor's runs in lockstep (they share each epoch's forecasts).
     // The three lockstep seasons share nothing: on one thread they run one
     // after another (each sensor's policies built only for its season),
@@ -270,8 +311,7 @@ pub fn run_evaluated(
     // of runs.
     let boot = setup.bootstrap.as_ref();
     let (test, p) = (&setup.test, &setup.params);
-    let tallies =
-        |policies: &[Policy]| -> Vec<Tally> { policies.iter().map(|_| Tally::new(grid.start(), boot, keep)).collect() };
+    let tallies = |policies: &[Policy]| -> Vec<Tally> { policies.iter().map(|_| setup.tally(keep)).collect() };
     let seasons = |policies: &[Vec<Policy>], threads: usize| -> Result<Vec<Vec<Tally>>, RunError> {
         let mut per_sensor: Vec<Vec<Tally>> = policies.iter().map(|p| tallies(p)).collect();
         let mut flown: Vec<_> = per_sensor
@@ -285,16 +325,21 @@ pub fn run_evaluated(
         drop(flown);
         Ok(per_sensor)
     };
-    let per_sensor: Vec<Vec<Tally>> = if execution.threads == 1 {
-        let mut per_sensor = Vec::new();
-        for sensor in Sensor::ALL {
-            per_sensor.extend(seasons(&[sensor_policies(sensor)?], 1)?);
+    let all_sensors = |policies_of: &dyn Fn(Sensor) -> Result<Vec<Policy>, RunError>| {
+        if execution.threads == 1 {
+            let mut per_sensor = Vec::new();
+            for sensor in Sensor::ALL {
+                per_sensor.extend(seasons(&[policies_of(sensor)?], 1)?);
+            }
+            Ok::<_, RunError>(per_sensor)
+        } else {
+            let policies = Sensor::ALL.into_iter().map(policies_of).collect::<Result<Vec<_>, _>>()?;
+            seasons(&policies, execution.threads)
         }
-        per_sensor
-    } else {
-        let policies = Sensor::ALL.into_iter().map(sensor_policies).collect::<Result<Vec<_>, _>>()?;
-        seasons(&policies, execution.threads)?
     };
+    let per_sensor: Vec<Vec<Tally>> = all_sensors(&sensor_policies)?;
+    let per_sensor_blind: Vec<Vec<Tally>> =
+        if limit.is_none() { Vec::new() } else { all_sensors(&|sensor| sensor_policies_of(sensor, true))? };
 
     // Every run's resampled mean powers (the same blocks for all: paired).
     let boot = setup.bootstrap.as_ref();
@@ -306,27 +351,36 @@ pub fn run_evaluated(
     let mut scenarios = Vec::new();
     let mut ucb_sweep = Vec::new();
     let week = Wind { x: setup.test.x[..keep * setup.test.n].to_vec(), n: setup.test.n };
-    let figure = |gates: &[usize]| Trajectory::evaluate(params, grid, &week, gates[..keep].to_vec());
+    let test_limit = setup.test_limit();
+    let figure =
+        |gates: &[usize]| Trajectory::evaluate_capped(params, grid, &week, &test_limit, gates[..keep].to_vec());
     let mut trajectories = vec![("omniscient".to_string(), figure(&omni.gates))];
     for ((sensor, runs), means) in Sensor::ALL.into_iter().zip(&per_sensor).zip(&per_sensor_means) {
-        let sweep: Vec<f64> = runs[UCB0..].iter().map(Tally::mean_power_kw).collect();
-        let mut best_k = 0;
-        for (k, &p) in sweep.iter().enumerate() {
+        for (k, t) in runs[UCB0..].iter().enumerate() {
+            let p = t.mean_power_kw();
             ucb_sweep.push(SweepPoint { sensor, alpha: alphas[k], mean_power_kw: p, ci95: ci(&means[UCB0 + k]) });
-            if p > sweep[best_k] {
-                best_k = k;
-            }
         }
-        for (objective, alpha, run) in [
-            ("expected_energy", None, EE),
-            ("ucb", Some(alphas[best_k]), UCB0 + best_k),
-            ("probability_of_improvement", None, PI),
-        ] {
-            let t = &runs[run];
-            scenarios.push(Scenario { sensor, objective, alpha, metrics: t.metrics(omni_kw), ci95: ci(&means[run]) });
-            trajectories.push((format!("{sensor}/{objective}"), figure(t.head())));
+        for (scenario, run) in sensor_scenarios(sensor, runs, means, alphas, omni_kw) {
+            trajectories.push((format!("{sensor}/{}", scenario.objective), figure(runs[run].head())));
+            scenarios.push(scenario);
         }
     }
+    let (cap_blind_scenarios, cap_comparison) = if limit.is_none() {
+        (Vec::new(), Vec::new())
+    } else {
+        let blind_means: Vec<Vec<Option<Vec<f64>>>> =
+            per_sensor_blind.iter().map(|runs| runs.iter().map(resampled).collect()).collect();
+        let blind: Vec<Scenario> = Sensor::ALL
+            .into_iter()
+            .zip(&per_sensor_blind)
+            .zip(&blind_means)
+            .flat_map(|((sensor, runs), means)| sensor_scenarios(sensor, runs, means, alphas, omni_kw))
+            .map(|(scenario, _)| scenario)
+            .collect();
+        let comparison =
+            cap::compare(&scenarios, &blind, &per_sensor_means, &blind_means, setup.test.intervals(), params.tau_s);
+        (blind, comparison)
+    };
     let baseline = |t: &Trajectory, gate: Option<usize>| Baseline {
         metrics: t.metrics(omni_kw),
         altitude_m: gate.map(|g| grid.heights_m()[g]),
@@ -381,10 +435,44 @@ pub fn run_evaluated(
         scenarios,
         ucb_sweep,
         findings,
+        export_limit: setup.test_limit().info(),
+        cap_blind_scenarios,
+        cap_comparison,
         wall_time_s: started.elapsed().as_secs_f64(),
         trajectories,
         wind: week,
     })
+}
+
+/// The three scenarios of one sensor's runs (EE, PI, then UCB at every
+/// alpha): EE, UCB at the best alpha (ties: the smallest) and PI, each
+/// with its run's index.
+fn sensor_scenarios(
+    sensor: Sensor,
+    runs: &[Tally],
+    means: &[Option<Vec<f64>>],
+    alphas: &[f64],
+    omni_kw: f64,
+) -> Vec<(Scenario, usize)> {
+    let sweep: Vec<f64> = runs[UCB0..].iter().map(Tally::mean_power_kw).collect();
+    let mut best_k = 0;
+    for (k, &p) in sweep.iter().enumerate() {
+        if p > sweep[best_k] {
+            best_k = k;
+        }
+    }
+    [
+        ("expected_energy", None, EE),
+        ("ucb", Some(alphas[best_k]), UCB0 + best_k),
+        ("probability_of_improvement", None, PI),
+    ]
+    .into_iter()
+    .map(|(objective, alpha, run)| {
+        let metrics = runs[run].metrics(omni_kw);
+        let ci95 = means[run].as_deref().and_then(interval95);
+        (Scenario { sensor, objective, alpha, metrics, ci95 }, run)
+    })
+    .collect()
 }
 
 /// One [`Sample`] per bootstrap resample. The fixed altitude is `trained`
@@ -402,11 +490,13 @@ fn resample_findings(
     let fixed: Vec<f64> = match trained {
         Some(t) => boot.means(&net(t)),
         None => {
-            let (params, test) = (&setup.params, &setup.test);
+            let (params, test, limit) = (&setup.params, &setup.test, setup.test_limit());
             let gates: Vec<Vec<f64>> = (0..setup.grid.len())
                 .map(|i| {
                     let h = setup.grid.heights_m()[i];
-                    let hold: Vec<f64> = (0..test.intervals()).map(|k| power(params, 0.0, test.at(k, i), h)).collect();
+                    let hold: Vec<f64> = (0..test.intervals())
+                        .map(|k| capped_power(params, 0.0, test.at(k, i), h, limit.at(k)))
+                        .collect();
                     boot.means(&hold)
                 })
                 .collect();
