@@ -22,6 +22,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontTransform;
 use std::error::Error;
 
+mod curtailment;
+
 /// Why a figure could not be drawn (what the plotting library said).
 pub type FigureError = Box<dyn Error + Send + Sync>;
 
@@ -35,6 +37,16 @@ pub const ALL: [(&str, &str, Figure); 4] = [
     ("findings.svg", "Findings: values, intervals, bands and verdicts", findings),
     ("power_vs_alpha.svg", "UCB: mean net power versus alpha", power_vs_alpha),
 ];
+
+/// The figures of a study's report: [`ALL`], and under an export limit
+/// (METHOD.md 14) the curtailed energy of every scenario.
+pub fn for_report(r: &StudyReport) -> Vec<(&'static str, &'static str, Figure)> {
+    let mut out = ALL.to_vec();
+    if r.export_limit.is_some() {
+        out.push(curtailment::CURTAILMENT);
+    }
+    out
+}
 
 /// Width of every figure (px).
 pub const WIDTH: u32 = 1100;

@@ -84,7 +84,8 @@ enum Command {
         #[arg(long, conflicts_with_all = ["sensor", "objective", "alpha"])]
         baseline: Option<String>,
         /// Per-interval CSV over the evaluated part:
-        /// k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw.
+        /// k,time,altitude_m,move_km,wind_m_s,p1_kw,p2_kw,p3_kw,net_kw (under an
+        /// export limit also cap_kw, empty for none, and p1_curtailed_kw).
         #[arg(long, value_name = "FILE.csv")]
         trajectory: Option<PathBuf>,
         #[command(flatten)]

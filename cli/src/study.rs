@@ -167,7 +167,7 @@ pub fn write(r: &StudyReport, extras: &Extras, dir: &Path) -> Result<Vec<std::pa
     write_file(&csv, self::csv(r).as_bytes())?;
     let mut out = vec![json, csv];
     let mut svgs = Vec::new();
-    for (name, title, draw) in figures::ALL {
+    for (name, title, draw) in figures::for_report(r) {
         let path = dir.join(name);
         let svg = draw(r, &extras.timeline).map_err(|source| ReportError::Figure { path: path.clone(), source })?;
         write_file(&path, svg.as_bytes())?;

@@ -62,6 +62,7 @@ fn every_kind_of_error_is_json_on_stdout_with_json() {
         (&["study", "--json", "--horizon", "0"], 1, "parameter"),
         (&["compare", "--json", "--config", "bad.toml"], 1, "config_file"),
         (&["scale", "--json", "--power-table", "table.csv"], 1, "power_table"),
+        (&["study", "--json", "--export-limit", "-1"], 1, "export_limit"),
         (&["study", "--json", "--alphas", "2:1:0.1"], 1, "option"),
         (&["compare", "--json", "--sigma", "online"], 1, "option"),
         (&["study", "--json", "--alphas", "0.5:1:1e-10"], 1, "limit"),

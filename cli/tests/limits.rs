@@ -156,11 +156,15 @@ fn non_finite_output_is_refused_by_the_last_line_check() {
         p1_kw: 1.0,
         p2_kw: 0.0,
         p3_kw: 0.0,
+        p1_curtailed_kw: None,
         ratio: Some(1.0),
         travel_km: 0.0,
         moves: 0,
     };
     check_finite("metrics", &good).unwrap();
+    let e =
+        check_finite("metrics", &planner::sim::Metrics { p1_curtailed_kw: Some(f64::INFINITY), ..good }).unwrap_err();
+    assert!(matches!(&e, CliError::NonFinite { at, .. } if at == "p1_curtailed_kw"), "{e}");
     let e = check_finite("metrics", &planner::sim::Metrics { ratio: Some(f64::NAN), ..good }).unwrap_err();
     assert!(matches!(&e, CliError::NonFinite { at, .. } if at == "ratio"), "{e}");
     assert!(e.to_string().starts_with("metrics: non-finite number `NaN` at ratio"), "{e}");

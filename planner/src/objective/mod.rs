@@ -163,8 +163,11 @@ pub struct PowerCache {
     /// By `(mu, sigma, |u|, height, cap)`: the cap of the evaluator's
     /// epoch too (METHOD.md 14), so that no sorted powers of one cap are
     /// read under another.
-    map: BitsMap<(u64, u64, u64, u64, u64), Rc<[f64]>>,
+    map: BitsMap<SortedKey, Rc<[f64]>>,
 }
+
+/// The bits of a [`PowerCache`] key: `(mu, sigma, |u|, height, cap)`.
+type SortedKey = (u64, u64, u64, u64, u64);
 
 impl PowerCache {
     /// Forgets every sorted array.
