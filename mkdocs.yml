@@ -59,6 +59,7 @@ nav:
       - The Python package: guide/python.md
       - Sweeps on Dask: guide/sweeps.md
       - Any airborne system (power tables): guide/power.md
+      - The export limit: guide/export-limit.md
   - The method:
       - Method specification: method.md
       - From equations to code: method-code.md

@@ -1,10 +1,10 @@
 //! The export limit of METHOD.md section 14 in the `awe` program: the
 //! options of `study`, `run` and `compare` ([`CapArgs`]) and what the
-//! outputs say of the limit (the study's table section, [`table`]; its
-//! report page's, [`html`]; the comparison's line, [`compare_line`]).
+//! outputs say of the limit (the study's table section, [`table`]; the
+//! comparison's line, [`compare_line`]; the report page's section is
+//! [`crate::html`]'s).
 //! Without a limit every output is as it was: each of these says nothing.
 
-use crate::html::escape;
 use clap::Args;
 use planner::cap::{ExportLimit, ExportLimitInfo};
 use planner::record::Record;
@@ -115,45 +115,6 @@ pub fn table(r: &StudyReport) -> String {
     for c in &r.cap_comparison {
         let _ = writeln!(s, "  {}", comparison_line(c));
     }
-    s
-}
-
-/// The report page's section on the export limit (after the baselines);
-/// empty without a limit.
-pub fn html(r: &StudyReport) -> String {
-    let Some(info) = &r.export_limit else { return String::new() };
-    let mut s = String::from("<h2 id=export-limit>Export limit</h2>\n");
-    let _ = writeln!(
-        s,
-        "<p>Every run flew under the export limit of METHOD.md section 14: {}. The cap-aware controllers plan their \
-         horizon with the cap of the epoch; the cap-blind ones plan without it and are curtailed. Curtailed: the mean \
-         of <i>P</i><sub>gen</sub> &minus; <i>p</i><sub>1</sub>, and its energy over the evaluated part.</p>",
-        escape(&describe(info))
-    );
-    s.push_str(
-        "<div class=wrap><table>\n<tr><th>sensor</th><th>best cap-aware</th><th>net kW</th><th>curtailed kW</th>\
-         <th>curtailed MWh</th><th>best cap-blind</th><th>net kW</th><th>curtailed kW</th><th>curtailed MWh</th>\
-         <th>aware &minus; blind kW</th><th>95 % interval</th></tr>\n",
-    );
-    for c in &r.cap_comparison {
-        let ci = c.ci95.map_or("&ndash;".to_string(), |[lo, hi]| format!("[{lo:+.3}, {hi:+.3}]"));
-        let _ = writeln!(
-            s,
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td>\
-             <td>{:.3}</td><td>{:+.3}</td><td>{ci}</td></tr>",
-            c.sensor.name(),
-            escape(&c.aware),
-            c.aware_kw,
-            c.aware_curtailed_kw,
-            c.aware_curtailed_mwh,
-            escape(&c.blind),
-            c.blind_kw,
-            c.blind_curtailed_kw,
-            c.blind_curtailed_mwh,
-            c.difference_kw
-        );
-    }
-    s.push_str("</table></div>\n");
     s
 }
 

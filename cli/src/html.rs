@@ -244,7 +244,7 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
             writeln!(s, "<tr><td>{}</td><td class=n>{alt}</td>{}</tr>", escape(&name.replace('_', " ")), run_cells(v));
     }
     s.push_str("</table></div>\n");
-    s.push_str(&crate::cap::html(r));
+    s.push_str(&export_limit(r));
 
     s.push_str("<h2 id=findings>Findings</h2>\n");
     if let Some(why) = &r.evaluation.bootstrap.ci95_reason {
@@ -303,4 +303,43 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
 /// An SVG document's `<svg>` element, without an XML declaration before it.
 fn strip_prolog(svg: &str) -> &str {
     svg.find("<svg").map_or(svg, |i| &svg[i..])
+}
+
+/// The report page's section on the export limit (after the baselines);
+/// empty without a limit.
+fn export_limit(r: &StudyReport) -> String {
+    let Some(info) = &r.export_limit else { return String::new() };
+    let mut s = String::from("<h2 id=export-limit>Export limit</h2>\n");
+    let _ = writeln!(
+        s,
+        "<p>Every run flew under the export limit of METHOD.md section 14: {}. The cap-aware controllers plan their \
+         horizon with the cap of the epoch; the cap-blind ones plan without it and are curtailed. Curtailed: the mean \
+         of <i>P</i><sub>gen</sub> &minus; <i>p</i><sub>1</sub>, and its energy over the evaluated part.</p>",
+        escape(&crate::cap::describe(info))
+    );
+    s.push_str(
+        "<div class=wrap><table>\n<tr><th>sensor</th><th>best cap-aware</th><th>net kW</th><th>curtailed kW</th>\
+         <th>curtailed MWh</th><th>best cap-blind</th><th>net kW</th><th>curtailed kW</th><th>curtailed MWh</th>\
+         <th>aware &minus; blind kW</th><th>95 % interval</th></tr>\n",
+    );
+    for c in &r.cap_comparison {
+        let ci = c.ci95.map_or("&ndash;".to_string(), |[lo, hi]| format!("[{lo:+.3}, {hi:+.3}]"));
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td>\
+             <td>{:.3}</td><td>{:+.3}</td><td>{ci}</td></tr>",
+            c.sensor.name(),
+            escape(&c.aware),
+            c.aware_kw,
+            c.aware_curtailed_kw,
+            c.aware_curtailed_mwh,
+            escape(&c.blind),
+            c.blind_kw,
+            c.blind_curtailed_kw,
+            c.blind_curtailed_mwh,
+            c.difference_kw
+        );
+    }
+    s.push_str("</table></div>\n");
+    s
 }
