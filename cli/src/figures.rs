@@ -430,6 +430,24 @@ fn objective_label(objective: &str, alpha: Option<f64>) -> String {
     }
 }
 
+/// The mesh of a bar chart over the nine scenarios (no x labels: the
+/// scenarios' ticks are drawn by [`x_ticks`]), its y axis described by `y_desc`.
+fn scenario_mesh(chart: &mut Chart<'_, '_>, y_desc: &str) -> Result<(), FigureError> {
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)")
+        .y_desc(y_desc)
+        .x_labels(0)
+        .y_label_formatter(&tick)
+        .label_style(font(SMALL))
+        .axis_desc_style(font(LABEL))
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()?;
+    Ok(())
+}
+
 /// Bar chart of the nine scenarios with their 95 % intervals as error bars
 /// and the baselines as horizontal lines.
 pub fn scenarios(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
@@ -472,18 +490,7 @@ pub fn scenarios(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
         let (keys1, keys2) = foot.split_vertically(40);
         let mut chart =
             plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_desc("scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)")
-            .y_desc("mean net power (kW)")
-            .x_labels(0)
-            .y_label_formatter(&tick)
-            .label_style(font(SMALL))
-            .axis_desc_style(font(LABEL))
-            .light_line_style(RGBColor(240, 240, 240))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()?;
+        scenario_mesh(&mut chart, "mean net power (kW)")?;
         chart.draw_series(r.scenarios.iter().enumerate().map(|(k, s)| {
             Rectangle::new(
                 [(k as f64 + 0.18, 0.0), (k as f64 + 0.82, s.metrics.mean_power_kw)],

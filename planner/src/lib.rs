@@ -12,9 +12,9 @@
 //! evaluation of METHOD.md section 11 ([`evaluation`], with the paired
 //! day-block [`bootstrap`]), and the runs that produce reports: the study
 //! ([`study`]), the planner comparison ([`compare`]) and the scaling study
-//! ([`scale`]). It reads no file but the wind records and power tables,
-//! each through the one check of a file's kind and size ([`files`]), and
-//! writes none (long runs can be stopped early through [`cancel`]): the
+//! ([`scale`]). It reads no file but the wind records, power tables and
+//! export limit series, each through the one check of a file's kind and
+//! size ([`files`]), and writes none (long runs can be stopped early through [`cancel`]): the
 //! front end (`awe-cli`), the FMU (`awe-fmu`) and other callers do their own
 //! input and output. `docs/architecture.md` draws the modules' floors.
 

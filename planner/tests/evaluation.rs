@@ -16,17 +16,8 @@ use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Intervals `from..to` of the default record, as a record of its own.
-fn slice(r: &Record, from: usize, to: usize) -> Record {
-    let g = r.gates();
-    Record {
-        times_s: r.times_s[from..to].to_vec(),
-        heights_m: r.heights_m.clone(),
-        speeds: r.speeds[from * g..to * g].to_vec(),
-        interval_s: r.interval_s,
-        source: format!("{} [{from}..{to})", r.source),
-    }
-}
+mod common;
+use common::slice;
 
 fn alphas() -> Vec<f64> {
     study::parse_alphas("0.50:0.99:0.16").unwrap()

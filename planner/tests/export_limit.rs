@@ -20,16 +20,8 @@ use planner::{Grid, Params};
 use proptest::prelude::*;
 use std::cell::RefCell;
 
-fn slice(r: &Record, from: usize, to: usize) -> Record {
-    let g = r.gates();
-    Record {
-        times_s: r.times_s[from..to].to_vec(),
-        heights_m: r.heights_m.clone(),
-        speeds: r.speeds[from * g..to * g].to_vec(),
-        interval_s: r.interval_s,
-        source: format!("{} [{from}..{to})", r.source),
-    }
-}
+mod common;
+use common::slice;
 
 /// Section 14's net power with section 2's `P_gen`, written out here.
 fn formula(p: &Params, u_km: f64, v: f64, c: f64) -> f64 {
@@ -268,18 +260,11 @@ fn a_capped_study_compares_cap_aware_with_cap_blind() {
     let rec = slice(&default_record(), 0, 12 * 48);
     let alphas = study::parse_alphas("0.50:0.90:0.2").unwrap();
     let eval = Evaluation { bootstrap: 200, ..Evaluation::default() };
-    let limit = ExportLimit::Constant(35.0);
-    let r = study::run_capped(
-        &rec,
-        String::new(),
-        &Params::default(),
-        &alphas,
-        PlannerKind::Dp,
-        &eval,
-        &limit,
-        &Default::default(),
-    )
-    .unwrap();
+    let run = |limit: &ExportLimit| {
+        let p = Params::default();
+        study::run_capped(&rec, String::new(), &p, &alphas, PlannerKind::Dp, &eval, limit, &Default::default()).unwrap()
+    };
+    let r = run(&ExportLimit::Constant(35.0));
     assert_eq!(r.cap_comparison.len(), 3);
     assert_eq!(r.cap_blind_scenarios.len(), 9);
     for (j, c) in r.cap_comparison.iter().enumerate() {
@@ -301,16 +286,7 @@ fn a_capped_study_compares_cap_aware_with_cap_blind() {
     assert_eq!(json["export_limit"], serde_json::json!({"kind": "constant", "kw": 35.0}));
     assert!(json["scenarios"][0]["p1_curtailed_kw"].is_number());
     // Without a cap none of it is reported.
-    let plain = study::run_evaluated(
-        &rec,
-        String::new(),
-        &Params::default(),
-        &alphas,
-        PlannerKind::Dp,
-        &eval,
-        &Default::default(),
-    )
-    .unwrap();
+    let plain = run(&ExportLimit::None);
     let json = serde_json::to_value(&plain).unwrap();
     for key in ["export_limit", "cap_blind_scenarios", "cap_comparison"] {
         assert!(json.get(key).is_none(), "{key}");

@@ -1,8 +1,8 @@
 //! The figure of a study under an export limit (METHOD.md 14): the energy
 //! each scenario's run could not export, cap-aware beside cap-blind.
 
-use super::{font, legend, objective_label, page, plot_on, sensor_color, svg, tick, x_ticks, FigureError, Key};
-use super::{Figure, Timeline, LABEL, SMALL, WIDTH};
+use super::{legend, objective_label, page, plot_on, scenario_mesh, sensor_color, svg, x_ticks, FigureError, Key};
+use super::{Figure, Timeline, WIDTH};
 use planner::study::StudyReport;
 use plotters::prelude::*;
 
@@ -31,18 +31,7 @@ pub fn curtailment(r: &StudyReport, _: &Timeline) -> Result<String, FigureError>
     svg((WIDTH, 600), |root| {
         let (body, foot) = page(root, "Curtailed energy per scenario under the export limit", 44)?;
         let mut chart = plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, 0.0..hi * 1.08)?;
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_desc("scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)")
-            .y_desc("curtailed energy (MWh)")
-            .x_labels(0)
-            .y_label_formatter(&tick)
-            .label_style(font(SMALL))
-            .axis_desc_style(font(LABEL))
-            .light_line_style(RGBColor(240, 240, 240))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()?;
+        scenario_mesh(&mut chart, "curtailed energy (MWh)")?;
         for (k, (s, &(aware, blind))) in r.scenarios.iter().zip(&pairs).enumerate() {
             let c = sensor_color(s.sensor);
             let x = k as f64;
