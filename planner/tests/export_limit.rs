@@ -293,3 +293,42 @@ fn a_capped_study_compares_cap_aware_with_cap_blind() {
     }
     assert!(json["scenarios"][0].get("p1_curtailed_kw").is_none());
 }
+
+/// The convex formulations plan with the capped `p1` (METHOD.md 9, 14):
+/// the flow LP's optimum is DP's at every epoch of a capped season (to
+/// Clarabel's tolerances, 1e-8 relative gap, which leave it within 1e-6),
+/// and the continuous relaxation bounds DP from above; the loops report
+/// the curtailed power, which the omniscient optimum bounds from above too.
+#[test]
+fn the_convex_planners_plan_with_the_capped_power() {
+    let rec = slice(&default_record(), 0, 150);
+    let options = planner::compare::CompareOptions { planners: PlannerKind::ALL.to_vec(), ..Default::default() };
+    let eval = Evaluation { bootstrap: 0, ..Evaluation::default() };
+    let limit = ExportLimit::Constant(30.0);
+    let r = planner::compare::compare_capped(&rec, &Params::default(), &options, &eval, &limit, false).unwrap();
+    assert_eq!(r.export_limit, limit.info());
+    let omni = setup(&rec, limit.clone(), false).omniscient().mean_power_kw();
+    assert_eq!(r.omniscient_kw, omni);
+    for row in &r.rows {
+        assert!(row.p1_curtailed_kw.unwrap() >= 0.0);
+        assert!(row.mean_power_kw <= omni + 1e-9, "{row:?}");
+        match row.planner.as_str() {
+            "dp" => assert_eq!((row.first_move_differs, row.max_rel_gap), (0, 0.0)),
+            "flow" => assert!(row.max_rel_gap <= 1e-6, "{row:?}"),
+            _ => {}
+        }
+    }
+    // The relaxation's bound: its optimum at an epoch is at least DP's.
+    let s = setup(&rec, limit, false);
+    let continuous = PlannerKind::ALL[2]; // dp, flow, continuous
+    let policy = s.policy(Sensor::Remote, Objective::ExpectedEnergy, continuous).unwrap();
+    let mut epochs = 0;
+    s.simulate_observed(&policy, &mut |e| {
+        let dp = planner::solve::dp::solve(e.evaluator.grid(), e.rewards, e.a_t);
+        assert!(e.solution.plan.value >= dp.value - 1e-6 * dp.value.abs().max(1.0), "epoch {}", e.k);
+        assert_eq!(e.evaluator.cap(), 30.0);
+        epochs += 1;
+    })
+    .unwrap();
+    assert_eq!(epochs, 149);
+}
