@@ -40,9 +40,9 @@ pub fn curtailment(r: &StudyReport, _: &Timeline) -> Result<String, FigureError>
         }
         let mut keys: Vec<(String, Key)> = planner::Sensor::ALL
             .iter()
-            .map(|&s| (format!("{} sensor, cap-aware (filled)", s.name()), Key::Patch(sensor_color(s))))
+            .map(|&s| (format!("{}: cap-aware, filled", s.name()), Key::Patch(sensor_color(s))))
             .collect();
-        keys.push(("outlined: cap-blind".to_string(), Key::Line(BLACK, 2, None)));
+        keys.push(("outlined: cap-blind (UCB at its own alpha)".to_string(), Key::Line(BLACK, 2, None)));
         legend(&foot, &keys)?;
         x_ticks(root, &chart, &ticks)?;
         Ok(())
