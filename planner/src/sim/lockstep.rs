@@ -289,7 +289,8 @@ impl<'p> Lockstep<'p> {
         let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
-        // (The planes rely on the uncapped power curve.)
+        // (Under a cap they plan without: the planes rely on the uncapped
+        // power curve.)
         let blind = observe.is_none() && cap == f64::INFINITY;
         let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
         ws.ranks.clear();
