@@ -4,6 +4,7 @@
 //! their limits ([`limits`]), numbers in messages ([`num`]), the reading of
 //! text files ([`text`]), wind records ([`record`]), the plant's power model
 //! ([`power`]) and its power under a set of parameters ([`plant`]), the
+//! export limit of the grid ([`cap`]), the
 //! operating gates ([`grid`]), sensor configurations ([`sensor`]), the
 //! persistence forecast ([`forecast`]), the control objectives
 //! ([`objective`]), the horizon solvers ([`solve`]), the planning epoch and
@@ -11,14 +12,15 @@
 //! evaluation of METHOD.md section 11 ([`evaluation`], with the paired
 //! day-block [`bootstrap`]), and the runs that produce reports: the study
 //! ([`study`]), the planner comparison ([`compare`]) and the scaling study
-//! ([`scale`]). It reads no file but the wind records and power tables,
-//! each through the one check of a file's kind and size ([`files`]), and
-//! writes none (long runs can be stopped early through [`cancel`]): the
+//! ([`scale`]). It reads no file but the wind records, power tables and
+//! export limit series, each through the one check of a file's kind and
+//! size ([`files`]), and writes none (long runs can be stopped early through [`cancel`]): the
 //! front end (`awe-cli`), the FMU (`awe-fmu`) and other callers do their own
 //! input and output. `docs/architecture.md` draws the modules' floors.
 
 pub mod bootstrap;
 pub mod cancel;
+pub mod cap;
 pub mod compare;
 pub mod config;
 pub mod evaluation;
