@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{56e5f806-089b-b6d2-eb08-4dcd73caaa6e}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{1a0bd681-6cf3-07c7-7910-8c695a528b73}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -277,7 +277,7 @@
       <Real unit="kW"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="p1" valueReference="53" description="Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="p1" valueReference="53" description="Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table, capped by the interval's export_limit" causality="output" variability="continuous" initial="calculated">
       <Real unit="kW"/>
     </ScalarVariable>
     <!-- 60 -->
@@ -604,6 +604,18 @@
     <ScalarVariable name="power_table" valueReference="4000" description="Power table (METHOD.md section 12): a CSV file of the generated power P_gen(v, h) in kW, header v_m_s then one height (m) per column, one row per wind speed (m/s), bilinear in between; a path, or a file name inside the FMU's resources folder; read and checked at fmi2ExitInitializationMode (an error names its line and column); empty: the paper's k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
+    <!-- 141 -->
+    <ScalarVariable name="curtailed_power" valueReference="114" description="Curtailed power P_gen - p1 over the last step: what the export limit took of the generated power (0 without a cap)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="kW"/>
+    </ScalarVariable>
+    <!-- 142 -->
+    <ScalarVariable name="export_limit" valueReference="115" description="Export limit (METHOD.md section 14): the cap on the generated power p1 of the next interval, sampled at each planning epoch (each interval end; at fmi2ExitInitializationMode for the launch interval) and held over that interval; the internal controller plans that interval with it; &gt;= 0, +inf or any value &gt;= 1e30 means none" causality="input" variability="continuous">
+      <Real unit="kW" min="0" start="1e30"/>
+    </ScalarVariable>
+    <!-- 143 -->
+    <ScalarVariable name="cap_blind" valueReference="2018" description="Plan as if there were no export limit (METHOD.md section 14's cap-blind controller); the export_limit still curtails the power flown" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -690,6 +702,7 @@
       <Unknown index="137" dependencies=""/>
       <Unknown index="138" dependencies=""/>
       <Unknown index="139" dependencies=""/>
+      <Unknown index="141" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="57" dependencies="1 2 10 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
@@ -775,6 +788,7 @@
       <Unknown index="137" dependencies=""/>
       <Unknown index="138" dependencies=""/>
       <Unknown index="139" dependencies=""/>
+      <Unknown index="141" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

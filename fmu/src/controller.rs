@@ -136,6 +136,9 @@ pub struct Setup<'a> {
     pub kind: ControllerKind,
     /// UCB quantile level.
     pub alpha: f64,
+    /// Plan as if there were no export limit (METHOD.md 14's cap-blind
+    /// controller).
+    pub cap_blind: bool,
 }
 
 /// The planner's policy for one FMU instance. The external controller has
@@ -165,24 +168,29 @@ impl Controller {
         let sigma = Sigma { hh: s.sigma[0], ht: s.sigma[1], tt: s.sigma[2] };
         let policy =
             planner::sim::Policy::new(s.params.clone(), s.grid.clone(), sigma, s.sensor, objective, PlannerKind::Dp)
-                .map_err(|e| format!("invalid parameter: {e}"))?;
+                .map_err(|e| format!("invalid parameter: {e}"))?
+                .with_export_limit(planner::cap::ExportLimit::None, s.cap_blind);
         Ok(Controller { policy, cache: RefCell::new(PlanCache::new(SAMPLE_CACHE_MAX)) })
     }
 
     /// One epoch after the interval flown at gate `a_t` with `readings`
     /// (one per operating gate, NaN = not observed): the forecast mean and
     /// standard deviation (m/s) per gate for the next interval (lead 1) and,
-    /// when `decide`, the next gate (operating index).
+    /// when `decide`, the next gate (operating index), planned under the
+    /// export limit `cap` of the next interval (kW; `+inf` for none;
+    /// ignored when cap-blind).
     ///
-    /// Deciding runs the planner's own epoch (`Policy::epoch_cached`, as the
-    /// season simulator plans) and reads the lead-1 moments from its
+    /// Deciding runs the planner's own epoch (`Policy::epoch_cached_under`,
+    /// as the season simulator plans) and reads the lead-1 moments from its
     /// forecast, so the FMU's epoch is the planner's.
-    pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool) -> Result<Epoch, String> {
+    pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool, cap: f64) -> Result<Epoch, String> {
         let p = &self.policy;
         if !decide {
             return Ok((p.forecast_mean_std(a_t, readings), None));
         }
-        let e = p.epoch_cached(a_t, readings, &mut self.cache.borrow_mut()).map_err(|e| format!("planner: {e}"))?;
+        let e = p
+            .epoch_cached_under(a_t, readings, cap, &mut self.cache.borrow_mut())
+            .map_err(|e| format!("planner: {e}"))?;
         let moments = (0..p.grid.len()).map(|i| (e.forecast.mean(1, i), e.forecast.std(1, i))).collect();
         Ok((moments, Some(e.solution.first())))
     }

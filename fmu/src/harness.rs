@@ -24,9 +24,18 @@ pub enum StateOutcome {
     },
 }
 
+/// Every Real finite, but for the `export_limit` input, which may be `+inf`
+/// (none, METHOD.md 14) and must be a cap.
 fn all_finite(m: &Model) -> Result<(), String> {
+    let cap_vr = var::vr(Id::ExportLimit, 0);
     for vr in 0..N_REAL as u32 {
         let x = m.get_real(vr).map_err(|e| e.0)?;
+        if vr == cap_vr {
+            if planner::cap::check_cap(x).is_none() {
+                return Err(format!("export_limit (real vr {vr}) = {x} is no cap"));
+            }
+            continue;
+        }
         if !x.is_finite() {
             return Err(format!("real vr {vr} = {x}"));
         }

@@ -71,6 +71,20 @@ fn err<T>(msg: impl Into<String>) -> Result<T, ModelError> {
     Err(ModelError(msg.into()))
 }
 
+/// Checks a value of the `export_limit` input (scalar `s`) as
+/// `planner::cap::check_cap` does and returns the cap it means (kW; `+inf`
+/// for none).
+fn check_export_limit(s: &var::Scalar, x: f64) -> Result<f64, ModelError> {
+    planner::cap::check_cap(x).ok_or_else(|| {
+        ModelError(format!(
+            "{} = {} kW: the export limit must be >= 0 kW (+inf or any value >= {} kW: none)",
+            s.name,
+            Num(x),
+            Num(planner::cap::NO_CAP_KW)
+        ))
+    })
+}
+
 /// Whether parameters may still be set.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Phase {
@@ -114,6 +128,9 @@ struct RunState {
     /// Net energy of the completed intervals (kWh).
     energy_done: f64,
     moves: u64,
+    /// The export limit of the current interval (kW; `+inf` for none):
+    /// the `export_limit` input sampled at the epoch before it (METHOD.md 14).
+    cap_kw: f64,
 }
 
 impl Default for RunState {
@@ -136,6 +153,7 @@ impl Default for RunState {
             interval_energy: 0.0,
             energy_done: 0.0,
             moves: 0,
+            cap_kw: f64::INFINITY,
         }
     }
 }
@@ -171,15 +189,23 @@ impl fmt::Debug for Model {
     }
 }
 
-/// First Real slot of the outputs (every output Real comes after it).
+/// First Real slot of the outputs.
 const R_OUT_START: usize = var::offset(Id::Altitude);
+
+/// The Real slots of the outputs: one run, from [`R_OUT_START`] to the
+/// `export_limit` input (the rows after the outputs are inputs and
+/// parameters).
+const R_OUT: std::ops::Range<usize> = R_OUT_START..var::offset(Id::ExportLimit);
+
+/// The Boolean slots of the outputs (`observed`; `cap_blind` is a parameter).
+const B_OUT: std::ops::Range<usize> = var::offset(Id::Observed)..var::offset(Id::Observed) + GATES;
 
 impl Model {
     /// A model with every variable at its start value.
     pub fn new() -> Model {
         let mut reals = vec![0.0; N_REAL];
         let mut ints = vec![0; N_INT];
-        let bools = vec![false; N_BOOL];
+        let mut bools = vec![false; N_BOOL];
         let mut strings = Vec::new();
         for s in var::scalars() {
             if let Some(t) = s.text {
@@ -190,7 +216,8 @@ impl Model {
             match s.spec.ty.store() {
                 Store::Real => reals[idx] = x,
                 Store::Int => ints[idx] = x as i32,
-                Store::Bool | Store::String => {}
+                Store::Bool => bools[idx] = x != 0.0,
+                Store::String => {}
             }
         }
         Model {
@@ -313,6 +340,12 @@ impl Model {
     pub fn set_real(&mut self, vr: u32, x: f64) -> Result<(), ModelError> {
         let s = Model::scalar(Store::Real, vr, "fmi2SetReal")?;
         self.check_settable(s)?;
+        if s.spec.id == Id::ExportLimit {
+            // +inf is a valid cap (none), so this input has its own check.
+            check_export_limit(s, x)?;
+            self.reals[vr as usize] = x;
+            return Ok(());
+        }
         if !x.is_finite() {
             return match s.spec.id {
                 Id::Wind => err(format!("{} = {}: wind speed must be finite and >= 0 m/s", s.name, Num(x))),

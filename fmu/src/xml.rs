@@ -35,6 +35,15 @@ pub(crate) fn num(x: f64) -> String {
     format!("{x:?}").trim_end_matches(".0").to_string()
 }
 
+/// A start value as both descriptions write it: `true` or `false` for a
+/// Boolean (its start is 1 or 0 in the table), else [`num`].
+pub(crate) fn start_text(ty: Ty, x: f64) -> String {
+    match ty {
+        Ty::Boolean => (x != 0.0).to_string(),
+        _ => num(x),
+    }
+}
+
 pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
@@ -232,7 +241,7 @@ fn type_element(s: &Scalar) -> String {
     }
     bounds(&mut a, s.spec);
     if let Some(x) = s.start {
-        let _ = write!(a, r#" start="{}""#, num(x));
+        let _ = write!(a, r#" start="{}""#, start_text(s.spec.ty, x));
     }
     if let Some(t) = s.text {
         let _ = write!(a, r#" start="{}""#, escape(t));
@@ -305,7 +314,7 @@ pub fn documentation_html() -> String {
                     )
                 }
                 var::Start::Text(t) => format!("\"{t}\""),
-                _ => first.start.map(num).unwrap_or_default(),
+                _ => first.start.map(|x| start_text(spec.ty, x)).unwrap_or_default(),
             };
             let _ = writeln!(
                 w,

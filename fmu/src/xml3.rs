@@ -14,7 +14,8 @@
 use crate::identity::{self, GUID_PLACEHOLDER, MODEL_IDENTIFIER};
 use crate::variables::{self as var, Causality, Fmi3Type, Start, Var3, SPECS, TIME_VR, UNITS};
 use crate::xml::{
-    bounds, causality, escape, initial, log_categories_and_experiment, num, provenance, unit_definitions, variability,
+    bounds, causality, escape, initial, log_categories_and_experiment, provenance, start_text, unit_definitions,
+    variability,
 };
 use std::fmt::Write;
 
@@ -32,7 +33,7 @@ fn start_of(x: &Var3) -> Option<String> {
     let elems: Vec<String> = var::scalars()
         .iter()
         .filter(|s| s.spec.id == x.spec.id)
-        .map(|s| num(s.start.expect("a row with a start has one per element")))
+        .map(|s| start_text(s.spec.ty, s.start.expect("a row with a start has one per element")))
         .collect();
     Some(elems.join(" "))
 }

@@ -142,7 +142,9 @@ fn the_fmi3_abi_equals_the_fmi2_abi_bit_for_bit() {
             let off = awe_fmu::variables::INT_BASE;
             assert_eq!(counts[0] as i32, i2[(cvr[0] - off) as usize]);
             assert_eq!(counts[1] as i32, i2[(cvr[1] - off) as usize]);
-            assert_eq!(observed.iter().map(|&b| c_int::from(b)).collect::<Vec<_>>(), b2);
+            // FMI 2's Booleans are `observed` and then the `cap_blind` parameter.
+            let obs = awe_fmu::variables::offset(Id::Observed);
+            assert_eq!(observed.iter().map(|&b| c_int::from(b)).collect::<Vec<_>>(), b2[obs..obs + GATES]);
             let (s, t) = fmu.get_f64(c3, &[TIME_VR], 1);
             assert_eq!((s, t[0]), (fmi3OK, fmu.time(c2).unwrap()));
         }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{0233cf56-aaa2-5d91-7e62-19d460d75c85}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{442e9aec-49bb-165a-8962-5290d1ce4b1e}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -78,7 +78,7 @@
     <Float64 name="altitude_setpoint" valueReference="50" description="External controller: altitude to fly during the interval starting at this communication point (snapped to the nearest operating gate); within [h_min, h_max]" causality="input" variability="discrete" declaredType="Length" min="0" max="20000" start="150"/>
     <Float64 name="altitude" valueReference="51" description="Altitude flown at the end of the last step" causality="output" variability="continuous" initial="calculated" declaredType="Length"/>
     <Float64 name="net_power" valueReference="52" description="Net power p1 - p2 - p3 over the last step (may be negative)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
-    <Float64 name="p1" valueReference="53" description="Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="p1" valueReference="53" description="Generated power p1 over the last step: k1 min(v_r, v)^3, or P_gen(v, h) of the power_table, capped by the interval's export_limit" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
     <Float64 name="p2" valueReference="54" description="Holding cost k2 v^2 over the last step" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
     <Float64 name="p3" valueReference="55" description="Adjustment cost over the last step (step motion: k3 v^2 |u| spread evenly over the interval)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
     <Float64 name="energy" valueReference="56" description="Cumulative net energy since the start time" causality="output" variability="continuous" initial="calculated" declaredType="Energy"/>
@@ -102,6 +102,9 @@
     <String name="power_table" valueReference="4000" description="Power table (METHOD.md section 12): a CSV file of the generated power P_gen(v, h) in kW, header v_m_s then one height (m) per column, one row per wind speed (m/s), bilinear in between; a path, or a file name inside the FMU's resources folder; read and checked at fmi2ExitInitializationMode (an error names its line and column); empty: the paper's k1 min(v_r, v)^3" causality="parameter" variability="fixed" initial="exact">
       <Start value=""/>
     </String>
+    <Float64 name="curtailed_power" valueReference="114" description="Curtailed power P_gen - p1 over the last step: what the export limit took of the generated power (0 without a cap)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
+    <Float64 name="export_limit" valueReference="115" description="Export limit (METHOD.md section 14): the cap on the generated power p1 of the next interval, sampled at each planning epoch (each interval end; at fmi2ExitInitializationMode for the launch interval) and held over that interval; the internal controller plans that interval with it; &gt;= 0, +inf or any value &gt;= 1e30 means none" causality="input" variability="continuous" declaredType="Power" min="0" start="1e30"/>
+    <Boolean name="cap_blind" valueReference="2018" description="Plan as if there were no export limit (METHOD.md section 14's cap-blind controller); the export_limit still curtails the power flown" causality="parameter" variability="fixed" initial="exact" start="false"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="51" dependencies=""/>
@@ -119,6 +122,7 @@
     <Output valueReference="1005" dependencies=""/>
     <Output valueReference="1006" dependencies=""/>
     <Output valueReference="2000" dependencies=""/>
+    <Output valueReference="114" dependencies=""/>
     <InitialUnknown valueReference="51" dependencies="0 1 9 14"/>
     <InitialUnknown valueReference="52" dependencies=""/>
     <InitialUnknown valueReference="53" dependencies=""/>
@@ -134,5 +138,6 @@
     <InitialUnknown valueReference="1005" dependencies=""/>
     <InitialUnknown valueReference="1006" dependencies=""/>
     <InitialUnknown valueReference="2000" dependencies=""/>
+    <InitialUnknown valueReference="114" dependencies=""/>
   </ModelStructure>
 </fmiModelDescription>

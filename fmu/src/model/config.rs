@@ -94,8 +94,10 @@ impl Model {
             .ok_or_else(|| ModelError(format!("invalid parameter: controller = {}", i(Id::Controller))))?;
         let motion = Motion::from_fmi(i(Id::Motion))
             .ok_or_else(|| ModelError(format!("invalid parameter: motion = {}", i(Id::Motion))))?;
-        let policy = Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha })
-            .map_err(ModelError)?;
+        let cap_blind = self.bools[var::offset(Id::CapBlind)];
+        let policy =
+            Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha, cap_blind })
+                .map_err(ModelError)?;
         let mut operating = [None; GATES];
         for (j, &rec) in grid.record_index().iter().enumerate() {
             operating[rec] = Some(j);

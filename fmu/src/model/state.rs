@@ -30,7 +30,7 @@
 use super::config::LoadedTable;
 use super::config::{check_setpoint, check_time_range};
 use super::step::time_tol;
-use super::{Model, Phase, RunState, MAX_ENERGY_KWH, MAX_TIME_OVER_TAU, R_OUT_START};
+use super::{check_export_limit, Model, Phase, RunState, B_OUT, MAX_ENERGY_KWH, MAX_TIME_OVER_TAU, R_OUT};
 use crate::controller::ControllerKind;
 use crate::identity;
 use crate::lifecycle::State;
@@ -43,14 +43,14 @@ use planner::num::Num;
 /// Magic bytes at the start of every state.
 pub const MAGIC: &[u8; 8] = b"AWEFMUST";
 /// Version of the serialized state format; bump on any layout change.
-pub const STATE_VERSION: u32 = 3;
+pub const STATE_VERSION: u32 = 4;
 /// Bytes before the checksummed payload (magic, version, length, checksum).
 pub const HEADER_LEN: usize = 20;
 /// Offset of the CRC-32 in the header.
 pub const CHECKSUM_OFFSET: usize = 16;
 /// Length of the fields every state has (bytes): all but the texts and the table.
 const FIXED_LEN: usize =
-    HEADER_LEN + 8 + 1 + 1 + 4 + 8 * N_REAL + 4 + 4 * N_INT + 4 + N_BOOL + 8 * 8 + 8 * 5 + 1 + 4 + GATES * (8 + 8 + 1);
+    HEADER_LEN + 8 + 1 + 1 + 4 + 8 * N_REAL + 4 + 4 * N_INT + 4 + N_BOOL + 8 * 9 + 8 * 5 + 1 + 4 + GATES * (8 + 8 + 1);
 /// Length of a serialized state with empty texts and no power table (bytes):
 /// the shortest, and the length of every state with the paper's model.
 pub const STATE_LEN: usize = FIXED_LEN + 4 + 4 * N_STRING + 4;
@@ -208,6 +208,7 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
         ("elapsed", s.elapsed),
         ("interval_energy", s.interval_energy),
         ("energy_done", s.energy_done),
+        ("cap_kw", s.cap_kw),
     ] {
         w.f64(|| name.into(), x);
     }
@@ -359,6 +360,7 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
         elapsed: r.f64()?,
         interval_energy: r.f64()?,
         energy_done: r.f64()?,
+        cap_kw: r.f64()?,
         k: r.u64()?,
         a_prev: r.index("a_prev")?,
         a_cur: r.index("a_cur")?,
@@ -427,6 +429,11 @@ fn check(m: &mut Model) -> Result<(), String> {
         match store {
             Store::Real => {
                 let x = m.reals[idx];
+                if s.spec.id == Id::ExportLimit {
+                    // +inf is a valid cap (none): checked as its setter does.
+                    check_export_limit(s, x).map_err(|e| e.0)?;
+                    continue;
+                }
                 if !x.is_finite() {
                     return Err(format!("`{}` = {} is not finite", s.name, Num(x)));
                 }
@@ -484,10 +491,10 @@ fn check(m: &mut Model) -> Result<(), String> {
             if run != fresh {
                 return Err("a state before initialization may hold only its start and stop time".into());
             }
-            let outputs_zero = m.reals[R_OUT_START..].iter().all(|&x| x == 0.0)
+            let outputs_zero = m.reals[R_OUT].iter().all(|&x| x == 0.0)
                 && m.ints[var::offset(Id::Moves)] == 0
                 && m.ints[var::offset(Id::Interval)] == 0
-                && m.bools.iter().all(|&b| !b);
+                && m.bools[B_OUT].iter().all(|&b| !b);
             if !outputs_zero {
                 return Err("outputs before initialization must all be 0".into());
             }
@@ -526,6 +533,13 @@ fn check(m: &mut Model) -> Result<(), String> {
                 ));
             }
             within("elapsed", run.elapsed, 0.0, tau + tol, "s")?;
+            if !(planner::cap::check_cap(run.cap_kw) == Some(run.cap_kw)) {
+                return Err(format!(
+                    "cap_kw = {} kW is no export limit: >= 0 and below {} kW, or +inf (none)",
+                    Num(run.cap_kw),
+                    Num(planner::cap::NO_CAP_KW)
+                ));
+            }
             let n = cfg.grid.len();
             for (name, a) in [("a_prev", run.a_prev), ("a_cur", run.a_cur), ("planned", run.planned)] {
                 if a >= n {
@@ -572,7 +586,7 @@ fn check(m: &mut Model) -> Result<(), String> {
             // A table's generation may be negative (METHOD.md section 12).
             let p1_min = if m.table.is_some() { -MAX_TABLE_POWER_KW } else { 0.0 };
             within("output p1", m.reals[var::offset(Id::P1)], p1_min, f64::MAX, "kW")?;
-            for (name, id) in [("p2", Id::P2), ("p3", Id::P3)] {
+            for (name, id) in [("p2", Id::P2), ("p3", Id::P3), ("curtailed_power", Id::CurtailedPower)] {
                 within(&format!("output {name}"), m.reals[var::offset(id)], 0.0, f64::MAX, "kW")?;
             }
             for (name, e) in [

@@ -4,13 +4,13 @@
 //! interval end.
 
 use super::config::{check_setpoint, check_time_range, Config};
-use super::{err, Model, ModelError, Phase, RunState, MAX_STEP_INTERVALS, R_OUT_START};
+use super::{check_export_limit, err, Model, ModelError, Phase, RunState, B_OUT, MAX_STEP_INTERVALS, R_OUT};
 use crate::controller::{ControllerKind, Motion};
 use crate::variables::{self as var, Store, GATES};
 use planner::config::limits::{EPOCH_CELL_SAMPLES, MAX_STEP_WORK};
 use planner::grid::nearest;
 use planner::num::Num;
-use planner::plant::power_parts;
+use planner::plant::capped_parts;
 
 /// What a successful step has to report (logged as warnings).
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -69,6 +69,8 @@ impl Model {
         }
         let start = cfg.grid.start();
         let h0 = cfg.grid.heights_m()[start];
+        // The launch interval's export limit: the input as initialized.
+        let cap_kw = self.export_limit()?;
         self.run = RunState {
             time: self.run.start_time,
             start_time: self.run.start_time,
@@ -77,16 +79,17 @@ impl Model {
             a_cur: start,
             planned: start,
             altitude_m: h0,
+            cap_kw,
             ..RunState::default()
         };
         self.cfg = Some(cfg);
         self.phase = Phase::Running;
-        for x in &mut self.reals[R_OUT_START..] {
+        for x in &mut self.reals[R_OUT] {
             *x = 0.0;
         }
         self.ints[slot!(Moves)] = 0;
         self.ints[slot!(Interval)] = 0;
-        self.bools.iter_mut().for_each(|b| *b = false);
+        self.bools[B_OUT].iter_mut().for_each(|b| *b = false);
         self.reals[slot!(Altitude)] = h0;
         self.update_planned_output();
         Ok(())
@@ -172,9 +175,10 @@ impl Model {
         }
         self.run.time = end;
         self.update_planned_output();
-        if let Some(i) = self.reals[R_OUT_START..].iter().position(|x| !x.is_finite()) {
-            let name = var::lookup(Store::Real, (R_OUT_START + i) as u32).map_or("?", |s| s.name.as_str());
-            return err(format!("internal error: output {name} = {} is not finite", Num(self.reals[R_OUT_START + i])));
+        if let Some(i) = self.reals[R_OUT].iter().position(|x| !x.is_finite()) {
+            let i = R_OUT.start + i;
+            let name = var::lookup(Store::Real, i as u32).map_or("?", |s| s.name.as_str());
+            return err(format!("internal error: output {name} = {} is not finite", Num(self.reals[i])));
         }
         Ok(report)
     }
@@ -271,12 +275,15 @@ impl Model {
         }
         let cfg = self.cfg.as_ref().expect("configured");
         let p = &cfg.params;
-        let (v, parts, altitude) = match cfg.motion {
+        // The power under the interval's export limit (METHOD.md 14): with
+        // none, the parts are the uncapped ones and nothing is curtailed.
+        let cap = self.run.cap_kw;
+        let (v, (parts, curtailed), altitude) = match cfg.motion {
             Motion::Step => {
                 let v = wind[cfg.grid.record_index()[self.run.a_cur]];
                 {
                     let h = cfg.grid.heights_m()[self.run.a_cur];
-                    (v, power_parts(p, self.run.move_km, v, h), h)
+                    (v, capped_parts(p, self.run.move_km, v, h, cap), h)
                 }
             }
             Motion::Ramp => {
@@ -291,8 +298,8 @@ impl Model {
                 let t_rest = dt - t_move;
                 let v_move = interpolate(&cfg.gate_heights, &wind, self.run.altitude_m + 0.5 * dh);
                 let v_rest = interpolate(&cfg.gate_heights, &wind, self.run.altitude_m + dh);
-                let moving = power_parts(p, 0.0, v_move, self.run.altitude_m + 0.5 * dh);
-                let resting = power_parts(p, 0.0, v_rest, self.run.altitude_m + dh);
+                let (moving, cut_moving) = capped_parts(p, 0.0, v_move, self.run.altitude_m + 0.5 * dh, cap);
+                let (resting, cut_resting) = capped_parts(p, 0.0, v_rest, self.run.altitude_m + dh, cap);
                 let avg = |a: f64, b: f64| (a * t_move + b * t_rest) / dt;
                 let parts = planner::power::Power {
                     p1: avg(moving.p1, resting.p1),
@@ -302,7 +309,7 @@ impl Model {
                     p3: p.k3 * v_move * v_move * (dh.abs() / 1000.0) * p.tau_s / dt,
                 };
                 let v = if t_move > 0.0 { avg(v_move, v_rest) } else { v_rest };
-                (v, parts, self.run.altitude_m + dh)
+                (v, (parts, avg(cut_moving, cut_resting)), self.run.altitude_m + dh)
             }
         };
         let net = parts.net();
@@ -315,6 +322,7 @@ impl Model {
         r[slot!(P2)] = parts.p2;
         r[slot!(P3)] = parts.p3;
         r[slot!(HubWind)] = v;
+        r[slot!(CurtailedPower)] = curtailed;
         r[slot!(Energy)] = self.run.energy_done + self.run.interval_energy;
         for i in 0..GATES {
             let observed = cfg.operating[i].is_some_and(|j| cfg.sensor.observes(self.run.a_cur, j));
@@ -340,10 +348,13 @@ impl Model {
         let reach = cfg.grid.reach(a);
         self.run.energy_done += self.run.interval_energy;
         self.run.interval_energy = 0.0;
+        // The next interval's export limit, sampled at this epoch.
+        let cap_kw = self.export_limit()?;
         self.run.k += 1;
         self.run.open = false;
+        self.run.cap_kw = cap_kw;
         let policy = &self.cfg.as_ref().expect("configured").policy;
-        let (fc, next) = policy.epoch(a, &readings, kind != ControllerKind::External).map_err(ModelError)?;
+        let (fc, next) = policy.epoch(a, &readings, kind != ControllerKind::External, cap_kw).map_err(ModelError)?;
         if fc.len() != n {
             return err(format!("internal error: forecast has {} gates, expected {n}", fc.len()));
         }
@@ -365,6 +376,12 @@ impl Model {
             self.run.planned = next;
         }
         Ok(())
+    }
+
+    /// The cap the `export_limit` input holds now (kW; `+inf` for none).
+    fn export_limit(&self) -> Result<f64, ModelError> {
+        let s = var::lookup(Store::Real, var::vr(var::Id::ExportLimit, 0)).expect("export_limit is a Real");
+        check_export_limit(s, self.reals[slot!(ExportLimit)])
     }
 
     pub(super) fn update_planned_output(&mut self) {

@@ -60,6 +60,9 @@ pub enum Id {
     Moves,
     Interval,
     Observed,
+    CurtailedPower,
+    ExportLimit,
+    CapBlind,
 }
 
 /// FMI 2.0 causality.

@@ -159,6 +159,12 @@ impl Fmu {
         unsafe { f(c, &r, 1, &v) }
     }
 
+    pub fn set_bools(&self, c: C, vrs: &[u32], vals: &[c_int]) -> fmi2Status {
+        let f = sym!(self, fmi2SetBoolean: unsafe extern "C" fn(C, Vr, usize, *const c_int) -> fmi2Status);
+        // SAFETY: arrays of the stated length.
+        unsafe { f(c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
     pub fn set_string(&self, c: C, r: u32, v: &str) -> fmi2Status {
         let f = sym!(self, fmi2SetString: unsafe extern "C" fn(C, Vr, usize, *const *const c_char) -> fmi2Status);
         let v = std::ffi::CString::new(v).unwrap();
@@ -502,4 +508,13 @@ impl Fmu {
         assert_eq!(s, fmi3OK);
         (v[0], v[1], v[2])
     }
+}
+
+/// Whether every Real of `reals` (in value-reference order, as
+/// [`Fmu::reals`] and [`Fmu::reals3`] read them) is finite, but for the
+/// `export_limit` input, which may be `+inf` (none, METHOD.md 14) and must
+/// be a cap.
+pub fn reals_valid(reals: &[f64]) -> bool {
+    let cap = awe_fmu::variables::offset(Id::ExportLimit);
+    reals.iter().enumerate().all(|(i, x)| if i == cap { *x >= 0.0 } else { x.is_finite() })
 }

@@ -116,6 +116,23 @@ pub(crate) fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
     assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
     out.push(("running mid-interval with a power table, internal EE", fmu.state_bytes(c)));
     fmu.free(c);
+    // Under an export limit (METHOD.md 14), cap-blind: the state holds the
+    // interval's cap (the run state's cap_kw) besides the input's value.
+    let c = fmu.instantiate(&cb);
+    assert_eq!(fmu.set_int(c, vr(Id::Controller, 0), 2), fmi2OK);
+    assert_eq!(fmu.set_bools(c, &[vr(Id::CapBlind, 0)], &[1]), fmi2OK);
+    assert_eq!(fmu.set_reals(c, &[vr(Id::ExportLimit, 0)], &[12.5]), fmi2OK);
+    fmu.init(c, None);
+    for k in 0..3 {
+        winds(fmu, c, k);
+        let cap = [30.0, f64::INFINITY, 4.0][k];
+        assert_eq!(fmu.set_reals(c, &[vr(Id::ExportLimit, 0)], &[cap]), fmi2OK);
+        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
+    }
+    winds(fmu, c, 3);
+    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
+    out.push(("running mid-interval under an export limit, cap-blind EE", fmu.state_bytes(c)));
+    fmu.free(c);
     for (name, b) in &out {
         let extra = if name.contains("power table") { table.to_str().unwrap().len() + TABLE.len() } else { 0 };
         assert_eq!(b.len(), STATE_LEN + extra, "{name}");
@@ -321,7 +338,8 @@ pub(crate) fn bits(v: &[f64]) -> Vec<u64> {
 pub(crate) fn assert_outputs_finite(fmu: &Fmu, c: C, what: &str) {
     let reals = fmu.reals(c).unwrap_or_else(|s| panic!("{what}: fmi2GetReal returned {s:?}"));
     for s in var::scalars() {
-        if s.spec.ty == Ty::Real {
+        // The export limit's input may hold +inf (none, METHOD.md 14).
+        if s.spec.ty == Ty::Real && s.spec.id != Id::ExportLimit {
             let x = reals[s.vr as usize];
             assert!(x.is_finite(), "{what}: {} = {x} after fmi2OK", s.name);
         }
@@ -386,7 +404,7 @@ pub(crate) fn state_child() {
             // readable in every saved state but Instantiated
             if bases[case.base].0 != "instantiated" || fmu.time(a).is_some() {
                 if let Ok(reals) = fmu.reals(a) {
-                    assert!(reals.iter().all(|x| x.is_finite()), "{what}: an accepted state has a non-finite value");
+                    assert!(reals_valid(&reals), "{what}: an accepted state has a non-finite value");
                 }
             }
             step_on(&fmu, a, &what);
@@ -476,7 +494,7 @@ pub(crate) fn step_on3(fmu: &Fmu, c: C, what: &str) {
                 assert_eq!(flags, [false; 3], "{what}: fmi3DoStep asked for events, termination or returned early");
                 assert_eq!(last, fmu.get_f64(c, &[awe_fmu::variables::TIME_VR], 1).1[0], "{what}: lastSuccessfulTime");
                 let reals = fmu.reals3(c).unwrap_or_else(|s| panic!("{what}: fmi3GetFloat64 returned {s:?}"));
-                assert!(reals.iter().all(|x| x.is_finite()), "{what}: a non-finite output after fmi3OK");
+                assert!(reals_valid(&reals), "{what}: a non-finite output after fmi3OK");
             }
             _ => return,
         }

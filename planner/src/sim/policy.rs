@@ -110,11 +110,27 @@ impl Policy {
     /// same epoch, bit for bit, as the season simulator plans it): for a
     /// controller that plans epoch after epoch (the FMU's).
     pub fn epoch_cached(&self, a_t: usize, readings: &[f64], cache: &mut PlanCache) -> Result<Epoch, SolveError> {
+        self.epoch_cached_under(a_t, readings, f64::INFINITY, cache)
+    }
+
+    /// [`Policy::epoch_cached`] for an epoch whose cap `cap` (kW; `+inf`
+    /// for none) arrives with it rather than from the policy's export
+    /// limit, as the FMU's `export_limit` input does (METHOD.md 14): the
+    /// horizon is planned with `cap`, or with none when the policy is
+    /// cap-blind.
+    pub fn epoch_cached_under(
+        &self,
+        a_t: usize,
+        readings: &[f64],
+        cap: f64,
+        cache: &mut PlanCache,
+    ) -> Result<Epoch, SolveError> {
+        let cap = if self.cap_blind { f64::INFINITY } else { cap };
         let t0 = Instant::now();
         cache.bound();
         let sources = self.persistence.sources(&Observation::last(a_t, readings));
         let forecast = self.persistence.forecast_from(&sources, &mut cache.samples);
-        let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means);
+        let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means).with_cap(cap);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
         drop(ev);
