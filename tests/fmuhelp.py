@@ -165,6 +165,8 @@ class Slave:
             self.fmu.setReal(vr, [float(value)])
         elif self.type[name] == "String":
             self.fmu.setString(vr, [str(value)])
+        elif self.type[name] == "Boolean":
+            self.fmu.setBoolean(vr, [bool(value)])
         else:
             self.fmu.setInteger(vr, [int(value)])
 
