@@ -110,6 +110,8 @@ def run(
     planner: str,
     params: Union[Params, Dict[str, Any], None],
     evaluation: Optional[Evaluation] = None,
+    export_limit: Union[float, str, List[float], None] = None,
+    cap_blind: bool = False,
 ) -> Dict[str, Any]: ...
 def study(
     record: Optional[Record],
@@ -118,6 +120,7 @@ def study(
     planner: str,
     evaluation: Optional[Evaluation] = None,
     threads: Optional[int] = None,
+    export_limit: Union[float, str, List[float], None] = None,
 ) -> Dict[str, Any]: ...
 def compare(
     record: Optional[Record],
@@ -127,7 +130,10 @@ def compare(
     alpha: Optional[float],
     planners: Union[str, List[str], None],
     evaluation: Optional[Evaluation] = None,
+    export_limit: Union[float, str, List[float], None] = None,
+    cap_blind: bool = False,
 ) -> Dict[str, Any]: ...
+def _check_export_limit(export_limit: Union[float, str, List[float], None] = None, cap_blind: bool = False) -> None: ...
 def cli_main(args: List[str]) -> int:
     """The ``awe`` program on `args` (its name first); its exit status."""
     ...

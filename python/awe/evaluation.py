@@ -8,7 +8,7 @@ types of :mod:`awe.results`. Re-exported by the package, whose names they are.
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Sequence, Union
 
 from . import _awe
 from ._awe import Params, Record
@@ -21,6 +21,17 @@ def _record(record: Any) -> Any:
     if isinstance(record, (str, os.PathLike)):
         return read_record(record)
     return record
+
+
+#: What ``export_limit=`` takes (METHOD.md 14): a cap in kW, a path to a
+#: ``time,cap_kw`` series, or one cap per record interval.
+ExportLimit = Union[float, str, "os.PathLike[str]", Sequence[float], None]
+
+
+def _cap(export_limit: ExportLimit) -> Any:
+    """``export_limit`` as the extension takes it: an ndarray as a list of floats."""
+    tolist = getattr(export_limit, "tolist", None)
+    return tolist() if callable(tolist) and not isinstance(export_limit, (str, bytes)) else export_limit
 
 
 def _evaluation(train_days: Optional[float], sigma: Optional[str], forecast: str, bootstrap: int) -> Dict[str, Any]:
@@ -59,6 +70,8 @@ def run(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
+    export_limit: ExportLimit = None,
+    cap_blind: bool = False,
 ) -> RunResult:
     """One scenario or baseline over a record, as ``awe run``.
 
@@ -87,6 +100,15 @@ def run(
         The forecast.
     bootstrap : int
         Paired day-block bootstrap resamples for the 95 % interval (0 = off).
+    export_limit : float, str, path or sequence of float, optional
+        Export limit (METHOD.md 14), as ``--export-limit`` /
+        ``--export-limit-file``: a cap on the generated power in kW in every
+        interval; a path to a ``time,cap_kw`` CSV with one row per record
+        interval; or a sequence (list, ndarray) of one cap per record
+        interval. ``inf`` or any value >= 1e30 is no cap; a cap must be >= 0.
+    cap_blind : bool
+        Plan as if there were no export limit, the limit still curtailing
+        what is flown (``--cap-blind``; needs `export_limit`).
 
     Returns
     -------
@@ -96,17 +118,23 @@ def run(
         p3_kw, ratio, travel_km, moves), ``ci95`` (a pair or None),
         ``altitude_m`` (fixed runs), ``heights_m``, ``evaluation`` and
         ``trajectory``: a DataFrame with the columns of ``awe run
-        --trajectory``, ``time`` in UTC datetimes.
+        --trajectory``, ``time`` in UTC datetimes (under an export limit
+        also ``cap_kw``, NaN for none, and ``p1_curtailed_kw``).
 
     Raises
     ------
     ValueError
-        For a bad option or parameter, or parameters that do not fit the record.
+        For a bad option or parameter, or parameters that do not fit the
+        record; a bad cap (negative, NaN, a series that does not fit the
+        record), naming ``export_limit`` and its limit.
     RecordError
         When a record path cannot be read.
     """
     evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
-    out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, evaluation)
+    out = _awe.run(
+        _record(record), sensor, objective, alpha, baseline, planner, params, evaluation,
+        export_limit=_cap(export_limit), cap_blind=cap_blind,
+    )  # fmt: skip
     out["trajectory"] = trajectory_frame(out["trajectory"])
     return RunResult(out)
 
@@ -121,6 +149,7 @@ def study(
     forecast: str = "persistence",
     bootstrap: int = 2000,
     threads: int = 3,
+    export_limit: ExportLimit = None,
 ) -> StudyResult:
     """The study of METHOD.md section 8, as ``awe study``.
 
@@ -141,6 +170,10 @@ def study(
         after another in the calling thread; more run them side by side, a
         thread with no sensor to take helping another's). The results do not
         depend on it.
+    export_limit : float, str, path or sequence of float, optional
+        Export limit, as for :func:`run`: every run flies under it, and the
+        nine scenarios run cap-aware and cap-blind (``awe study
+        --export-limit``).
 
     Returns
     -------
@@ -157,7 +190,9 @@ def study(
         For a bad option or parameter.
     """
     evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
-    return StudyResult(_awe.study(_record(record), params, alphas, planner, evaluation, threads))
+    return StudyResult(
+        _awe.study(_record(record), params, alphas, planner, evaluation, threads, export_limit=_cap(export_limit))
+    )
 
 
 def compare(
@@ -171,6 +206,8 @@ def compare(
     sigma: Optional[str] = None,
     forecast: str = "persistence",
     bootstrap: int = 2000,
+    export_limit: ExportLimit = None,
+    cap_blind: bool = False,
 ) -> CompareResult:
     """DP against the convex planners over one season, as ``awe compare``.
 
@@ -190,6 +227,8 @@ def compare(
         Planners (``"dp,flow,continuous"`` by default).
     train_days, sigma, forecast, bootstrap
         The evaluation, as for :func:`run`.
+    export_limit, cap_blind
+        The export limit and the cap-blind planning, as for :func:`run`.
 
     Returns
     -------
@@ -203,4 +242,9 @@ def compare(
         For a bad option or parameter.
     """
     evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
-    return CompareResult(_awe.compare(_record(record), params, sensor, objective, alpha, planners, evaluation))
+    return CompareResult(
+        _awe.compare(
+            _record(record), params, sensor, objective, alpha, planners, evaluation,
+            export_limit=_cap(export_limit), cap_blind=cap_blind,
+        )
+    )  # fmt: skip

@@ -15,6 +15,10 @@ __all__ = ["RunResult", "StudyResult", "CompareResult", "table", "TRAJECTORY_COL
 
 #: Columns of the trajectory, as ``awe run --trajectory`` writes them.
 TRAJECTORY_COLUMNS = ("k", "time", "altitude_m", "move_km", "wind_m_s", "p1_kw", "p2_kw", "p3_kw", "net_kw")
+#: Columns the trajectory has besides under an export limit (METHOD.md 14), as
+#: ``awe run --trajectory`` writes them: the cap of the interval (NaN for
+#: none; the CLI leaves the field empty) and the curtailed power ``P_gen - p1``.
+CAP_COLUMNS = ("cap_kw", "p1_curtailed_kw")
 
 #: Pairs of a report split into two columns: name -> (low column, high column).
 _PAIRS = {"ci95": ("ci_lo", "ci_hi"), "band": ("band_lo", "band_hi")}
@@ -236,7 +240,8 @@ def trajectory_frame(columns: Mapping[str, Any]) -> Any:
     DataFrame with ``time`` in UTC datetimes."""
     import pandas
 
-    data: Dict[str, Any] = {c: columns[c] for c in TRAJECTORY_COLUMNS}
+    names = list(TRAJECTORY_COLUMNS) + [c for c in CAP_COLUMNS if c in columns]
+    data: Dict[str, Any] = {c: columns[c] for c in names}
     data["time"] = pandas.to_datetime(columns["time"], unit="s", utc=True)
-    return pandas.DataFrame(data, columns=list(TRAJECTORY_COLUMNS))
+    return pandas.DataFrame(data, columns=names)
 

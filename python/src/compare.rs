@@ -1,6 +1,7 @@
 //! `awe.compare`: the planner comparison as `awe compare` writes it to
 //! `compare.json`.
 
+use crate::cap::cap_option;
 use crate::compute::compute;
 use crate::convert::to_python;
 use crate::errors::value_err;
@@ -15,7 +16,7 @@ use pyo3::types::PyDict;
 /// The planner comparison (what `awe compare` writes to `compare.json`), as a dict.
 #[pyfunction]
 #[pyo3(name = "compare", signature = (record=None, params=None, sensor=None, objective="expected-energy", alpha=None,
-                    planners=None, evaluation=None))]
+                    planners=None, evaluation=None, export_limit=None, cap_blind=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn py_compare<'py>(
     py: Python<'py>,
@@ -26,8 +27,11 @@ pub(crate) fn py_compare<'py>(
     alpha: Option<f64>,
     planners: Option<&Bound<'py, PyAny>>,
     evaluation: Option<&Bound<'py, PyDict>>,
+    export_limit: Option<&Bound<'py, PyAny>>,
+    cap_blind: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
+    let cap = cap_option(export_limit, cap_blind)?;
     let eval = evaluation_of(evaluation)?;
     let names: Vec<String> = if let Some(planners) = planners.filter(|p| !p.is_none()) {
         if let Ok(s) = planners.extract::<String>() {
@@ -48,6 +52,8 @@ pub(crate) fn py_compare<'py>(
         planners,
     };
     let (rec, _) = record_of(py, record)?;
-    let report = compute(py, || compare::compare_evaluated(&rec, &p, &options, &eval))?.map_err(value_err)?;
+    let limit = cap.limit(&rec)?;
+    let report =
+        compute(py, || compare::compare_capped(&rec, &p, &options, &eval, &limit, cap_blind))?.map_err(value_err)?;
     to_python(py, &report)
 }

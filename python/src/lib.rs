@@ -14,6 +14,7 @@
 use planner::config::limits::MAX_RECORD_BYTES;
 use pyo3::prelude::*;
 
+mod cap;
 mod cli;
 mod compare;
 mod compute;
@@ -51,6 +52,7 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sigma::estimate_sigma, m)?)?;
     m.add_function(wrap_pyfunction!(study::check_study, m)?)?;
     m.add_function(wrap_pyfunction!(run::check_run, m)?)?;
+    m.add_function(wrap_pyfunction!(cap::check_export_limit, m)?)?;
     m.add_function(wrap_pyfunction!(records::check_array_size_py, m)?)?;
     m.add_function(wrap_pyfunction!(errors::num_py, m)?)?;
     m.add_function(wrap_pyfunction!(params::params_py, m)?)?;

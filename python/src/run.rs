@@ -1,6 +1,7 @@
 //! `awe.run`: one scenario or baseline, as `awe run` prints it, and the
 //! check of its options without a record (`_check_run`).
 
+use crate::cap::cap_option;
 use crate::compute::compute;
 use crate::convert::shown;
 use crate::convert::to_python;
@@ -22,7 +23,7 @@ const SUBJECT_KEYS: [&str; 4] = ["sensor", "objective", "alpha", "baseline"];
 /// metrics, interval, evaluation and the trajectory's columns.
 #[pyfunction]
 #[pyo3(name = "run", signature = (record=None, sensor=None, objective=None, alpha=None, baseline=None, planner="dp",
-                    params=None, evaluation=None))]
+                    params=None, evaluation=None, export_limit=None, cap_blind=false))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn py_run<'py>(
     py: Python<'py>,
@@ -34,12 +35,20 @@ pub(crate) fn py_run<'py>(
     planner: &str,
     params: Option<&Bound<'py, PyAny>>,
     evaluation: Option<&Bound<'py, PyDict>>,
+    export_limit: Option<&Bound<'py, PyAny>>,
+    cap_blind: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let p = params_of(params)?;
     let eval = evaluation_of(evaluation)?;
     let subject = subject_of(sensor, objective, alpha, baseline, planner_of(planner)?)?;
+    let cap = cap_option(export_limit, cap_blind)?;
     let (rec, _) = record_of(py, record)?;
-    let out = compute(py, || evaluation::run(&rec, &p, &eval, subject))?.map_err(value_err)?;
+    let limit = cap.limit(&rec)?;
+    let (out, flown) = compute(py, || {
+        let setup = eval.prepare(&rec, &p)?.with_export_limit(limit, cap_blind)?;
+        Ok::<_, planner::report::RunError>((evaluation::run_prepared(&setup, subject, &|| {})?, setup.test_limit()))
+    })?
+    .map_err(value_err)?;
     let t = &out.trajectory;
     let d = PyDict::new(py);
     d.set_item("label", &out.label)?;
@@ -60,6 +69,12 @@ pub(crate) fn py_run<'py>(
     cols.set_item("p2_kw", t.power.iter().map(|p| p.p2).collect::<Vec<_>>().into_pyarray(py))?;
     cols.set_item("p3_kw", t.power.iter().map(|p| p.p3).collect::<Vec<_>>().into_pyarray(py))?;
     cols.set_item("net_kw", t.power.iter().map(|p| p.net()).collect::<Vec<_>>().into_pyarray(py))?;
+    if let Some(cut) = &t.curtailed {
+        // As `awe run --trajectory` under a limit: the cap flown (NaN for none) and the curtailed power.
+        let caps: Vec<f64> = (0..n).map(|k| flown.at(k)).map(|c| if c.is_finite() { c } else { f64::NAN }).collect();
+        cols.set_item("cap_kw", caps.into_pyarray(py))?;
+        cols.set_item("p1_curtailed_kw", cut.clone().into_pyarray(py))?;
+    }
     d.set_item("trajectory", cols)?;
     Ok(d)
 }

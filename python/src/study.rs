@@ -1,6 +1,7 @@
 //! `awe.study`: the study as `awe study` writes it to `study.json`, and the
 //! check of its options without a record (`_check_study`).
 
+use crate::cap::cap_option;
 use crate::compute::compute;
 use crate::convert::to_python;
 use crate::errors::value_err;
@@ -17,7 +18,7 @@ use pyo3::types::PyDict;
 /// The study (what `awe study` writes to `study.json`), as a dict.
 #[pyfunction]
 #[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", evaluation=None,
-                    threads=None))]
+                    threads=None, export_limit=None))]
 pub(crate) fn py_study<'py>(
     py: Python<'py>,
     record: Option<&Bound<'py, PyAny>>,
@@ -26,8 +27,10 @@ pub(crate) fn py_study<'py>(
     planner: &str,
     evaluation: Option<&Bound<'py, PyDict>>,
     threads: Option<&Bound<'_, PyAny>>,
+    export_limit: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
+    let cap = cap_option(export_limit, false)?;
     let (eval, planner, alphas) = study_options(alphas, planner, evaluation)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
@@ -40,9 +43,10 @@ pub(crate) fn py_study<'py>(
         )));
     }
     let (rec, sha) = record_of(py, record)?;
+    let limit = cap.limit(&rec)?;
     let execution = study::Execution { threads: threads as usize, tick: &|| {} };
-    let report =
-        compute(py, || study::run_evaluated(&rec, sha, &p, &alphas, planner, &eval, &execution))?.map_err(value_err)?;
+    let report = compute(py, || study::run_capped(&rec, sha, &p, &alphas, planner, &eval, &limit, &execution))?
+        .map_err(value_err)?;
     to_python(py, &report)
 }
 

@@ -183,7 +183,9 @@ class FmuDescription:
                 raise ConfigError(f"parameter '{v.name}' = {value!r}: a finite number is required")
             x = float(value)
         else:  # Boolean
-            return bool(value)
+            if not isinstance(value, bool):
+                raise ConfigError(f"parameter '{v.name}' = {value!r}: True or False is required")
+            return value
         unit = f" {v.unit}" if v.unit else ""
         if v.min is not None and x < v.min:
             raise ConfigError(f"parameter '{v.name}' = {x}{unit} is below its minimum {v.min}{unit}")
@@ -254,6 +256,7 @@ class TurbineInstance:
         v = desc.vars
         self._wind_vrs = [v[f"wind[{j + 1}]"].vr for j in range(GATES)]
         self._setpoint_vr = v["altitude_setpoint"].vr
+        self._export_limit_vr = v["export_limit"].vr if "export_limit" in v else None
         self._real_out = [n for n in desc.outputs if v[n].type == "Real" and "[" not in n]
         self._int_out = [n for n in desc.outputs if v[n].type in ("Integer", "Enumeration") and "[" not in n]
         self._real_out_vrs = [v[n].vr for n in self._real_out]
@@ -270,6 +273,9 @@ class TurbineInstance:
             self.slave.setReal([r for r, _ in reals], [x for _, x in reals])
         if ints:
             self.slave.setInteger([r for r, _ in ints], [x for _, x in ints])
+        bools = [(self.desc.vars[n].vr, bool(x)) for n, x in scalars.items() if self.desc.vars[n].type == "Boolean"]
+        if bools:
+            self.slave.setBoolean([r for r, _ in bools], [x for _, x in bools])
 
     def _call(self, what: str, f, *args, **kw):
         """Calls the FMU; an error raises RuntimeError with the FMU's own messages of this call."""
@@ -287,6 +293,13 @@ class TurbineInstance:
 
     def set_setpoint(self, altitude_m: float) -> None:
         self._call("setting altitude_setpoint", self.slave.setReal, [self._setpoint_vr], [float(altitude_m)])
+
+    def set_export_limit(self, cap_kw: float) -> None:
+        """Sets the FMU's ``export_limit`` input (kW; >= 1e30 or +inf: none),
+        which it samples at its next planning epoch (METHOD.md 14)."""
+        if self._export_limit_vr is None:
+            raise ConfigError(f"the FMU {self.desc.path} has no export_limit input: rebuild it (scripts/package-fmu)")
+        self._call("setting export_limit", self.slave.setReal, [self._export_limit_vr], [float(cap_kw)])
 
     def do_step(self, h: float) -> None:
         self._call("its step", self.slave.doStep, currentCommunicationPoint=self.time, communicationStepSize=h)

@@ -21,6 +21,14 @@ from .errors import ConfigError
 #: The bus of the turbine in the examples: residential, no load of its own.
 DEFAULT_BUS = "Bus R14"
 
+#: The feeders of the examples: the CIGRE LV network as it is, and a weak one
+#: (:func:`weak_feeder`) where the turbine alone lifts its bus above 1.06 p.u.
+FEEDERS = ("cigre_lv", "weak")
+
+#: The weak feeder's service cable from ``DEFAULT_BUS`` to the turbine's own
+#: bus: pandapower's standard type and length (km).
+WEAK_CABLE = ("NAYY 4x120 SE", 0.5)
+
 
 @dataclass(frozen=True)
 class House:
@@ -59,3 +67,32 @@ def cigre_lv_feeder(bus: str = DEFAULT_BUS) -> Feeder:
     houses = [House(int(r.bus), float(r.p_mw), float(r.q_mvar)) for r in residential.itertuples()]
     net.load["in_service"] = False  # replaced by the household profiles (residential) or off (I, C)
     return Feeder(net=net, bus_name=bus, bus=int(buses[bus]), houses=houses)
+
+
+def weak_feeder(bus: str = DEFAULT_BUS) -> Feeder:
+    """The example feeder with the turbine at the end of a long service
+    cable: a new bus ``Bus AWE`` joined to ``bus`` by :data:`WEAK_CABLE`
+    (250 m of NAYY 4x120 SE, 0.225 + 0.08j ohm/km). At the turbine's rated
+    100 kW and light household load its voltage rises above 1.06 p.u. (to
+    about 1.09 p.u.), the volt-watt curve's knee: the cable's resistance,
+    the CIGRE feeder's own (``Bus R14`` sits behind 105 m of 0.822 ohm/km
+    cable) and the transformer's reactance all carry the export back upstream.
+    """
+    import pandapower as pp
+
+    f = cigre_lv_feeder(bus)
+    vn = float(f.net.bus.at[f.bus, "vn_kv"])
+    awe = pp.create_bus(f.net, vn_kv=vn, name="Bus AWE")
+    std, km = WEAK_CABLE
+    pp.create_line(f.net, f.bus, awe, length_km=km, std_type=std, name="Line R14-AWE")
+    return Feeder(net=f.net, bus_name="Bus AWE", bus=int(awe), houses=f.houses)
+
+
+def feeder_of(kind: str, bus: str = DEFAULT_BUS) -> Feeder:
+    """The feeder ``kind`` (one of :data:`FEEDERS`) with the turbine at ``bus``
+    (for ``weak``: at the end of the cable from ``bus``)."""
+    if kind == "cigre_lv":
+        return cigre_lv_feeder(bus)
+    if kind == "weak":
+        return weak_feeder(bus)
+    raise ConfigError(f"feeder {kind!r}: use one of {', '.join(FEEDERS)}")

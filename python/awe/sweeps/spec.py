@@ -25,13 +25,17 @@ __all__ = ["SpecError", "Scenario", "Spec", "load_spec", "MAX_TASKS"]
 #: Keys of a spec's top level and of its tables.
 TOP_KEYS = ("records", "out", "params", "grid", "evaluation", "run")
 #: The study options of :func:`awe.study` (``alphas`` only for the full study).
-EVALUATION_KEYS = ("alphas", "planner", "train_days", "sigma", "forecast", "bootstrap")
+EVALUATION_KEYS = ("alphas", "planner", "train_days", "sigma", "forecast", "bootstrap", "export_limit", "cap_blind")
 RUN_KEYS = ("what", "scenarios")
 #: The parameters of :class:`awe.Params`, in the order of a parameter file,
 #: then ``power_table`` (a table file, relative to the spec's folder).
 PARAM_KEYS = tuple(Params().to_dict().keys()) + ("power_table",)
 #: Evaluation options that may be swept as well as parameters.
-GRID_OPTION_KEYS = ("planner", "train_days", "sigma", "forecast", "bootstrap")
+GRID_OPTION_KEYS = ("planner", "train_days", "sigma", "forecast", "bootstrap", "export_limit", "cap_blind")
+#: The export limit's options (METHOD.md 14): ``export_limit`` a cap in kW
+#: or a series file (relative to the spec's folder); ``cap_blind`` for
+#: scenarios only (a study runs the scenarios both ways).
+CAP_KEYS = ("export_limit", "cap_blind")
 EVALUATION_DEFAULTS: Dict[str, Any] = {
     "alphas": "0.50:0.99:0.01",
     "planner": "dp",
@@ -39,6 +43,8 @@ EVALUATION_DEFAULTS: Dict[str, Any] = {
     "sigma": None,
     "forecast": "persistence",
     "bootstrap": 2000,
+    "export_limit": None,
+    "cap_blind": False,
 }
 #: The result columns of every row, after the task's identity and swept keys
 #: (those of ``study.csv``).
@@ -279,8 +285,9 @@ def _check_params(source: str, key: str, kwargs: Mapping[str, Any]) -> Params:
 def _check_options(source: str, key: str, what: str, options: Mapping[str, Any], scenarios: Sequence[Scenario]) -> None:
     """The evaluation options checked by the package itself (as the study or the run would)."""
     try:
-        evaluation = {k: v for k, v in options.items() if k not in ("alphas", "planner")}
+        evaluation = {k: v for k, v in options.items() if k not in ("alphas", "planner") + CAP_KEYS}
         planner = options.get("planner", "dp")
+        _awe._check_export_limit(options.get("export_limit"), bool(options.get("cap_blind", False)))
         if what == "study":
             _awe._check_study(options.get("alphas", EVALUATION_DEFAULTS["alphas"]), planner, evaluation)
         else:
@@ -388,6 +395,9 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
         scenarios = tuple(_scenario(source, f"run.scenarios[{n}]", s) for n, s in enumerate(names))
     elif "scenarios" in run:
         raise SpecError(source, "run.scenarios", "only with what = \"scenarios\" (what = \"study\" runs every scenario)")
+    if what == "study" and ("cap_blind" in evaluation or "cap_blind" in grid_raw):
+        key = "evaluation.cap_blind" if "cap_blind" in evaluation else "grid.cap_blind"
+        raise SpecError(source, key, "cap_blind is for scenarios: a study runs its scenarios cap-aware and cap-blind")
     if what == "scenarios" and "alphas" in evaluation:
         raise SpecError(source, "evaluation.alphas", "only for what = \"study\" (a scenario names its own alpha)")
 
@@ -409,7 +419,10 @@ def load_spec(spec: Union[str, os.PathLike, Mapping[str, Any], Spec]) -> Spec:
     # Power tables, like records, are relative to the spec's folder.
     if isinstance(params.get("power_table"), str):
         params["power_table"] = _located(params["power_table"], base)
-    grid = [(k, tuple(_located(v, base) if isinstance(v, str) else v for v in vs) if k == "power_table" else vs)
+    if isinstance(evaluation.get("export_limit"), str):
+        evaluation["export_limit"] = _located(evaluation["export_limit"], base)
+    files = ("power_table", "export_limit")
+    grid = [(k, tuple(_located(v, base) if isinstance(v, str) else v for v in vs) if k in files else vs)
             for k, vs in grid]
     records = _expand_records(source, raw["records"], MAX_TASKS // points, base)
     fixed_eval = {**EVALUATION_DEFAULTS, **evaluation}
@@ -445,4 +458,5 @@ def _points(grid: Sequence[Tuple[str, Sequence[Any]]]) -> List[Dict[str, Any]]:
 
 def _options_for(what: str, options: Mapping[str, Any]) -> Dict[str, Any]:
     """The options that apply to `what` (a scenarios run has no alpha sweep)."""
-    return {k: options[k] for k in EVALUATION_KEYS if what == "study" or k != "alphas"}
+    skip = ("cap_blind",) if what == "study" else ("alphas",)
+    return {k: options[k] for k in EVALUATION_KEYS if k not in skip}

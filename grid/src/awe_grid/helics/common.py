@@ -42,8 +42,12 @@ WIND_KEY = "wind/speeds"
 NET_POWER_KEY = "turbine/net_power"
 ALTITUDE_KEY = "turbine/altitude"
 ENERGY_KEY = "turbine/energy"
+#: The grid federate's publication under volt-watt (METHOD.md 14): the cap
+#: (kW) its controller set after the power flow at the grant time, for the
+#: turbine's next step.
+EXPORT_LIMIT_KEY = "grid/export_limit"
 #: Publication key -> HELICS units.
-UNITS = {WIND_KEY: "m/s", NET_POWER_KEY: "kW", ALTITUDE_KEY: "m", ENERGY_KEY: "kWh"}
+UNITS = {WIND_KEY: "m/s", NET_POWER_KEY: "kW", ALTITUDE_KEY: "m", ENERGY_KEY: "kWh", EXPORT_LIMIT_KEY: "kW"}
 
 #: Exit code of a federate that failed by itself.
 EXIT_FAILED = 1
@@ -64,12 +68,13 @@ def core_init(broker_port: int) -> str:
 
 
 @contextmanager
-def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool) -> Iterator[Any]:
+def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool, offset_s: float = 0.0) -> Iterator[Any]:
     """A HELICS value federate named ``cfg["name"]`` on the broker at
     ``cfg["broker_port"]`` (core type ``cfg["core_type"]``).
 
     Uninterruptible, with ``period_s``; ``waits_for_sources`` sets
-    ``wait_for_current_time_update`` (see the module documentation). On an
+    ``wait_for_current_time_update`` (see the module documentation);
+    ``offset_s`` shifts every grant by that much (:data:`LOOP_OFFSET_S`). On an
     exception other than :class:`FederationAborted` the federate raises a
     HELICS global error first so that the federation stops; in every case it
     disconnects and frees the federate."""
@@ -80,6 +85,8 @@ def value_federate(cfg: dict[str, Any], period_s: float, waits_for_sources: bool
     h.helicsFederateInfoSetCoreInitString(info, core_init(int(cfg["broker_port"])))
     h.helicsFederateInfoSetTimeProperty(info, h.HELICS_PROPERTY_TIME_PERIOD, float(period_s))
     h.helicsFederateInfoSetFlagOption(info, h.HELICS_FLAG_UNINTERRUPTIBLE, True)
+    if offset_s:
+        h.helicsFederateInfoSetTimeProperty(info, h.HELICS_PROPERTY_TIME_OFFSET, float(offset_s))
     if waits_for_sources:
         h.helicsFederateInfoSetFlagOption(info, h.HELICS_FLAG_WAIT_FOR_CURRENT_TIME_UPDATE, True)
     h.helicsFederateInfoSetIntegerProperty(info, h.HELICS_PROPERTY_INT_LOG_LEVEL, h.HELICS_LOG_LEVEL_WARNING)
@@ -152,20 +159,30 @@ def subscribe(fed: Any, key: str) -> Any:
     return inp
 
 
-def time_steps(fed: Any, name: str, n: int, period_s: float) -> Iterator[tuple[int, float]]:
+def time_steps(fed: Any, name: str, n: int, period_s: float, offset_s: float = 0.0) -> Iterator[tuple[int, float]]:
     """A federate's ``n`` steps: enters executing mode (time 0), then yields
     ``(i, t)`` with ``t = i * period_s`` once ``t`` is granted
     (:func:`request_time`) and the test hook (:func:`fail_hook`) has passed
     step ``i`` of federate ``name``. Register the interfaces before the first
-    step."""
+    step. With ``offset_s`` every step, the first too, is granted at
+    ``t + offset_s`` (and ``t`` is still yielded)."""
     enter_executing(fed)
     for i in range(n):
         t = i * period_s
-        if i > 0:
-            request_time(fed, t)
+        if i > 0 or offset_s:
+            request_time(fed, t + offset_s)
         fail_hook(name, i)
         yield i, t
 
+
+#: The grid's grant offset (s) under volt-watt. The loop turbine -> grid ->
+#: turbine would need both to wait for each other's updates at the same
+#: time, which HELICS refuses (one federate only may declare
+#: ``wait_for_current_time_update`` in a loop): so the grid, instead of
+#: waiting, is granted every step 1 ms after the turbine, and so sees the
+#: turbine's power of ``t`` (published before it) and publishes the cap
+#: before the turbine's next step at ``t + step``.
+LOOP_OFFSET_S = 1e-3
 
 #: What HELICS returns for a value it does not have (the C API's HELICS_INVALID_DOUBLE).
 INVALID_DOUBLE = -1e49

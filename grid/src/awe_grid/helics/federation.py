@@ -47,11 +47,12 @@ from typing import Any, Callable, Mapping
 
 from ..errors import ConfigError
 from ..fmu import FmuDescription
-from ..network import DEFAULT_BUS, cigre_lv_feeder
+from ..network import DEFAULT_BUS, feeder_of
 from ..paths import default_fmu_path, default_record_path
 from ..record import Record, read_record
 from ..settings import check_hours, check_out_dir, check_step, check_timeout
 from ..turbine import tau_of, turbine_scalars
+from ..voltwatt import IEEE1547_POINTS, VoltWatt, VoltWattCurve, rated_power_kw
 from .common import EXIT_ABORTED, EXIT_FAILED
 
 #: The federates, in start order: name -> module run as ``python -m``.
@@ -136,6 +137,12 @@ class FederationConfig:
         The broker's port; None picks a free one per run.
     timeout_s
         Wall-clock limit of the whole run.
+    feeder
+        ``cigre_lv`` or ``weak`` (:func:`awe_grid.network.weak_feeder`).
+    volt_watt, volt_watt_points
+        ``off``, or ``aware`` / ``blind``: the grid runs the volt-watt
+        controller (:class:`awe_grid.voltwatt.VoltWatt`, curve
+        ``volt_watt_points``) and the FMU plans cap-aware or cap-blind.
     """
 
     out: Path = Path("out/helics")
@@ -149,6 +156,9 @@ class FederationConfig:
     core_type: str = "tcp_ss"
     broker_port: int | None = None
     timeout_s: float = 600.0
+    feeder: str = "cigre_lv"
+    volt_watt: str = "off"
+    volt_watt_points: tuple = IEEE1547_POINTS
 
     def validate(self) -> "Plan":
         """Checks the whole configuration; nothing is started.
@@ -173,7 +183,12 @@ class FederationConfig:
         fmu_path = Path(self.fmu) if self.fmu is not None else default_fmu_path()
         record = read_record(record_path)
         desc = FmuDescription(fmu_path)
+        if self.volt_watt not in ("off", "aware", "blind"):
+            raise ConfigError(f"volt_watt = {self.volt_watt!r}: use off, aware or blind")
+        curve = VoltWattCurve(tuple(self.volt_watt_points))
         params = {"sensor": "remote", "controller": "expected_energy", **dict(self.turbine_params)}
+        if self.volt_watt != "off":
+            params["cap_blind"] = self.volt_watt == "blind"
         scalars = turbine_scalars(desc, params, record)
         tau = tau_of(desc, scalars)
         check_step(float(self.step_s), tau, f"HELICS time step of {self.step_s:g} s")
@@ -187,7 +202,11 @@ class FederationConfig:
         steps, intervals = check_hours(
             "hours =", self.hours, float(self.step_s), tau, len(record), record.path, self.record_start
         )
-        cigre_lv_feeder(self.bus)  # unknown bus: the error lists the bus names
+        feeder_of(self.feeder, self.bus)  # unknown feeder or bus: the error lists the names
+        volt_watt = None
+        if self.volt_watt != "off":
+            vw = VoltWatt(rated_power_kw(desc.start_value, scalars), curve)
+            volt_watt = {"p_rated_kw": vw.p_rated_kw, "points": [list(p) for p in curve.points]}
         t0 = record.times[self.record_start]
         return Plan(
             config=self,
@@ -198,6 +217,7 @@ class FederationConfig:
             steps=steps,
             intervals=intervals,
             start_hour=t0.hour + t0.minute / 60.0 + t0.second / 3600.0,
+            volt_watt=volt_watt,
         )
 
 
@@ -213,6 +233,8 @@ class Plan:
     steps: int
     intervals: int
     start_hour: float
+    #: The grid's volt-watt controller (``p_rated_kw``, ``points``), or None.
+    volt_watt: dict[str, Any] | None = None
 
     def federate_configs(self, out: Path, broker_port: int) -> dict[str, dict[str, Any]]:
         """The JSON configuration of each federate."""
@@ -226,10 +248,12 @@ class Plan:
             "turbine": {
                 **base, "name": "turbine", "fmu": str(self.fmu), "scalars": self.scalars, "tau": self.tau,
                 "step_s": float(c.step_s), "steps": self.steps, "out": str(out / "turbine.csv"),
+                "volt_watt": self.volt_watt is not None,
             },
             "grid": {
                 **base, "name": "grid", "bus": c.bus, "step_s": float(c.step_s), "steps": self.steps,
                 "start_hour": self.start_hour, "out": str(out / "grid.csv"),
+                "feeder": c.feeder, "volt_watt": self.volt_watt,
             },
         }  # fmt: skip
 

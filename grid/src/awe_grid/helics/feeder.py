@@ -14,7 +14,13 @@ import to its CSV (``out``). Run by the federation runner as
 
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``bus`` (bus
 name), ``step_s``, ``steps``, ``start_hour`` (local hour of ``t = 0`` for the
-household profile), ``out``.
+household profile), ``out``, ``feeder`` (``cigre_lv`` or ``weak``) and
+``volt_watt`` (``{"p_rated_kw": ..., "points": [[V, f], ...]}`` or null):
+with it, the grid runs the volt-watt controller of
+:class:`awe_grid.voltwatt.VoltWatt` on the turbine bus's voltage after each
+power flow and publishes the cap as
+:data:`~awe_grid.helics.common.EXPORT_LIMIT_KEY` (kW) for the turbine's
+next step.
 """
 
 from __future__ import annotations
@@ -23,8 +29,21 @@ import sys
 from typing import Any
 
 from ..households import H0_SUMMER_WEEKDAY, household_load
-from ..network import cigre_lv_feeder
-from .common import NET_POWER_KEY, federate_main, finite, read_input, subscribe, time_steps, value_federate, write_rows
+from ..network import feeder_of
+from ..voltwatt import NO_CAP_KW, VoltWatt, VoltWattCurve
+from .common import (
+    EXPORT_LIMIT_KEY,
+    LOOP_OFFSET_S,
+    NET_POWER_KEY,
+    UNITS,
+    federate_main,
+    finite,
+    read_input,
+    subscribe,
+    time_steps,
+    value_federate,
+    write_rows,
+)
 
 #: Columns of the grid federate's CSV.
 COLUMNS = [
@@ -36,6 +55,7 @@ COLUMNS = [
     "bus_load_mw",
     "households_mw",
     "feeder_import_mw",
+    "export_limit_kw",
 ]
 
 
@@ -44,17 +64,28 @@ def run(cfg: dict[str, Any]) -> None:
     import pandapower as pp
 
     step, n, hour0 = float(cfg["step_s"]), int(cfg["steps"]), float(cfg["start_hour"])
-    feeder = cigre_lv_feeder(cfg["bus"])
+    feeder = feeder_of(cfg.get("feeder", "cigre_lv"), cfg["bus"])
+    vw_cfg = cfg.get("volt_watt")
+    vw = VoltWatt(float(vw_cfg["p_rated_kw"]), VoltWattCurve(tuple(map(tuple, vw_cfg["points"])))) if vw_cfg else None
     net = feeder.net
     sgen = pp.create_sgen(net, feeder.bus, p_mw=0.0, q_mvar=0.0, name="AweTurbine")
     loads = [pp.create_load(net, hs.bus, p_mw=0.0, q_mvar=0.0, name=f"Household {j}") for j, hs in enumerate(feeder.houses)]
     at_bus = [ld for ld, hs in zip(loads, feeder.houses) if hs.bus == feeder.bus]
     rows: list[list[Any]] = []
     try:
-        with value_federate(cfg, period_s=step, waits_for_sources=True) as fed:
+        offset = LOOP_OFFSET_S if vw is not None else 0.0
+        with value_federate(cfg, period_s=step, waits_for_sources=vw is None, offset_s=offset) as fed:
             power = subscribe(fed, NET_POWER_KEY)
-            for _, t in time_steps(fed, cfg["name"], n, step):
-                p_kw = finite(read_input(power, NET_POWER_KEY, t, t), f"{NET_POWER_KEY} at t = {t:g} s")
+            cap_pub = None
+            if vw is not None:
+                import helics as h
+
+                cap_pub = h.helicsFederateRegisterGlobalPublication(
+                    fed, EXPORT_LIMIT_KEY, h.HELICS_DATA_TYPE_DOUBLE, UNITS[EXPORT_LIMIT_KEY]
+                )
+            for _, t in time_steps(fed, cfg["name"], n, step, offset):
+                # (HELICS stamps an update with the grant that delivers it: t + offset.)
+                p_kw = finite(read_input(power, NET_POWER_KEY, t + offset, t + offset), f"{NET_POWER_KEY} at t = {t:g} s")
                 net.sgen.at[sgen, "p_mw"] = p_kw / 1000.0
                 for ld, hs in zip(loads, feeder.houses):
                     p, q = household_load(hs.p_peak_mw, hs.q_peak_mvar, H0_SUMMER_WEEKDAY, hour0 + t / 3600.0)
@@ -68,6 +99,9 @@ def run(cfg: dict[str, Any]) -> None:
                         f"households {float(net.load['p_mw'].sum()) * 1000.0:.6g} kW): {e}"
                     ) from e
                 vm = finite(float(net.res_bus.at[feeder.bus, "vm_pu"]), f"voltage at {feeder.bus_name}, t = {t:g} s")
+                cap = NO_CAP_KW if vw is None else vw.cap_kw(vm)
+                if cap_pub is not None:
+                    h.helicsPublicationPublishDouble(cap_pub, cap)
                 rows.append([
                     t,
                     p_kw,
@@ -77,6 +111,7 @@ def run(cfg: dict[str, Any]) -> None:
                     float(sum(net.load.at[ld, "p_mw"] for ld in at_bus)),
                     float(net.res_load["p_mw"].loc[loads].sum()),
                     float(net.res_ext_grid["p_mw"].sum()),
+                    cap,
                 ])  # fmt: skip
     finally:
         write_rows(cfg["out"], COLUMNS, rows)

@@ -48,6 +48,13 @@ COLUMNS = {
     "feeder_import_mw": "external grid P (MW): import from the upstream grid, positive = import",
 }
 
+#: Columns of the volt-watt loop (METHOD.md 14).
+VOLT_WATT_COLUMNS = {
+    "curtailed_kw": "turbine federate: the FMU's curtailed_power over the step, P_gen - p1 (kW)",
+    "export_limit_kw": "grid federate: the cap its volt-watt controller published after the power flow at time_s "
+    "(kW; 1e30: none), taken by the turbine from the next step on",
+}
+
 
 def _read(path: Path) -> list[dict[str, str]]:
     with path.open(newline="") as f:
@@ -81,6 +88,8 @@ def merge(run: FederationRun) -> list[dict[str, Any]]:
             "bus_load_mw": float(gr["bus_load_mw"]),
             "households_mw": float(gr["households_mw"]),
             "feeder_import_mw": float(gr["feeder_import_mw"]),
+            "curtailed_kw": float(tr["curtailed_kw"]),
+            "export_limit_kw": float(gr["export_limit_kw"]),
         })  # fmt: skip
     return rows
 
@@ -98,7 +107,7 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     rows = merge(run)
     out = Path(config.out)
     with (out / "results.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(COLUMNS))
+        w = csv.DictWriter(f, fieldnames=list(COLUMNS) + list(VOLT_WATT_COLUMNS))
         w.writeheader()
         for r in rows:
             w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in r.items()})
@@ -121,7 +130,9 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
         "min_bus_vm_pu": min(r["bus_vm_pu"] for r in rows),
         "max_bus_vm_pu": max(r["bus_vm_pu"] for r in rows),
         "federation_wall_s": run.wall_s,
-        "columns": COLUMNS,
+        "feeder": config.feeder,
+        "volt_watt": config.volt_watt,
+        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS},
     }
     if figure:
         import pandas as pd

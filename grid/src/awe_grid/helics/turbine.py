@@ -19,7 +19,11 @@ turbine side of the results. Run by the federation runner as
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``fmu``,
 ``scalars`` (the FMU's scalar parameters, resolved and checked by the runner
 with :func:`awe_grid.turbine.turbine_scalars`), ``tau``, ``step_s``,
-``steps``, ``out``.
+``steps``, ``out``, and ``volt_watt`` (a bool): with it the turbine
+subscribes to :data:`~awe_grid.helics.common.EXPORT_LIMIT_KEY` and, from its
+second step on, sets the FMU's ``export_limit`` to the cap the grid published
+one step earlier (the loop turbine -> grid -> controller -> turbine closes
+one step later, as mosaik's time-shifted connection does).
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from ..fmu import GATES, FmuDescription, TurbineInstance
 from .common import (
     ALTITUDE_KEY,
     ENERGY_KEY,
+    EXPORT_LIMIT_KEY,
     NET_POWER_KEY,
     UNITS,
     WIND_KEY,
@@ -45,7 +50,7 @@ from .common import (
 )
 
 #: Columns of the turbine federate's CSV.
-COLUMNS = ["time_s", "interval", "net_power_kw", "altitude_m", "energy_kwh", "hub_wind_m_s"]
+COLUMNS = ["time_s", "interval", "net_power_kw", "altitude_m", "energy_kwh", "hub_wind_m_s", "curtailed_kw"]
 
 
 def run(cfg: dict[str, Any]) -> None:
@@ -60,6 +65,7 @@ def run(cfg: dict[str, Any]) -> None:
     try:
         with value_federate(cfg, period_s=step, waits_for_sources=True) as fed:
             wind = subscribe(fed, WIND_KEY)
+            cap = subscribe(fed, EXPORT_LIMIT_KEY) if cfg.get("volt_watt") else None
             pubs = {
                 key: h.helicsFederateRegisterGlobalPublication(fed, key, h.HELICS_DATA_TYPE_DOUBLE, UNITS[key])
                 for key in (NET_POWER_KEY, ALTITUDE_KEY, ENERGY_KEY)
@@ -70,6 +76,9 @@ def run(cfg: dict[str, Any]) -> None:
                 if len(speeds) != GATES or not all(math.isfinite(x) for x in speeds):
                     raise RuntimeError(f"{WIND_KEY} at t = {t:g} s is {speeds}: expected {GATES} finite speeds (m/s)")
                 inst.set_wind(speeds)
+                if cap is not None and i > 0:
+                    # published at t - step + offset, delivered (and stamped) at this grant
+                    inst.set_export_limit(read_input(cap, EXPORT_LIMIT_KEY, t, t))
                 inst.do_step(step)
                 out = inst.outputs()
                 net = finite(out["net_power"], f"net_power at t = {t:g} s")
@@ -78,7 +87,7 @@ def run(cfg: dict[str, Any]) -> None:
                 h.helicsPublicationPublishDouble(pubs[NET_POWER_KEY], net)
                 h.helicsPublicationPublishDouble(pubs[ALTITUDE_KEY], alt)
                 h.helicsPublicationPublishDouble(pubs[ENERGY_KEY], energy)
-                rows.append([t, k, net, alt, energy, float(out["hub_wind"])])
+                rows.append([t, k, net, alt, energy, float(out["hub_wind"]), float(out["curtailed_power"])])
     finally:
         inst.free()
         desc.cleanup()

@@ -42,18 +42,20 @@ from typing import Any
 from ..cli import add_input_options, add_run_options, scenario_main
 from ..errors import ConfigError
 from ..fmu import FmuDescription, TurbineInstance
-from ..network import cigre_lv_feeder
+from ..network import DEFAULT_BUS, feeder_of
 from ..paths import default_awe_bin, default_fmu_path, default_record_path
 from ..record import read_record
 from ..report import plot
 from ..settings import check_hours, check_out_dir, check_step
 from ..turbine import tau_of
+from ..voltwatt import IEEE1547_POINTS, NO_CAP_KW, VoltWatt, VoltWattCurve, rated_power_kw
 
 SIM_CONFIG = {
     "AWE": {"python": "awe_grid.mosaik.simulator:AweSim"},
     "Grid": {"python": "mosaik_components.pandapower:Simulator"},
     "Households": {"python": "awe_grid.mosaik.households:HouseholdSim"},
     "Monitor": {"python": "awe_grid.mosaik.monitor:MonitorSim"},
+    "VoltWatt": {"python": "awe_grid.mosaik.voltwatt:VoltWattSim"},
 }
 
 #: Result columns (results.csv) and their meaning.
@@ -71,6 +73,16 @@ COLUMNS = {
     "households_mw": "total household load of the feeder (MW)",
     "feeder_import_mw": "external grid P (MW): import from the upstream grid, positive = import",
 }
+
+#: Columns added under volt-watt (and on the weak feeder).
+VOLT_WATT_COLUMNS = {
+    "curtailed_kw": "the FMU's curtailed_power over the step: P_gen - p1 (kW)",
+    "export_limit_kw": "the cap the volt-watt controller sent after the power flow at time_s (kW; 1e30: none); "
+    "the turbine takes it from the next step on and the FMU samples it at its next planning epoch",
+}
+
+#: How the volt-watt loop may run: off, or on with the cap-aware or the cap-blind planner.
+VOLT_WATT_MODES = ("off", "aware", "blind")
 
 
 def internal_controller_available(fmu: str | Path | None = None) -> bool:
@@ -104,20 +116,33 @@ def run_scenario(
     out: str | Path = "out/grid",
     hours: float = 48.0,
     step: int = 300,
-    bus: str = "Bus R14",
+    bus: str = DEFAULT_BUS,
     controller: str = "expected_energy",
     record: str | Path | None = None,
     fmu: str | Path | None = None,
     awe_bin: str | Path | None = None,
     figure: bool = True,
     turbine_params: dict[str, Any] | None = None,
+    feeder: str = "cigre_lv",
+    volt_watt: str = "off",
+    volt_watt_points: tuple = IEEE1547_POINTS,
 ) -> dict[str, Any]:
-    """Builds and runs the world; returns the summary (also written to summary.json)."""
+    """Builds and runs the world; returns the summary (also written to summary.json).
+
+    ``feeder`` is ``cigre_lv`` or ``weak`` (:func:`awe_grid.network.weak_feeder`);
+    ``volt_watt`` one of :data:`VOLT_WATT_MODES`: with ``aware`` or ``blind`` a
+    volt-watt controller (:mod:`awe_grid.mosaik.voltwatt`, curve
+    ``volt_watt_points``) reads the turbine bus's voltage and sends the FMU's
+    ``export_limit``, and the FMU plans cap-aware or cap-blind (its
+    ``cap_blind`` parameter)."""
     import mosaik
     import pandas as pd
 
     # Every setting is checked before anything starts (or is written).
     out = check_out_dir("--out", out)
+    if volt_watt not in VOLT_WATT_MODES:
+        raise ConfigError(f"--volt-watt {volt_watt!r}: use one of {', '.join(VOLT_WATT_MODES)}")
+    curve = VoltWattCurve(tuple(volt_watt_points))
     if controller not in ("auto", "expected_energy", "trajectory"):
         raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
     record = Path(record) if record is not None else default_record_path()
@@ -130,7 +155,9 @@ def run_scenario(
     # The record must hold every interval the run reaches (mosaik would find out only at its end).
     steps, _ = check_hours("--hours", hours, float(step), tau, len(rec), record)
     until = int(steps * step)
-    feeder = cigre_lv_feeder(bus)  # unknown bus: the error lists the bus names
+    feeder_kind = feeder
+    feeder = feeder_of(feeder_kind, bus)  # unknown bus: the error lists the bus names
+    controlled = volt_watt != "off"
     out.mkdir(parents=True, exist_ok=True)
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
@@ -140,6 +167,11 @@ def run_scenario(
         params.update(controller="external", setpoints=str(traj))
     elif controller == "expected_energy":
         params.update(controller="expected_energy")
+    if controlled:
+        if controller != "expected_energy":
+            raise ConfigError("volt-watt needs the FMU's internal controller (--controller expected_energy)")
+        params["cap_blind"] = volt_watt == "blind"
+        vw = VoltWatt(rated_power_kw(desc.start_value, resolved), curve)
 
     net = feeder.net
     house_specs = [(h.bus, h.p_peak_mw, h.q_peak_mvar) for h in feeder.houses]
@@ -157,7 +189,13 @@ def run_scenario(
         monitor = world.start("Monitor", step_size=step).Monitor(path=str(out / "raw.csv"))
 
         world.connect(turbine, bus_ent, "P_gen[MW]", "Q_gen[MVar]")
-        world.connect(turbine, monitor, "P_gen[MW]", "net_power", "altitude", "energy")
+        world.connect(turbine, monitor, "P_gen[MW]", "net_power", "altitude", "energy", "curtailed_power")
+        if controlled:
+            vw_ent = world.start("VoltWatt", step_size=step).VoltWatt(p_rated_kw=vw.p_rated_kw, points=curve.points)
+            world.connect(bus_ent, vw_ent, "Vm[pu]")
+            # The loop closes one step later: the cap of the power flow at t reaches the turbine at t + step.
+            world.connect(vw_ent, turbine, "export_limit", time_shifted=True, initial_data={"export_limit": NO_CAP_KW})
+            world.connect(vw_ent, monitor, "export_limit")
         world.connect(bus_ent, monitor, "Vm[pu]", "P[MW]")
         world.connect(ext_grid, monitor, "P[MW]")
         houses = []
@@ -188,6 +226,8 @@ def run_scenario(
     df["grid_sgen_mw"] = df["bus_load_mw"] - df["bus_p_mw"]
     df["households_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for _, h in houses), 0.0 * raw["time_s"])
     df["feeder_import_mw"] = raw[f"{ext_grid.full_id}.P[MW]"]
+    df["curtailed_kw"] = raw[f"{t_full}.curtailed_power"]
+    df["export_limit_kw"] = raw[f"{vw_ent.full_id}.export_limit"] if controlled else NO_CAP_KW
     df.to_csv(out / "results.csv", index=False)
     (out / "raw.csv").unlink()
 
@@ -202,16 +242,21 @@ def run_scenario(
         "start_utc": rec.times[0].isoformat(),
         "hours": hours,
         "step_s": step,
-        "bus": bus,
+        "bus": feeder.bus_name,
+        "feeder": feeder_kind,
+        "volt_watt": volt_watt,
         "turbine_energy_kwh": float(df["turbine_energy_kwh"].iloc[-1]),
         "grid_energy_kwh": float((df["grid_sgen_mw"] * step / 3600.0 * 1000.0).sum()),
         "min_bus_vm_pu": float(df["bus_vm_pu"].min()),
         "max_bus_vm_pu": float(df["bus_vm_pu"].max()),
-        "columns": COLUMNS,
+        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS},
     }
+    if controlled:
+        summary["volt_watt_points"] = [list(p) for p in curve.points]
+        summary["p_rated_kw"] = vw.p_rated_kw
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if figure:
-        plot(df, out / "grid_scenario.png", bus=bus, title=summary["controller_note"])
+        plot(df, out / "grid_scenario.png", bus=feeder.bus_name, title=summary["controller_note"])
         summary["figure"] = str(out / "grid_scenario.png")
     return summary
 

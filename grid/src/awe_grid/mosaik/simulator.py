@@ -35,7 +35,10 @@ raised from ``world.start`` or the entity's creation, before the simulation
 starts.
 
 Attributes. Inputs: ``wind`` (list of 18 speeds in m/s, one per gate) or
-``wind[1]`` .. ``wind[18]``, and ``altitude_setpoint`` (m). Outputs, each the
+``wind[1]`` .. ``wind[18]``, ``altitude_setpoint`` (m), and ``export_limit``
+(kW, the cap on the generated power the FMU samples at its next planning
+epoch, METHOD.md 14; a volt-watt controller, :mod:`awe_grid.mosaik.voltwatt`,
+sends it). Outputs, each the
 value over the mosaik step that *starts* at the current time (the FMU's
 outputs after its step ``[t, t + step]``):
 
@@ -45,7 +48,7 @@ outputs after its step ``[t, t + step]``):
   (a static generator, pandapower's ``sgen.p_mw``). ``Q_gen[MVar]`` is 0
   (unity power factor).
 - the FMU's scalar outputs by their names, in the FMU's units:
-  ``net_power``, ``p1``, ``p2``, ``p3`` (kW), ``energy`` (kWh, cumulative since
+  ``net_power``, ``p1``, ``p2``, ``p3``, ``curtailed_power`` (kW), ``energy`` (kWh, cumulative since
   the start), ``altitude``, ``planned_altitude`` (m), ``hub_wind`` (m/s),
   ``move`` (km), ``interval``, ``moves``.
 """
@@ -79,7 +82,7 @@ META: dict[str, Any] = {
         "Turbine": {
             "public": True,
             "params": ADAPTER_PARAMS,  # completed from the FMU in init()
-            "attrs": GRID_ATTRS + WIND_ATTRS + ["altitude_setpoint"],
+            "attrs": GRID_ATTRS + WIND_ATTRS + ["altitude_setpoint", "export_limit"],
         }
     },
 }
@@ -132,7 +135,7 @@ class AweSim(mosaik_api_v3.Simulator):
         fmu_params = self.desc.parameter_names() + [n for n in self.desc.parameters if "[" in n]
         turbine["params"] = ADAPTER_PARAMS + fmu_params
         scalar_outputs = [n for n in self.desc.outputs if "[" not in n]
-        turbine["attrs"] = GRID_ATTRS + WIND_ATTRS + ["altitude_setpoint"] + scalar_outputs
+        turbine["attrs"] = GRID_ATTRS + WIND_ATTRS + ["altitude_setpoint", "export_limit"] + scalar_outputs
         return self.meta
 
     def _record(self, path: Any) -> Record:
@@ -214,6 +217,8 @@ class AweSim(mosaik_api_v3.Simulator):
                 if k >= len(ent.setpoints):
                     raise RuntimeError(f"{eid}: the setpoints trajectory ends after {len(ent.setpoints)} intervals")
                 ent.inst.set_setpoint(float(ent.setpoints[k]))
+            if "export_limit" in data:
+                ent.inst.set_export_limit(_single(eid, "export_limit", data["export_limit"]))
             ent.inst.do_step(self.step_s)
             ent.out = ent.inst.outputs()
         return time + self.step_size

@@ -1,0 +1,48 @@
+"""The volt-watt scenario as a HELICS federation (METHOD.md 14): the mosaik
+scenario's three runs (:mod:`awe_grid.mosaik.voltwatt_scenario`) with the
+grid federate running the volt-watt controller
+(:func:`awe_grid.voltwatt.run_three_ways`).
+
+    python -m awe_grid.helics.voltwatt_scenario            # two days, out/volt_watt/helics/
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, print_three_ways, run_three_ways
+from .federation import FederationConfig
+from .scenario import run_scenario
+
+
+def run(out: str | Path = "out/volt_watt/helics", hours: float = 48.0, step: float = 600.0, **kw: Any) -> dict:
+    """Runs the three ways; returns :func:`~awe_grid.voltwatt.run_three_ways`' measures."""
+    import pandas as pd
+
+    points = kw.pop("volt_watt_points", IEEE1547_POINTS)
+
+    def one(mode: str, where: Path):
+        config = FederationConfig(out=where, hours=hours, step_s=step, feeder="weak", volt_watt=mode,
+                                  volt_watt_points=points, **kw)  # fmt: skip
+        run_scenario(config, figure=False)
+        return pd.read_csv(where / "results.csv")
+
+    return run_three_ways(one, Path(out), float(step), VoltWattCurve(tuple(points)).knee_pu)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m awe_grid.helics.voltwatt_scenario", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default="out/volt_watt/helics")
+    ap.add_argument("--hours", type=float, default=48.0)
+    ap.add_argument("--step", type=float, default=600.0)
+    a = ap.parse_args(argv)
+    print_three_ways(run(out=a.out, hours=a.hours, step=a.step))
+    print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

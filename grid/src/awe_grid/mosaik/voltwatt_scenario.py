@@ -1,0 +1,51 @@
+"""The volt-watt scenario in mosaik (METHOD.md 14): the AweTurbine on the weak
+feeder (:func:`awe_grid.network.weak_feeder`) run three ways, no volt-watt,
+volt-watt with the cap-blind planner and with the cap-aware one
+(:func:`awe_grid.voltwatt.run_three_ways`).
+
+    python -m awe_grid.mosaik.voltwatt_scenario            # two days, out/volt_watt/mosaik/
+
+Writes each run's ``results.csv`` and ``summary.json`` in ``OUT/<mode>/``,
+``OUT/volt_watt.json`` (exported and curtailed energy, highest bus voltage,
+time above 1.06 p.u.) and ``OUT/volt_watt.png`` (voltage, cap and altitude
+over the first day).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, print_three_ways, run_three_ways
+from .scenario import run_scenario
+
+
+def run(out: str | Path = "out/volt_watt/mosaik", hours: float = 48.0, step: int = 600, **kw: Any) -> dict:
+    """Runs the three ways; returns :func:`~awe_grid.voltwatt.run_three_ways`' measures."""
+    import pandas as pd
+
+    points = kw.pop("volt_watt_points", IEEE1547_POINTS)
+
+    def one(mode: str, where: Path):
+        run_scenario(out=where, hours=hours, step=step, feeder="weak", volt_watt=mode, volt_watt_points=points,
+                     figure=False, **kw)  # fmt: skip
+        return pd.read_csv(where / "results.csv")
+
+    return run_three_ways(one, Path(out), float(step), VoltWattCurve(tuple(points)).knee_pu)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m awe_grid.mosaik.voltwatt_scenario", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default="out/volt_watt/mosaik")
+    ap.add_argument("--hours", type=float, default=48.0)
+    ap.add_argument("--step", type=int, default=600)
+    a = ap.parse_args(argv)
+    print_three_ways(run(out=a.out, hours=a.hours, step=a.step))
+    print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

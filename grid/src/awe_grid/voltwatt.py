@@ -1,0 +1,196 @@
+"""Volt-watt curtailment (METHOD.md 14): the controller that closes the loop
+turbine -> grid -> controller -> turbine, written once for both worlds.
+
+After each power flow the turbine bus's voltage ``V`` (p.u.) sets the cap
+on the turbine's generated power for the next interval, IEEE 1547-2018's
+default volt-watt curve: ``c = P_rated * f(V)``, ``f = 1`` for
+``V <= 1.06``, linear to ``f = 0.2`` at ``V = 1.10``, ``0.2`` above (its
+points configurable, :class:`VoltWattCurve`). ``P_rated`` is the largest
+generated power of the turbine's model over the operating gates and the
+speeds ``0 .. v_cap`` (:func:`rated_power_kw`: ``k1 min(v_r, v_cap)^3``,
+100.05 kW for METHOD.md 2's model). The cap reaches the FMU's
+``export_limit`` input, which the FMU samples at each planning epoch.
+
+Also here: the scenario's measures of a run (:func:`measures`: exported and
+curtailed energy, the highest bus voltage, the time above the curve's
+knee) and its figure (:func:`plot_runs`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from .errors import ConfigError
+
+#: IEEE 1547-2018's default volt-watt points ``(V p.u., P / P_rated)``.
+IEEE1547_POINTS: tuple[tuple[float, float], ...] = ((1.06, 1.0), (1.10, 0.2))
+
+#: The cap value that means none (the FMU reads any value >= 1e30 so).
+NO_CAP_KW = 1e30
+
+
+@dataclass(frozen=True)
+class VoltWattCurve:
+    """A piecewise-linear volt-watt curve through ``points`` ``(V, f)``,
+    held flat before the first and after the last point.
+
+    Raises
+    ------
+    ConfigError
+        Fewer than two points, voltages not finite and strictly increasing,
+        or factors outside ``[0, 1]``.
+    """
+
+    points: tuple[tuple[float, float], ...] = IEEE1547_POINTS
+
+    def __post_init__(self) -> None:
+        pts = tuple((float(v), float(f)) for v, f in self.points)
+        if len(pts) < 2:
+            raise ConfigError(f"volt-watt curve {list(self.points)}: at least two points (V p.u., P / P_rated)")
+        for j, (v, f) in enumerate(pts):
+            if not (math.isfinite(v) and v > 0):
+                raise ConfigError(f"volt-watt point {j + 1}: V = {v!r} p.u. must be finite and > 0")
+            if not (0.0 <= f <= 1.0):
+                raise ConfigError(f"volt-watt point {j + 1}: P / P_rated = {f!r} must lie in [0, 1]")
+            if j > 0 and not v > pts[j - 1][0]:
+                raise ConfigError(f"volt-watt point {j + 1}: V = {v!r} p.u. must be above the previous point's")
+        object.__setattr__(self, "points", pts)
+
+    def factor(self, v_pu: float) -> float:
+        """``f(V)``: the fraction of ``P_rated`` the turbine may generate."""
+        if not math.isfinite(v_pu):
+            raise ValueError(f"bus voltage {v_pu!r} p.u. is not finite")
+        pts = self.points
+        if v_pu <= pts[0][0]:
+            return pts[0][1]
+        for (v0, f0), (v1, f1) in zip(pts, pts[1:]):
+            if v_pu <= v1:
+                return f0 + (f1 - f0) * (v_pu - v0) / (v1 - v0)
+        return pts[-1][1]
+
+    @property
+    def knee_pu(self) -> float:
+        """The voltage above which the curve curtails (its last point at ``f = 1``)."""
+        full = [v for v, f in self.points if f >= 1.0]
+        return full[-1] if full else self.points[0][0]
+
+
+@dataclass(frozen=True)
+class VoltWatt:
+    """The volt-watt controller of one turbine: ``cap_kw(V) = P_rated f(V)``."""
+
+    p_rated_kw: float
+    curve: VoltWattCurve = VoltWattCurve()
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.p_rated_kw) and self.p_rated_kw > 0):
+            raise ConfigError(f"volt-watt P_rated = {self.p_rated_kw!r} kW must be finite and > 0")
+
+    def cap_kw(self, v_pu: float) -> float:
+        """The cap (kW) of the next interval after a power flow gave ``v_pu``."""
+        return self.p_rated_kw * self.curve.factor(v_pu)
+
+
+def rated_power_kw(start_value: Any, scalars: Mapping[str, Any]) -> float:
+    """``P_rated`` of a configured turbine (METHOD.md 14): the largest
+    ``P_gen`` over the speeds ``0 .. v_cap``, ``k1 min(v_r, v_cap)^3`` for
+    METHOD.md 2's model (its ``P_gen`` does not depend on the height).
+
+    ``start_value(name)`` gives a parameter's FMU default. A turbine with a
+    ``power_table`` has another ``P_gen``: give ``p_rated_kw`` instead.
+    """
+    if scalars.get("power_table"):
+        raise ConfigError("volt-watt with a power_table: give its rated power (p_rated_kw) explicitly")
+    get = lambda name: float(scalars.get(name, start_value(name)))  # noqa: E731
+    return get("k1") * min(get("v_r"), get("v_cap")) ** 3
+
+
+def measures(rows: Sequence[Mapping[str, float]], step_s: float, knee_pu: float = IEEE1547_POINTS[0][0]) -> dict:
+    """What the scenario reports of a run, from its per-step rows (keys
+    ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``): the exported net
+    energy and the curtailed energy (kWh), the highest bus voltage (p.u.),
+    the time (h) and steps the bus spent above ``knee_pu``, and the
+    voltage's excursion above it integrated over time (p.u. h)."""
+    h = step_s / 3600.0
+    above = sum(1 for r in rows if r["bus_vm_pu"] > knee_pu)
+    # the voltage's excursion above the knee integrated over time (p.u. h)
+    excess = sum(max(r["bus_vm_pu"] - knee_pu, 0.0) for r in rows) * h
+    return {
+        "exported_kwh": sum(r["turbine_net_kw"] for r in rows) * h,
+        "curtailed_kwh": sum(r["curtailed_kw"] for r in rows) * h,
+        "max_bus_vm_pu": max(r["bus_vm_pu"] for r in rows),
+        "hours_above_knee": above * h,
+        "steps_above_knee": above,
+        "excess_pu_h": excess,
+        "knee_pu": knee_pu,
+    }
+
+
+def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: float = 0.0, hours: float = 24.0) -> None:
+    """The figure of the three runs over ``hours`` from ``start_h``: bus voltage,
+    the cap sent to the turbine, and the altitude flown. ``runs`` maps a
+    label to a DataFrame with ``time_s``, ``bus_vm_pu``, ``export_limit_kw``
+    and ``turbine_altitude_m``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    for label, df in runs.items():
+        d = df[(df["time_s"] >= start_h * 3600.0) & (df["time_s"] < (start_h + hours) * 3600.0)]
+        t = d["time_s"] / 3600.0
+        ax[0].plot(t, d["bus_vm_pu"], label=label)
+        cap = d["export_limit_kw"].where(d["export_limit_kw"] < NO_CAP_KW)
+        ax[1].step(t, cap, where="post", label=label)
+        ax[2].step(t, d["turbine_altitude_m"], where="post", label=label)
+    ax[0].axhline(knee_pu, color="0.5", lw=0.8, ls="--")
+    ax[0].set_ylabel("turbine bus\nvoltage (p.u.)")
+    ax[1].set_ylabel("export limit\nsent (kW)")
+    ax[2].set_ylabel("altitude (m)")
+    ax[2].set_xlabel("hours since the start")
+    ax[0].legend(loc="upper right", fontsize=8)
+    fig.suptitle("Volt-watt curtailment (IEEE 1547-2018) of the AweTurbine on a weak feeder", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+#: The three runs of the volt-watt scenario: no volt-watt, volt-watt with
+#: the cap-blind planner, volt-watt with the cap-aware planner.
+SCENARIO_MODES = ("off", "blind", "aware")
+
+
+def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
+    """The volt-watt scenario, for either world: ``run_one(mode, out_dir)``
+    runs the world once (``mode`` one of :data:`SCENARIO_MODES`) and returns
+    its per-step results as a DataFrame (columns ``time_s``,
+    ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``,
+    ``export_limit_kw``, ``turbine_altitude_m``). Writes
+    ``out/volt_watt.json`` (each run's :func:`measures`) and
+    ``out/volt_watt.png`` (:func:`plot_runs` over the run's last day, or
+    the whole run when shorter); returns the measures by mode."""
+    import json
+
+    out = Path(out)
+    runs = {mode: run_one(mode, out / mode) for mode in SCENARIO_MODES}
+    result = {mode: measures(df.to_dict("records"), step_s, knee_pu) for mode, df in runs.items()}
+    (out / "volt_watt.json").write_text(json.dumps(result, indent=2) + "\n")
+    labels = {"off": "no volt-watt", "blind": "volt-watt, cap-blind planner", "aware": "volt-watt, cap-aware planner"}
+    end_h = max(float(df["time_s"].iloc[-1]) for df in runs.values()) / 3600.0 + step_s / 3600.0
+    start_h = max(0.0, end_h - 24.0)
+    plot_runs({labels[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, end_h - start_h)
+    return result
+
+
+def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
+    """The volt-watt scenario's table, one line per run."""
+    print(f"{'run':<7} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13}")
+    for mode, m in result.items():
+        print(
+            f"{mode:<7} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
+            f"{m['hours_above_knee']:>13.2f}"
+        )
