@@ -19,6 +19,7 @@ use pyo3::types::PyDict;
 #[pyfunction]
 #[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", evaluation=None,
                     threads=None, export_limit=None))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn py_study<'py>(
     py: Python<'py>,
     record: Option<&Bound<'py, PyAny>>,

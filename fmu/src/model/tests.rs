@@ -79,18 +79,23 @@ fn step_results_do_not_depend_on_the_communication_step() {
 }
 
 /// The internal controller flies exactly the season simulator's gates.
-#[test]
-fn internal_controller_matches_the_season_simulator() {
-    use planner::forecast::Sigma;
-    use planner::objective::Objective;
-    use planner::record::Wind;
+/// The season of 40 intervals of [`wind_row`] the season simulator flies
+/// against the FMU: its wind, parameters, gate heights, grid and Sigma.
+fn season() -> (planner::record::Wind, Params, Vec<f64>, Grid, planner::forecast::Sigma) {
     let rows: Vec<Vec<f64>> = (0..40).map(|k| wind_row(k).to_vec()).collect();
-    let wind = Wind::from_rows(&rows);
+    let wind = planner::record::Wind::from_rows(&rows);
     let params = Params { h_start: Some(150.0), ..Params::default() };
     let heights: Vec<f64> = (0..GATES).map(|i| 150.0 + 50.0 * i as f64).collect();
     let grid = Grid::new(&heights, &params).unwrap();
     let sg = controller::default_sigma();
-    let sigma = Sigma { hh: sg[0], ht: sg[1], tt: sg[2] };
+    let sigma = planner::forecast::Sigma { hh: sg[0], ht: sg[1], tt: sg[2] };
+    (wind, params, heights, grid, sigma)
+}
+
+#[test]
+fn internal_controller_matches_the_season_simulator() {
+    use planner::objective::Objective;
+    let (wind, params, heights, grid, sigma) = season();
     for (sensor, kind, objective) in [
         (2, 2, Objective::ExpectedEnergy),
         (1, 3, Objective::Ucb { alpha: 0.6 }),
@@ -501,16 +506,8 @@ fn cap_series() -> Vec<f64> {
 #[test]
 fn an_export_limit_series_matches_the_season_simulator_aware_and_blind() {
     use planner::cap::ExportLimit;
-    use planner::forecast::Sigma;
     use planner::objective::Objective;
-    use planner::record::Wind;
-    let rows: Vec<Vec<f64>> = (0..40).map(|k| wind_row(k).to_vec()).collect();
-    let wind = Wind::from_rows(&rows);
-    let params = Params { h_start: Some(150.0), ..Params::default() };
-    let heights: Vec<f64> = (0..GATES).map(|i| 150.0 + 50.0 * i as f64).collect();
-    let grid = Grid::new(&heights, &params).unwrap();
-    let sg = controller::default_sigma();
-    let sigma = Sigma { hh: sg[0], ht: sg[1], tt: sg[2] };
+    let (wind, params, heights, grid, sigma) = season();
     let caps = cap_series();
     let limit = ExportLimit::series("caps", &caps).unwrap();
     let mut gates_seen = Vec::new();

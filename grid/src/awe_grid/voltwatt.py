@@ -194,3 +194,19 @@ def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
             f"{mode:<7} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
             f"{m['hours_above_knee']:>13.2f}"
         )
+
+
+def three_ways_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
+    """The command of a world's volt-watt scenario: ``--out``, ``--hours``
+    (48) and ``--step`` (600 s), then ``run(out=, hours=, step=)`` and its
+    table (:func:`print_three_ways`)."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog=prog, description=description)
+    ap.add_argument("--out", default=default_out)
+    ap.add_argument("--hours", type=float, default=48.0)
+    ap.add_argument("--step", type=step_type, default=step_type(600))
+    a = ap.parse_args(argv)
+    print_three_ways(run(out=a.out, hours=a.hours, step=a.step))
+    print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
+    return 0

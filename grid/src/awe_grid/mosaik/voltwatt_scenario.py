@@ -13,12 +13,11 @@ over the first day).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 from typing import Any
 
-from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, print_three_ways, run_three_ways
+from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, run_three_ways, three_ways_main
 from .scenario import run_scenario
 
 
@@ -37,14 +36,9 @@ def run(out: str | Path = "out/volt_watt/mosaik", hours: float = 48.0, step: int
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m awe_grid.mosaik.voltwatt_scenario", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", default="out/volt_watt/mosaik")
-    ap.add_argument("--hours", type=float, default=48.0)
-    ap.add_argument("--step", type=int, default=600)
-    a = ap.parse_args(argv)
-    print_three_ways(run(out=a.out, hours=a.hours, step=a.step))
-    print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
-    return 0
+    return three_ways_main(
+        "python -m awe_grid.mosaik.voltwatt_scenario", __doc__.split("\n\n")[0], run, "out/volt_watt/mosaik", int, argv
+    )
 
 
 if __name__ == "__main__":
