@@ -72,11 +72,12 @@ def cigre_lv_feeder(bus: str = DEFAULT_BUS) -> Feeder:
 def weak_feeder(bus: str = DEFAULT_BUS) -> Feeder:
     """The example feeder with the turbine at the end of a long service
     cable: a new bus ``Bus AWE`` joined to ``bus`` by :data:`WEAK_CABLE`
-    (250 m of NAYY 4x120 SE, 0.225 + 0.08j ohm/km). At the turbine's rated
-    100 kW and light household load its voltage rises above 1.06 p.u. (to
-    about 1.09 p.u.), the volt-watt curve's knee: the cable's resistance,
-    the CIGRE feeder's own (``Bus R14`` sits behind 105 m of 0.822 ohm/km
-    cable) and the transformer's reactance all carry the export back upstream.
+    (500 m of NAYY 4x120 SE, 0.225 + 0.08j ohm/km). At the turbine's rated
+    100.05 kW and no household load its voltage rises to 1.121 p.u., above
+    the volt-watt curve's knee of 1.06 p.u.: the cable's resistance, the
+    CIGRE feeder's own (``Bus R14`` sits behind 105 m of 0.822 ohm/km
+    cable) and the transformer's impedance all carry the export back
+    upstream. The household loads pull it down in the evening.
     """
     import pandapower as pp
 

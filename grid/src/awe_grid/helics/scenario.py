@@ -61,6 +61,12 @@ def _read(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
+def extended(config: Any) -> bool:
+    """Whether a run is one of METHOD.md 14's (volt-watt or the weak feeder),
+    whose results have the loop's columns (:data:`VOLT_WATT_COLUMNS`)."""
+    return config.volt_watt != "off" or config.feeder != "cigre_lv"
+
+
 def merge(run: FederationRun) -> list[dict[str, Any]]:
     """Joins the turbine's and the grid's CSVs step by step (floats exact).
 
@@ -88,9 +94,9 @@ def merge(run: FederationRun) -> list[dict[str, Any]]:
             "bus_load_mw": float(gr["bus_load_mw"]),
             "households_mw": float(gr["households_mw"]),
             "feeder_import_mw": float(gr["feeder_import_mw"]),
-            "curtailed_kw": float(tr["curtailed_kw"]),
-            "export_limit_kw": float(gr["export_limit_kw"]),
         })  # fmt: skip
+        if extended(run.plan.config):
+            rows[-1].update(curtailed_kw=float(tr["curtailed_kw"]), export_limit_kw=float(gr["export_limit_kw"]))
     return rows
 
 
@@ -107,7 +113,8 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     rows = merge(run)
     out = Path(config.out)
     with (out / "results.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(COLUMNS) + list(VOLT_WATT_COLUMNS))
+        columns = {**COLUMNS, **VOLT_WATT_COLUMNS} if extended(config) else COLUMNS
+        w = csv.DictWriter(f, fieldnames=list(columns))
         w.writeheader()
         for r in rows:
             w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in r.items()})
@@ -130,10 +137,10 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
         "min_bus_vm_pu": min(r["bus_vm_pu"] for r in rows),
         "max_bus_vm_pu": max(r["bus_vm_pu"] for r in rows),
         "federation_wall_s": run.wall_s,
-        "feeder": config.feeder,
-        "volt_watt": config.volt_watt,
-        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS},
+        "columns": columns,
     }
+    if extended(config):
+        summary.update(feeder=config.feeder, volt_watt=config.volt_watt)
     if figure:
         import pandas as pd
 

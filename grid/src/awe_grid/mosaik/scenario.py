@@ -226,8 +226,12 @@ def run_scenario(
     df["grid_sgen_mw"] = df["bus_load_mw"] - df["bus_p_mw"]
     df["households_mw"] = sum((raw[f"{h.full_id}.P_load[MW]"] for _, h in houses), 0.0 * raw["time_s"])
     df["feeder_import_mw"] = raw[f"{ext_grid.full_id}.P[MW]"]
-    df["curtailed_kw"] = raw[f"{t_full}.curtailed_power"]
-    df["export_limit_kw"] = raw[f"{vw_ent.full_id}.export_limit"] if controlled else NO_CAP_KW
+    # Only the runs of METHOD.md 14 (volt-watt or the weak feeder) have the
+    # loop's columns: the example's outputs stay as they were.
+    extended = controlled or feeder_kind != "cigre_lv"
+    if extended:
+        df["curtailed_kw"] = raw[f"{t_full}.curtailed_power"]
+        df["export_limit_kw"] = raw[f"{vw_ent.full_id}.export_limit"] if controlled else NO_CAP_KW
     df.to_csv(out / "results.csv", index=False)
     (out / "raw.csv").unlink()
 
@@ -243,14 +247,14 @@ def run_scenario(
         "hours": hours,
         "step_s": step,
         "bus": feeder.bus_name,
-        "feeder": feeder_kind,
-        "volt_watt": volt_watt,
         "turbine_energy_kwh": float(df["turbine_energy_kwh"].iloc[-1]),
         "grid_energy_kwh": float((df["grid_sgen_mw"] * step / 3600.0 * 1000.0).sum()),
         "min_bus_vm_pu": float(df["bus_vm_pu"].min()),
         "max_bus_vm_pu": float(df["bus_vm_pu"].max()),
-        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS},
+        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS} if extended else COLUMNS,
     }
+    if extended:
+        summary.update(feeder=feeder_kind, volt_watt=volt_watt)
     if controlled:
         summary["volt_watt_points"] = [list(p) for p in curve.points]
         summary["p_rated_kw"] = vw.p_rated_kw
