@@ -202,7 +202,7 @@ class FederationConfig:
         steps, intervals = check_hours(
             "hours =", self.hours, float(self.step_s), tau, len(record), record.path, self.record_start
         )
-        feeder_of(self.feeder, self.bus)  # unknown feeder or bus: the error lists the names
+        bus_name = feeder_of(self.feeder, self.bus).bus_name  # unknown feeder or bus: the error lists the names
         volt_watt = None
         if self.volt_watt != "off":
             vw = VoltWatt(rated_power_kw(desc.start_value, scalars), curve)
@@ -218,6 +218,7 @@ class FederationConfig:
             intervals=intervals,
             start_hour=t0.hour + t0.minute / 60.0 + t0.second / 3600.0,
             volt_watt=volt_watt,
+            bus_name=bus_name,
         )
 
 
@@ -235,6 +236,8 @@ class Plan:
     start_hour: float
     #: The grid's volt-watt controller (``p_rated_kw``, ``points``), or None.
     volt_watt: dict[str, Any] | None = None
+    #: The turbine's bus (on the weak feeder, the cable's far end).
+    bus_name: str = DEFAULT_BUS
 
     def federate_configs(self, out: Path, broker_port: int) -> dict[str, dict[str, Any]]:
         """The JSON configuration of each federate."""

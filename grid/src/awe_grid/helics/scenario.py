@@ -131,7 +131,7 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
         "step_s": step,
         "tau_s": plan.tau,
         "steps": plan.steps,
-        "bus": config.bus,
+        "bus": plan.bus_name,
         "turbine_energy_kwh": rows[-1]["turbine_energy_kwh"],
         "grid_energy_kwh": sum(r["grid_net_kw"] for r in rows) * step / 3600.0,
         "min_bus_vm_pu": min(r["bus_vm_pu"] for r in rows),
@@ -144,7 +144,7 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     if figure:
         import pandas as pd
 
-        plot(pd.DataFrame(rows), out / "helics_scenario.png", bus=config.bus, title=f"HELICS federation, {step:g} s steps")
+        plot(pd.DataFrame(rows), out / "helics_scenario.png", bus=plan.bus_name, title=f"HELICS federation, {step:g} s steps")
         summary["figure"] = str(out / "helics_scenario.png")
     summary["wall_s"] = time.perf_counter() - wall0
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
