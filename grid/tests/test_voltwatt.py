@@ -11,7 +11,12 @@ import pytest
 from awe_grid.errors import ConfigError
 from awe_grid.voltwatt import IEEE1547_POINTS, NO_CAP_KW, VoltWatt, VoltWattCurve, measures, rated_power_kw
 
-HOURS = 24  # the record's first day: its windy hours lift the weak feeder's bus above 1.06 p.u.
+# The record's second day: its windy morning lifts the weak feeder's bus
+# above 1.06 p.u. for hours, gradually, so that the controller already caps
+# the interval of the highest voltage (on the first day that voltage comes
+# in the first windy interval, before the controller has seen one).
+HOURS = 24
+START = 48
 # Three power flows per planning interval: the cap the controller sends
 # after the second reaches the FMU before the interval's end, where the FMU
 # samples it for the next interval (with a step of tau it would arrive one
@@ -84,16 +89,17 @@ def three_ways(tmp_path_factory, fmu_path, record_path):
     from awe_grid.mosaik.voltwatt_scenario import run as run_mosaik
 
     out = tmp_path_factory.mktemp("volt_watt")
-    result = run_mosaik(out=out / "mosaik", hours=HOURS, step=STEP, fmu=fmu_path, record=record_path)
+    result = run_mosaik(out=out / "mosaik", hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, record_start=START)
     mosaik = {mode: pd.read_csv(out / "mosaik" / mode / "results.csv") for mode in result}
     config = FederationConfig(
-        out=out / "helics", hours=HOURS, step_s=STEP, fmu=fmu_path, record=record_path, feeder="weak", volt_watt="aware"
-    )
+        out=out / "helics", hours=HOURS, step_s=STEP, fmu=fmu_path, record=record_path, feeder="weak",
+        volt_watt="aware", record_start=START,
+    )  # fmt: skip
     run_helics(config, figure=False)
     return result, mosaik, pd.read_csv(out / "helics" / "results.csv"), out
 
 
-def test_volt_watt_lowers_the_time_above_the_knee(three_ways):
+def test_volt_watt_lowers_the_time_above_the_knee_and_the_highest_voltage(three_ways):
     result, runs, _, out = three_ways
     off = result["off"]
     assert off["steps_above_knee"] > 0, "the scenario should lift the bus above 1.06 p.u. without volt-watt"
@@ -102,9 +108,7 @@ def test_volt_watt_lowers_the_time_above_the_knee(three_ways):
         m = result[mode]
         assert m["hours_above_knee"] < off["hours_above_knee"], mode
         assert m["excess_pu_h"] < off["excess_pu_h"], mode
-        # The highest voltage cannot rise; it stays where the first windy
-        # interval put it, before the controller had seen a voltage.
-        assert m["max_bus_vm_pu"] <= off["max_bus_vm_pu"], mode
+        assert m["max_bus_vm_pu"] < off["max_bus_vm_pu"], mode
         assert m["curtailed_kwh"] > 0.0 and m["exported_kwh"] < off["exported_kwh"], mode
         df = runs[mode]
         # the cap sent is the curve at the step's voltage

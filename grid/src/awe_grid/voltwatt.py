@@ -198,15 +198,16 @@ def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
 
 def three_ways_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
     """The command of a world's volt-watt scenario: ``--out``, ``--hours``
-    (48) and ``--step`` (600 s), then ``run(out=, hours=, step=)`` and its
-    table (:func:`print_three_ways`)."""
+    (48), ``--step`` (600 s) and ``--record-start`` (0), then ``run(out=,
+    hours=, step=, record_start=)`` and its table (:func:`print_three_ways`)."""
     import argparse
 
     ap = argparse.ArgumentParser(prog=prog, description=description)
     ap.add_argument("--out", default=default_out)
     ap.add_argument("--hours", type=float, default=48.0)
     ap.add_argument("--step", type=step_type, default=step_type(600))
+    ap.add_argument("--record-start", type=int, default=0, help="first record interval [0]")
     a = ap.parse_args(argv)
-    print_three_ways(run(out=a.out, hours=a.hours, step=a.step))
+    print_three_ways(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
     print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
     return 0

@@ -126,6 +126,7 @@ def run_scenario(
     feeder: str = "cigre_lv",
     volt_watt: str = "off",
     volt_watt_points: tuple = IEEE1547_POINTS,
+    record_start: int = 0,
 ) -> dict[str, Any]:
     """Builds and runs the world; returns the summary (also written to summary.json).
 
@@ -134,7 +135,8 @@ def run_scenario(
     volt-watt controller (:mod:`awe_grid.mosaik.voltwatt`, curve
     ``volt_watt_points``) reads the turbine bus's voltage and sends the FMU's
     ``export_limit``, and the FMU plans cap-aware or cap-blind (its
-    ``cap_blind`` parameter)."""
+    ``cap_blind`` parameter). ``record_start`` is the record interval the
+    run starts at (the example starts at the first)."""
     import mosaik
     import pandas as pd
 
@@ -153,7 +155,10 @@ def run_scenario(
     tau = tau_of(desc, resolved)
     check_step(step, tau, f"mosaik step of {step:g} s" if isinstance(step, (int, float)) else f"mosaik step {step!r}")
     # The record must hold every interval the run reaches (mosaik would find out only at its end).
-    steps, _ = check_hours("--hours", hours, float(step), tau, len(rec), record)
+    if isinstance(record_start, bool) or not isinstance(record_start, int) or record_start < 0:
+        raise ConfigError(f"record_start = {record_start!r}: a non-negative integer (record interval) is required")
+    steps, _ = check_hours("--hours", hours, float(step), tau, len(rec), record, record_start)
+    t0 = rec.times[record_start]
     until = int(steps * step)
     feeder_kind = feeder
     feeder = feeder_of(feeder_kind, bus)  # unknown bus: the error lists the bus names
@@ -162,7 +167,11 @@ def run_scenario(
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
     params: dict[str, Any] = {"record": str(record), "sensor": "remote", **(turbine_params or {})}
+    if record_start:
+        params["record_start"] = record_start
     if controller == "trajectory":
+        if record_start:
+            raise ConfigError("--controller trajectory flies `awe run` from the record's start: record_start must be 0")
         traj = awe_run_trajectory(out / "awe_run_trajectory.csv", record, Path(awe_bin) if awe_bin else None)
         params.update(controller="external", setpoints=str(traj))
     elif controller == "expected_energy":
@@ -200,7 +209,7 @@ def run_scenario(
         world.connect(ext_grid, monitor, "P[MW]")
         houses = []
         for b, p, q in house_specs:
-            h = hh_sim.Household(p_peak_mw=p, q_peak_mvar=q, start_hour=rec.times[0].hour + rec.times[0].minute / 60)
+            h = hh_sim.Household(p_peak_mw=p, q_peak_mvar=q, start_hour=t0.hour + t0.minute / 60)
             world.connect(h, children[f"Bus-{b}"], "P_load[MW]", "Q_load[MVar]")
             world.connect(h, monitor, "P_load[MW]")
             houses.append((b, h))
@@ -214,7 +223,7 @@ def run_scenario(
     raw = pd.read_csv(out / "raw.csv")
     t_full = turbine.full_id
     df = pd.DataFrame({"time_s": raw["time_s"]})
-    df["time_utc"] = [(rec.times[0] + timedelta(seconds=float(s))).isoformat() for s in raw["time_s"]]
+    df["time_utc"] = [(t0 + timedelta(seconds=float(s))).isoformat() for s in raw["time_s"]]
     df["turbine_p_mw"] = raw[f"{t_full}.P_gen[MW]"]
     df["turbine_net_kw"] = raw[f"{t_full}.net_power"]
     df["turbine_altitude_m"] = raw[f"{t_full}.altitude"]
@@ -243,7 +252,7 @@ def run_scenario(
             else "FMU external controller flying the altitudes of `awe run --sensor remote --objective expected-energy`"
         ),
         "record": str(record),
-        "start_utc": rec.times[0].isoformat(),
+        "start_utc": t0.isoformat(),
         "hours": hours,
         "step_s": step,
         "bus": feeder.bus_name,
