@@ -35,6 +35,15 @@ pub(crate) fn num(x: f64) -> String {
     format!("{x:?}").trim_end_matches(".0").to_string()
 }
 
+/// A start value as both descriptions write it: `true` or `false` for a
+/// Boolean (its start is 1 or 0 in the table), else [`num`].
+pub(crate) fn start_text(ty: Ty, x: f64) -> String {
+    match ty {
+        Ty::Boolean => (x != 0.0).to_string(),
+        _ => num(x),
+    }
+}
+
 pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
@@ -232,7 +241,7 @@ fn type_element(s: &Scalar) -> String {
     }
     bounds(&mut a, s.spec);
     if let Some(x) = s.start {
-        let _ = write!(a, r#" start="{}""#, num(x));
+        let _ = write!(a, r#" start="{}""#, start_text(s.spec.ty, x));
     }
     if let Some(t) = s.text {
         let _ = write!(a, r#" start="{}""#, escape(t));
@@ -305,7 +314,7 @@ pub fn documentation_html() -> String {
                     )
                 }
                 var::Start::Text(t) => format!("\"{t}\""),
-                _ => first.start.map(num).unwrap_or_default(),
+                _ => first.start.map(|x| start_text(spec.ty, x)).unwrap_or_default(),
             };
             let _ = writeln!(
                 w,
@@ -387,6 +396,7 @@ const SEMANTICS_HTML: &str = r#"<h2>Semantics</h2>
 <li><b>Step motion</b> (default): the altitude jumps at the start of the interval; <code>p1</code>, <code>p2</code>, <code>p3</code> are held at their interval values (<code>p3 = k3 v^2 |u|</code>), so any communication step that divides <code>tau</code> reproduces the season simulator exactly.</li>
 <li><b>Ramp motion</b>: the altitude moves toward the gate at <code>r_max</code>; the hub wind is interpolated linearly between gates at the step's mid altitude; <code>p3 = k3 v^2 |dh/dt| tau</code> (dh/dt in km/s). Results converge as the step shrinks. Sensors observe relative to the interval's target gate.</li>
 <li><b>Power table</b> (METHOD.md section 12): with <code>power_table</code> empty (the default) the generated power is the paper's <code>p1 = k1 min(v_r, v)^3</code>; with a file, <code>p1 = P_gen(v, h)</code> read from it (linear in v between rows, then in h between columns, the end row or column outside them; <code>k1</code> and <code>v_r</code> unused), and <code>p2</code>, <code>p3</code> as before. The file is read once, at <code>fmi2ExitInitializationMode</code>, and saved in FMU states, so that a restored state computes with the table it was saved with.</li>
+<li><b>Export limit</b> (METHOD.md section 14): <code>export_limit</code> (kW) caps <code>p1 = min(P_gen, c)</code> of the next interval: the input is sampled at each planning epoch (the end of an interval; at <code>fmi2ExitInitializationMode</code> for the launch interval) and held over the interval that follows, and the internal controller plans that interval with it (with <code>cap_blind</code>, as if there were none). <code>+inf</code> or any value <code>&gt;= 1e30</code> is none (the default); a negative or NaN value is refused with <code>fmi2Error</code>. <code>curtailed_power = P_gen - p1</code>. The sampled cap is saved in FMU states.</li>
 <li><b>Parameters</b> (limits below) are checked at <code>fmi2SetReal</code>/<code>fmi2SetInteger</code> against their declared min/max and enumeration items, and all together at <code>fmi2ExitInitializationMode</code> (the planner's own validation, strictly increasing gate heights, at least two gates within [<code>h_min</code>, <code>h_max</code>], <code>alpha</code> in (0, 1], a positive semidefinite Sigma); a refused value returns <code>fmi2Error</code> with a message naming it. The Sigma defaults are estimated from the planner's embedded default record, so an FMU at its defaults forecasts as <code>awe run</code> does.</li>
 <li>The FMU reports power and energy, not the actualized power ratio of METHOD.md section 8: that ratio is a study metric (mean net power over the omniscient optimum's, <code>awe run --baseline omniscient</code>), and it is undefined (<code>null</code>, printed <code>n/a</code>) when the omniscient mean net power is not positive.</li>
 <li>Outputs change only in <code>fmi2DoStep</code> and describe the last step; <code>energy</code> is cumulative net energy in kWh. Readings of unobserved gates are 0 with <code>observed[i] = false</code>.</li>

@@ -48,10 +48,23 @@ COLUMNS = {
     "feeder_import_mw": "external grid P (MW): import from the upstream grid, positive = import",
 }
 
+#: Columns of the volt-watt loop (METHOD.md 14).
+VOLT_WATT_COLUMNS = {
+    "curtailed_kw": "turbine federate: the FMU's curtailed_power over the step, P_gen - p1 (kW)",
+    "export_limit_kw": "grid federate: the cap its volt-watt controller published after the power flow at time_s "
+    "(kW; 1e30: none), taken by the turbine from the next step on",
+}
+
 
 def _read(path: Path) -> list[dict[str, str]]:
     with path.open(newline="") as f:
         return list(csv.DictReader(f))
+
+
+def extended(config: Any) -> bool:
+    """Whether a run is one of METHOD.md 14's (volt-watt or the weak feeder),
+    whose results have the loop's columns (:data:`VOLT_WATT_COLUMNS`)."""
+    return config.volt_watt != "off" or config.feeder != "cigre_lv"
 
 
 def merge(run: FederationRun) -> list[dict[str, Any]]:
@@ -82,6 +95,8 @@ def merge(run: FederationRun) -> list[dict[str, Any]]:
             "households_mw": float(gr["households_mw"]),
             "feeder_import_mw": float(gr["feeder_import_mw"]),
         })  # fmt: skip
+        if extended(run.plan.config):
+            rows[-1].update(curtailed_kw=float(tr["curtailed_kw"]), export_limit_kw=float(gr["export_limit_kw"]))
     return rows
 
 
@@ -98,7 +113,8 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     rows = merge(run)
     out = Path(config.out)
     with (out / "results.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(COLUMNS))
+        columns = {**COLUMNS, **VOLT_WATT_COLUMNS} if extended(config) else COLUMNS
+        w = csv.DictWriter(f, fieldnames=list(columns))
         w.writeheader()
         for r in rows:
             w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in r.items()})
@@ -115,18 +131,20 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
         "step_s": step,
         "tau_s": plan.tau,
         "steps": plan.steps,
-        "bus": config.bus,
+        "bus": plan.bus_name,
         "turbine_energy_kwh": rows[-1]["turbine_energy_kwh"],
         "grid_energy_kwh": sum(r["grid_net_kw"] for r in rows) * step / 3600.0,
         "min_bus_vm_pu": min(r["bus_vm_pu"] for r in rows),
         "max_bus_vm_pu": max(r["bus_vm_pu"] for r in rows),
         "federation_wall_s": run.wall_s,
-        "columns": COLUMNS,
+        "columns": columns,
     }
+    if extended(config):
+        summary.update(feeder=config.feeder, volt_watt=config.volt_watt)
     if figure:
         import pandas as pd
 
-        plot(pd.DataFrame(rows), out / "helics_scenario.png", bus=config.bus, title=f"HELICS federation, {step:g} s steps")
+        plot(pd.DataFrame(rows), out / "helics_scenario.png", bus=plan.bus_name, title=f"HELICS federation, {step:g} s steps")
         summary["figure"] = str(out / "helics_scenario.png")
     summary["wall_s"] = time.perf_counter() - wall0
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
