@@ -6,7 +6,7 @@ use clap::builder::TypedValueParser as _;
 use clap::Args;
 use planner::config::{ConfigError, Params};
 use planner::evaluation::{Evaluation, SigmaMode};
-use planner::forecast::ForecastKind;
+use planner::forecast::{Fitted, ForecastModel};
 use planner::grid::Grid;
 use planner::power::{PowerModel, PowerTableError};
 use planner::record::{read_bytes, read_file, ReadOptions, ReadReport, Record, RecordError};
@@ -247,23 +247,40 @@ pub struct EvalArgs {
     /// online (running estimate); [full without a split, train with one].
     #[arg(long)]
     pub sigma: Option<SigmaMode>,
-    /// Forecast: persistence (METHOD 4) or memory (11.3, every gate's last observation).
-    #[arg(long, default_value = "persistence")]
-    pub forecast: ForecastKind,
+    /// Forecast: persistence (METHOD 4), memory (11.3, every gate's last
+    /// observation), shear (13.1, a fitted power law) or gpkf (13.2, a
+    /// Gaussian process filtered in time); shear and gpkf are fitted on the
+    /// record (the training part with --train-days) unless --fitted gives
+    /// their values [persistence; or the --fitted file's model].
+    #[arg(long)]
+    pub forecast: Option<ForecastModel>,
+    /// Fitted values of the shear or gpkf forecast (`awe fit`'s output,
+    /// TOML, or JSON when the name does not end in .toml) instead of
+    /// fitting them on the record.
+    #[arg(long, value_name = "FILE")]
+    pub fitted: Option<PathBuf>,
     /// Paired day-block bootstrap resamples for the 95 % intervals (0 = off).
     #[arg(long, value_name = "R", default_value_t = 2000, value_parser = resamples)]
     pub bootstrap: usize,
 }
 
 impl EvalArgs {
-    /// The evaluation options, validated.
-    pub fn evaluation(&self) -> Result<Evaluation, RunError> {
+    /// The `--fitted` file's values, read and checked against the limits.
+    pub fn fitted(&self) -> Result<Option<Fitted>, CliError> {
+        Ok(self.fitted.as_deref().map(config_file::read_fitted).transpose()?)
+    }
+
+    /// The evaluation options with the `--fitted` file's values, validated:
+    /// the forecast is `--forecast`, else the file's model, else persistence.
+    pub fn evaluation(&self, fitted: Option<Fitted>) -> Result<Evaluation, RunError> {
+        let forecast = self.forecast.or(fitted.as_ref().map(Fitted::model)).unwrap_or_default();
         let e = Evaluation {
             train_days: self.train_days,
             sigma: self.sigma,
-            forecast: self.forecast,
+            forecast,
             bootstrap: self.bootstrap,
             sigma_given: None,
+            fitted_given: fitted,
         };
         e.validate()?;
         Ok(e)

@@ -3,11 +3,20 @@
 //! missing keys keep their defaults, unknown keys are refused, and the result
 //! is validated like every other parameter source. The key `power_table`
 //! names a power table (METHOD.md 12) relative to the file's folder.
+//!
+//! The same reading serves a forecast's fitted values (`awe fit`'s output,
+//! read back by `--fitted`, [`read_fitted`]): a table whose `forecast` names
+//! the model (`shear` or `gpkf`) beside its values, checked against the
+//! limits.
 
 use planner::config::limits;
 use planner::files::FileError;
+use planner::forecast::gpkf::GpFitReport;
+use planner::forecast::shear::ShearFitReport;
+use planner::forecast::{Fitted, ForecastModel};
 use planner::power::PowerTableError;
 use planner::{ConfigError, Grid, Params};
+use serde::de::DeserializeOwned;
 use std::path::Path;
 use thiserror::Error;
 
@@ -66,6 +75,16 @@ pub enum ConfigFileError {
         #[source]
         source: Box<PowerTableError>,
     },
+    /// A key that the file's kind of table does not have.
+    #[error("config file {name}: unknown key `{key}`, expected one of {expected}")]
+    UnknownKey {
+        /// The file.
+        name: String,
+        /// The key.
+        key: String,
+        /// The keys accepted.
+        expected: String,
+    },
     /// The parameters parse but are out of range.
     #[error("config file {name}: {source}")]
     Invalid {
@@ -81,12 +100,86 @@ pub enum ConfigFileError {
 /// else JSON): a regular file of at most [`limits::MAX_CONFIG_BYTES`], checked
 /// before it is opened ([`planner::files::read_regular`]).
 pub fn read(path: &Path) -> Result<Params, ConfigFileError> {
-    let bytes = planner::files::read_regular(path, limits::MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
-        .map_err(|source| ConfigFileError::File { source })?;
-    let name = path.display().to_string();
-    let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let (name, bytes, toml) = read_bytes(path)?;
     let base = path.parent().unwrap_or(Path::new(""));
     parse(&name, &bytes, toml, Some(base))
+}
+
+/// A file's name, bytes (at most [`limits::MAX_CONFIG_BYTES`], checked
+/// before it is opened) and whether it is TOML (by its extension).
+fn read_bytes(path: &Path) -> Result<(String, Vec<u8>, bool), ConfigFileError> {
+    let bytes = planner::files::read_regular(path, limits::MAX_CONFIG_BYTES, "MAX_CONFIG_BYTES")
+        .map_err(|source| ConfigFileError::File { source })?;
+    let toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    Ok((path.display().to_string(), bytes, toml))
+}
+
+/// Reads a forecast's fitted values (`awe fit`'s TOML, or its JSON when
+/// the extension is not `.toml`), as [`read`] reads parameters, and checks
+/// them against the limits ([`Fitted::validate`]).
+pub fn read_fitted(path: &Path) -> Result<Fitted, ConfigFileError> {
+    let (name, bytes, toml) = read_bytes(path)?;
+    parse_fitted(&name, &bytes, toml)
+}
+
+/// Parses and checks the bytes of a fitted-values file (TOML when `toml`).
+/// The model's values are read as a table of their own (beside the
+/// `forecast` key) so that every error keeps its line and column; a key
+/// neither has is refused by name.
+pub fn parse_fitted(name: &str, bytes: &[u8], toml: bool) -> Result<Fitted, ConfigFileError> {
+    /// The `forecast` key alone (the others are read by the model's table).
+    #[derive(serde::Deserialize)]
+    struct Model {
+        forecast: ForecastModel,
+    }
+    let model: Model = parse_table(name, bytes, toml)?;
+    let fitted = match model.forecast {
+        ForecastModel::Shear => Fitted::Shear(parse_table::<ShearFitReport>(name, bytes, toml)?),
+        ForecastModel::Gpkf => Fitted::Gpkf(parse_table::<GpFitReport>(name, bytes, toml)?),
+        ForecastModel::Persistence => Fitted::Persistence,
+        ForecastModel::Memory => Fitted::Memory,
+    };
+    // The keys read are those the values write back.
+    let known = serde_json::to_value(&fitted).expect("fitted values serialize");
+    let keys: Vec<String> = match parse_table::<serde_json::Value>(name, bytes, toml)? {
+        serde_json::Value::Object(map) => map.keys().cloned().collect(),
+        _ => Vec::new(),
+    };
+    if let Some(key) = keys.into_iter().find(|k| known.get(k).is_none()) {
+        let mut expected: Vec<&str> = known.as_object().map_or(Vec::new(), |m| m.keys().map(String::as_str).collect());
+        expected.sort_unstable();
+        return Err(ConfigFileError::UnknownKey { name: name.to_string(), key, expected: expected.join(", ") });
+    }
+    fitted.validate().map_err(|source| ConfigFileError::Invalid { name: name.to_string(), source })?;
+    Ok(fitted)
+}
+
+/// The table (object) at the top of the TOML (when `toml`) or JSON text
+/// of `bytes` as a `T`; errors keep line and column.
+fn parse_table<T: DeserializeOwned>(name: &str, bytes: &[u8], toml: bool) -> Result<T, ConfigFileError> {
+    let name_s = || name.to_string();
+    let text = std::str::from_utf8(bytes).map_err(|source| ConfigFileError::NotUtf8 { name: name_s(), source })?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if toml {
+        return toml::from_str(text).map_err(|source| ConfigFileError::Toml { name: name_s(), source });
+    }
+    let json = |source| ConfigFileError::Json { name: name_s(), source };
+    // serde's derive also accepts a sequence for a struct (fields by
+    // position): look at the top level first.
+    let value: serde_json::Value = serde_json::from_str(text).map_err(json)?;
+    let found = match value {
+        serde_json::Value::Object(_) => None,
+        serde_json::Value::Array(_) => Some("an array"),
+        serde_json::Value::Null => Some("null"),
+        serde_json::Value::Bool(_) => Some("a boolean"),
+        serde_json::Value::Number(_) => Some("a number"),
+        serde_json::Value::String(_) => Some("a string"),
+    };
+    if let Some(found) = found {
+        return Err(ConfigFileError::NotATable { name: name_s(), found });
+    }
+    // Parsed again from the text so that errors keep line and column.
+    serde_json::from_str(text).map_err(json)
 }
 
 /// Parses and validates the bytes of a parameter file: TOML when `toml`,
@@ -96,29 +189,7 @@ pub fn read(path: &Path) -> Result<Params, ConfigFileError> {
 /// the `params` fuzz target.
 pub fn parse(name: &str, bytes: &[u8], toml: bool, base: Option<&Path>) -> Result<Params, ConfigFileError> {
     let name_s = || name.to_string();
-    let text = std::str::from_utf8(bytes).map_err(|source| ConfigFileError::NotUtf8 { name: name_s(), source })?;
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut params: Params = if toml {
-        toml::from_str(text).map_err(|source| ConfigFileError::Toml { name: name_s(), source })?
-    } else {
-        let json = |source| ConfigFileError::Json { name: name_s(), source };
-        // serde's derive also accepts a sequence for a struct (fields by
-        // position): look at the top level first.
-        let value: serde_json::Value = serde_json::from_str(text).map_err(json)?;
-        let found = match value {
-            serde_json::Value::Object(_) => None,
-            serde_json::Value::Array(_) => Some("an array"),
-            serde_json::Value::Null => Some("null"),
-            serde_json::Value::Bool(_) => Some("a boolean"),
-            serde_json::Value::Number(_) => Some("a number"),
-            serde_json::Value::String(_) => Some("a string"),
-        };
-        if let Some(found) = found {
-            return Err(ConfigFileError::NotATable { name: name_s(), found });
-        }
-        // Parsed again from the text so that errors keep line and column.
-        serde_json::from_str(text).map_err(json)?
-    };
+    let mut params: Params = parse_table(name, bytes, toml)?;
     if let Some(base) = base {
         let model = std::mem::take(&mut params.power);
         params.power =

@@ -11,6 +11,7 @@ pub mod config_file;
 pub mod figures;
 pub mod files;
 pub mod finite;
+pub mod fit;
 pub mod html;
 pub mod program;
 pub mod report;

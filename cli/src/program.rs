@@ -11,7 +11,8 @@ use crate::{compare as compare_out, scale as scale_out, study as study_out};
 use clap::{CommandFactory, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use planner::compare::{self, CompareOptions};
-use planner::evaluation::{self, Subject};
+use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
+use planner::forecast::{FitError, ForecastModel};
 use planner::names::NameError;
 use planner::record::RecordError;
 use planner::report::RunError;
@@ -131,6 +132,29 @@ enum Command {
         /// Epochs sampled over the season per point.
         #[arg(long, default_value_t = 30)]
         epochs: usize,
+    },
+    /// Fits the shear or gpkf forecast (METHOD.md 13) on the record and prints its values as TOML.
+    Fit {
+        #[command(flatten)]
+        record: RecordArgs,
+        #[command(flatten)]
+        params: ParamArgs,
+        /// The model to fit: shear (13.1) or gpkf (13.2).
+        #[arg(long)]
+        forecast: ForecastModel,
+        /// Fit on the first D days only (the training part of `awe run
+        /// --train-days D`) [the whole record].
+        #[arg(long, value_name = "D")]
+        train_days: Option<f64>,
+        /// Sigma mode, which chooses the fitting data as the runs do: full
+        /// (the whole record), train or online (the training part)
+        /// [full without --train-days, train with it].
+        #[arg(long)]
+        sigma: Option<SigmaMode>,
+        /// Print the values as JSON instead of TOML, and an error as
+        /// `{"error": {"kind", "message"}}` too.
+        #[arg(long)]
+        json: bool,
     },
     /// Writes a synthetic coastal profiler season (wide CSV).
     Synth {
@@ -252,6 +276,12 @@ fn params_of(params: &ParamArgs) -> Result<planner::Params, Error> {
     Ok(params.params()?)
 }
 
+/// The evaluation options of the flags, with the `--fitted` file's values.
+fn evaluation_of(eval: &EvalArgs) -> Result<Evaluation, Error> {
+    let fitted = eval.fitted()?;
+    Ok(eval.evaluation(fitted)?)
+}
+
 /// Parameters for the subcommands that run every planner themselves.
 fn params_for_all_planners(params: &ParamArgs) -> Result<planner::Params, Error> {
     if params.planner != PlannerKind::Dp {
@@ -306,7 +336,11 @@ impl Error {
     pub fn kind(&self) -> &'static str {
         match self {
             Error::Cli(CliError::Record(_)) => "record",
-            Error::Cli(CliError::Config(_)) | Error::Run(RunError::Config(_)) => "parameter",
+            Error::Cli(CliError::Config(_))
+            | Error::Run(RunError::Config(_))
+            | Error::Run(RunError::Fit(FitError::Config(_))) => "parameter",
+            // A record on which the forecast cannot be fitted.
+            Error::Run(RunError::Fit(_)) => "record",
             Error::Cli(CliError::ConfigFile(_)) => "config_file",
             Error::Cli(CliError::PowerTable(_)) => "power_table",
             Error::Cli(CliError::NonFinite { .. }) => "non_finite",
@@ -325,7 +359,10 @@ impl Command {
     /// Whether the subcommand prints its report as JSON (`--json`).
     fn prints_json(&self) -> bool {
         match self {
-            Command::Study { json, .. } | Command::Compare { json, .. } | Command::Scale { json, .. } => *json,
+            Command::Study { json, .. }
+            | Command::Compare { json, .. }
+            | Command::Scale { json, .. }
+            | Command::Fit { json, .. } => *json,
             Command::Run { .. } | Command::Synth { .. } | Command::Completions { .. } | Command::Man => false,
         }
     }
@@ -335,10 +372,16 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
     match command {
         Command::Study { record, params, out, json, alphas, threads, eval } => {
             let p = params_of(&params)?;
-            let eval = eval.evaluation()?;
+            let eval = evaluation_of(&eval)?;
             let loaded = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas)?;
-            let epochs = eval.prepare(&loaded.record, &p)?.test.intervals().saturating_sub(1);
+            let setup = eval.prepare(&loaded.record, &p)?;
+            let epochs = setup.test.intervals().saturating_sub(1);
+            if let Some(line) = crate::fit::summary(&setup.fitted) {
+                say.note(&line);
+            }
+            // Fitted once: the study's runs take the values made here.
+            let eval = Evaluation { fitted_given: Some(setup.fitted), ..eval };
             let bar = say.progress(3 * epochs, "study");
             let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
             let report = study::run_evaluated(
@@ -368,7 +411,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
         }
         Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval } => {
             let p = params_of(&params)?;
-            let eval = eval.evaluation()?;
+            let eval = evaluation_of(&eval)?;
             let rec = load(&record, &p)?.record;
             let subject = match baseline.as_deref() {
                 Some(b) => Subject::baseline(b)?,
@@ -379,6 +422,9 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                 },
             };
             let setup = eval.prepare(&rec, &p)?;
+            if let Some(line) = crate::fit::summary(&setup.fitted) {
+                say.note(&line);
+            }
             let bar = say.progress(setup.test.intervals().saturating_sub(1), "run");
             let out = evaluation::run_prepared(&setup, subject, &|| bar.inc(1))?;
             bar.finish_and_clear();
@@ -424,7 +470,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
         }
         Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval } => {
             let p = params_for_all_planners(&params)?;
-            let eval = eval.evaluation()?;
+            let eval = evaluation_of(&eval)?;
             let rec = load(&record, &p)?.record;
             let options = CompareOptions {
                 objective: Objective::parse(&objective, alpha)?,
@@ -459,6 +505,23 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                 print!("{table}");
             }
             say.wrote(&files);
+            Ok(())
+        }
+        Command::Fit { record, params, forecast, train_days, sigma, json } => {
+            if !forecast.is_fitted() {
+                return Err(Error::Usage("awe fit fits --forecast shear or gpkf (persistence and memory fit nothing)"));
+            }
+            let p = params_of(&params)?;
+            let eval = Evaluation { train_days, sigma, forecast, bootstrap: 0, ..Evaluation::default() };
+            eval.validate()?;
+            let rec = load(&record, &p)?.record;
+            let fitted = eval.fit_forecast(&rec, &p)?;
+            finite("fitted values", &fitted)?;
+            let data = match (eval.sigma_mode(), train_days) {
+                (SigmaMode::Full, _) | (_, None) => "the whole record".to_string(),
+                (_, Some(d)) => format!("the training part (the first {} days)", planner::num::Num(d)),
+            };
+            print!("{}", if json { crate::fit::json(&fitted) } else { crate::fit::toml(&fitted, &data) });
             Ok(())
         }
         Command::Synth { seed, out } => {

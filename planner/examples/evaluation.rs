@@ -5,7 +5,7 @@
 //! `cargo run --release -p awe-planner --example evaluation [-- --json DIR] [--sharing-only]`
 
 use planner::evaluation::{Evaluation, SigmaMode};
-use planner::forecast::ForecastKind;
+use planner::forecast::ForecastModel;
 use planner::record::default_record;
 use planner::sim;
 use planner::solve::PlannerKind;
@@ -35,11 +35,11 @@ fn main() {
             Evaluation {
                 train_days: Some(14.0),
                 sigma: Some(SigmaMode::Online),
-                forecast: ForecastKind::Memory,
+                forecast: ForecastModel::Memory,
                 ..Evaluation::default()
             },
         ),
-        ("full-memory", Evaluation { forecast: ForecastKind::Memory, ..Evaluation::default() }),
+        ("full-memory", Evaluation { forecast: ForecastModel::Memory, ..Evaluation::default() }),
     ];
     let sharing_only = args.iter().any(|a| a == "--sharing-only");
     for (name, eval) in configs.iter().filter(|_| !sharing_only) {
@@ -96,7 +96,7 @@ fn main() {
         }
     }
     // Sharing with memory: distinct forecasts per epoch over each sensor's 52 lockstep runs.
-    for forecast in [ForecastKind::Persistence, ForecastKind::Memory] {
+    for forecast in [ForecastModel::Persistence, ForecastModel::Memory] {
         let eval = Evaluation { forecast, bootstrap: 0, ..Evaluation::default() };
         let setup = eval.prepare(&rec, &params).unwrap();
         for sensor in Sensor::ALL {

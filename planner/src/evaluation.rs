@@ -1,18 +1,22 @@
 //! Honest evaluation (METHOD.md section 11): the train/test split, the
-//! training or online `Sigma`, the memory-aware forecast and the paired
+//! training or online `Sigma`, the forecast model (section 4's
+//! persistence, 11.3's memory, 13's shear and GP-KF) and the paired
 //! day-block bootstrap, as one set of options ([`Evaluation`]) that the
 //! study, single runs and the planner comparison share. The defaults keep
 //! sections 1-10 bit for bit (the bootstrap only adds intervals).
 //!
 //! [`Evaluation::prepare`] checks the options against the record and
 //! returns a [`Setup`]: the wind of the evaluated part, the `Sigma` (or its
-//! running sums), the policies' forecast kind and the resampled blocks. All
+//! running sums), the forecast model with its values fitted once on the
+//! fitting data of METHOD.md 13 (or given), and the resampled blocks. All
 //! runs go through [`crate::sim::season`] and so through the one planning
 //! epoch of [`crate::sim::Policy`].
 
 use crate::bootstrap::{self, Bootstrap};
 use crate::config::{ConfigError, Params};
-use crate::forecast::{ForecastKind, Sigma, SigmaSums};
+use crate::forecast::gpkf::GpGrid;
+use crate::forecast::shear::shear_sums;
+use crate::forecast::{fit, Fitted, ForecastModel, Sigma, SigmaSums};
 use crate::grid::Grid;
 use crate::limits;
 use crate::names::NameError;
@@ -57,13 +61,19 @@ pub struct Evaluation {
     pub train_days: Option<f64>,
     /// Which `Sigma`; `None`: `full` without a split, `train` with one.
     pub sigma: Option<SigmaMode>,
-    /// Section 4's persistence or 11.3's memory-aware forecast.
-    pub forecast: ForecastKind,
+    /// The forecast model: section 4's persistence, 11.3's memory-aware
+    /// forecast, 13.1's shear or 13.2's GP-KF.
+    pub forecast: ForecastModel,
     /// Bootstrap resamples `R` (11.4); 0 turns the intervals off.
     pub bootstrap: usize,
     /// A given `Sigma` instead of section 4's estimate (with `sigma` full
     /// only), e.g. to evaluate a sub-record with another record's `Sigma`.
     pub sigma_given: Option<Sigma>,
+    /// Fitted values given (e.g. read from `awe fit`'s file) instead of
+    /// fitting `forecast` on the record: their model must be `forecast`,
+    /// their values lie within the limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fitted_given: Option<Fitted>,
 }
 
 impl Default for Evaluation {
@@ -71,9 +81,10 @@ impl Default for Evaluation {
         Evaluation {
             train_days: None,
             sigma: None,
-            forecast: ForecastKind::Persistence,
+            forecast: ForecastModel::Persistence,
             bootstrap: bootstrap::DEFAULT_RESAMPLES,
             sigma_given: None,
+            fitted_given: None,
         }
     }
 }
@@ -106,7 +117,11 @@ pub struct EvaluationInfo {
     /// Which `Sigma`.
     pub sigma: SigmaMode,
     /// Which forecast.
-    pub forecast: ForecastKind,
+    pub forecast: ForecastModel,
+    /// The shear or GP-KF forecast's fitted values (absent for persistence
+    /// and memory, which fit nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fitted: Option<Fitted>,
     /// The bootstrap.
     pub bootstrap: BootstrapInfo,
 }
@@ -132,10 +147,16 @@ pub struct Setup {
     /// training part's, or with `online` the last epoch's `Sigma_{K-1}`
     /// (reported only: the runs use `Sigma_k` at each epoch).
     pub sigma: Sigma,
-    /// Running sums of the whole record (with `online`).
+    /// Running sums of the whole record (with `online`): of section 4's
+    /// differences, or for shear of its residuals with the training part's
+    /// `beta` (13.1's online `Sigma_b`).
     pub sums: Option<SigmaSums>,
     /// Which forecast.
-    pub forecast: ForecastKind,
+    pub forecast: ForecastModel,
+    /// Its values, fitted once on the fitting data of METHOD.md 13 (the
+    /// whole record, or the training part under `sigma = train | online`),
+    /// or given; shared by every run.
+    pub fitted: Fitted,
     /// Day blocks over the evaluated part (`None` with 0 resamples or
     /// fewer than [`bootstrap::MIN_BLOCKS`] blocks).
     pub bootstrap: Option<Bootstrap>,
@@ -178,6 +199,15 @@ impl Evaluation {
                     name: "sigma_given",
                     value: format!("[[{}, {}], [{}, {}]]", Num(s.hh), Num(s.ht), Num(s.ht), Num(s.tt)),
                     expected: "a positive semidefinite matrix with finite entries within [-MAX_SIGMA, MAX_SIGMA] = [-14400, 14400] m^2/s^2 (sigma_hh, sigma_tt >= 0)",
+                });
+            }
+        }
+        if let Some(given) = &self.fitted_given {
+            if given.model() != self.forecast {
+                return Err(RunError::Option {
+                    name: "fitted",
+                    value: given.model().name().to_string(),
+                    expected: "fitted values of the model given as `forecast`",
                 });
             }
         }
@@ -238,6 +268,7 @@ impl Evaluation {
             (SigmaMode::Train, _) => sums.through(first.checked_sub(2)),
             (SigmaMode::Online, _) => sums.at_epoch(k - 1),
         };
+        let (fitted, sums) = self.fit(&wind, grid.heights_m(), first, mode, sums)?;
         let test = Wind { x: wind.x[first * wind.n..].to_vec(), n: wind.n };
         let blocks = bootstrap::block_count(test.intervals(), bootstrap::day_block(params.tau_s));
         let bounded = |what, count: f64, limit: u64| {
@@ -264,9 +295,64 @@ impl Evaluation {
             sigma,
             sums: (mode == SigmaMode::Online).then_some(sums),
             forecast: self.forecast,
+            fitted,
             bootstrap,
             resamples: self.bootstrap,
         })
+    }
+}
+
+impl Evaluation {
+    /// The forecast's values fitted on `record` under these options (the
+    /// fitting data of METHOD.md 13: the whole record, or the training part
+    /// under `sigma = train | online`), or the given ones, checked: what
+    /// `awe fit` prints and every run of [`Evaluation::prepare`] shares.
+    pub fn fit_forecast(&self, record: &Record, params: &Params) -> Result<Fitted, RunError> {
+        Ok(Evaluation { bootstrap: 0, ..self.clone() }.prepare(record, params)?.fitted)
+    }
+
+    /// The forecast's fitted values (METHOD.md 13), given or fitted on the
+    /// fitting data: the whole `wind` under `sigma = full`, its first
+    /// `first` intervals (the training part) under `train` and `online`;
+    /// with the running sums the runs use under `online` (for shear, of
+    /// its residuals with the training part's `beta`).
+    fn fit(
+        &self,
+        wind: &Wind,
+        heights: &[f64],
+        first: usize,
+        mode: SigmaMode,
+        sums: SigmaSums,
+    ) -> Result<(Fitted, SigmaSums), RunError> {
+        let fitted = match &self.fitted_given {
+            Some(given) => {
+                given.validate()?;
+                if let Fitted::Gpkf(report) = given {
+                    if report.heights_m != heights {
+                        return Err(RunError::Option {
+                            name: "fitted",
+                            value: format!("gpkf fitted on the gates at {:?} m", report.heights_m),
+                            expected: "values fitted on the operating gates of this record and these parameters (h_min to h_max)",
+                        });
+                    }
+                }
+                given.clone()
+            }
+            None => {
+                let data = match mode {
+                    SigmaMode::Full => std::borrow::Cow::Borrowed(wind),
+                    SigmaMode::Train | SigmaMode::Online => {
+                        std::borrow::Cow::Owned(Wind { x: wind.x[..first * wind.n].to_vec(), n: wind.n })
+                    }
+                };
+                fit(self.forecast, &data, heights, &GpGrid::default())?
+            }
+        };
+        let sums = match (&fitted, mode) {
+            (Fitted::Shear(report), SigmaMode::Online) => shear_sums(wind, heights, report.fit.shear_exponent),
+            _ => sums,
+        };
+        Ok((fitted, sums))
     }
 }
 
@@ -296,6 +382,7 @@ impl Setup {
             test_intervals: self.test.intervals(),
             sigma: self.sigma_mode,
             forecast: self.forecast,
+            fitted: self.forecast.is_fitted().then(|| self.fitted.clone()),
             bootstrap: BootstrapInfo {
                 resamples: self.resamples,
                 seed: bootstrap::SEED,
@@ -310,13 +397,12 @@ impl Setup {
         }
     }
 
-    /// A controller under this evaluation (its `Sigma` and forecast kind);
-    /// a convex planner's season is first checked against its work bound
-    /// ([`Setup::check_season_work`]).
+    /// A controller under this evaluation (its `Sigma` and forecast model
+    /// with the fitted values); a convex planner's season is first checked
+    /// against its work bound ([`Setup::check_season_work`]).
     pub fn policy(&self, sensor: Sensor, objective: Objective, planner: PlannerKind) -> Result<Policy, ConfigError> {
         self.check_season_work(planner)?;
-        Ok(Policy::new(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner)?
-            .with_forecast(self.forecast))
+        Policy::fitted(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner, &self.fitted)
     }
 
     /// Refuses a season of `planner` over the evaluated part beyond

@@ -1,6 +1,7 @@
 //! The error of the report-producing runs (study, compare, scale).
 
 use crate::config::ConfigError;
+use crate::forecast::FitError;
 use crate::num::Num;
 use crate::solve::SolveError;
 use thiserror::Error;
@@ -14,6 +15,9 @@ pub enum RunError {
     /// A planner failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The forecast model cannot be fitted to the record (METHOD.md 13).
+    #[error(transparent)]
+    Fit(#[from] FitError),
     /// An option of the run itself is out of range.
     #[error("option `{name}` = {value}: expected {expected}")]
     Option {

@@ -6,7 +6,7 @@
 
 use planner::bootstrap::{interval95, Bootstrap, SEED};
 use planner::evaluation::{self, Evaluation, SigmaMode, Subject};
-use planner::forecast::{ForecastKind, Memory, Observation, Persistence, Sigma, SigmaSums};
+use planner::forecast::{ForecastKind, ForecastModel, Memory, Model, Observation, Persistence, Sigma, SigmaSums};
 use planner::record::{default_record, Record, Wind};
 use planner::sim::{self, Policy};
 use planner::solve::PlannerKind;
@@ -128,7 +128,7 @@ fn by_hand(policy: &Policy, wind: &Wind, first: usize, online: bool) -> Vec<usiz
         sim::mask(policy.sensor(), a_t, test.row(k - 1), &mut readings);
         let rows = first + k - 1; // rows 0..=first+k-2 of the record
         let sigma = online.then(|| Sigma::estimate(&Wind { x: wind.x[..rows * wind.n].to_vec(), n: wind.n }));
-        let with_memory = policy.persistence.kind == ForecastKind::Memory;
+        let with_memory = policy.forecaster.model() == ForecastModel::Memory;
         let obs = Observation { a_t, readings: &readings, memory: with_memory.then_some(&memory), sigma };
         gates.push(policy.epoch_observed(&obs).unwrap().solution.first());
     }
@@ -141,9 +141,9 @@ fn the_season_with_online_sigma_and_memory_equals_the_loop_by_hand() {
     let params = Params { samples: 30, ..Params::default() };
     let (_, wind) = operating(&rec);
     for (forecast, sensor) in [
-        (ForecastKind::Memory, Sensor::Single),
-        (ForecastKind::Memory, Sensor::Multiple),
-        (ForecastKind::Persistence, Sensor::Multiple),
+        (ForecastModel::Memory, Sensor::Single),
+        (ForecastModel::Memory, Sensor::Multiple),
+        (ForecastModel::Persistence, Sensor::Multiple),
     ] {
         let eval = Evaluation {
             train_days: Some(2.0),
@@ -168,7 +168,7 @@ fn the_season_with_online_sigma_and_memory_equals_the_loop_by_hand() {
 fn memory_lockstep_sharing_equals_every_run_alone() {
     let rec = slice(&default_record(), 0, 5 * 48);
     let params = Params { samples: 40, ..Params::default() };
-    let eval = Evaluation { forecast: ForecastKind::Memory, bootstrap: 0, ..Evaluation::default() };
+    let eval = Evaluation { forecast: ForecastModel::Memory, bootstrap: 0, ..Evaluation::default() };
     let setup = eval.prepare(&rec, &params).unwrap();
     for sensor in [Sensor::Single, Sensor::Multiple] {
         let mut objectives = vec![Objective::ExpectedEnergy, Objective::ProbabilityOfImprovement];
@@ -195,7 +195,7 @@ fn remote_memory_equals_remote_persistence() {
         Evaluation { train_days: Some(3.0), sigma: Some(SigmaMode::Online), bootstrap: 0, ..Evaluation::default() },
     ] {
         let plain = study_of(&rec, &base);
-        let memory = study_of(&rec, &Evaluation { forecast: ForecastKind::Memory, ..base.clone() });
+        let memory = study_of(&rec, &Evaluation { forecast: ForecastModel::Memory, ..base.clone() });
         let remote = |r: &StudyReport| {
             let s: Vec<_> =
                 r.scenarios.iter().filter(|s| s.sensor == Sensor::Remote).map(|s| (s.alpha, s.metrics)).collect();
@@ -204,7 +204,7 @@ fn remote_memory_equals_remote_persistence() {
             (s, w)
         };
         assert_eq!(remote(&plain), remote(&memory));
-        assert_eq!(memory.evaluation.forecast, ForecastKind::Memory);
+        assert_eq!(memory.evaluation.forecast, ForecastModel::Memory);
         // ... while the sensors that do not see every gate use their memory.
         let multiple = |r: &StudyReport| {
             r.ucb_sweep.iter().filter(|p| p.sensor != Sensor::Remote).map(|p| p.mean_power_kw).collect::<Vec<_>>()
@@ -492,7 +492,7 @@ fn single_runs_and_compare_use_the_evaluation() {
     let eval = Evaluation {
         train_days: Some(2.0),
         sigma: Some(SigmaMode::Online),
-        forecast: ForecastKind::Memory,
+        forecast: ForecastModel::Memory,
         ..Evaluation::default()
     };
     let subject = Subject::Controller {

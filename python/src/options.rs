@@ -4,7 +4,7 @@
 use crate::convert::{is_bool, shown};
 use crate::errors::value_err;
 use planner::evaluation::{Evaluation, SigmaMode, Subject, BOOTSTRAP_EXPECTED};
-use planner::forecast::ForecastKind;
+use planner::forecast::{ForecastKind, ForecastModel};
 use planner::solve::PlannerKind;
 use planner::{Objective, Sensor};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -32,7 +32,7 @@ pub(crate) fn evaluation_of(
     bootstrap: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Evaluation> {
     let sigma = sigma.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
-    let forecast = forecast.parse::<ForecastKind>().map_err(value_err)?;
+    let forecast = ForecastModel::from(forecast.parse::<ForecastKind>().map_err(value_err)?);
     let bootstrap = match bootstrap.filter(|b| !b.is_none()) {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
@@ -42,7 +42,7 @@ pub(crate) fn evaluation_of(
             })?
         }
     };
-    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
+    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None, fitted_given: None };
     e.validate().map_err(value_err)?;
     Ok(e)
 }

@@ -2,7 +2,7 @@
 //! with each run's [`RunState`]), dispatching to the model held, and their
 //! fits ([`fit`], [`Fitted`]).
 
-use super::gpkf::{fit_gpkf, GpFilter, GpFitReport, GpGrid, Gpkf};
+use super::gpkf::{fit_gpkf, FilterState, GpFilter, GpFitReport, GpGrid, Gpkf, StateError};
 use super::model::{ForecastModel, Model};
 use super::shear::{fit_shear, Shear, ShearFitReport};
 use super::{FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
@@ -52,6 +52,104 @@ impl Forecaster {
             }
             Fitted::Shear(report) => Forecaster::Shear(Shear::new(params, heights, report.fit, sensor)?),
             Fitted::Gpkf(report) => Forecaster::Gpkf(Gpkf::new(params, heights, report.fit.clone(), sensor)?),
+        })
+    }
+}
+
+/// Largest whole number an `f64` holds exactly (2^53): the bound of a
+/// count of intervals in a saved state.
+const MAX_EXACT: f64 = 9_007_199_254_740_992.0;
+
+/// A count read back from a saved state: a whole number within `[0,
+/// 2^53]`, or -1 (`None`) where `never` allows it.
+fn count(part: &'static str, index: usize, value: f64, never: bool) -> Result<Option<u64>, StateError> {
+    if never && value == -1.0 {
+        return Ok(None);
+    }
+    if value.fract() != 0.0 || !(0.0..=MAX_EXACT).contains(&value) {
+        return Err(StateError::Count { part, index, value, never });
+    }
+    Ok(Some(value as u64))
+}
+
+/// A saved state's number of values for its forecaster.
+fn expect_len(part: &'static str, found: usize, expected: usize, gates: usize) -> Result<(), StateError> {
+    if found != expected {
+        return Err(StateError::Length { part, found, expected, gates });
+    }
+    Ok(())
+}
+
+impl RunState {
+    /// The state as plain numbers, for a host that saves it (an FMU's
+    /// state): nothing for persistence without memory and for shear; for
+    /// memory `[now, seen_0 .. seen_(N-1), value_0 .. value_(N-1)]` (an
+    /// interval, -1 for never; a reading, NaN for never); for the GP-KF
+    /// `[intervals, m_0 .. m_(N-1), P's upper triangle row by row]`
+    /// ([`FilterState`]). [`Forecaster::state_len`] values, which
+    /// [`Forecaster::restore`] reads back to the same state.
+    pub fn values(&self) -> Vec<f64> {
+        let interval = |t: Option<usize>| t.map_or(-1.0, |t| t as f64);
+        match self {
+            RunState::Persistence(None) | RunState::Shear => Vec::new(),
+            RunState::Persistence(Some(m)) => {
+                let mut out = Vec::with_capacity(1 + 2 * m.seen.len());
+                out.push(interval(m.now));
+                out.extend(m.seen.iter().map(|&t| interval(t)));
+                out.extend_from_slice(&m.value);
+                out
+            }
+            RunState::Gpkf(f) => {
+                let state = f.state();
+                let mut out = Vec::with_capacity(1 + state.mean.len() + state.covariance.len());
+                out.push(state.intervals as f64);
+                out.extend_from_slice(&state.mean);
+                out.extend_from_slice(&state.covariance);
+                out
+            }
+        }
+    }
+}
+
+impl Forecaster {
+    /// How many values [`RunState::values`] gives for this forecaster's
+    /// state over `gates` operating gates.
+    pub fn state_len(&self, gates: usize) -> usize {
+        match self {
+            Forecaster::Persistence(p) if p.kind == ForecastKind::Memory => 1 + 2 * gates,
+            Forecaster::Persistence(_) | Forecaster::Shear(_) => 0,
+            Forecaster::Gpkf(_) => 1 + gates + gates * (gates + 1) / 2,
+        }
+    }
+
+    /// The state that [`RunState::values`] saved as `values`, over `gates`
+    /// operating gates, checked: its length, whole intervals, finite
+    /// filter values and variances `>= 0`.
+    pub fn restore(&self, gates: usize, values: &[f64]) -> Result<RunState, StateError> {
+        expect_len("state", values.len(), self.state_len(gates), gates)?;
+        Ok(match self {
+            Forecaster::Persistence(p) if p.kind == ForecastKind::Memory => {
+                let now = count("now", 0, values[0], true)?;
+                let mut memory = Memory::new(gates);
+                memory.now = now.map(|t| t as usize);
+                for (j, &t) in values[1..=gates].iter().enumerate() {
+                    memory.seen[j] = count("seen", j, t, true)?.map(|t| t as usize);
+                }
+                memory.value.copy_from_slice(&values[1 + gates..]);
+                RunState::Persistence(Some(memory))
+            }
+            Forecaster::Persistence(_) => RunState::Persistence(None),
+            Forecaster::Shear(_) => RunState::Shear,
+            Forecaster::Gpkf(g) => {
+                expect_len("state", gates, g.gates(), g.gates())?;
+                let intervals = count("intervals", 0, values[0], false)?.unwrap_or(0);
+                let state = FilterState {
+                    intervals,
+                    mean: values[1..=gates].to_vec(),
+                    covariance: values[1 + gates..].to_vec(),
+                };
+                RunState::Gpkf(g.restore(&state)?)
+            }
         })
     }
 }
@@ -153,6 +251,20 @@ pub enum Fitted {
 }
 
 impl Fitted {
+    /// Checks the fitted values against the limits (those of
+    /// [`Forecaster::new`], which also checks them against the gates):
+    /// for the GP-KF, one climatology value and one height per gate.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            Fitted::Persistence | Fitted::Memory => Ok(()),
+            Fitted::Shear(report) => report.fit.validate(),
+            Fitted::Gpkf(report) => {
+                let gates = report.heights_m.len();
+                report.fit.validate(gates)
+            }
+        }
+    }
+
     /// Which model.
     pub fn model(&self) -> ForecastModel {
         match self {

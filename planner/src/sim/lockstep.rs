@@ -1,12 +1,13 @@
 //! The engine of the MPC loop of METHOD.md section 7 (with 11.2's
-//! `Sigma_k` and 11.3's memory): several controllers flown over the same
-//! record in lockstep, epoch by epoch, the runs that see the same forecast
-//! deciding on it together; and which `Sigma` each epoch forecasts with
-//! ([`SigmaSchedule`]).
+//! `Sigma_k`, 11.3's memory and section 13's models): several controllers
+//! flown over the same record in lockstep, epoch by epoch, each run's
+//! forecast state fed the interval it flew, the runs that see the same
+//! forecast deciding on it together; and which `Sigma` each epoch
+//! forecasts with ([`SigmaSchedule`]).
 
 use super::cache::{PlanCache, SAMPLE_CACHE_MAX};
 use super::policy::{mask, EpochView, Policy};
-use crate::forecast::{ForecastKind, Memory, Observation, Sigma, SigmaSums, Source};
+use crate::forecast::{ForecastModel, Model, RunState, SampleCache, Sigma, SigmaSums, Source};
 use crate::objective::{Evaluator, PowerCache};
 use crate::record::Wind;
 use crate::solve::planes::UcbPlans;
@@ -90,6 +91,8 @@ pub(super) struct Workspace {
     planes: UcbPlans,
     ranks: Vec<usize>,
     starts: Vec<usize>,
+    /// A lone run's sources (of a lockstep whose runs do not share a forecaster).
+    sources: Vec<Source>,
 }
 
 impl Workspace {
@@ -101,6 +104,7 @@ impl Workspace {
             planes: UcbPlans::default(),
             ranks: Vec::new(),
             starts: Vec::new(),
+            sources: Vec::new(),
         }
     }
 
@@ -119,9 +123,23 @@ impl Workspace {
     }
 }
 
+/// Which runs of a lockstep whose runs share a forecaster decide on one
+/// forecast: exactly those whose forecasts are equal, by what fixes them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Grouping {
+    /// Persistence and shear: the last gate (with the record and the
+    /// epoch's `Sigma`), or nothing for a sensor that observes every gate.
+    Gate,
+    /// Memory (11.3): the sources (gate and age of every lead and gate's mean).
+    Sources,
+    /// GP-KF (13.2): the filter, which the gates flown since the start fix
+    /// (with the record and the sensor): runs of one history share it.
+    History,
+}
+
 /// The state of several controllers' season in lockstep between epochs:
-/// every run's last gate and memory, and the epoch's groups of runs that
-/// decide on one forecast. The groups of an epoch are independent of one
+/// every run's last gate and forecast state, and the epoch's groups of runs
+/// that decide on one forecast. The groups of an epoch are independent of one
 /// another (each reads only the state of the last epoch), so that they may
 /// be decided in any order, by any thread: a group's decisions are the
 /// same alone or beside others, only the caches it finds filled differ.
@@ -131,7 +149,7 @@ pub(super) struct Lockstep<'p> {
     schedule: SigmaSchedule<'p>,
     /// All runs share a forecaster (else each decides alone).
     shared: bool,
-    with_memory: bool,
+    grouping: Grouping,
     /// The forecast depends on the last gate (not for a sensor that
     /// observes every gate).
     by_gate: bool,
@@ -140,7 +158,13 @@ pub(super) struct Lockstep<'p> {
     /// Each run's gate in the last interval, and in the one being decided.
     last: Vec<usize>,
     pub(super) next: Vec<usize>,
-    memories: Vec<Option<Memory>>,
+    /// Each run's forecast state, fed every interval it flew.
+    states: Vec<RunState>,
+    /// Under [`Grouping::History`], each run's class of gates flown so far
+    /// (runs of one class have flown the same gates), and scratch.
+    history: Vec<usize>,
+    flights: Vec<(usize, usize)>,
+    classes: Vec<(usize, usize)>,
     sigma: Option<Sigma>,
     sources: Vec<Vec<Source>>,
     keys: Vec<Vec<(usize, usize)>>,
@@ -154,26 +178,32 @@ impl<'p> Lockstep<'p> {
     pub(super) fn new(policies: &'p [Policy], wind: &'p Wind, schedule: SigmaSchedule<'p>) -> Option<Lockstep<'p>> {
         let first = policies.first()?;
         let grid = &first.grid;
-        // Memory starts empty at the first evaluated interval (METHOD.md 11.3).
-        let memories: Vec<Option<Memory>> = policies
-            .iter()
-            .map(|p| (p.persistence.kind == ForecastKind::Memory).then(|| Memory::new(p.grid.len())))
-            .collect();
-        let same = |p: &Policy| p.persistence == first.persistence && p.params == first.params && p.grid == *grid;
+        // Every state starts at the first evaluated interval (METHOD.md
+        // 11.3's empty memory, 13.2's filter at `m = 0`, `P = C`).
+        let states: Vec<RunState> = policies.iter().map(|p| p.start()).collect();
+        let same = |p: &Policy| p.forecaster == first.forecaster && p.params == first.params && p.grid == *grid;
         let shared = policies.iter().all(same);
+        let grouping = match first.forecaster.model() {
+            ForecastModel::Persistence | ForecastModel::Shear => Grouping::Gate,
+            ForecastModel::Memory => Grouping::Sources,
+            ForecastModel::Gpkf => Grouping::History,
+        };
         Some(Lockstep {
             policies,
             wind,
             schedule,
             shared,
-            with_memory: shared && memories.iter().any(Option::is_some),
+            grouping,
             // A sensor that observes every gate forecasts the same whatever
             // the gate flown: then one forecast serves all runs.
             by_gate: !first.sensor().observes_every_gate(),
             k: 0,
             last: vec![grid.start(); policies.len()], // launch interval
             next: vec![grid.start(); policies.len()],
-            memories,
+            states,
+            history: vec![0; policies.len()],
+            flights: Vec::with_capacity(policies.len()),
+            classes: Vec::with_capacity(policies.len()),
             sigma: None,
             sources: vec![Vec::new(); policies.len()],
             keys: vec![Vec::new(); policies.len()],
@@ -192,7 +222,7 @@ impl<'p> Lockstep<'p> {
         self.k = 1;
     }
 
-    /// Prepares the next epoch (its memories, `Sigma_k` and groups);
+    /// Prepares the next epoch (its states, `Sigma_k` and groups);
     /// `false` once every interval is decided.
     pub(super) fn begin(&mut self) -> bool {
         let k = self.k;
@@ -202,10 +232,10 @@ impl<'p> Lockstep<'p> {
         }
         let (policies, last) = (self.policies, &self.last);
         let row = self.wind.row(k - 1);
-        for (i, m) in self.memories.iter_mut().enumerate() {
-            if let Some(m) = m {
-                m.observe(k - 1, policies[i].sensor(), last[i], row);
-            }
+        // The states read the row at the gates their sensor observes only,
+        // so the unmasked row serves.
+        for (i, state) in self.states.iter_mut().enumerate() {
+            policies[i].observe(state, k - 1, last[i], row);
         }
         self.sigma = self.schedule.at(k);
         self.groups.clear();
@@ -213,25 +243,53 @@ impl<'p> Lockstep<'p> {
             self.groups.extend((0..policies.len()).map(|i| vec![i]));
             return true;
         }
-        // Without memory the forecast depends on the last gate only: groups
-        // of equal last gate, in order of the gate (one group when the
-        // sensor observes every gate). With memory, groups of equal sources
-        // (gate and age of every lead and gate's mean, METHOD.md 11.3),
-        // which fix the forecast: runs with equal last gate and last-seen
-        // intervals are among them, and so are runs whose memories differ
-        // only where no source is taken.
+        // Persistence and shear depend on the last gate only: groups of
+        // equal last gate, in order of the gate (one group when the sensor
+        // observes every gate). With memory, groups of equal sources (gate
+        // and age of every lead and gate's mean, METHOD.md 11.3), which fix
+        // the forecast: runs with equal last gate and last-seen intervals
+        // are among them, and so are runs whose memories differ only where
+        // no source is taken. The GP-KF, groups of one class of gates flown
+        // since the start: their filters saw the same gates of the same
+        // record, so they are equal (runs whose filters are equal by
+        // chance with other histories decide apart, on equal forecasts).
         let sigma = self.sigma;
-        if self.with_memory {
-            for i in 0..policies.len() {
-                // The sources read the readings at observed gates only, so
-                // the unmasked row serves.
-                let obs = Observation { a_t: last[i], readings: row, memory: self.memories[i].as_ref(), sigma };
-                self.sources[i] = policies[i].persistence.sources(&obs);
-                self.keys[i] = self.sources[i].iter().map(|s| (s.gate, s.age)).collect();
+        let forecaster = &policies[0].forecaster;
+        match self.grouping {
+            Grouping::Gate => {}
+            Grouping::Sources => {
+                for (((state, &a_t), sources), key) in
+                    self.states.iter().zip(last).zip(&mut self.sources).zip(&mut self.keys)
+                {
+                    forecaster.sources_into(state, a_t, row, sigma, sources);
+                    *key = sources.iter().map(|s| (s.gate, s.age)).collect();
+                }
+            }
+            Grouping::History => {
+                // A run's class after this interval: its class before and
+                // the gates its sensor observed (fixed by the gate flown,
+                // or the same for all with a sensor that observes every gate).
+                self.flights.clear();
+                let by_gate = self.by_gate;
+                self.flights.extend(self.history.iter().zip(last).map(|(&c, &a)| (c, if by_gate { a } else { 0 })));
+                self.classes.clear();
+                self.classes.extend_from_slice(&self.flights);
+                self.classes.sort_unstable();
+                self.classes.dedup();
+                for (c, f) in self.history.iter_mut().zip(&self.flights) {
+                    *c = self.classes.binary_search(f).expect("every flight is classed");
+                }
             }
         }
-        let (with_memory, by_gate, keys) = (self.with_memory, self.by_gate, &self.keys);
-        let key = |i: usize| (if with_memory || !by_gate { 0 } else { last[i] }, &keys[i]);
+        let (grouping, by_gate, keys, history) = (self.grouping, self.by_gate, &self.keys, &self.history);
+        let key = |i: usize| {
+            let first = match grouping {
+                Grouping::Gate if by_gate => last[i],
+                Grouping::Gate | Grouping::Sources => 0,
+                Grouping::History => history[i],
+            };
+            (first, &keys[i])
+        };
         self.order.sort_by(|&x, &y| key(x).cmp(&key(y)).then(x.cmp(&y)));
         for (n, &i) in self.order.iter().enumerate() {
             match self.groups.last_mut() {
@@ -239,11 +297,11 @@ impl<'p> Lockstep<'p> {
                 _ => self.groups.push(vec![i]),
             }
         }
-        if !with_memory {
+        if grouping != Grouping::Sources {
             for runs in &self.groups {
-                // Section 4's sources (the unmasked row serves, as above).
-                let obs = Observation { a_t: last[runs[0]], readings: row, memory: None, sigma };
-                self.sources[runs[0]] = policies[0].persistence.sources(&obs);
+                // The first run's sources (the unmasked row serves, as above).
+                let i = runs[0];
+                forecaster.sources_into(&self.states[i], last[i], row, sigma, &mut self.sources[i]);
             }
         }
         true
@@ -270,12 +328,12 @@ impl<'p> Lockstep<'p> {
         let a0 = last[at[0]];
         let t0 = Instant::now();
         let f = if self.shared {
-            p0.persistence.forecast_from(&self.sources[at[0]], &mut ws.cache.samples)
+            p0.forecaster.forecast_from(&self.sources[at[0]], &mut ws.cache.samples)
         } else {
+            // Alone: its own forecaster, samples of its own.
             mask(p0.sensor(), a0, row, &mut ws.readings);
-            let memory = self.memories[at[0]].as_ref();
-            let obs = Observation { a_t: a0, readings: &ws.readings, memory, sigma: self.sigma };
-            p0.persistence.forecast_observed(&obs)
+            p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
+            p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
         };
         let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means);
         let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };

@@ -5,7 +5,7 @@
 
 use super::cache::PlanCache;
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Forecast, ForecastKind, Observation, Persistence, Sigma};
+use crate::forecast::{Fitted, Forecast, ForecastKind, Forecaster, Model, Observation, RunState, Sigma, Source};
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, Objective, StageRewards};
 use crate::plant::power;
@@ -20,8 +20,9 @@ pub struct Policy {
     pub params: Params,
     /// Operating gates.
     pub grid: Grid,
-    /// The forecaster (sensor configuration and `Sigma`).
-    pub persistence: Persistence,
+    /// The forecaster: one of the four models (METHOD.md 4, 11.3, 13) with
+    /// its sensor configuration and its `Sigma` or fitted values.
+    pub forecaster: Forecaster,
     /// What the planner maximizes.
     pub objective: Objective,
     /// Which horizon solver.
@@ -29,7 +30,8 @@ pub struct Policy {
 }
 
 impl Policy {
-    /// Builds a controller; checks the parameters and the objective.
+    /// Builds a controller with section 4's persistence forecast; checks
+    /// the parameters and the objective.
     pub fn new(
         params: Params,
         grid: Grid,
@@ -38,22 +40,67 @@ impl Policy {
         objective: Objective,
         planner: PlannerKind,
     ) -> Result<Policy, ConfigError> {
+        Policy::fitted(params, grid, sigma, sensor, objective, planner, &Fitted::Persistence)
+    }
+
+    /// Builds a controller whose forecast is `fitted`'s model
+    /// ([`Forecaster::new`]: persistence and memory with `sigma`, shear
+    /// and GP-KF with their fitted values, checked against the limits);
+    /// checks the parameters and the objective.
+    pub fn fitted(
+        params: Params,
+        grid: Grid,
+        sigma: Sigma,
+        sensor: Sensor,
+        objective: Objective,
+        planner: PlannerKind,
+        fitted: &Fitted,
+    ) -> Result<Policy, ConfigError> {
         params.validate()?;
         objective.validate()?;
-        let persistence = Persistence::new(&params, sigma, sensor);
-        Ok(Policy { params, grid, persistence, objective, planner })
+        let forecaster = Forecaster::new(&params, grid.heights_m(), sigma, sensor, fitted)?;
+        Ok(Policy { params, grid, forecaster, objective, planner })
     }
 
     /// The same controller with section 4's forecast or 11.3's memory-aware
-    /// one (the season simulator then keeps each run's [`Memory`](crate::forecast::Memory)).
+    /// one (the season simulator then keeps each run's [`Memory`](crate::forecast::Memory));
+    /// a shear or GP-KF controller is returned unchanged.
     pub fn with_forecast(mut self, kind: ForecastKind) -> Policy {
-        self.persistence = self.persistence.with_kind(kind);
+        if let Forecaster::Persistence(p) = self.forecaster {
+            self.forecaster = Forecaster::Persistence(p.with_kind(kind));
+        }
         self
     }
 
     /// The sensor configuration.
     pub fn sensor(&self) -> Sensor {
-        self.persistence.sensor
+        self.forecaster.sensor()
+    }
+
+    /// A run's forecast state before its first observed interval (nothing
+    /// observed; for the GP-KF `m = 0`, `P = C`): what a controller that
+    /// plans epoch after epoch keeps ([`Policy::observe`],
+    /// [`Policy::epoch_from`]).
+    pub fn start(&self) -> RunState {
+        self.forecaster.start(self.grid.len())
+    }
+
+    /// Shows `state` interval `t` (consecutive from the first observed),
+    /// flown at gate `a_t`: `readings` holds the interval's wind at every
+    /// operating gate, of which only those the sensor observes are read
+    /// (NaN elsewhere serves). The season simulator feeds every run's state
+    /// so before each epoch.
+    pub fn observe(&self, state: &mut RunState, t: usize, a_t: usize, readings: &[f64]) {
+        self.forecaster.observe(state, t, a_t, readings);
+    }
+
+    /// The state of a run that has observed only the interval flown at
+    /// `a_t` with `readings` (what the stateless epochs forecast from: for
+    /// persistence without memory, section 4's forecast exactly).
+    fn one_interval(&self, a_t: usize, readings: &[f64]) -> RunState {
+        let mut state = self.start();
+        self.observe(&mut state, 0, a_t, readings);
+        state
     }
 
     /// One planning epoch after flying gate `a_t` in the last interval, with
@@ -70,9 +117,21 @@ impl Policy {
     /// epoch's `Sigma_k`. The season simulator runs exactly these steps
     /// (forecast, [`Evaluator`], rewards, solve), sharing the first two
     /// between runs that see the same observation.
+    /// For persistence and memory the observation is all the forecast
+    /// reads; shear reads its readings and `Sigma_k` (as `Sigma_b`), and the
+    /// GP-KF forecasts from a filter that observed only its readings (a run
+    /// that keeps its filter plans with [`Policy::epoch_from`]).
     pub fn epoch_observed(&self, obs: &Observation<'_>) -> Result<Epoch, SolveError> {
         let t0 = Instant::now();
-        let forecast = self.persistence.forecast_observed(obs);
+        let forecast = match &self.forecaster {
+            Forecaster::Persistence(p) => p.forecast_observed(obs),
+            other => {
+                let state = self.one_interval(obs.a_t, obs.readings);
+                let mut sources = Vec::new();
+                other.sources_into(&state, obs.a_t, obs.readings, obs.sigma, &mut sources);
+                other.forecast_from(&sources, &mut Default::default())
+            }
+        };
         let ev = Evaluator::new(&self.params, &self.grid, &forecast);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, obs.a_t, obs.readings[obs.a_t])?;
@@ -82,12 +141,34 @@ impl Policy {
 
     /// [`Policy::epoch`] with what `cache` kept of the earlier epochs (the
     /// same epoch, bit for bit, as the season simulator plans it): for a
-    /// controller that plans epoch after epoch (the FMU's).
+    /// controller that plans epoch after epoch from the last interval alone
+    /// (the FMU's persistence). A model with a state (memory, GP-KF) plans
+    /// with [`Policy::epoch_from`].
     pub fn epoch_cached(&self, a_t: usize, readings: &[f64], cache: &mut PlanCache) -> Result<Epoch, SolveError> {
+        let state = self.one_interval(a_t, readings);
+        self.epoch_from(&state, a_t, readings, None, cache)
+    }
+
+    /// One planning epoch from a run's `state`, which has observed every
+    /// interval through the last one ([`Policy::start`], then
+    /// [`Policy::observe`] interval after interval), flown at `a_t` with
+    /// `readings` (one per operating gate; only the observed ones are
+    /// read), through what `cache` kept of the earlier epochs: the epoch the
+    /// season simulator plans for that run, bit for bit. `sigma`: 11.2's
+    /// `Sigma_k` (`Sigma_b` for shear), `None`: the forecaster's own.
+    pub fn epoch_from(
+        &self,
+        state: &RunState,
+        a_t: usize,
+        readings: &[f64],
+        sigma: Option<Sigma>,
+        cache: &mut PlanCache,
+    ) -> Result<Epoch, SolveError> {
         let t0 = Instant::now();
         cache.bound();
-        let sources = self.persistence.sources(&Observation::last(a_t, readings));
-        let forecast = self.persistence.forecast_from(&sources, &mut cache.samples);
+        let mut sources: Vec<Source> = Vec::new();
+        self.forecaster.sources_into(state, a_t, readings, sigma, &mut sources);
+        let forecast = self.forecaster.forecast_from(&sources, &mut cache.samples);
         let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
@@ -133,9 +214,22 @@ impl Policy {
         }
     }
 
-    /// Mean and standard deviation of the lead-1 forecast at every gate.
+    /// Mean and standard deviation of the lead-1 forecast at every gate,
+    /// from the last interval alone (as [`Policy::epoch_cached`]).
     pub fn forecast_mean_std(&self, a_t: usize, readings: &[f64]) -> Vec<(f64, f64)> {
-        (0..self.grid.len()).map(|i| self.persistence.moments(a_t, readings, 1, i)).collect()
+        if let Forecaster::Persistence(p) = &self.forecaster {
+            return (0..self.grid.len()).map(|i| p.moments(a_t, readings, 1, i)).collect();
+        }
+        self.forecast_mean_std_from(&self.one_interval(a_t, readings), a_t, readings)
+    }
+
+    /// Mean and standard deviation of the lead-1 forecast at every gate
+    /// from a run's `state` (as [`Policy::epoch_from`] forecasts, without
+    /// sampling).
+    pub fn forecast_mean_std_from(&self, state: &RunState, a_t: usize, readings: &[f64]) -> Vec<(f64, f64)> {
+        let mut sources = Vec::new();
+        self.forecaster.sources_into(state, a_t, readings, None, &mut sources);
+        sources.iter().take(self.grid.len()).map(|s| (s.mean, s.variance.max(0.0).sqrt())).collect()
     }
 }
 

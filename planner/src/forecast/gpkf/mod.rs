@@ -329,6 +329,18 @@ pub enum StateError {
         /// Operating gates.
         gates: usize,
     },
+    /// A count of intervals that is not a whole number within its range.
+    #[error("forecast state: `{part}`[{index}] = {} must be a whole number of intervals within [{}, 2^53]", crate::num::Num(*.value), if *.never { "-1 (never)" } else { "0" })]
+    Count {
+        /// `intervals`, `now` or `seen`.
+        part: &'static str,
+        /// Index within the part.
+        index: usize,
+        /// The value.
+        value: f64,
+        /// Whether -1 (never observed) is allowed.
+        never: bool,
+    },
     /// A value is not finite, or a variance is negative.
     #[error("GP-KF filter state: `{part}`[{index}] = {} must be finite{}", crate::num::Num(*.value), if *.variance { " and >= 0 (a variance)" } else { "" })]
     Value {

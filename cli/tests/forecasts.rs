@@ -1,0 +1,224 @@
+//! The statistical forecasts (METHOD.md 13) through the `awe` program:
+//! `awe run --forecast shear|gpkf`, `awe fit` and its file read back by
+//! `--fitted`, `awe study --forecast`, each checked against another path
+//! (persistence, the library's epoch replayed one at a time, fitting in
+//! place, the default study), and the refusals of bad values.
+
+use planner::evaluation::Evaluation;
+use planner::forecast::{Fitted, ForecastModel};
+use planner::record::{default_record, read_bytes, ReadOptions};
+use planner::sim::{self, PlanCache};
+use planner::solve::PlannerKind;
+use planner::{Objective, Params, Sensor};
+use std::path::Path;
+use std::process::Command;
+
+/// `awe ARGS` in `dir`: success, stdout, stderr.
+fn awe(dir: &Path, args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_awe")).current_dir(dir).args(args).output().unwrap();
+    (out.status.success(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+/// `awe ARGS` in `dir`, which must succeed: its stdout.
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let (success, stdout, stderr) = awe(dir, args);
+    assert!(success, "awe {}: {stderr}", args.join(" "));
+    stdout
+}
+
+/// `awe ARGS` in `dir`, which must fail with exit status 1: its stderr.
+fn refused(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_awe")).current_dir(dir).args(args).output().unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(out.status.code(), Some(1), "awe {}: {stdout}", args.join(" "));
+    assert!(!stdout.contains("NaN"), "{stdout}");
+    String::from_utf8(out.stderr).unwrap()
+}
+
+/// The first `days` days of the default record as a wide CSV in `dir`.
+fn record(dir: &Path, days: usize) -> String {
+    let mut r = default_record();
+    let k = days * 48;
+    r.speeds.truncate(k * r.gates());
+    r.times_s.truncate(k);
+    let path = dir.join("rec.csv");
+    r.write_wide_csv(&path).unwrap();
+    "rec.csv".to_string()
+}
+
+/// A run's trajectory CSV, written to `name` in `dir`.
+fn trajectory(dir: &Path, name: &str, args: &[&str]) -> String {
+    ok(dir, &[&["-q", "run", "--bootstrap", "0", "--trajectory", name][..], args].concat());
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+#[test]
+fn shear_with_the_profiler_runs_persistence_s_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = record(dir.path(), 10);
+    for objective in [&["--objective", "ucb", "--alpha", "0.7"][..], &["--objective", "expected-energy"]] {
+        let base = [&["--record", &rec, "--sensor", "remote"][..], objective].concat();
+        let persistence = trajectory(dir.path(), "p.csv", &base);
+        let shear = trajectory(dir.path(), "s.csv", &[&base[..], &["--forecast", "shear"]].concat());
+        assert_eq!(shear, persistence);
+        // A tether sensor extrapolates, and flies otherwise.
+        let single = |f: &str| {
+            let args = [&["--record", &rec, "--sensor", "single", "--forecast", f][..], objective].concat();
+            trajectory(dir.path(), "x.csv", &args)
+        };
+        assert_ne!(single("shear"), single("persistence"));
+    }
+}
+
+#[test]
+fn gpkf_run_is_the_library_s_epoch_replayed_one_at_a_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = record(dir.path(), 6);
+    for (sensor, alpha) in [("single", "0.8"), ("multiple", "0.6"), ("remote", "0.9")] {
+        let csv = trajectory(
+            dir.path(),
+            "g.csv",
+            &["--record", &rec, "--sensor", sensor, "--objective", "ucb", "--alpha", alpha, "--forecast", "gpkf"],
+        );
+        let altitudes: Vec<f64> = csv.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect();
+        // The same record read by the library, the fit made by the
+        // evaluation, then every epoch planned by `Policy::epoch_from` with
+        // a filter this loop keeps itself.
+        let bytes = std::fs::read(dir.path().join(&rec)).unwrap();
+        let (record, _) = read_bytes(dir.path().join(&rec), &bytes, &ReadOptions::default()).unwrap();
+        let params = Params::default();
+        let eval = Evaluation { forecast: ForecastModel::Gpkf, bootstrap: 0, ..Evaluation::default() };
+        let setup = eval.prepare(&record, &params).unwrap();
+        let sensor: Sensor = sensor.parse().unwrap();
+        let objective = Objective::Ucb { alpha: alpha.parse().unwrap() };
+        let policy = setup.policy(sensor, objective, PlannerKind::Dp).unwrap();
+        let (test, grid) = (&setup.test, &setup.grid);
+        let mut state = policy.start();
+        let mut cache = PlanCache::new(1 << 16);
+        let mut readings = vec![f64::NAN; grid.len()];
+        let mut gates = vec![grid.start()];
+        for k in 1..test.intervals() {
+            let a_t = gates[k - 1];
+            sim::mask(sensor, a_t, test.row(k - 1), &mut readings);
+            policy.observe(&mut state, k - 1, a_t, &readings);
+            gates.push(policy.epoch_from(&state, a_t, &readings, None, &mut cache).unwrap().solution.first());
+        }
+        let want: Vec<f64> = gates.iter().map(|&g| grid.heights_m()[g]).collect();
+        assert_eq!(altitudes, want, "{sensor}");
+    }
+}
+
+#[test]
+fn fit_file_read_back_runs_as_fitting_in_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = record(dir.path(), 6);
+    for (forecast, train) in [("gpkf", None), ("shear", None), ("gpkf", Some("2")), ("shear", Some("3"))] {
+        let mut fit_args = vec!["fit", "--record", &rec, "--forecast", forecast];
+        let mut run_args = vec!["--record", &rec, "--sensor", "single", "--objective", "ucb", "--alpha", "0.8"];
+        if let Some(d) = train {
+            fit_args.extend(["--train-days", d]);
+            run_args.extend(["--train-days", d]);
+        }
+        let toml = ok(dir.path(), &fit_args);
+        assert!(toml.starts_with(&format!("# The {forecast} forecast's values")), "{toml}");
+        std::fs::write(dir.path().join("f.toml"), &toml).unwrap();
+        let json = ok(dir.path(), &[&fit_args[..], &["--json"]].concat());
+        std::fs::write(dir.path().join("f.json"), &json).unwrap();
+        // The two files hold the same values, those the library fits.
+        let from_toml: Fitted = toml::from_str(&toml).unwrap();
+        let from_json: Fitted = serde_json::from_str(&json).unwrap();
+        assert_eq!(from_toml, from_json);
+        assert_eq!(from_toml.model().name(), forecast);
+        let in_place = trajectory(dir.path(), "a.csv", &[&run_args[..], &["--forecast", forecast]].concat());
+        for file in ["f.toml", "f.json"] {
+            // The model comes from the file, or is named and agrees.
+            let given = trajectory(dir.path(), "b.csv", &[&run_args[..], &["--fitted", file]].concat());
+            assert_eq!(given, in_place, "{forecast} {train:?} {file}");
+            let named =
+                trajectory(dir.path(), "c.csv", &[&run_args[..], &["--forecast", forecast, "--fitted", file]].concat());
+            assert_eq!(named, in_place);
+        }
+    }
+}
+
+/// study.json without its timings.
+fn study_json(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let out =
+        ok(dir, &[&["-q", "study", "--json", "--bootstrap", "200", "--alphas", "0.5:0.99:0.07"][..], args].concat());
+    let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    v.as_object_mut().unwrap().remove("wall_time_s");
+    v
+}
+
+#[test]
+fn the_study_with_persistence_named_is_the_default_and_gpkf_reports_its_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = record(dir.path(), 10);
+    let default = study_json(dir.path(), &["--record", &rec, "--out", "a"]);
+    let named = study_json(dir.path(), &["--record", &rec, "--out", "b", "--forecast", "persistence"]);
+    assert_eq!(named, default);
+    assert_eq!(default["evaluation"]["forecast"], "persistence");
+    assert!(default["evaluation"].get("fitted").is_none());
+    let gpkf = study_json(dir.path(), &["--record", &rec, "--out", "c", "--forecast", "gpkf"]);
+    assert_eq!(gpkf["evaluation"]["forecast"], "gpkf");
+    let fitted = &gpkf["evaluation"]["fitted"];
+    assert_eq!(fitted["forecast"], "gpkf");
+    let fit = ok(dir.path(), &["fit", "--record", &rec, "--forecast", "gpkf", "--json"]);
+    assert_eq!(fitted, &serde_json::from_str::<serde_json::Value>(&fit).unwrap());
+    assert_ne!(gpkf["scenarios"], default["scenarios"]);
+}
+
+#[test]
+fn bad_forecast_values_are_refused_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = record(d, 3);
+    let run = ["run", "--record", &rec, "--sensor", "single", "--objective", "expected-energy", "--bootstrap", "0"];
+    // An unknown model: a usage error naming the accepted ones.
+    let (success, _, stderr) = awe(d, &[&run[..], &["--forecast", "oracle"]].concat());
+    assert!(!success && stderr.contains("persistence, memory, shear or gpkf"), "{stderr}");
+    // `awe fit` fits only the fitted models.
+    let (success, _, stderr) = awe(d, &["fit", "--record", &rec, "--forecast", "memory"]);
+    assert!(!success && stderr.contains("shear or gpkf"), "{stderr}");
+    let fit = ok(d, &["fit", "--record", &rec, "--forecast", "gpkf"]);
+    let write = |name: &str, text: &str| std::fs::write(d.join(name), text).unwrap();
+    // Malformed TOML: line and column.
+    write("broken.toml", &fit.replacen("gp_variance = ", "gp_variance = = ", 1));
+    let e = refused(d, &[&run[..], &["--fitted", "broken.toml"]].concat());
+    let line = fit.lines().position(|l| l.starts_with("gp_variance")).unwrap() + 1;
+    assert!(e.contains("broken.toml") && e.contains(&format!("line {line}")) && e.contains("column"), "{e}");
+    // A value out of its limit, named with the limit.
+    let noise = fit.lines().find(|l| l.starts_with("gp_noise")).unwrap();
+    write("noise.toml", &fit.replace(noise, "gp_noise = -0.5"));
+    let e = refused(d, &[&run[..], &["--fitted", "noise.toml"]].concat());
+    assert!(e.contains("`gp_noise` = -0.5") && e.contains("within"), "{e}");
+    let kernel = fit.lines().find(|l| l.starts_with("gp_kernel")).unwrap();
+    write("kernel.toml", &fit.replace(kernel, "gp_kernel = \"matern\""));
+    let e = refused(d, &[&run[..], &["--fitted", "kernel.toml"]].concat());
+    assert!(e.contains("matern") && e.contains("line"), "{e}");
+    // Unknown keys, in the values' table and beside it.
+    write("extra.toml", &fit.replace("[fit]\n", "[fit]\ngp_mystery = 1.0\n"));
+    let e = refused(d, &[&run[..], &["--fitted", "extra.toml"]].concat());
+    assert!(e.contains("gp_mystery") && e.contains("line"), "{e}");
+    write("top.toml", &fit.replace("forecast = \"gpkf\"\n", "forecast = \"gpkf\"\nmystery = 2\n"));
+    let e = refused(d, &[&run[..], &["--fitted", "top.toml"]].concat());
+    assert!(e.contains("unknown key `mystery`") && e.contains("heights_m"), "{e}");
+    // The file's model against --forecast, and against the gates flown.
+    write("ok.toml", &fit);
+    let e = refused(d, &[&run[..], &["--forecast", "shear", "--fitted", "ok.toml"]].concat());
+    assert!(e.contains("option `fitted` = gpkf"), "{e}");
+    let e = refused(d, &[&run[..], &["--h-max", "800", "--fitted", "ok.toml"]].concat());
+    assert!(e.contains("operating gates"), "{e}");
+    // A missing file.
+    let e = refused(d, &[&run[..], &["--fitted", "absent.toml"]].concat());
+    assert!(e.contains("absent.toml"), "{e}");
+    // --json errors carry their kind.
+    let out = Command::new(env!("CARGO_BIN_EXE_awe"))
+        .current_dir(d)
+        .args(["fit", "--record", &rec, "--forecast", "gpkf", "--json", "--train-days", "0.01"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["kind"], "option", "{v}");
+}
