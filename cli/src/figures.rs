@@ -13,8 +13,9 @@
 
 use crate::verdicts::{unit, FindingView, Verdict};
 use chrono::{DateTime, Datelike, Utc};
+use planner::forecast::ForecastModel;
 use planner::sensor::Sensor;
-use planner::study::StudyReport;
+use planner::study::{ForecastStudy, StudyReport};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -617,6 +618,71 @@ fn finding_panel(panel: &Area<'_>, f: &FindingView) -> Result<(), FigureError> {
         }
     }
     Ok(())
+}
+
+/// A forecast model's colour (Okabe-Ito): persistence grey, shear orange,
+/// gpkf blue, memory reddish purple.
+pub fn model_color(m: ForecastModel) -> RGBColor {
+    match m {
+        ForecastModel::Persistence => RGBColor(153, 153, 153),
+        ForecastModel::Shear => RGBColor(230, 159, 0),
+        ForecastModel::Gpkf => RGBColor(0, 114, 178),
+        ForecastModel::Memory => RGBColor(204, 121, 167),
+    }
+}
+
+/// A study of several forecasts (METHOD.md 13.4): per sensor, the best
+/// strategy's mean net power under each model, with its 95 % interval.
+pub fn forecasts(r: &ForecastStudy) -> Result<String, FigureError> {
+    let models = r.forecasts.len().max(1);
+    let vals = r.comparison.iter().flat_map(|c| c.models.iter()).flat_map(|m| {
+        let ci = m.ci95.unwrap_or([m.mean_power_kw; 2]);
+        [m.mean_power_kw, ci[0], ci[1]]
+    });
+    let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, c), v| (a.min(v), c.max(v)));
+    let span = (hi - lo).max(1e-3);
+    let n = r.comparison.len();
+    let ticks: Vec<(f64, String)> =
+        r.comparison.iter().enumerate().map(|(k, c)| (k as f64 + 0.5, format!("{} sensor", c.sensor.name()))).collect();
+    let width = 0.8 / models as f64;
+    let x = |k: usize, m: usize| k as f64 + 0.1 + width * m as f64;
+    svg((WIDTH, 600), |root| {
+        let (body, foot) = page(root, "Best strategy per sensor under each forecast (95 % intervals)", 44)?;
+        let mut chart =
+            plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_desc("sensor configuration")
+            .y_desc("mean net power of the best strategy (kW)")
+            .x_labels(0)
+            .y_label_formatter(&tick)
+            .label_style(font(SMALL))
+            .axis_desc_style(font(LABEL))
+            .light_line_style(RGBColor(240, 240, 240))
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()?;
+        for (k, c) in r.comparison.iter().enumerate() {
+            chart.draw_series(c.models.iter().enumerate().map(|(m, p)| {
+                Rectangle::new(
+                    [(x(k, m) + 0.08 * width, 0.0), (x(k, m) + 0.92 * width, p.mean_power_kw)],
+                    model_color(p.forecast).filled(),
+                )
+            }))?;
+            chart.draw_series(c.models.iter().enumerate().filter_map(|(m, p)| {
+                let [a, b] = p.ci95?;
+                Some(ErrorBar::new_vertical(x(k, m) + 0.5 * width, a, p.mean_power_kw, b, BLACK.stroke_width(2), 12))
+            }))?;
+        }
+        let mut keys: Vec<(String, Key)> =
+            r.forecasts.iter().map(|&m| (m.name().to_string(), Key::Patch(model_color(m)))).collect();
+        if r.comparison.iter().flat_map(|c| &c.models).any(|m| m.ci95.is_some()) {
+            keys.push(("95 % interval".to_string(), Key::Line(BLACK, 2, None)));
+        }
+        legend(&foot, &keys)?;
+        x_ticks(root, &chart, &ticks)?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@ use crate::figures::{text_on, tick, verdict_color};
 use crate::report::{baselines, Extras};
 use crate::verdicts::{FindingView, Verdict};
 use planner::power::PowerInfo;
-use planner::study::StudyReport;
+use planner::study::{ForecastStudy, StudyReport};
 use serde_json::Value;
 use std::fmt::Write as _;
 
@@ -168,6 +168,12 @@ fn run_cells(v: &Value) -> String {
 
 /// The study's page: `figures` are the figures' titles and SVG texts.
 pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> String {
+    study_with(r, extras, figures, "")
+}
+
+/// [`study`] with `section` (HTML: a study of several forecasts' own) after
+/// the figures.
+pub fn study_with(r: &StudyReport, extras: &Extras, figures: &[(&str, String)], section: &str) -> String {
     let json = serde_json::to_value(r).unwrap_or(Value::Null);
     let mut s = String::new();
     let _ = write!(
@@ -291,6 +297,7 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
     for (title, svg) in figures {
         let _ = writeln!(s, "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>", strip_prolog(svg), escape(title));
     }
+    s.push_str(section);
     let _ = writeln!(
         s,
         "<p class=meta>Written by awe {} (awe-altitude). The same numbers are in study.json and study.csv beside this page.</p>\n</body>\n</html>",
@@ -302,4 +309,84 @@ pub fn study(r: &StudyReport, extras: &Extras, figures: &[(&str, String)]) -> St
 /// An SVG document's `<svg>` element, without an XML declaration before it.
 fn strip_prolog(svg: &str) -> &str {
     svg.find("<svg").map_or(svg, |i| &svg[i..])
+}
+
+/// The section of a study of several forecasts (METHOD.md 13.4): the
+/// comparison with its figure, the two findings, the fitted values and the
+/// skill table.
+pub fn forecasts(r: &ForecastStudy, figure: &str) -> String {
+    let mut s = String::new();
+    s.push_str("<h2 id=forecasts>Forecasts</h2>\n");
+    let _ = writeln!(
+        s,
+        "<p>The study once per forecast model ({}), on the same resamples; the sections above are the {} study's. \
+         Per sensor, the best strategy (re-chosen on each resample among EE, PI and every swept alpha):</p>",
+        escape(&r.forecasts.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")),
+        escape(r.forecasts.first().map_or("", |m| m.name()))
+    );
+    s.push_str("<div class=wrap><table>\n<tr><th>sensor</th><th>forecast</th><th>best strategy</th><th class=n>net kW</th><th class=n>95 % interval</th></tr>\n");
+    for c in &r.comparison {
+        for m in &c.models {
+            let ci = m.ci95.map_or("n/a".to_string(), |[a, b]| format!("[{a:.3}, {b:.3}]"));
+            let _ = writeln!(
+                s,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td class=n>{:.3}</td><td class=n>{ci}</td></tr>",
+                escape(c.sensor.name()),
+                escape(m.forecast.name()),
+                escape(&m.strategy),
+                m.mean_power_kw
+            );
+        }
+    }
+    s.push_str("</table></div>\n");
+    let _ = writeln!(
+        s,
+        "<figure>\n{}\n<figcaption>Best net power per sensor under each forecast</figcaption>\n</figure>",
+        strip_prolog(figure)
+    );
+    if !r.findings.is_empty() {
+        s.push_str("<div class=wrap><table>\n<tr><th>verdict</th><th>claim (beyond the paper)</th><th class=n>value</th><th class=n>95 % interval</th><th>measured</th></tr>\n");
+        for f in &r.findings {
+            let mut note = escape(&f.measured);
+            if let Some(why) = &f.reason {
+                let _ = write!(note, " <i>(n/a: {})</i>", escape(why));
+            }
+            let value = f.value.map_or("n/a".to_string(), |v| format!("{v:.4}"));
+            let ci = f.ci95.map_or("n/a".to_string(), |[a, b]| format!("[{a:.4}, {b:.4}]"));
+            let _ = writeln!(
+                s,
+                "<tr><td>{}</td><td>{}</td><td class=n>{value}</td><td class=n>{ci}</td><td>{note}</td></tr>",
+                badge(f.verdict),
+                escape(&f.claim)
+            );
+        }
+        s.push_str("</table></div>\n");
+    }
+    s.push_str("<h3>Fitted values</h3>\n");
+    for st in &r.studies {
+        if let Some(fitted) = &st.evaluation.fitted {
+            let mut rows = Vec::new();
+            leaves("", &serde_json::to_value(fitted).unwrap_or(Value::Null), &mut rows);
+            definitions(&mut s, &rows);
+        }
+    }
+    s.push_str("<h3>Forecast skill (METHOD.md 13.3)</h3>\n<div class=wrap><table>\n<tr><th>forecast</th><th>sensor</th><th>objective</th><th class=n>lead</th><th class=n>scored</th><th class=n>RMSE m/s</th><th class=n>CRPS m/s</th></tr>\n");
+    for sk in &r.skill {
+        for l in &sk.leads {
+            let f = |x: Option<f64>| x.map_or("n/a".to_string(), |v| format!("{v:.4}"));
+            let _ = writeln!(
+                s,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td></tr>",
+                escape(sk.forecast.name()),
+                escape(sk.sensor.name()),
+                escape(&crate::forecasts::objective(sk.objective, sk.alpha)),
+                l.lead,
+                l.scored,
+                f(l.rmse),
+                f(l.crps)
+            );
+        }
+    }
+    s.push_str("</table></div>\n");
+    s
 }

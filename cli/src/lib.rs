@@ -12,6 +12,7 @@ pub mod figures;
 pub mod files;
 pub mod finite;
 pub mod fit;
+pub mod forecasts;
 pub mod html;
 pub mod program;
 pub mod report;

@@ -59,6 +59,13 @@ enum Command {
         /// results do not depend on it.
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(1..=planner::sim::MAX_THREADS as i64))]
         threads: u8,
+        /// A study of several forecasts (METHOD.md 13.4), comma-separated
+        /// among persistence, shear and gpkf: each model's study, the
+        /// comparison of the best strategies, the two findings (with
+        /// persistence and gpkf), the forecast skill; study.json then holds
+        /// them all, skill.csv and forecasts.svg are added.
+        #[arg(long, value_delimiter = ',', conflicts_with_all = ["forecast", "fitted"])]
+        forecasts: Vec<ForecastModel>,
         #[command(flatten)]
         eval: EvalArgs,
     },
@@ -276,6 +283,44 @@ fn params_of(params: &ParamArgs) -> Result<planner::Params, Error> {
     Ok(params.params()?)
 }
 
+/// `awe study --forecasts`: the study of several forecasts, printed and written.
+#[allow(clippy::too_many_arguments)]
+fn study_of_forecasts(
+    loaded: &Loaded,
+    p: &planner::Params,
+    alphas: &[f64],
+    planner: PlannerKind,
+    eval: &Evaluation,
+    forecasts: &[ForecastModel],
+    threads: u8,
+    json: bool,
+    out: &std::path::Path,
+    say: Say,
+) -> Result<(), Error> {
+    let epochs = eval.prepare(&loaded.record, p)?.test.intervals().saturating_sub(1);
+    let bar = say.progress(3 * epochs * forecasts.len(), "study");
+    let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
+    let report =
+        study::run_forecasts(&loaded.record, loaded.sha256.clone(), p, alphas, planner, eval, forecasts, &execution)?;
+    bar.finish_and_clear();
+    let table = crate::forecasts::table(&report);
+    finite("study report", &report)?;
+    finite_text("study table", &table)?;
+    finite_text("study.csv", &crate::forecasts::csv(&report))?;
+    finite_text("skill.csv", &crate::forecasts::skill_csv(&report))?;
+    let first = report.studies.first().expect("one study per forecast");
+    let extras = study_out::Extras::new(loaded, first);
+    let files = crate::forecasts::write(&report, &extras, out)?;
+    if json {
+        print!("{}", crate::forecasts::json(&report));
+    } else {
+        print!("{table}");
+    }
+    say.wrote(&files);
+    say.note(&format!("study wall time: {:.2} s", report.wall_time_s));
+    Ok(())
+}
+
 /// The evaluation options of the flags, with the `--fitted` file's values.
 fn evaluation_of(eval: &EvalArgs) -> Result<Evaluation, Error> {
     let fitted = eval.fitted()?;
@@ -370,11 +415,25 @@ impl Command {
 
 fn dispatch(command: Command, say: Say) -> Result<(), Error> {
     match command {
-        Command::Study { record, params, out, json, alphas, threads, eval } => {
+        Command::Study { record, params, out, json, alphas, threads, forecasts, eval } => {
             let p = params_of(&params)?;
             let eval = evaluation_of(&eval)?;
             let loaded = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas)?;
+            if !forecasts.is_empty() {
+                return study_of_forecasts(
+                    &loaded,
+                    &p,
+                    &alphas,
+                    params.planner,
+                    &eval,
+                    &forecasts,
+                    threads,
+                    json,
+                    &out,
+                    say,
+                );
+            }
             let setup = eval.prepare(&loaded.record, &p)?;
             let epochs = setup.test.intervals().saturating_sub(1);
             if let Some(line) = crate::fit::summary(&setup.fitted) {

@@ -155,6 +155,21 @@ pub fn write(r: &StudyReport, extras: &Extras, dir: &Path) -> Result<Vec<std::pa
     let csv = dir.join("study.csv");
     write_file(&csv, self::csv(r).as_bytes())?;
     let mut out = vec![json, csv];
+    let svgs = write_figures(r, extras, dir, &mut out)?;
+    let html = dir.join("report.html");
+    write_file(&html, crate::html::study(r, extras, &svgs).as_bytes())?;
+    out.push(html);
+    Ok(out)
+}
+
+/// Writes the study's figures ([`figures::ALL`]) into `dir`, pushing their
+/// paths onto `out`: their titles and SVG texts, for `report.html`.
+pub fn write_figures(
+    r: &StudyReport,
+    extras: &Extras,
+    dir: &Path,
+    out: &mut Vec<std::path::PathBuf>,
+) -> Result<Vec<(&'static str, String)>, ReportError> {
     let mut svgs = Vec::new();
     for (name, title, draw) in figures::ALL {
         let path = dir.join(name);
@@ -163,8 +178,5 @@ pub fn write(r: &StudyReport, extras: &Extras, dir: &Path) -> Result<Vec<std::pa
         svgs.push((title, svg));
         out.push(path);
     }
-    let html = dir.join("report.html");
-    write_file(&html, crate::html::study(r, extras, &svgs).as_bytes())?;
-    out.push(html);
-    Ok(out)
+    Ok(svgs)
 }

@@ -222,3 +222,122 @@ fn bad_forecast_values_are_refused_clearly() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["error"]["kind"], "option", "{v}");
 }
+
+#[test]
+fn a_study_of_several_forecasts_compares_them_and_keeps_persistence_s_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = record(d, 10);
+    let default = study_json(d, &["--record", &rec, "--out", "a"]);
+    let multi = study_json(d, &["--record", &rec, "--out", "m", "--forecasts", "persistence,shear,gpkf"]);
+    assert_eq!(multi["forecasts"], serde_json::json!(["persistence", "shear", "gpkf"]));
+    let studies = multi["studies"].as_array().unwrap();
+    assert_eq!(studies.len(), 3);
+    // Persistence's part is `awe study`'s, bit for bit (its timing aside).
+    let mut first = studies[0].clone();
+    first.as_object_mut().unwrap().remove("wall_time_s");
+    assert_eq!(first, default);
+    for (st, name) in studies.iter().zip(["persistence", "shear", "gpkf"]) {
+        assert_eq!(st["evaluation"]["forecast"], name);
+        assert_eq!(st["evaluation"].get("fitted").is_some(), name != "persistence");
+    }
+    // Each sensor's best strategy is the best of its study's scenarios
+    // (EE, PI and UCB at its best alpha), its interval around it.
+    let comparison = multi["comparison"].as_array().unwrap();
+    assert_eq!(comparison.len(), 3);
+    let mut best = std::collections::HashMap::new();
+    for c in comparison {
+        let sensor = c["sensor"].as_str().unwrap();
+        for (m, st) in c["models"].as_array().unwrap().iter().zip(studies) {
+            let want = st["scenarios"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|s| s["sensor"] == sensor)
+                .map(|s| s["mean_power_kw"].as_f64().unwrap())
+                .fold(f64::NEG_INFINITY, f64::max);
+            let got = m["mean_power_kw"].as_f64().unwrap();
+            assert_eq!(got, want, "{sensor} {}", m["forecast"]);
+            let ci = m["ci95"].as_array().unwrap();
+            assert!(ci[0].as_f64().unwrap() <= got && got <= ci[1].as_f64().unwrap(), "{m}");
+            best.insert((sensor.to_string(), m["forecast"].as_str().unwrap().to_string()), got);
+        }
+    }
+    // The two findings, from those powers, with verdicts of section 8.
+    let findings = multi["findings"].as_array().unwrap();
+    assert_eq!(findings.len(), 2);
+    let p = |s: &str, f: &str| best[&(s.to_string(), f.to_string())];
+    let dv = (p("single", "gpkf") - p("single", "persistence")) / p("single", "persistence").abs();
+    let gv = (p("remote", "gpkf") - p("single", "gpkf")) - (p("remote", "persistence") - p("single", "persistence"));
+    for (f, v) in findings.iter().zip([dv, gv]) {
+        assert!((f["value"].as_f64().unwrap() - v).abs() <= 1e-12 * v.abs().max(1.0), "{f}");
+        let [lo, hi] = [0, 1].map(|i| f["ci95"][i].as_f64().unwrap());
+        let verdict = f["verdict"].as_str().unwrap();
+        let inside = |x: f64| if f["band"][0].is_null() { x < 0.0 } else { x > 0.0 };
+        // A half-line band: both ends outside puts the interval outside.
+        let want = match (inside(lo), inside(hi)) {
+            (true, true) => "holds",
+            (false, false) => "fails",
+            _ => "inconclusive",
+        };
+        assert_eq!(verdict, want, "{f}");
+    }
+    // The skill of every model's nine scenarios, per lead; a profiler's
+    // shear forecasts are persistence's, so are their scores.
+    let skill = multi["skill"].as_array().unwrap();
+    assert_eq!(skill.len(), 27);
+    let horizon = default["params"]["horizon"].as_u64().unwrap() as usize;
+    for s in skill {
+        let leads = s["leads"].as_array().unwrap();
+        assert_eq!(leads.len(), horizon);
+        for (k, l) in leads.iter().enumerate() {
+            assert_eq!(l["lead"], k + 1);
+            let (rmse, crps) = (l["rmse"].as_f64().unwrap(), l["crps"].as_f64().unwrap());
+            // CRPS is at most the mean absolute error, which is at most the RMSE.
+            assert!(crps > 0.0 && crps <= rmse, "{l}");
+        }
+    }
+    let remote =
+        |f: &str| skill.iter().filter(|s| s["forecast"] == f && s["sensor"] == "remote").cloned().collect::<Vec<_>>();
+    let strip = |v: Vec<serde_json::Value>| v.into_iter().map(|s| s["leads"].clone()).collect::<Vec<_>>();
+    assert_eq!(strip(remote("shear")), strip(remote("persistence")));
+    // The files: every model's rows in study.csv, the skill in skill.csv,
+    // the comparison's figure and section in report.html.
+    let csv = std::fs::read_to_string(d.join("m/study.csv")).unwrap();
+    assert!(csv.starts_with("forecast,kind,sensor,"), "{csv}");
+    let single = std::fs::read_to_string(d.join("a/study.csv")).unwrap();
+    for line in single.lines().skip(1) {
+        assert!(csv.lines().any(|l| l == format!("persistence,{line}")), "{line}");
+    }
+    assert_eq!(csv.lines().filter(|l| l.starts_with("gpkf,scenario,")).count(), 9);
+    let skill_csv = std::fs::read_to_string(d.join("m/skill.csv")).unwrap();
+    assert_eq!(skill_csv.lines().count(), 1 + 27 * horizon);
+    let html = std::fs::read_to_string(d.join("m/report.html")).unwrap();
+    assert!(html.contains("<h2 id=forecasts>Forecasts</h2>") && html.contains("GP-KF narrows the gap"));
+    let svg = std::fs::read_to_string(d.join("m/forecasts.svg")).unwrap();
+    assert!(svg.contains("gpkf") && svg.contains("single sensor"), "{svg}");
+    // Without gpkf, no finding; a short evaluation judges none.
+    let two = study_json(d, &["--record", &rec, "--out", "t", "--forecasts", "persistence,shear"]);
+    assert_eq!(two["findings"], serde_json::json!([]));
+    let short =
+        study_json(d, &["--record", &rec, "--out", "s", "--forecasts", "gpkf,persistence", "--train-days", "9.5"]);
+    for f in short["findings"].as_array().unwrap() {
+        assert_eq!(f["verdict"], "n/a", "{f}");
+        assert!(f["reason"].as_str().unwrap().contains("fewer than one day"), "{f}");
+    }
+}
+
+#[test]
+fn bad_forecast_lists_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = record(d, 2);
+    for (list, want) in [("memory", "memory does not combine"), ("gpkf,gpkf", "each once")] {
+        let e = refused(d, &["study", "--record", &rec, "--out", "x", "--forecasts", list, "--bootstrap", "0"]);
+        assert!(e.contains("option `forecasts`") && e.contains(want), "{e}");
+    }
+    let (success, _, e) = awe(d, &["study", "--record", &rec, "--forecasts", "gpkf", "--forecast", "shear"]);
+    assert!(!success && e.contains("cannot be used with"), "{e}");
+    let (success, _, e) = awe(d, &["study", "--record", &rec, "--forecasts", "oracle"]);
+    assert!(!success && e.contains("persistence, memory, shear or gpkf"), "{e}");
+}

@@ -87,6 +87,9 @@ pub struct Band {
     pub lo: Option<f64>,
     /// Upper bound (`None`: unbounded).
     pub hi: Option<f64>,
+    /// Whether the lower bound itself is outside the band (METHOD.md
+    /// 13.4's `d > 0`).
+    pub strict_lo: bool,
     /// Whether the upper bound itself is outside the band (the slope's `< 0`).
     pub strict_hi: bool,
     /// Widening of both bounds (the decimal alpha grid's rounding).
@@ -96,14 +99,14 @@ pub struct Band {
 impl Band {
     /// Whether `x` lies in the band.
     pub fn contains(&self, x: f64) -> bool {
-        let above = self.lo.is_none_or(|lo| x >= lo - self.slack);
+        let above = self.lo.is_none_or(|lo| if self.strict_lo { x > lo } else { x >= lo - self.slack });
         let below = self.hi.is_none_or(|hi| if self.strict_hi { x < hi } else { x <= hi + self.slack });
         above && below
     }
 
     /// Whether no point of `[lo, hi]` lies in the band.
     fn misses(&self, [lo, hi]: [f64; 2]) -> bool {
-        let below = self.lo.is_some_and(|b| hi < b - self.slack);
+        let below = self.lo.is_some_and(|b| if self.strict_lo { hi <= b } else { hi < b - self.slack });
         let above = self.hi.is_some_and(|b| if self.strict_hi { lo >= b } else { lo > b + self.slack });
         below || above
     }
@@ -203,7 +206,7 @@ struct Values {
 }
 
 /// Index of the first maximum.
-fn argmax(v: &[f64]) -> usize {
+pub(super) fn argmax(v: &[f64]) -> usize {
     let mut k = 0;
     for (i, &x) in v.iter().enumerate() {
         if x > v[k] {
@@ -263,7 +266,13 @@ pub const BANDS: [[Option<f64>; 2]; 6] = [
 
 /// The band of finding `f` (index into [`BANDS`]) with its strictness and slack.
 pub fn band(f: usize) -> Band {
-    Band { lo: BANDS[f][0], hi: BANDS[f][1], strict_hi: f == SLOPE, slack: if f == ALPHA { 1e-9 } else { 0.0 } }
+    Band {
+        lo: BANDS[f][0],
+        hi: BANDS[f][1],
+        strict_lo: false,
+        strict_hi: f == SLOPE,
+        slack: if f == ALPHA { 1e-9 } else { 0.0 },
+    }
 }
 
 /// The findings in report order.
@@ -307,7 +316,7 @@ fn ucb_reasons(s: &Sample, alphas: &[f64]) -> [Option<String>; 2] {
 }
 
 /// A value and its interval judged in `band`; `reason` makes it `n/a`.
-fn judge(
+pub(super) fn judge(
     band: Band,
     value: f64,
     ci: Option<[f64; 2]>,
@@ -624,11 +633,13 @@ mod tests {
             prop::option::of(-2.0f64..2.0),
             prop::option::of(0.0f64..3.0),
             any::<bool>(),
+            any::<bool>(),
             prop_oneof![Just(0.0), Just(1e-9), Just(0.1)],
         )
-            .prop_map(|(lo, width, strict_hi, slack)| Band {
+            .prop_map(|(lo, width, strict_lo, strict_hi, slack)| Band {
                 lo,
                 hi: width.map(|w| lo.unwrap_or(0.0) + w),
+                strict_lo,
                 strict_hi,
                 slack,
             })

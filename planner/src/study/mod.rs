@@ -6,9 +6,11 @@
 //! part, and every mean power and finding has a bootstrap interval.
 
 mod findings;
+mod forecasts;
 
 pub use findings::{band, Band, Basis, Finding, FindingPart, Verdict, BANDS};
 use findings::{findings, Sample};
+pub use forecasts::{run_forecasts, ForecastComparison, ForecastStudy, ScenarioSkill, StrategyPower};
 
 use crate::bootstrap::{interval95, Bootstrap};
 use crate::config::Params;
@@ -232,6 +234,29 @@ pub fn run_evaluated(
     evaluation: &Evaluation,
     execution: &Execution,
 ) -> Result<StudyReport, RunError> {
+    Ok(study_runs(record, sha256, params, alphas, planner, evaluation, execution)?.0)
+}
+
+/// What a study keeps of its runs beyond its report, for a study of
+/// several forecasts (METHOD.md 13.4): per sensor (in `Sensor::ALL` order),
+/// every run's mean net power and bootstrap means (EE, PI, then UCB at
+/// every alpha), and the setup.
+pub(crate) struct Runs {
+    pub(crate) power: Vec<Vec<f64>>,
+    pub(crate) resampled: Vec<Vec<Option<Vec<f64>>>>,
+    pub(crate) setup: Setup,
+}
+
+/// [`run_evaluated`] with what it keeps of its runs.
+pub(crate) fn study_runs(
+    record: &Record,
+    sha256: String,
+    params: &Params,
+    alphas: &[f64],
+    planner: PlannerKind,
+    evaluation: &Evaluation,
+    execution: &Execution,
+) -> Result<(StudyReport, Runs), RunError> {
     let started = std::time::Instant::now();
     if alphas.is_empty() {
         return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
@@ -365,7 +390,8 @@ pub fn run_evaluated(
     });
     let findings = findings(&point, moves, alphas, &resamples, short.as_deref());
     let sigma = setup.sigma;
-    Ok(StudyReport {
+    let power = per_sensor.iter().map(|runs| runs.iter().map(Tally::mean_power_kw).collect()).collect();
+    let report = StudyReport {
         record: RecordInfo {
             path: record.source.clone(),
             sha256,
@@ -384,7 +410,8 @@ pub fn run_evaluated(
         wall_time_s: started.elapsed().as_secs_f64(),
         trajectories,
         wind: week,
-    })
+    };
+    Ok((report, Runs { power, resampled: per_sensor_means, setup }))
 }
 
 /// One [`Sample`] per bootstrap resample. The fixed altitude is `trained`
