@@ -53,6 +53,7 @@ nav:
       - The study and its report: guide/study.md
       - Wind records and formats: guide/records.md
       - Honest evaluation: guide/evaluation.md
+      - Forecasts beyond persistence: guide/forecasts.md
       - Convex planners: guide/convex.md
       - The FMU in importers: guide/fmu.md
       - Grid co-simulation: guide/grid.md

@@ -6,15 +6,10 @@
 
 use crate::figures;
 use crate::files::{create_dir, write_file, ReportError};
-use crate::report::Extras;
+use crate::report::{objective, Extras};
 use planner::study::ForecastStudy;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// A scenario's objective as the tables name it: `ucb(0.62)` for UCB.
-pub fn objective(objective: &str, alpha: Option<f64>) -> String {
-    alpha.map_or(objective.to_string(), |a| format!("{objective}({a:.2})"))
-}
 
 /// The readable table: each model's study table, then the comparison, the
 /// two findings and the skill per scenario and lead.

@@ -379,7 +379,7 @@ pub fn forecasts(r: &ForecastStudy, figure: &str) -> String {
                 "<tr><td>{}</td><td>{}</td><td>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td><td class=n>{}</td></tr>",
                 escape(sk.forecast.name()),
                 escape(sk.sensor.name()),
-                escape(&crate::forecasts::objective(sk.objective, sk.alpha)),
+                escape(&crate::report::objective(sk.objective, sk.alpha)),
                 l.lead,
                 l.scored,
                 f(l.rmse),

@@ -49,3 +49,9 @@ impl Extras {
         }
     }
 }
+
+/// A scenario's objective as the tables of a study of several forecasts
+/// name it: `ucb(0.62)` for UCB at its alpha.
+pub fn objective(objective: &str, alpha: Option<f64>) -> String {
+    alpha.map_or(objective.to_string(), |a| format!("{objective}({a:.2})"))
+}
