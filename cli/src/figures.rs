@@ -452,27 +452,19 @@ pub fn scenarios(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
         })
         .chain(lines.iter().map(|l| l.1));
     let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, c), v| (a.min(v), c.max(v)));
-    let span = (hi - lo).max(1e-3);
     let n = r.scenarios.len();
     let names: Vec<String> = r.scenarios.iter().map(|s| objective_label(s.objective, s.alpha)).collect();
     let ticks: Vec<(f64, String)> = names.iter().enumerate().map(|(k, s)| (k as f64 + 0.5, s.clone())).collect();
     svg((WIDTH, 640), |root| {
         let (body, foot) = page(root, "Mean net power per scenario (95 % intervals) against the baselines", 84)?;
         let (keys1, keys2) = foot.split_vertically(40);
-        let mut chart =
-            plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_desc("scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)")
-            .y_desc("mean net power (kW)")
-            .x_labels(0)
-            .y_label_formatter(&tick)
-            .label_style(font(SMALL))
-            .axis_desc_style(font(LABEL))
-            .light_line_style(RGBColor(240, 240, 240))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()?;
+        let mut chart = bars(
+            &body,
+            n,
+            [lo, hi],
+            "scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)",
+            "mean net power (kW)",
+        )?;
         chart.draw_series(r.scenarios.iter().enumerate().map(|(k, s)| {
             Rectangle::new(
                 [(k as f64 + 0.18, 0.0), (k as f64 + 0.82, s.metrics.mean_power_kw)],
@@ -620,6 +612,34 @@ fn finding_panel(panel: &Area<'_>, f: &FindingView) -> Result<(), FigureError> {
     Ok(())
 }
 
+/// A bar chart's frame on `body`: `n` slots of width 1 along x (labelled
+/// by [`x_ticks`]), y over `[lo, hi]` of the values with a margin, the
+/// mesh and the axis descriptions drawn.
+fn bars<'a, 'b>(
+    body: &'a Area<'b>,
+    n: usize,
+    [lo, hi]: [f64; 2],
+    x: &str,
+    y: &str,
+) -> Result<Chart<'a, 'b>, FigureError> {
+    let span = (hi - lo).max(1e-3);
+    let mut chart =
+        plot_on(body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc(x)
+        .y_desc(y)
+        .x_labels(0)
+        .y_label_formatter(&tick)
+        .label_style(font(SMALL))
+        .axis_desc_style(font(LABEL))
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()?;
+    Ok(chart)
+}
+
 /// A forecast model's colour (Okabe-Ito): persistence grey, shear orange,
 /// gpkf blue, memory reddish purple.
 pub fn model_color(m: ForecastModel) -> RGBColor {
@@ -640,7 +660,6 @@ pub fn forecasts(r: &ForecastStudy) -> Result<String, FigureError> {
         [m.mean_power_kw, ci[0], ci[1]]
     });
     let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, c), v| (a.min(v), c.max(v)));
-    let span = (hi - lo).max(1e-3);
     let n = r.comparison.len();
     let ticks: Vec<(f64, String)> =
         r.comparison.iter().enumerate().map(|(k, c)| (k as f64 + 0.5, format!("{} sensor", c.sensor.name()))).collect();
@@ -648,20 +667,7 @@ pub fn forecasts(r: &ForecastStudy) -> Result<String, FigureError> {
     let x = |k: usize, m: usize| k as f64 + 0.1 + width * m as f64;
     svg((WIDTH, 600), |root| {
         let (body, foot) = page(root, "Best strategy per sensor under each forecast (95 % intervals)", 44)?;
-        let mut chart =
-            plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_desc("sensor configuration")
-            .y_desc("mean net power of the best strategy (kW)")
-            .x_labels(0)
-            .y_label_formatter(&tick)
-            .label_style(font(SMALL))
-            .axis_desc_style(font(LABEL))
-            .light_line_style(RGBColor(240, 240, 240))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()?;
+        let mut chart = bars(&body, n, [lo, hi], "sensor configuration", "mean net power of the best strategy (kW)")?;
         for (k, c) in r.comparison.iter().enumerate() {
             chart.draw_series(c.models.iter().enumerate().map(|(m, p)| {
                 Rectangle::new(
