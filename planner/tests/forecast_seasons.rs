@@ -232,3 +232,21 @@ fn a_run_s_state_goes_through_plain_numbers_and_back() {
         .with_forecast(ForecastKind::Memory);
     assert_eq!(p.forecaster.model(), ForecastModel::Memory);
 }
+
+#[test]
+fn a_gpkf_study_does_not_depend_on_its_threads() {
+    let rec = slice(&default_record(), 0, 3 * 48);
+    let params = Params { samples: 20, ..Params::default() };
+    let alphas = planner::study::parse_alphas("0.5:0.99:0.1").unwrap();
+    let eval = Evaluation { forecast: ForecastModel::Gpkf, bootstrap: 0, ..Evaluation::default() };
+    let study = |threads| {
+        let execution = planner::study::Execution { threads, tick: &|| {} };
+        let r =
+            planner::study::run_evaluated(&rec, String::new(), &params, &alphas, PlannerKind::Dp, &eval, &execution)
+                .unwrap();
+        serde_json::to_value((&r.scenarios, &r.ucb_sweep, &r.evaluation)).unwrap()
+    };
+    let one = study(1);
+    assert_eq!(study(3), one);
+    assert_eq!(one[2]["forecast"], "gpkf");
+}
