@@ -209,9 +209,12 @@ fn bad_forecast_values_are_refused_clearly() {
     assert!(e.contains("option `fitted` = gpkf"), "{e}");
     let e = refused(d, &[&run[..], &["--h-max", "800", "--fitted", "ok.toml"]].concat());
     assert!(e.contains("operating gates"), "{e}");
-    // A missing file.
+    // A missing file, a directory: refused before anything is read.
     let e = refused(d, &[&run[..], &["--fitted", "absent.toml"]].concat());
     assert!(e.contains("absent.toml"), "{e}");
+    std::fs::create_dir(d.join("dir.toml")).unwrap();
+    let e = refused(d, &[&run[..], &["--fitted", "dir.toml"]].concat());
+    assert!(e.contains("dir.toml: a directory, not a regular file"), "{e}");
     // --json errors carry their kind.
     let out = Command::new(env!("CARGO_BIN_EXE_awe"))
         .current_dir(d)
