@@ -132,6 +132,11 @@ fn given_fitted_values_are_the_fit_and_are_checked() {
         s.simulate_many(&[s.policy(Sensor::Single, Objective::Ucb { alpha: 0.8 }, PlannerKind::Dp).unwrap()], &|| {})
     };
     assert_eq!(run(&a).unwrap(), run(&b).unwrap());
+    // The values alone (as an FMU's parameters give them) fly the same.
+    let Fitted::Gpkf(report) = &fitted else { unreachable!() };
+    let bare = Fitted::given_gpkf(report.fit.clone(), &report.heights_m);
+    let c = Evaluation { fitted_given: Some(bare), ..base.clone() }.prepare(&rec, &params).unwrap();
+    assert_eq!(run(&c).unwrap(), run(&a).unwrap());
     // Another model's values than the forecast's.
     let e = Evaluation { forecast: ForecastModel::Shear, ..given.clone() }.validate().unwrap_err().to_string();
     assert!(e.contains("option `fitted` = gpkf") && e.contains("model given as `forecast`"), "{e}");
@@ -157,6 +162,17 @@ fn shear_with_a_profiler_flies_persistence_s_season() {
     };
     let (shear, persistence) = (season(ForecastModel::Shear), season(ForecastModel::Persistence));
     assert_eq!(shear, persistence);
+    // So do the shear values given alone.
+    let fitted = Evaluation { forecast: ForecastModel::Shear, ..Evaluation::default() }.fit_forecast(&rec, &params);
+    let Fitted::Shear(report) = fitted.unwrap() else { unreachable!() };
+    let given = Evaluation {
+        forecast: ForecastModel::Shear,
+        fitted_given: Some(Fitted::given_shear(report.fit)),
+        bootstrap: 0,
+        ..Evaluation::default()
+    };
+    let setup = given.prepare(&rec, &params).unwrap();
+    assert_eq!(setup.simulate_many(&policies(&setup, Sensor::Remote), &|| {}).unwrap(), persistence);
     // And with a tether sensor it does not (the exponent is not 0).
     let setup = Evaluation { forecast: ForecastModel::Shear, bootstrap: 0, ..Evaluation::default() }
         .prepare(&rec, &params)

@@ -2,9 +2,9 @@
 //! with each run's [`RunState`]), dispatching to the model held, and their
 //! fits ([`fit`], [`Fitted`]).
 
-use super::gpkf::{fit_gpkf, FilterState, GpFilter, GpFitReport, GpGrid, Gpkf, StateError};
+use super::gpkf::{fit_gpkf, median_spacing, FilterState, GpFilter, GpFit, GpFitReport, GpGrid, Gpkf, StateError};
 use super::model::{ForecastModel, Model};
-use super::shear::{fit_shear, Shear, ShearFitReport};
+use super::shear::{fit_shear, Shear, ShearFit, ShearFitReport};
 use super::{FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
 use crate::config::{ConfigError, Params};
 use crate::record::Wind;
@@ -251,6 +251,27 @@ pub enum Fitted {
 }
 
 impl Fitted {
+    /// Shear's values given as they are (e.g. an FMU's parameters), not
+    /// fitted here: the report's counts are 0.
+    pub fn given_shear(fit: ShearFit) -> Fitted {
+        Fitted::Shear(ShearFitReport { fit, pairs: 0, intervals: 0 })
+    }
+
+    /// The GP-KF's values given as they are for the operating gates at
+    /// `heights` (m), not fitted here: the report's counts and
+    /// log-likelihood are 0, nothing is on a grid's edge.
+    pub fn given_gpkf(fit: GpFit, heights: &[f64]) -> Fitted {
+        Fitted::Gpkf(GpFitReport {
+            fit,
+            heights_m: heights.to_vec(),
+            spacing_m: median_spacing(heights),
+            intervals: 0,
+            log_likelihood: 0.0,
+            points: 0,
+            at_grid_edge: Vec::new(),
+        })
+    }
+
     /// Checks the fitted values against the limits (those of
     /// [`Forecaster::new`], which also checks them against the gates):
     /// for the GP-KF, one climatology value and one height per gate.

@@ -30,6 +30,7 @@
 
 mod search;
 
+pub(crate) use search::median_spacing;
 pub use search::{fit_gpkf, GpFitReport, GpGrid};
 
 use super::{Model, SampleCache, Sampler, Source};

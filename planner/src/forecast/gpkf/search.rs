@@ -114,7 +114,7 @@ pub struct GpFitReport {
 
 /// The median of the spacings of `heights` (the mean of the two middle
 /// spacings when their number is even).
-pub(super) fn median_spacing(heights: &[f64]) -> f64 {
+pub(crate) fn median_spacing(heights: &[f64]) -> f64 {
     let mut d: Vec<f64> = heights.windows(2).map(|w| w[1] - w[0]).collect();
     d.sort_by(f64::total_cmp);
     match d.len() {
