@@ -13,8 +13,9 @@
 
 use crate::verdicts::{unit, FindingView, Verdict};
 use chrono::{DateTime, Datelike, Utc};
+use planner::forecast::ForecastModel;
 use planner::sensor::Sensor;
-use planner::study::StudyReport;
+use planner::study::{ForecastStudy, StudyReport};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -430,14 +431,18 @@ fn objective_label(objective: &str, alpha: Option<f64>) -> String {
     }
 }
 
-/// The mesh of a bar chart over the nine scenarios (no x labels: the
-/// scenarios' ticks are drawn by [`x_ticks`]), its y axis described by `y_desc`.
-fn scenario_mesh(chart: &mut Chart<'_, '_>, y_desc: &str) -> Result<(), FigureError> {
+/// The x axis of a bar chart over the nine scenarios.
+pub(crate) const SCENARIO_AXIS: &str =
+    "scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)";
+
+/// A bar chart's mesh (no x labels: the slots' ticks are drawn by
+/// [`x_ticks`]), its axes described by `x` and `y`.
+pub(crate) fn bar_mesh(chart: &mut Chart<'_, '_>, x: &str, y: &str) -> Result<(), FigureError> {
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_desc("scenario: objective (EE expected energy, PI probability of improvement, UCB at its best alpha)")
-        .y_desc(y_desc)
+        .x_desc(x)
+        .y_desc(y)
         .x_labels(0)
         .y_label_formatter(&tick)
         .label_style(font(SMALL))
@@ -481,16 +486,13 @@ pub fn scenarios(r: &StudyReport, _: &Timeline) -> Result<String, FigureError> {
         })
         .chain(lines.iter().map(|l| l.1));
     let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, c), v| (a.min(v), c.max(v)));
-    let span = (hi - lo).max(1e-3);
     let n = r.scenarios.len();
     let names: Vec<String> = r.scenarios.iter().map(|s| objective_label(s.objective, s.alpha)).collect();
     let ticks: Vec<(f64, String)> = names.iter().enumerate().map(|(k, s)| (k as f64 + 0.5, s.clone())).collect();
     svg((WIDTH, 640), |root| {
         let (body, foot) = page(root, "Mean net power per scenario (95 % intervals) against the baselines", 84)?;
         let (keys1, keys2) = foot.split_vertically(40);
-        let mut chart =
-            plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
-        scenario_mesh(&mut chart, "mean net power (kW)")?;
+        let mut chart = bars(&body, n, [lo, hi], SCENARIO_AXIS, "mean net power (kW)")?;
         chart.draw_series(r.scenarios.iter().enumerate().map(|(k, s)| {
             Rectangle::new(
                 [(k as f64 + 0.18, 0.0), (k as f64 + 0.82, s.metrics.mean_power_kw)],
@@ -636,6 +638,74 @@ fn finding_panel(panel: &Area<'_>, f: &FindingView) -> Result<(), FigureError> {
         }
     }
     Ok(())
+}
+
+/// A bar chart's frame on `body`: `n` slots of width 1 along x (labelled
+/// by [`x_ticks`]), y over `[lo, hi]` of the values with a margin, the
+/// mesh and the axis descriptions drawn.
+fn bars<'a, 'b>(
+    body: &'a Area<'b>,
+    n: usize,
+    [lo, hi]: [f64; 2],
+    x: &str,
+    y: &str,
+) -> Result<Chart<'a, 'b>, FigureError> {
+    let span = (hi - lo).max(1e-3);
+    let mut chart =
+        plot_on(body, 24).build_cartesian_2d(0.0..n.max(1) as f64, (lo - 0.02 * span)..(hi + 0.06 * span))?;
+    bar_mesh(&mut chart, x, y)?;
+    Ok(chart)
+}
+
+/// A forecast model's colour (Okabe-Ito): persistence grey, shear orange,
+/// gpkf blue, memory reddish purple.
+pub fn model_color(m: ForecastModel) -> RGBColor {
+    match m {
+        ForecastModel::Persistence => RGBColor(153, 153, 153),
+        ForecastModel::Shear => RGBColor(230, 159, 0),
+        ForecastModel::Gpkf => RGBColor(0, 114, 178),
+        ForecastModel::Memory => RGBColor(204, 121, 167),
+    }
+}
+
+/// A study of several forecasts (METHOD.md 13.4): per sensor, the best
+/// strategy's mean net power under each model, with its 95 % interval.
+pub fn forecasts(r: &ForecastStudy) -> Result<String, FigureError> {
+    let models = r.forecasts.len().max(1);
+    let vals = r.comparison.iter().flat_map(|c| c.models.iter()).flat_map(|m| {
+        let ci = m.ci95.unwrap_or([m.mean_power_kw; 2]);
+        [m.mean_power_kw, ci[0], ci[1]]
+    });
+    let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, c), v| (a.min(v), c.max(v)));
+    let n = r.comparison.len();
+    let ticks: Vec<(f64, String)> =
+        r.comparison.iter().enumerate().map(|(k, c)| (k as f64 + 0.5, format!("{} sensor", c.sensor.name()))).collect();
+    let width = 0.8 / models as f64;
+    let x = |k: usize, m: usize| k as f64 + 0.1 + width * m as f64;
+    svg((WIDTH, 600), |root| {
+        let (body, foot) = page(root, "Best strategy per sensor under each forecast (95 % intervals)", 44)?;
+        let mut chart = bars(&body, n, [lo, hi], "sensor configuration", "mean net power of the best strategy (kW)")?;
+        for (k, c) in r.comparison.iter().enumerate() {
+            chart.draw_series(c.models.iter().enumerate().map(|(m, p)| {
+                Rectangle::new(
+                    [(x(k, m) + 0.08 * width, 0.0), (x(k, m) + 0.92 * width, p.mean_power_kw)],
+                    model_color(p.forecast).filled(),
+                )
+            }))?;
+            chart.draw_series(c.models.iter().enumerate().filter_map(|(m, p)| {
+                let [a, b] = p.ci95?;
+                Some(ErrorBar::new_vertical(x(k, m) + 0.5 * width, a, p.mean_power_kw, b, BLACK.stroke_width(2), 12))
+            }))?;
+        }
+        let mut keys: Vec<(String, Key)> =
+            r.forecasts.iter().map(|&m| (m.name().to_string(), Key::Patch(model_color(m)))).collect();
+        if r.comparison.iter().flat_map(|c| &c.models).any(|m| m.ci95.is_some()) {
+            keys.push(("95 % interval".to_string(), Key::Line(BLACK, 2, None)));
+        }
+        legend(&foot, &keys)?;
+        x_ticks(root, &chart, &ticks)?;
+        Ok(())
+    })
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use crate::convert::{is_bool, shown};
 use crate::errors::value_err;
 use planner::evaluation::{Evaluation, SigmaMode, Subject, BOOTSTRAP_EXPECTED};
-use planner::forecast::ForecastKind;
+use planner::forecast::{ForecastKind, ForecastModel};
 use planner::solve::PlannerKind;
 use planner::{Objective, Sensor};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -56,7 +56,9 @@ pub(crate) fn evaluation_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<Eva
     };
     let text = |name: &str| -> PyResult<Option<String>> { options.map_or(Ok(None), |d| optional(d, name, "a string")) };
     let sigma = text("sigma")?.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
-    let forecast = text("forecast")?.as_deref().unwrap_or("persistence").parse::<ForecastKind>().map_err(value_err)?;
+    let forecast = ForecastModel::from(
+        text("forecast")?.as_deref().unwrap_or("persistence").parse::<ForecastKind>().map_err(value_err)?,
+    );
     let bootstrap = match get("bootstrap")? {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
@@ -66,7 +68,7 @@ pub(crate) fn evaluation_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<Eva
             })?
         }
     };
-    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None };
+    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None, fitted_given: None };
     e.validate().map_err(value_err)?;
     Ok(e)
 }

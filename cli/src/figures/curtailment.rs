@@ -1,7 +1,9 @@
 //! The figure of a study under an export limit (METHOD.md 14): the energy
 //! each scenario's run could not export, cap-aware beside cap-blind.
 
-use super::{legend, objective_label, page, plot_on, scenario_mesh, sensor_color, svg, x_ticks, FigureError, Key};
+use super::{
+    bar_mesh, legend, objective_label, page, plot_on, sensor_color, svg, x_ticks, FigureError, Key, SCENARIO_AXIS,
+};
 use super::{Figure, Timeline, WIDTH};
 use planner::study::StudyReport;
 use plotters::prelude::*;
@@ -31,7 +33,7 @@ pub fn curtailment(r: &StudyReport, _: &Timeline) -> Result<String, FigureError>
     svg((WIDTH, 600), |root| {
         let (body, foot) = page(root, "Curtailed energy per scenario under the export limit", 44)?;
         let mut chart = plot_on(&body, 24).build_cartesian_2d(0.0..n.max(1) as f64, 0.0..hi * 1.08)?;
-        scenario_mesh(&mut chart, "curtailed energy (MWh)")?;
+        bar_mesh(&mut chart, SCENARIO_AXIS, "curtailed energy (MWh)")?;
         for (k, (s, &(aware, blind))) in r.scenarios.iter().zip(&pairs).enumerate() {
             let c = sensor_color(s.sensor);
             let x = k as f64;
