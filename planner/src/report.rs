@@ -18,6 +18,13 @@ pub enum RunError {
     /// The forecast model cannot be fitted to the record (METHOD.md 13).
     #[error(transparent)]
     Fit(#[from] FitError),
+    /// The export limit is invalid or does not fit the record (METHOD.md 14).
+    #[error(transparent)]
+    ExportLimit {
+        /// Why.
+        #[from]
+        source: crate::cap::CapError,
+    },
     /// An option of the run itself is out of range.
     #[error("option `{name}` = {value}: expected {expected}")]
     Option {

@@ -181,7 +181,12 @@ impl<'p> Lockstep<'p> {
         // Every state starts at the first evaluated interval (METHOD.md
         // 11.3's empty memory, 13.2's filter at `m = 0`, `P = C`).
         let states: Vec<RunState> = policies.iter().map(|p| p.start()).collect();
-        let same = |p: &Policy| p.forecaster == first.forecaster && p.params == first.params && p.grid == *grid;
+        let same = |p: &Policy| {
+            p.forecaster == first.forecaster
+                && p.params == first.params
+                && p.grid == *grid
+                && (p.export_limit == first.export_limit && p.cap_blind == first.cap_blind)
+        };
         let shared = policies.iter().all(same);
         let grouping = match first.forecaster.model() {
             ForecastModel::Persistence | ForecastModel::Shear => Grouping::Gate,
@@ -335,12 +340,15 @@ impl<'p> Lockstep<'p> {
             p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
             p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
         };
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means);
+        // The runs of a group share their export limit (METHOD.md 14).
+        let cap = p0.planning_cap(k);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
         let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
         let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
-        let blind = observe.is_none();
+        // (The planes rely on the uncapped power curve.)
+        let blind = observe.is_none() && cap == f64::INFINITY;
         let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
         ws.ranks.clear();
         ws.starts.clear();

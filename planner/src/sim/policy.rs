@@ -4,11 +4,12 @@
 //! what a sensor observes of an interval ([`mask`]).
 
 use super::cache::PlanCache;
+use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
 use crate::forecast::{Fitted, Forecast, ForecastKind, Forecaster, Model, Observation, RunState, Sigma, Source};
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, Objective, StageRewards};
-use crate::plant::power;
+use crate::plant::capped_power;
 use crate::sensor::Sensor;
 use crate::solve::{self, PlannerKind, Problem, Solution, SolveError};
 use std::time::Instant;
@@ -27,6 +28,12 @@ pub struct Policy {
     pub objective: Objective,
     /// Which horizon solver.
     pub planner: PlannerKind,
+    /// The export limit over the season flown (METHOD.md 14; none by
+    /// default): its interval `k` is the season's.
+    pub export_limit: ExportLimit,
+    /// Plan as if there were no export limit (the cap-blind variant of
+    /// METHOD.md 14), the limit still curtailing what is flown.
+    pub cap_blind: bool,
 }
 
 impl Policy {
@@ -59,7 +66,7 @@ impl Policy {
         params.validate()?;
         objective.validate()?;
         let forecaster = Forecaster::new(&params, grid.heights_m(), sigma, sensor, fitted)?;
-        Ok(Policy { params, grid, forecaster, objective, planner })
+        Ok(Policy { params, grid, forecaster, objective, planner, export_limit: ExportLimit::None, cap_blind: false })
     }
 
     /// The same controller with section 4's forecast or 11.3's memory-aware
@@ -70,6 +77,25 @@ impl Policy {
             self.forecaster = Forecaster::Persistence(p.with_kind(kind));
         }
         self
+    }
+
+    /// The same controller under the export limit `limit` (METHOD.md 14),
+    /// planning with it (`blind = false`: the cap of the epoch held over
+    /// the horizon) or as if there were none (`blind = true`).
+    pub fn with_export_limit(mut self, limit: ExportLimit, blind: bool) -> Policy {
+        self.export_limit = limit;
+        self.cap_blind = blind;
+        self
+    }
+
+    /// The cap the controller plans its horizon with at epoch `k` (the
+    /// one deciding interval `k`): `c_k`, or `+inf` for none or when blind.
+    pub fn planning_cap(&self, k: usize) -> f64 {
+        if self.cap_blind {
+            f64::INFINITY
+        } else {
+            self.export_limit.at(k)
+        }
     }
 
     /// The sensor configuration.
@@ -145,8 +171,23 @@ impl Policy {
     /// (the FMU's persistence). A model with a state (memory, GP-KF) plans
     /// with [`Policy::epoch_from`].
     pub fn epoch_cached(&self, a_t: usize, readings: &[f64], cache: &mut PlanCache) -> Result<Epoch, SolveError> {
+        self.epoch_cached_under(a_t, readings, f64::INFINITY, cache)
+    }
+
+    /// [`Policy::epoch_cached`] for an epoch whose cap `cap` (kW; `+inf`
+    /// for none) arrives with it rather than from the policy's export
+    /// limit, as the FMU's `export_limit` input does (METHOD.md 14): the
+    /// horizon is planned with `cap`, or with none when the policy is
+    /// cap-blind.
+    pub fn epoch_cached_under(
+        &self,
+        a_t: usize,
+        readings: &[f64],
+        cap: f64,
+        cache: &mut PlanCache,
+    ) -> Result<Epoch, SolveError> {
         let state = self.one_interval(a_t, readings);
-        self.epoch_from(&state, a_t, readings, None, cache)
+        self.epoch_from_under(&state, a_t, readings, None, cap, cache)
     }
 
     /// One planning epoch from a run's `state`, which has observed every
@@ -164,12 +205,27 @@ impl Policy {
         sigma: Option<Sigma>,
         cache: &mut PlanCache,
     ) -> Result<Epoch, SolveError> {
+        self.epoch_from_under(state, a_t, readings, sigma, f64::INFINITY, cache)
+    }
+
+    /// [`Policy::epoch_from`] under the epoch's cap `cap` (kW; `+inf` for
+    /// none, METHOD.md 14), planned with unless the policy is cap-blind.
+    pub fn epoch_from_under(
+        &self,
+        state: &RunState,
+        a_t: usize,
+        readings: &[f64],
+        sigma: Option<Sigma>,
+        cap: f64,
+        cache: &mut PlanCache,
+    ) -> Result<Epoch, SolveError> {
+        let cap = if self.cap_blind { f64::INFINITY } else { cap };
         let t0 = Instant::now();
         cache.bound();
         let mut sources: Vec<Source> = Vec::new();
         self.forecaster.sources_into(state, a_t, readings, sigma, &mut sources);
         let forecast = self.forecaster.forecast_from(&sources, &mut cache.samples);
-        let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means);
+        let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means).with_cap(cap);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
         drop(ev);
@@ -183,8 +239,9 @@ impl Policy {
 
     /// The rewards and solution of an epoch whose forecast is already
     /// evaluated (shared by runs that see the same forecast); `reading` is the
-    /// wind at `a_t`. Also returns the seconds spent on the rewards and on the
-    /// solve.
+    /// wind at `a_t`. PI's reference is the hold power at that reading
+    /// under the evaluator's cap (METHOD.md 14). Also returns the seconds
+    /// spent on the rewards and on the solve.
     pub(super) fn plan(
         &self,
         ev: &Evaluator<'_>,
@@ -193,7 +250,7 @@ impl Policy {
     ) -> Result<(StageRewards, Solution, (f64, f64)), SolveError> {
         let t0 = Instant::now();
         let h = self.grid.heights_m()[a_t];
-        let rewards = ev.rewards(&self.objective, power(&self.params, 0.0, reading, h), a_t);
+        let rewards = ev.rewards(&self.objective, capped_power(&self.params, 0.0, reading, h, ev.cap()), a_t);
         let t1 = Instant::now();
         let solution = solve::solve(
             self.planner,
