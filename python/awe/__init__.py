@@ -20,12 +20,12 @@ from typing import Any
 from . import _awe, files, fmu
 from ._awe import Params, Record, RecordError
 from ._version import __version__
-from .evaluation import compare, estimate_sigma, run, study
+from .evaluation import compare, estimate_sigma, fit_forecast, run, study
 from .records import read_record
 from .results import TRAJECTORY_COLUMNS, CompareResult, RunResult, StudyResult, trajectory_frame
 
 # Defined in awe.evaluation, named as the package's own (help(), pickles).
-for _f in (estimate_sigma, run, study, compare):
+for _f in (estimate_sigma, fit_forecast, run, study, compare):
     _f.__module__ = __name__
 del _f
 
@@ -35,6 +35,7 @@ __all__ = [
     "RecordError",
     "read_record",
     "estimate_sigma",
+    "fit_forecast",
     "run",
     "study",
     "compare",

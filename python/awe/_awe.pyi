@@ -90,9 +90,17 @@ def _num(x: float) -> str:
     """`x` as every message of the package prints a number: the shortest
     round trip, in scientific notation outside [1e-4, 1e6) (``1e300``)."""
 def _params(params: Union[Params, Dict[str, Any], None] = None) -> Params: ...
+def fit_forecast(
+    record: Optional[Record] = None,
+    forecast: str = "gpkf",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+) -> Dict[str, Any]: ...
 #: The evaluation options (METHOD.md section 11) as `run`, `study` and
 #: `compare` pass them on: ``train_days``, ``sigma``, ``forecast``,
-#: ``bootstrap``; an absent or None value is the default.
+#: ``bootstrap``, ``fitted`` (the dict of `fit_forecast`); an absent or
+#: None value is the default.
 Evaluation = Dict[str, Any]
 
 def _check_study(

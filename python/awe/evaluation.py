@@ -23,9 +23,53 @@ def _record(record: Any) -> Any:
     return record
 
 
-def _evaluation(train_days: Optional[float], sigma: Optional[str], forecast: str, bootstrap: int) -> Dict[str, Any]:
+def _evaluation(
+    train_days: Optional[float],
+    sigma: Optional[str],
+    forecast: Optional[str],
+    bootstrap: int,
+    fitted: Optional[Dict[str, Any]] = None,
+) -> Dict[str, Any]:
     """The evaluation options as the extension takes them: one dict."""
-    return {"train_days": train_days, "sigma": sigma, "forecast": forecast, "bootstrap": bootstrap}
+    return {"train_days": train_days, "sigma": sigma, "forecast": forecast, "bootstrap": bootstrap, "fitted": fitted}
+
+
+def fit_forecast(
+    record: Union[Record, str, None] = None,
+    forecast: str = "gpkf",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+) -> Dict[str, Any]:
+    """A forecast's values fitted on a record (METHOD.md 13), as ``awe fit --json``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    forecast : {"shear", "gpkf"}
+        The model to fit.
+    params : Params or dict, optional
+        Parameters.
+    train_days : float, optional
+        Fit on the first D days only (the training part of a run with `train_days`).
+    sigma : {"full", "train", "online"}, optional
+        Chooses the fitting data as the runs do (the whole record under
+        ``full``, the training part otherwise).
+
+    Returns
+    -------
+    dict
+        The fitted values: ``forecast``, what the fit reports (intervals,
+        pairs or heights_m, grid, ...) and ``fit``, the values a run
+        (``fitted=``) or the FMU's parameters take.
+
+    Raises
+    ------
+    ValueError
+        For a bad option, or a record on which the model cannot be fitted.
+    """
+    return _awe.fit_forecast(_record(record), forecast, params, train_days, sigma)
 
 
 def estimate_sigma(record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None) -> Any:
@@ -57,8 +101,9 @@ def run(
     params: Union[Params, Dict[str, Any], None] = None,
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
+    fitted: Optional[Dict[str, Any]] = None,
 ) -> RunResult:
     """One scenario or baseline over a record, as ``awe run``.
 
@@ -83,8 +128,13 @@ def run(
         Train/test split: the first D days train, the rest is evaluated.
     sigma : {"full", "train", "online"}, optional
         Which Sigma the forecast uses.
-    forecast : {"persistence", "memory"}
-        The forecast.
+    forecast : {"persistence", "memory", "shear", "gpkf"}, optional
+        The forecast (METHOD.md 4, 11.3, 13.1, 13.2; default: persistence,
+        or the model of `fitted`). Shear and gpkf are fitted on the record
+        (the training part with `train_days`) unless `fitted` gives their values.
+    fitted : dict, optional
+        Fitted values of the shear or gpkf forecast, as
+        :func:`fit_forecast` returns them (``awe run --fitted FILE``).
     bootstrap : int
         Paired day-block bootstrap resamples for the 95 % interval (0 = off).
 
@@ -105,7 +155,7 @@ def run(
     RecordError
         When a record path cannot be read.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     out = _awe.run(_record(record), sensor, objective, alpha, baseline, planner, params, evaluation)
     out["trajectory"] = trajectory_frame(out["trajectory"])
     return RunResult(out)
@@ -118,9 +168,10 @@ def study(
     planner: str = "dp",
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
     threads: int = 3,
+    fitted: Optional[Dict[str, Any]] = None,
 ) -> StudyResult:
     """The study of METHOD.md section 8, as ``awe study``.
 
@@ -134,7 +185,7 @@ def study(
         UCB alpha sweep ``start:stop:step`` (inclusive).
     planner : str
         Horizon solver.
-    train_days, sigma, forecast, bootstrap
+    train_days, sigma, forecast, bootstrap, fitted
         The evaluation, as for :func:`run`.
     threads : int
         Threads of computation, 1 to 16 (1 runs the three sensors' runs one
@@ -156,7 +207,7 @@ def study(
     ValueError
         For a bad option or parameter.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     return StudyResult(_awe.study(_record(record), params, alphas, planner, evaluation, threads))
 
 
@@ -169,8 +220,9 @@ def compare(
     planners: Union[str, list, None] = None,
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
+    fitted: Optional[Dict[str, Any]] = None,
 ) -> CompareResult:
     """DP against the convex planners over one season, as ``awe compare``.
 
@@ -188,7 +240,7 @@ def compare(
         UCB quantile level.
     planners : str or list of str, optional
         Planners (``"dp,flow,continuous"`` by default).
-    train_days, sigma, forecast, bootstrap
+    train_days, sigma, forecast, bootstrap, fitted
         The evaluation, as for :func:`run`.
 
     Returns
@@ -202,5 +254,5 @@ def compare(
     ValueError
         For a bad option or parameter.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     return CompareResult(_awe.compare(_record(record), params, sensor, objective, alpha, planners, evaluation))

@@ -129,6 +129,8 @@ class StudyResult(_Report):
     findings : pandas.DataFrame
         The paper's claims: claim, measured, verdict, holds, basis, band_lo,
         band_hi, value, ci_lo, ci_hi, ...
+    fitted : dict or None
+        The shear or gpkf forecast's fitted values (``evaluation.fitted``).
     report : dict
         The plain dict of ``study.json``.
     """
@@ -155,6 +157,12 @@ class StudyResult(_Report):
     @property
     def findings(self) -> Any:
         return table(self["findings"])
+
+    @property
+    def fitted(self) -> Optional[Dict[str, Any]]:
+        """The shear or gpkf forecast's values the study's runs shared (the
+        dict of :func:`awe.fit_forecast`), None for persistence and memory."""
+        return (self.get("evaluation") or {}).get("fitted")
 
     def _heading(self) -> str:
         return f"awe study, planner {self.get('planner')}; {_record_line(self)}"

@@ -6,7 +6,7 @@
 //! command line writes it.
 //!
 //! One module per concept, from the top down: the entry points ([`run`],
-//! [`study`], [`compare`], [`sigma`], [`cli`]), the arguments they share
+//! [`study`], [`compare`], [`sigma`], [`fit`], [`cli`]), the arguments they share
 //! ([`options`], [`params`] with [`power_table`], [`records`]), and below
 //! them how a computation runs ([`compute`]), how Python values are read
 //! and shown ([`convert`]) and how errors are raised ([`errors`]).
@@ -19,6 +19,7 @@ mod compare;
 mod compute;
 mod convert;
 mod errors;
+mod fit;
 mod options;
 mod params;
 mod power_table;
@@ -49,6 +50,7 @@ fn _awe(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::py_study, m)?)?;
     m.add_function(wrap_pyfunction!(compare::py_compare, m)?)?;
     m.add_function(wrap_pyfunction!(sigma::estimate_sigma, m)?)?;
+    m.add_function(wrap_pyfunction!(fit::py_fit_forecast, m)?)?;
     m.add_function(wrap_pyfunction!(study::check_study, m)?)?;
     m.add_function(wrap_pyfunction!(run::check_run, m)?)?;
     m.add_function(wrap_pyfunction!(records::check_array_size_py, m)?)?;

@@ -4,7 +4,7 @@
 use crate::convert::{is_bool, shown};
 use crate::errors::value_err;
 use planner::evaluation::{Evaluation, SigmaMode, Subject, BOOTSTRAP_EXPECTED};
-use planner::forecast::{ForecastKind, ForecastModel};
+use planner::forecast::{Fitted, ForecastModel};
 use planner::solve::PlannerKind;
 use planner::{Objective, Sensor};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -28,7 +28,7 @@ pub(crate) fn option_count(name: &str, v: &Bound<'_, PyAny>, expected: &str) -> 
 
 /// The names of the evaluation options, as `run`, `study` and `compare`
 /// take them and pass them on in one dict.
-const EVALUATION_OPTIONS: [&str; 4] = ["train_days", "sigma", "forecast", "bootstrap"];
+const EVALUATION_OPTIONS: [&str; 5] = ["train_days", "sigma", "forecast", "bootstrap", "fitted"];
 
 /// The evaluation (METHOD.md section 11) from the options `run`, `study`
 /// and `compare` pass on as one dict (absent or `None`: the default): a key
@@ -56,9 +56,12 @@ pub(crate) fn evaluation_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<Eva
     };
     let text = |name: &str| -> PyResult<Option<String>> { options.map_or(Ok(None), |d| optional(d, name, "a string")) };
     let sigma = text("sigma")?.map(|s| s.parse::<SigmaMode>()).transpose().map_err(value_err)?;
-    let forecast = ForecastModel::from(
-        text("forecast")?.as_deref().unwrap_or("persistence").parse::<ForecastKind>().map_err(value_err)?,
-    );
+    let fitted_given = get("fitted")?.map(|v| fitted_of(&v)).transpose()?;
+    // As `awe run --fitted FILE`: without a forecast, the fitted values' model.
+    let forecast = match text("forecast")? {
+        Some(name) => name.parse::<ForecastModel>().map_err(value_err)?,
+        None => fitted_given.as_ref().map(Fitted::model).unwrap_or_default(),
+    };
     let bootstrap = match get("bootstrap")? {
         None => DEFAULT_BOOTSTRAP,
         Some(b) => {
@@ -68,9 +71,32 @@ pub(crate) fn evaluation_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<Eva
             })?
         }
     };
-    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None, fitted_given: None };
+    let e = Evaluation { train_days, sigma, forecast, bootstrap, sigma_given: None, fitted_given };
     e.validate().map_err(value_err)?;
     Ok(e)
+}
+
+/// The option `fitted`: the dict `fit_forecast` returns (or its JSON text,
+/// as `awe fit --json` prints it), read as `awe run --fitted FILE` reads a
+/// file: a key neither model has, a value of the wrong type or out of its
+/// limit is a `ValueError` naming it.
+fn fitted_of(v: &Bound<'_, PyAny>) -> PyResult<Fitted> {
+    let text = match v.extract::<String>() {
+        Ok(text) => text,
+        Err(_) => {
+            v.py().import("json")?.call_method1("dumps", (v,)).and_then(|t| t.extract::<String>()).map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "option `fitted` = {}: expected the dict `fit_forecast` returns (numbers, strings and lists)",
+                    shown(v)
+                ))
+            })?
+        }
+    };
+    awe_cli::config_file::parse_fitted("option `fitted`", text.as_bytes(), false).map_err(|e| {
+        // The option is no file: its messages start at its name.
+        let message = e.to_string();
+        value_err(message.strip_prefix("config file ").unwrap_or(&message))
+    })
 }
 
 /// The value of option `name` in `options` (absent or `None`: `None`); a

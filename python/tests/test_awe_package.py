@@ -73,15 +73,24 @@ def test_study_of_a_read_record_names_it(tmp_path):
         (["--sensor", "remote", "--objective", "expected-energy", "--train-days", "7", "--forecast", "memory"],
          dict(sensor="remote", objective="expected-energy", train_days=7.0, forecast="memory")),
         (["--baseline", "fixed-trained-best", "--train-days", "5"], dict(baseline="fixed-trained-best", train_days=5.0)),
+        (["--sensor", "multiple", "--objective", "expected-energy", "--forecast", "gpkf"],
+         dict(sensor="multiple", objective="expected-energy", forecast="gpkf")),
+        (["--sensor", "single", "--objective", "ucb", "--alpha", "0.7", "--forecast", "shear", "--train-days", "7",
+          "--sigma", "online"],
+         dict(sensor="single", objective="ucb", alpha=0.7, forecast="shear", train_days=7.0, sigma="online")),
     ],
 )
 def test_run_equals_cli_trajectory_to_the_bit(tmp_path, cli_args, kwargs):
     csv_path = tmp_path / "t.csv"
     cli("run", *cli_args, "--bootstrap", "0", "--trajectory", str(csv_path))
+    assert_trajectory_is_the_csv(awe.run(**kwargs, bootstrap=0), csv_path)
+
+
+def assert_trajectory_is_the_csv(out, csv_path):
+    """`awe.run`'s trajectory is the CSV of `awe run --trajectory`, bit for bit."""
     with open(csv_path, newline="") as f:
         rows = list(csv.reader(f))
     assert rows[0] == list(awe.TRAJECTORY_COLUMNS)
-    out = awe.run(**kwargs, bootstrap=0)
     frame = out["trajectory"]
     assert list(frame.columns) == rows[0]
     assert len(frame) == len(rows) - 1
@@ -450,7 +459,7 @@ def test_the_record_path_prints_numbers_short():
 
 
 def test_the_bootstrap_bound_reads_as_it_is():
-    # Once: "[1, 1000000]" although 0 (off) is accepted, and "expected a count >= 0" for 2**64.
+    # Once: "[1, 1e6]" although 0 (off) is accepted, and "expected a count >= 0" for 2**64.
     assert awe.run(baseline="omniscient", bootstrap=0)["ci95"] is None
     bound = "expected a count within [0, 1000000] (0 = off; limits::MAX_RESAMPLES)"
     given = [(-1, "-1"), (10**6 + 1, "1000001"), (2**64, "18446744073709551616"), (np.int64(-5), "-5"),
@@ -529,3 +538,111 @@ def test_a_convex_season_beyond_its_work_bound_is_refused_before_it_runs():
         with pytest.raises(ValueError) as e:
             call()
         assert all(w in str(e.value) for w in words), str(e.value)
+
+
+# The forecasts of METHOD.md 13: `awe.fit_forecast` against `awe fit --json`,
+# fitted values given back (`fitted=`) against `awe run --fitted FILE`, the
+# study's fitted values, and the options' checks.
+@pytest.mark.parametrize(
+    "cli_args, kwargs",
+    [
+        (["--forecast", "gpkf"], dict(forecast="gpkf")),
+        (["--forecast", "shear", "--train-days", "7"], dict(forecast="shear", train_days=7.0)),
+        (["--forecast", "shear", "--train-days", "7", "--sigma", "full"], dict(forecast="shear", train_days=7.0, sigma="full")),
+    ],
+)
+def test_fit_forecast_equals_cli_fit_json(cli_args, kwargs):
+    assert awe.fit_forecast(**kwargs) == json.loads(cli("fit", *cli_args, "--json"))
+
+
+def trajectory(out):
+    frame = out["trajectory"]
+    return {c: frame[c].tolist() for c in frame.columns}
+
+
+@pytest.mark.parametrize("forecast", ["shear", "gpkf"])
+def test_fitted_values_given_back_equal_the_cli_fitted_file(tmp_path, forecast):
+    # Fitted on the training part, then flown with those values over the whole
+    # record: the fit of a run without `fitted` would be another one.
+    fitted = awe.fit_forecast(forecast=forecast, train_days=5.0)
+    path = tmp_path / "fitted.json"
+    path.write_text(json.dumps(fitted))
+    got = awe.run(sensor="multiple", objective="ee", fitted=fitted, bootstrap=0)
+    assert got["evaluation"]["fitted"] == fitted
+    assert trajectory(got) == trajectory(awe.run(sensor="multiple", objective="ee", forecast=forecast, fitted=fitted,
+                                                 bootstrap=0))
+    # The TOML `awe fit` writes reads back as the same values.
+    toml_path = tmp_path / "fitted.toml"
+    toml_path.write_text(cli("fit", "--forecast", forecast, "--train-days", "5"))
+    for given in (path, toml_path):
+        csv_path = tmp_path / "t.csv"
+        cli("run", "--sensor", "multiple", "--objective", "expected-energy", "--fitted", str(given), "--bootstrap", "0",
+            "--trajectory", str(csv_path))
+        assert_trajectory_is_the_csv(got, csv_path)
+    # Not the values a run fits on the whole record itself.
+    own = awe.run(sensor="multiple", objective="ee", forecast=forecast, bootstrap=0)
+    assert own["evaluation"]["fitted"] != fitted
+
+
+def test_remote_shear_is_persistence():
+    # The remote sensor reads every gate: the nearest reading is the gate's
+    # own, which the power law does not move (METHOD.md 13.1); only Sigma_b
+    # (the UCB's spread) differs, so expected energy flies the same season.
+    shear = awe.run(sensor="remote", objective="ee", forecast="shear", bootstrap=0)
+    persistence = awe.run(sensor="remote", objective="ee", forecast="persistence", bootstrap=0)
+    assert trajectory(shear) == trajectory(persistence)
+    assert shear["metrics"] == persistence["metrics"]
+
+
+def test_study_holds_its_fitted_values():
+    study = awe.study(alphas="0.6:0.6:0.1", forecast="shear", bootstrap=0, threads=1)
+    assert study.fitted == study["evaluation"]["fitted"] == awe.fit_forecast(forecast="shear")
+    assert awe.study(alphas="0.6:0.6:0.1", bootstrap=0, threads=1).fitted is None
+
+
+def fitted_with(forecast, values, top=()):
+    """The values `awe.fit_forecast` fits, some of them changed (in `fit`,
+    and `top` beside it)."""
+    fitted = awe.fit_forecast(forecast=forecast)
+    fitted["fit"].update(values)
+    fitted.update(top)
+    return fitted
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (dict(forecast="oracle"), "unknown forecast `oracle` (expected persistence, memory, shear or gpkf)"),
+        (dict(fitted=("gpkf", {"gp_noise": -1.0})), "option `fitted`: parameter `gp_noise` = -1 must lie within [1e-6, 14400]"),
+        (dict(fitted=("gpkf", {"gp_length_time": 0.0})), "`gp_length_time` = 0 must lie within [0.01, 1e6]"),
+        (dict(fitted=("gpkf", {"gp_kernel": "cubic"})), "unknown variant `cubic`, expected `exponential` or `squared_exponential`"),
+        (dict(fitted=("shear", {"shear_exponent": 5.0})), "`shear_exponent` = 5 must lie within [-2, 2]"),
+        (dict(fitted=("shear", {"sigma_tt": -1.0})), "`sigma_tt` = -1 must lie within [0, 14400]"),
+        (dict(fitted=("shear", {}, {"extra": 1})), "unknown key `extra`"),
+        (dict(fitted=("shear", {"shear_exponent": float("nan")})), "option `fitted`"),
+        (dict(forecast="gpkf", fitted=("shear", {})), "option `fitted` = shear: expected fitted values of the model given as `forecast`"),
+    ],
+)
+def test_bad_forecast_options_name_themselves_and_their_limit(kwargs, message):
+    if "fitted" in kwargs:
+        kwargs["fitted"] = fitted_with(*kwargs["fitted"])
+    with pytest.raises(ValueError) as e:
+        awe.run(sensor="single", objective="ee", bootstrap=0, **kwargs)
+    assert message in str(e.value)
+
+
+def test_fitted_values_of_other_gates_are_refused():
+    fitted = awe.fit_forecast(forecast="gpkf", params={"h_max": 500.0})
+    with pytest.raises(ValueError, match="operating gates"):
+        awe.run(sensor="single", objective="ee", fitted=fitted, bootstrap=0)
+
+
+def test_fit_forecast_refuses_what_fits_nothing():
+    with pytest.raises(ValueError, match="expected shear or gpkf"):
+        awe.fit_forecast(forecast="memory")
+    with pytest.raises(ValueError, match="forecast"):
+        awe.fit_forecast(forecast="oracle")
+    with pytest.raises(ValueError, match="sigma"):
+        awe.fit_forecast(forecast="shear", sigma="online")  # online needs train_days
+    with pytest.raises(TypeError, match="fitted"):
+        awe.run(sensor="single", objective="ee", fitted=object(), bootstrap=0)

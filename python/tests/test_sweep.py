@@ -370,6 +370,26 @@ def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
             assert r["altitude_m"] == out["altitude_m"]
 
 
+def test_a_sweep_over_the_forecasts_equals_single_runs(client, records, tmp_path):
+    spec = {
+        "records": [str(records["a"])],
+        "grid": {"forecast": ["persistence", "shear", "gpkf"]},
+        "evaluation": {"bootstrap": 0},
+        "run": {"scenarios": ["multiple/ee"]},
+    }
+    assert [t.options["forecast"] for t in tasks_of(load_spec(spec))] == ["persistence", "shear", "gpkf"]
+    res = awe.sweep(spec, tmp_path, client, quiet=True)
+    assert res.ok, res.failures
+    rows = res.summary.to_pylist()
+    assert [r["forecast"] for r in rows] == ["persistence", "shear", "gpkf"]
+    rec = awe.read_record(str(records["a"]))
+    for r in rows:
+        out = awe.run(rec, sensor="multiple", objective="ee", forecast=r["forecast"], bootstrap=0)
+        assert {k: r[k] for k in out["metrics"]} == out["metrics"]
+    # The forecasts fly different seasons: the sweep did not run one three times.
+    assert len({r["mean_power_kw"] for r in rows}) == 3
+
+
 @pytest.mark.parametrize(
     "text, key, message",
     [
@@ -384,6 +404,8 @@ def test_scenarios_sweep_equals_single_runs(client, records, tmp_path):
         ('records = ["{a}"]\n[params]\nhorizon = 2\n[grid]\nhorizon = [3]\n', "grid.horizon", "also given"),
         ('records = ["{a}"]\n[evaluation]\nsigma = "sometimes"\n', "evaluation", "sometimes"),
         ('records = ["{a}"]\n[grid]\nforecast = ["persistence", "oracle"]\n', "forecast = 'oracle'", "oracle"),
+        ('records = ["{a}"]\n[grid]\nforecast = ["gpkf", "kriging"]\n', "forecast = 'kriging'",
+         "unknown forecast `kriging` (expected persistence, memory, shear or gpkf)"),
         ('records = ["{a}"]\n[evaluation]\nalphas = "0.9:0.5:0.1"\n', "evaluation", "alphas"),
         ('records = ["{a}"]\n[run]\nscenarios = ["remote/xx"]\n', "run.scenarios[0]", "objective"),
         ('records = ["{a}"]\n[run]\nscenarios = ["multiple/ucb"]\n', "run.scenarios[0]", "alpha"),
