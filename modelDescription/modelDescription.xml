@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{1a0bd681-6cf3-07c7-7910-8c695a528b73}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{74298a1e-5006-96d5-8606-5af67ff61959}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -34,6 +34,20 @@
       <Enumeration>
         <Item name="step" value="1" description="the altitude jumps to its new gate at the start of the interval"/>
         <Item name="ramp" value="2" description="the altitude moves toward its target at r_max"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Forecast">
+      <Enumeration>
+        <Item name="persistence" value="1" description="section 4: the nearest gate observed in the last interval"/>
+        <Item name="memory" value="2" description="section 11.3: also every gate's last observation before it"/>
+        <Item name="shear" value="3" description="section 13.1: the nearest reading extrapolated by the power law of exponent shear_exponent, with sigma_hh/ht/tt as Sigma_b"/>
+        <Item name="gpkf" value="4" description="section 13.2: a Gaussian process over height around the climatology, filtered in time (the gp_* parameters)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Kernel">
+      <Enumeration>
+        <Item name="exponential" value="1" description="C_ij = q exp(-|h_i - h_j| / l_h)"/>
+        <Item name="squared_exponential" value="2" description="C_ij = q exp(-(h_i - h_j)^2 / (2 l_h^2))"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -615,6 +629,106 @@
     <!-- 143 -->
     <ScalarVariable name="cap_blind" valueReference="2018" description="Plan as if there were no export limit (METHOD.md section 14's cap-blind controller); the export_limit still curtails the power flown" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 144 -->
+    <ScalarVariable name="forecast" valueReference="1007" description="Forecast model of the internal planner and of the forecast outputs (METHOD.md 4, 11.3, 13.1, 13.2); shear and gpkf take their fitted values below (awe fit)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Forecast" min="1" max="4" start="1"/>
+    </ScalarVariable>
+    <!-- 145 -->
+    <ScalarVariable name="shear_exponent" valueReference="116" description="Shear forecast (13.1): exponent beta of the power law; its Sigma_b is sigma_hh, sigma_ht, sigma_tt" causality="parameter" variability="fixed" initial="exact">
+      <Real min="-2" max="2" start="0.14285714285714285"/>
+    </ScalarVariable>
+    <!-- 146 -->
+    <ScalarVariable name="climatology[1]" valueReference="117" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 147 -->
+    <ScalarVariable name="climatology[2]" valueReference="118" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 148 -->
+    <ScalarVariable name="climatology[3]" valueReference="119" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 149 -->
+    <ScalarVariable name="climatology[4]" valueReference="120" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 150 -->
+    <ScalarVariable name="climatology[5]" valueReference="121" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 151 -->
+    <ScalarVariable name="climatology[6]" valueReference="122" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 6)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 152 -->
+    <ScalarVariable name="climatology[7]" valueReference="123" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 153 -->
+    <ScalarVariable name="climatology[8]" valueReference="124" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 154 -->
+    <ScalarVariable name="climatology[9]" valueReference="125" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 9)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 155 -->
+    <ScalarVariable name="climatology[10]" valueReference="126" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 10)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 156 -->
+    <ScalarVariable name="climatology[11]" valueReference="127" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 11)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 157 -->
+    <ScalarVariable name="climatology[12]" valueReference="128" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 12)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 158 -->
+    <ScalarVariable name="climatology[13]" valueReference="129" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 13)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 159 -->
+    <ScalarVariable name="climatology[14]" valueReference="130" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 14)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 160 -->
+    <ScalarVariable name="climatology[15]" valueReference="131" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 15)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 161 -->
+    <ScalarVariable name="climatology[16]" valueReference="132" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 16)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 162 -->
+    <ScalarVariable name="climatology[17]" valueReference="133" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 17)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 163 -->
+    <ScalarVariable name="climatology[18]" valueReference="134" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 18)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 164 -->
+    <ScalarVariable name="gp_variance" valueReference="135" description="GP-KF forecast (13.2): variance q of the residual field" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2/s2" min="0" max="14400" start="1"/>
+    </ScalarVariable>
+    <!-- 165 -->
+    <ScalarVariable name="gp_kernel" valueReference="1008" description="GP-KF forecast (13.2): covariance over height of the residual field" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Kernel" min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- 166 -->
+    <ScalarVariable name="gp_length_height" valueReference="136" description="GP-KF forecast (13.2): length l_h over height" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.001" max="10000000" start="400"/>
+    </ScalarVariable>
+    <!-- 167 -->
+    <ScalarVariable name="gp_length_time" valueReference="137" description="GP-KF forecast (13.2): length l_t in time, in planning intervals (rho = exp(-1 / l_t))" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.01" max="1000000" start="16"/>
+    </ScalarVariable>
+    <!-- 168 -->
+    <ScalarVariable name="gp_noise" valueReference="138" description="GP-KF forecast (13.2): measurement noise r (a variance)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2/s2" min="1e-6" max="14400" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

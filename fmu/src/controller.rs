@@ -6,7 +6,9 @@
 //! planner beyond the power model and the grid goes through this module, so
 //! that the rest of the crate does not change when the planner's API does.
 
-use planner::forecast::Sigma;
+use planner::forecast::gpkf::{GpFit, GpFitReport, Kernel};
+use planner::forecast::shear::{ShearFit, ShearFitReport};
+use planner::forecast::{Fitted, ForecastModel, RunState, Sigma};
 use planner::objective::Objective;
 use planner::sim::PlanCache;
 use planner::solve::PlannerKind;
@@ -79,6 +81,99 @@ pub const MOTIONS: Enumeration<Motion> = Enumeration {
     ],
 };
 
+/// The forecast models (METHOD.md 4, 11.3, 13.1, 13.2).
+pub const FORECASTS: Enumeration<ForecastModel> = Enumeration {
+    name: "Forecast",
+    items: &[
+        (ForecastModel::Persistence, "persistence", "section 4: the nearest gate observed in the last interval"),
+        (ForecastModel::Memory, "memory", "section 11.3: also every gate's last observation before it"),
+        (
+            ForecastModel::Shear,
+            "shear",
+            "section 13.1: the nearest reading extrapolated by the power law of exponent shear_exponent, with sigma_hh/ht/tt as Sigma_b",
+        ),
+        (
+            ForecastModel::Gpkf,
+            "gpkf",
+            "section 13.2: a Gaussian process over height around the climatology, filtered in time (the gp_* parameters)",
+        ),
+    ],
+};
+
+/// The GP-KF's covariances over height (`planner::forecast::gpkf::Kernel`).
+pub const KERNELS: Enumeration<Kernel> = Enumeration {
+    name: "Kernel",
+    items: &[
+        (Kernel::Exponential, "exponential", "C_ij = q exp(-|h_i - h_j| / l_h)"),
+        (Kernel::SquaredExponential, "squared_exponential", "C_ij = q exp(-(h_i - h_j)^2 / (2 l_h^2))"),
+    ],
+};
+
+/// The fitted values of `model` as the FMU's parameters give them (what
+/// `awe fit` prints): `sigma` is the shear's `Sigma_b`, `climatology` one
+/// value per operating gate, `heights` the operating gates' heights.
+pub struct FitParams<'a> {
+    /// The model.
+    pub model: ForecastModel,
+    /// `[hh, ht, tt]`: section 4's Sigma, or the shear's `Sigma_b`.
+    pub sigma: [f64; 3],
+    /// 13.1's exponent `beta`.
+    pub shear_exponent: f64,
+    /// 13.2's climatology `M_i` per operating gate (m/s).
+    pub climatology: &'a [f64],
+    /// The operating gates' heights (m).
+    pub heights: &'a [f64],
+    /// `q` (m^2/s^2).
+    pub gp_variance: f64,
+    /// The covariance over height.
+    pub gp_kernel: Kernel,
+    /// `l_h` (m).
+    pub gp_length_height: f64,
+    /// `l_t` (intervals).
+    pub gp_length_time: f64,
+    /// `r` (m^2/s^2).
+    pub gp_noise: f64,
+}
+
+impl FitParams<'_> {
+    /// The planner's [`Fitted`] values, checked against the limits of
+    /// `planner::limits` (the error names the parameter and its limit).
+    pub fn fitted(&self) -> Result<Fitted, String> {
+        let fitted = match self.model {
+            ForecastModel::Persistence => Fitted::Persistence,
+            ForecastModel::Memory => Fitted::Memory,
+            ForecastModel::Shear => Fitted::Shear(ShearFitReport {
+                fit: ShearFit {
+                    shear_exponent: self.shear_exponent,
+                    sigma_hh: self.sigma[0],
+                    sigma_ht: self.sigma[1],
+                    sigma_tt: self.sigma[2],
+                },
+                pairs: 0,
+                intervals: 0,
+            }),
+            ForecastModel::Gpkf => Fitted::Gpkf(GpFitReport {
+                fit: GpFit {
+                    climatology: self.climatology.to_vec(),
+                    gp_variance: self.gp_variance,
+                    gp_kernel: self.gp_kernel,
+                    gp_length_height: self.gp_length_height,
+                    gp_length_time: self.gp_length_time,
+                    gp_noise: self.gp_noise,
+                },
+                heights_m: self.heights.to_vec(),
+                spacing_m: 0.0,
+                intervals: 0,
+                log_likelihood: 0.0,
+                points: 0,
+                at_grid_edge: Vec::new(),
+            }),
+        };
+        fitted.validate().map_err(|e| format!("invalid parameter: {e}"))?;
+        Ok(fitted)
+    }
+}
+
 /// The sensor configuration of an enumeration value (1-based, as in the
 /// model description).
 pub fn sensor_from_fmi(v: i32) -> Option<Sensor> {
@@ -139,6 +234,8 @@ pub struct Setup<'a> {
     /// Plan as if there were no export limit (METHOD.md 14's cap-blind
     /// controller).
     pub cap_blind: bool,
+    /// The forecast model with its fitted values (METHOD.md 13).
+    pub fitted: &'a Fitted,
 }
 
 /// The planner's policy for one FMU instance. The external controller has
@@ -151,6 +248,13 @@ pub struct Controller {
     /// and their means by `(mu, sigma)`): the same decisions, drawn faster
     /// when a cell's mean and deviation recur.
     cache: RefCell<PlanCache>,
+    /// What the forecast keeps from interval to interval (the memory, the
+    /// GP-KF filter; nothing for persistence and shear): part of the FMU's
+    /// saved state ([`Controller::state_values`]).
+    state: RefCell<RunState>,
+    /// Which model (persistence forecasts its outputs from the last
+    /// interval alone, as it always has).
+    model: ForecastModel,
 }
 
 /// How many forecast samples an instance keeps from epoch to epoch (1 MiB):
@@ -166,30 +270,74 @@ impl Controller {
             ControllerKind::ProbabilityOfImprovement => Objective::ProbabilityOfImprovement,
         };
         let sigma = Sigma { hh: s.sigma[0], ht: s.sigma[1], tt: s.sigma[2] };
-        let policy =
-            planner::sim::Policy::new(s.params.clone(), s.grid.clone(), sigma, s.sensor, objective, PlannerKind::Dp)
-                .map_err(|e| format!("invalid parameter: {e}"))?
-                .with_export_limit(planner::cap::ExportLimit::None, s.cap_blind);
-        Ok(Controller { policy, cache: RefCell::new(PlanCache::new(SAMPLE_CACHE_MAX)) })
+        let policy = planner::sim::Policy::fitted(
+            s.params.clone(),
+            s.grid.clone(),
+            sigma,
+            s.sensor,
+            objective,
+            PlannerKind::Dp,
+            s.fitted,
+        )
+        .map_err(|e| format!("invalid parameter: {e}"))?
+        .with_export_limit(planner::cap::ExportLimit::None, s.cap_blind);
+        let state = RefCell::new(policy.start());
+        Ok(Controller { policy, cache: RefCell::new(PlanCache::new(SAMPLE_CACHE_MAX)), state, model: s.fitted.model() })
     }
 
-    /// One epoch after the interval flown at gate `a_t` with `readings`
-    /// (one per operating gate, NaN = not observed): the forecast mean and
-    /// standard deviation (m/s) per gate for the next interval (lead 1) and,
-    /// when `decide`, the next gate (operating index), planned under the
-    /// export limit `cap` of the next interval (kW; `+inf` for none;
-    /// ignored when cap-blind).
+    /// The forecast's state as plain numbers, for the FMU's saved state.
+    pub fn state_values(&self) -> Vec<f64> {
+        self.state.borrow().values()
+    }
+
+    /// How many numbers [`Controller::state_values`] gives.
+    pub fn state_len(&self) -> usize {
+        self.policy.forecaster.state_len(self.policy.grid.len())
+    }
+
+    /// Takes back the forecast's state a saved state held after
+    /// `completed` intervals, checked: its length against
+    /// `Forecaster::state_len`, its counts and filter values, and the
+    /// GP-KF's count of observed intervals against `completed`.
+    pub fn restore_state(&self, values: &[f64], completed: u64) -> Result<(), String> {
+        let state = self
+            .policy
+            .forecaster
+            .restore(self.policy.grid.len(), values)
+            .map_err(|e| format!("the forecast's state is refused: {e}"))?;
+        if self.model == ForecastModel::Gpkf && values[0] != completed as f64 {
+            return Err(format!(
+                "the forecast's state has observed {} intervals, but {completed} are complete",
+                planner::num::Num(values[0])
+            ));
+        }
+        *self.state.borrow_mut() = state;
+        Ok(())
+    }
+
+    /// One epoch after interval `t` (consecutive from 0, the launch
+    /// interval), flown at gate `a_t` with `readings` (one per operating
+    /// gate, NaN = not observed), which the forecast's state observes
+    /// first: the forecast mean and standard deviation (m/s) per gate for
+    /// the next interval (lead 1) and, when `decide`, the next gate
+    /// (operating index), planned under the export limit `cap` of the next
+    /// interval (kW; `+inf` for none; ignored when cap-blind).
     ///
-    /// Deciding runs the planner's own epoch (`Policy::epoch_cached_under`,
-    /// as the season simulator plans) and reads the lead-1 moments from its
-    /// forecast, so the FMU's epoch is the planner's.
-    pub fn epoch(&self, a_t: usize, readings: &[f64], decide: bool, cap: f64) -> Result<Epoch, String> {
+    /// Deciding runs the planner's own epoch (`Policy::epoch_from_under`
+    /// from the run's state, as the season simulator plans) and reads the
+    /// lead-1 moments from its forecast, so the FMU's epoch is the planner's.
+    pub fn epoch(&self, t: usize, a_t: usize, readings: &[f64], decide: bool, cap: f64) -> Result<Epoch, String> {
         let p = &self.policy;
+        let mut state = self.state.borrow_mut();
+        p.observe(&mut state, t, a_t, readings);
         if !decide {
-            return Ok((p.forecast_mean_std(a_t, readings), None));
+            if self.model == ForecastModel::Persistence {
+                return Ok((p.forecast_mean_std(a_t, readings), None));
+            }
+            return Ok((p.forecast_mean_std_from(&state, a_t, readings), None));
         }
         let e = p
-            .epoch_cached_under(a_t, readings, cap, &mut self.cache.borrow_mut())
+            .epoch_from_under(&state, a_t, readings, None, cap, &mut self.cache.borrow_mut())
             .map_err(|e| format!("planner: {e}"))?;
         let moments = (0..p.grid.len()).map(|i| (e.forecast.mean(1, i), e.forecast.std(1, i))).collect();
         Ok((moments, Some(e.solution.first())))
@@ -227,6 +375,17 @@ mod tests {
         assert_eq!(ControllerKind::from_fmi(i32::MIN), None);
         assert_eq!(CONTROLLERS.values()[3], (4, "probability_of_improvement", CONTROLLERS.items[3].2));
         assert_eq!((SENSORS.max(), CONTROLLERS.max(), MOTIONS.max()), (3, 4, 2));
+        assert_eq!(
+            (FORECASTS.from_fmi(4), KERNELS.from_fmi(2)),
+            (Some(ForecastModel::Gpkf), Some(Kernel::SquaredExponential))
+        );
+        // The enumerations name their items as the planner does.
+        for &(m, name, _) in FORECASTS.items {
+            assert_eq!(m.name(), name);
+        }
+        for &(k, name, _) in KERNELS.items {
+            assert_eq!(k.name(), name);
+        }
         let s = default_sigma();
         assert!(s.iter().all(|x| x.is_finite()) && s[0] >= 0.0 && s[2] >= 0.0 && s[1] * s[1] <= s[0] * s[2]);
     }

@@ -417,4 +417,11 @@ impl Model {
     pub fn state_layout() -> Vec<StateField> {
         state::encode(&Model::new(), State::Instantiated, true).1
     }
+
+    /// Every field of this instance's serialized state (as saved in
+    /// `machine`) with its offset and encoding: the forecast's state too
+    /// (`forecast[i]`), whose length depends on the model.
+    pub fn state_layout_of(&self, machine: State) -> Vec<StateField> {
+        state::encode(self, machine, true).1
+    }
 }

@@ -174,7 +174,7 @@ fn body(guid: &str) -> String {
     );
     unit_definitions(w);
     let _ = writeln!(w, "  <TypeDefinitions>");
-    for e in [var::EnumType::Sensor, var::EnumType::Controller, var::EnumType::Motion] {
+    for e in var::EnumType::ALL {
         let _ = writeln!(w, r#"    <SimpleType name="{}">"#, e.name());
         let _ = writeln!(w, "      <Enumeration>");
         for (v, n, d) in e.items() {

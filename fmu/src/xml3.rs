@@ -111,7 +111,7 @@ fn body(token: &str) -> String {
             escape(u.name)
         );
     }
-    for e in [var::EnumType::Sensor, var::EnumType::Controller, var::EnumType::Motion] {
+    for e in var::EnumType::ALL {
         let _ = writeln!(w, r#"    <EnumerationType name="{}">"#, e.name());
         for (v, n, d) in e.items() {
             let _ = writeln!(w, r#"      <Item name="{n}" value="{v}" description="{}"/>"#, escape(d));

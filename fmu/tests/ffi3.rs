@@ -465,5 +465,9 @@ fn unsupported_functions_fail_with_a_message() {
     fmu.free3(c);
     // the names of the unsupported functions are all in the header
     assert!(FMI3_FUNCTIONS.contains(&"fmi3GetOutputDerivatives"));
-    assert_eq!(vars3().filter(|v| v.spec.count == GATES).count(), 6, "wind, gate_height and four per-gate outputs");
+    assert_eq!(
+        vars3().filter(|v| v.spec.count == GATES).count(),
+        7,
+        "wind, gate_height, climatology and four per-gate outputs"
+    );
 }

@@ -68,6 +68,21 @@ fn seeds() -> Vec<(&'static str, Vec<u8>)> {
         m.do_step(t, 1800.0).unwrap();
     }
     v.push(("seed-running-power-table.bin", m.save(State::StepComplete)));
+    // The GP-KF forecast (METHOD.md 13.2): the state carries its filter.
+    let mut m = Model::new();
+    m.setup_experiment(0.0, Some(48.0 * 1800.0)).unwrap();
+    m.set_integer(vr(Id::Controller, 0), 2).unwrap();
+    m.set_integer(vr(Id::Forecast, 0), 4).unwrap();
+    for i in 0..GATES {
+        m.set_real(vr(Id::Climatology, i), 5.0 + 0.2 * i as f64).unwrap();
+    }
+    m.exit_initialization().unwrap();
+    for k in 0..3 {
+        winds(&mut m, k);
+        let t = m.time();
+        m.do_step(t, 1800.0).unwrap();
+    }
+    v.push(("seed-running-gpkf.bin", m.save(State::StepComplete)));
     v
 }
 

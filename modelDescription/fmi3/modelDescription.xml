@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{442e9aec-49bb-165a-8962-5290d1ce4b1e}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{515d09a3-cfa2-711b-ba8b-bbd7b6f0e907}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -40,6 +40,16 @@
     <EnumerationType name="Motion">
       <Item name="step" value="1" description="the altitude jumps to its new gate at the start of the interval"/>
       <Item name="ramp" value="2" description="the altitude moves toward its target at r_max"/>
+    </EnumerationType>
+    <EnumerationType name="Forecast">
+      <Item name="persistence" value="1" description="section 4: the nearest gate observed in the last interval"/>
+      <Item name="memory" value="2" description="section 11.3: also every gate's last observation before it"/>
+      <Item name="shear" value="3" description="section 13.1: the nearest reading extrapolated by the power law of exponent shear_exponent, with sigma_hh/ht/tt as Sigma_b"/>
+      <Item name="gpkf" value="4" description="section 13.2: a Gaussian process over height around the climatology, filtered in time (the gp_* parameters)"/>
+    </EnumerationType>
+    <EnumerationType name="Kernel">
+      <Item name="exponential" value="1" description="C_ij = q exp(-|h_i - h_j| / l_h)"/>
+      <Item name="squared_exponential" value="2" description="C_ij = q exp(-(h_i - h_j)^2 / (2 l_h^2))"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -105,6 +115,16 @@
     <Float64 name="curtailed_power" valueReference="114" description="Curtailed power P_gen - p1 over the last step: what the export limit took of the generated power (0 without a cap)" causality="output" variability="continuous" initial="calculated" declaredType="Power"/>
     <Float64 name="export_limit" valueReference="115" description="Export limit (METHOD.md section 14): the cap on the generated power p1 of the next interval, sampled at each planning epoch (each interval end; at fmi2ExitInitializationMode for the launch interval) and held over that interval; the internal controller plans that interval with it; &gt;= 0, +inf or any value &gt;= 1e30 means none" causality="input" variability="continuous" declaredType="Power" min="0" start="1e30"/>
     <Boolean name="cap_blind" valueReference="2018" description="Plan as if there were no export limit (METHOD.md section 14's cap-blind controller); the export_limit still curtails the power flown" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Enumeration name="forecast" valueReference="1007" description="Forecast model of the internal planner and of the forecast outputs (METHOD.md 4, 11.3, 13.1, 13.2); shear and gpkf take their fitted values below (awe fit)" causality="parameter" variability="fixed" initial="exact" declaredType="Forecast" min="1" max="4" start="1"/>
+    <Float64 name="shear_exponent" valueReference="116" description="Shear forecast (13.1): exponent beta of the power law; its Sigma_b is sigma_hh, sigma_ht, sigma_tt" causality="parameter" variability="fixed" initial="exact" min="-2" max="2" start="0.14285714285714285"/>
+    <Float64 name="climatology" valueReference="117" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates)" causality="parameter" variability="fixed" initial="exact" declaredType="Velocity" min="0" max="120" start="0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0">
+      <Dimension start="18"/>
+    </Float64>
+    <Float64 name="gp_variance" valueReference="135" description="GP-KF forecast (13.2): variance q of the residual field" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityVariance" min="0" max="14400" start="1"/>
+    <Enumeration name="gp_kernel" valueReference="1008" description="GP-KF forecast (13.2): covariance over height of the residual field" causality="parameter" variability="fixed" initial="exact" declaredType="Kernel" min="1" max="2" start="1"/>
+    <Float64 name="gp_length_height" valueReference="136" description="GP-KF forecast (13.2): length l_h over height" causality="parameter" variability="fixed" initial="exact" declaredType="Length" min="0.001" max="10000000" start="400"/>
+    <Float64 name="gp_length_time" valueReference="137" description="GP-KF forecast (13.2): length l_t in time, in planning intervals (rho = exp(-1 / l_t))" causality="parameter" variability="fixed" initial="exact" min="0.01" max="1000000" start="16"/>
+    <Float64 name="gp_noise" valueReference="138" description="GP-KF forecast (13.2): measurement noise r (a variance)" causality="parameter" variability="fixed" initial="exact" declaredType="VelocityVariance" min="1e-6" max="14400" start="0.01"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="51" dependencies=""/>

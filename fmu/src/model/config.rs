@@ -9,6 +9,7 @@ use crate::variables::{self as var, Id, GATES};
 use planner::config::check_sigma;
 use planner::config::limits::MAX_TABLE_BYTES;
 use planner::files;
+use planner::forecast::Fitted;
 use planner::num::Num;
 use planner::power::{PowerModel, PowerTable};
 use planner::{Grid, Params};
@@ -95,9 +96,18 @@ impl Model {
         let motion = Motion::from_fmi(i(Id::Motion))
             .ok_or_else(|| ModelError(format!("invalid parameter: motion = {}", i(Id::Motion))))?;
         let cap_blind = self.bools[var::offset(Id::CapBlind)];
-        let policy =
-            Controller::new(&controller::Setup { params: &params, grid: &grid, sigma, sensor, kind, alpha, cap_blind })
-                .map_err(ModelError)?;
+        let fitted = self.fitted(&grid, sigma)?;
+        let policy = Controller::new(&controller::Setup {
+            params: &params,
+            grid: &grid,
+            sigma,
+            sensor,
+            kind,
+            alpha,
+            cap_blind,
+            fitted: &fitted,
+        })
+        .map_err(ModelError)?;
         let mut operating = [None; GATES];
         for (j, &rec) in grid.record_index().iter().enumerate() {
             operating[rec] = Some(j);
@@ -107,6 +117,36 @@ impl Model {
 }
 
 impl Model {
+    /// The forecast model and its fitted values from the parameters
+    /// (`forecast`, `shear_exponent` with `sigma` as `Sigma_b`, the `gp_*`
+    /// and the climatology at the operating gates), checked against the
+    /// planner's limits.
+    fn fitted(&self, grid: &Grid, sigma: [f64; 3]) -> Result<Fitted, ModelError> {
+        let r = |id: Id| self.reals[var::offset(id)];
+        let i = |id: Id| self.ints[var::offset(id)];
+        let model = controller::FORECASTS
+            .from_fmi(i(Id::Forecast))
+            .ok_or_else(|| ModelError(format!("invalid parameter: forecast = {}", i(Id::Forecast))))?;
+        let gp_kernel = controller::KERNELS
+            .from_fmi(i(Id::GpKernel))
+            .ok_or_else(|| ModelError(format!("invalid parameter: gp_kernel = {}", i(Id::GpKernel))))?;
+        let climatology: Vec<f64> = grid.record_index().iter().map(|&g| self.reals[slot!(Climatology, g)]).collect();
+        controller::FitParams {
+            model,
+            sigma,
+            shear_exponent: r(Id::ShearExponent),
+            climatology: &climatology,
+            heights: grid.heights_m(),
+            gp_variance: r(Id::GpVariance),
+            gp_kernel,
+            gp_length_height: r(Id::GpLengthHeight),
+            gp_length_time: r(Id::GpLengthTime),
+            gp_noise: r(Id::GpNoise),
+        }
+        .fitted()
+        .map_err(ModelError)
+    }
+
     /// Where the `power_table` parameter `given` is read from: as given when
     /// absolute; a relative name (without `..`) inside the FMU's resources
     /// folder when the instance has one, resolved through symlinks and

@@ -12,7 +12,7 @@
 //! | 8..12 | format version ([`STATE_VERSION`]) |
 //! | 12..16 | total length in bytes |
 //! | 16..20 | CRC-32 (IEEE 802.3, as zlib's `crc32`) of bytes 20.. |
-//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the run state, the String store (its u32 count, then each text's u32 length and UTF-8 bytes), the power table file's bytes as read at initialization (u32 length, 0 for none, then the bytes) |
+//! | 20.. | payload: GUID hash (u64), FMI machine state (u8), model phase (u8), the Real, Integer and Boolean stores (each after its u32 count), the run state, the forecast's state (u32 count, then that many f64: `planner::forecast::RunState::values`, none before initialization and for persistence and shear), the String store (its u32 count, then each text's u32 length and UTF-8 bytes), the power table file's bytes as read at initialization (u32 length, 0 for none, then the bytes) |
 //!
 //! Checks, in order: the header is complete, magic, version, declared and
 //! actual length equal and within [`STATE_LEN`]..=[`MAX_STATE_LEN`], the
@@ -23,7 +23,10 @@
 //! every length against its limit and the bytes left, the texts UTF-8, and
 //! the power table parsed and checked as a file is (its size, line and
 //! column limits: `planner::power::table`), present exactly when running
-//! with a non-empty `power_table`.
+//! with a non-empty `power_table`, and the forecast's state, of the length
+//! its model has (`Forecaster::state_len`), its counts whole, its filter
+//! finite with variances `>= 0`, and the GP-KF's count of observed
+//! intervals equal to the intervals completed.
 //! [`Model::state_layout`] lists every field with its offset, for tools
 //! that mutate states on purpose (the fuzz tests).
 
@@ -43,7 +46,7 @@ use planner::num::Num;
 /// Magic bytes at the start of every state.
 pub const MAGIC: &[u8; 8] = b"AWEFMUST";
 /// Version of the serialized state format; bump on any layout change.
-pub const STATE_VERSION: u32 = 4;
+pub const STATE_VERSION: u32 = 5;
 /// Bytes before the checksummed payload (magic, version, length, checksum).
 pub const HEADER_LEN: usize = 20;
 /// Offset of the CRC-32 in the header.
@@ -51,12 +54,18 @@ pub const CHECKSUM_OFFSET: usize = 16;
 /// Length of the fields every state has (bytes): all but the texts and the table.
 const FIXED_LEN: usize =
     HEADER_LEN + 8 + 1 + 1 + 4 + 8 * N_REAL + 4 + 4 * N_INT + 4 + N_BOOL + 8 * 9 + 8 * 5 + 1 + 4 + GATES * (8 + 8 + 1);
-/// Length of a serialized state with empty texts and no power table (bytes):
-/// the shortest, and the length of every state with the paper's model.
-pub const STATE_LEN: usize = FIXED_LEN + 4 + 4 * N_STRING + 4;
-/// Longest serialized state (bytes): every text at [`MAX_STRING_BYTES`] and
-/// a power table of `MAX_TABLE_BYTES`.
-pub const MAX_STATE_LEN: usize = STATE_LEN + N_STRING * MAX_STRING_BYTES + MAX_TABLE_BYTES as usize;
+/// Length of a serialized state with empty texts, no power table and a
+/// forecast without state (bytes): the shortest, and the length of every
+/// persistence or shear state with the paper's model.
+pub const STATE_LEN: usize = FIXED_LEN + 4 + 4 * N_STRING + 4 + 4;
+/// The most numbers a forecast's state holds (`Forecaster::state_len`):
+/// the GP-KF's `[intervals, m (N), P's upper triangle (N(N+1)/2)]` over
+/// every gate, more than the memory's `1 + 2 N`.
+pub const MAX_FORECAST_VALUES: usize = 1 + GATES + GATES * (GATES + 1) / 2;
+/// Longest serialized state (bytes): every text at [`MAX_STRING_BYTES`], a
+/// power table of `MAX_TABLE_BYTES` and the largest forecast state.
+pub const MAX_STATE_LEN: usize =
+    STATE_LEN + N_STRING * MAX_STRING_BYTES + MAX_TABLE_BYTES as usize + 8 * MAX_FORECAST_VALUES;
 
 /// How a field of the state is encoded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -228,6 +237,11 @@ pub(super) fn encode(m: &Model, machine: State, layout: bool) -> (Vec<u8>, Vec<S
         w.f64(|| format!("wind_first[{}]", i + 1), s.wind_first[i]);
         w.bool(|| format!("wind_const[{}]", i + 1), s.wind_const[i]);
     }
+    let forecast = m.cfg.as_ref().map_or_else(Vec::new, |c| c.policy.state_values());
+    w.u32(|| "n_forecast".into(), forecast.len() as u32);
+    for (i, &x) in forecast.iter().enumerate() {
+        w.f64(|| format!("forecast[{i}]"), x);
+    }
     w.u32(|| "n_string".into(), N_STRING as u32);
     for (i, x) in m.strings.iter().enumerate() {
         let name = scalar_name(Store::String, i);
@@ -378,6 +392,14 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
     if r.pos != FIXED_LEN {
         return Err("internal error: state layout and length disagree".into());
     }
+    let n_forecast = r.u32()? as usize;
+    let left = (bytes.len() - r.pos) / 8;
+    if n_forecast > MAX_FORECAST_VALUES || n_forecast > left {
+        return Err(format!(
+            "the forecast's state has {n_forecast} values: above its limit of {MAX_FORECAST_VALUES} or the {left} values left"
+        ));
+    }
+    let forecast = (0..n_forecast).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
     r.count("n_string", N_STRING)?;
     let mut strings = Vec::with_capacity(N_STRING);
     for i in 0..N_STRING {
@@ -407,7 +429,7 @@ pub(super) fn decode(bytes: &[u8]) -> Result<(State, Model), String> {
         }
     };
     let mut model = Model { reals, ints, bools, strings, phase, run, table, cfg: None, resources: None };
-    check(&mut model)?;
+    check(&mut model, &forecast)?;
     Ok((machine, model))
 }
 
@@ -420,8 +442,9 @@ fn within(name: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Result<(), String
 }
 
 /// Checks every restored value and, when running, rebuilds the
-/// configuration through the same path as `fmi2ExitInitializationMode`.
-fn check(m: &mut Model) -> Result<(), String> {
+/// configuration through the same path as `fmi2ExitInitializationMode`
+/// and takes back the forecast's state `forecast` (none before).
+fn check(m: &mut Model, forecast: &[f64]) -> Result<(), String> {
     // Every parameter and input as its setter checks it; every output finite.
     for s in var::scalars() {
         let store = s.spec.ty.store();
@@ -497,6 +520,9 @@ fn check(m: &mut Model) -> Result<(), String> {
                 && m.bools[B_OUT].iter().all(|&b| !b);
             if !outputs_zero {
                 return Err("outputs before initialization must all be 0".into());
+            }
+            if !forecast.is_empty() {
+                return Err(format!("a state before initialization holds {} forecast values (none)", forecast.len()));
             }
             m.cfg = None;
         }
@@ -610,6 +636,7 @@ fn check(m: &mut Model) -> Result<(), String> {
             if m.ints[var::offset(Id::Interval)] as u64 > run.k {
                 return Err(format!("output interval = {} exceeds k = {}", m.ints[var::offset(Id::Interval)], run.k));
             }
+            cfg.policy.restore_state(forecast, run.k)?;
             m.cfg = Some(cfg);
         }
     }

@@ -350,11 +350,12 @@ impl Model {
         self.run.interval_energy = 0.0;
         // The next interval's export limit, sampled at this epoch.
         let cap_kw = self.export_limit()?;
+        let t = usize::try_from(self.run.k).map_err(|_| ModelError(format!("interval {} out of range", self.run.k)))?;
         self.run.k += 1;
         self.run.open = false;
         self.run.cap_kw = cap_kw;
         let policy = &self.cfg.as_ref().expect("configured").policy;
-        let (fc, next) = policy.epoch(a, &readings, kind != ControllerKind::External, cap_kw).map_err(ModelError)?;
+        let (fc, next) = policy.epoch(t, a, &readings, kind != ControllerKind::External, cap_kw).map_err(ModelError)?;
         if fc.len() != n {
             return err(format!("internal error: forecast has {} gates, expected {n}", fc.len()));
         }

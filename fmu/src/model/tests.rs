@@ -140,6 +140,94 @@ fn ramp_converges_as_the_step_shrinks() {
     assert!((e2 - e3).abs() < 1e-2 * e3.abs());
 }
 
+/// Running under the internal EE planner with the GP-KF forecast (METHOD.md
+/// 13.2) and its parameters' start values, a climatology rising with height.
+fn running_gpkf() -> Model {
+    let mut m = Model::new();
+    m.setup_experiment(0.0, Some(20.0 * 1800.0)).unwrap();
+    m.set_integer(vr(Id::Controller, 0), 2).unwrap();
+    m.set_integer(vr(Id::Forecast, 0), 4).unwrap();
+    for i in 0..GATES {
+        m.set_real(vr(Id::Climatology, i), 5.0 + 0.25 * i as f64).unwrap();
+    }
+    m.exit_initialization().unwrap();
+    m
+}
+
+#[test]
+fn a_saved_state_carries_the_gpkf_filter_and_refuses_a_corrupt_one() {
+    let mut a = running_gpkf();
+    drive(&mut a, 600.0, 3);
+    let bytes = a.save(State::StepComplete);
+    // [intervals, m (18), P's upper triangle (18 x 19 / 2)]
+    let values = 1 + GATES + GATES * (GATES + 1) / 2;
+    assert_eq!(bytes.len(), STATE_LEN + 8 * values);
+    let layout = a.state_layout_of(State::StepComplete);
+    let rest_a = drive(&mut a, 600.0, 4);
+    let mut b = Model::new();
+    assert_eq!(b.restore(&bytes).unwrap(), State::StepComplete);
+    assert_eq!(drive(&mut b, 600.0, 4), rest_a);
+    // The same run saves the same bytes (nothing of the process in them).
+    let mut fresh = running_gpkf();
+    drive(&mut fresh, 600.0, 3);
+    assert_eq!(fresh.save(State::StepComplete), bytes, "the same run saves the same bytes");
+    let mut c = Model::new();
+    c.restore(&bytes).unwrap();
+    let field =
+        |name: &str| layout.iter().find(|f| f.name == name).unwrap_or_else(|| panic!("no field {name}")).clone();
+    let diagonal = format!("forecast[{}]", 1 + GATES); // P_00
+    let f64b = |x: f64| x.to_bits().to_le_bytes().to_vec();
+    let cases: Vec<(String, Vec<u8>, &str)> = vec![
+        ("forecast[0]".into(), f64b(2.0), "observed 2 intervals, but 3 are complete"),
+        ("forecast[0]".into(), f64b(2.5), "whole number of intervals"),
+        ("forecast[1]".into(), f64b(f64::NAN), "forecast's state is refused"),
+        ("forecast[4]".into(), f64b(f64::INFINITY), "forecast's state is refused"),
+        (diagonal, f64b(-1.0), "forecast's state is refused"),
+        // (the values then read as what follows them: refused there)
+        ("n_forecast".into(), 0u32.to_le_bytes().to_vec(), "refused"),
+        ("n_forecast".into(), u32::MAX.to_le_bytes().to_vec(), "above its limit of"),
+    ];
+    let outputs = |m: &Model| m.reals.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let before = outputs(&c);
+    for (name, value, needle) in cases {
+        let f = field(&name);
+        let mut bad = bytes.clone();
+        bad[f.offset..f.offset + value.len()].copy_from_slice(&value);
+        state::seal(&mut bad);
+        let e = c.restore(&bad).expect_err(&name).0;
+        assert!(e.starts_with("serialized FMU state refused") && e.contains(needle), "{name}: {e}");
+        assert_eq!(outputs(&c), before, "{name}: the instance changed");
+    }
+    // A persistence state holds no filter: one value more is refused.
+    let mut p = running(1);
+    drive(&mut p, 600.0, 3);
+    let plain = p.save(State::StepComplete);
+    let f = field("n_forecast");
+    let mut bad = plain.clone();
+    bad[f.offset..f.offset + 4].copy_from_slice(&1u32.to_le_bytes());
+    state::seal(&mut bad);
+    assert!(c.restore(&bad).is_err());
+    assert_eq!(drive(&mut c, 600.0, 4), rest_a);
+}
+
+#[test]
+fn bad_fitted_values_are_refused_with_their_limits() {
+    let mut m = Model::new();
+    let e = m.set_real(vr(Id::GpNoise, 0), 0.0).unwrap_err().0;
+    assert!(e.contains("gp_noise = 0 m2/s2 is below its minimum 1e-6 m2/s2"), "{e}");
+    let e = m.set_real(vr(Id::ShearExponent, 0), -3.0).unwrap_err().0;
+    assert!(e.contains("shear_exponent = -3") && e.contains("below its minimum -2"), "{e}");
+    let e = m.set_integer(vr(Id::GpKernel, 0), 0).unwrap_err().0;
+    assert!(e.contains("gp_kernel = 0 is not a Kernel (1 = exponential, 2 = squared_exponential)"), "{e}");
+    let e = m.set_integer(vr(Id::Forecast, 0), 5).unwrap_err().0;
+    assert!(e.contains("forecast = 5 is not a Forecast"), "{e}");
+    // Shear's Sigma_b is the sigma_* parameters: the planner checks them together.
+    m.set_integer(vr(Id::Forecast, 0), 3).unwrap();
+    m.set_real(vr(Id::SigmaHt, 0), 100.0).unwrap();
+    let e = m.exit_initialization().unwrap_err().0;
+    assert!(e.contains("invalid parameter") && e.contains("sigma"), "{e}");
+}
+
 #[test]
 fn save_restore_continues_exactly() {
     let mut a = running(1);

@@ -63,6 +63,14 @@ pub enum Id {
     CurtailedPower,
     ExportLimit,
     CapBlind,
+    Forecast,
+    ShearExponent,
+    Climatology,
+    GpVariance,
+    GpKernel,
+    GpLengthHeight,
+    GpLengthTime,
+    GpNoise,
 }
 
 /// FMI 2.0 causality.
@@ -96,15 +104,25 @@ pub enum EnumType {
     Controller,
     /// Step or ramp motion.
     Motion,
+    /// `planner::forecast::ForecastModel`.
+    Forecast,
+    /// `planner::forecast::gpkf::Kernel`.
+    Kernel,
 }
 
 impl EnumType {
+    /// Every enumeration type, in `TypeDefinitions` order.
+    pub const ALL: [EnumType; 5] =
+        [EnumType::Sensor, EnumType::Controller, EnumType::Motion, EnumType::Forecast, EnumType::Kernel];
+
     /// Type name in `TypeDefinitions`.
     pub fn name(self) -> &'static str {
         match self {
             EnumType::Sensor => controller::SENSORS.name,
             EnumType::Controller => controller::CONTROLLERS.name,
             EnumType::Motion => controller::MOTIONS.name,
+            EnumType::Forecast => controller::FORECASTS.name,
+            EnumType::Kernel => controller::KERNELS.name,
         }
     }
 
@@ -114,6 +132,8 @@ impl EnumType {
             EnumType::Sensor => controller::SENSORS.values(),
             EnumType::Controller => controller::CONTROLLERS.values(),
             EnumType::Motion => controller::MOTIONS.values(),
+            EnumType::Forecast => controller::FORECASTS.values(),
+            EnumType::Kernel => controller::KERNELS.values(),
         }
     }
 }

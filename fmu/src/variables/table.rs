@@ -392,6 +392,72 @@ pub const SPECS: &[Spec] = &[
         max: None,
         initial_deps: &[],
     },
+    // --- the forecasts of METHOD.md 13 and their fitted values (`awe fit`'s
+    // `[fit]` table, named as there), after the rows above so that their
+    // value references stay ---
+    count_param(
+        Id::Forecast,
+        "forecast",
+        Ty::Enum(EnumType::Forecast),
+        "Forecast model of the internal planner and of the forecast outputs (METHOD.md 4, 11.3, 13.1, 13.2); shear and gpkf take their fitted values below (awe fit)",
+        1,
+        controller::FORECASTS.max(),
+    ),
+    Spec {
+        min: Some(limits::SHEAR_EXPONENT.0),
+        max: Some(limits::SHEAR_EXPONENT.1),
+        ..param(
+            Id::ShearExponent,
+            "shear_exponent",
+            None,
+            "Shear forecast (13.1): exponent beta of the power law; its Sigma_b is sigma_hh, sigma_ht, sigma_tt",
+            planner::forecast::shear::DEFAULT_EXPONENT,
+        )
+    },
+    Spec {
+        count: GATES,
+        max: Some(limits::MAX_SPEED_M_S),
+        ..param(
+            Id::Climatology,
+            "climatology",
+            Some("m/s"),
+            "GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates)",
+            0.0,
+        )
+    },
+    Spec {
+        max: Some(limits::MAX_GP_VARIANCE),
+        ..param(Id::GpVariance, "gp_variance", Some("m2/s2"), "GP-KF forecast (13.2): variance q of the residual field", 1.0)
+    },
+    count_param(
+        Id::GpKernel,
+        "gp_kernel",
+        Ty::Enum(EnumType::Kernel),
+        "GP-KF forecast (13.2): covariance over height of the residual field",
+        1,
+        controller::KERNELS.max(),
+    ),
+    Spec {
+        min: Some(limits::GP_LENGTH_HEIGHT_M.0),
+        max: Some(limits::GP_LENGTH_HEIGHT_M.1),
+        ..param(Id::GpLengthHeight, "gp_length_height", Some("m"), "GP-KF forecast (13.2): length l_h over height", 400.0)
+    },
+    Spec {
+        min: Some(limits::GP_LENGTH_TIME.0),
+        max: Some(limits::GP_LENGTH_TIME.1),
+        ..param(
+            Id::GpLengthTime,
+            "gp_length_time",
+            None,
+            "GP-KF forecast (13.2): length l_t in time, in planning intervals (rho = exp(-1 / l_t))",
+            16.0,
+        )
+    },
+    Spec {
+        min: Some(limits::GP_NOISE.0),
+        max: Some(limits::GP_NOISE.1),
+        ..param(Id::GpNoise, "gp_noise", Some("m2/s2"), "GP-KF forecast (13.2): measurement noise r (a variance)", 0.01)
+    },
 ];
 
 #[cfg(test)]
