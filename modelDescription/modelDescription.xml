@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{74298a1e-5006-96d5-8606-5af67ff61959}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{3425ab7d-2067-cff9-30e1-bf966536517d}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -391,147 +391,147 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 84 -->
-    <ScalarVariable name="forecast_mean[1]" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[1]" valueReference="78" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 85 -->
-    <ScalarVariable name="forecast_mean[2]" valueReference="79" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[2]" valueReference="79" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 86 -->
-    <ScalarVariable name="forecast_mean[3]" valueReference="80" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[3]" valueReference="80" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 87 -->
-    <ScalarVariable name="forecast_mean[4]" valueReference="81" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[4]" valueReference="81" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 88 -->
-    <ScalarVariable name="forecast_mean[5]" valueReference="82" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[5]" valueReference="82" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 89 -->
-    <ScalarVariable name="forecast_mean[6]" valueReference="83" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[6]" valueReference="83" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 90 -->
-    <ScalarVariable name="forecast_mean[7]" valueReference="84" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[7]" valueReference="84" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 91 -->
-    <ScalarVariable name="forecast_mean[8]" valueReference="85" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[8]" valueReference="85" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 92 -->
-    <ScalarVariable name="forecast_mean[9]" valueReference="86" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[9]" valueReference="86" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 93 -->
-    <ScalarVariable name="forecast_mean[10]" valueReference="87" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[10]" valueReference="87" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 94 -->
-    <ScalarVariable name="forecast_mean[11]" valueReference="88" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[11]" valueReference="88" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 95 -->
-    <ScalarVariable name="forecast_mean[12]" valueReference="89" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[12]" valueReference="89" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 96 -->
-    <ScalarVariable name="forecast_mean[13]" valueReference="90" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[13]" valueReference="90" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 97 -->
-    <ScalarVariable name="forecast_mean[14]" valueReference="91" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[14]" valueReference="91" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 98 -->
-    <ScalarVariable name="forecast_mean[15]" valueReference="92" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[15]" valueReference="92" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 99 -->
-    <ScalarVariable name="forecast_mean[16]" valueReference="93" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[16]" valueReference="93" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 100 -->
-    <ScalarVariable name="forecast_mean[17]" valueReference="94" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[17]" valueReference="94" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 101 -->
-    <ScalarVariable name="forecast_mean[18]" valueReference="95" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[18]" valueReference="95" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 102 -->
-    <ScalarVariable name="forecast_std[1]" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[1]" valueReference="96" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 103 -->
-    <ScalarVariable name="forecast_std[2]" valueReference="97" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[2]" valueReference="97" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 104 -->
-    <ScalarVariable name="forecast_std[3]" valueReference="98" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[3]" valueReference="98" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 105 -->
-    <ScalarVariable name="forecast_std[4]" valueReference="99" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[4]" valueReference="99" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 106 -->
-    <ScalarVariable name="forecast_std[5]" valueReference="100" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[5]" valueReference="100" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 107 -->
-    <ScalarVariable name="forecast_std[6]" valueReference="101" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[6]" valueReference="101" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 108 -->
-    <ScalarVariable name="forecast_std[7]" valueReference="102" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[7]" valueReference="102" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 109 -->
-    <ScalarVariable name="forecast_std[8]" valueReference="103" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[8]" valueReference="103" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="forecast_std[9]" valueReference="104" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[9]" valueReference="104" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 111 -->
-    <ScalarVariable name="forecast_std[10]" valueReference="105" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[10]" valueReference="105" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 112 -->
-    <ScalarVariable name="forecast_std[11]" valueReference="106" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[11]" valueReference="106" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 113 -->
-    <ScalarVariable name="forecast_std[12]" valueReference="107" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[12]" valueReference="107" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 114 -->
-    <ScalarVariable name="forecast_std[13]" valueReference="108" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[13]" valueReference="108" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 115 -->
-    <ScalarVariable name="forecast_std[14]" valueReference="109" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[14]" valueReference="109" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 116 -->
-    <ScalarVariable name="forecast_std[15]" valueReference="110" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[15]" valueReference="110" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 117 -->
-    <ScalarVariable name="forecast_std[16]" valueReference="111" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[16]" valueReference="111" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 118 -->
-    <ScalarVariable name="forecast_std[17]" valueReference="112" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[17]" valueReference="112" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 119 -->
-    <ScalarVariable name="forecast_std[18]" valueReference="113" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[18]" valueReference="113" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 120 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{515d09a3-cfa2-711b-ba8b-bbd7b6f0e907}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="AweTurbine" instantiationToken="{9bfbfe9c-60ab-3815-a3e6-2254d82dce01}" description="Buoyant airborne wind energy turbine: wind profile at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -98,10 +98,10 @@
     <Float64 name="reading" valueReference="60" description="Sensor reading at gate i: time average of wind[i] over the current interval so far when observed, else 0" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
-    <Float64 name="forecast_mean" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
+    <Float64 name="forecast_mean" valueReference="78" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
-    <Float64 name="forecast_std" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
+    <Float64 name="forecast_std" valueReference="96" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates" causality="output" variability="discrete" initial="calculated" declaredType="Velocity">
       <Dimension start="18"/>
     </Float64>
     <UInt64 name="moves" valueReference="1005" description="Number of intervals started with a nonzero move" causality="output" variability="discrete" initial="calculated"/>

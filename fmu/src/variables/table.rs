@@ -314,7 +314,7 @@ pub const SPECS: &[Spec] = &[
         Discrete,
         Ty::Real,
         Some("m/s"),
-        "Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates",
+        "Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates",
     ),
     out(
         Id::ForecastStd,
@@ -323,7 +323,7 @@ pub const SPECS: &[Spec] = &[
         Discrete,
         Ty::Real,
         Some("m/s"),
-        "Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates",
+        "Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates",
     ),
     out(Id::Moves, "moves", 1, Discrete, Ty::Count, None, "Number of intervals started with a nonzero move"),
     out(Id::Interval, "interval", 1, Discrete, Ty::Count, None, "Index k of the current interval (0 = launch interval)"),

@@ -133,11 +133,46 @@ pub(crate) fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
     assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
     out.push(("running mid-interval under an export limit, cap-blind EE", fmu.state_bytes(c)));
     fmu.free(c);
+    // The GP-KF forecast (METHOD.md 13.2): the state holds its filter
+    // (`forecast[i]`, before the texts) of FILTER_VALUES numbers.
+    let c = fmu.instantiate(&cb);
+    assert_eq!(fmu.set_int(c, vr(Id::Controller, 0), 3), fmi2OK);
+    assert_eq!(fmu.set_int(c, vr(Id::Forecast, 0), 4), fmi2OK);
+    let clim: Vec<u32> = (0..GATES).map(|i| vr(Id::Climatology, i)).collect();
+    let m: Vec<f64> = (0..GATES).map(|i| 4.0 + 0.3 * i as f64).collect();
+    assert_eq!(fmu.set_reals(c, &clim, &m), fmi2OK);
+    fmu.init(c, None);
+    for k in 0..3 {
+        winds(fmu, c, k);
+        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
+    }
+    winds(fmu, c, 3);
+    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
+    out.push(("running mid-interval with the gpkf forecast, internal UCB", fmu.state_bytes(c)));
+    fmu.free(c);
     for (name, b) in &out {
-        let extra = if name.contains("power table") { table.to_str().unwrap().len() + TABLE.len() } else { 0 };
+        let extra = if name.contains("power table") {
+            table.to_str().unwrap().len() + TABLE.len()
+        } else if name.contains("gpkf") {
+            8 * FILTER_VALUES
+        } else {
+            0
+        };
         assert_eq!(b.len(), STATE_LEN + extra, "{name}");
     }
     out
+}
+
+/// The base state with the GP-KF forecast.
+pub(crate) const WITH_FILTER: usize = 8;
+/// Its filter's numbers: `[intervals, m (N), P's upper triangle]` over the
+/// 18 operating gates.
+const FILTER_VALUES: usize = 1 + GATES + GATES * (GATES + 1) / 2;
+
+/// The offset of the forecast's count (`n_forecast`) in every state (a
+/// fixed field), with the filter's numbers after it.
+fn forecast_offset(layout: &[StateField]) -> usize {
+    layout.iter().find(|f| f.name == "n_forecast").expect("the state has the forecast's count").offset
 }
 
 /// The power table of the base state that has one: negative in light wind,
@@ -169,6 +204,9 @@ enum Mutation {
     RandomSealed { seed: u64 },
     /// One field set to `value` (its little-endian bytes) and resealed.
     Field { field: usize, value: u64 },
+    /// `len` bytes at `offset` set to `value`'s first ones and resealed (the
+    /// fields of a base whose layout is not the reference's: the filter).
+    At { offset: usize, len: usize, value: u64 },
     /// The byte `back` bytes before the end set to `value` and resealed
     /// (the texts and the power table at the end of a state).
     Poke { back: usize, value: u8 },
@@ -255,6 +293,25 @@ pub(crate) fn cases(layout: &[StateField], n_bases: usize) -> Vec<Case> {
     for len in [STATE_LEN, STATE_LEN + 4, STATE_LEN + TABLE.len()] {
         v.push(Case { base: WITH_TABLE, m: Mutation::Truncate { len } });
     }
+    // the GP-KF filter's numbers (finite, whole counts, variances >= 0,
+    // the count of observed intervals) and their count, behind a valid
+    // checksum; and flips anywhere in them
+    let at = forecast_offset(layout);
+    assert_eq!(n_bases, WITH_FILTER + 1, "the filter's base is the last");
+    for value in [0, 1, FILTER_VALUES as u64 - 1, FILTER_VALUES as u64 + 1, u32::MAX as u64] {
+        v.push(Case { base: WITH_FILTER, m: Mutation::At { offset: at, len: 4, value } });
+    }
+    for i in 0..FILTER_VALUES {
+        for value in values_for(FieldKind::F64, "forecast").into_iter().chain([0.0f64.to_bits(), 3.5f64.to_bits()]) {
+            if i % 7 == 0 || i < 2 + GATES {
+                v.push(Case { base: WITH_FILTER, m: Mutation::At { offset: at + 4 + 8 * i, len: 8, value } });
+            }
+        }
+    }
+    for _ in 0..40 {
+        let byte = at + rng.below(4 + 8 * FILTER_VALUES);
+        v.push(Case { base: WITH_FILTER, m: Mutation::Flip { byte, bit: rng.below(8) as u8 } });
+    }
     // field-aware: every field of the reference state at every special value;
     // every third field of the other bases
     for base in 0..n_bases {
@@ -312,6 +369,12 @@ pub(crate) fn apply(case: &Case, bases: &[(&str, Vec<u8>)], layout: &[StateField
             let mut b = base.clone();
             let at = b.len() - back;
             b[at] = value;
+            reseal(&mut b);
+            b
+        }
+        Mutation::At { offset, len, value } => {
+            let mut b = base.clone();
+            b[offset..offset + len].copy_from_slice(&value.to_le_bytes()[..len]);
             reseal(&mut b);
             b
         }
