@@ -1,7 +1,7 @@
 """The forecasts of METHOD.md 13 through both FMUs: with `forecast = gpkf`
 (or `shear`) and the values `awe fit` prints as parameters, the internal
-planner flies `awe run --forecast gpkf` (or `shear`) on the default record
-bit for bit, FMI 2.0 and 3.0 alike; a GP-KF filter saved mid-season (get,
+planner flies `awe run --forecast gpkf` (or `shear`; and `memory`, 11.3) on
+the default record bit for bit, FMI 2.0 and 3.0 alike; a GP-KF filter saved mid-season (get,
 set, serialize) continues exactly; bad fitted values are refused with a
 logged message naming the parameter and its limit."""
 
@@ -33,8 +33,10 @@ def fit(awe, forecast):
 def parameters(fitted):
     """The FMU's parameters for the fitted values (named as `awe fit`'s `[fit]`
     table; FMI 2.0 names, the climatology one element per gate)."""
-    f = fitted["fit"]
     sv = {"forecast": FORECAST[fitted["forecast"]]}
+    if fitted["forecast"] == "memory":
+        return sv
+    f = fitted["fit"]
     if fitted["forecast"] == "shear":
         sv.update({k: f[k] for k in ("shear_exponent", "sigma_hh", "sigma_ht", "sigma_tt")})
     else:
@@ -88,12 +90,15 @@ def awe_trajectory(awe, tmp_path, *args):
     ("gpkf", 2, "expected-energy", 2),
     ("gpkf", 1, "probability-of-improvement", 4),
     ("shear", 1, "expected-energy", 2),
+    ("memory", 1, "expected-energy", 2),
 ])
 def test_the_fitted_forecast_flies_awe_run_bit_for_bit(awe, slave, slave3, wind, tmp_path, forecast, sensor,
                                                          objective, controller):
     sensors = {1: "single", 2: "multiple", 3: "remote"}
     t = awe_trajectory(awe, tmp_path, "--sensor", sensors[sensor], "--objective", objective, "--forecast", forecast)
-    sv = {"controller": controller, "sensor": sensor, **parameters(fit(awe, forecast))}
+    # (memory fits nothing: `awe fit` refuses it)
+    fitted = {"forecast": forecast} if forecast == "memory" else fit(awe, forecast)
+    sv = {"controller": controller, "sensor": sensor, **parameters(fitted)}
     r2 = fly(slave("f2"), wind, sv)
     r3 = fly(slave3("f3"), wind, fmi3(sv))
     # FMI 2.0 and 3.0 run the same model: the same bits.

@@ -108,12 +108,7 @@ pub(crate) fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
     assert_eq!(fmu.set_int(c, vr(Id::Controller, 0), 2), fmi2OK);
     fmu.init(c, None);
     std::fs::remove_file(&table).unwrap();
-    for k in 0..3 {
-        winds(fmu, c, k);
-        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
-    }
-    winds(fmu, c, 3);
-    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
+    three_intervals_and_a_third(fmu, c);
     out.push(("running mid-interval with a power table, internal EE", fmu.state_bytes(c)));
     fmu.free(c);
     // Under an export limit (METHOD.md 14), cap-blind: the state holds the
@@ -142,12 +137,7 @@ pub(crate) fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
     let m: Vec<f64> = (0..GATES).map(|i| 4.0 + 0.3 * i as f64).collect();
     assert_eq!(fmu.set_reals(c, &clim, &m), fmi2OK);
     fmu.init(c, None);
-    for k in 0..3 {
-        winds(fmu, c, k);
-        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
-    }
-    winds(fmu, c, 3);
-    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
+    three_intervals_and_a_third(fmu, c);
     out.push(("running mid-interval with the gpkf forecast, internal UCB", fmu.state_bytes(c)));
     fmu.free(c);
     for (name, b) in &out {
@@ -161,6 +151,16 @@ pub(crate) fn base_states(fmu: &Fmu) -> Vec<(&'static str, Vec<u8>)> {
         assert_eq!(b.len(), STATE_LEN + extra, "{name}");
     }
     out
+}
+
+/// Flies three whole intervals from t = 0 and 600 s of the fourth.
+fn three_intervals_and_a_third(fmu: &Fmu, c: C) {
+    for k in 0..3 {
+        winds(fmu, c, k);
+        assert_eq!(fmu.do_step(c, k as f64 * TAU, TAU), fmi2OK);
+    }
+    winds(fmu, c, 3);
+    assert_eq!(fmu.do_step(c, 3.0 * TAU, 600.0), fmi2OK);
 }
 
 /// The base state with the GP-KF forecast.
