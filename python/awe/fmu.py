@@ -208,6 +208,8 @@ def simulate(
     alpha: Optional[float] = None,
     setpoint: Optional[Sequence[float]] = None,
     motion: str = "step",
+    forecast: Optional[str] = None,
+    fitted: Optional[Dict[str, Any]] = None,
 ) -> Any:
     """Runs the package's FMU over a record in fmpy.
 
@@ -237,6 +239,14 @@ def simulate(
         ``awe.run(...).trajectory["altitude_m"]``.
     motion : {"step", "ramp"}
         How the altitude moves between gates.
+    forecast : {"persistence", "memory", "shear", "gpkf"}, optional
+        The FMU's forecast (default: persistence, or the model of
+        `fitted`); shear and gpkf are fitted on the whole record
+        (:func:`awe.fit_forecast`) unless `fitted` gives their values.
+    fitted : dict, optional
+        Fitted values as :func:`awe.fit_forecast` returns them, set as the
+        FMU's parameters of the same names (for shear, its Sigma_b as
+        ``sigma_hh``, ``sigma_ht``, ``sigma_tt``).
 
     Returns
     -------
@@ -297,6 +307,7 @@ def simulate(
     )
     if alpha is not None:
         start["alpha"] = float(alpha)
+    start.update(_forecast_start(kinds, rec, p, forecast, fitted, gates, version))
     if version == 2:
         start.update({f"gate_height[{i + 1}]": float(h) for i, h in enumerate(gates)})
     else:
@@ -334,6 +345,42 @@ def simulate(
     for name, column in OUTPUTS.items():
         frame[column] = rows[name]
     return frame
+
+
+def _forecast_start(
+    kinds: Dict[str, Dict[str, int]],
+    rec: Record,
+    p: Params,
+    forecast: Optional[str],
+    fitted: Optional[Dict[str, Any]],
+    gates: np.ndarray,
+    version: int,
+) -> Dict[str, Any]:
+    """The FMU's forecast parameters: the model, and the fitted values of
+    shear or gpkf (given, checked as :func:`awe.run` checks them, or fitted
+    on `rec` as a run fits them)."""
+    if fitted is not None:
+        # ValueError naming the value and its limit, as awe.run raises it
+        _awe._check_run({"baseline": "omniscient"}, "dp", {"forecast": forecast, "fitted": fitted})
+    model = forecast or (fitted["forecast"] if fitted is not None else "persistence")
+    start: Dict[str, Any] = {"forecast": _item(kinds, "Forecast", "forecast", model)}
+    if model not in ("shear", "gpkf"):
+        return start
+    values = fitted if fitted is not None else _awe.fit_forecast(rec, model, p)
+    f = values["fit"]
+    if model == "shear":
+        start.update({k: float(f[k]) for k in ("shear_exponent", "sigma_hh", "sigma_ht", "sigma_tt")})
+        return start
+    start.update({k: float(f[k]) for k in ("gp_variance", "gp_length_height", "gp_length_time", "gp_noise")})
+    start["gp_kernel"] = _item(kinds, "Kernel", "gp_kernel", f["gp_kernel"])
+    # One value per operating gate; the FMU's gates outside [h_min, h_max] read none.
+    by_height = dict(zip(values["heights_m"], f["climatology"]))
+    climatology = [float(by_height.get(float(h), 0.0)) for h in gates]
+    if version == 2:
+        start.update({f"climatology[{i + 1}]": m for i, m in enumerate(climatology)})
+    else:
+        start["climatology"] = climatology
+    return start
 
 
 def _table_file(p: Params) -> str:

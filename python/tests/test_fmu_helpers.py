@@ -72,6 +72,30 @@ def test_simulate_equals_awe_run_internal_controller(ten_days, version, controll
 
 
 @pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("forecast", ["memory", "shear", "gpkf"])
+def test_simulate_with_a_forecast_equals_awe_run(ten_days, version, forecast):
+    sim = awe.fmu.simulate(ten_days, version=version, sensor="single", controller="ee", forecast=forecast)
+    run = awe.run(ten_days, sensor="single", objective="ee", forecast=forecast, bootstrap=0).trajectory
+    assert np.array_equal(sim["altitude_m"], run["altitude_m"])
+    assert np.array_equal(sim["net_kw"], run["net_kw"])
+    if forecast != "memory":
+        # Given values (fitted on the first 5 days) fly as awe.run flies them.
+        fitted = awe.fit_forecast(ten_days, forecast, train_days=5.0)
+        sim = awe.fmu.simulate(ten_days, version=version, sensor="single", controller="ee", fitted=fitted)
+        run = awe.run(ten_days, sensor="single", objective="ee", fitted=fitted, bootstrap=0).trajectory
+        assert np.array_equal(sim["net_kw"], run["net_kw"])
+
+
+def test_simulate_refuses_bad_fitted_values(ten_days):
+    fitted = awe.fit_forecast(ten_days, "gpkf")
+    fitted["fit"]["gp_length_height"] = 0.0
+    with pytest.raises(ValueError, match=r"`gp_length_height` = 0 must lie within \[0.001, 1e7\]"):
+        awe.fmu.simulate(ten_days, controller="ee", fitted=fitted)
+    with pytest.raises(ValueError, match="forecast"):
+        awe.fmu.simulate(ten_days, controller="ee", forecast="oracle")
+
+
+@pytest.mark.parametrize("version", [2, 3])
 def test_simulate_equals_awe_run_external_setpoint(ten_days, version):
     run = awe.run(ten_days, baseline="omniscient", bootstrap=0).trajectory
     sim = awe.fmu.simulate(ten_days, version=version, controller="external", setpoint=run["altitude_m"])
