@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{1a0bd681-6cf3-07c7-7910-8c695a528b73}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AweTurbine" guid="{3425ab7d-2067-cff9-30e1-bf966536517d}" description="Buoyant airborne wind energy turbine: wind at the range gates in, altitude and power out; external setpoint or internal MPC altitude controller (METHOD.md)" version="0.1.0" author="The awe-altitude contributors" copyright="Copyright (c) 2026 the awe-altitude contributors" license="MIT OR Apache-2.0" generationTool="awe-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AweTurbine" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -34,6 +34,20 @@
       <Enumeration>
         <Item name="step" value="1" description="the altitude jumps to its new gate at the start of the interval"/>
         <Item name="ramp" value="2" description="the altitude moves toward its target at r_max"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Forecast">
+      <Enumeration>
+        <Item name="persistence" value="1" description="section 4: the nearest gate observed in the last interval"/>
+        <Item name="memory" value="2" description="section 11.3: also every gate's last observation before it"/>
+        <Item name="shear" value="3" description="section 13.1: the nearest reading extrapolated by the power law of exponent shear_exponent, with sigma_hh/ht/tt as Sigma_b"/>
+        <Item name="gpkf" value="4" description="section 13.2: a Gaussian process over height around the climatology, filtered in time (the gp_* parameters)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Kernel">
+      <Enumeration>
+        <Item name="exponential" value="1" description="C_ij = q exp(-|h_i - h_j| / l_h)"/>
+        <Item name="squared_exponential" value="2" description="C_ij = q exp(-(h_i - h_j)^2 / (2 l_h^2))"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -377,147 +391,147 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 84 -->
-    <ScalarVariable name="forecast_mean[1]" valueReference="78" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[1]" valueReference="78" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 85 -->
-    <ScalarVariable name="forecast_mean[2]" valueReference="79" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[2]" valueReference="79" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 86 -->
-    <ScalarVariable name="forecast_mean[3]" valueReference="80" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[3]" valueReference="80" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 87 -->
-    <ScalarVariable name="forecast_mean[4]" valueReference="81" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[4]" valueReference="81" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 88 -->
-    <ScalarVariable name="forecast_mean[5]" valueReference="82" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[5]" valueReference="82" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 89 -->
-    <ScalarVariable name="forecast_mean[6]" valueReference="83" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[6]" valueReference="83" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 90 -->
-    <ScalarVariable name="forecast_mean[7]" valueReference="84" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[7]" valueReference="84" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 91 -->
-    <ScalarVariable name="forecast_mean[8]" valueReference="85" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[8]" valueReference="85" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 92 -->
-    <ScalarVariable name="forecast_mean[9]" valueReference="86" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[9]" valueReference="86" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 93 -->
-    <ScalarVariable name="forecast_mean[10]" valueReference="87" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[10]" valueReference="87" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 94 -->
-    <ScalarVariable name="forecast_mean[11]" valueReference="88" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[11]" valueReference="88" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 95 -->
-    <ScalarVariable name="forecast_mean[12]" valueReference="89" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[12]" valueReference="89" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 96 -->
-    <ScalarVariable name="forecast_mean[13]" valueReference="90" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[13]" valueReference="90" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 97 -->
-    <ScalarVariable name="forecast_mean[14]" valueReference="91" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[14]" valueReference="91" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 98 -->
-    <ScalarVariable name="forecast_mean[15]" valueReference="92" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[15]" valueReference="92" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 99 -->
-    <ScalarVariable name="forecast_mean[16]" valueReference="93" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[16]" valueReference="93" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 100 -->
-    <ScalarVariable name="forecast_mean[17]" valueReference="94" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[17]" valueReference="94" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 101 -->
-    <ScalarVariable name="forecast_mean[18]" valueReference="95" description="Persistence forecast mean at gate i for the next interval (lead 1), updated when an interval completes; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_mean[18]" valueReference="95" description="Forecast mean at gate i for the next interval (lead 1) of the forecast model, updated when an interval completes; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 102 -->
-    <ScalarVariable name="forecast_std[1]" valueReference="96" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[1]" valueReference="96" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 1)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 103 -->
-    <ScalarVariable name="forecast_std[2]" valueReference="97" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[2]" valueReference="97" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 2)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 104 -->
-    <ScalarVariable name="forecast_std[3]" valueReference="98" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[3]" valueReference="98" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 3)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 105 -->
-    <ScalarVariable name="forecast_std[4]" valueReference="99" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[4]" valueReference="99" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 4)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 106 -->
-    <ScalarVariable name="forecast_std[5]" valueReference="100" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[5]" valueReference="100" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 5)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 107 -->
-    <ScalarVariable name="forecast_std[6]" valueReference="101" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[6]" valueReference="101" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 6)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 108 -->
-    <ScalarVariable name="forecast_std[7]" valueReference="102" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[7]" valueReference="102" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 7)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 109 -->
-    <ScalarVariable name="forecast_std[8]" valueReference="103" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[8]" valueReference="103" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 8)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 110 -->
-    <ScalarVariable name="forecast_std[9]" valueReference="104" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[9]" valueReference="104" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 9)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 111 -->
-    <ScalarVariable name="forecast_std[10]" valueReference="105" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[10]" valueReference="105" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 10)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 112 -->
-    <ScalarVariable name="forecast_std[11]" valueReference="106" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[11]" valueReference="106" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 11)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 113 -->
-    <ScalarVariable name="forecast_std[12]" valueReference="107" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[12]" valueReference="107" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 12)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 114 -->
-    <ScalarVariable name="forecast_std[13]" valueReference="108" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[13]" valueReference="108" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 13)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 115 -->
-    <ScalarVariable name="forecast_std[14]" valueReference="109" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[14]" valueReference="109" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 14)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 116 -->
-    <ScalarVariable name="forecast_std[15]" valueReference="110" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[15]" valueReference="110" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 15)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 117 -->
-    <ScalarVariable name="forecast_std[16]" valueReference="111" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[16]" valueReference="111" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 16)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 118 -->
-    <ScalarVariable name="forecast_std[17]" valueReference="112" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[17]" valueReference="112" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 17)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 119 -->
-    <ScalarVariable name="forecast_std[18]" valueReference="113" description="Persistence forecast standard deviation at gate i for the next interval (lead 1); 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="forecast_std[18]" valueReference="113" description="Forecast standard deviation at gate i for the next interval (lead 1) of the forecast model; 0 at non-operating gates (gate 18)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 120 -->
@@ -615,6 +629,106 @@
     <!-- 143 -->
     <ScalarVariable name="cap_blind" valueReference="2018" description="Plan as if there were no export limit (METHOD.md section 14's cap-blind controller); the export_limit still curtails the power flown" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 144 -->
+    <ScalarVariable name="forecast" valueReference="1007" description="Forecast model of the internal planner and of the forecast outputs (METHOD.md 4, 11.3, 13.1, 13.2); shear and gpkf take their fitted values below (awe fit)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Forecast" min="1" max="4" start="1"/>
+    </ScalarVariable>
+    <!-- 145 -->
+    <ScalarVariable name="shear_exponent" valueReference="116" description="Shear forecast (13.1): exponent beta of the power law; its Sigma_b is sigma_hh, sigma_ht, sigma_tt" causality="parameter" variability="fixed" initial="exact">
+      <Real min="-2" max="2" start="0.14285714285714285"/>
+    </ScalarVariable>
+    <!-- 146 -->
+    <ScalarVariable name="climatology[1]" valueReference="117" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 147 -->
+    <ScalarVariable name="climatology[2]" valueReference="118" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 148 -->
+    <ScalarVariable name="climatology[3]" valueReference="119" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 149 -->
+    <ScalarVariable name="climatology[4]" valueReference="120" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 150 -->
+    <ScalarVariable name="climatology[5]" valueReference="121" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 151 -->
+    <ScalarVariable name="climatology[6]" valueReference="122" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 6)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 152 -->
+    <ScalarVariable name="climatology[7]" valueReference="123" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 7)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 153 -->
+    <ScalarVariable name="climatology[8]" valueReference="124" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 154 -->
+    <ScalarVariable name="climatology[9]" valueReference="125" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 9)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 155 -->
+    <ScalarVariable name="climatology[10]" valueReference="126" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 10)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 156 -->
+    <ScalarVariable name="climatology[11]" valueReference="127" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 11)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 157 -->
+    <ScalarVariable name="climatology[12]" valueReference="128" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 12)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 158 -->
+    <ScalarVariable name="climatology[13]" valueReference="129" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 13)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 159 -->
+    <ScalarVariable name="climatology[14]" valueReference="130" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 14)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 160 -->
+    <ScalarVariable name="climatology[15]" valueReference="131" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 15)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 161 -->
+    <ScalarVariable name="climatology[16]" valueReference="132" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 16)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 162 -->
+    <ScalarVariable name="climatology[17]" valueReference="133" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 17)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 163 -->
+    <ScalarVariable name="climatology[18]" valueReference="134" description="GP-KF forecast (13.2): climatology M_i at gate i (read at the operating gates) (gate 18)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="120" start="0"/>
+    </ScalarVariable>
+    <!-- 164 -->
+    <ScalarVariable name="gp_variance" valueReference="135" description="GP-KF forecast (13.2): variance q of the residual field" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2/s2" min="0" max="14400" start="1"/>
+    </ScalarVariable>
+    <!-- 165 -->
+    <ScalarVariable name="gp_kernel" valueReference="1008" description="GP-KF forecast (13.2): covariance over height of the residual field" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Kernel" min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- 166 -->
+    <ScalarVariable name="gp_length_height" valueReference="136" description="GP-KF forecast (13.2): length l_h over height" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.001" max="10000000" start="400"/>
+    </ScalarVariable>
+    <!-- 167 -->
+    <ScalarVariable name="gp_length_time" valueReference="137" description="GP-KF forecast (13.2): length l_t in time, in planning intervals (rho = exp(-1 / l_t))" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.01" max="1000000" start="16"/>
+    </ScalarVariable>
+    <!-- 168 -->
+    <ScalarVariable name="gp_noise" valueReference="138" description="GP-KF forecast (13.2): measurement noise r (a variance)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2/s2" min="1e-6" max="14400" start="0.01"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

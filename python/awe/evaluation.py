@@ -34,9 +34,53 @@ def _cap(export_limit: ExportLimit) -> Any:
     return tolist() if callable(tolist) and not isinstance(export_limit, (str, bytes)) else export_limit
 
 
-def _evaluation(train_days: Optional[float], sigma: Optional[str], forecast: str, bootstrap: int) -> Dict[str, Any]:
+def _evaluation(
+    train_days: Optional[float],
+    sigma: Optional[str],
+    forecast: Optional[str],
+    bootstrap: int,
+    fitted: Optional[Dict[str, Any]] = None,
+) -> Dict[str, Any]:
     """The evaluation options as the extension takes them: one dict."""
-    return {"train_days": train_days, "sigma": sigma, "forecast": forecast, "bootstrap": bootstrap}
+    return {"train_days": train_days, "sigma": sigma, "forecast": forecast, "bootstrap": bootstrap, "fitted": fitted}
+
+
+def fit_forecast(
+    record: Union[Record, str, None] = None,
+    forecast: str = "gpkf",
+    params: Union[Params, Dict[str, Any], None] = None,
+    train_days: Optional[float] = None,
+    sigma: Optional[str] = None,
+) -> Dict[str, Any]:
+    """A forecast's values fitted on a record (METHOD.md 13), as ``awe fit --json``.
+
+    Parameters
+    ----------
+    record : Record, str or None
+        The record, a path to read, or None for the embedded default season.
+    forecast : {"shear", "gpkf"}
+        The model to fit.
+    params : Params or dict, optional
+        Parameters.
+    train_days : float, optional
+        Fit on the first D days only (the training part of a run with `train_days`).
+    sigma : {"full", "train", "online"}, optional
+        Chooses the fitting data as the runs do (the whole record under
+        ``full``, the training part otherwise).
+
+    Returns
+    -------
+    dict
+        The fitted values: ``forecast``, what the fit reports (intervals,
+        pairs or heights_m, grid, ...) and ``fit``, the values a run
+        (``fitted=``) or the FMU's parameters take.
+
+    Raises
+    ------
+    ValueError
+        For a bad option, or a record on which the model cannot be fitted.
+    """
+    return _awe.fit_forecast(_record(record), forecast, params, train_days, sigma)
 
 
 def estimate_sigma(record: Union[Record, str, None] = None, params: Union[Params, Dict[str, Any], None] = None) -> Any:
@@ -68,8 +112,9 @@ def run(
     params: Union[Params, Dict[str, Any], None] = None,
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
+    fitted: Optional[Dict[str, Any]] = None,
     export_limit: ExportLimit = None,
     cap_blind: bool = False,
 ) -> RunResult:
@@ -96,8 +141,13 @@ def run(
         Train/test split: the first D days train, the rest is evaluated.
     sigma : {"full", "train", "online"}, optional
         Which Sigma the forecast uses.
-    forecast : {"persistence", "memory"}
-        The forecast.
+    forecast : {"persistence", "memory", "shear", "gpkf"}, optional
+        The forecast (METHOD.md 4, 11.3, 13.1, 13.2; default: persistence,
+        or the model of `fitted`). Shear and gpkf are fitted on the record
+        (the training part with `train_days`) unless `fitted` gives their values.
+    fitted : dict, optional
+        Fitted values of the shear or gpkf forecast, as
+        :func:`fit_forecast` returns them (``awe run --fitted FILE``).
     bootstrap : int
         Paired day-block bootstrap resamples for the 95 % interval (0 = off).
     export_limit : float, str, path or sequence of float, optional
@@ -130,7 +180,7 @@ def run(
     RecordError
         When a record path cannot be read.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     out = _awe.run(
         _record(record), sensor, objective, alpha, baseline, planner, params, evaluation,
         export_limit=_cap(export_limit), cap_blind=cap_blind,
@@ -146,9 +196,10 @@ def study(
     planner: str = "dp",
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
     threads: int = 3,
+    fitted: Optional[Dict[str, Any]] = None,
     export_limit: ExportLimit = None,
 ) -> StudyResult:
     """The study of METHOD.md section 8, as ``awe study``.
@@ -163,7 +214,7 @@ def study(
         UCB alpha sweep ``start:stop:step`` (inclusive).
     planner : str
         Horizon solver.
-    train_days, sigma, forecast, bootstrap
+    train_days, sigma, forecast, bootstrap, fitted
         The evaluation, as for :func:`run`.
     threads : int
         Threads of computation, 1 to 16 (1 runs the three sensors' runs one
@@ -189,7 +240,7 @@ def study(
     ValueError
         For a bad option or parameter.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     return StudyResult(
         _awe.study(_record(record), params, alphas, planner, evaluation, threads, export_limit=_cap(export_limit))
     )
@@ -204,8 +255,9 @@ def compare(
     planners: Union[str, list, None] = None,
     train_days: Optional[float] = None,
     sigma: Optional[str] = None,
-    forecast: str = "persistence",
+    forecast: Optional[str] = None,
     bootstrap: int = 2000,
+    fitted: Optional[Dict[str, Any]] = None,
     export_limit: ExportLimit = None,
     cap_blind: bool = False,
 ) -> CompareResult:
@@ -225,7 +277,7 @@ def compare(
         UCB quantile level.
     planners : str or list of str, optional
         Planners (``"dp,flow,continuous"`` by default).
-    train_days, sigma, forecast, bootstrap
+    train_days, sigma, forecast, bootstrap, fitted
         The evaluation, as for :func:`run`.
     export_limit, cap_blind
         The export limit and the cap-blind planning, as for :func:`run`.
@@ -241,7 +293,7 @@ def compare(
     ValueError
         For a bad option or parameter.
     """
-    evaluation = _evaluation(train_days, sigma, forecast, bootstrap)
+    evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
     return CompareResult(
         _awe.compare(
             _record(record), params, sensor, objective, alpha, planners, evaluation,
