@@ -28,6 +28,19 @@ pub struct CapArgs {
     pub export_limit_file: Option<PathBuf>,
 }
 
+/// The export limit options of the commands whose controllers may plan
+/// cap-blind (`run`, `compare`; the study flies both ways).
+#[derive(Debug, Clone, Args, Default)]
+pub struct PlanCapArgs {
+    /// The limit itself.
+    #[command(flatten)]
+    pub limit: CapArgs,
+    /// Under an export limit, plan as if there were none (the cap-blind
+    /// controller of METHOD.md 14), the cap still curtailing what is flown.
+    #[arg(long, requires = "export")]
+    pub cap_blind: bool,
+}
+
 impl CapArgs {
     /// The export limit over `record`, checked (none without an option).
     pub fn limit(&self, record: &Record) -> Result<ExportLimit, RunError> {

@@ -6,7 +6,7 @@
 //! library and the output modules of this crate.
 
 use crate::args::{check_finite, check_finite_text, format_time, CliError, EvalArgs, Loaded, ParamArgs, RecordArgs};
-use crate::cap::CapArgs;
+use crate::cap::{CapArgs, PlanCapArgs};
 use crate::files::ReportError;
 use crate::{compare as compare_out, scale as scale_out, study as study_out};
 use clap::{CommandFactory, Parser, Subcommand};
@@ -99,11 +99,7 @@ enum Command {
         #[command(flatten)]
         eval: EvalArgs,
         #[command(flatten)]
-        cap: CapArgs,
-        /// Under an export limit, plan as if there were none (the cap-blind
-        /// controller of METHOD.md 14), the cap still curtailing what is flown.
-        #[arg(long, requires = "export")]
-        cap_blind: bool,
+        cap: PlanCapArgs,
     },
     /// DP against the convex planners over one season: power, agreement, objective gap, solve time.
     Compare {
@@ -133,11 +129,7 @@ enum Command {
         #[command(flatten)]
         eval: EvalArgs,
         #[command(flatten)]
-        cap: CapArgs,
-        /// Under an export limit, plan as if there were none (the cap-blind
-        /// controller of METHOD.md 14), the cap still curtailing what is flown.
-        #[arg(long, requires = "export")]
-        cap_blind: bool,
+        cap: PlanCapArgs,
     },
     /// Per-epoch solve time of each planner as the gates get finer and the horizon longer.
     Scale {
@@ -510,7 +502,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             say.note(&format!("study wall time: {:.2} s", report.wall_time_s));
             Ok(())
         }
-        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval, cap, cap_blind } => {
+        Command::Run { record, params, sensor, objective, alpha, baseline, trajectory, eval, cap } => {
             let p = params_of(&params)?;
             let eval = evaluation_of(&eval)?;
             let rec = load(&record, &p)?.record;
@@ -522,7 +514,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                     planner: params.planner,
                 },
             };
-            let setup = eval.prepare(&rec, &p)?.with_export_limit(cap.limit(&rec)?, cap_blind)?;
+            let setup = eval.prepare(&rec, &p)?.with_export_limit(cap.limit.limit(&rec)?, cap.cap_blind)?;
             if let Some(line) = crate::fit::summary(&setup.fitted) {
                 say.note(&line);
             }
@@ -579,7 +571,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             }
             Ok(())
         }
-        Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval, cap, cap_blind } => {
+        Command::Compare { record, params, out, json, sensor, objective, alpha, planners, eval, cap } => {
             let p = params_for_all_planners(&params)?;
             let eval = evaluation_of(&eval)?;
             let rec = load(&record, &p)?.record;
@@ -588,7 +580,7 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                 sensors: sensor.map_or(Sensor::ALL.to_vec(), |s| vec![s]),
                 planners,
             };
-            let report = compare::compare_capped(&rec, &p, &options, &eval, &cap.limit(&rec)?, cap_blind)?;
+            let report = compare::compare_capped(&rec, &p, &options, &eval, &cap.limit.limit(&rec)?, cap.cap_blind)?;
             let table = compare_out::table(&report);
             finite("compare report", &report)?;
             finite_text("compare table", &table)?;

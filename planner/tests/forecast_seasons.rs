@@ -10,22 +10,13 @@ use planner::evaluation::{Evaluation, SigmaMode};
 use planner::forecast::gpkf::{GpGrid, StateError};
 use planner::forecast::shear::shear_sums;
 use planner::forecast::{fit, Fitted, ForecastKind, ForecastModel, Forecaster, Model, RunState};
-use planner::record::{default_record, Record, Wind};
+use planner::record::{default_record, Wind};
 use planner::sim::{self, PlanCache, Policy};
 use planner::solve::PlannerKind;
 use planner::{Objective, Params, Sensor};
 
-/// Intervals `from..to` of `r`.
-fn slice(r: &Record, from: usize, to: usize) -> Record {
-    let g = r.gates();
-    Record {
-        times_s: r.times_s[from..to].to_vec(),
-        heights_m: r.heights_m.clone(),
-        speeds: r.speeds[from * g..to * g].to_vec(),
-        interval_s: r.interval_s,
-        source: format!("{} [{from}..{to})", r.source),
-    }
-}
+mod common;
+use common::slice;
 
 /// The gates of one run replayed by hand over `test` (the evaluated part),
 /// one epoch at a time through `Policy::epoch_from`: before each epoch the
