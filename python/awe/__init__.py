@@ -22,7 +22,7 @@ from ._awe import Params, Record, RecordError
 from ._version import __version__
 from .evaluation import compare, estimate_sigma, fit_forecast, run, study
 from .records import read_record
-from .results import TRAJECTORY_COLUMNS, CompareResult, RunResult, StudyResult, trajectory_frame
+from .results import TRAJECTORY_COLUMNS, CompareResult, ForecastStudyResult, RunResult, StudyResult, trajectory_frame
 
 # Defined in awe.evaluation, named as the package's own (help(), pickles).
 for _f in (estimate_sigma, fit_forecast, run, study, compare):
@@ -42,6 +42,7 @@ __all__ = [
     "sweep",
     "RunResult",
     "StudyResult",
+    "ForecastStudyResult",
     "CompareResult",
 ]
 

@@ -129,6 +129,7 @@ def study(
     evaluation: Optional[Evaluation] = None,
     threads: Optional[int] = None,
     export_limit: Union[float, str, List[float], None] = None,
+    forecasts: Union[str, List[str], None] = None,
 ) -> Dict[str, Any]: ...
 def compare(
     record: Optional[Record],

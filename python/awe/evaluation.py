@@ -13,7 +13,7 @@ from typing import Any, Dict, Optional, Sequence, Union
 from . import _awe
 from ._awe import Params, Record
 from .records import read_record
-from .results import CompareResult, RunResult, StudyResult, trajectory_frame
+from .results import CompareResult, ForecastStudyResult, RunResult, StudyResult, trajectory_frame
 
 
 def _record(record: Any) -> Any:
@@ -201,7 +201,8 @@ def study(
     threads: int = 3,
     fitted: Optional[Dict[str, Any]] = None,
     export_limit: ExportLimit = None,
-) -> StudyResult:
+    forecasts: Union[str, Sequence[str], None] = None,
+) -> Union[StudyResult, ForecastStudyResult]:
     """The study of METHOD.md section 8, as ``awe study``.
 
     Parameters
@@ -225,15 +226,23 @@ def study(
         Export limit, as for :func:`run`: every run flies under it, and the
         nine scenarios run cap-aware and cap-blind (``awe study
         --export-limit``).
+    forecasts : str or list of str, optional
+        A study of several forecasts (METHOD.md 13.4, ``awe study
+        --forecasts``): among ``persistence``, ``shear`` and ``gpkf``, each
+        once (``"persistence,shear,gpkf"`` or a list); not beside an export
+        limit.
 
     Returns
     -------
-    StudyResult
+    StudyResult or ForecastStudyResult
         The content of ``study.json`` as a dict (record, params, planner,
         evaluation, sigma, baselines, scenarios, ucb_sweep, findings,
         wall_time_s), with ``scenarios``, ``baselines``, ``ucb_sweep`` and
         ``findings`` as DataFrames (intervals as ``ci_lo``/``ci_hi``),
-        ``report`` (the plain dict), ``to_json()`` and an HTML summary.
+        ``report`` (the plain dict), ``to_json()`` and an HTML summary. With
+        `forecasts`: a :class:`ForecastStudyResult` (the comparison, the
+        findings and the skill table as DataFrames, each model's study as a
+        :class:`StudyResult`).
 
     Raises
     ------
@@ -241,9 +250,11 @@ def study(
         For a bad option or parameter.
     """
     evaluation = _evaluation(train_days, sigma, forecast, bootstrap, fitted)
-    return StudyResult(
-        _awe.study(_record(record), params, alphas, planner, evaluation, threads, export_limit=_cap(export_limit))
-    )
+    out = _awe.study(
+        _record(record), params, alphas, planner, evaluation, threads, export_limit=_cap(export_limit),
+        forecasts=forecasts,
+    )  # fmt: skip
+    return ForecastStudyResult(out) if forecasts is not None else StudyResult(out)
 
 
 def compare(

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import html
 import json
-from typing import Any, Dict, Iterable, Mapping, Optional, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple
 
 __all__ = ["RunResult", "StudyResult", "CompareResult", "table", "TRAJECTORY_COLUMNS"]
 
@@ -173,6 +173,65 @@ class StudyResult(_Report):
 
     def __repr__(self) -> str:
         return f"StudyResult({_record_line(self)}; {len(self['scenarios'])} scenarios, {len(self['findings'])} findings)"
+
+
+class ForecastStudyResult(_Report):
+    """The study of several forecasts of :func:`awe.study` with
+    ``forecasts=`` (METHOD.md 13.4): the dict ``awe study --forecasts``
+    writes to ``study.json``, with its tables.
+
+    Attributes
+    ----------
+    comparison : pandas.DataFrame
+        Per sensor and forecast, the best strategy: sensor, forecast,
+        strategy, mean_power_kw, ci_lo, ci_hi.
+    findings : pandas.DataFrame
+        The two claims beyond the paper, as :attr:`StudyResult.findings`.
+    skill : pandas.DataFrame
+        Forecast skill (13.3) per scenario and lead: forecast, sensor,
+        objective, alpha, lead, scored, rmse, crps (m/s; NaN where no
+        forecast of that lead was scored).
+    studies : list of StudyResult
+        Each model's study, in the order of ``forecasts``.
+    fitted : dict
+        Forecast name -> its fitted values (None for persistence).
+    """
+
+    _shown = (
+        ("Findings", "findings", ("claim", "verdict", "basis", "measured")),
+        ("Comparison", "comparison", None),
+    )
+
+    @property
+    def comparison(self) -> Any:
+        return table({"sensor": c["sensor"], **m} for c in self["comparison"] for m in c["models"])
+
+    @property
+    def findings(self) -> Any:
+        return table(self["findings"])
+
+    @property
+    def skill(self) -> Any:
+        rows = []
+        for scenario in self["skill"]:
+            head = {k: v for k, v in scenario.items() if k != "leads"}
+            for lead in scenario["leads"]:
+                rows.append({**head, **lead, "rmse": _number(lead["rmse"]), "crps": _number(lead["crps"])})
+        return table(rows)
+
+    @property
+    def studies(self) -> List["StudyResult"]:
+        return [StudyResult(s) for s in self["studies"]]
+
+    @property
+    def fitted(self) -> Dict[str, Optional[Dict[str, Any]]]:
+        return {m: (s.get("evaluation") or {}).get("fitted") for m, s in zip(self["forecasts"], self["studies"])}
+
+    def _heading(self) -> str:
+        return f"awe study --forecasts {','.join(self['forecasts'])}; {_record_line(self['studies'][0])}"
+
+    def __repr__(self) -> str:
+        return f"ForecastStudyResult({', '.join(self['forecasts'])}; {len(self['comparison'])} sensors)"
 
 
 class CompareResult(_Report):

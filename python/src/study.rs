@@ -3,22 +3,25 @@
 
 use crate::cap::cap_option;
 use crate::compute::compute;
-use crate::convert::to_python;
+use crate::convert::{shown, to_python};
 use crate::errors::value_err;
 use crate::options::{evaluation_of, option_count, planner_of};
 use crate::params::params_of;
 use crate::records::record_of;
 use planner::evaluation::Evaluation;
+use planner::forecast::ForecastModel;
 use planner::solve::PlannerKind;
 use planner::{study, Sensor};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// The study (what `awe study` writes to `study.json`), as a dict.
+/// The study (what `awe study` writes to `study.json`), as a dict; with
+/// `forecasts` (names, or one comma-separated string), the study of several
+/// forecasts (METHOD.md 13.4) as `awe study --forecasts` writes it.
 #[pyfunction]
 #[pyo3(name = "study", signature = (record=None, params=None, alphas="0.50:0.99:0.01", planner="dp", evaluation=None,
-                    threads=None, export_limit=None))]
+                    threads=None, export_limit=None, forecasts=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn py_study<'py>(
     py: Python<'py>,
@@ -29,9 +32,11 @@ pub(crate) fn py_study<'py>(
     evaluation: Option<&Bound<'py, PyDict>>,
     threads: Option<&Bound<'_, PyAny>>,
     export_limit: Option<&Bound<'py, PyAny>>,
+    forecasts: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_of(params)?;
     let cap = cap_option(export_limit, false)?;
+    let forecasts = forecasts.filter(|f| !f.is_none()).map(forecasts_of).transpose()?;
     let (eval, planner, alphas) = study_options(alphas, planner, evaluation)?;
     let threads = match threads.filter(|t| !t.is_none()) {
         None => Sensor::ALL.len() as i128,
@@ -46,9 +51,32 @@ pub(crate) fn py_study<'py>(
     let (rec, sha) = record_of(py, record)?;
     let limit = cap.limit(&rec)?;
     let execution = study::Execution { threads: threads as usize, tick: &|| {} };
+    if let Some(models) = forecasts {
+        if !limit.is_none() {
+            return Err(PyValueError::new_err(
+                "option `forecasts`: expected no export limit beside it (study the forecasts, or the export limit, \
+                 one at a time)",
+            ));
+        }
+        let report = compute(py, || study::run_forecasts(&rec, sha, &p, &alphas, planner, &eval, &models, &execution))?
+            .map_err(value_err)?;
+        return to_python(py, &report);
+    }
     let report = compute(py, || study::run_capped(&rec, sha, &p, &alphas, planner, &eval, &limit, &execution))?
         .map_err(value_err)?;
     to_python(py, &report)
+}
+
+/// The forecast models of a study of several forecasts: names, or one
+/// comma-separated string (`"persistence,shear,gpkf"`).
+fn forecasts_of(v: &Bound<'_, PyAny>) -> PyResult<Vec<ForecastModel>> {
+    let names: Vec<String> = match v.extract::<String>() {
+        Ok(s) => s.split(',').map(|n| n.trim().to_string()).collect(),
+        Err(_) => v.extract().map_err(|_| {
+            PyTypeError::new_err(format!("option `forecasts` = {}: expected names of forecasts", shown(v)))
+        })?,
+    };
+    names.iter().map(|n| n.parse::<ForecastModel>().map_err(value_err)).collect()
 }
 
 /// Checks the options of `study` without a record (the sweep's spec check):

@@ -646,3 +646,46 @@ def test_fit_forecast_refuses_what_fits_nothing():
         awe.fit_forecast(forecast="shear", sigma="online")  # online needs train_days
     with pytest.raises(TypeError, match="fitted"):
         awe.run(sensor="single", objective="ee", fitted=object(), bootstrap=0)
+
+
+def without_wall_time(x):
+    """A report with every `wall_time_s` dropped (the one field that differs between two runs)."""
+    if isinstance(x, dict):
+        return {k: without_wall_time(v) for k, v in x.items() if k != "wall_time_s"}
+    if isinstance(x, list):
+        return [without_wall_time(v) for v in x]
+    return x
+
+
+def test_a_study_of_several_forecasts_equals_the_cli_and_its_tables_hold_its_numbers(tmp_path):
+    # The same study through the extension and through `awe study
+    # --forecasts --json`; its persistence part is the plain study's.
+    kwargs = dict(alphas="0.6:0.8:0.2", bootstrap=200, threads=1)
+    res = awe.study(forecasts="persistence,shear,gpkf", **kwargs)
+    assert isinstance(res, awe.ForecastStudyResult)
+    args = ["--alphas", "0.6:0.8:0.2", "--bootstrap", "200", "--threads", "1", "--out", str(tmp_path / "out")]
+    printed = json.loads(cli("study", "--forecasts", "persistence,shear,gpkf", "--json", *args))
+    assert without_wall_time(res.report) == without_wall_time(printed)
+    plain = awe.study(**kwargs)
+    assert without_wall_time(res.studies[0].report) == without_wall_time(plain.report)
+    assert awe.study(forecasts=["persistence", "shear", "gpkf"], **kwargs).report["comparison"] == res["comparison"]
+    comparison = res.comparison
+    assert len(comparison) == 3 * 3 and set(comparison["forecast"]) == {"persistence", "shear", "gpkf"}
+    for c in res["comparison"]:
+        for m in c["models"]:
+            row = comparison[(comparison["sensor"] == c["sensor"]) & (comparison["forecast"] == m["forecast"])]
+            assert row["mean_power_kw"].item() == m["mean_power_kw"] and row["ci_lo"].item() == m["ci95"][0]
+    skill = res.skill
+    assert len(skill) == sum(len(s["leads"]) for s in res["skill"]) and {"rmse", "crps", "lead"} <= set(skill.columns)
+    assert list(res.findings["verdict"]) == [f["verdict"] for f in res["findings"]]
+    assert res.fitted["persistence"] is None and res.fitted["gpkf"] == awe.fit_forecast(forecast="gpkf")
+    for bad, message in [
+        ("persistence,oracle", "unknown forecast `oracle`"),
+        ("persistence,persistence", "forecasts"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            awe.study(forecasts=bad, **kwargs)
+    with pytest.raises(ValueError, match="option `forecasts`: expected no export limit beside it"):
+        awe.study(forecasts="persistence,gpkf", export_limit=40, **kwargs)
+    with pytest.raises(TypeError, match="option `forecasts` = 3: expected names of forecasts"):
+        awe.study(forecasts=3, **kwargs)
