@@ -388,6 +388,11 @@ mod tests {
         let manifest =
             String::from_utf8_lossy(&s.iter().find(|(n, _)| n == "sources/Cargo.toml").unwrap().1).into_owned();
         assert!(manifest.contains(r#"members = ["planner", "fmu"]"#) && manifest.contains("[workspace.package]"));
-        assert!(!names.iter().any(|n| n.starts_with("sources/cli/") || n.contains("/tests/")));
+        // The crates' integration tests stay out; unit tests are part of
+        // `src/` (a module's tests beside it, `model/tests/*.rs` too), so
+        // that the sources build with `cargo test` as they do here.
+        let integration = |n: &&str| n.starts_with("sources/planner/tests/") || n.starts_with("sources/fmu/tests/");
+        assert!(!names.iter().any(|n| n.starts_with("sources/cli/") || integration(n)));
+        assert!(names.contains(&"sources/fmu/src/model/tests/export_limit.rs"));
     }
 }
