@@ -81,6 +81,19 @@ fn step_results_do_not_depend_on_the_communication_step() {
     }
 }
 
+/// The season simulator's DP controller of the FMU's sensor value `sensor`.
+fn dp_policy(
+    params: &Params,
+    grid: &Grid,
+    sigma: planner::forecast::Sigma,
+    sensor: i32,
+    objective: planner::objective::Objective,
+) -> planner::sim::Policy {
+    let s = controller::sensor_from_fmi(sensor).unwrap();
+    planner::sim::Policy::new(params.clone(), grid.clone(), sigma, s, objective, planner::solve::PlannerKind::Dp)
+        .unwrap()
+}
+
 /// The internal controller flies exactly the season simulator's gates.
 /// The season of 40 intervals of [`wind_row`] the season simulator flies
 /// against the FMU: its wind, parameters, gate heights, grid and Sigma.
@@ -104,16 +117,8 @@ fn internal_controller_matches_the_season_simulator() {
         (1, 3, Objective::Ucb { alpha: 0.6 }),
         (3, 4, Objective::ProbabilityOfImprovement),
     ] {
-        let s = controller::sensor_from_fmi(sensor).unwrap();
-        let policy = planner::sim::Policy::new(
-            params.clone(),
-            grid.clone(),
-            sigma,
-            s,
-            objective,
-            planner::solve::PlannerKind::Dp,
-        )
-        .unwrap();
+        let policy = dp_policy(&params, &grid, sigma, sensor, objective);
+        let s = policy.sensor();
         let want = planner::sim::simulate(&policy, &wind).unwrap();
         let mut m = Model::new();
         m.setup_experiment(0.0, None).unwrap();

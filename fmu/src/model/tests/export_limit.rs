@@ -32,17 +32,8 @@ fn an_export_limit_series_matches_the_season_simulator_aware_and_blind() {
         (1, 3, Objective::Ucb { alpha: 0.6 }, false),
         (3, 4, Objective::ProbabilityOfImprovement, false),
     ] {
-        let s = controller::sensor_from_fmi(sensor).unwrap();
-        let policy = planner::sim::Policy::new(
-            params.clone(),
-            grid.clone(),
-            sigma,
-            s,
-            objective,
-            planner::solve::PlannerKind::Dp,
-        )
-        .unwrap()
-        .with_export_limit(limit.clone(), blind);
+        let policy = dp_policy(&params, &grid, sigma, sensor, objective).with_export_limit(limit.clone(), blind);
+        let s = policy.sensor();
         let want = planner::sim::simulate(&policy, &wind).unwrap();
         let curtailed = want.curtailed.as_ref().expect("a capped trajectory has its curtailed power");
         let mut m = Model::new();
