@@ -1,7 +1,7 @@
 //! What a controller keeps from epoch to epoch so as to plan faster with
 //! the same decisions ([`PlanCache`]).
 
-use crate::forecast::SampleCache;
+use crate::forecast::{SampleCache, Source};
 use crate::objective::MeanCache;
 use std::cell::RefCell;
 
@@ -18,6 +18,10 @@ pub const SAMPLE_CACHE_MAX: usize = 1 << 20;
 pub struct PlanCache {
     pub(super) samples: SampleCache,
     pub(super) means: RefCell<MeanCache>,
+    /// The last epoch's forecast sources, kept for their capacity: a
+    /// stateful model's sources are written into it, so that an epoch
+    /// allocates none (METHOD.md 13.2's filter, in the FMU's loop).
+    pub(super) sources: Vec<Source>,
     max: usize,
 }
 

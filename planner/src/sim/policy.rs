@@ -6,7 +6,7 @@
 use super::cache::PlanCache;
 use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Fitted, Forecast, ForecastKind, Forecaster, Model, Observation, RunState, Sigma, Source};
+use crate::forecast::{Fitted, Forecast, ForecastKind, Forecaster, Model, Observation, RunState, Sigma};
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, Objective, StageRewards};
 use crate::plant::capped_power;
@@ -222,9 +222,10 @@ impl Policy {
         let cap = if self.cap_blind { f64::INFINITY } else { cap };
         let t0 = Instant::now();
         cache.bound();
-        let mut sources: Vec<Source> = Vec::new();
+        let mut sources = std::mem::take(&mut cache.sources);
         self.forecaster.sources_into(state, a_t, readings, sigma, &mut sources);
         let forecast = self.forecaster.forecast_from(&sources, &mut cache.samples);
+        cache.sources = sources;
         let ev = Evaluator::new(&self.params, &self.grid, &forecast).with_means(&cache.means).with_cap(cap);
         let forecast_s = t0.elapsed().as_secs_f64();
         let (rewards, solution, times) = self.plan(&ev, a_t, readings[a_t])?;
