@@ -308,8 +308,14 @@ fn study_of_forecasts(
     let epochs = eval.prepare(&loaded.record, p)?.test.intervals().saturating_sub(1);
     let bar = say.progress(3 * epochs * forecasts.len(), "study");
     let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-    let report =
-        study::run_forecasts(&loaded.record, loaded.sha256.clone(), p, alphas, planner, eval, forecasts, &execution)?;
+    let report = study::run_forecasts(
+        &study::StudyInput::new(&loaded.record, p, alphas)
+            .with_sha256(loaded.sha256.clone())
+            .with_planner(planner)
+            .with_evaluation(eval.clone()),
+        forecasts,
+        &execution,
+    )?;
     bar.finish_and_clear();
     let table = crate::forecasts::table(&report);
     finite("study report", &report)?;
@@ -476,14 +482,12 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             let ways = if limit.is_none() { 1 } else { 2 };
             let bar = say.progress(ways * 3 * epochs, "study");
             let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-            let report = study::run_capped(
-                &loaded.record,
-                loaded.sha256.clone(),
-                &p,
-                &alphas,
-                params.planner,
-                &eval,
-                &limit,
+            let report = study::run(
+                &study::StudyInput::new(&loaded.record, &p, &alphas)
+                    .with_sha256(loaded.sha256.clone())
+                    .with_planner(params.planner)
+                    .with_evaluation(eval.clone())
+                    .with_export_limit(limit.clone()),
                 &execution,
             )?;
             bar.finish_and_clear();

@@ -5,7 +5,6 @@
 //! Regenerate with `UPDATE_GOLDEN=1 cargo test -p awe-cli --test golden`.
 
 use planner::record::{default_record, Record};
-use planner::solve::PlannerKind;
 use planner::{study, Params};
 
 fn first_days(days: usize) -> Record {
@@ -21,7 +20,7 @@ fn first_days(days: usize) -> Record {
 fn golden_study() -> study::StudyReport {
     let rec = first_days(10);
     let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-    study::run(&rec, String::new(), &Params::default(), &alphas, PlannerKind::Dp, &Default::default()).unwrap()
+    study::run(&study::StudyInput::new(&rec, &Params::default(), &alphas), &Default::default()).unwrap()
 }
 
 /// Numbers equal to 1e-9 relative (the same tolerance as the CSV: the

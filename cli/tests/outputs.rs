@@ -9,7 +9,6 @@ use awe_cli::figures::{self, Timeline};
 use awe_cli::study::{self as out, Extras};
 use awe_cli::verdicts::{unit, FindingView, Verdict};
 use planner::evaluation::Evaluation;
-use planner::solve::PlannerKind;
 use planner::study::{self, StudyReport};
 use planner::Params;
 use std::process::Command;
@@ -25,13 +24,10 @@ fn report(split: bool) -> &'static (StudyReport, Extras) {
         let loaded = RecordArgs { record: None, fill: false, resample: None }.load(None).unwrap();
         let eval = Evaluation { bootstrap: 200, train_days: split.then_some(14.0), ..Evaluation::default() };
         let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-        let r = study::run_evaluated(
-            &loaded.record,
-            loaded.sha256.clone(),
-            &Params::default(),
-            &alphas,
-            PlannerKind::Dp,
-            &eval,
+        let r = study::run(
+            &study::StudyInput::new(&loaded.record, &Params::default(), &alphas)
+                .with_sha256(loaded.sha256.clone())
+                .with_evaluation(eval.clone()),
             &Default::default(),
         )
         .unwrap();

@@ -3,7 +3,6 @@
 //! and the CLI writes what the README promises.
 
 use planner::record::default_record;
-use planner::solve::PlannerKind;
 use planner::{study, Params};
 use std::process::Command;
 
@@ -11,8 +10,11 @@ use std::process::Command;
 fn study_on_default_record_is_bounded_by_omniscient_and_reports_every_field() {
     let rec = default_record();
     let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-    let report =
-        study::run(&rec, "sha".into(), &Params::default(), &alphas, PlannerKind::Dp, &Default::default()).unwrap();
+    let report = study::run(
+        &study::StudyInput::new(&rec, &Params::default(), &alphas).with_sha256("sha".into()),
+        &Default::default(),
+    )
+    .unwrap();
     assert_eq!(report.scenarios.len(), 9);
     assert_eq!(report.ucb_sweep.len(), 3 * alphas.len());
     let omni = report.baselines.omniscient.metrics.mean_power_kw;

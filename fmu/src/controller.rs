@@ -8,7 +8,7 @@
 
 use planner::forecast::gpkf::{GpFit, GpFitReport, Kernel};
 use planner::forecast::shear::{ShearFit, ShearFitReport};
-use planner::forecast::{Fitted, ForecastModel, RunState, Sigma};
+use planner::forecast::{Fitted, ForecastModel, Forecaster, RunState, Sigma};
 use planner::objective::Objective;
 use planner::sim::PlanCache;
 use planner::solve::PlannerKind;
@@ -270,17 +270,12 @@ impl Controller {
             ControllerKind::ProbabilityOfImprovement => Objective::ProbabilityOfImprovement,
         };
         let sigma = Sigma { hh: s.sigma[0], ht: s.sigma[1], tt: s.sigma[2] };
-        let policy = planner::sim::Policy::fitted(
-            s.params.clone(),
-            s.grid.clone(),
-            sigma,
-            s.sensor,
-            objective,
-            PlannerKind::Dp,
-            s.fitted,
-        )
-        .map_err(|e| format!("invalid parameter: {e}"))?
-        .with_export_limit(planner::cap::ExportLimit::None, s.cap_blind);
+        let invalid = |e: planner::ConfigError| format!("invalid parameter: {e}");
+        let policy =
+            planner::sim::Policy::new(s.params.clone(), s.grid.clone(), sigma, s.sensor, objective, PlannerKind::Dp)
+                .map_err(invalid)?;
+        let forecaster = Forecaster::new(s.params, s.grid.heights_m(), sigma, s.sensor, s.fitted).map_err(invalid)?;
+        let policy = policy.with_forecaster(forecaster).with_export_limit(planner::cap::ExportLimit::None, s.cap_blind);
         let state = RefCell::new(policy.start());
         Ok(Controller { policy, cache: RefCell::new(PlanCache::new(SAMPLE_CACHE_MAX)), state, model: s.fitted.model() })
     }

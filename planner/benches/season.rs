@@ -184,7 +184,7 @@ fn whole_study(c: &mut Criterion) {
     for threads in [3, 1] {
         let execution = study::Execution { threads, tick: &|| {} };
         g.bench_function(format!("default_threads_{threads}"), |b| {
-            b.iter(|| study::run(&rec, String::new(), &params, &alphas, PlannerKind::Dp, &execution).unwrap())
+            b.iter(|| study::run(&study::StudyInput::new(&rec, &params, &alphas), &execution).unwrap())
         });
     }
     g.finish();

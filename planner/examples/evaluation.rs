@@ -44,8 +44,11 @@ fn main() {
     let sharing_only = args.iter().any(|a| a == "--sharing-only");
     for (name, eval) in configs.iter().filter(|_| !sharing_only) {
         let t0 = Instant::now();
-        let r = study::run_evaluated(&rec, String::new(), &params, &alphas, PlannerKind::Dp, eval, &Default::default())
-            .unwrap();
+        let r = study::run(
+            &study::StudyInput::new(&rec, &params, &alphas).with_evaluation(eval.clone()),
+            &Default::default(),
+        )
+        .unwrap();
         let wall = t0.elapsed().as_secs_f64();
         println!("\n== {name}: {wall:.2} s  evaluation {}", serde_json::to_string(&r.evaluation).unwrap());
         println!("sigma {:?}", r.sigma);

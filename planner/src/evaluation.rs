@@ -17,7 +17,7 @@ use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
 use crate::forecast::gpkf::GpGrid;
 use crate::forecast::shear::shear_sums;
-use crate::forecast::{fit, Fitted, ForecastModel, Sigma, SigmaSums};
+use crate::forecast::{fit, Fitted, ForecastModel, Forecaster, Sigma, SigmaSums};
 use crate::grid::Grid;
 use crate::limits;
 use crate::names::NameError;
@@ -428,16 +428,9 @@ impl Setup {
     /// against its work bound ([`Setup::check_season_work`]).
     pub fn policy(&self, sensor: Sensor, objective: Objective, planner: PlannerKind) -> Result<Policy, ConfigError> {
         self.check_season_work(planner)?;
-        Ok(Policy::fitted(
-            self.params.clone(),
-            self.grid.clone(),
-            self.sigma,
-            sensor,
-            objective,
-            planner,
-            &self.fitted,
-        )?
-        .with_export_limit(self.test_limit(), self.cap_blind))
+        let policy = Policy::new(self.params.clone(), self.grid.clone(), self.sigma, sensor, objective, planner)?;
+        let forecaster = Forecaster::new(&self.params, self.grid.heights_m(), self.sigma, sensor, &self.fitted)?;
+        Ok(policy.with_forecaster(forecaster).with_export_limit(self.test_limit(), self.cap_blind))
     }
 
     /// Refuses a season of `planner` over the evaluated part beyond

@@ -24,8 +24,11 @@ fn alphas() -> Vec<f64> {
 }
 
 fn study_of(rec: &Record, eval: &Evaluation) -> StudyReport {
-    study::run_evaluated(rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, eval, &Default::default())
-        .unwrap()
+    study::run(
+        &study::StudyInput::new(rec, &Params::default(), &alphas()).with_evaluation(eval.clone()),
+        &Default::default(),
+    )
+    .unwrap()
 }
 
 fn operating(rec: &Record) -> (Grid, Wind) {
@@ -378,8 +381,7 @@ fn study_reports_intervals_everywhere_and_the_defaults_change_no_number() {
     let rec = slice(&default_record(), 0, 10 * 48);
     let with = study_of(&rec, &Evaluation::default());
     let without = study_of(&rec, &Evaluation { bootstrap: 0, ..Evaluation::default() });
-    let legacy =
-        study::run(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &Default::default()).unwrap();
+    let legacy = study::run(&study::StudyInput::new(&rec, &Params::default(), &alphas()), &Default::default()).unwrap();
     assert_eq!(numbers(&with), numbers(&without));
     assert_eq!(numbers(&with), numbers(&legacy));
     let json = serde_json::to_value(&with).unwrap();
@@ -420,13 +422,8 @@ fn the_study_does_not_depend_on_its_threads_and_counts_every_epoch() {
             ticks.fetch_add(1, Ordering::Relaxed);
         };
         let execution = study::Execution { threads, tick: &tick };
-        let r = study::run_evaluated(
-            &rec,
-            String::new(),
-            &Params::default(),
-            &alphas(),
-            PlannerKind::Dp,
-            &eval,
+        let r = study::run(
+            &study::StudyInput::new(&rec, &Params::default(), &alphas()).with_evaluation(eval.clone()),
             &execution,
         )
         .unwrap();
@@ -446,10 +443,12 @@ fn the_study_does_not_depend_on_its_threads_and_counts_every_epoch() {
     }
     for threads in [0, planner::sim::MAX_THREADS + 1] {
         let bad = study::Execution { threads, tick: &|| {} };
-        let err =
-            study::run_evaluated(&rec, String::new(), &Params::default(), &alphas(), PlannerKind::Dp, &eval, &bad)
-                .unwrap_err()
-                .to_string();
+        let err = study::run(
+            &study::StudyInput::new(&rec, &Params::default(), &alphas()).with_evaluation(eval.clone()),
+            &bad,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(err.contains(&format!("`threads` = {threads}")) && err.contains("1 to 16"), "{err}");
     }
 }
@@ -496,13 +495,8 @@ fn single_runs_and_compare_use_the_evaluation() {
     assert_eq!(one.trajectory.gates.len(), 14 * 48 - 96);
     assert!(one.ci95.is_some() && one.metrics.ratio.unwrap() <= 1.0 + 1e-12);
     assert_eq!(one.evaluation.bootstrap.ci95_reason, None);
-    let report = planner::study::run_evaluated(
-        &rec,
-        String::new(),
-        &params,
-        &[0.5],
-        PlannerKind::Dp,
-        &eval,
+    let report = planner::study::run(
+        &planner::study::StudyInput::new(&rec, &params, &[0.5]).with_evaluation(eval.clone()),
         &Default::default(),
     )
     .unwrap();

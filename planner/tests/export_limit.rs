@@ -262,7 +262,11 @@ fn a_capped_study_compares_cap_aware_with_cap_blind() {
     let eval = Evaluation { bootstrap: 200, ..Evaluation::default() };
     let run = |limit: &ExportLimit| {
         let p = Params::default();
-        study::run_capped(&rec, String::new(), &p, &alphas, PlannerKind::Dp, &eval, limit, &Default::default()).unwrap()
+        study::run(
+            &study::StudyInput::new(&rec, &p, &alphas).with_evaluation(eval.clone()).with_export_limit(limit.clone()),
+            &Default::default(),
+        )
+        .unwrap()
     };
     let r = run(&ExportLimit::Constant(35.0));
     assert_eq!(r.cap_comparison.len(), 3);
@@ -331,4 +335,17 @@ fn the_convex_planners_plan_with_the_capped_power() {
     })
     .unwrap();
     assert_eq!(epochs, 149);
+}
+
+#[test]
+fn a_study_of_several_forecasts_refuses_an_export_limit_before_any_run() {
+    let rec = slice(&default_record(), 0, 2 * 48);
+    let (p, alphas) = (Params::default(), [0.5]);
+    let input = study::StudyInput::new(&rec, &p, &alphas).with_export_limit(ExportLimit::Constant(40.0));
+    let forecasts = [planner::forecast::ForecastModel::Persistence];
+    let err = study::run_forecasts(&input, &forecasts, &Default::default()).unwrap_err().to_string();
+    assert!(err.contains("`export_limit`") && err.contains("one at a time"), "{err}");
+    // Without the cap the same input runs.
+    let input = study::StudyInput { limit: ExportLimit::None, ..input };
+    assert_eq!(study::run_forecasts(&input, &forecasts, &Default::default()).unwrap().studies.len(), 1);
 }

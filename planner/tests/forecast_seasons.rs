@@ -248,9 +248,11 @@ fn a_gpkf_study_does_not_depend_on_its_threads() {
     let eval = Evaluation { forecast: ForecastModel::Gpkf, bootstrap: 0, ..Evaluation::default() };
     let study = |threads| {
         let execution = planner::study::Execution { threads, tick: &|| {} };
-        let r =
-            planner::study::run_evaluated(&rec, String::new(), &params, &alphas, PlannerKind::Dp, &eval, &execution)
-                .unwrap();
+        let r = planner::study::run(
+            &planner::study::StudyInput::new(&rec, &params, &alphas).with_evaluation(eval.clone()),
+            &execution,
+        )
+        .unwrap();
         serde_json::to_value((&r.scenarios, &r.ucb_sweep, &r.evaluation)).unwrap()
     };
     let one = study(1);

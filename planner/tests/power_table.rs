@@ -7,7 +7,6 @@ use planner::config::limits::MAX_TABLE_SPEEDS;
 use planner::plant::{power, power_parts};
 use planner::power::{PowerModel, PowerTable};
 use planner::record::default_record;
-use planner::solve::PlannerKind;
 use planner::{study, Params};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
@@ -79,7 +78,7 @@ fn sampled_paper_table_reproduces_the_study() {
     let paper = Params::default();
     let table = with_table(&paper, sampled_paper_table(&paper));
     let alphas = study::parse_alphas("0.50:0.99:0.07").unwrap();
-    let run = |p: &Params| study::run(&rec, String::new(), p, &alphas, PlannerKind::Dp, &Default::default()).unwrap();
+    let run = |p: &Params| study::run(&study::StudyInput::new(&rec, p, &alphas), &Default::default()).unwrap();
     let (a, b) = (run(&paper), run(&table));
     let bound = interpolation_bound(&paper);
     let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() <= bound, "{what}: paper {x}, table {y}");

@@ -11,7 +11,6 @@
 
 use planner::evaluation::{self, Evaluation, Subject};
 use planner::record::default_record;
-use planner::solve::PlannerKind;
 use planner::study::{self, Basis, Finding, StudyReport, Verdict};
 use planner::{Params, Record};
 
@@ -25,7 +24,8 @@ fn first_intervals(k: usize) -> Record {
 fn study_of(rec: &Record, params: &Params, alphas: &str, bootstrap: usize) -> StudyReport {
     let eval = Evaluation { bootstrap, ..Evaluation::default() };
     let alphas = study::parse_alphas(alphas).unwrap();
-    study::run_evaluated(rec, String::new(), params, &alphas, PlannerKind::Dp, &eval, &Default::default()).unwrap()
+    study::run(&study::StudyInput::new(rec, params, &alphas).with_evaluation(eval.clone()), &Default::default())
+        .unwrap()
 }
 
 /// The band's bounds as numbers: unbounded ends become infinities; `alpha*`

@@ -58,12 +58,30 @@ pub(crate) fn py_study<'py>(
                  one at a time)",
             ));
         }
-        let report = compute(py, || study::run_forecasts(&rec, sha, &p, &alphas, planner, &eval, &models, &execution))?
-            .map_err(value_err)?;
+        let report = compute(py, || {
+            study::run_forecasts(
+                &study::StudyInput::new(&rec, &p, &alphas)
+                    .with_sha256(sha)
+                    .with_planner(planner)
+                    .with_evaluation(eval.clone()),
+                &models,
+                &execution,
+            )
+        })?
+        .map_err(value_err)?;
         return to_python(py, &report);
     }
-    let report = compute(py, || study::run_capped(&rec, sha, &p, &alphas, planner, &eval, &limit, &execution))?
-        .map_err(value_err)?;
+    let report = compute(py, || {
+        study::run(
+            &study::StudyInput::new(&rec, &p, &alphas)
+                .with_sha256(sha)
+                .with_planner(planner)
+                .with_evaluation(eval.clone())
+                .with_export_limit(limit.clone()),
+            &execution,
+        )
+    })?
+    .map_err(value_err)?;
     to_python(py, &report)
 }
 

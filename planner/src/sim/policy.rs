@@ -6,7 +6,7 @@
 use super::cache::PlanCache;
 use crate::cap::ExportLimit;
 use crate::config::{ConfigError, Params};
-use crate::forecast::{Fitted, Forecast, ForecastKind, Forecaster, Model, Observation, RunState, Sigma};
+use crate::forecast::{Forecast, ForecastKind, Forecaster, Model, Observation, Persistence, RunState, Sigma};
 use crate::grid::Grid;
 use crate::objective::{ucb_rank, Evaluator, Objective, StageRewards};
 use crate::plant::capped_power;
@@ -38,7 +38,8 @@ pub struct Policy {
 
 impl Policy {
     /// Builds a controller with section 4's persistence forecast; checks
-    /// the parameters and the objective.
+    /// the parameters and the objective. [`Policy::with_forecaster`] gives
+    /// it another model.
     pub fn new(
         params: Params,
         grid: Grid,
@@ -47,26 +48,16 @@ impl Policy {
         objective: Objective,
         planner: PlannerKind,
     ) -> Result<Policy, ConfigError> {
-        Policy::fitted(params, grid, sigma, sensor, objective, planner, &Fitted::Persistence)
-    }
-
-    /// Builds a controller whose forecast is `fitted`'s model
-    /// ([`Forecaster::new`]: persistence and memory with `sigma`, shear
-    /// and GP-KF with their fitted values, checked against the limits);
-    /// checks the parameters and the objective.
-    pub fn fitted(
-        params: Params,
-        grid: Grid,
-        sigma: Sigma,
-        sensor: Sensor,
-        objective: Objective,
-        planner: PlannerKind,
-        fitted: &Fitted,
-    ) -> Result<Policy, ConfigError> {
         params.validate()?;
         objective.validate()?;
-        let forecaster = Forecaster::new(&params, grid.heights_m(), sigma, sensor, fitted)?;
+        let forecaster = Forecaster::Persistence(Persistence::new(&params, sigma, sensor));
         Ok(Policy { params, grid, forecaster, objective, planner, export_limit: ExportLimit::None, cap_blind: false })
+    }
+
+    /// The same controller with `forecaster` (made by [`Forecaster::new`]
+    /// for these parameters and gates), whose sensor it then flies with.
+    pub fn with_forecaster(self, forecaster: Forecaster) -> Policy {
+        Policy { forecaster, ..self }
     }
 
     /// The same controller with section 4's forecast or 11.3's memory-aware

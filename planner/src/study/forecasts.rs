@@ -5,15 +5,12 @@
 //! beyond the paper, and the forecast skill of 13.3 for every scenario.
 
 use super::findings::{argmax, judge, Band, Finding, Verdict};
-use super::{study_runs, Execution, Runs, StudyReport, EE, PI, UCB0};
+use super::{study_runs, Execution, Runs, StudyInput, StudyReport, EE, PI, UCB0};
 use crate::bootstrap::interval95;
-use crate::cap::ExportLimit;
-use crate::config::Params;
 use crate::evaluation::Evaluation;
 use crate::forecast::skill::{LeadSkill, SkillTally};
 use crate::forecast::ForecastModel;
 use crate::objective::Objective;
-use crate::record::Record;
 use crate::report::RunError;
 use crate::sensor::Sensor;
 use crate::sim;
@@ -106,20 +103,14 @@ fn resampled_best(runs: &Runs, j: usize) -> Option<Vec<f64>> {
 }
 
 /// The study of METHOD.md 13.4 over `forecasts` (persistence, shear,
-/// gpkf; each once), each under `evaluation` with its model: see
-/// [`ForecastStudy`].
-// `run_evaluated`'s arguments and the models.
-#[allow(clippy::too_many_arguments)]
+/// gpkf; each once), each under `input`'s evaluation with its model: see
+/// [`ForecastStudy`]. An export limit does not combine with it.
 pub fn run_forecasts(
-    record: &Record,
-    sha256: String,
-    params: &Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    evaluation: &Evaluation,
+    input: &StudyInput,
     forecasts: &[ForecastModel],
     execution: &Execution,
 ) -> Result<ForecastStudy, RunError> {
+    let StudyInput { alphas, planner, ref evaluation, .. } = *input;
     let started = std::time::Instant::now();
     let listed =
         |m: &ForecastModel| matches!(m, ForecastModel::Persistence | ForecastModel::Shear | ForecastModel::Gpkf);
@@ -131,12 +122,19 @@ pub fn run_forecasts(
             expected: "one or more of persistence, shear and gpkf, each once (memory does not combine with them)",
         });
     }
+    if !input.limit.is_none() {
+        return Err(RunError::Option {
+            name: "export_limit",
+            value: "a cap".into(),
+            expected:
+                "no export limit beside several forecasts (study the forecasts, or the export limit, one at a time)",
+        });
+    }
     let mut studies = Vec::new();
     let mut runs = Vec::new();
     for &forecast in forecasts {
-        let eval = Evaluation { forecast, fitted_given: None, ..evaluation.clone() };
-        let (report, r) =
-            study_runs(record, sha256.clone(), params, alphas, planner, &eval, &ExportLimit::None, execution)?;
+        let evaluation = Evaluation { forecast, fitted_given: None, ..evaluation.clone() };
+        let (report, r) = study_runs(&StudyInput { evaluation, ..input.clone() }, execution)?;
         studies.push(report);
         runs.push(r);
     }

@@ -217,33 +217,62 @@ impl Default for Execution<'_> {
     }
 }
 
-/// Runs the study: every sensor with EE, PI and the UCB sweep in lockstep
-/// (sensors in parallel as `execution` allows), plus the baselines;
-/// sections 1-10 (with the default bootstrap's intervals): [`run_evaluated`]
-/// with `Evaluation::default()`.
-pub fn run(
-    record: &Record,
-    sha256: String,
-    params: &Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    execution: &Execution,
-) -> Result<StudyReport, RunError> {
-    run_evaluated(record, sha256, params, alphas, planner, &Evaluation::default(), execution)
+/// What a study is of: the record and its identity, the model, the UCB
+/// alphas, the planner, the evaluation options (METHOD.md 11 and 13) and
+/// the export limit (METHOD.md 14, over the whole record). Every study
+/// entry point ([`run`], [`run_forecasts`]) takes one.
+#[derive(Debug, Clone)]
+pub struct StudyInput<'a> {
+    /// The wind record.
+    pub record: &'a Record,
+    /// SHA-256 of the record file's bytes, hex (reported, not checked).
+    pub sha256: String,
+    /// The model's parameters.
+    pub params: &'a Params,
+    /// The UCB sweep's alphas (at least one).
+    pub alphas: &'a [f64],
+    /// The horizon solver.
+    pub planner: PlannerKind,
+    /// The evaluation options; `Evaluation::default()` is sections 1-10.
+    pub evaluation: Evaluation,
+    /// The export limit; [`ExportLimit::None`] by default.
+    pub limit: ExportLimit,
 }
 
-/// Runs the study under `evaluation` without an export limit:
-/// [`run_capped`] with [`ExportLimit::None`].
-pub fn run_evaluated(
-    record: &Record,
-    sha256: String,
-    params: &Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    evaluation: &Evaluation,
-    execution: &Execution,
-) -> Result<StudyReport, RunError> {
-    run_capped(record, sha256, params, alphas, planner, evaluation, &ExportLimit::None, execution)
+impl<'a> StudyInput<'a> {
+    /// The study of sections 1-10 of `record` under `params` with `alphas`:
+    /// the DP planner, the default evaluation, no export limit, no SHA-256.
+    pub fn new(record: &'a Record, params: &'a Params, alphas: &'a [f64]) -> Self {
+        StudyInput {
+            record,
+            sha256: String::new(),
+            params,
+            alphas,
+            planner: PlannerKind::Dp,
+            evaluation: Evaluation::default(),
+            limit: ExportLimit::None,
+        }
+    }
+
+    /// The same study, reporting `sha256` as the record's.
+    pub fn with_sha256(self, sha256: String) -> Self {
+        StudyInput { sha256, ..self }
+    }
+
+    /// The same study, planned by `planner`.
+    pub fn with_planner(self, planner: PlannerKind) -> Self {
+        StudyInput { planner, ..self }
+    }
+
+    /// The same study under `evaluation`.
+    pub fn with_evaluation(self, evaluation: Evaluation) -> Self {
+        StudyInput { evaluation, ..self }
+    }
+
+    /// The same study under the export limit `limit`.
+    pub fn with_export_limit(self, limit: ExportLimit) -> Self {
+        StudyInput { limit, ..self }
+    }
 }
 
 /// The runs of one sensor, in order: EE, PI, then UCB at every alpha.
@@ -251,24 +280,15 @@ const EE: usize = 0;
 const PI: usize = 1;
 const UCB0: usize = 2;
 
-/// Runs the study under `evaluation` (METHOD.md section 11): the runs and
-/// baselines over the evaluated part, the bootstrap intervals of every
-/// mean power and finding. Under an export limit (METHOD.md 14, `limit`
-/// over the whole record) every run and baseline flies under the cap, and
-/// the nine scenarios run twice, cap-aware and cap-blind, for the
-/// comparison of their best strategies per sensor ([`CapComparison`]).
-#[allow(clippy::too_many_arguments)]
-pub fn run_capped(
-    record: &Record,
-    sha256: String,
-    params: &Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    evaluation: &Evaluation,
-    limit: &ExportLimit,
-    execution: &Execution,
-) -> Result<StudyReport, RunError> {
-    Ok(study_runs(record, sha256, params, alphas, planner, evaluation, limit, execution)?.0)
+/// Runs the study of `input` (METHOD.md sections 8, 11 and 14): every
+/// sensor with EE, PI and the UCB sweep in lockstep (sensors in parallel as
+/// `execution` allows), the baselines over the evaluated part, and the
+/// bootstrap intervals of every mean power and finding. Under an export
+/// limit every run and baseline flies under the cap, and the nine
+/// scenarios run twice, cap-aware and cap-blind, for the comparison of
+/// their best strategies per sensor ([`CapComparison`]).
+pub fn run(input: &StudyInput, execution: &Execution) -> Result<StudyReport, RunError> {
+    Ok(study_runs(input, execution)?.0)
 }
 
 /// What a study keeps of its runs beyond its report, for a study of
@@ -281,18 +301,9 @@ pub(crate) struct Runs {
     pub(crate) setup: Setup,
 }
 
-/// [`run_capped`] with what it keeps of its runs.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn study_runs(
-    record: &Record,
-    sha256: String,
-    params: &Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    evaluation: &Evaluation,
-    limit: &ExportLimit,
-    execution: &Execution,
-) -> Result<(StudyReport, Runs), RunError> {
+/// [`run`] with what it keeps of its runs.
+pub(crate) fn study_runs(input: &StudyInput, execution: &Execution) -> Result<(StudyReport, Runs), RunError> {
+    let StudyInput { record, ref sha256, params, alphas, planner, ref evaluation, ref limit } = *input;
     let started = std::time::Instant::now();
     if alphas.is_empty() {
         return Err(RunError::Option { name: "alphas", value: String::new(), expected: "at least one alpha" });
@@ -450,7 +461,7 @@ pub(crate) fn study_runs(
     let report = StudyReport {
         record: RecordInfo {
             path: record.source.clone(),
-            sha256,
+            sha256: sha256.clone(),
             intervals: record.intervals(),
             gates_m: grid.heights_m().to_vec(),
         },
