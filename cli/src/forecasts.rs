@@ -16,10 +16,8 @@ use std::path::{Path, PathBuf};
 pub fn table(r: &ForecastStudy) -> String {
     let mut s = String::new();
     for st in &r.studies {
+        // Each study's table says what its forecast used (fitted values or Sigma).
         let _ = writeln!(s, "=== forecast {} ===", st.evaluation.forecast.name());
-        if let Some(line) = st.evaluation.fitted.as_ref().and_then(crate::fit::summary) {
-            let _ = writeln!(s, "{line}");
-        }
         s.push_str(&crate::study::table(st));
         s.push('\n');
     }

@@ -224,7 +224,14 @@ pub fn study_with(r: &StudyReport, extras: &Extras, figures: &[(&str, String)], 
     let mut rows = vec![("planner".to_string(), r.planner.name().to_string())];
     leaves("", &json["evaluation"], &mut rows);
     let sg = r.sigma;
-    rows.push(("sigma (hh, ht, tt)".to_string(), format!("{:.4}, {:.4}, {:.4}", sg[0][0], sg[0][1], sg[1][1])));
+    // Shear and GP-KF use their fitted values (listed above), not Sigma.
+    let label = match r.evaluation.fitted.as_ref().and_then(crate::fit::summary) {
+        None => "sigma (hh, ht, tt)".to_string(),
+        Some(_) => {
+            format!("sigma (hh, ht, tt) of METHOD.md 4, unused by the {} forecast", r.evaluation.forecast.name())
+        }
+    };
+    rows.push((label, format!("{:.4}, {:.4}, {:.4}", sg[0][0], sg[0][1], sg[1][1])));
     definitions(&mut s, &rows);
 
     s.push_str("<h2 id=scenarios>Scenarios</h2>\n<div class=wrap><table>\n");

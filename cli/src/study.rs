@@ -4,6 +4,8 @@
 use crate::figures;
 use crate::files::{create_dir, write_file, ReportError};
 pub use crate::report::{baselines, Extras};
+use planner::evaluation::SigmaMode;
+use planner::forecast::Fitted;
 use planner::sim::Metrics;
 use planner::study::StudyReport;
 use std::fmt::Write as _;
@@ -26,7 +28,7 @@ pub fn table(r: &StudyReport) -> String {
         Some(why) => format!("no 95 % intervals ({why}): verdicts by the point value"),
     };
     let _ = writeln!(s, "evaluation: {split}; sigma {}; forecast {}; {boot}", e.sigma.name(), e.forecast.name());
-    let _ = writeln!(s, "sigma: hh {:.4}  ht {:.4}  tt {:.4}", r.sigma[0][0], r.sigma[0][1], r.sigma[1][1]);
+    let _ = writeln!(s, "{}", forecast_used(r));
     let _ = writeln!(
         s,
         "\n{:<10} {:<28} {:>6} {:>9} {:>17} {:>8} {:>8} {:>8} {:>7} {:>8} {:>6}",
@@ -86,6 +88,22 @@ pub fn table(r: &StudyReport) -> String {
     }
     s.push_str(&crate::cap::table(r));
     s
+}
+
+/// What the runs' forecast used: section 4's `Sigma` for persistence and
+/// memory; a fitted model's values for shear and GP-KF, which do not use
+/// it (METHOD.md 13; `study.json` keeps `sigma` all the same).
+fn forecast_used(r: &StudyReport) -> String {
+    let e = &r.evaluation;
+    match e.fitted.as_ref().and_then(crate::fit::summary) {
+        None => format!("sigma: hh {:.4}  ht {:.4}  tt {:.4}", r.sigma[0][0], r.sigma[0][1], r.sigma[1][1]),
+        // Under online Sigma only 13.1's Sigma_b runs online (11.2); the
+        // line's Sigma_b is the training part's.
+        Some(line) if e.sigma == SigmaMode::Online && matches!(e.fitted, Some(Fitted::Shear(_))) => {
+            format!("{line}; the runs take this beta and estimate Sigma_b online (METHOD.md 11.2)")
+        }
+        Some(line) => line,
+    }
 }
 
 /// `value V [lo, hi]` of a finding or a part (four decimals).

@@ -168,6 +168,89 @@ fn the_study_with_persistence_named_is_the_default_and_gpkf_reports_its_fit() {
     assert_ne!(gpkf["scenarios"], default["scenarios"]);
 }
 
+/// The printed study table and study.json of one study (no bootstrap, a
+/// short sweep).
+fn table_and_json(dir: &Path, args: &[&str]) -> (String, serde_json::Value) {
+    let base = ["-q", "study", "--bootstrap", "0", "--alphas", "0.5:0.99:0.07"];
+    let table = ok(dir, &[&base[..], args].concat());
+    let out = args[args.iter().position(|a| *a == "--out").unwrap() + 1];
+    let json = std::fs::read_to_string(dir.join(out).join("study.json")).unwrap();
+    (table, serde_json::from_str(&json).unwrap())
+}
+
+/// The printed line of what the forecast used, built here from study.json.
+fn used_line(v: &serde_json::Value) -> String {
+    let f = &v["evaluation"]["fitted"];
+    let x = |v: &serde_json::Value| v.as_f64().unwrap();
+    match f["forecast"].as_str() {
+        None => {
+            let s = &v["sigma"];
+            format!("sigma: hh {:.4}  ht {:.4}  tt {:.4}", x(&s[0][0]), x(&s[0][1]), x(&s[1][1]))
+        }
+        Some("shear") => {
+            let p = &f["fit"];
+            let (hh, ht, tt) = (x(&p["sigma_hh"]), x(&p["sigma_ht"]), x(&p["sigma_tt"]));
+            format!(
+                "shear forecast fitted on {} intervals: beta {:.4}, Sigma_b [[{hh:.4}, {ht:.4}], [{ht:.4}, {tt:.4}]]",
+                f["intervals"],
+                x(&p["shear_exponent"])
+            )
+        }
+        Some(_) => {
+            let p = &f["fit"];
+            format!(
+                "gpkf forecast fitted on {} intervals: kernel {}, l_h {} m, l_t {} intervals, r {:.4} m^2/s^2, q {:.4} m^2/s^2",
+                f["intervals"],
+                p["gp_kernel"].as_str().unwrap(),
+                x(&p["gp_length_height"]),
+                x(&p["gp_length_time"]),
+                x(&p["gp_noise"]),
+                x(&p["gp_variance"])
+            )
+        }
+    }
+}
+
+#[test]
+fn a_study_prints_what_its_forecast_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = record(d, 6);
+    // Persistence and memory plan with section 4's Sigma, and print it.
+    for forecast in ["persistence", "memory"] {
+        let (table, json) = table_and_json(d, &["--record", &rec, "--out", forecast, "--forecast", forecast]);
+        assert_eq!(table.lines().nth(2).unwrap(), used_line(&json), "{table}");
+    }
+    // Shear and GP-KF print their fitted values in its place: no Sigma
+    // line, and the values study.json reports (the fit's, not Sigma).
+    for forecast in ["shear", "gpkf"] {
+        let (table, json) = table_and_json(d, &["--record", &rec, "--out", forecast, "--forecast", forecast]);
+        assert!(!table.contains("sigma: hh"), "{table}");
+        let want = used_line(&json);
+        assert!(want.starts_with(&format!("{forecast} forecast fitted on")), "{want}");
+        assert_eq!(table.lines().nth(2).unwrap(), want, "{table}");
+        let html = std::fs::read_to_string(d.join(forecast).join("report.html")).unwrap();
+        assert!(html.contains(&format!("unused by the {forecast} forecast")), "{forecast}");
+    }
+    // Under online Sigma, shear's Sigma_b runs online: the line says so.
+    let (table, json) = table_and_json(
+        d,
+        &["--record", &rec, "--out", "online", "--forecast", "shear", "--train-days", "2", "--sigma", "online"],
+    );
+    let line = table.lines().nth(2).unwrap();
+    assert_eq!(
+        line,
+        format!("{}; the runs take this beta and estimate Sigma_b online (METHOD.md 11.2)", used_line(&json))
+    );
+    // A study of several forecasts: each part's table says what its model used.
+    let (table, json) = table_and_json(d, &["--record", &rec, "--out", "multi", "--forecasts", "persistence,gpkf"]);
+    let parts: Vec<&str> = table.split("=== forecast ").skip(1).filter(|p| !p.starts_with("skill")).collect();
+    for (part, st) in parts.iter().zip(json["studies"].as_array().unwrap()) {
+        assert_eq!(part.lines().nth(3).unwrap(), used_line(st), "{part}");
+    }
+    assert_eq!(parts.len(), 2);
+}
+
 #[test]
 fn bad_forecast_values_are_refused_clearly() {
     let dir = tempfile::tempdir().unwrap();
