@@ -427,3 +427,105 @@ fn bad_forecast_lists_are_refused() {
     let (success, _, e) = awe(d, &["study", "--record", &rec, "--forecasts", "oracle"]);
     assert!(!success && e.contains("persistence, memory, shear or gpkf"), "{e}");
 }
+
+/// The real sodar record of the test fixtures (a day at 15 min, 150-500 m;
+/// provenance in planner/tests/fixtures/README.md).
+const SODAR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../planner/tests/fixtures/sodar_20230404.csv");
+
+#[test]
+fn a_study_of_several_forecasts_on_a_real_record_keeps_its_bounds_and_persistence_s_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // As the forecasts guide runs it: averaged onto the 30-min planning
+    // interval, its few gaps filled, the operating gates 150-500 m.
+    let on_the_record = ["--record", SODAR, "--resample", "1800", "--fill", "--h-max", "500"];
+    let multi = study_json(d, &[&on_the_record[..], &["--out", "m", "--forecasts", "persistence,shear,gpkf"]].concat());
+    let plain = study_json(d, &[&on_the_record[..], &["--out", "p"]].concat());
+    let studies = multi["studies"].as_array().unwrap();
+    assert_eq!(studies.len(), 3);
+    // Persistence's part is a plain study of the record, bit for bit.
+    let mut first = studies[0].clone();
+    first.as_object_mut().unwrap().remove("wall_time_s");
+    assert_eq!(first, plain);
+    assert_eq!(plain["record"]["intervals"], 48);
+    assert_eq!(plain["record"]["gates_m"], serde_json::json!([150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0]));
+    let x = |v: &serde_json::Value, what: &str| {
+        let x = v.as_f64().unwrap_or_else(|| panic!("{what}: {v}"));
+        assert!(x.is_finite(), "{what}: {x}");
+        x
+    };
+    for (st, name) in studies.iter().zip(["persistence", "shear", "gpkf"]) {
+        assert_eq!(st["evaluation"]["forecast"], name);
+        let best = x(&st["baselines"]["omniscient"]["mean_power_kw"], "omniscient");
+        // Every scenario present: three sensors x three objectives.
+        let mut seen = Vec::new();
+        for sc in st["scenarios"].as_array().unwrap() {
+            seen.push(format!("{}/{}", sc["sensor"].as_str().unwrap(), sc["objective"].as_str().unwrap()));
+            let what = format!("{name} {sc}");
+            for key in ["mean_power_kw", "p1_kw", "p2_kw", "p3_kw", "ratio", "travel_km"] {
+                x(&sc[key], &what);
+            }
+            // No controller beats the omniscient optimum of the same power
+            // (its ratio is at most 1; 1e-12 allows for the summation order).
+            let p = x(&sc["mean_power_kw"], &what);
+            assert!(p <= best * (1.0 + 1e-12), "{what}: {p} > omniscient {best}");
+            assert!(x(&sc["ratio"], &what) <= 1.0 + 1e-12, "{what}");
+        }
+        seen.sort();
+        let mut want = Vec::new();
+        for s in ["multiple", "remote", "single"] {
+            for o in ["expected_energy", "probability_of_improvement", "ucb"] {
+                want.push(format!("{s}/{o}"));
+            }
+        }
+        assert_eq!(seen, want, "{name}");
+        for pt in st["ucb_sweep"].as_array().unwrap() {
+            let p = x(&pt["mean_power_kw"], name);
+            assert!(p <= best * (1.0 + 1e-12), "{name} {pt}");
+        }
+        for b in ["fixed_best", "fixed_worst"] {
+            assert!(x(&st["baselines"][b]["mean_power_kw"], b) <= best * (1.0 + 1e-12), "{name} {b}");
+        }
+    }
+    // With the profiler every gate is seen: shear is persistence there.
+    let remote = |st: &serde_json::Value| {
+        st["scenarios"].as_array().unwrap().iter().filter(|s| s["sensor"] == "remote").cloned().collect::<Vec<_>>()
+    };
+    assert_eq!(remote(&studies[1]), remote(&studies[0]));
+    // The comparison, findings and skill: finite, the best of each study.
+    for c in multi["comparison"].as_array().unwrap() {
+        for (m, st) in c["models"].as_array().unwrap().iter().zip(studies) {
+            let got = x(&m["mean_power_kw"], "comparison");
+            let best = st["scenarios"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|s| s["sensor"] == c["sensor"])
+                .map(|s| x(&s["mean_power_kw"], "scenario"))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(got, best, "{c}");
+        }
+    }
+    assert_eq!(multi["findings"].as_array().unwrap().len(), 2);
+    for f in multi["findings"].as_array().unwrap() {
+        x(&f["value"], "finding");
+    }
+    let skill = multi["skill"].as_array().unwrap();
+    assert_eq!(skill.len(), 27);
+    for s in skill {
+        let leads = s["leads"].as_array().unwrap();
+        assert_eq!(leads.len(), 3, "{s}");
+        for l in leads {
+            // (A wide sample can score a CRPS above the mean's RMSE: no order between them.)
+            assert!(x(&l["rmse"], "rmse") > 0.0 && x(&l["crps"], "crps") > 0.0, "{l}");
+        }
+    }
+    let scores = |f: &str| {
+        skill
+            .iter()
+            .filter(|s| s["forecast"] == f && s["sensor"] == "remote")
+            .map(|s| s["leads"].clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(scores("shear"), scores("persistence"));
+}

@@ -107,6 +107,33 @@ fn shared_noaa_psl_sample() {
 }
 
 #[test]
+fn vendored_sodar_day_reads_and_resamples() {
+    // A real day of a Scintec MFAS sodar, converted to a wide CSV (provenance
+    // and the conversion in tests/fixtures/README.md).
+    let path = fixture("sodar_20230404.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    // Its gaps, counted on the text itself: empty fields of the data rows.
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).skip(1).collect();
+    let empty: usize = rows.iter().map(|l| l.split(',').skip(1).filter(|f| f.is_empty()).count()).sum();
+    assert_eq!(rows.len(), 96);
+    assert!(empty > 0);
+    let e = read_wide_csv(&path, &ReadOptions::default()).unwrap_err();
+    assert!(matches!(e, RecordError::Missing { count, .. } if count == empty), "{e}");
+    let (native, rep) = read_wide_csv(&path, &ReadOptions { resample_s: None, fill: true }).unwrap();
+    assert_eq!(rep.filled, empty);
+    assert_eq!(native.interval_s, 900.0);
+    assert_eq!(native.heights_m, [150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0]);
+    assert_eq!(native.times_s[0], 1_680_566_400.0); // 2023-04-04T00:00Z
+    // The planning interval: two 15-min profiles per 30-min interval.
+    let (r, rep) = read_wide_csv(&path, &ReadOptions { resample_s: Some(1800.0), fill: true }).unwrap();
+    assert_eq!(rep.resampled_from, Some(900.0));
+    assert_eq!((r.intervals(), r.interval_s), (48, 1800.0));
+    // The first interval at 150 m: the mean of the file's 9.36 and 10.96.
+    assert!((r.speed(0, 0) - (9.36 + 10.96) / 2.0).abs() < 1e-12, "{}", r.speed(0, 0));
+    assert!(r.speeds.iter().all(|v| v.is_finite() && *v >= 0.0));
+}
+
+#[test]
 fn default_record_matches_the_generator() {
     let text = synth::generate(2014).to_wide_csv();
     if updating() {
