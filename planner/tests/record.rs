@@ -123,7 +123,8 @@ fn vendored_sodar_day_reads_and_resamples() {
     assert_eq!(rep.filled, empty);
     assert_eq!(native.interval_s, 900.0);
     assert_eq!(native.heights_m, [150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0]);
-    assert_eq!(native.times_s[0], 1_680_566_400.0); // 2023-04-04T00:00Z
+    // 2023-04-04T00:00Z: the first period's start.
+    assert_eq!(native.times_s[0], 1_680_566_400.0);
     // The planning interval: two 15-min profiles per 30-min interval.
     let (r, rep) = read_wide_csv(&path, &ReadOptions { resample_s: Some(1800.0), fill: true }).unwrap();
     assert_eq!(rep.resampled_from, Some(900.0));
