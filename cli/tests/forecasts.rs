@@ -168,6 +168,89 @@ fn the_study_with_persistence_named_is_the_default_and_gpkf_reports_its_fit() {
     assert_ne!(gpkf["scenarios"], default["scenarios"]);
 }
 
+/// The printed study table and study.json of one study (no bootstrap, a
+/// short sweep).
+fn table_and_json(dir: &Path, args: &[&str]) -> (String, serde_json::Value) {
+    let base = ["-q", "study", "--bootstrap", "0", "--alphas", "0.5:0.99:0.07"];
+    let table = ok(dir, &[&base[..], args].concat());
+    let out = args[args.iter().position(|a| *a == "--out").unwrap() + 1];
+    let json = std::fs::read_to_string(dir.join(out).join("study.json")).unwrap();
+    (table, serde_json::from_str(&json).unwrap())
+}
+
+/// The printed line of what the forecast used, built here from study.json.
+fn used_line(v: &serde_json::Value) -> String {
+    let f = &v["evaluation"]["fitted"];
+    let x = |v: &serde_json::Value| v.as_f64().unwrap();
+    match f["forecast"].as_str() {
+        None => {
+            let s = &v["sigma"];
+            format!("sigma: hh {:.4}  ht {:.4}  tt {:.4}", x(&s[0][0]), x(&s[0][1]), x(&s[1][1]))
+        }
+        Some("shear") => {
+            let p = &f["fit"];
+            let (hh, ht, tt) = (x(&p["sigma_hh"]), x(&p["sigma_ht"]), x(&p["sigma_tt"]));
+            format!(
+                "shear forecast fitted on {} intervals: beta {:.4}, Sigma_b [[{hh:.4}, {ht:.4}], [{ht:.4}, {tt:.4}]]",
+                f["intervals"],
+                x(&p["shear_exponent"])
+            )
+        }
+        Some(_) => {
+            let p = &f["fit"];
+            format!(
+                "gpkf forecast fitted on {} intervals: kernel {}, l_h {} m, l_t {} intervals, r {:.4} m^2/s^2, q {:.4} m^2/s^2",
+                f["intervals"],
+                p["gp_kernel"].as_str().unwrap(),
+                x(&p["gp_length_height"]),
+                x(&p["gp_length_time"]),
+                x(&p["gp_noise"]),
+                x(&p["gp_variance"])
+            )
+        }
+    }
+}
+
+#[test]
+fn a_study_prints_what_its_forecast_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let rec = record(d, 6);
+    // Persistence and memory plan with section 4's Sigma, and print it.
+    for forecast in ["persistence", "memory"] {
+        let (table, json) = table_and_json(d, &["--record", &rec, "--out", forecast, "--forecast", forecast]);
+        assert_eq!(table.lines().nth(2).unwrap(), used_line(&json), "{table}");
+    }
+    // Shear and GP-KF print their fitted values in its place: no Sigma
+    // line, and the values study.json reports (the fit's, not Sigma).
+    for forecast in ["shear", "gpkf"] {
+        let (table, json) = table_and_json(d, &["--record", &rec, "--out", forecast, "--forecast", forecast]);
+        assert!(!table.contains("sigma: hh"), "{table}");
+        let want = used_line(&json);
+        assert!(want.starts_with(&format!("{forecast} forecast fitted on")), "{want}");
+        assert_eq!(table.lines().nth(2).unwrap(), want, "{table}");
+        let html = std::fs::read_to_string(d.join(forecast).join("report.html")).unwrap();
+        assert!(html.contains(&format!("unused by the {forecast} forecast")), "{forecast}");
+    }
+    // Under online Sigma, shear's Sigma_b runs online: the line says so.
+    let (table, json) = table_and_json(
+        d,
+        &["--record", &rec, "--out", "online", "--forecast", "shear", "--train-days", "2", "--sigma", "online"],
+    );
+    let line = table.lines().nth(2).unwrap();
+    assert_eq!(
+        line,
+        format!("{}; the runs take this beta and estimate Sigma_b online (METHOD.md 11.2)", used_line(&json))
+    );
+    // A study of several forecasts: each part's table says what its model used.
+    let (table, json) = table_and_json(d, &["--record", &rec, "--out", "multi", "--forecasts", "persistence,gpkf"]);
+    let parts: Vec<&str> = table.split("=== forecast ").skip(1).filter(|p| !p.starts_with("skill")).collect();
+    for (part, st) in parts.iter().zip(json["studies"].as_array().unwrap()) {
+        assert_eq!(part.lines().nth(3).unwrap(), used_line(st), "{part}");
+    }
+    assert_eq!(parts.len(), 2);
+}
+
 #[test]
 fn bad_forecast_values_are_refused_clearly() {
     let dir = tempfile::tempdir().unwrap();
@@ -343,4 +426,106 @@ fn bad_forecast_lists_are_refused() {
     assert!(!success && e.contains("cannot be used with"), "{e}");
     let (success, _, e) = awe(d, &["study", "--record", &rec, "--forecasts", "oracle"]);
     assert!(!success && e.contains("persistence, memory, shear or gpkf"), "{e}");
+}
+
+/// The real sodar record of the test fixtures (a day at 15 min, 150-500 m;
+/// provenance in planner/tests/fixtures/README.md).
+const SODAR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../planner/tests/fixtures/sodar_20230404.csv");
+
+#[test]
+fn a_study_of_several_forecasts_on_a_real_record_keeps_its_bounds_and_persistence_s_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // As the forecasts guide runs it: averaged onto the 30-min planning
+    // interval, its few gaps filled, the operating gates 150-500 m.
+    let on_the_record = ["--record", SODAR, "--resample", "1800", "--fill", "--h-max", "500"];
+    let multi = study_json(d, &[&on_the_record[..], &["--out", "m", "--forecasts", "persistence,shear,gpkf"]].concat());
+    let plain = study_json(d, &[&on_the_record[..], &["--out", "p"]].concat());
+    let studies = multi["studies"].as_array().unwrap();
+    assert_eq!(studies.len(), 3);
+    // Persistence's part is a plain study of the record, bit for bit.
+    let mut first = studies[0].clone();
+    first.as_object_mut().unwrap().remove("wall_time_s");
+    assert_eq!(first, plain);
+    assert_eq!(plain["record"]["intervals"], 48);
+    assert_eq!(plain["record"]["gates_m"], serde_json::json!([150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0]));
+    let x = |v: &serde_json::Value, what: &str| {
+        let x = v.as_f64().unwrap_or_else(|| panic!("{what}: {v}"));
+        assert!(x.is_finite(), "{what}: {x}");
+        x
+    };
+    for (st, name) in studies.iter().zip(["persistence", "shear", "gpkf"]) {
+        assert_eq!(st["evaluation"]["forecast"], name);
+        let best = x(&st["baselines"]["omniscient"]["mean_power_kw"], "omniscient");
+        // Every scenario present: three sensors x three objectives.
+        let mut seen = Vec::new();
+        for sc in st["scenarios"].as_array().unwrap() {
+            seen.push(format!("{}/{}", sc["sensor"].as_str().unwrap(), sc["objective"].as_str().unwrap()));
+            let what = format!("{name} {sc}");
+            for key in ["mean_power_kw", "p1_kw", "p2_kw", "p3_kw", "ratio", "travel_km"] {
+                x(&sc[key], &what);
+            }
+            // No controller beats the omniscient optimum of the same power
+            // (its ratio is at most 1; 1e-12 allows for the summation order).
+            let p = x(&sc["mean_power_kw"], &what);
+            assert!(p <= best * (1.0 + 1e-12), "{what}: {p} > omniscient {best}");
+            assert!(x(&sc["ratio"], &what) <= 1.0 + 1e-12, "{what}");
+        }
+        seen.sort();
+        let mut want = Vec::new();
+        for s in ["multiple", "remote", "single"] {
+            for o in ["expected_energy", "probability_of_improvement", "ucb"] {
+                want.push(format!("{s}/{o}"));
+            }
+        }
+        assert_eq!(seen, want, "{name}");
+        for pt in st["ucb_sweep"].as_array().unwrap() {
+            let p = x(&pt["mean_power_kw"], name);
+            assert!(p <= best * (1.0 + 1e-12), "{name} {pt}");
+        }
+        for b in ["fixed_best", "fixed_worst"] {
+            assert!(x(&st["baselines"][b]["mean_power_kw"], b) <= best * (1.0 + 1e-12), "{name} {b}");
+        }
+    }
+    // With the profiler every gate is seen: shear is persistence there.
+    let remote = |st: &serde_json::Value| {
+        st["scenarios"].as_array().unwrap().iter().filter(|s| s["sensor"] == "remote").cloned().collect::<Vec<_>>()
+    };
+    assert_eq!(remote(&studies[1]), remote(&studies[0]));
+    // The comparison, findings and skill: finite, the best of each study.
+    for c in multi["comparison"].as_array().unwrap() {
+        for (m, st) in c["models"].as_array().unwrap().iter().zip(studies) {
+            let got = x(&m["mean_power_kw"], "comparison");
+            let best = st["scenarios"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|s| s["sensor"] == c["sensor"])
+                .map(|s| x(&s["mean_power_kw"], "scenario"))
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(got, best, "{c}");
+        }
+    }
+    assert_eq!(multi["findings"].as_array().unwrap().len(), 2);
+    for f in multi["findings"].as_array().unwrap() {
+        x(&f["value"], "finding");
+    }
+    let skill = multi["skill"].as_array().unwrap();
+    assert_eq!(skill.len(), 27);
+    for s in skill {
+        let leads = s["leads"].as_array().unwrap();
+        assert_eq!(leads.len(), 3, "{s}");
+        for l in leads {
+            // (A wide sample can score a CRPS above the mean's RMSE: no order between them.)
+            assert!(x(&l["rmse"], "rmse") > 0.0 && x(&l["crps"], "crps") > 0.0, "{l}");
+        }
+    }
+    let scores = |f: &str| {
+        skill
+            .iter()
+            .filter(|s| s["forecast"] == f && s["sensor"] == "remote")
+            .map(|s| s["leads"].clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(scores("shear"), scores("persistence"));
 }
