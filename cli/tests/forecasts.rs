@@ -379,8 +379,11 @@ fn a_study_of_several_forecasts_compares_them_and_keeps_persistence_s_study() {
         for (k, l) in leads.iter().enumerate() {
             assert_eq!(l["lead"], k + 1);
             let (rmse, crps) = (l["rmse"].as_f64().unwrap(), l["crps"].as_f64().unwrap());
-            // CRPS is at most the mean absolute error, which is at most the RMSE.
-            assert!(crps > 0.0 && crps <= rmse, "{l}");
+            // Both are positive on a real season (no forecast is exact
+            // everywhere). CRPS has no bound by the RMSE of the means: a
+            // wide forecast's spread adds to it (on the vendored sodar day
+            // CRPS exceeds RMSE).
+            assert!(rmse > 0.0 && rmse.is_finite() && crps > 0.0 && crps.is_finite(), "{l}");
         }
     }
     let remote =
