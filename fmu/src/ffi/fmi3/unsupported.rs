@@ -4,9 +4,9 @@
 //! configuration mode, derivatives and dependencies. Each exists, as the
 //! ABI asks, and fails with `fmi3Error` and a message saying why.
 //!
-//! The rows that differ only in their C signature (the clock functions,
-//! Model Exchange's) repeat one shape: that is the shape of the ABI, one
-//! function per exported symbol, each body one call, and they stay rows.
+//! The functions that only refuse are one row each of the `refused` table
+//! (the C signature, why, the doc line): the ABI asks for one exported
+//! symbol per function, and the table writes their one body once.
 
 use super::types::*;
 use super::values::none_of;
@@ -25,12 +25,23 @@ const NO_CLOCKS: &str = "this FMU has no clocks";
 const NO_CONFIG: &str =
     "this FMU has no structural parameters (the number of gates is fixed), so no configuration mode";
 
+const NO_DEPENDENCIES: &str =
+    "the dependencies are those of ModelStructure in modelDescription.xml (providesPerElementDependencies=\"false\")";
+const NO_DIRECTIONAL: &str = "providesDirectionalDerivatives=\"false\"";
+const NO_ADJOINT: &str = "providesAdjointDerivatives=\"false\"";
+const NO_OUTPUT_DERIVATIVES: &str = "maxOutputDerivativeOrder=\"0\"";
+const NO_SE: &str = "this FMU implements Co-Simulation only, not Scheduled Execution";
+
 /// The table, with a getter and a setter for each type of `absent` (the
 /// types of which this FMU has no variables, and whose accessors take
 /// nothing but value references and `nValues`): rows of one shape, one per
 /// exported symbol, written once here.
 macro_rules! unsupported_functions {
-    (absent: [$($get:ident / $set:ident: $ty:ty = $label:literal;)*] $($rows:tt)*) => {
+    (
+        absent: [$($get:ident / $set:ident: $ty:ty = $label:literal;)*]
+        refused: [$($name:ident($($arg:ident: $aty:ty),*) = $why:expr, $doc:literal;)*]
+        $($rows:tt)*
+    ) => {
         fmi_functions! {
             instance: fmi3Instance, status: fmi3Status, defaults: Function::DEFAULT3;
             $(
@@ -56,6 +67,10 @@ macro_rules! unsupported_functions {
                     unsafe { none_of(vr, nvr, nValues, $label) }
                 }
             )*
+            $(
+                #[doc = concat!("`", stringify!($name), "`: ", $doc)]
+                fn $name($($arg: $aty),*) { mask: ANY_INSTANTIATED } |_| { unsupported($why) }
+            )*
             $($rows)*
         }
     };
@@ -71,8 +86,96 @@ unsupported_functions! {
         fmi3GetUInt32 / fmi3SetUInt32: u32 = "UInt32";
     ]
 
-    /// `fmi3EnterEventMode`: not supported (no event mode).
-    fn fmi3EnterEventMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
+    refused: [
+        fmi3EnterEventMode() = NO_EVENTS, "not supported (no event mode).";
+        fmi3GetNumberOfVariableDependencies(
+            _valueReference: fmi3ValueReference, _nDependencies: *mut usize
+        ) = NO_DEPENDENCIES, "not provided.";
+        fmi3GetVariableDependencies(
+            _dependent: fmi3ValueReference, _elementIndicesOfDependent: *mut usize,
+            _independents: *mut fmi3ValueReference, _elementIndicesOfIndependents: *mut usize,
+            _dependencyKinds: *mut fmi3DependencyKind, _nDependencies: usize
+        ) = NO_DEPENDENCIES, "not provided.";
+        fmi3GetDirectionalDerivative(
+            _unknowns: *const fmi3ValueReference, _nUnknowns: usize, _knowns: *const fmi3ValueReference,
+            _nKnowns: usize, _seed: *const fmi3Float64, _nSeed: usize, _sensitivity: *mut fmi3Float64,
+            _nSensitivity: usize
+        ) = NO_DIRECTIONAL, "not provided.";
+        fmi3GetAdjointDerivative(
+            _unknowns: *const fmi3ValueReference, _nUnknowns: usize, _knowns: *const fmi3ValueReference,
+            _nKnowns: usize, _seed: *const fmi3Float64, _nSeed: usize, _sensitivity: *mut fmi3Float64,
+            _nSensitivity: usize
+        ) = NO_ADJOINT, "not provided.";
+        fmi3EnterConfigurationMode() = NO_CONFIG, "not supported (no structural parameters).";
+        fmi3ExitConfigurationMode() = NO_CONFIG, "not supported (no structural parameters).";
+        fmi3GetIntervalDecimal(
+            _vr: *const fmi3ValueReference, _nvr: usize, _intervals: *mut fmi3Float64,
+            _qualifiers: *mut fmi3IntervalQualifier
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3GetIntervalFraction(
+            _vr: *const fmi3ValueReference, _nvr: usize, _counters: *mut fmi3UInt64,
+            _resolutions: *mut fmi3UInt64, _qualifiers: *mut fmi3IntervalQualifier
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3GetShiftDecimal(
+            _vr: *const fmi3ValueReference, _nvr: usize, _shifts: *mut fmi3Float64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3GetShiftFraction(
+            _vr: *const fmi3ValueReference, _nvr: usize, _counters: *mut fmi3UInt64,
+            _resolutions: *mut fmi3UInt64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3SetIntervalDecimal(
+            _vr: *const fmi3ValueReference, _nvr: usize, _intervals: *const fmi3Float64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3SetIntervalFraction(
+            _vr: *const fmi3ValueReference, _nvr: usize, _counters: *const fmi3UInt64,
+            _resolutions: *const fmi3UInt64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3SetShiftDecimal(
+            _vr: *const fmi3ValueReference, _nvr: usize, _shifts: *const fmi3Float64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3SetShiftFraction(
+            _vr: *const fmi3ValueReference, _nvr: usize, _counters: *const fmi3UInt64,
+            _resolutions: *const fmi3UInt64
+        ) = NO_CLOCKS, "no clocks.";
+        fmi3EvaluateDiscreteStates() = NO_EVENTS, "not supported (no event mode).";
+        fmi3UpdateDiscreteStates(
+            _discreteStatesNeedUpdate: *mut fmi3Boolean, _terminateSimulation: *mut fmi3Boolean,
+            _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+            _valuesOfContinuousStatesChanged: *mut fmi3Boolean, _nextEventTimeDefined: *mut fmi3Boolean,
+            _nextEventTime: *mut fmi3Float64
+        ) = NO_EVENTS, "not supported (no event mode).";
+        fmi3EnterContinuousTimeMode() = NO_ME, "Model Exchange only.";
+        fmi3CompletedIntegratorStep(
+            _noSetFMUStatePriorToCurrentPoint: fmi3BooleanIn, _enterEventMode: *mut fmi3Boolean,
+            _terminateSimulation: *mut fmi3Boolean
+        ) = NO_ME, "Model Exchange only.";
+        fmi3SetTime(_time: fmi3Float64) = NO_ME, "Model Exchange only.";
+        fmi3SetContinuousStates(
+            _continuousStates: *const fmi3Float64, _nContinuousStates: usize
+        ) = NO_ME, "Model Exchange only.";
+        fmi3GetContinuousStateDerivatives(
+            _derivatives: *mut fmi3Float64, _nContinuousStates: usize
+        ) = NO_ME, "Model Exchange only.";
+        fmi3GetEventIndicators(
+            _eventIndicators: *mut fmi3Float64, _nEventIndicators: usize
+        ) = NO_ME, "Model Exchange only.";
+        fmi3GetContinuousStates(
+            _continuousStates: *mut fmi3Float64, _nContinuousStates: usize
+        ) = NO_ME, "Model Exchange only.";
+        fmi3GetNominalsOfContinuousStates(
+            _nominals: *mut fmi3Float64, _nContinuousStates: usize
+        ) = NO_ME, "Model Exchange only.";
+        fmi3GetNumberOfEventIndicators(_nEventIndicators: *mut usize) = NO_ME, "Model Exchange only.";
+        fmi3GetNumberOfContinuousStates(_nContinuousStates: *mut usize) = NO_ME, "Model Exchange only.";
+        fmi3EnterStepMode() = NO_EVENTS, "not supported (no event mode to leave).";
+        fmi3GetOutputDerivatives(
+            _vr: *const fmi3ValueReference, _nvr: usize, _orders: *const fmi3Int32,
+            _values: *mut fmi3Float64, _nValues: usize
+        ) = NO_OUTPUT_DERIVATIVES, "not provided.";
+        fmi3ActivateModelPartition(
+            _clockReference: fmi3ValueReference, _activationTime: fmi3Float64
+        ) = NO_SE, "Scheduled Execution only.";
+    ]
 
     /// `fmi3GetBinary`: no Binary variables.
     ///
@@ -122,194 +225,4 @@ unsupported_functions! {
         unsafe { none_of(vr, nvr, nvr, "Clock") }
     }
 
-    /// `fmi3GetNumberOfVariableDependencies`: not provided.
-    fn fmi3GetNumberOfVariableDependencies(_valueReference: fmi3ValueReference, _nDependencies: *mut usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| {
-        unsupported("the dependencies are those of ModelStructure in modelDescription.xml (providesPerElementDependencies=\"false\")")
-    }
-
-    /// `fmi3GetVariableDependencies`: not provided.
-    fn fmi3GetVariableDependencies(
-        _dependent: fmi3ValueReference,
-        _elementIndicesOfDependent: *mut usize,
-        _independents: *mut fmi3ValueReference,
-        _elementIndicesOfIndependents: *mut usize,
-        _dependencyKinds: *mut fmi3DependencyKind,
-        _nDependencies: usize,
-    ) { mask: ANY_INSTANTIATED } |_| {
-        unsupported("the dependencies are those of ModelStructure in modelDescription.xml (providesPerElementDependencies=\"false\")")
-    }
-
-    /// `fmi3GetDirectionalDerivative`: not provided.
-    fn fmi3GetDirectionalDerivative(
-        _unknowns: *const fmi3ValueReference,
-        _nUnknowns: usize,
-        _knowns: *const fmi3ValueReference,
-        _nKnowns: usize,
-        _seed: *const fmi3Float64,
-        _nSeed: usize,
-        _sensitivity: *mut fmi3Float64,
-        _nSensitivity: usize,
-    ) { mask: ANY_INSTANTIATED } |_| {
-        unsupported("providesDirectionalDerivatives=\"false\"")
-    }
-
-    /// `fmi3GetAdjointDerivative`: not provided.
-    fn fmi3GetAdjointDerivative(
-        _unknowns: *const fmi3ValueReference,
-        _nUnknowns: usize,
-        _knowns: *const fmi3ValueReference,
-        _nKnowns: usize,
-        _seed: *const fmi3Float64,
-        _nSeed: usize,
-        _sensitivity: *mut fmi3Float64,
-        _nSensitivity: usize,
-    ) { mask: ANY_INSTANTIATED } |_| {
-        unsupported("providesAdjointDerivatives=\"false\"")
-    }
-
-    /// `fmi3EnterConfigurationMode`: not supported (no structural parameters).
-    fn fmi3EnterConfigurationMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CONFIG) }
-
-    /// `fmi3ExitConfigurationMode`: not supported (no structural parameters).
-    fn fmi3ExitConfigurationMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CONFIG) }
-
-    /// `fmi3GetIntervalDecimal`: no clocks.
-    fn fmi3GetIntervalDecimal(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _intervals: *mut fmi3Float64,
-        _qualifiers: *mut fmi3IntervalQualifier,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3GetIntervalFraction`: no clocks.
-    fn fmi3GetIntervalFraction(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *mut fmi3UInt64,
-        _resolutions: *mut fmi3UInt64,
-        _qualifiers: *mut fmi3IntervalQualifier,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3GetShiftDecimal`: no clocks.
-    fn fmi3GetShiftDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _shifts: *mut fmi3Float64) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3GetShiftFraction`: no clocks.
-    fn fmi3GetShiftFraction(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *mut fmi3UInt64,
-        _resolutions: *mut fmi3UInt64,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3SetIntervalDecimal`: no clocks.
-    fn fmi3SetIntervalDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _intervals: *const fmi3Float64) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3SetIntervalFraction`: no clocks.
-    fn fmi3SetIntervalFraction(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *const fmi3UInt64,
-        _resolutions: *const fmi3UInt64,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3SetShiftDecimal`: no clocks.
-    fn fmi3SetShiftDecimal(_vr: *const fmi3ValueReference, _nvr: usize, _shifts: *const fmi3Float64) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3SetShiftFraction`: no clocks.
-    fn fmi3SetShiftFraction(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _counters: *const fmi3UInt64,
-        _resolutions: *const fmi3UInt64,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_CLOCKS) }
-
-    /// `fmi3EvaluateDiscreteStates`: not supported (no event mode).
-    fn fmi3EvaluateDiscreteStates() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
-
-    /// `fmi3UpdateDiscreteStates`: not supported (no event mode).
-    fn fmi3UpdateDiscreteStates(
-        _discreteStatesNeedUpdate: *mut fmi3Boolean,
-        _terminateSimulation: *mut fmi3Boolean,
-        _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-        _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-        _nextEventTimeDefined: *mut fmi3Boolean,
-        _nextEventTime: *mut fmi3Float64,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
-
-    /// `fmi3EnterContinuousTimeMode`: Model Exchange only.
-    fn fmi3EnterContinuousTimeMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
-
-    /// `fmi3CompletedIntegratorStep`: Model Exchange only.
-    fn fmi3CompletedIntegratorStep(
-        _noSetFMUStatePriorToCurrentPoint: fmi3BooleanIn,
-        _enterEventMode: *mut fmi3Boolean,
-        _terminateSimulation: *mut fmi3Boolean,
-    ) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
-
-    /// `fmi3SetTime`: Model Exchange only.
-    fn fmi3SetTime(_time: fmi3Float64) { mask: ANY_INSTANTIATED } |_| { unsupported(NO_ME) }
-
-    /// `fmi3SetContinuousStates`: Model Exchange only.
-    fn fmi3SetContinuousStates(_continuousStates: *const fmi3Float64, _nContinuousStates: usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_ME) }
-
-    /// `fmi3GetContinuousStateDerivatives`: Model Exchange only.
-    fn fmi3GetContinuousStateDerivatives(_derivatives: *mut fmi3Float64, _nContinuousStates: usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_ME) }
-
-    /// `fmi3GetEventIndicators`: Model Exchange only.
-    fn fmi3GetEventIndicators(_eventIndicators: *mut fmi3Float64, _nEventIndicators: usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_ME) }
-
-    /// `fmi3GetContinuousStates`: Model Exchange only.
-    fn fmi3GetContinuousStates(_continuousStates: *mut fmi3Float64, _nContinuousStates: usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_ME) }
-
-    /// `fmi3GetNominalsOfContinuousStates`: Model Exchange only.
-    fn fmi3GetNominalsOfContinuousStates(_nominals: *mut fmi3Float64, _nContinuousStates: usize) {
-        mask: ANY_INSTANTIATED,
-    } |_| { unsupported(NO_ME) }
-
-    /// `fmi3GetNumberOfEventIndicators`: Model Exchange only.
-    fn fmi3GetNumberOfEventIndicators(_nEventIndicators: *mut usize) { mask: ANY_INSTANTIATED } |_| {
-        unsupported(NO_ME)
-    }
-
-    /// `fmi3GetNumberOfContinuousStates`: Model Exchange only.
-    fn fmi3GetNumberOfContinuousStates(_nContinuousStates: *mut usize) { mask: ANY_INSTANTIATED } |_| {
-        unsupported(NO_ME)
-    }
-
-    /// `fmi3EnterStepMode`: not supported (no event mode to leave).
-    fn fmi3EnterStepMode() { mask: ANY_INSTANTIATED } |_| { unsupported(NO_EVENTS) }
-
-    /// `fmi3GetOutputDerivatives`: not provided.
-    fn fmi3GetOutputDerivatives(
-        _vr: *const fmi3ValueReference,
-        _nvr: usize,
-        _orders: *const fmi3Int32,
-        _values: *mut fmi3Float64,
-        _nValues: usize,
-    ) { mask: ANY_INSTANTIATED } |_| {
-        unsupported("maxOutputDerivativeOrder=\"0\"")
-    }
-
-    /// `fmi3ActivateModelPartition`: Scheduled Execution only.
-    fn fmi3ActivateModelPartition(_clockReference: fmi3ValueReference, _activationTime: fmi3Float64) {
-        mask: ANY_INSTANTIATED,
-    } |_| {
-        unsupported("this FMU implements Co-Simulation only, not Scheduled Execution")
-    }
 }
