@@ -120,48 +120,47 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-// The two refused instantiations below share their parameters because the
-// ABI does: one exported symbol each, each body one call to
-// `co_simulation_only`, so the likeness is the headers', not a repeated concept.
-
-/// `fmi3InstantiateModelExchange`: this FMU is Co-Simulation only; logs
-/// why and returns NULL.
-///
-/// # Safety
-/// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or valid.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    _instanceName: fmi3String,
-    _instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
-    _visible: fmi3BooleanIn,
-    _loggingOn: fmi3BooleanIn,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-) -> fmi3Instance {
-    co_simulation_only(logMessage, instanceEnvironment, "fmi3InstantiateModelExchange")
+/// An instantiation this FMU refuses: the parameters FMI 3 gives every
+/// `fmi3Instantiate*` function, then `$extra`'s; the body logs why
+/// ([`co_simulation_only`]) and returns NULL. One exported symbol each, as
+/// the ABI asks, written once here.
+macro_rules! refused_instantiation {
+    ($(#[$doc:meta])* $name:ident($($extra:ident: $ty:ty),*)) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or valid.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            _instanceName: fmi3String,
+            _instantiationToken: fmi3String,
+            _resourcePath: fmi3String,
+            _visible: fmi3BooleanIn,
+            _loggingOn: fmi3BooleanIn,
+            instanceEnvironment: fmi3InstanceEnvironment,
+            logMessage: Option<fmi3LogMessageCallback>,
+            $($extra: $ty),*
+        ) -> fmi3Instance {
+            co_simulation_only(logMessage, instanceEnvironment, stringify!($name))
+        }
+    };
 }
 
-/// `fmi3InstantiateScheduledExecution`: this FMU is Co-Simulation only;
-/// logs why and returns NULL.
-///
-/// # Safety
-/// `instanceName` must be NULL or NUL-terminated; `logMessage` NULL or valid.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-    _instanceName: fmi3String,
-    _instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
-    _visible: fmi3BooleanIn,
-    _loggingOn: fmi3BooleanIn,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-    _clockUpdate: fmi3Callback,
-    _lockPreemption: fmi3Callback,
-    _unlockPreemption: fmi3Callback,
-) -> fmi3Instance {
-    co_simulation_only(logMessage, instanceEnvironment, "fmi3InstantiateScheduledExecution")
-}
+refused_instantiation!(
+    /// `fmi3InstantiateModelExchange`: this FMU is Co-Simulation only; logs
+    /// why and returns NULL.
+    fmi3InstantiateModelExchange()
+);
+
+refused_instantiation!(
+    /// `fmi3InstantiateScheduledExecution`: this FMU is Co-Simulation only;
+    /// logs why and returns NULL.
+    fmi3InstantiateScheduledExecution(
+        _clockUpdate: fmi3Callback,
+        _lockPreemption: fmi3Callback,
+        _unlockPreemption: fmi3Callback
+    )
+);
 
 /// `fmi3FreeInstance`: frees the instance and its FMU states, in every
 /// state; anything but a live FMI 3.0 instance is ignored. From a callback
