@@ -9,6 +9,10 @@ from typing import Any, Dict, List, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from .records import from_arrays as _from_arrays
+from .records import from_pandas as _from_pandas
+from .records import from_xarray as _from_xarray
+
 #: The planner's size limits (``planner::config::limits``).
 MAX_RECORD_BYTES: int
 MAX_CONFIG_BYTES: int
@@ -22,21 +26,11 @@ class RecordError(ValueError):
     column: Optional[int]
 
 class Record:
-    @staticmethod
-    def from_arrays(
-        times: npt.ArrayLike, gates_m: npt.ArrayLike, speeds: npt.ArrayLike, fill: bool = False
-    ) -> Record: ...
-    @staticmethod
-    def from_pandas(frame: Any, fill: bool = False) -> Record: ...
-    @staticmethod
-    def from_xarray(
-        obj: Any,
-        speed: Optional[str] = None,
-        height: Optional[str] = None,
-        time: Optional[str] = None,
-        height_offset: float = 0.0,
-        fill: bool = False,
-    ) -> Record: ...
+    # The constructors are the wrappers of awe/records.py, attached to the
+    # class there: typed by them, not restated.
+    from_arrays = staticmethod(_from_arrays)
+    from_pandas = staticmethod(_from_pandas)
+    from_xarray = staticmethod(_from_xarray)
     def to_xarray(self) -> Any: ...
     @property
     def gates_m(self) -> npt.NDArray[np.float64]: ...
