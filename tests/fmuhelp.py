@@ -209,6 +209,28 @@ class Slave:
             self.log.release()
 
 
+def state_continues_exactly(a: Slave, fresh: Slave, rest, at: float) -> tuple:
+    """Saves `a`'s FMI 2.0 state, then flies ``rest(slave)`` (what follows,
+    returning a list or an array) three ways: straight on from `a`, from
+    the state set back into `a`, and from the serialized state restored
+    into `fresh` (never initialized), each from time `at`. Asserts the
+    three equal bit for bit; returns ``(straight, blob)``."""
+    same = lambda x: x.tobytes() if isinstance(x, np.ndarray) else x  # noqa: E731
+    state = a.fmu.getFMUstate()
+    blob = a.fmu.serializeFMUstate(state)
+    straight = rest(a)
+    a.fmu.setFMUstate(state)
+    a.time = at
+    assert same(rest(a)) == same(straight)
+    a.fmu.freeFMUstate(state)
+    st = fresh.fmu.deSerializeFMUstate(blob)
+    fresh.fmu.setFMUstate(st)
+    fresh.fmu.freeFMUstate(st)
+    fresh.time = at
+    assert same(rest(fresh)) == same(straight)
+    return straight, blob
+
+
 # ---------------------------------------------------------------------------
 # FMI 3.0: AweTurbine-fmi3.fmu beside FMU, the same model with arrays.
 # ---------------------------------------------------------------------------

@@ -25,6 +25,7 @@ from fmuhelp import (
     inputs,
     per_interval,
     run,
+    state_continues_exactly,
     synthetic_wind,
     zigzag_setpoint,
 )
@@ -137,8 +138,6 @@ def test_state_get_set_and_serialize_mid_season_continue_exactly(slave):
     # mid-interval too: a third of interval 20
     a.set_wind(wind[20], sp[20])
     a.step(600.0)
-    state = a.fmu.getFMUstate()
-    blob = a.fmu.serializeFMUstate(state)
 
     def rest(s):
         out = [tuple(s.get(n) for n in INTERVAL_OUTPUTS + ["energy"])]
@@ -149,18 +148,7 @@ def test_state_get_set_and_serialize_mid_season_continue_exactly(slave):
             out.append(s.interval(wind[k], sp[k], step=600.0))
         return out
 
-    straight = rest(a)
-    a.fmu.setFMUstate(state)
-    a.time = 20 * TAU + 600.0
-    assert rest(a) == straight
-    a.fmu.freeFMUstate(state)
-
-    b = slave("b")  # a fresh instance, never initialized
-    st = b.fmu.deSerializeFMUstate(blob)
-    b.fmu.setFMUstate(st)
-    b.fmu.freeFMUstate(st)
-    b.time = 20 * TAU + 600.0
-    assert rest(b) == straight
+    state_continues_exactly(a, slave("b"), rest, 20 * TAU + 600.0)
 
 
 def test_serialized_state_continues_through_simulate_fmu(fmu, slave):

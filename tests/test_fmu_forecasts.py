@@ -11,7 +11,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from fmuhelp import GATES, ROOT, TAU, record_wind
+from fmuhelp import GATES, ROOT, TAU, record_wind, state_continues_exactly
 
 RECORD = ROOT / "planner" / "data" / "default_record.csv"
 OUTPUTS = ("altitude", "p1", "net_power", "hub_wind", "forecast_mean[1]", "forecast_std[18]")
@@ -137,25 +137,13 @@ def test_a_gpkf_state_saved_mid_season_continues_bit_for_bit(awe, slave, slave3,
     # a third into interval 100
     a.set_wind(wind[100])
     a.step(600.0)
-    state = a.fmu.getFMUstate()
-    blob = a.fmu.serializeFMUstate(state)
 
     def rest(s):
         s.step(600.0)
         s.step(600.0)
         return fly(s, wind[101:160], sv, init=False)
 
-    straight = rest(a)
-    a.fmu.setFMUstate(state)
-    a.time = 100 * TAU + 600.0
-    assert rest(a).tobytes() == straight.tobytes()
-    a.fmu.freeFMUstate(state)
-    b = slave("b")  # a fresh instance, never initialized
-    st = b.fmu.deSerializeFMUstate(blob)
-    b.fmu.setFMUstate(st)
-    b.fmu.freeFMUstate(st)
-    b.time = 100 * TAU + 600.0
-    assert rest(b).tobytes() == straight.tobytes()
+    straight, blob = state_continues_exactly(a, slave("b"), rest, 100 * TAU + 600.0)
     # The filter is in the state: a fresh filter flies otherwise from there.
     c = slave("c")
     fly(c, wind[100:101], sv)
