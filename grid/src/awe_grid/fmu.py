@@ -216,7 +216,14 @@ class TurbineInstance:
     when another live instance in this process already uses ``name``
     (:attr:`instance_name` is the one in use)."""
 
-    def __init__(self, desc: FmuDescription, name: str, scalars: Mapping[str, Any], start_time: float = 0.0):
+    def __init__(
+        self,
+        desc: FmuDescription,
+        name: str,
+        scalars: Mapping[str, Any],
+        start_time: float = 0.0,
+        export_limit_kw: float | None = None,
+    ):
         self.desc = desc
         self.name = name
         self.time = float(start_time)
@@ -243,6 +250,11 @@ class TurbineInstance:
         try:
             self.slave.setupExperiment(startTime=self.time)
             self._set(scalars)
+            if export_limit_kw is not None:
+                # the launch interval's cap, which the FMU samples at fmi2ExitInitializationMode
+                if "export_limit" not in desc.vars:
+                    raise ConfigError(f"the FMU {desc.path} has no export_limit input: rebuild it (scripts/package-fmu)")
+                self.slave.setReal([desc.vars["export_limit"].vr], [float(export_limit_kw)])
             self.slave.enterInitializationMode()
             self.slave.exitInitializationMode()
         except Exception as e:  # fmpy raises FMICallException on fmi2Error
@@ -300,6 +312,18 @@ class TurbineInstance:
         if self._export_limit_vr is None:
             raise ConfigError(f"the FMU {self.desc.path} has no export_limit input: rebuild it (scripts/package-fmu)")
         self._call("setting export_limit", self.slave.setReal, [self._export_limit_vr], [float(cap_kw)])
+
+    def get_state(self) -> tuple[Any, float]:
+        """The FMU's state now (fmi2GetFMUstate) with its time; free it with :meth:`free_state`."""
+        return self._call("saving its state", self.slave.getFMUstate), self.time
+
+    def set_state(self, state: tuple[Any, float]) -> None:
+        """Restores a state of :meth:`get_state` (fmi2SetFMUstate), its time too."""
+        self._call("restoring its state", self.slave.setFMUstate, state[0])
+        self.time = state[1]
+
+    def free_state(self, state: tuple[Any, float]) -> None:
+        self._call("freeing a saved state", self.slave.freeFMUstate, state[0])
 
     def do_step(self, h: float) -> None:
         self._call("its step", self.slave.doStep, currentCommunicationPoint=self.time, communicationStepSize=h)

@@ -15,6 +15,7 @@ from typing import Any, Mapping
 from .errors import ConfigError
 from .fmu import GATES, FmuDescription
 from .record import Record, estimate_sigma
+from .voltwatt import NO_CAP_KW
 
 #: The forecast's covariance parameters, estimated from the record unless given.
 SIGMA_PARAMS = ("sigma_hh", "sigma_ht", "sigma_tt")
@@ -70,3 +71,91 @@ def turbine_scalars(desc: FmuDescription, params: Mapping[str, Any], record: Rec
 def tau_of(desc: FmuDescription, scalars: Mapping[str, Any]) -> float:
     """The planning interval ``tau`` (s) of a configured turbine."""
     return float(scalars.get("tau", desc.start_value("tau")))
+
+
+class SettlingTurbine:
+    """A turbine whose interval can be flown again with another cap: the
+    turbine side of the settled volt-watt loop (:class:`awe_grid.voltwatt.SettledCap`),
+    the same in both worlds.
+
+    The FMU samples ``export_limit`` at each planning epoch, at the end of
+    the communication step that reaches it, and holds it over the interval
+    that follows (METHOD.md 14). So before each step that ends at an epoch
+    the FMU's state is saved (fmi2GetFMUstate) and the input set to the
+    first trial, none; a trial of another cap ``c`` at the epoch restores
+    that state, flies the step again with ``export_limit = c`` (the outputs
+    of that step are the previous interval's and do not change) and then the
+    epoch's own first step. At ``t = 0`` the launch interval's cap is the
+    one the FMU samples at its initialization, so a trial there makes a
+    fresh instance with that cap (``make(c)``). The last trial flown is the
+    committed one.
+
+    ``make(export_limit_kw)`` builds the FMU instance (``None``: the FMU's
+    default, no cap); ``step_s`` divides ``tau``.
+    """
+
+    def __init__(self, make: Any, tau: float, step_s: float) -> None:
+        self.make = make
+        self.per = int(round(tau / step_s))
+        self.step_s = float(step_s)
+        self.inst = make(None)
+        self.i = -1  # the current communication step
+        self.wind: list[float] = []
+        self._prev: tuple[Any, list[float]] | None = None  # state and wind before the step that reached this epoch
+        self._next: tuple[Any, list[float]] | None = None  # the same for the coming epoch
+
+    @property
+    def at_epoch(self) -> bool:
+        """Whether the current step starts a planning interval (its cap can be tried)."""
+        return self.i % self.per == 0
+
+    def _drop(self, saved: tuple[Any, list[float]] | None) -> None:
+        if saved is not None:
+            self.inst.free_state(saved[0])
+
+    def _fly(self, wind: list[float]) -> dict[str, float]:
+        if (self.i + 1) % self.per == 0:
+            # this step ends at an epoch: keep the state before it for that epoch's trials
+            self._drop(self._next)
+            self._next = (self.inst.get_state(), list(wind))
+            self.inst.set_export_limit(NO_CAP_KW)
+        self.inst.set_wind(wind)
+        self.inst.do_step(self.step_s)
+        return self.inst.outputs()
+
+    def step(self, wind: list[float]) -> dict[str, float]:
+        """Flies the next communication step (at an epoch: its first trial, no cap); returns the FMU's outputs."""
+        self.i += 1
+        if self.at_epoch:
+            self._drop(self._prev)
+            self._prev, self._next = self._next, None
+        self.wind = list(wind)
+        return self._fly(self.wind)
+
+    def retry(self, cap_kw: float) -> dict[str, float]:
+        """Flies the current step again, its interval under ``cap_kw``; returns the FMU's outputs."""
+        if self.i < 0 or not self.at_epoch:
+            raise RuntimeError(f"step {self.i}: a cap can be tried only at a planning epoch (every {self.per} steps)")
+        if self.i == 0:
+            self._drop(self._next)
+            self._next = None
+            self.inst.free()
+            self.inst = self.make(cap_kw)
+        else:
+            assert self._prev is not None
+            state, wind = self._prev
+            self.inst.set_state(state)
+            self.inst.set_export_limit(cap_kw)
+            self.inst.set_wind(wind)
+            self.inst.do_step(self.step_s)
+        return self._fly(self.wind)
+
+    def free(self) -> None:
+        """Frees the saved states and the instance."""
+        for saved in (self._prev, self._next):
+            try:
+                self._drop(saved)
+            except Exception:
+                pass  # an instance that failed frees its states with itself
+        self._prev = self._next = None
+        self.inst.free()

@@ -94,6 +94,142 @@ class VoltWatt:
         return self.p_rated_kw * self.curve.factor(v_pu)
 
 
+#: The two ways the volt-watt loop can close (:data:`VOLT_WATT_TIMINGS`).
+#: ``next``: METHOD.md 14 as written, the power flow's voltage sets the cap
+#: of the next interval (the controller answers one communication step
+#: later, the FMU samples the cap at its next epoch). ``settled``: at each
+#: planning epoch the world iterates the turbine's interval and the power
+#: flow to the cap that the curve gives at the voltage that cap itself
+#: produces (:class:`SettledCap`), as an inverter's volt-watt does within
+#: seconds; the FMU flies the interval with that cap.
+VOLT_WATT_TIMINGS = ("settled", "next")
+
+#: The settled cap's tolerance (kW): the search stops when the cap and the
+#: curve at the voltage it produces differ by at most this much, a
+#: millionth of the 100 kW turbine's rated power and some five times what
+#: pandapower's own convergence (1e-8 MVA of mismatch, about 2e-5 kW of the
+#: curve at its 2000 kW/p.u. slope) can resolve.
+SETTLE_TOL_KW = 1e-4
+#: The narrowest bracket (kW) the search splits: below it the curve at the
+#: cap jumps instead of crossing it (the cap-aware planner flies another
+#: gate on either side), and the search takes the bracket's lower end.
+SETTLE_WIDTH_KW = 1e-6
+#: The most power flows the search runs for one epoch (the bracket halves at
+#: least every second one: 80 kW to SETTLE_WIDTH_KW in 2 x 27 of them).
+MAX_SETTLE_ITERATIONS = 80
+
+
+class SettledCap:
+    """The settled volt-watt cap of one planning epoch: a root of
+    ``h(c) = g(c) - c`` with ``g(c) = P_rated f(V(c))``, ``V(c)`` the turbine
+    bus's voltage when the turbine flies the interval's first communication
+    step with the cap ``c``. Written once for both worlds: the world runs the
+    trials it asks for, in its order, and reports each voltage.
+
+    The first trial is no cap (:data:`NO_CAP_KW`: ``P_rated`` is the largest
+    ``P_gen``, so it binds nothing and counts as ``c = P_rated``). When the
+    curve at that voltage allows the rated power the search ends there.
+    Otherwise the root lies in ``[P_rated f_min, P_rated]`` (``g`` never
+    falls below ``P_rated f_min``), the second trial is the curve's cap at
+    the uncapped voltage (what the next-interval mode would send), and the
+    bracket closes by regula falsi (Illinois) with bisection whenever a step
+    leaves it less than halved. With the cap-blind planner ``g`` is
+    continuous and non-increasing in ``c`` (more cap, more power, a higher
+    voltage) and the root is unique; so a simple iteration ``c <- g(c)``
+    would oscillate where the curve's slope times the feeder's ``dV/dP``
+    exceeds 1 (about 2.4 on the weak feeder), which bracketing does not.
+    The cap-aware planner may choose another gate for another cap, so
+    ``g`` may jump across the diagonal: the bracket then closes on the jump
+    and the search commits its lower end (a cap whose voltage the curve
+    allows: ``g(c) >= c``), flagged by :attr:`residual_kw` above
+    :data:`SETTLE_TOL_KW`.
+
+    The last trial the search asks for is always the committed one, so the
+    world's state after it is the committed state.
+
+    Use: ``c = s.trial``; run the world with ``c``; ``s.observe(V)``; repeat
+    while not :attr:`done`.
+    """
+
+    def __init__(self, vw: VoltWatt, tol_kw: float = SETTLE_TOL_KW, width_kw: float = SETTLE_WIDTH_KW) -> None:
+        self.vw = vw
+        self.tol_kw = tol_kw
+        self.width_kw = width_kw
+        self.c_max = vw.p_rated_kw
+        self.c_min = vw.p_rated_kw * min(f for _, f in vw.curve.points)
+        #: The trial to run next (kW; :data:`NO_CAP_KW` for none), or the committed cap once :attr:`done`.
+        self.trial = NO_CAP_KW
+        #: Power flows run so far.
+        self.iterations = 0
+        #: Whether :attr:`cap_kw` is committed (the last trial run).
+        self.done = False
+        #: The committed cap (kW, ``P_rated`` for "no cap binds"), and ``g - c`` at it.
+        self.cap_kw = math.nan
+        self.residual_kw = math.nan
+        self._lo: tuple[float, float] | None = None  # (c, h) with h >= 0, once evaluated
+        self._hi: tuple[float, float] | None = None  # (c, h) with h < 0
+        self._lo_h = self._hi_h = math.nan  # Illinois' scaled end values
+        self._side = ""
+        self._width = math.inf
+        self._final = False  # the last trial re-runs the bracket's lower end
+
+    def _effective(self, c: float) -> float:
+        return min(c, self.c_max)
+
+    def observe(self, v_pu: float) -> None:
+        """Takes the voltage of the trial :attr:`trial` and sets the next one (or :attr:`done`)."""
+        if self.done:
+            raise RuntimeError("the settled cap is already committed")
+        self.iterations += 1
+        c = self._effective(self.trial)
+        h = self.vw.cap_kw(v_pu) - c
+        if self._final or abs(h) <= self.tol_kw or (self.iterations == 1 and h >= 0.0):
+            return self._commit(c, h)
+        if self.iterations >= MAX_SETTLE_ITERATIONS:
+            raise RuntimeError(
+                f"the settled volt-watt cap did not close in {MAX_SETTLE_ITERATIONS} power flows "
+                f"(bracket {self._lo} .. {self._hi} kW)"
+            )
+        if h > 0.0:
+            self._lo, self._lo_h = (c, h), h
+            if self._side == "lo":
+                self._hi_h *= 0.5
+            self._side = "lo"
+        else:
+            self._hi, self._hi_h = (c, h), h
+            if self._side == "hi":
+                self._lo_h *= 0.5
+            self._side = "hi"
+        lo_c = self._lo[0] if self._lo else self.c_min
+        hi_c = self._hi[0] if self._hi else self.c_max
+        width = hi_c - lo_c
+        if width <= self.width_kw:
+            # the curve jumps across the diagonal: commit the lower end, re-run if it is not this trial
+            if self._lo is None or self._lo[0] == c:
+                return self._commit(c, h) if self._lo else self._rerun(lo_c)
+            return self._rerun(lo_c)
+        if self.iterations == 1:
+            x = max(min(h + c, hi_c), lo_c)  # the curve's cap at the uncapped voltage
+        elif self._lo is not None and self._hi is not None and width <= 0.5 * self._width:
+            x = lo_c + self._lo_h * width / (self._lo_h - self._hi_h)
+        else:
+            x = 0.5 * (lo_c + hi_c)
+        if not (lo_c < x < hi_c or (x == lo_c and self._lo is None)):
+            x = 0.5 * (lo_c + hi_c)  # (the bracket's lower end may be tried while unevaluated: g >= c there)
+        self._width = width
+        self.trial = x
+
+    def _rerun(self, c: float) -> None:
+        self._final = True
+        self.trial = c
+
+    def _commit(self, c: float, h: float) -> None:
+        self.done = True
+        self.trial = c
+        self.cap_kw = c
+        self.residual_kw = h
+
+
 def rated_power_kw(start_value: Any, scalars: Mapping[str, Any]) -> float:
     """``P_rated`` of a configured turbine (METHOD.md 14): the largest
     ``P_gen`` over the speeds ``0 .. v_cap``, ``k1 min(v_r, v_cap)^3`` for

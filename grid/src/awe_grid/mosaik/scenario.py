@@ -48,7 +48,15 @@ from ..record import read_record
 from ..report import plot
 from ..settings import check_hours, check_out_dir, check_step
 from ..turbine import tau_of
-from ..voltwatt import IEEE1547_POINTS, NO_CAP_KW, VoltWatt, VoltWattCurve, rated_power_kw
+from ..voltwatt import (
+    IEEE1547_POINTS,
+    MAX_SETTLE_ITERATIONS,
+    NO_CAP_KW,
+    VOLT_WATT_TIMINGS,
+    VoltWatt,
+    VoltWattCurve,
+    rated_power_kw,
+)
 
 SIM_CONFIG = {
     "AWE": {"python": "awe_grid.mosaik.simulator:AweSim"},
@@ -79,6 +87,16 @@ VOLT_WATT_COLUMNS = {
     "curtailed_kw": "the FMU's curtailed_power over the step: P_gen - p1 (kW)",
     "export_limit_kw": "the cap the volt-watt controller sent after the power flow at time_s (kW; 1e30: none); "
     "the turbine takes it from the next step on and the FMU samples it at its next planning epoch",
+}
+
+#: The columns of the settled volt-watt loop (they replace export_limit_kw's meaning).
+SETTLED_COLUMNS = {
+    "curtailed_kw": VOLT_WATT_COLUMNS["curtailed_kw"],
+    "export_limit_kw": "the settled cap the turbine flies the step under (kW; P_rated: none binds): at an epoch "
+    "the cap the curve gives at the voltage it produces, between epochs the interval's (the FMU holds it)",
+    "settle_iterations": "power flows run at time_s: the settled cap's trials at an epoch, 1 between epochs",
+    "settle_residual_kw": "the curve's cap at the committed voltage minus the cap flown (kW); within "
+    "SETTLE_TOL_KW at an epoch unless the curve jumps across the cap there",
 }
 
 #: How the volt-watt loop may run: off, or on with the cap-aware or the cap-blind planner.
@@ -127,6 +145,7 @@ def run_scenario(
     volt_watt: str = "off",
     volt_watt_points: tuple = IEEE1547_POINTS,
     record_start: int = 0,
+    volt_watt_timing: str = "settled",
 ) -> dict[str, Any]:
     """Builds and runs the world; returns the summary (also written to summary.json).
 
@@ -135,8 +154,12 @@ def run_scenario(
     volt-watt controller (:mod:`awe_grid.mosaik.voltwatt`, curve
     ``volt_watt_points``) reads the turbine bus's voltage and sends the FMU's
     ``export_limit``, and the FMU plans cap-aware or cap-blind (its
-    ``cap_blind`` parameter). ``record_start`` is the record interval the
-    run starts at (the example starts at the first)."""
+    ``cap_blind`` parameter). ``volt_watt_timing`` is one of
+    :data:`awe_grid.voltwatt.VOLT_WATT_TIMINGS`: ``settled`` (the default)
+    runs turbine, grid and controller in a same-time loop to the settled cap
+    at each epoch, ``next`` closes the loop one step later (METHOD.md 14 as
+    written). ``record_start`` is the record interval the run starts at
+    (the example starts at the first)."""
     import mosaik
     import pandas as pd
 
@@ -144,6 +167,8 @@ def run_scenario(
     out = check_out_dir("--out", out)
     if volt_watt not in VOLT_WATT_MODES:
         raise ConfigError(f"--volt-watt {volt_watt!r}: use one of {', '.join(VOLT_WATT_MODES)}")
+    if volt_watt_timing not in VOLT_WATT_TIMINGS:
+        raise ConfigError(f"volt_watt_timing {volt_watt_timing!r}: use one of {', '.join(VOLT_WATT_TIMINGS)}")
     curve = VoltWattCurve(tuple(volt_watt_points))
     if controller not in ("auto", "expected_energy", "trajectory"):
         raise ConfigError(f"--controller {controller!r}: use auto, expected_energy or trajectory")
@@ -163,6 +188,7 @@ def run_scenario(
     feeder_kind = feeder
     feeder = feeder_of(feeder_kind, bus)  # unknown bus: the error lists the bus names
     controlled = volt_watt != "off"
+    settled = controlled and volt_watt_timing == "settled"
     out.mkdir(parents=True, exist_ok=True)
     if controller == "auto":
         controller = "expected_energy" if internal_controller_available(fmu) else "trajectory"
@@ -185,12 +211,26 @@ def run_scenario(
     net = feeder.net
     house_specs = [(h.bus, h.p_peak_mw, h.q_peak_mvar) for h in feeder.houses]
 
-    world = mosaik.World(SIM_CONFIG, time_resolution=1.0, skip_greetings=True)
+    world = mosaik.World(
+        SIM_CONFIG, time_resolution=1.0, skip_greetings=True, max_loop_iterations=MAX_SETTLE_ITERATIONS + 2
+    )
     try:
-        awe = world.start("AWE", step_size=step, fmu=str(fmu))
-        turbine = awe.Turbine(**params)
-        grid_sim = world.start("Grid", step_size=step)
-        grid = grid_sim.Grid(net=net)
+        if settled:
+            # the same-time loop turbine -> grid -> controller -> turbine: one group, its
+            # back edge weak; the grid event-based, solving whenever a new power arrives
+            with world.group():
+                awe = world.start("AWE", step_size=step, fmu=str(fmu), settled=True)
+                turbine = awe.Turbine(**params)
+                grid_sim = world.start("Grid", step_size=None)
+                grid = grid_sim.Grid(net=net)
+                vw_ent = world.start("VoltWatt", settled=True, tau_s=tau).VoltWatt(
+                    p_rated_kw=vw.p_rated_kw, points=curve.points
+                )
+        else:
+            awe = world.start("AWE", step_size=step, fmu=str(fmu))
+            turbine = awe.Turbine(**params)
+            grid_sim = world.start("Grid", step_size=step)
+            grid = grid_sim.Grid(net=net)
         children = {e.eid: e for e in grid.children}
         bus_ent = children[f"Bus-{feeder.bus}"]
         ext_grid = next(e for e in grid.children if e.type == "ExternalGrid")
@@ -199,7 +239,11 @@ def run_scenario(
 
         world.connect(turbine, bus_ent, "P_gen[MW]", "Q_gen[MVar]")
         world.connect(turbine, monitor, "P_gen[MW]", "net_power", "altitude", "energy", "curtailed_power")
-        if controlled:
+        if settled:
+            world.connect(bus_ent, vw_ent, "Vm[pu]")
+            world.connect(vw_ent, turbine, "export_limit", weak=True)
+            world.connect(vw_ent, monitor, "cap", "iterations", "residual_kw")
+        elif controlled:
             vw_ent = world.start("VoltWatt", step_size=step).VoltWatt(p_rated_kw=vw.p_rated_kw, points=curve.points)
             world.connect(bus_ent, vw_ent, "Vm[pu]")
             # The loop closes one step later: the cap of the power flow at t reaches the turbine at t + step.
@@ -240,7 +284,12 @@ def run_scenario(
     extended = controlled or feeder_kind != "cigre_lv"
     if extended:
         df["curtailed_kw"] = raw[f"{t_full}.curtailed_power"]
-        df["export_limit_kw"] = raw[f"{vw_ent.full_id}.export_limit"] if controlled else NO_CAP_KW
+        if settled:
+            df["export_limit_kw"] = raw[f"{vw_ent.full_id}.cap"]
+            df["settle_iterations"] = raw[f"{vw_ent.full_id}.iterations"].astype(int)
+            df["settle_residual_kw"] = raw[f"{vw_ent.full_id}.residual_kw"]
+        else:
+            df["export_limit_kw"] = raw[f"{vw_ent.full_id}.export_limit"] if controlled else NO_CAP_KW
     df.to_csv(out / "results.csv", index=False)
     (out / "raw.csv").unlink()
 
@@ -260,11 +309,12 @@ def run_scenario(
         "grid_energy_kwh": float((df["grid_sgen_mw"] * step / 3600.0 * 1000.0).sum()),
         "min_bus_vm_pu": float(df["bus_vm_pu"].min()),
         "max_bus_vm_pu": float(df["bus_vm_pu"].max()),
-        "columns": {**COLUMNS, **VOLT_WATT_COLUMNS} if extended else COLUMNS,
+        "columns": {**COLUMNS, **(SETTLED_COLUMNS if settled else VOLT_WATT_COLUMNS)} if extended else COLUMNS,
     }
     if extended:
         summary.update(feeder=feeder_kind, volt_watt=volt_watt)
     if controlled:
+        summary["volt_watt_timing"] = volt_watt_timing
         summary["volt_watt_points"] = [list(p) for p in curve.points]
         summary["p_rated_kw"] = vw.p_rated_kw
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")

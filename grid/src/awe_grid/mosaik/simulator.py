@@ -10,8 +10,13 @@ it in a mosaik world with::
 
 Simulator parameters (``world.start``): ``fmu`` (path of AweTurbine.fmu,
 default ``$AWE_FMU`` or ``target/fmu/AweTurbine.fmu`` under the repository
-root) and ``step_size`` (the mosaik step in mosaik time units, default 300;
-with mosaik's default ``time_resolution`` of 1.0 these are seconds).
+root), ``step_size`` (the mosaik step in mosaik time units, default 300;
+with mosaik's default ``time_resolution`` of 1.0 these are seconds) and
+``settled`` (default False): the settled volt-watt loop, in which the
+simulator is hybrid, ``export_limit`` triggers it, and an ``export_limit``
+that arrives at the time of its last step (a same-time loop, through a
+weak connection) flies that step's interval again under that cap
+(:class:`awe_grid.turbine.SettlingTurbine`).
 
 Entity parameters (``Turbine(...)``): every FMU parameter by its model
 description name (``h_min``, ``tau``, ``sensor``, ``controller``, ``motion``,
@@ -65,12 +70,12 @@ from ..errors import ConfigError
 from ..fmu import GATES, FmuDescription, TurbineInstance
 from ..record import Record, read_record, read_trajectory_altitudes
 from ..settings import check_step
-from ..turbine import tau_of, turbine_scalars
+from ..turbine import SettlingTurbine, tau_of, turbine_scalars
 
 #: Entity parameters of the adapter itself (the FMU's parameters come on top).
 ADAPTER_PARAMS = ["record", "record_start", "setpoints"]
 #: Simulator parameters accepted by ``world.start`` besides ``time_resolution``.
-SIM_PARAMS = ["fmu", "step_size"]
+SIM_PARAMS = ["fmu", "step_size", "settled"]
 #: Grid-side outputs.
 GRID_ATTRS = ["P_gen[MW]", "Q_gen[MVar]"]
 WIND_ATTRS = ["wind"] + [f"wind[{j + 1}]" for j in range(GATES)]
@@ -89,8 +94,9 @@ META: dict[str, Any] = {
 
 
 class _Entity:
-    def __init__(self, eid: str, inst: TurbineInstance, tau: float, record: Record | None, record_start: int, setpoints):
+    def __init__(self, eid: str, inst: Any, tau: float, record: Record | None, record_start: int, setpoints):
         self.eid = eid
+        # a TurbineInstance, or in the settled volt-watt loop a SettlingTurbine
         self.inst = inst
         self.tau = tau
         self.record = record
@@ -109,6 +115,8 @@ class AweSim(mosaik_api_v3.Simulator):
         self.step_size = 300
         self.step_s = 300.0
         self.time_resolution = 1.0
+        self.settled = False
+        self._last_time: int | None = None
         self._records: dict[Path, Record] = {}
 
     # ----- set-up -----
@@ -131,7 +139,13 @@ class AweSim(mosaik_api_v3.Simulator):
         self.time_resolution = float(time_resolution)
         self.step_s = step_size * self.time_resolution
         self.desc = FmuDescription(sim_params.get("fmu"))
+        self.settled = sim_params.get("settled", False)
+        if not isinstance(self.settled, bool):
+            raise ConfigError(f"settled = {self.settled!r}: True or False is required")
         turbine = self.meta["models"]["Turbine"]
+        if self.settled:
+            self.meta["type"] = "hybrid"
+            turbine["trigger"] = ["export_limit"]
         fmu_params = self.desc.parameter_names() + [n for n in self.desc.parameters if "[" in n]
         turbine["params"] = ADAPTER_PARAMS + fmu_params
         scalar_outputs = [n for n in self.desc.outputs if "[" not in n]
@@ -182,10 +196,17 @@ class AweSim(mosaik_api_v3.Simulator):
                 raise ConfigError("'setpoints' drives the external controller: set controller='external' to use it")
             setpoints = read_trajectory_altitudes(adapter["setpoints"])
             scalars.setdefault("h_start", float(setpoints[0]))
+        if self.settled and external:
+            raise ConfigError("the settled volt-watt loop needs the FMU's internal controller, not controller='external'")
         created = []
         for _ in range(num):
             eid = f"Turbine-{len(self.entities)}"
-            inst = TurbineInstance(self.desc, f"{self.sid}.{eid}", scalars, start_time=0.0)
+            name = f"{self.sid}.{eid}"
+            if self.settled:
+                make = lambda cap, name=name: TurbineInstance(self.desc, name, scalars, 0.0, cap)  # noqa: E731
+                inst: Any = SettlingTurbine(make, tau, self.step_s)
+            else:
+                inst = TurbineInstance(self.desc, name, scalars, start_time=0.0)
             self.entities[eid] = _Entity(eid, inst, tau, record, record_start, setpoints)
             created.append({"eid": eid, "type": model})
         return created
@@ -193,6 +214,13 @@ class AweSim(mosaik_api_v3.Simulator):
     # ----- simulation -----
 
     def step(self, time: int, inputs: dict, max_advance: int):
+        if self.settled and time == self._last_time:
+            # a same-time loop: fly the step again under the cap that came back
+            for eid, ent in self.entities.items():
+                if "export_limit" in inputs.get(eid, {}):
+                    ent.out = ent.inst.retry(float(_single(eid, "export_limit", inputs[eid]["export_limit"])))
+            return None
+        self._last_time = time
         t_s = time * self.time_resolution
         for eid, ent in self.entities.items():
             data = inputs.get(eid, {})
@@ -210,6 +238,9 @@ class AweSim(mosaik_api_v3.Simulator):
                 raise RuntimeError(
                     f"{eid}: no wind at t = {t_s:g} s: give the entity a 'record' or connect its 'wind' input"
                 )
+            if self.settled:
+                ent.out = ent.inst.step([float(x) for x in wind])
+                continue
             ent.inst.set_wind(wind)
             if "altitude_setpoint" in data:
                 ent.inst.set_setpoint(_single(eid, "altitude_setpoint", data["altitude_setpoint"]))
