@@ -14,6 +14,15 @@ update time, and that the update is new when it is due at that step).
 Inputs are registered with ``only_update_on_change`` off, so a value equal to
 the previous one still counts as an update.
 
+The settled volt-watt loop (:data:`awe_grid.voltwatt.VOLT_WATT_TIMINGS`)
+iterates instead: turbine and grid request their next time with
+``helicsFederateRequestTimeIterative`` (iterate if needed) and neither sets
+``wait_for_current_time_update``; each waits for the value it reads by
+iterating at the current time until it arrives (:func:`await_update`): the
+turbine's trial power for the grid, the grid's next trial cap and the wind
+for the turbine. Once the grid has settled it publishes nothing more, and
+both are granted the next step (:func:`request_iteration`).
+
 Exit codes: 0 done; :data:`EXIT_FAILED` the federate itself failed (it raised
 a global error first, which ends the federation); :data:`EXIT_ABORTED` the
 federation ended under it (another member's error, or the broker gone). A
@@ -44,7 +53,7 @@ ALTITUDE_KEY = "turbine/altitude"
 ENERGY_KEY = "turbine/energy"
 #: The grid federate's publication under volt-watt (METHOD.md 14): the cap
 #: (kW) its controller set after the power flow at the grant time, for the
-#: turbine's next step.
+#: turbine's next step; in the settled loop, the next trial cap at that time.
 EXPORT_LIMIT_KEY = "grid/export_limit"
 #: Publication key -> HELICS units.
 UNITS = {WIND_KEY: "m/s", NET_POWER_KEY: "kW", ALTITUDE_KEY: "m", ENERGY_KEY: "kWh", EXPORT_LIMIT_KEY: "kW"}
@@ -183,6 +192,80 @@ def time_steps(fed: Any, name: str, n: int, period_s: float, offset_s: float = 0
 #: turbine's power of ``t`` (published before it) and publishes the cap
 #: before the turbine's next step at ``t + step``.
 LOOP_OFFSET_S = 1e-3
+
+def request_iteration(fed: Any, t: float, t_next: float) -> bool:
+    """The settled volt-watt loop's time request at ``t``: iterate at ``t``
+    if an input has a new value there (True: granted ``t`` again), else go
+    on to ``t_next`` (False). HELICS grants ``t_next`` only once no member
+    of the loop can publish anything more at ``t``, so the iterations end
+    when the grid has sent no new cap and the turbine no new power. A grant
+    of anything else means the federation is ending."""
+    import helics as h
+
+    try:
+        granted, state = h.helicsFederateRequestTimeIterative(
+            fed, float(t_next), h.HELICS_ITERATION_REQUEST_ITERATE_IF_NEEDED
+        )
+    except h.HelicsException as e:
+        raise FederationAborted(f"requesting t = {t_next:g} s (iterating at t = {t:g} s): {e}") from e
+    if state == h.HELICS_ITERATION_RESULT_ITERATING and granted == t:
+        return True
+    if state == h.HELICS_ITERATION_RESULT_NEXT_STEP and granted == t_next:
+        return False
+    raise FederationAborted(f"at t = {t:g} s requested t = {t_next:g} s, granted {granted:g} s (the federation is ending)")
+
+
+def settled_steps(fed: Any, name: str, n: int, period_s: float) -> Iterator[tuple[int, float]]:
+    """A federate's ``n`` steps in the settled loop: as :func:`time_steps`,
+    but the caller moves on to the next step itself, with the
+    :func:`request_iteration` that the loop's last iteration at ``t`` ends
+    in (granted ``t + period_s``)."""
+    enter_executing(fed)
+    for i in range(n):
+        fail_hook(name, i)
+        yield i, i * period_s
+
+
+#: How long before its interval the wind federate publishes an interval's
+#: speeds in the settled loop (s): there the turbine cannot wait for the
+#: wind's update at its grant (see the module documentation), so the wind
+#: must already be there when the turbine is granted the interval's start.
+WIND_AHEAD_S = 1e-3
+
+
+def ahead_steps(fed: Any, name: str, n: int, period_s: float) -> Iterator[int]:
+    """The wind federate's ``n`` intervals in the settled loop: yields ``k``
+    when interval ``k``'s speeds are to be published, :data:`WIND_AHEAD_S`
+    before ``k period_s`` (the first in initializing mode, before executing
+    mode; the federate has ``period_s`` and the offset ``period_s -
+    WIND_AHEAD_S``). HELICS stamps them with the turbine's grant that
+    delivers them, ``k period_s``."""
+    import helics as h
+
+    try:
+        h.helicsFederateEnterInitializingMode(fed)
+    except h.HelicsException as e:
+        raise FederationAborted(f"entering initializing mode: {e}") from e
+    fail_hook(name, 0)
+    yield 0
+    enter_executing(fed)
+    for k in range(1, n):
+        request_time(fed, k * period_s - WIND_AHEAD_S)
+        fail_hook(name, k)
+        yield k
+
+
+def await_update(fed: Any, inp: Any, key: str, t: float, t_next: float) -> None:
+    """Iterates at ``t`` (:func:`request_iteration`) until input ``key`` has
+    a new value: in the settled loop no federate waits for the others'
+    updates at a grant (``wait_for_current_time_update`` would deadlock the
+    loop); each waits this way for the value it reads."""
+    import helics as h
+
+    while not h.helicsInputIsUpdated(inp):
+        if not request_iteration(fed, t, t_next):
+            raise FederationAborted(f"input {key!r} got no value at t = {t:g} s: its source published nothing")
+
 
 #: What HELICS returns for a value it does not have (the C API's HELICS_INVALID_DOUBLE).
 INVALID_DOUBLE = -1e49

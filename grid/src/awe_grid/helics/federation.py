@@ -52,7 +52,7 @@ from ..paths import default_fmu_path, default_record_path
 from ..record import Record, read_record
 from ..settings import check_hours, check_out_dir, check_step, check_timeout
 from ..turbine import tau_of, turbine_scalars
-from ..voltwatt import IEEE1547_POINTS, VoltWatt, VoltWattCurve, rated_power_kw
+from ..voltwatt import IEEE1547_POINTS, VOLT_WATT_TIMINGS, VoltWatt, VoltWattCurve, rated_power_kw
 from .common import EXIT_ABORTED, EXIT_FAILED
 
 #: The federates, in start order: name -> module run as ``python -m``.
@@ -143,6 +143,11 @@ class FederationConfig:
         ``off``, or ``aware`` / ``blind``: the grid runs the volt-watt
         controller (:class:`awe_grid.voltwatt.VoltWatt`, curve
         ``volt_watt_points``) and the FMU plans cap-aware or cap-blind.
+    volt_watt_timing
+        One of :data:`awe_grid.voltwatt.VOLT_WATT_TIMINGS`: ``settled`` (the
+        default), turbine and grid iterate at each epoch to the settled cap
+        (iterative time requests); ``next``, the cap of a power flow reaches
+        the turbine one step later (METHOD.md 14 as written).
     """
 
     out: Path = Path("out/helics")
@@ -159,6 +164,7 @@ class FederationConfig:
     feeder: str = "cigre_lv"
     volt_watt: str = "off"
     volt_watt_points: tuple = IEEE1547_POINTS
+    volt_watt_timing: str = "settled"
 
     def validate(self) -> "Plan":
         """Checks the whole configuration; nothing is started.
@@ -185,6 +191,8 @@ class FederationConfig:
         desc = FmuDescription(fmu_path)
         if self.volt_watt not in ("off", "aware", "blind"):
             raise ConfigError(f"volt_watt = {self.volt_watt!r}: use off, aware or blind")
+        if self.volt_watt_timing not in VOLT_WATT_TIMINGS:
+            raise ConfigError(f"volt_watt_timing = {self.volt_watt_timing!r}: use one of {', '.join(VOLT_WATT_TIMINGS)}")
         curve = VoltWattCurve(tuple(self.volt_watt_points))
         params = {"sensor": "remote", "controller": "expected_energy", **dict(self.turbine_params)}
         if self.volt_watt != "off":
@@ -206,7 +214,10 @@ class FederationConfig:
         volt_watt = None
         if self.volt_watt != "off":
             vw = VoltWatt(rated_power_kw(desc.start_value, scalars), curve)
-            volt_watt = {"p_rated_kw": vw.p_rated_kw, "points": [list(p) for p in curve.points]}
+            volt_watt = {
+                "p_rated_kw": vw.p_rated_kw, "points": [list(p) for p in curve.points],
+                "timing": self.volt_watt_timing, "tau": tau,
+            }  # fmt: skip
         t0 = record.times[self.record_start]
         return Plan(
             config=self,
@@ -247,11 +258,13 @@ class Plan:
             "wind": {
                 **base, "name": "wind", "record": str(self.record.path), "record_start": c.record_start,
                 "intervals": self.intervals, "tau": self.tau,
+                "settled": self.volt_watt is not None and self.volt_watt["timing"] == "settled",
             },
             "turbine": {
                 **base, "name": "turbine", "fmu": str(self.fmu), "scalars": self.scalars, "tau": self.tau,
                 "step_s": float(c.step_s), "steps": self.steps, "out": str(out / "turbine.csv"),
                 "volt_watt": self.volt_watt is not None,
+                "settled": self.volt_watt is not None and self.volt_watt["timing"] == "settled",
             },
             "grid": {
                 **base, "name": "grid", "bus": c.bus, "step_s": float(c.step_s), "steps": self.steps,

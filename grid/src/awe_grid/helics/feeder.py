@@ -30,15 +30,19 @@ from typing import Any
 
 from ..households import H0_SUMMER_WEEKDAY, household_load
 from ..network import feeder_of
-from ..voltwatt import NO_CAP_KW, VoltWatt, VoltWattCurve
+from ..voltwatt import NO_CAP_KW, SettledCap, VoltWatt, VoltWattCurve
 from .common import (
     EXPORT_LIMIT_KEY,
     LOOP_OFFSET_S,
     NET_POWER_KEY,
     UNITS,
+    FederationAborted,
+    await_update,
     federate_main,
     finite,
     read_input,
+    request_iteration,
+    settled_steps,
     subscribe,
     time_steps,
     value_federate,
@@ -57,6 +61,9 @@ COLUMNS = [
     "feeder_import_mw",
     "export_limit_kw",
 ]
+#: Added in the settled volt-watt loop: power flows run at the step, and the
+#: curve at the committed voltage minus the cap flown (kW).
+SETTLED_COLUMNS = ["settle_iterations", "settle_residual_kw"]
 
 
 def run(cfg: dict[str, Any]) -> None:
@@ -72,8 +79,10 @@ def run(cfg: dict[str, Any]) -> None:
     loads = [pp.create_load(net, hs.bus, p_mw=0.0, q_mvar=0.0, name=f"Household {j}") for j, hs in enumerate(feeder.houses)]
     at_bus = [ld for ld, hs in zip(loads, feeder.houses) if hs.bus == feeder.bus]
     rows: list[list[Any]] = []
+    settled = vw is not None and vw_cfg.get("timing") == "settled"
+    tau = float(vw_cfg["tau"]) if settled else 0.0
     try:
-        offset = LOOP_OFFSET_S if vw is not None else 0.0
+        offset = LOOP_OFFSET_S if vw is not None and not settled else 0.0
         with value_federate(cfg, period_s=step, waits_for_sources=vw is None, offset_s=offset) as fed:
             power = subscribe(fed, NET_POWER_KEY)
             cap_pub = None
@@ -83,14 +92,11 @@ def run(cfg: dict[str, Any]) -> None:
                 cap_pub = h.helicsFederateRegisterGlobalPublication(
                     fed, EXPORT_LIMIT_KEY, h.HELICS_DATA_TYPE_DOUBLE, UNITS[EXPORT_LIMIT_KEY]
                 )
-            for _, t in time_steps(fed, cfg["name"], n, step, offset):
-                # (HELICS stamps an update with the grant that delivers it: t + offset.)
-                p_kw = finite(read_input(power, NET_POWER_KEY, t + offset, t + offset), f"{NET_POWER_KEY} at t = {t:g} s")
+
+            def solve(t: float, at: float) -> tuple[float, float]:
+                """The power flow with the turbine's power published at ``at``: (kW, the bus's p.u.)."""
+                p_kw = finite(read_input(power, NET_POWER_KEY, at, at), f"{NET_POWER_KEY} at t = {t:g} s")
                 net.sgen.at[sgen, "p_mw"] = p_kw / 1000.0
-                for ld, hs in zip(loads, feeder.houses):
-                    p, q = household_load(hs.p_peak_mw, hs.q_peak_mvar, H0_SUMMER_WEEKDAY, hour0 + t / 3600.0)
-                    net.load.at[ld, "p_mw"] = p
-                    net.load.at[ld, "q_mvar"] = q
                 try:
                     pp.runpp(net, numba=False)  # numba is not installed; say so instead of warning every step
                 except Exception as e:  # pandapower's LoadflowNotConverged and friends
@@ -99,9 +105,38 @@ def run(cfg: dict[str, Any]) -> None:
                         f"households {float(net.load['p_mw'].sum()) * 1000.0:.6g} kW): {e}"
                     ) from e
                 vm = finite(float(net.res_bus.at[feeder.bus, "vm_pu"]), f"voltage at {feeder.bus_name}, t = {t:g} s")
-                cap = NO_CAP_KW if vw is None else vw.cap_kw(vm)
-                if cap_pub is not None:
-                    h.helicsPublicationPublishDouble(cap_pub, cap)
+                return p_kw, vm
+
+            in_effect = NO_CAP_KW
+            steps = settled_steps(fed, cfg["name"], n, step) if settled else time_steps(fed, cfg["name"], n, step, offset)
+            for i, t in steps:
+                for ld, hs in zip(loads, feeder.houses):
+                    p, q = household_load(hs.p_peak_mw, hs.q_peak_mvar, H0_SUMMER_WEEKDAY, hour0 + t / 3600.0)
+                    net.load.at[ld, "p_mw"] = p
+                    net.load.at[ld, "q_mvar"] = q
+                extra: list[Any] = []
+                if settled:
+                    assert vw is not None and cap_pub is not None
+                    search = SettledCap(vw) if abs(t / tau - round(t / tau)) <= 1e-9 else None
+                    while True:
+                        await_update(fed, power, NET_POWER_KEY, t, t + step)  # the turbine's (next) trial
+                        p_kw, vm = solve(t, t)
+                        if search is None:
+                            extra = [1, vw.cap_kw(vm) - min(in_effect, vw.p_rated_kw)]
+                            break
+                        search.observe(vm)
+                        if search.done:
+                            in_effect = search.cap_kw
+                            extra = [search.iterations, search.residual_kw]
+                            break
+                        h.helicsPublicationPublishDouble(cap_pub, search.trial)
+                    cap = in_effect
+                else:
+                    # (HELICS stamps an update with the grant that delivers it: t + offset.)
+                    p_kw, vm = solve(t, t + offset)
+                    cap = NO_CAP_KW if vw is None else vw.cap_kw(vm)
+                    if cap_pub is not None:
+                        h.helicsPublicationPublishDouble(cap_pub, cap)
                 rows.append([
                     t,
                     p_kw,
@@ -112,9 +147,12 @@ def run(cfg: dict[str, Any]) -> None:
                     float(net.res_load["p_mw"].loc[loads].sum()),
                     float(net.res_ext_grid["p_mw"].sum()),
                     cap,
+                    *extra,
                 ])  # fmt: skip
+                if settled and i < n - 1 and request_iteration(fed, t, t + step):
+                    raise FederationAborted(f"a new {NET_POWER_KEY} at t = {t:g} s after the settled cap")
     finally:
-        write_rows(cfg["out"], COLUMNS, rows)
+        write_rows(cfg["out"], COLUMNS + (SETTLED_COLUMNS if settled else []), rows)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -56,6 +56,28 @@ VOLT_WATT_COLUMNS = {
 }
 
 
+#: The columns of the settled volt-watt loop (METHOD.md 14; export_limit_kw is then the cap flown).
+SETTLED_COLUMNS = {
+    "curtailed_kw": VOLT_WATT_COLUMNS["curtailed_kw"],
+    "export_limit_kw": "grid federate: the settled cap the turbine flies the step under (kW; P_rated: none binds): "
+    "at an epoch the cap the curve gives at the voltage it produces, between epochs the interval's",
+    "settle_iterations": "grid federate: power flows run at time_s (the settled cap's trials at an epoch, 1 between)",
+    "settle_residual_kw": "grid federate: the curve's cap at the committed voltage minus the cap flown (kW)",
+}
+
+
+def settled(config: Any) -> bool:
+    """Whether a run closes the volt-watt loop settled (:data:`SETTLED_COLUMNS`)."""
+    return config.volt_watt != "off" and config.volt_watt_timing == "settled"
+
+
+def columns_of(config: Any) -> dict[str, str]:
+    """The result columns of a run and their meaning."""
+    if settled(config):
+        return {**COLUMNS, **SETTLED_COLUMNS}
+    return {**COLUMNS, **VOLT_WATT_COLUMNS} if extended(config) else COLUMNS
+
+
 def _read(path: Path) -> list[dict[str, str]]:
     with path.open(newline="") as f:
         return list(csv.DictReader(f))
@@ -97,6 +119,10 @@ def merge(run: FederationRun) -> list[dict[str, Any]]:
         })  # fmt: skip
         if extended(run.plan.config):
             rows[-1].update(curtailed_kw=float(tr["curtailed_kw"]), export_limit_kw=float(gr["export_limit_kw"]))
+        if settled(run.plan.config):
+            rows[-1].update(
+                settle_iterations=int(gr["settle_iterations"]), settle_residual_kw=float(gr["settle_residual_kw"])
+            )
     return rows
 
 
@@ -113,7 +139,7 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     rows = merge(run)
     out = Path(config.out)
     with (out / "results.csv").open("w", newline="") as f:
-        columns = {**COLUMNS, **VOLT_WATT_COLUMNS} if extended(config) else COLUMNS
+        columns = columns_of(config)
         w = csv.DictWriter(f, fieldnames=list(columns))
         w.writeheader()
         for r in rows:
@@ -141,6 +167,8 @@ def run_scenario(config: FederationConfig, figure: bool = True) -> dict[str, Any
     }
     if extended(config):
         summary.update(feeder=config.feeder, volt_watt=config.volt_watt)
+    if config.volt_watt != "off":
+        summary["volt_watt_timing"] = config.volt_watt_timing
     if figure:
         import pandas as pd
 
