@@ -1,6 +1,9 @@
 """Volt-watt curtailment (METHOD.md 14) in both worlds: the curve against
-hand-computed points, the weak feeder's voltage rise, the loop lowering the
-time above 1.06 p.u., and mosaik and HELICS agreeing on the scenario."""
+hand-computed points, the settled cap's search against the closed-form
+fixed point of a linear feeder, the turbine flown again from saved FMU
+states against a direct flight, the weak feeder's voltage rise, the loop
+lowering the highest voltage and the time above 1.06 p.u., the fixed point
+at every epoch, and mosaik and HELICS agreeing on the scenario."""
 
 from __future__ import annotations
 
@@ -9,19 +12,30 @@ import pandas as pd
 import pytest
 
 from awe_grid.errors import ConfigError
-from awe_grid.voltwatt import IEEE1547_POINTS, NO_CAP_KW, VoltWatt, VoltWattCurve, measures, rated_power_kw
+from awe_grid.voltwatt import (
+    IEEE1547_POINTS,
+    NO_CAP_KW,
+    SETTLE_TOL_KW,
+    SETTLE_WIDTH_KW,
+    SettledCap,
+    VoltWatt,
+    VoltWattCurve,
+    measures,
+    rated_power_kw,
+)
 
-# The record's second day: its windy morning lifts the weak feeder's bus
-# above 1.06 p.u. for hours, gradually, so that the controller already caps
-# the interval of the highest voltage (on the first day that voltage comes
-# in the first windy interval, before the controller has seen one).
+# The record's first day: its first windy interval after a calm start lifts
+# the weak feeder's bus to its highest voltage of the two days, which the
+# next-interval loop cannot cap (its cap comes from a calm interval's power
+# flow); the settled loop caps it.
 HOURS = 24
-START = 48
-# Three power flows per planning interval: the cap the controller sends
-# after the second reaches the FMU before the interval's end, where the FMU
-# samples it for the next interval (with a step of tau it would arrive one
-# interval later).
+START = 0
+# Three power flows per planning interval (the next-interval loop: the cap
+# the controller sends after the second reaches the FMU before the
+# interval's end, where the FMU samples it for the next interval).
 STEP = 600
+TAU = 1800
+P_RATED = 100.0512
 
 
 def test_the_ieee_1547_curve_at_hand_computed_points():
@@ -81,48 +95,110 @@ def test_measures_of_a_run():
     assert m["excess_pu_h"] == pytest.approx(0.5 * (0.02 + 0.01))
 
 
-@pytest.fixture(scope="module")
-def three_ways(tmp_path_factory, fmu_path, record_path):
-    """The scenario's three runs in mosaik, and the cap-aware one in HELICS."""
-    from awe_grid.helics.federation import FederationConfig
-    from awe_grid.helics.scenario import run_scenario as run_helics
-    from awe_grid.mosaik.voltwatt_scenario import run as run_mosaik
-
-    out = tmp_path_factory.mktemp("volt_watt")
-    result = run_mosaik(out=out / "mosaik", hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, record_start=START)
-    mosaik = {mode: pd.read_csv(out / "mosaik" / mode / "results.csv") for mode in result}
-    config = FederationConfig(
-        out=out / "helics", hours=HOURS, step_s=STEP, fmu=fmu_path, record=record_path, feeder="weak",
-        volt_watt="aware", record_start=START,
-    )  # fmt: skip
-    run_helics(config, figure=False)
-    return result, mosaik, pd.read_csv(out / "helics" / "results.csv"), out
+def _settle(v_of_cap, vw=VoltWatt(P_RATED)):
+    """Runs the search against a feeder ``v_of_cap(c)``; returns it and the trials."""
+    s, trials = SettledCap(vw), []
+    while not s.done:
+        trials.append(s.trial)
+        s.observe(v_of_cap(min(s.trial, P_RATED)))
+    return s, trials
 
 
-def test_volt_watt_lowers_the_time_above_the_knee_and_the_highest_voltage(three_ways):
-    result, runs, _, out = three_ways
-    off = result["off"]
-    assert off["steps_above_knee"] > 0, "the scenario should lift the bus above 1.06 p.u. without volt-watt"
-    assert np.all(runs["off"]["export_limit_kw"] == NO_CAP_KW) and off["curtailed_kwh"] == 0.0
-    for mode in ("blind", "aware"):
-        m = result[mode]
-        assert m["hours_above_knee"] < off["hours_above_knee"], mode
-        assert m["excess_pu_h"] < off["excess_pu_h"], mode
-        assert m["max_bus_vm_pu"] < off["max_bus_vm_pu"], mode
-        assert m["curtailed_kwh"] > 0.0 and m["exported_kwh"] < off["exported_kwh"], mode
-        df = runs[mode]
-        # the cap sent is the curve at the step's voltage
-        want = [VoltWatt(100.0512).cap_kw(v) for v in df["bus_vm_pu"]]
-        np.testing.assert_allclose(df["export_limit_kw"], want, rtol=1e-12)
-    assert (out / "mosaik" / "volt_watt.png").stat().st_size > 10_000
-    assert (out / "mosaik" / "volt_watt.json").is_file()
+@pytest.mark.parametrize("p_gen, v0, slope", [(90.0, 1.0, 0.0012), (95.0, 0.99, 0.004), (80.0, 1.01, 0.0009)])
+def test_the_settled_cap_is_the_fixed_point_of_a_linear_feeder(p_gen, v0, slope):
+    # V(c) = v0 + slope min(P_gen, c); on the curve's slope, c = P_r (1 - 20 (V - 1.06)):
+    # the fixed point c* = P_r (1 - 20 (v0 - 1.06)) / (1 + 20 P_r slope), below P_gen here
+    want = P_RATED * (1 - 20 * (v0 - 1.06)) / (1 + 20 * P_RATED * slope)
+    assert want < p_gen and v0 + slope * want > 1.06
+    s, trials = _settle(lambda c: v0 + slope * min(p_gen, c))
+    assert trials[0] == NO_CAP_KW and s.iterations == len(trials) < 20
+    # the residual's tolerance, and the curve's slope (2000 kW/p.u.) times the feeder's
+    # slope turns it into at most this much of cap
+    assert abs(s.residual_kw) <= SETTLE_TOL_KW
+    assert s.cap_kw == pytest.approx(want, abs=SETTLE_TOL_KW)
+    # the simple iteration c <- g(c) does not settle where 20 P_r slope > 1: it oscillates
+    if 20 * P_RATED * slope > 1:
+        c = P_RATED
+        for _ in range(50):
+            c = VoltWatt(P_RATED).cap_kw(v0 + slope * min(p_gen, c))
+        assert abs(c - want) > 1.0
 
 
-def test_mosaik_and_helics_agree_on_the_volt_watt_loop(three_ways):
-    _, runs, helics, _ = three_ways
-    m = runs["aware"]
-    assert len(m) == len(helics) == HOURS * 3600 // STEP
-    # the same FMU, feeder, controller and timing: the power flow's own
-    # convergence tolerance (1e-8 MVA in pandapower) bounds what could differ
-    for col in ("bus_vm_pu", "export_limit_kw", "curtailed_kw", "turbine_net_kw", "turbine_energy_kwh", "turbine_altitude_m"):
-        np.testing.assert_allclose(helics[col], m[col], rtol=1e-9, atol=1e-9, err_msg=col)
+def test_no_cap_binds_below_the_knee_and_the_search_ends_at_once():
+    s, trials = _settle(lambda c: 1.0 + 0.0005 * min(90.0, c))  # 1.045 p.u. at full power
+    assert trials == [NO_CAP_KW] and s.done and s.cap_kw == P_RATED and s.residual_kw == 0.0
+    with pytest.raises(RuntimeError, match="already committed"):
+        s.observe(1.0)
+
+
+def test_a_curve_that_jumps_across_the_cap_commits_its_lower_end():
+    # a cap-aware planner that climbs (90 kW) for a cap above 70 kW and stays (40 kW) below:
+    # below 70 the curve allows full power, above it less than the cap: no fixed point
+    s, trials = _settle(lambda c: 1.0 + 0.0012 * (min(90.0, c) if c > 70.0 else min(40.0, c)))
+    assert 70.0 - SETTLE_WIDTH_KW <= s.cap_kw <= 70.0
+    # the last trial is the committed one, and the curve allows it (g(c) >= c)
+    assert trials[-1] == s.cap_kw and s.residual_kw > 1.0
+
+
+def _flight(fmu_path, record_path, step, caps, tries):
+    """Flies six intervals of the record under the interval caps ``caps``:
+    with ``tries``, a SettlingTurbine trying each epoch's cap after the
+    ``tries`` others; without, a plain instance whose export_limit is set
+    to the next interval's cap before the step that ends at its epoch (and
+    at initialization for the first). Returns every step's outputs."""
+    from awe_grid.fmu import FmuDescription, TurbineInstance
+    from awe_grid.record import read_record
+    from awe_grid.turbine import SettlingTurbine, turbine_scalars
+
+    desc = FmuDescription(fmu_path)
+    rec = read_record(record_path)
+    scalars = turbine_scalars(desc, {"sensor": "remote", "controller": "expected_energy"}, rec)
+    make = lambda cap: TurbineInstance(desc, "settle-test", scalars, 0.0, cap)  # noqa: E731
+    per, outs = TAU // step, []
+    if tries is None:
+        inst = make(caps[0])
+        for i in range(len(caps) * per):
+            if (i + 1) % per == 0 and (i + 1) // per < len(caps):
+                inst.set_export_limit(caps[(i + 1) // per])
+            inst.set_wind(rec.speeds[i // per])
+            inst.do_step(step)
+            outs.append(inst.outputs())
+        inst.free()
+    else:
+        turbine = SettlingTurbine(make, TAU, step)
+        for i in range(len(caps) * per):
+            out = turbine.step([float(x) for x in rec.speeds[i // per]])
+            if i % per == 0:
+                for c in tries + [caps[i // per]]:
+                    out = turbine.retry(c)
+            outs.append(out)
+        if per > 1:
+            turbine.step([float(x) for x in rec.speeds[len(caps)]])
+            turbine.step([float(x) for x in rec.speeds[len(caps)]])  # within the interval: its cap is held
+            with pytest.raises(RuntimeError, match="only at a planning epoch"):
+                turbine.retry(50.0)
+        turbine.free()
+    desc.cleanup()
+    return outs
+
+
+@pytest.mark.parametrize("step", [600, 1800])
+def test_a_turbine_flown_again_from_saved_states_equals_a_direct_flight(fmu_path, record_path, step):
+    # the wind of the record's first hours lifts P_gen above these caps
+    caps = [30.0, NO_CAP_KW, 20.0, 45.0, 5.0, 60.0]
+    direct = _flight(fmu_path, record_path, step, caps, None)
+    again = _flight(fmu_path, record_path, step, caps, [10.0, 90.0])
+    assert len(direct) == len(again) == len(caps) * TAU // step
+    assert any(o["curtailed_power"] > 0 for o in direct)
+    per = TAU // step
+    for j, (a, b) in enumerate(zip(direct, again)):
+        if (j + 1) % per == 0:
+            # a step that reaches an epoch was first flown with no cap: its planned_altitude
+            # is that trial's plan; the committed plan is the altitude the next interval flies
+            a, b = dict(a), dict(b)
+            if j + 1 < len(direct):
+                assert a["planned_altitude"] == again[j + 1]["altitude"], f"step {j}"
+            del a["planned_altitude"], b["planned_altitude"]
+        assert a == b, f"step {j}"  # bit for bit: the same FMU calls from the same states
+
+

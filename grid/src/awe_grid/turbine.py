@@ -88,7 +88,10 @@ class SettlingTurbine:
     epoch's own first step. At ``t = 0`` the launch interval's cap is the
     one the FMU samples at its initialization, so a trial there makes a
     fresh instance with that cap (``make(c)``). The last trial flown is the
-    committed one.
+    committed one: its steps are the ones a flight with the committed caps
+    gives, bit for bit, but for what the step reaching an epoch reports of
+    the next interval's plan (``planned_altitude``: its first trial's, the
+    committed plan is what the next step flies).
 
     ``make(export_limit_kw)`` builds the FMU instance (``None``: the FMU's
     default, no cap); ``step_s`` divides ``tau``.

@@ -248,10 +248,14 @@ def measures(rows: Sequence[Mapping[str, float]], step_s: float, knee_pu: float 
     """What the scenario reports of a run, from its per-step rows (keys
     ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``): the exported net
     energy and the curtailed energy (kWh), the highest bus voltage (p.u.),
-    the time (h) and steps the bus spent above ``knee_pu``, and the
-    voltage's excursion above it integrated over time (p.u. h)."""
+    the time (h) and steps the bus spent above ``knee_pu``, the
+    voltage's excursion above it integrated over time (p.u. h), and the
+    power flows run (all, and the most at one step: the settled loop's
+    iterations, from ``settle_iterations`` where the rows have it)."""
     h = step_s / 3600.0
     above = sum(1 for r in rows if r["bus_vm_pu"] > knee_pu)
+    # the settled loop's power flows (one a step otherwise)
+    flows = [int(r.get("settle_iterations", 1)) for r in rows]
     # the voltage's excursion above the knee integrated over time (p.u. h)
     excess = sum(max(r["bus_vm_pu"] - knee_pu, 0.0) for r in rows) * h
     return {
@@ -262,11 +266,13 @@ def measures(rows: Sequence[Mapping[str, float]], step_s: float, knee_pu: float 
         "steps_above_knee": above,
         "excess_pu_h": excess,
         "knee_pu": knee_pu,
+        "power_flows": sum(flows),
+        "max_iterations": max(flows),
     }
 
 
 def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: float = 0.0, hours: float = 24.0) -> None:
-    """The figure of the three runs over ``hours`` from ``start_h``: bus voltage,
+    """The figure of the scenario's runs over ``hours`` from ``start_h``: bus voltage,
     the cap sent to the turbine, and the altitude flown. ``runs`` maps a
     label to a DataFrame with ``time_s``, ``bus_vm_pu``, ``export_limit_kw``
     and ``turbine_altitude_m``."""
@@ -295,40 +301,63 @@ def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: floa
     plt.close(fig)
 
 
-#: The three runs of the volt-watt scenario: no volt-watt, volt-watt with
-#: the cap-blind planner, volt-watt with the cap-aware planner.
-SCENARIO_MODES = ("off", "blind", "aware")
+#: The runs of the volt-watt scenario: mode -> (volt-watt planner, loop
+#: timing). No volt-watt; volt-watt settled with the cap-blind and with the
+#: cap-aware planner (the scenario's default timing); and the same two with
+#: the next-interval timing (METHOD.md 14 as written).
+SCENARIO_RUNS: dict[str, tuple[str, str]] = {
+    "off": ("off", "settled"),
+    "blind": ("blind", "settled"),
+    "aware": ("aware", "settled"),
+    "blind_next": ("blind", "next"),
+    "aware_next": ("aware", "next"),
+}
+SCENARIO_MODES = tuple(SCENARIO_RUNS)
+
+#: The figure's label of each run.
+SCENARIO_LABELS = {
+    "off": "no volt-watt",
+    "blind": "settled volt-watt, cap-blind planner",
+    "aware": "settled volt-watt, cap-aware planner",
+    "blind_next": "next-interval volt-watt, cap-blind",
+    "aware_next": "next-interval volt-watt, cap-aware",
+}
 
 
 def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
     """The volt-watt scenario, for either world: ``run_one(mode, out_dir)``
-    runs the world once (``mode`` one of :data:`SCENARIO_MODES`) and returns
-    its per-step results as a DataFrame (columns ``time_s``,
-    ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``,
-    ``export_limit_kw``, ``turbine_altitude_m``). Writes
-    ``out/volt_watt.json`` (each run's :func:`measures`) and
-    ``out/volt_watt.png`` (:func:`plot_runs` over the run's last day, or
-    the whole run when shorter); returns the measures by mode."""
+    runs the world once (``mode`` one of :data:`SCENARIO_MODES`, see
+    :data:`SCENARIO_RUNS`) and returns its per-step results as a DataFrame
+    (columns ``time_s``, ``turbine_net_kw``, ``curtailed_kw``,
+    ``bus_vm_pu``, ``export_limit_kw``, ``turbine_altitude_m``, and for a
+    settled run ``settle_iterations``). Writes ``out/volt_watt.json`` (each
+    run's :func:`measures`) and ``out/volt_watt.png`` (:func:`plot_runs`
+    over the run's last day, or the whole run when shorter); returns the
+    measures by mode."""
     import json
 
     out = Path(out)
     runs = {mode: run_one(mode, out / mode) for mode in SCENARIO_MODES}
     result = {mode: measures(df.to_dict("records"), step_s, knee_pu) for mode, df in runs.items()}
+    for mode, m in result.items():
+        m["volt_watt"], m["timing"] = SCENARIO_RUNS[mode]
     (out / "volt_watt.json").write_text(json.dumps(result, indent=2) + "\n")
-    labels = {"off": "no volt-watt", "blind": "volt-watt, cap-blind planner", "aware": "volt-watt, cap-aware planner"}
     end_h = max(float(df["time_s"].iloc[-1]) for df in runs.values()) / 3600.0 + step_s / 3600.0
     start_h = max(0.0, end_h - 24.0)
-    plot_runs({labels[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, end_h - start_h)
+    plot_runs({SCENARIO_LABELS[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, end_h - start_h)
     return result
 
 
 def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
     """The volt-watt scenario's table, one line per run."""
-    print(f"{'run':<7} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13}")
+    print(
+        f"{'run':<11} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13} "
+        f"{'power flows':>12}"
+    )
     for mode, m in result.items():
         print(
-            f"{mode:<7} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
-            f"{m['hours_above_knee']:>13.2f}"
+            f"{mode:<11} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
+            f"{m['hours_above_knee']:>13.2f} {m['power_flows']:>12d}"
         )
 
 

@@ -20,7 +20,12 @@ with it, the grid runs the volt-watt controller of
 :class:`awe_grid.voltwatt.VoltWatt` on the turbine bus's voltage after each
 power flow and publishes the cap as
 :data:`~awe_grid.helics.common.EXPORT_LIMIT_KEY` (kW) for the turbine's
-next step.
+next step. With ``"timing": "settled"`` (and ``"tau"``) the grid instead
+settles the cap at each planning epoch (:class:`awe_grid.voltwatt.SettledCap`):
+it solves the power flow with each trial power the turbine publishes at
+that time, publishes the next trial cap while the search goes on, and
+records the committed one (between epochs: one power flow, the
+interval's cap), with its ``settle_iterations`` and ``settle_residual_kw``.
 """
 
 from __future__ import annotations

@@ -19,11 +19,17 @@ turbine side of the results. Run by the federation runner as
 Configuration keys: ``name``, ``broker_port``, ``core_type``, ``fmu``,
 ``scalars`` (the FMU's scalar parameters, resolved and checked by the runner
 with :func:`awe_grid.turbine.turbine_scalars`), ``tau``, ``step_s``,
-``steps``, ``out``, and ``volt_watt`` (a bool): with it the turbine
-subscribes to :data:`~awe_grid.helics.common.EXPORT_LIMIT_KEY` and, from its
-second step on, sets the FMU's ``export_limit`` to the cap the grid published
-one step earlier (the loop turbine -> grid -> controller -> turbine closes
-one step later, as mosaik's time-shifted connection does).
+``steps``, ``out``, ``volt_watt`` (a bool) and ``settled`` (a bool). With
+``volt_watt`` the turbine subscribes to
+:data:`~awe_grid.helics.common.EXPORT_LIMIT_KEY`. In the next-interval loop
+it sets, from its second step on, the FMU's ``export_limit`` to the cap the
+grid published one step earlier (the loop turbine -> grid -> controller ->
+turbine closes one step later, as mosaik's time-shifted connection does).
+In the settled loop (``settled``) it flies each step with no cap first,
+then, while the grid iterates at that time, flies it again under each
+trial cap the grid publishes (:class:`awe_grid.turbine.SettlingTurbine`;
+iterative time requests, :func:`~awe_grid.helics.common.request_iteration`);
+what it publishes and records last at a time is the committed step.
 """
 
 from __future__ import annotations

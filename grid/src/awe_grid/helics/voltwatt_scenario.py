@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, run_three_ways, three_ways_main
+from ..voltwatt import IEEE1547_POINTS, SCENARIO_RUNS, VoltWattCurve, run_three_ways, three_ways_main
 from .federation import FederationConfig
 from .scenario import run_scenario
 
@@ -24,8 +24,9 @@ def run(out: str | Path = "out/volt_watt/helics", hours: float = 48.0, step: flo
     points = kw.pop("volt_watt_points", IEEE1547_POINTS)
 
     def one(mode: str, where: Path):
-        config = FederationConfig(out=where, hours=hours, step_s=step, feeder="weak", volt_watt=mode,
-                                  volt_watt_points=points, **kw)  # fmt: skip
+        volt_watt, timing = SCENARIO_RUNS[mode]
+        config = FederationConfig(out=where, hours=hours, step_s=step, feeder="weak", volt_watt=volt_watt,
+                                  volt_watt_points=points, volt_watt_timing=timing, **kw)  # fmt: skip
         run_scenario(config, figure=False)
         return pd.read_csv(where / "results.csv")
 

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..voltwatt import IEEE1547_POINTS, VoltWattCurve, run_three_ways, three_ways_main
+from ..voltwatt import IEEE1547_POINTS, SCENARIO_RUNS, VoltWattCurve, run_three_ways, three_ways_main
 from .scenario import run_scenario
 
 
@@ -28,8 +28,9 @@ def run(out: str | Path = "out/volt_watt/mosaik", hours: float = 48.0, step: int
     points = kw.pop("volt_watt_points", IEEE1547_POINTS)
 
     def one(mode: str, where: Path):
-        run_scenario(out=where, hours=hours, step=step, feeder="weak", volt_watt=mode, volt_watt_points=points,
-                     figure=False, **kw)  # fmt: skip
+        volt_watt, timing = SCENARIO_RUNS[mode]
+        run_scenario(out=where, hours=hours, step=step, feeder="weak", volt_watt=volt_watt, volt_watt_points=points,
+                     volt_watt_timing=timing, figure=False, **kw)  # fmt: skip
         return pd.read_csv(where / "results.csv")
 
     return run_three_ways(one, Path(out), float(step), VoltWattCurve(tuple(points)).knee_pu)
