@@ -7,6 +7,8 @@ at every epoch, and mosaik and HELICS agreeing on the scenario."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -202,3 +204,90 @@ def test_a_turbine_flown_again_from_saved_states_equals_a_direct_flight(fmu_path
         assert a == b, f"step {j}"  # bit for bit: the same FMU calls from the same states
 
 
+@pytest.fixture(scope="module")
+def scenario(tmp_path_factory, fmu_path, record_path):
+    """The scenario's five runs in mosaik (the record's first day), and the
+    settled and next-interval cap-aware runs in HELICS."""
+    from awe_grid.helics.federation import FederationConfig
+    from awe_grid.helics.scenario import run_scenario as run_helics
+    from awe_grid.mosaik.voltwatt_scenario import run as run_mosaik
+
+    out = tmp_path_factory.mktemp("volt_watt")
+    result = run_mosaik(out=out / "mosaik", hours=HOURS, step=STEP, fmu=fmu_path, record=record_path, record_start=START)
+    mosaik = {mode: pd.read_csv(out / "mosaik" / mode / "results.csv") for mode in result}
+    helics = {}
+    for timing in ("settled", "next"):
+        config = FederationConfig(
+            out=out / "helics" / timing, hours=HOURS, step_s=STEP, fmu=fmu_path, record=record_path, feeder="weak",
+            volt_watt="aware", volt_watt_timing=timing, record_start=START,
+        )  # fmt: skip
+        run_helics(config, figure=False)
+        helics[timing] = pd.read_csv(out / "helics" / timing / "results.csv")
+    return result, mosaik, helics, out
+
+
+def test_volt_watt_lowers_the_highest_voltage_and_the_time_above_the_knee(scenario):
+    result, runs, _, out = scenario
+    off = result["off"]
+    assert off["steps_above_knee"] > 0, "the scenario should lift the bus above 1.06 p.u. without volt-watt"
+    assert np.all(runs["off"]["export_limit_kw"] == NO_CAP_KW) and off["curtailed_kwh"] == 0.0
+    for mode in ("blind", "aware", "blind_next", "aware_next"):
+        m = result[mode]
+        assert m["hours_above_knee"] < off["hours_above_knee"], mode
+        assert m["excess_pu_h"] < off["excess_pu_h"], mode
+        assert m["curtailed_kwh"] > 0.0 and m["exported_kwh"] < off["exported_kwh"], mode
+    for mode in ("blind", "aware"):
+        # the settled loop caps the first windy interval too, which the next-interval one cannot
+        assert result[mode]["max_bus_vm_pu"] < off["max_bus_vm_pu"], mode
+        assert result[mode]["max_bus_vm_pu"] < result[f"{mode}_next"]["max_bus_vm_pu"], mode
+        assert result[mode]["power_flows"] > len(runs[mode]) and result[mode]["max_iterations"] > 1, mode
+    for mode in ("blind_next", "aware_next"):
+        # the cap sent is the curve at the step's voltage
+        df = runs[mode]
+        want = [VoltWatt(P_RATED).cap_kw(v) for v in df["bus_vm_pu"]]
+        np.testing.assert_allclose(df["export_limit_kw"], want, rtol=1e-12)
+    assert (out / "mosaik" / "volt_watt.png").stat().st_size > 10_000
+    assert set(json.loads((out / "mosaik" / "volt_watt.json").read_text())) == set(result)
+
+
+def test_the_settled_cap_is_the_curve_at_the_voltage_it_produces_at_every_epoch(scenario):
+    _, runs, _, _ = scenario
+    vw = VoltWatt(P_RATED)
+    for mode in ("blind", "aware"):
+        df = runs[mode]
+        epoch = (df["time_s"] % TAU) == 0
+        curve = np.array([vw.cap_kw(v) for v in df["bus_vm_pu"]])
+        cap = df["export_limit_kw"].to_numpy()
+        # the residual reported is the curve at the committed voltage minus the cap flown
+        np.testing.assert_allclose(df["settle_residual_kw"], curve - cap, rtol=0, atol=1e-9)
+        assert np.all((cap >= 0.2 * P_RATED) & (cap <= P_RATED)), mode
+        resid = (curve - cap)[epoch]
+        # the curve allows the committed cap (g >= c) at every epoch; it equals it within the
+        # tolerance unless the cap-aware planner's gate jumps across it (then the search
+        # closes on the jump: a bracket of SETTLE_WIDTH_KW around the cap)
+        assert np.all(resid >= -SETTLE_TOL_KW), mode
+        settled = np.abs(resid) <= SETTLE_TOL_KW
+        if mode == "blind":
+            assert settled.all(), df[epoch][~settled]
+        else:
+            # a jump needs the planner to change its gate within the bracket: the exception
+            assert settled.mean() > 0.9, df[epoch][~settled]
+        # where the curve curtails, the search ran more than the first trial
+        assert np.all(df["settle_iterations"][epoch & (cap < P_RATED)] >= 2), mode
+        # between epochs the FMU holds the interval's cap: one power flow, the epoch's cap
+        held = df["export_limit_kw"].where(epoch).ffill()
+        np.testing.assert_array_equal(df["export_limit_kw"], held)
+        assert np.all(df["settle_iterations"][~epoch] == 1), mode
+
+
+def test_mosaik_and_helics_agree_on_the_volt_watt_loop(scenario):
+    _, runs, helics, _ = scenario
+    for timing, mode in (("settled", "aware"), ("next", "aware_next")):
+        m, hx = runs[mode], helics[timing]
+        assert len(m) == len(hx) == HOURS * 3600 // STEP
+        # the same FMU, feeder, controller, search and timing: the power flow's own
+        # convergence tolerance (1e-8 MVA in pandapower) bounds what could differ
+        cols = ["bus_vm_pu", "export_limit_kw", "curtailed_kw", "turbine_net_kw", "turbine_energy_kwh",
+                "turbine_altitude_m"] + (["settle_iterations", "settle_residual_kw"] if timing == "settled" else [])  # fmt: skip
+        for col in cols:
+            np.testing.assert_allclose(hx[col], m[col], rtol=1e-9, atol=1e-9, err_msg=f"{timing}: {col}")

@@ -324,7 +324,7 @@ SCENARIO_LABELS = {
 }
 
 
-def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
+def run_modes(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
     """The volt-watt scenario, for either world: ``run_one(mode, out_dir)``
     runs the world once (``mode`` one of :data:`SCENARIO_MODES`, see
     :data:`SCENARIO_RUNS`) and returns its per-step results as a DataFrame
@@ -332,8 +332,8 @@ def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> di
     ``bus_vm_pu``, ``export_limit_kw``, ``turbine_altitude_m``, and for a
     settled run ``settle_iterations``). Writes ``out/volt_watt.json`` (each
     run's :func:`measures`) and ``out/volt_watt.png`` (:func:`plot_runs`
-    over the run's last day, or the whole run when shorter); returns the
-    measures by mode."""
+    over the day of the highest voltage without volt-watt, or the whole
+    run when shorter); returns the measures by mode."""
     import json
 
     out = Path(out)
@@ -342,13 +342,17 @@ def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> di
     for mode, m in result.items():
         m["volt_watt"], m["timing"] = SCENARIO_RUNS[mode]
     (out / "volt_watt.json").write_text(json.dumps(result, indent=2) + "\n")
-    end_h = max(float(df["time_s"].iloc[-1]) for df in runs.values()) / 3600.0 + step_s / 3600.0
-    start_h = max(0.0, end_h - 24.0)
-    plot_runs({SCENARIO_LABELS[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, end_h - start_h)
+    # the day of the highest voltage without volt-watt (or the whole run when shorter)
+    off = runs["off"]
+    end_h = float(off["time_s"].iloc[-1]) / 3600.0 + step_s / 3600.0
+    peak_h = float(off["time_s"].iloc[int(off["bus_vm_pu"].to_numpy().argmax())]) / 3600.0
+    start_h = min(24.0 * math.floor(peak_h / 24.0), max(0.0, end_h - 24.0))
+    hours = min(24.0, end_h - start_h)
+    plot_runs({SCENARIO_LABELS[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, hours)
     return result
 
 
-def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
+def print_modes(result: Mapping[str, Mapping[str, float]]) -> None:
     """The volt-watt scenario's table, one line per run."""
     print(
         f"{'run':<11} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13} "
@@ -361,10 +365,10 @@ def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
         )
 
 
-def three_ways_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
+def modes_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
     """The command of a world's volt-watt scenario: ``--out``, ``--hours``
     (48), ``--step`` (600 s) and ``--record-start`` (0), then ``run(out=,
-    hours=, step=, record_start=)`` and its table (:func:`print_three_ways`)."""
+    hours=, step=, record_start=)`` and its table (:func:`print_modes`)."""
     import argparse
 
     ap = argparse.ArgumentParser(prog=prog, description=description)
@@ -373,6 +377,6 @@ def three_ways_main(prog: str, description: str, run: Any, default_out: str, ste
     ap.add_argument("--step", type=step_type, default=step_type(600))
     ap.add_argument("--record-start", type=int, default=0, help="first record interval [0]")
     a = ap.parse_args(argv)
-    print_three_ways(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
+    print_modes(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
     print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
     return 0

@@ -193,13 +193,14 @@ def time_steps(fed: Any, name: str, n: int, period_s: float, offset_s: float = 0
 #: before the turbine's next step at ``t + step``.
 LOOP_OFFSET_S = 1e-3
 
-def request_iteration(fed: Any, t: float, t_next: float) -> bool:
+def request_iteration(fed: Any, t: float, t_next: float, last: bool = False) -> bool:
     """The settled volt-watt loop's time request at ``t``: iterate at ``t``
     if an input has a new value there (True: granted ``t`` again), else go
     on to ``t_next`` (False). HELICS grants ``t_next`` only once no member
     of the loop can publish anything more at ``t``, so the iterations end
     when the grid has sent no new cap and the turbine no new power. A grant
-    of anything else means the federation is ending."""
+    of anything else means the federation is ending; at the ``last`` step,
+    after which the others leave, it ends the step instead (False)."""
     import helics as h
 
     try:
@@ -207,10 +208,12 @@ def request_iteration(fed: Any, t: float, t_next: float) -> bool:
             fed, float(t_next), h.HELICS_ITERATION_REQUEST_ITERATE_IF_NEEDED
         )
     except h.HelicsException as e:
+        if last:
+            return False
         raise FederationAborted(f"requesting t = {t_next:g} s (iterating at t = {t:g} s): {e}") from e
     if state == h.HELICS_ITERATION_RESULT_ITERATING and granted == t:
         return True
-    if state == h.HELICS_ITERATION_RESULT_NEXT_STEP and granted == t_next:
+    if last or (state == h.HELICS_ITERATION_RESULT_NEXT_STEP and granted == t_next):
         return False
     raise FederationAborted(f"at t = {t:g} s requested t = {t_next:g} s, granted {granted:g} s (the federation is ending)")
 
@@ -253,6 +256,14 @@ def ahead_steps(fed: Any, name: str, n: int, period_s: float) -> Iterator[int]:
         request_time(fed, k * period_s - WIND_AHEAD_S)
         fail_hook(name, k)
         yield k
+
+
+def federate_steps(
+    fed: Any, name: str, n: int, period_s: float, settled: bool, offset_s: float = 0.0
+) -> Iterator[tuple[int, float]]:
+    """A federate's ``(i, t)`` steps: :func:`settled_steps` in the settled
+    volt-watt loop, else :func:`time_steps` (with ``offset_s``)."""
+    return settled_steps(fed, name, n, period_s) if settled else time_steps(fed, name, n, period_s, offset_s)
 
 
 def await_update(fed: Any, inp: Any, key: str, t: float, t_next: float) -> None:

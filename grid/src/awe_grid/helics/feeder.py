@@ -36,23 +36,8 @@ from typing import Any
 from ..households import H0_SUMMER_WEEKDAY, household_load
 from ..network import feeder_of
 from ..voltwatt import NO_CAP_KW, SettledCap, VoltWatt, VoltWattCurve
-from .common import (
-    EXPORT_LIMIT_KEY,
-    LOOP_OFFSET_S,
-    NET_POWER_KEY,
-    UNITS,
-    FederationAborted,
-    await_update,
-    federate_main,
-    finite,
-    read_input,
-    request_iteration,
-    settled_steps,
-    subscribe,
-    time_steps,
-    value_federate,
-    write_rows,
-)
+from . import common
+from .common import EXPORT_LIMIT_KEY, LOOP_OFFSET_S, NET_POWER_KEY, UNITS
 
 #: Columns of the grid federate's CSV.
 COLUMNS = [
@@ -88,8 +73,8 @@ def run(cfg: dict[str, Any]) -> None:
     tau = float(vw_cfg["tau"]) if settled else 0.0
     try:
         offset = LOOP_OFFSET_S if vw is not None and not settled else 0.0
-        with value_federate(cfg, period_s=step, waits_for_sources=vw is None, offset_s=offset) as fed:
-            power = subscribe(fed, NET_POWER_KEY)
+        with common.value_federate(cfg, period_s=step, waits_for_sources=vw is None, offset_s=offset) as fed:
+            power = common.subscribe(fed, NET_POWER_KEY)
             cap_pub = None
             if vw is not None:
                 import helics as h
@@ -100,7 +85,7 @@ def run(cfg: dict[str, Any]) -> None:
 
             def solve(t: float, at: float) -> tuple[float, float]:
                 """The power flow with the turbine's power published at ``at``: (kW, the bus's p.u.)."""
-                p_kw = finite(read_input(power, NET_POWER_KEY, at, at), f"{NET_POWER_KEY} at t = {t:g} s")
+                p_kw = common.finite(common.read_input(power, NET_POWER_KEY, at, at), f"{NET_POWER_KEY} at t = {t:g} s")
                 net.sgen.at[sgen, "p_mw"] = p_kw / 1000.0
                 try:
                     pp.runpp(net, numba=False)  # numba is not installed; say so instead of warning every step
@@ -109,12 +94,11 @@ def run(cfg: dict[str, Any]) -> None:
                         f"power flow at t = {t:g} s failed (turbine {p_kw!r} kW at {feeder.bus_name}, "
                         f"households {float(net.load['p_mw'].sum()) * 1000.0:.6g} kW): {e}"
                     ) from e
-                vm = finite(float(net.res_bus.at[feeder.bus, "vm_pu"]), f"voltage at {feeder.bus_name}, t = {t:g} s")
+                vm = common.finite(float(net.res_bus.at[feeder.bus, "vm_pu"]), f"voltage at {feeder.bus_name}, t = {t:g} s")
                 return p_kw, vm
 
             in_effect = NO_CAP_KW
-            steps = settled_steps(fed, cfg["name"], n, step) if settled else time_steps(fed, cfg["name"], n, step, offset)
-            for i, t in steps:
+            for i, t in common.federate_steps(fed, cfg["name"], n, step, settled, offset):
                 for ld, hs in zip(loads, feeder.houses):
                     p, q = household_load(hs.p_peak_mw, hs.q_peak_mvar, H0_SUMMER_WEEKDAY, hour0 + t / 3600.0)
                     net.load.at[ld, "p_mw"] = p
@@ -124,7 +108,7 @@ def run(cfg: dict[str, Any]) -> None:
                     assert vw is not None and cap_pub is not None
                     search = SettledCap(vw) if abs(t / tau - round(t / tau)) <= 1e-9 else None
                     while True:
-                        await_update(fed, power, NET_POWER_KEY, t, t + step)  # the turbine's (next) trial
+                        common.await_update(fed, power, NET_POWER_KEY, t, t + step)  # the turbine's (next) trial
                         p_kw, vm = solve(t, t)
                         if search is None:
                             extra = [1, vw.cap_kw(vm) - min(in_effect, vw.p_rated_kw)]
@@ -154,15 +138,15 @@ def run(cfg: dict[str, Any]) -> None:
                     cap,
                     *extra,
                 ])  # fmt: skip
-                if settled and i < n - 1 and request_iteration(fed, t, t + step):
-                    raise FederationAborted(f"a new {NET_POWER_KEY} at t = {t:g} s after the settled cap")
+                if settled and i < n - 1 and common.request_iteration(fed, t, t + step):
+                    raise common.FederationAborted(f"a new {NET_POWER_KEY} at t = {t:g} s after the settled cap")
     finally:
-        write_rows(cfg["out"], COLUMNS + (SETTLED_COLUMNS if settled else []), rows)
+        common.write_rows(cfg["out"], COLUMNS + (SETTLED_COLUMNS if settled else []), rows)
 
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m awe_grid.helics.feeder --config FILE.json``."""
-    return federate_main("awe_grid.helics.feeder", run, argv)
+    return common.federate_main("awe_grid.helics.feeder", run, argv)
 
 
 if __name__ == "__main__":

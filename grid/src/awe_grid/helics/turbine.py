@@ -40,24 +40,8 @@ from typing import Any
 
 from ..fmu import GATES, FmuDescription, TurbineInstance
 from ..turbine import SettlingTurbine
-from .common import (
-    ALTITUDE_KEY,
-    ENERGY_KEY,
-    EXPORT_LIMIT_KEY,
-    NET_POWER_KEY,
-    UNITS,
-    WIND_KEY,
-    FederationAborted,
-    federate_main,
-    finite,
-    read_input,
-    request_iteration,
-    settled_steps,
-    subscribe,
-    time_steps,
-    value_federate,
-    write_rows,
-)
+from . import common
+from .common import ALTITUDE_KEY, ENERGY_KEY, EXPORT_LIMIT_KEY, NET_POWER_KEY, UNITS, WIND_KEY
 
 #: Columns of the turbine federate's CSV.
 COLUMNS = ["time_s", "interval", "net_power_kw", "altitude_m", "energy_kwh", "hub_wind_m_s", "curtailed_kw"]
@@ -75,40 +59,39 @@ def run(cfg: dict[str, Any]) -> None:
     make = lambda cap: TurbineInstance(desc, cfg["name"], cfg["scalars"], 0.0, cap)  # noqa: E731
     inst: Any = SettlingTurbine(make, tau, step) if settled else make(None)
     try:
-        with value_federate(cfg, period_s=step, waits_for_sources=not settled) as fed:
-            wind = subscribe(fed, WIND_KEY)
-            cap = subscribe(fed, EXPORT_LIMIT_KEY) if cfg.get("volt_watt") else None
+        with common.value_federate(cfg, period_s=step, waits_for_sources=not settled) as fed:
+            wind = common.subscribe(fed, WIND_KEY)
+            cap = common.subscribe(fed, EXPORT_LIMIT_KEY) if cfg.get("volt_watt") else None
             pubs = {
                 key: h.helicsFederateRegisterGlobalPublication(fed, key, h.HELICS_DATA_TYPE_DOUBLE, UNITS[key])
                 for key in (NET_POWER_KEY, ALTITUDE_KEY, ENERGY_KEY)
             }
 
             def publish(out: dict[str, float], t: float) -> list[float]:
-                values = [finite(out[name], f"{name} at t = {t:g} s") for name in ("net_power", "altitude", "energy")]
+                values = [common.finite(out[name], f"{name} at t = {t:g} s") for name in ("net_power", "altitude", "energy")]
                 for key, x in zip((NET_POWER_KEY, ALTITUDE_KEY, ENERGY_KEY), values):
                     h.helicsPublicationPublishDouble(pubs[key], x)
                 return values
 
-            steps = settled_steps(fed, cfg["name"], n, step) if settled else time_steps(fed, cfg["name"], n, step)
-            for i, t in steps:
+            for i, t in common.federate_steps(fed, cfg["name"], n, step, settled):
                 k = i // per
-                speeds = read_input(wind, WIND_KEY, t, k * tau, vector=True)
+                speeds = common.read_input(wind, WIND_KEY, t, k * tau, vector=True)
                 if len(speeds) != GATES or not all(math.isfinite(x) for x in speeds):
                     raise RuntimeError(f"{WIND_KEY} at t = {t:g} s is {speeds}: expected {GATES} finite speeds (m/s)")
                 if settled:
                     out = inst.step(speeds)
                     publish(out, t)
                     # the grid's trial caps, until it has settled (then no new cap: the next step)
-                    while request_iteration(fed, t, t + step) if i < n - 1 else _last_iteration(fed, t, t + step):
+                    while common.request_iteration(fed, t, t + step, last=i == n - 1):
                         if not h.helicsInputIsUpdated(cap):
-                            raise FederationAborted(f"iterating at t = {t:g} s with no new {EXPORT_LIMIT_KEY}")
-                        out = inst.retry(read_input(cap, EXPORT_LIMIT_KEY, t, t))
+                            raise common.FederationAborted(f"iterating at t = {t:g} s with no new {EXPORT_LIMIT_KEY}")
+                        out = inst.retry(common.read_input(cap, EXPORT_LIMIT_KEY, t, t))
                         publish(out, t)
                 else:
                     inst.set_wind(speeds)
                     if cap is not None and i > 0:
                         # published at t - step + offset, delivered (and stamped) at this grant
-                        inst.set_export_limit(read_input(cap, EXPORT_LIMIT_KEY, t, t))
+                        inst.set_export_limit(common.read_input(cap, EXPORT_LIMIT_KEY, t, t))
                     inst.do_step(step)
                     out = inst.outputs()
                     publish(out, t)
@@ -117,21 +100,12 @@ def run(cfg: dict[str, Any]) -> None:
     finally:
         inst.free()
         desc.cleanup()
-        write_rows(cfg["out"], COLUMNS, rows)
-
-
-def _last_iteration(fed: Any, t: float, t_next: float) -> bool:
-    """:func:`request_iteration` at the last step, after which the others
-    leave the federation: any grant but an iteration at ``t`` ends it."""
-    try:
-        return request_iteration(fed, t, t_next)
-    except FederationAborted:
-        return False
+        common.write_rows(cfg["out"], COLUMNS, rows)
 
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m awe_grid.helics.turbine --config FILE.json``."""
-    return federate_main("awe_grid.helics.turbine", run, argv)
+    return common.federate_main("awe_grid.helics.turbine", run, argv)
 
 
 if __name__ == "__main__":

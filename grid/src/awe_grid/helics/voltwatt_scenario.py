@@ -1,7 +1,7 @@
 """The volt-watt scenario as a HELICS federation (METHOD.md 14): the mosaik
-scenario's three runs (:mod:`awe_grid.mosaik.voltwatt_scenario`) with the
-grid federate running the volt-watt controller
-(:func:`awe_grid.voltwatt.run_three_ways`).
+scenario's five runs (:mod:`awe_grid.mosaik.voltwatt_scenario`) with the
+grid federate running the volt-watt controller, the settled ones by
+iterative time requests (:func:`awe_grid.voltwatt.run_modes`).
 
     python -m awe_grid.helics.voltwatt_scenario            # two days, out/volt_watt/helics/
 """
@@ -12,13 +12,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..voltwatt import IEEE1547_POINTS, SCENARIO_RUNS, VoltWattCurve, run_three_ways, three_ways_main
+from ..voltwatt import IEEE1547_POINTS, SCENARIO_RUNS, VoltWattCurve, run_modes, modes_main
 from .federation import FederationConfig
 from .scenario import run_scenario
 
 
 def run(out: str | Path = "out/volt_watt/helics", hours: float = 48.0, step: float = 600.0, **kw: Any) -> dict:
-    """Runs the three ways; returns :func:`~awe_grid.voltwatt.run_three_ways`' measures."""
+    """Runs the five ways; returns :func:`~awe_grid.voltwatt.run_modes`' measures."""
     import pandas as pd
 
     points = kw.pop("volt_watt_points", IEEE1547_POINTS)
@@ -30,11 +30,11 @@ def run(out: str | Path = "out/volt_watt/helics", hours: float = 48.0, step: flo
         run_scenario(config, figure=False)
         return pd.read_csv(where / "results.csv")
 
-    return run_three_ways(one, Path(out), float(step), VoltWattCurve(tuple(points)).knee_pu)
+    return run_modes(one, Path(out), float(step), VoltWattCurve(tuple(points)).knee_pu)
 
 
 def main(argv: list[str] | None = None) -> int:
-    return three_ways_main(
+    return modes_main(
         "python -m awe_grid.helics.voltwatt_scenario", __doc__.split("\n\n")[0], run, "out/volt_watt/helics", float, argv
     )
 

@@ -35,6 +35,7 @@ import json
 import subprocess
 import sys
 import tempfile
+import warnings
 from datetime import timedelta
 from pathlib import Path
 from typing import Any
@@ -242,15 +243,21 @@ def run_scenario(
         if settled:
             world.connect(bus_ent, vw_ent, "Vm[pu]")
             world.connect(vw_ent, turbine, "export_limit", weak=True)
-            world.connect(vw_ent, monitor, "cap", "iterations", "residual_kw")
-        elif controlled:
+        with warnings.catch_warnings():
+            # mosaik advises against event outputs (the event-based grid's and controller's)
+            # into the time-based monitor's inputs: the monitor steps once a time, after the
+            # loop at that time, and records the committed values (tested), which is the point
+            warnings.filterwarnings("ignore", message="A connection between the non-persistent attribute")
+            if settled:
+                world.connect(vw_ent, monitor, "cap", "iterations", "residual_kw")
+            world.connect(bus_ent, monitor, "Vm[pu]", "P[MW]")
+            world.connect(ext_grid, monitor, "P[MW]")
+        if controlled and not settled:
             vw_ent = world.start("VoltWatt", step_size=step).VoltWatt(p_rated_kw=vw.p_rated_kw, points=curve.points)
             world.connect(bus_ent, vw_ent, "Vm[pu]")
             # The loop closes one step later: the cap of the power flow at t reaches the turbine at t + step.
             world.connect(vw_ent, turbine, "export_limit", time_shifted=True, initial_data={"export_limit": NO_CAP_KW})
             world.connect(vw_ent, monitor, "export_limit")
-        world.connect(bus_ent, monitor, "Vm[pu]", "P[MW]")
-        world.connect(ext_grid, monitor, "P[MW]")
         houses = []
         for b, p, q in house_specs:
             h = hh_sim.Household(p_peak_mw=p, q_peak_mvar=q, start_hour=t0.hour + t0.minute / 60)
