@@ -285,13 +285,14 @@ def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: floa
     for label, df in runs.items():
         d = df[(df["time_s"] >= start_h * 3600.0) & (df["time_s"] < (start_h + hours) * 3600.0)]
         t = d["time_s"] / 3600.0
-        ax[0].plot(t, d["bus_vm_pu"], label=label)
+        ls = "--" if "next-interval" in label else "-"  # the runs overlap where no cap binds
+        ax[0].plot(t, d["bus_vm_pu"], ls=ls, label=label)
         cap = d["export_limit_kw"].where(d["export_limit_kw"] < NO_CAP_KW)
-        ax[1].step(t, cap, where="post", label=label)
-        ax[2].step(t, d["turbine_altitude_m"], where="post", label=label)
+        ax[1].step(t, cap, where="post", ls=ls, label=label)
+        ax[2].step(t, d["turbine_altitude_m"], where="post", ls=ls, label=label)
     ax[0].axhline(knee_pu, color="0.5", lw=0.8, ls="--")
     ax[0].set_ylabel("turbine bus\nvoltage (p.u.)")
-    ax[1].set_ylabel("export limit\nsent (kW)")
+    ax[1].set_ylabel("export limit\n(kW)")
     ax[2].set_ylabel("altitude (m)")
     ax[2].set_xlabel("hours since the start")
     ax[0].legend(loc="upper right", fontsize=8)
