@@ -291,3 +291,38 @@ def test_mosaik_and_helics_agree_on_the_volt_watt_loop(scenario):
                 "turbine_altitude_m"] + (["settle_iterations", "settle_residual_kw"] if timing == "settled" else [])  # fmt: skip
         for col in cols:
             np.testing.assert_allclose(hx[col], m[col], rtol=1e-9, atol=1e-9, err_msg=f"{timing}: {col}")
+
+
+def test_a_bad_volt_watt_timing_is_refused_before_anything_starts(tmp_path, nothing_starts, fmu_path, record_path):
+    from awe_grid.helics.federation import FederationConfig
+    from awe_grid.mosaik.scenario import run_scenario
+
+    with pytest.raises(ConfigError, match="volt_watt_timing 'soon': use one of settled, next"):
+        run_scenario(out=tmp_path / "m", hours=1, step=600, feeder="weak", volt_watt="aware", volt_watt_timing="soon",
+                     fmu=fmu_path, record=record_path)  # fmt: skip
+    config = FederationConfig(out=tmp_path / "h", hours=1, fmu=fmu_path, record=record_path, feeder="weak",
+                              volt_watt="blind", volt_watt_timing="soon")  # fmt: skip
+    with pytest.raises(ConfigError, match="volt_watt_timing = 'soon': use one of settled, next"):
+        config.validate()
+    assert not (tmp_path / "m").exists() and not (tmp_path / "h").exists()
+
+
+def test_with_steps_of_tau_the_settled_cap_holds_at_every_step_in_both_worlds(tmp_path, fmu_path, record_path):
+    """Every step an epoch (a step of tau): the cap of every step is the curve at its
+    voltage, and the two worlds agree; the hours of the first windy morning."""
+    from awe_grid.helics.federation import FederationConfig
+    from awe_grid.helics.scenario import run_scenario as run_helics
+    from awe_grid.mosaik.scenario import run_scenario as run_mosaik
+
+    run_mosaik(out=tmp_path / "m", hours=8, step=TAU, feeder="weak", volt_watt="blind", fmu=fmu_path,
+               record=record_path, figure=False)  # fmt: skip
+    run_helics(FederationConfig(out=tmp_path / "h", hours=8, step_s=TAU, fmu=fmu_path, record=record_path,
+                                feeder="weak", volt_watt="blind"), figure=False)  # fmt: skip
+    m, hx = pd.read_csv(tmp_path / "m" / "results.csv"), pd.read_csv(tmp_path / "h" / "results.csv")
+    vw = VoltWatt(P_RATED)
+    curve = np.array([vw.cap_kw(v) for v in m["bus_vm_pu"]])
+    assert len(m) == 16 and (m["export_limit_kw"] < P_RATED).any() and (m["settle_iterations"] > 1).any()
+    np.testing.assert_allclose(m["export_limit_kw"], curve, rtol=0, atol=SETTLE_TOL_KW)
+    for col in ("bus_vm_pu", "export_limit_kw", "curtailed_kw", "turbine_net_kw", "turbine_energy_kwh",
+                "settle_iterations", "settle_residual_kw"):  # fmt: skip
+        np.testing.assert_allclose(hx[col], m[col], rtol=1e-9, atol=1e-9, err_msg=col)
