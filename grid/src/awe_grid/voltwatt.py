@@ -94,6 +94,142 @@ class VoltWatt:
         return self.p_rated_kw * self.curve.factor(v_pu)
 
 
+#: The two ways the volt-watt loop can close (:data:`VOLT_WATT_TIMINGS`).
+#: ``next``: METHOD.md 14 as written, the power flow's voltage sets the cap
+#: of the next interval (the controller answers one communication step
+#: later, the FMU samples the cap at its next epoch). ``settled``: at each
+#: planning epoch the world iterates the turbine's interval and the power
+#: flow to the cap that the curve gives at the voltage that cap itself
+#: produces (:class:`SettledCap`), as an inverter's volt-watt does within
+#: seconds; the FMU flies the interval with that cap.
+VOLT_WATT_TIMINGS = ("settled", "next")
+
+#: The settled cap's tolerance (kW): the search stops when the cap and the
+#: curve at the voltage it produces differ by at most this much, a
+#: millionth of the 100 kW turbine's rated power and some five times what
+#: pandapower's own convergence (1e-8 MVA of mismatch, about 2e-5 kW of the
+#: curve at its 2000 kW/p.u. slope) can resolve.
+SETTLE_TOL_KW = 1e-4
+#: The narrowest bracket (kW) the search splits: below it the curve at the
+#: cap jumps instead of crossing it (the cap-aware planner flies another
+#: gate on either side), and the search takes the bracket's lower end.
+SETTLE_WIDTH_KW = 1e-6
+#: The most power flows the search runs for one epoch (the bracket halves at
+#: least every second one: 80 kW to SETTLE_WIDTH_KW in 2 x 27 of them).
+MAX_SETTLE_ITERATIONS = 80
+
+
+class SettledCap:
+    """The settled volt-watt cap of one planning epoch: a root of
+    ``h(c) = g(c) - c`` with ``g(c) = P_rated f(V(c))``, ``V(c)`` the turbine
+    bus's voltage when the turbine flies the interval's first communication
+    step with the cap ``c``. Written once for both worlds: the world runs the
+    trials it asks for, in its order, and reports each voltage.
+
+    The first trial is no cap (:data:`NO_CAP_KW`: ``P_rated`` is the largest
+    ``P_gen``, so it binds nothing and counts as ``c = P_rated``). When the
+    curve at that voltage allows the rated power the search ends there.
+    Otherwise the root lies in ``[P_rated f_min, P_rated]`` (``g`` never
+    falls below ``P_rated f_min``), the second trial is the curve's cap at
+    the uncapped voltage (what the next-interval mode would send), and the
+    bracket closes by regula falsi (Illinois) with bisection whenever a step
+    leaves it less than halved. With the cap-blind planner ``g`` is
+    continuous and non-increasing in ``c`` (more cap, more power, a higher
+    voltage) and the root is unique; so a simple iteration ``c <- g(c)``
+    would oscillate where the curve's slope times the feeder's ``dV/dP``
+    exceeds 1 (about 2.4 on the weak feeder), which bracketing does not.
+    The cap-aware planner may choose another gate for another cap, so
+    ``g`` may jump across the diagonal: the bracket then closes on the jump
+    and the search commits its lower end (a cap whose voltage the curve
+    allows: ``g(c) >= c``), flagged by :attr:`residual_kw` above
+    :data:`SETTLE_TOL_KW`.
+
+    The last trial the search asks for is always the committed one, so the
+    world's state after it is the committed state.
+
+    Use: ``c = s.trial``; run the world with ``c``; ``s.observe(V)``; repeat
+    while not :attr:`done`.
+    """
+
+    def __init__(self, vw: VoltWatt, tol_kw: float = SETTLE_TOL_KW, width_kw: float = SETTLE_WIDTH_KW) -> None:
+        self.vw = vw
+        self.tol_kw = tol_kw
+        self.width_kw = width_kw
+        self.c_max = vw.p_rated_kw
+        self.c_min = vw.p_rated_kw * min(f for _, f in vw.curve.points)
+        #: The trial to run next (kW; :data:`NO_CAP_KW` for none), or the committed cap once :attr:`done`.
+        self.trial = NO_CAP_KW
+        #: Power flows run so far.
+        self.iterations = 0
+        #: Whether :attr:`cap_kw` is committed (the last trial run).
+        self.done = False
+        #: The committed cap (kW, ``P_rated`` for "no cap binds"), and ``g - c`` at it.
+        self.cap_kw = math.nan
+        self.residual_kw = math.nan
+        self._lo: tuple[float, float] | None = None  # (c, h) with h >= 0, once evaluated
+        self._hi: tuple[float, float] | None = None  # (c, h) with h < 0
+        self._lo_h = self._hi_h = math.nan  # Illinois' scaled end values
+        self._side = ""
+        self._width = math.inf
+        self._final = False  # the last trial re-runs the bracket's lower end
+
+    def _effective(self, c: float) -> float:
+        return min(c, self.c_max)
+
+    def observe(self, v_pu: float) -> None:
+        """Takes the voltage of the trial :attr:`trial` and sets the next one (or :attr:`done`)."""
+        if self.done:
+            raise RuntimeError("the settled cap is already committed")
+        self.iterations += 1
+        c = self._effective(self.trial)
+        h = self.vw.cap_kw(v_pu) - c
+        if self._final or abs(h) <= self.tol_kw or (self.iterations == 1 and h >= 0.0):
+            return self._commit(c, h)
+        if self.iterations >= MAX_SETTLE_ITERATIONS:
+            raise RuntimeError(
+                f"the settled volt-watt cap did not close in {MAX_SETTLE_ITERATIONS} power flows "
+                f"(bracket {self._lo} .. {self._hi} kW)"
+            )
+        if h > 0.0:
+            self._lo, self._lo_h = (c, h), h
+            if self._side == "lo":
+                self._hi_h *= 0.5
+            self._side = "lo"
+        else:
+            self._hi, self._hi_h = (c, h), h
+            if self._side == "hi":
+                self._lo_h *= 0.5
+            self._side = "hi"
+        lo_c = self._lo[0] if self._lo else self.c_min
+        hi_c = self._hi[0] if self._hi else self.c_max
+        width = hi_c - lo_c
+        if width <= self.width_kw:
+            # the curve jumps across the diagonal: commit the lower end, re-run if it is not this trial
+            if self._lo is None or self._lo[0] == c:
+                return self._commit(c, h) if self._lo else self._rerun(lo_c)
+            return self._rerun(lo_c)
+        if self.iterations == 1:
+            x = max(min(h + c, hi_c), lo_c)  # the curve's cap at the uncapped voltage
+        elif self._lo is not None and self._hi is not None and width <= 0.5 * self._width:
+            x = lo_c + self._lo_h * width / (self._lo_h - self._hi_h)
+        else:
+            x = 0.5 * (lo_c + hi_c)
+        if not (lo_c < x < hi_c or (x == lo_c and self._lo is None)):
+            x = 0.5 * (lo_c + hi_c)  # (the bracket's lower end may be tried while unevaluated: g >= c there)
+        self._width = width
+        self.trial = x
+
+    def _rerun(self, c: float) -> None:
+        self._final = True
+        self.trial = c
+
+    def _commit(self, c: float, h: float) -> None:
+        self.done = True
+        self.trial = c
+        self.cap_kw = c
+        self.residual_kw = h
+
+
 def rated_power_kw(start_value: Any, scalars: Mapping[str, Any]) -> float:
     """``P_rated`` of a configured turbine (METHOD.md 14): the largest
     ``P_gen`` over the speeds ``0 .. v_cap``, ``k1 min(v_r, v_cap)^3`` for
@@ -112,10 +248,14 @@ def measures(rows: Sequence[Mapping[str, float]], step_s: float, knee_pu: float 
     """What the scenario reports of a run, from its per-step rows (keys
     ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``): the exported net
     energy and the curtailed energy (kWh), the highest bus voltage (p.u.),
-    the time (h) and steps the bus spent above ``knee_pu``, and the
-    voltage's excursion above it integrated over time (p.u. h)."""
+    the time (h) and steps the bus spent above ``knee_pu``, the
+    voltage's excursion above it integrated over time (p.u. h), and the
+    power flows run (all, and the most at one step: the settled loop's
+    iterations, from ``settle_iterations`` where the rows have it)."""
     h = step_s / 3600.0
     above = sum(1 for r in rows if r["bus_vm_pu"] > knee_pu)
+    # the settled loop's power flows (one a step otherwise)
+    flows = [int(r.get("settle_iterations", 1)) for r in rows]
     # the voltage's excursion above the knee integrated over time (p.u. h)
     excess = sum(max(r["bus_vm_pu"] - knee_pu, 0.0) for r in rows) * h
     return {
@@ -126,11 +266,13 @@ def measures(rows: Sequence[Mapping[str, float]], step_s: float, knee_pu: float 
         "steps_above_knee": above,
         "excess_pu_h": excess,
         "knee_pu": knee_pu,
+        "power_flows": sum(flows),
+        "max_iterations": max(flows),
     }
 
 
 def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: float = 0.0, hours: float = 24.0) -> None:
-    """The figure of the three runs over ``hours`` from ``start_h``: bus voltage,
+    """The figure of the scenario's runs over ``hours`` from ``start_h``: bus voltage,
     the cap sent to the turbine, and the altitude flown. ``runs`` maps a
     label to a DataFrame with ``time_s``, ``bus_vm_pu``, ``export_limit_kw``
     and ``turbine_altitude_m``."""
@@ -143,13 +285,14 @@ def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: floa
     for label, df in runs.items():
         d = df[(df["time_s"] >= start_h * 3600.0) & (df["time_s"] < (start_h + hours) * 3600.0)]
         t = d["time_s"] / 3600.0
-        ax[0].plot(t, d["bus_vm_pu"], label=label)
+        ls = "--" if "next-interval" in label else "-"  # the runs overlap where no cap binds
+        ax[0].plot(t, d["bus_vm_pu"], ls=ls, label=label)
         cap = d["export_limit_kw"].where(d["export_limit_kw"] < NO_CAP_KW)
-        ax[1].step(t, cap, where="post", label=label)
-        ax[2].step(t, d["turbine_altitude_m"], where="post", label=label)
+        ax[1].step(t, cap, where="post", ls=ls, label=label)
+        ax[2].step(t, d["turbine_altitude_m"], where="post", ls=ls, label=label)
     ax[0].axhline(knee_pu, color="0.5", lw=0.8, ls="--")
     ax[0].set_ylabel("turbine bus\nvoltage (p.u.)")
-    ax[1].set_ylabel("export limit\nsent (kW)")
+    ax[1].set_ylabel("export limit\n(kW)")
     ax[2].set_ylabel("altitude (m)")
     ax[2].set_xlabel("hours since the start")
     ax[0].legend(loc="upper right", fontsize=8)
@@ -159,47 +302,74 @@ def plot_runs(runs: Mapping[str, Any], path: Path, knee_pu: float, start_h: floa
     plt.close(fig)
 
 
-#: The three runs of the volt-watt scenario: no volt-watt, volt-watt with
-#: the cap-blind planner, volt-watt with the cap-aware planner.
-SCENARIO_MODES = ("off", "blind", "aware")
+#: The runs of the volt-watt scenario: mode -> (volt-watt planner, loop
+#: timing). No volt-watt; volt-watt settled with the cap-blind and with the
+#: cap-aware planner (the scenario's default timing); and the same two with
+#: the next-interval timing (METHOD.md 14 as written).
+SCENARIO_RUNS: dict[str, tuple[str, str]] = {
+    "off": ("off", "settled"),
+    "blind": ("blind", "settled"),
+    "aware": ("aware", "settled"),
+    "blind_next": ("blind", "next"),
+    "aware_next": ("aware", "next"),
+}
+SCENARIO_MODES = tuple(SCENARIO_RUNS)
+
+#: The figure's label of each run.
+SCENARIO_LABELS = {
+    "off": "no volt-watt",
+    "blind": "settled volt-watt, cap-blind planner",
+    "aware": "settled volt-watt, cap-aware planner",
+    "blind_next": "next-interval volt-watt, cap-blind",
+    "aware_next": "next-interval volt-watt, cap-aware",
+}
 
 
-def run_three_ways(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
+def run_modes(run_one: Any, out: Path, step_s: float, knee_pu: float) -> dict:
     """The volt-watt scenario, for either world: ``run_one(mode, out_dir)``
-    runs the world once (``mode`` one of :data:`SCENARIO_MODES`) and returns
-    its per-step results as a DataFrame (columns ``time_s``,
-    ``turbine_net_kw``, ``curtailed_kw``, ``bus_vm_pu``,
-    ``export_limit_kw``, ``turbine_altitude_m``). Writes
-    ``out/volt_watt.json`` (each run's :func:`measures`) and
-    ``out/volt_watt.png`` (:func:`plot_runs` over the run's last day, or
-    the whole run when shorter); returns the measures by mode."""
+    runs the world once (``mode`` one of :data:`SCENARIO_MODES`, see
+    :data:`SCENARIO_RUNS`) and returns its per-step results as a DataFrame
+    (columns ``time_s``, ``turbine_net_kw``, ``curtailed_kw``,
+    ``bus_vm_pu``, ``export_limit_kw``, ``turbine_altitude_m``, and for a
+    settled run ``settle_iterations``). Writes ``out/volt_watt.json`` (each
+    run's :func:`measures`) and ``out/volt_watt.png`` (:func:`plot_runs`
+    over the day of the highest voltage without volt-watt, or the whole
+    run when shorter); returns the measures by mode."""
     import json
 
     out = Path(out)
     runs = {mode: run_one(mode, out / mode) for mode in SCENARIO_MODES}
     result = {mode: measures(df.to_dict("records"), step_s, knee_pu) for mode, df in runs.items()}
+    for mode, m in result.items():
+        m["volt_watt"], m["timing"] = SCENARIO_RUNS[mode]
     (out / "volt_watt.json").write_text(json.dumps(result, indent=2) + "\n")
-    labels = {"off": "no volt-watt", "blind": "volt-watt, cap-blind planner", "aware": "volt-watt, cap-aware planner"}
-    end_h = max(float(df["time_s"].iloc[-1]) for df in runs.values()) / 3600.0 + step_s / 3600.0
-    start_h = max(0.0, end_h - 24.0)
-    plot_runs({labels[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, end_h - start_h)
+    # the day of the highest voltage without volt-watt (or the whole run when shorter)
+    off = runs["off"]
+    end_h = float(off["time_s"].iloc[-1]) / 3600.0 + step_s / 3600.0
+    peak_h = float(off["time_s"].iloc[int(off["bus_vm_pu"].to_numpy().argmax())]) / 3600.0
+    start_h = min(24.0 * math.floor(peak_h / 24.0), max(0.0, end_h - 24.0))
+    hours = min(24.0, end_h - start_h)
+    plot_runs({SCENARIO_LABELS[m]: df for m, df in runs.items()}, out / "volt_watt.png", knee_pu, start_h, hours)
     return result
 
 
-def print_three_ways(result: Mapping[str, Mapping[str, float]]) -> None:
+def print_modes(result: Mapping[str, Mapping[str, float]]) -> None:
     """The volt-watt scenario's table, one line per run."""
-    print(f"{'run':<7} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13}")
+    print(
+        f"{'run':<11} {'exported kWh':>13} {'curtailed kWh':>14} {'max V p.u.':>11} {'h above knee':>13} "
+        f"{'power flows':>12}"
+    )
     for mode, m in result.items():
         print(
-            f"{mode:<7} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
-            f"{m['hours_above_knee']:>13.2f}"
+            f"{mode:<11} {m['exported_kwh']:>13.3f} {m['curtailed_kwh']:>14.3f} {m['max_bus_vm_pu']:>11.5f} "
+            f"{m['hours_above_knee']:>13.2f} {m['power_flows']:>12d}"
         )
 
 
-def three_ways_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
+def modes_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
     """The command of a world's volt-watt scenario: ``--out``, ``--hours``
     (48), ``--step`` (600 s) and ``--record-start`` (0), then ``run(out=,
-    hours=, step=, record_start=)`` and its table (:func:`print_three_ways`)."""
+    hours=, step=, record_start=)`` and its table (:func:`print_modes`)."""
     import argparse
 
     ap = argparse.ArgumentParser(prog=prog, description=description)
@@ -208,6 +378,6 @@ def three_ways_main(prog: str, description: str, run: Any, default_out: str, ste
     ap.add_argument("--step", type=step_type, default=step_type(600))
     ap.add_argument("--record-start", type=int, default=0, help="first record interval [0]")
     a = ap.parse_args(argv)
-    print_three_ways(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
+    print_modes(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
     print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
     return 0
