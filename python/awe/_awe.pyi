@@ -4,7 +4,7 @@
 # `_check_study`/`_check_run` repeat `study`'s and `run`'s options: the shape
 # of the interface, not code to fold.
 from os import PathLike
-from typing import Any, Dict, List, Optional, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -74,6 +74,7 @@ class Params:
         """The power model as reports name it: ``{"model": "paper"}`` or
         ``{"model": "table", "path", "sha256", "speeds", "heights"}``."""
 
+def _check_array_size(rows: int, gates: int, source: str = "arrays") -> None: ...
 def read_record(
     path: Union[str, PathLike, None] = None, fill: bool = False, resample: Optional[float] = None
 ) -> Record: ...
@@ -123,7 +124,7 @@ def study(
     evaluation: Optional[Evaluation] = None,
     threads: Optional[int] = None,
     export_limit: Union[float, str, List[float], None] = None,
-    forecasts: Union[str, List[str], None] = None,
+    forecasts: Union[str, Sequence[str], None] = None,
 ) -> Dict[str, Any]: ...
 def compare(
     record: Optional[Record],

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _awe
 from ._awe import Params, Record
@@ -126,7 +127,7 @@ def _gates(rec: Record, p: Params) -> np.ndarray:
 def input_table(
     record: Union[Record, str, None] = None,
     version: int = 2,
-    setpoint: Optional[Sequence[float]] = None,
+    setpoint: Optional[npt.ArrayLike] = None,
     params: Union[Params, Dict[str, Any], None] = None,
 ) -> np.ndarray:
     """The fmpy input of the FMU from a record: one row per interval start.
@@ -168,10 +169,10 @@ def input_table(
         fields += [(f"wind[{i + 1}]", np.float64) for i in range(GATES)]
     else:
         fields.append(("wind", np.float64, (GATES,)))
-    if setpoint is not None:
-        setpoint = np.asarray(setpoint, dtype=np.float64)
-        if setpoint.shape != (k,):
-            raise ValueError(f"setpoint has shape {setpoint.shape}; expected one altitude per interval ({k},)")
+    altitudes = None if setpoint is None else np.asarray(setpoint, dtype=np.float64)
+    if altitudes is not None:
+        if altitudes.shape != (k,):
+            raise ValueError(f"setpoint has shape {altitudes.shape}; expected one altitude per interval ({k},)")
         fields.append(("altitude_setpoint", np.float64))
     table = np.zeros(k, dtype=fields)
     table["time"] = p.tau_s * np.arange(k)
@@ -180,8 +181,8 @@ def input_table(
             table[f"wind[{i + 1}]"] = wind[:, i]
     else:
         table["wind"] = wind
-    if setpoint is not None:
-        table["altitude_setpoint"] = setpoint
+    if altitudes is not None:
+        table["altitude_setpoint"] = altitudes
     return table
 
 

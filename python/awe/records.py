@@ -13,7 +13,7 @@ import hashlib
 import math
 import os
 import stat
-from typing import Any, Optional, Sequence, Tuple
+from typing import Any, Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -41,7 +41,9 @@ _METRES_PER_SECOND = {"m s-1", "m/s", "m s**-1", "m.s-1", "m s^-1", "meter/secon
 #: Spellings of metres.
 _METRES = {"m", "meter", "meters", "metre", "metres"}
 
-_from_float64_arrays = Record.from_arrays
+#: The extension's own constructor (times in float64 seconds, then the
+#: source and SHA-256 it reports), before the wrapper below takes its name.
+_from_float64_arrays: Callable[..., Record] = getattr(Record, "from_arrays")
 
 
 def _datetimes(times: Any) -> Any:
@@ -207,8 +209,9 @@ def _speed_of(ds: Any, speed: Optional[str]) -> Tuple[Tuple[Any, ...], str]:
         return (ds[name],), name
     pairs = list(COMPONENT_NAMES)
     by_standard = [next((v for v in variables if ds[v].attrs.get("standard_name") == s), None) for s in _COMPONENT_STANDARD]
-    if all(by_standard):
-        pairs.append(tuple(by_standard))
+    east, north = by_standard
+    if east is not None and north is not None:
+        pairs.append((east, north))
     for u, v in pairs:
         if u in variables and v in variables:
             for n in (u, v):
@@ -651,8 +654,13 @@ def read_record(
     return _awe.read_record(path, fill, resample)
 
 
-Record.from_arrays = staticmethod(from_arrays)  # type: ignore[method-assign]
-Record.from_pandas = staticmethod(from_pandas)  # type: ignore[attr-defined]
-Record.to_pandas = to_pandas  # type: ignore[attr-defined]
-Record.from_xarray = staticmethod(from_xarray)  # type: ignore[attr-defined]
-Record.to_xarray = to_xarray  # type: ignore[attr-defined]
+# The extension's class is given its constructors and conversions here;
+# its stub (_awe.pyi) types them by these functions.
+for _name, _attr in (
+    ("from_arrays", staticmethod(from_arrays)),
+    ("from_pandas", staticmethod(from_pandas)),
+    ("to_pandas", to_pandas),
+    ("from_xarray", staticmethod(from_xarray)),
+    ("to_xarray", to_xarray),
+):
+    setattr(Record, _name, _attr)

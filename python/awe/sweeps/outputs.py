@@ -218,7 +218,9 @@ def write_figure(out: Path, spec: Spec, table: Any) -> Optional[Path]:
         for j, row in enumerate(z):
             for i, v in enumerate(row):
                 if math.isfinite(v):
-                    ax.text(i, j, f"{v:.2f}", ha="center", va="center", color=_text_on(im.cmap(im.norm(v))), fontsize=9)
+                    # matplotlib's stubs type Norm.__call__ for arrays only; it takes a scalar too.
+                    colour = im.cmap(im.norm(v))  # type: ignore[arg-type]
+                    ax.text(i, j, f"{v:.2f}", ha="center", va="center", color=_text_on(colour), fontsize=9)
         ax.set_xlabel(_key_label(keys[0]))
         ax.set_ylabel(_key_label(keys[1]))
         fig.colorbar(im, ax=ax, label="gain of remote over multiple (%)")
@@ -260,7 +262,7 @@ def _key_label(key: str) -> str:
     return f"{key} ({_UNITS[key]})" if key in _UNITS else key
 
 
-def _text_on(rgba: Sequence[float]) -> str:
+def _text_on(rgba: Any) -> str:
     """Black or white text, whichever contrasts more with the colour ``rgba``
     (WCAG 2 relative luminance; the two are equal at about 0.179)."""
     lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in rgba[:3]]

@@ -162,7 +162,7 @@ def tasks_of(spec: Spec) -> List[Task]:
                 spec.what, {**spec.evaluation, **{k: v for k, v in point.items() if k not in PARAM_KEYS}}
             )
             checked = Params(**params)
-            identity = {
+            identity: Dict[str, Any] = {
                 "record_sha256": sha,
                 "params": checked.to_dict(),
                 "options": options,
@@ -281,7 +281,7 @@ def run_task(task: Task) -> Dict[str, Any]:
         if task.what == "study":
             # One thread of computation per Dask thread, so that a worker
             # of N threads uses N cores, not 3N.
-            report = study(rec, params=params, threads=1, **task.options)
+            report: Any = study(rec, params=params, threads=1, **task.options)
             rows = study_rows(report)
             # The claims' verdicts, the same on each of the task's rows.
             verdicts = finding_verdicts(report)
