@@ -1,8 +1,8 @@
 # The extension module `awe._awe` as type checkers read it (python/src/).
-# A stub must restate every signature it types, so its parameter lists repeat
-# those of the wrappers in awe/__init__.py and awe/records.py, and
-# `_check_study`/`_check_run` repeat `study`'s and `run`'s options: the shape
-# of the interface, not code to fold.
+# A stub must restate every signature it types that no Python function
+# gives: the extension's own functions. Record's constructors, which
+# awe/records.py attaches to the class, are typed by those wrappers
+# (python/tests/test_typing.py checks the stub with mypy).
 from os import PathLike
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
