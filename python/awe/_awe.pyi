@@ -1,17 +1,13 @@
 # The extension module `awe._awe` as type checkers read it (python/src/).
-# A stub must restate every signature it types that no Python function
-# gives: the extension's own functions. Record's constructors, which
-# awe/records.py attaches to the class, are typed by those wrappers
-# (python/tests/test_typing.py checks the stub with mypy).
+# A stub must restate every signature it types, so its parameter lists repeat
+# those of the wrappers in awe/records.py that the extension's class is
+# given; python/tests/test_typing.py checks the stub with mypy and fails when
+# a restated signature parts from its wrapper's.
 from os import PathLike
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
-
-from .records import from_arrays as _from_arrays
-from .records import from_pandas as _from_pandas
-from .records import from_xarray as _from_xarray
 
 #: The planner's size limits (``planner::config::limits``).
 MAX_RECORD_BYTES: int
@@ -26,11 +22,24 @@ class RecordError(ValueError):
     column: Optional[int]
 
 class Record:
-    # The constructors are the wrappers of awe/records.py, attached to the
-    # class there: typed by them, not restated.
-    from_arrays = staticmethod(_from_arrays)
-    from_pandas = staticmethod(_from_pandas)
-    from_xarray = staticmethod(_from_xarray)
+    # The constructors awe/records.py attaches to the class, restated (a stub
+    # may not import its package's wrappers without an import circle);
+    # python/tests/test_typing.py fails when they part.
+    @staticmethod
+    def from_arrays(
+        times: npt.ArrayLike, gates_m: npt.ArrayLike, speeds: npt.ArrayLike, fill: bool = False
+    ) -> Record: ...
+    @staticmethod
+    def from_pandas(frame: Any, fill: bool = False) -> Record: ...
+    @staticmethod
+    def from_xarray(
+        obj: Any,
+        speed: Optional[str] = None,
+        height: Optional[str] = None,
+        time: Optional[str] = None,
+        height_offset: float = 0.0,
+        fill: bool = False,
+    ) -> Record: ...
     def to_xarray(self) -> Any: ...
     @property
     def gates_m(self) -> npt.NDArray[np.float64]: ...

@@ -1,7 +1,10 @@
 """The `awe` package ships its types (py.typed, the extension's stub
-`_awe.pyi`): the package type-checks under mypy, and a user's code is checked
-against the stub (a right call passes, a wrong keyword is caught)."""
+`_awe.pyi`): the package type-checks under mypy, a user's code is checked
+against the stub (a right call passes, a wrong keyword is caught), and the
+signatures the stub restates from the Python wrappers are theirs."""
 
+import ast
+import inspect
 import subprocess
 import sys
 from pathlib import Path
@@ -42,9 +45,26 @@ def test_user_code_is_checked_against_the_stub(cache, tmp_path):
     )
     r = mypy(cache, str(good))
     assert r.returncode == 0, r.stdout + r.stderr
-    # The constructor is typed by its wrapper's parameters, as help() shows them.
-    assert "def (times: Any, gates_m: Any, speeds: Any, fill: bool =) -> awe._awe.Record" in r.stdout, r.stdout
+    # The constructor as the stub types it: the wrapper's parameters.
+    shown = r.stdout.split("Revealed type is", 1)[1]
+    assert all(f"{p}:" in shown for p in ("times", "gates_m", "speeds", "fill")) and "-> awe._awe.Record" in shown, shown
     bad = tmp_path / "bad.py"
     bad.write_text("import awe\nawe.Record.from_xarray(None, spead='u')\n")
     r = mypy(cache, str(bad))
     assert r.returncode == 1 and 'Unexpected keyword argument "spead"' in r.stdout, r.stdout + r.stderr
+
+
+def test_the_stub_restates_the_wrappers_signatures():
+    """Record's constructors as the stub types them have the names, order,
+    kinds and defaults of the functions awe/records.py attaches."""
+    from awe import records
+
+    tree = ast.parse((PYTHON_DIR / "awe" / "_awe.pyi").read_text())
+    record = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "Record")
+    stubbed = {f.name: f for f in record.body if isinstance(f, ast.FunctionDef)}
+    for name in ("from_arrays", "from_pandas", "from_xarray"):
+        stub = stubbed[name].args
+        want = inspect.signature(getattr(records, name)).parameters
+        assert [a.arg for a in stub.args] == list(want), name
+        defaults = [ast.literal_eval(d) for d in stub.defaults]
+        assert defaults == [p.default for p in want.values() if p.default is not inspect.Parameter.empty], name
