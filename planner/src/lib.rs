@@ -39,6 +39,7 @@ pub mod report;
 pub mod scale;
 pub mod sensor;
 pub mod sim;
+mod simd;
 pub mod solve;
 pub mod stats;
 pub mod study;

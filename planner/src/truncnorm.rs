@@ -52,41 +52,117 @@ fn horner(c: &[f64; 8], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &k| acc * x + k)
 }
 
-/// AS 241 in its central region `|p - 1/2| <= 0.425`, as a function of
-/// `q = p - 1/2`: branch-free, so loops over it vectorize.
+/// AS 241's coefficients of its central region, `|p - 1/2| <= 0.425`.
+// The coefficients are quoted as published, beyond double precision.
 #[allow(clippy::excessive_precision)]
+const CENTRAL_A: [f64; 8] = [
+    3.387_132_872_796_366_608,
+    133.141_667_891_784_377_45,
+    1_971.590_950_306_551_442_7,
+    13_731.693_765_509_461_125,
+    45_921.953_931_549_871_457,
+    67_265.770_927_008_700_853,
+    33_430.575_583_588_128_105,
+    2_509.080_928_730_122_672_7,
+];
+#[allow(clippy::excessive_precision)]
+const CENTRAL_B: [f64; 8] = [
+    1.0,
+    42.313_330_701_600_911_252,
+    687.187_007_492_057_908_3,
+    5_394.196_021_424_751_107_7,
+    21_213.794_301_586_595_867,
+    39_307.895_800_092_710_61,
+    28_729.085_735_721_942_674,
+    5_226.495_278_852_854_561,
+];
+
+/// AS 241 in its central region `|p - 1/2| <= 0.425`, as a function of
+/// `q = p - 1/2`.
 #[inline(always)]
 fn phi_inv_central(q: f64) -> f64 {
-    const A: [f64; 8] = [
-        3.387_132_872_796_366_608,
-        133.141_667_891_784_377_45,
-        1_971.590_950_306_551_442_7,
-        13_731.693_765_509_461_125,
-        45_921.953_931_549_871_457,
-        67_265.770_927_008_700_853,
-        33_430.575_583_588_128_105,
-        2_509.080_928_730_122_672_7,
-    ];
-    const B: [f64; 8] = [
-        1.0,
-        42.313_330_701_600_911_252,
-        687.187_007_492_057_908_3,
-        5_394.196_021_424_751_107_7,
-        21_213.794_301_586_595_867,
-        39_307.895_800_092_710_61,
-        28_729.085_735_721_942_674,
-        5_226.495_278_852_854_561,
-    ];
     let r = 0.180625 - q * q;
-    q * horner(&A, r) / horner(&B, r)
+    q * horner(&CENTRAL_A, r) / horner(&CENTRAL_B, r)
 }
 
-/// [`phi_inv_central`] of `x - 1/2` in place, for a run of arguments in the
-/// central region.
+/// Arguments evaluated side by side by the runs' loops: enough independent
+/// lanes that the rational functions' chains of dependent multiplies and
+/// adds overlap (two AVX-512 vectors, four AVX2 ones).
+const LANES: usize = 16;
+
+/// `horner(c, x)` of every lane, starting from the highest coefficient
+/// rather than from `0 * x + c[7]`: the same bits for finite `x` (the only
+/// arguments given: AS 241's are bounded in both of its regions used here).
 #[inline(always)]
-fn central_run_portable(xs: &mut [f64]) {
-    for x in xs {
-        *x = phi_inv_central(*x - 0.5);
+fn horner_lanes(c: &[f64; 8], x: &[f64; LANES]) -> [f64; LANES] {
+    let mut acc = [c[7]; LANES];
+    for &k in c[..7].iter().rev() {
+        for (a, &x) in acc.iter_mut().zip(x) {
+            *a = *a * x + k;
+        }
+    }
+    acc
+}
+
+/// AS 241 over the arguments `xs[run]` (all in its central region when
+/// `CENTRAL`, all outside it else) [`LANES`] at a time: [`central_lanes`]
+/// or [`tail_window`] of a window of `LANES` consecutive arguments of `xs`
+/// (when `xs` has that many; else the arguments padded with 1/2), of which
+/// the lanes `lo..hi` that lie in `run` are written back (the others keep
+/// their values). Windows rather than chunks, so that the last few
+/// arguments of a run are read and written as a whole vector, not copied
+/// one by one into a padded array. (A const parameter rather than a
+/// closure, which would be compiled apart from the vector extensions of
+/// [`crate::simd`].)
+#[inline(always)]
+fn by_windows<const CENTRAL: bool>(xs: &mut [f64], run: std::ops::Range<usize>) {
+    let n = xs.len();
+    let mut c = run.start;
+    while c < run.end {
+        let e = (c + LANES).min(run.end);
+        if n >= LANES {
+            let w = c.min(n - LANES);
+            let (lo, hi) = (c - w, e - w);
+            let window: &mut [f64; LANES] = (&mut xs[w..w + LANES]).try_into().expect("a window of LANES");
+            let kept = *window;
+            lanes::<CENTRAL>(window, lo, hi);
+            for j in 0..LANES {
+                if (j < lo) | (j >= hi) {
+                    window[j] = kept[j];
+                }
+            }
+        } else {
+            let mut padded = [0.5; LANES];
+            padded[..e - c].copy_from_slice(&xs[c..e]);
+            lanes::<CENTRAL>(&mut padded, 0, e - c);
+            xs[c..e].copy_from_slice(&padded[..e - c]);
+        }
+        c = e;
+    }
+}
+
+/// [`central_lanes`] or [`tail_window`].
+#[inline(always)]
+fn lanes<const CENTRAL: bool>(xs: &mut [f64; LANES], lo: usize, hi: usize) {
+    if CENTRAL {
+        central_lanes(xs);
+    } else {
+        tail_window(xs, lo, hi);
+    }
+}
+
+/// [`phi_inv_central`] of `x - 1/2` of every lane, in place.
+#[inline(always)]
+fn central_lanes(xs: &mut [f64; LANES]) {
+    let mut q = [0.0; LANES];
+    let mut r = [0.0; LANES];
+    for j in 0..LANES {
+        q[j] = xs[j] - 0.5;
+        r[j] = 0.180625 - q[j] * q[j];
+    }
+    let (a, b) = (horner_lanes(&CENTRAL_A, &r), horner_lanes(&CENTRAL_B, &r));
+    for j in 0..LANES {
+        xs[j] = q[j] * a[j] / b[j];
     }
 }
 
@@ -165,41 +241,51 @@ fn tail_rational(r: f64) -> f64 {
     horner(&TAIL_C, r - 1.6) / horner(&TAIL_D, r - 1.6)
 }
 
-/// [`phi_inv`] in place over a run of arguments outside the central region,
-/// four at a time: each one's `ln` and `sqrt` as [`phi_inv`] takes them
-/// (the system's `ln`, one by one), then the four tails' rational
+/// [`phi_inv`] in place of the lanes `lo..hi` of arguments outside the
+/// central region: each one's `ln` as [`phi_inv`] takes it (the system's
+/// `ln`, one by one), then the square roots and the tails' rational
 /// functions side by side, the same operations in the same order, so the
-/// same bits. A group of four that is not all inside `(0, 1)`, outside the
-/// central region and within `r <= 5`, and the last few, go through
-/// [`phi_inv`] itself.
+/// same bits. An argument that is not inside `(0, 1)`, outside the central
+/// region and within `r <= 5` goes through [`phi_inv`] itself.
 #[inline(always)]
-fn tail_run_portable(xs: &mut [f64]) {
-    let mut groups = xs.chunks_exact_mut(4);
-    for g in &mut groups {
-        let (mut r, mut neg, mut plain) = ([0.0; 4], [false; 4], true);
-        for j in 0..4 {
-            let p = g[j];
-            let q = p - 0.5;
-            neg[j] = q < 0.0;
-            // `ln` of 0 or of a negative number is harmless here: the
-            // group then leaves `plain` and goes through `phi_inv`.
-            r[j] = (-(if q < 0.0 { p } else { 1.0 - p }).ln()).sqrt();
-            plain &= p > 0.0 && p < 1.0 && q.abs() > 0.425 && r[j] <= 5.0;
-        }
-        if plain {
-            for j in 0..4 {
-                let x = tail_rational(r[j]);
-                g[j] = if neg[j] { -x } else { x };
-            }
-        } else {
-            for x in g.iter_mut() {
-                *x = phi_inv(*x);
-            }
-        }
+fn tail_window(p: &mut [f64; LANES], lo: usize, hi: usize) {
+    let mut q = [0.0; LANES];
+    let mut ln = [0.0; LANES];
+    for j in 0..LANES {
+        q[j] = p[j] - 0.5;
+        ln[j] = if q[j] < 0.0 { p[j] } else { 1.0 - p[j] };
     }
-    for x in groups.into_remainder() {
-        *x = phi_inv(*x);
+    // `ln` of 0 or of a negative number is harmless here: the argument then
+    // is not plain and goes through `phi_inv`.
+    for l in &mut ln[lo..hi] {
+        *l = l.ln();
     }
+    let (x, plain) = tail_lanes(p, &q, &ln);
+    for j in lo..hi {
+        p[j] = if plain[j] { x[j] } else { phi_inv(p[j]) };
+    }
+}
+
+/// The tail of every lane from its argument `p`, `q = p - 1/2` and the
+/// `ln` of the tail's mass (`p` or `1 - p`): the value, and whether it is
+/// plain (`p` inside `(0, 1)`, outside the central region, `r <= 5`).
+#[inline(always)]
+fn tail_lanes(p: &[f64; LANES], q: &[f64; LANES], ln: &[f64; LANES]) -> ([f64; LANES], [bool; LANES]) {
+    let mut z = [0.0; LANES];
+    let mut plain = [false; LANES];
+    for j in 0..LANES {
+        let r = (-ln[j]).sqrt();
+        plain[j] = (p[j] > 0.0) & (p[j] < 1.0) & (q[j].abs() > 0.425) & (r <= 5.0);
+        // Arguments that are not plain take `r = 1.6`, and are not read.
+        z[j] = if plain[j] { r - 1.6 } else { 0.0 };
+    }
+    let (c, d) = (horner_lanes(&TAIL_C, &z), horner_lanes(&TAIL_D, &z));
+    let mut x = [0.0; LANES];
+    for j in 0..LANES {
+        let v = c[j] / d[j];
+        x[j] = if q[j] < 0.0 { -v } else { v };
+    }
+    (x, plain)
 }
 
 /// Solves `ln Phi(z) = target` for `z` when `Phi(z)` may underflow.
@@ -241,25 +327,10 @@ impl TruncNormal {
     }
 
     /// Quantiles for every probability in `ps`, written to `out`; shares the
-    /// per-distribution work across them. Where the CPU has AVX2 the whole
-    /// computation is compiled for it (the same IEEE operations in the same
-    /// order: Rust never fuses a multiply and an add, and `ln`, `exp` and
-    /// `erfc` are the same functions), so the same bits.
+    /// per-distribution work across them. Compiled for the CPU's vector
+    /// extensions ([`crate::simd`]), the same bits on every CPU.
     pub fn quantiles_into(&self, ps: &[f64], out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { self.quantiles_avx2(ps, out) };
-            return;
-        }
-        self.quantiles_portable(ps, out);
-    }
-
-    /// [`TruncNormal::quantiles_portable`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn quantiles_avx2(&self, ps: &[f64], out: &mut [f64]) {
-        self.quantiles_portable(ps, out);
+        crate::simd::dispatch(Quantiles { d: self, ps, out });
     }
 
     /// [`TruncNormal::quantiles_into`] for any CPU.
@@ -296,12 +367,19 @@ impl TruncNormal {
             // which handles every argument).
             let central = |x: f64| (x - 0.5).abs() <= 0.425;
             let first = out.iter().position(|&x| central(x)).unwrap_or(out.len());
-            let len = out[first..].iter().take_while(|&&x| central(x)).count();
-            let (head, rest) = out.split_at_mut(first);
-            let (run, tail) = rest.split_at_mut(len);
-            central_run_portable(run);
-            tail_run_portable(head);
-            tail_run_portable(tail);
+            // The run's length, [`LANES`] at a time while all are central (a
+            // test that vectorizes), then one by one.
+            let mut len = 0;
+            for chunk in out[first..].chunks_exact(LANES) {
+                if !chunk.iter().fold(true, |all, &x| all & central(x)) {
+                    break;
+                }
+                len += LANES;
+            }
+            len += out[first + len..].iter().take_while(|&&x| central(x)).count();
+            by_windows::<true>(out, first..first + len);
+            by_windows::<false>(out, 0..first);
+            by_windows::<false>(out, first + len..out.len());
             // Clamped to the standardized interval, scaled, then clamped to
             // [lo, hi]: one pass.
             if mirror {
@@ -324,6 +402,21 @@ impl TruncNormal {
                 *o = (if mirror { mu - sigma * z } else { mu + sigma * z }).clamp(lo, hi);
             }
         }
+    }
+}
+
+/// [`TruncNormal::quantiles_into`] as a [`crate::simd::Kernel`].
+struct Quantiles<'a> {
+    d: &'a TruncNormal,
+    ps: &'a [f64],
+    out: &'a mut [f64],
+}
+
+impl crate::simd::Kernel for Quantiles<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.d.quantiles_portable(self.ps, self.out);
     }
 }
 
@@ -464,6 +557,7 @@ mod tests {
         prob_sets.push((1..=40).map(|k| (k as f64 * 0.618_033_988_7).fract()).collect());
         let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         let mut cases = 0;
+        let levels = crate::simd::Level::supported();
         for (lo, hi) in [(0.0, 17.0), (0.0, 30.0), (2.0, 2.5)] {
             for &mu in &mus {
                 for &sigma in &sigmas {
@@ -473,9 +567,11 @@ mod tests {
                         let mut got = vec![f64::NAN; ps.len()];
                         d.quantiles_into(ps, &mut got);
                         assert_eq!(bits(&got), bits(&want), "{d:?} {ps:?}");
-                        let mut portable = vec![f64::NAN; ps.len()];
-                        d.quantiles_portable(ps, &mut portable);
-                        assert_eq!(bits(&portable), bits(&want), "portable {d:?} {ps:?}");
+                        for &level in &levels {
+                            let mut at_level = vec![f64::NAN; ps.len()];
+                            crate::simd::dispatch_at(level, Quantiles { d: &d, ps, out: &mut at_level });
+                            assert_eq!(bits(&at_level), bits(&want), "{level:?} {d:?} {ps:?}");
+                        }
                         cases += ps.len();
                     }
                 }

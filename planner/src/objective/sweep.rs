@@ -66,23 +66,10 @@ impl Evaluator<'_> {
     /// `starts`. Relies on the three monotone runs of the paper's power
     /// curve: for the paper's model only, uncapped (a table's or a capped
     /// model's powers have no known runs; its runs take [`Evaluator::rewards`]).
+    /// Compiled for the CPU's vector extensions ([`crate::simd`]), the same
+    /// bits on every CPU.
     pub fn ucb_planes(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { self.ucb_planes_avx2(ranks, starts, planes) };
-            return;
-        }
-        self.ucb_planes_portable(ranks, starts, planes);
-    }
-
-    /// [`Evaluator::ucb_planes_portable`] compiled for AVX2: the same IEEE
-    /// operations in the same order (Rust never fuses a multiply and an
-    /// add), four samples at a time.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn ucb_planes_avx2(&self, ranks: &[usize], starts: &[usize], planes: &mut UcbPlanes) {
-        self.ucb_planes_portable(ranks, starts, planes);
+        crate::simd::dispatch(Planes { ev: self, ranks, starts, planes });
     }
 
     /// [`Evaluator::ucb_planes`] for any CPU.
@@ -184,5 +171,62 @@ impl Evaluator<'_> {
                 }
             }
         }
+    }
+}
+
+/// [`Evaluator::ucb_planes`] as a [`crate::simd::Kernel`].
+struct Planes<'e, 'a> {
+    ev: &'e Evaluator<'a>,
+    ranks: &'e [usize],
+    starts: &'e [usize],
+    planes: &'e mut UcbPlanes,
+}
+
+impl crate::simd::Kernel for Planes<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.ev.ucb_planes_portable(self.ranks, self.starts, self.planes);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Params;
+    use crate::forecast::{Persistence, Sigma};
+    use crate::grid::Grid;
+    use crate::sensor::Sensor;
+    use crate::simd::{dispatch_at, Level};
+
+    #[test]
+    fn planes_are_the_same_bits_at_every_vector_level() {
+        let params = Params::default();
+        let heights: Vec<f64> = (0..18).map(|i| 150.0 + 50.0 * i as f64).collect();
+        let grid = Grid::new(&heights, &params).unwrap();
+        // Light to strong wind, so that every run of the power curve occurs.
+        let readings: Vec<f64> = (0..18).map(|i| 0.3 + 1.1 * i as f64).collect();
+        let sigma = Sigma { hh: 0.4, ht: 0.05, tt: 2.5 };
+        let mut compared = 0;
+        for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
+            for a_t in [0, 8, 17] {
+                let f = Persistence::new(&params, sigma, sensor).forecast(a_t, &readings);
+                let ev = Evaluator::new(&params, &grid, &f);
+                let many: Vec<usize> = (1..=100).step_by(3).collect();
+                for (ranks, starts) in [(&[60][..], &[a_t][..]), (&[1, 50, 99, 100], &[0, 17]), (&many, &[a_t, 5])] {
+                    let mut want = UcbPlanes::default();
+                    dispatch_at(Level::Portable, Planes { ev: &ev, ranks, starts, planes: &mut want });
+                    assert!(want.values().iter().any(|v| v.is_finite()));
+                    for level in Level::supported() {
+                        let mut got = UcbPlanes::default();
+                        dispatch_at(level, Planes { ev: &ev, ranks, starts, planes: &mut got });
+                        let bits = |p: &UcbPlanes| p.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(&got), bits(&want), "{level:?} {sensor:?} {ranks:?} {starts:?}");
+                        compared += got.values().len();
+                    }
+                }
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
     }
 }
