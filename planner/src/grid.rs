@@ -181,6 +181,23 @@ impl Grid {
         lo..=hi
     }
 
+    /// The gates that paths from any gate between the lowest and the
+    /// highest of `starts` can fly at leads `1..=leads`, into `out` (lead
+    /// `s`'s at `out[s - 1]`): lead 1's are the gates one interval from
+    /// those, each later lead's those one interval from the last lead's. A gate's reach is an interval that
+    /// holds it and moves up with it, so each lead's gates form one
+    /// interval: the destinations `to` of moves from the lead's origins
+    /// `[lo, hi]` are exactly those whose reach meets `[lo, hi]`.
+    pub fn reached(&self, starts: &[usize], leads: usize, out: &mut Vec<std::ops::RangeInclusive<usize>>) {
+        out.clear();
+        let (Some(&lo), Some(&hi)) = (starts.iter().min(), starts.iter().max()) else { return };
+        let (mut lo, mut hi) = (lo, hi);
+        for _ in 0..leads {
+            (lo, hi) = (*self.reach(lo).start(), *self.reach(hi).end());
+            out.push(lo..=hi);
+        }
+    }
+
     /// Move from gate `from` to gate `to`, in km.
     #[inline]
     pub fn move_km(&self, from: usize, to: usize) -> f64 {
@@ -235,6 +252,34 @@ mod tests {
         assert_eq!(g.flat_class(9, 10), g.flat_class(11, 10));
         assert_eq!(g.flat_class(0, 10), None);
         assert!(g.reachable(0, 6) && !g.reachable(0, 7));
+    }
+
+    #[test]
+    fn reached_gates_are_the_destinations_of_paths_from_the_starts() {
+        // Even and uneven gates, moves of one to six gates, gates too far
+        // apart to move between.
+        let uneven: Vec<f64> = (0..15).map(|i| 150.0 + 40.0 * i as f64 + 9.0 * (i * i % 7) as f64).collect();
+        let wide = [150.0, 200.0, 900.0, 950.0, 1000.0];
+        for (heights, r_max) in
+            [(default_heights(), 0.01), (uneven, 0.004), (default_heights(), 0.002), (wide.to_vec(), 0.01)]
+        {
+            let g = Grid::new(&heights, &Params { r_max, ..Params::default() }).unwrap();
+            let mut reached = Vec::new();
+            for starts in [vec![0], vec![g.len() - 1], vec![3, 4], vec![1, g.len() - 2, 2]] {
+                g.reached(&starts, 4, &mut reached);
+                assert_eq!(reached.len(), 4);
+                // Brute force: the gates that s moves from a gate between
+                // the lowest and the highest start end at (the origins a
+                // plane is filled for).
+                let (lo, hi) = (*starts.iter().min().unwrap(), *starts.iter().max().unwrap());
+                let mut at: Vec<bool> = (0..g.len()).map(|i| (lo..=hi).contains(&i)).collect();
+                for lead in &reached {
+                    at = (0..g.len()).map(|to| (0..g.len()).any(|from| at[from] && g.reachable(from, to))).collect();
+                    let want: Vec<usize> = (0..g.len()).filter(|&i| at[i]).collect();
+                    assert_eq!(lead.clone().collect::<Vec<_>>(), want, "{heights:?} {starts:?}");
+                }
+            }
+        }
     }
 
     #[test]

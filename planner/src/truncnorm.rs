@@ -333,9 +333,11 @@ impl TruncNormal {
         crate::simd::dispatch(Quantiles { d: self, ps, out });
     }
 
-    /// [`TruncNormal::quantiles_into`] for any CPU.
+    /// [`TruncNormal::quantiles_into`] for any CPU, always inlined: for
+    /// kernels of [`crate::simd`] that draw many distributions' quantiles
+    /// in one dispatch.
     #[inline(always)]
-    fn quantiles_portable(&self, ps: &[f64], out: &mut [f64]) {
+    pub(crate) fn quantiles_portable(&self, ps: &[f64], out: &mut [f64]) {
         debug_assert_eq!(ps.len(), out.len());
         let TruncNormal { mu, sigma, lo, hi } = *self;
         if sigma.is_nan() || sigma <= 0.0 || sigma.is_infinite() {

@@ -5,7 +5,7 @@
 use super::gpkf::{fit_gpkf, median_spacing, FilterState, GpFilter, GpFit, GpFitReport, GpGrid, Gpkf, StateError};
 use super::model::{ForecastModel, Model};
 use super::shear::{fit_shear, Shear, ShearFit, ShearFitReport};
-use super::{FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
+use super::{Cells, FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
 use crate::config::{ConfigError, Params};
 use crate::record::Wind;
 use crate::sensor::Sensor;
@@ -224,11 +224,11 @@ impl Model for Forecaster {
         }
     }
 
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
+    fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
         match self {
-            Forecaster::Persistence(p) => p.forecast_from(sources, cache),
-            Forecaster::Shear(s) => Model::forecast_from(s, sources, cache),
-            Forecaster::Gpkf(g) => Model::forecast_from(g, sources, cache),
+            Forecaster::Persistence(p) => Model::forecast_cells(p, sources, cells, cache),
+            Forecaster::Shear(s) => s.forecast_cells(sources, cells, cache),
+            Forecaster::Gpkf(g) => g.forecast_cells(sources, cells, cache),
         }
     }
 }

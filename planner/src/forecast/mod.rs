@@ -44,6 +44,7 @@ use crate::config::Params;
 use crate::sensor::Sensor;
 use crate::truncnorm::{midpoints, TruncNormal};
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 use std::sync::Arc;
 
 /// Which forecast the controller makes (METHOD.md 4 and 11.3).
@@ -201,6 +202,34 @@ impl SampleCache {
 /// Tolerance of METHOD.md 11.3's replacement rule on the variance.
 pub const MEMORY_TIE_TOL: f64 = 1e-12;
 
+/// Which cells of a forecast are sampled. A forecast that only the horizon
+/// problems from a few gates read needs only the cells their paths can
+/// reach (the DP from one gate reaches 13 of the 18 gates at lead 1 on the
+/// default grid); the others keep their moments but no samples, and
+/// reading their samples is a bug ([`Forecast::samples`] panics).
+#[derive(Debug, Clone, Copy)]
+pub enum Cells<'a> {
+    /// Every lead and gate.
+    All,
+    /// At lead `s`, the gates of `reached[s - 1]` only
+    /// ([`Grid::reached`](crate::grid::Grid::reached)).
+    Reached(&'a [RangeInclusive<usize>]),
+}
+
+impl Cells<'_> {
+    /// Whether lead `s` (1-based), gate `i` is sampled.
+    #[inline]
+    fn has(&self, s: usize, i: usize) -> bool {
+        match self {
+            Cells::All => true,
+            Cells::Reached(reached) => reached[s - 1].contains(&i),
+        }
+    }
+}
+
+/// Where a cell that is not sampled starts in a forecast's store.
+const UNDRAWN: usize = usize::MAX;
+
 /// Forecast samples for leads `s = 1..T` at every operating gate.
 #[derive(Clone)]
 pub struct Forecast {
@@ -212,7 +241,8 @@ pub struct Forecast {
     pub n: usize,
     mean: Vec<f64>,
     std: Vec<f64>,
-    /// Where each cell's `n` samples start in `store` (lead outer).
+    /// Where each cell's `n` samples start in `store` (lead outer);
+    /// [`UNDRAWN`] for a cell not sampled.
     at: Vec<usize>,
     /// The samples: the forecast's own, or a [`SampleCache`]'s store.
     store: Arc<Vec<f64>>,
@@ -387,7 +417,12 @@ impl Persistence {
     /// variance of `sources`; samples already drawn for the same `(mu,
     /// sigma)` are copied from `cache`, and new ones stored there.
     pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        draw(self.leads, self.v_cap, &self.probs, sources, cache)
+        self.forecast_cells(sources, Cells::All, cache)
+    }
+
+    /// [`Persistence::forecast_from`] sampling only `cells`.
+    pub fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
+        draw(self.leads, self.v_cap, &self.probs, sources, cells, cache)
     }
 
     /// Mean and standard deviation at lead `s` (1-based) and gate `i` of
@@ -430,21 +465,68 @@ impl Persistence {
     }
 }
 
-/// Section 4's samples for every lead and gate of `sources` (lead outer):
+/// Section 4's samples for every lead and gate of `sources` (lead outer)
+/// that `cells` holds:
 /// the truncated normal's midpoint quantiles at `probs` on `[0, v_cap]`,
 /// with standard deviation `sqrt(max(variance, 0))`; samples already drawn
 /// for the same `(mu, sigma)` are read from `cache`, new ones stored there.
 /// Every model's forecast is sampled here ([`Persistence::forecast_from`],
 /// [`Sampler::forecast_from`]).
-fn draw(leads: usize, v_cap: f64, probs: &[f64], sources: &[Source], cache: &mut SampleCache) -> Forecast {
+fn draw(
+    leads: usize,
+    v_cap: f64,
+    probs: &[f64],
+    sources: &[Source],
+    cells: Cells<'_>,
+    cache: &mut SampleCache,
+) -> Forecast {
+    crate::simd::dispatch(Draw { leads, v_cap, probs, sources, cells, cache })
+}
+
+/// [`draw`] as a [`crate::simd::Kernel`]: every cell's quantiles in one
+/// dispatch.
+struct Draw<'a> {
+    leads: usize,
+    v_cap: f64,
+    probs: &'a [f64],
+    sources: &'a [Source],
+    cells: Cells<'a>,
+    cache: &'a mut SampleCache,
+}
+
+impl crate::simd::Kernel for Draw<'_> {
+    type Output = Forecast;
+    #[inline(always)]
+    fn run(self) -> Forecast {
+        let Draw { leads, v_cap, probs, sources, cells, cache } = self;
+        draw_portable(leads, v_cap, probs, sources, cells, cache)
+    }
+}
+
+/// [`draw`] for any CPU.
+#[inline(always)]
+fn draw_portable(
+    leads: usize,
+    v_cap: f64,
+    probs: &[f64],
+    sources: &[Source],
+    cells: Cells<'_>,
+    cache: &mut SampleCache,
+) -> Forecast {
     let n = probs.len();
     let gates = sources.len() / leads.max(1);
     let mut mean = Vec::with_capacity(sources.len());
     let mut std = Vec::with_capacity(sources.len());
     let mut offsets = Vec::with_capacity(sources.len());
     let (map, store) = cache.parts_mut();
-    for src in sources {
+    for (c, src) in sources.iter().enumerate() {
         let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
+        mean.push(mu);
+        std.push(sd);
+        if !cells.has(c / gates + 1, c % gates) {
+            offsets.push(UNDRAWN);
+            continue;
+        }
         let key = (mu.to_bits(), sd.to_bits());
         let at = match map.get(&key) {
             Some(&at) => at,
@@ -452,14 +534,12 @@ fn draw(leads: usize, v_cap: f64, probs: &[f64], sources: &[Source], cache: &mut
                 // Drawn into the cache's store, which the forecast reads.
                 let at = store.len();
                 store.resize(at + n, 0.0);
-                TruncNormal { mu, sigma: sd, lo: 0.0, hi: v_cap }.quantiles_into(probs, &mut store[at..]);
+                TruncNormal { mu, sigma: sd, lo: 0.0, hi: v_cap }.quantiles_portable(probs, &mut store[at..]);
                 map.insert(key, at);
                 at
             }
         };
         offsets.push(at);
-        mean.push(mu);
-        std.push(sd);
     }
     Forecast { leads, gates, n, mean, std, at: offsets, store: Arc::clone(&cache.store) }
 }
@@ -491,21 +571,37 @@ impl Sampler {
     /// writes them), sampled through `cache` as
     /// [`Persistence::forecast_from`] samples.
     pub fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        draw(self.leads, self.v_cap, &self.probs, sources, cache)
+        self.forecast_cells(sources, Cells::All, cache)
+    }
+
+    /// [`Sampler::forecast_from`] sampling only `cells`.
+    pub fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
+        draw(self.leads, self.v_cap, &self.probs, sources, cells, cache)
     }
 }
 
 impl Forecast {
     /// Samples (ascending) at lead `s` (1-based) and gate `i`.
+    ///
+    /// # Panics
+    ///
+    /// When the cell was not sampled ([`Cells::Reached`] left it out).
     #[inline]
     pub fn samples(&self, s: usize, i: usize) -> &[f64] {
         let at = self.at[(s - 1) * self.gates + i];
+        assert!(at != UNDRAWN, "the forecast's cell at lead {s}, gate {i} was not sampled");
         &self.store[at..at + self.n]
     }
 
-    /// Every cell's samples, lead outer.
-    fn cells(&self) -> impl Iterator<Item = &[f64]> + '_ {
-        self.at.iter().map(|&at| &self.store[at..at + self.n])
+    /// Whether the cell at lead `s` (1-based) and gate `i` was sampled.
+    #[inline]
+    pub fn sampled(&self, s: usize, i: usize) -> bool {
+        self.at[(s - 1) * self.gates + i] != UNDRAWN
+    }
+
+    /// Every cell's samples (`None`: not sampled), lead outer.
+    fn cells(&self) -> impl Iterator<Item = Option<&[f64]>> + '_ {
+        self.at.iter().map(|&at| (at != UNDRAWN).then(|| &self.store[at..at + self.n]))
     }
 
     /// Mean `mu` of the parent normal at lead `s`, gate `i`.

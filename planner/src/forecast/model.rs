@@ -7,10 +7,11 @@
 //! the model reads the gates its sensor observed), and at each epoch asks
 //! for section 4's layout: every lead's mean and variance at every
 //! operating gate, lead outer ([`Model::sources_into`]), which
-//! [`Model::forecast_from`] samples. The objectives, the solvers and the
-//! season simulator see only the [`Forecast`].
+//! [`Model::forecast_from`] samples (or [`Model::forecast_cells`], the
+//! cells a plan can reach). The objectives, the solvers and the season
+//! simulator see only the [`Forecast`].
 
-use super::{Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, Source};
+use super::{Cells, Forecast, ForecastKind, Memory, Observation, Persistence, SampleCache, Sigma, Source};
 use crate::sensor::Sensor;
 use serde::{Deserialize, Serialize};
 
@@ -93,8 +94,13 @@ pub trait Model {
         out: &mut Vec<Source>,
     );
 
-    /// Section 4's samples of `sources`, through `cache`.
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast;
+    /// Section 4's samples of `sources` at `cells`, through `cache`.
+    fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast;
+
+    /// Section 4's samples of `sources` at every cell, through `cache`.
+    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
+        self.forecast_cells(sources, Cells::All, cache)
+    }
 
     /// The sampled forecast at the epoch after the last observed interval.
     fn forecast(&self, state: &Self::State, a_t: usize, readings: &[f64], sigma: Option<Sigma>) -> Forecast {
@@ -141,7 +147,7 @@ impl Model for Persistence {
         *out = self.sources(&Observation { a_t, readings, memory: state.as_ref(), sigma });
     }
 
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        Persistence::forecast_from(self, sources, cache)
+    fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
+        Persistence::forecast_cells(self, sources, cells, cache)
     }
 }

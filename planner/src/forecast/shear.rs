@@ -14,7 +14,7 @@
 //!   place of `D_h` ([`shear_sums`]; 11.2's running sums under online
 //!   Sigma, with the training part's `beta`).
 
-use super::{Model, SampleCache, Sampler, Sigma, SigmaSums, Source};
+use super::{Cells, Model, SampleCache, Sampler, Sigma, SigmaSums, Source};
 use crate::config::{check_sigma, limits, within, ConfigError, Params};
 use crate::forecast::{FitError, Forecast, ForecastModel};
 use crate::record::Wind;
@@ -214,8 +214,8 @@ impl Model for Shear {
         }
     }
 
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
-        self.sampler.forecast_from(sources, cache)
+    fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
+        self.sampler.forecast_cells(sources, cells, cache)
     }
 }
 

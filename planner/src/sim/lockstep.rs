@@ -7,7 +7,7 @@
 
 use super::cache::{PlanCache, SAMPLE_CACHE_MAX};
 use super::policy::{mask, EpochView, Policy};
-use crate::forecast::{ForecastModel, Model, RunState, SampleCache, Sigma, SigmaSums, Source};
+use crate::forecast::{Cells, ForecastModel, Model, RunState, SampleCache, Sigma, SigmaSums, Source};
 use crate::objective::{Evaluator, PowerCache};
 use crate::record::Wind;
 use crate::solve::planes::UcbPlans;
@@ -91,6 +91,8 @@ pub(super) struct Workspace {
     planes: UcbPlans,
     ranks: Vec<usize>,
     starts: Vec<usize>,
+    /// The gates the planes' paths reach, per lead ([`crate::grid::Grid::reached`]).
+    reached: Vec<std::ops::RangeInclusive<usize>>,
     /// A lone run's sources (of a lockstep whose runs do not share a forecaster).
     sources: Vec<Source>,
 }
@@ -104,6 +106,7 @@ impl Workspace {
             planes: UcbPlans::default(),
             ranks: Vec::new(),
             starts: Vec::new(),
+            reached: Vec::new(),
             sources: Vec::new(),
         }
     }
@@ -332,25 +335,14 @@ impl<'p> Lockstep<'p> {
         let p0 = &policies[at[0]];
         let a0 = last[at[0]];
         let t0 = Instant::now();
-        let f = if self.shared {
-            p0.forecaster.forecast_from(&self.sources[at[0]], &mut ws.cache.samples)
-        } else {
-            // Alone: its own forecaster, samples of its own.
-            mask(p0.sensor(), a0, row, &mut ws.readings);
-            p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
-            p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
-        };
         // The runs of a group share their export limit (METHOD.md 14).
         let cap = p0.planning_cap(k);
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
-        let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
-        let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
         // (Under a cap they plan without: the planes rely on the uncapped
         // power curve.)
         let blind = observe.is_none() && cap == f64::INFINITY;
-        let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
+        let plane_rank = |i: usize| if blind { policies[i].plane_rank(p0.params.samples) } else { None };
         ws.ranks.clear();
         ws.starts.clear();
         for &i in at {
@@ -359,6 +351,27 @@ impl<'p> Lockstep<'p> {
                 ws.starts.push(last[i]);
             }
         }
+        let f = if self.shared {
+            let sources = &self.sources[at[0]];
+            if ws.ranks.len() == at.len() {
+                // Planes alone read the forecast, and only at the cells
+                // that paths from the runs' gates reach: the others are
+                // not sampled.
+                p0.grid.reached(&ws.starts, p0.forecaster.leads(), &mut ws.reached);
+                p0.forecaster.forecast_cells(sources, Cells::Reached(&ws.reached), &mut ws.cache.samples)
+            } else {
+                p0.forecaster.forecast_from(sources, &mut ws.cache.samples)
+            }
+        } else {
+            // Alone: its own forecaster, samples of its own.
+            mask(p0.sensor(), a0, row, &mut ws.readings);
+            p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
+            p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
+        };
+        debug_assert_eq!(f.n, p0.params.samples);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
+        let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
+        let forecast_s = t0.elapsed().as_secs_f64();
         if !ws.ranks.is_empty() {
             ws.planes.fill(&ev, &ws.ranks, &ws.starts);
         }
