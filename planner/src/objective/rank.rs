@@ -204,6 +204,12 @@ pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], o
         return;
     }
     let n = values.len();
+    let (lowest, highest) = (ranks[0], ranks[ranks.len() - 1]);
+    if highest < n + 1 - lowest {
+        // The ranks lie low: merged from the smallest value up instead
+        // (`highest` steps rather than `n + 1 - lowest`).
+        return bottom_ranks(values, b1, b2, ranks, out);
+    }
     let head = |i: usize, j: usize, l: usize| {
         let x = if i < b1 { values[i] } else { f64::NEG_INFINITY };
         let y = if j > b1 { values[j - 1] } else { f64::NEG_INFINITY };
@@ -234,6 +240,46 @@ pub(super) fn top_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], o
             out[want] = top;
         }
         pos -= 1;
+    }
+}
+
+/// [`top_ranks`]'s merge of the three runs from the smallest value up to
+/// the largest rank asked (ranks ascending, distinct, at least one): the
+/// same values, as equal finite powers are the same bits.
+fn bottom_ranks(values: &[f64], b1: usize, b2: usize, ranks: &[usize], out: &mut [f64]) {
+    let n = values.len();
+    // The heads, each run read in ascending order: the falling runs
+    // backwards, the rising one forwards; an exhausted run offers +inf,
+    // which is never taken (at most `n` values are).
+    let head = |i: usize, j: usize, l: usize| {
+        let x = if i > 0 { values[i - 1] } else { f64::INFINITY };
+        let y = if j < b2 { values[j] } else { f64::INFINITY };
+        let z = if l > b2 { values[l - 1] } else { f64::INFINITY };
+        (x, y, z)
+    };
+    let (mut i, mut j, mut l) = (b1, b1, n);
+    let mut want = 0;
+    let mut pos = 1;
+    while want < ranks.len() {
+        // Branch-free, as in `top_ranks`.
+        let (x, y, z) = head(i, j, l);
+        let take_x = x <= y && x <= z;
+        let take_y = !take_x && y <= z;
+        let bottom = if take_x {
+            x
+        } else if take_y {
+            y
+        } else {
+            z
+        };
+        i -= usize::from(take_x);
+        j += usize::from(take_y);
+        l -= usize::from(!take_x && !take_y);
+        if pos == ranks[want] {
+            out[want] = bottom;
+            want += 1;
+        }
+        pos += 1;
     }
 }
 
@@ -393,6 +439,7 @@ mod tests {
         let (mut upper, mut with_first_run) = (0, 0);
         let (mut fast_upper, mut three_runs_needed) = (0, 0);
         let (mut from_upper, mut not_from_upper) = (0, 0);
+        let mut bottom_up = 0;
         for case in 0..300 {
             let n = 1 + case % 120;
             let (mu, spread) = (18.0 * next(), 14.0 * next());
@@ -440,6 +487,17 @@ mod tests {
                     not_from_upper += 1;
                 }
             }
+            // Low ranks, merged from the bottom up, and single ranks.
+            for sub in [&ranks[..1], &ranks[..ranks.len().div_ceil(3)], &ranks[ranks.len() / 4..ranks.len() / 4 + 1]] {
+                let mut part = vec![f64::NAN; sub.len()];
+                top_ranks(&p, b1, b2, sub, &mut part);
+                for (&r, &g) in sub.iter().zip(&part) {
+                    assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r} of {sub:?}");
+                }
+                bottom_up += usize::from(
+                    sub[sub.len() - 1] < n + 1 - sub[0] && !ranks_in_upper_runs(&p, b1, b2, sub, &mut part),
+                );
+            }
             for (&r, &g) in ranks.iter().zip(&got) {
                 assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r}");
                 assert_eq!(rank_in_runs(|q| p[q], n, b1, b2, r).to_bits(), g.to_bits(), "case {case} rank {r}");
@@ -455,6 +513,7 @@ mod tests {
         assert!(upper > 1000 && with_first_run > 20, "{upper} {with_first_run}");
         assert!(fast_upper > 100 && three_runs_needed > 5, "{fast_upper} {three_runs_needed}");
         assert!(from_upper > 600 && not_from_upper > 20, "{from_upper} {not_from_upper}");
+        assert!(bottom_up > 20, "{bottom_up} merges from the bottom up");
     }
 
     #[test]
