@@ -673,6 +673,62 @@ mod tests {
     }
 
     #[test]
+    fn draws_are_the_same_bits_at_every_vector_level_and_reached_cells_only() {
+        use crate::simd::{dispatch_at, Level};
+        let params = Params::default();
+        let sigma = Sigma { hh: 0.3, ht: 0.05, tt: 1.2 };
+        let readings: Vec<f64> = (0..18).map(|g| 0.2 + 1.3 * g as f64).collect();
+        let p = Persistence::new(&params, sigma, Sensor::Multiple);
+        let sources = p.sources(&Observation::last(9, &readings));
+        let reached = [3..=15, 0..=17, 0..=17];
+        for cells in [Cells::All, Cells::Reached(&reached)] {
+            let want = dispatch_at(
+                Level::Portable,
+                Draw {
+                    leads: 3,
+                    v_cap: 17.0,
+                    probs: &p.probs,
+                    sources: &sources,
+                    cells,
+                    cache: &mut SampleCache::default(),
+                },
+            );
+            for level in Level::supported() {
+                let got = dispatch_at(
+                    level,
+                    Draw {
+                        leads: 3,
+                        v_cap: 17.0,
+                        probs: &p.probs,
+                        sources: &sources,
+                        cells,
+                        cache: &mut SampleCache::default(),
+                    },
+                );
+                let bits = |f: &Forecast| {
+                    f.cells().map(|c| c.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())).collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&got), bits(&want), "{level:?}");
+                assert_eq!(got, want, "{level:?}");
+            }
+            for s in 1..=3 {
+                for i in 0..18 {
+                    assert_eq!(want.sampled(s, i), cells.has(s, i));
+                    assert_eq!(
+                        (want.mean(s, i), want.std(s, i)),
+                        (sources[(s - 1) * 18 + i].mean, p.moments(9, &readings, s, i).1)
+                    );
+                }
+            }
+        }
+        // A cell left out is not read silently.
+        let part = p.forecast_cells(&sources, Cells::Reached(&reached), &mut SampleCache::default());
+        assert_eq!(part.samples(1, 3), p.forecast(9, &readings).samples(1, 3));
+        let read = std::panic::catch_unwind(|| part.samples(1, 2).len());
+        assert!(read.is_err());
+    }
+
+    #[test]
     fn persistence_means_follow_the_sensor() {
         let params = Params { horizon: 2, samples: 5, ..Params::default() };
         let sigma = Sigma { hh: 0.5, ht: 0.1, tt: 1.0 };

@@ -192,7 +192,7 @@ impl Core {
     }
 
     /// `m <- rho m`.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn predict_mean(&mut self, prior: &Prior) {
         for m in &mut self.m {
             *m *= prior.rho;
@@ -200,7 +200,7 @@ impl Core {
     }
 
     /// `P <- rho^2 P + (1 - rho^2) C`.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn predict_covariance(&mut self, prior: &Prior) {
         for (p, &q) in self.p.iter_mut().zip(&prior.q) {
             *p = prior.rho2 * *p + q;
@@ -210,7 +210,7 @@ impl Core {
     /// The scalar update with `y` at gate `j`: `S = P_jj + r`, `g = P[:, j]
     /// / S`, `m <- m + g (y - m_j)`, `P <- P - g P[j, :]`. Returns `(S, v)`,
     /// `v = y - m_j` before the update. `O(N^2)`, no allocation.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn update(&mut self, prior: &Prior, j: usize, y: f64) -> (f64, f64) {
         let n = self.n;
         let s = self.p[j * n + j] + prior.r;
@@ -231,7 +231,6 @@ impl Core {
     }
 
     /// `P <- (P + P^T) / 2`.
-    #[inline(always)]
     pub(crate) fn symmetrize(&mut self) {
         let n = self.n;
         for a in 0..n {
@@ -450,16 +449,8 @@ impl Gpkf {
     }
 
     /// [`Gpkf::observe`], adding each scalar update's log-likelihood term
-    /// `-(ln(2 pi S) + v^2 / S) / 2` to `log_likelihood` in order. Compiled
-    /// for the CPU's vector extensions ([`crate::simd`]), the same bits on
-    /// every CPU.
+    /// `-(ln(2 pi S) + v^2 / S) / 2` to `log_likelihood` in order.
     pub fn observe_scored(&self, filter: &mut GpFilter, a_t: usize, row: &[f64], log_likelihood: &mut f64) {
-        crate::simd::dispatch(Observe { gpkf: self, filter, a_t, row, log_likelihood });
-    }
-
-    /// [`Gpkf::observe_scored`] for any CPU.
-    #[inline(always)]
-    fn observe_scored_portable(&self, filter: &mut GpFilter, a_t: usize, row: &[f64], log_likelihood: &mut f64) {
         let prior = &self.prior;
         let core = &mut filter.core;
         if filter.intervals > 0 {
@@ -488,23 +479,6 @@ impl Gpkf {
         let mean = self.fit.climatology[i] + a * filter.core.m[i];
         let variance = b * filter.core.p[i * n + i] + c * self.prior.c[i * n + i] + self.prior.r;
         (mean, variance)
-    }
-}
-
-/// [`Gpkf::observe_scored`] as a [`crate::simd::Kernel`].
-struct Observe<'a> {
-    gpkf: &'a Gpkf,
-    filter: &'a mut GpFilter,
-    a_t: usize,
-    row: &'a [f64],
-    log_likelihood: &'a mut f64,
-}
-
-impl crate::simd::Kernel for Observe<'_> {
-    type Output = ();
-    #[inline(always)]
-    fn run(self) {
-        self.gpkf.observe_scored_portable(self.filter, self.a_t, self.row, self.log_likelihood);
     }
 }
 

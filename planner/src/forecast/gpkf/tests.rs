@@ -332,34 +332,3 @@ fn eigenbasis_likelihood_is_the_sequential_filter_s() {
     // tie tolerance, 1e-9.
     assert!(worst < 1e-11, "{worst:e}");
 }
-
-#[test]
-fn filters_are_the_same_bits_at_every_vector_level() {
-    use crate::simd::{dispatch_at, Level};
-    let (wind, heights) = default_wind(300);
-    let n = wind.n;
-    let climatology: Vec<f64> = (0..n).map(|i| (0..300).map(|k| wind.at(k, i)).sum::<f64>() / 300.0).collect();
-    let params = Params::default();
-    for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
-        let fit = fit_of(climatology.clone(), 2.5, Kernel::Exponential, 400.0, 16.0, 0.01);
-        let g = Gpkf::new(&params, &heights, fit, sensor).unwrap();
-        let (mut want, mut want_ll) = (g.filter(), 0.0);
-        let mut at: Vec<(GpFilter, f64)> = Level::supported().iter().map(|_| (g.filter(), 0.0)).collect();
-        for k in 0..300 {
-            // A path over every gate, resting now and then.
-            let a_t = (k / 3 * 5) % n;
-            let row = wind.row(k);
-            dispatch_at(
-                Level::Portable,
-                Observe { gpkf: &g, filter: &mut want, a_t, row, log_likelihood: &mut want_ll },
-            );
-            for (level, (f, ll)) in Level::supported().into_iter().zip(&mut at) {
-                dispatch_at(level, Observe { gpkf: &g, filter: f, a_t, row, log_likelihood: ll });
-                assert_eq!(ll.to_bits(), want_ll.to_bits(), "{level:?} {sensor:?} interval {k}");
-                let bits = |f: &GpFilter| f.core.m.iter().chain(&f.core.p).map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(f), bits(&want), "{level:?} {sensor:?} interval {k}");
-            }
-        }
-        assert!(want_ll.is_finite() && want_ll != 0.0);
-    }
-}
