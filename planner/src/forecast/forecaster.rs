@@ -23,7 +23,7 @@ pub enum Forecaster {
 }
 
 /// One run's state under a [`Forecaster`], made by its [`Model::start`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub enum RunState {
     /// Persistence's: the memory under 11.3, else nothing.
     Persistence(Option<Memory>),
@@ -31,6 +31,24 @@ pub enum RunState {
     Shear,
     /// The GP-KF's filter.
     Gpkf(GpFilter),
+}
+
+/// A copy of a filter into a filter reuses its vectors (no allocation).
+impl Clone for RunState {
+    fn clone(&self) -> RunState {
+        match self {
+            RunState::Persistence(m) => RunState::Persistence(m.clone()),
+            RunState::Shear => RunState::Shear,
+            RunState::Gpkf(f) => RunState::Gpkf(f.clone()),
+        }
+    }
+
+    fn clone_from(&mut self, source: &RunState) {
+        match (self, source) {
+            (RunState::Gpkf(to), RunState::Gpkf(from)) => to.clone_from(from),
+            (to, from) => *to = from.clone(),
+        }
+    }
 }
 
 impl Forecaster {

@@ -168,6 +168,8 @@ pub(super) struct Lockstep<'p> {
     history: Vec<usize>,
     flights: Vec<(usize, usize)>,
     classes: Vec<(usize, usize)>,
+    /// Per class of this interval, the run that observed it for the class.
+    observer: Vec<usize>,
     sigma: Option<Sigma>,
     sources: Vec<Vec<Source>>,
     keys: Vec<Vec<(usize, usize)>>,
@@ -212,6 +214,7 @@ impl<'p> Lockstep<'p> {
             history: vec![0; policies.len()],
             flights: Vec::with_capacity(policies.len()),
             classes: Vec::with_capacity(policies.len()),
+            observer: Vec::with_capacity(policies.len()),
             sigma: None,
             sources: vec![Vec::new(); policies.len()],
             keys: vec![Vec::new(); policies.len()],
@@ -238,12 +241,35 @@ impl<'p> Lockstep<'p> {
             self.groups.clear();
             return false;
         }
+        let classed = self.shared && self.grouping == Grouping::History;
+        if classed {
+            self.classify();
+        }
         let (policies, last) = (self.policies, &self.last);
         let row = self.wind.row(k - 1);
-        // The states read the row at the gates their sensor observes only,
-        // so the unmasked row serves.
-        for (i, state) in self.states.iter_mut().enumerate() {
-            policies[i].observe(state, k - 1, last[i], row);
+        if classed {
+            // The runs' classes after this interval first: runs of one
+            // class have equal filters after it (the same gates of the same
+            // record observed in the same order), so the first run of each
+            // class observes and the others take a copy of its filter.
+            self.observer.clear();
+            self.observer.resize(self.classes.len(), usize::MAX);
+            for i in 0..self.states.len() {
+                let first = &mut self.observer[self.history[i]];
+                if *first == usize::MAX {
+                    *first = i;
+                    policies[i].observe(&mut self.states[i], k - 1, last[i], row);
+                } else {
+                    let (done, rest) = self.states.split_at_mut(i);
+                    rest[0].clone_from(&done[*first]);
+                }
+            }
+        } else {
+            // The states read the row at the gates their sensor observes
+            // only, so the unmasked row serves.
+            for (i, state) in self.states.iter_mut().enumerate() {
+                policies[i].observe(state, k - 1, last[i], row);
+            }
         }
         self.sigma = self.schedule.at(k);
         self.groups.clear();
@@ -273,21 +299,8 @@ impl<'p> Lockstep<'p> {
                     *key = sources.iter().map(|s| (s.gate, s.age)).collect();
                 }
             }
-            Grouping::History => {
-                // A run's class after this interval: its class before and
-                // the gates its sensor observed (fixed by the gate flown,
-                // or the same for all with a sensor that observes every gate).
-                self.flights.clear();
-                let by_gate = self.by_gate;
-                self.flights.extend(self.history.iter().zip(last).map(|(&c, &a)| (c, if by_gate { a } else { 0 })));
-                self.classes.clear();
-                self.classes.extend_from_slice(&self.flights);
-                self.classes.sort_unstable();
-                self.classes.dedup();
-                for (c, f) in self.history.iter_mut().zip(&self.flights) {
-                    *c = self.classes.binary_search(f).expect("every flight is classed");
-                }
-            }
+            // Classed above, before the states observed the interval.
+            Grouping::History => {}
         }
         let (grouping, by_gate, keys, history) = (self.grouping, self.by_gate, &self.keys, &self.history);
         let key = |i: usize| {
@@ -313,6 +326,23 @@ impl<'p> Lockstep<'p> {
             }
         }
         true
+    }
+
+    /// Under [`Grouping::History`], each run's class after the interval
+    /// just flown: its class before and the gates its sensor observed
+    /// (fixed by the gate flown, or the same for all with a sensor that
+    /// observes every gate), numbered in order of the pairs.
+    fn classify(&mut self) {
+        self.flights.clear();
+        let by_gate = self.by_gate;
+        self.flights.extend(self.history.iter().zip(&self.last).map(|(&c, &a)| (c, if by_gate { a } else { 0 })));
+        self.classes.clear();
+        self.classes.extend_from_slice(&self.flights);
+        self.classes.sort_unstable();
+        self.classes.dedup();
+        for (c, f) in self.history.iter_mut().zip(&self.flights) {
+            *c = self.classes.binary_search(f).expect("every flight is classed");
+        }
     }
 
     /// Decides group `g` of the epoch: pushes `(run, gate)` for each of its
@@ -444,6 +474,43 @@ mod tests {
         let many = simulate_many(&policies, &wind).unwrap();
         for (p, t) in policies.iter().zip(&many) {
             assert_eq!(&simulate(p, &wind).unwrap(), t);
+        }
+    }
+
+    #[test]
+    fn gpkf_runs_in_lockstep_equal_one_by_one() {
+        // Runs of one history share the observation of each interval (one
+        // observes, the others copy its filter); they decide on reached
+        // cells only when all of a group's runs are UCB runs.
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let fitted = crate::forecast::fit(
+            ForecastModel::Gpkf,
+            &wind,
+            grid.heights_m(),
+            &crate::forecast::gpkf::GpGrid::default(),
+        )
+        .unwrap();
+        for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
+            let objectives = [
+                Objective::Ucb { alpha: 0.2 },
+                Objective::Ucb { alpha: 0.5 },
+                Objective::Ucb { alpha: 0.5 },
+                Objective::Ucb { alpha: 0.9 },
+                Objective::ExpectedEnergy,
+                Objective::ProbabilityOfImprovement,
+            ];
+            let policies: Vec<Policy> = objectives
+                .iter()
+                .map(|&o| {
+                    Policy::fitted(params.clone(), grid.clone(), sigma, sensor, o, PlannerKind::Dp, &fitted).unwrap()
+                })
+                .collect();
+            let many = simulate_many(&policies, &wind).unwrap();
+            for (p, t) in policies.iter().zip(&many) {
+                assert_eq!(&simulate(p, &wind).unwrap(), t, "{sensor} {}", p.objective);
+            }
+            assert_eq!(many[1], many[2], "equal runs fly equal seasons");
         }
     }
 }

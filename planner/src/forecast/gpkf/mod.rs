@@ -165,7 +165,7 @@ impl Prior {
 /// The filter's mean and covariance with the scratch of a scalar update:
 /// the one implementation of METHOD.md 13.2's predict and update steps,
 /// shared by every run's [`GpFilter`] and by the fit's likelihood.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub(crate) struct Core {
     n: usize,
     /// `m`.
@@ -176,6 +176,21 @@ pub(crate) struct Core {
     g: Vec<f64>,
     /// `P[j, :]` before the last update.
     row: Vec<f64>,
+}
+
+/// A copy into an existing core reuses its vectors (no allocation).
+impl Clone for Core {
+    fn clone(&self) -> Core {
+        Core { n: self.n, m: self.m.clone(), p: self.p.clone(), g: self.g.clone(), row: self.row.clone() }
+    }
+
+    fn clone_from(&mut self, source: &Core) {
+        self.n = source.n;
+        self.m.clone_from(&source.m);
+        self.p.clone_from(&source.p);
+        self.g.clone_from(&source.g);
+        self.row.clone_from(&source.row);
+    }
 }
 
 impl Core {
@@ -260,11 +275,23 @@ pub(crate) fn ln_2pi(s: f64) -> f64 {
 /// residual field given what the run's sensor observed, with preallocated
 /// scratch, so that observing an interval costs `O(N^2)` per observed gate
 /// and allocates nothing. [`GpFilter::state`] is its compact state.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct GpFilter {
     core: Core,
     /// Intervals observed since the start (the first one is not predicted).
     intervals: u64,
+}
+
+/// A copy into an existing filter reuses its vectors (no allocation).
+impl Clone for GpFilter {
+    fn clone(&self) -> GpFilter {
+        GpFilter { core: self.core.clone(), intervals: self.intervals }
+    }
+
+    fn clone_from(&mut self, source: &GpFilter) {
+        self.core.clone_from(&source.core);
+        self.intervals = source.intervals;
+    }
 }
 
 /// Equal when the intervals observed, the means and the covariances are.
