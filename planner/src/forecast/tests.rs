@@ -1,0 +1,133 @@
+//! The forecasts' samples, sources and moments.
+
+use super::*;
+
+/// Every cell's samples and moments, floats by their bits.
+fn bits(f: &Forecast) -> Vec<u64> {
+    let mut out = vec![f.leads as u64, f.gates as u64, f.n as u64];
+    for s in 1..=f.leads {
+        for i in 0..f.gates {
+            out.extend([f.mean(s, i).to_bits(), f.std(s, i).to_bits()]);
+            out.extend(f.samples(s, i).iter().map(|v| v.to_bits()));
+        }
+    }
+    out
+}
+
+#[test]
+fn forecasts_from_a_kept_cache_are_the_fresh_ones_bit_for_bit() {
+    let params = Params { horizon: 3, samples: 20, ..Params::default() };
+    let sigma = Sigma { hh: 0.3, ht: 0.05, tt: 1.2 };
+    for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
+        let p = Persistence::new(&params, sigma, sensor);
+        let mut cache = SampleCache::default();
+        let mut alive = Vec::new();
+        // Readings that recur (so cells are found again) and gates that change.
+        for (epoch, a_t) in [0usize, 2, 2, 5, 1, 2, 0, 5].into_iter().enumerate() {
+            let readings: Vec<f64> = (0..6).map(|g| 3.0 + ((g + epoch % 3) % 4) as f64 * 1.5).collect();
+            let fresh = p.forecast(a_t, &readings);
+            let obs = Observation::last(a_t, &readings);
+            let sources = p.sources(&obs);
+            for (c, src) in sources.iter().enumerate() {
+                let one = p.source(&obs, c / readings.len() + 1, c % readings.len());
+                assert_eq!((src.gate, src.age), (one.gate, one.age));
+                assert_eq!((src.mean.to_bits(), src.variance.to_bits()), (one.mean.to_bits(), one.variance.to_bits()));
+            }
+            let kept = p.forecast_from(&sources, &mut cache);
+            assert_eq!(bits(&kept), bits(&fresh), "{sensor:?} epoch {epoch}");
+            assert_eq!(kept, fresh);
+            // Some forecasts outlive the next epoch: the cache then starts
+            // a store of its own, and the kept forecast is unchanged.
+            if epoch % 3 == 0 {
+                alive.push((bits(&kept), kept));
+            }
+            if epoch == 4 {
+                cache.bound(0);
+                assert!(cache.is_empty());
+            }
+        }
+        for (want, f) in &alive {
+            assert_eq!(&bits(f), want);
+        }
+    }
+}
+
+#[test]
+fn draws_are_the_same_bits_at_every_vector_level_and_reached_cells_only() {
+    use crate::simd::{dispatch_at, Level};
+    let params = Params::default();
+    let sigma = Sigma { hh: 0.3, ht: 0.05, tt: 1.2 };
+    let readings: Vec<f64> = (0..18).map(|g| 0.2 + 1.3 * g as f64).collect();
+    let p = Persistence::new(&params, sigma, Sensor::Multiple);
+    let sources = p.sources(&Observation::last(9, &readings));
+    let reached = [3..=15, 0..=17, 0..=17];
+    for cells in [Cells::All, Cells::Reached(&reached)] {
+        let want = dispatch_at(
+            Level::Portable,
+            Draw {
+                leads: 3,
+                v_cap: 17.0,
+                probs: &p.probs,
+                sources: &sources,
+                cells,
+                cache: &mut SampleCache::default(),
+            },
+        );
+        for level in Level::supported() {
+            let got = dispatch_at(
+                level,
+                Draw {
+                    leads: 3,
+                    v_cap: 17.0,
+                    probs: &p.probs,
+                    sources: &sources,
+                    cells,
+                    cache: &mut SampleCache::default(),
+                },
+            );
+            let bits = |f: &Forecast| {
+                f.cells().map(|c| c.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())).collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&got), bits(&want), "{level:?}");
+            assert_eq!(got, want, "{level:?}");
+        }
+        for s in 1..=3 {
+            for i in 0..18 {
+                assert_eq!(want.sampled(s, i), cells.has(s, i));
+                assert_eq!(
+                    (want.mean(s, i), want.std(s, i)),
+                    (sources[(s - 1) * 18 + i].mean, p.moments(9, &readings, s, i).1)
+                );
+            }
+        }
+    }
+    // A cell left out is not read silently.
+    let part = p.forecast_cells(&sources, Cells::Reached(&reached), &mut SampleCache::default());
+    assert_eq!(part.samples(1, 3), p.forecast(9, &readings).samples(1, 3));
+    let read = std::panic::catch_unwind(|| part.samples(1, 2).len());
+    assert!(read.is_err());
+}
+
+#[test]
+fn persistence_means_follow_the_sensor() {
+    let params = Params { horizon: 2, samples: 5, ..Params::default() };
+    let sigma = Sigma { hh: 0.5, ht: 0.1, tt: 1.0 };
+    let readings = [3.0, 4.0, 5.0, 6.0];
+    for (sensor, want) in [
+        (Sensor::Single, [5.0, 5.0, 5.0, 5.0]),
+        (Sensor::Multiple, [3.0, 4.0, 5.0, 5.0]),
+        (Sensor::Remote, [3.0, 4.0, 5.0, 6.0]),
+    ] {
+        let f = Persistence::new(&params, sigma, sensor).forecast(2, &readings);
+        for (i, &w) in want.iter().enumerate() {
+            assert_eq!(f.mean(1, i), w);
+            let j = sensor.nearest_observed(2, i);
+            let dh = i as f64 - j as f64;
+            let var = 0.5 * dh * dh + 2.0 * 0.1 * dh * 2.0 + 4.0;
+            assert!((f.std(2, i) - var.sqrt()).abs() < 1e-15);
+        }
+        let med = f.samples(1, 3)[2];
+        // the middle midpoint quantile of a symmetric, lightly truncated normal is its mean
+        assert!((med - f.mean(1, 3)).abs() < 1e-3, "{med}");
+    }
+}
