@@ -62,29 +62,13 @@ fn draws_are_the_same_bits_at_every_vector_level_and_reached_cells_only() {
     let sources = p.sources(&Observation::last(9, &readings));
     let reached = [3..=15, 0..=17, 0..=17];
     for cells in [Cells::All, Cells::Reached(&reached)] {
-        let want = dispatch_at(
-            Level::Portable,
-            Draw {
-                leads: 3,
-                v_cap: 17.0,
-                probs: &p.probs,
-                sources: &sources,
-                cells,
-                cache: &mut SampleCache::default(),
-            },
-        );
+        let draw_at = |level| {
+            let cache = &mut SampleCache::default();
+            dispatch_at(level, Draw { leads: 3, v_cap: 17.0, probs: &p.probs, sources: &sources, cells, cache })
+        };
+        let want = draw_at(Level::Portable);
         for level in Level::supported() {
-            let got = dispatch_at(
-                level,
-                Draw {
-                    leads: 3,
-                    v_cap: 17.0,
-                    probs: &p.probs,
-                    sources: &sources,
-                    cells,
-                    cache: &mut SampleCache::default(),
-                },
-            );
+            let got = draw_at(level);
             let bits = |f: &Forecast| {
                 f.cells().map(|c| c.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())).collect::<Vec<_>>()
             };
