@@ -5,7 +5,7 @@
 use super::gpkf::{fit_gpkf, median_spacing, FilterState, GpFilter, GpFit, GpFitReport, GpGrid, Gpkf, StateError};
 use super::model::{ForecastModel, Model};
 use super::shear::{fit_shear, Shear, ShearFit, ShearFitReport};
-use super::{FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
+use super::{Cells, FitError, Forecast, ForecastKind, Memory, Persistence, SampleCache, Sigma, Source};
 use crate::config::{ConfigError, Params};
 use crate::record::Wind;
 use crate::sensor::Sensor;
@@ -23,7 +23,7 @@ pub enum Forecaster {
 }
 
 /// One run's state under a [`Forecaster`], made by its [`Model::start`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub enum RunState {
     /// Persistence's: the memory under 11.3, else nothing.
     Persistence(Option<Memory>),
@@ -31,6 +31,24 @@ pub enum RunState {
     Shear,
     /// The GP-KF's filter.
     Gpkf(GpFilter),
+}
+
+/// A copy of a filter into a filter reuses its vectors (no allocation).
+impl Clone for RunState {
+    fn clone(&self) -> RunState {
+        match self {
+            RunState::Persistence(m) => RunState::Persistence(m.clone()),
+            RunState::Shear => RunState::Shear,
+            RunState::Gpkf(f) => RunState::Gpkf(f.clone()),
+        }
+    }
+
+    fn clone_from(&mut self, source: &RunState) {
+        match (self, source) {
+            (RunState::Gpkf(to), RunState::Gpkf(from)) => to.clone_from(from),
+            (to, from) => *to = from.clone(),
+        }
+    }
 }
 
 impl Forecaster {
@@ -224,11 +242,11 @@ impl Model for Forecaster {
         }
     }
 
-    fn forecast_from(&self, sources: &[Source], cache: &mut SampleCache) -> Forecast {
+    fn forecast_cells(&self, sources: &[Source], cells: Cells<'_>, cache: &mut SampleCache) -> Forecast {
         match self {
-            Forecaster::Persistence(p) => p.forecast_from(sources, cache),
-            Forecaster::Shear(s) => Model::forecast_from(s, sources, cache),
-            Forecaster::Gpkf(g) => Model::forecast_from(g, sources, cache),
+            Forecaster::Persistence(p) => Model::forecast_cells(p, sources, cells, cache),
+            Forecaster::Shear(s) => s.forecast_cells(sources, cells, cache),
+            Forecaster::Gpkf(g) => g.forecast_cells(sources, cells, cache),
         }
     }
 }

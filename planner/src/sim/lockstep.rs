@@ -7,7 +7,7 @@
 
 use super::cache::{PlanCache, SAMPLE_CACHE_MAX};
 use super::policy::{mask, EpochView, Policy};
-use crate::forecast::{ForecastModel, Model, RunState, SampleCache, Sigma, SigmaSums, Source};
+use crate::forecast::{Cells, ForecastModel, Model, RunState, SampleCache, Sigma, SigmaSums, Source};
 use crate::objective::{Evaluator, PowerCache};
 use crate::record::Wind;
 use crate::solve::planes::UcbPlans;
@@ -91,6 +91,8 @@ pub(super) struct Workspace {
     planes: UcbPlans,
     ranks: Vec<usize>,
     starts: Vec<usize>,
+    /// The gates the planes' paths reach, per lead ([`crate::grid::Grid::reached`]).
+    reached: Vec<std::ops::RangeInclusive<usize>>,
     /// A lone run's sources (of a lockstep whose runs do not share a forecaster).
     sources: Vec<Source>,
 }
@@ -104,6 +106,7 @@ impl Workspace {
             planes: UcbPlans::default(),
             ranks: Vec::new(),
             starts: Vec::new(),
+            reached: Vec::new(),
             sources: Vec::new(),
         }
     }
@@ -165,6 +168,8 @@ pub(super) struct Lockstep<'p> {
     history: Vec<usize>,
     flights: Vec<(usize, usize)>,
     classes: Vec<(usize, usize)>,
+    /// Per class of this interval, the run that observed it for the class.
+    observer: Vec<usize>,
     sigma: Option<Sigma>,
     sources: Vec<Vec<Source>>,
     keys: Vec<Vec<(usize, usize)>>,
@@ -209,6 +214,7 @@ impl<'p> Lockstep<'p> {
             history: vec![0; policies.len()],
             flights: Vec::with_capacity(policies.len()),
             classes: Vec::with_capacity(policies.len()),
+            observer: Vec::with_capacity(policies.len()),
             sigma: None,
             sources: vec![Vec::new(); policies.len()],
             keys: vec![Vec::new(); policies.len()],
@@ -235,12 +241,35 @@ impl<'p> Lockstep<'p> {
             self.groups.clear();
             return false;
         }
+        let classed = self.shared && self.grouping == Grouping::History;
+        if classed {
+            self.classify();
+        }
         let (policies, last) = (self.policies, &self.last);
         let row = self.wind.row(k - 1);
-        // The states read the row at the gates their sensor observes only,
-        // so the unmasked row serves.
-        for (i, state) in self.states.iter_mut().enumerate() {
-            policies[i].observe(state, k - 1, last[i], row);
+        if classed {
+            // The runs' classes after this interval first: runs of one
+            // class have equal filters after it (the same gates of the same
+            // record observed in the same order), so the first run of each
+            // class observes and the others take a copy of its filter.
+            self.observer.clear();
+            self.observer.resize(self.classes.len(), usize::MAX);
+            for i in 0..self.states.len() {
+                let first = &mut self.observer[self.history[i]];
+                if *first == usize::MAX {
+                    *first = i;
+                    policies[i].observe(&mut self.states[i], k - 1, last[i], row);
+                } else {
+                    let (done, rest) = self.states.split_at_mut(i);
+                    rest[0].clone_from(&done[*first]);
+                }
+            }
+        } else {
+            // The states read the row at the gates their sensor observes
+            // only, so the unmasked row serves.
+            for (i, state) in self.states.iter_mut().enumerate() {
+                policies[i].observe(state, k - 1, last[i], row);
+            }
         }
         self.sigma = self.schedule.at(k);
         self.groups.clear();
@@ -270,21 +299,8 @@ impl<'p> Lockstep<'p> {
                     *key = sources.iter().map(|s| (s.gate, s.age)).collect();
                 }
             }
-            Grouping::History => {
-                // A run's class after this interval: its class before and
-                // the gates its sensor observed (fixed by the gate flown,
-                // or the same for all with a sensor that observes every gate).
-                self.flights.clear();
-                let by_gate = self.by_gate;
-                self.flights.extend(self.history.iter().zip(last).map(|(&c, &a)| (c, if by_gate { a } else { 0 })));
-                self.classes.clear();
-                self.classes.extend_from_slice(&self.flights);
-                self.classes.sort_unstable();
-                self.classes.dedup();
-                for (c, f) in self.history.iter_mut().zip(&self.flights) {
-                    *c = self.classes.binary_search(f).expect("every flight is classed");
-                }
-            }
+            // Classed above, before the states observed the interval.
+            Grouping::History => {}
         }
         let (grouping, by_gate, keys, history) = (self.grouping, self.by_gate, &self.keys, &self.history);
         let key = |i: usize| {
@@ -312,6 +328,23 @@ impl<'p> Lockstep<'p> {
         true
     }
 
+    /// Under [`Grouping::History`], each run's class after the interval
+    /// just flown: its class before and the gates its sensor observed
+    /// (fixed by the gate flown, or the same for all with a sensor that
+    /// observes every gate), numbered in order of the pairs.
+    fn classify(&mut self) {
+        self.flights.clear();
+        let by_gate = self.by_gate;
+        self.flights.extend(self.history.iter().zip(&self.last).map(|(&c, &a)| (c, if by_gate { a } else { 0 })));
+        self.classes.clear();
+        self.classes.extend_from_slice(&self.flights);
+        self.classes.sort_unstable();
+        self.classes.dedup();
+        for (c, f) in self.history.iter_mut().zip(&self.flights) {
+            *c = self.classes.binary_search(f).expect("every flight is classed");
+        }
+    }
+
     /// Decides group `g` of the epoch: pushes `(run, gate)` for each of its
     /// runs onto `decided`. The runs decide on one forecast, made from the
     /// first one's observation (or, when they share a forecaster, from its
@@ -332,25 +365,14 @@ impl<'p> Lockstep<'p> {
         let p0 = &policies[at[0]];
         let a0 = last[at[0]];
         let t0 = Instant::now();
-        let f = if self.shared {
-            p0.forecaster.forecast_from(&self.sources[at[0]], &mut ws.cache.samples)
-        } else {
-            // Alone: its own forecaster, samples of its own.
-            mask(p0.sensor(), a0, row, &mut ws.readings);
-            p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
-            p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
-        };
         // The runs of a group share their export limit (METHOD.md 14).
         let cap = p0.planning_cap(k);
-        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
-        let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
-        let forecast_s = t0.elapsed().as_secs_f64();
         // Unobserved, the UCB runs with the exact DP share one set of
         // planes of their ranks' rewards.
         // (Under a cap they plan without: the planes rely on the uncapped
         // power curve.)
         let blind = observe.is_none() && cap == f64::INFINITY;
-        let plane_rank = |i: usize| if blind { policies[i].plane_rank(f.n) } else { None };
+        let plane_rank = |i: usize| if blind { policies[i].plane_rank(p0.params.samples) } else { None };
         ws.ranks.clear();
         ws.starts.clear();
         for &i in at {
@@ -359,6 +381,27 @@ impl<'p> Lockstep<'p> {
                 ws.starts.push(last[i]);
             }
         }
+        let f = if self.shared {
+            let sources = &self.sources[at[0]];
+            if ws.ranks.len() == at.len() {
+                // Planes alone read the forecast, and only at the cells
+                // that paths from the runs' gates reach: the others are
+                // not sampled.
+                p0.grid.reached(&ws.starts, p0.forecaster.leads(), &mut ws.reached);
+                p0.forecaster.forecast_cells(sources, Cells::Reached(&ws.reached), &mut ws.cache.samples)
+            } else {
+                p0.forecaster.forecast_from(sources, &mut ws.cache.samples)
+            }
+        } else {
+            // Alone: its own forecaster, samples of its own.
+            mask(p0.sensor(), a0, row, &mut ws.readings);
+            p0.forecaster.sources_into(&self.states[at[0]], a0, &ws.readings, self.sigma, &mut ws.sources);
+            p0.forecaster.forecast_from(&ws.sources, &mut SampleCache::default())
+        };
+        debug_assert_eq!(f.n, p0.params.samples);
+        let ev = Evaluator::new(&p0.params, &p0.grid, &f).with_means(&ws.cache.means).with_cap(cap);
+        let ev = if at.len() > 1 { ev.shared_with(&ws.powers) } else { ev };
+        let forecast_s = t0.elapsed().as_secs_f64();
         if !ws.ranks.is_empty() {
             ws.planes.fill(&ev, &ws.ranks, &ws.starts);
         }
@@ -404,7 +447,7 @@ impl<'p> Lockstep<'p> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::forecast::Sigma;
+    use crate::forecast::{Forecaster, Sigma};
     use crate::objective::Objective;
     use crate::sensor::Sensor;
     use crate::sim::{simulate, simulate_many, toy};
@@ -431,6 +474,46 @@ mod tests {
         let many = simulate_many(&policies, &wind).unwrap();
         for (p, t) in policies.iter().zip(&many) {
             assert_eq!(&simulate(p, &wind).unwrap(), t);
+        }
+    }
+
+    #[test]
+    fn gpkf_runs_in_lockstep_equal_one_by_one() {
+        // Runs of one history share the observation of each interval (one
+        // observes, the others copy its filter); they decide on reached
+        // cells only when all of a group's runs are UCB runs.
+        let (params, grid, wind) = toy();
+        let sigma = Sigma::estimate(&wind);
+        let fitted = crate::forecast::fit(
+            ForecastModel::Gpkf,
+            &wind,
+            grid.heights_m(),
+            &crate::forecast::gpkf::GpGrid::default(),
+        )
+        .unwrap();
+        for sensor in [Sensor::Single, Sensor::Multiple, Sensor::Remote] {
+            let objectives = [
+                Objective::Ucb { alpha: 0.2 },
+                Objective::Ucb { alpha: 0.5 },
+                Objective::Ucb { alpha: 0.5 },
+                Objective::Ucb { alpha: 0.9 },
+                Objective::ExpectedEnergy,
+                Objective::ProbabilityOfImprovement,
+            ];
+            let policies: Vec<Policy> = objectives
+                .iter()
+                .map(|&o| {
+                    let forecaster = Forecaster::new(&params, grid.heights_m(), sigma, sensor, &fitted).unwrap();
+                    Policy::new(params.clone(), grid.clone(), sigma, sensor, o, PlannerKind::Dp)
+                        .unwrap()
+                        .with_forecaster(forecaster)
+                })
+                .collect();
+            let many = simulate_many(&policies, &wind).unwrap();
+            for (p, t) in policies.iter().zip(&many) {
+                assert_eq!(&simulate(p, &wind).unwrap(), t, "{sensor} {}", p.objective);
+            }
+            assert_eq!(many[1], many[2], "equal runs fly equal seasons");
         }
     }
 }
