@@ -6,8 +6,8 @@
 //! planner beyond the power model and the grid goes through this module, so
 //! that the rest of the crate does not change when the planner's API does.
 
-use planner::forecast::gpkf::{GpFit, GpFitReport, Kernel};
-use planner::forecast::shear::{ShearFit, ShearFitReport};
+use planner::forecast::gpkf::{GpFit, Kernel};
+use planner::forecast::shear::ShearFit;
 use planner::forecast::{Fitted, ForecastModel, Forecaster, RunState, Sigma};
 use planner::objective::Objective;
 use planner::sim::PlanCache;
@@ -142,18 +142,14 @@ impl FitParams<'_> {
         let fitted = match self.model {
             ForecastModel::Persistence => Fitted::Persistence,
             ForecastModel::Memory => Fitted::Memory,
-            ForecastModel::Shear => Fitted::Shear(ShearFitReport {
-                fit: ShearFit {
-                    shear_exponent: self.shear_exponent,
-                    sigma_hh: self.sigma[0],
-                    sigma_ht: self.sigma[1],
-                    sigma_tt: self.sigma[2],
-                },
-                pairs: 0,
-                intervals: 0,
+            ForecastModel::Shear => Fitted::given_shear(ShearFit {
+                shear_exponent: self.shear_exponent,
+                sigma_hh: self.sigma[0],
+                sigma_ht: self.sigma[1],
+                sigma_tt: self.sigma[2],
             }),
-            ForecastModel::Gpkf => Fitted::Gpkf(GpFitReport {
-                fit: GpFit {
+            ForecastModel::Gpkf => Fitted::given_gpkf(
+                GpFit {
                     climatology: self.climatology.to_vec(),
                     gp_variance: self.gp_variance,
                     gp_kernel: self.gp_kernel,
@@ -161,13 +157,8 @@ impl FitParams<'_> {
                     gp_length_time: self.gp_length_time,
                     gp_noise: self.gp_noise,
                 },
-                heights_m: self.heights.to_vec(),
-                spacing_m: 0.0,
-                intervals: 0,
-                log_likelihood: 0.0,
-                points: 0,
-                at_grid_edge: Vec::new(),
-            }),
+                self.heights,
+            ),
         };
         fitted.validate().map_err(|e| format!("invalid parameter: {e}"))?;
         Ok(fitted)
@@ -283,11 +274,6 @@ impl Controller {
     /// The forecast's state as plain numbers, for the FMU's saved state.
     pub fn state_values(&self) -> Vec<f64> {
         self.state.borrow().values()
-    }
-
-    /// How many numbers [`Controller::state_values`] gives.
-    pub fn state_len(&self) -> usize {
-        self.policy.forecaster.state_len(self.policy.grid.len())
     }
 
     /// Takes back the forecast's state a saved state held after
