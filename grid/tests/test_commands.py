@@ -38,3 +38,25 @@ def test_each_command_runs(name):
     assert done.returncode == 0, done.stdout + done.stderr
     assert COMMANDS[name] in done.stdout, done.stdout
     assert not any(other in done.stdout for n, other in COMMANDS.items() if n != name), done.stdout
+
+
+@pytest.mark.parametrize("world", ["mosaik", "helics"])
+def test_the_volt_watt_scenario_takes_the_example_commands_options_and_refuses_a_bad_step(world, tmp_path):
+    module = f"awe_grid.{world}.voltwatt_scenario"
+    shown = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, timeout=300)
+    assert shown.returncode == 0, shown.stderr
+    for option in ("--out", "--hours", "--step", "--record", "--fmu", "--record-start"):
+        assert option in shown.stdout, shown.stdout
+    # The weak feeder fixes the turbine's bus.
+    assert "--bus" not in shown.stdout
+    out = tmp_path / "out"
+    done = subprocess.run(
+        [sys.executable, "-m", module, "--step", "7", "--hours", "1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    # Refused before anything started: one line, the config exit status, no files.
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert done.stderr.startswith("error: ") and "7 s does not divide" in done.stderr, done.stderr
+    assert "Traceback" not in done.stderr and not out.exists()

@@ -247,7 +247,13 @@ def test_volt_watt_lowers_the_highest_voltage_and_the_time_above_the_knee(scenar
         want = [VoltWatt(P_RATED).cap_kw(v) for v in df["bus_vm_pu"]]
         np.testing.assert_allclose(df["export_limit_kw"], want, rtol=1e-12)
     assert (out / "mosaik" / "volt_watt.png").stat().st_size > 10_000
-    assert set(json.loads((out / "mosaik" / "volt_watt.json").read_text())) == set(result)
+    # volt_watt.json holds each run's measures as its results.csv gives them
+    written = json.loads((out / "mosaik" / "volt_watt.json").read_text())
+    assert set(written) == set(result)
+    knee = VoltWattCurve().knee_pu
+    for mode, df in runs.items():
+        for key, value in measures(df.to_dict("records"), float(STEP), knee).items():
+            assert written[mode][key] == pytest.approx(value, rel=1e-12, abs=1e-12), (mode, key)
 
 
 def test_the_settled_cap_is_the_curve_at_the_voltage_it_produces_at_every_epoch(scenario):
@@ -278,6 +284,12 @@ def test_the_settled_cap_is_the_curve_at_the_voltage_it_produces_at_every_epoch(
         held = df["export_limit_kw"].where(epoch).ffill()
         np.testing.assert_array_equal(df["export_limit_kw"], held)
         assert np.all(df["settle_iterations"][~epoch] == 1), mode
+        # and the FMU flies under it at every step: its net power (p1 less the
+        # hold and move powers, p1 = min(P_gen, cap)) never exceeds the cap
+        # (1e-9 kW: the outputs' rounding), and it curtails only at the cap
+        net = df["turbine_net_kw"].to_numpy()
+        assert np.all(net <= cap + 1e-9), mode
+        assert (df["curtailed_kw"] > 0).any(), mode
 
 
 def test_mosaik_and_helics_agree_on_the_volt_watt_loop(scenario):

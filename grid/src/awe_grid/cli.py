@@ -20,13 +20,16 @@ EXIT_CONFIG = 2
 EXIT_RUN_FAILED = 1
 
 
-def add_run_options(ap: argparse.ArgumentParser, out: str, step_type: type, step_s: float, step_help: str) -> None:
+def add_run_options(
+    ap: argparse.ArgumentParser, out: str, step_type: type, step_s: float, step_help: str, bus: bool = True
+) -> None:
     """Adds ``--out`` (default `out`), ``--hours``, ``--step`` (of `step_type`,
-    default `step_s`, described by `step_help`) and ``--bus``."""
+    default `step_s`, described by `step_help`) and, with `bus`, ``--bus``."""
     ap.add_argument("--out", default=out, help=f"output directory [{out}]")
     ap.add_argument("--hours", type=float, default=48.0, help="simulated hours from the record's start [48]")
     ap.add_argument("--step", type=step_type, default=step_s, help=f"{step_help} [{step_s:g}]")
-    ap.add_argument("--bus", default=DEFAULT_BUS, help=f"name of the CIGRE LV bus of the turbine [{DEFAULT_BUS}]")
+    if bus:
+        ap.add_argument("--bus", default=DEFAULT_BUS, help=f"name of the CIGRE LV bus of the turbine [{DEFAULT_BUS}]")
 
 
 def add_input_options(ap: argparse.ArgumentParser) -> None:

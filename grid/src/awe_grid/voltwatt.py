@@ -367,17 +367,30 @@ def print_modes(result: Mapping[str, Mapping[str, float]]) -> None:
 
 
 def modes_main(prog: str, description: str, run: Any, default_out: str, step_type: type, argv: Any = None) -> int:
-    """The command of a world's volt-watt scenario: ``--out``, ``--hours``
-    (48), ``--step`` (600 s) and ``--record-start`` (0), then ``run(out=,
-    hours=, step=, record_start=)`` and its table (:func:`print_modes`)."""
+    """The command of a world's volt-watt scenario: the options of the
+    example commands but ``--bus`` (:func:`~awe_grid.cli.add_run_options`,
+    600 s steps; :func:`~awe_grid.cli.add_input_options`) and
+    ``--record-start`` (0), then ``run(out=, hours=, step=, record=, fmu=,
+    record_start=)`` and its table (:func:`print_modes`). A setting refused
+    before anything started prints ``error: ...`` and exits with
+    :data:`~awe_grid.cli.EXIT_CONFIG`, as the example commands do."""
     import argparse
+    import sys
+
+    from .cli import EXIT_CONFIG, add_input_options, add_run_options
 
     ap = argparse.ArgumentParser(prog=prog, description=description)
-    ap.add_argument("--out", default=default_out)
-    ap.add_argument("--hours", type=float, default=48.0)
-    ap.add_argument("--step", type=step_type, default=step_type(600))
+    # The weak feeder fixes the turbine's bus: no --bus.
+    add_run_options(ap, default_out, step_type, step_type(600), "communication step, s", bus=False)
+    add_input_options(ap)
     ap.add_argument("--record-start", type=int, default=0, help="first record interval [0]")
     a = ap.parse_args(argv)
-    print_modes(run(out=a.out, hours=a.hours, step=a.step, record_start=a.record_start))
+    try:
+        record, fmu = (Path(x) if x else None for x in (a.record, a.fmu))
+        result = run(out=a.out, hours=a.hours, step=a.step, record=record, fmu=fmu, record_start=a.record_start)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_CONFIG
+    print_modes(result)
     print(f"wrote {Path(a.out) / 'volt_watt.json'}, {Path(a.out) / 'volt_watt.png'}")
     return 0

@@ -80,13 +80,13 @@ def run(cfg: dict[str, Any]) -> None:
                     raise RuntimeError(f"{WIND_KEY} at t = {t:g} s is {speeds}: expected {GATES} finite speeds (m/s)")
                 if settled:
                     out = inst.step(speeds)
-                    publish(out, t)
+                    net, alt, energy = publish(out, t)
                     # the grid's trial caps, until it has settled (then no new cap: the next step)
                     while common.request_iteration(fed, t, t + step, last=i == n - 1):
                         if not h.helicsInputIsUpdated(cap):
                             raise common.FederationAborted(f"iterating at t = {t:g} s with no new {EXPORT_LIMIT_KEY}")
                         out = inst.retry(common.read_input(cap, EXPORT_LIMIT_KEY, t, t))
-                        publish(out, t)
+                        net, alt, energy = publish(out, t)
                 else:
                     inst.set_wind(speeds)
                     if cap is not None and i > 0:
@@ -94,8 +94,7 @@ def run(cfg: dict[str, Any]) -> None:
                         inst.set_export_limit(common.read_input(cap, EXPORT_LIMIT_KEY, t, t))
                     inst.do_step(step)
                     out = inst.outputs()
-                    publish(out, t)
-                net, alt, energy = (float(out[name]) for name in ("net_power", "altitude", "energy"))
+                    net, alt, energy = publish(out, t)
                 rows.append([t, k, net, alt, energy, float(out["hub_wind"]), float(out["curtailed_power"])])
     finally:
         inst.free()
