@@ -292,30 +292,19 @@ fn params_of(params: &ParamArgs) -> Result<planner::Params, Error> {
 }
 
 /// `awe study --forecasts`: the study of several forecasts, printed and written.
-#[allow(clippy::too_many_arguments)]
 fn study_of_forecasts(
     loaded: &Loaded,
-    p: &planner::Params,
-    alphas: &[f64],
-    planner: PlannerKind,
-    eval: &Evaluation,
+    input: &study::StudyInput,
     forecasts: &[ForecastModel],
     threads: u8,
     json: bool,
     out: &std::path::Path,
     say: Say,
 ) -> Result<(), Error> {
-    let epochs = eval.prepare(&loaded.record, p)?.test.intervals().saturating_sub(1);
+    let epochs = input.evaluation.prepare(&loaded.record, input.params)?.test.intervals().saturating_sub(1);
     let bar = say.progress(3 * epochs * forecasts.len(), "study");
     let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-    let report = study::run_forecasts(
-        &study::StudyInput::new(&loaded.record, p, alphas)
-            .with_sha256(loaded.sha256.clone())
-            .with_planner(planner)
-            .with_evaluation(eval.clone()),
-        forecasts,
-        &execution,
-    )?;
+    let report = study::run_forecasts(input, forecasts, &execution)?;
     bar.finish_and_clear();
     let table = crate::forecasts::table(&report);
     finite("study report", &report)?;
@@ -447,29 +436,16 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
             let loaded = load(&record, &p)?;
             let alphas = study::parse_alphas(&alphas)?;
             let limit = cap.limit(&loaded.record)?;
+            // Under an export limit every run is flown twice (cap-aware and -blind).
+            let ways = if limit.is_none() { 1 } else { 2 };
+            let input = study::StudyInput::new(&loaded.record, &p, &alphas)
+                .with_sha256(loaded.sha256.clone())
+                .with_planner(params.planner)
+                .with_export_limit(limit);
             if !forecasts.is_empty() {
-                if !limit.is_none() {
-                    // Section 13.4's study compares forecasts on the paper's
-                    // power; under a cap each would run twice (14).
-                    return Err(RunError::Option {
-                        name: "forecasts",
-                        value: forecasts.iter().map(|m| m.name()).collect::<Vec<_>>().join(","),
-                        expected: "no export limit beside it (study the forecasts, or the export limit, one at a time)",
-                    }
-                    .into());
-                }
-                return study_of_forecasts(
-                    &loaded,
-                    &p,
-                    &alphas,
-                    params.planner,
-                    &eval,
-                    &forecasts,
-                    threads,
-                    json,
-                    &out,
-                    say,
-                );
+                // A study of several forecasts refuses an export limit itself.
+                let input = input.with_evaluation(eval);
+                return study_of_forecasts(&loaded, &input, &forecasts, threads, json, &out, say);
             }
             let setup = eval.prepare(&loaded.record, &p)?;
             let epochs = setup.test.intervals().saturating_sub(1);
@@ -477,19 +453,10 @@ fn dispatch(command: Command, say: Say) -> Result<(), Error> {
                 say.note(&line);
             }
             // Fitted once: the study's runs take the values made here.
-            let eval = Evaluation { fitted_given: Some(setup.fitted), ..eval };
-            // Under an export limit every run is flown twice (cap-aware and -blind).
-            let ways = if limit.is_none() { 1 } else { 2 };
+            let input = input.with_evaluation(Evaluation { fitted_given: Some(setup.fitted), ..eval });
             let bar = say.progress(ways * 3 * epochs, "study");
             let execution = study::Execution { threads: threads.into(), tick: &|| bar.inc(1) };
-            let report = study::run(
-                &study::StudyInput::new(&loaded.record, &p, &alphas)
-                    .with_sha256(loaded.sha256.clone())
-                    .with_planner(params.planner)
-                    .with_evaluation(eval.clone())
-                    .with_export_limit(limit.clone()),
-                &execution,
-            )?;
+            let report = study::run(&input, &execution)?;
             bar.finish_and_clear();
             let table = study_out::table(&report);
             finite("study report", &report)?;

@@ -344,7 +344,7 @@ fn a_study_of_several_forecasts_refuses_an_export_limit_before_any_run() {
     let input = study::StudyInput::new(&rec, &p, &alphas).with_export_limit(ExportLimit::Constant(40.0));
     let forecasts = [planner::forecast::ForecastModel::Persistence];
     let err = study::run_forecasts(&input, &forecasts, &Default::default()).unwrap_err().to_string();
-    assert!(err.contains("`export_limit`") && err.contains("one at a time"), "{err}");
+    assert!(err.contains("`forecasts` = persistence") && err.contains("no export limit beside it"), "{err}");
     // Without the cap the same input runs.
     let input = study::StudyInput { limit: ExportLimit::None, ..input };
     assert_eq!(study::run_forecasts(&input, &forecasts, &Default::default()).unwrap().studies.len(), 1);

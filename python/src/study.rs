@@ -51,37 +51,17 @@ pub(crate) fn py_study<'py>(
     let (rec, sha) = record_of(py, record)?;
     let limit = cap.limit(&rec)?;
     let execution = study::Execution { threads: threads as usize, tick: &|| {} };
+    let input = study::StudyInput::new(&rec, &p, &alphas)
+        .with_sha256(sha)
+        .with_planner(planner)
+        .with_evaluation(eval)
+        .with_export_limit(limit);
     if let Some(models) = forecasts {
-        if !limit.is_none() {
-            return Err(PyValueError::new_err(
-                "option `forecasts`: expected no export limit beside it (study the forecasts, or the export limit, \
-                 one at a time)",
-            ));
-        }
-        let report = compute(py, || {
-            study::run_forecasts(
-                &study::StudyInput::new(&rec, &p, &alphas)
-                    .with_sha256(sha)
-                    .with_planner(planner)
-                    .with_evaluation(eval.clone()),
-                &models,
-                &execution,
-            )
-        })?
-        .map_err(value_err)?;
+        // A study of several forecasts refuses an export limit itself.
+        let report = compute(py, || study::run_forecasts(&input, &models, &execution))?.map_err(value_err)?;
         return to_python(py, &report);
     }
-    let report = compute(py, || {
-        study::run(
-            &study::StudyInput::new(&rec, &p, &alphas)
-                .with_sha256(sha)
-                .with_planner(planner)
-                .with_evaluation(eval.clone())
-                .with_export_limit(limit.clone()),
-            &execution,
-        )
-    })?
-    .map_err(value_err)?;
+    let report = compute(py, || study::run(&input, &execution))?.map_err(value_err)?;
     to_python(py, &report)
 }
 

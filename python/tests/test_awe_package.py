@@ -685,7 +685,7 @@ def test_a_study_of_several_forecasts_equals_the_cli_and_its_tables_hold_its_num
     ]:
         with pytest.raises(ValueError, match=message):
             awe.study(forecasts=bad, **kwargs)
-    with pytest.raises(ValueError, match="option `forecasts`: expected no export limit beside it"):
+    with pytest.raises(ValueError, match="option `forecasts` = .*: expected no export limit beside it"):
         awe.study(forecasts="persistence,gpkf", export_limit=40, **kwargs)
     with pytest.raises(TypeError, match="option `forecasts` = 3: expected names of forecasts"):
         awe.study(forecasts=3, **kwargs)

@@ -123,11 +123,12 @@ pub fn run_forecasts(
         });
     }
     if !input.limit.is_none() {
+        // Section 13.4 compares forecasts on the uncapped power; under a
+        // cap each study would run twice (14).
         return Err(RunError::Option {
-            name: "export_limit",
-            value: "a cap".into(),
-            expected:
-                "no export limit beside several forecasts (study the forecasts, or the export limit, one at a time)",
+            name: "forecasts",
+            value: forecasts.iter().map(|m| m.name()).collect::<Vec<_>>().join(","),
+            expected: "no export limit beside it (study the forecasts, or the export limit, one at a time)",
         });
     }
     let mut studies = Vec::new();
