@@ -119,7 +119,17 @@ def _record_line(report: Mapping[str, Any]) -> str:
     return f"{path}: {ev.get('test_intervals', '?')} evaluated intervals"
 
 
-class StudyResult(_Report):
+class _Findings(_Report):
+    """A study's report, with its findings table."""
+
+    @property
+    def findings(self) -> Any:
+        """The findings with their verdicts (a study's, or the two of a
+        study of several forecasts), one row each."""
+        return table(self["findings"])
+
+
+class StudyResult(_Findings):
     """The study of :func:`awe.study`: the dict of ``study.json``, with its tables.
 
     Attributes
@@ -158,9 +168,6 @@ class StudyResult(_Report):
     def ucb_sweep(self) -> Any:
         return table(self["ucb_sweep"])
 
-    @property
-    def findings(self) -> Any:
-        return table(self["findings"])
 
     @property
     def fitted(self) -> Optional[Dict[str, Any]]:
@@ -175,7 +182,7 @@ class StudyResult(_Report):
         return f"StudyResult({_record_line(self)}; {len(self['scenarios'])} scenarios, {len(self['findings'])} findings)"
 
 
-class ForecastStudyResult(_Report):
+class ForecastStudyResult(_Findings):
     """The study of several forecasts of :func:`awe.study` with
     ``forecasts=`` (METHOD.md 13.4): the dict ``awe study --forecasts``
     writes to ``study.json``, with its tables.
@@ -207,10 +214,6 @@ class ForecastStudyResult(_Report):
         return table({"sensor": c["sensor"], **m} for c in self["comparison"] for m in c["models"])
 
     @property
-    def findings(self) -> Any:
-        return table(self["findings"])
-
-    @property
     def skill(self) -> Any:
         rows = []
         for scenario in self["skill"]:
@@ -225,7 +228,7 @@ class ForecastStudyResult(_Report):
 
     @property
     def fitted(self) -> Dict[str, Optional[Dict[str, Any]]]:
-        return {m: (s.get("evaluation") or {}).get("fitted") for m, s in zip(self["forecasts"], self["studies"])}
+        return {m: s.fitted for m, s in zip(self["forecasts"], self.studies)}
 
     def _heading(self) -> str:
         return f"awe study --forecasts {','.join(self['forecasts'])}; {_record_line(self['studies'][0])}"
