@@ -151,10 +151,8 @@ class SettledCap:
     while not :attr:`done`.
     """
 
-    def __init__(self, vw: VoltWatt, tol_kw: float = SETTLE_TOL_KW, width_kw: float = SETTLE_WIDTH_KW) -> None:
+    def __init__(self, vw: VoltWatt) -> None:
         self.vw = vw
-        self.tol_kw = tol_kw
-        self.width_kw = width_kw
         self.c_max = vw.p_rated_kw
         self.c_min = vw.p_rated_kw * min(f for _, f in vw.curve.points)
         #: The trial to run next (kW; :data:`NO_CAP_KW` for none), or the committed cap once :attr:`done`.
@@ -173,17 +171,14 @@ class SettledCap:
         self._width = math.inf
         self._final = False  # the last trial re-runs the bracket's lower end
 
-    def _effective(self, c: float) -> float:
-        return min(c, self.c_max)
-
     def observe(self, v_pu: float) -> None:
         """Takes the voltage of the trial :attr:`trial` and sets the next one (or :attr:`done`)."""
         if self.done:
             raise RuntimeError("the settled cap is already committed")
         self.iterations += 1
-        c = self._effective(self.trial)
+        c = min(self.trial, self.c_max)
         h = self.vw.cap_kw(v_pu) - c
-        if self._final or abs(h) <= self.tol_kw or (self.iterations == 1 and h >= 0.0):
+        if self._final or abs(h) <= SETTLE_TOL_KW or (self.iterations == 1 and h >= 0.0):
             return self._commit(c, h)
         if self.iterations >= MAX_SETTLE_ITERATIONS:
             raise RuntimeError(
@@ -203,10 +198,10 @@ class SettledCap:
         lo_c = self._lo[0] if self._lo else self.c_min
         hi_c = self._hi[0] if self._hi else self.c_max
         width = hi_c - lo_c
-        if width <= self.width_kw:
+        if width <= SETTLE_WIDTH_KW:
             # the curve jumps across the diagonal: commit the lower end, re-run if it is not this trial
-            if self._lo is None or self._lo[0] == c:
-                return self._commit(c, h) if self._lo else self._rerun(lo_c)
+            if self._lo is not None and self._lo[0] == c:
+                return self._commit(c, h)
             return self._rerun(lo_c)
         if self.iterations == 1:
             x = max(min(h + c, hi_c), lo_c)  # the curve's cap at the uncapped voltage
