@@ -43,17 +43,7 @@ pub fn table(r: &ForecastStudy) -> String {
     }
     if !r.findings.is_empty() {
         let _ = writeln!(s, "\nfindings beyond the paper (judged by the bands of METHOD.md 13.4):");
-        for f in &r.findings {
-            let judged = match &f.reason {
-                Some(why) => format!("n/a: {why}"),
-                None => {
-                    let v = f.value.map_or("n/a".to_string(), |v| format!("{v:.4}"));
-                    let ci = f.ci95.map_or(String::new(), |[a, b]| format!(" [{a:.4}, {b:.4}]"));
-                    format!("value {v}{ci}")
-                }
-            };
-            let _ = writeln!(s, "  [{}] {}\n         {}; {judged}", f.verdict, f.claim, f.measured);
-        }
+        crate::study::finding_lines(&mut s, &r.findings);
     }
     let _ = writeln!(s, "\n=== forecast skill (METHOD.md 13.3): RMSE / CRPS in m/s per lead ===");
     for sk in &r.skill {

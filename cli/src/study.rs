@@ -7,7 +7,7 @@ pub use crate::report::{baselines, Extras};
 use planner::evaluation::SigmaMode;
 use planner::forecast::Fitted;
 use planner::sim::Metrics;
-use planner::study::StudyReport;
+use planner::study::{Finding, StudyReport};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -73,19 +73,7 @@ pub fn table(r: &StudyReport) -> String {
         row(&mut s, "baseline", &label, "-".into(), &b.metrics, b.ci95);
     }
     let _ = writeln!(s, "\nfindings of the reference study, on this record (judged by the bands of METHOD.md 8):");
-    for f in &r.findings {
-        let judged = match (&f.reason, f.parts.is_empty()) {
-            (Some(why), _) => format!("n/a: {why}"),
-            (None, true) => value_text(f.value, f.ci95),
-            (None, false) => f
-                .parts
-                .iter()
-                .map(|p| format!("{} {} ({})", p.name, value_text(p.value, p.ci95), p.verdict))
-                .collect::<Vec<_>>()
-                .join("; "),
-        };
-        let _ = writeln!(s, "  [{}] {}\n         {}; {judged}", f.verdict, f.claim, f.measured);
-    }
+    finding_lines(&mut s, &r.findings);
     s.push_str(&crate::cap::table(r));
     s
 }
@@ -103,6 +91,25 @@ fn forecast_used(r: &StudyReport) -> String {
             format!("{line}; the runs take this beta and estimate Sigma_b online (METHOD.md 11.2)")
         }
         Some(line) => line,
+    }
+}
+
+/// Two lines per finding of the printed tables: its verdict and claim,
+/// then what was measured and its value with the interval (or each
+/// part's, or why there is none).
+pub(crate) fn finding_lines(s: &mut String, findings: &[Finding]) {
+    for f in findings {
+        let judged = match (&f.reason, f.parts.is_empty()) {
+            (Some(why), _) => format!("n/a: {why}"),
+            (None, true) => value_text(f.value, f.ci95),
+            (None, false) => f
+                .parts
+                .iter()
+                .map(|p| format!("{} {} ({})", p.name, value_text(p.value, p.ci95), p.verdict))
+                .collect::<Vec<_>>()
+                .join("; "),
+        };
+        let _ = writeln!(s, "  [{}] {}\n         {}; {judged}", f.verdict, f.claim, f.measured);
     }
 }
 
