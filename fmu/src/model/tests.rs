@@ -196,8 +196,6 @@ fn a_saved_state_carries_the_gpkf_filter_and_refuses_a_corrupt_one() {
         ("forecast[1]".into(), f64b(f64::NAN), "forecast's state is refused"),
         ("forecast[4]".into(), f64b(f64::INFINITY), "forecast's state is refused"),
         (diagonal, f64b(-1.0), "forecast's state is refused"),
-        // (the values then read as what follows them: refused there)
-        ("n_forecast".into(), 0u32.to_le_bytes().to_vec(), "refused"),
         ("n_forecast".into(), u32::MAX.to_le_bytes().to_vec(), "above its limit of"),
     ];
     let outputs = |m: &Model| m.reals.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -211,15 +209,37 @@ fn a_saved_state_carries_the_gpkf_filter_and_refuses_a_corrupt_one() {
         assert!(e.starts_with("serialized FMU state refused") && e.contains(needle), "{name}: {e}");
         assert_eq!(outputs(&c), before, "{name}: the instance changed");
     }
-    // A persistence state holds no filter: one value more is refused.
+    // A count that matches the bytes but not the model: the GP-KF's values
+    // left out, and one value given to a persistence state, which holds no
+    // filter. Each blob is well formed otherwise, so only the forecaster's
+    // own check of the count refuses it.
+    let count = field("n_forecast");
+    let first = field("forecast[0]").offset;
+    let n = u32::from_le_bytes(bytes[count.offset..count.offset + 4].try_into().unwrap()) as usize;
+    let mut none = bytes[..first].to_vec();
+    none[count.offset..count.offset + 4].copy_from_slice(&0u32.to_le_bytes());
+    none.extend_from_slice(&bytes[first + 8 * n..]);
     let mut p = running(1);
     drive(&mut p, 600.0, 3);
     let plain = p.save(State::StepComplete);
-    let f = field("n_forecast");
-    let mut bad = plain.clone();
-    bad[f.offset..f.offset + 4].copy_from_slice(&1u32.to_le_bytes());
-    state::seal(&mut bad);
-    assert!(c.restore(&bad).is_err());
+    let mut one = plain[..count.offset].to_vec();
+    one.extend_from_slice(&1u32.to_le_bytes());
+    one.extend_from_slice(&f64b(0.0));
+    one.extend_from_slice(&plain[count.offset + 4..]);
+    let gpkf_values = format!("`state` has 0 values; expected {n} for {GATES} operating gates");
+    let cases = [
+        ("no GP-KF values", none, gpkf_values),
+        ("a value for persistence", one, "`state` has 1 values; expected 0".into()),
+    ];
+    for (what, mut bad, needle) in cases {
+        state::seal(&mut bad);
+        let e = c.restore(&bad).expect_err(what).0;
+        assert!(
+            e.starts_with("serialized FMU state refused: the forecast's state is refused") && e.contains(&needle),
+            "{what}: {e}"
+        );
+        assert_eq!(outputs(&c), before, "{what}: the instance changed");
+    }
     assert_eq!(drive(&mut c, 600.0, 4), rest_a);
 }
 

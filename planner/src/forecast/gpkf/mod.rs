@@ -342,13 +342,16 @@ pub struct FilterState {
     pub covariance: Vec<f64>,
 }
 
-/// A saved [`FilterState`] that does not fit the forecaster.
+/// A saved forecast state ([`FilterState`], or any model's values) that
+/// does not fit the forecaster.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum StateError {
-    /// A part has the wrong number of values.
-    #[error("GP-KF filter state: `{part}` has {found} values; expected {expected} for {gates} operating gates")]
+    /// A part has the wrong number of values (any model's: `state` is the
+    /// whole of a forecaster's values, which a persistence or shear state
+    /// has none of).
+    #[error("forecast state: `{part}` has {found} values; expected {expected} for {gates} operating gates")]
     Length {
-        /// `mean` or `covariance`.
+        /// `mean`, `covariance`, or `state`.
         part: &'static str,
         /// Values found.
         found: usize,
