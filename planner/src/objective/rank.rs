@@ -143,16 +143,52 @@ const MERGE_GAP: usize = 12;
 /// values[n - 1 - j]) split between them: the count `i` taken from A, the
 /// fewest of A whose next is not below B's (a branch-free binary search).
 fn co_rank(values: &[f64], b1: usize, b2: usize, r: usize) -> usize {
-    let n = values.len();
+    co_rank_by(|q| values[q], values.len(), b1, b2, r)
+}
+
+/// [`co_rank`] of the `n` values `value(0..n)`, each read where the search
+/// needs it.
+#[inline(always)]
+fn co_rank_by(value: impl Fn(usize) -> f64, n: usize, b1: usize, b2: usize, r: usize) -> usize {
     let (la, lb) = (b2 - b1, n - b2);
     let (mut lo, mut hi) = (r.saturating_sub(lb), r.min(la));
     while lo < hi {
         let i = (lo + hi) / 2;
-        let below = values[b1 + i] < values[n - (r - i)];
+        let below = value(b1 + i) < value(n - (r - i));
         lo = if below { i + 1 } else { lo };
         hi = if below { hi } else { i };
     }
     lo
+}
+
+/// [`ranks_in_upper_runs`] of the one rank `rank` (above the first run:
+/// `b1 < rank`) over the `n` values `value(0..n)`, each computed only where
+/// it is read: the `O(log n)` of [`co_rank`]'s search and one more, rather
+/// than all `n` (a UCB run that plans alone, the common case of a
+/// stateful forecast's runs, asks one rank). `None` where
+/// [`ranks_in_upper_runs`] returns `false`: the first run may reach the
+/// rank, and all `n` values are needed.
+#[inline(always)]
+pub(super) fn upper_rank_by(value: impl Fn(usize) -> f64, n: usize, b1: usize, b2: usize, rank: usize) -> Option<f64> {
+    debug_assert!(b1 < rank && rank <= n);
+    // `merge_upper_runs` for one rank: its first merge step, or the one
+    // run left.
+    let r = rank - b1;
+    let i = co_rank_by(&value, n, b1, b2, r);
+    let j = r - i;
+    let found = if i > 0 && j > 0 {
+        let (x, y) = (value(b1 + i - 1), value(n - j));
+        if x >= y {
+            x
+        } else {
+            y
+        }
+    } else if i > 0 {
+        value(b1 + i - 1)
+    } else {
+        value(n - j)
+    };
+    (b1 == 0 || value(0) <= found).then_some(found)
 }
 
 /// [`ranks_in_upper_runs`] for one group of ranks, the first run known to
@@ -439,7 +475,7 @@ mod tests {
         let (mut upper, mut with_first_run) = (0, 0);
         let (mut fast_upper, mut three_runs_needed) = (0, 0);
         let (mut from_upper, mut not_from_upper) = (0, 0);
-        let mut bottom_up = 0;
+        let (mut bottom_up, mut one_by_one) = (0, 0);
         for case in 0..300 {
             let n = 1 + case % 120;
             let (mu, spread) = (18.0 * next(), 14.0 * next());
@@ -502,9 +538,17 @@ mod tests {
                 assert_eq!(g.to_bits(), want[r - 1].to_bits(), "case {case} rank {r}");
                 assert_eq!(rank_in_runs(|q| p[q], n, b1, b2, r).to_bits(), g.to_bits(), "case {case} rank {r}");
                 let mut w = [f64::NAN];
-                if ranks_in_upper_runs(&p, b1, b2, &[r], &mut w) {
+                let holds = ranks_in_upper_runs(&p, b1, b2, &[r], &mut w);
+                if holds {
                     assert_eq!(w[0].to_bits(), g.to_bits(), "case {case} rank {r}");
                     upper += 1;
+                }
+                // One rank with each value read where it is needed: the
+                // sorted value exactly where the merge holds, else none.
+                if b1 < r {
+                    let one = upper_rank_by(|q| p[q], n, b1, b2, r);
+                    assert_eq!(one.map(f64::to_bits), holds.then(|| g.to_bits()), "case {case} rank {r}");
+                    one_by_one += usize::from(one.is_some());
                 }
             }
         }
@@ -514,6 +558,7 @@ mod tests {
         assert!(fast_upper > 100 && three_runs_needed > 5, "{fast_upper} {three_runs_needed}");
         assert!(from_upper > 600 && not_from_upper > 20, "{from_upper} {not_from_upper}");
         assert!(bottom_up > 20, "{bottom_up} merges from the bottom up");
+        assert!(one_by_one > 1000, "{one_by_one} single ranks read one by one");
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! merge of the two upper runs down through the group
 //! ([`super::rank::ranks_in_upper_runs`]), or all three runs merged in light wind.
 
-use super::rank::{count_below, falling_bound, falling_end_from, top_ranks};
+use super::rank::{count_below, falling_bound, falling_end_from, top_ranks, upper_rank_by};
 use super::{power_rank_split, Evaluator};
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
 
@@ -161,11 +161,23 @@ impl Evaluator<'_> {
                             }
                             p1_ready = true;
                         }
-                        powers.resize(v.len(), 0.0);
-                        for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
-                            *o = net_at_hold(p, hold, x);
+                        // One rank above the first run: the powers where
+                        // the search reads them, else all of them.
+                        let one = match ranks[..] {
+                            [rank] if b1 < rank => {
+                                upper_rank_by(|q| net_at_hold(p1[q], hold, v[q]), v.len(), b1, b2, rank)
+                            }
+                            _ => None,
+                        };
+                        if let Some(value) = one {
+                            got[0] = value;
+                        } else {
+                            powers.resize(v.len(), 0.0);
+                            for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
+                                *o = net_at_hold(p, hold, x);
+                            }
+                            top_ranks(powers, b1, b2, ranks, got);
                         }
-                        top_ranks(powers, b1, b2, ranks, got);
                     }
                     values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
                 }
