@@ -86,7 +86,7 @@ fn stages(c: &mut Criterion) {
     // The unobserved sweep's runs at one gate: one set of planes for their
     // ranks, then a DP per rank (the study's path without an observer).
     let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, params.samples)).collect();
-    for (name, ranks) in [("50_ranks", &ranks[..]), ("3_ranks", &ranks[10..13])] {
+    for (name, ranks) in [("50_ranks", &ranks[..]), ("3_ranks", &ranks[10..13]), ("1_rank", &ranks[25..26])] {
         let mut planes = UcbPlans::default();
         g.bench_function(format!("ucb_planes/{name}"), |b| {
             b.iter(|| {

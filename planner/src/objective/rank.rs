@@ -52,6 +52,24 @@ pub(super) fn falling_end_from(v: &[f64], b2: usize, v_star: f64, from: usize) -
     from + count_below(&v[from..b2], v_star)
 }
 
+/// [`falling_end_from`] over finite ascending `v`: the count stops after
+/// the first eight samples that are not all below `v*` (all but a light
+/// wind's cells have few below it), the same count as a whole one.
+pub(super) fn falling_end_sorted_from(v: &[f64], b2: usize, v_star: f64, from: usize) -> usize {
+    if b2 == 0 || v[0] >= v_star {
+        return 0;
+    }
+    let mut below = from;
+    for chunk in v[from..b2].chunks(8) {
+        let c = count_below(chunk, v_star);
+        below += c;
+        if c < chunk.len() {
+            break;
+        }
+    }
+    below
+}
+
 /// How many of the ascending `v` lie below `bound` (their partition
 /// point), counted rather than searched: a count over a hundred samples
 /// vectorizes, while each step of a binary search waits for the last.
@@ -486,6 +504,9 @@ mod tests {
             let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x, 300.0)).collect();
             let b2 = v.partition_point(|&x| x < params.v_r);
             let b1 = falling_end(&params, &v, b2, hold);
+            for from in [0, b1 / 2, b1] {
+                assert_eq!(falling_end_sorted_from(&v, b2, falling_bound(&params, hold), from), b1, "case {case}");
+            }
             let mut want = p.clone();
             want.sort_by(f64::total_cmp);
             let ranks: Vec<usize> = (1..=n).filter(|r| (r + case) % 3 != 0 || *r == n).collect();
