@@ -86,11 +86,24 @@ fn stages(c: &mut Criterion) {
     // The unobserved sweep's runs at one gate: one set of planes for their
     // ranks, then a DP per rank (the study's path without an observer).
     let ranks: Vec<usize> = alphas.iter().map(|&a| ucb_rank(a, params.samples)).collect();
-    for (name, ranks) in [("50_ranks", &ranks[..]), ("3_ranks", &ranks[10..13]), ("1_rank", &ranks[25..26])] {
+    // And one rank in the lightest wind of the record, where power's
+    // first, falling run holds many samples.
+    let light = (0..wind.intervals())
+        .min_by(|&x, &y| wind.row(x).iter().sum::<f64>().total_cmp(&wind.row(y).iter().sum::<f64>()))
+        .expect("a record has intervals");
+    let mut readings = vec![f64::NAN; grid.len()];
+    mask(Sensor::Multiple, a_t, wind.row(light), &mut readings);
+    let f_light = persistence.forecast(a_t, &readings);
+    for (name, ranks, f) in [
+        ("50_ranks", &ranks[..], &f),
+        ("3_ranks", &ranks[10..13], &f),
+        ("1_rank", &ranks[25..26], &f),
+        ("1_rank_light_wind", &ranks[25..26], &f_light),
+    ] {
         let mut planes = UcbPlans::default();
         g.bench_function(format!("ucb_planes/{name}"), |b| {
             b.iter(|| {
-                let ev = Evaluator::new(&params, &grid, &f);
+                let ev = Evaluator::new(&params, &grid, f);
                 planes.fill(&ev, black_box(ranks), &[a_t]);
                 for &rank in ranks {
                     black_box(planes.plan(&grid, params.horizon, rank, a_t));

@@ -12,7 +12,9 @@
 //! merge of the two upper runs down through the group
 //! ([`super::rank::ranks_in_upper_runs`]), or all three runs merged in light wind.
 
-use super::rank::{count_below, falling_bound, falling_end_from, falling_end_sorted_from, top_ranks, upper_rank_by};
+use super::rank::{
+    count_below, falling_bound, falling_end_from, falling_end_sorted_from, rank_in_runs, top_ranks, upper_rank_by,
+};
 use super::{power_rank_split, Evaluator};
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
 
@@ -165,16 +167,17 @@ impl Evaluator<'_> {
                             }
                             p1_ready = true;
                         }
-                        // One rank above the first run: the powers where
-                        // the search reads them, else all of them.
-                        let one = match ranks[..] {
-                            [rank] if b1 < rank => {
-                                upper_rank_by(|q| net_at_hold(p1[q], hold, v[q]), v.len(), b1, b2, rank)
-                            }
-                            _ => None,
-                        };
-                        if let Some(value) = one {
-                            got[0] = value;
+                        // One rank: the powers where its search reads
+                        // them (the two upper runs' split, else the
+                        // elimination over all three runs, `O(log n)`
+                        // powers either way), not all of them; several:
+                        // all, merged.
+                        if let &[rank] = &ranks[..] {
+                            let power = |q: usize| net_at_hold(p1[q], hold, v[q]);
+                            got[0] = match (b1 < rank).then(|| upper_rank_by(power, v.len(), b1, b2, rank)).flatten() {
+                                Some(value) => value,
+                                None => rank_in_runs(power, v.len(), b1, b2, rank),
+                            };
                         } else {
                             powers.resize(v.len(), 0.0);
                             for ((o, &p), &x) in powers.iter_mut().zip(p1.iter()).zip(v) {
@@ -183,7 +186,12 @@ impl Evaluator<'_> {
                             top_ranks(powers, b1, b2, ranks, got);
                         }
                     }
-                    values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
+                    if let [one] = got[..] {
+                        // (Not a call to `memcpy` for one value.)
+                        values[slot] = one;
+                    } else {
+                        values[slot * lanes..(slot + 1) * lanes].copy_from_slice(got);
+                    }
                 }
             }
         }
