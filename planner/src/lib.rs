@@ -45,6 +45,12 @@ pub mod stats;
 pub mod study;
 pub mod text;
 pub mod truncnorm;
+mod vecmath;
+
+/// The vectorized `erfc` and `ln` of the quantile kernels, for the
+/// benchmarks only.
+#[doc(hidden)]
+pub use vecmath::bench_support as vecmath_bench;
 
 pub use config::{ConfigError, Params};
 pub use grid::Grid;
