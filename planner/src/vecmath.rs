@@ -69,7 +69,9 @@
 //! `13/256` ulp of a midpoint; and `0`, negatives, subnormals, `x` in
 //! `(1/2, 2)`, NaN, infinities) is recomputed by `f64::ln`.
 
+// The table holds the double nearest ln 2 among its entries (c = 1/2).
 #[rustfmt::skip]
+#[allow(clippy::approx_constant)]
 mod ln_table;
 
 use ln_table::{LN2_HI, LN2_LO, R_MAX, TABLE};
@@ -80,58 +82,108 @@ const _: () = assert!(R_MAX < 1.0 / 256.0);
 /// The values a block holds: one AVX-512 register of `f64`, two of AVX2.
 const LANES: usize = 8;
 
-/// Applies `block` to `xs` in blocks of [`LANES`], the last one padded with
-/// `pad` (a value on the common path, so the padding costs no fallback).
-#[inline(always)]
-fn in_blocks(xs: &mut [f64], pad: f64, block: impl Fn(&mut [f64; LANES])) {
-    let mut blocks = xs.chunks_exact_mut(LANES);
-    for b in &mut blocks {
-        let b: &mut [f64; LANES] = b.try_into().expect("chunks_exact_mut gives LANES values");
-        block(b);
+/// A function computed lane-wise: `lane` gives a lane's value and whether
+/// it is to be recomputed by `scalar` instead. Every call is a direct call
+/// of an `#[inline(always)]` function (no closure), so that all of it is
+/// compiled inside the kernel's vector version.
+trait LaneWise {
+    /// A value on the common path, to pad the last block with.
+    const PAD: f64;
+    fn lane(x: f64) -> (f64, bool);
+    fn scalar(x: f64) -> f64;
+}
+
+struct ErfcLanes;
+
+impl LaneWise for ErfcLanes {
+    const PAD: f64 = 2.0;
+    #[inline(always)]
+    fn lane(x: f64) -> (f64, bool) {
+        erfc_lane(x)
     }
-    let rest = blocks.into_remainder();
-    if !rest.is_empty() {
-        let mut b = [pad; LANES];
-        b[..rest.len()].copy_from_slice(rest);
-        block(&mut b);
-        rest.copy_from_slice(&b[..rest.len()]);
+    #[inline(always)]
+    fn scalar(x: f64) -> f64 {
+        libm::erfc(x)
     }
 }
 
-/// Runs `lane` on every value of the block (the loop the compiler
-/// vectorizes), then `scalar` on the lanes that `lane` flagged.
-#[inline(always)]
-fn block_with_fallback(xs: &mut [f64; LANES], lane: impl Fn(f64) -> (f64, bool), scalar: impl Fn(f64) -> f64) {
-    let mut out = [0.0; LANES];
-    let mut flagged = [false; LANES];
-    for ((o, f), &x) in out.iter_mut().zip(&mut flagged).zip(xs.iter()) {
-        (*o, *f) = lane(x);
+struct LnLanes;
+
+impl LaneWise for LnLanes {
+    const PAD: f64 = 0.25;
+    #[inline(always)]
+    fn lane(x: f64) -> (f64, bool) {
+        ln_lane(x)
     }
-    if flagged.iter().fold(false, |a, &f| a | f) {
-        for ((x, o), f) in xs.iter().zip(&mut out).zip(flagged) {
-            if f {
-                *o = scalar(*x);
-            }
+    #[inline(always)]
+    fn scalar(x: f64) -> f64 {
+        x.ln()
+    }
+}
+
+/// The values whose flagged lanes are recomputed together: one bit each in
+/// a `u64`.
+const GROUP: usize = 64;
+
+/// Computes `F` on `xs`: each group of [`GROUP`] values in blocks of
+/// [`LANES`] (the last one padded), then the group's flagged lanes one by
+/// one. Recomputing after the group, rather than inside each block, keeps
+/// the blocks' registers and branches free of the scalar calls.
+#[inline(always)]
+fn in_place<F: LaneWise>(xs: &mut [f64]) {
+    for group in xs.chunks_mut(GROUP) {
+        let len = group.len();
+        let mut input = [F::PAD; GROUP];
+        input[..len].copy_from_slice(group);
+        let mut out = [0.0; GROUP];
+        let mut flagged = 0u64;
+        for k in 0..len.div_ceil(LANES) {
+            let lanes = k * LANES..(k + 1) * LANES;
+            let x: &[f64; LANES] = input[lanes.clone()].try_into().expect("a block is LANES values");
+            let y: &mut [f64; LANES] = (&mut out[lanes]).try_into().expect("a block is LANES values");
+            flagged |= (block::<F>(x, y) as u64) << (k * LANES);
+        }
+        if len < GROUP {
+            // The padding is never recomputed.
+            flagged &= (1u64 << len) - 1;
+        }
+        group.copy_from_slice(&out[..len]);
+        while flagged != 0 {
+            let i = flagged.trailing_zeros() as usize;
+            group[i] = F::scalar(input[i]);
+            flagged &= flagged - 1;
         }
     }
-    *xs = out;
+}
+
+/// `F::lane` on every value of the block (the loop the compiler
+/// vectorizes); returns the flagged lanes as bits.
+#[inline(always)]
+fn block<F: LaneWise>(x: &[f64; LANES], y: &mut [f64; LANES]) -> u8 {
+    let mut flagged = 0u8;
+    for i in 0..LANES {
+        let (v, f) = F::lane(x[i]);
+        y[i] = v;
+        flagged |= (f as u8) << i;
+    }
+    flagged
 }
 
 /// Replaces each `x` by `libm::erfc(x)`, bit for bit.
 #[inline(always)]
 pub(crate) fn erfc_in_place(xs: &mut [f64]) {
-    in_blocks(xs, 2.0, |b| block_with_fallback(b, erfc_lane, libm::erfc));
+    in_place::<ErfcLanes>(xs);
 }
 
 /// Replaces each `x` by `x.ln()`, bit for bit.
 #[inline(always)]
 pub(crate) fn ln_in_place(xs: &mut [f64]) {
-    in_blocks(xs, 0.25, |b| block_with_fallback(b, ln_lane, f64::ln));
+    in_place::<LnLanes>(xs);
 }
 
 // libm 0.2.16's constants of `erfc` (erf.rs) and `exp` (exp.rs), written as
 // libm writes them, so that they parse to its bits.
-#[allow(clippy::excessive_precision)]
+#[allow(clippy::excessive_precision, clippy::approx_constant)]
 mod libm_consts {
     pub(super) const RA: [f64; 8] = [
         -9.86494403484714822705e-03,
@@ -201,14 +253,10 @@ fn erfc_lane(x: f64) -> (f64, bool) {
     let s = 1.0 / (x * x);
     // |x| < 1/0.35: the first pair of rational functions.
     let near = ix < 0x4006_db6d;
-    let r_at = |k: usize| if near { RA[k] } else { RB[k] };
-    let s_at = |k: usize| if near { SA[k] } else { SB[k] };
-    let r = r_at(0)
-        + s * (r_at(1) + s * (r_at(2) + s * (r_at(3) + s * (r_at(4) + s * (r_at(5) + s * (r_at(6) + s * r_at(7)))))));
+    let (ra, sa) = if near { (&RA, &SA) } else { (&RB, &SB) };
+    let r = ra[0] + s * (ra[1] + s * (ra[2] + s * (ra[3] + s * (ra[4] + s * (ra[5] + s * (ra[6] + s * ra[7]))))));
     let big_s = 1.0
-        + s * (s_at(0)
-            + s * (s_at(1)
-                + s * (s_at(2) + s * (s_at(3) + s * (s_at(4) + s * (s_at(5) + s * (s_at(6) + s * s_at(7))))))));
+        + s * (sa[0] + s * (sa[1] + s * (sa[2] + s * (sa[3] + s * (sa[4] + s * (sa[5] + s * (sa[6] + s * sa[7])))))));
     let z = f64::from_bits(bits & !SIGN & 0xffff_ffff_0000_0000);
     let (e1, rare1) = exp_lane(-z * z - 0.5625);
     let (e2, rare2) = exp_lane((z - x) * (z + x) + r / big_s);
@@ -478,7 +526,7 @@ mod tests {
         }
         // exp's thresholds on its first argument, -z^2 - 0.5625 with z = x
         // with its low word cleared: the |x| where that crosses them, densely.
-        for t in [708.39641853226410622f64, 745.13321910194110842, 709.0, 744.0] {
+        for t in [708.396_418_532_264_1_f64, 745.133_219_101_941_1, 709.0, 744.0] {
             let x0 = (t - 0.5625).sqrt();
             for _ in 0..20_000 {
                 let a = x0 + rng.gen_range(-1e-5..1e-5);
@@ -504,11 +552,13 @@ mod tests {
     fn erfc_takes_the_vector_path_on_the_kernels_arguments() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let xs: Vec<f64> =
-            (0..1_000_000).map(|_| rng.gen_range(1.25..26.0) * if rng.gen() { 1.0 } else { -1.0 }).collect();
+            (0..1_000_000).map(|_| rng.gen_range(1.25..26.5) * if rng.gen() { 1.0 } else { -1.0 }).collect();
         let flagged = xs.iter().filter(|&&x| erfc_lane(x).1).count();
-        // exp's second argument, (z - x)(z + x) + R/S, is tiny only where R/S
-        // crosses zero: a handful of values in a million at most.
-        assert!(flagged <= 10, "{flagged} of {} fell back", xs.len());
+        // None falls back: exp's first argument -z^2 - 0.5625 stays above
+        // -708.39 for |x| < 26.6, and its second, (z - x)(z + x) + R/S, in
+        // its k = 0 reduction and far from 2^-28 (R/S lies in [-0.215,
+        // -0.0105] on this branch, |(z - x)(z + x)| < 2^-10).
+        assert_eq!(flagged, 0, "{flagged} of {} fell back", xs.len());
         assert!(erfc_lane(1.0).1 && erfc_lane(28.0).1 && erfc_lane(f64::NAN).1 && !erfc_lane(-3.0).1);
     }
 
@@ -648,9 +698,10 @@ mod tests {
     #[test]
     fn ln_table_is_what_another_method_computes() {
         let ln2 = dd_ln2();
-        // The reference's own precision: ln 2 to 1e-31 (its known digits).
-        let digits = 0.693_147_180_559_945_3;
-        assert_eq!(ln2.0, digits);
+        // The reference's own precision: ln 2 = 0.6931471805599453094172321214581765680755...
+        // is LN_2 + 2.3190468138462996154948554638754791e-17.
+        assert_eq!(ln2.0, std::f64::consts::LN_2);
+        assert!((ln2.1 - 2.319_046_813_846_299_6e-17).abs() < 1e-32, "{:e}", ln2.1);
         let frac = (LN2_HI * (1u64 << 42) as f64).fract();
         assert_eq!(frac, 0.0, "LN2_HI is not a multiple of 2^-42");
         assert!(((LN2_HI - ln2.0) + (LN2_LO - ln2.1)).abs() <= 2f64.powi(-97));
