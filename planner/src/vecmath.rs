@@ -34,10 +34,13 @@
 //! `x = 2^k m`, `m` in `[1, 2)`, and let `i` be the top 8 bits of `m`'s
 //! fraction. The table (`vecmath/ln_table.rs`, written by
 //! `scripts/ln_table.py`) holds for each `i` a `c = j/512` with nine
-//! significant bits and `-ln c` as the two doubles `t_hi + t_lo` (error at
-//! most `2^-107`), and `ln 2 = LN2_HI + LN2_LO` with `LN2_HI` a multiple of
-//! `2^-42` (`k * LN2_HI` is exact for `|k| <= 1023`; the split's error is at
-//! most `2^-98`). Then `ln x = k ln 2 - ln c + ln(1 + r)` with `r = m c - 1`,
+//! significant bits and `-ln c` as the two doubles `t_hi + t_lo`: `t_hi` a
+//! multiple of `2^-42`, `t_lo` the double nearest the rest with the low 10
+//! bits of its significand replaced by `j - 256` (one load gives `c` too;
+//! the error of `t_hi + t_lo` is below `2^-86`). `ln 2 = LN2_HI + LN2_LO`
+//! with `LN2_HI` a multiple of `2^-42` (`k * LN2_HI` is exact for
+//! `|k| <= 1023`; the split's error is at most `2^-98`). Then
+//! `ln x = k ln 2 - ln c + ln(1 + r)` with `r = m c - 1`,
 //! `|r| <= R_MAX < 2^-8.45` (`R_MAX` is computed exactly by the script).
 //!
 //! * `r` is exact: `m = a + b` with `a` the top 44 bits of `m`, `a c` (53
@@ -48,11 +51,12 @@
 //!   by Horner: truncation at most `|r|^8 / 8 / (1 - |r|) < 2^-70.6`,
 //!   evaluation (the rounded coefficients and six roundings, `|P| < 0.502`
 //!   for the inner factor) at most `r^2 * 1.54 * 2^-53 < 2^-69.3`.
-//! * `k LN2_HI + t_hi = s + e1` (TwoSum, exact);
-//!   `small = ((k LN2_LO + t_lo) + e1) + q` rounds four times on magnitudes
-//!   below `2^-34`, `2^-34`, `2^-34` and `2^-17.8`: at most `2^-70.8 + 2^-86`;
-//!   `r + small = w + ew` and `s + w = H + L0` (TwoSum, exact);
-//!   `L = L0 + ew` rounds once, by at most `2^-97`.
+//! * `s = k LN2_HI + t_hi` is exact (multiples of `2^-42` below `2^10`);
+//!   `small = (k LN2_LO + t_lo) + q` rounds three times on magnitudes
+//!   below `2^-34`, `2^-34` and `2^-17.8`: at most `2^-70.8 + 2^-86`;
+//!   `r + small = w + ew` (TwoSum) and `s + w = H + L0` (Fast2Sum:
+//!   `|s| >= 0.69 > 2^-8 > |w|`) are exact; `L = L0 + ew` rounds once, by at
+//!   most `2^-97`.
 //!
 //! Altogether `|ln x - (H + L)| <= EPS = 2^-67` (the terms sum to below
 //! `2^-68.4`). `|H| >= ln 2`, so `ulp(H) >= 2^-53`. The lane keeps `H` when
@@ -69,9 +73,7 @@
 //! `13/256` ulp of a midpoint; and `0`, negatives, subnormals, `x` in
 //! `(1/2, 2)`, NaN, infinities) is recomputed by `f64::ln`.
 
-// The table holds the double nearest ln 2 among its entries (c = 1/2).
 #[rustfmt::skip]
-#[allow(clippy::approx_constant)]
 mod ln_table;
 
 use ln_table::{LN2_HI, LN2_LO, R_MAX, TABLE};
@@ -314,6 +316,14 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - bb)) + (b - bb))
 }
 
+/// Dekker's Fast2Sum: `s + e == a + b` exactly when `a`'s exponent is at
+/// least `b`'s.
+#[inline(always)]
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
 /// `ln x ~ H + L` (module docs) and whether `x` is in the vector domain
 /// (positive normal, `x <= 1/2` or `x >= 2`; else `H` and `L` mean nothing).
 #[inline(always)]
@@ -323,15 +333,20 @@ fn ln_parts(x: f64) -> (f64, f64, bool) {
     // The exponent as a double, exactly: 2^52 + biased exponent, less 2^52 + 1023.
     let k = f64::from_bits(0x4330_0000_0000_0000 | (bits >> 52)) - (4_503_599_627_370_496.0 + 1023.0);
     let m = f64::from_bits((bits & FRAC_MASK) | 0x3ff0_0000_0000_0000);
-    let [c, t_hi, t_lo] = TABLE[((bits >> 44) & 0xff) as usize];
+    let [t_hi, t_lo] = TABLE[((bits >> 44) & 0xff) as usize];
+    // c = j/512, j - 256 in the low 10 bits of t_lo: 2^52 + (j - 256), less 2^52 - 256.
+    let c = (f64::from_bits(0x4330_0000_0000_0000 | (t_lo.to_bits() & 0x3ff)) - (4_503_599_627_370_496.0 - 256.0))
+        * (1.0 / 512.0);
     let a = f64::from_bits(m.to_bits() & !0x1ff);
     let b = m - a;
     let r = (a * c - 1.0) + b * c;
     let q = (r * r) * (-0.5 + r * (1.0 / 3.0 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6.0 + r * (1.0 / 7.0))))));
-    let (s, e1) = two_sum(k * LN2_HI, t_hi);
-    let small = ((k * LN2_LO + t_lo) + e1) + q;
+    // Exact: both multiples of 2^-42, below 2^10.
+    let s = k * LN2_HI + t_hi;
+    let small = (k * LN2_LO + t_lo) + q;
     let (w, ew) = two_sum(r, small);
-    let (h, l0) = two_sum(s, w);
+    // |s| >= 0.69 > |w|.
+    let (h, l0) = fast_two_sum(s, w);
     (h, l0 + ew, domain)
 }
 
@@ -623,11 +638,6 @@ mod tests {
 
     type Dd = (f64, f64);
 
-    fn fast_two_sum(a: f64, b: f64) -> Dd {
-        let s = a + b;
-        (s, b - (s - a))
-    }
-
     /// Dekker's exact product (no fused multiply-add).
     fn two_prod(a: f64, b: f64) -> Dd {
         let split = |v: f64| {
@@ -706,16 +716,21 @@ mod tests {
         assert_eq!(frac, 0.0, "LN2_HI is not a multiple of 2^-42");
         assert!(((LN2_HI - ln2.0) + (LN2_LO - ln2.1)).abs() <= 2f64.powi(-97));
         let mut r_max = 0f64;
-        for (i, &[c, hi, lo]) in TABLE.iter().enumerate() {
-            let j = c * 512.0;
-            assert!(j.fract() == 0.0 && (256.0..=512.0).contains(&j), "{i}: c = {c}");
+        for (i, &[hi, lo]) in TABLE.iter().enumerate() {
+            let j = 256.0 + (lo.to_bits() & 0x3ff) as f64;
+            assert!(j <= 512.0, "{i}: j = {j}");
+            let c = j / 512.0;
             // The interval's ends have 9 bits, c too: the products are exact.
             for m in [1.0 + i as f64 / 256.0, 1.0 + (i + 1) as f64 / 256.0] {
                 r_max = r_max.max((m * c - 1.0).abs());
             }
+            assert_eq!((hi * (1u64 << 42) as f64).fract(), 0.0, "{i}: hi is not a multiple of 2^-42");
             let want = dd_ln_ratio((512.0, 0.0), (j, 0.0));
-            assert_eq!(hi, want.0, "{i}");
-            assert!(((hi - want.0) + (lo - want.1)).abs() <= 1e-31, "{i}: {lo:e} vs {:e}", want.1);
+            // hi is within 2^-43 of -ln c, lo within 2^-86 of the rest (the
+            // ten bits of j in lo's significand, below 2^-43).
+            assert!((hi - want.0).abs() <= 2f64.powi(-43), "{i}");
+            assert!(((hi - want.0) + (lo - want.1)).abs() <= 2f64.powi(-86), "{i}: {lo:e} vs {:e}", want.1);
+            assert!(lo.abs() >= f64::MIN_POSITIVE, "{i}");
         }
         assert_eq!(r_max, R_MAX);
     }
