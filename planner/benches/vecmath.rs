@@ -1,10 +1,8 @@
-//! Benchmarks of the quantile kernels' vectorized `erfc` and `ln`
+//! Benchmark of the quantile kernels' vectorized `erfc`
 //! (`planner/src/vecmath.rs`, at the CPU's widest vector extension) against
-//! the scalar functions they reproduce bit for bit, one value at a time, on
-//! values like the kernels': 64 arguments of `erfc` with `|x|` in 1.5..8 of
-//! both signs, 16 tail masses in (1e-6, 0.075] for `ln` (and 1024 of them,
-//! where the blocks' latency no longer shows). Divide a time by the count
-//! of values for the time per value.
+//! `libm::erfc`, which it reproduces bit for bit, one value at a time, on
+//! values like the kernels': 64 arguments with `|x|` in 1.5..8 of both
+//! signs. Divide a time by 64 for the time per value.
 //!
 //! `cargo bench -p awe-planner --bench vecmath`
 
@@ -43,13 +41,5 @@ fn erfc(c: &mut Criterion) {
     compare(c, "erfc", &xs, libm::erfc, vecmath_bench::erfc_in_place);
 }
 
-fn ln(c: &mut Criterion) {
-    let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let xs: Vec<f64> = (0..16).map(|_| rng.gen_range(1e-6f64.ln()..0.075f64.ln()).exp()).collect();
-    compare(c, "ln", &xs, f64::ln, vecmath_bench::ln_in_place);
-    let xs: Vec<f64> = (0..1024).map(|_| rng.gen_range(1e-6f64.ln()..0.075f64.ln()).exp()).collect();
-    compare(c, "ln", &xs, f64::ln, vecmath_bench::ln_in_place);
-}
-
-criterion_group!(benches, erfc, ln);
+criterion_group!(benches, erfc);
 criterion_main!(benches);

@@ -47,8 +47,7 @@ pub mod text;
 pub mod truncnorm;
 mod vecmath;
 
-/// The vectorized `erfc` and `ln` of the quantile kernels, for the
-/// benchmarks only.
+/// The vectorized `erfc` of the quantile kernels, for the benchmarks only.
 #[doc(hidden)]
 pub use vecmath::bench_support as vecmath_bench;
 

@@ -338,20 +338,43 @@ impl TruncNormal {
     /// in one dispatch.
     #[inline(always)]
     pub(crate) fn quantiles_portable(&self, ps: &[f64], out: &mut [f64]) {
-        debug_assert_eq!(ps.len(), out.len());
+        let Some(standard) = self.standard() else {
+            out.fill(self.mu.clamp(self.lo, self.hi));
+            return;
+        };
+        let [b, a] = standard.erfc_args();
+        self.quantiles_standard(&standard, [0.5 * libm::erfc(b), 0.5 * libm::erfc(a)], ps, out);
+    }
+
+    /// The bounds standardized and mirrored ([`Standard`]); `None` when
+    /// `sigma` is not positive and finite, where every quantile is
+    /// `clamp(mu, lo, hi)`.
+    #[inline(always)]
+    pub(crate) fn standard(&self) -> Option<Standard> {
         let TruncNormal { mu, sigma, lo, hi } = *self;
         if sigma.is_nan() || sigma <= 0.0 || sigma.is_infinite() {
-            out.fill(mu.clamp(lo, hi));
-            return;
+            return None;
         }
         let a = (lo - mu) / sigma;
         let b = (hi - mu) / sigma;
         // Mirror so that the interval's mass sits in the lower tail.
         let mirror = a + b > 0.0;
         let (a, b) = if mirror { (-b, -a) } else { (a, b) };
-        let pb = phi_cdf(b);
+        Some(Standard { a, b, mirror })
+    }
+
+    /// The quantiles at `ps` into `out`, given `[Phi(b), Phi(a)]` of
+    /// `standard` (this distribution's, [`TruncNormal::standard`]), the
+    /// halves of `erfc` at [`Standard::erfc_args`]: what is left of
+    /// [`TruncNormal::quantiles_into`] once the two `Phi` are known, so
+    /// that a draw of many distributions takes their `erfc` side by side.
+    /// `Phi(a)` is read only when `Phi(b) > 1e-300`.
+    #[inline(always)]
+    pub(crate) fn quantiles_standard(&self, standard: &Standard, [pb, pa]: [f64; 2], ps: &[f64], out: &mut [f64]) {
+        debug_assert_eq!(ps.len(), out.len());
+        let TruncNormal { mu, sigma, lo, hi } = *self;
+        let Standard { a, b, mirror } = *standard;
         if pb > 1e-300 {
-            let pa = phi_cdf(a);
             let width = pb - pa;
             if mirror {
                 for (o, &p) in out.iter_mut().zip(ps) {
@@ -380,8 +403,25 @@ impl TruncNormal {
             }
             len += out[first + len..].iter().take_while(|&&x| central(x)).count();
             by_windows::<true>(out, first..first + len);
-            by_windows::<false>(out, 0..first);
-            by_windows::<false>(out, first + len..out.len());
+            let (lower, upper) = (first, out.len() - first - len);
+            if (lower > 0) & (upper > 0) & (lower + upper <= LANES) {
+                // Both tails' few arguments in one window (each lane is
+                // computed on its own, so where it sits changes nothing).
+                // (Element by element: a call to `memcpy` for a few
+                // values costs more than the copy.)
+                let mut window = [0.5; LANES];
+                let at = |j: usize| if j < lower { j } else { first + len + j - lower };
+                for j in 0..lower + upper {
+                    window[j] = out[at(j)];
+                }
+                tail_window(&mut window, 0, lower + upper);
+                for j in 0..lower + upper {
+                    out[at(j)] = window[j];
+                }
+            } else {
+                by_windows::<false>(out, 0..first);
+                by_windows::<false>(out, first + len..out.len());
+            }
             // Clamped to the standardized interval, scaled, then clamped to
             // [lo, hi]: one pass.
             if mirror {
@@ -404,6 +444,26 @@ impl TruncNormal {
                 *o = (if mirror { mu - sigma * z } else { mu + sigma * z }).clamp(lo, hi);
             }
         }
+    }
+}
+
+/// A truncated normal's bounds standardized, `a = (lo - mu) / sigma` and
+/// `b = (hi - mu) / sigma`, and mirrored (`(-b, -a)`, `mirror`) when that
+/// puts the interval's mass in the lower tail, where `erfc` keeps full
+/// relative precision.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Standard {
+    a: f64,
+    b: f64,
+    mirror: bool,
+}
+
+impl Standard {
+    /// The arguments of `erfc` whose halves are `Phi(b)` and `Phi(a)`, as
+    /// [`phi_cdf`] takes them.
+    #[inline(always)]
+    pub(crate) fn erfc_args(&self) -> [f64; 2] {
+        [-self.b * FRAC_1_SQRT_2, -self.a * FRAC_1_SQRT_2]
     }
 }
 

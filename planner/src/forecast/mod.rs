@@ -158,6 +158,16 @@ impl<'a> Observation<'a> {
 pub struct SampleCache {
     map: crate::floatkey::BitsMap<(u64, u64), usize>,
     store: Arc<Vec<f64>>,
+    scratch: Scratch,
+}
+
+/// A draw's distributions new to the cache, kept for their capacity: each
+/// one's place in the store, itself and its standardized bounds, and the
+/// arguments of their `erfc`, two each (so that no draw allocates them).
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    fresh: Vec<(usize, TruncNormal, crate::truncnorm::Standard)>,
+    erfc: Vec<f64>,
 }
 
 impl SampleCache {
@@ -170,14 +180,15 @@ impl SampleCache {
         }
     }
 
-    /// The map and the store, to append to: a fresh store (and the map
-    /// forgotten) when a forecast still reads the current one.
-    fn parts_mut(&mut self) -> (&mut crate::floatkey::BitsMap<(u64, u64), usize>, &mut Vec<f64>) {
+    /// The map, the store to append to and the draw's scratch: a fresh
+    /// store (and the map forgotten) when a forecast still reads the
+    /// current one.
+    fn parts_mut(&mut self) -> (&mut crate::floatkey::BitsMap<(u64, u64), usize>, &mut Vec<f64>, &mut Scratch) {
         if Arc::get_mut(&mut self.store).is_none() {
             self.map.clear();
             self.store = Arc::default();
         }
-        (&mut self.map, Arc::get_mut(&mut self.store).expect("a store no forecast reads"))
+        (&mut self.map, Arc::get_mut(&mut self.store).expect("a store no forecast reads"), &mut self.scratch)
     }
 
     /// Forgets every sample if more than `max` are kept, so that a cache
@@ -504,7 +515,9 @@ impl crate::simd::Kernel for Draw<'_> {
         let mut mean = Vec::with_capacity(sources.len());
         let mut std = Vec::with_capacity(sources.len());
         let mut offsets = Vec::with_capacity(sources.len());
-        let (map, store) = cache.parts_mut();
+        let (map, store, Scratch { fresh, erfc }) = cache.parts_mut();
+        fresh.clear();
+        erfc.clear();
         for (c, src) in sources.iter().enumerate() {
             let (mu, sd) = (src.mean, src.variance.max(0.0).sqrt());
             mean.push(mu);
@@ -520,12 +533,24 @@ impl crate::simd::Kernel for Draw<'_> {
                     // Drawn into the cache's store, which the forecast reads.
                     let at = store.len();
                     store.resize(at + n, 0.0);
-                    TruncNormal { mu, sigma: sd, lo: 0.0, hi: v_cap }.quantiles_portable(probs, &mut store[at..]);
                     map.insert(key, at);
+                    let d = TruncNormal { mu, sigma: sd, lo: 0.0, hi: v_cap };
+                    match d.standard() {
+                        Some(standard) => {
+                            erfc.extend_from_slice(&standard.erfc_args());
+                            fresh.push((at, d, standard));
+                        }
+                        None => d.quantiles_portable(probs, &mut store[at..at + n]),
+                    }
                     at
                 }
             };
             offsets.push(at);
+        }
+        // The new distributions' `Phi` at both bounds, side by side.
+        crate::vecmath::erfc_in_place(erfc);
+        for (&(at, d, standard), e) in fresh.iter().zip(erfc.chunks_exact(2)) {
+            d.quantiles_standard(&standard, [0.5 * e[0], 0.5 * e[1]], probs, &mut store[at..at + n]);
         }
         Forecast { leads, gates, n, mean, std, at: offsets, store: Arc::clone(&cache.store) }
     }

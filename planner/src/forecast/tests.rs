@@ -115,3 +115,35 @@ fn persistence_means_follow_the_sensor() {
         assert!((med - f.mean(1, 3)).abs() < 1e-3, "{med}");
     }
 }
+
+#[test]
+fn a_draw_takes_each_cells_quantiles_as_one_distribution_does() {
+    // A draw takes its new cells' `erfc` side by side; each cell must still
+    // be what `TruncNormal::quantiles_into` gives that distribution alone:
+    // degenerate deviations, means far outside [0, v_cap] (where `Phi(b)`
+    // underflows and the logarithms take over), a NaN variance, repeated moments
+    // within one draw, at every vector level.
+    use crate::simd::{dispatch_at, Level};
+    let probs = midpoints(100);
+    let mut moments = vec![(8.0, 2.25), (8.0, 2.25), (0.0, 0.0), (5.0, -1.0), (16.9, 9.0), (-300.0, 4.0)];
+    moments.extend([(400.0, 1.0), (3.0, f64::NAN), (1e6, 1e-6), (2.0, 1e12), (8.0, 2.25)]);
+    for k in 0..60 {
+        moments.push((k as f64 * 0.37 - 3.0, 0.05 + (k % 7) as f64 * 0.8));
+    }
+    let sources: Vec<Source> =
+        moments.iter().map(|&(mean, variance)| Source { gate: 0, age: 0, mean, variance }).collect();
+    let leads = 2;
+    for level in Level::supported() {
+        let cache = &mut SampleCache::default();
+        let f =
+            dispatch_at(level, Draw { leads, v_cap: 17.0, probs: &probs, sources: &sources, cells: Cells::All, cache });
+        for (c, src) in sources.iter().enumerate() {
+            let d = TruncNormal { mu: src.mean, sigma: src.variance.max(0.0).sqrt(), lo: 0.0, hi: 17.0 };
+            let mut want = vec![0.0; probs.len()];
+            d.quantiles_into(&probs, &mut want);
+            let got = f.samples(c / f.gates + 1, c % f.gates);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(got), bits(&want), "{level:?} cell {c}: {d:?}");
+        }
+    }
+}
