@@ -191,11 +191,20 @@ impl Grid {
     pub fn reached(&self, starts: &[usize], leads: usize, out: &mut Vec<std::ops::RangeInclusive<usize>>) {
         out.clear();
         let (Some(&lo), Some(&hi)) = (starts.iter().min(), starts.iter().max()) else { return };
-        let (mut lo, mut hi) = (lo, hi);
-        for _ in 0..leads {
-            (lo, hi) = (*self.reach(lo).start(), *self.reach(hi).end());
-            out.push(lo..=hi);
-        }
+        out.extend(self.origins(lo, hi, leads + 1).skip(1).map(|(_, lo, hi)| lo..=hi));
+    }
+
+    /// The origins of each lead's moves on paths from any gate of
+    /// `lo..=hi`: `(s, lo_s, hi_s)` for `s = 1..=leads`, lead 1's being
+    /// `lo..=hi` itself and each later lead's the gates one interval from
+    /// the last lead's (one interval, as in [`Grid::reached`]).
+    pub fn origins(&self, lo: usize, hi: usize, leads: usize) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        (1..=leads).scan((lo, hi), move |span, s| {
+            if s > 1 {
+                *span = (*self.reach(span.0).start(), *self.reach(span.1).end());
+            }
+            Some((s, span.0, span.1))
+        })
     }
 
     /// Move from gate `from` to gate `to`, in km.
@@ -277,6 +286,13 @@ mod tests {
                     at = (0..g.len()).map(|to| (0..g.len()).any(|from| at[from] && g.reachable(from, to))).collect();
                     let want: Vec<usize> = (0..g.len()).filter(|&i| at[i]).collect();
                     assert_eq!(lead.clone().collect::<Vec<_>>(), want, "{heights:?} {starts:?}");
+                }
+                // Each lead's origins: the starts' span, then the gates
+                // reached before it (checked just above by brute force).
+                let origins: Vec<_> = g.origins(lo, hi, 5).collect();
+                assert_eq!(origins[0], (1, lo, hi));
+                for (s, lead) in reached.iter().enumerate() {
+                    assert_eq!(origins[s + 1], (s + 2, *lead.start(), *lead.end()), "{heights:?} {starts:?}");
                 }
             }
         }

@@ -427,11 +427,7 @@ impl<'a> Evaluator<'a> {
         out: &mut StageRewards,
         scratch: &mut (Vec<f64>, Vec<f64>),
     ) {
-        let (mut lo, mut hi) = (start, start);
-        for s in 1..=self.forecast.leads {
-            if s > 1 {
-                (lo, hi) = (*self.grid.reach(lo).start(), *self.grid.reach(hi).end());
-            }
+        for (s, lo, hi) in self.grid.origins(start, start, self.forecast.leads) {
             for to in 0..self.forecast.gates {
                 let reach = self.grid.reach(to);
                 for from in lo.max(*reach.start())..=hi.min(*reach.end()) {
@@ -448,11 +444,7 @@ impl<'a> Evaluator<'a> {
     fn expected_energy_rewards(&self, start: usize, out: &mut StageRewards) {
         let (gen, v2) = self.means();
         let (grid, k3, gates) = (self.grid, self.params.k3, self.forecast.gates);
-        let (mut lo, mut hi) = (start, start);
-        for s in 1..=self.forecast.leads {
-            if s > 1 {
-                (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
-            }
+        for (s, lo, hi) in grid.origins(start, start, self.forecast.leads) {
             for to in 0..gates {
                 let (g, w) = (gen[(s - 1) * gates + to], v2[(s - 1) * gates + to]);
                 let reach = grid.reach(to);
@@ -494,11 +486,7 @@ impl<'a> Evaluator<'a> {
         // lie on a path; the others stay infeasible.
         // Reach sets are intervals containing their gate, so the gates
         // reachable in s - 1 moves form the interval [lo, hi].
-        let (mut lo, mut hi) = (start, start);
-        for s in 1..=leads {
-            if s > 1 {
-                (lo, hi) = (*self.grid.reach(lo).start(), *self.grid.reach(hi).end());
-            }
+        for (s, lo, hi) in self.grid.origins(start, start, leads) {
             for to in 0..gates {
                 for from in self.grid.reach(to) {
                     if from < lo || from > hi {

@@ -90,17 +90,14 @@ impl Evaluator<'_> {
         planes.values.clear();
         planes.values.resize(leads * planes.classes * lanes, f64::NEG_INFINITY);
         planes.start = starts.first().copied().filter(|&a| starts.iter().all(|&b| b == a));
-        let (mut lo, mut hi) = (
+        let (first_lo, first_hi) = (
             starts.iter().copied().min().expect("at least one start"),
             starts.iter().copied().max().expect("at least one start"),
         );
         let UcbPlanes { ranks, classes, values, needed, scratch: (powers, got, p1), .. } = planes;
         got.clear();
         got.resize(ranks.len(), f64::NAN);
-        for s in 1..=leads {
-            if s > 1 {
-                (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
-            }
+        for (s, lo, hi) in grid.origins(first_lo, first_hi, leads) {
             for to in 0..gates {
                 // The move classes into `to` from the gates a path reaches
                 // in s - 1 moves.

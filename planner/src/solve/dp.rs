@@ -66,15 +66,7 @@ fn solve_core(grid: &Grid, stages: usize, start: usize, reward: impl Fn(usize, u
 /// Reach sets are intervals containing their gate, so those gates form an
 /// interval per stage.
 fn spans(grid: &Grid, stages: usize, start: usize) -> Vec<(usize, usize)> {
-    let mut span = Vec::with_capacity(stages);
-    let (mut lo, mut hi) = (start, start);
-    for s in 1..=stages {
-        if s > 1 {
-            (lo, hi) = (*grid.reach(lo).start(), *grid.reach(hi).end());
-        }
-        span.push((lo, hi));
-    }
-    span
+    grid.origins(start, start, stages).map(|(_, lo, hi)| (lo, hi)).collect()
 }
 
 /// One stage of [`first_moves_by_class`] from `from`: into `best`, each
