@@ -333,17 +333,17 @@ impl TruncNormal {
         crate::simd::dispatch(Quantiles { d: self, ps, out });
     }
 
-    /// [`TruncNormal::quantiles_into`] for any CPU, always inlined: for
-    /// kernels of [`crate::simd`] that draw many distributions' quantiles
-    /// in one dispatch.
+    /// [`TruncNormal::quantiles_into`] for any CPU, always inlined into the
+    /// kernels of [`crate::simd`] that call it (a lone distribution's,
+    /// and a draw's degenerate cells; a draw's others take
+    /// [`TruncNormal::quantiles_standard`] with their `erfc` side by side).
     #[inline(always)]
     pub(crate) fn quantiles_portable(&self, ps: &[f64], out: &mut [f64]) {
         let Some(standard) = self.standard() else {
             out.fill(self.mu.clamp(self.lo, self.hi));
             return;
         };
-        let [b, a] = standard.erfc_args();
-        self.quantiles_standard(&standard, [0.5 * libm::erfc(b), 0.5 * libm::erfc(a)], ps, out);
+        self.quantiles_standard(&standard, [phi_cdf(standard.b), phi_cdf(standard.a)], ps, out);
     }
 
     /// The bounds standardized and mirrored ([`Standard`]); `None` when

@@ -44,18 +44,10 @@ pub(super) fn falling_bound(params: &Params, hold: f64) -> f64 {
 
 /// [`falling_end`] for a known `v_star`, searching from `from`, which
 /// must not lie past the end (it does not when it is the end for a
-/// smaller `v*`).
+/// smaller `v*`). Counted eight samples at a time up to the first eight
+/// that are not all below `v*` (all but a light wind's cells have few
+/// below it): over ascending `v`, the count of them all.
 pub(super) fn falling_end_from(v: &[f64], b2: usize, v_star: f64, from: usize) -> usize {
-    if b2 == 0 || v[0] >= v_star {
-        return 0;
-    }
-    from + count_below(&v[from..b2], v_star)
-}
-
-/// [`falling_end_from`] over finite ascending `v`: the count stops after
-/// the first eight samples that are not all below `v*` (all but a light
-/// wind's cells have few below it), the same count as a whole one.
-pub(super) fn falling_end_sorted_from(v: &[f64], b2: usize, v_star: f64, from: usize) -> usize {
     if b2 == 0 || v[0] >= v_star {
         return 0;
     }
@@ -504,8 +496,11 @@ mod tests {
             let p: Vec<f64> = v.iter().map(|&x| power(&params, u, x, 300.0)).collect();
             let b2 = v.partition_point(|&x| x < params.v_r);
             let b1 = falling_end(&params, &v, b2, hold);
+            // From any start at or below the end, the count of every sample
+            // below `v*` (a partition point found by a search).
+            let whole = v[..b2].partition_point(|&x| x < falling_bound(&params, hold));
             for from in [0, b1 / 2, b1] {
-                assert_eq!(falling_end_sorted_from(&v, b2, falling_bound(&params, hold), from), b1, "case {case}");
+                assert_eq!(falling_end_from(&v, b2, falling_bound(&params, hold), from), whole, "case {case}");
             }
             let mut want = p.clone();
             want.sort_by(f64::total_cmp);

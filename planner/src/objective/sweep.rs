@@ -12,9 +12,7 @@
 //! merge of the two upper runs down through the group
 //! ([`super::rank::ranks_in_upper_runs`]), or all three runs merged in light wind.
 
-use super::rank::{
-    count_below, falling_bound, falling_end_from, falling_end_sorted_from, rank_in_runs, top_ranks, upper_rank_by,
-};
+use super::rank::{count_below, falling_bound, falling_end_from, rank_in_runs, top_ranks, upper_rank_by};
 use super::{power_rank_split, Evaluator};
 use crate::power::{net_at_hold, paper_p1, power_at_hold, Generation};
 
@@ -137,11 +135,7 @@ impl Evaluator<'_> {
                         b1 = 0;
                     }
                     v_star_before = v_star;
-                    b1 = if finite {
-                        falling_end_sorted_from(v, b2, v_star, b1)
-                    } else {
-                        falling_end_from(v, b2, v_star, b1)
-                    };
+                    b1 = falling_end_from(v, b2, v_star, b1);
                     if !finite {
                         // Not the three runs: as the old paths did, a sort
                         // for a shared evaluator, else the elimination.
